@@ -1,0 +1,71 @@
+"""Input checks shared by every specification.
+
+Each check raises ``ValueError`` naming the parameter and the allowed range,
+so that bad input is rejected when a specification is made, before any
+solver runs.
+"""
+from __future__ import annotations
+
+import math
+import numbers
+
+
+def positive(name: str, value) -> float:
+    """Return ``value`` as float if it is a finite number > 0, else raise."""
+    number = real(name, value)
+    if not number > 0.0:
+        raise ValueError(f"{name} must be a finite number > 0, got {value!r}")
+    return number
+
+
+def non_negative(name: str, value) -> float:
+    """Return ``value`` as float if it is a finite number >= 0, else raise."""
+    number = real(name, value)
+    if not number >= 0.0:
+        raise ValueError(f"{name} must be a finite number >= 0, got {value!r}")
+    return number
+
+
+def real(name: str, value) -> float:
+    """Return ``value`` as float if it is a finite real number, else raise."""
+    if isinstance(value, bool) or not isinstance(value, numbers.Real):
+        raise ValueError(f"{name} must be a finite real number, got {value!r}")
+    number = float(value)
+    if not math.isfinite(number):
+        raise ValueError(f"{name} must be a finite real number, got {value!r}")
+    return number
+
+
+def integer_at_least(name: str, value, minimum: int) -> int:
+    """Return ``value`` if it is an integer >= ``minimum``, else raise.
+
+    Floats with an integral value (``10.0``) are accepted; ``10.5`` is not.
+    """
+    if isinstance(value, bool):
+        raise ValueError(f"{name} must be an integer >= {minimum}, got {value!r}")
+    if isinstance(value, numbers.Integral):
+        number = int(value)
+    elif isinstance(value, numbers.Real) and math.isfinite(value) and float(value).is_integer():
+        number = int(value)
+    else:
+        raise ValueError(f"{name} must be an integer >= {minimum}, got {value!r}")
+    if number < minimum:
+        raise ValueError(f"{name} must be an integer >= {minimum}, got {value!r}")
+    return number
+
+
+def vector2(name: str, value) -> tuple[float, float]:
+    """Return ``value`` as a pair of finite floats, else raise."""
+    try:
+        x, y = value
+    except (TypeError, ValueError):
+        raise ValueError(f"{name} must be a pair (x, y) of finite numbers, got {value!r}") from None
+    return real(f"{name}[0]", x), real(f"{name}[1]", y)
+
+
+def one_of(name: str, value, allowed) -> str:
+    """Return ``value`` if it is one of ``allowed``, else raise naming the choices."""
+    if value not in allowed:
+        choices = ", ".join(repr(a) for a in allowed)
+        raise ValueError(f"{name} must be one of {choices}, got {value!r}")
+    return value

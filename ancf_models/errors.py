@@ -1,0 +1,15 @@
+"""Errors raised by engines."""
+from __future__ import annotations
+
+
+class SimulationError(RuntimeError):
+    """A solver failed, diverged, was cut short or produced non-finite values.
+
+    ``engine`` names the engine, ``time`` the simulated time (s) reached (or the
+    load factor of a static solve), ``cause`` what went wrong.  No result is
+    returned alongside it.
+    """
+
+    def __init__(self, engine: str, time: float, cause: str):
+        self.engine, self.time, self.cause = engine, time, cause
+        super().__init__(f"{engine} engine failed at t = {time:.6g}: {cause}")

@@ -1,0 +1,293 @@
+"""A planar mechanism of straight ANCF beams, described as data.
+
+The description says *what* the mechanism is (beams, joints, loads, outputs);
+an engine (:mod:`ancf_models.engines`) decides *how* to form and solve its
+equations.  Nothing here imports a solver.
+
+Conventions: SI units; the plane is x-y with gravity usually along -y; angles
+in rad, counter-clockwise positive; every beam is straight and stress-free in
+its reference configuration, which is also the initial configuration (at
+rest).  Beam ``b`` with ``n`` elements has nodes ``0 .. n``; each node carries
+the ANCF coordinates ``[x, y, dx/ds, dy/ds]`` (position and slope, the slope
+a unit vector along the beam in the reference configuration).
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field, fields
+from typing import Union
+
+import numpy as np
+
+from . import checks
+from .laws import Constant, Law, breakpoints
+
+
+@dataclass(frozen=True)
+class Beam:
+    """Material and mesh of one straight beam.
+
+    length (m), area (m^2), second_moment_of_area (m^4), density (kg/m^3),
+    youngs_modulus (N/m^2), elements (number of equal finite elements, >= 1).
+    """
+
+    length: float
+    area: float
+    second_moment_of_area: float
+    density: float
+    youngs_modulus: float
+    elements: int
+
+    def __post_init__(self):
+        for f in fields(self):
+            value = getattr(self, f.name)
+            if f.name == "elements":
+                object.__setattr__(self, f.name, checks.integer_at_least("elements", value, 1))
+            else:
+                object.__setattr__(self, f.name, checks.positive(f.name, value))
+
+    @property
+    def mass_per_length(self) -> float:
+        """rho * a (kg/m)."""
+        return self.density * self.area
+
+    @property
+    def axial_stiffness(self) -> float:
+        """E * a (N)."""
+        return self.youngs_modulus * self.area
+
+    @property
+    def bending_stiffness(self) -> float:
+        """E * I (N m^2)."""
+        return self.youngs_modulus * self.second_moment_of_area
+
+    @property
+    def element_length(self) -> float:
+        """length / elements (m)."""
+        return self.length / self.elements
+
+
+@dataclass(frozen=True)
+class PlacedBeam:
+    """A beam named ``name``, starting at ``start`` (m) along direction ``angle`` (rad)."""
+
+    name: str
+    beam: Beam
+    start: tuple = (0.0, 0.0)
+    angle: float = 0.0
+
+    def __post_init__(self):
+        if not isinstance(self.name, str) or not self.name:
+            raise ValueError(f"beam name must be a non-empty string, got {self.name!r}")
+        if not isinstance(self.beam, Beam):
+            raise ValueError(f"beam {self.name!r}: beam must be a Beam, got {type(self.beam).__name__}")
+        object.__setattr__(self, "start", checks.vector2(f"{self.name}.start", self.start))
+        object.__setattr__(self, "angle", checks.real(f"{self.name}.angle", self.angle))
+
+    def reference_nodes(self) -> np.ndarray:
+        """Reference coordinates ``[x, y, x', y']`` of nodes 0..n, shape (n+1, 4)."""
+        n = self.beam.elements
+        s = np.linspace(0.0, self.beam.length, n + 1)
+        c, si = math.cos(self.angle), math.sin(self.angle)
+        out = np.empty((n + 1, 4))
+        out[:, 0] = self.start[0] + s * c
+        out[:, 1] = self.start[1] + s * si
+        out[:, 2] = c
+        out[:, 3] = si
+        return out
+
+
+@dataclass(frozen=True)
+class NodeRef:
+    """Node ``index`` of beam ``beam``; negative indices count from the end (-1: last)."""
+
+    beam: str
+    index: int
+
+
+@dataclass(frozen=True)
+class BeamPoint:
+    """The point at arc-length fraction ``fraction`` (0: start, 1: end) of beam ``beam``."""
+
+    beam: str
+    fraction: float
+
+    def __post_init__(self):
+        f = checks.real("fraction", self.fraction)
+        if not 0.0 <= f <= 1.0:
+            raise ValueError(f"fraction must lie in [0, 1], got {self.fraction!r}")
+        object.__setattr__(self, "fraction", f)
+
+
+# ---------------------------------------------------------------- joints
+@dataclass(frozen=True)
+class PinToGround:
+    """The node's position is fixed where it is; its slope is free (eq. 27 with ground)."""
+
+    node: NodeRef
+
+
+@dataclass(frozen=True)
+class Clamp:
+    """The node's position and slope are fixed where they are."""
+
+    node: NodeRef
+
+
+@dataclass(frozen=True)
+class Pin:
+    """Two coincident nodes keep equal positions; their slopes stay independent (eq. 27)."""
+
+    node_a: NodeRef
+    node_b: NodeRef
+
+
+@dataclass(frozen=True)
+class Slider:
+    """The node moves on a straight guide through its reference position.
+
+    ``direction`` (rad) is the guide's angle from +x; the node's displacement
+    normal to it is zero.  The slider itself is massless.
+    """
+
+    node: NodeRef
+    direction: float = 0.0
+
+    def __post_init__(self):
+        object.__setattr__(self, "direction", checks.real("direction", self.direction))
+
+    @property
+    def normal(self) -> np.ndarray:
+        """Unit normal of the guide, k x t."""
+        return np.array([-math.sin(self.direction), math.cos(self.direction)])
+
+
+Joint = Union[PinToGround, Clamp, Pin, Slider]
+
+
+# ---------------------------------------------------------------- loads
+@dataclass(frozen=True)
+class Moment:
+    """A concentrated moment ``law(t)`` (N m, counter-clockwise positive) at a node (eq. 23)."""
+
+    node: NodeRef
+    law: Law
+
+
+@dataclass(frozen=True)
+class PointForce:
+    """A dead force ``law(t) * vector`` (N) at a node (eq. 17); ``vector`` fixed in space."""
+
+    node: NodeRef
+    vector: tuple
+    law: Law = Constant(1.0)
+
+    def __post_init__(self):
+        object.__setattr__(self, "vector", checks.vector2("vector", self.vector))
+
+
+@dataclass(frozen=True)
+class SpringDamper:
+    """A linear Cartesian spring-damper between two nodes (eq. 24).
+
+    The force on ``node_b`` is ``k (r_a - r_b - d0) + c (v_a - v_b)``, with ``d0``
+    the reference offset ``r_a - r_b`` so that the reference configuration is
+    stress-free; ``stiffness`` k (N/m), ``damping`` c (N s/m).
+    """
+
+    node_a: NodeRef
+    node_b: NodeRef
+    stiffness: float
+    damping: float = 0.0
+
+    def __post_init__(self):
+        object.__setattr__(self, "stiffness", checks.non_negative("stiffness", self.stiffness))
+        object.__setattr__(self, "damping", checks.non_negative("damping", self.damping))
+
+
+Load = Union[Moment, PointForce, SpringDamper]
+
+
+# ---------------------------------------------------------------- mechanism
+@dataclass(frozen=True)
+class Mechanism:
+    """Beams, joints, loads, gravity (m/s^2, a vector) and outputs of a planar mechanism.
+
+    ``outputs`` are :mod:`ancf_models.outputs` definitions; every engine reports
+    them the same way.
+    """
+
+    beams: tuple
+    joints: tuple = ()
+    loads: tuple = ()
+    gravity: tuple = (0.0, 0.0)
+    outputs: tuple = ()
+
+    def __post_init__(self):
+        object.__setattr__(self, "beams", tuple(self.beams))
+        object.__setattr__(self, "joints", tuple(self.joints))
+        object.__setattr__(self, "loads", tuple(self.loads))
+        object.__setattr__(self, "outputs", tuple(self.outputs))
+        object.__setattr__(self, "gravity", checks.vector2("gravity", self.gravity))
+        if not self.beams:
+            raise ValueError("a mechanism needs at least one beam")
+        names = [b.name for b in self.beams]
+        if len(set(names)) != len(names):
+            raise ValueError(f"beam names must be unique, got {names}")
+        for item in self.joints + self.loads:
+            for ref in _node_refs(item):
+                self.node(ref)
+        for pin in (j for j in self.joints if isinstance(j, Pin)):
+            a, b = self.reference(pin.node_a)[:2], self.reference(pin.node_b)[:2]
+            if not np.allclose(a, b, rtol=0.0, atol=1e-12 * (1.0 + np.abs(a).max())):
+                raise ValueError(f"pinned nodes {pin.node_a} and {pin.node_b} must coincide, "
+                                 f"they are at {tuple(a)} and {tuple(b)}")
+        out_names = [o.name for o in self.outputs]
+        if len(set(out_names)) != len(out_names):
+            raise ValueError(f"output names must be unique, got {out_names}")
+
+    def beam(self, name: str) -> PlacedBeam:
+        """The placed beam called ``name``."""
+        for b in self.beams:
+            if b.name == name:
+                return b
+        raise ValueError(f"unknown beam {name!r}; beams are {[b.name for b in self.beams]}")
+
+    def node(self, ref: NodeRef) -> NodeRef:
+        """``ref`` with a non-negative index, checked against the mesh."""
+        n = self.beam(ref.beam).beam.elements
+        index = ref.index + n + 1 if ref.index < 0 else ref.index
+        if not 0 <= index <= n:
+            raise ValueError(f"node index {ref.index} out of range for beam {ref.beam!r} "
+                             f"with {n} elements (allowed {-(n + 1)} .. {n})")
+        return NodeRef(ref.beam, index)
+
+    def reference(self, ref: NodeRef) -> np.ndarray:
+        """Reference coordinates ``[x, y, x', y']`` of a node."""
+        ref = self.node(ref)
+        return self.beam(ref.beam).reference_nodes()[ref.index]
+
+    def all_nodes(self) -> list:
+        """Every node of every beam, in beam order, then node order."""
+        return [NodeRef(b.name, i) for b in self.beams for i in range(b.beam.elements + 1)]
+
+    def element_of(self, point: BeamPoint) -> tuple:
+        """``(NodeRef start, NodeRef end, xi, element length)`` of the element holding ``point``."""
+        beam = self.beam(point.beam).beam
+        n = beam.elements
+        k = min(int(math.floor(point.fraction * n)), n - 1)
+        xi = point.fraction * n - k
+        return NodeRef(point.beam, k), NodeRef(point.beam, k + 1), xi, beam.element_length
+
+    def jump_times(self) -> tuple:
+        """Times (s) at which any load law jumps, sorted."""
+        times = set()
+        for load in self.loads:
+            law = getattr(load, "law", None)
+            if law is not None:
+                times.update(breakpoints(law))
+        return tuple(sorted(times))
+
+
+def _node_refs(item) -> list:
+    return [getattr(item, f.name) for f in fields(item) if isinstance(getattr(item, f.name), NodeRef)]

@@ -1,0 +1,151 @@
+"""Output definitions, written once and used by every engine.
+
+An engine reports the absolute nodal coordinates ``[x, y, x', y']`` of the
+nodes an output asks for (:meth:`Output.nodes`), at the sample times; the
+output turns them into one number per sample (:meth:`Output.evaluate`).  So
+both engines report every output the same way.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Mapping
+
+import numpy as np
+
+from .kinematics import point_position
+from .mechanism import BeamPoint, Mechanism, NodeRef
+
+
+def _as_node(mech: Mechanism, where):
+    """``where`` as a NodeRef when it is a node or a beam point on a node, else unchanged."""
+    if isinstance(where, NodeRef):
+        return mech.node(where)
+    start, end, xi, _ = mech.element_of(where)
+    return start if xi == 0.0 else end if xi == 1.0 else where
+
+
+def _point(mech: Mechanism, where, q: Mapping) -> np.ndarray:
+    """Position history (nt, 2) of a node or a beam point (shape functions of eq. 2)."""
+    where = _as_node(mech, where)
+    if isinstance(where, NodeRef):
+        return q[where][:, :2]
+    start, end, xi, length = mech.element_of(where)
+    return point_position(q[start], q[end], xi, length)
+
+
+def _point_nodes(mech: Mechanism, where) -> list:
+    where = _as_node(mech, where)
+    if isinstance(where, NodeRef):
+        return [where]
+    start, end, _, _ = mech.element_of(where)
+    return [start, end]
+
+
+@dataclass(frozen=True)
+class ChordAngle:
+    """Direction (rad) of the chord from ``start`` to ``end``: ``atan2`` of the chord,
+    unwrapped continuously in time (counter-clockwise positive, so a pendulum
+    released along +x falls to negative angles)."""
+
+    name: str
+    start: object
+    end: object
+    unit: str = "rad"
+
+    def nodes(self, mech: Mechanism) -> list:
+        return _point_nodes(mech, self.start) + _point_nodes(mech, self.end)
+
+    def evaluate(self, mech: Mechanism, q: Mapping) -> np.ndarray:
+        d = _point(mech, self.end, q) - _point(mech, self.start, q)
+        return np.unwrap(np.arctan2(d[:, 1], d[:, 0]))
+
+
+@dataclass(frozen=True)
+class TransverseDeflection:
+    """Transverse deformation (m) of ``tip`` in a frame attached at node ``base``:
+    ``(r_tip - r_base) . n0`` with ``n0 = k x t0`` and ``t0`` the unit slope at
+    ``base``; positive to the left of the slope direction.  This is the
+    paper's floating-frame measure for the pendulum (frame rigidly attached
+    at the pin)."""
+
+    name: str
+    base: NodeRef
+    tip: object
+    unit: str = "m"
+
+    def nodes(self, mech: Mechanism) -> list:
+        return [mech.node(self.base)] + _point_nodes(mech, self.tip)
+
+    def evaluate(self, mech: Mechanism, q: Mapping) -> np.ndarray:
+        qb = q[mech.node(self.base)]
+        t0 = qb[:, 2:] / np.linalg.norm(qb[:, 2:], axis=1, keepdims=True)
+        d = _point(mech, self.tip, q) - qb[:, :2]
+        return -d[:, 0] * t0[:, 1] + d[:, 1] * t0[:, 0]
+
+
+@dataclass(frozen=True)
+class ChordDeflection:
+    """Signed distance (m) of ``point`` from the chord from ``start`` to ``end``,
+    positive to the left of the chord direction (``start`` towards ``end``)."""
+
+    name: str
+    start: object
+    end: object
+    point: object
+    unit: str = "m"
+
+    def nodes(self, mech: Mechanism) -> list:
+        return (_point_nodes(mech, self.start) + _point_nodes(mech, self.end)
+                + _point_nodes(mech, self.point))
+
+    def evaluate(self, mech: Mechanism, q: Mapping) -> np.ndarray:
+        a = _point(mech, self.start, q)
+        chord = _point(mech, self.end, q) - a
+        rel = _point(mech, self.point, q) - a
+        return (chord[:, 0] * rel[:, 1] - chord[:, 1] * rel[:, 0]) / np.linalg.norm(chord, axis=1)
+
+
+@dataclass(frozen=True)
+class Coordinate:
+    """Absolute coordinate ``axis`` (0: x, 1: y) of a node or beam point (m)."""
+
+    name: str
+    where: object
+    axis: int = 0
+    unit: str = "m"
+
+    def __post_init__(self):
+        if self.axis not in (0, 1):
+            raise ValueError(f"axis must be 0 (x) or 1 (y), got {self.axis!r}")
+
+    def nodes(self, mech: Mechanism) -> list:
+        return _point_nodes(mech, self.where)
+
+    def evaluate(self, mech: Mechanism, q: Mapping) -> np.ndarray:
+        return _point(mech, self.where, q)[:, self.axis].copy()
+
+
+def required_nodes(mech: Mechanism, outputs) -> list:
+    """The distinct nodes that ``outputs`` need, in first-use order."""
+    seen = {}
+    for out in outputs:
+        for ref in out.nodes(mech):
+            seen.setdefault(ref, None)
+    return list(seen)
+
+
+def select(mech: Mechanism, names) -> tuple:
+    """The mechanism's outputs called ``names`` (all when ``names`` is None)."""
+    if names is None:
+        return mech.outputs
+    known = {o.name: o for o in mech.outputs}
+    picked = []
+    for name in names:
+        if name not in known:
+            raise ValueError(f"unknown output {name!r}; outputs are {sorted(known)}")
+        picked.append(known[name])
+    return tuple(picked)
+
+
+__all__ = ["ChordAngle", "TransverseDeflection", "ChordDeflection", "Coordinate",
+           "required_nodes", "select", "BeamPoint", "NodeRef"]

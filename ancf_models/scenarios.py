@@ -1,0 +1,149 @@
+"""The paper's benchmarks as specifications: validated dataclasses whose
+defaults are the paper's values (section 6), each turned into a
+:class:`~ancf_models.mechanism.Mechanism` by :meth:`mechanism`.
+
+The paper's parameter values live here and nowhere else.
+"""
+from __future__ import annotations
+
+import dataclasses
+import math
+from dataclasses import dataclass, field
+
+from . import checks
+from .laws import Constant, ExponentialRise, Piecewise
+from .mechanism import (Beam, BeamPoint, Mechanism, Moment, NodeRef, Pin, PinToGround,
+                        PlacedBeam, Slider)
+from .outputs import ChordAngle, ChordDeflection, Coordinate, TransverseDeflection
+
+#: Standard gravity (m/s^2), the pendulum's default.
+STANDARD_GRAVITY = 9.81
+
+
+def paper_crank() -> Beam:
+    """The crankshaft of section 6.2."""
+    return Beam(length=0.152, area=7.854e-5, second_moment_of_area=4.909e-10,
+                density=2770.0, youngs_modulus=1.0e9, elements=3)
+
+
+def paper_rod() -> Beam:
+    """The connecting rod of section 6.2: the crank's section and density, E = 0.5e8."""
+    return dataclasses.replace(paper_crank(), length=0.304, youngs_modulus=0.5e8, elements=8)
+
+
+@dataclass(frozen=True)
+class Pendulum:
+    """The free-falling flexible pendulum of section 6.1.
+
+    A beam released from rest along +x, pinned at x = 0 (position only),
+    falling under gravity (m/s^2) along -y.  Beam fields as in
+    :class:`~ancf_models.mechanism.Beam`.  Outputs: ``angle`` (rad) and
+    ``tip_deflection`` (m), see :mod:`ancf_models.outputs`.
+    """
+
+    length: float = 0.4
+    area: float = 0.0018
+    second_moment_of_area: float = 1.215e-8
+    density: float = 5540.0
+    youngs_modulus: float = 1.0e9
+    elements: int = 10
+    gravity: float = STANDARD_GRAVITY
+
+    #: Default end time (s) of a run.
+    default_t_end = 1.0
+
+    def __post_init__(self):
+        self.beam  # validates the beam fields
+        object.__setattr__(self, "gravity", checks.real("gravity", self.gravity))
+
+    @property
+    def beam(self) -> Beam:
+        """The pendulum's beam."""
+        return Beam(self.length, self.area, self.second_moment_of_area, self.density,
+                    self.youngs_modulus, self.elements)
+
+    def mechanism(self) -> Mechanism:
+        """The pendulum as a mechanism description."""
+        pin, tip = NodeRef("beam", 0), NodeRef("beam", -1)
+        return Mechanism(
+            beams=(PlacedBeam("beam", self.beam),),
+            joints=(PinToGround(pin),),
+            gravity=(0.0, -self.gravity),
+            outputs=(ChordAngle("angle", pin, tip),
+                     TransverseDeflection("tip_deflection", pin, tip)))
+
+
+#: Moment laws of section 6.2 by name.
+MOMENT_LAWS = ("eq45", "eq46")
+
+
+@dataclass(frozen=True)
+class SliderCrank:
+    """The flexible slider-crank of section 6.2.
+
+    Crank and rod start collinear along +x; the crank is pinned to ground at
+    the origin, its tip pinned to the rod's start (slopes independent), the
+    rod's end on a massless slider on the x axis.  A moment (N m,
+    counter-clockwise) at the crank's ground end drives it:
+    ``moment = "eq45"``: ``M0 (1 - exp(-t / tau))``; ``"eq46"``: the same for
+    t <= t_c, zero after.  ``moment_amplitude`` M0 (N m),
+    ``moment_time_constant`` tau (s), ``moment_cutoff`` t_c (s), ``gravity``
+    (m/s^2) along -y, none by default.  Outputs ``crank_angle`` (rad),
+    ``slider_x`` (m) and ``rod_midpoint_deflection`` (m).
+    """
+
+    crank: Beam = field(default_factory=paper_crank)
+    rod: Beam = field(default_factory=paper_rod)
+    moment: str = "eq45"
+    moment_amplitude: float = 0.01
+    moment_time_constant: float = 0.167
+    moment_cutoff: float = 0.7
+    gravity: float = 0.0
+
+    #: Default end time (s) of a run.
+    default_t_end = 2.0
+
+    def __post_init__(self):
+        for name in ("crank", "rod"):
+            if not isinstance(getattr(self, name), Beam):
+                raise ValueError(f"{name} must be a Beam, got {getattr(self, name)!r}")
+        checks.one_of("moment", self.moment, MOMENT_LAWS)
+        object.__setattr__(self, "moment_amplitude", checks.real("moment_amplitude", self.moment_amplitude))
+        object.__setattr__(self, "moment_time_constant",
+                           checks.positive("moment_time_constant", self.moment_time_constant))
+        object.__setattr__(self, "moment_cutoff", checks.positive("moment_cutoff", self.moment_cutoff))
+        object.__setattr__(self, "gravity", checks.real("gravity", self.gravity))
+
+    def moment_law(self):
+        """The driving moment's law (N m against time in s)."""
+        rise = ExponentialRise(self.moment_amplitude, self.moment_time_constant)
+        if self.moment == "eq45":
+            return rise
+        return Piecewise((rise, Constant(0.0)), (self.moment_cutoff,))
+
+    def mechanism(self) -> Mechanism:
+        """The slider-crank as a mechanism description."""
+        crank = PlacedBeam("crank", self.crank)
+        rod = PlacedBeam("rod", self.rod, start=(self.crank.length, 0.0))
+        rod_start, rod_end = NodeRef("rod", 0), NodeRef("rod", -1)
+        return Mechanism(
+            beams=(crank, rod),
+            joints=(PinToGround(NodeRef("crank", 0)),
+                    Pin(NodeRef("crank", -1), rod_start),
+                    Slider(rod_end, direction=0.0)),
+            loads=(Moment(NodeRef("crank", 0), self.moment_law()),),
+            gravity=(0.0, -self.gravity),
+            outputs=(ChordAngle("crank_angle", NodeRef("crank", 0), NodeRef("crank", -1)),
+                     Coordinate("slider_x", rod_end, axis=0),
+                     ChordDeflection("rod_midpoint_deflection", rod_start, rod_end,
+                                     BeamPoint("rod", 0.5))))
+
+
+#: Model name (as on the command line) -> specification class.
+MODELS = {"pendulum": Pendulum, "slider-crank": SliderCrank}
+
+
+def make_model(name: str, **fields):
+    """The specification of model ``name`` with ``fields`` changed from the paper's values."""
+    checks.one_of("model", name, tuple(MODELS))
+    return MODELS[name](**fields)

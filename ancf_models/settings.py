@@ -1,0 +1,113 @@
+"""Solver settings shared by every engine, validated when made."""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from . import checks
+
+#: Default time step (s) and sample interval (s) of dynamic runs.
+DEFAULT_STEP = 1e-3
+DEFAULT_SAMPLE = 1e-3
+#: Default spectral radius at infinity of generalized-alpha (1: no numerical damping).
+DEFAULT_SPECTRAL_RADIUS = 0.9
+#: Default relative Newton tolerance.
+DEFAULT_NEWTON_TOLERANCE = 1e-6
+
+
+def _multiple(value: float, unit: float) -> int | None:
+    """``value / unit`` if it is an integer to 1e-9 relative, else None."""
+    ratio = value / unit
+    n = round(ratio)
+    return n if n >= 1 and abs(ratio - n) <= 1e-9 * max(1.0, ratio) else None
+
+
+@dataclass(frozen=True)
+class RunSettings:
+    """Settings of a dynamic run.
+
+    t_end: end time (s), the run starts at 0 from rest.
+    step: fixed time step (s); t_end, the sample interval and every load jump
+        inside the run must be multiples of it.
+    sample: interval (s) of the reported samples; t = 0 and t_end are included.
+    spectral_radius: generalized-alpha spectral radius at infinity, in [0, 1].
+    newton_tolerance: relative Newton tolerance, > 0.
+    options: engine-specific options (see each engine's documentation).
+    """
+
+    t_end: float
+    step: float = DEFAULT_STEP
+    sample: float = DEFAULT_SAMPLE
+    spectral_radius: float = DEFAULT_SPECTRAL_RADIUS
+    newton_tolerance: float = DEFAULT_NEWTON_TOLERANCE
+    options: dict = field(default_factory=dict)
+
+    def __post_init__(self):
+        t_end = checks.positive("t_end", self.t_end)
+        step = checks.positive("step", self.step)
+        sample = checks.positive("sample", self.sample)
+        if step > t_end:
+            raise ValueError(f"step must be <= t_end = {t_end:g} s, got {step:g}")
+        if sample > t_end:
+            raise ValueError(f"sample must be <= t_end = {t_end:g} s, got {sample:g}")
+        if _multiple(t_end, step) is None:
+            raise ValueError(f"step must divide t_end = {t_end:g} s into whole steps, got {step:g}")
+        if _multiple(sample, step) is None:
+            raise ValueError(f"sample must be a whole multiple of step = {step:g} s, got {sample:g}")
+        rho = checks.real("spectral_radius", self.spectral_radius)
+        if not 0.0 <= rho <= 1.0:
+            raise ValueError(f"spectral_radius must lie in [0, 1], got {self.spectral_radius!r}")
+        object.__setattr__(self, "t_end", t_end)
+        object.__setattr__(self, "step", step)
+        object.__setattr__(self, "sample", sample)
+        object.__setattr__(self, "spectral_radius", rho)
+        object.__setattr__(self, "newton_tolerance",
+                           checks.positive("newton_tolerance", self.newton_tolerance))
+        object.__setattr__(self, "options", dict(self.options))
+
+    @property
+    def steps(self) -> int:
+        """Number of time steps, t_end / step."""
+        return _multiple(self.t_end, self.step)
+
+    def sample_times(self) -> np.ndarray:
+        """Sample times (s): 0, sample, 2 sample, ..., with t_end included."""
+        every = _multiple(self.sample, self.step)
+        indices = np.arange(0, self.steps + 1, every)
+        if indices[-1] != self.steps:
+            indices = np.append(indices, self.steps)
+        return indices * self.step
+
+    def check_jumps(self, jump_times) -> None:
+        """Raise unless every jump time inside (0, t_end) is a multiple of step."""
+        for t in jump_times:
+            if 0.0 < t < self.t_end and _multiple(t, self.step) is None:
+                raise ValueError(f"step must divide the load jump at t = {t:g} s into whole steps, "
+                                 f"got {self.step:g}")
+
+
+@dataclass(frozen=True)
+class StaticSettings:
+    """Settings of a static equilibrium solve with load stepping.
+
+    load_steps: number of equal load increments (>= 1); loads and gravity are
+        scaled by k / load_steps at step k.
+    newton_tolerance: relative Newton tolerance, > 0.
+    options: engine-specific options.
+    """
+
+    load_steps: int = 10
+    newton_tolerance: float = 1e-8
+    options: dict = field(default_factory=dict)
+
+    def __post_init__(self):
+        object.__setattr__(self, "load_steps", checks.integer_at_least("load_steps", self.load_steps, 1))
+        object.__setattr__(self, "newton_tolerance",
+                           checks.positive("newton_tolerance", self.newton_tolerance))
+        object.__setattr__(self, "options", dict(self.options))
+
+    def load_factors(self) -> np.ndarray:
+        """Load factors 1/N, 2/N, ..., 1."""
+        return np.arange(1, self.load_steps + 1) / self.load_steps
