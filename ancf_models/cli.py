@@ -1,0 +1,95 @@
+"""Command line: ``python -m ancf_models run MODEL [options]``.
+
+Bad input is reported as one line on stderr with exit status 2; a failed
+simulation as one line with exit status 1.
+"""
+from __future__ import annotations
+
+import argparse
+import dataclasses
+import os
+import sys
+
+from . import checks
+from .api import simulate
+from .errors import SimulationError
+from .engines import ENGINES
+from .scenarios import MODELS, MOMENT_LAWS, make_model
+from .specs import parse_assignment, with_fields
+
+
+class _Parser(argparse.ArgumentParser):
+    """argparse that raises ValueError instead of exiting, so that errors share one path."""
+
+    def error(self, message):
+        raise ValueError(message)
+
+
+def _writable_file(option: str, path: str) -> str:
+    folder = os.path.dirname(os.path.abspath(path))
+    if not os.path.isdir(folder):
+        raise ValueError(f"{option}: folder {folder!r} does not exist")
+    if not os.access(folder, os.W_OK):
+        raise ValueError(f"{option}: folder {folder!r} is not writable")
+    return path
+
+
+def _spec(args):
+    checks.one_of("engine", args.engine, tuple(ENGINES))
+    assignments = dict(parse_assignment(text) for text in args.set)
+    spec = make_model(args.model)
+    if args.moment is not None:
+        checks.one_of("--moment", args.moment, MOMENT_LAWS)
+        if "moment" not in spec.__dataclass_fields__:
+            raise ValueError(f"--moment: model {args.model!r} has no driving moment")
+        spec = dataclasses.replace(spec, moment=args.moment)
+    return with_fields(spec, assignments)
+
+
+def _run(args) -> int:
+    spec = _spec(args)
+    if args.output:
+        _writable_file("--output", args.output)
+    if args.plot:
+        _writable_file("--plot", args.plot)
+    result = simulate(spec, engine=args.engine, t_end=args.t_end, step=args.step, sample=args.sample)
+    if args.output:
+        result.write_csv(args.output)
+    else:
+        print(result.summary())
+    if args.plot:
+        from .plotting import plot_outputs
+        plot_outputs(result, args.plot, title=f"{args.model} ({result.engine})")
+    return 0
+
+
+def parser() -> argparse.ArgumentParser:
+    """The command-line parser."""
+    top = _Parser(prog="python -m ancf_models", description=__doc__.splitlines()[0])
+    commands = top.add_subparsers(dest="command", required=True, parser_class=_Parser)
+    run = commands.add_parser("run", help="simulate a benchmark and write or summarise its outputs")
+    run.add_argument("model", help=f"one of: {', '.join(MODELS)}")
+    run.add_argument("--engine", default="exudyn", help=f"one of: {', '.join(ENGINES)} (default exudyn)")
+    run.add_argument("--moment", help=f"slider-crank driving moment: {', '.join(MOMENT_LAWS)} (default eq45)")
+    run.add_argument("--set", action="append", default=[], metavar="NAME=VALUE",
+                     help="change a specification field, e.g. elements=20 or rod.youngs_modulus=1e8")
+    run.add_argument("--t-end", type=float, help="end time (s); default: the model's")
+    run.add_argument("--step", type=float, help="time step (s)")
+    run.add_argument("--sample", type=float, help="sample interval (s), default 1e-3")
+    run.add_argument("--output", help="write the outputs to this CSV file")
+    run.add_argument("--plot", help="draw the outputs to this PNG file")
+    run.set_defaults(handler=_run)
+    return top
+
+
+def main(argv=None) -> int:
+    """Run the command line; returns the exit status."""
+    try:
+        args = parser().parse_args(argv)
+        return args.handler(args)
+    except ValueError as error:
+        print(f"error: {error}", file=sys.stderr)
+        return 2
+    except SimulationError as error:
+        print(f"error: {error}", file=sys.stderr)
+        return 1

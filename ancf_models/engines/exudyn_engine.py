@@ -1,0 +1,340 @@
+"""The Exudyn engine: a mechanism as ``ObjectANCFCable2D`` elements in a ``MainSystem``.
+
+Each beam node is a ``NodePoint2DSlope1``; coincident nodes of two beams stay
+separate nodes joined by two coordinate constraints (positions equal, slopes
+free).  Pins, clamps and sliders are linear ``CoordinateConstraint``s (or a
+``ObjectConnectorCoordinateVector`` for an inclined guide), solved as Lagrange
+multipliers.  Moments are ``LoadTorqueVector``s and forces
+``LoadForceVector``s whose time law runs in C++ as a symbolic user function;
+gravity is ``LoadMassProportional``.  Only the nodes whose coordinates are
+asked for get a sensor, stored in memory; no graphics, no solution file.
+
+Engine options (``RunSettings.options`` / ``StaticSettings.options``):
+``reduced_integration`` (0, 1 or 2, default 0: Exudyn's
+``useReducedOrderIntegration``), ``linear_solver`` ("sparse" or "dense",
+default "sparse"), ``modified_newton`` (bool, default False).
+"""
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass, field
+
+import numpy as np
+
+import exudyn as exu
+from exudyn.advancedUtilities import CreateSymbolicUserFunction
+from exudyn.itemInterface import (CoordinateConstraint, LoadForceVector, LoadMassProportional,
+                                  LoadTorqueVector, MarkerBodyMass, MarkerBodyRigid,
+                                  MarkerNodeCoordinate, MarkerNodeCoordinates, MarkerNodePosition,
+                                  NodePoint2DSlope1, NodePointGround, ObjectANCFCable2D,
+                                  ObjectConnectorCartesianSpringDamper,
+                                  ObjectConnectorCoordinateVector, SensorNode)
+
+from .. import checks, laws
+from ..errors import SimulationError
+from ..mechanism import Clamp, Mechanism, Moment, NodeRef, Pin, PinToGround, PointForce, Slider, SpringDamper
+from .base import EngineRun
+
+NAME = "exudyn"
+_OPTIONS = {"reduced_integration": 0, "linear_solver": "sparse", "modified_newton": False}
+
+
+def engine_options(options: dict) -> dict:
+    """The Exudyn options with defaults filled in; unknown names raise ValueError."""
+    for key in options:
+        checks.one_of("Exudyn engine option", key, tuple(_OPTIONS))
+    merged = {**_OPTIONS, **options}
+    checks.one_of("reduced_integration", merged["reduced_integration"], (0, 1, 2))
+    checks.one_of("linear_solver", merged["linear_solver"], ("sparse", "dense"))
+    checks.one_of("modified_newton", merged["modified_newton"], (False, True))
+    return merged
+
+
+@dataclass
+class ExudynModel:
+    """A mechanism built into Exudyn.
+
+    ``mbs`` is the MainSystem (kept alive by ``container``); ``nodes`` maps each
+    NodeRef to its Exudyn node index; ``sensors`` maps the reported NodeRefs to
+    their sensor; ``timed_loads`` lists ``(load index, mechanism load, kind)``
+    whose law is set per time segment; ``reference`` holds each sensed node's
+    reference coordinates.
+    """
+
+    container: object
+    mbs: object
+    nodes: dict
+    sensors: dict
+    reference: dict
+    timed_loads: list = field(default_factory=list)
+    user_functions: list = field(default_factory=list)
+
+
+def build(mechanism: Mechanism, nodes=(), reduced_integration: int = 0) -> ExudynModel:
+    """Put ``mechanism`` into a new Exudyn ``MainSystem`` and assemble it.
+
+    ``nodes``: NodeRefs to sense (absolute coordinates are reconstructed from
+    the sensed displacements).  Returns the :class:`ExudynModel`.
+    """
+    container = exu.SystemContainer()
+    mbs = container.AddSystem()
+    node_index, element_index = {}, {}
+    for placed in mechanism.beams:
+        beam = placed.beam
+        for i, ref in enumerate(placed.reference_nodes()):
+            node_index[NodeRef(placed.name, i)] = mbs.AddNode(NodePoint2DSlope1(referenceCoordinates=list(ref)))
+        for k in range(beam.elements):
+            element_index[(placed.name, k)] = mbs.AddObject(ObjectANCFCable2D(
+                nodeNumbers=[node_index[NodeRef(placed.name, k)], node_index[NodeRef(placed.name, k + 1)]],
+                length=beam.element_length, massPerLength=beam.mass_per_length,
+                axialStiffness=beam.axial_stiffness, bendingStiffness=beam.bending_stiffness,
+                useReducedOrderIntegration=reduced_integration))
+
+    ground = None
+
+    def ground_marker():
+        nonlocal ground
+        if ground is None:
+            g = mbs.AddNode(NodePointGround(referenceCoordinates=[0.0, 0.0, 0.0]))
+            ground = mbs.AddMarker(MarkerNodeCoordinate(nodeNumber=g, coordinate=0))
+        return ground
+
+    def coordinate(ref, c):
+        return mbs.AddMarker(MarkerNodeCoordinate(nodeNumber=node_index[mechanism.node(ref)], coordinate=c))
+
+    for joint in mechanism.joints:
+        if isinstance(joint, (PinToGround, Clamp)):
+            for c in range(2 if isinstance(joint, PinToGround) else 4):
+                mbs.AddObject(CoordinateConstraint(markerNumbers=[ground_marker(), coordinate(joint.node, c)]))
+        elif isinstance(joint, Pin):
+            for c in range(2):
+                mbs.AddObject(CoordinateConstraint(markerNumbers=[coordinate(joint.node_b, c),
+                                                                  coordinate(joint.node_a, c)]))
+        elif isinstance(joint, Slider):
+            normal = joint.normal
+            axis = np.flatnonzero(np.abs(normal) > 1e-15)
+            if len(axis) == 1:
+                mbs.AddObject(CoordinateConstraint(markerNumbers=[ground_marker(),
+                                                                  coordinate(joint.node, int(axis[0]))]))
+            else:
+                m = mbs.AddMarker(MarkerNodeCoordinates(nodeNumber=node_index[mechanism.node(joint.node)]))
+                mbs.AddObject(ObjectConnectorCoordinateVector(
+                    markerNumbers=[m, m], scalingMarker0=[[normal[0], normal[1], 0.0, 0.0]],
+                    scalingMarker1=[[0.0, 0.0, 0.0, 0.0]], offset=[0.0]))
+        else:
+            raise ValueError(f"the Exudyn engine does not know the joint {joint!r}")
+
+    model = ExudynModel(container, mbs, node_index, {}, {})
+    for load in mechanism.loads:
+        if isinstance(load, Moment):
+            ref = mechanism.node(load.node)
+            n = mechanism.beam(ref.beam).beam.elements
+            k, x = (ref.index, 0.0) if ref.index < n else (n - 1, mechanism.beam(ref.beam).beam.element_length)
+            marker = mbs.AddMarker(MarkerBodyRigid(bodyNumber=element_index[(ref.beam, k)], localPosition=[x, 0.0, 0.0]))
+            model.timed_loads.append((mbs.AddLoad(LoadTorqueVector(markerNumber=marker, loadVector=[0.0, 0.0, 0.0])), load))
+        elif isinstance(load, PointForce):
+            marker = mbs.AddMarker(MarkerNodePosition(nodeNumber=node_index[mechanism.node(load.node)]))
+            model.timed_loads.append((mbs.AddLoad(LoadForceVector(markerNumber=marker, loadVector=[0.0, 0.0, 0.0])), load))
+        elif isinstance(load, SpringDamper):
+            ra, rb = mechanism.reference(load.node_a)[:2], mechanism.reference(load.node_b)[:2]
+            ma = mbs.AddMarker(MarkerNodePosition(nodeNumber=node_index[mechanism.node(load.node_a)]))
+            mb = mbs.AddMarker(MarkerNodePosition(nodeNumber=node_index[mechanism.node(load.node_b)]))
+            mbs.AddObject(ObjectConnectorCartesianSpringDamper(
+                markerNumbers=[ma, mb], stiffness=[load.stiffness] * 2 + [0.0],
+                damping=[load.damping] * 2 + [0.0], offset=[*(rb - ra), 0.0]))
+        else:
+            raise ValueError(f"the Exudyn engine does not know the load {load!r}")
+
+    if any(mechanism.gravity):
+        for element in element_index.values():
+            mbs.AddLoad(LoadMassProportional(markerNumber=mbs.AddMarker(MarkerBodyMass(bodyNumber=element)),
+                                             loadVector=[*mechanism.gravity, 0.0]))
+
+    for ref in nodes:
+        ref = mechanism.node(ref)
+        model.sensors[ref] = mbs.AddSensor(SensorNode(nodeNumber=node_index[ref], storeInternal=True,
+                                                      outputVariableType=exu.OutputVariableType.Coordinates))
+        model.reference[ref] = mechanism.reference(ref)
+    mbs.Assemble()
+    return model
+
+
+def _load_vector(load, value):
+    """Exudyn 3-vector of ``load`` with its law's value ``value``."""
+    if isinstance(load, Moment):
+        return [0.0, 0.0, value]
+    return [load.vector[0] * value, load.vector[1] * value, 0.0]
+
+
+def _user_function(load, piece):
+    """A load-vector user function of ``load`` following the smooth ``piece``, for symbolic conversion."""
+    def user_function(mbs, t, loadVector):
+        return _load_vector(load, piece.expression(t, exu.symbolic))
+    return user_function
+
+
+def _set_piece(model: ExudynModel, t_mid: float) -> None:
+    """Give each timed load the law piece that holds around ``t_mid`` (s), as C++ symbolic code."""
+    model.user_functions.clear()
+    for index, load in model.timed_loads:
+        function = CreateSymbolicUserFunction(model.mbs, _user_function(load, laws.piece_at(load.law, t_mid)),
+                                              "loadVectorUserFunction", index)
+        model.mbs.SetLoadParameter(index, "loadVectorUserFunction", function)
+        model.user_functions.append(function)
+
+
+def _set_constant_loads(model: ExudynModel) -> None:
+    """Give each load its constant law's value (static solve: Exudyn scales it by the load factor)."""
+    for index, load in model.timed_loads:
+        if not isinstance(load.law, laws.Constant):
+            raise ValueError(f"a static solve needs Constant load laws, got {load.law!r}")
+        model.mbs.SetLoadParameter(index, "loadVector", _load_vector(load, load.law.value))
+
+
+def _solver_settings(settings, options: dict) -> "exu.SimulationSettings":
+    """Simulation settings with nothing switched on that the run does not need."""
+    ss = exu.SimulationSettings()
+    ss.solution.file.write = False
+    ss.solution.sensors.writeHeader = False
+    ss.show.computationTime = False
+    ss.show.globalTimers = False
+    ss.show.statistics = False
+    ss.parallel.numberOfThreads = 1
+    ss.linearSolverType = (exu.LinearSolverType.EigenSparse if options["linear_solver"] == "sparse"
+                           else exu.LinearSolverType.EXUdense)
+    ss.timeIntegration.verboseMode = 0
+    ss.staticSolver.verboseMode = 0
+    return ss
+
+
+def _restart_from_current(mbs) -> None:
+    """Make the current state the initial state of the next solve."""
+    sd = mbs.systemData
+    current, initial = exu.ConfigurationType.Current, exu.ConfigurationType.Initial
+    sd.SetODE2Coordinates(sd.GetODE2Coordinates(configuration=current), configuration=initial)
+    sd.SetODE2Coordinates_t(sd.GetODE2Coordinates_t(configuration=current), configuration=initial)
+    sd.SetAECoordinates(sd.GetAECoordinates(configuration=current), configuration=initial)
+
+
+def _absolute(model: ExudynModel, data: np.ndarray, ref: NodeRef) -> np.ndarray:
+    """Absolute coordinates from sensor rows ``[t, ux, uy, ux', uy']``."""
+    return data[:, 1:5] + model.reference[ref]
+
+
+class ExudynEngine:
+    """Exudyn's generalized-alpha (``SolveDynamic``) and ``SolveStatic`` behind the engine contract."""
+
+    name = NAME
+
+    def dynamic(self, mechanism: Mechanism, settings, nodes) -> EngineRun:
+        """See :meth:`ancf_models.engines.base.Engine.dynamic`."""
+        options = engine_options(settings.options)
+        settings.check_jumps(mechanism.jump_times())
+        model = build(mechanism, nodes, options["reduced_integration"])
+        mbs = model.mbs
+        ss = _solver_settings(settings, options)
+        ti = ss.timeIntegration
+        ti.adaptiveStep = False  # a shrunken step would be silent; fail loudly instead
+        ti.generalizedAlpha.spectralRadius = settings.spectral_radius
+        ti.newton.relativeTolerance = settings.newton_tolerance
+        ti.newton.useModifiedNewton = options["modified_newton"]
+
+        sample_times = settings.sample_times()
+        pieces = laws.segments(0.0, settings.t_end, mechanism.jump_times())
+        aligned = all(np.isclose(t0 / settings.sample, round(t0 / settings.sample)) for t0, _ in pieces)
+        ss.solution.sensors.writePeriod = settings.sample if aligned else settings.step
+
+        rows = {ref: [] for ref in model.sensors}
+        times, steps, newton, solve_time = [], 0, 0, 0.0
+        for k, (t0, t1) in enumerate(pieces):
+            if k:
+                _restart_from_current(mbs)
+            _set_piece(model, 0.5 * (t0 + t1))
+            n_steps = round((t1 - t0) / settings.step)
+            ti.startTime, ti.endTime, ti.numberOfSteps = t0, t1, n_steps
+            start = time.perf_counter()
+            try:
+                ok = mbs.SolveDynamic(ss)
+            except Exception as error:  # Exudyn raises its own SolverError, RuntimeError, ...
+                raise SimulationError(NAME, _time_reached(mbs, t0), f"{type(error).__name__}: {error}") from None
+            solve_time += time.perf_counter() - start
+            it = mbs.sys["dynamicSolver"].it
+            if not ok:
+                raise SimulationError(NAME, it.currentTime, "SolveDynamic returned failure (Newton did not converge)")
+            taken = it.currentStepIndex - 1
+            if taken != n_steps or not np.isclose(it.currentTime, t1):
+                raise SimulationError(NAME, it.currentTime,
+                                      f"run cut short or step changed: {taken} steps to t = {it.currentTime:g} "
+                                      f"instead of {n_steps} to {t1:g}")
+            steps += taken
+            newton += it.newtonStepsCount
+            for ref, sensor in model.sensors.items():
+                data = np.array(mbs.GetSensorStoredData(sensor))
+                rows[ref].append(data[1:] if k else data)
+            first = next(iter(model.sensors.values()), None)
+            if first is not None:
+                data = np.array(mbs.GetSensorStoredData(first))
+                times.append(data[1:, 0] if k else data[:, 0])
+            final = mbs.systemData.GetODE2Coordinates(configuration=exu.ConfigurationType.Current)
+            if not np.all(np.isfinite(final)):
+                raise SimulationError(NAME, t1, "non-finite coordinates")
+
+        coordinates = {}
+        if model.sensors:
+            all_times = np.concatenate(times)
+            pick = _match(all_times, sample_times, settings.step)
+            for ref in model.sensors:
+                coordinates[ref] = _absolute(model, np.concatenate(rows[ref])[pick], ref)
+        return EngineRun(sample_times, coordinates, steps, newton, solve_time,
+                         info={"segments": len(pieces)})
+
+    def static(self, mechanism: Mechanism, settings, nodes) -> EngineRun:
+        """See :meth:`ancf_models.engines.base.Engine.static`."""
+        options = engine_options(settings.options)
+        model = build(mechanism, nodes, options["reduced_integration"])
+        mbs = model.mbs
+        _set_constant_loads(model)
+        ss = _solver_settings(settings, options)
+        st = ss.staticSolver
+        st.numberOfLoadSteps = settings.load_steps
+        st.adaptiveStep = False
+        st.newton.relativeTolerance = settings.newton_tolerance
+        st.newton.useModifiedNewton = options["modified_newton"]
+        ss.solution.sensors.writePeriod = 0.5 / settings.load_steps
+        start = time.perf_counter()
+        try:
+            ok = mbs.SolveStatic(ss)
+        except Exception as error:
+            raise SimulationError(NAME, _time_reached(mbs, 0.0, "staticSolver"),
+                                  f"{type(error).__name__}: {error}") from None
+        solve_time = time.perf_counter() - start
+        it = mbs.sys["staticSolver"].it
+        if not ok:
+            raise SimulationError(NAME, it.currentTime, "SolveStatic returned failure (Newton did not converge)")
+        factors = settings.load_factors()
+        coordinates = {}
+        for ref, sensor in model.sensors.items():
+            data = np.array(mbs.GetSensorStoredData(sensor))
+            pick = _match(data[:, 0], factors, 1.0 / settings.load_steps)
+            coordinates[ref] = _absolute(model, data[pick], ref)
+            if not np.all(np.isfinite(coordinates[ref])):
+                raise SimulationError(NAME, 1.0, "non-finite coordinates")
+        return EngineRun(factors, coordinates, settings.load_steps, it.newtonStepsCount, solve_time)
+
+
+def _match(times: np.ndarray, wanted: np.ndarray, unit: float) -> np.ndarray:
+    """Row indices of ``times`` at each of the ``wanted`` times (to 1e-6 of ``unit``)."""
+    index = np.searchsorted(times, wanted - 1e-6 * unit)
+    index = np.minimum(index, len(times) - 1)
+    if not np.allclose(times[index], wanted, rtol=0.0, atol=1e-6 * unit):
+        missing = wanted[~np.isclose(times[index], wanted, rtol=0.0, atol=1e-6 * unit)]
+        raise SimulationError(NAME, float(times[-1]) if len(times) else 0.0,
+                              f"sensor data lack the sample times {missing[:3]}")
+    return index
+
+
+def _time_reached(mbs, default: float, solver: str = "dynamicSolver") -> float:
+    try:
+        return float(mbs.sys[solver].it.currentTime)
+    except (KeyError, AttributeError):
+        return default

@@ -1,0 +1,44 @@
+"""Plots of results (matplotlib, no screen needed)."""
+from __future__ import annotations
+
+import os
+import tempfile
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+
+
+def plot_outputs(results, path, title: str = "") -> None:
+    """Draw every output of ``results`` (a Result or a list of them, one line
+    each, labelled by engine) against time, one panel per output, to ``path``."""
+    results = results if isinstance(results, (list, tuple)) else [results]
+    names = list(results[0].outputs)
+    fig, axes = plt.subplots(len(names), 1, figsize=(7, 2.4 * len(names)), sharex=True, squeeze=False)
+    for ax, name in zip(axes[:, 0], names):
+        for r in results:
+            ax.plot(r.times, r.outputs[name], label=r.engine)
+        ax.set_ylabel(f"{name} ({results[0].units[name]})")
+        ax.grid(True, alpha=0.3)
+    axes[0, 0].legend()
+    axes[-1, 0].set_xlabel(f"{results[0].time_label} (s)" if results[0].step else results[0].time_label)
+    if title:
+        fig.suptitle(title)
+    fig.tight_layout()
+    save_figure(fig, path)
+
+
+def save_figure(fig, path) -> None:
+    """Save ``fig`` to ``path`` through a temporary file and a rename, then close it."""
+    path = os.fspath(path)
+    suffix = os.path.splitext(path)[1] or ".png"
+    fd, tmp = tempfile.mkstemp(dir=os.path.dirname(os.path.abspath(path)), prefix=".tmp-", suffix=suffix)
+    os.close(fd)
+    try:
+        fig.savefig(tmp, dpi=120)
+        os.replace(tmp, path)
+    finally:
+        plt.close(fig)
+        if os.path.exists(tmp):
+            os.unlink(tmp)

@@ -1,0 +1,48 @@
+"""Changing specification fields by name, as the command line's ``--set NAME=VALUE`` does."""
+from __future__ import annotations
+
+import dataclasses
+
+from .mechanism import Beam
+
+
+def field_names(spec) -> list:
+    """Every settable field of ``spec``: its own numeric fields and ``<beam>.<field>`` of Beam fields."""
+    names = []
+    for f in dataclasses.fields(spec):
+        value = getattr(spec, f.name)
+        if isinstance(value, Beam):
+            names += [f"{f.name}.{g.name}" for g in dataclasses.fields(Beam)]
+        elif not isinstance(value, str):
+            names.append(f.name)
+    return names
+
+
+def parse_assignment(text: str) -> tuple:
+    """``"NAME=VALUE"`` -> ``(NAME, float VALUE)``; ValueError if malformed."""
+    name, sep, value = text.partition("=")
+    name, value = name.strip(), value.strip()
+    if not sep or not name or not value:
+        raise ValueError(f"--set expects NAME=VALUE, got {text!r}")
+    try:
+        number = float(value)
+    except ValueError:
+        raise ValueError(f"--set {name}: value must be a number, got {value!r}") from None
+    return name, number
+
+
+def with_fields(spec, assignments: dict):
+    """A copy of ``spec`` with the fields named in ``assignments`` replaced (and re-validated)."""
+    allowed = field_names(spec)
+    direct, nested = {}, {}
+    for name, value in assignments.items():
+        if name not in allowed:
+            raise ValueError(f"unknown field {name!r} for {type(spec).__name__}; allowed: {', '.join(allowed)}")
+        if "." in name:
+            beam, attr = name.split(".", 1)
+            nested.setdefault(beam, {})[attr] = value
+        else:
+            direct[name] = value
+    for beam, changes in nested.items():
+        direct[beam] = dataclasses.replace(getattr(spec, beam), **changes)
+    return dataclasses.replace(spec, **direct)
