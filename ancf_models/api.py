@@ -67,7 +67,7 @@ def simulate(spec, engine: str = "exudyn", *, t_end=None, step=None, sample=None
     return _result(mech, chosen, run, solver.name, settings.step)
 
 
-def solve_static(spec, engine: str = "exudyn", *, load_steps=10, newton_tolerance=1e-8,
+def solve_static(spec, engine: str = "exudyn", *, load_steps=10, newton_tolerance=None,
                  outputs=None, options=None) -> Result:
     """Static equilibrium with loads and gravity raised in ``load_steps`` equal steps.
 
@@ -76,7 +76,8 @@ def solve_static(spec, engine: str = "exudyn", *, load_steps=10, newton_toleranc
     """
     mech = as_mechanism(spec)
     chosen = select(mech, outputs)
-    settings = StaticSettings(load_steps=load_steps, newton_tolerance=newton_tolerance, options=options or {})
+    settings = StaticSettings(load_steps=load_steps, options=options or {},
+                              **({} if newton_tolerance is None else {"newton_tolerance": newton_tolerance}))
     solver = get_engine(engine)
     run = solver.static(mech, settings, required_nodes(mech, chosen))
     return _result(mech, chosen, run, solver.name, None)

@@ -94,12 +94,14 @@ class StaticSettings:
 
     load_steps: number of equal load increments (>= 1); loads and gravity are
         scaled by k / load_steps at step k.
-    newton_tolerance: relative Newton tolerance, > 0.
+    newton_tolerance: relative Newton tolerance, > 0.  Much below 1e-6 stalls at
+        round-off for stiff steel beams under small loads (measured: Exudyn
+        stopped at 2.7e-8 for a cantilever deflected by 1e-3 of its length).
     options: engine-specific options.
     """
 
     load_steps: int = 10
-    newton_tolerance: float = 1e-8
+    newton_tolerance: float = DEFAULT_NEWTON_TOLERANCE
     options: dict = field(default_factory=dict)
 
     def __post_init__(self):
