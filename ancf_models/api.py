@@ -71,8 +71,10 @@ def solve_static(spec, engine: str = "exudyn", *, load_steps=10, newton_toleranc
                  outputs=None, options=None) -> Result:
     """Static equilibrium with loads and gravity raised in ``load_steps`` equal steps.
 
-    Returns the load path: ``times`` are the load factors 1/N .. 1, the
-    outputs their values at each.  Only Constant load laws are allowed.
+    Returns the load path: ``times`` are the load factors 1/N .. 1 (or, when
+    the specification names a ``load_path_field``, that field's value times
+    the load factor), the outputs their values at each.  Only Constant load
+    laws are allowed.
     """
     mech = as_mechanism(spec)
     chosen = select(mech, outputs)
@@ -80,4 +82,9 @@ def solve_static(spec, engine: str = "exudyn", *, load_steps=10, newton_toleranc
                               **({} if newton_tolerance is None else {"newton_tolerance": newton_tolerance}))
     solver = get_engine(engine)
     run = solver.static(mech, settings, required_nodes(mech, chosen))
-    return _result(mech, chosen, run, solver.name, None)
+    result = _result(mech, chosen, run, solver.name, None)
+    field = getattr(spec, "load_path_field", None)
+    if field is not None:
+        result.times = result.times * getattr(spec, field)
+        result.time_label = field
+    return result

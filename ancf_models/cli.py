@@ -11,10 +11,10 @@ import os
 import sys
 
 from . import checks
-from .api import simulate
+from .api import simulate, solve_static
 from .errors import SimulationError
 from .engines import ENGINES
-from .scenarios import MODELS, MOMENT_LAWS, make_model
+from .scenarios import MODELS, MOMENT_LAWS, STATIC_MODELS, make_model
 from .specs import parse_assignment, with_fields
 
 
@@ -34,11 +34,12 @@ def _writable_file(option: str, path: str) -> str:
     return path
 
 
-def _spec(args):
+def _spec(args, registry):
+    checks.one_of("model", args.model, tuple(registry))
     checks.one_of("engine", args.engine, tuple(ENGINES))
     assignments = dict(parse_assignment(text) for text in args.set)
     spec = make_model(args.model)
-    if args.moment is not None:
+    if getattr(args, "moment", None) is not None:
         checks.one_of("--moment", args.moment, MOMENT_LAWS)
         if "moment" not in spec.__dataclass_fields__:
             raise ValueError(f"--moment: model {args.model!r} has no driving moment")
@@ -47,7 +48,7 @@ def _spec(args):
 
 
 def _run(args) -> int:
-    spec = _spec(args)
+    spec = _spec(args, MODELS)
     if args.output:
         _writable_file("--output", args.output)
     if args.plot:
@@ -63,22 +64,42 @@ def _run(args) -> int:
     return 0
 
 
+def _static(args) -> int:
+    spec = _spec(args, STATIC_MODELS)
+    if args.output:
+        _writable_file("--output", args.output)
+    result = solve_static(spec, engine=args.engine, load_steps=args.load_steps)
+    if args.output:
+        result.write_csv(args.output)
+    else:
+        print(result.summary())
+    return 0
+
+
+def _common(sub, models) -> None:
+    sub.add_argument("model", help=f"one of: {', '.join(models)}")
+    sub.add_argument("--engine", default="exudyn", help=f"one of: {', '.join(ENGINES)} (default exudyn)")
+    sub.add_argument("--set", action="append", default=[], metavar="NAME=VALUE",
+                     help="change a specification field, e.g. elements=20 or rod.youngs_modulus=1e8")
+    sub.add_argument("--output", help="write the outputs to this CSV file")
+
+
 def parser() -> argparse.ArgumentParser:
     """The command-line parser."""
     top = _Parser(prog="python -m ancf_models", description=__doc__.splitlines()[0])
     commands = top.add_subparsers(dest="command", required=True, parser_class=_Parser)
     run = commands.add_parser("run", help="simulate a benchmark and write or summarise its outputs")
-    run.add_argument("model", help=f"one of: {', '.join(MODELS)}")
-    run.add_argument("--engine", default="exudyn", help=f"one of: {', '.join(ENGINES)} (default exudyn)")
+    _common(run, MODELS)
     run.add_argument("--moment", help=f"slider-crank driving moment: {', '.join(MOMENT_LAWS)} (default eq45)")
-    run.add_argument("--set", action="append", default=[], metavar="NAME=VALUE",
-                     help="change a specification field, e.g. elements=20 or rod.youngs_modulus=1e8")
     run.add_argument("--t-end", type=float, help="end time (s); default: the model's")
     run.add_argument("--step", type=float, help="time step (s)")
     run.add_argument("--sample", type=float, help="sample interval (s), default 1e-3")
-    run.add_argument("--output", help="write the outputs to this CSV file")
     run.add_argument("--plot", help="draw the outputs to this PNG file")
     run.set_defaults(handler=_run)
+    static = commands.add_parser("static", help="static equilibrium with load stepping, the load path")
+    _common(static, STATIC_MODELS)
+    static.add_argument("--load-steps", type=int, default=10, help="equal load increments (default 10)")
+    static.set_defaults(handler=_static)
     return top
 
 

@@ -125,6 +125,27 @@ class Coordinate:
         return _point(mech, self.where, q)[:, self.axis].copy()
 
 
+@dataclass(frozen=True)
+class Displacement:
+    """Displacement (m) along ``axis`` (0: x, 1: y) of a node or beam point from
+    its reference position."""
+
+    name: str
+    where: object
+    axis: int = 0
+    unit: str = "m"
+
+    def __post_init__(self):
+        Coordinate.__post_init__(self)
+
+    def nodes(self, mech: Mechanism) -> list:
+        return _point_nodes(mech, self.where)
+
+    def evaluate(self, mech: Mechanism, q: Mapping) -> np.ndarray:
+        reference = {ref: mech.reference(ref)[None, :] for ref in self.nodes(mech)}
+        return _point(mech, self.where, q)[:, self.axis] - _point(mech, self.where, reference)[0, self.axis]
+
+
 def required_nodes(mech: Mechanism, outputs) -> list:
     """The distinct nodes that ``outputs`` need, in first-use order."""
     seen = {}
@@ -147,5 +168,5 @@ def select(mech: Mechanism, names) -> tuple:
     return tuple(picked)
 
 
-__all__ = ["ChordAngle", "TransverseDeflection", "ChordDeflection", "Coordinate",
+__all__ = ["ChordAngle", "TransverseDeflection", "ChordDeflection", "Coordinate", "Displacement",
            "required_nodes", "select", "BeamPoint", "NodeRef"]

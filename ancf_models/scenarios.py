@@ -12,9 +12,9 @@ from dataclasses import dataclass, field
 
 from . import checks
 from .laws import Constant, ExponentialRise, Piecewise
-from .mechanism import (Beam, BeamPoint, Mechanism, Moment, NodeRef, Pin, PinToGround,
-                        PlacedBeam, Slider)
-from .outputs import ChordAngle, ChordDeflection, Coordinate, TransverseDeflection
+from .mechanism import (Beam, BeamPoint, Clamp, Mechanism, Moment, NodeRef, Pin, PinToGround,
+                        PlacedBeam, PointForce, Slider)
+from .outputs import ChordAngle, ChordDeflection, Coordinate, Displacement, TransverseDeflection
 
 #: Standard gravity (m/s^2), the pendulum's default.
 STANDARD_GRAVITY = 9.81
@@ -139,11 +139,63 @@ class SliderCrank:
                                      BeamPoint("rod", 0.5))))
 
 
-#: Model name (as on the command line) -> specification class.
+@dataclass(frozen=True)
+class Cantilever:
+    """A cantilever clamped at the origin along +x under a dead tip force along -y.
+
+    The large-deflection static benchmark with an exact answer, the elastica
+    (:mod:`ancf_models.elastica`): ``load_parameter`` = P L^2 / (E I).
+    Defaults: steel (E = 2.1e11 N/m^2, 7850 kg/m^3), 1 m long, square 10 mm
+    section, 16 elements.  Outputs ``tip_x_displacement`` and
+    ``tip_y_displacement`` (m, from the undeformed tip, global axes; both
+    negative under load).
+    """
+
+    length: float = 1.0
+    area: float = 1.0e-4
+    second_moment_of_area: float = 1.0e-8 / 12.0
+    density: float = 7850.0
+    youngs_modulus: float = 2.1e11
+    elements: int = 16
+    load_parameter: float = 10.0
+
+    #: The field a static load path is labelled with (load factor x its value).
+    load_path_field = "load_parameter"
+
+    def __post_init__(self):
+        self.beam  # validates the beam fields
+        object.__setattr__(self, "load_parameter", checks.non_negative("load_parameter", self.load_parameter))
+
+    @property
+    def beam(self) -> Beam:
+        """The cantilever's beam."""
+        return Beam(self.length, self.area, self.second_moment_of_area, self.density,
+                    self.youngs_modulus, self.elements)
+
+    @property
+    def tip_force(self) -> float:
+        """P = load_parameter E I / L^2 (N), acting along -y."""
+        return self.load_parameter * self.beam.bending_stiffness / self.length**2
+
+    def mechanism(self) -> Mechanism:
+        """The cantilever as a mechanism description."""
+        tip = NodeRef("beam", -1)
+        return Mechanism(
+            beams=(PlacedBeam("beam", self.beam),),
+            joints=(Clamp(NodeRef("beam", 0)),),
+            loads=(PointForce(tip, (0.0, -self.tip_force)),),
+            outputs=(Displacement("tip_x_displacement", tip, axis=0),
+                     Displacement("tip_y_displacement", tip, axis=1)))
+
+
+#: Model name (as on the command line) -> specification class, for dynamic runs.
 MODELS = {"pendulum": Pendulum, "slider-crank": SliderCrank}
+#: Model name -> specification class, for static solves.
+STATIC_MODELS = {"cantilever": Cantilever}
 
 
 def make_model(name: str, **fields):
     """The specification of model ``name`` with ``fields`` changed from the paper's values."""
-    checks.one_of("model", name, tuple(MODELS))
-    return MODELS[name](**fields)
+    registry = {**MODELS, **STATIC_MODELS}
+    checks.one_of("model", name, tuple(registry))
+    return registry[name](**fields)

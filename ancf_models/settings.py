@@ -94,14 +94,15 @@ class StaticSettings:
 
     load_steps: number of equal load increments (>= 1); loads and gravity are
         scaled by k / load_steps at step k.
-    newton_tolerance: relative Newton tolerance, > 0.  Much below 1e-6 stalls at
-        round-off for stiff steel beams under small loads (measured: Exudyn
-        stopped at 2.7e-8 for a cantilever deflected by 1e-3 of its length).
+    newton_tolerance: relative Newton tolerance of each load step, > 0.  At 1e-6
+        the intermediate load steps of the elastica were left 3e-4 L away
+        from equilibrium (measured); engines add an absolute tolerance scaled
+        to the axial stiffness so that small loads do not stall at round-off.
     options: engine-specific options.
     """
 
     load_steps: int = 10
-    newton_tolerance: float = DEFAULT_NEWTON_TOLERANCE
+    newton_tolerance: float = 1e-9
     options: dict = field(default_factory=dict)
 
     def __post_init__(self):

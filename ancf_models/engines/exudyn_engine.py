@@ -298,6 +298,9 @@ class ExudynEngine:
         st.numberOfLoadSteps = settings.load_steps
         st.adaptiveStep = False
         st.newton.relativeTolerance = settings.newton_tolerance
+        # Round-off of the elastic forces is about 1e-16 EA; a relative tolerance
+        # alone stalls there under small loads, so accept residuals below 1e-13 EA.
+        st.newton.absoluteTolerance = 1e-13 * max(b.beam.axial_stiffness for b in mechanism.beams)
         st.newton.useModifiedNewton = options["modified_newton"]
         ss.solution.sensors.writePeriod = 0.5 / settings.load_steps
         start = time.perf_counter()

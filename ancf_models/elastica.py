@@ -1,0 +1,52 @@
+"""The exact large-deflection solution of a clamped cantilever under a dead tip force.
+
+With arc length s/L in [0, 1], tangent angle theta (rad) and the load
+parameter k = P L^2 / (E I), the elastica is ``theta'' = k cos(theta)``,
+``theta(0) = 0`` (clamp) and ``theta'(1) = 0`` (no moment at the free end).
+:func:`tip_displacement` solves it by shooting, independently of any beam
+element; :data:`MATTIASSON` holds the published values it is checked against.
+"""
+from __future__ import annotations
+
+import numpy as np
+from scipy.integrate import solve_ivp
+from scipy.optimize import brentq
+
+from . import checks
+
+#: Mattiasson (1981), Int. J. Numer. Meth. Eng. 17, 145-153, table of the
+#: cantilever under a dead tip force: load parameter P L^2/EI -> (horizontal,
+#: vertical) tip displacement over length, both positive (towards the clamp,
+#: and in the direction of the load).
+MATTIASSON = {
+    1.0: (0.05643, 0.30172),
+    2.0: (0.16064, 0.49346),
+    3.0: (0.25442, 0.60325),
+    4.0: (0.32894, 0.66996),
+    5.0: (0.38763, 0.71379),
+    10.0: (0.55500, 0.81061),
+}
+
+
+def _shoot(k: float, curvature0: float, dense: bool = False):
+    def rhs(s, y):
+        theta, dtheta, _, _ = y
+        return [dtheta, k * np.cos(theta), np.cos(theta), np.sin(theta)]
+    return solve_ivp(rhs, (0.0, 1.0), [0.0, curvature0, 0.0, 0.0], method="DOP853",
+                     rtol=1e-12, atol=1e-14, dense_output=dense)
+
+
+def tip_displacement(load_parameter: float) -> tuple:
+    """Tip displacement over length ``(horizontal, vertical)`` for P L^2/EI = ``load_parameter``.
+
+    Both are positive: horizontal towards the clamp, vertical along the load.
+    A force along -y on a beam along +x thus moves the tip by
+    ``(-horizontal L, -vertical L)``.
+    """
+    k = checks.non_negative("load_parameter", load_parameter)
+    if k == 0.0:
+        return 0.0, 0.0
+    # the clamp curvature theta'(0) lies in (-k, 0): |theta'(0)| = k * x_tip <= k
+    curvature0 = brentq(lambda c: _shoot(k, c).y[1, -1], -k, 0.0, xtol=1e-15, rtol=1e-14)
+    end = _shoot(k, curvature0).y[:, -1]
+    return 1.0 - end[2], -end[3]
