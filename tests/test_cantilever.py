@@ -21,7 +21,7 @@ def _errors(result):
                       np.abs(-result["tip_y_displacement"] - exact[:, 1]))
 
 
-def test_exudyn_cantilever_within_1e-3_of_elastica_at_16_elements():
+def test_exudyn_cantilever_within_1e_4_of_elastica_at_16_elements():
     result = solve_static(Cantilever(), load_steps=10)
     assert np.allclose(result.times, np.arange(1, 11))
     errors = _errors(result)
