@@ -9,6 +9,7 @@ import argparse
 import dataclasses
 import os
 import sys
+import time
 
 from . import checks
 from .api import simulate, solve_static
@@ -76,6 +77,24 @@ def _static(args) -> int:
     return 0
 
 
+def _validate(args) -> int:
+    from .validation import format_table, validate
+
+    parent = os.path.dirname(os.path.abspath(args.out))
+    if not os.path.isdir(parent) or not os.access(parent, os.W_OK):
+        raise ValueError(f"--out: folder {parent!r} does not exist or is not writable")
+    start = time.perf_counter()
+
+    def progress(done, total, case):
+        print(f"[{done}/{total}] {case.label} done ({time.perf_counter() - start:.1f} s)", file=sys.stderr)
+
+    print("running 3 benchmarks on 2 engines ...", file=sys.stderr)
+    rows, passed = validate(args.out, progress=progress)
+    print(format_table(rows))
+    print(f"figures and data in {args.out}/; {'all within tolerance' if passed else 'TOLERANCE EXCEEDED'}")
+    return 0 if passed else 1
+
+
 def _common(sub, models) -> None:
     sub.add_argument("model", help=f"one of: {', '.join(models)}")
     sub.add_argument("--engine", default="exudyn", help=f"one of: {', '.join(ENGINES)} (default exudyn)")
@@ -100,6 +119,9 @@ def parser() -> argparse.ArgumentParser:
     _common(static, STATIC_MODELS)
     static.add_argument("--load-steps", type=int, default=10, help="equal load increments (default 10)")
     static.set_defaults(handler=_static)
+    check = commands.add_parser("validate", help="both engines on the paper's benchmarks: differences, figures")
+    check.add_argument("--out", default="validation", help="folder for figures and CSV data (default validation/)")
+    check.set_defaults(handler=_validate)
     return top
 
 

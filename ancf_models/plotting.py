@@ -29,6 +29,29 @@ def plot_outputs(results, path, title: str = "") -> None:
     save_figure(fig, path)
 
 
+def plot_comparison(a, b, path, title: str = "") -> None:
+    """Each output of results ``a`` and ``b`` on the same axes, their difference
+    ``a - b`` in a panel beneath, one column per output, to ``path``."""
+    names = list(a.outputs)
+    fig, axes = plt.subplots(2, len(names), figsize=(4.6 * len(names), 5.2), sharex=True, squeeze=False,
+                             gridspec_kw={"height_ratios": [2, 1]})
+    for col, name in enumerate(names):
+        top, bottom = axes[0, col], axes[1, col]
+        top.plot(a.times, a[name], label=a.engine)
+        top.plot(b.times, b[name], "--", label=b.engine)
+        top.set_ylabel(f"{name} ({a.units[name]})")
+        bottom.plot(a.times, a[name] - b[name], color="k", lw=0.8)
+        bottom.set_ylabel(f"{a.engine} − {b.engine}")
+        bottom.set_xlabel("time (s)")
+        for ax in (top, bottom):
+            ax.grid(True, alpha=0.3)
+    axes[0, 0].legend()
+    if title:
+        fig.suptitle(title)
+    fig.tight_layout()
+    save_figure(fig, path)
+
+
 def save_figure(fig, path) -> None:
     """Save ``fig`` to ``path`` through a temporary file and a rename, then close it."""
     path = os.fspath(path)

@@ -58,14 +58,14 @@ class Result:
         write_table(path, [self.time_label] + names, table)
 
 
-def write_table(path, header, table) -> None:
-    """Write ``table`` (2-D) with ``header`` as CSV to ``path`` atomically."""
+def write_table(path, header, table, fmt: str = "%.12g") -> None:
+    """Write ``table`` (2-D) with ``header`` as CSV to ``path`` atomically (``fmt`` per cell)."""
     path = os.fspath(path)
     folder = os.path.dirname(os.path.abspath(path))
     fd, tmp = tempfile.mkstemp(dir=folder, prefix=".tmp-", suffix=".csv")
     try:
         with os.fdopen(fd, "w") as fh:
-            np.savetxt(fh, table, delimiter=",", header=",".join(header), comments="", fmt="%.12g")
+            np.savetxt(fh, table, delimiter=",", header=",".join(header), comments="", fmt=fmt)
         os.replace(tmp, path)
     except BaseException:
         if os.path.exists(tmp):
