@@ -1,0 +1,292 @@
+"""The reduced equations of motion of a mechanism of ANCF beams.
+
+With the joints eliminated (``q = q_ref + T z``, :mod:`.constraints`) the
+equations of motion are ``M z'' = F(z, z', t)`` with the constant reduced mass
+matrix ``M = T^T M_a T`` (eq. 8 assembled) and the generalized forces
+
+    F = T^T (gravity (eq. 19) + point forces (eq. 17) + moments (eq. 23)
+             - elastic forces (eq. 14) + spring-dampers (eq. 24)).
+
+Matrices of the iteration (mass, stiffness ``K = -dF/dz``, damping
+``C = -dF/dz'``) are banded; the independent coordinates are numbered to keep
+the band narrow (reverse Cuthill-McKee when it beats the natural order).
+"""
+from __future__ import annotations
+
+from typing import NamedTuple
+
+import numpy as np
+from scipy.sparse import coo_array
+from scipy.sparse.csgraph import reverse_cuthill_mckee
+
+from ancf_models.laws import Constant, piece_at
+from ancf_models.mechanism import BeamPoint, Mechanism, Moment, NodeRef, PointForce, SpringDamper
+
+from . import element
+from .banded import Band
+from .constraints import NODE_COORDINATES, CoordinateMap, coordinate_map, global_node, node_numbers
+
+#: Above this many independent coordinates, matrix-vector products use sparse storage.
+DENSE_LIMIT = 256
+
+
+class LoadState(NamedTuple):
+    """Loads at one instant: ``constant`` generalized forces independent of the state
+    (gravity and point forces, reduced, N) and the values of the moments (N m)."""
+
+    constant: np.ndarray
+    moments: np.ndarray
+
+
+def _operator(matrix):
+    """``matrix`` for fast products: dense when small, CSR otherwise."""
+    from scipy.sparse import csr_array
+    return matrix if matrix.shape[0] <= DENSE_LIMIT else csr_array(matrix)
+
+
+class System:
+    """The reduced equations of a :class:`~ancf_models.mechanism.Mechanism`.
+
+    Attributes: ``n`` (independent coordinates), ``map`` (the
+    :class:`~reference_solver.constraints.CoordinateMap`), ``band`` (the
+    :class:`~reference_solver.banded.Band` of the iteration matrices),
+    ``elastic`` (:class:`~reference_solver.element.ElasticElements`),
+    ``length_scale`` (m, the longest beam), ``slope_coordinates`` (bool mask
+    of the independent coordinates that are slopes).
+    """
+
+    def __init__(self, mechanism: Mechanism):
+        if not isinstance(mechanism, Mechanism):
+            raise ValueError(f"mechanism must be a Mechanism, got {type(mechanism).__name__}")
+        self.mechanism = mechanism
+        offsets = node_numbers(mechanism)
+        starts = np.concatenate([offsets[b.name] + np.arange(b.beam.elements) for b in mechanism.beams])
+        per_beam = [(b.beam, b.beam.elements) for b in mechanism.beams]
+        self._first_element = {}
+        count = 0
+        for b in mechanism.beams:
+            self._first_element[b.name] = count
+            count += b.beam.elements
+        dofs = NODE_COORDINATES * starts[:, None] + np.arange(8)
+        lengths = np.concatenate([np.full(k, beam.element_length) for beam, k in per_beam])
+        rho_a = np.concatenate([np.full(k, beam.mass_per_length) for beam, k in per_beam])
+        self.elastic = element.ElasticElements(
+            np.concatenate([np.full(k, beam.axial_stiffness) for beam, k in per_beam]),
+            np.concatenate([np.full(k, beam.bending_stiffness) for beam, k in per_beam]), lengths)
+        self._lengths = lengths
+        self._springs = [ld for ld in mechanism.loads if isinstance(ld, SpringDamper)]
+        for load in mechanism.loads:
+            if not isinstance(load, (SpringDamper, Moment, PointForce)):
+                raise ValueError(f"loads: unsupported load {load!r}")
+        spring_dofs = [self._position_dofs(s.node_a) + self._position_dofs(s.node_b) for s in self._springs]
+
+        couplings = [dofs] + [np.array([d]) for d in spring_dofs]
+        self.map = _narrow_band(coordinate_map(mechanism), couplings)
+        self.n = n = self.map.size
+        self.length_scale = max(b.beam.length for b in mechanism.beams)
+        slope = np.zeros(n, dtype=bool)
+        free = self.map.scale != 0.0
+        slope[self.map.column[free]] = (np.nonzero(free)[0] % NODE_COORDINATES) >= 2
+        self.slope_coordinates = slope
+
+        self._col = self.map.column[dofs]
+        self._scale = self.map.scale[dofs]
+        self._e0 = self.map.reference[dofs]
+        self._col_flat = self._col.ravel()
+        self.band = Band(n, _bandwidth(self.map, couplings))
+        self._k_index, self._k_weight = self._matrix_scatter(self._col, self._scale)
+
+        mass = element.mass_matrix(rho_a, lengths)
+        self.mass_band = self.band.assemble(self._k_index, (mass * self._k_weight).ravel())
+        self.mass = _operator(self.band.to_dense(self.mass_band))
+        self._mass_factors = self.band.factor(self.mass_band.copy())
+        if self._mass_factors is None:
+            raise ValueError("mechanism: the reduced mass matrix is singular")
+        self.gravity = self._scatter(element.gravity_forces(rho_a, lengths, mechanism.gravity))
+
+        self._point_forces = [ld for ld in mechanism.loads if isinstance(ld, PointForce)]
+        self._point_vectors = np.array([self._point_vector(ld) for ld in self._point_forces]).reshape(-1, n)
+        self._moments = [ld for ld in mechanism.loads if isinstance(ld, Moment)]
+        at = [self._element_at(ld.node) for ld in self._moments]
+        self._moment_elements = np.array([k for k, _ in at], dtype=int)
+        self._moment_xi = np.array([xi for _, xi in at])
+        sx = element.slope_matrix(self._moment_xi, self._lengths[self._moment_elements])
+        t = np.zeros((len(at), 8, n))
+        t[np.arange(len(at))[:, None], np.arange(8), self._col[self._moment_elements]] = \
+            self._scale[self._moment_elements]
+        # The slopes at the moments: r' = G z + s0.
+        self._moment_op = (sx @ t).reshape(-1, n)
+        self._moment_s0 = np.einsum("mck,mk->mc", sx, self._e0[self._moment_elements]).ravel()
+        self._moment_op_t = self._moment_op.T.copy()
+        self._moment_scatter = self._matrix_scatter(self._col[self._moment_elements],
+                                                    self._scale[self._moment_elements])
+
+        k_spring = np.zeros((n, n))
+        c_spring = np.zeros((n, n))
+        for spring, sdofs in zip(self._springs, spring_dofs):
+            t = self.map.rows(sdofs)
+            k4, c4 = element.spring_damper_matrices(spring.stiffness, spring.damping)
+            k_spring += t.T @ k4 @ t
+            c_spring += t.T @ c4 @ t
+        self.spring_stiffness_band = self.band.from_dense(k_spring)
+        self.damping_band = self.band.from_dense(c_spring)
+        self._spring_k = _operator(k_spring) if self._springs else None
+        self._spring_c = _operator(c_spring) if self._springs and np.any(c_spring) else None
+
+    # ------------------------------------------------------------ geometry
+    def _position_dofs(self, ref: NodeRef) -> list:
+        node = global_node(self.mechanism, ref)
+        return [NODE_COORDINATES * node, NODE_COORDINATES * node + 1]
+
+    def _element_at(self, where):
+        """``(element index, xi)`` of a node or beam point."""
+        if isinstance(where, NodeRef):
+            ref = self.mechanism.node(where)
+            n = self.mechanism.beam(ref.beam).beam.elements
+            local, xi = (ref.index, 0.0) if ref.index < n else (n - 1, 1.0)
+        elif isinstance(where, BeamPoint):
+            start, _, xi, _ = self.mechanism.element_of(where)
+            ref, local = start, start.index
+        else:
+            raise ValueError(f"load location must be a NodeRef or a BeamPoint, got {where!r}")
+        return self._first_element[ref.beam] + local, xi
+
+    def _matrix_scatter(self, col, scale):
+        """Band positions and weights for scattering (k, 8, 8) element matrices.
+
+        Entries on a fixed coordinate get weight 0 and a position on the diagonal.
+        """
+        free = scale != 0.0
+        rows = np.where(free[:, :, None], col[:, :, None], col[:, None, :])
+        cols = np.where(free[:, None, :], col[:, None, :], col[:, :, None])
+        return (self.band.flat_index(rows, cols).ravel(),
+                (scale[:, :, None] * scale[:, None, :]))
+
+    def _scatter(self, element_vectors):
+        """Reduced vector ``T^T q`` of per-element generalized forces (n_elements, 8)."""
+        return np.bincount(self._col_flat, (element_vectors * self._scale).ravel(), self.n)
+
+    def _point_vector(self, load: PointForce):
+        k, xi = self._element_at(load.node)
+        q = element.point_force(xi, self._lengths[k], load.vector)
+        return np.bincount(self._col[k], q * self._scale[k], self.n)
+
+    def element_coordinates(self, z):
+        """Element coordinates (eq. 3) for independent coordinates ``z``, shape (n_elements, 8)."""
+        return self._e0 + z[self._col] * self._scale
+
+    def coordinates(self, z):
+        """Absolute coordinates of all nodes, shape ``z.shape[:-1] + (n_nodes, 4)``."""
+        q = self.map.absolute(z)
+        return q.reshape(q.shape[:-1] + (-1, NODE_COORDINATES))
+
+    def node_coordinates(self, z, nodes) -> dict:
+        """Absolute ``[x, y, x', y']`` of each NodeRef in ``nodes`` for states ``z`` (k, n)."""
+        out = {}
+        for ref in nodes:
+            node = global_node(self.mechanism, ref)
+            rows = np.arange(NODE_COORDINATES * node, NODE_COORDINATES * (node + 1))
+            out[ref] = self.map.reference[rows] + np.asarray(z) @ self.map.rows(rows).T
+        return out
+
+    # ------------------------------------------------------------ loads
+    def laws(self) -> tuple:
+        """The time laws of the point forces, then of the moments."""
+        return tuple(ld.law for ld in self._point_forces) + tuple(ld.law for ld in self._moments)
+
+    def pieces(self, t0: float, t1: float) -> tuple:
+        """The smooth pieces of :meth:`laws` on the segment ``(t0, t1)`` (s) between jumps."""
+        return tuple(piece_at(law, 0.5 * (t0 + t1)) for law in self.laws())
+
+    def constant_pieces(self) -> tuple:
+        """The laws as constants, for a static solve; ValueError if one is not Constant."""
+        for law in self.laws():
+            if not isinstance(law, Constant):
+                raise ValueError(f"loads: a static solve needs Constant laws, got {law!r}")
+        return self.laws()
+
+    def loads_at(self, t: float, pieces: tuple, factor: float = 1.0) -> LoadState:
+        """The :class:`LoadState` at time ``t`` (s) with smooth ``pieces``, scaled by ``factor``."""
+        values = np.array([p.expression(t, np) for p in pieces], dtype=float) * factor
+        nf = len(self._point_forces)
+        return LoadState(factor * self.gravity + values[:nf] @ self._point_vectors, values[nf:])
+
+    # ------------------------------------------------------------ forces
+    def forces(self, z, v, load: LoadState):
+        """Generalized forces ``F(z, v)`` (reduced, N and N m) under ``load``."""
+        f = load.constant - self._scatter(self.elastic.forces(self.element_coordinates(z)))
+        if len(load.moments):
+            slope = (self._moment_op @ z + self._moment_s0).reshape(-1, 2)
+            f += self._moment_op_t @ element.moment_on_slope(slope, load.moments).ravel()
+        if self._spring_k is not None:
+            f -= self._spring_k @ z
+            if self._spring_c is not None:
+                f -= self._spring_c @ v
+        return f
+
+    def forces_and_stiffness(self, z, v, load: LoadState):
+        """``(F, K)``: the forces of :meth:`forces` and the band storage of ``K = -dF/dz``."""
+        e = self.element_coordinates(z)
+        q, k = self.elastic.forces_and_stiffness(e)
+        f = load.constant - self._scatter(q)
+        kb = self.band.assemble(self._k_index, (k * self._k_weight).ravel())
+        if len(load.moments):
+            km = self._moment_elements
+            q_m, k_m = element.moment_forces(e[km], self._moment_xi, self._lengths[km], load.moments)
+            f += np.bincount(self._col[km].ravel(), (q_m * self._scale[km]).ravel(), self.n)
+            index, weight = self._moment_scatter
+            kb += self.band.assemble(index, (k_m * weight).ravel())
+        if self._spring_k is not None:
+            f -= self._spring_k @ z
+            kb += self.spring_stiffness_band
+            if self._spring_c is not None:
+                f -= self._spring_c @ v
+        return f, kb
+
+    def accelerations(self, z, v, load: LoadState):
+        """``M^-1 F(z, v)`` (m/s^2 and 1/s^2)."""
+        return self.band.solve(self._mass_factors, self.forces(z, v, load))
+
+    def solve_mass(self, rhs):
+        """``M^-1 rhs`` with the mass matrix factorised once."""
+        return self.band.solve(self._mass_factors, rhs)
+
+    # ------------------------------------------------------------ energy
+    def energies(self, z, v) -> dict:
+        """Kinetic, strain (elastic + springs) and gravity potential energy (J) of a state.
+
+        The gravity potential is ``-m g . r_centre``, zero in the reference configuration.
+        """
+        z, v = np.asarray(z, dtype=float), np.asarray(v, dtype=float)
+        strain = float(self.elastic.energy(self.element_coordinates(z)).sum())
+        if self._spring_k is not None:
+            strain += 0.5 * float(z @ (self._spring_k @ z))
+        return {"kinetic": 0.5 * float(v @ (self.mass @ v)), "strain": strain,
+                "gravity": -float(self.gravity @ z)}
+
+
+def _couplings(cmap: CoordinateMap, groups) -> tuple:
+    """Pairs of independent coordinates coupled through any group of absolute coordinates."""
+    rows, cols = [], []
+    for dofs in groups:
+        dofs = np.asarray(dofs).reshape(-1, np.shape(dofs)[-1])
+        free = cmap.scale[dofs] != 0.0
+        c = cmap.column[dofs]
+        pair = free[:, :, None] & free[:, None, :]
+        rows.append(np.broadcast_to(c[:, :, None], pair.shape)[pair])
+        cols.append(np.broadcast_to(c[:, None, :], pair.shape)[pair])
+    return np.concatenate(rows), np.concatenate(cols)
+
+
+def _bandwidth(cmap: CoordinateMap, groups) -> int:
+    rows, cols = _couplings(cmap, groups)
+    return int(np.abs(rows - cols).max()) if len(rows) else 0
+
+
+def _narrow_band(cmap: CoordinateMap, groups) -> CoordinateMap:
+    """``cmap`` renumbered by reverse Cuthill-McKee if that narrows the band of ``groups``."""
+    rows, cols = _couplings(cmap, groups)
+    graph = coo_array((np.ones(len(rows)), (rows, cols)), shape=(cmap.size, cmap.size)).tocsr()
+    order = reverse_cuthill_mckee(graph, symmetric_mode=True)
+    candidate = cmap.permuted(order)
+    return candidate if _bandwidth(candidate, groups) < _bandwidth(cmap, groups) else cmap

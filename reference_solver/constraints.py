@@ -1,0 +1,157 @@
+"""The linear joints of section 4, eliminated once: ``q = q_ref + T z``.
+
+``q`` holds the absolute coordinates ``[x, y, x', y']`` of every node of every
+beam (beam order, then node order), ``z`` the independent coordinates, zero
+in the reference configuration.  The joints are linear in ``q`` (eqs. 25-27):
+
+- :class:`PinToGround`: the node's position is fixed;
+- :class:`Clamp`: its position and slope are fixed;
+- :class:`Pin`: two nodes share one position (their slopes stay free);
+- :class:`Slider`: the position moves only along the guide (its displacement
+  along the guide's normal is zero).
+
+Nodes pinned together form a position group; the group's position has two,
+one (along the common guide) or no free directions.  Every row of ``T`` has
+at most one nonzero entry, so ``T`` is stored as a column index and a scale
+per absolute coordinate (both 0 for a fixed coordinate).
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from ancf_models.mechanism import Clamp, Mechanism, NodeRef, Pin, PinToGround, Slider
+
+#: Coordinates per node: x, y, x', y'.
+NODE_COORDINATES = 4
+
+
+@dataclass(frozen=True)
+class CoordinateMap:
+    """``q = reference + T z``; row r of T is ``scale[r]`` at column ``column[r]``.
+
+    reference: absolute reference coordinates (m, dimensionless slopes), shape (N,).
+    column, scale: the single nonzero of each row of T (0 and 0.0 if fixed).
+    size: number of independent coordinates n.
+    """
+
+    reference: np.ndarray
+    column: np.ndarray
+    scale: np.ndarray
+    size: int
+
+    def rows(self, indices) -> np.ndarray:
+        """The rows ``indices`` of T as a dense array, shape ``(len(indices), n)``."""
+        indices = np.asarray(indices, dtype=int)
+        t = np.zeros((len(indices), self.size))
+        t[np.arange(len(indices)), self.column[indices]] = self.scale[indices]
+        return t
+
+    def absolute(self, z) -> np.ndarray:
+        """Absolute coordinates ``q`` for independent coordinates ``z`` (shape (..., n))."""
+        return self.reference + np.asarray(z)[..., self.column] * self.scale
+
+    def permuted(self, order) -> "CoordinateMap":
+        """The same map with independent coordinate ``order[k]`` renumbered k."""
+        new = np.empty(self.size, dtype=int)
+        new[np.asarray(order)] = np.arange(self.size)
+        column = np.where(self.scale != 0.0, new[self.column], 0)
+        return CoordinateMap(self.reference, column, self.scale, self.size)
+
+
+class _Groups:
+    """Union-find of global node numbers."""
+
+    def __init__(self, count):
+        self.parent = list(range(count))
+
+    def find(self, k):
+        while self.parent[k] != k:
+            self.parent[k] = self.parent[self.parent[k]]
+            k = self.parent[k]
+        return k
+
+    def join(self, a, b):
+        self.parent[self.find(a)] = self.find(b)
+
+
+def node_numbers(mechanism: Mechanism) -> dict:
+    """Global node number of the first node of each beam, by beam name."""
+    offsets, count = {}, 0
+    for placed in mechanism.beams:
+        offsets[placed.name] = count
+        count += placed.beam.elements + 1
+    return offsets
+
+
+def global_node(mechanism: Mechanism, ref: NodeRef) -> int:
+    """Global node number of ``ref``."""
+    ref = mechanism.node(ref)
+    return node_numbers(mechanism)[ref.beam] + ref.index
+
+
+def _free_directions(normals, fixed):
+    """Orthonormal free directions (k, 2) of a position group."""
+    if fixed:
+        return np.zeros((0, 2))
+    if not normals:
+        return np.eye(2)
+    stacked = np.array(normals)
+    if np.linalg.matrix_rank(stacked, tol=1e-9) == 2:
+        return np.zeros((0, 2))
+    n = stacked[0]
+    return np.array([[n[1], -n[0]]])
+
+
+def coordinate_map(mechanism: Mechanism) -> CoordinateMap:
+    """The map ``q = q_ref + T z`` eliminating the mechanism's joints.
+
+    Independent coordinates are numbered node by node: a position group when
+    its first node comes, then each node's free slope coordinates.
+    """
+    reference = np.concatenate([b.reference_nodes() for b in mechanism.beams]).ravel()
+    count = len(reference) // NODE_COORDINATES
+    groups = _Groups(count)
+    fixed_position, fixed_slope, normals = set(), set(), {}
+    for joint in mechanism.joints:
+        if isinstance(joint, Pin):
+            groups.join(global_node(mechanism, joint.node_a), global_node(mechanism, joint.node_b))
+        elif isinstance(joint, (PinToGround, Clamp, Slider)):
+            node = global_node(mechanism, joint.node)
+            if isinstance(joint, Slider):
+                normals.setdefault(node, []).append(joint.normal)
+            else:
+                fixed_position.add(node)
+                if isinstance(joint, Clamp):
+                    fixed_slope.add(node)
+        else:
+            raise ValueError(f"joints: unsupported joint {joint!r}")
+    group_fixed, group_normals = {}, {}
+    for node in range(count):
+        root = groups.find(node)
+        group_fixed[root] = group_fixed.get(root, False) or node in fixed_position
+        group_normals.setdefault(root, []).extend(normals.get(node, []))
+
+    column = np.zeros(len(reference), dtype=int)
+    scale = np.zeros(len(reference))
+    group_columns, size = {}, 0
+    for node in range(count):
+        root = groups.find(node)
+        if root not in group_columns:
+            directions = _free_directions(group_normals[root], group_fixed[root])
+            group_columns[root] = [(size + k, d) for k, d in enumerate(directions)]
+            size += len(directions)
+        for col, direction in group_columns[root]:
+            for axis in range(2):
+                if direction[axis] != 0.0:
+                    column[NODE_COORDINATES * node + axis] = col
+                    scale[NODE_COORDINATES * node + axis] = direction[axis]
+        if node not in fixed_slope:
+            for axis in (2, 3):
+                column[NODE_COORDINATES * node + axis] = size
+                scale[NODE_COORDINATES * node + axis] = 1.0
+                size += 1
+    if size == 0:
+        raise ValueError("joints: the mechanism has no free coordinate left")
+    return CoordinateMap(reference, column, scale, size)
