@@ -20,6 +20,7 @@ class Band:
             raise ValueError(f"bandwidth must lie in [0, {n - 1}], got {bandwidth}")
         self.n, self.bandwidth = n, bandwidth
         self.shape = (3 * bandwidth + 1, n)
+        self._inside = self._inside_index = None
 
     def flat_index(self, i, j):
         """Flat positions in the band storage of the entries ``(i, j)`` (arrays)."""
@@ -39,10 +40,12 @@ class Band:
 
     def to_dense(self, ab):
         """The dense ``n x n`` matrix held in band storage ``ab``."""
-        i, j = np.meshgrid(np.arange(self.n), np.arange(self.n), indexing="ij")
-        inside = np.abs(i - j) <= self.bandwidth
+        if self._inside is None:
+            i, j = np.meshgrid(np.arange(self.n), np.arange(self.n), indexing="ij")
+            self._inside = np.abs(i - j) <= self.bandwidth
+            self._inside_index = self.flat_index(i[self._inside], j[self._inside])
         dense = np.zeros((self.n, self.n))
-        dense[inside] = ab.ravel()[self.flat_index(i[inside], j[inside])]
+        dense[self._inside] = ab.ravel()[self._inside_index]
         return dense
 
     def factor(self, ab):

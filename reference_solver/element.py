@@ -90,7 +90,7 @@ def hermite_mass(length):
 
 def _on_both_components(matrix4):
     """(..., 8, 8) from a (..., 4, 4) Hermite matrix: the same matrix for x and for y."""
-    return np.einsum("...km,cd->...ckmd", matrix4, np.eye(2)).reshape(matrix4.shape[:-2] + (8, 8))
+    return np.einsum("...km,cd->...kcmd", matrix4, np.eye(2)).reshape(matrix4.shape[:-2] + (8, 8))
 
 
 def mass_matrix(mass_per_length, length):

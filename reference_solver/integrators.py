@@ -1,0 +1,265 @@
+"""Time integration of the reduced equations ``M z'' = F(z, z', t)``, from rest.
+
+Two integrators share the same :class:`~reference_solver.assembly.System`:
+
+- ``"generalized-alpha"`` (the default): fixed-step generalized-alpha of Chung
+  & Hulbert (1993) with the parameters of its spectral radius at infinity,
+  written in the form of Arnold & Bruls (2007), which satisfies the
+  equations of motion at the end of every step.  Newton's method uses the
+  analytic Jacobian ``M + beta' K + gamma' C``, kept factorised across
+  steps as long as the iteration contracts fast enough (modified Newton).
+- any :func:`scipy.integrate.solve_ivp` method on the first-order form, to
+  check the former.
+
+Load laws that jump (eq. 46) are integrated piece by piece: each segment
+between jumps is integrated with its own smooth law and starts with
+accelerations consistent with it.
+"""
+from __future__ import annotations
+
+import math
+import time
+from dataclasses import dataclass, field
+
+import numpy as np
+from scipy.integrate import solve_ivp
+
+from ancf_models.errors import SimulationError
+from ancf_models.laws import segments
+
+from .assembly import System
+
+#: Name under which the solver reports failures.
+ENGINE = "reference"
+#: The default method.
+GENERALIZED_ALPHA = "generalized-alpha"
+#: solve_ivp methods that use the Jacobian.
+IMPLICIT_METHODS = ("Radau", "BDF", "LSODA")
+#: solve_ivp methods accepted.
+IVP_METHODS = IMPLICIT_METHODS + ("RK45", "RK23", "DOP853")
+#: Options of each kind of method, with defaults.
+ALPHA_OPTIONS = {"max_newton_iterations": 12, "refresh_contraction": 0.25}
+IVP_OPTIONS = ("rtol", "atol", "max_step", "first_step")
+
+
+@dataclass
+class Trajectory:
+    """States at the sample times.
+
+    times (s), positions ``z`` and velocities ``z'`` (independent coordinates),
+    shape (len(times), n); steps taken, Newton iterations, solve_time (s, the
+    integration alone) and further counters in ``info``.
+    """
+
+    times: np.ndarray
+    positions: np.ndarray
+    velocities: np.ndarray
+    steps: int
+    newton_iterations: int
+    solve_time: float
+    info: dict = field(default_factory=dict)
+
+
+@dataclass(frozen=True)
+class AlphaParameters:
+    """Generalized-alpha parameters (Chung & Hulbert 1993) of a spectral radius rho_inf in [0, 1]."""
+
+    alpha_m: float
+    alpha_f: float
+    gamma: float
+    beta: float
+
+    @classmethod
+    def from_spectral_radius(cls, rho: float) -> "AlphaParameters":
+        if not 0.0 <= rho <= 1.0:
+            raise ValueError(f"spectral_radius must lie in [0, 1], got {rho!r}")
+        alpha_m = (2.0 * rho - 1.0) / (rho + 1.0)
+        alpha_f = rho / (rho + 1.0)
+        gamma = 0.5 - alpha_m + alpha_f
+        return cls(alpha_m, alpha_f, gamma, 0.25 * (gamma + 0.5) ** 2)
+
+
+def integrate(system: System, settings) -> Trajectory:
+    """Integrate ``system`` from rest over ``[0, settings.t_end]``.
+
+    ``settings`` is a :class:`~ancf_models.settings.RunSettings`; its
+    ``options["method"]`` selects ``"generalized-alpha"`` (default; options
+    ``max_newton_iterations``, ``refresh_contraction``: the Newton contraction
+    ratio above which the iteration matrix is refactorised) or a
+    :func:`~scipy.integrate.solve_ivp` method (options ``rtol``, ``atol``,
+    ``max_step``, ``first_step``).  Raises SimulationError on failure.
+    """
+    options = dict(settings.options)
+    method = options.pop("method", GENERALIZED_ALPHA)
+    settings.check_jumps(system.mechanism.jump_times())
+    if method == GENERALIZED_ALPHA:
+        unknown = set(options) - set(ALPHA_OPTIONS)
+        if unknown:
+            raise ValueError(f"options: unknown generalized-alpha option(s) {sorted(unknown)}; "
+                             f"allowed {sorted(ALPHA_OPTIONS)}")
+        return _GeneralizedAlpha(system, settings, {**ALPHA_OPTIONS, **options}).run()
+    if method in IVP_METHODS:
+        unknown = set(options) - set(IVP_OPTIONS)
+        if unknown:
+            raise ValueError(f"options: unknown solve_ivp option(s) {sorted(unknown)}; "
+                             f"allowed {sorted(IVP_OPTIONS)}")
+        return _integrate_ivp(system, settings, method, options)
+    raise ValueError(f"options: method must be {GENERALIZED_ALPHA!r} or one of {IVP_METHODS}, "
+                     f"got {method!r}")
+
+
+def _segment_steps(system: System, settings) -> list:
+    """``(first step, last step, t0, t1)`` of each segment between load jumps."""
+    h = settings.step
+    out = []
+    for t0, t1 in segments(0.0, settings.t_end, system.mechanism.jump_times()):
+        out.append((round(t0 / h), round(t1 / h), t0, t1))
+    return out
+
+
+def _sample_steps(settings) -> np.ndarray:
+    return np.rint(settings.sample_times() / settings.step).astype(int)
+
+
+class _GeneralizedAlpha:
+    """One fixed-step generalized-alpha run (see :func:`integrate`)."""
+
+    def __init__(self, system: System, settings, options):
+        self.system, self.settings = system, settings
+        self.max_iterations = int(options["max_newton_iterations"])
+        if self.max_iterations < 1:
+            raise ValueError(f"options: max_newton_iterations must be >= 1, got {self.max_iterations}")
+        self.refresh = float(options["refresh_contraction"])
+        if not 0.0 < self.refresh < 1.0:
+            raise ValueError(f"options: refresh_contraction must lie in (0, 1), got {self.refresh}")
+        self.p = AlphaParameters.from_spectral_radius(settings.spectral_radius)
+        h, p = settings.step, self.p
+        self.beta_x = h * h * p.beta * (1.0 - p.alpha_f) / (1.0 - p.alpha_m)
+        self.gamma_x = h * p.gamma * (1.0 - p.alpha_f) / (1.0 - p.alpha_m)
+        # Weights of the Newton error: position corrections per length scale, slopes as they are.
+        unit = np.where(system.slope_coordinates, 1.0, 1.0 / system.length_scale) * self.beta_x
+        self.error_weights = unit * unit
+        self.tolerance = settings.newton_tolerance
+        self.factors = None
+        self.counters = {"jacobian_evaluations": 0, "jacobian_factorizations": 0,
+                         "force_evaluations": 0, "newton_iterations": 0}
+
+    def _factorise(self, z, v, load):
+        s = self.system
+        f, k = s.forces_and_stiffness(z, v, load)
+        matrix = s.mass_band + self.beta_x * k
+        if s.damping_band.any():
+            matrix += self.gamma_x * s.damping_band
+        self.counters["jacobian_evaluations"] += 1
+        self.counters["jacobian_factorizations"] += 1
+        self.factors = s.band.factor(matrix)
+        return f
+
+    def run(self) -> Trajectory:
+        s, st, p = self.system, self.settings, self.p
+        n, h = s.n, st.step
+        sample_steps = _sample_steps(st)
+        zs = np.zeros((len(sample_steps), n))
+        vs = np.zeros((len(sample_steps), n))
+        z, v = np.zeros(n), np.zeros(n)
+        c_a = 1.0 / (1.0 - p.alpha_m)
+        start = time.perf_counter()
+        next_sample = 1
+        for first, last, t0, t1 in _segment_steps(s, st):
+            pieces = s.pieces(t0, t1)
+            acc = s.accelerations(z, v, s.loads_at(t0, pieces))
+            a = acc.copy()
+            for step in range(first + 1, last + 1):
+                t = step * h
+                load = s.loads_at(t, pieces)
+                shift = c_a * (p.alpha_f * acc - p.alpha_m * a)
+                z_base = z + h * v + (h * h) * ((0.5 - p.beta) * a + p.beta * shift)
+                v_base = v + h * ((1.0 - p.gamma) * a + p.gamma * shift)
+                acc = self._newton(z_base, v_base, acc.copy(), load, t)
+                z = z_base + self.beta_x * acc
+                v = v_base + self.gamma_x * acc
+                a = shift + c_a * (1.0 - p.alpha_f) * acc
+                if next_sample < len(sample_steps) and step == sample_steps[next_sample]:
+                    zs[next_sample], vs[next_sample] = z, v
+                    next_sample += 1
+        solve_time = time.perf_counter() - start
+        info = dict(self.counters, method=GENERALIZED_ALPHA, spectral_radius=st.spectral_radius)
+        return Trajectory(sample_steps * h, zs, vs, st.steps, self.counters["newton_iterations"],
+                          solve_time, info)
+
+    def _newton(self, z_base, v_base, x, load, t):
+        """Solve ``M x = F(z_base + beta' x, v_base + gamma' x)`` for the accelerations x."""
+        s, c = self.system, self.counters
+        z = z_base + self.beta_x * x
+        v = v_base + self.gamma_x * x
+        fresh = self.factors is None
+        previous = math.inf
+        for iteration in range(1, self.max_iterations + 1):
+            if self.factors is None:
+                f = self._factorise(z, v, load)
+                if self.factors is None:
+                    raise SimulationError(ENGINE, t, "singular iteration matrix")
+            else:
+                f = s.forces(z, v, load)
+                c["force_evaluations"] += 1
+            delta = s.band.solve(self.factors, s.mass @ x - f)
+            x -= delta
+            z -= self.beta_x * delta
+            v -= self.gamma_x * delta
+            c["newton_iterations"] += 1
+            error = math.sqrt(float(np.dot(delta * delta, self.error_weights)))
+            if not math.isfinite(error):
+                raise SimulationError(ENGINE, t, "non-finite state in Newton iteration")
+            if error <= self.tolerance:
+                return x
+            ratio = error / previous
+            previous = error
+            if ratio > self.refresh:
+                if fresh and ratio >= 1.0:
+                    raise SimulationError(ENGINE, t, f"Newton iteration diverges (contraction {ratio:.3g} "
+                                                     f"with a fresh Jacobian)")
+                if not fresh:
+                    self.factors, fresh, previous = None, True, math.inf
+        raise SimulationError(ENGINE, t, f"Newton did not converge in {self.max_iterations} iterations "
+                                         f"(last correction {error:.3g}, tolerance {self.tolerance:g})")
+
+
+def _integrate_ivp(system: System, settings, method, options) -> Trajectory:
+    """Integrate the first-order form ``y = [z, z']`` with :func:`scipy.integrate.solve_ivp`."""
+    s, n = system, system.n
+    h = settings.step
+    sample_steps = _sample_steps(settings)
+    out = np.zeros((len(sample_steps), 2 * n))
+    y = np.zeros(2 * n)
+    counters = {"force_evaluations": 0, "jacobian_evaluations": 0, "lu_decompositions": 0}
+    steps = 0
+    damping = s.band.to_dense(s.damping_band)
+    start = time.perf_counter()
+    for first, last, t0, t1 in _segment_steps(s, settings):
+        pieces = s.pieces(t0, t1)
+
+        def rhs(t, y):
+            return np.concatenate([y[n:], s.accelerations(y[:n], y[n:], s.loads_at(t, pieces))])
+
+        def jacobian(t, y):
+            _, k = s.forces_and_stiffness(y[:n], y[n:], s.loads_at(t, pieces))
+            jac = np.zeros((2 * n, 2 * n))
+            jac[:n, n:] = np.eye(n)
+            jac[n:, :n] = -s.solve_mass(s.band.to_dense(k))
+            jac[n:, n:] = -s.solve_mass(damping)
+            return jac
+
+        kwargs = {"jac": jacobian} if method in IMPLICIT_METHODS else {}
+        sol = solve_ivp(rhs, (t0, t1), y, method=method, dense_output=True, **kwargs, **options)
+        if sol.status != 0 or not np.all(np.isfinite(sol.y[:, -1])):
+            raise SimulationError(ENGINE, float(sol.t[-1]), f"solve_ivp ({method}): {sol.message}")
+        inside = (sample_steps > first) & (sample_steps <= last)
+        out[inside] = sol.sol(np.clip(sample_steps[inside] * h, t0, t1)).T
+        y = sol.y[:, -1]
+        steps += len(sol.t) - 1
+        counters["force_evaluations"] += sol.nfev
+        counters["jacobian_evaluations"] += sol.njev
+        counters["lu_decompositions"] += sol.nlu
+    solve_time = time.perf_counter() - start
+    return Trajectory(sample_steps * h, out[:, :n], out[:, n:], steps, 0, solve_time,
+                      dict(counters, method=method, jacobian_factorizations=counters["lu_decompositions"]))
