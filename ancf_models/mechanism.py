@@ -28,7 +28,11 @@ class Beam:
     """Material and mesh of one straight beam.
 
     length (m), area (m^2), second_moment_of_area (m^4), density (kg/m^3),
-    youngs_modulus (N/m^2), elements (number of equal finite elements, >= 1).
+    youngs_modulus (N/m^2), elements (number of equal finite elements, >= 1),
+    stiffness_damping (s, >= 0, default 0: undamped as in the paper): a
+    strain-rate (Kelvin-Voigt) damping, the axial force gets
+    ``stiffness_damping * E a * d(strain)/dt`` and the bending moment
+    ``stiffness_damping * E I * d(curvature)/dt``.
     """
 
     length: float
@@ -37,12 +41,15 @@ class Beam:
     density: float
     youngs_modulus: float
     elements: int
+    stiffness_damping: float = 0.0
 
     def __post_init__(self):
         for f in fields(self):
             value = getattr(self, f.name)
             if f.name == "elements":
                 object.__setattr__(self, f.name, checks.integer_at_least("elements", value, 1))
+            elif f.name == "stiffness_damping":
+                object.__setattr__(self, f.name, checks.non_negative(f.name, value))
             else:
                 object.__setattr__(self, f.name, checks.positive(f.name, value))
 

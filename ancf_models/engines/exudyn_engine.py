@@ -90,6 +90,8 @@ def build(mechanism: Mechanism, nodes=(), reduced_integration: int = 0) -> Exudy
                 nodeNumbers=[node_index[NodeRef(placed.name, k)], node_index[NodeRef(placed.name, k + 1)]],
                 length=beam.element_length, massPerLength=beam.mass_per_length,
                 axialStiffness=beam.axial_stiffness, bendingStiffness=beam.bending_stiffness,
+                axialDamping=beam.stiffness_damping * beam.axial_stiffness,
+                bendingDamping=beam.stiffness_damping * beam.bending_stiffness,
                 useReducedOrderIntegration=reduced_integration))
 
     ground = []  # the ground coordinate marker, made when first needed
