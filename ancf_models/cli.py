@@ -7,6 +7,7 @@ from __future__ import annotations
 
 import argparse
 import dataclasses
+import importlib
 import os
 import sys
 import time
@@ -17,6 +18,12 @@ from .errors import SimulationError
 from .engines import ENGINES
 from .scenarios import MODELS, MOMENT_LAWS, STATIC_MODELS, make_model
 from .specs import parse_assignment, with_fields
+
+
+#: Modules that add further sub-commands: each has ``register(subparsers)``,
+#: which adds its parser with ``set_defaults(handler=...)``; a handler takes the
+#: parsed arguments and returns the exit status, raising ValueError for bad input.
+COMMAND_MODULES = ()
 
 
 class _Parser(argparse.ArgumentParser):
@@ -122,6 +129,8 @@ def parser() -> argparse.ArgumentParser:
     check = commands.add_parser("validate", help="both engines on the paper's benchmarks: differences, figures")
     check.add_argument("--out", default="validation", help="folder for figures and CSV data (default validation/)")
     check.set_defaults(handler=_validate)
+    for module in COMMAND_MODULES:
+        importlib.import_module(module).register(commands)
     return top
 
 
