@@ -14,7 +14,16 @@ Engine options (``RunSettings.options`` / ``StaticSettings.options``):
 ``useReducedOrderIntegration``), ``linear_solver`` ("sparse" or "dense",
 default "sparse"), ``modified_newton`` (bool, default True: measured 2.4x
 faster than full Newton on both benchmarks, outputs equal to 4e-8 rad on
-the pendulum).
+the pendulum), ``solver`` ("generalized-alpha", default, or one of Exudyn's
+fixed-step explicit methods :data:`EXPLICIT_SOLVERS`, dynamic runs only) and
+``penalty_stiffness`` (N/m, used by explicit solvers only, default None: the
+largest element axial stiffness ``E a / l`` of the mechanism).  Exudyn's
+explicit solvers cannot keep constraints (they zero constrained coordinates
+after each step and converge to a wrong answer), so under an explicit solver
+every joint coordinate is a stiff linear spring instead (a penalty joint,
+``ObjectConnectorCoordinateSpringDamper``); the penalty adds a model error
+of order (joint force / stiffness) and the explicit step is limited by the
+stiffest mode (RK44 on the pendulum: about 2.5e-5 s; see ``bench``).
 """
 from __future__ import annotations
 
@@ -30,7 +39,8 @@ from exudyn.itemInterface import (CoordinateConstraint, LoadForceVector, LoadMas
                                   MarkerNodeCoordinate, MarkerNodePosition,
                                   NodePoint2DSlope1, NodePointGround, ObjectANCFCable2D,
                                   ObjectConnectorCartesianSpringDamper,
-                                  ObjectConnectorCoordinate, SensorNode)
+                                  ObjectConnectorCoordinate, ObjectConnectorCoordinateSpringDamper,
+                                  SensorNode)
 
 from .. import checks, laws
 from ..errors import SimulationError
@@ -38,7 +48,10 @@ from ..mechanism import Clamp, Mechanism, Moment, NodeRef, Pin, PinToGround, Poi
 from .base import EngineRun
 
 NAME = "exudyn"
-_OPTIONS = {"reduced_integration": 0, "linear_solver": "sparse", "modified_newton": True}
+_OPTIONS = {"reduced_integration": 0, "linear_solver": "sparse", "modified_newton": True,
+            "solver": "generalized-alpha", "penalty_stiffness": None}
+#: Exudyn's fixed-step explicit solvers accepted by the ``solver`` option.
+EXPLICIT_SOLVERS = ("RK44", "RK67", "RK33", "ExplicitMidpoint", "ExplicitEuler")
 
 
 def engine_options(options: dict) -> dict:
@@ -49,7 +62,15 @@ def engine_options(options: dict) -> dict:
     checks.one_of("reduced_integration", merged["reduced_integration"], (0, 1, 2))
     checks.one_of("linear_solver", merged["linear_solver"], ("sparse", "dense"))
     checks.one_of("modified_newton", merged["modified_newton"], (False, True))
+    checks.one_of("solver", merged["solver"], ("generalized-alpha",) + EXPLICIT_SOLVERS)
+    if merged["penalty_stiffness"] is not None:
+        merged["penalty_stiffness"] = checks.positive("penalty_stiffness", merged["penalty_stiffness"])
     return merged
+
+
+def default_penalty_stiffness(mechanism: Mechanism) -> float:
+    """The largest element axial stiffness ``E a / l`` (N/m) of ``mechanism``."""
+    return max(b.beam.axial_stiffness / b.beam.element_length for b in mechanism.beams)
 
 
 @dataclass
@@ -72,11 +93,13 @@ class ExudynModel:
     user_functions: list = field(default_factory=list)
 
 
-def build(mechanism: Mechanism, nodes=(), reduced_integration: int = 0) -> ExudynModel:
+def build(mechanism: Mechanism, nodes=(), reduced_integration: int = 0, penalty=None) -> ExudynModel:
     """Put ``mechanism`` into a new Exudyn ``MainSystem`` and assemble it.
 
     ``nodes``: NodeRefs to sense (absolute coordinates are reconstructed from
-    the sensed displacements).  Returns the :class:`ExudynModel`.
+    the sensed displacements).  ``penalty``: None for joints as constraints,
+    or a stiffness (N/m) for joints as coordinate springs (explicit solvers).
+    Returns the :class:`ExudynModel`.
     """
     container = exu.SystemContainer()
     mbs = container.AddSystem()
@@ -105,20 +128,25 @@ def build(mechanism: Mechanism, nodes=(), reduced_integration: int = 0) -> Exudy
     def coordinate(ref, c):
         return mbs.AddMarker(MarkerNodeCoordinate(nodeNumber=node_index[mechanism.node(ref)], coordinate=c))
 
+    def fix(markers):  # markers[1] - markers[0] = 0: a constraint, or its penalty spring
+        if penalty is None:
+            return mbs.AddObject(CoordinateConstraint(markerNumbers=markers))
+        return mbs.AddObject(ObjectConnectorCoordinateSpringDamper(markerNumbers=markers, stiffness=penalty))
+
     for joint in mechanism.joints:
         if isinstance(joint, (PinToGround, Clamp)):
             for c in range(2 if isinstance(joint, PinToGround) else 4):
-                mbs.AddObject(CoordinateConstraint(markerNumbers=[ground_marker(), coordinate(joint.node, c)]))
+                fix([ground_marker(), coordinate(joint.node, c)])
         elif isinstance(joint, Pin):
             for c in range(2):
-                mbs.AddObject(CoordinateConstraint(markerNumbers=[coordinate(joint.node_b, c),
-                                                                  coordinate(joint.node_a, c)]))
+                fix([coordinate(joint.node_b, c), coordinate(joint.node_a, c)])
         elif isinstance(joint, Slider):
             normal = joint.normal
             axis = np.flatnonzero(np.abs(normal) > 1e-15)
             if len(axis) == 1:
-                mbs.AddObject(CoordinateConstraint(markerNumbers=[ground_marker(),
-                                                                  coordinate(joint.node, int(axis[0]))]))
+                fix([ground_marker(), coordinate(joint.node, int(axis[0]))])
+            elif penalty is not None:
+                raise ValueError("an inclined Slider needs the generalized-alpha solver (no penalty form)")
             else:  # inclined guide: n_x u_x + n_y u_y = 0, i.e. u_x = (-n_y / n_x) u_y
                 mbs.AddObject(ObjectConnectorCoordinate(markerNumbers=[coordinate(joint.node, 0), coordinate(joint.node, 1)],
                                                         factor1=-normal[1] / normal[0]))
@@ -231,8 +259,13 @@ class ExudynEngine:
         """See :meth:`ancf_models.engines.base.Engine.dynamic`."""
         options = engine_options(settings.options)
         settings.check_jumps(mechanism.jump_times())
-        model = build(mechanism, nodes, options["reduced_integration"])
+        explicit = options["solver"] != "generalized-alpha"
+        penalty = None
+        if explicit:
+            penalty = options["penalty_stiffness"] or default_penalty_stiffness(mechanism)
+        model = build(mechanism, nodes, options["reduced_integration"], penalty)
         mbs = model.mbs
+        solve_args = {"solverType": getattr(exu.DynamicSolverType, options["solver"])} if explicit else {}
         ss = _solver_settings(settings, options)
         ti = ss.timeIntegration
         ti.adaptiveStep = False  # a shrunken step would be silent; fail loudly instead
@@ -255,7 +288,7 @@ class ExudynEngine:
             ti.startTime, ti.endTime, ti.numberOfSteps = t0, t1, n_steps
             start = time.perf_counter()
             try:
-                ok = mbs.SolveDynamic(ss)
+                ok = mbs.SolveDynamic(ss, **solve_args)
             except Exception as error:  # Exudyn raises its own SolverError, RuntimeError, ...
                 raise SimulationError(NAME, _time_reached(mbs, t0), f"{type(error).__name__}: {error}") from None
             solve_time += time.perf_counter() - start
@@ -286,12 +319,16 @@ class ExudynEngine:
             pick = _match(all_times, sample_times, settings.step)
             for ref in model.sensors:
                 coordinates[ref] = _absolute(model, np.concatenate(rows[ref])[pick], ref)
-        return EngineRun(sample_times, coordinates, steps, newton, solve_time,
-                         info={"segments": len(pieces)})
+        info = {"segments": len(pieces), "solver": options["solver"]}
+        if explicit:
+            info["penalty_stiffness"] = penalty
+        return EngineRun(sample_times, coordinates, steps, newton, solve_time, info=info)
 
     def static(self, mechanism: Mechanism, settings, nodes) -> EngineRun:
         """See :meth:`ancf_models.engines.base.Engine.static`."""
         options = engine_options(settings.options)
+        if options["solver"] != "generalized-alpha":
+            raise ValueError("solver: a static solve has no explicit solver; leave the option out")
         model = build(mechanism, nodes, options["reduced_integration"])
         mbs = model.mbs
         _set_constant_loads(model)
