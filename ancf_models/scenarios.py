@@ -37,7 +37,11 @@ class Pendulum:
 
     A beam released from rest along +x, pinned at x = 0 (position only),
     falling under gravity (m/s^2) along -y.  Beam fields as in
-    :class:`~ancf_models.mechanism.Beam`.  Outputs: ``angle`` (rad) and
+    :class:`~ancf_models.mechanism.Beam`.  ``initial_angle`` (rad, default 0:
+    horizontal as in the paper) turns the straight, stress-free beam about
+    the pin before release, counter-clockwise positive (-pi/2 hangs down).
+    Outputs: ``angle`` (rad; it starts at ``initial_angle`` wrapped into
+    (-pi, pi]) and
     ``tip_deflection`` (m), see :mod:`ancf_models.outputs`.
     """
 
@@ -48,6 +52,7 @@ class Pendulum:
     youngs_modulus: float = 1.0e9
     elements: int = 10
     gravity: float = STANDARD_GRAVITY
+    initial_angle: float = 0.0
 
     #: Default end time (s) of a run.
     default_t_end = 1.0
@@ -55,6 +60,7 @@ class Pendulum:
     def __post_init__(self):
         self.beam  # validates the beam fields
         object.__setattr__(self, "gravity", checks.real("gravity", self.gravity))
+        object.__setattr__(self, "initial_angle", checks.real("initial_angle", self.initial_angle))
 
     @property
     def beam(self) -> Beam:
@@ -66,7 +72,7 @@ class Pendulum:
         """The pendulum as a mechanism description."""
         pin, tip = NodeRef("beam", 0), NodeRef("beam", -1)
         return Mechanism(
-            beams=(PlacedBeam("beam", self.beam),),
+            beams=(PlacedBeam("beam", self.beam, angle=self.initial_angle),),
             joints=(PinToGround(pin),),
             gravity=(0.0, -self.gravity),
             outputs=(ChordAngle("angle", pin, tip),
