@@ -29,14 +29,42 @@ def run_settings(spec, t_end=None, **settings) -> RunSettings:
     return RunSettings(t_end=t_end, **{k: v for k, v in settings.items() if v is not None})
 
 
+def _first_bad(times, values) -> float:
+    """The first of ``times`` at which ``values`` (one row per time) is not finite."""
+    bad = ~np.isfinite(np.asarray(values, dtype=float).reshape(len(times), -1)).all(axis=1)
+    return float(times[np.argmax(bad)])
+
+
+def _check_run(run, engine_name, expected_times, nodes, velocities) -> None:
+    """Raise SimulationError unless ``run`` reached every expected time with finite values.
+
+    Engines check their own solvers; this is the engine-independent guarantee
+    that no result comes from a shortened run or holds NaN or inf.
+    """
+    times = np.asarray(run.times, dtype=float)
+    reached = float(times[-1]) if len(times) else 0.0
+    if times.shape != expected_times.shape or not np.allclose(times, expected_times, rtol=0.0,
+                                                                   atol=1e-9 * max(1.0, abs(expected_times[-1]))):
+        raise SimulationError(engine_name, reached, f"run cut short: {len(times)} samples reported "
+                              f"to t = {reached:g} instead of {len(expected_times)} to {expected_times[-1]:g}")
+    fields = [("coordinates", run.coordinates)] + ([("velocities", run.info.get("velocities"))] if velocities else [])
+    for label, table in fields:
+        if table is None or set(table) != set(nodes):
+            raise SimulationError(engine_name, reached, f"the engine did not report the {label} of every node asked for")
+        for ref, values in table.items():
+            values = np.asarray(values)
+            if values.shape != (len(times), 4):
+                raise SimulationError(engine_name, reached, f"{label} of node {ref} have shape {values.shape}, "
+                                      f"expected {(len(times), 4)}")
+            if not np.all(np.isfinite(values)):
+                raise SimulationError(engine_name, _first_bad(times, values), f"non-finite {label} at node {ref}")
+
+
 def _result(mech, outputs, run, engine_name, step) -> Result:
-    for ref, values in run.coordinates.items():
-        if not np.all(np.isfinite(values)):
-            raise SimulationError(engine_name, float(run.times[-1]), f"non-finite coordinates at node {ref}")
     values = {o.name: o.evaluate(mech, run.coordinates) for o in outputs}
     for name, v in values.items():
         if not np.all(np.isfinite(v)):
-            raise SimulationError(engine_name, float(run.times[-1]), f"non-finite output {name!r}")
+            raise SimulationError(engine_name, _first_bad(run.times, v), f"non-finite output {name!r}")
     return Result(times=run.times, outputs=values, units={o.name: o.unit for o in outputs},
                   coordinates=run.coordinates, engine=engine_name, step=step, steps=run.steps,
                   newton_iterations=run.newton_iterations, solve_time=run.solve_time,
@@ -44,7 +72,8 @@ def _result(mech, outputs, run, engine_name, step) -> Result:
 
 
 def simulate(spec, engine: str = "exudyn", *, t_end=None, step=None, sample=None,
-             spectral_radius=None, newton_tolerance=None, outputs=None, options=None) -> Result:
+             spectral_radius=None, newton_tolerance=None, outputs=None, options=None,
+             velocities: bool = False) -> Result:
     """Integrate a model from rest, 0 to ``t_end`` (s), and report its outputs.
 
     spec: a model specification (e.g. :class:`~ancf_models.scenarios.Pendulum`)
@@ -54,8 +83,13 @@ def simulate(spec, engine: str = "exudyn", *, t_end=None, step=None, sample=None
         :class:`~ancf_models.settings.RunSettings`; None takes the default.
     outputs: names of the outputs to report (default: all of the model's).
     options: engine-specific options (dict).
-    All input is checked before any solver runs (ValueError); a failed run
-    raises :class:`~ancf_models.errors.SimulationError`.
+    velocities: also report the state of every node: ``result.coordinates``
+        then holds every node of the mechanism and ``result.info["velocities"]``
+        maps each NodeRef to its velocities ``[vx, vy, vx', vy']`` (m/s, 1/s),
+        shape (len(times), 4) (what energy needs); the engine must support it.
+    All input is checked before any solver runs (ValueError); a failed run,
+    a run cut short or one with non-finite values raises
+    :class:`~ancf_models.errors.SimulationError`, never returns.
     """
     mech = as_mechanism(spec)
     chosen = select(mech, outputs)
@@ -63,7 +97,15 @@ def simulate(spec, engine: str = "exudyn", *, t_end=None, step=None, sample=None
                             newton_tolerance=newton_tolerance, options=options or {})
     settings.check_jumps(mech.jump_times())
     solver = get_engine(engine)
-    run = solver.dynamic(mech, settings, required_nodes(mech, chosen))
+    nodes = required_nodes(mech, chosen)
+    if velocities:
+        if not getattr(solver, "reports_velocities", False):
+            raise ValueError(f"velocities: engine {engine!r} cannot report nodal velocities")
+        nodes = mech.all_nodes()
+        run = solver.dynamic(mech, settings, nodes, velocities=True)
+    else:
+        run = solver.dynamic(mech, settings, nodes)
+    _check_run(run, solver.name, settings.sample_times(), nodes, velocities)
     return _result(mech, chosen, run, solver.name, settings.step)
 
 
@@ -81,7 +123,9 @@ def solve_static(spec, engine: str = "exudyn", *, load_steps=10, newton_toleranc
     settings = StaticSettings(load_steps=load_steps, options=options or {},
                               **({} if newton_tolerance is None else {"newton_tolerance": newton_tolerance}))
     solver = get_engine(engine)
-    run = solver.static(mech, settings, required_nodes(mech, chosen))
+    nodes = required_nodes(mech, chosen)
+    run = solver.static(mech, settings, nodes)
+    _check_run(run, solver.name, settings.load_factors(), nodes, False)
     result = _result(mech, chosen, run, solver.name, None)
     field = getattr(spec, "load_path_field", None)
     if field is not None:

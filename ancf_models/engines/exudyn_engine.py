@@ -24,9 +24,23 @@ every joint coordinate is a stiff linear spring instead (a penalty joint,
 ``ObjectConnectorCoordinateSpringDamper``); the penalty adds a model error
 of order (joint force / stiffness) and the explicit step is limited by the
 stiffest mode (RK44 on the pendulum: about 2.5e-5 s; see ``bench``).
+``newton_absolute_tolerance`` (N, default None: :func:`round_off_tolerance`,
+``1e-13`` times the largest ``E a``, at least Exudyn's own 1e-10): Newton
+also accepts an iterate whose residual norm is below it.  With Exudyn's
+1e-10 alone, Newton stalls at the round-off of the elastic forces (about
+1e-16 ``E a``) for very stiff beams: the paper's pendulum with E = 1e13 then
+fails at t = 0.6 s; with the scaled tolerance it follows the rigid pendulum
+to 1e-6 rad (h = 1e-4 s, Newton tolerance 1e-8; see ``stress``).
+
+Dynamic runs can also report nodal velocities (``velocities=True``, sensors
+on ``Coordinates_t``), which energy checks need.  While Exudyn solves, its
+console output is switched off, so that a failure surfaces only as one
+:class:`~ancf_models.errors.SimulationError` line.
 """
 from __future__ import annotations
 
+import contextlib
+import re
 import time
 from dataclasses import dataclass, field
 
@@ -49,7 +63,7 @@ from .base import EngineRun
 
 NAME = "exudyn"
 _OPTIONS = {"reduced_integration": 0, "linear_solver": "sparse", "modified_newton": True,
-            "solver": "generalized-alpha", "penalty_stiffness": None}
+            "solver": "generalized-alpha", "penalty_stiffness": None, "newton_absolute_tolerance": None}
 #: Exudyn's fixed-step explicit solvers accepted by the ``solver`` option.
 EXPLICIT_SOLVERS = ("RK44", "RK67", "RK33", "ExplicitMidpoint", "ExplicitEuler")
 
@@ -63,9 +77,23 @@ def engine_options(options: dict) -> dict:
     checks.one_of("linear_solver", merged["linear_solver"], ("sparse", "dense"))
     checks.one_of("modified_newton", merged["modified_newton"], (False, True))
     checks.one_of("solver", merged["solver"], ("generalized-alpha",) + EXPLICIT_SOLVERS)
-    if merged["penalty_stiffness"] is not None:
-        merged["penalty_stiffness"] = checks.positive("penalty_stiffness", merged["penalty_stiffness"])
+    for name in ("penalty_stiffness", "newton_absolute_tolerance"):
+        if merged[name] is not None:
+            merged[name] = checks.positive(name, merged[name])
     return merged
+
+
+#: Exudyn's default absolute Newton tolerance (residual norm, N).
+EXUDYN_ABSOLUTE_TOLERANCE = 1e-10
+
+
+def round_off_tolerance(mechanism: Mechanism) -> float:
+    """1e-13 times the largest axial stiffness E a (N) of ``mechanism``.
+
+    The elastic forces carry a round-off of about 1e-16 E a; a Newton
+    residual a thousand times larger is as converged as it can get.
+    """
+    return 1e-13 * max(b.beam.axial_stiffness for b in mechanism.beams)
 
 
 def default_penalty_stiffness(mechanism: Mechanism) -> float:
@@ -79,7 +107,8 @@ class ExudynModel:
 
     ``mbs`` is the MainSystem (kept alive by ``container``); ``nodes`` maps each
     NodeRef to its Exudyn node index; ``sensors`` maps the reported NodeRefs to
-    their sensor; ``timed_loads`` lists ``(load index, mechanism load, kind)``
+    their sensor, ``velocity_sensors`` to their velocity sensor; ``timed_loads``
+    lists ``(load index, mechanism load, kind)``
     whose law is set per time segment; ``reference`` holds each sensed node's
     reference coordinates.
     """
@@ -91,14 +120,17 @@ class ExudynModel:
     reference: dict
     timed_loads: list = field(default_factory=list)
     user_functions: list = field(default_factory=list)
+    velocity_sensors: dict = field(default_factory=dict)
 
 
-def build(mechanism: Mechanism, nodes=(), reduced_integration: int = 0, penalty=None) -> ExudynModel:
+def build(mechanism: Mechanism, nodes=(), reduced_integration: int = 0, penalty=None,
+          velocities: bool = False) -> ExudynModel:
     """Put ``mechanism`` into a new Exudyn ``MainSystem`` and assemble it.
 
     ``nodes``: NodeRefs to sense (absolute coordinates are reconstructed from
     the sensed displacements).  ``penalty``: None for joints as constraints,
     or a stiffness (N/m) for joints as coordinate springs (explicit solvers).
+    ``velocities``: sense the velocities of ``nodes`` too.
     Returns the :class:`ExudynModel`.
     """
     container = exu.SystemContainer()
@@ -184,6 +216,10 @@ def build(mechanism: Mechanism, nodes=(), reduced_integration: int = 0, penalty=
         model.sensors[ref] = mbs.AddSensor(SensorNode(nodeNumber=node_index[ref], storeInternal=True,
                                                       outputVariableType=exu.OutputVariableType.Coordinates))
         model.reference[ref] = mechanism.reference(ref)
+        if velocities:
+            model.velocity_sensors[ref] = mbs.AddSensor(SensorNode(
+                nodeNumber=node_index[ref], storeInternal=True,
+                outputVariableType=exu.OutputVariableType.Coordinates_t))
     mbs.Assemble()
     return model
 
@@ -250,20 +286,54 @@ def _absolute(model: ExudynModel, data: np.ndarray, ref: NodeRef) -> np.ndarray:
     return data[:, 1:5] + model.reference[ref]
 
 
+@contextlib.contextmanager
+def _quiet():
+    """Switch Exudyn's console output off (its failure banner included) for a solve."""
+    before = exu.config.printToConsole
+    exu.config.printToConsole = False
+    try:
+        yield
+    finally:
+        exu.config.printToConsole = before
+
+
+def _cause(error: Exception) -> str:
+    """An Exudyn exception as one line, without its pointer into our source."""
+    text = re.sub(r"\[Python file [^\]]*\]", "", str(error))
+    return f"{type(error).__name__}: {' '.join(text.split())}"
+
+
+def _first_non_finite(rows: dict, default: float) -> float:
+    """Earliest sample time (s) of sensor ``rows`` holding a non-finite value, else ``default``."""
+    first = default
+    for chunks in rows.values():
+        data = np.concatenate(chunks)
+        bad = ~np.all(np.isfinite(data[:, 1:]), axis=1)
+        if bad.any():
+            first = min(first, float(data[np.argmax(bad), 0]))
+    return first
+
+
 class ExudynEngine:
     """Exudyn's generalized-alpha (``SolveDynamic``) and ``SolveStatic`` behind the engine contract."""
 
     name = NAME
+    #: Dynamic runs report nodal velocities when asked (``velocities=True``).
+    reports_velocities = True
 
-    def dynamic(self, mechanism: Mechanism, settings, nodes) -> EngineRun:
-        """See :meth:`ancf_models.engines.base.Engine.dynamic`."""
+    def dynamic(self, mechanism: Mechanism, settings, nodes, velocities: bool = False) -> EngineRun:
+        """See :meth:`ancf_models.engines.base.Engine.dynamic`.
+
+        With ``velocities``, ``info["velocities"]`` maps each of ``nodes`` to its
+        velocities ``[vx, vy, vx', vy']`` (m/s, 1/s) per sample, shape (len(times), 4).
+        """
         options = engine_options(settings.options)
         settings.check_jumps(mechanism.jump_times())
         explicit = options["solver"] != "generalized-alpha"
         penalty = None
         if explicit:
             penalty = options["penalty_stiffness"] or default_penalty_stiffness(mechanism)
-        model = build(mechanism, nodes, options["reduced_integration"], penalty)
+        model = build(mechanism, nodes, options["reduced_integration"], penalty, velocities)
         mbs = model.mbs
         solve_args = {"solverType": getattr(exu.DynamicSolverType, options["solver"])} if explicit else {}
         ss = _solver_settings(settings, options)
@@ -272,13 +342,17 @@ class ExudynEngine:
         ti.generalizedAlpha.spectralRadius = settings.spectral_radius
         ti.newton.relativeTolerance = settings.newton_tolerance
         ti.newton.useModifiedNewton = options["modified_newton"]
+        ti.newton.absoluteTolerance = (options["newton_absolute_tolerance"]
+                                       or max(EXUDYN_ABSOLUTE_TOLERANCE, round_off_tolerance(mechanism)))
 
         sample_times = settings.sample_times()
         pieces = laws.segments(0.0, settings.t_end, mechanism.jump_times())
         aligned = all(np.isclose(t0 / settings.sample, round(t0 / settings.sample)) for t0, _ in pieces)
         ss.solution.sensors.writePeriod = settings.sample if aligned else settings.step
 
-        rows = {ref: [] for ref in model.sensors}
+        sensors = {**{("q", ref): s for ref, s in model.sensors.items()},
+                   **{("v", ref): s for ref, s in model.velocity_sensors.items()}}
+        rows = {key: [] for key in sensors}
         times, steps, newton, solve_time = [], 0, 0, 0.0
         for k, (t0, t1) in enumerate(pieces):
             if k:
@@ -288,9 +362,10 @@ class ExudynEngine:
             ti.startTime, ti.endTime, ti.numberOfSteps = t0, t1, n_steps
             start = time.perf_counter()
             try:
-                ok = mbs.SolveDynamic(ss, **solve_args)
+                with _quiet():
+                    ok = mbs.SolveDynamic(ss, **solve_args)
             except Exception as error:  # Exudyn raises its own SolverError, RuntimeError, ...
-                raise SimulationError(NAME, _time_reached(mbs, t0), f"{type(error).__name__}: {error}") from None
+                raise SimulationError(NAME, _time_reached(mbs, t0), _cause(error)) from None
             solve_time += time.perf_counter() - start
             it = mbs.sys["dynamicSolver"].it
             if not ok:
@@ -302,24 +377,25 @@ class ExudynEngine:
                                       f"instead of {n_steps} to {t1:g}")
             steps += taken
             newton += it.newtonStepsCount
-            for ref, sensor in model.sensors.items():
+            for key, sensor in sensors.items():
                 data = np.array(mbs.GetSensorStoredData(sensor))
-                rows[ref].append(data[1:] if k else data)
-            first = next(iter(model.sensors.values()), None)
-            if first is not None:
-                data = np.array(mbs.GetSensorStoredData(first))
-                times.append(data[1:, 0] if k else data[:, 0])
+                rows[key].append(data[1:] if k else data)
+            if sensors:
+                times.append(rows[next(iter(sensors))][-1][:, 0])
             final = mbs.systemData.GetODE2Coordinates(configuration=exu.ConfigurationType.Current)
             if not np.all(np.isfinite(final)):
-                raise SimulationError(NAME, t1, "non-finite coordinates")
+                raise SimulationError(NAME, _first_non_finite(rows, t1),
+                                      "non-finite coordinates although the solver reported success")
 
         coordinates = {}
         if model.sensors:
             all_times = np.concatenate(times)
             pick = _match(all_times, sample_times, settings.step)
             for ref in model.sensors:
-                coordinates[ref] = _absolute(model, np.concatenate(rows[ref])[pick], ref)
+                coordinates[ref] = _absolute(model, np.concatenate(rows["q", ref])[pick], ref)
         info = {"segments": len(pieces), "solver": options["solver"]}
+        if velocities:
+            info["velocities"] = {ref: np.concatenate(rows["v", ref])[pick][:, 1:5] for ref in model.sensors}
         if explicit:
             info["penalty_stiffness"] = penalty
         return EngineRun(sample_times, coordinates, steps, newton, solve_time, info=info)
@@ -339,15 +415,15 @@ class ExudynEngine:
         st.newton.relativeTolerance = settings.newton_tolerance
         # Round-off of the elastic forces is about 1e-16 EA; a relative tolerance
         # alone stalls there under small loads, so accept residuals below 1e-13 EA.
-        st.newton.absoluteTolerance = 1e-13 * max(b.beam.axial_stiffness for b in mechanism.beams)
+        st.newton.absoluteTolerance = options["newton_absolute_tolerance"] or round_off_tolerance(mechanism)
         st.newton.useModifiedNewton = options["modified_newton"]
         ss.solution.sensors.writePeriod = 0.5 / settings.load_steps
         start = time.perf_counter()
         try:
-            ok = mbs.SolveStatic(ss)
+            with _quiet():
+                ok = mbs.SolveStatic(ss)
         except Exception as error:
-            raise SimulationError(NAME, _time_reached(mbs, 0.0, "staticSolver"),
-                                  f"{type(error).__name__}: {error}") from None
+            raise SimulationError(NAME, _time_reached(mbs, 0.0, "staticSolver"), _cause(error)) from None
         solve_time = time.perf_counter() - start
         it = mbs.sys["staticSolver"].it
         if not ok:
