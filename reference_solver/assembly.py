@@ -50,50 +50,54 @@ class System:
     Attributes: ``n`` (independent coordinates), ``map`` (the
     :class:`~reference_solver.constraints.CoordinateMap`), ``band`` (the
     :class:`~reference_solver.banded.Band` of the iteration matrices),
-    ``elastic`` (:class:`~reference_solver.element.ElasticElements`),
-    ``length_scale`` (m, the longest beam), ``slope_coordinates`` (bool mask
-    of the independent coordinates that are slopes).
+    ``mass`` (M, for products) and ``mass_band``, ``gravity`` (reduced
+    generalized gravity forces, N), ``elastic``
+    (:class:`~reference_solver.element.ElasticElements`), ``length_scale``
+    (m, the longest beam), ``slope_coordinates`` (bool mask of the
+    independent coordinates that are slopes).
     """
 
     def __init__(self, mechanism: Mechanism):
         if not isinstance(mechanism, Mechanism):
             raise ValueError(f"mechanism must be a Mechanism, got {type(mechanism).__name__}")
-        self.mechanism = mechanism
-        offsets = node_numbers(mechanism)
-        starts = np.concatenate([offsets[b.name] + np.arange(b.beam.elements) for b in mechanism.beams])
-        per_beam = [(b.beam, b.beam.elements) for b in mechanism.beams]
-        self._first_element = {}
-        count = 0
-        for b in mechanism.beams:
-            self._first_element[b.name] = count
-            count += b.beam.elements
-        dofs = NODE_COORDINATES * starts[:, None] + np.arange(8)
-        lengths = np.concatenate([np.full(k, beam.element_length) for beam, k in per_beam])
-        rho_a = np.concatenate([np.full(k, beam.mass_per_length) for beam, k in per_beam])
-        self.elastic = element.ElasticElements(
-            np.concatenate([np.full(k, beam.axial_stiffness) for beam, k in per_beam]),
-            np.concatenate([np.full(k, beam.bending_stiffness) for beam, k in per_beam]), lengths)
-        self._lengths = lengths
-        self._springs = [ld for ld in mechanism.loads if isinstance(ld, SpringDamper)]
         for load in mechanism.loads:
             if not isinstance(load, (SpringDamper, Moment, PointForce)):
                 raise ValueError(f"loads: unsupported load {load!r}")
+        self.mechanism = mechanism
+        offsets = node_numbers(mechanism)
+        self._first_element, count = {}, 0
+        for b in mechanism.beams:
+            self._first_element[b.name] = count
+            count += b.beam.elements
+
+        def per_element(attribute):
+            return np.concatenate([np.full(b.beam.elements, getattr(b.beam, attribute)) for b in mechanism.beams])
+
+        starts = np.concatenate([offsets[b.name] + np.arange(b.beam.elements) for b in mechanism.beams])
+        dofs = NODE_COORDINATES * starts[:, None] + np.arange(8)
+        self._lengths = lengths = per_element("element_length")
+        rho_a = per_element("mass_per_length")
+        self.elastic = element.ElasticElements(per_element("axial_stiffness"), per_element("bending_stiffness"),
+                                               lengths, per_element("stiffness_damping"))
+        self._springs = [ld for ld in mechanism.loads if isinstance(ld, SpringDamper)]
         spring_dofs = [self._position_dofs(s.node_a) + self._position_dofs(s.node_b) for s in self._springs]
 
         couplings = [dofs] + [np.array([d]) for d in spring_dofs]
         self.map = _narrow_band(coordinate_map(mechanism), couplings)
         self.n = n = self.map.size
-        self.length_scale = max(b.beam.length for b in mechanism.beams)
-        slope = np.zeros(n, dtype=bool)
-        free = self.map.scale != 0.0
-        slope[self.map.column[free]] = (np.nonzero(free)[0] % NODE_COORDINATES) >= 2
-        self.slope_coordinates = slope
-
-        self._col = self.map.column[dofs]
-        self._scale = self.map.scale[dofs]
-        self._e0 = self.map.reference[dofs]
-        self._col_flat = self._col.ravel()
         self.band = Band(n, _bandwidth(self.map, couplings))
+        self.length_scale = max(b.beam.length for b in mechanism.beams)
+        free = self.map.scale != 0.0
+        self.slope_coordinates = np.zeros(n, dtype=bool)
+        self.slope_coordinates[self.map.column[free]] = (np.nonzero(free)[0] % NODE_COORDINATES) >= 2
+
+        # Elements: gather relative coordinates (G z + e0), scatter forces (T^T q), band positions.
+        self._col, self._scale = self.map.column[dofs], self.map.scale[dofs]
+        self._e0 = self.map.reference[dofs]
+        rows = self._t_rows(self._col, self._scale)
+        self._gather = _operator(element.relative_coordinates(rows).reshape(-1, n))
+        self._e0_relative = element.relative_coordinates(self._e0)
+        self._scatter_op = _operator(rows.reshape(-1, n).T.copy())
         self._k_index, self._k_weight = self._matrix_scatter(self._col, self._scale)
 
         mass = element.mass_matrix(rho_a, lengths)
@@ -106,32 +110,35 @@ class System:
 
         self._point_forces = [ld for ld in mechanism.loads if isinstance(ld, PointForce)]
         self._point_vectors = np.array([self._point_vector(ld) for ld in self._point_forces]).reshape(-1, n)
+
+        # Moments: the slopes r' = G z + s0 at their cross-sections, and their elements.
         self._moments = [ld for ld in mechanism.loads if isinstance(ld, Moment)]
         at = [self._element_at(ld.node) for ld in self._moments]
         self._moment_elements = np.array([k for k, _ in at], dtype=int)
-        self._moment_xi = np.array([xi for _, xi in at])
-        sx = element.slope_matrix(self._moment_xi, self._lengths[self._moment_elements])
-        t = np.zeros((len(at), 8, n))
-        t[np.arange(len(at))[:, None], np.arange(8), self._col[self._moment_elements]] = \
-            self._scale[self._moment_elements]
-        # The slopes at the moments: r' = G z + s0.
-        self._moment_op = (sx @ t).reshape(-1, n)
-        self._moment_s0 = np.einsum("mck,mk->mc", sx, self._e0[self._moment_elements]).ravel()
-        self._moment_op_t = self._moment_op.T.copy()
-        self._moment_scatter = self._matrix_scatter(self._col[self._moment_elements],
-                                                    self._scale[self._moment_elements])
+        self._moment_xi = np.array([xi for _, xi in at], dtype=float)
+        km = self._moment_elements
+        sx = element.slope_matrix(self._moment_xi, lengths[km])
+        self._moment_op = (sx @ self._t_rows(self._col[km], self._scale[km])).reshape(-1, n)
+        self._moment_s0 = np.einsum("mck,mk->mc", sx, self._e0[km]).ravel()
+        # Q = G^T (M / |r'|^2) k x r', with k x (a, b) = (-b, a).
+        turn = np.kron(np.eye(len(at)), np.array([[0.0, -1.0], [1.0, 0.0]]))
+        self._moment_force_op = (self._moment_op.T @ turn).copy()
+        self._moment_scatter = self._matrix_scatter(self._col[km], self._scale[km])
 
-        k_spring = np.zeros((n, n))
-        c_spring = np.zeros((n, n))
+        k_spring, c_spring = np.zeros((n, n)), np.zeros((n, n))
         for spring, sdofs in zip(self._springs, spring_dofs):
             t = self.map.rows(sdofs)
             k4, c4 = element.spring_damper_matrices(spring.stiffness, spring.damping)
             k_spring += t.T @ k4 @ t
             c_spring += t.T @ c4 @ t
-        self.spring_stiffness_band = self.band.from_dense(k_spring)
-        self.damping_band = self.band.from_dense(c_spring)
+        self._spring_bands = (self.band.from_dense(k_spring), self.band.from_dense(c_spring))
         self._spring_k = _operator(k_spring) if self._springs else None
-        self._spring_c = _operator(c_spring) if self._springs and np.any(c_spring) else None
+        self._spring_c = _operator(c_spring) if np.any(c_spring) else None
+
+    @property
+    def damped(self) -> bool:
+        """Whether any force depends on the velocities."""
+        return self.elastic.damped or self._spring_c is not None
 
     # ------------------------------------------------------------ geometry
     def _position_dofs(self, ref: NodeRef) -> list:
@@ -151,6 +158,12 @@ class System:
             raise ValueError(f"load location must be a NodeRef or a BeamPoint, got {where!r}")
         return self._first_element[ref.beam] + local, xi
 
+    def _t_rows(self, col, scale):
+        """Dense rows of T for element coordinates, shape ``col.shape + (n,)``."""
+        rows = np.zeros(col.shape + (self.n,))
+        np.put_along_axis(rows, col[..., None], scale[..., None], axis=-1)
+        return rows
+
     def _matrix_scatter(self, col, scale):
         """Band positions and weights for scattering (k, 8, 8) element matrices.
 
@@ -164,12 +177,15 @@ class System:
 
     def _scatter(self, element_vectors):
         """Reduced vector ``T^T q`` of per-element generalized forces (n_elements, 8)."""
-        return np.bincount(self._col_flat, (element_vectors * self._scale).ravel(), self.n)
+        return self._scatter_op @ element_vectors.ravel()
 
     def _point_vector(self, load: PointForce):
         k, xi = self._element_at(load.node)
         q = element.point_force(xi, self._lengths[k], load.vector)
         return np.bincount(self._col[k], q * self._scale[k], self.n)
+
+    def _relative(self, z):
+        return (self._gather @ z).reshape(-1, 8) + self._e0_relative
 
     def element_coordinates(self, z):
         """Element coordinates (eq. 3) for independent coordinates ``z``, shape (n_elements, 8)."""
@@ -209,39 +225,61 @@ class System:
         """The :class:`LoadState` at time ``t`` (s) with smooth ``pieces``, scaled by ``factor``."""
         values = np.array([p.expression(t, np) for p in pieces], dtype=float) * factor
         nf = len(self._point_forces)
-        return LoadState(factor * self.gravity + values[:nf] @ self._point_vectors, values[nf:])
+        constant = factor * self.gravity
+        if nf:
+            constant = constant + values[:nf] @ self._point_vectors
+        return LoadState(constant, values[nf:])
 
     # ------------------------------------------------------------ forces
     def forces(self, z, v, load: LoadState):
         """Generalized forces ``F(z, v)`` (reduced, N and N m) under ``load``."""
-        f = load.constant - self._scatter(self.elastic.forces(self.element_coordinates(z)))
+        rel_dot = (self._gather @ v).reshape(-1, 8) if self.elastic.damped else None
+        f = load.constant - self._scatter_op @ self.elastic.forces_relative(self._relative(z), rel_dot).ravel()
         if len(load.moments):
             slope = (self._moment_op @ z + self._moment_s0).reshape(-1, 2)
-            f += self._moment_op_t @ element.moment_on_slope(slope, load.moments).ravel()
+            scale = load.moments / np.einsum("ij,ij->i", slope, slope)
+            f += self._moment_force_op @ (slope * scale[:, None]).ravel()
         if self._spring_k is not None:
             f -= self._spring_k @ z
             if self._spring_c is not None:
                 f -= self._spring_c @ v
         return f
 
-    def forces_and_stiffness(self, z, v, load: LoadState):
-        """``(F, K)``: the forces of :meth:`forces` and the band storage of ``K = -dF/dz``."""
-        e = self.element_coordinates(z)
-        q, k = self.elastic.forces_and_stiffness(e)
+    def forces_and_tangent(self, z, v, load: LoadState, stiffness=1.0, damping=0.0):
+        """``(F, J)``: the forces of :meth:`forces` and the band storage of
+        ``J = stiffness K + damping C`` with ``K = -dF/dz`` and ``C = -dF/dv``."""
+        rel = self._relative(z)
+        rel_dot = (self._gather @ v).reshape(-1, 8) if self.elastic.damped else None
+        q, k = self.elastic.forces_and_tangent_relative(rel, rel_dot, stiffness, damping)
         f = load.constant - self._scatter(q)
-        kb = self.band.assemble(self._k_index, (k * self._k_weight).ravel())
+        jac = self.band.assemble(self._k_index, (k * self._k_weight).ravel())
         if len(load.moments):
             km = self._moment_elements
-            q_m, k_m = element.moment_forces(e[km], self._moment_xi, self._lengths[km], load.moments)
+            q_m, k_m = element.moment_forces(rel[km], self._moment_xi, self._lengths[km], load.moments)
             f += np.bincount(self._col[km].ravel(), (q_m * self._scale[km]).ravel(), self.n)
             index, weight = self._moment_scatter
-            kb += self.band.assemble(index, (k_m * weight).ravel())
+            jac += self.band.assemble(index, (stiffness * k_m * weight).ravel())
         if self._spring_k is not None:
             f -= self._spring_k @ z
-            kb += self.spring_stiffness_band
+            jac += stiffness * self._spring_bands[0]
             if self._spring_c is not None:
                 f -= self._spring_c @ v
-        return f, kb
+                jac += damping * self._spring_bands[1]
+        return f, jac
+
+    def roundoff_accelerations(self):
+        """Estimated round-off of the accelerations (m/s^2, 1/s^2) per coordinate.
+
+        Absolute coordinates resolve positions to ``eps R`` (R: the mechanism's
+        extent) and so strains to ``eps R / l``; the elastic forces then carry a
+        round-off of about ``|K_ii|`` times that resolution, divided by ``M_ii``.
+        """
+        extent = np.abs(self.map.reference.reshape(-1, NODE_COORDINATES)[:, :2]).max() + self.length_scale
+        resolution = np.finfo(float).eps * extent * np.where(self.slope_coordinates, 1.0 / self._lengths.min(), 1.0)
+        zero = np.zeros(self.n)
+        k = self.forces_and_tangent(zero, zero, LoadState(zero, np.zeros(len(self._moments))))[1]
+        diagonal = 2 * self.band.bandwidth
+        return np.abs(k[diagonal]) * resolution / self.mass_band[diagonal]
 
     def accelerations(self, z, v, load: LoadState):
         """``M^-1 F(z, v)`` (m/s^2 and 1/s^2)."""

@@ -45,11 +45,6 @@ from ancf_models.kinematics import hermite
 #: Interleaved local slots of an element: (Hermite coordinate k, chord component c or b).
 _C_SLOT = np.diag([1.0, 0.0])
 _B_SLOT = np.diag([0.0, 1.0])
-#: w = [-1, 0, 1, 0] on the chord-normal slots of the interleaved local vector.
-_W_SLOTS = (1, 5)
-#: Rows and columns of the 2x2 rotation blocks of the (8, 8) element rotation.
-_ROT_ROWS = np.repeat(np.arange(8), 2)
-_ROT_COLS = (np.arange(16) % 2) + 2 * (np.arange(16) // 4)
 #: k x (a, b) = (-b, a), applied to the reversed pair (b, a).
 _ROTATE_90 = np.array([-1.0, 1.0])
 
@@ -205,101 +200,146 @@ def spring_damper_matrices(stiffness, damping):
     return stiffness * pattern, damping * pattern
 
 
-class ElasticElements:
-    """Strain energy (eq. 12), elastic forces (eq. 14) and their tangent stiffness.
+def relative_coordinates(e):
+    """Element coordinates relative to node O: ``[0, r_O', r_A - r_O, r_A']``, shape (n, 8)."""
+    rel = np.array(e, dtype=float)
+    rel[:, 4:6] -= rel[:, 0:2]
+    rel[:, 0:2] = 0.0
+    return rel
 
-    For ``n`` elements with ``axial_stiffness`` E a (N), ``bending_stiffness``
-    E I (N m^2) and ``length`` l (m), arrays of shape ``(n,)`` (or scalars,
-    broadcast to ``n`` when ``count`` is given).  Element coordinates are an
-    ``(n, 8)`` C-contiguous array in the order of eq. 3.  No loop over
-    elements: every method is a fixed number of array operations.
+
+class ElasticElements:
+    """Strain energy (eq. 12), elastic forces (eq. 14), their tangent stiffness and
+    an optional strain-rate (Kelvin-Voigt) damping, for a set of elements.
+
+    ``axial_stiffness`` E a (N), ``bending_stiffness`` E I (N m^2), ``length``
+    l (m) and ``damping`` eta (s) are arrays of shape ``(n,)`` or scalars
+    (broadcast to ``count`` elements).  With damping, the axial force gets
+    ``eta E a d(strain)/dt`` and the bending moment ``eta E I d(curvature)/dt``:
+    the local stresses are ``[A, B] (eps + eta d(eps)/dt)``.
+
+    The public methods take absolute element coordinates ``e`` (and
+    velocities ``e_dot``), shape (n, 8); the ``*_relative`` methods take them
+    relative to node O (:func:`relative_coordinates`), which a caller that
+    forms differences itself gets with less round-off.  No loop over
+    elements: each method is a fixed number of array operations.
+
+    With ``Q = J^T F`` (``J = d eps / de`` in the chord frame, ``F`` the local
+    stresses) the tangent is ``K = J^T [A, B] J + G(F)`` (material and
+    geometric parts) and the damping matrix ``C = eta J^T [A, B] J``; the
+    derivative of the damping stresses through ``J`` is left out of K.
     """
 
-    def __init__(self, axial_stiffness, bending_stiffness, length, count=None):
-        shape = () if count is None else (count,)
-        ea, ei, l = (np.broadcast_to(np.asarray(v, dtype=float), shape or np.shape(length)).copy()
-                     for v in (axial_stiffness, bending_stiffness, length))
-        if ea.ndim != 1:
+    def __init__(self, axial_stiffness, bending_stiffness, length, damping=0.0, count=None):
+        shape = np.shape(length) if count is None else (count,)
+        ea, ei, l, eta = (np.broadcast_to(np.asarray(v, dtype=float), shape).copy()
+                          for v in (axial_stiffness, bending_stiffness, length, damping))
+        if l.ndim != 1:
             raise ValueError(f"length must be a 1-d array of element lengths, got shape {l.shape}")
         for name, value in (("axial_stiffness", ea), ("bending_stiffness", ei), ("length", l)):
             if not (np.all(np.isfinite(value)) and np.all(value > 0)):
                 raise ValueError(f"{name} must be finite and > 0 for every element")
-        self.axial_stiffness, self.bending_stiffness, self.length = ea, ei, l
+        if not (np.all(np.isfinite(eta)) and np.all(eta >= 0)):
+            raise ValueError("damping must be finite and >= 0 for every element")
+        self.axial_stiffness, self.bending_stiffness, self.length, self.damping = ea, ei, l, eta
+        self.damped = bool(np.any(eta > 0))
         a, b = axial_matrix(ea, l), bending_matrix(ei, l)
         # Local stiffness on the interleaved chord-frame vector (c0, b0, c1, b1, ...).
         self._local = np.kron(a, _C_SLOT) + np.kron(b, _B_SLOT)
+        # The same rotated by the chord angle phi: P + cos(2 phi) Kc + sin(2 phi) Ks, since a
+        # 2x2 block diag(a, b) turns into (a + b)/2 I + (a - b)/2 [[c2, s2], [s2, -c2]].
+        half_sum, half_diff = np.kron((a + b) / 2, np.eye(2)), (a - b) / 2
+        self._rotated = (half_sum, np.kron(half_diff, np.diag([1.0, -1.0])),
+                         np.kron(half_diff, np.array([[0.0, 1.0], [1.0, 0.0]])))
         self._rigid = np.zeros((len(l), 4), dtype=complex)
         self._rigid[:, 1] = self._rigid[:, 3] = 1.0
         self._rigid[:, 2] = l
+        self._eta = eta[:, None]
 
     @property
     def count(self) -> int:
         """Number of elements."""
         return len(self.length)
 
-    def _strains(self, e):
-        """Chord rotation ``conj(i)``, chord length L and complex strains eps_c + 1j eps_b."""
-        ec = e.view(np.complex128)
-        d = ec[:, 2] - ec[:, 0]
-        chord = np.abs(d)
-        rot = d.conj() / chord
-        strain = ec * rot[:, None]
-        strain[:, 0] = 0.0
-        strain[:, 2] = chord
-        strain -= self._rigid
-        return rot, chord, strain
+    def _frame(self, rel):
+        """Chord direction ``u = i_x + 1j i_y``, chord length L, ``conj(u) e_rel`` and strains."""
+        ec = rel.view(np.complex128)
+        chord = np.abs(ec[:, 2])
+        u = ec[:, 2] / chord
+        local = ec * u.conj()[:, None]
+        return u, chord, local, local - self._rigid
 
-    def _local_forces(self, strain):
-        """Complex local forces ``A eps_c + 1j B eps_b``."""
+    def _stresses(self, u, chord, local, strain, rel_dot):
+        """Local stresses ``A eps_c + 1j B eps_b``, with the strain rates when damped."""
+        if self.damped and rel_dot is not None:
+            # d(strain)/dt = conj(u) e_rel' - 1j theta' conj(u) e_rel, theta' the chord rotation rate.
+            rate = rel_dot.view(np.complex128) * u.conj()[:, None]
+            rate -= (1j * rate[:, 2].imag / chord)[:, None] * local
+            strain = strain + self._eta * rate
         return np.matmul(self._local, strain.view(float)[:, :, None]).reshape(-1, 8).view(np.complex128)
 
     def energy(self, e):
         """Strain energy U (J) of each element, eq. 12, shape ``(n,)``."""
-        _, _, strain = self._strains(e)
-        return 0.5 * np.einsum("ij,ij->i", self._local_forces(strain).conj(), strain).real
+        u, chord, local, strain = self._frame(relative_coordinates(e))
+        return 0.5 * np.einsum("ij,ij->i", self._stresses(u, chord, local, strain, None).conj(), strain).real
 
-    def forces(self, e):
-        """Elastic forces ``(dU/de)^T`` (eq. 14) of each element, shape ``(n, 8)``."""
-        return self._forces(e)[0]
+    def forces(self, e, e_dot=None):
+        """Elastic (and damping) forces ``(dU/de)^T`` (eq. 14) of each element, shape ``(n, 8)``."""
+        return self.forces_relative(relative_coordinates(e), _relative_or_none(e_dot))
 
-    def _forces(self, e):
-        rot, chord, strain = self._strains(e)
-        local = self._local_forces(strain)
-        s = np.einsum("ij,ij->i", local.conj(), strain).imag / chord
-        bending_part = local.imag
-        bending_part[:, 0] -= s
-        bending_part[:, 2] += s
-        return (local * rot.conj()[:, None]).view(float), rot, chord, strain, local
+    def forces_and_tangent(self, e, e_dot=None, stiffness=1.0, damping=0.0):
+        """Forces of :meth:`forces` and ``stiffness K + damping C``, shape ``(n, 8, 8)``.
 
-    def forces_and_stiffness(self, e):
-        """Elastic forces (eq. 14), shape ``(n, 8)``, and their exact tangent stiffness
-        ``d^2 U / de^2``, shape ``(n, 8, 8)`` (symmetric)."""
-        q, rot, chord, strain, local = self._forces(e)
-        # [A eps_b, B eps_c] interleaved: the local product of eps_b + 1j eps_c.
-        cross = np.matmul(self._local, (1j * strain.conj()).view(float)[:, :, None]).reshape(-1, 8)
-        eps_c, eps_b = strain.real, strain.imag
-        # In the chord frame K = K_lin + X W^T + W X^T + kappa W W^T, W = w on the normal
-        # slots, X = (A eps_b - F_b) / L on the chord slots and (A eps_c - B eps_c) / L on
-        # the normal slots; y = X + kappa W / 2.
-        y = np.empty((len(chord), 8))
-        y[:, 0::2] = (cross[:, 0::2] - local.imag) / chord[:, None]
-        y[:, 1::2] = (local.real - cross[:, 1::2]) / chord[:, None]
-        kappa = (self.axial_stiffness * (self.length - chord)
-                 + np.einsum("ij,ij->i", eps_b, cross[:, 0::2] - local.imag)
-                 - chord * np.einsum("ij,ij->i", eps_c, y[:, 1::2])) / chord**2
-        y[:, _W_SLOTS[0]] -= 0.5 * kappa
-        y[:, _W_SLOTS[1]] += 0.5 * kappa
-        k = self._local.copy()
-        for slot, sign in zip(_W_SLOTS, (-1.0, 1.0)):
-            k[:, :, slot] += sign * y
-            k[:, slot, :] += sign * y
-        return q, self._rotate(k, rot)
+        ``K`` is the tangent stiffness ``dQ/de`` (exact, symmetric, for no damping)
+        and ``C = dQ/de_dot`` the damping matrix.
+        """
+        return self.forces_and_tangent_relative(relative_coordinates(e), _relative_or_none(e_dot),
+                                                stiffness, damping)
 
-    @staticmethod
-    def _rotate(k_local, rot):
-        """``R k_local R^T`` with R the block rotation of the chord frame."""
-        n = len(rot)
-        r = np.zeros((n, 8, 8))
-        ix, iy = rot.real, -rot.imag
-        r[:, _ROT_ROWS, _ROT_COLS] = np.tile(np.stack([ix, -iy, iy, ix], axis=1), (1, 4))
-        return r @ k_local @ r.transpose(0, 2, 1)
+    def forces_relative(self, rel, rel_dot=None):
+        """:meth:`forces` from relative coordinates (and velocities)."""
+        return self._forces(rel, rel_dot)[0]
+
+    def _forces(self, rel, rel_dot):
+        u, chord, local, strain = self._frame(rel)
+        stress = self._stresses(u, chord, local, strain, rel_dot)
+        s = np.einsum("ij,ij->i", stress.conj(), strain).imag / chord
+        normal = stress.imag
+        normal[:, 0] -= s
+        normal[:, 2] += s
+        return (stress * u[:, None]).view(float), u, chord, local, strain, stress
+
+    def forces_and_tangent_relative(self, rel, rel_dot=None, stiffness=1.0, damping=0.0):
+        """:meth:`forces_and_tangent` from relative coordinates (and velocities)."""
+        q, u, chord, local, strain, stress = self._forces(rel, rel_dot)
+        # In the chord frame J^T [A, B] J = K_lin + Y W^T + W Y^T, W = w on the normal slots,
+        # Y = conj(A eps_b + 1j B eps_c) / L + kappa W / 2 (material part), and the geometric
+        # part adds Y = 1j F / L, kappa = -Re(conj(F) . conj(u) e_rel) / L^2.
+        swapped = 1j * strain.conj()
+        cross = np.matmul(self._local, swapped.view(float)[:, :, None]).reshape(-1, 8).view(np.complex128)
+        inv = 1.0 / chord
+        material = cross.conj() * inv[:, None]
+        kappa_m = np.einsum("ij,ij->i", material, swapped).real * inv
+        geometric = (1j * inv)[:, None] * stress
+        kappa_g = -np.einsum("ij,ij->i", stress.conj(), local).real * inv * inv
+        c_lin = stiffness + damping * self.damping
+        y = (c_lin[:, None] * material + stiffness * geometric)
+        half_kappa = 0.5j * (c_lin * kappa_m + stiffness * kappa_g)
+        y[:, 0] -= half_kappa
+        y[:, 2] += half_kappa
+        # Into global axes: Y rotates with u, W becomes the chord normal j on the positions.
+        yg = (y * u[:, None]).view(float)
+        wg = np.zeros((len(u), 4), dtype=complex)
+        wg[:, 0] = -1j * u
+        wg[:, 2] = 1j * u
+        wg = wg.view(float)
+        outer = yg[:, :, None] * wg[:, None, :]
+        u2 = u * u
+        p, kc, ks = self._rotated
+        k = (c_lin[:, None, None] * (p + u2.real[:, None, None] * kc + u2.imag[:, None, None] * ks)
+             + outer + outer.transpose(0, 2, 1))
+        return q, k
+
+
+def _relative_or_none(e_dot):
+    return None if e_dot is None else relative_coordinates(e_dot)

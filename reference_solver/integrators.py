@@ -40,6 +40,8 @@ IVP_METHODS = IMPLICIT_METHODS + ("RK45", "RK23", "DOP853")
 #: Options of each kind of method, with defaults.
 ALPHA_OPTIONS = {"max_newton_iterations": 12, "refresh_contraction": 0.25}
 IVP_OPTIONS = ("rtol", "atol", "max_step", "first_step")
+#: Newton corrections below this many times the round-off of the accelerations are accepted.
+ROUNDOFF_FACTOR = 10.0
 
 
 @dataclass
@@ -122,7 +124,15 @@ def _sample_steps(settings) -> np.ndarray:
 
 
 class _GeneralizedAlpha:
-    """One fixed-step generalized-alpha run (see :func:`integrate`)."""
+    """One fixed-step generalized-alpha run (see :func:`integrate`).
+
+    Per step, with the accelerations ``x = z''_{n+1}`` as unknowns,
+    ``z_{n+1} = z_base + beta' x`` and ``v_{n+1} = v_base + gamma' x``; Newton
+    solves ``M x - F(z_{n+1}, v_{n+1}) = 0`` with ``J = M + beta' K + gamma' C``.
+    A correction is accepted when its position part (in units of the longest
+    beam; slopes as they are) is below ``newton_tolerance`` times the step's
+    change of the coordinates, or below the round-off floor of the forces.
+    """
 
     def __init__(self, system: System, settings, options):
         self.system, self.settings = system, settings
@@ -132,96 +142,102 @@ class _GeneralizedAlpha:
         self.refresh = float(options["refresh_contraction"])
         if not 0.0 < self.refresh < 1.0:
             raise ValueError(f"options: refresh_contraction must lie in (0, 1), got {self.refresh}")
-        self.p = AlphaParameters.from_spectral_radius(settings.spectral_radius)
-        h, p = settings.step, self.p
-        self.beta_x = h * h * p.beta * (1.0 - p.alpha_f) / (1.0 - p.alpha_m)
-        self.gamma_x = h * p.gamma * (1.0 - p.alpha_f) / (1.0 - p.alpha_m)
+        p = self.p = AlphaParameters.from_spectral_radius(settings.spectral_radius)
+        h = settings.step
+        c_a = 1.0 / (1.0 - p.alpha_m)
+        beta_x = h * h * p.beta * (1.0 - p.alpha_f) * c_a
+        gamma_x = h * p.gamma * (1.0 - p.alpha_f) * c_a
+        self.beta_x, self.gamma_x = beta_x, gamma_x
+        # The state rows [z, v, a, z''] to [x, z, v] (the predictor x = z''_n) and to `shift`,
+        # the part of a_{n+1} known before the step: a_{n+1} = shift + c_x x.
+        shift = np.array([0.0, 0.0, -p.alpha_m * c_a, p.alpha_f * c_a])
+        z_base = np.array([1.0, h, h * h * (0.5 - p.beta), 0.0]) + h * h * p.beta * shift
+        v_base = np.array([0.0, 1.0, h * (1.0 - p.gamma), 0.0]) + h * p.gamma * shift
+        self.predict = np.array([[0.0, 0.0, 0.0, 1.0], z_base + [0, 0, 0, beta_x],
+                                 v_base + [0, 0, 0, gamma_x], shift])
+        self.c_x = (1.0 - p.alpha_f) * c_a
+        self.corrections = np.array([1.0, beta_x, gamma_x])[:, None]
         # Weights of the Newton error: position corrections per length scale, slopes as they are.
-        unit = np.where(system.slope_coordinates, 1.0, 1.0 / system.length_scale) * self.beta_x
-        self.error_weights = unit * unit
+        unit = np.where(system.slope_coordinates, 1.0, 1.0 / system.length_scale)
+        self.step_weights = unit * unit
+        self.error_weights = self.step_weights * beta_x * beta_x
         self.tolerance = settings.newton_tolerance
+        self.floor = ROUNDOFF_FACTOR * beta_x * math.sqrt(
+            float(np.dot(system.roundoff_accelerations() ** 2, self.step_weights)))
         self.factors = None
         self.counters = {"jacobian_evaluations": 0, "jacobian_factorizations": 0,
                          "force_evaluations": 0, "newton_iterations": 0}
 
-    def _factorise(self, z, v, load):
+    def _factorise(self, z, v, load, t):
         s = self.system
-        f, k = s.forces_and_stiffness(z, v, load)
-        matrix = s.mass_band + self.beta_x * k
-        if s.damping_band.any():
-            matrix += self.gamma_x * s.damping_band
+        f, jac = s.forces_and_tangent(z, v, load, self.beta_x, self.gamma_x)
         self.counters["jacobian_evaluations"] += 1
         self.counters["jacobian_factorizations"] += 1
-        self.factors = s.band.factor(matrix)
+        self.factors = s.band.factor(s.mass_band + jac)
+        if self.factors is None:
+            raise SimulationError(ENGINE, t, "singular iteration matrix")
         return f
 
     def run(self) -> Trajectory:
-        s, st, p = self.system, self.settings, self.p
+        s, st = self.system, self.settings
         n, h = s.n, st.step
         sample_steps = _sample_steps(st)
         zs = np.zeros((len(sample_steps), n))
         vs = np.zeros((len(sample_steps), n))
-        z, v = np.zeros(n), np.zeros(n)
-        c_a = 1.0 / (1.0 - p.alpha_m)
+        state = np.zeros((4, n))
+        z, v, a, acc = state
         start = time.perf_counter()
         next_sample = 1
         for first, last, t0, t1 in _segment_steps(s, st):
             pieces = s.pieces(t0, t1)
-            acc = s.accelerations(z, v, s.loads_at(t0, pieces))
-            a = acc.copy()
+            acc[:] = s.accelerations(z, v, s.loads_at(t0, pieces))
+            a[:] = acc
             for step in range(first + 1, last + 1):
                 t = step * h
-                load = s.loads_at(t, pieces)
-                shift = c_a * (p.alpha_f * acc - p.alpha_m * a)
-                z_base = z + h * v + (h * h) * ((0.5 - p.beta) * a + p.beta * shift)
-                v_base = v + h * ((1.0 - p.gamma) * a + p.gamma * shift)
-                acc = self._newton(z_base, v_base, acc.copy(), load, t)
-                z = z_base + self.beta_x * acc
-                v = v_base + self.gamma_x * acc
-                a = shift + c_a * (1.0 - p.alpha_f) * acc
-                if next_sample < len(sample_steps) and step == sample_steps[next_sample]:
+                unknowns = self.predict @ state
+                dz = unknowns[1] - z
+                threshold = self.tolerance * math.sqrt(float(np.dot(dz * dz, self.step_weights)))
+                self._newton(unknowns, s.loads_at(t, pieces), t, threshold + self.floor)
+                state[:2] = unknowns[1:3]
+                state[2] = unknowns[3] + self.c_x * unknowns[0]
+                state[3] = unknowns[0]
+                if step == sample_steps[next_sample]:
                     zs[next_sample], vs[next_sample] = z, v
-                    next_sample += 1
+                    next_sample = min(next_sample + 1, len(sample_steps) - 1)
         solve_time = time.perf_counter() - start
         info = dict(self.counters, method=GENERALIZED_ALPHA, spectral_radius=st.spectral_radius)
         return Trajectory(sample_steps * h, zs, vs, st.steps, self.counters["newton_iterations"],
                           solve_time, info)
 
-    def _newton(self, z_base, v_base, x, load, t):
-        """Solve ``M x = F(z_base + beta' x, v_base + gamma' x)`` for the accelerations x."""
+    def _newton(self, unknowns, load, t, threshold):
+        """Newton on the rows ``[x, z, v]`` of ``unknowns`` (in place) for one step."""
         s, c = self.system, self.counters
-        z = z_base + self.beta_x * x
-        v = v_base + self.gamma_x * x
+        x, z, v = unknowns[:3]
         fresh = self.factors is None
         previous = math.inf
-        for iteration in range(1, self.max_iterations + 1):
+        for _ in range(self.max_iterations):
             if self.factors is None:
-                f = self._factorise(z, v, load)
-                if self.factors is None:
-                    raise SimulationError(ENGINE, t, "singular iteration matrix")
+                f = self._factorise(z, v, load, t)
             else:
                 f = s.forces(z, v, load)
                 c["force_evaluations"] += 1
             delta = s.band.solve(self.factors, s.mass @ x - f)
-            x -= delta
-            z -= self.beta_x * delta
-            v -= self.gamma_x * delta
+            unknowns[:3] -= self.corrections * delta
             c["newton_iterations"] += 1
             error = math.sqrt(float(np.dot(delta * delta, self.error_weights)))
+            if error <= threshold:
+                return
             if not math.isfinite(error):
-                raise SimulationError(ENGINE, t, "non-finite state in Newton iteration")
-            if error <= self.tolerance:
-                return x
-            ratio = error / previous
-            previous = error
+                raise SimulationError(ENGINE, t, "non-finite state in the Newton iteration")
+            ratio, previous = error / previous, error
             if ratio > self.refresh:
-                if fresh and ratio >= 1.0:
-                    raise SimulationError(ENGINE, t, f"Newton iteration diverges (contraction {ratio:.3g} "
-                                                     f"with a fresh Jacobian)")
                 if not fresh:
                     self.factors, fresh, previous = None, True, math.inf
+                elif ratio >= 1.0:
+                    raise SimulationError(ENGINE, t, f"Newton iteration diverges (contraction {ratio:.3g} "
+                                                     "with a fresh Jacobian)")
         raise SimulationError(ENGINE, t, f"Newton did not converge in {self.max_iterations} iterations "
-                                         f"(last correction {error:.3g}, tolerance {self.tolerance:g})")
+                                         f"(last correction {error:.3g}, accepted {threshold:.3g})")
 
 
 def _integrate_ivp(system: System, settings, method, options) -> Trajectory:
@@ -233,7 +249,6 @@ def _integrate_ivp(system: System, settings, method, options) -> Trajectory:
     y = np.zeros(2 * n)
     counters = {"force_evaluations": 0, "jacobian_evaluations": 0, "lu_decompositions": 0}
     steps = 0
-    damping = s.band.to_dense(s.damping_band)
     start = time.perf_counter()
     for first, last, t0, t1 in _segment_steps(s, settings):
         pieces = s.pieces(t0, t1)
@@ -242,11 +257,13 @@ def _integrate_ivp(system: System, settings, method, options) -> Trajectory:
             return np.concatenate([y[n:], s.accelerations(y[:n], y[n:], s.loads_at(t, pieces))])
 
         def jacobian(t, y):
-            _, k = s.forces_and_stiffness(y[:n], y[n:], s.loads_at(t, pieces))
+            load = s.loads_at(t, pieces)
             jac = np.zeros((2 * n, 2 * n))
             jac[:n, n:] = np.eye(n)
-            jac[n:, :n] = -s.solve_mass(s.band.to_dense(k))
-            jac[n:, n:] = -s.solve_mass(damping)
+            jac[n:, :n] = -s.solve_mass(s.band.to_dense(s.forces_and_tangent(y[:n], y[n:], load)[1]))
+            if s.damped:
+                c = s.forces_and_tangent(y[:n], y[n:], load, stiffness=0.0, damping=1.0)[1]
+                jac[n:, n:] = -s.solve_mass(s.band.to_dense(c))
             return jac
 
         kwargs = {"jac": jacobian} if method in IMPLICIT_METHODS else {}
