@@ -73,7 +73,7 @@ def _result(mech, outputs, run, engine_name, step) -> Result:
 
 def simulate(spec, engine: str = "exudyn", *, t_end=None, step=None, sample=None,
              spectral_radius=None, newton_tolerance=None, outputs=None, options=None,
-             velocities: bool = False) -> Result:
+             velocities: bool = False, accuracy=None) -> Result:
     """Integrate a model from rest, 0 to ``t_end`` (s), and report its outputs.
 
     spec: a model specification (e.g. :class:`~ancf_models.scenarios.Pendulum`)
@@ -87,12 +87,31 @@ def simulate(spec, engine: str = "exudyn", *, t_end=None, step=None, sample=None
         then holds every node of the mechanism and ``result.info["velocities"]``
         maps each NodeRef to its velocities ``[vx, vy, vx', vy']`` (m/s, 1/s),
         shape (len(times), 4) (what energy needs); the engine must support it.
+    accuracy: instead of a step, the largest acceptable error of the outputs:
+        a fraction of each output's peak magnitude (e.g. 1e-3), or a dict
+        ``{output: absolute error}``.  The cheapest measured setting of
+        ``engine`` that met it on the model's benchmark is used (the table
+        ``ancf_models/work_precision.csv``, see :mod:`ancf_models.benchmark`);
+        ``result.info["accuracy"]`` says which.  Only for the benchmark models;
+        not together with step, newton_tolerance, spectral_radius or options.
     All input is checked before any solver runs (ValueError); a failed run,
     a run cut short or one with non-finite values raises
     :class:`~ancf_models.errors.SimulationError`, never returns.
     """
     mech = as_mechanism(spec)
     chosen = select(mech, outputs)
+    accuracy_info = None
+    if accuracy is not None:
+        given = [name for name, value in (("step", step), ("newton_tolerance", newton_tolerance),
+                                          ("spectral_radius", spectral_radius), ("options", options))
+                 if value is not None]
+        if given:
+            raise ValueError(f"accuracy chooses the step and solver settings; do not also give {', '.join(given)}")
+        from .benchmark import settings_for_accuracy
+
+        picked, accuracy_info = settings_for_accuracy(spec, accuracy, engine, t_end=t_end, sample=sample,
+                                                      outputs=outputs)
+        step, newton_tolerance, options = picked["step"], picked.get("newton_tolerance"), picked.get("options")
     settings = run_settings(spec, t_end, step=step, sample=sample, spectral_radius=spectral_radius,
                             newton_tolerance=newton_tolerance, options=options or {})
     settings.check_jumps(mech.jump_times())
@@ -106,7 +125,10 @@ def simulate(spec, engine: str = "exudyn", *, t_end=None, step=None, sample=None
     else:
         run = solver.dynamic(mech, settings, nodes)
     _check_run(run, solver.name, settings.sample_times(), nodes, velocities)
-    return _result(mech, chosen, run, solver.name, settings.step)
+    result = _result(mech, chosen, run, solver.name, settings.step)
+    if accuracy_info is not None:
+        result.info["accuracy"] = accuracy_info
+    return result
 
 
 def solve_static(spec, engine: str = "exudyn", *, load_steps=10, newton_tolerance=None,
