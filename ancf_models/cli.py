@@ -23,7 +23,7 @@ from .specs import parse_assignment, with_fields
 #: Modules that add further sub-commands: each has ``register(subparsers)``,
 #: which adds its parser with ``set_defaults(handler=...)``; a handler takes the
 #: parsed arguments and returns the exit status, raising ValueError for bad input.
-COMMAND_MODULES = ("ancf_models.benchmark",)
+COMMAND_MODULES = ("ancf_models.stress", "ancf_models.benchmark")
 
 
 class _Parser(argparse.ArgumentParser):

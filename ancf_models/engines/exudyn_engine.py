@@ -24,13 +24,22 @@ every joint coordinate is a stiff linear spring instead (a penalty joint,
 ``ObjectConnectorCoordinateSpringDamper``); the penalty adds a model error
 of order (joint force / stiffness) and the explicit step is limited by the
 stiffest mode (RK44 on the pendulum: about 2.5e-5 s; see ``bench``).
-``newton_absolute_tolerance`` (N, default None: :func:`round_off_tolerance`,
-``1e-13`` times the largest ``E a``, at least Exudyn's own 1e-10): Newton
-also accepts an iterate whose residual norm is below it.  With Exudyn's
-1e-10 alone, Newton stalls at the round-off of the elastic forces (about
-1e-16 ``E a``) for very stiff beams: the paper's pendulum with E = 1e13 then
-fails at t = 0.6 s; with the scaled tolerance it follows the rigid pendulum
-to 1e-6 rad (h = 1e-4 s, Newton tolerance 1e-8; see ``stress``).
+``newton_residual`` ("force", default, or "increment"; dynamic runs) and
+``newton_absolute_tolerance`` (default None): with "force" Newton converges
+when the residual of the equations of motion has dropped by the relative
+Newton tolerance or its norm is below the absolute tolerance (N, default
+:func:`round_off_tolerance`, ``1e-13`` times the largest ``E a``, at least
+Exudyn's own 1e-10).  With Exudyn's 1e-10 alone Newton stalls at the
+round-off of the elastic forces (about 1e-16 ``E a`` times the mesh's
+extent over its element length) for very stiff beams: the paper's pendulum
+with E = 1e13 then fails at t = 0.6 s; with the scaled tolerance it runs and
+follows the rigid pendulum to 5e-6 rad (h = 2.5e-4 s), but with 160 elements
+it fails again from E = 1e12.  With "increment" (Exudyn's
+``newtonResidualMode`` 1) Newton converges when the norm of its increment
+(accelerations, m/s^2 and 1/s^2) is below the absolute tolerance (default
+1e-10): it ran every stiffness up to E = 1e14 with 160 elements (rigid
+error 1.3e-6 rad at h = 1e-4 s), at 20 % more Newton iterations on the
+paper's cases (see ``stress``).
 
 Dynamic runs can also report nodal velocities (``velocities=True``, sensors
 on ``Coordinates_t``), which energy checks need.  While Exudyn solves, its
@@ -63,7 +72,8 @@ from .base import EngineRun
 
 NAME = "exudyn"
 _OPTIONS = {"reduced_integration": 0, "linear_solver": "sparse", "modified_newton": True,
-            "solver": "generalized-alpha", "penalty_stiffness": None, "newton_absolute_tolerance": None}
+            "solver": "generalized-alpha", "penalty_stiffness": None, "newton_absolute_tolerance": None,
+            "newton_residual": "force"}
 #: Exudyn's fixed-step explicit solvers accepted by the ``solver`` option.
 EXPLICIT_SOLVERS = ("RK44", "RK67", "RK33", "ExplicitMidpoint", "ExplicitEuler")
 
@@ -77,6 +87,7 @@ def engine_options(options: dict) -> dict:
     checks.one_of("linear_solver", merged["linear_solver"], ("sparse", "dense"))
     checks.one_of("modified_newton", merged["modified_newton"], (False, True))
     checks.one_of("solver", merged["solver"], ("generalized-alpha",) + EXPLICIT_SOLVERS)
+    checks.one_of("newton_residual", merged["newton_residual"], ("force", "increment"))
     for name in ("penalty_stiffness", "newton_absolute_tolerance"):
         if merged[name] is not None:
             merged[name] = checks.positive(name, merged[name])
@@ -342,8 +353,10 @@ class ExudynEngine:
         ti.generalizedAlpha.spectralRadius = settings.spectral_radius
         ti.newton.relativeTolerance = settings.newton_tolerance
         ti.newton.useModifiedNewton = options["modified_newton"]
-        ti.newton.absoluteTolerance = (options["newton_absolute_tolerance"]
-                                       or max(EXUDYN_ABSOLUTE_TOLERANCE, round_off_tolerance(mechanism)))
+        increment = options["newton_residual"] == "increment"
+        ti.newton.newtonResidualMode = 1 if increment else 0
+        ti.newton.absoluteTolerance = options["newton_absolute_tolerance"] or (
+            EXUDYN_ABSOLUTE_TOLERANCE if increment else max(EXUDYN_ABSOLUTE_TOLERANCE, round_off_tolerance(mechanism)))
 
         sample_times = settings.sample_times()
         pieces = laws.segments(0.0, settings.t_end, mechanism.jump_times())
