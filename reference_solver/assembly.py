@@ -85,7 +85,8 @@ class System:
         couplings = [dofs] + [np.array([d]) for d in spring_dofs]
         self.map = _narrow_band(coordinate_map(mechanism), couplings)
         self.n = n = self.map.size
-        self.band = Band(n, _bandwidth(self.map, couplings))
+        # Pairs stay whole in the band: a pair's two coordinates are coupled.
+        self.band = Band(n, max(1, _bandwidth(self.map, couplings)))
         self.length_scale = max(b.beam.length for b in mechanism.beams)
         free = self.map.scale != 0.0
         self.slope_coordinates = np.zeros(n, dtype=bool)
@@ -102,6 +103,9 @@ class System:
 
         mass = element.mass_matrix(rho_a, lengths)
         self.mass_band = self.band.assemble(self._k_index, (mass * self._k_weight).ravel())
+        # Ghost coordinates: a unit mass on a unit spring, at rest at zero for ever.
+        ghosts = np.nonzero(self.map.ghost)[0]
+        self.mass_band.ravel()[self.band.flat_index(ghosts, ghosts)] += 1.0
         self.mass = _operator(self.band.to_dense(self.mass_band))
         self._mass_factors = self.band.factor(self.mass_band.copy())
         if self._mass_factors is None:
@@ -125,6 +129,18 @@ class System:
         self._moment_force_op = (self._moment_op.T @ turn).copy()
         self._moment_scatter = self._matrix_scatter(self._col[km], self._scale[km])
 
+        # Each pair turns with the slope of its node: r' = S z + s0, (1, 0) for pairs that do not turn.
+        turning = self.map.pair_node >= 0
+        slope_dofs = NODE_COORDINATES * self.map.pair_node[:, None] + np.array([2, 3])
+        op = np.zeros((len(turning), 2, n))
+        op[turning] = self.map.rows(slope_dofs[turning].ravel()).reshape(-1, 2, n)
+        self._pair_slope_op = _operator(op.reshape(-1, n))
+        self._pair_slope_s0 = np.where(turning[:, None], self.map.reference[np.where(turning[:, None], slope_dofs, 0)],
+                                       [1.0, 0.0]).ravel()
+
+        # Ghost coordinates: a unit stiffness too, so that static tangents stay regular; they
+        # carry no force, and stay exactly zero.
+        self._ghost_band = self.band.from_dense(np.diag(self.map.ghost.astype(float)))
         k_spring, c_spring = np.zeros((n, n)), np.zeros((n, n))
         for spring, sdofs in zip(self._springs, spring_dofs):
             t = self.map.rows(sdofs)
@@ -132,7 +148,7 @@ class System:
             k_spring += t.T @ k4 @ t
             c_spring += t.T @ c4 @ t
         self._spring_bands = (self.band.from_dense(k_spring), self.band.from_dense(c_spring))
-        self._spring_k = _operator(k_spring) if self._springs else None
+        self._spring_k = _operator(k_spring) if np.any(k_spring) else None
         self._spring_c = _operator(c_spring) if np.any(c_spring) else None
 
     @property
@@ -205,6 +221,10 @@ class System:
             out[ref] = self.map.reference[rows] + np.asarray(z) @ self.map.rows(rows).T
         return out
 
+    def pair_directions(self, z):
+        """The slope ``x' + 1j y'`` each coordinate pair turns with (1 if it does not turn)."""
+        return (self._pair_slope_op @ z + self._pair_slope_s0).view(np.complex128)
+
     # ------------------------------------------------------------ loads
     def laws(self) -> tuple:
         """The time laws of the point forces, then of the moments."""
@@ -231,10 +251,18 @@ class System:
         return LoadState(constant, values[nf:])
 
     # ------------------------------------------------------------ forces
+    def _velocities(self, v):
+        return (self._gather @ v).reshape(-1, 8) if self.elastic.damped else None
+
     def forces(self, z, v, load: LoadState):
         """Generalized forces ``F(z, v)`` (reduced, N and N m) under ``load``."""
-        rel_dot = (self._gather @ v).reshape(-1, 8) if self.elastic.damped else None
-        f = load.constant - self._scatter_op @ self.elastic.forces_relative(self._relative(z), rel_dot).ravel()
+        return self.forces_and_frames(z, v, load)[0]
+
+    def forces_and_frames(self, z, v, load: LoadState):
+        """``(F, u)``: the forces of :meth:`forces` and the elements' chord directions
+        ``u = i_x + 1j i_y`` (shape (n_elements,))."""
+        q, u = self.elastic.forces_relative(self._relative(z), self._velocities(v))
+        f = load.constant - self._scatter_op @ q.ravel()
         if len(load.moments):
             slope = (self._moment_op @ z + self._moment_s0).reshape(-1, 2)
             scale = load.moments / np.einsum("ij,ij->i", slope, slope)
@@ -243,43 +271,71 @@ class System:
             f -= self._spring_k @ z
             if self._spring_c is not None:
                 f -= self._spring_c @ v
-        return f
+        return f, u
 
     def forces_and_tangent(self, z, v, load: LoadState, stiffness=1.0, damping=0.0):
         """``(F, J)``: the forces of :meth:`forces` and the band storage of
         ``J = stiffness K + damping C`` with ``K = -dF/dz`` and ``C = -dF/dv``."""
+        f, elastic, rest, _ = self._tangent(z, v, load, stiffness, damping)
+        return f, self._assemble(elastic) + rest
+
+    def tangent_cache(self, z, v, load: LoadState, stiffness=1.0, damping=0.0):
+        """``(F, J, cache)``: :meth:`forces_and_tangent` and what :meth:`turned_tangent`
+        needs to turn J's element matrices with their chords later."""
+        f, elastic, rest, u = self._tangent(z, v, load, stiffness, damping)
+        fixed, q = element.split_rotation(elastic)
+        return f, self._assemble(elastic) + rest, (fixed, q * (u.conj() ** 2)[:, None, None], rest)
+
+    def turned_tangent(self, cache, u):
+        """J of :meth:`tangent_cache` with each element matrix turned to chord directions ``u``.
+
+        The element matrices keep their values in the chord frame; the other terms
+        (moments, springs) keep theirs.
+        """
+        fixed, q, rest = cache
+        return self._assemble(element.turned(fixed, q, u)) + rest
+
+    def _assemble(self, element_matrices):
+        return self.band.assemble(self._k_index, (element_matrices * self._k_weight).ravel())
+
+    def _tangent(self, z, v, load, stiffness, damping):
+        """Forces, the element part of J (n_elements, 8, 8), the rest of J (band) and the chords."""
         rel = self._relative(z)
-        rel_dot = (self._gather @ v).reshape(-1, 8) if self.elastic.damped else None
-        q, k = self.elastic.forces_and_tangent_relative(rel, rel_dot, stiffness, damping)
+        q, k, u = self.elastic.forces_and_tangent_relative(rel, self._velocities(v), stiffness, damping)
         f = load.constant - self._scatter(q)
-        jac = self.band.assemble(self._k_index, (k * self._k_weight).ravel())
+        rest = stiffness * self._ghost_band
         if len(load.moments):
             km = self._moment_elements
             q_m, k_m = element.moment_forces(rel[km], self._moment_xi, self._lengths[km], load.moments)
             f += np.bincount(self._col[km].ravel(), (q_m * self._scale[km]).ravel(), self.n)
             index, weight = self._moment_scatter
-            jac += self.band.assemble(index, (stiffness * k_m * weight).ravel())
+            rest = rest + self.band.assemble(index, (stiffness * k_m * weight).ravel())
         if self._spring_k is not None:
             f -= self._spring_k @ z
-            jac += stiffness * self._spring_bands[0]
+            rest = rest + stiffness * self._spring_bands[0]
             if self._spring_c is not None:
                 f -= self._spring_c @ v
-                jac += damping * self._spring_bands[1]
-        return f, jac
+                rest = rest + damping * self._spring_bands[1]
+        return f, k, rest, u
 
-    def roundoff_accelerations(self):
-        """Estimated round-off of the accelerations (m/s^2, 1/s^2) per coordinate.
+    def coordinate_resolution(self):
+        """Round-off resolution of each coordinate (m, dimensionless for slopes).
 
         Absolute coordinates resolve positions to ``eps R`` (R: the mechanism's
-        extent) and so strains to ``eps R / l``; the elastic forces then carry a
-        round-off of about ``|K_ii|`` times that resolution, divided by ``M_ii``.
+        extent) and so the strains of an element of length l to ``eps R / l``,
+        which is what a slope is resolved to as far as the elastic forces go.
         """
         extent = np.abs(self.map.reference.reshape(-1, NODE_COORDINATES)[:, :2]).max() + self.length_scale
-        resolution = np.finfo(float).eps * extent * np.where(self.slope_coordinates, 1.0 / self._lengths.min(), 1.0)
+        return np.finfo(float).eps * extent * np.where(self.slope_coordinates, 1.0 / self._lengths.min(), 1.0)
+
+    def roundoff_accelerations(self):
+        """Estimated round-off of the accelerations (m/s^2, 1/s^2) per coordinate:
+        the elastic forces' round-off ``|K_ii|`` times :meth:`coordinate_resolution`,
+        divided by ``M_ii``."""
         zero = np.zeros(self.n)
         k = self.forces_and_tangent(zero, zero, LoadState(zero, np.zeros(len(self._moments))))[1]
         diagonal = 2 * self.band.bandwidth
-        return np.abs(k[diagonal]) * resolution / self.mass_band[diagonal]
+        return np.abs(k[diagonal]) * self.coordinate_resolution() / self.mass_band[diagonal]
 
     def accelerations(self, z, v, load: LoadState):
         """``M^-1 F(z, v)`` (m/s^2 and 1/s^2)."""
@@ -322,9 +378,9 @@ def _bandwidth(cmap: CoordinateMap, groups) -> int:
 
 
 def _narrow_band(cmap: CoordinateMap, groups) -> CoordinateMap:
-    """``cmap`` renumbered by reverse Cuthill-McKee if that narrows the band of ``groups``."""
+    """``cmap`` with its pairs renumbered by reverse Cuthill-McKee if that narrows the band."""
     rows, cols = _couplings(cmap, groups)
-    graph = coo_array((np.ones(len(rows)), (rows, cols)), shape=(cmap.size, cmap.size)).tocsr()
-    order = reverse_cuthill_mckee(graph, symmetric_mode=True)
-    candidate = cmap.permuted(order)
+    pairs = cmap.size // 2
+    graph = coo_array((np.ones(len(rows)), (rows // 2, cols // 2)), shape=(pairs, pairs)).tocsr()
+    candidate = cmap.permuted(reverse_cuthill_mckee(graph, symmetric_mode=True))
     return candidate if _bandwidth(candidate, groups) < _bandwidth(cmap, groups) else cmap

@@ -14,6 +14,12 @@ Nodes pinned together form a position group; the group's position has two,
 one (along the common guide) or no free directions.  Every row of ``T`` has
 at most one nonzero entry, so ``T`` is stored as a column index and a scale
 per absolute coordinate (both 0 for a fixed coordinate).
+
+The independent coordinates come in pairs ``(2k, 2k + 1)``, each a plane
+vector: the position of a group or the slope of a node.  A group that moves
+along a guide has one coordinate; it is paired with a *ghost* coordinate that
+no absolute coordinate uses.  Pairs let a solver rotate vectors of independent
+coordinates node by node (:attr:`CoordinateMap.pair_node`).
 """
 from __future__ import annotations
 
@@ -33,13 +39,18 @@ class CoordinateMap:
 
     reference: absolute reference coordinates (m, dimensionless slopes), shape (N,).
     column, scale: the single nonzero of each row of T (0 and 0.0 if fixed).
-    size: number of independent coordinates n.
+    size: number of independent coordinates n (even: pairs, ghosts included).
+    pair_node: for each pair, the global node whose slope turns with it, or -1
+        for a pair that does not turn (a coordinate along a fixed guide).
+    ghost: bool mask of the ghost coordinates, shape (n,).
     """
 
     reference: np.ndarray
     column: np.ndarray
     scale: np.ndarray
     size: int
+    pair_node: np.ndarray
+    ghost: np.ndarray
 
     def rows(self, indices) -> np.ndarray:
         """The rows ``indices`` of T as a dense array, shape ``(len(indices), n)``."""
@@ -52,12 +63,15 @@ class CoordinateMap:
         """Absolute coordinates ``q`` for independent coordinates ``z`` (shape (..., n))."""
         return self.reference + np.asarray(z)[..., self.column] * self.scale
 
-    def permuted(self, order) -> "CoordinateMap":
-        """The same map with independent coordinate ``order[k]`` renumbered k."""
+    def permuted(self, pair_order) -> "CoordinateMap":
+        """The same map with pair ``pair_order[k]`` renumbered k."""
+        pair_order = np.asarray(pair_order)
+        order = (2 * pair_order[:, None] + np.arange(2)).ravel()
         new = np.empty(self.size, dtype=int)
-        new[np.asarray(order)] = np.arange(self.size)
+        new[order] = np.arange(self.size)
         column = np.where(self.scale != 0.0, new[self.column], 0)
-        return CoordinateMap(self.reference, column, self.scale, self.size)
+        return CoordinateMap(self.reference, column, self.scale, self.size, self.pair_node[pair_order],
+                             self.ghost[order])
 
 
 class _Groups:
@@ -135,23 +149,36 @@ def coordinate_map(mechanism: Mechanism) -> CoordinateMap:
 
     column = np.zeros(len(reference), dtype=int)
     scale = np.zeros(len(reference))
-    group_columns, size = {}, 0
+    pair_node, ghosts, group_columns = [], [], {}
+
+    def new_pair(node):
+        pair_node.append(node)
+        return 2 * len(pair_node) - 2
+
     for node in range(count):
         root = groups.find(node)
         if root not in group_columns:
             directions = _free_directions(group_normals[root], group_fixed[root])
-            group_columns[root] = [(size + k, d) for k, d in enumerate(directions)]
-            size += len(directions)
+            if len(directions):
+                first = new_pair(node if len(directions) == 2 else -1)
+                group_columns[root] = [(first + k, d) for k, d in enumerate(directions)]
+                if len(directions) == 1:
+                    ghosts.append(first + 1)
+            else:
+                group_columns[root] = []
         for col, direction in group_columns[root]:
             for axis in range(2):
                 if direction[axis] != 0.0:
                     column[NODE_COORDINATES * node + axis] = col
                     scale[NODE_COORDINATES * node + axis] = direction[axis]
         if node not in fixed_slope:
-            for axis in (2, 3):
-                column[NODE_COORDINATES * node + axis] = size
+            first = new_pair(node)
+            for k, axis in enumerate((2, 3)):
+                column[NODE_COORDINATES * node + axis] = first + k
                 scale[NODE_COORDINATES * node + axis] = 1.0
-                size += 1
-    if size == 0:
+    if not pair_node:
         raise ValueError("joints: the mechanism has no free coordinate left")
-    return CoordinateMap(reference, column, scale, size)
+    size = 2 * len(pair_node)
+    ghost = np.zeros(size, dtype=bool)
+    ghost[ghosts] = True
+    return CoordinateMap(reference, column, scale, size, np.array(pair_node, dtype=int), ghost)

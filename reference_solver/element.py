@@ -285,7 +285,7 @@ class ElasticElements:
 
     def forces(self, e, e_dot=None):
         """Elastic (and damping) forces ``(dU/de)^T`` (eq. 14) of each element, shape ``(n, 8)``."""
-        return self.forces_relative(relative_coordinates(e), _relative_or_none(e_dot))
+        return self.forces_relative(relative_coordinates(e), _relative_or_none(e_dot))[0]
 
     def forces_and_tangent(self, e, e_dot=None, stiffness=1.0, damping=0.0):
         """Forces of :meth:`forces` and ``stiffness K + damping C``, shape ``(n, 8, 8)``.
@@ -294,23 +294,26 @@ class ElasticElements:
         and ``C = dQ/de_dot`` the damping matrix.
         """
         return self.forces_and_tangent_relative(relative_coordinates(e), _relative_or_none(e_dot),
-                                                stiffness, damping)
+                                                stiffness, damping)[:2]
 
     def forces_relative(self, rel, rel_dot=None):
-        """:meth:`forces` from relative coordinates (and velocities)."""
-        return self._forces(rel, rel_dot)[0]
+        """``(Q, u)``: :meth:`forces` from relative coordinates (and velocities), and the
+        chord directions ``u = i_x + 1j i_y``, shape (n,)."""
+        q, u = self._forces(rel, rel_dot)[:2]
+        return q, u
 
     def _forces(self, rel, rel_dot):
         u, chord, local, strain = self._frame(rel)
         stress = self._stresses(u, chord, local, strain, rel_dot)
-        s = np.einsum("ij,ij->i", stress.conj(), strain).imag / chord
+        s = np.vecdot(stress, strain).imag / chord
         normal = stress.imag
         normal[:, 0] -= s
         normal[:, 2] += s
         return (stress * u[:, None]).view(float), u, chord, local, strain, stress
 
     def forces_and_tangent_relative(self, rel, rel_dot=None, stiffness=1.0, damping=0.0):
-        """:meth:`forces_and_tangent` from relative coordinates (and velocities)."""
+        """``(Q, stiffness K + damping C, u)``: :meth:`forces_and_tangent` from relative
+        coordinates (and velocities), and the chord directions."""
         q, u, chord, local, strain, stress = self._forces(rel, rel_dot)
         # In the chord frame J^T [A, B] J = K_lin + Y W^T + W Y^T, W = w on the normal slots,
         # Y = conj(A eps_b + 1j B eps_c) / L + kappa W / 2 (material part), and the geometric
@@ -318,10 +321,10 @@ class ElasticElements:
         swapped = 1j * strain.conj()
         cross = np.matmul(self._local, swapped.view(float)[:, :, None]).reshape(-1, 8).view(np.complex128)
         inv = 1.0 / chord
-        material = cross.conj() * inv[:, None]
-        kappa_m = np.einsum("ij,ij->i", material, swapped).real * inv
+        material = cross.conj() * inv[:, None]  # X of the material part
+        kappa_m = np.vecdot(cross, swapped).real * inv * inv
         geometric = (1j * inv)[:, None] * stress
-        kappa_g = -np.einsum("ij,ij->i", stress.conj(), local).real * inv * inv
+        kappa_g = -np.vecdot(stress, local).real * inv * inv
         c_lin = stiffness + damping * self.damping
         y = (c_lin[:, None] * material + stiffness * geometric)
         half_kappa = 0.5j * (c_lin * kappa_m + stiffness * kappa_g)
@@ -338,7 +341,33 @@ class ElasticElements:
         p, kc, ks = self._rotated
         k = (c_lin[:, None, None] * (p + u2.real[:, None, None] * kc + u2.imag[:, None, None] * ks)
              + outer + outer.transpose(0, 2, 1))
-        return q, k
+        return q, k, u
+
+
+def split_rotation(k):
+    """Split (n, 8, 8) element matrices into the part a rotation leaves alone and the rest.
+
+    Each 2x2 block ``B`` acts on a plane vector ``v`` (as a complex number) as
+    ``B v = p v + q conj(v)``; turning the element by the angle of the unit
+    complex ``u`` leaves ``p`` and multiplies ``q`` by ``u^2``.  Returns
+    ``(fixed, q)``: the matrices without their q part, and q, shape (n, 4, 4).
+    """
+    blocks = k.reshape(-1, 4, 2, 4, 2)
+    q = 0.5 * ((blocks[:, :, 0, :, 0] - blocks[:, :, 1, :, 1])
+               + 1j * (blocks[:, :, 1, :, 0] + blocks[:, :, 0, :, 1]))
+    return turned(k, -q, 1.0), q
+
+
+def turned(fixed, q, u):
+    """``fixed`` plus the q part ``q u^2`` (see :func:`split_rotation`): the element
+    matrices turned by the unit complex ``u`` (shape (n,) or scalar)."""
+    qu = q * (np.asarray(u) ** 2).reshape(-1, 1, 1)
+    k = np.array(fixed, dtype=float).reshape(-1, 4, 2, 4, 2)
+    k[:, :, 0, :, 0] += qu.real
+    k[:, :, 1, :, 1] -= qu.real
+    k[:, :, 0, :, 1] += qu.imag
+    k[:, :, 1, :, 0] += qu.imag
+    return k.reshape(-1, 8, 8)
 
 
 def _relative_or_none(e_dot):

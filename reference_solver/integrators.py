@@ -40,6 +40,9 @@ IVP_METHODS = IMPLICIT_METHODS + ("RK45", "RK23", "DOP853")
 #: Options of each kind of method, with defaults.
 ALPHA_OPTIONS = {"max_newton_iterations": 12, "refresh_contraction": 0.25}
 IVP_OPTIONS = ("rtol", "atol", "max_step", "first_step")
+#: How a Newton iteration gets its iteration matrix: the stored one (turned with the
+#: nodes), the stored element matrices turned to the current chords, or a fresh one.
+STORED, TURNED, FRESH = 0, 1, 2
 #: Newton corrections below this many times the round-off of the accelerations are accepted.
 ROUNDOFF_FACTOR = 10.0
 
@@ -164,18 +167,38 @@ class _GeneralizedAlpha:
         self.tolerance = settings.newton_tolerance
         self.floor = ROUNDOFF_FACTOR * beta_x * math.sqrt(
             float(np.dot(system.roundoff_accelerations() ** 2, self.step_weights)))
-        self.factors = None
-        self.counters = {"jacobian_evaluations": 0, "jacobian_factorizations": 0,
+        self.factors = self.cache = self.frame = self.turn = None
+        self.counters = {"jacobian_evaluations": 0, "jacobian_turns": 0, "jacobian_factorizations": 0,
                          "force_evaluations": 0, "newton_iterations": 0}
 
-    def _factorise(self, z, v, load, t):
-        s = self.system
-        f, jac = s.forces_and_tangent(z, v, load, self.beta_x, self.gamma_x)
-        self.counters["jacobian_evaluations"] += 1
+    def _directions(self, z):
+        """Unit directions of the coordinate pairs' node slopes."""
+        d = self.system.pair_directions(z)
+        return d / np.abs(d)
+
+    def _factorise(self, band, z, t):
         self.counters["jacobian_factorizations"] += 1
-        self.factors = s.band.factor(s.mass_band + jac)
+        self.factors = self.system.band.factor(self.system.mass_band + band)
         if self.factors is None:
             raise SimulationError(ENGINE, t, "singular iteration matrix")
+        self.frame = self._directions(z)
+        self.turn = np.ones_like(self.frame)
+
+    def _evaluate(self, level, z, v, load, t):
+        """The forces at (z, v), refreshing the iteration matrix to ``level``:
+        1 turns the stored element matrices to the current chords, 2 evaluates them."""
+        s = self.system
+        if level == FRESH:
+            f, band, self.cache = s.tangent_cache(z, v, load, self.beta_x, self.gamma_x)
+            self.counters["jacobian_evaluations"] += 1
+        elif level == TURNED:
+            f, u = s.forces_and_frames(z, v, load)
+            band = s.turned_tangent(self.cache, u)
+            self.counters["jacobian_turns"] += 1
+        else:
+            self.counters["force_evaluations"] += 1
+            return s.forces(z, v, load)
+        self._factorise(band, z, t)
         return f
 
     def run(self) -> Trajectory:
@@ -188,6 +211,7 @@ class _GeneralizedAlpha:
         z, v, a, acc = state
         start = time.perf_counter()
         next_sample = 1
+        self.pending = FRESH
         for first, last, t0, t1 in _segment_steps(s, st):
             pieces = s.pieces(t0, t1)
             acc[:] = s.accelerations(z, v, s.loads_at(t0, pieces))
@@ -197,6 +221,8 @@ class _GeneralizedAlpha:
                 unknowns = self.predict @ state
                 dz = unknowns[1] - z
                 threshold = self.tolerance * math.sqrt(float(np.dot(dz * dz, self.step_weights)))
+                if self.pending == STORED:
+                    self.turn = self._directions(unknowns[1]) * self.frame.conj()
                 self._newton(unknowns, s.loads_at(t, pieces), t, threshold + self.floor)
                 state[:2] = unknowns[1:3]
                 state[2] = unknowns[3] + self.c_x * unknowns[0]
@@ -210,29 +236,38 @@ class _GeneralizedAlpha:
                           solve_time, info)
 
     def _newton(self, unknowns, load, t, threshold):
-        """Newton on the rows ``[x, z, v]`` of ``unknowns`` (in place) for one step."""
+        """Newton on the rows ``[x, z, v]`` of ``unknowns`` (in place) for one step.
+
+        The iteration matrix is reused across steps, turned with the nodes
+        (J ~ R J_0 R^T, R the rotation of each node since J_0 was formed).  When
+        a step needs more than two iterations, the next step starts by turning
+        the element matrices to their current chords, and if that was not
+        enough, by evaluating them afresh; within a step, a contraction ratio
+        above ``refresh_contraction`` evaluates them afresh at once.
+        """
         s, c = self.system, self.counters
         x, z, v = unknowns[:3]
-        fresh = self.factors is None
-        previous = math.inf
-        for _ in range(self.max_iterations):
-            if self.factors is None:
-                f = self._factorise(z, v, load, t)
-            else:
-                f = s.forces(z, v, load)
-                c["force_evaluations"] += 1
-            delta = s.band.solve(self.factors, s.mass @ x - f)
+        level, self.pending = self.pending, STORED
+        refreshed, previous = level, math.inf
+        for iteration in range(1, self.max_iterations + 1):
+            f = self._evaluate(level, z, v, load, t)
+            refreshed = max(refreshed, level)
+            rhs = (s.mass @ x - f).view(np.complex128) * self.turn.conj()
+            delta = (s.band.solve(self.factors, rhs.view(float)).view(np.complex128) * self.turn).view(float)
             unknowns[:3] -= self.corrections * delta
             c["newton_iterations"] += 1
             error = math.sqrt(float(np.dot(delta * delta, self.error_weights)))
             if error <= threshold:
+                if iteration > 2:
+                    self.pending = (TURNED, FRESH, STORED)[refreshed]
                 return
             if not math.isfinite(error):
                 raise SimulationError(ENGINE, t, "non-finite state in the Newton iteration")
             ratio, previous = error / previous, error
+            level = STORED
             if ratio > self.refresh:
-                if not fresh:
-                    self.factors, fresh, previous = None, True, math.inf
+                if refreshed != FRESH:
+                    level, previous = FRESH, math.inf
                 elif ratio >= 1.0:
                     raise SimulationError(ENGINE, t, f"Newton iteration diverges (contraction {ratio:.3g} "
                                                      "with a fresh Jacobian)")

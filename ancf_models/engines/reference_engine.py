@@ -1,0 +1,47 @@
+"""The reference engine: the independent NumPy/SciPy solver of :mod:`reference_solver`.
+
+The joints are eliminated once (``q = q_ref + T z``), so the reduced mass
+matrix is constant and factorised once; dynamics by fixed-step
+generalized-alpha with the analytic Jacobian (or, with
+``options["method"]``, a :func:`scipy.integrate.solve_ivp` method), statics by
+Newton with load stepping.  Engine options: see
+:func:`reference_solver.integrators.integrate` and
+:func:`reference_solver.static.solve_static`.  It does not import Exudyn.
+"""
+from __future__ import annotations
+
+import numpy as np
+
+from reference_solver.assembly import System
+from reference_solver.integrators import ENGINE, integrate
+from reference_solver.static import solve_static
+
+from ..errors import SimulationError
+from .base import EngineRun
+
+
+class ReferenceEngine:
+    """The reference engine (``name = "reference"``), see the module documentation."""
+
+    name = ENGINE
+
+    def dynamic(self, mechanism, settings, nodes) -> EngineRun:
+        """Integrate from rest, 0 to ``settings.t_end``; report ``nodes`` at the sample times."""
+        system = System(mechanism)
+        run = integrate(system, settings)
+        return self._run(system, run.times, run.positions, nodes, run)
+
+    def static(self, mechanism, settings, nodes) -> EngineRun:
+        """Equilibria at ``settings.load_factors()``; report ``nodes`` at each."""
+        system = System(mechanism)
+        path = solve_static(system, settings)
+        return self._run(system, path.load_factors, path.positions, nodes, path)
+
+    def _run(self, system, times, positions, nodes, run) -> EngineRun:
+        coordinates = system.node_coordinates(positions, nodes)
+        for ref, values in coordinates.items():
+            if not np.all(np.isfinite(values)):
+                raise SimulationError(self.name, float(times[-1]), f"non-finite coordinates at node {ref}")
+        return EngineRun(times=np.asarray(times, dtype=float), coordinates=coordinates, steps=run.steps,
+                         newton_iterations=run.newton_iterations, solve_time=run.solve_time,
+                         info=dict(run.info))
