@@ -35,7 +35,7 @@ extent over its element length) for very stiff beams: the paper's pendulum
 with E = 1e13 then fails at t = 0.6 s; with the scaled tolerance it runs and
 follows the rigid pendulum to 5e-6 rad (h = 2.5e-4 s), but with 160 elements
 it fails again from E = 1e12.  With "increment" (Exudyn's
-``newtonResidualMode`` 1) Newton converges when the norm of its increment
+``newton.residualMode`` 1) Newton converges when the norm of its increment
 (accelerations, m/s^2 and 1/s^2) is below the absolute tolerance (default
 1e-10): it ran every stiffness up to E = 1e14 with 160 elements (rigid
 error 1.3e-6 rad at h = 1e-4 s), at 20 % more Newton iterations on the
@@ -354,7 +354,7 @@ class ExudynEngine:
         ti.newton.relativeTolerance = settings.newton_tolerance
         ti.newton.useModifiedNewton = options["modified_newton"]
         increment = options["newton_residual"] == "increment"
-        ti.newton.newtonResidualMode = 1 if increment else 0
+        ti.newton.residualMode = 1 if increment else 0
         ti.newton.absoluteTolerance = options["newton_absolute_tolerance"] or (
             EXUDYN_ABSOLUTE_TOLERANCE if increment else max(EXUDYN_ABSOLUTE_TOLERANCE, round_off_tolerance(mechanism)))
 
