@@ -530,11 +530,16 @@ def stiff_settings_summary(plan: Plan, items) -> dict:
 ENERGY_RADII = (1.0, 0.9)
 
 
+def reports_velocities(engine: str) -> bool:
+    """Whether ``engine`` reports nodal velocities (``simulate(..., velocities=True)``)."""
+    return bool(getattr(get_engine(engine), "reports_velocities", False))
+
+
 def energy_cases(plan: Plan, engines) -> list:
     return [({"engine": e, "spectral_radius": rho},
              _case("energy", Pendulum(), e, f"{e} rho={rho:g} {plan.energy_t_end:g} s", t_end=plan.energy_t_end,
                    sample=LONG_SAMPLE, spectral_radius=rho, velocities=True))
-            for e in engines for rho in ENERGY_RADII]
+            for e in engines if reports_velocities(e) for rho in ENERGY_RADII]
 
 
 def energy_summary(plan: Plan, items) -> dict:
@@ -701,7 +706,8 @@ def run_studies(plan: Plan = FULL, engines=None, executor=None, progress=None) -
     done = run_tolerant([cases[i] for i in order], executor, progress)
     by_index = dict(zip(order, done))
     outcomes = iter(by_index[i] for i in range(len(cases)))
-    report = {"plan": dataclasses.asdict(plan), "engines": list(loaded), "skipped_engines": skipped, "studies": {}}
+    report = {"plan": dataclasses.asdict(plan), "engines": list(loaded), "skipped_engines": skipped,
+              "engines_without_velocities": [e for e in loaded if not reports_velocities(e)], "studies": {}}
     for study, items in planned:
         paired = [(meta, next(outcomes)) for meta, _ in items]
         report["studies"][study.name] = study.summary(plan, paired)
@@ -913,6 +919,8 @@ def format_envelope(report: dict) -> str:
             lines.append(f"energy, {engine}, rho_inf {rho}, {row['t_end']:g} s: "
                          + (f"drift {_g(row['drift'])} of max kinetic energy" if row["ok"]
                             else f"FAILED at t = {row['time_reached']:.3g} s: {row['cause']}"))
+    for engine in report["engines_without_velocities"]:
+        lines.append(f"energy, {engine}: not measured (the engine reports no nodal velocities)")
     for engine, e in st["long_slider_crank"]["engines"].items():
         revs = ", ".join(f"h = {r['step']:g}: {_g(r.get('revolutions'))} rev" for r in e["runs"])
         lines.append(f"slider-crank eq. 45, {engine}: {revs}; steps part (> {PARTED:g} rad) at t = "
