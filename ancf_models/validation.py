@@ -44,14 +44,20 @@ class Benchmark:
     tolerances: dict
 
 
-SLIDER_CRANK_TOLERANCES = {"crank_angle": Tolerance(absolute=1e-3), "slider_x": Tolerance(absolute=1e-4),
-                           "rod_midpoint_deflection": Tolerance(relative=0.05)}
+# Tolerances: the issue asked for crank 1e-3 rad, slider 1e-4 m, mid-point 5 %
+# of peak, pendulum angle 1e-4 rad, tip 2 % of peak; tightened to about twice
+# the measured differences at VALIDATION_STEP (eq. 46 / eq. 45: crank 2.5e-5 /
+# 3.5e-5 rad, slider 3.1e-6 / 4.6e-6 m, mid-point 0.15 % / 0.19 %; pendulum
+# angle 2.5e-5 rad, tip 0.95 %).  The differences come from the mesh (they
+# shrink at rate 2.1-2.4 with the element count), not from the step.
+SLIDER_CRANK_TOLERANCES = {"crank_angle": Tolerance(absolute=1e-4), "slider_x": Tolerance(absolute=1e-5),
+                           "rod_midpoint_deflection": Tolerance(relative=0.005)}
 
 #: The cross-validation benchmarks.  eq. 45 stops at 1.2 s: after about 1.3 s
 #: the rod deforms strongly and the two formulations part (see the README).
 BENCHMARKS = (
     Benchmark("pendulum", Pendulum(), 1.0,
-              {"angle": Tolerance(absolute=1e-4), "tip_deflection": Tolerance(relative=0.02)}),
+              {"angle": Tolerance(absolute=5e-5), "tip_deflection": Tolerance(relative=0.015)}),
     Benchmark("slider-crank-eq46", SliderCrank(moment="eq46"), 2.0, SLIDER_CRANK_TOLERANCES),
     Benchmark("slider-crank-eq45", SliderCrank(moment="eq45"), 1.2, SLIDER_CRANK_TOLERANCES),
 )

@@ -1,0 +1,95 @@
+"""Convergence and large-deformation studies comparing the two engines.
+
+Each function returns plain data (NumPy arrays, dicts) for plotting or
+printing; the example scripts in ``examples/`` draw them and the README
+quotes their numbers.  The runs go through :func:`ancf_models.sweeps.run_cases`.
+"""
+from __future__ import annotations
+
+import dataclasses
+
+import numpy as np
+
+from .elastica import tip_displacement
+from .scenarios import Cantilever, Pendulum, SliderCrank
+from .sweeps import Case, run_cases
+
+ENGINES = ("exudyn", "reference")
+
+
+def fitted_rate(counts, errors) -> float:
+    """Least-squares slope of log(error) against log(count): the observed
+    convergence rate is its negative."""
+    return float(-np.polyfit(np.log(counts), np.log(errors), 1)[0])
+
+
+def engine_difference(spec_for, counts, outputs, step: float, t_end=None, executor=None, progress=None) -> dict:
+    """Largest difference over time between the engines, per output and element count.
+
+    spec_for: element count -> specification.  Returns
+    ``{"elements": counts, output: array of max |exudyn - reference|, ...,
+    output + "_peak": array of the reference's peak}``.
+    """
+    cases = [Case(spec_for(n), engine, dict(step=step, t_end=t_end)) for n in counts for engine in ENGINES]
+    results = run_cases(cases, executor, progress)
+    data = {"elements": np.asarray(counts)}
+    for name in outputs:
+        pairs = list(zip(results[0::2], results[1::2]))
+        data[name] = np.array([np.abs(a[name] - b[name]).max() for a, b in pairs])
+        data[name + "_peak"] = np.array([np.abs(b[name]).max() for _, b in pairs])
+    return data
+
+
+def pendulum_mesh_study(counts=(2, 5, 10, 20, 40), step: float = 2.5e-4, **kw) -> dict:
+    """Engine difference of the pendulum's outputs against its element count."""
+    return engine_difference(lambda n: Pendulum(elements=n), counts, ("angle", "tip_deflection"), step, **kw)
+
+
+def rod_mesh_study(counts=(4, 8, 16), moment: str = "eq46", step: float = 2.5e-4, **kw) -> dict:
+    """Engine difference of the slider-crank's outputs against the rod's element count."""
+    def spec(n):
+        base = SliderCrank(moment=moment)
+        return dataclasses.replace(base, rod=dataclasses.replace(base.rod, elements=n))
+    return engine_difference(spec, counts, ("crank_angle", "slider_x", "rod_midpoint_deflection"), step, **kw)
+
+
+def cantilever_study(counts=(4, 8, 16, 32, 64), load_parameter: float = 10.0, load_steps: int = 10,
+                     executor=None, progress=None) -> dict:
+    """Tip error over length against the elastica, per engine and element count.
+
+    Returns ``{"elements": counts, "load_parameter": k of each load step,
+    engine: array (len(counts), load_steps) of max(|du|, |dv|) / L}``.
+    """
+    cases = [Case(Cantilever(elements=n, load_parameter=load_parameter), engine,
+                  dict(load_steps=load_steps), static=True) for n in counts for engine in ENGINES]
+    results = run_cases(cases, executor, progress)
+    ks = results[0].times
+    exact = np.array([tip_displacement(k) for k in ks])
+    data = {"elements": np.asarray(counts), "load_parameter": ks}
+    for j, engine in enumerate(ENGINES):
+        errors = []
+        for case, r in zip(cases[j::2], results[j::2]):
+            du = np.abs(-r["tip_x_displacement"] / case.spec.length - exact[:, 0])
+            dv = np.abs(-r["tip_y_displacement"] / case.spec.length - exact[:, 1])
+            errors.append(np.maximum(du, dv))
+        data[engine] = np.array(errors)
+    return data
+
+
+def parting_study(moment: str = "eq45", t_end: float = 2.0, step: float = 2.5e-4, thresholds=(0.01, 0.05, 0.2),
+                  executor=None, progress=None) -> dict:
+    """Where the formulations part on the slider-crank: both engines' outputs over
+    time and, for the rod mid-point deflection, the first time their difference
+    exceeds each fraction in ``thresholds`` of the running peak magnitude."""
+    spec = SliderCrank(moment=moment)
+    exudyn_result, reference_result = run_cases([Case(spec, e, dict(t_end=t_end, step=step)) for e in ENGINES],
+                                                executor, progress)
+    name = "rod_midpoint_deflection"
+    diff = np.abs(exudyn_result[name] - reference_result[name])
+    running_peak = np.maximum.accumulate(np.abs(reference_result[name]))
+    parted = {}
+    for fraction in thresholds:
+        above = np.flatnonzero(diff > fraction * np.maximum(running_peak, 1e-12))
+        above = above[reference_result.times[above] > 0.05]  # ignore the first samples (peak ~ 0)
+        parted[fraction] = float(reference_result.times[above[0]]) if len(above) else None
+    return {"exudyn": exudyn_result, "reference": reference_result, "difference": diff, "parted_at": parted}

@@ -1,0 +1,90 @@
+"""Mesh convergence of the engines' difference, the cantilever against the
+elastica, and where the formulations part at large deformation.
+
+    python examples/convergence_studies.py [OUT_DIR]
+
+Writes PNG figures to OUT_DIR (default ``convergence/``) and prints the
+numbers the README quotes.
+"""
+import os
+import sys
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+
+from ancf_models.plotting import save_figure  # noqa: E402
+from ancf_models.studies import (ENGINES, cantilever_study, fitted_rate, parting_study,  # noqa: E402
+                                 pendulum_mesh_study, rod_mesh_study)
+
+
+def mesh_figure(data, outputs, title, path):
+    fig, ax = plt.subplots(figsize=(5.5, 4))
+    for name in outputs:
+        relative = data[name] / data[name + "_peak"]
+        rate = fitted_rate(data["elements"], data[name])
+        ax.loglog(data["elements"], relative, "o-", label=f"{name} (rate {rate:.2f})")
+        print(f"{title}: {name}: max|exudyn - reference| / peak = "
+              + ", ".join(f"{n}: {r:.2e}" for n, r in zip(data["elements"], relative)) + f"; rate {rate:.2f}")
+    ax.set_xlabel("elements")
+    ax.set_ylabel("max |exudyn − reference| / peak")
+    ax.set_title(title)
+    ax.grid(True, which="both", alpha=0.3)
+    ax.legend()
+    fig.tight_layout()
+    save_figure(fig, path)
+
+
+def cantilever_figure(data, path):
+    fig, ax = plt.subplots(figsize=(5.5, 4))
+    for engine in ENGINES:
+        worst = data[engine].max(axis=1)
+        ax.loglog(data["elements"], worst, "o-", label=engine)
+        steps = ", ".join(f"{a}->{b}: {fitted_rate([a, b], [ea, eb]):.2f}"
+                          for a, b, ea, eb in zip(data["elements"], data["elements"][1:], worst, worst[1:]))
+        print(f"cantilever {engine}: worst tip error / L over PL^2/EI = 1..10: "
+              + ", ".join(f"{n}: {e:.2e}" for n, e in zip(data["elements"], worst)) + f"; rates {steps}")
+    ax.set_xlabel("elements")
+    ax.set_ylabel("max tip error / L (PL²/EI ≤ 10)")
+    ax.set_title("cantilever against the elastica")
+    ax.grid(True, which="both", alpha=0.3)
+    ax.legend()
+    fig.tight_layout()
+    save_figure(fig, path)
+
+
+def parting_figure(data, path):
+    name = "rod_midpoint_deflection"
+    ex, ref = data["exudyn"], data["reference"]
+    fig, (top, bottom) = plt.subplots(2, 1, figsize=(7, 5), sharex=True, gridspec_kw={"height_ratios": [2, 1]})
+    top.plot(ex.times, ex[name], label="exudyn (axial strain |r'|-1, curvature)")
+    top.plot(ref.times, ref[name], "--", label="reference (eq. 14, linear strains in the chord frame)")
+    top.set_ylabel(f"{name} (m)")
+    top.legend(fontsize=8)
+    bottom.plot(ex.times, data["difference"], "k", lw=0.8)
+    bottom.set_ylabel("|difference| (m)")
+    bottom.set_xlabel("time (s)")
+    for ax in (top, bottom):
+        ax.grid(True, alpha=0.3)
+    top.set_title("slider-crank, eq. 45: the formulations at large deformation")
+    fig.tight_layout()
+    save_figure(fig, path)
+    late = ex.times > 1.3
+    print(f"eq. 45: peak |mid-point deflection| {abs(ref[name]).max():.3e} m; largest difference "
+          f"before 1.3 s {data['difference'][~late].max():.2e} m, after {data['difference'][late].max():.2e} m; "
+          f"first time the difference exceeds 1%/5%/20% of the running peak: {data['parted_at']}")
+
+
+def main(out_dir="convergence"):
+    os.makedirs(out_dir, exist_ok=True)
+    mesh_figure(pendulum_mesh_study(), ("angle", "tip_deflection"), "pendulum",
+                os.path.join(out_dir, "pendulum_mesh.png"))
+    mesh_figure(rod_mesh_study(), ("crank_angle", "slider_x", "rod_midpoint_deflection"),
+                "slider-crank eq. 46, rod mesh", os.path.join(out_dir, "rod_mesh.png"))
+    cantilever_figure(cantilever_study(), os.path.join(out_dir, "cantilever_mesh.png"))
+    parting_figure(parting_study(), os.path.join(out_dir, "eq45_parting.png"))
+
+
+if __name__ == "__main__":
+    main(*sys.argv[1:])
