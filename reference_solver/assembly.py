@@ -13,6 +13,7 @@ the band narrow (reverse Cuthill-McKee when it beats the natural order).
 """
 from __future__ import annotations
 
+import math
 from typing import NamedTuple
 
 import numpy as np
@@ -100,6 +101,15 @@ class System:
         self._e0_relative = element.relative_coordinates(self._e0)
         self._scatter_op = _operator(rows.reshape(-1, n).T.copy())
         self._k_index, self._k_weight = self._matrix_scatter(self._col, self._scale)
+        # Band positions and weights of the parts (Re, -Re, Im, Im) of q u^2 in each 2x2 block
+        # (rows 2k + (0, 1, 0, 1), columns 2m + (0, 1, 1, 0); see element.split_rotation).
+        k, m = np.meshgrid(np.arange(4), np.arange(4), indexing="ij")
+        rows = 2 * k[..., None] + np.array([0, 1, 0, 1])
+        cols = 2 * m[..., None] + np.array([0, 1, 1, 0])
+        flat = (8 * rows + cols)[None]
+        self._q_index = self._k_index.reshape(-1, 64)[:, flat.reshape(-1)].ravel()
+        self._q_weight = (self._k_weight.reshape(-1, 64)[:, flat.reshape(-1)].reshape(-1, 4, 4, 4)
+                          * np.array([1.0, -1.0, 1.0, 1.0]))
 
         mass = element.mass_matrix(rho_a, lengths)
         self.mass_band = self.band.assemble(self._k_index, (mass * self._k_weight).ravel())
@@ -111,6 +121,7 @@ class System:
         if self._mass_factors is None:
             raise ValueError("mechanism: the reduced mass matrix is singular")
         self.gravity = self._scatter(element.gravity_forces(rho_a, lengths, mechanism.gravity))
+        self._gravity_only = LoadState(self.gravity, np.zeros(0))
 
         self._point_forces = [ld for ld in mechanism.loads if isinstance(ld, PointForce)]
         self._point_vectors = np.array([self._point_vector(ld) for ld in self._point_forces]).reshape(-1, n)
@@ -121,10 +132,11 @@ class System:
         self._moment_elements = np.array([k for k, _ in at], dtype=int)
         self._moment_xi = np.array([xi for _, xi in at], dtype=float)
         km = self._moment_elements
-        sx = element.slope_matrix(self._moment_xi, lengths[km])
+        self._moment_slope = sx = element.slope_matrix(self._moment_xi, lengths[km])
         self._moment_op = (sx @ self._t_rows(self._col[km], self._scale[km])).reshape(-1, n)
         self._moment_s0 = np.einsum("mck,mk->mc", sx, self._e0[km]).ravel()
-        # Q = G^T (M / |r'|^2) k x r', with k x (a, b) = (-b, a).
+        # Q = G^T (M / |r'|^2) k x r', with k x (a, b) = (-b, a); as complex numbers
+        # (M / |r'|^2) r' = M / conj(r').
         turn = np.kron(np.eye(len(at)), np.array([[0.0, -1.0], [1.0, 0.0]]))
         self._moment_force_op = (self._moment_op.T @ turn).copy()
         self._moment_scatter = self._matrix_scatter(self._col[km], self._scale[km])
@@ -243,9 +255,11 @@ class System:
 
     def loads_at(self, t: float, pieces: tuple, factor: float = 1.0) -> LoadState:
         """The :class:`LoadState` at time ``t`` (s) with smooth ``pieces``, scaled by ``factor``."""
-        values = np.array([p.expression(t, np) for p in pieces], dtype=float) * factor
+        if not pieces and factor == 1.0:
+            return self._gravity_only
+        values = np.array([factor * float(p.expression(t, math)) for p in pieces])
         nf = len(self._point_forces)
-        constant = factor * self.gravity
+        constant = self.gravity if factor == 1.0 else factor * self.gravity
         if nf:
             constant = constant + values[:nf] @ self._point_vectors
         return LoadState(constant, values[nf:])
@@ -264,9 +278,8 @@ class System:
         q, u = self.elastic.forces_relative(self._relative(z), self._velocities(v))
         f = load.constant - self._scatter_op @ q.ravel()
         if len(load.moments):
-            slope = (self._moment_op @ z + self._moment_s0).reshape(-1, 2)
-            scale = load.moments / np.einsum("ij,ij->i", slope, slope)
-            f += self._moment_force_op @ (slope * scale[:, None]).ravel()
+            slope = (self._moment_op @ z + self._moment_s0).view(np.complex128)
+            f += self._moment_force_op @ (load.moments / slope.conj()).view(float)
         if self._spring_k is not None:
             f -= self._spring_k @ z
             if self._spring_c is not None:
@@ -284,7 +297,7 @@ class System:
         needs to turn J's element matrices with their chords later."""
         f, elastic, rest, u = self._tangent(z, v, load, stiffness, damping)
         fixed, q = element.split_rotation(elastic)
-        return f, self._assemble(elastic) + rest, (fixed, q * (u.conj() ** 2)[:, None, None], rest)
+        return f, self._assemble(elastic) + rest, (self._assemble(fixed) + rest, q * (u.conj() ** 2)[:, None, None])
 
     def turned_tangent(self, cache, u):
         """J of :meth:`tangent_cache` with each element matrix turned to chord directions ``u``.
@@ -292,8 +305,10 @@ class System:
         The element matrices keep their values in the chord frame; the other terms
         (moments, springs) keep theirs.
         """
-        fixed, q, rest = cache
-        return self._assemble(element.turned(fixed, q, u)) + rest
+        fixed, q = cache
+        qu = q * (u * u)[:, None, None]
+        parts = np.stack((qu.real, qu.real, qu.imag, qu.imag), axis=-1) * self._q_weight
+        return fixed + self.band.assemble(self._q_index, parts.ravel())
 
     def _assemble(self, element_matrices):
         return self.band.assemble(self._k_index, (element_matrices * self._k_weight).ravel())
@@ -306,7 +321,7 @@ class System:
         rest = stiffness * self._ghost_band
         if len(load.moments):
             km = self._moment_elements
-            q_m, k_m = element.moment_forces(rel[km], self._moment_xi, self._lengths[km], load.moments)
+            q_m, k_m = element.moment_forces(rel[km], self._moment_slope, load.moments)
             f += np.bincount(self._col[km].ravel(), (q_m * self._scale[km]).ravel(), self.n)
             index, weight = self._moment_scatter
             rest = rest + self.band.assemble(index, (stiffness * k_m * weight).ravel())

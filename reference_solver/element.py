@@ -45,8 +45,6 @@ from ancf_models.kinematics import hermite
 #: Interleaved local slots of an element: (Hermite coordinate k, chord component c or b).
 _C_SLOT = np.diag([1.0, 0.0])
 _B_SLOT = np.diag([0.0, 1.0])
-#: k x (a, b) = (-b, a), applied to the reversed pair (b, a).
-_ROTATE_90 = np.array([-1.0, 1.0])
 
 
 def _hermite_slope(xi):
@@ -139,43 +137,52 @@ def point_force(xi, length, force):
     return np.einsum("...ck,...c->...k", shape_matrix(xi, length), np.asarray(force, dtype=float))
 
 
+def _as_complex(slope):
+    """Plane vectors (..., 2) as complex numbers (...)."""
+    return np.ascontiguousarray(slope, dtype=float).view(np.complex128)[..., 0]
+
+
 def moment_on_slope(slope, moment):
     """Generalized force (eq. 23) of a moment on the slope of its cross-section.
 
     A moment ``moment`` (N m, counter-clockwise positive) at a cross-section with
     slope ``slope = r' = (r_x', r_y')`` does the virtual work ``M d_alpha`` of
-    eq. 22, so its generalized force on ``r'`` is ``M (-r_y', r_x') / |r'|^2``,
-    shape ``(..., 2)``.
+    eq. 22, so its generalized force on ``r'`` is ``M (-r_y', r_x') / |r'|^2``
+    (as a complex number ``1j M / conj(r')``), shape ``(..., 2)``.
     """
-    t = np.asarray(slope, dtype=float)
-    m = np.asarray(moment, dtype=float)[..., None] / (t * t).sum(axis=-1, keepdims=True)
-    return m * t[..., ::-1] * _ROTATE_90
+    q = 1j * np.asarray(moment, dtype=float) / _as_complex(slope).conj()
+    return q[..., None].view(float)
 
 
 def moment_stiffness(slope, moment):
     """``K = -dQ/dr'`` of :func:`moment_on_slope` (N m), symmetric, shape ``(..., 2, 2)``.
 
-    ``K = M / |r'|^4 [[-2 x' y', x'^2 - y'^2], [x'^2 - y'^2, 2 x' y']]``.
+    With ``w = M / conj(r')^2``: ``K = [[-Im w, Re w], [Re w, Im w]]``, i.e.
+    ``M / |r'|^4 [[-2 x' y', x'^2 - y'^2], [x'^2 - y'^2, 2 x' y']]``.
     """
-    t = np.asarray(slope, dtype=float)
-    tx, ty = t[..., 0], t[..., 1]
-    scale = np.asarray(moment, dtype=float) / (tx * tx + ty * ty) ** 2
-    diagonal, off = 2.0 * tx * ty * scale, (tx * tx - ty * ty) * scale
-    return np.stack([np.stack([-diagonal, off], axis=-1), np.stack([off, diagonal], axis=-1)], axis=-2)
+    w = np.asarray(moment, dtype=float) / _as_complex(slope).conj() ** 2
+    k = np.empty(w.shape + (2, 2))
+    k[..., 0, 0] = -w.imag
+    k[..., 0, 1] = k[..., 1, 0] = w.real
+    k[..., 1, 1] = w.imag
+    return k
 
 
-def moment_forces(e, xi, length, moment):
-    """A concentrated moment (N m, counter-clockwise) at ``xi`` of an element.
+def moment_forces(e, slope_operator, moment):
+    """A concentrated moment (N m, counter-clockwise) at a cross-section of an element.
 
-    Eq. 23 generalised to any cross-section: ``Q = (dS/dx)^T Q_slope`` with
-    ``Q_slope`` from :func:`moment_on_slope` at ``r' = (dS/dx) e``.  Returns
-    ``(Q, K)``: generalized forces ``(..., 8)`` and ``K = -dQ/de`` ``(..., 8, 8)``.
-    At ``xi = 0`` this is eq. 23: ``[0, 0, -M e4/d, M e3/d, 0, 0, 0, 0]``.
+    Eq. 23 generalised to any cross-section: with ``slope_operator`` the
+    ``(..., 2, 8)`` matrix ``dS/dx`` there (:func:`slope_matrix`), ``r' = (dS/dx) e``
+    and ``Q = (dS/dx)^T Q_slope`` with ``Q_slope`` from :func:`moment_on_slope`.
+    Returns ``(Q, K)``: generalized forces ``(..., 8)`` and ``K = -dQ/de``
+    ``(..., 8, 8)``.  At ``xi = 0`` this is eq. 23:
+    ``[0, 0, -M e4/d, M e3/d, 0, 0, 0, 0]``.
     """
-    sx = slope_matrix(xi, length)
-    slope = np.einsum("...ck,...k->...c", sx, e)
-    return (np.einsum("...ck,...c->...k", sx, moment_on_slope(slope, moment)),
-            np.einsum("...ck,...cd,...dm->...km", sx, moment_stiffness(slope, moment), sx))
+    sx = np.asarray(slope_operator, dtype=float)
+    sxt = np.swapaxes(sx, -1, -2)
+    slope = (sx @ np.asarray(e, dtype=float)[..., None])[..., 0]
+    return ((sxt @ moment_on_slope(slope, moment)[..., None])[..., 0],
+            sxt @ moment_stiffness(slope, moment) @ sx)
 
 
 def spring_damper_forces(r_a, r_b, v_a, v_b, stiffness, damping, offset):

@@ -158,7 +158,9 @@ class _GeneralizedAlpha:
         v_base = np.array([0.0, 1.0, h * (1.0 - p.gamma), 0.0]) + h * p.gamma * shift
         self.predict = np.array([[0.0, 0.0, 0.0, 1.0], z_base + [0, 0, 0, beta_x],
                                  v_base + [0, 0, 0, gamma_x], shift])
-        self.c_x = (1.0 - p.alpha_f) * c_a
+        # The converged rows [x, z, v, shift] back to the state [z, v, a, z''].
+        self.update = np.array([[0.0, 1.0, 0.0, 0.0], [0.0, 0.0, 1.0, 0.0],
+                                [(1.0 - p.alpha_f) * c_a, 0.0, 0.0, 1.0], [1.0, 0.0, 0.0, 0.0]])
         self.corrections = np.array([1.0, beta_x, gamma_x])[:, None]
         # Weights of the Newton error: position corrections per length scale, slopes as they are.
         unit = np.where(system.slope_coordinates, 1.0, 1.0 / system.length_scale)
@@ -168,6 +170,7 @@ class _GeneralizedAlpha:
         self.floor = ROUNDOFF_FACTOR * beta_x * math.sqrt(
             float(np.dot(system.roundoff_accelerations() ** 2, self.step_weights)))
         self.factors = self.cache = self.frame = self.turn = None
+        self.turning = False
         self.counters = {"jacobian_evaluations": 0, "jacobian_turns": 0, "jacobian_factorizations": 0,
                          "force_evaluations": 0, "newton_iterations": 0}
 
@@ -181,8 +184,8 @@ class _GeneralizedAlpha:
         self.factors = self.system.band.factor(self.system.mass_band + band)
         if self.factors is None:
             raise SimulationError(ENGINE, t, "singular iteration matrix")
-        self.frame = self._directions(z)
-        self.turn = np.ones_like(self.frame)
+        self.frame = self._directions(z).conj()
+        self.turning = False
 
     def _evaluate(self, level, z, v, load, t):
         """The forces at (z, v), refreshing the iteration matrix to ``level``:
@@ -222,11 +225,11 @@ class _GeneralizedAlpha:
                 dz = unknowns[1] - z
                 threshold = self.tolerance * math.sqrt(float(np.dot(dz * dz, self.step_weights)))
                 if self.pending == STORED:
-                    self.turn = self._directions(unknowns[1]) * self.frame.conj()
+                    self.turn = self._directions(unknowns[1]) * self.frame
+                    self.turn_back = self.turn.conj()
+                    self.turning = True
                 self._newton(unknowns, s.loads_at(t, pieces), t, threshold + self.floor)
-                state[:2] = unknowns[1:3]
-                state[2] = unknowns[3] + self.c_x * unknowns[0]
-                state[3] = unknowns[0]
+                np.matmul(self.update, unknowns, out=state)
                 if step == sample_steps[next_sample]:
                     zs[next_sample], vs[next_sample] = z, v
                     next_sample = min(next_sample + 1, len(sample_steps) - 1)
@@ -252,8 +255,14 @@ class _GeneralizedAlpha:
         for iteration in range(1, self.max_iterations + 1):
             f = self._evaluate(level, z, v, load, t)
             refreshed = max(refreshed, level)
-            rhs = (s.mass @ x - f).view(np.complex128) * self.turn.conj()
-            delta = (s.band.solve(self.factors, rhs.view(float)).view(np.complex128) * self.turn).view(float)
+            rhs = s.mass @ x
+            rhs -= f
+            if self.turning:
+                rhs.view(np.complex128)[:] *= self.turn_back
+                delta = s.band.solve(self.factors, rhs)
+                delta.view(np.complex128)[:] *= self.turn
+            else:
+                delta = s.band.solve(self.factors, rhs)
             unknowns[:3] -= self.corrections * delta
             c["newton_iterations"] += 1
             error = math.sqrt(float(np.dot(delta * delta, self.error_weights)))
