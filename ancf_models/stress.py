@@ -299,6 +299,7 @@ class Plan:
     long_t_end: float
     long_steps: tuple
     dead_centre_moments: tuple
+    dead_start_t_end: float     # short enough for the response to stay linear in the moment
     initial_angles: tuple
 
 
@@ -309,13 +310,13 @@ FULL = Plan(steps=(1e-4, 2e-4, 5e-4, 1e-3, 2e-3, 5e-3, 1e-2, 2e-2, 5e-2, 1e-1),
             youngs_moduli=tuple(10.0**k for k in range(5, 14)), stiffness_steps=(1e-3, 2.5e-4),
             stiff_moduli=(1e12, 1e13, 1e14, 1e15),
             energy_t_end=20.0, long_t_end=4.0, long_steps=(1e-3, 5e-4),
-            dead_centre_moments=(1e-6, 1e-4, 1e-2),
+            dead_centre_moments=(1e-6, 1e-4, 1e-2), dead_start_t_end=0.3,
             initial_angles=(-math.pi / 2, -math.pi / 3, -math.pi / 6, 0.0, math.pi / 6, math.pi / 3, math.pi / 2))
 
 QUICK = Plan(steps=(2e-3, 5e-3, 1e-2, 5e-2), explicit_steps=(2.5e-5, 1e-4), step_sample=0.1,
              pendulum_t_end=0.1, crank_t_end=1.0, elements=(1, 4), youngs_moduli=(1e5, 1e13),
              stiffness_steps=(1e-3,), stiff_moduli=(1e13,), energy_t_end=0.2, long_t_end=0.2,
-             long_steps=(2e-3, 1e-3), dead_centre_moments=(1e-4, 1e-2), initial_angles=(-math.pi / 2, 0.5))
+             long_steps=(2e-3, 1e-3), dead_centre_moments=(1e-4, 1e-2), dead_start_t_end=0.1, initial_angles=(-math.pi / 2, 0.5))
 
 #: Sample interval (s) of the long runs.
 LONG_SAMPLE = 1e-2
@@ -570,8 +571,9 @@ def _parted(a, b) -> float | None:
     return float(a.times[np.argmax(apart)]) if apart.any() else None
 
 
-def _dead_centres(result, crank: float, rod: float, until) -> list:
-    """Passages of the crank through k pi (k >= 1): time, slider x against the rigid value, rod deflection."""
+def _dead_centres(result, crank: float, rod: float, until, compared: bool) -> list:
+    """Passages of the crank through k pi (k >= 1): time, slider x against the rigid value, rod deflection,
+    and whether the run is still step-converged there (None unless ``compared`` with a second step)."""
     angle = np.abs(result["crank_angle"])
     rows = []
     for k in range(1, int(angle.max() / math.pi) + 1):
@@ -580,7 +582,7 @@ def _dead_centres(result, crank: float, rod: float, until) -> list:
         rows.append({"k": k, "time": float(result.times[i]), "slider_x": float(result["slider_x"][i]),
                      "rigid_slider_x": rigid, "deviation": float(result["slider_x"][i] - rigid),
                      "rod_midpoint_deflection": float(result["rod_midpoint_deflection"][i]),
-                     "step_converged": until is None or result.times[i] < until})
+                     "step_converged": (until is None or result.times[i] < until) if compared else None})
     return rows
 
 
@@ -596,11 +598,12 @@ def long_summary(plan: Plan, items) -> dict:
                                     "series": {n: _subsample(r.times, r[n]) for n in r.outputs}},
                          step=m["step"]) for m, o in runs]
         results = [o.result for _, o in runs]
-        until = _parted(results[0], results[1]) if len(results) > 1 and all(results[:2]) else None
-        entry = {"runs": rows, "steps_part_at": until}
+        compared = len(results) > 1 and all(results[:2])
+        until = _parted(results[0], results[1]) if compared else None
+        entry = {"runs": rows, "steps_part_at": until, "steps_compared": compared}
         if results[0] is not None:
             finest[engine] = results[0]
-            entry["dead_centres"] = _dead_centres(results[0], spec.crank.length, spec.rod.length, until)
+            entry["dead_centres"] = _dead_centres(results[0], spec.crank.length, spec.rod.length, until, compared)
         out["engines"][engine] = entry
     if len(finest) > 1:
         a, b = list(finest.values())[:2]
@@ -610,7 +613,8 @@ def long_summary(plan: Plan, items) -> dict:
 
 def dead_start_cases(plan: Plan, engines) -> list:
     return [({"engine": e, "moment_amplitude": m}, _case("dead centre", SliderCrank(moment_amplitude=m), e,
-                                                          f"{e} M0={m:g}", t_end=plan.long_t_end, sample=LONG_SAMPLE))
+                                                          f"{e} M0={m:g}", t_end=plan.dead_start_t_end,
+                                                          sample=LONG_SAMPLE))
             for e in engines for m in plan.dead_centre_moments]
 
 
@@ -922,9 +926,19 @@ def format_envelope(report: dict) -> str:
     for engine in report["engines_without_velocities"]:
         lines.append(f"energy, {engine}: not measured (the engine reports no nodal velocities)")
     for engine, e in st["long_slider_crank"]["engines"].items():
-        revs = ", ".join(f"h = {r['step']:g}: {_g(r.get('revolutions'))} rev" for r in e["runs"])
-        lines.append(f"slider-crank eq. 45, {engine}: {revs}; steps part (> {PARTED:g} rad) at t = "
-                     f"{_g(e['steps_part_at'], ' s')}")
+        revs = ", ".join(f"h = {r['step']:g}: " + (f"{r['revolutions']:.3g} rev" if r["ok"] else
+                                                       f"failed at t = {r['time_reached']:.3g} s") for r in e["runs"])
+        parted = (f"steps part (> {PARTED:g} rad) at t = {_g(e['steps_part_at'], ' s')}" if e["steps_compared"]
+                  else "steps not compared (a run failed)")
+        lines.append(f"slider-crank eq. 45, {engine}: {revs}; {parted}")
+    for engine, rows in st["dead_centre_starts"].items():
+        lines.append(f"start at the dead centre, {engine}: crank angle / M0 = "
+                     + ", ".join(f"{_g(r.get('angle_per_moment'))} (M0 {r['moment_amplitude']:g})" for r in rows))
+    for engine, rows in st["initial_angle"].items():
+        if engine != "engine_difference":
+            worst = max((r for r in rows if r["ok"]), key=lambda r: r["rigid_error"], default=None)
+            lines.append(f"initial angle, {engine}: {sum(r['ok'] for r in rows)}/{len(rows)} run, largest rigid "
+                         f"difference {_g(worst and worst['rigid_error'])} rad")
     for engine, models in st["determinism"].items():
         same = all(m.get("pool_runs_identical") and m.get("identical_to_this_process") for m in models.values())
         lines.append(f"determinism, {engine}: {'bit-identical' if same else 'DIFFERENT'} over {', '.join(models)}")
