@@ -32,7 +32,7 @@ def _exudyn_forces_and_mass(reduced_integration, displacement):
     """Exudyn's ODE2 right-hand side (minus the elastic forces) and mass matrix of the free beam."""
     model = build(FREE_BEAM, FREE_BEAM.all_nodes(), reduced_integration)
     mbs, solver, settings = model.mbs, exu.MainSolverStatic(), exu.SimulationSettings()
-    settings.solution.writeSolutionToFile = False
+    settings.solution.file.write = False
     with _quiet():
         solver.InitializeSolver(mbs, settings)
     mbs.systemData.SetODE2Coordinates(list(displacement), configuration=exu.ConfigurationType.Current)
