@@ -20,12 +20,15 @@ Studies (:data:`FULL`; ``--quick`` runs the same code on tiny ladders):
 - ``elements``: the pendulum with 1 to 160 elements at the default step.
 - ``stiffness``: the pendulum with E = 1e5 (very soft, large deformation) to
   1e13 N/m^2 (nearly rigid) against the rigid pendulum; ``stiff_settings``:
-  Exudyn settings at E = 1e12 to 1e15 (Newton tolerances, full Newton).
+  Exudyn settings at E = 1e12 to 1e15 (absolute tolerance, Newton residual
+  or increment criterion, full Newton, 10 or 160 elements).
 - ``energy``: the undamped pendulum for 20 s with rho_inf = 1 and 0.9:
-  kinetic + strain + gravity energy against time (:func:`energies`).
+  kinetic + strain + gravity energy against time (:func:`energies`), on
+  the engines that report nodal velocities.
 - ``long_slider_crank``: eq. 45 through several revolutions at two steps.
-- ``dead_centres``: the dead-centre passages of that run, and starts from
-  the initial dead centre under moments from 1e-6 to 1e-2 N m.
+- ``dead_centres``: the dead-centre passages of that run;
+  ``dead_centre_starts``: starts from the initial dead centre under moments
+  from 1e-6 to 1e-2 N m.
 - ``initial_angle``: pendulums released at -pi/2 .. pi/2 against the rigid
   pendulum.
 - ``determinism``: the same run twice in the pool and once here, compared
