@@ -226,12 +226,17 @@ class System:
 
     def node_coordinates(self, z, nodes) -> dict:
         """Absolute ``[x, y, x', y']`` of each NodeRef in ``nodes`` for states ``z`` (k, n)."""
-        out = {}
+        return {ref: self.map.reference[rows] + change for (ref, rows), change
+                in zip(self._node_rows(nodes), self.node_velocities(z, nodes).values())}
+
+    def node_velocities(self, v, nodes) -> dict:
+        """``[vx, vy, vx', vy']`` (m/s, 1/s) of each NodeRef in ``nodes`` for velocities ``v`` (k, n)."""
+        return {ref: np.asarray(v) @ self.map.rows(rows).T for ref, rows in self._node_rows(nodes)}
+
+    def _node_rows(self, nodes):
         for ref in nodes:
             node = global_node(self.mechanism, ref)
-            rows = np.arange(NODE_COORDINATES * node, NODE_COORDINATES * (node + 1))
-            out[ref] = self.map.reference[rows] + np.asarray(z) @ self.map.rows(rows).T
-        return out
+            yield ref, np.arange(NODE_COORDINATES * node, NODE_COORDINATES * (node + 1))
 
     def pair_directions(self, z):
         """The slope ``x' + 1j y'`` each coordinate pair turns with (1 if it does not turn)."""

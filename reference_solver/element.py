@@ -234,7 +234,8 @@ class ElasticElements:
     With ``Q = J^T F`` (``J = d eps / de`` in the chord frame, ``F`` the local
     stresses) the tangent is ``K = J^T [A, B] J + G(F)`` (material and
     geometric parts) and the damping matrix ``C = eta J^T [A, B] J``; the
-    derivative of the damping stresses through ``J`` is left out of K.
+    position derivative of the strain rates is included in K, which is then not
+    symmetric.
     """
 
     def __init__(self, axial_stiffness, bending_stiffness, length, damping=0.0, count=None):
@@ -276,19 +277,24 @@ class ElasticElements:
         local = ec * u.conj()[:, None]
         return u, chord, local, local - self._rigid
 
-    def _stresses(self, u, chord, local, strain, rel_dot):
+    def _rates(self, u, chord, local, rel_dot):
+        """``conj(u) e_rel'`` and the strain rates ``conj(u) e_rel' - 1j theta' conj(u) e_rel``
+        (theta' the chord's rotation rate), or None without damping."""
+        if not self.damped or rel_dot is None:
+            return None
+        velocity = rel_dot.view(np.complex128) * u.conj()[:, None]
+        return velocity, velocity - (1j * velocity[:, 2].imag / chord)[:, None] * local
+
+    def _stresses(self, strain, rates):
         """Local stresses ``A eps_c + 1j B eps_b``, with the strain rates when damped."""
-        if self.damped and rel_dot is not None:
-            # d(strain)/dt = conj(u) e_rel' - 1j theta' conj(u) e_rel, theta' the chord rotation rate.
-            rate = rel_dot.view(np.complex128) * u.conj()[:, None]
-            rate -= (1j * rate[:, 2].imag / chord)[:, None] * local
-            strain = strain + self._eta * rate
+        if rates is not None:
+            strain = strain + self._eta * rates[1]
         return np.matmul(self._local, strain.view(float)[:, :, None]).reshape(-1, 8).view(np.complex128)
 
     def energy(self, e):
         """Strain energy U (J) of each element, eq. 12, shape ``(n,)``."""
         u, chord, local, strain = self._frame(relative_coordinates(e))
-        return 0.5 * np.einsum("ij,ij->i", self._stresses(u, chord, local, strain, None).conj(), strain).real
+        return 0.5 * np.vecdot(self._stresses(strain, None), strain).real
 
     def forces(self, e, e_dot=None):
         """Elastic (and damping) forces ``(dU/de)^T`` (eq. 14) of each element, shape ``(n, 8)``."""
@@ -297,7 +303,7 @@ class ElasticElements:
     def forces_and_tangent(self, e, e_dot=None, stiffness=1.0, damping=0.0):
         """Forces of :meth:`forces` and ``stiffness K + damping C``, shape ``(n, 8, 8)``.
 
-        ``K`` is the tangent stiffness ``dQ/de`` (exact, symmetric, for no damping)
+        ``K`` is the tangent stiffness ``dQ/de`` (exact; symmetric without damping)
         and ``C = dQ/de_dot`` the damping matrix.
         """
         return self.forces_and_tangent_relative(relative_coordinates(e), _relative_or_none(e_dot),
@@ -311,17 +317,18 @@ class ElasticElements:
 
     def _forces(self, rel, rel_dot):
         u, chord, local, strain = self._frame(rel)
-        stress = self._stresses(u, chord, local, strain, rel_dot)
+        rates = self._rates(u, chord, local, rel_dot)
+        stress = self._stresses(strain, rates)
         s = np.vecdot(stress, strain).imag / chord
         normal = stress.imag
         normal[:, 0] -= s
         normal[:, 2] += s
-        return (stress * u[:, None]).view(float), u, chord, local, strain, stress
+        return (stress * u[:, None]).view(float), u, chord, local, strain, stress, rates
 
     def forces_and_tangent_relative(self, rel, rel_dot=None, stiffness=1.0, damping=0.0):
         """``(Q, stiffness K + damping C, u)``: :meth:`forces_and_tangent` from relative
         coordinates (and velocities), and the chord directions."""
-        q, u, chord, local, strain, stress = self._forces(rel, rel_dot)
+        q, u, chord, local, strain, stress, rates = self._forces(rel, rel_dot)
         # In the chord frame J^T [A, B] J = K_lin + Y W^T + W Y^T, W = w on the normal slots,
         # Y = conj(A eps_b + 1j B eps_c) / L + kappa W / 2 (material part), and the geometric
         # part adds Y = 1j F / L, kappa = -Re(conj(F) . conj(u) e_rel) / L^2.
@@ -348,7 +355,39 @@ class ElasticElements:
         p, kc, ks = self._rotated
         k = (c_lin[:, None, None] * (p + u2.real[:, None, None] * kc + u2.imag[:, None, None] * ks)
              + outer + outer.transpose(0, 2, 1))
+        if rates is not None and stiffness != 0.0:
+            k += stiffness * turned(*split_rotation(self._rate_stiffness(chord, local, rates)), u)
         return q, k, u
+
+    def _rate_stiffness(self, chord, local, rates):
+        """In the chord frame, ``J^T eta [A, B] d(strain rate)/de`` at fixed velocities.
+
+        With theta' and L' the chord's rotation and stretch rates, a change du of
+        the local coordinates changes the strain rates by
+        ``-1j theta' du + d_theta (-1j v - theta' c + 1j (L'/L) c) + dL (1j theta' / L) c``
+        (``v = conj(u) e_rel'``, ``c = conj(u) e_rel``, ``d_theta = w.du_b / L``,
+        ``dL = w.du_c``); ``J^T`` adds ``w / L (eps_b . F_c - c . F_b)`` to the normal slots.
+        """
+        velocity, _ = rates
+        inv = 1.0 / chord
+        spin, stretch = velocity[:, 2].imag * inv, velocity[:, 2].real
+        turn = (-1j * velocity - spin[:, None] * local + (1j * stretch * inv)[:, None] * local).view(float)
+        lengthen = ((1j * spin * inv)[:, None] * local).view(float)
+        d = np.zeros((len(chord), 8, 8))
+        index = np.arange(4)
+        d[:, 2 * index, 2 * index + 1] = spin[:, None]
+        d[:, 2 * index + 1, 2 * index] = -spin[:, None]
+        d[:, :, 1] -= turn * inv[:, None]
+        d[:, :, 5] += turn * inv[:, None]
+        d[:, :, 0] -= lengthen
+        d[:, :, 4] += lengthen
+        kd = self._eta[:, :, None] * (self._local @ d)
+        r = np.empty((len(chord), 8))
+        r[:, 0::2], r[:, 1::2] = local.imag, -local.real
+        row = (r[:, None, :] @ kd)[:, 0, :] * inv[:, None]
+        kd[:, 1, :] -= row
+        kd[:, 5, :] += row
+        return kd
 
 
 def split_rotation(k):

@@ -38,7 +38,7 @@ IMPLICIT_METHODS = ("Radau", "BDF", "LSODA")
 #: solve_ivp methods accepted.
 IVP_METHODS = IMPLICIT_METHODS + ("RK45", "RK23", "DOP853")
 #: Options of each kind of method, with defaults.
-ALPHA_OPTIONS = {"max_newton_iterations": 12, "refresh_contraction": 0.25}
+ALPHA_OPTIONS = {"max_newton_iterations": 25, "refresh_contraction": 0.25}
 IVP_OPTIONS = ("rtol", "atol", "max_step", "first_step")
 #: How a Newton iteration gets its iteration matrix: the stored one (turned with the
 #: nodes), the stored element matrices turned to the current chords, or a fresh one.
@@ -102,13 +102,15 @@ def integrate(system: System, settings) -> Trajectory:
         if unknown:
             raise ValueError(f"options: unknown generalized-alpha option(s) {sorted(unknown)}; "
                              f"allowed {sorted(ALPHA_OPTIONS)}")
-        return _GeneralizedAlpha(system, settings, {**ALPHA_OPTIONS, **options}).run()
+        with np.errstate(all="ignore"):   # non-finite states are caught and reported
+            return _GeneralizedAlpha(system, settings, {**ALPHA_OPTIONS, **options}).run()
     if method in IVP_METHODS:
         unknown = set(options) - set(IVP_OPTIONS)
         if unknown:
             raise ValueError(f"options: unknown solve_ivp option(s) {sorted(unknown)}; "
                              f"allowed {sorted(IVP_OPTIONS)}")
-        return _integrate_ivp(system, settings, method, options)
+        with np.errstate(all="ignore"):
+            return _integrate_ivp(system, settings, method, options)
     raise ValueError(f"options: method must be {GENERALIZED_ALPHA!r} or one of {IVP_METHODS}, "
                      f"got {method!r}")
 
@@ -246,7 +248,8 @@ class _GeneralizedAlpha:
         a step needs more than two iterations, the next step starts by turning
         the element matrices to their current chords, and if that was not
         enough, by evaluating them afresh; within a step, a contraction ratio
-        above ``refresh_contraction`` evaluates them afresh at once.
+        above ``refresh_contraction`` evaluates them afresh at once (so that far
+        from the solution this is Newton's method proper).
         """
         s, c = self.system, self.counters
         x, z, v = unknowns[:3]
@@ -275,11 +278,7 @@ class _GeneralizedAlpha:
             ratio, previous = error / previous, error
             level = STORED
             if ratio > self.refresh:
-                if refreshed != FRESH:
-                    level, previous = FRESH, math.inf
-                elif ratio >= 1.0:
-                    raise SimulationError(ENGINE, t, f"Newton iteration diverges (contraction {ratio:.3g} "
-                                                     "with a fresh Jacobian)")
+                level, previous = FRESH, math.inf
         raise SimulationError(ENGINE, t, f"Newton did not converge in {self.max_iterations} iterations "
                                          f"(last correction {error:.3g}, accepted {threshold:.3g})")
 

@@ -39,6 +39,12 @@ class LoadPath:
 
 
 def solve_static(system: System, settings) -> LoadPath:
+    """Equilibria of ``system`` at ``settings.load_factors()`` (see :func:`_solve`)."""
+    with np.errstate(all="ignore"):   # non-finite states are caught and reported
+        return _solve(system, settings)
+
+
+def _solve(system: System, settings) -> LoadPath:
     """Equilibria of ``system`` at ``settings.load_factors()``.
 
     ``settings`` is a :class:`~ancf_models.settings.StaticSettings` (option

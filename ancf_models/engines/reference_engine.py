@@ -24,12 +24,17 @@ class ReferenceEngine:
     """The reference engine (``name = "reference"``), see the module documentation."""
 
     name = ENGINE
+    reports_velocities = True
 
-    def dynamic(self, mechanism, settings, nodes) -> EngineRun:
-        """Integrate from rest, 0 to ``settings.t_end``; report ``nodes`` at the sample times."""
+    def dynamic(self, mechanism, settings, nodes, velocities: bool = False) -> EngineRun:
+        """Integrate from rest, 0 to ``settings.t_end``; report ``nodes`` at the sample times
+        (and their velocities in ``info["velocities"]`` when ``velocities``)."""
         system = System(mechanism)
         run = integrate(system, settings)
-        return self._run(system, run.times, run.positions, nodes, run)
+        out = self._run(system, run.times, run.positions, nodes, run)
+        if velocities:
+            out.info["velocities"] = system.node_velocities(run.velocities, nodes)
+        return out
 
     def static(self, mechanism, settings, nodes) -> EngineRun:
         """Equilibria at ``settings.load_factors()``; report ``nodes`` at each."""
