@@ -101,15 +101,14 @@ class System:
         self._e0_relative = element.relative_coordinates(self._e0)
         self._scatter_op = _operator(rows.reshape(-1, n).T.copy())
         self._k_index, self._k_weight = self._matrix_scatter(self._col, self._scale)
-        # Band positions and weights of the parts (Re, -Re, Im, Im) of q u^2 in each 2x2 block
-        # (rows 2k + (0, 1, 0, 1), columns 2m + (0, 1, 1, 0); see element.split_rotation).
+        # Band positions and weights of the four entries (0,0), (1,1), (0,1), (1,0) of each 2x2
+        # block of the element matrices, for matrices in complex block form (element.matrix_blocks).
         k, m = np.meshgrid(np.arange(4), np.arange(4), indexing="ij")
         rows = 2 * k[..., None] + np.array([0, 1, 0, 1])
         cols = 2 * m[..., None] + np.array([0, 1, 1, 0])
-        flat = (8 * rows + cols)[None]
-        self._q_index = self._k_index.reshape(-1, 64)[:, flat.reshape(-1)].ravel()
-        self._q_weight = (self._k_weight.reshape(-1, 64)[:, flat.reshape(-1)].reshape(-1, 4, 4, 4)
-                          * np.array([1.0, -1.0, 1.0, 1.0]))
+        flat = (8 * rows + cols).reshape(-1)
+        self._block_index = self._k_index.reshape(-1, 64)[:, flat].ravel()
+        self._block_weight = self._k_weight.reshape(-1, 64)[:, flat].reshape(-1, 4, 4, 4)
 
         mass = element.mass_matrix(rho_a, lengths)
         self.mass_band = self.band.assemble(self._k_index, (mass * self._k_weight).ravel())
@@ -294,15 +293,15 @@ class System:
     def forces_and_tangent(self, z, v, load: LoadState, stiffness=1.0, damping=0.0):
         """``(F, J)``: the forces of :meth:`forces` and the band storage of
         ``J = stiffness K + damping C`` with ``K = -dF/dz`` and ``C = -dF/dv``."""
-        f, elastic, rest, _ = self._tangent(z, v, load, stiffness, damping)
-        return f, self._assemble(elastic) + rest
+        f, p, q, u, rest = self._tangent(z, v, load, stiffness, damping)
+        return f, self._assemble_blocks(p, q * (u * u)[:, None, None]) + rest
 
     def tangent_cache(self, z, v, load: LoadState, stiffness=1.0, damping=0.0):
         """``(F, J, cache)``: :meth:`forces_and_tangent` and what :meth:`turned_tangent`
         needs to turn J's element matrices with their chords later."""
-        f, elastic, rest, u = self._tangent(z, v, load, stiffness, damping)
-        fixed, q = element.split_rotation(elastic)
-        return f, self._assemble(elastic) + rest, (self._assemble(fixed) + rest, q * (u.conj() ** 2)[:, None, None])
+        f, p, q, u, rest = self._tangent(z, v, load, stiffness, damping)
+        fixed = self._assemble_blocks(p, np.zeros_like(p)) + rest
+        return f, fixed + self._assemble_turning(q * (u * u)[:, None, None]), (fixed, q)
 
     def turned_tangent(self, cache, u):
         """J of :meth:`tangent_cache` with each element matrix turned to chord directions ``u``.
@@ -311,18 +310,25 @@ class System:
         (moments, springs) keep theirs.
         """
         fixed, q = cache
-        qu = q * (u * u)[:, None, None]
-        parts = np.stack((qu.real, qu.real, qu.imag, qu.imag), axis=-1) * self._q_weight
-        return fixed + self.band.assemble(self._q_index, parts.ravel())
+        return fixed + self._assemble_turning(q * (u * u)[:, None, None])
 
-    def _assemble(self, element_matrices):
-        return self.band.assemble(self._k_index, (element_matrices * self._k_weight).ravel())
+    def _assemble_blocks(self, p, q):
+        """Band storage of element matrices in complex block form (element.matrix_blocks)."""
+        entries = np.stack((p.real + q.real, p.real - q.real, q.imag - p.imag, p.imag + q.imag), axis=-1)
+        return self.band.assemble(self._block_index, (entries * self._block_weight).ravel())
+
+    def _assemble_turning(self, q):
+        """Band storage of the element matrices with block form (0, q)."""
+        qr, qi = q.real, q.imag
+        entries = np.stack((qr, -qr, qi, qi), axis=-1)
+        return self.band.assemble(self._block_index, (entries * self._block_weight).ravel())
 
     def _tangent(self, z, v, load, stiffness, damping):
-        """Forces, the element part of J (n_elements, 8, 8), the rest of J (band) and the chords."""
+        """Forces, the element part of J in block form (p, chord-frame q), the chords and
+        the rest of J (band)."""
         rel = self._relative(z)
-        q, k, u = self.elastic.forces_and_tangent_relative(rel, self._velocities(v), stiffness, damping)
-        f = load.constant - self._scatter(q)
+        f_el, p, q, u = self.elastic.tangent_blocks_relative(rel, self._velocities(v), stiffness, damping)
+        f = load.constant - self._scatter(f_el)
         rest = stiffness * self._ghost_band
         if len(load.moments):
             km = self._moment_elements
@@ -336,7 +342,7 @@ class System:
             if self._spring_c is not None:
                 f -= self._spring_c @ v
                 rest = rest + damping * self._spring_bands[1]
-        return f, k, rest, u
+        return f, p, q, u, rest
 
     def coordinate_resolution(self):
         """Round-off resolution of each coordinate (m, dimensionless for slopes).

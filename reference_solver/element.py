@@ -254,11 +254,8 @@ class ElasticElements:
         a, b = axial_matrix(ea, l), bending_matrix(ei, l)
         # Local stiffness on the interleaved chord-frame vector (c0, b0, c1, b1, ...).
         self._local = np.kron(a, _C_SLOT) + np.kron(b, _B_SLOT)
-        # The same rotated by the chord angle phi: P + cos(2 phi) Kc + sin(2 phi) Ks, since a
-        # 2x2 block diag(a, b) turns into (a + b)/2 I + (a - b)/2 [[c2, s2], [s2, -c2]].
-        half_sum, half_diff = np.kron((a + b) / 2, np.eye(2)), (a - b) / 2
-        self._rotated = (half_sum, np.kron(half_diff, np.diag([1.0, -1.0])),
-                         np.kron(half_diff, np.array([[0.0, 1.0], [1.0, 0.0]])))
+        # Its complex block form (matrix_blocks): p = (A + B) / 2, q = (A - B) / 2.
+        self._half_sum, self._half_difference = (a + b).astype(complex) / 2, (a - b).astype(complex) / 2
         self._rigid = np.zeros((len(l), 4), dtype=complex)
         self._rigid[:, 1] = self._rigid[:, 3] = 1.0
         self._rigid[:, 2] = l
@@ -328,36 +325,47 @@ class ElasticElements:
     def forces_and_tangent_relative(self, rel, rel_dot=None, stiffness=1.0, damping=0.0):
         """``(Q, stiffness K + damping C, u)``: :meth:`forces_and_tangent` from relative
         coordinates (and velocities), and the chord directions."""
-        q, u, chord, local, strain, stress, rates = self._forces(rel, rel_dot)
+        q, p, q_local, u = self.tangent_blocks_relative(rel, rel_dot, stiffness, damping)
+        return q, block_matrices(p, q_local * (u * u)[:, None, None]), u
+
+    def tangent_blocks_relative(self, rel, rel_dot=None, stiffness=1.0, damping=0.0):
+        """``(Q, p, q, u)``: the forces, ``stiffness K + damping C`` in the complex block form
+        of :func:`matrix_blocks` with ``q`` in the chord frame (the global q is ``q u^2``),
+        and the chord directions ``u``."""
+        forces, u, chord, local, strain, stress, rates = self._forces(rel, rel_dot)
         # In the chord frame J^T [A, B] J = K_lin + Y W^T + W Y^T, W = w on the normal slots,
         # Y = conj(A eps_b + 1j B eps_c) / L + kappa W / 2 (material part), and the geometric
         # part adds Y = 1j F / L, kappa = -Re(conj(F) . conj(u) e_rel) / L^2.
         swapped = 1j * strain.conj()
         cross = np.matmul(self._local, swapped.view(float)[:, :, None]).reshape(-1, 8).view(np.complex128)
         inv = 1.0 / chord
-        material = cross.conj() * inv[:, None]  # X of the material part
-        kappa_m = np.vecdot(cross, swapped).real * inv * inv
-        geometric = (1j * inv)[:, None] * stress
-        kappa_g = -np.vecdot(stress, local).real * inv * inv
-        c_lin = stiffness + damping * self.damping
-        y = (c_lin[:, None] * material + stiffness * geometric)
-        half_kappa = 0.5j * (c_lin * kappa_m + stiffness * kappa_g)
+        c_lin = (stiffness + damping * self.damping)[:, None] if self.damped else stiffness
+        y = c_lin * cross.conj()
+        y += (1j * stiffness) * stress
+        y *= inv[:, None]
+        half_kappa = (0.5j * inv * inv) * (np.ravel(c_lin) * np.vecdot(cross, swapped).real
+                                           - stiffness * np.vecdot(stress, local).real)
         y[:, 0] -= half_kappa
         y[:, 2] += half_kappa
-        # Into global axes: Y rotates with u, W becomes the chord normal j on the positions.
-        yg = (y * u[:, None]).view(float)
-        wg = np.zeros((len(u), 4), dtype=complex)
-        wg[:, 0] = -1j * u
-        wg[:, 2] = 1j * u
-        wg = wg.view(float)
-        outer = yg[:, :, None] * wg[:, None, :]
-        u2 = u * u
-        p, kc, ks = self._rotated
-        k = (c_lin[:, None, None] * (p + u2.real[:, None, None] * kc + u2.imag[:, None, None] * ks)
-             + outer + outer.transpose(0, 2, 1))
+        # K_lin's blocks diag(A_km, B_km) have p = (A + B) / 2, q = (A - B) / 2; the blocks of
+        # Y W^T + W Y^T have p = (Y_k conj(W_m) + W_k conj(Y_m)) / 2, q = (Y_k W_m + W_k Y_m) / 2,
+        # with W = [-1j, 0, 1j, 0].
+        c = c_lin[:, :, None] if self.damped else c_lin
+        p, q = c * self._half_sum, c * self._half_difference
+        half_y, half_y_conj = 0.5j * y, 0.5j * y.conj()
+        p[:, :, 0] += half_y
+        p[:, :, 2] -= half_y
+        p[:, 0, :] -= half_y_conj
+        p[:, 2, :] += half_y_conj
+        q[:, :, 0] -= half_y
+        q[:, :, 2] += half_y
+        q[:, 0, :] -= half_y
+        q[:, 2, :] += half_y
         if rates is not None and stiffness != 0.0:
-            k += stiffness * turned(*split_rotation(self._rate_stiffness(chord, local, rates)), u)
-        return q, k, u
+            p_rate, q_rate = matrix_blocks(self._rate_stiffness(chord, local, rates))
+            p += stiffness * p_rate
+            q += stiffness * q_rate
+        return forces, p, q, u
 
     def _rate_stiffness(self, chord, local, rates):
         """In the chord frame, ``J^T eta [A, B] d(strain rate)/de`` at fixed velocities.
@@ -390,30 +398,27 @@ class ElasticElements:
         return kd
 
 
-def split_rotation(k):
-    """Split (n, 8, 8) element matrices into the part a rotation leaves alone and the rest.
+def matrix_blocks(k):
+    """The complex block form ``(p, q)`` of (n, 8, 8) element matrices, each (n, 4, 4).
 
-    Each 2x2 block ``B`` acts on a plane vector ``v`` (as a complex number) as
+    A 2x2 block ``B`` acts on a plane vector ``v`` (as a complex number) as
     ``B v = p v + q conj(v)``; turning the element by the angle of the unit
-    complex ``u`` leaves ``p`` and multiplies ``q`` by ``u^2``.  Returns
-    ``(fixed, q)``: the matrices without their q part, and q, shape (n, 4, 4).
+    complex ``u`` (``R B R^T``) leaves ``p`` and multiplies ``q`` by ``u^2``.
     """
     blocks = k.reshape(-1, 4, 2, 4, 2)
-    q = 0.5 * ((blocks[:, :, 0, :, 0] - blocks[:, :, 1, :, 1])
-               + 1j * (blocks[:, :, 1, :, 0] + blocks[:, :, 0, :, 1]))
-    return turned(k, -q, 1.0), q
+    a, b, c, d = blocks[:, :, 0, :, 0], blocks[:, :, 0, :, 1], blocks[:, :, 1, :, 0], blocks[:, :, 1, :, 1]
+    return 0.5 * ((a + d) + 1j * (c - b)), 0.5 * ((a - d) + 1j * (c + b))
 
 
-def turned(fixed, q, u):
-    """``fixed`` plus the q part ``q u^2`` (see :func:`split_rotation`): the element
-    matrices turned by the unit complex ``u`` (shape (n,) or scalar)."""
-    qu = q * (np.asarray(u) ** 2).reshape(-1, 1, 1)
-    k = np.array(fixed, dtype=float).reshape(-1, 4, 2, 4, 2)
-    k[:, :, 0, :, 0] += qu.real
-    k[:, :, 1, :, 1] -= qu.real
-    k[:, :, 0, :, 1] += qu.imag
-    k[:, :, 1, :, 0] += qu.imag
-    return k.reshape(-1, 8, 8)
+def block_matrices(p, q):
+    """The (n, 8, 8) real element matrices of the complex block form ``(p, q)``
+    (:func:`matrix_blocks`): ``B = [[Re p + Re q, Im q - Im p], [Im p + Im q, Re p - Re q]]``."""
+    k = np.empty(p.shape[:-2] + (4, 2, 4, 2))
+    k[..., 0, :, 0] = p.real + q.real
+    k[..., 0, :, 1] = q.imag - p.imag
+    k[..., 1, :, 0] = p.imag + q.imag
+    k[..., 1, :, 1] = p.real - q.real
+    return k.reshape(p.shape[:-2] + (8, 8))
 
 
 def _relative_or_none(e_dot):

@@ -209,7 +209,7 @@ def test_strain_rate_damping_matrix_and_rigid_motions():
     assert np.abs(single.forces(e[None], rate[None])).max() < 1e-10 * EA
 
 
-def test_turning_element_matrices_is_the_block_rotation():
+def test_complex_block_form_turns_with_the_element():
     rng = np.random.default_rng(8)
     k = rng.normal(size=(3, 8, 8))
     u = np.exp(1j * rng.uniform(-3, 3, 3))
@@ -217,8 +217,10 @@ def test_turning_element_matrices_is_the_block_rotation():
     for block in range(4):
         rotation[:, 2 * block:2 * block + 2, 2 * block:2 * block + 2] = np.stack(
             [np.stack([u.real, -u.imag], -1), np.stack([u.imag, u.real], -1)], -2)
-    fixed, q = element.split_rotation(k)
-    assert np.allclose(element.turned(fixed, q, u), rotation @ k @ rotation.transpose(0, 2, 1), atol=1e-14)
+    p, q = element.matrix_blocks(k)
+    assert np.allclose(element.block_matrices(p, q), k, atol=1e-15)
+    turned = element.block_matrices(p, q * (u * u)[:, None, None])
+    assert np.allclose(turned, rotation @ k @ rotation.transpose(0, 2, 1), atol=1e-14)
 
 
 # ------------------------------------------------------------------ applied forces
