@@ -62,6 +62,10 @@ def write_table(path, header, table, fmt: str = "%.12g") -> None:
     """Write ``table`` (2-D) with ``header`` as CSV to ``path`` atomically (``fmt`` per cell)."""
     path = os.fspath(path)
     folder = os.path.dirname(os.path.abspath(path))
+    if not os.path.isdir(folder):
+        raise ValueError(f"output folder {folder!r} does not exist")
+    if not os.access(folder, os.W_OK):
+        raise ValueError(f"output folder {folder!r} is not writable")
     fd, tmp = tempfile.mkstemp(dir=folder, prefix=".tmp-", suffix=".csv")
     try:
         with os.fdopen(fd, "w") as fh:

@@ -42,7 +42,7 @@ def test_slider_crank_system_counts():
 
 
 def test_stiff_pendulum_follows_rigid_pendulum():
-    # E = 1e12: practically rigid; at E = 1e13 Exudyn's Newton stalls (stability issue).
+    # E = 1e12: practically rigid (E = 1e13 and beyond: see tests/test_stress.py).
     result = simulate(Pendulum(youngs_modulus=1e12), step=5e-4, sample=1e-3)
     rigid = rigid_pendulum_angle(result.times, 0.4)
     assert np.abs(result["angle"] - rigid).max() < 1e-4

@@ -23,7 +23,9 @@ class EngineRun:
     steps: time steps (or load steps) taken.
     newton_iterations: Newton iterations in total.
     solve_time: wall time (s) of the solver alone, model building excluded.
-    info: further engine-specific counters (e.g. Jacobian evaluations).
+    info: further engine-specific counters (e.g. Jacobian evaluations) and,
+        when velocities were asked for, ``info["velocities"]``: NodeRef ->
+        ``[vx, vy, vx', vy']`` (m/s, 1/s) per sample, shape (len(times), 4).
     """
 
     times: np.ndarray
@@ -38,12 +40,15 @@ class Engine(Protocol):
     """An engine: ``name`` plus a dynamic and a static solve."""
 
     name: str
+    #: True if ``dynamic`` accepts ``velocities=True``.
+    reports_velocities: bool
 
-    def dynamic(self, mechanism, settings, nodes) -> EngineRun:
+    def dynamic(self, mechanism, settings, nodes, velocities: bool = False) -> EngineRun:
         """Integrate from rest in the reference configuration, 0 to ``settings.t_end``.
 
         ``settings`` is a :class:`~ancf_models.settings.RunSettings`; ``nodes`` the
-        NodeRefs (non-negative indices) to report at ``settings.sample_times()``.
+        NodeRefs (non-negative indices) to report at ``settings.sample_times()``,
+        with their velocities in ``info["velocities"]`` when ``velocities``.
         Load laws are integrated piece by piece, restarting at their jumps.
         Raises :class:`~ancf_models.errors.SimulationError` on any failure.
         """
