@@ -33,15 +33,6 @@ class _Parser(argparse.ArgumentParser):
         raise ValueError(message)
 
 
-def _writable_file(option: str, path: str) -> str:
-    folder = os.path.dirname(os.path.abspath(path))
-    if not os.path.isdir(folder):
-        raise ValueError(f"{option}: folder {folder!r} does not exist")
-    if not os.access(folder, os.W_OK):
-        raise ValueError(f"{option}: folder {folder!r} is not writable")
-    return path
-
-
 def _spec(args, registry):
     checks.one_of("model", args.model, tuple(registry))
     checks.one_of("engine", args.engine, tuple(ENGINES))
@@ -58,9 +49,9 @@ def _spec(args, registry):
 def _run(args) -> int:
     spec = _spec(args, MODELS)
     if args.output:
-        _writable_file("--output", args.output)
+        checks.writable_file("--output", args.output)
     if args.plot:
-        _writable_file("--plot", args.plot)
+        checks.writable_file("--plot", args.plot)
     result = simulate(spec, engine=args.engine, t_end=args.t_end, step=args.step, sample=args.sample)
     if args.output:
         result.write_csv(args.output)
@@ -75,7 +66,7 @@ def _run(args) -> int:
 def _static(args) -> int:
     spec = _spec(args, STATIC_MODELS)
     if args.output:
-        _writable_file("--output", args.output)
+        checks.writable_file("--output", args.output)
     result = solve_static(spec, engine=args.engine, load_steps=args.load_steps)
     if args.output:
         result.write_csv(args.output)
@@ -87,9 +78,7 @@ def _static(args) -> int:
 def _validate(args) -> int:
     from .validation import format_table, validate
 
-    parent = os.path.dirname(os.path.abspath(args.out))
-    if not os.path.isdir(parent) or not os.access(parent, os.W_OK):
-        raise ValueError(f"--out: folder {parent!r} does not exist or is not writable")
+    checks.output_folder("--out", args.out)
     start = time.perf_counter()
 
     def progress(done, total, case):

@@ -1,13 +1,12 @@
 """Plots of results (matplotlib, no screen needed)."""
 from __future__ import annotations
 
-import os
-import tempfile
-
 import matplotlib
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
+
+from .atomic import atomic_path  # noqa: E402
 
 
 def plot_outputs(results, path, title: str = "") -> None:
@@ -58,14 +57,8 @@ def plot_comparison(a, b, path, title: str = "", names=None) -> None:
 
 def save_figure(fig, path) -> None:
     """Save ``fig`` to ``path`` through a temporary file and a rename, then close it."""
-    path = os.fspath(path)
-    suffix = os.path.splitext(path)[1] or ".png"
-    fd, tmp = tempfile.mkstemp(dir=os.path.dirname(os.path.abspath(path)), prefix=".tmp-", suffix=suffix)
-    os.close(fd)
     try:
-        fig.savefig(tmp, dpi=120)
-        os.replace(tmp, path)
+        with atomic_path(path, "figure") as tmp:
+            fig.savefig(tmp, dpi=120)
     finally:
         plt.close(fig)
-        if os.path.exists(tmp):
-            os.unlink(tmp)

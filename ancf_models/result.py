@@ -1,11 +1,11 @@
 """Results of a run: sample times, named outputs and run metadata."""
 from __future__ import annotations
 
-import os
-import tempfile
 from dataclasses import dataclass, field
 
 import numpy as np
+
+from .atomic import atomic_path
 
 
 @dataclass
@@ -60,18 +60,5 @@ class Result:
 
 def write_table(path, header, table, fmt: str = "%.12g") -> None:
     """Write ``table`` (2-D) with ``header`` as CSV to ``path`` atomically (``fmt`` per cell)."""
-    path = os.fspath(path)
-    folder = os.path.dirname(os.path.abspath(path))
-    if not os.path.isdir(folder):
-        raise ValueError(f"output folder {folder!r} does not exist")
-    if not os.access(folder, os.W_OK):
-        raise ValueError(f"output folder {folder!r} is not writable")
-    fd, tmp = tempfile.mkstemp(dir=folder, prefix=".tmp-", suffix=".csv")
-    try:
-        with os.fdopen(fd, "w") as fh:
-            np.savetxt(fh, table, delimiter=",", header=",".join(header), comments="", fmt=fmt)
-        os.replace(tmp, path)
-    except BaseException:
-        if os.path.exists(tmp):
-            os.unlink(tmp)
-        raise
+    with atomic_path(path) as tmp:
+        np.savetxt(tmp, table, delimiter=",", header=",".join(header), comments="", fmt=fmt)

@@ -48,7 +48,6 @@ import json
 import math
 import os
 import sys
-import tempfile
 import time
 from concurrent.futures import ProcessPoolExecutor
 from dataclasses import dataclass, field
@@ -56,6 +55,8 @@ from dataclasses import dataclass, field
 import numpy as np
 from scipy.integrate import solve_ivp
 
+from . import checks
+from .atomic import atomic_path
 from .engines import ENGINES, get_engine
 from .errors import SimulationError
 from .mechanism import Mechanism, NodeRef
@@ -728,19 +729,6 @@ def run_studies(plan: Plan = FULL, engines=None, executor=None, progress=None) -
 
 
 # ================================================================ report: JSON, figures, text
-def output_folder(path: str) -> str:
-    """``path`` if it is (or can be made as) a writable folder, else ValueError; nothing is created."""
-    folder = os.path.abspath(path)
-    if os.path.exists(folder) and not os.path.isdir(folder):
-        raise ValueError(f"--out: {folder!r} exists and is not a folder")
-    existing = folder if os.path.isdir(folder) else os.path.dirname(folder)
-    if not os.path.isdir(existing):
-        raise ValueError(f"--out: folder {existing!r} does not exist")
-    if not os.access(existing, os.W_OK):
-        raise ValueError(f"--out: folder {existing!r} is not writable")
-    return folder
-
-
 def _jsonable(value):
     if isinstance(value, np.generic):
         return value.item()
@@ -751,14 +739,8 @@ def _jsonable(value):
 
 def write_json(path: str, data) -> None:
     """Write ``data`` as JSON to ``path`` through a temporary file and a rename (nothing half-written)."""
-    fd, tmp = tempfile.mkstemp(dir=os.path.dirname(os.path.abspath(path)), prefix=".tmp-", suffix=".json")
-    try:
-        with os.fdopen(fd, "w") as fh:
-            json.dump(data, fh, indent=1, default=_jsonable, allow_nan=False)
-        os.replace(tmp, path)
-    finally:
-        if os.path.exists(tmp):
-            os.unlink(tmp)
+    with atomic_path(path) as tmp, open(tmp, "w") as fh:
+        json.dump(data, fh, indent=1, default=_jsonable, allow_nan=False)
 
 
 def _axes(ncols: int, title: str, width: float = 5.2):
@@ -886,7 +868,7 @@ FIGURES = {"step.png": draw_step, "jump.png": draw_jump, "elements.png": draw_el
 
 def write_report(report: dict, out_dir: str) -> list:
     """Write ``stress.json`` and the figures into ``out_dir`` (made if missing); returns the paths."""
-    folder = output_folder(out_dir)
+    folder = checks.output_folder("--out", out_dir)
     os.makedirs(folder, exist_ok=True)
     paths = []
     for name, draw in FIGURES.items():
@@ -962,9 +944,7 @@ def register(commands) -> None:
 
 
 def _command(args) -> int:
-    output_folder(args.out)
-    from . import checks
-
+    checks.output_folder("--out", args.out)
     for name in args.engine or ():
         checks.one_of("--engine", name, tuple(ENGINES))
     start = time.perf_counter()

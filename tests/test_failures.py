@@ -14,7 +14,7 @@ import pytest
 
 import exudyn as exu
 
-from ancf_models import Pendulum, SimulationError, SliderCrank, make_model, simulate, stress
+from ancf_models import Pendulum, SimulationError, SliderCrank, checks, make_model, simulate, stress
 from ancf_models.cli import main
 from ancf_models.engines import ENGINES
 from ancf_models.engines import exudyn_engine
@@ -182,7 +182,7 @@ def _run(**kwargs):
 
 
 def _stress_out(path):
-    return Bad(["stress", "--quick", "--out", path], lambda: stress.output_folder(path), "--out")
+    return Bad(["stress", "--quick", "--out", path], lambda: checks.output_folder("--out", path), "--out")
 
 
 NAN, INF = math.nan, math.inf
