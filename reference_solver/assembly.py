@@ -17,7 +17,7 @@ import math
 from typing import NamedTuple
 
 import numpy as np
-from scipy.sparse import coo_array
+from scipy.sparse import coo_array, csr_array
 from scipy.sparse.csgraph import reverse_cuthill_mckee
 
 from ancf_models.laws import Constant, piece_at
@@ -41,7 +41,6 @@ class LoadState(NamedTuple):
 
 def _operator(matrix):
     """``matrix`` for fast products: dense when small, CSR otherwise."""
-    from scipy.sparse import csr_array
     return matrix if matrix.shape[0] <= DENSE_LIMIT else csr_array(matrix)
 
 
@@ -55,7 +54,12 @@ class System:
     generalized gravity forces, N), ``elastic``
     (:class:`~reference_solver.element.ElasticElements`), ``length_scale``
     (m, the longest beam), ``slope_coordinates`` (bool mask of the
-    independent coordinates that are slopes).
+    independent coordinates that are slopes), ``pair_elements`` and
+    ``pair_still``: for each coordinate pair, an element at its node whose
+    chord it turns with, and whether it does not turn at all.
+
+    Ghost coordinates (:mod:`.constraints`) get a unit mass and a unit
+    stiffness and no force: they stay exactly zero.
     """
 
     def __init__(self, mechanism: Mechanism):
@@ -96,10 +100,10 @@ class System:
         # Elements: gather relative coordinates (G z + e0), scatter forces (T^T q), band positions.
         self._col, self._scale = self.map.column[dofs], self.map.scale[dofs]
         self._e0 = self.map.reference[dofs]
-        rows = self._t_rows(self._col, self._scale)
-        self._gather = _operator(element.relative_coordinates(rows).reshape(-1, n))
+        t_rows = self._t_rows(self._col, self._scale)
+        self._gather = _operator(element.relative_coordinates(t_rows).reshape(-1, n))
         self._e0_relative = element.relative_coordinates(self._e0)
-        self._scatter_op = _operator(rows.reshape(-1, n).T.copy())
+        self._scatter_op = _operator(t_rows.reshape(-1, n).T.copy())
         self._k_index, self._k_weight = self._matrix_scatter(self._col, self._scale)
         # Band positions and weights of the four entries (0,0), (1,1), (0,1), (1,0) of each 2x2
         # block of the element matrices, for matrices in complex block form (element.matrix_blocks).
@@ -112,7 +116,6 @@ class System:
 
         mass = element.mass_matrix(rho_a, lengths)
         self.mass_band = self.band.assemble(self._k_index, (mass * self._k_weight).ravel())
-        # Ghost coordinates: a unit mass on a unit spring, at rest at zero for ever.
         ghosts = np.nonzero(self.map.ghost)[0]
         self.mass_band.ravel()[self.band.flat_index(ghosts, ghosts)] += 1.0
         self.mass = _operator(self.band.to_dense(self.mass_band))
@@ -140,17 +143,14 @@ class System:
         self._moment_force_op = (self._moment_op.T @ turn).copy()
         self._moment_scatter = self._matrix_scatter(self._col[km], self._scale[km])
 
-        # Each pair turns with the slope of its node: r' = S z + s0, (1, 0) for pairs that do not turn.
-        turning = self.map.pair_node >= 0
-        slope_dofs = NODE_COORDINATES * self.map.pair_node[:, None] + np.array([2, 3])
-        op = np.zeros((len(turning), 2, n))
-        op[turning] = self.map.rows(slope_dofs[turning].ravel()).reshape(-1, 2, n)
-        self._pair_slope_op = _operator(op.reshape(-1, n))
-        self._pair_slope_s0 = np.where(turning[:, None], self.map.reference[np.where(turning[:, None], slope_dofs, 0)],
-                                       [1.0, 0.0]).ravel()
+        # Each coordinate pair turns with the chord of an element at its node (pair_elements),
+        # except those that do not turn (pair_still).
+        node_element = np.concatenate([self._first_element[b.name] + np.minimum(np.arange(b.beam.elements + 1),
+                                                                                b.beam.elements - 1)
+                                       for b in mechanism.beams])
+        self.pair_still = self.map.pair_node < 0
+        self.pair_elements = node_element[np.where(self.pair_still, 0, self.map.pair_node)]
 
-        # Ghost coordinates: a unit stiffness too, so that static tangents stay regular; they
-        # carry no force, and stay exactly zero.
         self._ghost_band = self.band.from_dense(np.diag(self.map.ghost.astype(float)))
         k_spring, c_spring = np.zeros((n, n)), np.zeros((n, n))
         for spring, sdofs in zip(self._springs, spring_dofs):
@@ -237,10 +237,6 @@ class System:
             node = global_node(self.mechanism, ref)
             yield ref, np.arange(NODE_COORDINATES * node, NODE_COORDINATES * (node + 1))
 
-    def pair_directions(self, z):
-        """The slope ``x' + 1j y'`` each coordinate pair turns with (1 if it does not turn)."""
-        return (self._pair_slope_op @ z + self._pair_slope_s0).view(np.complex128)
-
     # ------------------------------------------------------------ loads
     def laws(self) -> tuple:
         """The time laws of the point forces, then of the moments."""
@@ -297,11 +293,11 @@ class System:
         return f, self._assemble_blocks(p, q * (u * u)[:, None, None]) + rest
 
     def tangent_cache(self, z, v, load: LoadState, stiffness=1.0, damping=0.0):
-        """``(F, J, cache)``: :meth:`forces_and_tangent` and what :meth:`turned_tangent`
-        needs to turn J's element matrices with their chords later."""
+        """``(F, J, cache, u)``: :meth:`forces_and_tangent`, what :meth:`turned_tangent`
+        needs to turn J's element matrices with their chords later, and the chords."""
         f, p, q, u, rest = self._tangent(z, v, load, stiffness, damping)
         fixed = self._assemble_blocks(p, np.zeros_like(p)) + rest
-        return f, fixed + self._assemble_turning(q * (u * u)[:, None, None]), (fixed, q)
+        return f, fixed + self._assemble_turning(q * (u * u)[:, None, None]), (fixed, q), u
 
     def turned_tangent(self, cache, u):
         """J of :meth:`tangent_cache` with each element matrix turned to chord directions ``u``.

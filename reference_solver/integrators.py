@@ -176,35 +176,38 @@ class _GeneralizedAlpha:
         self.counters = {"jacobian_evaluations": 0, "jacobian_turns": 0, "jacobian_factorizations": 0,
                          "force_evaluations": 0, "newton_iterations": 0}
 
-    def _directions(self, z):
-        """Unit directions of the coordinate pairs' node slopes."""
-        d = self.system.pair_directions(z)
-        return d / np.abs(d)
-
-    def _factorise(self, band, z, t):
+    def _factorise(self, band, u, t):
         self.counters["jacobian_factorizations"] += 1
         self.factors = self.system.band.factor(self.system.mass_band + band)
         if self.factors is None:
             raise SimulationError(ENGINE, t, "singular iteration matrix")
-        self.frame = self._directions(z).conj()
+        s = self.system
+        self.frame = np.where(s.pair_still, 0.0, u[s.pair_elements].conj())
         self.turning = False
 
+    def _turn(self, u):
+        """Turn the stored factorisation with the chords ``u``: J ~ R J_0 R^T."""
+        s = self.system
+        self.turn = u[s.pair_elements] * self.frame + s.pair_still
+        self.turn_back = self.turn.conj()
+        self.turning = True
+
     def _evaluate(self, level, z, v, load, t):
-        """The forces at (z, v), refreshing the iteration matrix to ``level``:
-        1 turns the stored element matrices to the current chords, 2 evaluates them."""
+        """``(F, u)`` at (z, v), refreshing the iteration matrix to ``level``: TURNED turns
+        the stored element matrices to the current chords u, FRESH evaluates them."""
         s = self.system
         if level == FRESH:
-            f, band, self.cache = s.tangent_cache(z, v, load, self.beta_x, self.gamma_x)
+            f, band, self.cache, u = s.tangent_cache(z, v, load, self.beta_x, self.gamma_x)
             self.counters["jacobian_evaluations"] += 1
-        elif level == TURNED:
+        else:
             f, u = s.forces_and_frames(z, v, load)
+            if level == STORED:
+                self.counters["force_evaluations"] += 1
+                return f, u
             band = s.turned_tangent(self.cache, u)
             self.counters["jacobian_turns"] += 1
-        else:
-            self.counters["force_evaluations"] += 1
-            return s.forces(z, v, load)
-        self._factorise(band, z, t)
-        return f
+        self._factorise(band, u, t)
+        return f, u
 
     def run(self) -> Trajectory:
         s, st = self.system, self.settings
@@ -226,10 +229,6 @@ class _GeneralizedAlpha:
                 unknowns = self.predict @ state
                 dz = unknowns[1] - z
                 threshold = self.tolerance * math.sqrt(float(np.dot(dz * dz, self.step_weights)))
-                if self.pending == STORED:
-                    self.turn = self._directions(unknowns[1]) * self.frame
-                    self.turn_back = self.turn.conj()
-                    self.turning = True
                 self._newton(unknowns, s.loads_at(t, pieces), t, threshold + self.floor)
                 np.matmul(self.update, unknowns, out=state)
                 if step == sample_steps[next_sample]:
@@ -256,14 +255,18 @@ class _GeneralizedAlpha:
         level, self.pending = self.pending, STORED
         refreshed, previous = level, math.inf
         for iteration in range(1, self.max_iterations + 1):
-            f = self._evaluate(level, z, v, load, t)
+            f, u = self._evaluate(level, z, v, load, t)
+            if iteration == 1 and level == STORED:
+                self._turn(u)
             refreshed = max(refreshed, level)
             rhs = s.mass @ x
             rhs -= f
             if self.turning:
-                rhs.view(np.complex128)[:] *= self.turn_back
+                turned = rhs.view(np.complex128)
+                np.multiply(turned, self.turn_back, out=turned)
                 delta = s.band.solve(self.factors, rhs)
-                delta.view(np.complex128)[:] *= self.turn
+                turned = delta.view(np.complex128)
+                np.multiply(turned, self.turn, out=turned)
             else:
                 delta = s.band.solve(self.factors, rhs)
             unknowns[:3] -= self.corrections * delta
