@@ -9,8 +9,6 @@ from __future__ import annotations
 import numpy as np
 from scipy.linalg import lapack
 
-_dgbtrs = lapack.dgbtrs
-
 
 class Band:
     """Index arithmetic, assembly and LU factorisation for ``n x n`` matrices of a fixed bandwidth."""
@@ -60,7 +58,7 @@ class Band:
     def solve(self, factors, rhs):
         """``A^-1 rhs`` from :meth:`factor`'s factors; ``rhs`` of shape (n,) or (n, k)."""
         lu, piv = factors
-        x, info = _dgbtrs(lu, self.bandwidth, self.bandwidth, rhs, piv)
+        x, info = lapack.dgbtrs(lu, self.bandwidth, self.bandwidth, rhs, piv)
         if info != 0:
             raise ValueError(f"dgbtrs rejected argument {-info}")
         return x

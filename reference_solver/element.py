@@ -33,8 +33,12 @@ coordinate ``k`` is
 
 Written this way the force is a product of small strains with the stiffness
 matrices rather than of absolute coordinates, which keeps its round-off near
-``eps_machine * E a`` instead of ``eps_machine * E a * |r| / l``.  The code
-uses complex numbers for plane vectors: ``conj(i) * v = (v.i) + 1j (v.j)``.
+``eps_machine * E a`` instead of ``eps_machine * E a * |r| / l``.  An optional
+strain-rate (Kelvin-Voigt) damping adds ``eta [A, B] d(eps)/dt`` to the local
+stresses.  The code uses complex numbers for plane vectors:
+``conj(i) * v = (v.i) + 1j (v.j)``, and for the 2x2 blocks of element
+matrices (:func:`matrix_blocks`), which makes turning them with the chord a
+multiplication.
 """
 from __future__ import annotations
 
@@ -290,7 +294,7 @@ class ElasticElements:
 
     def energy(self, e):
         """Strain energy U (J) of each element, eq. 12, shape ``(n,)``."""
-        u, chord, local, strain = self._frame(relative_coordinates(e))
+        strain = self._frame(relative_coordinates(e))[3]
         return 0.5 * np.vecdot(self._stresses(strain, None), strain).real
 
     def forces(self, e, e_dot=None):
@@ -303,8 +307,9 @@ class ElasticElements:
         ``K`` is the tangent stiffness ``dQ/de`` (exact; symmetric without damping)
         and ``C = dQ/de_dot`` the damping matrix.
         """
-        return self.forces_and_tangent_relative(relative_coordinates(e), _relative_or_none(e_dot),
-                                                stiffness, damping)[:2]
+        q, p, q_local, u = self.tangent_blocks_relative(relative_coordinates(e), _relative_or_none(e_dot),
+                                                        stiffness, damping)
+        return q, block_matrices(p, q_local * (u * u)[:, None, None])
 
     def forces_relative(self, rel, rel_dot=None):
         """``(Q, u)``: :meth:`forces` from relative coordinates (and velocities), and the
@@ -321,12 +326,6 @@ class ElasticElements:
         normal[:, 0] -= s
         normal[:, 2] += s
         return (stress * u[:, None]).view(float), u, chord, local, strain, stress, rates
-
-    def forces_and_tangent_relative(self, rel, rel_dot=None, stiffness=1.0, damping=0.0):
-        """``(Q, stiffness K + damping C, u)``: :meth:`forces_and_tangent` from relative
-        coordinates (and velocities), and the chord directions."""
-        q, p, q_local, u = self.tangent_blocks_relative(rel, rel_dot, stiffness, damping)
-        return q, block_matrices(p, q_local * (u * u)[:, None, None]), u
 
     def tangent_blocks_relative(self, rel, rel_dot=None, stiffness=1.0, damping=0.0):
         """``(Q, p, q, u)``: the forces, ``stiffness K + damping C`` in the complex block form

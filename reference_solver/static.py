@@ -39,12 +39,6 @@ class LoadPath:
 
 
 def solve_static(system: System, settings) -> LoadPath:
-    """Equilibria of ``system`` at ``settings.load_factors()`` (see :func:`_solve`)."""
-    with np.errstate(all="ignore"):   # non-finite states are caught and reported
-        return _solve(system, settings)
-
-
-def _solve(system: System, settings) -> LoadPath:
     """Equilibria of ``system`` at ``settings.load_factors()``.
 
     ``settings`` is a :class:`~ancf_models.settings.StaticSettings` (option
@@ -54,6 +48,11 @@ def _solve(system: System, settings) -> LoadPath:
     or below the round-off floor.  Raises SimulationError (``time`` = the load
     factor) on a singular tangent or no convergence.
     """
+    with np.errstate(all="ignore"):   # non-finite states are caught and reported
+        return _solve(system, settings)
+
+
+def _solve(system: System, settings) -> LoadPath:
     unknown = set(settings.options) - set(STATIC_OPTIONS)
     if unknown:
         raise ValueError(f"options: unknown static option(s) {sorted(unknown)}; allowed {sorted(STATIC_OPTIONS)}")

@@ -265,3 +265,11 @@ def test_static_solve_needs_constant_laws():
 def test_system_rejects_what_is_not_a_mechanism():
     with pytest.raises(ValueError, match="mechanism"):
         System("pendulum")
+
+
+def test_reference_solver_does_not_import_exudyn():
+    import subprocess
+    import sys
+    code = ("import sys, reference_solver, ancf_models.engines.reference_engine; "
+            "sys.exit('exudyn' in sys.modules)")
+    assert subprocess.run([sys.executable, "-c", code]).returncode == 0
