@@ -253,6 +253,10 @@ class System:
                 raise ValueError(f"loads: a static solve needs Constant laws, got {law!r}")
         return self.laws()
 
+    def unloaded(self) -> LoadState:
+        """The :class:`LoadState` of no load at all (no gravity either)."""
+        return LoadState(np.zeros(self.n), np.zeros(len(self._moments)))
+
     def loads_at(self, t: float, pieces: tuple, factor: float = 1.0) -> LoadState:
         """The :class:`LoadState` at time ``t`` (s) with smooth ``pieces``, scaled by ``factor``."""
         if not pieces and factor == 1.0:
@@ -355,7 +359,7 @@ class System:
         the elastic forces' round-off ``|K_ii|`` times :meth:`coordinate_resolution`,
         divided by ``M_ii``."""
         zero = np.zeros(self.n)
-        k = self.forces_and_tangent(zero, zero, LoadState(zero, np.zeros(len(self._moments))))[1]
+        k = self.forces_and_tangent(zero, zero, self.unloaded())[1]
         diagonal = 2 * self.band.bandwidth
         return np.abs(k[diagonal]) * self.coordinate_resolution() / self.mass_band[diagonal]
 

@@ -251,7 +251,9 @@ class _GeneralizedAlpha:
         from the solution this is Newton's method proper).
         """
         s, c = self.system, self.counters
-        x, z, v = unknowns[:3]
+        mass, solve, weights = s.mass, s.band.solve, self.error_weights
+        head = unknowns[:3]
+        x, z, v = head
         level, self.pending = self.pending, STORED
         refreshed, previous = level, math.inf
         for iteration in range(1, self.max_iterations + 1):
@@ -259,19 +261,17 @@ class _GeneralizedAlpha:
             if iteration == 1 and level == STORED:
                 self._turn(u)
             refreshed = max(refreshed, level)
-            rhs = s.mass @ x
+            rhs = mass @ x
             rhs -= f
             if self.turning:
-                turned = rhs.view(np.complex128)
-                np.multiply(turned, self.turn_back, out=turned)
-                delta = s.band.solve(self.factors, rhs)
-                turned = delta.view(np.complex128)
-                np.multiply(turned, self.turn, out=turned)
+                rhs.view(np.complex128).__imul__(self.turn_back)
+                delta = solve(self.factors, rhs)
+                delta.view(np.complex128).__imul__(self.turn)
             else:
-                delta = s.band.solve(self.factors, rhs)
-            unknowns[:3] -= self.corrections * delta
+                delta = solve(self.factors, rhs)
+            head -= self.corrections * delta
             c["newton_iterations"] += 1
-            error = math.sqrt(float(np.dot(delta * delta, self.error_weights)))
+            error = math.sqrt((delta * delta) @ weights)
             if error <= threshold:
                 if iteration > 2:
                     self.pending = (TURNED, FRESH, STORED)[refreshed]

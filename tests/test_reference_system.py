@@ -9,7 +9,6 @@ import math
 
 import numpy as np
 import pytest
-from scipy.linalg import eigh
 
 import ancf_models as am
 from ancf_models.elastica import tip_displacement
@@ -21,6 +20,7 @@ from ancf_models.scenarios import Cantilever, Pendulum, SliderCrank, paper_crank
 from ancf_models.settings import RunSettings, StaticSettings
 from reference_solver.assembly import System
 from reference_solver.integrators import integrate
+from reference_solver.linear import bending_frequencies, natural_modes
 from reference_solver.static import solve_static
 
 from conftest import rigid_pendulum_angle
@@ -33,35 +33,30 @@ def run(spec, **kw):
 
 
 # ------------------------------------------------------------------ linear dynamics
-def bending_frequencies(elements):
-    """The three lowest bending angular frequencies (rad/s) of the pendulum, linearised
-    about its undeformed, unloaded reference configuration."""
-    spec = Pendulum(elements=elements, gravity=0.0)
-    system = System(spec.mechanism())
-    zero = np.zeros(system.n)
-    _, k = system.forces_and_tangent(zero, zero, system.loads_at(0.0, ()))
-    values, modes = eigh(system.band.to_dense(k), system.band.to_dense(system.mass_band))
-    # bending modes move the nodes across the beam (y); axial modes along it (x)
-    q = modes[system.map.column[:, None], np.arange(system.n)] * system.map.scale[:, None]
-    transverse = np.abs(q[1::4]).sum(axis=0) > np.abs(q[0::4]).sum(axis=0)
-    flexible = values > 1.0
-    return np.sqrt(values[flexible & transverse][:3]), spec
+def euler_bernoulli_pinned_free(spec):
+    beam = spec.beam
+    beta_l = np.array([3.9266, 7.0686, 10.2102])
+    return beta_l**2 * math.sqrt(beam.bending_stiffness / (beam.mass_per_length * beam.length**4))
 
 
 @pytest.mark.parametrize("elements, tolerance", [(10, 1e-3), (20, 1e-4)])
 def test_bending_frequencies_approach_euler_bernoulli_pinned_free(elements, tolerance):
-    omega, spec = bending_frequencies(elements)
-    beam = spec.beam
-    beta_l = np.array([3.9266, 7.0686, 10.2102])
-    exact = beta_l**2 * math.sqrt(beam.bending_stiffness / (beam.mass_per_length * beam.length**4))
-    error = np.abs(omega / exact - 1.0)
-    assert error.max() < tolerance, error     # measured at 10 elements: 2e-5, 1.7e-4, 7e-4
+    spec = Pendulum(elements=elements)
+    error = np.abs(bending_frequencies(spec.mechanism(), 3) / euler_bernoulli_pinned_free(spec) - 1.0)
+    assert error.max() < tolerance, error     # measured at 10 elements: 1.7e-5, 1.6e-4, 7.1e-4
 
 
 def test_bending_frequencies_converge_with_the_mesh():
-    errors = [np.abs(bending_frequencies(n)[0][2] / (10.2102**2 * math.sqrt(12.15 / (9.972 * 0.4**4))) - 1)
-              for n in (5, 10, 20)]
+    errors = [abs(bending_frequencies(Pendulum(elements=n).mechanism(), 3)[2]
+                  / euler_bernoulli_pinned_free(Pendulum(elements=n))[2] - 1) for n in (5, 10, 20)]
     assert errors[0] > errors[1] > errors[2]
+
+
+def test_natural_modes_leave_out_ghosts_and_keep_the_rigid_mode():
+    omega, shapes = natural_modes(System(SliderCrank().mechanism()))
+    assert omega[0] < 1e-3 * omega[1]                   # the mechanism's one rigid degree of freedom
+    assert not np.any(np.isclose(omega, 1.0))           # no unit ghost oscillator
+    assert shapes.shape == (4 + 9, 4, len(omega))
 
 
 # ------------------------------------------------------------------ nonlinear dynamics
