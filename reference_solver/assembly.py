@@ -354,14 +354,10 @@ class System:
         extent = np.abs(self.map.reference.reshape(-1, NODE_COORDINATES)[:, :2]).max() + self.length_scale
         return np.finfo(float).eps * extent * np.where(self.slope_coordinates, 1.0 / self._lengths.min(), 1.0)
 
-    def roundoff_accelerations(self):
-        """Estimated round-off of the accelerations (m/s^2, 1/s^2) per coordinate:
-        the elastic forces' round-off ``|K_ii|`` times :meth:`coordinate_resolution`,
-        divided by ``M_ii``."""
+    def stiffness_diagonal(self):
+        """The diagonal of the tangent stiffness K in the reference configuration, unloaded."""
         zero = np.zeros(self.n)
-        k = self.forces_and_tangent(zero, zero, self.unloaded())[1]
-        diagonal = 2 * self.band.bandwidth
-        return np.abs(k[diagonal]) * self.coordinate_resolution() / self.mass_band[diagonal]
+        return self.forces_and_tangent(zero, zero, self.unloaded())[1][2 * self.band.bandwidth].copy()
 
     def accelerations(self, z, v, load: LoadState):
         """``M^-1 F(z, v)`` (m/s^2 and 1/s^2)."""

@@ -43,7 +43,7 @@ IVP_OPTIONS = ("rtol", "atol", "max_step", "first_step")
 #: How a Newton iteration gets its iteration matrix: the stored one (turned with the
 #: nodes), the stored element matrices turned to the current chords, or a fresh one.
 STORED, TURNED, FRESH = 0, 1, 2
-#: Newton corrections below this many times the round-off of the accelerations are accepted.
+#: Newton corrections below this many times their round-off are accepted.
 ROUNDOFF_FACTOR = 10.0
 
 
@@ -169,8 +169,11 @@ class _GeneralizedAlpha:
         self.step_weights = unit * unit
         self.error_weights = self.step_weights * beta_x * beta_x
         self.tolerance = settings.newton_tolerance
-        self.floor = ROUNDOFF_FACTOR * beta_x * math.sqrt(
-            float(np.dot(system.roundoff_accelerations() ** 2, self.step_weights)))
+        # Round-off floor: the elastic forces' round-off, |K_ii| times the coordinates'
+        # resolution, moves the coordinates by beta' |K_ii| / J_ii times that resolution.
+        stiff = beta_x * np.abs(system.stiffness_diagonal())
+        moved = system.coordinate_resolution() * stiff / (system.mass_band[2 * system.band.bandwidth] + stiff)
+        self.floor = ROUNDOFF_FACTOR * math.sqrt(float(np.dot(moved * moved, self.step_weights)))
         self.factors = self.cache = self.frame = self.turn = None
         self.turning = False
         self.counters = {"jacobian_evaluations": 0, "jacobian_turns": 0, "jacobian_factorizations": 0,

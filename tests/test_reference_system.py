@@ -60,10 +60,11 @@ def test_natural_modes_leave_out_ghosts_and_keep_the_rigid_mode():
 
 
 # ------------------------------------------------------------------ nonlinear dynamics
-def test_stiff_pendulum_follows_the_rigid_pendulum():
-    result = run(Pendulum(youngs_modulus=1e13), step=2.5e-4, sample=1e-3)
+@pytest.mark.parametrize("step", [1e-3, 2.5e-4])
+def test_stiff_pendulum_follows_the_rigid_pendulum(step):
+    result = run(Pendulum(youngs_modulus=1e13), step=step, sample=1e-3)
     rigid = rigid_pendulum_angle(result.times, 0.4)
-    assert np.abs(result["angle"] - rigid).max() < 1e-4
+    assert np.abs(result["angle"] - rigid).max() < 1e-4       # measured 8.9e-5 and 5.6e-6
 
 
 def energy_error(spec, step, t_end):
