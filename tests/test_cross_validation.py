@@ -6,7 +6,8 @@ from ancf_models import Pendulum
 from ancf_models.studies import cantilever_study, fitted_rate, pendulum_mesh_study
 from ancf_models.validation import BENCHMARKS, compare, run_benchmarks
 
-EULER_BERNOULLI_PINNED_FREE = (3.9266, 7.0686, 10.2102)   # beta L of the lowest bending modes
+from conftest import euler_bernoulli_pinned_free
+
 
 
 @pytest.fixture(scope="module")
@@ -39,12 +40,6 @@ def test_cantilever_reference_engine_converges_to_the_elastica():
     assert data["exudyn"].max(axis=1)[1] < 1e-3                   # 16 elements: measured 5.1e-5
 
 
-def _euler_bernoulli(spec):
-    scale = np.sqrt(spec.youngs_modulus * spec.second_moment_of_area
-                    / (spec.density * spec.area * spec.length**4))
-    return np.array(EULER_BERNOULLI_PINNED_FREE) ** 2 * scale
-
-
 def test_exudyn_frequencies_match_reference_and_euler_bernoulli():
     exudyn = pytest.importorskip("exudyn")
     from exudyn.solver import ComputeODE2Eigenvalues
@@ -56,7 +51,7 @@ def test_exudyn_frequencies_match_reference_and_euler_bernoulli():
     model = build(spec.mechanism())
     squared = np.sort(np.abs(ComputeODE2Eigenvalues(model.mbs, exudyn.SimulationSettings())[0]))
     omega = np.sqrt(squared[squared > 1.0])[:3]        # drop the rigid rotation about the pin
-    theory = _euler_bernoulli(spec)
+    theory = euler_bernoulli_pinned_free(spec)
     reference = bending_frequencies(spec.mechanism(), 3)
     assert np.allclose(omega, theory, rtol=1e-3), (omega, theory)
     assert np.allclose(reference, theory, rtol=1e-3), (reference, theory)

@@ -23,7 +23,7 @@ from reference_solver.integrators import integrate
 from reference_solver.linear import bending_frequencies, natural_modes
 from reference_solver.static import solve_static
 
-from conftest import rigid_pendulum_angle
+from conftest import euler_bernoulli_pinned_free, rigid_pendulum_angle
 
 ENGINE = "reference"
 
@@ -33,12 +33,6 @@ def run(spec, **kw):
 
 
 # ------------------------------------------------------------------ linear dynamics
-def euler_bernoulli_pinned_free(spec):
-    beam = spec.beam
-    beta_l = np.array([3.9266, 7.0686, 10.2102])
-    return beta_l**2 * math.sqrt(beam.bending_stiffness / (beam.mass_per_length * beam.length**4))
-
-
 @pytest.mark.parametrize("elements, tolerance", [(10, 1e-3), (20, 1e-4)])
 def test_bending_frequencies_approach_euler_bernoulli_pinned_free(elements, tolerance):
     spec = Pendulum(elements=elements)
