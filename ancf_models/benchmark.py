@@ -18,7 +18,8 @@ For each benchmark of :data:`ancf_models.validation.BENCHMARKS` (pendulum over
 - Per configuration: the median solve time (the engine's ``solve_time``,
   the solver alone) and the median wall time of the whole ``simulate`` call
   over ``repeats`` runs (one run only when a run takes longer than
-  :data:`LONG_RUN` s), the whole-process time of one run in a fresh Python
+  :data:`LONG_RUN` s, at most three when longer than :data:`SHORT_RUN` s),
+  the whole-process time of one run (not of runs longer than LONG_RUN) in a fresh Python
   (``python -m ancf_models.benchmark --one ...``: start-up, imports, build,
   solve, CSV written), steps, Newton iterations and, for each output, the
   largest error over time on the sample grid.
@@ -72,16 +73,20 @@ from pathlib import Path
 
 import numpy as np
 
+from . import checks
+from .atomic import atomic_path
 from .errors import SimulationError
-from .result import write_table
 from .settings import DEFAULT_NEWTON_TOLERANCE, DEFAULT_SAMPLE, DEFAULT_STEP
 from .sweeps import Case, run_cases
 from .validation import BENCHMARKS
 
 #: The shipped table that ``accuracy=`` chooses from.
 TABLE = Path(__file__).with_name("work_precision.csv")
-#: A run longer than this (s) is timed once instead of ``repeats`` times.
+#: A run longer than this (s) is timed once instead of ``repeats`` times (and gets no
+#: whole-process run, which would only add the start-up time to it) ...
 LONG_RUN = 5.0
+#: ... and one longer than this (s) at most three times.
+SHORT_RUN = 0.5
 #: Names of the benchmarks, in order.
 BENCHMARK_NAMES = tuple(b.name for b in BENCHMARKS)
 #: The package's default configuration family (Exudyn, generalized-alpha, default settings).
@@ -108,7 +113,7 @@ class Plan:
     reference_steps: tuple = (2e-3, 1e-3, 5e-4, 2.5e-4, 1.25e-4)
     explicit_steps: tuple = (1e-5, 2e-5, 2.5e-5, 3.125e-5, 4e-5)
     tolerances: tuple = (1e-4, 1e-5, 1e-8)
-    ivp: tuple = (("Radau", 1e-3), ("Radau", 1e-4), ("Radau", 1e-5), ("BDF", 1e-3), ("LSODA", 1e-3))
+    ivp: tuple = (("Radau", 1e-3), ("Radau", 1e-4), ("BDF", 1e-3), ("LSODA", 1e-3))
     reference_divisor: int = 16
     repeats: int = 5
     sample: float = 2e-3
@@ -164,16 +169,29 @@ def _opts(**options) -> tuple:
     return tuple(sorted(options.items()))
 
 
+#: Exudyn options varied one at a time from the engine's defaults (each other value is a family).
+EXUDYN_VARIANTS = (("modified_newton", (True, False)), ("linear_solver", ("sparse", "dense")),
+                   ("reduced_integration", (0, 1, 2)))
+
+
 def configurations(plan: Plan, engines) -> list:
-    """Every configuration of ``plan`` on ``engines``, grouped by family."""
+    """Every configuration of ``plan`` on ``engines``, grouped by family.
+
+    Exudyn: the package's defaults (family "exudyn GA"), other Newton
+    tolerances, each :data:`EXUDYN_VARIANTS` value other than the engine's
+    default, each over ``plan.steps``; RK44 with penalty joints over
+    ``plan.explicit_steps``.  Reference: generalized-alpha over
+    ``plan.reference_steps``; ``solve_ivp`` at ``plan.ivp``.
+    """
     out = []
     if "exudyn" in engines:
+        from .engines.exudyn_engine import engine_options
+
+        defaults = engine_options({})
         families = [(DEFAULT_FAMILY, None, ())]
         families += [(f"exudyn GA tol {tol:.0e}", tol, ()) for tol in plan.tolerances]
-        families += [("exudyn GA full Newton", None, _opts(modified_newton=False)),
-                     ("exudyn GA dense", None, _opts(linear_solver="dense")),
-                     ("exudyn GA reduced integration 1", None, _opts(reduced_integration=1)),
-                     ("exudyn GA reduced integration 2", None, _opts(reduced_integration=2))]
+        families += [(f"exudyn GA {key}={value}", None, _opts(**{key: value}))
+                     for key, values in EXUDYN_VARIANTS for value in values if value != defaults[key]]
         out += [Config(name, "exudyn", h, tol, options) for name, tol, options in families for h in plan.steps]
         out += [Config("exudyn RK44 penalty", "exudyn", h, None, _opts(solver="RK44")) for h in plan.explicit_steps]
     if "reference" in engines:
@@ -234,7 +252,7 @@ def richardson(fine, middle, coarse) -> dict:
 # ---------------------------------------------------------------- timed tasks (run in the timing worker)
 @dataclass(frozen=True)
 class Task:
-    """One timed measurement: ``kind`` is "config", "baseline", "overhead" or "scaling"."""
+    """One timed measurement: ``kind`` is "config", "baseline", "overhead", "engines" or "scaling"."""
 
     kind: str
     benchmark: str
@@ -278,6 +296,8 @@ def run_task(task: Task) -> dict:
         return _time_overhead(task)
     if task.kind == "scaling":
         return _time_scaling(task)
+    if task.kind == "engines":
+        return _time_engines(task)
     raise ValueError(f"unknown task kind {task.kind!r}")
 
 
@@ -298,7 +318,7 @@ def _timed_runs(spec, engine: str, kwargs: dict, repeats: int) -> dict:
         if out["outputs"] is None:
             out.update(outputs={n: np.asarray(v) for n, v in result.outputs.items()}, steps=result.steps,
                        newton_iterations=result.newton_iterations)
-        if call[0] > LONG_RUN:
+        if call[0] > LONG_RUN or (i >= 2 and call[0] > SHORT_RUN):
             break
     out.update(repeats=len(solve), solve_time=statistics.median(solve) if solve else float("nan"),
                call_time=statistics.median(call) if call else float("nan"),
@@ -310,7 +330,7 @@ def _time_config(task: Task) -> dict:
     kwargs = task.config.kwargs(task.t_end, task.sample)
     out = _timed_runs(_spec(task.benchmark), task.config.engine, kwargs, task.repeats)
     out["process_time"] = float("nan")
-    if task.process and out["status"] == "ok":
+    if task.process and out["status"] == "ok" and out["call_time"] <= LONG_RUN:
         out["process_time"] = _process_time(task.benchmark, task.config.engine, kwargs)
     return out
 
@@ -374,10 +394,22 @@ def baseline_script() -> Path | None:
 
 
 def _time_baseline(task: Task) -> dict:
-    """The hand-written baseline at ``task.step``: each repeat a fresh process in an empty folder."""
+    """The hand-written baseline at ``task.step``, each repeat a fresh process in an empty folder,
+    interleaved with the package's default at the same step (in this process and as a whole process),
+    so that drifts of the machine's load hit both alike."""
+    from .api import simulate
+
     script = baseline_script()
+    spec = _spec(task.benchmark)
+    kwargs = {"t_end": task.t_end, "step": task.step, "sample": task.sample}
     solve, process, out = [], [], {"status": "ok", "outputs": None}
+    package = {"solve": [], "call": [], "process": []}
     for _ in range(task.repeats):
+        start = time.perf_counter()
+        result = simulate(spec, "exudyn", **kwargs)
+        package["call"].append(time.perf_counter() - start)
+        package["solve"].append(result.solve_time)
+        package["process"].append(_process_time(task.benchmark, "exudyn", kwargs))
         with tempfile.TemporaryDirectory() as folder:
             start = time.perf_counter()
             proc = subprocess.run([sys.executable, str(script), task.benchmark, repr(task.t_end), repr(task.step)],
@@ -394,8 +426,24 @@ def _time_baseline(task: Task) -> dict:
                 out["outputs"] = _baseline_outputs(task, folder, report)
                 out.update(steps=report["steps"], newton_iterations=report["newton_iterations"])
     out.update(repeats=len(solve), solve_time=statistics.median(solve) if solve else float("nan"),
-               process_time=statistics.median(process) if process else float("nan"))
+               process_time=statistics.median(process) if process else float("nan"),
+               package_solve_time=statistics.median(package["solve"]),
+               package_call_time=statistics.median(package["call"]),
+               package_process_time=statistics.median(package["process"]),
+               package_outputs={n: np.asarray(v) for n, v in result.outputs.items()})
     return out
+
+
+def _time_engines(task: Task) -> dict:
+    """The reference engine against Exudyn, both with the package's defaults, runs interleaved."""
+    from .api import simulate
+
+    spec = _spec(task.benchmark)
+    times = {"reference": [], "exudyn": []}
+    for _ in range(task.repeats):
+        for engine in times:
+            times[engine].append(simulate(spec, engine, t_end=task.t_end).solve_time)
+    return {f"{engine}_solve_time": statistics.median(values) for engine, values in times.items()}
 
 
 def _baseline_outputs(task: Task, folder: str, report: dict) -> dict:
@@ -473,6 +521,8 @@ def run_bench(plan: Plan = FULL, models=BENCHMARK_NAMES, engines=None, executor:
             default = config.family == DEFAULT_FAMILY and config.step == DEFAULT_STEP
             tasks.append(Task("config", bench.name, config.engine, config, t_end, plan.sample,
                               repeats=plan.repeats, process=plan.process_runs == "all" or default))
+        if {"exudyn", "reference"} <= set(engines):
+            tasks.append(Task("engines", bench.name, "reference", t_end=t_end, repeats=max(plan.repeats, 3)))
         if "exudyn" in engines:
             tasks.append(Task("overhead", bench.name, "exudyn", t_end=t_end, repeats=max(plan.repeats, 3)))
             if baseline_script() is not None:
@@ -503,7 +553,7 @@ def _machine() -> dict:
 def analyse(plan, benches, engines, ref_results, tasks, timed) -> dict:
     """Errors, references, baseline, overhead, scaling and targets from the raw measurements."""
     report = {"machine": _machine(), "plan": asdict(plan), "engines": list(engines), "benchmarks": {},
-              "runs": [], "baseline": [], "overhead": [], "scaling": [], "notes": []}
+              "runs": [], "baseline": [], "overhead": [], "engines_same_step": [], "scaling": [], "notes": []}
     if baseline_script() is None:
         report["notes"].append("benchmarks/handwritten_baseline.py not found: no baseline measured")
     for bench in benches:
@@ -523,6 +573,9 @@ def analyse(plan, benches, engines, ref_results, tasks, timed) -> dict:
             reference = ref_results[task.benchmark, engine, 1]
             row = _run_row(task, data, reference, report["benchmarks"][task.benchmark]["references"][engine])
             report["runs" if task.kind == "config" else "baseline"].append(row)
+        elif task.kind == "engines":
+            report["engines_same_step"].append({"benchmark": task.benchmark, "step": DEFAULT_STEP, **data,
+                                                "ratio": data["reference_solve_time"] / data["exudyn_solve_time"]})
         elif task.kind == "overhead":
             report["overhead"].append({"benchmark": task.benchmark, "t_end": task.t_end, **data,
                                        "ratio_call_to_bare": data["call_time"] / data["bare_solve_time"],
@@ -532,10 +585,15 @@ def analyse(plan, benches, engines, ref_results, tasks, timed) -> dict:
                                       "status": data["status"], "solve_time": data["solve_time"],
                                       "time_per_simulated_second": data["solve_time"] / task.t_end,
                                       "steps": data["steps"], "newton_iterations": data["newton_iterations"]})
+    return reanalyse(report)
+
+
+def reanalyse(report: dict) -> dict:
+    """Recompute the derived parts of a report (comparisons, defaults, targets) from its measurements."""
     report["scaling_fit"] = scaling_fit(report["scaling"])
     report["baseline_comparison"] = baseline_comparison(report)
     report["reference_vs_exudyn"] = reference_vs_exudyn(report)
-    report["defaults"] = defaults_evidence(report)
+    report["defaults"] = recommend_defaults(report)
     report["targets"] = targets(report)
     return report
 
@@ -571,6 +629,12 @@ def _run_row(task, data, reference, ref_info) -> dict:
     else:
         row["max_relative_error"] = float("nan")
         row["reference_limited"] = False
+    if "package_outputs" in data:   # the package's default at the same step, timed interleaved with the baseline
+        errors = max_errors(data["package_outputs"], reference)
+        top = peaks(reference)
+        row.update(package_solve_time=data["package_solve_time"], package_call_time=data["package_call_time"],
+                   package_process_time=data["package_process_time"],
+                   package_max_relative_error=max(errors[n] / top[n] for n in errors))
     return row
 
 
@@ -617,30 +681,38 @@ def _time_at_error(rows, error: float, key: str):
 
 
 def baseline_comparison(report) -> list:
-    """Per benchmark: the baseline against the package's default at equal step and at equal error."""
+    """Per benchmark: the baseline against the package's default at equal step and at equal error.
+
+    Equal step: medians of the interleaved runs at the default step.  Equal
+    error: the baseline's solve time interpolated (log-log, over its steps) to
+    the package default's largest relative error, over the package's solve
+    time at the default step.
+    """
     out = []
     for name in report["benchmarks"]:
-        default = _default_run(report, name)
-        rows = [r for r in report["baseline"] if r["benchmark"] == name]
-        same = next((r for r in rows if r["step"] == DEFAULT_STEP and r["status"] == "ok"), None)
-        if default is None or same is None:
+        rows = [r for r in report["baseline"] if r["benchmark"] == name and r["status"] == "ok"]
+        same = next((r for r in rows if r["step"] == DEFAULT_STEP and "package_solve_time" in r), None)
+        if same is None:
             continue
-        at_error, how = _time_at_error(rows, default["max_relative_error"], "solve_time")
-        out.append({"benchmark": name, "default_solve_time": default["solve_time"],
-                    "default_process_time": default["process_time"],
-                    "default_max_relative_error": default["max_relative_error"],
+        at_error, how = _time_at_error(rows, same["package_max_relative_error"], "solve_time")
+        out.append({"benchmark": name, "step": DEFAULT_STEP,
+                    "default_solve_time": same["package_solve_time"],
+                    "default_process_time": same["package_process_time"],
+                    "default_max_relative_error": same["package_max_relative_error"],
                     "baseline_solve_time_equal_step": same["solve_time"],
                     "baseline_process_time_equal_step": same["process_time"],
                     "baseline_max_relative_error_equal_step": same["max_relative_error"],
-                    "ratio_equal_step": same["solve_time"] / default["solve_time"],
-                    "ratio_equal_step_process": same["process_time"] / default["process_time"],
+                    "ratio_equal_step": same["solve_time"] / same["package_solve_time"],
+                    "ratio_equal_step_process": same["process_time"] / same["package_process_time"],
                     "baseline_solve_time_equal_error": at_error, "equal_error_how": how,
-                    "ratio_equal_error": at_error / default["solve_time"]})
+                    "ratio_equal_error": at_error / same["package_solve_time"]})
     return out
 
 
 def reference_vs_exudyn(report) -> list:
-    """Per benchmark and step: reference GA solve time over Exudyn GA solve time (default settings)."""
+    """Per benchmark and step: reference GA solve time over Exudyn GA solve time (default settings),
+    from the runs of the two families (measured at different moments; the target uses the interleaved
+    ``engines_same_step`` measurement instead)."""
     out = []
     for name in report["benchmarks"]:
         exu = {r["step"]: r for r in report["runs"] if r["benchmark"] == name and r["family"] == DEFAULT_FAMILY
@@ -649,25 +721,47 @@ def reference_vs_exudyn(report) -> list:
             if r["benchmark"] == name and r["family"] == "reference GA" and r["status"] == "ok" and r["step"] in exu:
                 out.append({"benchmark": name, "step": r["step"], "reference_solve_time": r["solve_time"],
                             "exudyn_solve_time": exu[r["step"]]["solve_time"],
-                            "ratio": r["solve_time"] / exu[r["step"]]["solve_time"],
-                            "ratio_call": r["call_time"] / exu[r["step"]]["call_time"]})
+                            "ratio": r["solve_time"] / exu[r["step"]]["solve_time"]})
     return out
 
 
-def defaults_evidence(report) -> list:
-    """At the default step: each Exudyn generalized-alpha family's time and error relative to the default."""
-    out = []
-    for name in report["benchmarks"]:
-        default = _default_run(report, name)
-        if default is None:
+#: A solver setting may become the default only if it raises no benchmark's largest
+#: relative error by more than this fraction at any measured step ...
+DEFAULT_ERROR_SLACK = 0.01
+#: ... and saves more than this fraction of the solve time at the default step (timing noise).
+DEFAULT_TIME_MARGIN = 0.03
+
+
+def recommend_defaults(report) -> dict:
+    """The rule the Exudyn defaults follow, applied to this run's measurements.
+
+    Every generalized-alpha family of the Exudyn engine is compared with the
+    package's defaults (family "exudyn GA") step by step: its worst ratio of
+    largest relative errors over all benchmarks and steps, and its mean ratio
+    of solve times at the default step.  A family qualifies when the former is
+    at most ``1 + DEFAULT_ERROR_SLACK``; the recommendation is the qualifying
+    family that is fastest by more than ``DEFAULT_TIME_MARGIN``, or the
+    current defaults when none is.
+    """
+    runs = [r for r in report["runs"] if r["engine"] == "exudyn" and r["status"] == "ok"]
+    base = {(r["benchmark"], r["step"]): r for r in runs if r["family"] == DEFAULT_FAMILY}
+    families = []
+    for family in dict.fromkeys(r["family"] for r in runs if r["family"].startswith("exudyn GA ")):
+        pairs = [(r, base[r["benchmark"], r["step"]]) for r in runs
+                 if r["family"] == family and (r["benchmark"], r["step"]) in base]
+        failed = any(r["family"] == family and r["status"] != "ok" for r in report["runs"])
+        if not pairs:
             continue
-        for r in report["runs"]:
-            if (r["benchmark"] == name and r["step"] == DEFAULT_STEP and r["engine"] == "exudyn"
-                    and r["status"] == "ok" and r["family"].startswith("exudyn GA")):
-                out.append({"benchmark": name, "family": r["family"], "time_ratio": r["solve_time"] / default["solve_time"],
-                            "error_ratio": r["max_relative_error"] / default["max_relative_error"],
-                            "max_relative_error": r["max_relative_error"]})
-    return out
+        error_ratio = max(r["max_relative_error"] / b["max_relative_error"] for r, b in pairs)
+        at_default = [r["solve_time"] / b["solve_time"] for r, b in pairs if r["step"] == DEFAULT_STEP]
+        time_ratio = float(np.exp(np.mean(np.log(at_default)))) if at_default else float("nan")
+        families.append({"family": family, "worst_error_ratio": error_ratio, "time_ratio_at_default_step": time_ratio,
+                         "qualifies": bool(error_ratio <= 1.0 + DEFAULT_ERROR_SLACK and not failed)})
+    faster = [f for f in families if f["qualifies"] and f["time_ratio_at_default_step"] < 1.0 - DEFAULT_TIME_MARGIN]
+    best = min(faster, key=lambda f: f["time_ratio_at_default_step"])["family"] if faster else DEFAULT_FAMILY
+    return {"families": families, "recommended": best,
+            "rule": f"error ratio <= {1 + DEFAULT_ERROR_SLACK:g} at every step and benchmark, "
+                    f"time ratio < {1 - DEFAULT_TIME_MARGIN:g} at h = {DEFAULT_STEP:g} s"}
 
 
 def targets(report) -> list:
@@ -688,11 +782,11 @@ def targets(report) -> list:
             worst["ratio_equal_error"] >= 1.5,
             ", ".join(f"{r['benchmark']} {r['ratio_equal_error']:.2f} ({r['equal_error_how']}; equal step "
                       f"{r['ratio_equal_step']:.2f})" for r in report["baseline_comparison"]))
-    at_default = [r for r in report["reference_vs_exudyn"] if r["step"] == DEFAULT_STEP]
-    if at_default:
-        worst = max(at_default, key=lambda r: r["ratio"])
+    pairs = report.get("engines_same_step", [])
+    if pairs:
+        worst = max(pairs, key=lambda r: r["ratio"])
         add("reference GA / Exudyn GA at the same step", worst["ratio"], 2.0, worst["ratio"] <= 2.0,
-            ", ".join(f"{r['benchmark']} {r['ratio']:.2f}" for r in at_default) + f" (h = {DEFAULT_STEP:g} s)")
+            ", ".join(f"{r['benchmark']} {r['ratio']:.2f}" for r in pairs) + f" (h = {DEFAULT_STEP:g} s)")
     for engine, fits in report["scaling_fit"].items():
         value = fits.get("all", float("nan"))
         add(f"scaling exponent, {engine}", value, 1.0, value <= 1.0,
@@ -728,7 +822,11 @@ def write_runs_csv(path, rows) -> None:
 
 
 def _write_csv(path, header, table) -> None:
-    write_table(path, list(header), np.array(table, dtype=object).reshape(len(table), len(header)), fmt="%s")
+    """CSV with quoting (the options column holds JSON, commas included), written atomically."""
+    with atomic_path(path, "--out") as tmp, open(tmp, "w", newline="") as fh:
+        writer = csv.writer(fh)
+        writer.writerow(header)
+        writer.writerows(table)
 
 
 def _json_default(value):
@@ -745,10 +843,8 @@ def write_report(report: dict, out_dir) -> list:
     out_dir.mkdir(parents=True, exist_ok=True)
     paths = [out_dir / "bench.json", out_dir / "work_precision.csv", out_dir / "baseline.csv",
              out_dir / "scaling.csv"]
-    text = json.dumps(report, indent=1, default=_json_default, allow_nan=True)
-    tmp = paths[0].with_suffix(".json.tmp")
-    tmp.write_text(text)
-    os.replace(tmp, paths[0])
+    with atomic_path(paths[0], "--out") as tmp:
+        Path(tmp).write_text(json.dumps(report, indent=1, default=_json_default, allow_nan=True))
     write_runs_csv(paths[1], report["runs"])
     write_runs_csv(paths[2], report["baseline"])
     scaling_cols = ["engine", "elements", "t_end", "status", "solve_time", "time_per_simulated_second",
@@ -812,6 +908,13 @@ def format_summary(report: dict) -> str:
         verdict = {True: "pass", False: "FAIL", None: "n/a"}[t["passed"]]
         lines.append(f"{t['target']:<46} {t['value']:8.3f} {t['limit']:6.2f}  {verdict:<6}  {t['detail']}")
     lines.append("")
+    defaults = report["defaults"]
+    lines.append(f"Exudyn solver settings against the defaults ({defaults['rule']}):")
+    for f in defaults["families"]:
+        lines.append(f"  {f['family']:<40} time {f['time_ratio_at_default_step']:6.3f}  worst error "
+                     f"{f['worst_error_ratio']:7.3f}  {'qualifies' if f['qualifies'] else ''}")
+    lines.append(f"  recommended: {defaults['recommended']}")
+    lines.append("")
     lines.append("references (Richardson from h, 2h, 4h): estimated relative error, observed order")
     for name, entry in report["benchmarks"].items():
         for engine, ref in entry["references"].items():
@@ -825,6 +928,9 @@ def format_summary(report: dict) -> str:
 # ---------------------------------------------------------------- the shipped table and accuracy=
 def read_table(path=TABLE) -> list:
     """Rows of a work-precision table as dicts (numbers as floats, options as dicts)."""
+    if not os.path.isfile(path):
+        raise ValueError(f"no work-precision table {os.fspath(path)!r}: make it with "
+                         f"python -m ancf_models bench --write-table")
     with open(path, newline="") as fh:
         rows = list(csv.DictReader(fh))
     for row in rows:
@@ -925,6 +1031,8 @@ def register(commands) -> None:
     bench.add_argument("--out", default="bench", help="folder for bench.json, CSV tables, figures (default bench/)")
     bench.add_argument("--write-table", action="store_true",
                        help=f"also replace the shipped table {TABLE.name} (full run of all models and engines only)")
+    bench.add_argument("--from", dest="from_report", metavar="BENCH.JSON",
+                       help="measure nothing: re-analyse a bench.json of an earlier run, write its tables and figures")
     bench.set_defaults(handler=_bench)
 
 
@@ -941,19 +1049,22 @@ def _bench(args) -> int:
             raise ValueError(f"--engine must be one of {', '.join(ENGINES)}, got {name!r}")
     if args.write_table and (args.quick or set(models) != set(BENCHMARK_NAMES)):
         raise ValueError("--write-table needs the full benchmark of every model (no --quick, no --model)")
-    parent = os.path.dirname(os.path.abspath(args.out))
-    if not os.path.isdir(parent) or not os.access(parent, os.W_OK):
-        raise ValueError(f"--out: folder {parent!r} does not exist or is not writable")
-    plan = QUICK if args.quick else FULL
-    print(f"bench: {len(models)} benchmark(s) on {', '.join(engines)} ({'quick' if args.quick else 'full'})",
-          file=sys.stderr)
-    report = run_bench(plan, models, engines, progress=lambda line: print(line, file=sys.stderr))
+    checks.output_folder("--out", args.out)
+    if args.from_report:
+        if not os.path.isfile(args.from_report):
+            raise ValueError(f"--from: no file {args.from_report!r}")
+        report = reanalyse(json.loads(Path(args.from_report).read_text()))
+    else:
+        plan = QUICK if args.quick else FULL
+        print(f"bench: {len(models)} benchmark(s) on {', '.join(engines)} ({'quick' if args.quick else 'full'})",
+              file=sys.stderr)
+        report = run_bench(plan, models, engines, progress=lambda line: print(line, file=sys.stderr))
     paths = write_report(report, args.out)
     if args.write_table:
         write_runs_csv(TABLE, report["runs"])
         paths.append(str(TABLE))
     print(format_summary(report))
-    print(f"{len(paths)} files in {args.out}/ ({report['elapsed']:.0f} s)")
+    print(f"{len(paths)} files in {args.out}/ (measured in {report['elapsed']:.0f} s)")
     return 0
 
 

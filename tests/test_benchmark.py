@@ -1,0 +1,223 @@
+"""The work-precision benchmark: ``bench --quick`` writes complete, well-formed output;
+the shipped table and ``simulate(accuracy=...)``; Exudyn's explicit solver with
+penalty joints.  No test asserts a wall time."""
+import csv
+import json
+import math
+from concurrent.futures import ProcessPoolExecutor, ThreadPoolExecutor
+
+import numpy as np
+import pytest
+
+from ancf_models import Pendulum, SliderCrank, simulate
+from ancf_models import benchmark as bm
+from ancf_models.cli import main
+
+
+@pytest.fixture(scope="module")
+def quick(tmp_path_factory):
+    """One ``bench --quick`` run through the command line (default executors: process pools)."""
+    out = tmp_path_factory.mktemp("bench") / "out"
+    assert main(["bench", "--quick", "--out", str(out)]) == 0
+    return out, json.loads((out / "bench.json").read_text())
+
+
+def test_quick_bench_writes_every_file(quick):
+    out, report = quick
+    names = {p.name for p in out.iterdir()}
+    expected = {"bench.json", "work_precision.csv", "baseline.csv", "scaling.csv", "scaling.png"}
+    expected |= {f"work_precision_{b}.png" for b in bm.BENCHMARK_NAMES}
+    assert expected <= names
+    assert not [n for n in names if n.startswith(".tmp")]
+    for name in expected:
+        if name.endswith(".png"):
+            assert (out / name).stat().st_size > 10_000
+
+
+def test_quick_bench_measures_every_configuration_and_output(quick):
+    _, report = quick
+    engines = report["engines"]
+    assert "exudyn" in engines
+    configs = bm.configurations(bm.QUICK, engines)
+    assert set(report["benchmarks"]) == set(bm.BENCHMARK_NAMES)
+    for name, entry in report["benchmarks"].items():
+        rows = [r for r in report["runs"] if r["benchmark"] == name]
+        assert sorted(r["label"] for r in rows) == sorted(c.label for c in configs)
+        outputs = set(entry["units"])
+        for engine in engines:
+            ref = entry["references"][engine]
+            assert ref["step"] == bm.reference_step(bm.QUICK, engine)
+            assert set(ref["outputs"]) == outputs
+            for check in ref["outputs"].values():
+                assert check["peak"] > 0 and check["estimated_error"] >= 0
+                assert {"difference_2h", "difference_4h", "observed_order"} <= set(check)
+        for r in rows:
+            assert r["status"] == "ok" or r["status"].startswith("failed: ")
+            if r["status"] == "ok":
+                assert set(r["errors"]) == outputs and all(e >= 0 for e in r["errors"].values())
+                assert r["solve_time"] > 0 and r["call_time"] >= r["solve_time"] and r["repeats"] >= 1
+                assert r["steps"] > 0
+                assert math.isfinite(r["max_relative_error"])
+        default = bm._default_run(report, name)
+        assert default is not None and default["process_time"] > 0   # the whole-process run
+        exudyn_ga = [r for r in rows if r["family"] == bm.DEFAULT_FAMILY]
+        assert all(r["status"] == "ok" and r["newton_iterations"] >= r["steps"] for r in exudyn_ga)
+
+
+def test_quick_bench_baseline_overhead_scaling_and_targets(quick):
+    _, report = quick
+    assert {r["benchmark"] for r in report["baseline"]} == set(bm.BENCHMARK_NAMES)
+    assert all(r["status"] == "ok" and r["process_time"] > r["solve_time"] > 0 for r in report["baseline"])
+    assert all(r["package_process_time"] > r["package_solve_time"] > 0 for r in report["baseline"])
+    for row in report["baseline"]:   # same model, same step: the same error to Newton's tolerance
+        assert row["max_relative_error"] == pytest.approx(row["package_max_relative_error"], rel=0.05) \
+            or row["benchmark"] == "slider-crank-eq46"           # the baseline integrates through the jump
+    assert [c["benchmark"] for c in report["baseline_comparison"]] == list(report["benchmarks"])
+    for row in report["overhead"]:
+        assert row["call_time"] > 0 and row["bare_solve_time"] > 0 and row["cli_time"] > 0
+    elements = {(r["engine"], r["elements"]) for r in report["scaling"]}
+    assert elements == {(e, n) for e in report["engines"] for n in bm.QUICK.scaling_elements}
+    assert math.isfinite(report["scaling_fit"]["exudyn"]["all"])
+    names = [t["target"] for t in report["targets"]]
+    assert names[:2] == ["package run / bare SolveDynamic", "baseline / package default at equal error"]
+    assert "scaling exponent, exudyn" in names
+    if "reference" in report["engines"]:
+        assert "reference GA / Exudyn GA at the same step" in names
+        assert [r["benchmark"] for r in report["engines_same_step"]] == list(report["benchmarks"])
+    for t in report["targets"]:
+        assert math.isfinite(t["value"]) and t["passed"] in (True, False)
+
+
+def test_quick_bench_csv_matches_json(quick):
+    out, report = quick
+    with open(out / "work_precision.csv", newline="") as fh:
+        rows = list(csv.reader(fh))
+    assert tuple(rows[0]) == tuple(bm.TABLE_COLUMNS)
+    assert len(rows) - 1 == len(report["runs"])
+    table = bm.read_table(out / "work_precision.csv")
+    for row, run in zip(table, report["runs"]):
+        assert row["label"] == run["label"] and row["options"] == run["options"]
+        for name, error in run["errors"].items():
+            assert row[f"error:{name}"] == pytest.approx(error, rel=1e-5)
+
+
+def test_any_executor_runs_the_sweeps():
+    plan = bm.Plan(steps=(1e-3,), explicit_steps=(), tolerances=(), ivp=(), reference_steps=(), repeats=1,
+                   reference_divisor=2, t_end=(("pendulum", 0.02),), baseline_steps=(), scaling_elements=(),
+                   process_runs="none")
+    with ProcessPoolExecutor(max_workers=2) as pool, ThreadPoolExecutor(max_workers=1) as timing:
+        report = bm.run_bench(plan, ("pendulum",), ("exudyn",), executor=pool, timing_executor=timing)
+    assert len(report["runs"]) == len(bm.configurations(plan, ("exudyn",)))
+    assert all(r["status"] == "ok" for r in report["runs"])
+
+
+class _R(dict):
+    """A stand-in Result: ``r[name]`` and ``r.outputs``."""
+
+    @property
+    def outputs(self):
+        return self
+
+
+def test_richardson_recovers_order_and_error():
+    t = np.linspace(0.0, 1.0, 11)
+    exact = np.sin(t)
+    runs = [_R(y=exact + 3.0 * h**2 * t) for h in (1e-3, 2e-3, 4e-3)]
+    check = bm.richardson(*runs)["y"]
+    assert check["observed_order"] == pytest.approx(2.0)
+    assert check["estimated_error"] == pytest.approx(3e-6)
+
+
+def test_shipped_table_covers_every_benchmark():
+    table = bm.read_table()
+    with open(bm.TABLE, newline="") as fh:
+        assert tuple(next(csv.reader(fh))) == tuple(bm.TABLE_COLUMNS)
+    for name in bm.BENCHMARK_NAMES:
+        rows = [r for r in table if r["benchmark"] == name]
+        assert any(r["family"] == bm.DEFAULT_FAMILY and r["step"] == bm.DEFAULT_STEP and r["status"] == "ok"
+                   for r in rows)
+        assert all(r["solve_time"] > 0 for r in rows if r["status"] == "ok")
+
+
+def _table():
+    rows = []
+    for label, step, time, error in (("fast", 2e-3, 0.01, 1e-2), ("middle", 1e-3, 0.02, 1e-3),
+                                     ("slow", 1e-4, 0.2, 1e-5), ("failed", 5e-4, 0.001, 0.0)):
+        row = {"benchmark": "pendulum", "engine": "exudyn", "family": "f", "label": label, "step": step,
+               "newton_tolerance": 1e-6, "options": {}, "status": "ok" if label != "failed" else "failed: x",
+               "solve_time": time, "max_relative_error": error}
+        row.update({"error:angle": error * 3.0, "peak:angle": 3.0, "error:tip_deflection": error * 5e-3,
+                    "peak:tip_deflection": 5e-3})
+        rows.append(row)
+    return rows
+
+
+def test_accuracy_picks_the_cheapest_setting_that_meets_it():
+    pick = lambda accuracy, **kw: bm.settings_for_accuracy(Pendulum(), accuracy, table=_table(), **kw)
+    assert pick(1e-2, sample=2e-3)[0] == {"step": 2e-3, "newton_tolerance": 1e-6}
+    assert pick(1e-2)[0]["step"] == 1e-3          # 2e-3 does not divide the default 1 ms sample grid
+    assert pick(5e-4)[0]["step"] == 1e-4
+    kwargs, info = pick({"angle": 3.5e-3})       # absolute, in rad
+    assert kwargs["step"] == 1e-3 and info["chosen"] == "middle" and not info["relative"]
+    with pytest.raises(ValueError, match="no measured"):
+        pick(1e-7)
+
+
+@pytest.mark.parametrize("accuracy", [0, -1e-3, math.nan, math.inf, True, "1e-3", {}, {"angle": -1.0}])
+def test_accuracy_rejects_bad_values(accuracy):
+    with pytest.raises(ValueError, match="accuracy"):
+        bm.settings_for_accuracy(Pendulum(), accuracy, table=_table())
+
+
+def test_accuracy_rejects_unknown_output_mechanism_and_step():
+    with pytest.raises(ValueError, match="unknown output"):
+        bm.settings_for_accuracy(Pendulum(), {"slider_x": 1e-3}, table=_table())
+    with pytest.raises(ValueError, match="benchmarks"):
+        simulate(Pendulum().mechanism(), t_end=0.1, accuracy=1e-2)
+    with pytest.raises(ValueError, match="step"):
+        simulate(Pendulum(), step=1e-3, accuracy=1e-2)
+
+
+def test_simulate_with_accuracy_uses_the_shipped_table():
+    table = bm.read_table()
+    accuracy = 1e-2
+    result = simulate(SliderCrank(), t_end=0.1, accuracy=accuracy)
+    info = result.info["accuracy"]
+    assert all(e <= accuracy for e in info["measured_errors"].values())
+    on_grid = lambda r: "rtol" in r["options"] or abs(1e-3 / r["step"] - round(1e-3 / r["step"])) < 1e-9
+    meeting = [r for r in table if r["benchmark"] == "slider-crank-eq45" and r["engine"] == "exudyn"
+               and r["status"] == "ok" and r["max_relative_error"] <= accuracy and on_grid(r)]
+    assert info["measured_solve_time"] == min(r["solve_time"] for r in meeting)
+    assert result.step == next(r["step"] for r in meeting if r["solve_time"] == info["measured_solve_time"])
+
+
+def test_bench_command_rejects_bad_input(capsys):
+    assert main(["bench", "--model", "nope"]) == 2
+    assert main(["bench", "--quick", "--write-table"]) == 2
+    assert main(["bench", "--engine", "nope"]) == 2
+    assert capsys.readouterr().err.count("error:") == 3
+
+
+def test_explicit_solver_with_penalty_joints_follows_generalized_alpha():
+    spec = Pendulum()
+    ga = simulate(spec, t_end=0.1, step=1e-4)
+    rk = simulate(spec, t_end=0.1, step=2e-5, sample=1e-3, options={"solver": "RK44"})
+    assert rk.newton_iterations == 0 and rk.steps == 5000 and rk.info["penalty_stiffness"] > 0
+    assert np.abs(rk["angle"] - ga["angle"]).max() < 1e-4
+    with pytest.raises(Exception, match="non-finite"):      # above the stability limit
+        simulate(spec, t_end=0.1, step=1e-4, options={"solver": "RK44"})
+    with pytest.raises(ValueError, match="solver"):
+        simulate(spec, t_end=0.1, options={"solver": "nope"})
+    with pytest.raises(ValueError, match="penalty_stiffness"):
+        simulate(spec, t_end=0.1, options={"solver": "RK44", "penalty_stiffness": -1.0})
+
+
+def test_dask_executor_runs_cases():
+    distributed = pytest.importorskip("distributed")   # the optional "dask" extra
+    from ancf_models.sweeps import Case, run_cases
+
+    cases = [Case(Pendulum(elements=2), "exudyn", {"t_end": 0.01}), Case(Pendulum(elements=3), "exudyn", {"t_end": 0.01})]
+    with distributed.Client(processes=False, n_workers=1, threads_per_worker=2, dashboard_address=None) as client:
+        results = run_cases(cases, executor=client.get_executor())
+    assert [len(r.times) for r in results] == [11, 11]
+    assert results[0]["tip_deflection"][-1] != results[1]["tip_deflection"][-1]
