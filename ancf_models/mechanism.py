@@ -175,17 +175,19 @@ Joint = Union[PinToGround, Clamp, Pin, Slider]
 # ---------------------------------------------------------------- loads
 @dataclass(frozen=True)
 class Moment:
-    """A concentrated moment ``law(t)`` (N m, counter-clockwise positive) at a node (eq. 23)."""
+    """A concentrated moment ``law(t)`` (N m, counter-clockwise positive) at a node
+    or a :class:`BeamPoint` (eq. 23)."""
 
-    node: NodeRef
+    node: object
     law: Law
 
 
 @dataclass(frozen=True)
 class PointForce:
-    """A dead force ``law(t) * vector`` (N) at a node (eq. 17); ``vector`` fixed in space."""
+    """A dead force ``law(t) * vector`` (N) at a node or a :class:`BeamPoint` (eq. 17);
+    ``vector`` fixed in space."""
 
-    node: NodeRef
+    node: object
     vector: tuple
     law: Law = Constant(1.0)
 
@@ -244,6 +246,12 @@ class Mechanism:
         for item in self.joints + self.loads:
             for ref in _node_refs(item):
                 self.node(ref)
+        for load in self.loads:
+            if isinstance(load, (Moment, PointForce)):
+                if isinstance(load.node, BeamPoint):
+                    self.beam(load.node.beam)
+                elif not isinstance(load.node, NodeRef):
+                    raise ValueError(f"{type(load).__name__} acts at a NodeRef or a BeamPoint, got {load.node!r}")
         for pin in (j for j in self.joints if isinstance(j, Pin)):
             a, b = self.reference(pin.node_a)[:2], self.reference(pin.node_b)[:2]
             if not np.allclose(a, b, rtol=0.0, atol=1e-12 * (1.0 + np.abs(a).max())):
@@ -285,6 +293,18 @@ class Mechanism:
         k = min(int(math.floor(point.fraction * n)), n - 1)
         xi = point.fraction * n - k
         return NodeRef(point.beam, k), NodeRef(point.beam, k + 1), xi, beam.element_length
+
+    def element_point(self, where) -> tuple:
+        """``(beam name, element index, local x in m)`` of a NodeRef or BeamPoint
+        (a beam's last node is the end of its last element)."""
+        if isinstance(where, BeamPoint):
+            start, _, xi, length = self.element_of(where)
+            return where.beam, start.index, xi * length
+        ref = self.node(where)
+        beam = self.beam(ref.beam).beam
+        if ref.index < beam.elements:
+            return ref.beam, ref.index, 0.0
+        return ref.beam, beam.elements - 1, beam.element_length
 
     def jump_times(self) -> tuple:
         """Times (s) at which any load law jumps, sorted."""

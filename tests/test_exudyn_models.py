@@ -176,3 +176,29 @@ def test_inclined_slider_keeps_node_on_guide():
     normal = -dx * math.sin(angle) + dy * math.cos(angle)
     assert np.abs(normal).max() < 1e-10
     assert np.abs(dx).max() > 1e-7                     # it slides along the guide
+
+
+@pytest.mark.parametrize("engine", ["exudyn", "reference"])
+@pytest.mark.parametrize("kind", ["force", "moment"])
+def test_loads_inside_an_element_match_beam_theory(engine, kind):
+    # 3 elements: the point at 0.5 L lies inside the middle element (xi = 0.5)
+    from ancf_models import BeamPoint, Constant, Moment
+    beam = Beam(length=1.0, elements=3, **STEEL)
+    ei, a, length = beam.bending_stiffness, 0.5, 1.0
+    if kind == "force":
+        load = PointForce(BeamPoint("beam", a), (0.0, -1e-3 * ei))      # P a^2 (3L - a) / (6 EI), downwards
+        expected = -1e-3 * a**2 * (3 * length - a) / 6
+    else:
+        load = Moment(BeamPoint("beam", a), Constant(1e-3 * ei))        # M a (2L - a) / (2 EI), upwards
+        expected = 1e-3 * a * (2 * length - a) / 2
+    mech = Mechanism(beams=(PlacedBeam("beam", beam),), joints=(Clamp(NodeRef("beam", 0)),), loads=(load,),
+                     outputs=(Coordinate("tip_y", NodeRef("beam", -1), 1),))
+    result = solve_static(mech, engine, load_steps=1)
+    assert result["tip_y"][-1] == pytest.approx(expected, rel=2e-3)
+
+
+def test_a_load_on_an_unknown_beam_is_rejected():
+    from ancf_models import BeamPoint
+    beam = Beam(length=1.0, elements=3, **STEEL)
+    with pytest.raises(ValueError, match="unknown beam"):
+        Mechanism(beams=(PlacedBeam("beam", beam),), loads=(PointForce(BeamPoint("bean", 0.5), (0.0, 1.0)),))

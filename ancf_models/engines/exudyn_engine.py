@@ -58,7 +58,7 @@ import numpy as np
 import exudyn as exu
 from exudyn.advancedUtilities import CreateSymbolicUserFunction
 from exudyn.itemInterface import (CoordinateConstraint, LoadForceVector, LoadMassProportional,
-                                  LoadTorqueVector, MarkerBodyMass, MarkerBodyRigid,
+                                  LoadTorqueVector, MarkerBodyMass, MarkerBodyPosition, MarkerBodyRigid,
                                   MarkerNodeCoordinate, MarkerNodePosition,
                                   NodePoint2DSlope1, NodePointGround, ObjectANCFCable2D,
                                   ObjectConnectorCartesianSpringDamper,
@@ -198,15 +198,12 @@ def build(mechanism: Mechanism, nodes=(), reduced_integration: int = 0, penalty=
 
     model = ExudynModel(container, mbs, node_index, {}, {})
     for load in mechanism.loads:
-        if isinstance(load, Moment):
-            ref = mechanism.node(load.node)
-            n = mechanism.beam(ref.beam).beam.elements
-            k, x = (ref.index, 0.0) if ref.index < n else (n - 1, mechanism.beam(ref.beam).beam.element_length)
-            marker = mbs.AddMarker(MarkerBodyRigid(bodyNumber=element_index[(ref.beam, k)], localPosition=[x, 0.0, 0.0]))
-            model.timed_loads.append((mbs.AddLoad(LoadTorqueVector(markerNumber=marker, loadVector=[0.0, 0.0, 0.0])), load))
-        elif isinstance(load, PointForce):
-            marker = mbs.AddMarker(MarkerNodePosition(nodeNumber=node_index[mechanism.node(load.node)]))
-            model.timed_loads.append((mbs.AddLoad(LoadForceVector(markerNumber=marker, loadVector=[0.0, 0.0, 0.0])), load))
+        if isinstance(load, (Moment, PointForce)):
+            beam_name, k, x = mechanism.element_point(load.node)
+            marker_type, load_type = ((MarkerBodyRigid, LoadTorqueVector) if isinstance(load, Moment)
+                                      else (MarkerBodyPosition, LoadForceVector))
+            marker = mbs.AddMarker(marker_type(bodyNumber=element_index[(beam_name, k)], localPosition=[x, 0.0, 0.0]))
+            model.timed_loads.append((mbs.AddLoad(load_type(markerNumber=marker, loadVector=[0.0, 0.0, 0.0])), load))
         elif isinstance(load, SpringDamper):
             ra, rb = mechanism.reference(load.node_a)[:2], mechanism.reference(load.node_b)[:2]
             ma = mbs.AddMarker(MarkerNodePosition(nodeNumber=node_index[mechanism.node(load.node_a)]))
