@@ -41,7 +41,7 @@ def test_cantilever_reference_engine_converges_to_the_elastica():
 
 
 def test_exudyn_frequencies_match_reference_and_euler_bernoulli():
-    exudyn = pytest.importorskip("exudyn")
+    import exudyn
     from exudyn.solver import ComputeODE2Eigenvalues
 
     from ancf_models.engines.exudyn_engine import build
