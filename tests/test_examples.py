@@ -1,0 +1,21 @@
+"""The example scripts run as a new user runs them and write what they promise."""
+import pathlib
+import subprocess
+import sys
+
+import pytest
+
+EXAMPLES = pathlib.Path(__file__).resolve().parent.parent / "examples"
+
+
+@pytest.mark.parametrize("script, figures", [
+    ("paper_figures.py", {"fig4_pendulum_angle.png", "fig5_pendulum_tip_deflection.png", "fig7_slider_eq45.png",
+                          "fig8_slider_eq46.png", "fig9_rod_midpoint_eq45.png", "fig10_rod_midpoint_eq46.png"}),
+    ("convergence_studies.py", {"pendulum_mesh.png", "rod_mesh.png", "cantilever_mesh.png", "eq45_parting.png"}),
+])
+def test_example_writes_its_figures(tmp_path, script, figures):
+    proc = subprocess.run([sys.executable, str(EXAMPLES / script), str(tmp_path)], capture_output=True, text=True)
+    assert proc.returncode == 0, proc.stderr
+    written = {p.name for p in tmp_path.iterdir()}
+    assert written == figures
+    assert all((tmp_path / name).stat().st_size > 10_000 for name in figures)
