@@ -23,6 +23,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 from scipy.integrate import solve_ivp
+from scipy.linalg.lapack import dgbtrs
 
 from ancf_models.errors import SimulationError
 from ancf_models.laws import segments
@@ -137,6 +138,10 @@ class _GeneralizedAlpha:
     A correction is accepted when its position part (in units of the longest
     beam; slopes as they are) is below ``newton_tolerance`` times the step's
     change of the coordinates, or below the round-off floor of the forces.
+
+    The state ``[z, v, a, z'']`` and the unknowns x live in the storage of a
+    :class:`~reference_solver.assembly.Residual`, which evaluates ``M x - F`` in
+    place.
     """
 
     def __init__(self, system: System, settings, options):
@@ -153,97 +158,101 @@ class _GeneralizedAlpha:
         beta_x = h * h * p.beta * (1.0 - p.alpha_f) * c_a
         gamma_x = h * p.gamma * (1.0 - p.alpha_f) * c_a
         self.beta_x, self.gamma_x = beta_x, gamma_x
-        # The state rows [z, v, a, z''] to [x, z, v] (the predictor x = z''_n) and to `shift`,
-        # the part of a_{n+1} known before the step: a_{n+1} = shift + c_x x.
+        # Before a step, the state [z, v, a] and x = z''_n (the predictor) give z_base,
+        # v_base and a_base, the parts of z, v, a at the step's end that x does not change
+        # (a_{n+1} = a_base + c_x x), and the predictor's change of the coordinates.
         shift = np.array([0.0, 0.0, -p.alpha_m * c_a, p.alpha_f * c_a])
         z_base = np.array([1.0, h, h * h * (0.5 - p.beta), 0.0]) + h * h * p.beta * shift
         v_base = np.array([0.0, 1.0, h * (1.0 - p.gamma), 0.0]) + h * p.gamma * shift
-        self.predict = np.array([[0.0, 0.0, 0.0, 1.0], z_base + [0, 0, 0, beta_x],
-                                 v_base + [0, 0, 0, gamma_x], shift])
-        # The converged rows [x, z, v, shift] back to the state [z, v, a, z''].
-        self.update = np.array([[0.0, 1.0, 0.0, 0.0], [0.0, 0.0, 1.0, 0.0],
-                                [(1.0 - p.alpha_f) * c_a, 0.0, 0.0, 1.0], [1.0, 0.0, 0.0, 0.0]])
-        self.corrections = np.array([1.0, beta_x, gamma_x])[:, None]
+        self.before = np.array([z_base, v_base, shift, z_base + [-1.0, 0.0, 0.0, beta_x]])
+        # After it, [z, v, a] = bases + coefficients x.
+        self.coefficients = np.array([beta_x, gamma_x, (1.0 - p.alpha_f) * c_a])[:, None]
         # Weights of the Newton error: position corrections per length scale, slopes as they are.
-        unit = np.where(system.slope_coordinates, 1.0, 1.0 / system.length_scale)
-        self.step_weights = unit * unit
-        self.error_weights = self.step_weights * beta_x * beta_x
+        self.unit = np.where(system.slope_coordinates, 1.0, 1.0 / system.length_scale)
+        self.error_unit = self.unit * beta_x
         self.tolerance = settings.newton_tolerance
         # Round-off floor: the elastic forces' round-off, |K_ii| times the coordinates'
         # resolution, moves the coordinates by beta' |K_ii| / J_ii times that resolution.
         stiff = beta_x * np.abs(system.stiffness_diagonal())
         moved = system.coordinate_resolution() * stiff / (system.mass_band[2 * system.band.bandwidth] + stiff)
-        self.floor = ROUNDOFF_FACTOR * math.sqrt(float(np.dot(moved * moved, self.step_weights)))
-        self.factors = self.cache = self.frame = self.turn = None
+        self.floor = ROUNDOFF_FACTOR * math.sqrt(float(np.dot(moved * moved, self.unit * self.unit)))
+        n = system.n
+        self.bases = np.zeros((4, n))
+        self.residual = system.residual(beta_x, gamma_x, rows_before=3, bases=self.bases[:2])
+        self.residual_complex = self.residual.out.view(np.complex128)
+        self.scratch = np.zeros(n)
+        self.lu = self.pivots = self.cache = None
+        self.frame = np.zeros(n // 2, dtype=complex)
+        self.turn = np.ones(n // 2, dtype=complex)
+        self.turn_back = np.ones(n // 2, dtype=complex)
         self.turning = False
         self.counters = {"jacobian_evaluations": 0, "jacobian_turns": 0, "jacobian_factorizations": 0,
                          "force_evaluations": 0, "newton_iterations": 0}
 
-    def _factorise(self, band, u, t):
+    def _refresh(self, level, t):
+        """Refresh the iteration matrix at the unknowns to ``level`` (TURNED or FRESH)."""
+        s, r = self.system, self.residual
+        u = r.u
+        if level == FRESH:
+            band, self.cache = r.tangent()
+            self.counters["jacobian_evaluations"] += 1
+        else:
+            band = s.turned_tangent(self.cache, u)
+            self.counters["jacobian_turns"] += 1
         self.counters["jacobian_factorizations"] += 1
-        self.factors = self.system.band.factor(self.system.mass_band + band)
-        if self.factors is None:
+        band += s.mass_band
+        factors = s.band.factor(band)
+        if factors is None:
             raise SimulationError(ENGINE, t, "singular iteration matrix")
-        s = self.system
-        self.frame = np.where(s.pair_still, 0.0, u[s.pair_elements].conj())
+        self.lu, self.pivots = factors
+        np.conjugate(u[s.pair_elements], out=self.frame)
+        self.frame[s.pair_still] = 0.0
         self.turning = False
 
     def _turn(self, u):
         """Turn the stored factorisation with the chords ``u``: J ~ R J_0 R^T."""
         s = self.system
-        self.turn = u[s.pair_elements] * self.frame + s.pair_still
-        self.turn_back = self.turn.conj()
+        np.multiply(u[s.pair_elements], self.frame, out=self.turn)
+        self.turn += s.pair_still
+        np.conjugate(self.turn, out=self.turn_back)
         self.turning = True
 
-    def _evaluate(self, level, z, v, load, t):
-        """``(F, u)`` at (z, v), refreshing the iteration matrix to ``level``: TURNED turns
-        the stored element matrices to the current chords u, FRESH evaluates them."""
-        s = self.system
-        if level == FRESH:
-            f, band, self.cache, u = s.tangent_cache(z, v, load, self.beta_x, self.gamma_x)
-            self.counters["jacobian_evaluations"] += 1
-        else:
-            f, u = s.forces_and_frames(z, v, load)
-            if level == STORED:
-                self.counters["force_evaluations"] += 1
-                return f, u
-            band = s.turned_tangent(self.cache, u)
-            self.counters["jacobian_turns"] += 1
-        self._factorise(band, u, t)
-        return f, u
-
     def run(self) -> Trajectory:
-        s, st = self.system, self.settings
+        s, st, r = self.system, self.settings, self.residual
         n, h = s.n, st.step
         sample_steps = _sample_steps(st)
         zs = np.zeros((len(sample_steps), n))
         vs = np.zeros((len(sample_steps), n))
-        state = np.zeros((4, n))
-        z, v, a, acc = state
+        state, x, bases, scratch, unit = r.before, r.x, self.bases, self.scratch, self.unit
+        z, v, a = state
+        before, coefficients, change = self.before, self.coefficients, self.bases[3]
+        old = r.work[:4 * n].reshape(4, n)   # [z, v, a, x]
         start = time.perf_counter()
-        next_sample = 1
+        samples = iter(enumerate(sample_steps[1:].tolist(), start=1))
+        next_index, next_sample = next(samples, (0, -1))
         self.pending = FRESH
         for first, last, t0, t1 in _segment_steps(s, st):
             pieces = s.pieces(t0, t1)
-            acc[:] = s.accelerations(z, v, s.loads_at(t0, pieces))
-            a[:] = acc
-            for step in range(first + 1, last + 1):
-                t = step * h
-                unknowns = self.predict @ state
-                dz = unknowns[1] - z
-                threshold = self.tolerance * math.sqrt(float(np.dot(dz * dz, self.step_weights)))
-                self._newton(unknowns, s.loads_at(t, pieces), t, threshold + self.floor)
-                np.matmul(self.update, unknowns, out=state)
-                if step == sample_steps[next_sample]:
-                    zs[next_sample], vs[next_sample] = z, v
-                    next_sample = min(next_sample + 1, len(sample_steps) - 1)
+            x[:] = s.accelerations(z, v, s.loads_at(t0, pieces))
+            a[:] = x
+            steps = range(first + 1, last + 1)
+            for step, load in zip(steps, s.loads_over(np.array(steps) * h, pieces)):
+                np.dot(before, old, out=bases)
+                r.start(load)
+                np.multiply(change, unit, out=scratch)
+                self._newton(step * h, self.tolerance * math.sqrt(np.dot(scratch, scratch)) + self.floor)
+                np.multiply(coefficients, x, out=state)
+                state += bases[:3]
+                if step == next_sample:
+                    zs[next_index], vs[next_index] = z, v
+                    next_index, next_sample = next(samples, (0, -1))
         solve_time = time.perf_counter() - start
         info = dict(self.counters, method=GENERALIZED_ALPHA, spectral_radius=st.spectral_radius)
         return Trajectory(sample_steps * h, zs, vs, st.steps, self.counters["newton_iterations"],
                           solve_time, info)
 
-    def _newton(self, unknowns, load, t, threshold):
-        """Newton on the rows ``[x, z, v]`` of ``unknowns`` (in place) for one step.
+    def _newton(self, t, threshold):
+        """Newton on the accelerations ``x`` (in place) for one step.
 
         The iteration matrix is reused across steps, turned with the nodes
         (J ~ R J_0 R^T, R the rotation of each node since J_0 was formed).  When
@@ -253,31 +262,36 @@ class _GeneralizedAlpha:
         above ``refresh_contraction`` evaluates them afresh at once (so that far
         from the solution this is Newton's method proper).
         """
-        s, c = self.system, self.counters
-        mass, solve, weights = s.mass, s.band.solve, self.error_weights
-        head = unknowns[:3]
-        x, z, v = head
+        r = self.residual
+        x, evaluate, rhs_complex, scratch, error_unit = r.x, r.evaluate, self.residual_complex, self.scratch, \
+            self.error_unit
+        turn, turn_back = self.turn, self.turn_back
+        bandwidth = self.system.band.bandwidth
         level, self.pending = self.pending, STORED
-        refreshed, previous = level, math.inf
+        refreshed, refreshes, previous = level, 0, math.inf
         for iteration in range(1, self.max_iterations + 1):
-            f, u = self._evaluate(level, z, v, load, t)
-            if iteration == 1 and level == STORED:
-                self._turn(u)
-            refreshed = max(refreshed, level)
-            rhs = mass @ x
-            rhs -= f
+            rhs = evaluate()
+            if level != STORED:
+                self._refresh(level, t)
+                refreshed, refreshes = max(refreshed, level), refreshes + 1
+            elif iteration == 1:
+                self._turn(r.u)
             if self.turning:
-                rhs.view(np.complex128).__imul__(self.turn_back)
-                delta = solve(self.factors, rhs)
-                delta.view(np.complex128).__imul__(self.turn)
+                np.multiply(rhs_complex, turn_back, out=rhs_complex)
+                delta, info = dgbtrs(self.lu, bandwidth, bandwidth, rhs, self.pivots, overwrite_b=True)
+                delta.view(np.complex128).__imul__(turn)
             else:
-                delta = solve(self.factors, rhs)
-            head -= self.corrections * delta
-            c["newton_iterations"] += 1
-            error = math.sqrt((delta * delta) @ weights)
+                delta, info = dgbtrs(self.lu, bandwidth, bandwidth, rhs, self.pivots, overwrite_b=True)
+            if info != 0:
+                raise SimulationError(ENGINE, t, f"dgbtrs rejected argument {-info}")
+            x -= delta
+            np.multiply(delta, error_unit, out=scratch)
+            error = math.sqrt(np.dot(scratch, scratch))
             if error <= threshold:
                 if iteration > 2:
                     self.pending = (TURNED, FRESH, STORED)[refreshed]
+                self.counters["newton_iterations"] += iteration
+                self.counters["force_evaluations"] += iteration - refreshes
                 return
             if not math.isfinite(error):
                 raise SimulationError(ENGINE, t, "non-finite state in the Newton iteration")
