@@ -626,7 +626,7 @@ def _elastic_residual(system, beta, x, out, u, gather, gathered_base, local, for
         inv = 1.0 / chord
         full_stress = stress + (1j * dot_imag * inv)[:, None] * normal   # with eq. 14's s w
         swapped = 1j * strain.conj()
-        cross = product(local, swapped.view(float).reshape(-1)).view(np.complex128).reshape(count, 4)
+        cross = (local @ swapped.view(float).reshape(-1)).view(np.complex128).reshape(count, 4)
         y = cross.conj()
         y += 1j * full_stress
         y *= (beta * inv)[:, None]

@@ -265,8 +265,8 @@ class _GeneralizedAlpha:
         r = self.residual
         x, evaluate, rhs_complex, scratch, error_unit = r.x, r.evaluate, self.residual_complex, self.scratch, \
             self.error_unit
-        turn, turn_back = self.turn, self.turn_back
-        bandwidth = self.system.band.bandwidth
+        turn, turn_back, multiply, dot, sqrt = self.turn, self.turn_back, np.multiply, np.dot, math.sqrt
+        n, bandwidth = self.system.n, self.system.band.bandwidth
         level, self.pending = self.pending, STORED
         refreshed, refreshes, previous = level, 0, math.inf
         for iteration in range(1, self.max_iterations + 1):
@@ -276,17 +276,21 @@ class _GeneralizedAlpha:
                 refreshed, refreshes = max(refreshed, level), refreshes + 1
             elif iteration == 1:
                 self._turn(r.u)
+            lu = self.lu
             if self.turning:
-                np.multiply(rhs_complex, turn_back, out=rhs_complex)
-                delta, info = dgbtrs(self.lu, bandwidth, bandwidth, rhs, self.pivots, overwrite_b=True)
-                delta.view(np.complex128).__imul__(turn)
+                multiply(rhs_complex, turn_back, out=rhs_complex)
+                delta, info = dgbtrs(lu, bandwidth, bandwidth, rhs, self.pivots, 0, n, lu.shape[0], n, 1)
+                if delta is rhs:
+                    multiply(rhs_complex, turn, out=rhs_complex)
+                else:
+                    delta.view(np.complex128).__imul__(turn)
             else:
-                delta, info = dgbtrs(self.lu, bandwidth, bandwidth, rhs, self.pivots, overwrite_b=True)
+                delta, info = dgbtrs(lu, bandwidth, bandwidth, rhs, self.pivots, 0, n, lu.shape[0], n, 1)
             if info != 0:
                 raise SimulationError(ENGINE, t, f"dgbtrs rejected argument {-info}")
             x -= delta
-            np.multiply(delta, error_unit, out=scratch)
-            error = math.sqrt(np.dot(scratch, scratch))
+            multiply(delta, error_unit, out=scratch)
+            error = sqrt(dot(scratch, scratch))
             if error <= threshold:
                 if iteration > 2:
                     self.pending = (TURNED, FRESH, STORED)[refreshed]
