@@ -67,7 +67,7 @@ import subprocess
 import sys
 import tempfile
 import time
-from concurrent.futures import Executor, ProcessPoolExecutor, as_completed
+from concurrent.futures import Executor, ProcessPoolExecutor
 from dataclasses import asdict, dataclass, field, replace
 from pathlib import Path
 
@@ -463,20 +463,19 @@ def _baseline_outputs(task: Task, folder: str, report: dict) -> dict:
 
 
 # ---------------------------------------------------------------- the study
-def _timing_pool(timing_executor):
-    return timing_executor if timing_executor is not None else ProcessPoolExecutor(max_workers=1)
-
-
-def _submit_all(executor, tasks, progress, start):
-    futures = {executor.submit(run_task, task): i for i, task in enumerate(tasks)}
-    results = [None] * len(tasks)
-    for done, future in enumerate(as_completed(futures), start=1):
-        i = futures[future]
-        results[i] = future.result()
-        if progress is not None:
-            task = tasks[i]
-            what = task.config.label if task.config else f"{task.kind} {task.engine} {task.elements or task.step:g}"
-            progress(f"[time {done}/{len(tasks)}] {task.benchmark} {what} ({time.perf_counter() - start:.0f} s)")
+def _run_timed(executor, tasks, progress, start) -> list:
+    """``run_task`` over ``tasks`` in order; ``executor`` None means a local pool of one worker process."""
+    pool = executor if executor is not None else ProcessPoolExecutor(max_workers=1)
+    results = []
+    try:
+        for done, (task, result) in enumerate(zip(tasks, pool.map(run_task, tasks)), start=1):
+            results.append(result)
+            if progress is not None:
+                what = task.config.label if task.config else f"{task.kind} {task.engine} {task.elements or task.step:g}"
+                progress(f"[time {done}/{len(tasks)}] {task.benchmark} {what} ({time.perf_counter() - start:.0f} s)")
+    finally:
+        if executor is None:
+            pool.shutdown()
     return results
 
 
@@ -530,12 +529,7 @@ def run_bench(plan: Plan = FULL, models=BENCHMARK_NAMES, engines=None, executor:
                                repeats=plan.repeats) for h in plan.baseline_steps]
     tasks += [Task("scaling", "pendulum", engine, t_end=plan.scaling_t_end, elements=n, repeats=plan.repeats)
               for engine in engines for n in plan.scaling_elements]
-    pool = _timing_pool(timing_executor)
-    try:
-        timed = _submit_all(pool, tasks, progress, start)
-    finally:
-        if timing_executor is None:
-            pool.shutdown()
+    timed = _run_timed(timing_executor, tasks, progress, start)
     report = analyse(plan, benches, engines, ref_results, tasks, timed)
     report["elapsed"] = time.perf_counter() - start
     return report
@@ -590,6 +584,9 @@ def analyse(plan, benches, engines, ref_results, tasks, timed) -> dict:
 
 def reanalyse(report: dict) -> dict:
     """Recompute the derived parts of a report (comparisons, defaults, targets) from its measurements."""
+    for row in report["runs"] + report["baseline"]:   # reports written before rows carried them
+        refs = report["benchmarks"][row["benchmark"]]["references"][row["engine"]]["outputs"]
+        row.setdefault("reference_errors", {n: v["estimated_error"] for n, v in refs.items()})
     report["scaling_fit"] = scaling_fit(report["scaling"])
     report["baseline_comparison"] = baseline_comparison(report)
     report["reference_vs_exudyn"] = reference_vs_exudyn(report)
@@ -616,7 +613,8 @@ def _run_row(task, data, reference, ref_info) -> dict:
            "options": dict(config.options), "status": data["status"], "repeats": data["repeats"],
            "solve_time": data["solve_time"], "call_time": data.get("call_time", float("nan")),
            "process_time": data.get("process_time", float("nan")), "steps": data.get("steps", 0),
-           "newton_iterations": data.get("newton_iterations", 0), "errors": {}, "relative_errors": {}}
+           "newton_iterations": data.get("newton_iterations", 0), "errors": {}, "relative_errors": {},
+           "reference_errors": {n: v["estimated_error"] for n, v in ref_info["outputs"].items()}}
     if data["outputs"] is not None and data["status"] == "ok":
         top = peaks(reference)
         row["errors"] = max_errors(data["outputs"], reference)
@@ -799,7 +797,8 @@ OUTPUT_NAMES = ("angle", "tip_deflection", "crank_angle", "slider_x", "rod_midpo
 TABLE_COLUMNS = (["benchmark", "engine", "family", "label", "step", "newton_tolerance", "options", "status",
                   "repeats", "solve_time", "call_time", "process_time", "steps", "newton_iterations",
                   "max_relative_error", "reference_limited"]
-                 + [f"error:{n}" for n in OUTPUT_NAMES] + [f"peak:{n}" for n in OUTPUT_NAMES])
+                 + [f"error:{n}" for n in OUTPUT_NAMES] + [f"peak:{n}" for n in OUTPUT_NAMES]
+                 + [f"reference_error:{n}" for n in OUTPUT_NAMES])
 
 
 def _cell(value) -> str:
@@ -817,6 +816,7 @@ def write_runs_csv(path, rows) -> None:
         flat = {k: r.get(k, "") for k in TABLE_COLUMNS[:16]}
         flat.update({f"error:{n}": r["errors"].get(n, float("nan")) for n in OUTPUT_NAMES})
         flat.update({f"peak:{n}": r.get("peaks", {}).get(n, float("nan")) for n in OUTPUT_NAMES})
+        flat.update({f"reference_error:{n}": r.get("reference_errors", {}).get(n, float("nan")) for n in OUTPUT_NAMES})
         table.append([_cell(flat[c]) for c in TABLE_COLUMNS])
     _write_csv(path, TABLE_COLUMNS, table)
 
@@ -959,8 +959,10 @@ def settings_for_accuracy(spec, accuracy, engine: str = "exudyn", t_end=None, sa
         ``{output: largest absolute error in its unit}``.
     t_end, sample: the run's (None: the defaults); settings whose step does not
         divide them are skipped.
-    Returns ``(simulate keyword arguments, info)``; ``info`` names the chosen
-    row and its measured errors.  Raises ValueError when no measured setting
+    A setting meets the accuracy when its measured error plus the estimated
+    error of the reference it was measured against is within it, for every
+    output concerned.  Returns ``(simulate keyword arguments, info)``; ``info``
+    names the chosen row and these error bounds.  Raises ValueError when no measured setting
     meets the accuracy.  The table was measured on the paper's parameters;
     for changed parameters it is a guide, not a guarantee.
     """
@@ -992,7 +994,9 @@ def settings_for_accuracy(spec, accuracy, engine: str = "exudyn", t_end=None, sa
     for row in rows:
         if row["benchmark"] != name or row["engine"] != engine or row["status"] != "ok":
             continue
-        errors = {n: row[f"error:{n}"] / (row[f"peak:{n}"] if relative else 1.0) for n in limits}
+        # a bound on the error against the exact solution: measured error plus the reference's own (Richardson)
+        errors = {n: (row[f"error:{n}"] + row[f"reference_error:{n}"]) / (row[f"peak:{n}"] if relative else 1.0)
+                  for n in limits}
         if not all(errors[n] <= limits[n] for n in limits):
             continue
         is_ivp = "rtol" in row["options"]
@@ -1014,7 +1018,7 @@ def settings_for_accuracy(spec, accuracy, engine: str = "exudyn", t_end=None, sa
         kwargs["newton_tolerance"] = row["newton_tolerance"]
     if row["options"]:
         kwargs["options"] = dict(row["options"])
-    info = {"requested": accuracy, "benchmark": name, "chosen": row["label"], "measured_errors": errors,
+    info = {"requested": accuracy, "benchmark": name, "chosen": row["label"], "error_bounds": errors,
             "relative": relative, "measured_solve_time": row["solve_time"]}
     return kwargs, info
 

@@ -8,12 +8,21 @@ import numpy as np
 
 from . import checks
 
-#: Default time step (s) and sample interval (s) of dynamic runs.
+#: Default time step (s) and sample interval (s) of dynamic runs.  The step is
+#: chosen from the work-precision measurements (``python -m ancf_models bench``,
+#: table ``ancf_models/work_precision.csv``, README "Performance"): the largest
+#: measured step that divides the 1 ms output grid.  At it every output of the
+#: three benchmarks is within 0.3 % of its peak except the pendulum's
+#: tip_deflection (11 %: it converges at first order in the step, with either
+#: engine); ``simulate(spec, accuracy=...)`` picks a smaller step where needed.
 DEFAULT_STEP = 1e-3
 DEFAULT_SAMPLE = 1e-3
 #: Default spectral radius at infinity of generalized-alpha (1: no numerical damping).
 DEFAULT_SPECTRAL_RADIUS = 0.9
-#: Default relative Newton tolerance.
+#: Default relative Newton tolerance, also from the measurements: the loosest
+#: tolerance that adds no error at any measured step (1e-5 saves about 10 % of
+#: Exudyn's time at 1 ms but, at 62.5 us, leaves eq. 45's largest error 2.8x
+#: higher; 1e-8 costs about 10 % more for nothing).
 DEFAULT_NEWTON_TOLERANCE = 1e-6
 
 

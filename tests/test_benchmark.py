@@ -147,7 +147,7 @@ def _table():
                "newton_tolerance": 1e-6, "options": {}, "status": "ok" if label != "failed" else "failed: x",
                "solve_time": time, "max_relative_error": error}
         row.update({"error:angle": error * 3.0, "peak:angle": 3.0, "error:tip_deflection": error * 5e-3,
-                    "peak:tip_deflection": 5e-3})
+                    "peak:tip_deflection": 5e-3, "reference_error:angle": 0.0, "reference_error:tip_deflection": 0.0})
         rows.append(row)
     return rows
 
@@ -161,6 +161,9 @@ def test_accuracy_picks_the_cheapest_setting_that_meets_it():
     assert kwargs["step"] == 1e-3 and info["chosen"] == "middle" and not info["relative"]
     with pytest.raises(ValueError, match="no measured"):
         pick(1e-7)
+    table = _table()
+    table[1]["reference_error:angle"] = 1.0          # the reference itself is too far off to vouch for "middle"
+    assert bm.settings_for_accuracy(Pendulum(), 1e-2, table=table)[1]["chosen"] == "slow"
 
 
 @pytest.mark.parametrize("accuracy", [0, -1e-3, math.nan, math.inf, True, "1e-3", {}, {"angle": -1.0}])
@@ -183,10 +186,12 @@ def test_simulate_with_accuracy_uses_the_shipped_table():
     accuracy = 1e-2
     result = simulate(SliderCrank(), t_end=0.1, accuracy=accuracy)
     info = result.info["accuracy"]
-    assert all(e <= accuracy for e in info["measured_errors"].values())
+    assert all(e <= accuracy for e in info["error_bounds"].values())
     on_grid = lambda r: "rtol" in r["options"] or abs(1e-3 / r["step"] - round(1e-3 / r["step"])) < 1e-9
     meeting = [r for r in table if r["benchmark"] == "slider-crank-eq45" and r["engine"] == "exudyn"
-               and r["status"] == "ok" and r["max_relative_error"] <= accuracy and on_grid(r)]
+               and r["status"] == "ok" and on_grid(r)
+               and all((r[f"error:{n}"] + r[f"reference_error:{n}"]) / r[f"peak:{n}"] <= accuracy
+                       for n in ("crank_angle", "slider_x", "rod_midpoint_deflection"))]
     assert info["measured_solve_time"] == min(r["solve_time"] for r in meeting)
     assert result.step == next(r["step"] for r in meeting if r["solve_time"] == info["measured_solve_time"])
 
