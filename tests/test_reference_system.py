@@ -263,3 +263,29 @@ def test_reference_solver_does_not_import_exudyn():
     code = ("import sys, reference_solver, ancf_models.engines.reference_engine; "
             "sys.exit('exudyn' in sys.modules)")
     assert subprocess.run([sys.executable, "-c", code]).returncode == 0
+
+
+@pytest.mark.parametrize("spec", [Pendulum(), SliderCrank(moment="eq45")], ids=["pendulum", "slider-crank"])
+def test_fast_residual_equals_the_plain_system_forces(spec):
+    # The integrator's preallocated residual must be exactly M x - F(z, v) and its
+    # tangent that of System.tangent_cache, at a random deformed state.
+    from reference_solver.assembly import Residual
+    system = System(spec.mechanism())
+    rng = np.random.default_rng(3)
+    beta, gamma = 2.5e-7, 5e-4
+    residual = Residual(system, beta, gamma)
+    residual.bases[0] = 1e-3 * rng.standard_normal(system.n)
+    residual.bases[1] = 1e-2 * rng.standard_normal(system.n)
+    residual.x[:] = rng.standard_normal(system.n)
+    load = system.loads_at(0.3, system.pieces(0.0, 1.0))
+    residual.start(load)
+    got = residual.evaluate().copy()
+    z, v = residual.positions(), residual.velocities()
+    forces, chords = system.forces_and_frames(z, v, load)
+    expected = system.mass @ residual.x - forces
+    assert np.allclose(got, expected, rtol=0.0, atol=1e-12 * np.abs(expected).max())
+    assert np.allclose(residual.u, chords, rtol=0.0, atol=1e-14)
+    jacobian, _ = residual.tangent()
+    _, reference_jacobian, _, _ = system.tangent_cache(z, v, load, beta, gamma)
+    dense = system.band.to_dense(jacobian)
+    assert np.allclose(dense, system.band.to_dense(reference_jacobian), rtol=0.0, atol=1e-12 * np.abs(dense).max())
