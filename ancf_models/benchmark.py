@@ -864,7 +864,7 @@ def plot_report(report: dict, out_dir: Path) -> list:
         outputs = list(entry["units"])
         fig, axes = plt.subplots(1, len(outputs), figsize=(5.2 * len(outputs), 4.6), squeeze=False)
         families = list(dict.fromkeys(r["family"] for r in rows))
-        cycle = plt.rcParams["axes.prop_cycle"].by_key()["color"]
+        cycle = [plt.cm.tab20(i) for i in range(20)]
         for ax, output in zip(axes[0], outputs):
             for k, family in enumerate(families):
                 points = sorted((r["solve_time"], r["errors"][output]) for r in rows if r["family"] == family)
@@ -1009,7 +1009,9 @@ def settings_for_accuracy(spec, accuracy, engine: str = "exudyn", t_end=None, sa
     if not candidates:
         best = min((r for r in rows if r["benchmark"] == name and r["engine"] == engine and r["status"] == "ok"),
                    key=lambda r: r["max_relative_error"], default=None)
-        hint = f"; the most accurate measured setting reaches {best['max_relative_error']:.2g} of peak" if best else ""
+        hint = (f"; the most accurate measured setting, {best['label']}, reaches {best['max_relative_error']:.2g} "
+                f"of peak (measured against a reference good to about "
+                f"{max(best[f'reference_error:{n}'] / best[f'peak:{n}'] for n in limits):.1g})") if best else ""
         raise ValueError(f"accuracy {accuracy!r}: no measured {engine} setting of {name} meets it "
                          f"(with t_end = {t_end:g} s, sample = {sample:g} s){hint}")
     _, row, step, errors = min(candidates, key=lambda c: c[0])
