@@ -1,6 +1,7 @@
 """Work-precision benchmark: run time against error for every engine and setting.
 
-``python -m ancf_models bench [--model NAME ...] [--engine NAME ...] [--quick] [--out DIR] [--write-table]``
+``python -m ancf_models bench [--model NAME ...] [--engine NAME ...] [--quick] [--out DIR] [--write-table]
+[--from BENCH.JSON]``
 
 For each benchmark of :data:`ancf_models.validation.BENCHMARKS` (pendulum over
 0-1 s, slider-crank with eq. 45 over 0-1.2 s, with eq. 46 over 0-2 s):
@@ -24,14 +25,19 @@ For each benchmark of :data:`ancf_models.validation.BENCHMARKS` (pendulum over
   solve, CSV written), steps, Newton iterations and, for each output, the
   largest error over time on the sample grid.
 - The hand-written baseline (``benchmarks/handwritten_baseline.py``) over a
-  range of steps, run as a script in a fresh process each time.
+  range of steps, run as a script in a fresh process each time, interleaved
+  with the package's default at the same step.
 - The package's overhead: the whole ``simulate`` call against the bare
-  ``SolveDynamic`` calls of the same run with no outputs (no sensors).
+  ``SolveDynamic`` calls of the same run with no outputs (no sensors),
+  interleaved; likewise the reference engine against Exudyn at the default step.
 - Scaling: time per simulated second against the pendulum's element count.
+- The defaults' rule (:func:`recommend_defaults`) and the four targets of the
+  issue (:func:`targets`), each a ratio from this run.
 
 Configurations (:func:`configurations`): Exudyn generalized-alpha over a
-range of steps at the default Newton tolerance and at others, modified vs
-full Newton, dense vs sparse linear solver, reduced integration 1 and 2;
+range of steps at the default Newton tolerance and at others, and with each
+other value of :data:`EXUDYN_VARIANTS` (full Newton, dense solver, reduced
+integration);
 Exudyn RK44 with penalty joints over steps around its stability limit; the
 reference engine's generalized-alpha over the same steps; ``solve_ivp``
 (Radau, BDF, LSODA) on the reference system at a few tolerances.

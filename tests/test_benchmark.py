@@ -101,6 +101,15 @@ def test_quick_bench_csv_matches_json(quick):
             assert row[f"error:{name}"] == pytest.approx(error, rel=1e-5)
 
 
+def test_bench_from_a_saved_report_measures_nothing(quick, tmp_path):
+    out, report = quick
+    assert main(["bench", "--from", str(out / "bench.json"), "--out", str(tmp_path / "again")]) == 0
+    again = json.loads((tmp_path / "again" / "bench.json").read_text())
+    assert again["targets"] == report["targets"] and again["runs"] == report["runs"]
+    assert (tmp_path / "again" / "scaling.png").is_file()
+    assert main(["bench", "--from", str(tmp_path / "missing.json")]) == 2
+
+
 def test_any_executor_runs_the_sweeps():
     plan = bm.Plan(steps=(1e-3,), explicit_steps=(), tolerances=(), ivp=(), reference_steps=(), repeats=1,
                    reference_divisor=2, t_end=(("pendulum", 0.02),), baseline_steps=(), scaling_elements=(),
