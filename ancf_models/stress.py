@@ -53,13 +53,13 @@ from concurrent.futures import ProcessPoolExecutor
 from dataclasses import dataclass, field
 
 import numpy as np
-from scipy.integrate import solve_ivp
 
 from . import checks
 from .atomic import atomic_path
 from .engines import ENGINES, get_engine
 from .errors import SimulationError
 from .mechanism import Mechanism, NodeRef
+from .rigid import rigid_pendulum_angle
 from .scenarios import Pendulum, SliderCrank
 from .settings import DEFAULT_STEP
 from .sweeps import Case, run_case, run_cases
@@ -329,18 +329,9 @@ PARTED = 1e-2
 
 
 # ================================================================ helpers of the studies
-def rigid_pendulum(times, length: float, gravity: float, initial_angle: float = 0.0) -> np.ndarray:
-    """Angle (rad) of a uniform rigid rod pinned at one end, released from rest at ``initial_angle``:
-    theta'' = -(3 g / 2 L) cos(theta), integrated tightly (DOP853, rtol 1e-12)."""
-    w2 = 1.5 * gravity / length
-    sol = solve_ivp(lambda t, y: (y[1], -w2 * math.cos(y[0])), (0.0, float(times[-1])), (initial_angle, 0.0),
-                    method="DOP853", rtol=1e-12, atol=1e-14, t_eval=times)
-    return sol.y[0]
-
-
 def _rigid_error(spec: Pendulum, result) -> float:
     """Largest |angle - rigid pendulum angle| (rad) of a pendulum result."""
-    rigid = rigid_pendulum(result.times, spec.length, spec.gravity, spec.initial_angle)
+    rigid = rigid_pendulum_angle(result.times, spec.length, spec.gravity, spec.initial_angle)
     return float(np.abs(result["angle"] - rigid).max())
 
 

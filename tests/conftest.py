@@ -1,7 +1,6 @@
 """Shared fixtures and helpers of the test suite."""
 import numpy as np
 import pytest
-from scipy.integrate import solve_ivp
 
 
 #: beta L of the three lowest bending modes of a pinned-free Euler-Bernoulli beam.
@@ -14,15 +13,6 @@ def euler_bernoulli_pinned_free(spec):
     beam = spec.beam
     return np.array(PINNED_FREE_BETA_L) ** 2 * np.sqrt(
         beam.bending_stiffness / (beam.mass_per_length * beam.length**4))
-
-
-def rigid_pendulum_angle(times, length, gravity=9.81):
-    """Angle (rad) of a uniform rigid rod pinned at one end, released from rest
-    along +x: theta'' = -(3 g / 2 L) cos(theta), integrated tightly (DOP853, rtol 1e-12)."""
-    w2 = 1.5 * gravity / length
-    sol = solve_ivp(lambda t, y: [y[1], -w2 * np.cos(y[0])], (0.0, times[-1]), [0.0, 0.0],
-                    method="DOP853", rtol=1e-12, atol=1e-14, t_eval=times)
-    return sol.y[0]
 
 
 @pytest.fixture

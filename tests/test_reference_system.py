@@ -23,7 +23,9 @@ from reference_solver.integrators import integrate
 from reference_solver.linear import bending_frequencies, natural_modes
 from reference_solver.static import solve_static
 
-from conftest import euler_bernoulli_pinned_free, rigid_pendulum_angle
+from ancf_models.rigid import rigid_pendulum_angle
+
+from conftest import euler_bernoulli_pinned_free
 
 ENGINE = "reference"
 

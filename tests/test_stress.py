@@ -12,7 +12,6 @@ from ancf_models import Beam, Mechanism, NodeRef, Pendulum, PlacedBeam, SliderCr
 from ancf_models.cli import main
 from ancf_models.engines.exudyn_engine import _quiet, build
 
-from conftest import rigid_pendulum_angle
 
 #: Largest energy drift of the undamped pendulum over 5 s at the default step and
 #: spectral radius, relative to its largest kinetic energy (7.8 J).  Measured:
@@ -114,11 +113,6 @@ def test_undamped_pendulum_energy_drift_over_5_s(engine):
     parts = stress.energies(Pendulum().mechanism(), result)
     assert parts["kinetic"].max() == pytest.approx(7.8, rel=0.01)       # m g L / 2 released
     assert stress.energy_drift(parts) < ENERGY_DRIFT_BOUND
-
-
-def test_rigid_pendulum_matches_the_test_suites():
-    times = np.linspace(0.0, 1.0, 11)
-    assert np.allclose(stress.rigid_pendulum(times, 0.4, 9.81), rigid_pendulum_angle(times, 0.4), atol=1e-11)
 
 
 @pytest.mark.parametrize("engine", stress.available_engines()[0])
