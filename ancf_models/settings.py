@@ -20,9 +20,9 @@ DEFAULT_SAMPLE = 1e-3
 #: Default spectral radius at infinity of generalized-alpha (1: no numerical damping).
 DEFAULT_SPECTRAL_RADIUS = 0.9
 #: Default relative Newton tolerance, also from the measurements: the loosest
-#: tolerance that adds no error at any measured step (1e-5 saves about 10 % of
+#: tolerance that adds no error at any measured step (1e-5 saves up to 17 % of
 #: Exudyn's time at 1 ms but, at 62.5 us, leaves eq. 45's largest error 2.8x
-#: higher; 1e-8 costs about 10 % more for nothing).
+#: higher; 1e-8 costs 10-30 % more for nothing).
 DEFAULT_NEWTON_TOLERANCE = 1e-6
 
 
