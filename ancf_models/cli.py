@@ -1,4 +1,4 @@
-"""Command line: ``python -m ancf_models run MODEL [options]``.
+"""Command line: ``python -m ancf_models validate | run | static | stress | bench ...``.
 
 Bad input is reported as one line on stderr with exit status 2; a failed
 simulation as one line with exit status 1.
@@ -8,7 +8,6 @@ from __future__ import annotations
 import argparse
 import dataclasses
 import importlib
-import os
 import sys
 import time
 
@@ -101,7 +100,8 @@ def _common(sub, models) -> None:
 
 def parser() -> argparse.ArgumentParser:
     """The command-line parser."""
-    top = _Parser(prog="python -m ancf_models", description=__doc__.splitlines()[0])
+    top = _Parser(prog="python -m ancf_models",
+                  description="ANCF flexible-beam benchmarks in Exudyn, cross-checked by a NumPy reference engine.")
     commands = top.add_subparsers(dest="command", required=True, parser_class=_Parser)
     run = commands.add_parser("run", help="simulate a benchmark and write or summarise its outputs")
     _common(run, MODELS)
