@@ -49,7 +49,6 @@ import math
 import os
 import sys
 import time
-from concurrent.futures import ProcessPoolExecutor
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -62,7 +61,7 @@ from .mechanism import Mechanism, NodeRef
 from .rigid import rigid_pendulum_angle
 from .scenarios import Pendulum, SliderCrank
 from .settings import DEFAULT_STEP
-from .sweeps import Case, run_case, run_cases
+from .sweeps import Case, local_pool, run_case, run_cases
 
 
 # ================================================================ energy
@@ -244,7 +243,7 @@ def run_tolerant(cases, executor=None, progress=None) -> list:
     """
     cases = list(cases)
     if executor is None:
-        with ProcessPoolExecutor(max_workers=max(1, min(len(cases), os.cpu_count() or 1))) as pool:
+        with local_pool(len(cases)) as pool:
             return run_cases(cases, _Tolerant(pool), progress)
     return run_cases(cases, _Tolerant(executor), progress)
 

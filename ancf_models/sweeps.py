@@ -33,6 +33,11 @@ def run_case(case: Case):
     return solve(case.spec, case.engine, **case.settings)
 
 
+def local_pool(tasks: int) -> ProcessPoolExecutor:
+    """A process pool of one worker per core, at most one per task."""
+    return ProcessPoolExecutor(max_workers=max(1, min(tasks, os.cpu_count() or 1)))
+
+
 def run_cases(cases: Sequence[Case], executor: Executor | None = None,
               progress: Callable | None = None) -> list:
     """Run ``cases`` and return their results in the order given.
@@ -44,8 +49,7 @@ def run_cases(cases: Sequence[Case], executor: Executor | None = None,
     """
     cases = list(cases)
     if executor is None:
-        workers = max(1, min(len(cases), os.cpu_count() or 1))
-        with ProcessPoolExecutor(max_workers=workers) as pool:
+        with local_pool(len(cases)) as pool:
             return run_cases(cases, pool, progress)
     futures = {executor.submit(run_case, case): i for i, case in enumerate(cases)}
     results = [None] * len(cases)
