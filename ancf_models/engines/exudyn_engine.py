@@ -119,9 +119,8 @@ class ExudynModel:
     ``mbs`` is the MainSystem (kept alive by ``container``); ``nodes`` maps each
     NodeRef to its Exudyn node index; ``sensors`` maps the reported NodeRefs to
     their sensor, ``velocity_sensors`` to their velocity sensor; ``timed_loads``
-    lists ``(load index, mechanism load, kind)``
-    whose law is set per time segment; ``reference`` holds each sensed node's
-    reference coordinates.
+    lists the ``(load index, mechanism load)`` pairs whose law is set per time
+    segment; ``reference`` holds each sensed node's reference coordinates.
     """
 
     container: object
@@ -264,7 +263,7 @@ def _set_constant_loads(model: ExudynModel) -> None:
         model.mbs.SetLoadParameter(index, "loadVector", _load_vector(load, load.law.value))
 
 
-def _solver_settings(settings, options: dict) -> "exu.SimulationSettings":
+def _solver_settings(options: dict) -> "exu.SimulationSettings":
     """Simulation settings with nothing switched on that the run does not need."""
     ss = exu.SimulationSettings()
     ss.solution.file.write = False
@@ -344,7 +343,7 @@ class ExudynEngine:
         model = build(mechanism, nodes, options["reduced_integration"], penalty, velocities)
         mbs = model.mbs
         solve_args = {"solverType": getattr(exu.DynamicSolverType, options["solver"])} if explicit else {}
-        ss = _solver_settings(settings, options)
+        ss = _solver_settings(options)
         ti = ss.timeIntegration
         ti.adaptiveStep = False  # a shrunken step would be silent; fail loudly instead
         ti.generalizedAlpha.spectralRadius = settings.spectral_radius
@@ -418,7 +417,7 @@ class ExudynEngine:
         model = build(mechanism, nodes, options["reduced_integration"])
         mbs = model.mbs
         _set_constant_loads(model)
-        ss = _solver_settings(settings, options)
+        ss = _solver_settings(options)
         st = ss.staticSolver
         st.numberOfLoadSteps = settings.load_steps
         st.adaptiveStep = False
@@ -443,9 +442,7 @@ class ExudynEngine:
         for ref, sensor in model.sensors.items():
             data = np.array(mbs.GetSensorStoredData(sensor))
             pick = _match(data[:, 0], factors, 1.0 / settings.load_steps)
-            coordinates[ref] = _absolute(model, data[pick], ref)
-            if not np.all(np.isfinite(coordinates[ref])):
-                raise SimulationError(NAME, 1.0, "non-finite coordinates")
+            coordinates[ref] = _absolute(model, data[pick], ref)  # finiteness: checked by the api
         return EngineRun(factors, coordinates, settings.load_steps, it.newtonStepsCount, solve_time)
 
 

@@ -25,7 +25,6 @@ from reference_solver.assembly import System
 from reference_solver.integrators import ENGINE, integrate
 from reference_solver.static import solve_static
 
-from ..errors import SimulationError
 from .base import EngineRun
 
 
@@ -52,10 +51,8 @@ class ReferenceEngine:
         return self._run(system, path.load_factors, path.positions, nodes, path)
 
     def _run(self, system, times, positions, nodes, run) -> EngineRun:
+        # non-finite values are caught by the integrator and, for every engine, by the api
         coordinates = system.node_coordinates(positions, nodes)
-        for ref, values in coordinates.items():
-            if not np.all(np.isfinite(values)):
-                raise SimulationError(self.name, float(times[-1]), f"non-finite coordinates at node {ref}")
         return EngineRun(times=np.asarray(times, dtype=float), coordinates=coordinates, steps=run.steps,
                          newton_iterations=run.newton_iterations, solve_time=run.solve_time,
                          info=dict(run.info))
