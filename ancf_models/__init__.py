@@ -6,15 +6,21 @@ Quick use::
     from ancf_models import Pendulum, simulate
     result = simulate(Pendulum(), engine="exudyn")
     result["angle"]        # rad, one value per sample of result.times (s)
+
+Packages: :mod:`.model` (the mechanism description), :mod:`.problems` (the
+paper's specifications, named cases, exact solutions), :mod:`.engines`,
+:mod:`.studies` (validate, convergence, stress, bench), :mod:`.reports`
+(figures, tables, files); see ``docs/architecture.md``.
 """
 from .api import simulate, solve_static
 from .errors import SimulationError
-from .laws import Constant, ExponentialRise, Piecewise
-from .mechanism import (Beam, BeamPoint, Clamp, Mechanism, Moment, NodeRef, Pin, PinToGround,
-                        PlacedBeam, PointForce, Slider, SpringDamper)
-from .outputs import ChordAngle, ChordDeflection, Coordinate, TransverseDeflection
+from .model.laws import Constant, ExponentialRise, Piecewise
+from .model.mechanism import (Beam, Clamp, Mechanism, Moment, Pin, PinToGround, PlacedBeam, PointForce, Slider,
+                              SpringDamper)
+from .model.outputs import ChordAngle, ChordDeflection, Coordinate, TransverseDeflection
+from .model.refs import BeamPoint, NodeRef
+from .problems.paper import MODELS, Pendulum, SliderCrank, make_model
 from .result import Result
-from .scenarios import MODELS, Pendulum, SliderCrank, make_model
 from .settings import RunSettings, StaticSettings
 
 __all__ = [

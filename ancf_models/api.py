@@ -5,8 +5,8 @@ import numpy as np
 
 from .engines import get_engine
 from .errors import SimulationError
-from .mechanism import Mechanism
-from .outputs import required_nodes, select
+from .model.mechanism import Mechanism
+from .model.outputs import required_nodes, select
 from .result import Result
 from .settings import RunSettings, StaticSettings
 
@@ -76,8 +76,8 @@ def simulate(spec, engine: str = "exudyn", *, t_end=None, step=None, sample=None
              velocities: bool = False, accuracy=None) -> Result:
     """Integrate a model from rest, 0 to ``t_end`` (s), and report its outputs.
 
-    spec: a model specification (e.g. :class:`~ancf_models.scenarios.Pendulum`)
-        or a :class:`~ancf_models.mechanism.Mechanism`.
+    spec: a model specification (e.g. :class:`~ancf_models.problems.paper.Pendulum`)
+        or a :class:`~ancf_models.model.mechanism.Mechanism`.
     engine: "exudyn" or "reference".
     t_end, step, sample (s), spectral_radius, newton_tolerance: see
         :class:`~ancf_models.settings.RunSettings`; None takes the default.
@@ -91,7 +91,7 @@ def simulate(spec, engine: str = "exudyn", *, t_end=None, step=None, sample=None
         a fraction of each output's peak magnitude (e.g. 1e-3), or a dict
         ``{output: absolute error}``.  The cheapest measured setting of
         ``engine`` that met it on the model's benchmark is used (the table
-        ``ancf_models/work_precision.csv``, see :mod:`ancf_models.benchmark`);
+        ``ancf_models/work_precision.csv``, see :mod:`ancf_models.accuracy`);
         ``result.info["accuracy"]`` says which.  Only for the benchmark models;
         not together with step, newton_tolerance, spectral_radius or options.
     All input is checked before any solver runs (ValueError); a failed run,
@@ -107,7 +107,7 @@ def simulate(spec, engine: str = "exudyn", *, t_end=None, step=None, sample=None
                  if value is not None]
         if given:
             raise ValueError(f"accuracy chooses the step and solver settings; do not also give {', '.join(given)}")
-        from .benchmark import settings_for_accuracy
+        from .accuracy import settings_for_accuracy
 
         picked, accuracy_info = settings_for_accuracy(spec, accuracy, engine, t_end=t_end, sample=sample,
                                                       outputs=outputs)
@@ -118,7 +118,7 @@ def simulate(spec, engine: str = "exudyn", *, t_end=None, step=None, sample=None
     solver = get_engine(engine)
     nodes = required_nodes(mech, chosen)
     if velocities:
-        if not getattr(solver, "reports_velocities", False):
+        if not solver.reports_velocities:
             raise ValueError(f"velocities: engine {engine!r} cannot report nodal velocities")
         nodes = mech.all_nodes()
         run = solver.dynamic(mech, settings, nodes, velocities=True)

@@ -1,28 +1,27 @@
 """Command line: ``python -m ancf_models validate | run | static | stress | bench ...``.
 
-Bad input is reported as one line on stderr with exit status 2; a failed
-simulation as one line with exit status 1.
+Thin: each command parses its arguments, calls a study (:mod:`ancf_models.studies`)
+or :func:`~ancf_models.simulate`, and hands the result to a report
+(:mod:`ancf_models.reports`).  Bad input is reported as one line on stderr with
+exit status 2; a failed simulation as one line with exit status 1.
 """
 from __future__ import annotations
 
 import argparse
 import dataclasses
-import importlib
+import json
+import os
 import sys
 import time
+from pathlib import Path
 
-from . import checks
 from .api import simulate, solve_static
-from .errors import SimulationError
 from .engines import ENGINES
-from .scenarios import MODELS, MOMENT_LAWS, STATIC_MODELS, make_model
-from .specs import parse_assignment, with_fields
-
-
-#: Modules that add further sub-commands: each has ``register(subparsers)``,
-#: which adds its parser with ``set_defaults(handler=...)``; a handler takes the
-#: parsed arguments and returns the exit status, raising ValueError for bad input.
-COMMAND_MODULES = ("ancf_models.stress", "ancf_models.benchmark")
+from .errors import SimulationError
+from .model import checks
+from .problems.cases import CASE_NAMES
+from .problems.fields import parse_assignment, with_fields
+from .problems.paper import MODELS, MOMENT_LAWS, STATIC_MODELS, make_model
 
 
 class _Parser(argparse.ArgumentParser):
@@ -57,7 +56,7 @@ def _run(args) -> int:
     else:
         print(result.summary())
     if args.plot:
-        from .plotting import plot_outputs
+        from .reports.figures import plot_outputs
         plot_outputs(result, args.plot, title=f"{args.model} ({result.engine})")
     return 0
 
@@ -74,20 +73,74 @@ def _static(args) -> int:
     return 0
 
 
-def _validate(args) -> int:
-    from .validation import format_table, validate
-
-    checks.output_folder("--out", args.out)
-    start = time.perf_counter()
-
+def _progress(start: float):
+    """A progress callback printing one line per finished case on stderr."""
     def progress(done, total, case):
         print(f"[{done}/{total}] {case.label} done ({time.perf_counter() - start:.1f} s)", file=sys.stderr)
+    return progress
 
-    print("running 3 benchmarks on 2 engines ...", file=sys.stderr)
-    rows, passed = validate(args.out, progress=progress)
+
+def _validate(args) -> int:
+    from .reports.validation import format_table, write_outputs
+    from .studies import validate
+
+    checks.output_folder("--out", args.out)
+    print(f"running {len(CASE_NAMES)} benchmarks on {len(validate.ENGINES)} engines ...", file=sys.stderr)
+    runs = validate.measure(progress=_progress(time.perf_counter()))
+    rows = validate.analyse(runs)
+    write_outputs(args.out, runs, rows)
+    passed = all(r.passed for r in rows)
     print(format_table(rows))
     print(f"figures and data in {args.out}/; {'all within tolerance' if passed else 'TOLERANCE EXCEEDED'}")
     return 0 if passed else 1
+
+
+def _stress(args) -> int:
+    from .reports.stress import format_envelope, write_report
+    from .studies import stress
+
+    checks.output_folder("--out", args.out)
+    for name in args.engine or ():
+        checks.one_of("--engine", name, tuple(ENGINES))
+    report = stress.run_studies(stress.QUICK if args.quick else stress.FULL, args.engine,
+                                progress=_progress(time.perf_counter()))
+    write_report(report, args.out)
+    print(format_envelope(report))
+    print(f"data and figures in {args.out}/ ({report['wall_s']:g} s)")
+    return 0
+
+
+def _bench(args) -> int:
+    from .accuracy import TABLE
+    from .engines import available_engines
+    from .reports.bench import format_summary, write_report, write_runs_csv
+    from .studies import bench
+
+    models = tuple(args.model) if args.model else CASE_NAMES
+    for name in models:
+        checks.one_of("--model", name, CASE_NAMES)
+    engines = tuple(args.engine) if args.engine else available_engines()
+    for name in engines:
+        checks.one_of("--engine", name, tuple(ENGINES))
+    if args.write_table and (args.quick or set(models) != set(CASE_NAMES)):
+        raise ValueError("--write-table needs the full benchmark of every model (no --quick, no --model)")
+    checks.output_folder("--out", args.out)
+    if args.from_report:
+        if not os.path.isfile(args.from_report):
+            raise ValueError(f"--from: no file {args.from_report!r}")
+        report = bench.reanalyse(json.loads(Path(args.from_report).read_text()))
+    else:
+        plan = bench.QUICK if args.quick else bench.FULL
+        print(f"bench: {len(models)} benchmark(s) on {', '.join(engines)} ({'quick' if args.quick else 'full'})",
+              file=sys.stderr)
+        report = bench.run_bench(plan, models, engines, progress=lambda line: print(line, file=sys.stderr))
+    paths = write_report(report, args.out)
+    if args.write_table:
+        write_runs_csv(TABLE, report["runs"])
+        paths.append(str(TABLE))
+    print(format_summary(report))
+    print(f"{len(paths)} files in {args.out}/ (measured in {report['elapsed']:.0f} s)")
+    return 0
 
 
 def _common(sub, models) -> None:
@@ -118,8 +171,25 @@ def parser() -> argparse.ArgumentParser:
     check = commands.add_parser("validate", help="both engines on the paper's benchmarks: differences, figures")
     check.add_argument("--out", default="validation", help="folder for figures and CSV data (default validation/)")
     check.set_defaults(handler=_validate)
-    for module in COMMAND_MODULES:
-        importlib.import_module(module).register(commands)
+    stress = commands.add_parser("stress", help="stability envelope of every engine: steps, meshes, stiffness, "
+                                                "long runs, energy; JSON and figures")
+    stress.add_argument("--out", default="stress", help="folder for stress.json and the figures (default stress/)")
+    stress.add_argument("--quick", action="store_true", help="tiny ladders (seconds): checks the machinery only")
+    stress.add_argument("--engine", action="append",
+                        help="only this engine (repeatable; default: every one that loads)")
+    stress.set_defaults(handler=_stress)
+    bench = commands.add_parser("bench", help="work-precision benchmark: run time against error, every engine")
+    bench.add_argument("--model", action="append", default=None, metavar="NAME",
+                       help=f"benchmark to run (repeatable): {', '.join(CASE_NAMES)} (default all)")
+    bench.add_argument("--engine", action="append", default=None, metavar="NAME",
+                       help="engine to run (repeatable; default every available one)")
+    bench.add_argument("--quick", action="store_true", help="a few seconds: short spans, few settings")
+    bench.add_argument("--out", default="bench", help="folder for bench.json, CSV tables, figures (default bench/)")
+    bench.add_argument("--write-table", action="store_true",
+                       help="also replace the shipped table work_precision.csv (full run of all models and engines only)")
+    bench.add_argument("--from", dest="from_report", metavar="BENCH.JSON",
+                       help="measure nothing: re-analyse a bench.json of an earlier run, write its tables and figures")
+    bench.set_defaults(handler=_bench)
     return top
 
 

@@ -5,7 +5,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from .atomic import atomic_path
+from .reports.files import write_csv
 
 
 @dataclass
@@ -55,10 +55,4 @@ class Result:
         """
         names = list(self.outputs)
         table = np.column_stack([self.times] + [self.outputs[n] for n in names])
-        write_table(path, [self.time_label] + names, table)
-
-
-def write_table(path, header, table, fmt: str = "%.12g") -> None:
-    """Write ``table`` (2-D) with ``header`` as CSV to ``path`` atomically (``fmt`` per cell)."""
-    with atomic_path(path) as tmp:
-        np.savetxt(tmp, table, delimiter=",", header=",".join(header), comments="", fmt=fmt)
+        write_csv(path, [self.time_label] + names, table.tolist())

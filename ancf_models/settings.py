@@ -6,23 +6,15 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from . import checks
+from .model import checks
 
-#: Default time step (s) and sample interval (s) of dynamic runs.  The step is
-#: chosen from the work-precision measurements (``python -m ancf_models bench``,
-#: table ``ancf_models/work_precision.csv``, README "Performance"): the largest
-#: measured step that divides the 1 ms output grid.  At it every output of the
-#: three benchmarks is within 0.3 % of its peak except the pendulum's
-#: tip_deflection (11 %: it converges at first order in the step, with either
-#: engine); ``simulate(spec, accuracy=...)`` picks a smaller step where needed.
+#: Default time step (s) and sample interval (s) of dynamic runs: chosen from the
+#: work-precision measurements (docs/performance.md).
 DEFAULT_STEP = 1e-3
 DEFAULT_SAMPLE = 1e-3
 #: Default spectral radius at infinity of generalized-alpha (1: no numerical damping).
 DEFAULT_SPECTRAL_RADIUS = 0.9
-#: Default relative Newton tolerance, also from the measurements: the loosest
-#: tolerance that adds no error at any measured step (1e-5 saves up to 17 % of
-#: Exudyn's time at 1 ms but, at 62.5 us, leaves eq. 45's largest error 2.8x
-#: higher; 1e-8 costs 10-30 % more for nothing).
+#: Default relative Newton tolerance (docs/performance.md).
 DEFAULT_NEWTON_TOLERANCE = 1e-6
 
 
@@ -103,10 +95,10 @@ class StaticSettings:
 
     load_steps: number of equal load increments (>= 1); loads and gravity are
         scaled by k / load_steps at step k.
-    newton_tolerance: relative Newton tolerance of each load step, > 0.  At 1e-6
-        the intermediate load steps of the elastica were left 3e-4 L away
-        from equilibrium (measured); engines add an absolute tolerance scaled
-        to the axial stiffness so that small loads do not stall at round-off.
+    newton_tolerance: relative Newton tolerance of each load step, > 0 (tight by
+        default: looser ones leave the intermediate load steps off equilibrium,
+        docs/limits.md); engines add an absolute tolerance scaled to the axial
+        stiffness so that small loads do not stall at round-off.
     options: engine-specific options.
     """
 

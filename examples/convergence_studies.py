@@ -14,7 +14,7 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
-from ancf_models.plotting import save_figure  # noqa: E402
+from ancf_models.reports.figures import save_figure  # noqa: E402
 from ancf_models.studies import (ENGINES, cantilever_study, fitted_rate, parting_study,  # noqa: E402
                                  pendulum_mesh_study, rod_mesh_study)
 

@@ -10,9 +10,9 @@ curves are two ANCF implementations with different strain measures.
 import os
 import sys
 
-from ancf_models.plotting import plot_comparison
-from ancf_models.scenarios import Pendulum, SliderCrank
-from ancf_models.sweeps import Case, run_cases
+from ancf_models.reports.figures import plot_comparison
+from ancf_models.problems.paper import Pendulum, SliderCrank
+from ancf_models.studies.sweeps import Case, run_cases
 
 STEP = 2.5e-4
 FIGURES = [  # (file, case index, output, title)

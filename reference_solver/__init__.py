@@ -8,13 +8,17 @@
 - :mod:`.assembly`: the reduced equations ``M z'' = F(z, z', t)`` with a
   constant, banded mass matrix (:mod:`.banded`);
 - :mod:`.integrators`: fixed-step generalized-alpha, or ``solve_ivp``;
-- :mod:`.static`: equilibrium by Newton's method with load stepping.
+- :mod:`.static`: equilibrium by Newton's method with load stepping;
+- :mod:`.linear`: natural modes about the reference configuration;
+- :mod:`.failure`: :class:`SolverFailure`, raised when a solve fails.
 
-It does not use Exudyn; :class:`ancf_models.engines.reference_engine.ReferenceEngine`
+Of the package :mod:`ancf_models` it uses only the model description
+(:mod:`ancf_models.model`), and it never imports Exudyn; :class:`ancf_models.engines.reference_engine.ReferenceEngine`
 puts it behind the package's engine interface.
 """
 from .assembly import System
+from .failure import SolverFailure
 from .integrators import integrate
 from .static import solve_static
 
-__all__ = ["System", "integrate", "solve_static"]
+__all__ = ["System", "SolverFailure", "integrate", "solve_static"]

@@ -20,8 +20,9 @@ import numpy as np
 from scipy.sparse import coo_array, csr_array
 from scipy.sparse.csgraph import reverse_cuthill_mckee
 
-from ancf_models.laws import Constant, piece_at
-from ancf_models.mechanism import BeamPoint, Mechanism, Moment, NodeRef, PointForce, SpringDamper
+from ancf_models.model.laws import Constant, piece_at
+from ancf_models.model.mechanism import Mechanism, Moment, PointForce, SpringDamper
+from ancf_models.model.refs import BeamPoint, NodeRef
 
 from . import element
 from .banded import Band
@@ -47,7 +48,7 @@ def _operator(matrix):
 
 
 class System:
-    """The reduced equations of a :class:`~ancf_models.mechanism.Mechanism`.
+    """The reduced equations of a :class:`~ancf_models.model.mechanism.Mechanism`.
 
     Attributes: ``n`` (independent coordinates), ``map`` (the
     :class:`~reference_solver.constraints.CoordinateMap`), ``band`` (the

@@ -27,7 +27,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ancf_models.mechanism import Clamp, Mechanism, NodeRef, Pin, PinToGround, Slider
+from ancf_models.model.mechanism import Clamp, Mechanism, Pin, PinToGround, Slider
+from ancf_models.model.refs import NodeRef
 
 #: Coordinates per node: x, y, x', y'.
 NODE_COORDINATES = 4

@@ -44,18 +44,11 @@ from __future__ import annotations
 
 import numpy as np
 
-from ancf_models.kinematics import hermite
+from ancf_models.model.kinematics import hermite
 
 #: Interleaved local slots of an element: (Hermite coordinate k, chord component c or b).
 _C_SLOT = np.diag([1.0, 0.0])
 _B_SLOT = np.diag([0.0, 1.0])
-
-
-def _hermite_slope(xi):
-    """dh/dxi of the four Hermite functions of eq. 2."""
-    xi = np.asarray(xi, dtype=float)
-    return (6.0 * xi**2 - 6.0 * xi, 1.0 - 4.0 * xi + 3.0 * xi**2,
-            6.0 * xi - 6.0 * xi**2, 3.0 * xi**2 - 2.0 * xi)
 
 
 def _spread(n1, n2, n3, n4, length):
@@ -72,7 +65,7 @@ def shape_matrix(xi, length):
 def slope_matrix(xi, length):
     """``dS/dx`` at ``xi``, shape ``(..., 2, 8)``; ``r' = (dS/dx) e`` (dimensionless)."""
     length = np.asarray(length, dtype=float)
-    h = _hermite_slope(xi)
+    h = hermite(xi, 1)
     return _spread(h[0] / length, h[1] / length, h[2] / length, h[3] / length, length)
 
 

@@ -25,13 +25,11 @@ import numpy as np
 from scipy.integrate import solve_ivp
 from scipy.linalg.lapack import dgbtrs
 
-from ancf_models.errors import SimulationError
-from ancf_models.laws import segments
+from .failure import SolverFailure
+from ancf_models.model.laws import segments
 
 from .assembly import System
 
-#: Name under which the solver reports failures.
-ENGINE = "reference"
 #: The default method.
 GENERALIZED_ALPHA = "generalized-alpha"
 #: solve_ivp methods that use the Jacobian.
@@ -88,12 +86,12 @@ class AlphaParameters:
 def integrate(system: System, settings) -> Trajectory:
     """Integrate ``system`` from rest over ``[0, settings.t_end]``.
 
-    ``settings`` is a :class:`~ancf_models.settings.RunSettings`; its
+    ``settings`` is a :class:`~ancf_models.settings.RunSettings` (or anything with its attributes); its
     ``options["method"]`` selects ``"generalized-alpha"`` (default; options
     ``max_newton_iterations``, ``refresh_contraction``: the Newton contraction
     ratio above which the iteration matrix is refactorised) or a
     :func:`~scipy.integrate.solve_ivp` method (options ``rtol``, ``atol``,
-    ``max_step``, ``first_step``).  Raises SimulationError on failure.
+    ``max_step``, ``first_step``).  Raises :class:`~reference_solver.failure.SolverFailure` on failure.
     """
     options = dict(settings.options)
     method = options.pop("method", GENERALIZED_ALPHA)
@@ -203,7 +201,7 @@ class _GeneralizedAlpha:
         band += s.mass_band
         factors = s.band.factor(band)
         if factors is None:
-            raise SimulationError(ENGINE, t, "singular iteration matrix")
+            raise SolverFailure(t, "singular iteration matrix")
         self.lu, self.pivots = factors
         np.conjugate(u[s.pair_elements], out=self.frame)
         self.frame[s.pair_still] = 0.0
@@ -287,7 +285,7 @@ class _GeneralizedAlpha:
             else:
                 delta, info = dgbtrs(lu, bandwidth, bandwidth, rhs, self.pivots, 0, n, lu.shape[0], n, 1)
             if info != 0:
-                raise SimulationError(ENGINE, t, f"dgbtrs rejected argument {-info}")
+                raise SolverFailure(t, f"dgbtrs rejected argument {-info}")
             x -= delta
             multiply(delta, error_unit, out=scratch)
             error = sqrt(dot(scratch, scratch))
@@ -298,12 +296,12 @@ class _GeneralizedAlpha:
                 self.counters["force_evaluations"] += iteration - refreshes
                 return
             if not math.isfinite(error):
-                raise SimulationError(ENGINE, t, "non-finite state in the Newton iteration")
+                raise SolverFailure(t, "non-finite state in the Newton iteration")
             ratio, previous = error / previous, error
             level = STORED
             if ratio > self.refresh:
                 level, previous = FRESH, math.inf
-        raise SimulationError(ENGINE, t, f"Newton did not converge in {self.max_iterations} iterations "
+        raise SolverFailure(t, f"Newton did not converge in {self.max_iterations} iterations "
                                          f"(last correction {error:.3g}, accepted {threshold:.3g})")
 
 
@@ -336,7 +334,7 @@ def _integrate_ivp(system: System, settings, method, options) -> Trajectory:
         kwargs = {"jac": jacobian} if method in IMPLICIT_METHODS else {}
         sol = solve_ivp(rhs, (t0, t1), y, method=method, dense_output=True, **kwargs, **options)
         if sol.status != 0 or not np.all(np.isfinite(sol.y[:, -1])):
-            raise SimulationError(ENGINE, float(sol.t[-1]), f"solve_ivp ({method}): {sol.message}")
+            raise SolverFailure(float(sol.t[-1]), f"solve_ivp ({method}): {sol.message}")
         inside = (sample_steps > first) & (sample_steps <= last)
         out[inside] = sol.sol(np.clip(sample_steps[inside] * h, t0, t1)).T
         y = sol.y[:, -1]

@@ -13,10 +13,10 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from ancf_models.errors import SimulationError
+from .failure import SolverFailure
 
 from .assembly import System
-from .integrators import ENGINE, ROUNDOFF_FACTOR
+from .integrators import ROUNDOFF_FACTOR
 
 #: Options of a static solve, with defaults.
 STATIC_OPTIONS = {"max_newton_iterations": 25}
@@ -45,7 +45,7 @@ def solve_static(system: System, settings) -> LoadPath:
     ``max_newton_iterations``).  A Newton correction is accepted when its
     weighted norm (positions per length of the longest beam, slopes as they
     are) is below ``newton_tolerance`` times that of the load step's change,
-    or below the round-off floor.  Raises SimulationError (``time`` = the load
+    or below the round-off floor.  Raises SolverFailure (``time`` = the load
     factor) on a singular tangent or no convergence.
     """
     with np.errstate(all="ignore"):   # non-finite states are caught and reported
@@ -76,18 +76,18 @@ def _solve(system: System, settings) -> LoadPath:
             f, tangent = system.forces_and_tangent(z, zero, load)
             lu = system.band.factor(tangent)
             if lu is None:
-                raise SimulationError(ENGINE, float(factor), "singular tangent stiffness")
+                raise SolverFailure(float(factor), "singular tangent stiffness")
             delta = system.band.solve(lu, f)
             z += delta
             iterations += 1
             error = math.sqrt(float(np.dot(delta * delta, weights)))
             if not math.isfinite(error):
-                raise SimulationError(ENGINE, float(factor), "non-finite state in the Newton iteration")
+                raise SolverFailure(float(factor), "non-finite state in the Newton iteration")
             change = z - z_start
             if error <= settings.newton_tolerance * math.sqrt(float(np.dot(change * change, weights))) + floor:
                 break
         else:
-            raise SimulationError(ENGINE, float(factor), f"Newton did not converge in {max_iterations} "
+            raise SolverFailure(float(factor), f"Newton did not converge in {max_iterations} "
                                                          f"iterations (last correction {error:.3g})")
         out[k] = z
     solve_time = time.perf_counter() - start

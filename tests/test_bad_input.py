@@ -8,7 +8,7 @@ import pytest
 
 from ancf_models import Beam, Pendulum, SliderCrank, simulate
 from ancf_models.cli import main
-from ancf_models.scenarios import paper_crank
+from ancf_models.problems.paper import paper_crank
 
 BEAM_FIELDS = ["length", "area", "second_moment_of_area", "density", "youngs_modulus"]
 NON_POSITIVE = [0.0, -1.0, math.nan, math.inf, -math.inf]

@@ -228,7 +228,7 @@ def test_explicit_solver_with_penalty_joints_follows_generalized_alpha():
 
 def test_dask_executor_runs_cases():
     distributed = pytest.importorskip("distributed")   # the optional "dask" extra
-    from ancf_models.sweeps import Case, run_cases
+    from ancf_models.studies.sweeps import Case, run_cases
 
     cases = [Case(Pendulum(elements=2), "exudyn", {"t_end": 0.01}), Case(Pendulum(elements=3), "exudyn", {"t_end": 0.01})]
     with distributed.Client(processes=False, n_workers=1, threads_per_worker=2, dashboard_address=None) as client:

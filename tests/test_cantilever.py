@@ -4,8 +4,8 @@ import pytest
 
 from ancf_models import solve_static
 from ancf_models.cli import main
-from ancf_models.elastica import MATTIASSON, tip_displacement
-from ancf_models.scenarios import Cantilever
+from ancf_models.problems.elastica import MATTIASSON, tip_displacement
+from ancf_models.problems.paper import Cantilever
 
 
 @pytest.mark.parametrize("k", sorted(MATTIASSON))

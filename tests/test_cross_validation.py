@@ -44,7 +44,7 @@ def test_exudyn_frequencies_match_reference_and_euler_bernoulli():
     import exudyn
     from exudyn.solver import ComputeODE2Eigenvalues
 
-    from ancf_models.engines.exudyn_engine import build
+    from ancf_models.engines.exudyn_engine.build import build
     from reference_solver.linear import bending_frequencies
 
     spec = Pendulum()

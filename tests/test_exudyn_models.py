@@ -8,11 +8,11 @@ import pytest
 
 from ancf_models import (Beam, Clamp, Coordinate, Mechanism, NodeRef, Pendulum, Pin, PinToGround,
                          PlacedBeam, PointForce, Slider, SliderCrank, SpringDamper, simulate, solve_static)
-from ancf_models.scenarios import paper_crank, paper_rod
-from ancf_models.engines.exudyn_engine import build
-from ancf_models.outputs import required_nodes
+from ancf_models.problems.paper import paper_crank, paper_rod
+from ancf_models.engines.exudyn_engine.build import build
+from ancf_models.model.outputs import required_nodes
 
-from ancf_models.rigid import rigid_pendulum_angle
+from ancf_models.problems.exact import rigid_pendulum_angle
 
 STEEL = dict(area=1e-4, second_moment_of_area=1e-4**2 / 12, density=7850.0, youngs_modulus=2.1e11)
 

@@ -19,9 +19,9 @@ from ancf_models.cli import main
 from ancf_models.engines import ENGINES
 from ancf_models.engines import exudyn_engine
 from ancf_models.engines.base import EngineRun
-from ancf_models.scenarios import paper_crank, paper_rod
-from ancf_models.specs import parse_assignment, with_fields
-from ancf_models.sweeps import Case, run_cases
+from ancf_models.problems.paper import paper_crank, paper_rod
+from ancf_models.problems.fields import parse_assignment, with_fields
+from ancf_models.studies.sweeps import Case, run_cases
 
 STIFF = Pendulum(youngs_modulus=1e13)
 #: Exudyn's own absolute Newton tolerance: with it Newton stalls on very stiff beams.

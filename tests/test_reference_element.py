@@ -10,7 +10,7 @@ import math
 import numpy as np
 import pytest
 
-from ancf_models.mechanism import Beam, Mechanism, PlacedBeam
+from ancf_models.model.mechanism import Beam, Mechanism, PlacedBeam
 from reference_solver import element
 from reference_solver.assembly import System
 

@@ -11,19 +11,19 @@ import numpy as np
 import pytest
 
 import ancf_models as am
-from ancf_models.elastica import tip_displacement
+from ancf_models.problems.elastica import tip_displacement
 from ancf_models.errors import SimulationError
-from ancf_models.laws import Constant, ExponentialRise
-from ancf_models.mechanism import (Beam, Clamp, Mechanism, NodeRef, PlacedBeam, PointForce, Slider,
+from ancf_models.model.laws import Constant, ExponentialRise
+from ancf_models.model.mechanism import (Beam, Clamp, Mechanism, NodeRef, PlacedBeam, PointForce, Slider,
                                    SpringDamper)
-from ancf_models.scenarios import Cantilever, Pendulum, SliderCrank, paper_crank, paper_rod
+from ancf_models.problems.paper import Cantilever, Pendulum, SliderCrank, paper_crank, paper_rod
 from ancf_models.settings import RunSettings, StaticSettings
 from reference_solver.assembly import System
 from reference_solver.integrators import integrate
 from reference_solver.linear import bending_frequencies, natural_modes
 from reference_solver.static import solve_static
 
-from ancf_models.rigid import rigid_pendulum_angle
+from ancf_models.problems.exact import rigid_pendulum_angle
 
 from conftest import euler_bernoulli_pinned_free
 

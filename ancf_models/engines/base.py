@@ -1,14 +1,28 @@
 """The contract between the package and an engine.
 
-An engine forms and solves the equations of a :class:`~ancf_models.mechanism.Mechanism`
-and reports absolute nodal coordinates; it knows nothing of benchmarks or of
-output definitions.  To add an engine, implement :class:`Engine` and register
-it in :data:`ancf_models.engines.ENGINES`.
+An engine forms and solves the equations of a
+:class:`~ancf_models.model.mechanism.Mechanism` and reports absolute nodal
+coordinates; it knows nothing of benchmarks or of output definitions
+(:mod:`ancf_models.model.outputs` turns the coordinates into outputs, the
+same way for every engine).  What an engine can report is declared here:
+
+- :meth:`Engine.dynamic`: nodal coordinates at the sample times of a run from
+  rest, and their velocities when :attr:`Engine.reports_velocities`;
+- :meth:`Engine.static`: nodal coordinates along a load path;
+- :meth:`Engine.strain_energy`: the strain energy of its own element for given
+  nodal coordinates (energy checks add the kinetic and gravity energies,
+  which every engine shares);
+- :meth:`Engine.frequencies`: the lowest bending frequencies linearised about
+  the reference configuration.
+
+To add an engine: a package under :mod:`ancf_models.engines` with a subclass
+of :class:`Engine`, and one line in :data:`ancf_models.engines.ENGINES`; the
+contract tests (``tests/test_engine_contract.py``) then run on it.
 """
 from __future__ import annotations
 
+import abc
 from dataclasses import dataclass, field
-from typing import Protocol
 
 import numpy as np
 
@@ -36,25 +50,47 @@ class EngineRun:
     info: dict = field(default_factory=dict)
 
 
-class Engine(Protocol):
-    """An engine: ``name`` plus a dynamic and a static solve."""
+class Engine(abc.ABC):
+    """An engine: a ``name``, its capabilities and the four methods below."""
 
-    name: str
-    #: True if ``dynamic`` accepts ``velocities=True``.
-    reports_velocities: bool
+    #: The name it is registered under (and reports failures with).
+    name: str = ""
+    #: True if :meth:`dynamic` accepts ``velocities=True``.
+    reports_velocities: bool = False
 
+    @abc.abstractmethod
     def dynamic(self, mechanism, settings, nodes, velocities: bool = False) -> EngineRun:
         """Integrate from rest in the reference configuration, 0 to ``settings.t_end``.
 
-        ``settings`` is a :class:`~ancf_models.settings.RunSettings`; ``nodes`` the
-        NodeRefs (non-negative indices) to report at ``settings.sample_times()``,
-        with their velocities in ``info["velocities"]`` when ``velocities``.
-        Load laws are integrated piece by piece, restarting at their jumps.
-        Raises :class:`~ancf_models.errors.SimulationError` on any failure.
+        ``settings`` is a :class:`~ancf_models.settings.RunSettings` (its
+        ``options`` are this engine's, checked here: an unknown name or value
+        raises ValueError); ``nodes`` the NodeRefs (non-negative indices) to
+        report at ``settings.sample_times()``, with their velocities in
+        ``info["velocities"]`` when ``velocities``.  Load laws are integrated
+        piece by piece, restarting at their jumps.  Raises
+        :class:`~ancf_models.errors.SimulationError` on any failure.
         """
 
+    @abc.abstractmethod
     def static(self, mechanism, settings, nodes) -> EngineRun:
-        """Static equilibrium with loads scaled by ``settings.load_factors()``.
+        """Static equilibrium with loads scaled by ``settings.load_factors()``
+        (a :class:`~ancf_models.settings.StaticSettings`).
 
         Reports ``nodes`` at each load step (``times`` are the load factors).
         """
+
+    @abc.abstractmethod
+    def strain_energy(self, mechanism, coordinates: dict, options=None) -> np.ndarray:
+        """Strain energy (J) per sample of this engine's element.
+
+        ``coordinates``: NodeRef -> absolute ``[x, y, x', y']`` per sample, shape
+        (samples, 4), for every node of ``mechanism``; ``options`` the engine
+        options the run used (some change the element, e.g. its quadrature).
+        """
+
+    @abc.abstractmethod
+    def frequencies(self, mechanism, count: int = 3, options=None) -> np.ndarray:
+        """The ``count`` lowest bending angular frequencies (rad/s) of ``mechanism``
+        linearised about its undeformed, unloaded reference configuration, joints
+        kept (:func:`ancf_models.model.modes.bending_frequencies` says which modes
+        are bending modes)."""

@@ -3,7 +3,7 @@ from __future__ import annotations
 
 import dataclasses
 
-from .mechanism import Beam
+from ..model.mechanism import Beam
 
 
 def field_names(spec) -> list:

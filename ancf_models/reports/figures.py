@@ -1,4 +1,4 @@
-"""Plots of results (matplotlib, no screen needed)."""
+"""Figures of results (matplotlib, no screen needed)."""
 from __future__ import annotations
 
 import matplotlib
@@ -6,7 +6,7 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
-from .atomic import atomic_path  # noqa: E402
+from .files import save_figure  # noqa: E402
 
 
 def plot_outputs(results, path, title: str = "") -> None:
@@ -53,12 +53,3 @@ def plot_comparison(a, b, path, title: str = "", names=None) -> None:
         fig.suptitle(title)
     fig.tight_layout()
     save_figure(fig, path)
-
-
-def save_figure(fig, path) -> None:
-    """Save ``fig`` to ``path`` through a temporary file and a rename, then close it."""
-    try:
-        with atomic_path(path, "figure") as tmp:
-            fig.savefig(tmp, dpi=120)
-    finally:
-        plt.close(fig)

@@ -8,12 +8,15 @@ both engines report every output the same way.
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Mapping
+from typing import TYPE_CHECKING, Mapping
 
 import numpy as np
 
 from .kinematics import point_position
-from .mechanism import BeamPoint, Mechanism, NodeRef
+from .refs import BeamPoint, NodeRef
+
+if TYPE_CHECKING:
+    from .mechanism import Mechanism
 
 
 def _as_node(mech: Mechanism, where):
@@ -168,5 +171,5 @@ def select(mech: Mechanism, names) -> tuple:
     return tuple(picked)
 
 
-__all__ = ["ChordAngle", "TransverseDeflection", "ChordDeflection", "Coordinate", "Displacement",
-           "required_nodes", "select", "BeamPoint", "NodeRef"]
+#: The output types, for type checks.
+OUTPUTS = (ChordAngle, TransverseDeflection, ChordDeflection, Coordinate, Displacement)

@@ -10,11 +10,11 @@ import dataclasses
 import math
 from dataclasses import dataclass, field
 
-from . import checks
-from .laws import Constant, ExponentialRise, Piecewise
-from .mechanism import (Beam, BeamPoint, Clamp, Mechanism, Moment, NodeRef, Pin, PinToGround,
-                        PlacedBeam, PointForce, Slider)
-from .outputs import ChordAngle, ChordDeflection, Coordinate, Displacement, TransverseDeflection
+from ..model import checks
+from ..model.laws import Constant, ExponentialRise, Piecewise
+from ..model.mechanism import Beam, Clamp, Mechanism, Moment, Pin, PinToGround, PlacedBeam, PointForce, Slider
+from ..model.outputs import ChordAngle, ChordDeflection, Coordinate, Displacement, TransverseDeflection
+from ..model.refs import BeamPoint, NodeRef
 
 #: Standard gravity (m/s^2), the pendulum's default.
 STANDARD_GRAVITY = 9.81
@@ -150,7 +150,7 @@ class Cantilever:
     """A cantilever clamped at the origin along +x under a dead tip force along -y.
 
     The large-deflection static benchmark with an exact answer, the elastica
-    (:mod:`ancf_models.elastica`): ``load_parameter`` = P L^2 / (E I).
+    (:mod:`ancf_models.problems.elastica`): ``load_parameter`` = P L^2 / (E I).
     Defaults: steel (E = 2.1e11 N/m^2, 7850 kg/m^3), 1 m long, square 10 mm
     section, 16 elements.  Outputs ``tip_x_displacement`` and
     ``tip_y_displacement`` (m, from the undeformed tip, global axes; both

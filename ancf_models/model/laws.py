@@ -76,6 +76,8 @@ class Piecewise:
 
 
 Law = Union[Constant, ExponentialRise, Piecewise]
+#: The law types, for type checks.
+LAWS = (Constant, ExponentialRise, Piecewise)
 
 
 def breakpoints(law: Law) -> tuple:

@@ -12,7 +12,7 @@ import numpy as np
 from scipy.integrate import solve_ivp
 from scipy.optimize import brentq
 
-from . import checks
+from ..model import checks
 
 #: Mattiasson (1981), Int. J. Numer. Meth. Eng. 17, 145-153, table of the
 #: cantilever under a dead tip force: load parameter P L^2/EI -> (horizontal,

@@ -79,12 +79,12 @@ from pathlib import Path
 
 import numpy as np
 
-from . import checks
-from .atomic import atomic_path
-from .errors import SimulationError
-from .settings import DEFAULT_NEWTON_TOLERANCE, DEFAULT_SAMPLE, DEFAULT_STEP
-from .sweeps import Case, run_cases
-from .validation import BENCHMARKS
+from ...model import checks
+from ...reports.files import atomic_path
+from ...errors import SimulationError
+from ...settings import DEFAULT_NEWTON_TOLERANCE, DEFAULT_SAMPLE, DEFAULT_STEP
+from ..sweeps import Case, run_cases
+from ...problems.cases import CASES as BENCHMARKS
 
 #: The shipped table that ``accuracy=`` chooses from.
 TABLE = Path(__file__).with_name("work_precision.csv")
@@ -191,7 +191,7 @@ def configurations(plan: Plan, engines) -> list:
     """
     out = []
     if "exudyn" in engines:
-        from .engines.exudyn_engine import engine_options
+        from ...engines.exudyn_engine.options import engine_options
 
         defaults = engine_options({})
         families = [(DEFAULT_FAMILY, None, ())]
@@ -215,7 +215,7 @@ def reference_step(plan: Plan, engine: str) -> float:
 
 def available_engines() -> tuple:
     """The engines that can run here (the reference engine may not be installed yet)."""
-    from .engines import get_engine
+    from ...engines import get_engine
 
     names = []
     for name in ("exudyn", "reference"):
@@ -283,8 +283,8 @@ def _spec(benchmark: str, elements: int = 0):
 def _warm_up(engine: str) -> None:
     """One tiny run per engine and process, so that no timing pays first-use costs."""
     if engine not in _WARM:
-        from .api import simulate
-        from .scenarios import Pendulum, SliderCrank
+        from ...api import simulate
+        from ...problems.paper import Pendulum, SliderCrank
 
         for spec in (Pendulum(elements=2), SliderCrank(moment="eq46", moment_cutoff=0.004)):
             simulate(spec, engine, t_end=0.01, step=1e-3)
@@ -309,7 +309,7 @@ def run_task(task: Task) -> dict:
 
 def _timed_runs(spec, engine: str, kwargs: dict, repeats: int) -> dict:
     """``repeats`` runs (one if the first is long): medians, counters, first outputs, status."""
-    from .api import simulate
+    from ...api import simulate
 
     solve, call, out = [], [], {"status": "ok", "outputs": None, "steps": 0, "newton_iterations": 0}
     for i in range(repeats):
@@ -368,7 +368,7 @@ def cli_time(benchmark: str, t_end: float) -> float:
 
 def _time_overhead(task: Task) -> dict:
     """The package's default run, whole call, against its bare SolveDynamic calls with no outputs."""
-    from .api import simulate
+    from ...api import simulate
 
     spec = _spec(task.benchmark)
     call, solve, bare = [], [], []
@@ -403,7 +403,7 @@ def _time_baseline(task: Task) -> dict:
     """The hand-written baseline at ``task.step``, each repeat a fresh process in an empty folder,
     interleaved with the package's default at the same step (in this process and as a whole process),
     so that drifts of the machine's load hit both alike."""
-    from .api import simulate
+    from ...api import simulate
 
     script = baseline_script()
     spec = _spec(task.benchmark)
@@ -442,7 +442,7 @@ def _time_baseline(task: Task) -> dict:
 
 def _time_engines(task: Task) -> dict:
     """The reference engine against Exudyn, both with the package's defaults, runs interleaved."""
-    from .api import simulate
+    from ...api import simulate
 
     spec = _spec(task.benchmark)
     times = {"reference": [], "exudyn": []}
@@ -454,7 +454,7 @@ def _time_engines(task: Task) -> dict:
 
 def _baseline_outputs(task: Task, folder: str, report: dict) -> dict:
     """The package's outputs evaluated from the baseline's sensor files, on the sample grid."""
-    from .mechanism import NodeRef
+    from ...model.refs import NodeRef
 
     mech = _spec(task.benchmark).mechanism()
     times = np.arange(0, round(task.t_end / task.sample) + 1) * task.sample
@@ -862,7 +862,7 @@ def write_report(report: dict, out_dir) -> list:
 
 def plot_report(report: dict, out_dir: Path) -> list:
     """Work-precision figures (one per benchmark) and the scaling figure; returns their paths."""
-    from .plotting import plt, save_figure
+    from ...reports.figures import plt, save_figure
 
     paths = []
     for name, entry in report["benchmarks"].items():
@@ -972,7 +972,7 @@ def settings_for_accuracy(spec, accuracy, engine: str = "exudyn", t_end=None, sa
     meets the accuracy.  The table was measured on the paper's parameters;
     for changed parameters it is a guide, not a guarantee.
     """
-    from .settings import RunSettings
+    from ...settings import RunSettings
 
     name = benchmark_of(spec)
     if isinstance(accuracy, dict):
@@ -1049,7 +1049,7 @@ def register(commands) -> None:
 
 
 def _bench(args) -> int:
-    from .engines import ENGINES
+    from ...engines import ENGINES
 
     models = tuple(args.model) if args.model else BENCHMARK_NAMES
     for name in models:
@@ -1082,7 +1082,7 @@ def _bench(args) -> int:
 
 def _one(argv) -> int:
     """``python -m ancf_models.benchmark --one JOB OUT.csv``: one run in this process, CSV written."""
-    from .api import simulate
+    from ...api import simulate
 
     job = json.loads(argv[1])
     result = simulate(_spec(job["benchmark"]), job["engine"], **job["kwargs"])

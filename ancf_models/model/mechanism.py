@@ -20,7 +20,9 @@ from typing import Union
 import numpy as np
 
 from . import checks
-from .laws import Constant, Law, breakpoints
+from .laws import LAWS, Constant, Law, breakpoints
+from .outputs import OUTPUTS
+from .refs import PLACES, BeamPoint, NodeRef
 
 
 @dataclass(frozen=True)
@@ -104,28 +106,6 @@ class PlacedBeam:
         return out
 
 
-@dataclass(frozen=True)
-class NodeRef:
-    """Node ``index`` of beam ``beam``; negative indices count from the end (-1: last)."""
-
-    beam: str
-    index: int
-
-
-@dataclass(frozen=True)
-class BeamPoint:
-    """The point at arc-length fraction ``fraction`` (0: start, 1: end) of beam ``beam``."""
-
-    beam: str
-    fraction: float
-
-    def __post_init__(self):
-        f = checks.real("fraction", self.fraction)
-        if not 0.0 <= f <= 1.0:
-            raise ValueError(f"fraction must lie in [0, 1], got {self.fraction!r}")
-        object.__setattr__(self, "fraction", f)
-
-
 # ---------------------------------------------------------------- joints
 @dataclass(frozen=True)
 class PinToGround:
@@ -170,6 +150,8 @@ class Slider:
 
 
 Joint = Union[PinToGround, Clamp, Pin, Slider]
+#: The joint types every engine implements.
+JOINTS = (PinToGround, Clamp, Pin, Slider)
 
 
 # ---------------------------------------------------------------- loads
@@ -215,6 +197,8 @@ class SpringDamper:
 
 
 Load = Union[Moment, PointForce, SpringDamper]
+#: The load types every engine implements.
+LOADS = (Moment, PointForce, SpringDamper)
 
 
 # ---------------------------------------------------------------- mechanism
@@ -222,14 +206,16 @@ Load = Union[Moment, PointForce, SpringDamper]
 class Mechanism:
     """Beams, joints, loads, gravity (m/s^2, a vector) and outputs of a planar mechanism.
 
-    ``outputs`` are :mod:`ancf_models.outputs` definitions; every engine reports
-    them the same way.
+    ``joints`` are of :data:`JOINTS`, ``loads`` of :data:`LOADS` and ``outputs``
+    of :data:`ancf_models.model.outputs.OUTPUTS`; anything else is rejected
+    with a ValueError naming the field.  Every engine reports the outputs the
+    same way, from the nodal coordinates.
     """
 
-    beams: tuple
-    joints: tuple = ()
-    loads: tuple = ()
-    gravity: tuple = (0.0, 0.0)
+    beams: tuple[PlacedBeam, ...]
+    joints: tuple[Joint, ...] = ()
+    loads: tuple[Load, ...] = ()
+    gravity: tuple[float, float] = (0.0, 0.0)
     outputs: tuple = ()
 
     def __post_init__(self):
@@ -243,6 +229,11 @@ class Mechanism:
         names = [b.name for b in self.beams]
         if len(set(names)) != len(names):
             raise ValueError(f"beam names must be unique, got {names}")
+        for name, allowed in (("joints", JOINTS), ("loads", LOADS), ("outputs", OUTPUTS)):
+            for k, item in enumerate(getattr(self, name)):
+                if not isinstance(item, allowed):
+                    raise ValueError(f"{name}[{k}] must be one of {', '.join(t.__name__ for t in allowed)}, "
+                                     f"got {type(item).__name__}")
         for item in self.joints + self.loads:
             for ref in _node_refs(item):
                 self.node(ref)
@@ -252,6 +243,9 @@ class Mechanism:
                     self.beam(load.node.beam)
                 elif not isinstance(load.node, NodeRef):
                     raise ValueError(f"{type(load).__name__} acts at a NodeRef or a BeamPoint, got {load.node!r}")
+                if not isinstance(load.law, LAWS):
+                    raise ValueError(f"{type(load).__name__}.law must be one of "
+                                     f"{', '.join(t.__name__ for t in LAWS)}, got {type(load.law).__name__}")
         for pin in (j for j in self.joints if isinstance(j, Pin)):
             a, b = self.reference(pin.node_a)[:2], self.reference(pin.node_b)[:2]
             if not np.allclose(a, b, rtol=0.0, atol=1e-12 * (1.0 + np.abs(a).max())):

@@ -53,15 +53,16 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from . import checks
-from .atomic import atomic_path
-from .engines import ENGINES, get_engine
-from .errors import SimulationError
-from .mechanism import Mechanism, NodeRef
-from .rigid import rigid_pendulum_angle
-from .scenarios import Pendulum, SliderCrank
-from .settings import DEFAULT_STEP
-from .sweeps import Case, local_pool, run_case, run_cases
+from ...model import checks
+from ...reports.files import atomic_path
+from ...engines import ENGINES, get_engine
+from ...errors import SimulationError
+from ...model.mechanism import Mechanism
+from ...model.refs import NodeRef
+from ...problems.exact import rigid_pendulum_angle
+from ...problems.paper import Pendulum, SliderCrank
+from ...settings import DEFAULT_STEP
+from ..sweeps import Case, local_pool, run_case, run_cases
 
 
 # ================================================================ energy
@@ -734,7 +735,7 @@ def write_json(path: str, data) -> None:
 
 
 def _axes(ncols: int, title: str, width: float = 5.2):
-    from .plotting import plt
+    from ...reports.figures import plt
 
     fig, axes = plt.subplots(1, ncols, figsize=(width * ncols + 0.8, 4.2), squeeze=False)
     fig.suptitle(title)
@@ -757,7 +758,7 @@ def _curve(ax, rows, x, y, label, style="o-"):
 
 
 def _finish(fig, axes, path) -> None:
-    from .plotting import save_figure
+    from ...reports.figures import save_figure
 
     for ax in axes:
         if ax.lines:

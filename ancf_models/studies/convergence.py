@@ -1,8 +1,9 @@
 """Convergence and large-deformation studies comparing the two engines.
 
-Each function returns plain data (NumPy arrays, dicts) for plotting or
-printing; the example scripts in ``examples/`` draw them and the README
-quotes their numbers.  The runs go through :func:`ancf_models.sweeps.run_cases`.
+Each function plans its runs, measures them through
+:func:`ancf_models.studies.sweeps.run_cases` and returns the analysed plain data
+(NumPy arrays, dicts); ``examples/convergence_studies.py`` draws them and
+docs/validation.md quotes their numbers.
 """
 from __future__ import annotations
 
@@ -10,17 +11,13 @@ import dataclasses
 
 import numpy as np
 
-from .elastica import tip_displacement
-from .scenarios import Cantilever, Pendulum, SliderCrank
+from .. import metrics
+from ..problems.elastica import tip_displacement
+from ..problems.paper import Cantilever, Pendulum, SliderCrank
 from .sweeps import Case, run_cases
 
+#: The engines compared.
 ENGINES = ("exudyn", "reference")
-
-
-def fitted_rate(counts, errors) -> float:
-    """Least-squares slope of log(error) against log(count): the observed
-    convergence rate is its negative."""
-    return float(-np.polyfit(np.log(counts), np.log(errors), 1)[0])
 
 
 def engine_difference(spec_for, counts, outputs, step: float, t_end=None, executor=None, progress=None) -> dict:
@@ -35,8 +32,8 @@ def engine_difference(spec_for, counts, outputs, step: float, t_end=None, execut
     data = {"elements": np.asarray(counts)}
     for name in outputs:
         pairs = list(zip(results[0::2], results[1::2]))
-        data[name] = np.array([np.abs(a[name] - b[name]).max() for a, b in pairs])
-        data[name + "_peak"] = np.array([np.abs(b[name]).max() for _, b in pairs])
+        data[name] = np.array([metrics.max_difference(a[name], b[name]) for a, b in pairs])
+        data[name + "_peak"] = np.array([metrics.peak(b[name]) for _, b in pairs])
     return data
 
 
@@ -86,10 +83,8 @@ def parting_study(moment: str = "eq45", t_end: float = 2.0, step: float = 2.5e-4
                                                 executor, progress)
     name = "rod_midpoint_deflection"
     diff = np.abs(exudyn_result[name] - reference_result[name])
-    running_peak = np.maximum.accumulate(np.abs(reference_result[name]))
-    parted = {}
-    for fraction in thresholds:
-        above = np.flatnonzero(diff > fraction * np.maximum(running_peak, 1e-12))
-        above = above[reference_result.times[above] > 0.05]  # ignore the first samples (peak ~ 0)
-        parted[fraction] = float(reference_result.times[above[0]]) if len(above) else None
+    # the first samples are left out: the running peak is still about zero there
+    parted = {fraction: metrics.parting_time(reference_result.times, exudyn_result[name], reference_result[name],
+                                             fraction, scale=reference_result[name], after=0.05)
+              for fraction in thresholds}
     return {"exudyn": exudyn_result, "reference": reference_result, "difference": diff, "parted_at": parted}

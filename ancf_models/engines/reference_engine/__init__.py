@@ -21,24 +21,34 @@ from __future__ import annotations
 
 import numpy as np
 
+from reference_solver import SolverFailure
 from reference_solver.assembly import System
-from reference_solver.integrators import ENGINE, integrate
+from reference_solver.element import ElasticElements
+from reference_solver.integrators import integrate
+from reference_solver.linear import natural_modes
 from reference_solver.static import solve_static
 
-from .base import EngineRun
+from ...errors import SimulationError
+from ...model.kinematics import element_histories
+from ...model.modes import bending_frequencies
+from ..base import Engine, EngineRun
+
+#: The engine's name.
+NAME = "reference"
 
 
-class ReferenceEngine:
+class ReferenceEngine(Engine):
     """The reference engine (``name = "reference"``), see the module documentation."""
 
-    name = ENGINE
+    name = NAME
     reports_velocities = True
 
     def dynamic(self, mechanism, settings, nodes, velocities: bool = False) -> EngineRun:
         """Integrate from rest, 0 to ``settings.t_end``; report ``nodes`` at the sample times
         (and their velocities in ``info["velocities"]`` when ``velocities``)."""
         system = System(mechanism)
-        run = integrate(system, settings)
+        with _failures():
+            run = integrate(system, settings)
         out = self._run(system, run.times, run.positions, nodes, run)
         if velocities:
             out.info["velocities"] = system.node_velocities(run.velocities, nodes)
@@ -47,8 +57,27 @@ class ReferenceEngine:
     def static(self, mechanism, settings, nodes) -> EngineRun:
         """Equilibria at ``settings.load_factors()``; report ``nodes`` at each."""
         system = System(mechanism)
-        path = solve_static(system, settings)
+        with _failures():
+            path = solve_static(system, settings)
         return self._run(system, path.load_factors, path.positions, nodes, path)
+
+    def strain_energy(self, mechanism, coordinates: dict, options=None) -> np.ndarray:
+        """Strain energy (J) per sample of the paper's element, eq. 12 (linear strains in
+        each element's chord frame), from :class:`reference_solver.element.ElasticElements`."""
+        total = 0.0
+        for placed in mechanism.beams:
+            beam = placed.beam
+            elastic = ElasticElements(axial_stiffness=beam.axial_stiffness, bending_stiffness=beam.bending_stiffness,
+                                      length=beam.element_length, count=beam.elements)
+            e = element_histories(coordinates, placed)
+            total = total + np.array([elastic.energy(np.ascontiguousarray(sample)).sum() for sample in e])
+        return total
+
+    def frequencies(self, mechanism, count: int = 3, options=None) -> np.ndarray:
+        """See :meth:`ancf_models.engines.base.Engine.frequencies` (:func:`reference_solver.linear.natural_modes`)."""
+        system = System(mechanism)
+        omega, shapes = natural_modes(system)
+        return bending_frequencies(system.coordinates(np.zeros(system.n)), omega, shapes, count)
 
     def _run(self, system, times, positions, nodes, run) -> EngineRun:
         # non-finite values are caught by the integrator and, for every engine, by the api
@@ -56,3 +85,15 @@ class ReferenceEngine:
         return EngineRun(times=np.asarray(times, dtype=float), coordinates=coordinates, steps=run.steps,
                          newton_iterations=run.newton_iterations, solve_time=run.solve_time,
                          info=dict(run.info))
+
+
+class _failures:
+    """Turn the solver's :class:`~reference_solver.SolverFailure` into a SimulationError."""
+
+    def __enter__(self):
+        return self
+
+    def __exit__(self, kind, error, traceback):
+        if isinstance(error, SolverFailure):
+            raise SimulationError(NAME, error.time, error.cause) from None
+        return False

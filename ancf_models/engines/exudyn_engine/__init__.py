@@ -1,0 +1,10 @@
+"""The Exudyn engine: a mechanism as ``ObjectANCFCable2D`` elements in a ``MainSystem``.
+
+- :mod:`.options`: the engine options and their checks;
+- :mod:`.build`: the mechanism put into Exudyn (nodes, cables, joints, loads, sensors);
+- :mod:`.run`: solving it and reporting nodal coordinates (:class:`ExudynEngine`);
+- :mod:`.energy`: the cable element's strain energy.
+"""
+from .run import ExudynEngine
+
+__all__ = ["ExudynEngine"]

@@ -1,0 +1,71 @@
+"""Options of the Exudyn engine (``RunSettings.options`` / ``StaticSettings.options``).
+
+- ``reduced_integration`` (0, 1 or 2, default 0): Exudyn's ``useReducedOrderIntegration``
+  of ``ObjectANCFCable2D`` (Gauss 5/3 points, 4/2, or Lobatto 3 axial + Gauss 2 bending).
+- ``linear_solver`` ("sparse" or "dense", default "sparse").
+- ``modified_newton`` (bool, default True).
+- ``solver`` ("generalized-alpha", default, or one of Exudyn's fixed-step explicit
+  methods :data:`EXPLICIT_SOLVERS`, dynamic runs only).  Exudyn's explicit solvers
+  cannot keep constraints (they zero constrained coordinates after each step and
+  converge to a wrong answer), so under an explicit solver every joint coordinate
+  is a stiff linear spring instead (a penalty joint); the penalty adds a model error
+  of order (joint force / stiffness) and the step is limited by the stiffest mode.
+- ``penalty_stiffness`` (N/m, explicit solvers only, default None: the largest
+  element axial stiffness ``E a / l`` of the mechanism).
+- ``newton_residual`` ("force", default, or "increment"; dynamic runs) and
+  ``newton_absolute_tolerance`` (default None): with "force" Newton converges when
+  the residual of the equations of motion has dropped by the relative Newton
+  tolerance or its norm is below the absolute tolerance (N, default
+  :func:`round_off_tolerance`, at least Exudyn's own 1e-10).  Exudyn's 1e-10 alone
+  lies below the round-off of the elastic forces of very stiff beams, where Newton
+  then stalls.  With "increment" (Exudyn's ``newton.residualMode`` 1) Newton
+  converges when the norm of its increment (accelerations, m/s^2 and 1/s^2) is
+  below the absolute tolerance (default 1e-10), which also holds for fine meshes
+  of very stiff beams (docs/limits.md).
+"""
+from __future__ import annotations
+
+from ...model import checks
+from ...model.mechanism import Mechanism
+
+#: The engine's name.
+NAME = "exudyn"
+_OPTIONS = {"reduced_integration": 0, "linear_solver": "sparse", "modified_newton": True,
+            "solver": "generalized-alpha", "penalty_stiffness": None, "newton_absolute_tolerance": None,
+            "newton_residual": "force"}
+#: Exudyn's fixed-step explicit solvers accepted by the ``solver`` option.
+EXPLICIT_SOLVERS = ("RK44", "RK67", "RK33", "ExplicitMidpoint", "ExplicitEuler")
+
+
+def engine_options(options: dict) -> dict:
+    """The Exudyn options with defaults filled in; unknown names raise ValueError."""
+    for key in options:
+        checks.one_of("Exudyn engine option", key, tuple(_OPTIONS))
+    merged = {**_OPTIONS, **options}
+    checks.one_of("reduced_integration", merged["reduced_integration"], (0, 1, 2))
+    checks.one_of("linear_solver", merged["linear_solver"], ("sparse", "dense"))
+    checks.one_of("modified_newton", merged["modified_newton"], (False, True))
+    checks.one_of("solver", merged["solver"], ("generalized-alpha",) + EXPLICIT_SOLVERS)
+    checks.one_of("newton_residual", merged["newton_residual"], ("force", "increment"))
+    for name in ("penalty_stiffness", "newton_absolute_tolerance"):
+        if merged[name] is not None:
+            merged[name] = checks.positive(name, merged[name])
+    return merged
+
+
+#: Exudyn's default absolute Newton tolerance (residual norm, N).
+EXUDYN_ABSOLUTE_TOLERANCE = 1e-10
+
+
+def round_off_tolerance(mechanism: Mechanism) -> float:
+    """1e-13 times the largest axial stiffness E a (N) of ``mechanism``.
+
+    The elastic forces carry a round-off of about 1e-16 E a; a Newton
+    residual a thousand times larger is as converged as it can get.
+    """
+    return 1e-13 * max(b.beam.axial_stiffness for b in mechanism.beams)
+
+
+def default_penalty_stiffness(mechanism: Mechanism) -> float:
+    """The largest element axial stiffness ``E a / l`` (N/m) of ``mechanism``."""
+    return max(b.beam.axial_stiffness / b.beam.element_length for b in mechanism.beams)

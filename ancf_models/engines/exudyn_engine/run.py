@@ -1,0 +1,249 @@
+"""Running a built mechanism: Exudyn's generalized-alpha (``SolveDynamic``) or an explicit
+solver, and ``SolveStatic``, behind the engine contract.
+
+Adaptive steps are off (a shrunken step would be silent: the run fails loudly
+instead), the step count and finiteness are checked after every segment, and
+load laws that jump are integrated piece by piece with a restart at each jump.
+While Exudyn solves, its console output is switched off, so that a failure
+surfaces only as one :class:`~ancf_models.errors.SimulationError` line.
+"""
+from __future__ import annotations
+
+import contextlib
+import re
+import time
+
+import numpy as np
+
+import exudyn as exu
+
+from ...errors import SimulationError
+from ...model import laws
+from ...model.mechanism import Mechanism
+from ...model.modes import bending_frequencies
+from ...model.refs import NodeRef
+from ..base import Engine, EngineRun
+from .build import ExudynModel, build, set_constant_loads, set_piece
+from .energy import cable_strain_energy
+from .options import (EXUDYN_ABSOLUTE_TOLERANCE, NAME, default_penalty_stiffness, engine_options,
+                      round_off_tolerance)
+
+
+def _solver_settings(options: dict) -> "exu.SimulationSettings":
+    """Simulation settings with nothing switched on that the run does not need."""
+    ss = exu.SimulationSettings()
+    ss.solution.file.write = False
+    ss.solution.sensors.writeHeader = False
+    ss.show.computationTime = False
+    ss.show.globalTimers = False
+    ss.show.statistics = False
+    ss.parallel.numberOfThreads = 1
+    ss.linearSolver.solverType = (exu.LinearSolverType.EigenSparse if options["linear_solver"] == "sparse"
+                                    else exu.LinearSolverType.EXUdense)
+    ss.timeIntegration.verboseMode = 0
+    ss.staticSolver.verboseMode = 0
+    return ss
+
+
+def _restart_from_current(mbs) -> None:
+    """Make the current state the initial state of the next solve."""
+    sd = mbs.systemData
+    current, initial = exu.ConfigurationType.Current, exu.ConfigurationType.Initial
+    sd.SetODE2Coordinates(sd.GetODE2Coordinates(configuration=current), configuration=initial)
+    sd.SetODE2Coordinates_t(sd.GetODE2Coordinates_t(configuration=current), configuration=initial)
+    sd.SetAECoordinates(sd.GetAECoordinates(configuration=current), configuration=initial)
+
+
+def _absolute(model: ExudynModel, data: np.ndarray, ref: NodeRef) -> np.ndarray:
+    """Absolute coordinates from sensor rows ``[t, ux, uy, ux', uy']``."""
+    return data[:, 1:5] + model.reference[ref]
+
+
+@contextlib.contextmanager
+def _quiet():
+    """Switch Exudyn's console output off (its failure banner included) for a solve."""
+    before = exu.config.printToConsole
+    exu.config.printToConsole = False
+    try:
+        yield
+    finally:
+        exu.config.printToConsole = before
+
+
+def _cause(error: Exception) -> str:
+    """An Exudyn exception as one line, without its pointer into our source."""
+    text = re.sub(r"\[Python file [^\]]*\]", "", str(error))
+    return f"{type(error).__name__}: {' '.join(text.split())}"
+
+
+def _first_non_finite(rows: dict, default: float) -> float:
+    """Earliest sample time (s) of sensor ``rows`` holding a non-finite value, else ``default``."""
+    first = default
+    for chunks in rows.values():
+        data = np.concatenate(chunks)
+        bad = ~np.all(np.isfinite(data[:, 1:]), axis=1)
+        if bad.any():
+            first = min(first, float(data[np.argmax(bad), 0]))
+    return first
+
+
+class ExudynEngine(Engine):
+    """Exudyn's ``ObjectANCFCable2D`` behind the engine contract (see the package documentation)."""
+
+    name = NAME
+    #: Dynamic runs report nodal velocities when asked (``velocities=True``).
+    reports_velocities = True
+
+    def dynamic(self, mechanism: Mechanism, settings, nodes, velocities: bool = False) -> EngineRun:
+        """See :meth:`ancf_models.engines.base.Engine.dynamic`.
+
+        With ``velocities``, ``info["velocities"]`` maps each of ``nodes`` to its
+        velocities ``[vx, vy, vx', vy']`` (m/s, 1/s) per sample, shape (len(times), 4).
+        """
+        options = engine_options(settings.options)
+        settings.check_jumps(mechanism.jump_times())
+        explicit = options["solver"] != "generalized-alpha"
+        penalty = None
+        if explicit:
+            penalty = options["penalty_stiffness"] or default_penalty_stiffness(mechanism)
+        model = build(mechanism, nodes, options["reduced_integration"], penalty, velocities)
+        mbs = model.mbs
+        solve_args = {"solverType": getattr(exu.DynamicSolverType, options["solver"])} if explicit else {}
+        ss = _solver_settings(options)
+        ti = ss.timeIntegration
+        ti.adaptiveStep = False  # a shrunken step would be silent; fail loudly instead
+        ti.generalizedAlpha.spectralRadius = settings.spectral_radius
+        ti.newton.relativeTolerance = settings.newton_tolerance
+        ti.newton.useModifiedNewton = options["modified_newton"]
+        increment = options["newton_residual"] == "increment"
+        ti.newton.residualMode = 1 if increment else 0
+        ti.newton.absoluteTolerance = options["newton_absolute_tolerance"] or (
+            EXUDYN_ABSOLUTE_TOLERANCE if increment else max(EXUDYN_ABSOLUTE_TOLERANCE, round_off_tolerance(mechanism)))
+
+        sample_times = settings.sample_times()
+        pieces = laws.segments(0.0, settings.t_end, mechanism.jump_times())
+        aligned = all(np.isclose(t0 / settings.sample, round(t0 / settings.sample)) for t0, _ in pieces)
+        ss.solution.sensors.writePeriod = settings.sample if aligned else settings.step
+
+        sensors = {**{("q", ref): s for ref, s in model.sensors.items()},
+                   **{("v", ref): s for ref, s in model.velocity_sensors.items()}}
+        rows = {key: [] for key in sensors}
+        times, steps, newton, solve_time = [], 0, 0, 0.0
+        for k, (t0, t1) in enumerate(pieces):
+            if k:
+                _restart_from_current(mbs)
+            set_piece(model, 0.5 * (t0 + t1))
+            n_steps = round((t1 - t0) / settings.step)
+            ti.startTime, ti.endTime, ti.numberOfSteps = t0, t1, n_steps
+            start = time.perf_counter()
+            try:
+                with _quiet():
+                    ok = mbs.SolveDynamic(ss, **solve_args)
+            except Exception as error:  # Exudyn raises its own SolverError, RuntimeError, ...
+                raise SimulationError(NAME, _time_reached(mbs, t0), _cause(error)) from None
+            solve_time += time.perf_counter() - start
+            it = mbs.sys["dynamicSolver"].it
+            if not ok:
+                raise SimulationError(NAME, it.currentTime, "SolveDynamic returned failure (Newton did not converge)")
+            taken = it.currentStepIndex - 1
+            if taken != n_steps or not np.isclose(it.currentTime, t1):
+                raise SimulationError(NAME, it.currentTime,
+                                      f"run cut short or step changed: {taken} steps to t = {it.currentTime:g} "
+                                      f"instead of {n_steps} to {t1:g}")
+            steps += taken
+            newton += it.newtonStepsCount
+            for key, sensor in sensors.items():
+                data = np.array(mbs.GetSensorStoredData(sensor))
+                rows[key].append(data[1:] if k else data)
+            if sensors:
+                times.append(rows[next(iter(sensors))][-1][:, 0])
+            final = mbs.systemData.GetODE2Coordinates(configuration=exu.ConfigurationType.Current)
+            if not np.all(np.isfinite(final)):
+                raise SimulationError(NAME, _first_non_finite(rows, t1),
+                                      "non-finite coordinates although the solver reported success")
+
+        coordinates = {}
+        if model.sensors:
+            all_times = np.concatenate(times)
+            pick = _match(all_times, sample_times, settings.step)
+            for ref in model.sensors:
+                coordinates[ref] = _absolute(model, np.concatenate(rows["q", ref])[pick], ref)
+        info = {"segments": len(pieces), "solver": options["solver"]}
+        if velocities:
+            info["velocities"] = {ref: np.concatenate(rows["v", ref])[pick][:, 1:5] for ref in model.sensors}
+        if explicit:
+            info["penalty_stiffness"] = penalty
+        return EngineRun(sample_times, coordinates, steps, newton, solve_time, info=info)
+
+    def static(self, mechanism: Mechanism, settings, nodes) -> EngineRun:
+        """See :meth:`ancf_models.engines.base.Engine.static`."""
+        options = engine_options(settings.options)
+        if options["solver"] != "generalized-alpha":
+            raise ValueError("solver: a static solve has no explicit solver; leave the option out")
+        model = build(mechanism, nodes, options["reduced_integration"])
+        mbs = model.mbs
+        set_constant_loads(model)
+        ss = _solver_settings(options)
+        st = ss.staticSolver
+        st.numberOfLoadSteps = settings.load_steps
+        st.adaptiveStep = False
+        st.newton.relativeTolerance = settings.newton_tolerance
+        # Round-off of the elastic forces is about 1e-16 EA; a relative tolerance
+        # alone stalls there under small loads, so accept residuals below 1e-13 EA.
+        st.newton.absoluteTolerance = options["newton_absolute_tolerance"] or round_off_tolerance(mechanism)
+        st.newton.useModifiedNewton = options["modified_newton"]
+        ss.solution.sensors.writePeriod = 0.5 / settings.load_steps
+        start = time.perf_counter()
+        try:
+            with _quiet():
+                ok = mbs.SolveStatic(ss)
+        except Exception as error:
+            raise SimulationError(NAME, _time_reached(mbs, 0.0, "staticSolver"), _cause(error)) from None
+        solve_time = time.perf_counter() - start
+        it = mbs.sys["staticSolver"].it
+        if not ok:
+            raise SimulationError(NAME, it.currentTime, "SolveStatic returned failure (Newton did not converge)")
+        factors = settings.load_factors()
+        coordinates = {}
+        for ref, sensor in model.sensors.items():
+            data = np.array(mbs.GetSensorStoredData(sensor))
+            pick = _match(data[:, 0], factors, 1.0 / settings.load_steps)
+            coordinates[ref] = _absolute(model, data[pick], ref)  # finiteness: checked by the api
+        return EngineRun(factors, coordinates, settings.load_steps, it.newtonStepsCount, solve_time)
+
+    def strain_energy(self, mechanism, coordinates: dict, options=None) -> np.ndarray:
+        """See :meth:`ancf_models.engines.base.Engine.strain_energy` (:mod:`.energy`)."""
+        return cable_strain_energy(mechanism, coordinates, engine_options(options or {}))
+
+    def frequencies(self, mechanism, count: int = 3, options=None) -> np.ndarray:
+        """See :meth:`ancf_models.engines.base.Engine.frequencies`: Exudyn's
+        ``ComputeODE2Eigenvalues`` with the joints as constraints."""
+        from exudyn.solver import ComputeODE2Eigenvalues
+
+        options = engine_options(options or {})
+        model = build(mechanism, (), options["reduced_integration"])
+        with _quiet():
+            squared, vectors = ComputeODE2Eigenvalues(model.mbs, exu.SimulationSettings())
+        refs = mechanism.all_nodes()
+        rows = np.array([model.mbs.GetNodeODE2Index(model.nodes[ref]) for ref in refs])
+        shapes = np.asarray(vectors)[rows[:, None] + np.arange(4)]
+        reference = np.array([mechanism.reference(ref) for ref in refs])
+        return bending_frequencies(reference, np.sqrt(np.abs(np.asarray(squared))), shapes, count)
+
+
+def _match(times: np.ndarray, wanted: np.ndarray, unit: float) -> np.ndarray:
+    """Row indices of ``times`` at each of the ``wanted`` times (to 1e-6 of ``unit``)."""
+    index = np.searchsorted(times, wanted - 1e-6 * unit)
+    index = np.minimum(index, len(times) - 1)
+    if not np.allclose(times[index], wanted, rtol=0.0, atol=1e-6 * unit):
+        missing = wanted[~np.isclose(times[index], wanted, rtol=0.0, atol=1e-6 * unit)]
+        raise SimulationError(NAME, float(times[-1]) if len(times) else 0.0,
+                              f"sensor data lack the sample times {missing[:3]}")
+    return index
+
+
+def _time_reached(mbs, default: float, solver: str = "dynamicSolver") -> float:
+    try:
+        return float(mbs.sys[solver].it.currentTime)
+    except (KeyError, AttributeError):
+        return default

@@ -1,0 +1,134 @@
+"""Metrics of results, one definition each, used by every study and by the tests.
+
+Differences and peaks of outputs, observed orders of convergence, the
+Richardson estimate, fitted rates, the time at which two runs part, and the
+energies of a run (kinetic and gravity here, strain from the engine's own element).
+"""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from .model.kinematics import along, integrate_beams
+
+
+# ---------------------------------------------------------------- differences
+def max_difference(a, b) -> float:
+    """Largest absolute difference of two equally sampled histories."""
+    return float(np.abs(np.asarray(a, dtype=float) - np.asarray(b, dtype=float)).max())
+
+
+def peak(values) -> float:
+    """Largest magnitude of a history."""
+    return float(np.abs(np.asarray(values, dtype=float)).max())
+
+
+def max_errors(outputs: dict, reference) -> dict:
+    """:func:`max_difference` of each output of ``outputs`` (name -> history) from ``reference`` (a Result)."""
+    return {name: max_difference(values, reference[name]) for name, values in outputs.items()}
+
+
+def peaks(reference) -> dict:
+    """:func:`peak` of each output of ``reference`` (a Result)."""
+    return {name: peak(values) for name, values in reference.outputs.items()}
+
+
+def same_run(a, b) -> bool:
+    """Whether two Results have bit-identical times, outputs and nodal coordinates."""
+    return (np.array_equal(a.times, b.times) and a.outputs.keys() == b.outputs.keys()
+            and all(np.array_equal(a[n], b[n]) for n in a.outputs)
+            and all(np.array_equal(a.coordinates[k], b.coordinates[k]) for k in a.coordinates))
+
+
+# ---------------------------------------------------------------- convergence
+def observed_order(h1: float, e1, h2: float, e2):
+    """Observed order of convergence between errors ``e1`` at step ``h1`` and ``e2`` at
+    ``h2``: ``log(e2 / e1) / log(h2 / h1)``; None unless both errors are > 0."""
+    if not (e1 and e2) or e1 <= 0 or e2 <= 0:
+        return None
+    return math.log(e2 / e1) / math.log(h2 / h1)
+
+
+def successive_orders(results, name: str, ratio: float = 2.0) -> np.ndarray:
+    """Observed orders of output ``name`` from runs at steps that shrink by ``ratio``:
+    from the differences of neighbouring runs, ``log_ratio(d_k / d_k+1)``."""
+    differences = np.array([max_difference(a[name], b[name]) for a, b in zip(results, results[1:])])
+    return np.log(differences[:-1] / differences[1:]) / math.log(ratio)
+
+
+def richardson(fine, middle, coarse) -> dict:
+    """Richardson check of a run ``fine`` (step h) against the same run at 2h and 4h.
+
+    Per output: ``difference_2h = max|fine - middle|``, ``difference_4h =
+    max|middle - coarse|``, ``observed_order p = log2(d4h / d2h)`` and
+    ``estimated_error = d2h / (2^p - 1)`` of ``fine``, with ``p`` taken as at least
+    0.5 so that a run outside its asymptotic range is not declared exact.
+    """
+    out = {}
+    for name in fine.outputs:
+        d1 = max_difference(fine[name], middle[name])
+        d2 = max_difference(middle[name], coarse[name])
+        order = math.log2(d2 / d1) if d1 > 0 and d2 > 0 else float("nan")
+        used = max(order, 0.5) if math.isfinite(order) else 0.5
+        out[name] = {"difference_2h": d1, "difference_4h": d2, "observed_order": order,
+                     "estimated_error": d1 / (2.0 ** used - 1.0)}
+    return out
+
+
+def fitted_rate(counts, errors) -> float:
+    """Convergence rate: minus the least-squares slope of log(error) against log(count)."""
+    return float(-np.polyfit(np.log(counts), np.log(errors), 1)[0])
+
+
+def fitted_exponent(counts, values) -> float:
+    """Least-squares slope of log(value) against log(count) (e.g. run time against mesh size)."""
+    return -fitted_rate(counts, values)
+
+
+def parting_time(times, a, b, threshold: float, scale=None, after: float = -math.inf):
+    """First time (s) after ``after`` at which ``|a - b|`` exceeds ``threshold``, or None.
+
+    With ``scale`` (a history, e.g. the reference's output) the threshold is
+    relative to its running peak magnitude.
+    """
+    times = np.asarray(times, dtype=float)
+    difference = np.abs(np.asarray(a, dtype=float) - np.asarray(b, dtype=float))
+    limit = threshold if scale is None else threshold * np.maximum(
+        np.maximum.accumulate(np.abs(np.asarray(scale, dtype=float))), 1e-12)
+    above = np.flatnonzero((difference > limit) & (times > after))
+    return float(times[above[0]]) if len(above) else None
+
+
+# ---------------------------------------------------------------- energies
+def kinetic_energy(mechanism, velocities: dict) -> np.ndarray:
+    """Kinetic energy (J) per sample: 1/2 integral of rho a |r_dot|^2 (exact: 4 Gauss points).
+
+    ``velocities``: NodeRef -> ``[vx, vy, vx', vy']`` per sample, every node."""
+    return integrate_beams(mechanism, velocities, lambda b, v, x, l: 0.5 * b.mass_per_length
+                           * np.sum(along(v, x, l) ** 2, axis=-1))
+
+
+def gravity_energy(mechanism, coordinates: dict) -> np.ndarray:
+    """Potential energy (J) of gravity per sample: -integral of rho a g . r (zero at y = 0 for g along -y)."""
+    g = np.asarray(mechanism.gravity)
+    return integrate_beams(mechanism, coordinates, lambda b, e, x, l: -b.mass_per_length * (along(e, x, l) @ g))
+
+
+def energies(mechanism, result, options=None) -> dict:
+    """Kinetic, strain, gravity and total energy (J) per sample of a ``velocities=True`` result;
+    the strain energy is that of the element of the engine that ran it."""
+    from .engines import get_engine
+
+    if "velocities" not in result.info:
+        raise ValueError("energies need a result of simulate(..., velocities=True)")
+    parts = {"kinetic": kinetic_energy(mechanism, result.info["velocities"]),
+             "strain": get_engine(result.engine).strain_energy(mechanism, result.coordinates, options),
+             "gravity": gravity_energy(mechanism, result.coordinates)}
+    parts["total"] = parts["kinetic"] + parts["strain"] + parts["gravity"]
+    return parts
+
+
+def energy_drift(parts: dict) -> float:
+    """Largest |E(t) - E(0)| relative to the largest kinetic energy of the run."""
+    return float(np.abs(parts["total"] - parts["total"][0]).max() / parts["kinetic"].max())
