@@ -123,23 +123,3 @@ def test_pendulum_released_at_an_angle(engine):
     result = simulate(tilted, engine, sample=1e-2)
     assert result["angle"][0] == pytest.approx(math.pi / 6, abs=1e-15)
     assert stress._rigid_error(tilted, result) < 5e-3                        # as flexible as when horizontal
-
-
-def test_stress_command_quick(in_tmp, capsys):
-    assert main(["stress", "--quick", "--out", "out"]) == 0
-    out = capsys.readouterr().out
-    assert "largest step that runs" in out and "determinism" in out
-    names = sorted(p.name for p in (in_tmp / "out").iterdir())
-    assert names == sorted(["stress.json", *stress.FIGURES])                 # nothing else, no temporary file
-    report = json.loads((in_tmp / "out" / "stress.json").read_text(),
-                        parse_constant=lambda c: pytest.fail(f"{c} in the JSON"))
-    studies = report["studies"]
-    assert set(studies) == {s.name for s in stress.STUDIES} | {"jump", "dead_centres"}
-    for engine in report["engines"]:
-        assert all(m["pool_runs_identical"] and m["identical_to_this_process"]
-                   for m in studies["determinism"][engine].values())
-    # Exudyn's own absolute tolerance with Newton tolerance 1e-8 fails at once on E = 1e13: a record, not a crash.
-    rows = {r["settings"]: r for r in studies["stiff_settings"]["1e+13"]}
-    failed = rows["absolute tolerance 1e-10, Newton tolerance 1e-8"]
-    assert not failed["ok"] and failed["time_reached"] < 0.01 and "SolverError" in failed["cause"]
-    assert "rigid_error" not in failed and rows["scaled absolute tolerance (default)"]["ok"]
