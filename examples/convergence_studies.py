@@ -4,7 +4,7 @@ elastica, and where the formulations part at large deformation.
     python examples/convergence_studies.py [OUT_DIR]
 
 Writes PNG figures to OUT_DIR (default ``convergence/``) and prints the
-numbers the README quotes.
+numbers docs/validation.md quotes.
 """
 import os
 import sys
@@ -14,9 +14,10 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
-from ancf_models.reports.figures import save_figure  # noqa: E402
-from ancf_models.studies import (ENGINES, cantilever_study, fitted_rate, parting_study,  # noqa: E402
-                                 pendulum_mesh_study, rod_mesh_study)
+from ancf_models.metrics import fitted_rate  # noqa: E402
+from ancf_models.reports.files import save_figure  # noqa: E402
+from ancf_models.studies.convergence import (ENGINES, cantilever_study, parting_study,  # noqa: E402
+                                             pendulum_mesh_study, rod_mesh_study)
 
 
 def mesh_figure(data, outputs, title, path):

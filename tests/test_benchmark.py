@@ -10,8 +10,12 @@ import numpy as np
 import pytest
 
 from ancf_models import Pendulum, SliderCrank, simulate
-from ancf_models import benchmark as bm
+from ancf_models import metrics
+from ancf_models.accuracy import TABLE, TABLE_COLUMNS, read_table, settings_for_accuracy
 from ancf_models.cli import main
+from ancf_models.problems.cases import CASE_NAMES
+from ancf_models.settings import DEFAULT_STEP
+from ancf_models.studies import bench as bm
 
 
 @pytest.fixture(scope="module")
@@ -26,7 +30,7 @@ def test_quick_bench_writes_every_file(quick):
     out, report = quick
     names = {p.name for p in out.iterdir()}
     expected = {"bench.json", "work_precision.csv", "baseline.csv", "scaling.csv", "scaling.png"}
-    expected |= {f"work_precision_{b}.png" for b in bm.BENCHMARK_NAMES}
+    expected |= {f"work_precision_{b}.png" for b in CASE_NAMES}
     assert expected <= names
     assert not [n for n in names if n.startswith(".tmp")]
     for name in expected:
@@ -39,7 +43,7 @@ def test_quick_bench_measures_every_configuration_and_output(quick):
     engines = report["engines"]
     assert "exudyn" in engines
     configs = bm.configurations(bm.QUICK, engines)
-    assert set(report["benchmarks"]) == set(bm.BENCHMARK_NAMES)
+    assert set(report["benchmarks"]) == set(CASE_NAMES)
     for name, entry in report["benchmarks"].items():
         rows = [r for r in report["runs"] if r["benchmark"] == name]
         assert sorted(r["label"] for r in rows) == sorted(c.label for c in configs)
@@ -58,7 +62,7 @@ def test_quick_bench_measures_every_configuration_and_output(quick):
                 assert r["solve_time"] > 0 and r["call_time"] >= r["solve_time"] and r["repeats"] >= 1
                 assert r["steps"] > 0
                 assert math.isfinite(r["max_relative_error"])
-        default = bm._default_run(report, name)
+        default = bm.default_run(report, name)
         assert default is not None and default["process_time"] > 0   # the whole-process run
         exudyn_ga = [r for r in rows if r["family"] == bm.DEFAULT_FAMILY]
         assert all(r["status"] == "ok" and r["newton_iterations"] >= r["steps"] for r in exudyn_ga)
@@ -66,7 +70,7 @@ def test_quick_bench_measures_every_configuration_and_output(quick):
 
 def test_quick_bench_baseline_overhead_scaling_and_targets(quick):
     _, report = quick
-    assert {r["benchmark"] for r in report["baseline"]} == set(bm.BENCHMARK_NAMES)
+    assert {r["benchmark"] for r in report["baseline"]} == set(CASE_NAMES)
     assert all(r["status"] == "ok" and r["process_time"] > r["solve_time"] > 0 for r in report["baseline"])
     assert all(r["package_process_time"] > r["package_solve_time"] > 0 for r in report["baseline"])
     for row in report["baseline"]:   # same model, same step: the same error to Newton's tolerance
@@ -92,9 +96,9 @@ def test_quick_bench_csv_matches_json(quick):
     out, report = quick
     with open(out / "work_precision.csv", newline="") as fh:
         rows = list(csv.reader(fh))
-    assert tuple(rows[0]) == tuple(bm.TABLE_COLUMNS)
+    assert tuple(rows[0]) == tuple(TABLE_COLUMNS)
     assert len(rows) - 1 == len(report["runs"])
-    table = bm.read_table(out / "work_precision.csv")
+    table = read_table(out / "work_precision.csv")
     for row, run in zip(table, report["runs"]):
         assert row["label"] == run["label"] and row["options"] == run["options"]
         for name, error in run["errors"].items():
@@ -132,18 +136,18 @@ def test_richardson_recovers_order_and_error():
     t = np.linspace(0.0, 1.0, 11)
     exact = np.sin(t)
     runs = [_R(y=exact + 3.0 * h**2 * t) for h in (1e-3, 2e-3, 4e-3)]
-    check = bm.richardson(*runs)["y"]
+    check = metrics.richardson(*runs)["y"]
     assert check["observed_order"] == pytest.approx(2.0)
     assert check["estimated_error"] == pytest.approx(3e-6)
 
 
 def test_shipped_table_covers_every_benchmark():
-    table = bm.read_table()
-    with open(bm.TABLE, newline="") as fh:
-        assert tuple(next(csv.reader(fh))) == tuple(bm.TABLE_COLUMNS)
-    for name in bm.BENCHMARK_NAMES:
+    table = read_table()
+    with open(TABLE, newline="") as fh:
+        assert tuple(next(csv.reader(fh))) == tuple(TABLE_COLUMNS)
+    for name in CASE_NAMES:
         rows = [r for r in table if r["benchmark"] == name]
-        assert any(r["family"] == bm.DEFAULT_FAMILY and r["step"] == bm.DEFAULT_STEP and r["status"] == "ok"
+        assert any(r["family"] == bm.DEFAULT_FAMILY and r["step"] == DEFAULT_STEP and r["status"] == "ok"
                    for r in rows)
         assert all(r["solve_time"] > 0 for r in rows if r["status"] == "ok")
 
@@ -162,7 +166,7 @@ def _table():
 
 
 def test_accuracy_picks_the_cheapest_setting_that_meets_it():
-    pick = lambda accuracy, **kw: bm.settings_for_accuracy(Pendulum(), accuracy, table=_table(), **kw)
+    pick = lambda accuracy, **kw: settings_for_accuracy(Pendulum(), accuracy, table=_table(), **kw)
     assert pick(1e-2, sample=2e-3)[0] == {"step": 2e-3, "newton_tolerance": 1e-6}
     assert pick(1e-2)[0]["step"] == 1e-3          # 2e-3 does not divide the default 1 ms sample grid
     assert pick(5e-4)[0]["step"] == 1e-4
@@ -172,18 +176,18 @@ def test_accuracy_picks_the_cheapest_setting_that_meets_it():
         pick(1e-7)
     table = _table()
     table[1]["reference_error:angle"] = 1.0          # the reference itself is too far off to vouch for "middle"
-    assert bm.settings_for_accuracy(Pendulum(), 1e-2, table=table)[1]["chosen"] == "slow"
+    assert settings_for_accuracy(Pendulum(), 1e-2, table=table)[1]["chosen"] == "slow"
 
 
 @pytest.mark.parametrize("accuracy", [0, -1e-3, math.nan, math.inf, True, "1e-3", {}, {"angle": -1.0}])
 def test_accuracy_rejects_bad_values(accuracy):
     with pytest.raises(ValueError, match="accuracy"):
-        bm.settings_for_accuracy(Pendulum(), accuracy, table=_table())
+        settings_for_accuracy(Pendulum(), accuracy, table=_table())
 
 
 def test_accuracy_rejects_unknown_output_mechanism_and_step():
     with pytest.raises(ValueError, match="unknown output"):
-        bm.settings_for_accuracy(Pendulum(), {"slider_x": 1e-3}, table=_table())
+        settings_for_accuracy(Pendulum(), {"slider_x": 1e-3}, table=_table())
     with pytest.raises(ValueError, match="benchmarks"):
         simulate(Pendulum().mechanism(), t_end=0.1, accuracy=1e-2)
     with pytest.raises(ValueError, match="step"):
@@ -191,7 +195,7 @@ def test_accuracy_rejects_unknown_output_mechanism_and_step():
 
 
 def test_simulate_with_accuracy_uses_the_shipped_table():
-    table = bm.read_table()
+    table = read_table()
     accuracy = 1e-2
     result = simulate(SliderCrank(), t_end=0.1, accuracy=accuracy)
     info = result.info["accuracy"]

@@ -3,8 +3,9 @@ import json
 
 import pytest
 
-from ancf_models import stress
 from ancf_models.cli import main
+from ancf_models.reports import stress as stress_report
+from ancf_models.studies import stress
 
 
 def test_stress_command_quick(in_tmp, capsys):
@@ -12,7 +13,7 @@ def test_stress_command_quick(in_tmp, capsys):
     out = capsys.readouterr().out
     assert "largest step that runs" in out and "determinism" in out
     names = sorted(p.name for p in (in_tmp / "out").iterdir())
-    assert names == sorted(["stress.json", *stress.FIGURES])                 # nothing else, no temporary file
+    assert names == sorted(["stress.json", *stress_report.FIGURES])  # nothing else, no temporary file
     report = json.loads((in_tmp / "out" / "stress.json").read_text(),
                         parse_constant=lambda c: pytest.fail(f"{c} in the JSON"))
     studies = report["studies"]

@@ -35,6 +35,9 @@ class Beam:
     strain-rate (Kelvin-Voigt) damping, the axial force gets
     ``stiffness_damping * E a * d(strain)/dt`` and the bending moment
     ``stiffness_damping * E I * d(curvature)/dt``.
+    modes (None or an integer >= 1): how many elastic modes represent the beam in a
+    modal engine (the floating frame of reference formulation, ``engine="ffr"``);
+    None leaves the choice to the engine; the ANCF engines ignore it.
     """
 
     length: float
@@ -44,11 +47,15 @@ class Beam:
     youngs_modulus: float
     elements: int
     stiffness_damping: float = 0.0
+    modes: int | None = None
 
     def __post_init__(self):
         for f in fields(self):
             value = getattr(self, f.name)
-            if f.name == "elements":
+            if f.name == "modes":
+                if value is not None:
+                    object.__setattr__(self, f.name, checks.integer_at_least("modes", value, 1))
+            elif f.name == "elements":
                 object.__setattr__(self, f.name, checks.integer_at_least("elements", value, 1))
             elif f.name == "stiffness_damping":
                 object.__setattr__(self, f.name, checks.non_negative(f.name, value))

@@ -21,14 +21,15 @@ STANDARD_GRAVITY = 9.81
 
 
 def paper_crank() -> Beam:
-    """The crankshaft of section 6.2."""
+    """The crankshaft of section 6.2: 3 elements, 3 modes in the floating frame of reference formulation."""
     return Beam(length=0.152, area=7.854e-5, second_moment_of_area=4.909e-10,
-                density=2770.0, youngs_modulus=1.0e9, elements=3)
+                density=2770.0, youngs_modulus=1.0e9, elements=3, modes=3)
 
 
 def paper_rod() -> Beam:
-    """The connecting rod of section 6.2: the crank's section and density, E = 0.5e8."""
-    return dataclasses.replace(paper_crank(), length=0.304, youngs_modulus=0.5e8, elements=8)
+    """The connecting rod of section 6.2: the crank's section and density, E = 0.5e8;
+    8 elements, 5 modes in the floating frame of reference formulation."""
+    return dataclasses.replace(paper_crank(), length=0.304, youngs_modulus=0.5e8, elements=8, modes=5)
 
 
 @dataclass(frozen=True)
@@ -40,6 +41,8 @@ class Pendulum:
     :class:`~ancf_models.mechanism.Beam`.  ``initial_angle`` (rad, default 0:
     horizontal as in the paper) turns the straight, stress-free beam about
     the pin before release, counter-clockwise positive (-pi/2 hangs down).
+    ``modes``: elastic modes in the floating frame of reference formulation
+    (10, as in the paper).
     Outputs: ``angle`` (rad; it starts at ``initial_angle`` wrapped into
     (-pi, pi]) and
     ``tip_deflection`` (m), see :mod:`ancf_models.outputs`.
@@ -53,6 +56,7 @@ class Pendulum:
     elements: int = 10
     gravity: float = STANDARD_GRAVITY
     initial_angle: float = 0.0
+    modes: int = 10
 
     #: Default end time (s) of a run.
     default_t_end = 1.0
@@ -66,7 +70,7 @@ class Pendulum:
     def beam(self) -> Beam:
         """The pendulum's beam."""
         return Beam(self.length, self.area, self.second_moment_of_area, self.density,
-                    self.youngs_modulus, self.elements)
+                    self.youngs_modulus, self.elements, modes=self.modes)
 
     def mechanism(self) -> Mechanism:
         """The pendulum as a mechanism description."""

@@ -1,0 +1,131 @@
+"""The work-precision benchmark's report (:mod:`ancf_models.studies.bench`):
+``bench.json``, the CSV tables, the figures and the text summary."""
+from __future__ import annotations
+
+from pathlib import Path
+
+from ..accuracy import TABLE_COLUMNS
+from ..settings import DEFAULT_STEP
+from .files import save_figure, write_csv, write_json
+
+#: Number format of the CSV tables.
+CSV_FORMAT = "%.6g"
+#: The columns of ``scaling.csv``.
+SCALING_COLUMNS = ("engine", "elements", "t_end", "status", "solve_time", "time_per_simulated_second",
+                   "steps", "newton_iterations")
+#: Per-output column prefix of the table -> the key of a run's dict of that quantity.
+_PER_OUTPUT = {"error": "errors", "peak": "peaks", "reference_error": "reference_errors"}
+
+
+def _table_cell(row: dict, column: str):
+    prefix, _, output = column.partition(":")
+    if output and prefix in _PER_OUTPUT:
+        return row.get(_PER_OUTPUT[prefix], {}).get(output, float("nan"))
+    return row.get(column, "")
+
+
+def write_runs_csv(path, rows) -> None:
+    """The runs (rows of a report's ``runs`` or ``baseline``) as CSV in the shipped table's format
+    (:data:`ancf_models.accuracy.TABLE_COLUMNS`: times in s, errors and peaks in output units)."""
+    write_csv(path, TABLE_COLUMNS, [[_table_cell(r, c) for c in TABLE_COLUMNS] for r in rows], fmt=CSV_FORMAT,
+              name="--out")
+
+
+def write_report(report: dict, out_dir) -> list:
+    """Write ``bench.json`` (the whole report), ``work_precision.csv``, ``baseline.csv``,
+    ``scaling.csv`` and the figures (:func:`plot_report`) to ``out_dir`` (made if missing);
+    returns the paths."""
+    out_dir = Path(out_dir)
+    out_dir.mkdir(parents=True, exist_ok=True)
+    paths = [out_dir / "bench.json", out_dir / "work_precision.csv", out_dir / "baseline.csv",
+             out_dir / "scaling.csv"]
+    write_json(paths[0], report, allow_nan=True, name="--out")
+    write_runs_csv(paths[1], report["runs"])
+    write_runs_csv(paths[2], report["baseline"])
+    write_csv(paths[3], SCALING_COLUMNS, [[r[c] for c in SCALING_COLUMNS] for r in report["scaling"]],
+              fmt=CSV_FORMAT, name="--out")
+    paths += plot_report(report, out_dir)
+    return [str(p) for p in paths]
+
+
+def _plot_work_precision(plt, name: str, entry: dict, rows: list):
+    """One benchmark's figure: log error against log solve time, one panel per output."""
+    outputs = list(entry["units"])
+    fig, axes = plt.subplots(1, len(outputs), figsize=(5.2 * len(outputs), 4.6), squeeze=False)
+    families = list(dict.fromkeys(r["family"] for r in rows))
+    cycle = [plt.cm.tab20(i) for i in range(20)]
+    for ax, output in zip(axes[0], outputs):
+        for k, family in enumerate(families):
+            points = sorted((r["solve_time"], r["errors"][output]) for r in rows if r["family"] == family)
+            style = "-" if family.startswith("exudyn") else "--" if family.startswith("reference") else ":"
+            ax.loglog([p[0] for p in points], [p[1] for p in points], style, marker="o", ms=3,
+                      color=cycle[k % len(cycle)], label=family)
+        for engine, ref in entry["references"].items():
+            ax.axhline(ref["outputs"][output]["estimated_error"], color="grey", lw=0.8,
+                       ls="-" if engine == "exudyn" else "--")
+        ax.set_xlabel("solve time (s)")
+        ax.set_ylabel(f"max |error| of {output} ({entry['units'][output]})")
+        ax.grid(True, which="both", alpha=0.3)
+    axes[0, 0].legend(fontsize=7)
+    fig.suptitle(f"{name}, 0-{entry['t_end']:g} s: work-precision (grey: estimated error of the reference)")
+    fig.tight_layout()
+    return fig
+
+
+def _plot_scaling(plt, report: dict):
+    """Solve time per simulated second against element count, one line per engine."""
+    fig, ax = plt.subplots(figsize=(6, 4.5))
+    for engine, fits in report["scaling_fit"].items():
+        rows = [r for r in report["scaling"] if r["engine"] == engine and r["status"] == "ok"]
+        ax.loglog([r["elements"] for r in rows], [r["time_per_simulated_second"] for r in rows], "o-",
+                  label=f"{engine} (exponent {fits.get('all', float('nan')):.2f})")
+    ax.set_xlabel("elements")
+    ax.set_ylabel("solve time per simulated second (s)")
+    ax.set_title(f"pendulum, h = {DEFAULT_STEP:g} s")
+    ax.grid(True, which="both", alpha=0.3)
+    ax.legend()
+    fig.tight_layout()
+    return fig
+
+
+def plot_report(report: dict, out_dir) -> list:
+    """Work-precision figures ``work_precision_<benchmark>.png`` (one per benchmark) and
+    ``scaling.png`` in ``out_dir``; returns their paths."""
+    from .figures import plt
+
+    out_dir = Path(out_dir)
+    paths = []
+    for name, entry in report["benchmarks"].items():
+        rows = [r for r in report["runs"] + report["baseline"] if r["benchmark"] == name and r["status"] == "ok"]
+        path = out_dir / f"work_precision_{name}.png"
+        save_figure(_plot_work_precision(plt, name, entry, rows), path)
+        paths.append(path)
+    if report["scaling"]:
+        path = out_dir / "scaling.png"
+        save_figure(_plot_scaling(plt, report), path)
+        paths.append(path)
+    return paths
+
+
+def format_summary(report: dict) -> str:
+    """The targets, the Exudyn settings against the defaults and the references' Richardson checks as text."""
+    lines = [f"{'target':<46} {'value':>8} {'limit':>6}  result  detail"]
+    for t in report["targets"]:
+        verdict = {True: "pass", False: "FAIL", None: "n/a"}[t["passed"]]
+        lines.append(f"{t['target']:<46} {t['value']:8.3f} {t['limit']:6.2f}  {verdict:<6}  {t['detail']}")
+    lines.append("")
+    defaults = report["defaults"]
+    lines.append(f"Exudyn solver settings against the defaults ({defaults['rule']}):")
+    for f in defaults["families"]:
+        lines.append(f"  {f['family']:<40} time {f['time_ratio_at_default_step']:6.3f}  worst error "
+                     f"{f['worst_error_ratio']:7.3f}  {'qualifies' if f['qualifies'] else ''}")
+    lines.append(f"  recommended: {defaults['recommended']}")
+    lines.append("")
+    lines.append("references (Richardson from h, 2h, 4h): estimated relative error, observed order")
+    for name, entry in report["benchmarks"].items():
+        for engine, ref in entry["references"].items():
+            parts = [f"{o} {v['estimated_relative_error']:.1e} (p={v['observed_order']:.2f})"
+                     for o, v in ref["outputs"].items()]
+            lines.append(f"  {name} {engine} h={ref['step']:.4g}: " + ", ".join(parts))
+    lines += [f"note: {n}" for n in report["notes"]]
+    return "\n".join(lines)

@@ -1,0 +1,265 @@
+"""The stress report (:mod:`ancf_models.studies.stress`): ``stress.json``, one figure per study, the envelope as text.
+
+Everything here reads the report dict of
+:func:`ancf_models.studies.stress.run_studies` and nothing else.
+"""
+from __future__ import annotations
+
+import math
+import os
+
+import numpy as np
+
+from ..model import checks
+from .figures import plt, save_figure
+from .files import write_json
+
+#: Line styles of the Exudyn settings, in their order in the report.
+_SETTING_STYLES = ("o-", "s-", "^-", "v--", "D--", "<--", ">--", "p:", "h:", "*:")
+
+
+# ================================================================ figure helpers
+def _axes(ncols: int, title: str, width: float = 5.2):
+    """A figure of ``ncols`` gridded panels side by side (each ``width`` inches wide) titled ``title``;
+    returns ``(figure, axes)``."""
+    fig, axes = plt.subplots(1, ncols, figsize=(width * ncols + 0.8, 4.2), squeeze=False)
+    fig.suptitle(title)
+    for ax in axes[0]:
+        ax.grid(True, which="both", alpha=0.3)
+    return fig, axes[0]
+
+
+def _failures(ax, xs, color) -> None:
+    """Mark failed runs at ``xs`` with crosses along the top of ``ax``."""
+    if xs:
+        ax.plot(xs, [0.96] * len(xs), "x", color=color, ms=8, mew=2, transform=ax.get_xaxis_transform(), clip_on=False)
+
+
+def _curve(ax, rows, x, y, label, style="o-") -> None:
+    """Plot ``y`` against ``x`` of the rows that ran (and have a positive value); cross the failed ones."""
+    good = [r for r in rows if r["ok"] and r.get(y)]
+    line, = ax.plot([r[x] for r in good], [r[y] for r in good], style, label=label)
+    _failures(ax, [r[x] for r in rows if not r["ok"]], line.get_color())
+
+
+def _rigid_axes(ax) -> None:
+    """Label ``ax`` as a log-log plot of the difference from the rigid pendulum against E."""
+    ax.set(xscale="log", yscale="log", xlabel="E (N/m²)", ylabel="max |angle - rigid| (rad)")
+
+
+def _linear_if_empty(ax) -> None:
+    """Turn a log scale of ``ax`` linear where it has no positive data (every run failed, or none ran)."""
+    limits = ax.dataLim
+    for axis, low in (("x", limits.x0), ("y", limits.y0)):
+        if getattr(ax, f"get_{axis}scale")() == "log" and not (math.isfinite(low) and low > 0):
+            getattr(ax, f"set_{axis}scale")("linear")
+
+
+def _finish(fig, axes, path) -> None:
+    """Add legends to the panels with lines, lay ``fig`` out and save it to ``path``."""
+    for ax in axes:
+        _linear_if_empty(ax)
+        if ax.lines:
+            ax.legend(fontsize=7)
+    fig.tight_layout()
+    save_figure(fig, path)
+
+
+# ================================================================ figures
+def draw_step(report, path) -> None:
+    """Error against step (s) of each integrator, one panel per model, with the tolerance; to ``path``."""
+    study = report["studies"]["step"]
+    fig, axes = _axes(len(study), "Error against the finest step of the same integrator (x: the run failed)")
+    for ax, (model, integrators) in zip(axes, study.items()):
+        for label, entry in integrators.items():
+            rows = [dict(r, error=r["errors"] and r["errors"][entry["primary_output"]]) for r in entry["runs"]
+                    if not r["reference"]]
+            _curve(ax, rows, "step", "error", label)
+            ax.axhline(entry["tolerance"], color="k", lw=0.6, ls=":")
+        ax.set(xscale="log", yscale="log", xlabel="step (s)", title=model,
+               ylabel=f"max |{entry['primary_output']} error|")
+    _finish(fig, axes, path)
+
+
+def draw_jump(report, path) -> None:
+    """Slider x error (m) before and after the eq. 46 jump against step (s); to ``path``."""
+    fig, axes = _axes(1, "Slider-crank eq. 46: slider x error before and after the jump at t_c")
+    for label, entry in report["studies"]["jump"].items():
+        for side, style in (("before", "o-"), ("after", "s--")):
+            _curve(axes[0], entry["runs"], "step", f"slider_x_{side}", f"{label}, {side}", style)
+    axes[0].set(xscale="log", yscale="log", xlabel="step (s)", ylabel="max |slider x error| (m)")
+    _finish(fig, axes, path)
+
+
+def draw_elements(report, path) -> None:
+    """Angle difference from the finest mesh (rad) and solver time (s) against elements; to ``path``."""
+    fig, axes = _axes(2, "Pendulum with 1 to 160 elements at the default step")
+    for engine, entry in report["studies"]["elements"].items():
+        _curve(axes[0], entry["runs"], "elements", "angle_difference_to_finest", engine)
+        _curve(axes[1], entry["runs"], "elements", "solve_s", engine)
+    axes[0].set(xscale="log", yscale="log", xlabel="elements", ylabel="max |angle - finest mesh| (rad)")
+    axes[1].set(xscale="log", yscale="log", xlabel="elements", ylabel="solver time (s)")
+    _finish(fig, axes, path)
+
+
+def draw_stiffness(report, path) -> None:
+    """Difference from the rigid pendulum (rad) against Young's modulus (N/m^2): per engine and
+    step (left), per Exudyn setting (right); to ``path``."""
+    fig, axes = _axes(2, "Pendulum against the rigid pendulum: Young's modulus (left), Exudyn settings (right)")
+    for engine, steps in report["studies"]["stiffness"].items():
+        for h, entry in steps.items():
+            _curve(axes[0], entry["runs"], "youngs_modulus", "rigid_error", f"{engine}, h = {h} s")
+    _rigid_axes(axes[0])
+    rows = [r for runs in report["studies"]["stiff_settings"].values() for r in runs]
+    for k, label in enumerate(dict.fromkeys(r["settings"] for r in rows)):
+        _curve(axes[1], [r for r in rows if r["settings"] == label], "youngs_modulus", "rigid_error", label,
+               _SETTING_STYLES[k % len(_SETTING_STYLES)])
+    _rigid_axes(axes[1])
+    _finish(fig, axes, path)
+
+
+def draw_energy(report, path) -> None:
+    """Relative energy error of the undamped pendulum against time (s), per engine and rho_inf; to ``path``."""
+    fig, axes = _axes(1, "Undamped pendulum: energy error (kinetic + strain + gravity) / max kinetic energy", 8.0)
+    for engine, radii in report["studies"]["energy"].items():
+        for rho, row in radii.items():
+            if row["ok"]:
+                series = row["relative_energy_error"]
+                axes[0].plot(series["time"], series["value"], label=f"{engine}, rho_inf = {rho}")
+    axes[0].set(xlabel="time (s)", ylabel="(E(t) - E(0)) / max T")
+    _finish(fig, axes, path)
+
+
+def draw_long(report, path) -> None:
+    """Crank revolutions (with the dead centres) and rod mid-point deflection (m) of the long
+    slider-crank against time (s); to ``path``."""
+    study = report["studies"]["long_slider_crank"]
+    fig, axes = _axes(2, "Slider-crank, eq. 45: several revolutions (dots: dead centres)")
+    for engine, entry in study["engines"].items():
+        for row in entry["runs"]:
+            if row["ok"]:
+                angle, deflection = row["series"]["crank_angle"], row["series"]["rod_midpoint_deflection"]
+                label = f"{engine}, h = {row['step']:g}"
+                axes[0].plot(angle["time"], np.array(angle["value"]) / (2 * math.pi), label=label)
+                axes[1].plot(deflection["time"], deflection["value"], lw=0.8, label=label)
+        dead = entry.get("dead_centres") or []
+        axes[0].plot([d["time"] for d in dead], [d["k"] / 2 for d in dead], "k.", ms=4)
+    axes[0].set(xlabel="time (s)", ylabel="crank revolutions")
+    axes[1].set(xlabel="time (s)", ylabel="rod mid-point deflection (m)")
+    _finish(fig, axes, path)
+
+
+def draw_initial_angle(report, path) -> None:
+    """Difference from the rigid pendulum (rad) against the initial angle (rad), per engine; to ``path``."""
+    fig, axes = _axes(1, "Pendulum released at an angle: difference from the rigid pendulum")
+    for engine, rows in report["studies"]["initial_angle"].items():
+        if engine != "engine_difference":
+            _curve(axes[0], rows, "initial_angle", "rigid_error", engine)
+    axes[0].set(yscale="log", xlabel="initial angle (rad)", ylabel="max |angle - rigid| (rad)")
+    _finish(fig, axes, path)
+
+
+#: Figure file name -> drawing function ``draw(report, path)``.
+FIGURES = {"step.png": draw_step, "jump.png": draw_jump, "elements.png": draw_elements,
+           "stiffness.png": draw_stiffness, "energy.png": draw_energy, "slider_crank_long.png": draw_long,
+           "initial_angle.png": draw_initial_angle}
+
+
+def write_report(report: dict, out_dir: str) -> list:
+    """Write the figures and ``stress.json`` into ``out_dir`` (made if missing); returns the paths."""
+    folder = checks.output_folder("--out", out_dir)
+    os.makedirs(folder, exist_ok=True)
+    paths = []
+    for name, draw in FIGURES.items():
+        paths.append(os.path.join(folder, name))
+        draw(report, paths[-1])
+    paths.append(os.path.join(folder, "stress.json"))
+    write_json(paths[-1], report)
+    return paths
+
+
+# ================================================================ text
+def _g(value, unit: str = "") -> str:
+    """``value`` to three significant digits with ``unit``, or ``-`` for None."""
+    return "-" if value is None else f"{value:.3g}{unit}"
+
+
+def _step_lines(st) -> list:
+    """The step study: per model and integrator the largest step that runs, its error, the largest accurate step."""
+    lines = ["largest step that runs (error there) / largest step within tolerance:"]
+    for model, integrators in st["step"].items():
+        for label, e in integrators.items():
+            lines.append(f"  {model:<18} {label:<36} {_g(e['largest_step_that_runs'], ' s'):>8} "
+                         f"({e['primary_output']} {_g(e['error_there'])}) / {_g(e['largest_accurate_step'], ' s')}")
+    return lines
+
+
+def _mesh_and_stiffness_lines(st) -> list:
+    """The elements and stiffness studies: what runs, what fails and the rigid error at the stiffest."""
+    lines = []
+    for engine, e in st["elements"].items():
+        failed = [r["elements"] for r in e["runs"] if not r["ok"]]
+        lines.append(f"elements, {engine}: up to {e['most_elements_that_run']} run"
+                     + (f"; failed: {failed}" if failed else ""))
+    for engine, steps in st["stiffness"].items():
+        for h, e in steps.items():
+            failed = [f"{r['youngs_modulus']:g} (t = {r['time_reached']:.3g} s)" for r in e["runs"] if not r["ok"]]
+            stiffest = [r for r in e["runs"] if r["ok"] and r["youngs_modulus"] == e["stiffest_that_runs"]]
+            lines.append(f"stiffness, {engine}, h = {h} s: E = {_g(e['softest_that_runs'])} .. "
+                         f"{_g(e['stiffest_that_runs'])} run" + (f", rigid error at the stiffest "
+                         f"{_g(stiffest[0]['rigid_error'])} rad" if stiffest else "")
+                         + (f"; failed: {', '.join(failed)}" if failed else ""))
+    return lines
+
+
+def _energy_lines(report) -> list:
+    """The energy study: each run's drift or failure, and the engines it could not measure."""
+    lines = []
+    for engine, radii in report["studies"]["energy"].items():
+        for rho, row in radii.items():
+            lines.append(f"energy, {engine}, rho_inf {rho}, {row['t_end']:g} s: "
+                         + (f"drift {_g(row['drift'])} of max kinetic energy" if row["ok"]
+                            else f"FAILED at t = {row['time_reached']:.3g} s: {row['cause']}"))
+    for engine in report["engines_without_velocities"]:
+        lines.append(f"energy, {engine}: not measured (the engine reports no nodal velocities)")
+    return lines
+
+
+def _slider_crank_lines(st) -> list:
+    """The long slider-crank (revolutions, when the steps part) and the dead-centre starts."""
+    lines = []
+    long = st["long_slider_crank"]
+    for engine, e in long["engines"].items():
+        revs = ", ".join(f"h = {r['step']:g}: " + (f"{r['revolutions']:.3g} rev" if r["ok"] else
+                                                       f"failed at t = {r['time_reached']:.3g} s") for r in e["runs"])
+        parted = (f"steps part (> {long['parted_threshold_rad']:g} rad) at t = {_g(e['steps_part_at'], ' s')}"
+                  if e["steps_compared"] else "steps not compared (a run failed)")
+        lines.append(f"slider-crank eq. 45, {engine}: {revs}; {parted}")
+    for engine, rows in st["dead_centre_starts"].items():
+        lines.append(f"start at the dead centre, {engine}: crank angle / M0 = "
+                     + ", ".join(f"{_g(r.get('angle_per_moment'))} (M0 {r['moment_amplitude']:g})" for r in rows))
+    return lines
+
+
+def _angle_and_determinism_lines(st) -> list:
+    """The initial-angle study (runs, largest rigid difference) and the determinism check."""
+    lines = []
+    for engine, rows in st["initial_angle"].items():
+        if engine != "engine_difference":
+            worst = max((r for r in rows if r["ok"]), key=lambda r: r["rigid_error"], default=None)
+            lines.append(f"initial angle, {engine}: {sum(r['ok'] for r in rows)}/{len(rows)} run, largest rigid "
+                         f"difference {_g(worst and worst['rigid_error'])} rad")
+    for engine, models in st["determinism"].items():
+        same = all(m.get("pool_runs_identical") and m.get("identical_to_this_process") for m in models.values())
+        lines.append(f"determinism, {engine}: {'bit-identical' if same else 'DIFFERENT'} over {', '.join(models)}")
+    return lines
+
+
+def format_envelope(report: dict) -> str:
+    """The measured stability envelope as text: one line per finding."""
+    st = report["studies"]
+    lines = (_step_lines(st) + _mesh_and_stiffness_lines(st) + _energy_lines(report) + _slider_crank_lines(st)
+             + _angle_and_determinism_lines(st))
+    if report["skipped_engines"]:
+        lines.append(f"skipped engines: {report['skipped_engines']}")
+    return "\n".join(lines)

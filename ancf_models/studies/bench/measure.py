@@ -1,0 +1,315 @@
+"""The benchmark's measurements: the untimed references (through
+:func:`~ancf_models.studies.sweeps.run_cases`) and the timed tasks, each run
+alone in a timing worker (:func:`run_task`); everything returned is plain data."""
+from __future__ import annotations
+
+import json
+import os
+import statistics
+import subprocess
+import sys
+import tempfile
+import time
+from concurrent.futures import Executor, ProcessPoolExecutor
+from dataclasses import dataclass, replace
+from pathlib import Path
+
+import numpy as np
+
+from ...errors import SimulationError
+from ...problems.cases import case
+from ...settings import DEFAULT_SAMPLE, DEFAULT_STEP
+from ..sweeps import Case, run_cases
+from .plan import DEFAULT_FAMILY, LONG_RUN, SHORT_RUN, Config, Plan, configurations, reference_step
+
+#: The module that makes one whole-process run (see :mod:`.one`).
+ONE_MODULE = "ancf_models.studies.bench.one"
+#: The factors of the reference step run for the Richardson check.
+REFERENCE_FACTORS = (1, 2, 4)
+
+
+@dataclass(frozen=True)
+class Task:
+    """One timed measurement: ``kind`` is "config", "baseline", "overhead", "engines" or "scaling";
+    ``benchmark`` a case name; ``t_end``, ``sample``, ``step`` in s; ``elements`` the mesh
+    of a scaling run; ``process``: also time one whole-process run."""
+
+    kind: str
+    benchmark: str
+    engine: str = "exudyn"
+    config: Config | None = None
+    t_end: float = 1.0
+    sample: float = DEFAULT_SAMPLE
+    step: float = DEFAULT_STEP
+    elements: int = 0
+    repeats: int = 3
+    process: bool = False
+
+
+# ---------------------------------------------------------------- references (untimed, in parallel)
+def measure_references(plan: Plan, benches, engines, executor: Executor | None = None, progress=None,
+                       start: float | None = None) -> dict:
+    """Each engine's reference runs of each named case in ``benches``, at the reference step
+    times each of :data:`REFERENCE_FACTORS`; returns ``{(case name, engine, factor): Result}``.
+
+    executor: for :func:`~ancf_models.studies.sweeps.run_cases` (None: a local
+    process pool); progress: called with one line of text as each run ends
+    (``start``: the :func:`time.perf_counter` the elapsed seconds count from).
+    """
+    start = time.perf_counter() if start is None else start
+    cases, keys = [], []
+    for bench in benches:
+        for engine in engines:
+            h = reference_step(plan, engine)
+            for factor in REFERENCE_FACTORS:
+                settings = dict(t_end=plan.end_time(bench), step=h * factor, sample=plan.sample)
+                cases.append(Case(bench.spec, engine, settings, label=f"{bench.name} {engine} {factor}h"))
+                keys.append((bench.name, engine, factor))
+
+    def ref_progress(done, total, case):
+        if progress is not None:
+            progress(f"[reference {done}/{total}] {case.label} ({time.perf_counter() - start:.0f} s)")
+
+    return dict(zip(keys, run_cases(cases, executor, ref_progress)))
+
+
+# ---------------------------------------------------------------- timed tasks
+def timing_tasks(plan: Plan, benches, engines) -> list:
+    """The timed tasks of ``plan`` on the named cases ``benches`` and ``engines``, in the order they run."""
+    configs = configurations(plan, engines)
+    tasks = []
+    for bench in benches:
+        t_end = plan.end_time(bench)
+        for config in configs:
+            default = config.family == DEFAULT_FAMILY and config.step == DEFAULT_STEP
+            tasks.append(Task("config", bench.name, config.engine, config, t_end, plan.sample,
+                              repeats=plan.repeats, process=plan.process_runs == "all" or default))
+        if {"exudyn", "reference"} <= set(engines):
+            tasks.append(Task("engines", bench.name, "reference", t_end=t_end, repeats=max(plan.repeats, 3)))
+        if "exudyn" in engines:
+            tasks.append(Task("overhead", bench.name, "exudyn", t_end=t_end, repeats=max(plan.repeats, 3)))
+            if baseline_script() is not None:
+                tasks += [Task("baseline", bench.name, "exudyn", t_end=t_end, sample=plan.sample, step=h,
+                               repeats=plan.repeats) for h in plan.baseline_steps]
+    tasks += [Task("scaling", "pendulum", engine, t_end=plan.scaling_t_end, elements=n, repeats=plan.repeats)
+              for engine in engines for n in plan.scaling_elements]
+    return tasks
+
+
+def run_timed(tasks, executor: Executor | None = None, progress=None, start: float | None = None) -> list:
+    """:func:`run_task` over ``tasks`` in order, one at a time; returns their results.
+
+    executor: None for a local pool of ONE worker process (so that no two
+    timings share the machine), or any Executor with ``map``; progress: called
+    with one line of text as each task ends.
+    """
+    start = time.perf_counter() if start is None else start
+    pool = executor if executor is not None else ProcessPoolExecutor(max_workers=1)
+    results = []
+    try:
+        for done, (task, result) in enumerate(zip(tasks, pool.map(run_task, tasks)), start=1):
+            results.append(result)
+            if progress is not None:
+                what = task.config.label if task.config else f"{task.kind} {task.engine} {task.elements or task.step:g}"
+                progress(f"[time {done}/{len(tasks)}] {task.benchmark} {what} ({time.perf_counter() - start:.0f} s)")
+    finally:
+        if executor is None:
+            pool.shutdown()
+    return results
+
+
+_WARM = set()
+
+
+def _spec(benchmark: str, elements: int = 0):
+    """The specification of the named case ``benchmark``, with ``elements`` elements if given."""
+    spec = case(benchmark).spec
+    return replace(spec, elements=elements) if elements else spec
+
+
+def _warm_up(engine: str) -> None:
+    """One tiny run per engine and process, so that no timing pays first-use costs."""
+    if engine not in _WARM:
+        from ...api import simulate
+        from ...problems.paper import Pendulum, SliderCrank
+
+        for spec in (Pendulum(elements=2), SliderCrank(moment="eq46", moment_cutoff=0.004)):
+            simulate(spec, engine, t_end=0.01, step=1e-3)
+        _WARM.add(engine)
+
+
+def run_task(task: Task) -> dict:
+    """Run one timed task in this process (the timing worker); returns plain data (times in s)."""
+    _warm_up(task.engine)
+    if task.kind not in _KINDS:
+        raise ValueError(f"unknown task kind {task.kind!r}")
+    return _KINDS[task.kind](task)
+
+
+def _median(values) -> float:
+    return statistics.median(values) if values else float("nan")
+
+
+def _timed_runs(spec, engine: str, kwargs: dict, repeats: int) -> dict:
+    """``repeats`` runs (one if the first is long): medians, counters, first outputs, status."""
+    from ...api import simulate
+
+    solve, call, out = [], [], {"status": "ok", "outputs": None, "steps": 0, "newton_iterations": 0}
+    for i in range(repeats):
+        start = time.perf_counter()
+        try:
+            result = simulate(spec, engine, **kwargs)
+        except SimulationError as error:
+            out.update(status=f"failed: {error}", failed_after=time.perf_counter() - start)
+            break
+        call.append(time.perf_counter() - start)
+        solve.append(result.solve_time)
+        if out["outputs"] is None:
+            out.update(outputs={n: np.asarray(v) for n, v in result.outputs.items()}, steps=result.steps,
+                       newton_iterations=result.newton_iterations)
+        if call[0] > LONG_RUN or (i >= 2 and call[0] > SHORT_RUN):
+            break
+    out.update(repeats=len(solve), solve_time=_median(solve), call_time=_median(call),
+               solve_times=solve, call_times=call)
+    return out
+
+
+def _time_config(task: Task) -> dict:
+    kwargs = task.config.kwargs(task.t_end, task.sample)
+    out = _timed_runs(_spec(task.benchmark), task.config.engine, kwargs, task.repeats)
+    out["process_time"] = float("nan")
+    if task.process and out["status"] == "ok" and out["call_time"] <= LONG_RUN:
+        out["process_time"] = process_time(task.benchmark, task.config.engine, kwargs)
+    return out
+
+
+def _wall_time(command, cwd=None) -> tuple:
+    """Run ``command``; returns its wall time (s) and the completed process."""
+    start = time.perf_counter()
+    proc = subprocess.run(command, capture_output=True, text=True, cwd=cwd)
+    return time.perf_counter() - start, proc
+
+
+def process_time(benchmark: str, engine: str, kwargs: dict) -> float:
+    """Wall time (s) of one run in a fresh Python process (:mod:`.one`), CSV written; NaN if it fails."""
+    job = json.dumps({"benchmark": benchmark, "engine": engine, "kwargs": kwargs})
+    with tempfile.TemporaryDirectory() as folder:
+        elapsed, proc = _wall_time([sys.executable, "-m", ONE_MODULE, job, os.path.join(folder, "out.csv")])
+    return elapsed if proc.returncode == 0 else float("nan")
+
+
+def cli_time(benchmark: str, t_end: float) -> float:
+    """Wall time (s) of one ``python -m ancf_models run`` of the named case to ``t_end`` (s)
+    with the package's defaults, CSV written; NaN if it fails."""
+    from ...problems.paper import MODELS
+
+    spec = case(benchmark).spec
+    model = next(name for name, kind in MODELS.items() if isinstance(spec, kind))
+    command = [sys.executable, "-m", "ancf_models", "run", model, "--t-end", repr(t_end)]
+    if getattr(spec, "moment", None) is not None:
+        command += ["--moment", spec.moment]
+    with tempfile.TemporaryDirectory() as folder:
+        elapsed, proc = _wall_time(command + ["--output", os.path.join(folder, "out.csv")])
+    return elapsed if proc.returncode == 0 else float("nan")
+
+
+def _time_overhead(task: Task) -> dict:
+    """The package's default run, whole call, against its bare SolveDynamic calls with no outputs."""
+    from ...api import simulate
+
+    spec = _spec(task.benchmark)
+    call, solve, bare = [], [], []
+    for _ in range(task.repeats):  # interleaved, so that drifts of the machine hit both alike
+        start = time.perf_counter()
+        result = simulate(spec, task.engine, t_end=task.t_end)
+        call.append(time.perf_counter() - start)
+        solve.append(result.solve_time)
+        bare.append(simulate(spec, task.engine, t_end=task.t_end, outputs=[]).solve_time)
+    return {"call_time": statistics.median(call), "solve_time": statistics.median(solve),
+            "bare_solve_time": statistics.median(bare), "repeats": task.repeats,
+            "cli_time": cli_time(task.benchmark, task.t_end)}
+
+
+def _time_scaling(task: Task) -> dict:
+    out = _timed_runs(_spec(task.benchmark, task.elements), task.engine, {"t_end": task.t_end}, task.repeats)
+    out.pop("outputs")
+    return out
+
+
+def baseline_script() -> Path | None:
+    """``benchmarks/handwritten_baseline.py`` of the source tree (or of the working folder), if present."""
+    for root in (Path(__file__).resolve().parents[3], Path.cwd()):
+        path = root / "benchmarks" / "handwritten_baseline.py"
+        if path.is_file():
+            return path
+    return None
+
+
+def _time_baseline(task: Task) -> dict:
+    """The hand-written baseline at ``task.step``, each repeat a fresh process in an empty folder,
+    interleaved with the package's default at the same step (in this process and as a whole process),
+    so that drifts of the machine's load hit both alike."""
+    from ...api import simulate
+
+    script = baseline_script()
+    spec = _spec(task.benchmark)
+    kwargs = {"t_end": task.t_end, "step": task.step, "sample": task.sample}
+    solve, process, out = [], [], {"status": "ok", "outputs": None}
+    package = {"solve": [], "call": [], "process": []}
+    for _ in range(task.repeats):
+        start = time.perf_counter()
+        result = simulate(spec, "exudyn", **kwargs)
+        package["call"].append(time.perf_counter() - start)
+        package["solve"].append(result.solve_time)
+        package["process"].append(process_time(task.benchmark, "exudyn", kwargs))
+        with tempfile.TemporaryDirectory() as folder:
+            elapsed, proc = _wall_time([sys.executable, str(script), task.benchmark, repr(task.t_end),
+                                        repr(task.step)], cwd=folder)
+            lines = [line for line in proc.stdout.splitlines() if line.startswith("BASELINE ")]
+            if proc.returncode != 0 or not lines:
+                out["status"] = f"failed: {(proc.stderr.strip().splitlines() or ['no output'])[-1]}"
+                break
+            report = json.loads(lines[-1][len("BASELINE "):])
+            solve.append(report["solve_time"])
+            process.append(elapsed)
+            if out["outputs"] is None:
+                out["outputs"] = _baseline_outputs(task, folder, report)
+                out.update(steps=report["steps"], newton_iterations=report["newton_iterations"])
+    out.update(repeats=len(solve), solve_time=_median(solve), process_time=_median(process),
+               package_solve_time=statistics.median(package["solve"]),
+               package_call_time=statistics.median(package["call"]),
+               package_process_time=statistics.median(package["process"]),
+               package_outputs={n: np.asarray(v) for n, v in result.outputs.items()})
+    return out
+
+
+def _baseline_outputs(task: Task, folder: str, report: dict) -> dict:
+    """The package's outputs evaluated from the baseline's sensor files, on the sample grid."""
+    from ...model.refs import NodeRef
+
+    mech = _spec(task.benchmark).mechanism()
+    times = np.arange(0, round(task.t_end / task.sample) + 1) * task.sample
+    coordinates = {}
+    for name, path in report["sensor_files"].items():
+        beam, index = name.split(":")
+        ref = NodeRef(beam, int(index))
+        data = np.loadtxt(os.path.join(folder, path), comments="#", delimiter=",", ndmin=2)
+        columns = [np.interp(times, data[:, 0], data[:, 1 + c]) for c in range(4)]
+        coordinates[ref] = np.column_stack(columns) + mech.reference(ref)
+    return {o.name: o.evaluate(mech, coordinates) for o in mech.outputs}
+
+
+def _time_engines(task: Task) -> dict:
+    """The reference engine against Exudyn, both with the package's defaults, runs interleaved."""
+    from ...api import simulate
+
+    spec = _spec(task.benchmark)
+    times = {"reference": [], "exudyn": []}
+    for _ in range(task.repeats):
+        for engine in times:
+            times[engine].append(simulate(spec, engine, t_end=task.t_end).solve_time)
+    return {f"{engine}_solve_time": statistics.median(values) for engine, values in times.items()}
+
+
+_KINDS = {"config": _time_config, "baseline": _time_baseline, "overhead": _time_overhead,
+          "scaling": _time_scaling, "engines": _time_engines}

@@ -1,0 +1,29 @@
+"""One whole-process run of the benchmark: ``python -m ancf_models.studies.bench.one JOB OUT.csv``.
+
+JOB is JSON ``{"benchmark": case name, "engine": name, "kwargs": simulate keyword arguments}``;
+the run's outputs are written to OUT.csv.  :func:`~.measure.process_time` times it.
+"""
+from __future__ import annotations
+
+import json
+import sys
+
+USAGE = "usage: python -m ancf_models.studies.bench.one JOB OUT.csv (see python -m ancf_models bench)"
+
+
+def main(argv) -> int:
+    """Run the job ``argv[0]`` in this process and write its CSV to ``argv[1]``; returns the exit status."""
+    from ...api import simulate
+    from ...problems.cases import case
+
+    if len(argv) != 2:
+        print(USAGE, file=sys.stderr)
+        return 2
+    job = json.loads(argv[0])
+    result = simulate(case(job["benchmark"]).spec, job["engine"], **job["kwargs"])
+    result.write_csv(argv[1])
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main(sys.argv[1:]))
