@@ -110,6 +110,9 @@ class FlexibleBody:
         self.stiffness = np.diag(values)
         self.modes, self.size = modes, 3 + modes
         self._position_mask = np.tile([1.0, 1.0, 0.0, 0.0], self.nodes)
+        self._translation = np.array([np.tile([1.0, 0.0, 0.0, 0.0], self.nodes),
+                                      np.tile([0.0, 1.0, 0.0, 0.0], self.nodes)])
+        self._basis_pairs = np.ascontiguousarray(self.basis.T).view(np.complex128)
         self.centrifugal, self.axial_load = self._geometric_matrices()
         # units of the coordinates for Newton's error norm: R per length, theta as it is, q by
         # the largest nodal displacement of its mode per length
@@ -128,35 +131,28 @@ class FlexibleBody:
         """Body-frame nodal coordinates ``e_bar0 + Phi q``, shape (4N,)."""
         return self.reference_shape + self.basis @ p[3:]
 
-    def _turn(self, theta: float, vectors: np.ndarray) -> np.ndarray:
-        """``vectors`` (4N, ...) with every pair (x, y) turned by ``theta``."""
-        a = rotation(theta)
-        pairs = vectors.reshape((-1, 2) + vectors.shape[1:])
-        return np.einsum("ij,kj...->ki...", a, pairs).reshape(vectors.shape)
-
-    def _quarter(self, vectors: np.ndarray) -> np.ndarray:
-        """``vectors`` (4N, ...) with every pair (x, y) turned by +90 degrees: J applied."""
-        pairs = vectors.reshape((-1, 2) + vectors.shape[1:])
-        return np.stack([-pairs[:, 1], pairs[:, 0]], axis=1).reshape(vectors.shape)
-
     def coordinates(self, p: np.ndarray) -> np.ndarray:
         """Global nodal coordinates (eq. 43), shape (4N,): positions R + A u, slopes A u'."""
-        return self._turn(p[2], self.local(p)) + self._position_mask * np.tile(p[:2], 2 * self.nodes)
+        turned = (self.local(p).view(np.complex128) * complex(math.cos(p[2]), math.sin(p[2]))).view(float)
+        return turned + self._position_mask * np.resize(p[:2], 4 * self.nodes)
 
     def jacobian(self, p: np.ndarray) -> np.ndarray:
         """``B = de/dp`` (4N, size): translation, rotation and modal columns."""
-        out = np.empty((4 * self.nodes, self.size))
-        out[:, 0] = self._position_mask * np.tile([1.0, 0.0], 2 * self.nodes)
-        out[:, 1] = self._position_mask * np.tile([0.0, 1.0], 2 * self.nodes)
-        out[:, 2] = self._turn(p[2], self._quarter(self.local(p)))
-        out[:, 3:] = self._turn(p[2], self.basis)
-        return out
+        u = complex(math.cos(p[2]), math.sin(p[2]))
+        out = np.empty((self.size, 4 * self.nodes))
+        out[:2] = self._translation
+        out[2] = (self.local(p).view(np.complex128) * (1j * u)).view(float)
+        out[3:] = (self._basis_pairs * u).view(float)
+        return out.T
 
     def convective(self, p: np.ndarray, v: np.ndarray) -> np.ndarray:
         """The velocity-squared part of the nodal accelerations, ``e'' - B p''``:
         ``A (-theta'^2 e_bar + 2 theta' J Phi q')``, shape (4N,)."""
         w = v[2]
-        return self._turn(p[2], -w * w * self.local(p) + 2.0 * w * self._quarter(self.basis @ v[3:]))
+        u = complex(math.cos(p[2]), math.sin(p[2]))
+        local = self.local(p).view(np.complex128)
+        rate = (self.basis @ v[3:]).view(np.complex128)
+        return ((-w * w) * u * local + (2j * w * u) * rate).view(float)
 
     def mass(self, p: np.ndarray, b: np.ndarray | None = None) -> np.ndarray:
         """The FFR mass matrix ``B^T M_a B`` (eq. 33) from the constant mass matrix of eq. 8."""
@@ -180,8 +176,9 @@ class FlexibleBody:
         """The modal coordinates q of global nodal coordinates ``e`` (the M-orthogonal
         projection of their body-frame deformation on the modes)."""
         origin, theta = self.frame_of(e)
-        relative = e - self._position_mask * np.tile(origin, 2 * self.nodes)
-        local = self._turn(-theta, relative)
+        relative = e - self._position_mask * np.resize(origin, 4 * self.nodes)
+        local = (np.ascontiguousarray(relative).view(np.complex128)
+                 * complex(math.cos(theta), -math.sin(theta))).view(float)
         return self.basis.T @ (self.mass_matrix @ (local - self.reference_shape))
 
     # ------------------------------------------------------------ geometric stiffness

@@ -32,6 +32,8 @@ from .options import NAME
 
 #: A Newton iteration whose correction shrinks by less than this refreshes the iteration matrix.
 REFRESH_CONTRACTION = 0.25
+#: A step that needed more iterations than this refreshes the iteration matrix for the next.
+STALE_ITERATIONS = 3
 #: Newton corrections below this (in the units of ``FFRSystem.unit``) count as round-off.
 ROUNDOFF = 1e-13
 
@@ -50,26 +52,34 @@ class Trajectory:
 
 
 class _Newton:
-    """Newton's method on ``y = [x, lambda]`` with a reused, refreshed iteration matrix."""
+    """Newton's method on ``y = [x, lambda]`` with a reused, refreshed iteration matrix.
+
+    ``approximate(x)`` gives a cheap approximation of ``dr/dx``; when Newton
+    contracts slowly with it, ``dr/dx`` is formed by forward differences instead.
+    """
 
     def __init__(self, system, max_iterations: int, counters: dict):
         self.system, self.max_iterations, self.counters = system, max_iterations, counters
-        self.lu = None
+        self.lu, self.approximate, self.exact = None, None, False
 
     def jacobian(self, residual, x, lam, g_jac):
-        """The iteration matrix at ``x``: ``dr/dx`` by forward differences, ``G`` below (the
-        constraint rows of ``residual`` are scaled so that their derivative is G)."""
-        r0 = residual(x, lam)[0]
+        """The iteration matrix at ``x``: ``dr/dx`` (approximate, or by forward differences),
+        ``G`` below (the constraint rows of ``residual`` are scaled so that their derivative is G)."""
         n, k = len(x), len(lam)
         out = np.zeros((n + k, n + k))
-        for j in range(n):
-            step = 1e-7 * max(1.0, abs(x[j]))
-            shifted = x.copy()
-            shifted[j] += step
-            out[:n, j] = (residual(shifted, lam)[0] - r0) / step
+        if self.exact or self.approximate is None:
+            r0 = residual(x, lam)[0]
+            for j in range(n):
+                step = 1e-7 * max(1.0, abs(x[j]))
+                shifted = x.copy()
+                shifted[j] += step
+                out[:n, j] = (residual(shifted, lam)[0] - r0) / step
+            self.counters["jacobian_evaluations"] += 1
+        else:
+            out[:n, :n] = self.approximate(x)
+            self.counters["jacobian_approximations"] += 1
         out[:n, n:] = g_jac.T
         out[n:, :n] = g_jac
-        self.counters["jacobian_evaluations"] += 1
         self.lu = scipy.linalg.lu_factor(out)
 
     def solve(self, residual, x, lam, beta, scale, threshold, t):
@@ -88,11 +98,13 @@ class _Newton:
             if not math.isfinite(error):
                 raise SimulationError(NAME, t, "non-finite state in the Newton iteration")
             if error <= threshold:
-                if iteration > 2:
+                if iteration > STALE_ITERATIONS:
                     self.lu = None
+                else:
+                    self.exact = False
                 return x, lam
             if error > REFRESH_CONTRACTION * previous:
-                self.lu = None
+                self.lu, self.exact = None, self.exact or iteration > STALE_ITERATIONS
             previous = error
         raise SimulationError(NAME, t, f"Newton did not converge in {self.max_iterations} iterations "
                                        f"(last correction {error:.3g}, accepted {threshold:.3g})")
@@ -115,7 +127,7 @@ def _integrate(system, settings, max_iterations: int) -> Trajectory:
     zs, vs = np.zeros((len(sample_steps), n)), np.zeros((len(sample_steps), n))
     z, v = system.reference(), np.zeros(n)
     zs[0] = z
-    counters = {"jacobian_evaluations": 0, "newton_iterations": 0}
+    counters = {"jacobian_evaluations": 0, "jacobian_approximations": 0, "newton_iterations": 0}
     newton = _Newton(system, max_iterations, counters)
     scale = system.unit
     sample = 1
@@ -136,6 +148,8 @@ def _integrate(system, settings, max_iterations: int) -> Trajectory:
                 r, g, g_jac = system.residual(z_base + beta_x * xx, v_base + gamma_x * xx, xx, ll, values)
                 return r, g / beta_x, g_jac
 
+            newton.approximate = lambda xx: system.iteration_matrix(z_base + beta_x * xx, v_base + gamma_x * xx,
+                                                                   beta_x)
             change = (z_base + beta_x * x - z) * scale
             threshold = settings.newton_tolerance * math.sqrt(float(change @ change)) + ROUNDOFF
             x_new, lam = newton.solve(residual, x, lam, beta_x, scale, threshold, t)
@@ -158,7 +172,7 @@ def solve_static(system, settings, max_iterations: int) -> Trajectory:
     n, k = system.n, len(system.constraints)
     z, lam, zero = system.reference(), np.zeros(k), np.zeros(n)
     out = np.zeros((len(factors), n))
-    counters = {"jacobian_evaluations": 0, "newton_iterations": 0}
+    counters = {"jacobian_evaluations": 0, "jacobian_approximations": 0, "newton_iterations": 0}
     newton = _Newton(system, max_iterations, counters)
     start = time.perf_counter()
     with np.errstate(all="ignore"):

@@ -19,6 +19,7 @@ from __future__ import annotations
 import math
 
 import numpy as np
+import scipy.linalg
 
 from reference_solver import element
 
@@ -64,6 +65,7 @@ class FFRSystem:
         self.unit = np.concatenate([b.unit for b in self.bodies])
         self.gravity = np.asarray(mechanism.gravity, dtype=float)
         self._constraint_rows()
+        self._drop_redundant_constraints()
         self._loads()
 
     # ------------------------------------------------------------ layout
@@ -126,6 +128,24 @@ class FFRSystem:
                 raise ValueError(f"the FFR engine does not know the joint {joint!r}")
         self.constraints = np.array(rows).reshape(-1, self.size_e)
         self.constraint_values = np.array(values)
+
+    def _drop_redundant_constraints(self) -> None:
+        """Keep the joint rows whose Jacobian rows are independent at the reference configuration.
+
+        A joint row that the retained modes cannot violate (a clamp's slope length when
+        no axial mode is kept, say) has a zero row in G; it and any row dependent on
+        others would make Newton's matrix singular.  ``redundant`` counts those dropped.
+        """
+        jac = self.constraint_jacobian(self.state(self.reference()))
+        self.redundant = 0
+        if not len(jac):
+            return
+        _, r, order = scipy.linalg.qr(jac.T, mode="economic", pivoting=True)
+        diagonal = np.abs(np.diag(r))
+        rank = int(np.sum(diagonal > 1e-10 * max(1.0, diagonal.max())))
+        keep = np.sort(order[:rank])
+        self.redundant = len(jac) - rank
+        self.constraints, self.constraint_values = self.constraints[keep], self.constraint_values[keep]
 
     def constraint_jacobian(self, parts) -> np.ndarray:
         """``G = C B`` (constraints x n) from :meth:`state`'s ``parts``."""
@@ -249,6 +269,23 @@ class FFRSystem:
         for body, (p, _, b), ps in zip(self.bodies, parts, self._p_slices):
             m[ps, ps] = body.mass(p, b)
         return m
+
+    def iteration_matrix(self, z, v, beta: float, factor: float = 1.0) -> np.ndarray:
+        """An approximation of ``dr/dx`` for Newton: ``M(z) + beta (K_ff + K_geo)`` on the modal
+        coordinates (``beta = dz/dx``); the derivatives of the inertia, load and constraint
+        forces are left out (they are small beside these at the steps used)."""
+        parts = self.state(z)
+        out = self.mass(parts)
+        for body, (p, _, b), ps in zip(self.bodies, parts, self._p_slices):
+            k = body.stiffness
+            if self.geometric:
+                mass = out[ps, ps]
+                rate = float(mass[2] @ v[ps]) / mass[2, 2]
+                relative = rotation(p[2]).T @ (factor * self.gravity)
+                k = k + body.geometric_stiffness(rate, float(relative[0]))
+            modal = slice(ps.start + 3, ps.stop)
+            out[modal, modal] += beta * k
+        return out
 
     def strain_energy(self, e: np.ndarray) -> float:
         """``1/2 q^T K_ff q`` (J) of every body, from global nodal coordinates ``e``."""
