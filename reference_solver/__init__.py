@@ -6,7 +6,8 @@
 - :mod:`.constraints`: the linear joints of section 4, eliminated once,
   ``q = q_ref + T z``;
 - :mod:`.assembly`: the reduced equations ``M z'' = F(z, z', t)`` with a
-  constant, banded mass matrix (:mod:`.banded`);
+  constant, banded mass matrix (:mod:`.banded`; products through :mod:`.operators`);
+- :mod:`.residual`: that system's residual and tangent for Newton, evaluated in place;
 - :mod:`.integrators`: fixed-step generalized-alpha, or ``solve_ivp``;
 - :mod:`.static`: equilibrium by Newton's method with load stepping;
 - :mod:`.linear`: natural modes about the reference configuration;

@@ -17,19 +17,18 @@ import math
 from typing import NamedTuple
 
 import numpy as np
-from scipy.sparse import coo_array, csr_array
+from scipy.sparse import coo_array
 from scipy.sparse.csgraph import reverse_cuthill_mckee
 
-from ancf_models.model.laws import Constant, piece_at
+from ancf_models.model.laws import constant_laws, pieces_on
 from ancf_models.model.mechanism import Mechanism, Moment, PointForce, SpringDamper
 from ancf_models.model.refs import BeamPoint, NodeRef
 
 from . import element
 from .banded import Band
 from .constraints import NODE_COORDINATES, CoordinateMap, coordinate_map, global_node, node_numbers
+from .operators import operator
 
-#: Above this many independent coordinates, matrix-vector products use sparse storage.
-DENSE_LIMIT = 256
 #: Load states are evaluated this many time steps at a time.
 LOAD_CHUNK = 1024
 
@@ -40,11 +39,6 @@ class LoadState(NamedTuple):
 
     constant: np.ndarray
     moments: np.ndarray
-
-
-def _operator(matrix):
-    """``matrix`` for fast products: dense when small, CSR otherwise."""
-    return matrix if matrix.shape[0] <= DENSE_LIMIT else csr_array(matrix)
 
 
 class System:
@@ -104,9 +98,9 @@ class System:
         self._col, self._scale = self.map.column[dofs], self.map.scale[dofs]
         self._e0 = self.map.reference[dofs]
         t_rows = self._t_rows(self._col, self._scale)
-        self._gather = _operator(element.relative_coordinates(t_rows).reshape(-1, n))
+        self._gather = operator(element.relative_coordinates(t_rows).reshape(-1, n))
         self._e0_relative = element.relative_coordinates(self._e0)
-        self._scatter_op = _operator(t_rows.reshape(-1, n).T.copy())
+        self._scatter_op = operator(t_rows.reshape(-1, n).T.copy())
         self._k_index, self._k_weight = self._matrix_scatter(self._col, self._scale)
         # Band positions and weights of the four entries (0,0), (1,1), (0,1), (1,0) of each 2x2
         # block of the element matrices, for matrices in complex block form (element.matrix_blocks).
@@ -131,7 +125,7 @@ class System:
         self.mass_band = self.band.assemble(self._k_index, (mass * self._k_weight).ravel())
         ghosts = np.nonzero(self.map.ghost)[0]
         self.mass_band.ravel()[self.band.flat_index(ghosts, ghosts)] += 1.0
-        self.mass = _operator(self.band.to_dense(self.mass_band))
+        self.mass = operator(self.band.to_dense(self.mass_band))
         self._mass_factors = self.band.factor(self.mass_band.copy())
         if self._mass_factors is None:
             raise ValueError("mechanism: the reduced mass matrix is singular")
@@ -182,8 +176,8 @@ class System:
             k_spring += t.T @ k4 @ t
             c_spring += t.T @ c4 @ t
         self._spring_bands = (self.band.from_dense(k_spring), self.band.from_dense(c_spring))
-        self._spring_k = _operator(k_spring) if np.any(k_spring) else None
-        self._spring_c = _operator(c_spring) if np.any(c_spring) else None
+        self._spring_k = operator(k_spring) if np.any(k_spring) else None
+        self._spring_c = operator(c_spring) if np.any(c_spring) else None
 
     @property
     def damped(self) -> bool:
@@ -267,14 +261,11 @@ class System:
 
     def pieces(self, t0: float, t1: float) -> tuple:
         """The smooth pieces of :meth:`laws` on the segment ``(t0, t1)`` (s) between jumps."""
-        return tuple(piece_at(law, 0.5 * (t0 + t1)) for law in self.laws())
+        return pieces_on(self.laws(), t0, t1)
 
     def constant_pieces(self) -> tuple:
         """The laws as constants, for a static solve; ValueError if one is not Constant."""
-        for law in self.laws():
-            if not isinstance(law, Constant):
-                raise ValueError(f"loads: a static solve needs Constant laws, got {law!r}")
-        return self.laws()
+        return constant_laws(self.laws())
 
     def unloaded(self) -> LoadState:
         """The :class:`LoadState` of no load at all (no gravity either)."""
@@ -386,11 +377,6 @@ class System:
                 rest = rest + damping * self._spring_bands[1]
         return f, p, q, u, rest
 
-    def residual(self, beta: float, gamma: float, rows_before: int = 0, bases=None) -> "Residual":
-        """The :class:`Residual` of these equations for ``z = z_base + beta x``,
-        ``v = v_base + gamma x`` (see there for ``rows_before`` and ``bases``)."""
-        return Residual(self, beta, gamma, rows_before, bases)
-
     def coordinate_resolution(self):
         """Round-off resolution of each coordinate (m, dimensionless for slopes).
 
@@ -453,214 +439,3 @@ def _narrow_band(cmap: CoordinateMap, groups) -> CoordinateMap:
     graph = coo_array((np.ones(len(rows)), (rows // 2, cols // 2)), shape=(pairs, pairs)).tocsr()
     candidate = cmap.permuted(reverse_cuthill_mckee(graph, symmetric_mode=True))
     return candidate if _bandwidth(candidate, groups) < _bandwidth(cmap, groups) else cmap
-
-
-def _product(matrix, vector, out):
-    """``out[:] = matrix @ vector`` (dense in place, or sparse)."""
-    if isinstance(matrix, np.ndarray):
-        np.dot(matrix, vector, out=out)
-    else:
-        out[:] = matrix @ vector
-
-
-class Residual:
-    """The residual ``r(x) = M x - F(z, v)`` with ``z = z_base + beta x`` and
-    ``v = v_base + gamma x``, evaluated in preallocated storage.
-
-    For the Newton iterations of an implicit integrator whose unknowns are the
-    accelerations ``x``: the caller writes a step's ``z_base`` and ``v_base`` into
-    :attr:`bases` (shape (2, n); the array ``bases`` if given) and calls
-    :meth:`start` with its loads, then :meth:`evaluate` gives the residual at the
-    current :attr:`x`.  ``work`` is one float array holding ``rows_before`` rows
-    of length n for the caller (:attr:`before`), then ``x``, then per-element and
-    per-moment terms, so that the residual is one product of a constant matrix
-    with the end of ``work``; the parts of the gathered element coordinates and
-    of the springs that stay fixed during a step are formed by :meth:`start`.
-    :meth:`evaluate` leaves the residual in :attr:`out` and the elements' chord
-    directions in :attr:`u`; both are overwritten by the next call.  With
-    strain-rate damping it falls back on :meth:`System.forces_and_frames`.
-    """
-
-    def __init__(self, system: System, beta: float, gamma: float, rows_before: int = 0, bases=None):
-        self.system = s = system
-        self.beta, self.gamma = beta, gamma
-        n, count, moments = system.n, system.elastic.count, len(system._moments)
-        lead = rows_before * n
-        # work: [rows_before | x | forces of the elements (count, 4) | their turning terms c
-        # (count) | moment terms (moments)], the last three complex.
-        self.work = work = np.zeros(lead + n + 10 * count + 2 * moments)
-        self.before = work[:lead].reshape(rows_before, n)
-        self.x = x = work[lead:lead + n]
-        self.bases = np.zeros((2, n)) if bases is None else bases
-        self.out = out = np.zeros(n)
-        self.u = u = np.zeros(count, dtype=complex)
-        self.load = None
-        self.damped = s.elastic.damped
-        if self.damped:
-            self.evaluate, self.tangent = self._evaluate_damped, self._tangent_damped
-            return
-        tail = work[lead + n:].view(np.complex128)
-        forces, turning, moment_terms = tail[:4 * count].reshape(count, 4), tail[4 * count:5 * count], tail[5 * count:]
-        # Gathered: the relative element coordinates (count, 4), then conj(r') at the moments,
-        # G z + offset = beta G x + (G z_base + offset).
-        conj = np.tile([1.0, -1.0], moments)
-        gather = np.vstack([_dense(s._gather), conj[:, None] * s._moment_op])
-        self._gather = _operator(gather)
-        self._offset = np.concatenate([s._e0_relative.ravel(), conj * s._moment_s0])
-        self._gathered_base = gathered_base = np.zeros(len(self._offset))
-        # r = [M + beta K_s + gamma C_s, T^T, T^T W, -(moment forces)] @ [x, Q, c, moment terms]
-        # - (constant - K_s z_base - C_s v_base), where the turning term of eq. 14 (element
-        # module) adds the forces 1j s w_k u = 1j c w_k, c = s u, w = [-1, 0, 1, 0], on the
-        # Hermite coordinates k.
-        scatter = _dense(s._scatter_op).reshape(n, count, 4, 2)
-        w = np.array([-1.0, 0.0, 1.0, 0.0])
-        turning_forces = np.stack([scatter[..., 1] @ w, -(scatter[..., 0] @ w)], axis=-1).reshape(n, -1)
-        on_x = s.band.to_dense(s.mass_band)
-        self._springs = [m for m in (s._spring_k, s._spring_c) if m is not None]
-        for factor, matrix in zip((beta, gamma), self._springs):
-            on_x = on_x + factor * _dense(matrix)
-        self._constant = constant = np.zeros(n)
-        self._moments = moment_values = np.zeros(moments)
-        # The iteration matrix's parts that do not depend on the state: ghosts, springs.
-        fixed = beta * s._ghost_band
-        if s._spring_k is not None:
-            fixed = fixed + beta * s._spring_bands[0] + gamma * s._spring_bands[1]
-        self.evaluate, self.tangent = _elastic_residual(
-            s, beta, x, out, u, _operator(beta * gather), gathered_base, _operator(_block_diagonal(s.elastic._local)),
-            forces, turning, moment_terms, moment_values,
-            _operator(np.hstack([on_x, scatter.reshape(n, -1), turning_forces, -_dense(s._moment_force_op)])),
-            work[lead:], constant, fixed)
-
-    def start(self, load: LoadState):
-        """Start a step under ``load``, once :attr:`bases` holds its ``z_base`` and ``v_base``."""
-        self.load = load
-        if self.damped:
-            return
-        z_base, v_base = self.bases
-        _product(self._gather, z_base, self._gathered_base)
-        self._gathered_base += self._offset
-        self._moments[:] = load.moments
-        if self._springs:
-            np.subtract(load.constant, self._springs[0] @ z_base, out=self._constant)
-            if len(self._springs) > 1:
-                self._constant -= self._springs[1] @ v_base
-        else:
-            self._constant[:] = load.constant
-
-    def positions(self):
-        """``z`` at the current x (a new array)."""
-        return self.bases[0] + self.beta * self.x
-
-    def velocities(self):
-        """``v`` at the current x (a new array)."""
-        return self.bases[1] + self.gamma * self.x
-
-    def evaluate(self):
-        """``M x - F(z, v)`` into :attr:`out` (returned), the chords into :attr:`u`."""
-
-    def tangent(self):
-        """``(J - M, cache)`` at the x of the last :meth:`evaluate`, as
-        :meth:`System.tangent_cache` gives them with ``stiffness = beta`` and
-        ``damping = gamma``."""
-
-    def _tangent_damped(self):
-        return self.system.tangent_cache(self.positions(), self.velocities(), self.load, self.beta,
-                                         self.gamma)[1:3]
-
-    def _evaluate_damped(self):
-        f, u = self.system.forces_and_frames(self.positions(), self.velocities(), self.load)
-        _product(self.system.mass, self.x, self.out)
-        self.out -= f
-        self.u[:] = u
-        return self.out
-
-
-def _elastic_residual(system, beta, x, out, u, gather, gathered_base, local, forces, turning, moment_terms,
-                      moment_values, matrix, operand, constant, fixed):
-    """:meth:`Residual.evaluate` and :meth:`Residual.tangent` without damping, their arrays
-    bound (see there)."""
-    elastic, count = system.elastic, len(u)
-    rigid = elastic._rigid
-    gathered = np.zeros(len(gathered_base))
-    coordinates = gathered[:8 * count].view(np.complex128).reshape(count, 4)
-    chord_vector, slopes_conj = coordinates[:, 2], gathered[8 * count:].view(np.complex128)
-    chord, u_conj, u_by_chord, dot = np.zeros(count), np.zeros(count, complex), np.zeros(count, complex), \
-        np.zeros(count, complex)
-    strain, stress = np.zeros((count, 4), complex), np.zeros((count, 4), complex)
-    strain_flat, stress_flat = strain.view(float).reshape(-1), stress.view(float).reshape(-1)
-    u_column, u_conj_column, dot_imag = u[:, None], u_conj[:, None], dot.imag
-    with_moments = len(moment_terms) > 0
-    dense = all(isinstance(m, np.ndarray) for m in (gather, local, matrix))
-    product = np.dot if dense else _product
-    absolute, divide, multiply, conjugate, add, subtract, vecdot = (
-        np.absolute, np.divide, np.multiply, np.conjugate, np.add, np.subtract, np.vecdot)
-
-    def evaluate():
-        product(gather, x, gathered)
-        add(gathered, gathered_base, out=gathered)
-        absolute(chord_vector, out=chord)
-        divide(chord_vector, chord, out=u)
-        conjugate(u, out=u_conj)
-        multiply(coordinates, u_conj_column, out=strain)
-        subtract(strain, rigid, out=strain)
-        product(local, strain_flat, stress_flat)
-        multiply(stress, u_column, out=forces)
-        # s = Im(stress^H strain) / L of the element module, times u.
-        vecdot(stress, strain, out=dot)
-        divide(u, chord, out=u_by_chord)
-        multiply(dot_imag, u_by_chord, out=turning)
-        if with_moments:
-            divide(moment_values, slopes_conj, out=moment_terms)
-        product(matrix, operand, out)
-        subtract(out, constant, out=out)
-        return out
-
-    # The tangent: element.ElasticElements.tangent_blocks_relative with stiffness beta and
-    # no damping, from the strains and stresses evaluate() left.
-    half_sum, half_difference = beta * elastic._half_sum, beta * elastic._half_difference
-    normal = np.array([-1.0, 0.0, 1.0, 0.0])
-    shape = system.band.shape
-    fixed_flat = fixed.ravel()
-    moment_bands = system._moment_bands.reshape(-1, shape[0] * shape[1])
-
-    def tangent():
-        inv = 1.0 / chord
-        full_stress = stress + (1j * dot_imag * inv)[:, None] * normal   # with eq. 14's s w
-        swapped = 1j * strain.conj()
-        cross = (local @ swapped.view(float).reshape(-1)).view(np.complex128).reshape(count, 4)
-        y = cross.conj()
-        y += 1j * full_stress
-        y *= (beta * inv)[:, None]
-        half_kappa = (0.5j * beta) * inv * inv * (vecdot(cross, swapped).real
-                                                   - vecdot(full_stress, strain + rigid).real)
-        y[:, 0] -= half_kappa
-        y[:, 2] += half_kappa
-        # The blocks of Y W^T + W Y^T: p_km = -(h_k w_m + w_k conj(h_m)), q_km = h_k w_m + w_k h_m
-        # with h = 0.5j y (element module).
-        outer = (0.5j * y)[:, :, None] * normal
-        outer_t = outer.transpose(0, 2, 1)
-        p = half_sum - outer
-        p -= outer_t.conj()
-        q = half_difference + outer
-        q += outer_t
-        band = np.bincount(system._turning_index, (p.view(float).reshape(-1, 1) * system._fixed_weight).ravel(),
-                           shape[0] * shape[1])
-        band += fixed_flat
-        if with_moments:
-            band += np.dot((beta * moment_values / slopes_conj ** 2).view(float), moment_bands)
-        band = band.reshape(shape)
-        return band + system._assemble_turning(q * (u * u)[:, None, None]), (band, q)
-
-    return evaluate, tangent
-
-
-def _block_diagonal(blocks) -> np.ndarray:
-    """The block-diagonal matrix of ``blocks`` (k, m, m)."""
-    k, m, _ = blocks.shape
-    out = np.zeros((k, m, k, m))
-    out[np.arange(k), :, np.arange(k), :] = blocks
-    return out.reshape(k * m, k * m)
-
-
-def _dense(matrix) -> np.ndarray:
-    return matrix.toarray() if hasattr(matrix, "toarray") else np.asarray(matrix)

@@ -29,6 +29,7 @@ from .failure import SolverFailure
 from ancf_models.model.laws import segments
 
 from .assembly import System
+from .residual import Residual
 
 #: The default method.
 GENERALIZED_ALPHA = "generalized-alpha"
@@ -138,7 +139,7 @@ class _GeneralizedAlpha:
     change of the coordinates, or below the round-off floor of the forces.
 
     The state ``[z, v, a, z'']`` and the unknowns x live in the storage of a
-    :class:`~reference_solver.assembly.Residual`, which evaluates ``M x - F`` in
+    :class:`~reference_solver.residual.Residual`, which evaluates ``M x - F`` in
     place.
     """
 
@@ -176,7 +177,7 @@ class _GeneralizedAlpha:
         self.floor = ROUNDOFF_FACTOR * math.sqrt(float(np.dot(moved * moved, self.unit * self.unit)))
         n = system.n
         self.bases = np.zeros((4, n))
-        self.residual = system.residual(beta_x, gamma_x, rows_before=3, bases=self.bases[:2])
+        self.residual = Residual(system, beta_x, gamma_x, rows_before=3, bases=self.bases[:2])
         self.residual_complex = self.residual.out.view(np.complex128)
         self.scratch = np.zeros(n)
         self.lu = self.pivots = self.cache = None

@@ -2,17 +2,11 @@
 import numpy as np
 import pytest
 
+from ancf_models import Beam, Clamp, Coordinate, Mechanism, NodeRef, PlacedBeam
+from ancf_models.errors import SimulationError
 
-#: beta L of the three lowest bending modes of a pinned-free Euler-Bernoulli beam.
-PINNED_FREE_BETA_L = (3.9266, 7.0686, 10.2102)
-
-
-def euler_bernoulli_pinned_free(spec):
-    """Angular frequencies (rad/s) (beta L)^2 sqrt(EI / (rho a L^4)) of the three
-    lowest bending modes of the pendulum ``spec``'s beam, pinned-free."""
-    beam = spec.beam
-    return np.array(PINNED_FREE_BETA_L) ** 2 * np.sqrt(
-        beam.bending_stiffness / (beam.mass_per_length * beam.length**4))
+#: A steel section (1 cm square), for the small test mechanisms.
+STEEL = dict(area=1e-4, second_moment_of_area=1e-4**2 / 12, density=7850.0, youngs_modulus=2.1e11)
 
 
 @pytest.fixture
@@ -20,3 +14,47 @@ def in_tmp(tmp_path, monkeypatch):
     """Run the test inside an empty temporary folder."""
     monkeypatch.chdir(tmp_path)
     return tmp_path
+
+
+def assert_loud(error: SimulationError, engine: str, before: float, *words):
+    """The error names the engine, a time reached in [0, before] and a one-line cause with ``words``."""
+    assert error.engine == engine and 0.0 <= error.time <= before, (error.engine, error.time)
+    assert "\n" not in str(error) and str(error).startswith(f"{engine} engine failed at t = ")
+    for word in words:
+        assert word in error.cause, error.cause
+
+
+def clamped_beam(beam: Beam, loads=(), beams=(), joints=()) -> Mechanism:
+    """``beam`` clamped at the origin along +x with ``loads`` (plus further ``beams`` and
+    ``joints``), reporting its tip's y coordinate as ``tip_y``."""
+    return Mechanism(beams=(PlacedBeam("beam", beam), *beams), joints=(Clamp(NodeRef("beam", 0)), *joints),
+                     loads=tuple(loads), outputs=(Coordinate("tip_y", NodeRef("beam", -1), 1),))
+
+
+def node_table(mechanism: Mechanism, vector) -> dict:
+    """Per-node rows (one sample) of a flat coordinate vector in the order of ``mechanism.all_nodes()``."""
+    vector = np.asarray(vector, dtype=float)
+    return {ref: vector[None, 4 * i:4 * i + 4] for i, ref in enumerate(mechanism.all_nodes())}
+
+
+def reference_vector(mechanism: Mechanism) -> np.ndarray:
+    """The reference coordinates of every node of ``mechanism``, flat, in node order."""
+    return np.concatenate([mechanism.reference(ref) for ref in mechanism.all_nodes()])
+
+
+#: A free beam at an angle (three elements), for the energy checks.
+FREE_BEAM = Mechanism(beams=(PlacedBeam("b", Beam(0.4, 0.0018, 1.215e-8, 5540.0, 1e9, 3), angle=0.3),))
+
+
+def free_beam_strained(size: float = 1e-5, seed: int = 3) -> dict:
+    """FREE_BEAM's nodes moved from the reference by ``size`` times random normal numbers (one sample)."""
+    return node_table(FREE_BEAM, reference_vector(FREE_BEAM) + size * np.random.default_rng(seed).standard_normal(16))
+
+
+def elastica_errors(result) -> np.ndarray:
+    """Largest tip error over length per load step of a Cantilever load path against the elastica."""
+    from ancf_models.problems.elastica import tip_displacement
+
+    exact = np.array([tip_displacement(k) for k in result.times])
+    return np.maximum(np.abs(-result["tip_x_displacement"] - exact[:, 0]),
+                      np.abs(-result["tip_y_displacement"] - exact[:, 1]))

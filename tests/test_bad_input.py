@@ -1,19 +1,27 @@
-"""Every bad input is rejected before any solver runs: ValueError from the API,
-one line on stderr and exit status 2 from the command line."""
+"""Every bad input is rejected before any solver runs: a ValueError naming it from the
+API; exit status 2, exactly one line on stderr, nothing on stdout and nothing written
+from the command line.  (Engine options and load laws of every engine:
+tests/test_engine_contract.py; objects of unknown type in a mechanism: tests/test_layout.py.)"""
+import dataclasses
 import math
+import os
 import subprocess
 import sys
 
 import pytest
 
-from ancf_models import Beam, Pendulum, SliderCrank, simulate
+from ancf_models import Beam, BeamPoint, Mechanism, Pendulum, PlacedBeam, PointForce, SliderCrank, make_model, simulate
 from ancf_models.cli import main
-from ancf_models.problems.paper import paper_crank
+from ancf_models.model import checks
+from ancf_models.problems.fields import parse_assignment, with_fields
+from ancf_models.problems.paper import paper_crank, paper_rod
 
 BEAM_FIELDS = ["length", "area", "second_moment_of_area", "density", "youngs_modulus"]
-NON_POSITIVE = [0.0, -1.0, math.nan, math.inf, -math.inf]
+NAN, INF = math.nan, math.inf
+NON_POSITIVE = [0.0, -1.0, NAN, INF, -INF]
 
 
+# ---------------------------------------------------------------- the API
 @pytest.mark.parametrize("field", BEAM_FIELDS)
 @pytest.mark.parametrize("value", NON_POSITIVE)
 def test_pendulum_rejects_non_positive_or_non_finite(field, value):
@@ -21,7 +29,7 @@ def test_pendulum_rejects_non_positive_or_non_finite(field, value):
         Pendulum(**{field: value})
 
 
-@pytest.mark.parametrize("value", [0, -3, 2.5, math.nan, True, "10"])
+@pytest.mark.parametrize("value", [0, -3, 2.5, NAN, True, "10"])
 def test_element_count_must_be_integer_at_least_one(value):
     with pytest.raises(ValueError, match="elements"):
         Pendulum(elements=value)
@@ -36,63 +44,154 @@ def test_slider_crank_time_parameters(field, value):
         SliderCrank(**{field: value})
 
 
-def test_unknown_moment_law_and_bad_beam():
-    with pytest.raises(ValueError, match="moment"):
-        SliderCrank(moment="eq47")
+def test_slider_crank_beams_must_be_beams():
     with pytest.raises(ValueError, match="crank"):
         SliderCrank(crank=0.152)
 
 
+def test_a_load_on_an_unknown_beam_is_rejected():
+    beam = Beam(length=1.0, area=1e-4, second_moment_of_area=1e-9, density=7850.0, youngs_modulus=2.1e11, elements=3)
+    with pytest.raises(ValueError, match="unknown beam"):
+        Mechanism(beams=(PlacedBeam("beam", beam),), loads=(PointForce(BeamPoint("bean", 0.5), (0.0, 1.0)),))
+
+
 @pytest.mark.parametrize("kwargs, name", [
-    (dict(t_end=0.0), "t_end"), (dict(t_end=-1.0), "t_end"), (dict(t_end=math.nan), "t_end"),
-    (dict(step=0.0), "step"), (dict(step=math.inf), "step"), (dict(step=2.0), "step"),
+    (dict(t_end=0.0), "t_end"), (dict(t_end=-1.0), "t_end"), (dict(t_end=NAN), "t_end"),
+    (dict(step=0.0), "step"), (dict(step=INF), "step"), (dict(step=2.0), "step"),
     (dict(step=3e-4), "step"),                     # does not divide t_end = 1 s
-    (dict(sample=0.0), "sample"), (dict(sample=1.5e-3), "sample"), (dict(sample=5.0), "sample"),
+    (dict(sample=0.0), "sample"),
     (dict(spectral_radius=1.5), "spectral_radius"), (dict(newton_tolerance=0.0), "newton_tolerance"),
-    (dict(engine="ansys"), "engine"), (dict(outputs=["angel"]), "output"),
-    (dict(options={"threads": 2}), "option"),
+    (dict(outputs=["angel"]), "output"),
 ])
 def test_simulate_rejects_bad_settings(kwargs, name):
     with pytest.raises(ValueError, match=name):
         simulate(Pendulum(), **kwargs)
 
 
-def test_jump_must_fall_on_a_step():
-    with pytest.raises(ValueError, match="jump"):
-        simulate(SliderCrank(moment="eq46", moment_cutoff=0.7005), step=1e-3)
+# ---------------------------------------------------------------- the command line and the API
+@dataclasses.dataclass(frozen=True)
+class Bad:
+    """A bad input as the command line takes it (``argv``) and as the API does (``call``)."""
+
+    argv: list
+    call: object
+    word: str
 
 
+def _run(**kwargs):
+    return lambda: simulate(Pendulum(), **kwargs)
+
+
+def _stress_out(path):
+    return Bad(["stress", "--quick", "--out", path], lambda: checks.output_folder("--out", path), "--out")
+
+
+def _stress_engine(name):
+    from ancf_models.studies import stress
+
+    return stress.run_studies(stress.QUICK, [name])
+
+
+BAD_INPUTS = {
+    # malformed --set: no "=", empty name or value, unknown names, non-numbers, NaN, inf
+    "set without =": Bad(["run", "pendulum", "--set", "youngs_modulus"], lambda: parse_assignment("youngs_modulus"),
+                         "NAME=VALUE"),
+    "set empty name": Bad(["run", "pendulum", "--set", "=5"], lambda: parse_assignment("=5"), "NAME=VALUE"),
+    "set empty value": Bad(["run", "pendulum", "--set", "density="], lambda: parse_assignment("density="),
+                           "NAME=VALUE"),
+    "set unknown field": Bad(["run", "pendulum", "--set", "lenght=0.4"],
+                             lambda: with_fields(Pendulum(), {"lenght": 0.4}), "lenght"),
+    "set unknown beam field": Bad(["run", "slider-crank", "--set", "rod.lenght=0.3"],
+                                  lambda: with_fields(SliderCrank(), {"rod.lenght": 0.3}), "rod.lenght"),
+    "set unknown beam": Bad(["run", "slider-crank", "--set", "piston.length=1"],
+                            lambda: with_fields(SliderCrank(), {"piston.length": 1.0}), "piston.length"),
+    "set a text field": Bad(["run", "slider-crank", "--set", "moment=46"],
+                            lambda: with_fields(SliderCrank(), {"moment": 46.0}), "moment"),
+    "set word": Bad(["run", "pendulum", "--set", "elements=ten"], lambda: Pendulum(elements="ten"), "elements"),
+    "set decimal comma": Bad(["run", "pendulum", "--set", "length=0,4"], lambda: Pendulum(length="0,4"), "length"),
+    "set zero elements": Bad(["run", "pendulum", "--set", "elements=0"], lambda: Pendulum(elements=0), "elements"),
+    "set fractional rod elements": Bad(["run", "slider-crank", "--set", "rod.elements=2.5"],
+                                       lambda: dataclasses.replace(paper_rod(), elements=2.5), "elements"),
+    "set nan gravity": Bad(["run", "pendulum", "--set", "gravity=nan"], lambda: Pendulum(gravity=NAN), "gravity"),
+    "set nan angle": Bad(["run", "pendulum", "--set", "initial_angle=nan"], lambda: Pendulum(initial_angle=NAN),
+                         "initial_angle"),
+    "set inf angle": Bad(["run", "pendulum", "--set", "initial_angle=inf"], lambda: Pendulum(initial_angle=INF),
+                         "initial_angle"),
+    "set inf density": Bad(["run", "pendulum", "--set", "density=inf"], lambda: Pendulum(density=INF), "density"),
+    "set overflowing number": Bad(["run", "pendulum", "--set", "length=1e400"],
+                                  lambda: Pendulum(length=float("1e400")), "length"),
+    "set -inf rod E": Bad(["run", "slider-crank", "--set", "rod.youngs_modulus=-inf"],
+                          lambda: dataclasses.replace(paper_rod(), youngs_modulus=-INF), "youngs_modulus"),
+    "set negative damping": Bad(["run", "slider-crank", "--set", "crank.stiffness_damping=-1"],
+                                lambda: dataclasses.replace(paper_crank(), stiffness_damping=-1.0),
+                                "stiffness_damping"),
+    "set nan moment": Bad(["run", "slider-crank", "--set", "moment_amplitude=nan"],
+                          lambda: SliderCrank(moment_amplitude=NAN), "moment_amplitude"),
+    # sample interval and step
+    "sample not a multiple of step": Bad(["run", "pendulum", "--step", "2e-3", "--sample", "3e-3"],
+                                         _run(step=2e-3, sample=3e-3), "multiple"),
+    "sample beyond t_end": Bad(["run", "pendulum", "--t-end", "0.5", "--sample", "0.6"],
+                               _run(t_end=0.5, sample=0.6), "sample"),
+    "negative sample": Bad(["run", "pendulum", "--sample", "-1e-3"], _run(sample=-1e-3), "sample"),
+    "nan step": Bad(["run", "pendulum", "--step", "nan"], _run(step=NAN), "step"),
+    "negative step": Bad(["run", "pendulum", "--step", "-1e-3"], _run(step=-1e-3), "step"),
+    "inf end time": Bad(["run", "pendulum", "--t-end", "inf"], _run(t_end=INF), "t_end"),
+    "jump between steps": Bad(["run", "slider-crank", "--moment", "eq46", "--set", "moment_cutoff=0.75025"],
+                              lambda: simulate(SliderCrank(moment="eq46", moment_cutoff=0.75025)), "jump"),
+    # misspelt names
+    "moment law eq.46": Bad(["run", "slider-crank", "--moment", "eq.46"], lambda: SliderCrank(moment="eq.46"),
+                            "moment"),
+    "moment law in capitals": Bad(["run", "slider-crank", "--moment", "EQ45"], lambda: SliderCrank(moment="EQ45"),
+                                  "moment"),
+    "engine capitalised": Bad(["run", "pendulum", "--engine", "Exudyn"], _run(engine="Exudyn"), "engine"),
+    "engine misspelt": Bad(["run", "pendulum", "--engine", "referense"], _run(engine="referense"), "engine"),
+    "stress engine misspelt": Bad(["stress", "--quick", "--engine", "exudin"], lambda: _stress_engine("exudin"),
+                                  "engine"),
+    "model misspelt": Bad(["run", "pendulun"], lambda: make_model("pendulun"), "model"),
+    "option misspelt": Bad(["run", "pendulum", "--set", "newton_residual=1"],
+                           _run(options={"newton_residul": "increment"}), "newton_resid"),
+    # output folders of the stress command
+    "out in a missing folder": _stress_out("/no/such/folder/stress"),
+    "out in a read-only folder": _stress_out("/proc/sys/stress"),
+    "out is a file": _stress_out(os.path.abspath(__file__)),
+}
+
+
+def assert_cli_rejects(argv, word, capsys):
+    """Exit status 2 and exactly one line on stderr, naming ``word``; nothing on stdout."""
+    assert main(argv) == 2
+    out = capsys.readouterr()
+    assert out.out == "" and out.err.count("\n") == 1 and out.err.startswith("error:") and word in out.err, out.err
+
+
+def test_the_table_is_large_enough():
+    assert len(BAD_INPUTS) >= 25
+
+
+@pytest.mark.parametrize("bad", BAD_INPUTS.values(), ids=BAD_INPUTS.keys())
+def test_bad_input_is_rejected_by_cli_and_api(bad, capsys, in_tmp):
+    assert_cli_rejects(bad.argv, bad.word, capsys)
+    with pytest.raises(ValueError, match=bad.word.replace(".", r"\.")):
+        bad.call()
+    assert list(in_tmp.iterdir()) == []                 # rejected before anything was written
+
+
+# ---------------------------------------------------------------- the command line only
 @pytest.mark.parametrize("argv, word", [
-    (["run", "pendulm"], "model"),
-    (["run", "pendulum", "--engine", "abaqus"], "engine"),
-    (["run", "slider-crank", "--moment", "eq47"], "moment"),
-    (["run", "pendulum", "--moment", "eq45"], "moment"),
-    (["run", "pendulum", "--set", "length"], "NAME=VALUE"),
-    (["run", "pendulum", "--set", "lenght=0.4"], "lenght"),
-    (["run", "pendulum", "--set", "length=abc"], "number"),
-    (["run", "pendulum", "--set", "length=nan"], "length"),
-    (["run", "pendulum", "--set", "youngs_modulus=inf"], "youngs_modulus"),
-    (["run", "pendulum", "--set", "elements=0"], "elements"),
-    (["run", "slider-crank", "--set", "crank.density=-1"], "density"),
-    (["run", "slider-crank", "--set", "rod.elements=2.5"], "elements"),
-    (["run", "slider-crank", "--set", "crank.colour=1"], "crank.colour"),
-    (["run", "pendulum", "--t-end", "0"], "t_end"),
-    (["run", "pendulum", "--step", "2"], "step"),
-    (["run", "pendulum", "--step", "-1e-3"], "step"),
-    (["run", "pendulum", "--sample", "1.5e-3"], "sample"),
+    (["run", "pendulum", "--moment", "eq45"], "moment"),              # the pendulum has no moment law
     (["run", "pendulum", "--output", "/no/such/folder/p.csv"], "folder"),
+    (["run", "pendulum", "--output", "/proc/sys/p.csv"], "not writable"),
     (["run", "pendulum", "--t-end", "x"], "t-end"),
     (["fly", "pendulum"], "invalid choice"),
 ])
-def test_cli_rejects_with_one_line_and_status_2(argv, word, capsys):
-    assert main(argv) == 2
-    err = capsys.readouterr().err
-    assert err.count("\n") == 1 and err.startswith("error:") and word in err, err
+def test_cli_rejects_with_one_line_and_status_2(argv, word, capsys, in_tmp):
+    assert_cli_rejects(argv, word, capsys)
+    assert list(in_tmp.iterdir()) == []
 
 
-def test_cli_process_prints_no_traceback():
-    proc = subprocess.run([sys.executable, "-m", "ancf_models", "run", "pendulum", "--set", "area=-1"],
-                          capture_output=True, text=True)
-    assert proc.returncode == 2
-    assert proc.stderr.strip().splitlines() == [proc.stderr.strip()] and "Traceback" not in proc.stderr
-    assert "area" in proc.stderr
+@pytest.mark.parametrize("argv, word", [(["run", "pendulum", "--set", "area=-1"], "area"),
+                                        (["stress", "--out", "/no/such/folder/x"], "--out")])
+def test_bad_input_in_a_process_is_one_line_without_traceback(argv, word):
+    proc = subprocess.run([sys.executable, "-m", "ancf_models", *argv], capture_output=True, text=True)
+    assert proc.returncode == 2 and proc.stdout == ""
+    assert len(proc.stderr.splitlines()) == 1 and "Traceback" not in proc.stderr and word in proc.stderr

@@ -97,6 +97,19 @@ def piece_at(law: Law, t: float) -> Smooth:
     return law.pieces[index]
 
 
+def pieces_on(laws, t0: float, t1: float) -> tuple:
+    """The smooth piece of each of ``laws`` on the segment ``(t0, t1)`` (s) between jumps."""
+    return tuple(piece_at(law, 0.5 * (t0 + t1)) for law in laws)
+
+
+def constant_laws(laws) -> tuple:
+    """``laws`` if every one is Constant (a static solve needs that), else ValueError."""
+    for law in laws:
+        if not isinstance(law, Constant):
+            raise ValueError(f"loads: a static solve needs Constant laws, got {law!r}")
+    return tuple(laws)
+
+
 def evaluate(law: Law, t):
     """The value of ``law`` at time(s) ``t`` (s) as NumPy, jumps included."""
     t = np.asarray(t, dtype=float)

@@ -114,6 +114,7 @@ class FlexibleBody:
                                       np.tile([0.0, 1.0, 0.0, 0.0], self.nodes)])
         self._basis_pairs = np.ascontiguousarray(self.basis.T).view(np.complex128)
         self.centrifugal, self.axial_load = self._geometric_matrices()
+        self.strain_rows, self.strain_products = self._strain_geometry()
         # units of the coordinates for Newton's error norm: R per length, theta as it is, q by
         # the largest nodal displacement of its mode per length
         self.unit = np.concatenate([[1.0 / beam.length] * 2, [1.0],
@@ -204,6 +205,28 @@ class FlexibleBody:
                 spin[k] += 0.5 * rho_a * (far**2 - (x - x0) ** 2) * outer
                 axial[k] += rho_a * ((length - x) if x >= x0 else -x) * outer
         return tuple(self.basis.T @ _assembled(m) @ self.basis for m in (spin, axial))
+
+    def _strain_geometry(self) -> tuple:
+        """At every Gauss point g of every element: ``EA du/dx`` per unit of each modal
+        coordinate (rows, shape (points, modes)) and ``w l (dv/dx)^T (dv/dx)`` of the modes
+        (products, shape (points, modes, modes)), for :meth:`strain_stiffness`."""
+        beam = self.placed.beam
+        l = beam.element_length
+        xs, ws = quadrature("gauss", GEOMETRIC_POINTS)
+        rows, products = [], []
+        for k in range(beam.elements):
+            basis = self.basis[4 * k:4 * k + 8]
+            for xi, w in zip(xs, ws):
+                h = np.array(hermite(xi, 1)) * np.array([1.0, l, 1.0, l]) / l
+                rows.append(beam.axial_stiffness * (h @ basis[0::2]))
+                slope = h @ basis[1::2]
+                products.append(w * l * np.outer(slope, slope))
+        return np.array(rows), np.array(products)
+
+    def strain_stiffness(self, q: np.ndarray) -> np.ndarray:
+        """The modal geometric stiffness of the axial force ``N = EA du/dx`` of the body's own
+        axial deformation (q): ``integral N (dv/dx)^T (dv/dx) dx`` on the modes."""
+        return np.tensordot(self.strain_rows @ q, self.strain_products, axes=1)
 
     def geometric_stiffness(self, rate: float, axial_acceleration: float) -> np.ndarray:
         """``rate^2 K_omega + a_x K_a`` (modal, N/m per kg): the geometric stiffness of the

@@ -19,7 +19,7 @@ NAME = "ffr"
 #: Elastic modes of a beam that neither the options nor its ``Beam.modes`` set.
 DEFAULT_MODES = 4
 #: Values of the ``stiffening`` option.
-STIFFENING = ("geometric", "none")
+STIFFENING = ("geometric", "axial-strain", "none")
 _OPTIONS = {"modes": None, "stiffening": "geometric", "max_newton_iterations": 25}
 
 

@@ -19,12 +19,11 @@ from __future__ import annotations
 
 import math
 import time
-from dataclasses import dataclass, field
 
 import numpy as np
 import scipy.linalg
 
-from reference_solver.integrators import AlphaParameters
+from reference_solver.integrators import AlphaParameters, Trajectory
 
 from ...errors import SimulationError
 from ...model.laws import segments
@@ -36,19 +35,6 @@ REFRESH_CONTRACTION = 0.25
 STALE_ITERATIONS = 3
 #: Newton corrections below this (in the units of ``FFRSystem.unit``) count as round-off.
 ROUNDOFF = 1e-13
-
-
-@dataclass
-class Trajectory:
-    """Generalized coordinates ``z`` and velocities at the sample times, counters, solve time (s)."""
-
-    times: np.ndarray
-    positions: np.ndarray
-    velocities: np.ndarray
-    steps: int
-    newton_iterations: int
-    solve_time: float
-    info: dict = field(default_factory=dict)
 
 
 class _Newton:

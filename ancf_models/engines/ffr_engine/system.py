@@ -23,7 +23,7 @@ import scipy.linalg
 
 from reference_solver import element
 
-from ...model.laws import Constant, piece_at
+from ...model.laws import constant_laws, pieces_on
 from ...model.mechanism import Clamp, Moment, Pin, PinToGround, PointForce, Slider, SpringDamper
 from .body import FlexibleBody, rotation
 from .options import DEFAULT_MODES
@@ -49,6 +49,7 @@ class FFRSystem:
 
     def __init__(self, mechanism, modes: dict, stiffening: str):
         self.mechanism, self.geometric = mechanism, stiffening == "geometric"
+        self.strain = stiffening == "axial-strain"
         self.bodies, self._p_slices, self._e_slices = [], [], []
         p0 = e0 = 0
         self._node_offset = {}
@@ -187,14 +188,11 @@ class FFRSystem:
 
     def pieces(self, t0: float, t1: float) -> tuple:
         """The smooth pieces of :meth:`laws` on the segment ``(t0, t1)`` (s) between jumps."""
-        return tuple(piece_at(law, 0.5 * (t0 + t1)) for law in self.laws())
+        return pieces_on(self.laws(), t0, t1)
 
     def constant_pieces(self) -> tuple:
         """The laws as constants, for a static solve; ValueError if one is not Constant."""
-        for law in self.laws():
-            if not isinstance(law, Constant):
-                raise ValueError(f"loads: a static solve needs Constant laws, got {law!r}")
-        return self.laws()
+        return constant_laws(self.laws())
 
     def load_values(self, t: float, pieces: tuple, factor: float = 1.0) -> np.ndarray:
         """The laws' values at ``t`` (s), scaled by ``factor``."""
@@ -237,6 +235,8 @@ class FFRSystem:
                 rate = float(mass[2] @ vb) / mass[2, 2]
                 relative = rotation(p[2]).T @ (factor * self.gravity - xb[:2])
                 elastic = elastic + body.geometric_stiffness(rate, float(relative[0])) @ q
+            elif self.strain:
+                elastic = elastic + body.strain_stiffness(q) @ q
             force[3:] -= elastic
             r[ps] = mass @ xb - force
         jac = self.constraint_jacobian(parts)

@@ -1,0 +1,190 @@
+"""The package layout: no import cycles, the reference solver uses only the model
+description, the model imports no solver, no module is over 500 lines, and a
+Mechanism holds only the types every engine knows."""
+import ast
+import pathlib
+
+import pytest
+
+from ancf_models import Constant, Mechanism, NodeRef, Pendulum, PointForce
+from ancf_models.model.laws import LAWS
+from ancf_models.model.mechanism import JOINTS, LOADS
+from ancf_models.model.outputs import OUTPUTS
+
+ROOT = pathlib.Path(__file__).resolve().parent.parent
+PACKAGES = ("ancf_models", "reference_solver")
+MAX_LINES = 500
+#: What the model description must not import (it is solver-free).
+SOLVERS = ("exudyn", "scipy.integrate", "reference_solver", "ancf_models.engines")
+
+
+def _module_name(path: pathlib.Path) -> str:
+    parts = path.relative_to(ROOT).with_suffix("").parts
+    return ".".join(parts[:-1] if parts[-1] == "__init__" else parts)
+
+
+#: module name -> source file, for every module of PACKAGES
+MODULES = {_module_name(p): p for package in PACKAGES for p in sorted((ROOT / package).rglob("*.py"))}
+
+
+def _is_type_checking(node: ast.If) -> bool:
+    return "TYPE_CHECKING" in (getattr(node.test, "id", None), getattr(node.test, "attr", None))
+
+
+def _import_nodes(tree):
+    """Every Import / ImportFrom of ``tree``, at module level or in functions and classes,
+    except under ``if TYPE_CHECKING:`` (not run)."""
+    stack = [tree]
+    while stack:
+        node = stack.pop()
+        if isinstance(node, (ast.Import, ast.ImportFrom)):
+            yield node
+        elif isinstance(node, ast.If) and _is_type_checking(node):
+            stack.extend(node.orelse)
+        else:
+            stack.extend(ast.iter_child_nodes(node))
+
+
+def imports(module: str) -> list:
+    """``(line, target, named)`` per name imported by ``module``, relative imports resolved:
+    ``import X`` loads X; ``from X import Y`` loads X.Y if that is a module of PACKAGES,
+    else X; ``named`` is X.Y (for a package outside, e.g. ``from scipy import integrate``)."""
+    path = MODULES[module]
+    package = module if path.name == "__init__.py" else module.rpartition(".")[0]
+    out = []
+    for node in _import_nodes(ast.parse(path.read_text(), str(path))):
+        if isinstance(node, ast.Import):
+            out.extend((node.lineno, alias.name, alias.name) for alias in node.names)
+            continue
+        base = node.module or ""
+        if node.level:
+            parts = package.split(".")
+            anchor = ".".join(parts[:len(parts) - node.level + 1])
+            base = f"{anchor}.{base}" if base else anchor
+        for alias in node.names:
+            named = f"{base}.{alias.name}"
+            out.append((node.lineno, named if named in MODULES else base, named))
+    return out
+
+
+def import_edges(module: str) -> set:
+    """The modules of PACKAGES that ``module`` imports (no edges to the parent packages
+    Python also initialises, nor to itself)."""
+    return {target for _, target, _ in imports(module) if target in MODULES} - {module}
+
+
+def import_graph() -> dict:
+    return {module: import_edges(module) for module in MODULES}
+
+
+def cycles(graph: dict) -> list:
+    """The strongly connected components of more than one module (Tarjan), each as one
+    cycle through all of its members' edges found by DFS, e.g. ``[a, b, c, a]``."""
+    index, low, on_stack, stack, components = {}, {}, set(), [], []
+
+    def connect(v):
+        index[v] = low[v] = len(index)
+        stack.append(v)
+        on_stack.add(v)
+        for w in sorted(graph[v]):
+            if w not in index:
+                connect(w)
+                low[v] = min(low[v], low[w])
+            elif w in on_stack:
+                low[v] = min(low[v], index[w])
+        if low[v] == index[v]:
+            component = set()
+            while True:
+                w = stack.pop()
+                on_stack.discard(w)
+                component.add(w)
+                if w == v:
+                    break
+            if len(component) > 1:
+                components.append(component)
+
+    for v in sorted(graph):
+        if v not in index:
+            connect(v)
+    return [_cycle_in(graph, component) for component in components]
+
+
+def _cycle_in(graph: dict, component: set) -> list:
+    """A cycle through the first (sorted) module of ``component``, found by breadth-first search."""
+    start = min(component)
+    previous, frontier = {start: None}, [start]
+    while frontier:
+        following = []
+        for v in frontier:
+            for w in sorted(graph[v] & component):
+                if w == start:
+                    path = [v]
+                    while previous[path[-1]] is not None:
+                        path.append(previous[path[-1]])
+                    return [*reversed(path), start]
+                if w not in previous:
+                    previous[w] = v
+                    following.append(w)
+        frontier = following
+    raise AssertionError(f"no cycle in the component {sorted(component)}")
+
+
+def test_the_cycle_finder_finds_cycles():
+    graph = {"a": {"b"}, "b": {"c"}, "c": {"a", "d"}, "d": set(), "e": {"e"}}
+    assert cycles(graph) == [["a", "b", "c", "a"]]
+    assert cycles({"a": {"b"}, "b": set()}) == []
+
+
+def test_import_edges_resolve_relative_imports_to_modules():
+    edges = import_edges("ancf_models.engines")              # from ..model import checks
+    assert "ancf_models.model.checks" in edges and "ancf_models.model" not in edges
+    assert "ancf_models.engines.exudyn_engine.build" in import_edges("ancf_models.engines.exudyn_engine.run")
+    assert "ancf_models.engines.get_engine" not in MODULES
+    assert "ancf_models.engines" in import_edges("ancf_models.metrics")       # inside a function
+
+
+def test_no_import_cycles():
+    found = cycles(import_graph())
+    assert not found, "import cycles:\n" + "\n".join(" -> ".join(c) for c in found)
+
+
+def test_reference_solver_uses_only_the_model_description():
+    bad = [(module, line, target) for module in MODULES if module.split(".")[0] == "reference_solver"
+           for line, target, _ in imports(module)
+           if target.split(".")[0] == "ancf_models" and not (target + ".").startswith("ancf_models.model.")]
+    assert not bad, bad
+
+
+def test_the_model_imports_no_solver():
+    bad = [(module, line, named) for module in MODULES if (module + ".").startswith("ancf_models.model.")
+           for line, target, named in imports(module) for name in (target, named)
+           if any(name == s or name.startswith(s + ".") for s in SOLVERS)]
+    assert not bad, bad
+
+
+def test_no_module_is_over_500_lines():
+    long = {module: n for module, path in MODULES.items() if (n := len(path.read_text().splitlines())) > MAX_LINES}
+    assert not long, f"modules over {MAX_LINES} lines: {long}"
+
+
+# ---------------------------------------------------------------- what a Mechanism holds
+def _names(types) -> str:
+    return ", ".join(t.__name__ for t in types)
+
+
+@pytest.mark.parametrize("field, allowed", [("joints", JOINTS), ("loads", LOADS), ("outputs", OUTPUTS)])
+def test_mechanism_rejects_objects_of_unknown_type(field, allowed):
+    mech = Pendulum().mechanism()
+    items = getattr(mech, field)
+    with pytest.raises(ValueError) as error:
+        Mechanism(**{**{f: getattr(mech, f) for f in ("beams", "joints", "loads", "gravity", "outputs")},
+                     field: (*items, "pin")})
+    assert str(error.value) == f"{field}[{len(items)}] must be one of {_names(allowed)}, got str"
+
+
+def test_mechanism_rejects_a_load_law_of_unknown_type():
+    mech = Pendulum().mechanism()
+    with pytest.raises(ValueError) as error:
+        Mechanism(beams=mech.beams, loads=(PointForce(NodeRef("beam", -1), (0.0, 1.0), lambda t: 1.0),))
+    assert str(error.value) == f"PointForce.law must be one of {_names(LAWS)}, got function"
+    assert Mechanism(beams=mech.beams, loads=(PointForce(NodeRef("beam", -1), (0.0, 1.0), Constant(2.0)),))
