@@ -19,7 +19,7 @@ from .api import simulate, solve_static
 from .engines import ENGINES
 from .errors import SimulationError
 from .model import checks
-from .problems.cases import CASE_NAMES
+from .problems.cases import CASE_NAMES, CASES
 from .problems.fields import parse_assignment, with_fields
 from .problems.paper import MODELS, MOMENT_LAWS, STATIC_MODELS, make_model
 
@@ -44,13 +44,48 @@ def _spec(args, registry):
     return with_fields(spec, assignments)
 
 
+def _option_value(text: str):
+    """An option's value from the command line: true/false, an integer, a number, else the text."""
+    lowered = text.lower()
+    if lowered in ("true", "false"):
+        return lowered == "true"
+    for kind in (int, float):
+        try:
+            return kind(text)
+        except ValueError:
+            pass
+    return text
+
+
+def _options(texts) -> dict:
+    """Engine options from ``--option NAME=VALUE`` texts; ``NAME.KEY=VALUE`` sets one entry of
+    a dict-valued option (e.g. ``modes.rod=5``).  The engine checks names and values."""
+    options = {}
+    for text in texts:
+        name, sep, value = text.partition("=")
+        name, value = name.strip(), value.strip()
+        if not sep or not name or not value:
+            raise ValueError(f"--option expects NAME=VALUE, got {text!r}")
+        key, dot, entry = name.partition(".")
+        if dot:
+            if not isinstance(options.setdefault(key, {}), dict):
+                raise ValueError(f"--option {name}: {key} is already given a single value")
+            options[key][entry] = _option_value(value)
+        elif isinstance(options.get(key), dict):
+            raise ValueError(f"--option {name}: {key} is already given per entry")
+        else:
+            options[key] = _option_value(value)
+    return options
+
+
 def _run(args) -> int:
     spec = _spec(args, MODELS)
     if args.output:
         checks.writable_file("--output", args.output)
     if args.plot:
         checks.writable_file("--plot", args.plot)
-    result = simulate(spec, engine=args.engine, t_end=args.t_end, step=args.step, sample=args.sample)
+    result = simulate(spec, engine=args.engine, t_end=args.t_end, step=args.step, sample=args.sample,
+                      options=_options(args.option))
     if args.output:
         result.write_csv(args.output)
     else:
@@ -65,7 +100,7 @@ def _static(args) -> int:
     spec = _spec(args, STATIC_MODELS)
     if args.output:
         checks.writable_file("--output", args.output)
-    result = solve_static(spec, engine=args.engine, load_steps=args.load_steps)
+    result = solve_static(spec, engine=args.engine, load_steps=args.load_steps, options=_options(args.option))
     if args.output:
         result.write_csv(args.output)
     else:
@@ -85,7 +120,8 @@ def _validate(args) -> int:
     from .studies import validate
 
     checks.output_folder("--out", args.out)
-    print(f"running {len(CASE_NAMES)} benchmarks on {len(validate.ENGINES)} engines ...", file=sys.stderr)
+    engines = sorted({e for case in CASES for e in validate.engines(case)})
+    print(f"running {len(CASES)} benchmarks on {len(engines)} engines ({', '.join(engines)}) ...", file=sys.stderr)
     runs = validate.measure(progress=_progress(time.perf_counter()))
     rows = validate.analyse(runs)
     write_outputs(args.out, runs, rows)
@@ -146,6 +182,9 @@ def _bench(args) -> int:
 def _common(sub, models) -> None:
     sub.add_argument("model", help=f"one of: {', '.join(models)}")
     sub.add_argument("--engine", default="exudyn", help=f"one of: {', '.join(ENGINES)} (default exudyn)")
+    sub.add_argument("--option", action="append", default=[], metavar="NAME=VALUE",
+                     help="an engine option, e.g. stiffening=none, modes=5 or modes.rod=5 (engine ffr), "
+                          "reduced_integration=1 (engine exudyn)")
     sub.add_argument("--set", action="append", default=[], metavar="NAME=VALUE",
                      help="change a specification field, e.g. elements=20 or rod.youngs_modulus=1e8")
     sub.add_argument("--output", help="write the outputs to this CSV file")

@@ -1,21 +1,26 @@
-"""Reproduce the analogues of the paper's Figures 4, 5 and 7-10 with both engines.
+"""Reproduce the analogues of the paper's Figures 4, 5 and 7-10: ANCF against FFR.
 
     python examples/paper_figures.py [OUT_DIR]
 
-Each figure shows the Exudyn engine and the reference engine (the paper's own
-element) on the same axes, with their difference beneath.  The paper compares
-the ANCF with the floating frame of reference formulation; here the two
-curves are two ANCF implementations with different strain measures.
+As in the paper, each figure shows the absolute nodal coordinate formulation
+(the reference engine, the paper's own element of eq. 14, and Exudyn's
+ANCFCable2D) and the floating frame of reference formulation (the FFR
+engine with the paper's modes: geometric stiffening, and linear as in the
+paper), with their differences from the reference engine beneath.
 """
+import dataclasses
 import os
 import sys
 
-from ancf_models.reports.figures import plot_comparison
 from ancf_models.problems.paper import Pendulum, SliderCrank
+from ancf_models.reports.figures import plot_comparison
 from ancf_models.studies.sweeps import Case, run_cases
 
 STEP = 2.5e-4
-FIGURES = [  # (file, case index, output, title)
+#: (label, engine, options): the curves of every figure, the reference first.
+CURVES = (("reference", "reference", {}), ("exudyn", "exudyn", {}), ("ffr", "ffr", {}),
+          ("ffr linear", "ffr", {"stiffening": "none"}))
+FIGURES = [  # (file, spec index, output, title)
     ("fig4_pendulum_angle.png", 0, "angle", "Fig. 4: angular orientation of the pendulum"),
     ("fig5_pendulum_tip_deflection.png", 0, "tip_deflection", "Fig. 5: transverse deformation of the tip"),
     ("fig7_slider_eq45.png", 1, "slider_x", "Fig. 7: slider position, moment eq. 45"),
@@ -28,11 +33,12 @@ FIGURES = [  # (file, case index, output, title)
 def main(out_dir: str = "paper_figures") -> None:
     os.makedirs(out_dir, exist_ok=True)
     specs = [Pendulum(), SliderCrank(moment="eq45"), SliderCrank(moment="eq46")]
-    cases = [Case(spec, engine, dict(step=STEP)) for spec in specs for engine in ("exudyn", "reference")]
+    cases = [Case(spec, engine, dict(step=STEP, options=options)) for spec in specs for _, engine, options in CURVES]
     results = run_cases(cases, progress=lambda done, total, case: print(f"{done}/{total} runs done"))
+    labelled = [dataclasses.replace(r, engine=CURVES[k % len(CURVES)][0]) for k, r in enumerate(results)]
     for name, index, output, title in FIGURES:
-        exudyn_result, reference_result = results[2 * index], results[2 * index + 1]
-        plot_comparison(exudyn_result, reference_result, os.path.join(out_dir, name), title, names=[output])
+        curves = labelled[len(CURVES) * index:len(CURVES) * (index + 1)]
+        plot_comparison(curves, os.path.join(out_dir, name), title, names=[output])
         print(f"wrote {os.path.join(out_dir, name)}")
 
 

@@ -1,5 +1,5 @@
-"""The Exudyn engine against the reference engine: the named cases, the mesh studies,
-their frequencies and their elements' strain energies."""
+"""The engines against the reference engine on the named cases; the two ANCF engines' mesh
+studies, frequencies and strain energies against each other."""
 import numpy as np
 import pytest
 
@@ -12,6 +12,9 @@ from ancf_models.studies.convergence import cantilever_study, pendulum_mesh_stud
 
 from conftest import FREE_BEAM, free_beam_strained
 
+#: The two ANCF engines: Exudyn's cable element and the paper's own (eq. 14).
+ANCF_ENGINES = ("exudyn", "reference")
+
 
 @pytest.fixture(scope="module")
 def validation_runs():
@@ -20,11 +23,12 @@ def validation_runs():
 
 @pytest.mark.parametrize("index", range(len(CASES)), ids=CASE_NAMES)
 def test_engines_agree_on_the_named_cases(validation_runs, index):
-    case, exudyn_result, reference_result = validation_runs[index]
-    assert case is CASES[index] and (exudyn_result.engine, reference_result.engine) == validate.ENGINES
-    rows = validate.compare(case.name, exudyn_result, reference_result, case.tolerances)
-    assert [r.output for r in rows] == list(case.tolerances)
-    failed = [(r.output, r.max_difference, r.allowed) for r in rows if not r.passed]
+    case, results = validation_runs[index]
+    assert case is CASES[index] and tuple(results) == validate.engines(case) == ("reference", "exudyn", "ffr")
+    assert all(r.engine == name for name, r in results.items())
+    rows = validate.analyse([(case, results)])
+    assert [(r.engine, r.output) for r in rows] == [(e, o) for e, t in case.tolerances.items() for o in t]
+    failed = [(r.engine, r.output, r.max_difference, r.allowed) for r in rows if not r.passed]
     assert not failed, failed
 
 
@@ -49,12 +53,12 @@ def test_cantilever_study_both_engines_approach_the_elastica():
 
 def test_bending_frequencies_of_the_engines_agree():
     mech = Pendulum().mechanism()
-    exudyn, reference = (get_engine(name).frequencies(mech, 3) for name in validate.ENGINES)
+    exudyn, reference = (get_engine(name).frequencies(mech, 3) for name in ANCF_ENGINES)
     # the same Hermite element linearised: measured 1e-8 apart (each 1.7e-5 .. 7.1e-4 from Euler-Bernoulli)
     assert np.allclose(exudyn, reference, rtol=1e-6, atol=0.0), (exudyn, reference)
 
 
 def test_strain_energies_of_the_elements_agree_for_small_strain():
     small = free_beam_strained()
-    exudyn, reference = (get_engine(name).strain_energy(FREE_BEAM, small)[0] for name in validate.ENGINES)
+    exudyn, reference = (get_engine(name).strain_energy(FREE_BEAM, small)[0] for name in ANCF_ENGINES)
     assert exudyn > 0 and reference == pytest.approx(exudyn, rel=1e-3)

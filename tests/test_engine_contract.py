@@ -69,9 +69,10 @@ def test_undamped_pendulum_keeps_its_energy(engine):
     spec = Pendulum()
     mech = spec.mechanism()
     m_g_l = spec.beam.mass_per_length * spec.length * spec.gravity * spec.length
-    runs = run_cases([Case(spec, engine, dict(t_end=5.0, sample=1e-2, velocities=True))]
-                     + [Case(spec, engine, dict(t_end=1.0, step=h, sample=1e-2, spectral_radius=1.0, velocities=True))
-                        for h in (1e-3, 5e-4)])
+    options = get_engine(engine).conservative_options
+    runs = run_cases([Case(spec, engine, dict(t_end=5.0, sample=1e-2, velocities=True, options=options))]
+                     + [Case(spec, engine, dict(t_end=1.0, step=h, sample=1e-2, spectral_radius=1.0, velocities=True,
+                                                options=options)) for h in (1e-3, 5e-4)])
     long, coarse, fine = (metrics.energies(mech, r) for r in runs)
     # 5 s at the default step and spectral radius: drift relative to the largest kinetic
     # energy (m g L / 2 released) measured 2.9e-5 / 2.8e-5 (7.4e-6 at half the step)
@@ -137,7 +138,9 @@ def test_double_pendulum_keeps_its_pins(engine):
 def test_slider_crank_pin_keeps_positions_equal_and_slopes_free(engine):
     result = simulate(SliderCrank(moment="eq45"), engine, t_end=0.5)
     tip, start = result.coordinates[NodeRef("crank", 3)], result.coordinates[NodeRef("rod", 0)]
-    assert np.abs(tip[:, :2] - start[:, :2]).max() < 1e-15
+    # eliminated exactly by the ANCF engines (below 1e-15), kept to Newton's tolerance by
+    # an engine with multipliers (FFR: measured 1.1e-12)
+    assert np.abs(tip[:, :2] - start[:, :2]).max() < 1e-10
     assert np.abs(tip[:, 2:] - start[:, 2:]).max() > 1e-2
 
 
@@ -212,6 +215,8 @@ def test_static_spring_adds_stiffness(engine):
 
 
 def test_elastica_error_shrinks_with_the_mesh(engine):
+    if not get_engine(engine).large_deformation:
+        pytest.skip(f"the {engine} engine is a small-deformation formulation")
     coarse, fine = (elastica_errors(solve_static(Cantilever(elements=n), engine, load_steps=10)).max() for n in (8, 16))
     assert fine < coarse / 4            # measured 1.5e-3 -> 5.1e-5 / 4.7e-2 -> 6.6e-3
 

@@ -13,6 +13,7 @@ from ..model import checks
 ENGINES = {
     "exudyn": "ancf_models.engines.exudyn_engine:ExudynEngine",
     "reference": "ancf_models.engines.reference_engine:ReferenceEngine",
+    "ffr": "ancf_models.engines.ffr_engine:FFREngine",
 }
 
 

@@ -57,6 +57,12 @@ class Engine(abc.ABC):
     name: str = ""
     #: True if :meth:`dynamic` accepts ``velocities=True``.
     reports_velocities: bool = False
+    #: True if the engine's kinematics hold for large deformation (the elastica);
+    #: False for a formulation of small deformation (linear modes).
+    large_deformation: bool = True
+    #: Options under which the engine's undamped equations conserve energy (an energy
+    #: check runs with them).
+    conservative_options: dict = {}
 
     @abc.abstractmethod
     def dynamic(self, mechanism, settings, nodes, velocities: bool = False) -> EngineRun:

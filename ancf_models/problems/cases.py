@@ -23,16 +23,19 @@ class Tolerance:
         return max(self.absolute, self.relative * peak)
 
     def describe(self) -> str:
-        """``1e-04`` or ``2% of peak``."""
-        parts = ([f"{self.absolute:.0e}"] if self.absolute else []) + (
+        """``0.0001`` or ``2% of peak``."""
+        parts = ([f"{self.absolute:.2g}"] if self.absolute else []) + (
             [f"{100 * self.relative:g}% of peak"] if self.relative else [])
         return " or ".join(parts)
 
 
 @dataclass(frozen=True)
 class NamedCase:
-    """A named case: ``spec`` over 0..``t_end`` (s); ``tolerances`` (output -> Tolerance)
-    bound the difference between the Exudyn and the reference engine (docs/validation.md)."""
+    """A named case: ``spec`` over 0..``t_end`` (s).
+
+    ``tolerances``: engine name -> {output -> Tolerance}: how far each engine's
+    outputs may lie from those of :data:`REFERENCE_ENGINE` (docs/validation.md).
+    """
 
     name: str
     spec: object
@@ -40,17 +43,27 @@ class NamedCase:
     tolerances: dict
 
 
-# Tolerances: about twice the differences measured at VALIDATION_STEP (docs/validation.md).
-SLIDER_CRANK_TOLERANCES = {"crank_angle": Tolerance(absolute=1e-4), "slider_x": Tolerance(absolute=1e-5),
-                           "rod_midpoint_deflection": Tolerance(relative=0.005)}
+#: The engine every other is validated against: the paper's own element (eq. 14).
+REFERENCE_ENGINE = "reference"
 
+
+def _slider_crank(ffr_crank: float, ffr_slider: float, ffr_midpoint: float) -> dict:
+    return {"exudyn": {"crank_angle": Tolerance(absolute=1e-4), "slider_x": Tolerance(absolute=1e-5),
+                       "rod_midpoint_deflection": Tolerance(relative=0.005)},
+            "ffr": {"crank_angle": Tolerance(absolute=ffr_crank), "slider_x": Tolerance(absolute=ffr_slider),
+                    "rod_midpoint_deflection": Tolerance(relative=ffr_midpoint)}}
+
+
+# Tolerances: about twice the differences measured at VALIDATION_STEP (docs/validation.md);
+# the FFR engine with its default options (the paper's modes, geometric stiffening).
 #: The paper's benchmarks.  eq. 45 stops at 1.2 s: later the rod deforms strongly
-#: and the two ANCF formulations part (docs/validation.md).
+#: and the formulations part (docs/validation.md).
 CASES = (
     NamedCase("pendulum", Pendulum(), 1.0,
-              {"angle": Tolerance(absolute=5e-5), "tip_deflection": Tolerance(relative=0.015)}),
-    NamedCase("slider-crank-eq46", SliderCrank(moment="eq46"), 2.0, SLIDER_CRANK_TOLERANCES),
-    NamedCase("slider-crank-eq45", SliderCrank(moment="eq45"), 1.2, SLIDER_CRANK_TOLERANCES),
+              {"exudyn": {"angle": Tolerance(absolute=5e-5), "tip_deflection": Tolerance(relative=0.015)},
+               "ffr": {"angle": Tolerance(absolute=2e-4), "tip_deflection": Tolerance(relative=0.04)}}),
+    NamedCase("slider-crank-eq46", SliderCrank(moment="eq46"), 2.0, _slider_crank(1.5e-3, 3e-4, 0.07)),
+    NamedCase("slider-crank-eq45", SliderCrank(moment="eq45"), 1.2, _slider_crank(1.5e-3, 1.2e-4, 0.08)),
 )
 #: Their names, in order.
 CASE_NAMES = tuple(c.name for c in CASES)

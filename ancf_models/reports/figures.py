@@ -28,27 +28,28 @@ def plot_outputs(results, path, title: str = "") -> None:
     save_figure(fig, path)
 
 
-def _draw_pair(top, bottom, a, b, name) -> None:
-    top.plot(a.times, a[name], label=a.engine)
-    top.plot(b.times, b[name], "--", label=b.engine)
-    top.set_ylabel(f"{name} ({a.units[name]})")
-    bottom.plot(a.times, a[name] - b[name], color="k", lw=0.8)
-    bottom.set_ylabel(f"{a.engine} − {b.engine}")
-    bottom.set_xlabel("time (s)")
-    for ax in (top, bottom):
-        ax.grid(True, alpha=0.3)
-    top.legend()
-
-
-def plot_comparison(a, b, path, title: str = "", names=None) -> None:
-    """Outputs ``names`` (default: all) of results ``a`` and ``b`` on the same
-    axes, their difference ``a - b`` in a panel beneath, one column per
-    output, to ``path``."""
-    names = list(a.outputs) if names is None else list(names)
+def plot_comparison(results, path, title: str = "", names=None) -> None:
+    """Outputs ``names`` (default: all) of ``results`` (Results on the same sample times,
+    the first the reference) on the same axes, one line per engine, and beneath, each
+    other result's difference from the first; one column per output, to ``path``."""
+    reference, others = results[0], results[1:]
+    names = list(reference.outputs) if names is None else list(names)
     fig, axes = plt.subplots(2, len(names), figsize=(4.6 * len(names) + 1.0, 5.2), sharex=True, squeeze=False,
                              gridspec_kw={"height_ratios": [2, 1]})
+    styles = ("-", "--", ":", "-.")
     for col, name in enumerate(names):
-        _draw_pair(axes[0, col], axes[1, col], a, b, name)
+        top, bottom = axes[0, col], axes[1, col]
+        for k, r in enumerate(results):
+            top.plot(r.times, r[name], styles[k % len(styles)], label=r.engine)
+            if k:
+                bottom.plot(r.times, r[name] - reference[name], styles[k % len(styles)], lw=0.8,
+                            label=f"{r.engine} − {reference.engine}")
+        top.set_ylabel(f"{name} ({reference.units[name]})")
+        bottom.set_ylabel(f"difference from {reference.engine}")
+        bottom.set_xlabel("time (s)")
+        for ax in (top, bottom):
+            ax.grid(True, alpha=0.3)
+            ax.legend(fontsize=7)
     if title:
         fig.suptitle(title)
     fig.tight_layout()

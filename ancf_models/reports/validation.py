@@ -10,32 +10,35 @@ from .files import write_csv
 
 def format_table(rows) -> str:
     """The comparison rows (:class:`ancf_models.studies.validate.Row`) as a fixed-width text table."""
-    head = f"{'benchmark':<19} {'output':<24} {'max |diff|':>11} {'peak':>10} {'ratio':>9}  {'tolerance':<16} result"
+    head = (f"{'benchmark':<19} {'engine':<7} {'output':<24} {'max |diff|':>11} {'peak':>10} {'ratio':>9}  "
+            f"{'tolerance':<16} result")
     lines = [head, "-" * len(head)]
     for r in rows:
-        lines.append(f"{r.benchmark:<19} {r.output:<24} {r.max_difference:11.3e} {r.peak:10.3e} "
+        lines.append(f"{r.benchmark:<19} {r.engine:<7} {r.output:<24} {r.max_difference:11.3e} {r.peak:10.3e} "
                      f"{r.ratio:9.2e}  {r.tolerance.describe():<16} {'pass' if r.passed else 'FAIL'}")
     return "\n".join(lines)
 
 
 def write_outputs(out_dir: str, runs, rows) -> list:
-    """Per case a CSV of both engines' outputs and a PNG comparing them, and ``summary.csv``
-    of the rows, into ``out_dir`` (made if missing); returns the paths."""
+    """Per case a CSV of every engine's outputs (columns ``<output>_<engine>``) and a PNG
+    comparing them with the reference engine's, and ``summary.csv`` of the rows, into
+    ``out_dir`` (made if missing); returns the paths."""
     from .figures import plot_comparison
 
     os.makedirs(out_dir, exist_ok=True)
     paths = []
-    for case, exu_result, ref_result in runs:
-        names = list(case.tolerances)
-        header = ["time"] + [f"{n}_exudyn" for n in names] + [f"{n}_reference" for n in names]
-        table = np.column_stack([exu_result.times] + [exu_result[n] for n in names] + [ref_result[n] for n in names])
+    for case, results in runs:
+        names = list(next(iter(results.values())).outputs)
+        header = ["time"] + [f"{n}_{engine}" for engine in results for n in names]
+        times = next(iter(results.values())).times
+        table = np.column_stack([times] + [r[n] for r in results.values() for n in names])
         path = os.path.join(out_dir, f"{case.name}.csv")
         write_csv(path, header, table.tolist())
         figure = os.path.join(out_dir, f"{case.name}.png")
-        plot_comparison(exu_result, ref_result, figure, title=case.name)
+        plot_comparison(list(results.values()), figure, title=case.name)
         paths += [path, figure]
     summary = os.path.join(out_dir, "summary.csv")
-    write_csv(summary, ["benchmark", "output", "max_difference", "peak", "ratio", "allowed", "passed"],
-              [[r.benchmark, r.output, r.max_difference, r.peak, r.ratio, r.allowed, int(r.passed)] for r in rows],
-              fmt="%r")
+    write_csv(summary, ["benchmark", "engine", "output", "max_difference", "peak", "ratio", "allowed", "passed"],
+              [[r.benchmark, r.engine, r.output, r.max_difference, r.peak, r.ratio, r.allowed, int(r.passed)]
+               for r in rows], fmt="%r")
     return paths + [summary]

@@ -66,7 +66,8 @@ class FlexibleBody:
 
     Attributes: ``size`` (3 + modes), ``nodes`` (N), ``reference_shape`` (body-frame
     nodal coordinates e_bar0, shape (4N,)), ``basis`` (Phi, (4N, modes)),
-    ``omega`` (the modes' angular frequencies, rad/s), ``mass_matrix`` (eq. 8
+    ``omega`` (the modes' angular frequencies, rad/s), ``damping`` (the beam's
+    strain-rate damping eta, s: modal damping ``eta K_ff``), ``mass_matrix`` (eq. 8
     assembled, (4N, 4N)), ``stiffness`` (the modal stiffness ``diag(omega^2)``),
     ``centrifugal`` and ``axial_load`` (the modal geometric stiffness of a unit
     rotation rate and a unit axial acceleration, see :meth:`geometric_stiffness`).
@@ -109,6 +110,8 @@ class FlexibleBody:
         self.omega = np.sqrt(np.clip(values, 0.0, None))
         self.stiffness = np.diag(values)
         self.modes, self.size = modes, 3 + modes
+        #: Strain-rate (Kelvin-Voigt) damping eta (s): the modal damping eta K_ff.
+        self.damping = beam.stiffness_damping
         self._position_mask = np.tile([1.0, 1.0, 0.0, 0.0], self.nodes)
         self._translation = np.array([np.tile([1.0, 0.0, 0.0, 0.0], self.nodes),
                                       np.tile([0.0, 1.0, 0.0, 0.0], self.nodes)])

@@ -17,7 +17,7 @@ from ...model import checks
 #: The engine's name.
 NAME = "ffr"
 #: Elastic modes of a beam that neither the options nor its ``Beam.modes`` set.
-DEFAULT_MODES = 4
+DEFAULT_MODES = 8
 #: Values of the ``stiffening`` option.
 STIFFENING = ("geometric", "axial-strain", "none")
 _OPTIONS = {"modes": None, "stiffening": "geometric", "max_newton_iterations": 25}

@@ -24,6 +24,10 @@ class FFREngine(Engine):
 
     name = NAME
     reports_velocities = True
+    #: Linear modes in each body frame: small deformation only.
+    large_deformation = False
+    #: The geometric stiffness depends on the motion, so only the linear FFR conserves energy.
+    conservative_options = {"stiffening": "none"}
 
     def dynamic(self, mechanism, settings, nodes, velocities: bool = False) -> EngineRun:
         """See :meth:`ancf_models.engines.base.Engine.dynamic`."""

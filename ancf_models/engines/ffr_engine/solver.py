@@ -74,6 +74,8 @@ class _Newton:
         previous = math.inf
         for iteration in range(1, self.max_iterations + 1):
             r, g, g_jac = residual(x, lam)
+            if not (np.all(np.isfinite(r)) and np.all(np.isfinite(g_jac))):
+                raise SimulationError(NAME, t, "non-finite forces in the Newton iteration")
             if self.lu is None:
                 self.jacobian(residual, x, lam, g_jac)
             delta = scipy.linalg.lu_solve(self.lu, np.concatenate([r, g]))
@@ -183,6 +185,8 @@ def _static_step(newton, residual, z, lam, scale, tolerance, z_start, factor):
     """Full Newton for one load step: the iteration matrix is refreshed every iteration."""
     for _ in range(newton.max_iterations):
         r, g, g_jac = residual(z, lam)
+        if not (np.all(np.isfinite(r)) and np.all(np.isfinite(g_jac))):
+            raise SimulationError(NAME, factor, "non-finite forces in the Newton iteration")
         newton.jacobian(residual, z, lam, g_jac)
         delta = scipy.linalg.lu_solve(newton.lu, np.concatenate([r, g]))
         z, lam = z - delta[:len(z)], lam - delta[len(z):]

@@ -237,6 +237,8 @@ class FFRSystem:
                 elastic = elastic + body.geometric_stiffness(rate, float(relative[0])) @ q
             elif self.strain:
                 elastic = elastic + body.strain_stiffness(q) @ q
+            if body.damping:
+                elastic = elastic + body.damping * (body.stiffness @ vb[3:])
             force[3:] -= elastic
             r[ps] = mass @ xb - force
         jac = self.constraint_jacobian(parts)
