@@ -2,8 +2,9 @@
 import numpy as np
 import pytest
 
-from ancf_models import Beam, Clamp, Coordinate, Mechanism, NodeRef, PlacedBeam
+from ancf_models import Beam, Clamp, Coordinate, Mechanism, NodeRef, PlacedBeam, metrics
 from ancf_models.errors import SimulationError
+from ancf_models.studies.sweeps import Case, run_cases
 
 #: A steel section (1 cm square), for the small test mechanisms.
 STEEL = dict(area=1e-4, second_moment_of_area=1e-4**2 / 12, density=7850.0, youngs_modulus=2.1e11)
@@ -58,3 +59,11 @@ def elastica_errors(result) -> np.ndarray:
     exact = np.array([tip_displacement(k) for k in result.times])
     return np.maximum(np.abs(-result["tip_x_displacement"] - exact[:, 0]),
                       np.abs(-result["tip_y_displacement"] - exact[:, 1]))
+
+
+def step_orders(engine, spec, steps, t_end, outputs) -> dict:
+    """Observed orders of ``outputs`` over ``steps`` (halving), each output's runs in a process
+    pool, the longest run (the finest step) first."""
+    results = run_cases([Case(spec, engine, dict(t_end=t_end, step=h, sample=1e-2, newton_tolerance=1e-8))
+                         for h in reversed(steps)])[::-1]
+    return {output: metrics.successive_orders(results, output) for output in outputs}

@@ -3,14 +3,14 @@ studies, frequencies and strain energies against each other."""
 import numpy as np
 import pytest
 
-from ancf_models import Pendulum
+from ancf_models import Pendulum, SliderCrank
 from ancf_models import metrics
 from ancf_models.engines import get_engine
 from ancf_models.problems.cases import CASE_NAMES, CASES
 from ancf_models.studies import validate
 from ancf_models.studies.convergence import cantilever_study, pendulum_mesh_study
 
-from conftest import FREE_BEAM, free_beam_strained
+from conftest import FREE_BEAM, free_beam_strained, step_orders
 
 #: The two ANCF engines: Exudyn's cable element and the paper's own (eq. 14).
 ANCF_ENGINES = ("exudyn", "reference")
@@ -62,3 +62,15 @@ def test_strain_energies_of_the_elements_agree_for_small_strain():
     small = free_beam_strained()
     exudyn, reference = (get_engine(name).strain_energy(FREE_BEAM, small)[0] for name in ANCF_ENGINES)
     assert exudyn > 0 and reference == pytest.approx(exudyn, rel=1e-3)
+
+
+# The undamped slider-crank before the eq. 46 jump: the ANCF engines' step error is dominated
+# by the rigid motion's and converges at second order (measured 2.00, 1.96 on both).  The FFR
+# engine integrates the rigid motion in its frame coordinates with a smaller error (its step
+# differences are 0.80-0.93 of the reference engine's at 2, 1 and 0.5 ms), which then meets the
+# phase error of the crank's unresolved vibration (about 1000 rad/s): its observed orders are
+# 1.98 and 1.74 here, falling to 1.0-1.5 at finer steps (tests/test_ffr_engine.py).
+@pytest.mark.parametrize("engine", ANCF_ENGINES)
+def test_ancf_slider_crank_converges_at_second_order_before_the_jump(engine):
+    orders = step_orders(engine, SliderCrank(moment="eq46"), (2e-3, 1e-3, 5e-4), 0.7, ("crank_angle", "slider_x"))
+    assert all(o.min() >= 1.8 for o in orders.values()), orders

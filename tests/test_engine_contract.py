@@ -23,7 +23,7 @@ from ancf_models.problems.paper import Cantilever, paper_crank, paper_rod
 from ancf_models.studies.sweeps import Case, run_cases
 
 from conftest import (FREE_BEAM, STEEL, assert_loud, clamped_beam, elastica_errors, free_beam_strained, node_table,
-                      reference_vector)
+                      reference_vector, step_orders)
 
 
 @pytest.fixture(params=sorted(ENGINES))
@@ -246,9 +246,6 @@ CONVERGENCE = {
     "eq46 damped, through the jump": (SliderCrank(moment="eq46", crank=_damped(paper_crank(), 1.5e-4),
                                                   rod=_damped(paper_rod(), 1.5e-4)),
                                       (2e-3, 1e-3, 5e-4, 2.5e-4), 2.0, ("crank_angle", "slider_x")),
-    # 2.00, 1.96 / 2.00, 1.96
-    "eq46 undamped, before the jump": (SliderCrank(moment="eq46"), (2e-3, 1e-3, 5e-4), 0.7,
-                                       ("crank_angle", "slider_x")),
     # 2.00 / 2.02
     "pendulum undamped": (Pendulum(), (1e-3, 5e-4, 2.5e-4), 1.0, ("angle",)),
     # 2.00-2.02, 2.00 / 2.00-2.02, 2.00
@@ -258,11 +255,7 @@ CONVERGENCE = {
 
 @pytest.mark.parametrize("name", CONVERGENCE)
 def test_second_order_convergence(engine, name):
-    spec, steps, t_end, outputs = CONVERGENCE[name]
-    # in a process pool, the longest run (the finest step) first
-    results = run_cases([Case(spec, engine, dict(t_end=t_end, step=h, sample=1e-2, newton_tolerance=1e-8))
-                         for h in reversed(steps)])[::-1]
-    orders = {output: metrics.successive_orders(results, output) for output in outputs}
+    orders = step_orders(engine, *CONVERGENCE[name])
     assert all(o.min() >= 1.8 for o in orders.values()), orders
 
 

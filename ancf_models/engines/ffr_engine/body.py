@@ -138,7 +138,9 @@ class FlexibleBody:
     def coordinates(self, p: np.ndarray) -> np.ndarray:
         """Global nodal coordinates (eq. 43), shape (4N,): positions R + A u, slopes A u'."""
         turned = (self.local(p).view(np.complex128) * complex(math.cos(p[2]), math.sin(p[2]))).view(float)
-        return turned + self._position_mask * np.resize(p[:2], 4 * self.nodes)
+        turned[0::4] += p[0]
+        turned[1::4] += p[1]
+        return turned
 
     def jacobian(self, p: np.ndarray) -> np.ndarray:
         """``B = de/dp`` (4N, size): translation, rotation and modal columns."""

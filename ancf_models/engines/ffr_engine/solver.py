@@ -66,7 +66,7 @@ class _Newton:
             self.counters["jacobian_approximations"] += 1
         out[:n, n:] = g_jac.T
         out[n:, :n] = g_jac
-        self.lu = scipy.linalg.lu_factor(out)
+        self.lu = scipy.linalg.lu_factor(out, check_finite=False)
 
     def solve(self, residual, x, lam, beta, scale, threshold, t):
         """Iterate until the position change ``beta dx`` (weighted by ``scale``) is below
@@ -78,7 +78,7 @@ class _Newton:
                 raise SimulationError(NAME, t, "non-finite forces in the Newton iteration")
             if self.lu is None:
                 self.jacobian(residual, x, lam, g_jac)
-            delta = scipy.linalg.lu_solve(self.lu, np.concatenate([r, g]))
+            delta = scipy.linalg.lu_solve(self.lu, np.concatenate([r, g]), check_finite=False)
             x = x - delta[:len(x)]
             lam = lam - delta[len(x):]
             error = math.sqrt(float(np.sum((beta * delta[:len(x)] * scale) ** 2)))
@@ -188,7 +188,7 @@ def _static_step(newton, residual, z, lam, scale, tolerance, z_start, factor):
         if not (np.all(np.isfinite(r)) and np.all(np.isfinite(g_jac))):
             raise SimulationError(NAME, factor, "non-finite forces in the Newton iteration")
         newton.jacobian(residual, z, lam, g_jac)
-        delta = scipy.linalg.lu_solve(newton.lu, np.concatenate([r, g]))
+        delta = scipy.linalg.lu_solve(newton.lu, np.concatenate([r, g]), check_finite=False)
         z, lam = z - delta[:len(z)], lam - delta[len(z):]
         newton.counters["newton_iterations"] += 1
         error = math.sqrt(float(np.sum((delta[:len(z)] * scale) ** 2)))
