@@ -8,13 +8,15 @@ import pytest
 EXAMPLES = pathlib.Path(__file__).resolve().parent.parent / "examples"
 
 
-@pytest.mark.parametrize("script, figures", [
+@pytest.mark.parametrize("script, figures, extra", [
     ("paper_figures.py", {"fig4_pendulum_angle.png", "fig5_pendulum_tip_deflection.png", "fig7_slider_eq45.png",
-                          "fig8_slider_eq46.png", "fig9_rod_midpoint_eq45.png", "fig10_rod_midpoint_eq46.png"}),
-    ("convergence_studies.py", {"pendulum_mesh.png", "rod_mesh.png", "cantilever_mesh.png", "eq45_parting.png"}),
+                          "fig8_slider_eq46.png", "fig9_rod_midpoint_eq45.png", "fig10_rod_midpoint_eq46.png"}, []),
+    ("convergence_studies.py", {"pendulum_mesh.png", "rod_mesh.png", "cantilever_mesh.png", "eq45_parting.png"}, []),
+    ("ffr_studies.py", {"ffr_modes.png", "ffr_eq45_parting.png"}, ["1e-3"]),     # a coarser step than its default
 ])
-def test_example_writes_its_figures(tmp_path, script, figures):
-    proc = subprocess.run([sys.executable, str(EXAMPLES / script), str(tmp_path)], capture_output=True, text=True)
+def test_example_writes_its_figures(tmp_path, script, figures, extra):
+    proc = subprocess.run([sys.executable, str(EXAMPLES / script), str(tmp_path), *extra], capture_output=True,
+                          text=True)
     assert proc.returncode == 0, proc.stderr
     written = {p.name for p in tmp_path.iterdir()}
     assert written == figures

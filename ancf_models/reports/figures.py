@@ -40,9 +40,10 @@ def plot_comparison(results, path, title: str = "", names=None) -> None:
     for col, name in enumerate(names):
         top, bottom = axes[0, col], axes[1, col]
         for k, r in enumerate(results):
-            top.plot(r.times, r[name], styles[k % len(styles)], label=r.engine)
+            style, colour = styles[k % len(styles)], f"C{k % 10}"
+            top.plot(r.times, r[name], style, color=colour, label=r.engine)
             if k:
-                bottom.plot(r.times, r[name] - reference[name], styles[k % len(styles)], lw=0.8,
+                bottom.plot(r.times, r[name] - reference[name], style, color=colour, lw=0.8,
                             label=f"{r.engine} − {reference.engine}")
         top.set_ylabel(f"{name} ({reference.units[name]})")
         bottom.set_ylabel(f"difference from {reference.engine}")

@@ -1,0 +1,85 @@
+"""The floating frame of reference formulation against ANCF: modes, stiffening, large deformation.
+
+    python examples/ffr_studies.py [OUT_DIR] [STEP]
+
+Runs the pendulum with 2 to 20 modes (geometric stiffening and the paper's
+linear FFR) and the slider-crank with eq. 45 over 0-2 s on every engine,
+prints the differences from the reference engine (the paper's ANCF element)
+that docs/ffr.md quotes, and draws ``ffr_modes.png`` and ``ffr_eq45_parting.png``
+into OUT_DIR (default ``ffr/``).  STEP defaults to 2.5e-4 s, the step of
+``validate``.
+"""
+import dataclasses
+import os
+import sys
+
+from ancf_models import metrics
+from ancf_models.problems.paper import Pendulum, SliderCrank
+from ancf_models.reports.figures import plot_comparison, plt
+from ancf_models.reports.files import save_figure
+from ancf_models.studies.sweeps import Case, run_cases
+
+MODES = (2, 5, 10, 20)
+VARIANTS = ("geometric", "none")
+PARTING = (0.01, 0.05, 0.2)
+
+
+def modes_study(step):
+    """Largest angle and tip-deflection differences of the FFR pendulum from the reference engine."""
+    cases = [Case(Pendulum(), "reference", {"step": step})]
+    cases += [Case(Pendulum(), "ffr", {"step": step, "options": {"modes": m, "stiffening": v}})
+              for v in VARIANTS for m in MODES]
+    reference, *runs = run_cases(cases)
+    peak = metrics.peak(reference["tip_deflection"])
+    table = {}
+    for k, r in enumerate(runs):
+        variant, modes = VARIANTS[k // len(MODES)], MODES[k % len(MODES)]
+        table[variant, modes] = (metrics.max_difference(r["angle"], reference["angle"]),
+                                 metrics.max_difference(r["tip_deflection"], reference["tip_deflection"]) / peak)
+        print(f"pendulum, FFR {variant:<9} {modes:2d} modes: angle {table[variant, modes][0]:.2e} rad, "
+              f"tip deflection {100 * table[variant, modes][1]:.2f} % of peak")
+    return table
+
+
+def modes_figure(table, path):
+    fig, axes = plt.subplots(1, 2, figsize=(10, 4))
+    for variant in VARIANTS:
+        for ax, k in zip(axes, (0, 1)):
+            ax.semilogy(MODES, [table[variant, m][k] for m in MODES], "o-", label=f"FFR, stiffening={variant}")
+    axes[0].set_ylabel("max |angle - ANCF| (rad)")
+    axes[1].set_ylabel("max |tip deflection - ANCF| / peak")
+    for ax in axes:
+        ax.set_xlabel("modes")
+        ax.grid(True, which="both", alpha=0.3)
+        ax.legend(fontsize=8)
+    fig.suptitle("pendulum, 0-1 s: FFR against the ANCF reference engine")
+    fig.tight_layout()
+    save_figure(fig, path)
+
+
+def parting_study(step, path):
+    """eq. 45 over 0-2 s on every engine: where each parts from the reference engine."""
+    spec, name = SliderCrank(moment="eq45"), "rod_midpoint_deflection"
+    curves = (("reference", {}), ("exudyn", {}), ("ffr", {}), ("ffr", {"stiffening": "none"}))
+    results = run_cases([Case(spec, engine, {"step": step, "t_end": 2.0, "options": o}) for engine, o in curves])
+    reference = results[0]
+    for (engine, options), r in zip(curves[1:], results[1:]):
+        parted = [metrics.parting_time(reference.times, r[name], reference[name], f, scale=reference[name],
+                                       after=0.05) for f in PARTING]
+        label = engine + (" linear" if options else "")
+        print(f"eq. 45, {label:<10}: mid-point deflection parts from the reference engine by "
+              + ", ".join(f"{100 * f:g} % of the running peak at t = {t if t is None else round(t, 3)} s"
+                          for f, t in zip(PARTING, parted)))
+    labelled = [dataclasses.replace(r, engine=engine + (" linear" if options else ""))
+                for (engine, options), r in zip(curves, results)]
+    plot_comparison(labelled, path, "slider-crank, eq. 45: where the formulations part", names=[name])
+
+
+def main(out_dir="ffr", step="2.5e-4"):
+    os.makedirs(out_dir, exist_ok=True)
+    modes_figure(modes_study(float(step)), os.path.join(out_dir, "ffr_modes.png"))
+    parting_study(float(step), os.path.join(out_dir, "ffr_eq45_parting.png"))
+
+
+if __name__ == "__main__":
+    main(*sys.argv[1:])
