@@ -1,6 +1,6 @@
 """Reproduce the analogues of the paper's Figures 4, 5 and 7-10: ANCF against FFR.
 
-    python examples/paper_figures.py [OUT_DIR]
+    python examples/paper_figures.py [OUT_DIR] [STEP]
 
 As in the paper, each figure shows the absolute nodal coordinate formulation
 (the reference engine, the paper's own element of eq. 14, and Exudyn's
@@ -16,6 +16,7 @@ from ancf_models.problems.paper import Pendulum, SliderCrank
 from ancf_models.reports.figures import plot_comparison
 from ancf_models.studies.sweeps import Case, run_cases
 
+#: The default step (s), that of ``validate``.
 STEP = 2.5e-4
 #: (label, engine, options): the curves of every figure, the reference first.
 CURVES = (("reference", "reference", {}), ("exudyn", "exudyn", {}), ("ffr", "ffr", {}),
@@ -30,10 +31,11 @@ FIGURES = [  # (file, spec index, output, title)
 ]
 
 
-def main(out_dir: str = "paper_figures") -> None:
+def main(out_dir: str = "paper_figures", step: str = str(STEP)) -> None:
     os.makedirs(out_dir, exist_ok=True)
     specs = [Pendulum(), SliderCrank(moment="eq45"), SliderCrank(moment="eq46")]
-    cases = [Case(spec, engine, dict(step=STEP, options=options)) for spec in specs for _, engine, options in CURVES]
+    cases = [Case(spec, engine, dict(step=float(step), options=options))
+             for spec in specs for _, engine, options in CURVES]
     results = run_cases(cases, progress=lambda done, total, case: print(f"{done}/{total} runs done"))
     labelled = [dataclasses.replace(r, engine=CURVES[k % len(CURVES)][0]) for k, r in enumerate(results)]
     for name, index, output, title in FIGURES:

@@ -13,11 +13,14 @@ CSV_FORMAT = "%.6g"
 #: The columns of ``scaling.csv``.
 SCALING_COLUMNS = ("engine", "elements", "t_end", "status", "solve_time", "time_per_simulated_second",
                    "steps", "newton_iterations")
+#: Line style of each engine's families and reference in the work-precision figure (the baseline: dotted).
+ENGINE_STYLES = {"exudyn": "-", "reference": "--", "ffr": "-."}
 #: Per-output column prefix of the table -> the key of a run's dict of that quantity.
 _PER_OUTPUT = {"error": "errors", "peak": "peaks", "reference_error": "reference_errors"}
 
 
 def _table_cell(row: dict, column: str):
+    """The value of ``column`` of the table for the run ``row`` (NaN or "" where it has none)."""
     prefix, _, output = column.partition(":")
     if output and prefix in _PER_OUTPUT:
         return row.get(_PER_OUTPUT[prefix], {}).get(output, float("nan"))
@@ -52,22 +55,23 @@ def _plot_work_precision(plt, name: str, entry: dict, rows: list):
     """One benchmark's figure: log error against log solve time, one panel per output."""
     outputs = list(entry["units"])
     fig, axes = plt.subplots(1, len(outputs), figsize=(5.2 * len(outputs), 4.6), squeeze=False)
-    families = list(dict.fromkeys(r["family"] for r in rows))
+    families = {r["family"]: ":" if "package_solve_time" in r else ENGINE_STYLES.get(r["engine"], ":")
+                for r in rows}   # the baseline's rows carry the package's interleaved times
     cycle = [plt.cm.tab20(i) for i in range(20)]
     for ax, output in zip(axes[0], outputs):
-        for k, family in enumerate(families):
+        for k, (family, style) in enumerate(families.items()):
             points = sorted((r["solve_time"], r["errors"][output]) for r in rows if r["family"] == family)
-            style = "-" if family.startswith("exudyn") else "--" if family.startswith("reference") else ":"
             ax.loglog([p[0] for p in points], [p[1] for p in points], style, marker="o", ms=3,
                       color=cycle[k % len(cycle)], label=family)
         for engine, ref in entry["references"].items():
             ax.axhline(ref["outputs"][output]["estimated_error"], color="grey", lw=0.8,
-                       ls="-" if engine == "exudyn" else "--")
+                       ls=ENGINE_STYLES.get(engine, ":"))
         ax.set_xlabel("solve time (s)")
         ax.set_ylabel(f"max |error| of {output} ({entry['units'][output]})")
         ax.grid(True, which="both", alpha=0.3)
     axes[0, 0].legend(fontsize=7)
-    fig.suptitle(f"{name}, 0-{entry['t_end']:g} s: work-precision (grey: estimated error of the reference)")
+    fig.suptitle(f"{name}, 0-{entry['t_end']:g} s: work-precision (grey: estimated error of each engine's "
+                 "reference, in its line style)")
     fig.tight_layout()
     return fig
 
@@ -107,13 +111,33 @@ def plot_report(report: dict, out_dir) -> list:
     return paths
 
 
+def _untargeted_lines(report: dict) -> list:
+    """The ratios measured without a target: the FFR against Exudyn at the same step (interleaved) and
+    the scaling exponents of the engines without a scaling target."""
+    lines = []
+    pairs = [r for r in report.get("engines_same_step", []) if "ffr_ratio" in r]
+    if pairs:
+        lines.append(f"FFR GA / Exudyn GA solve time at the same step (h = {pairs[0]['step']:g} s, no target): "
+                     + ", ".join(f"{r['benchmark']} {r['ffr_ratio']:.2f}" + (
+                         f" ({1e3 * r['ffr_time_per_step']:.3g} / {1e3 * r['exudyn_time_per_step']:.3g} ms per step)"
+                         if "ffr_time_per_step" in r else "") for r in pairs))
+    targeted = {t["target"] for t in report["targets"]}
+    for engine, fits in report["scaling_fit"].items():
+        if f"scaling exponent, {engine}" not in targeted:
+            lines.append(f"scaling exponent, {engine} (no target): all counts {fits.get('all', float('nan')):.2f}, "
+                         f"from 20 elements {fits.get('from_20', float('nan')):.2f}")
+    return lines + [""] if lines else lines
+
+
 def format_summary(report: dict) -> str:
-    """The targets, the Exudyn settings against the defaults and the references' Richardson checks as text."""
+    """The targets, the untargeted ratios, the Exudyn settings against the defaults and the references'
+    Richardson checks as text."""
     lines = [f"{'target':<46} {'value':>8} {'limit':>6}  result  detail"]
     for t in report["targets"]:
         verdict = {True: "pass", False: "FAIL", None: "n/a"}[t["passed"]]
         lines.append(f"{t['target']:<46} {t['value']:8.3f} {t['limit']:6.2f}  {verdict:<6}  {t['detail']}")
     lines.append("")
+    lines += _untargeted_lines(report)
     defaults = report["defaults"]
     lines.append(f"Exudyn solver settings against the defaults ({defaults['rule']}):")
     for f in defaults["families"]:

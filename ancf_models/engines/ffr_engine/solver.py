@@ -19,6 +19,7 @@ from __future__ import annotations
 
 import math
 import time
+import warnings
 
 import numpy as np
 import scipy.linalg
@@ -48,7 +49,7 @@ class _Newton:
         self.system, self.max_iterations, self.counters = system, max_iterations, counters
         self.lu, self.approximate, self.exact = None, None, False
 
-    def jacobian(self, residual, x, lam, g_jac):
+    def jacobian(self, residual, x, lam, g_jac, t):
         """The iteration matrix at ``x``: ``dr/dx`` (approximate, or by forward differences),
         ``G`` below (the constraint rows of ``residual`` are scaled so that their derivative is G)."""
         n, k = len(x), len(lam)
@@ -66,7 +67,13 @@ class _Newton:
             self.counters["jacobian_approximations"] += 1
         out[:n, n:] = g_jac.T
         out[n:, :n] = g_jac
-        self.lu = scipy.linalg.lu_factor(out, check_finite=False)
+        with warnings.catch_warnings():
+            warnings.simplefilter("error", scipy.linalg.LinAlgWarning)
+            try:
+                self.lu = scipy.linalg.lu_factor(out, check_finite=False)
+            except scipy.linalg.LinAlgWarning:
+                raise SimulationError(NAME, t, "singular iteration matrix (no equilibrium, or the joints "
+                                               "leave a rigid motion free)") from None
 
     def solve(self, residual, x, lam, beta, scale, threshold, t):
         """Iterate until the position change ``beta dx`` (weighted by ``scale``) is below
@@ -77,7 +84,7 @@ class _Newton:
             if not (np.all(np.isfinite(r)) and np.all(np.isfinite(g_jac))):
                 raise SimulationError(NAME, t, "non-finite forces in the Newton iteration")
             if self.lu is None:
-                self.jacobian(residual, x, lam, g_jac)
+                self.jacobian(residual, x, lam, g_jac, t)
             delta = scipy.linalg.lu_solve(self.lu, np.concatenate([r, g]), check_finite=False)
             x = x - delta[:len(x)]
             lam = lam - delta[len(x):]
@@ -187,7 +194,7 @@ def _static_step(newton, residual, z, lam, scale, tolerance, z_start, factor):
         r, g, g_jac = residual(z, lam)
         if not (np.all(np.isfinite(r)) and np.all(np.isfinite(g_jac))):
             raise SimulationError(NAME, factor, "non-finite forces in the Newton iteration")
-        newton.jacobian(residual, z, lam, g_jac)
+        newton.jacobian(residual, z, lam, g_jac, factor)
         delta = scipy.linalg.lu_solve(newton.lu, np.concatenate([r, g]), check_finite=False)
         z, lam = z - delta[:len(z)], lam - delta[len(z):]
         newton.counters["newton_iterations"] += 1

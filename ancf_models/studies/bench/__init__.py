@@ -38,17 +38,26 @@ shortened in the quick plan):
   with the package's default at the same step.
 - The package's overhead: the whole ``simulate`` call against the bare
   ``SolveDynamic`` calls of the same run with no outputs (no sensors),
-  interleaved; likewise the reference engine against Exudyn at the default step.
-- Scaling: time per simulated second against the pendulum's element count.
+  interleaved; likewise the reference engine and the FFR engine against Exudyn
+  at the default step (``engines_same_step``).
+- Scaling: time per simulated second against the pendulum's element count
+  (the FFR with the pendulum's 10 modes at every count).
 - The defaults' rule (:func:`recommend_defaults`) and the four targets of the
-  issue (:func:`targets`), each a ratio from this run.
+  issue (:func:`targets`), each a ratio from this run, on the ANCF engines
+  (:data:`~.plan.TARGET_ENGINES`); the FFR's ratios are reported without one.
 
 Configurations (:func:`configurations`): Exudyn generalized-alpha over a
 range of steps at the default Newton tolerance and at others, and with each
 other value of :data:`EXUDYN_VARIANTS` (full Newton, dense solver, reduced
 integration); Exudyn RK44 with penalty joints over steps around its stability
 limit; the reference engine's generalized-alpha over the same steps;
-``solve_ivp`` (Radau, BDF, LSODA) on the reference system at a few tolerances.
+``solve_ivp`` (Radau, BDF, LSODA) on the reference system at a few tolerances;
+the FFR engine's generalized-alpha with its default options (geometric
+stiffening, the paper's modes) over a ladder reaching larger steps, since the
+modal model lacks the ANCF mesh's high frequencies (steps above the sample
+interval are sampled on a coarser common grid, :meth:`Config.run_sample`), and
+the paper's linear FFR (``stiffening="none"``) on a few steps, measured
+against the FFR reference of the default options.
 
 Timing on a small machine: the reference runs (long and untimed) go through
 ``executor`` in parallel (a local process pool by default, or any
@@ -72,12 +81,13 @@ from concurrent.futures import Executor
 from ...engines import available_engines
 from ...problems.cases import CASE_NAMES, CASES
 from .analyse import (DEFAULT_ERROR_SLACK, DEFAULT_TIME_MARGIN, analyse, baseline_comparison, default_run,
-                      reanalyse, recommend_defaults, reference_vs_exudyn, run_row, scaling_fit, targets,
-                      time_at_error)
+                      reanalyse, recommend_defaults, reference_vs_exudyn, run_row, same_step_row, scaling_fit,
+                      targets, time_at_error)
 from .measure import (Task, baseline_script, cli_time, measure_references, process_time, run_task, run_timed,
                       timing_tasks)
-from .plan import (BASELINE_FAMILY, CONFIGURED_ENGINES, DEFAULT_FAMILY, EXUDYN_VARIANTS, FULL, LONG_RUN, QUICK,
-                   REFERENCE_FAMILY, SHORT_RUN, Config, Plan, configurations, reference_step)
+from .plan import (BASELINE_FAMILY, CONFIGURED_ENGINES, DEFAULT_FAMILY, ENGINE_FAMILIES, EXUDYN_VARIANTS,
+                   FFR_FAMILY, FFR_LINEAR_FAMILY, FULL, LONG_RUN, QUICK, REFERENCE_FAMILY, SAME_STEP_ENGINES,
+                   SHORT_RUN, TARGET_ENGINES, Config, Plan, configurations, reference_step)
 
 
 def run_bench(plan: Plan = FULL, models=CASE_NAMES, engines=None, executor: Executor | None = None,
@@ -104,8 +114,9 @@ def run_bench(plan: Plan = FULL, models=CASE_NAMES, engines=None, executor: Exec
 
 
 __all__ = ["BASELINE_FAMILY", "CONFIGURED_ENGINES", "DEFAULT_ERROR_SLACK", "DEFAULT_FAMILY", "DEFAULT_TIME_MARGIN",
-           "EXUDYN_VARIANTS", "FULL", "LONG_RUN", "QUICK", "REFERENCE_FAMILY", "SHORT_RUN", "Config", "Plan", "Task", "analyse",
-           "baseline_comparison", "baseline_script", "cli_time", "configurations", "default_run",
+           "ENGINE_FAMILIES", "EXUDYN_VARIANTS", "FFR_FAMILY", "FFR_LINEAR_FAMILY", "FULL", "LONG_RUN", "QUICK",
+           "REFERENCE_FAMILY", "SAME_STEP_ENGINES", "SHORT_RUN", "TARGET_ENGINES", "Config", "Plan", "Task",
+           "analyse", "baseline_comparison", "baseline_script", "cli_time", "configurations", "default_run",
            "measure_references", "process_time", "reanalyse", "recommend_defaults", "reference_step",
-           "reference_vs_exudyn", "run_bench", "run_row", "run_task", "run_timed", "scaling_fit", "targets",
-           "time_at_error", "timing_tasks"]
+           "reference_vs_exudyn", "run_bench", "run_row", "run_task", "run_timed", "same_step_row", "scaling_fit",
+           "targets", "time_at_error", "timing_tasks"]

@@ -14,8 +14,8 @@ import numpy as np
 from ... import metrics
 from ...settings import DEFAULT_NEWTON_TOLERANCE, DEFAULT_STEP
 from .measure import baseline_script
-from .plan import (BASELINE_FAMILY, BASELINE_NEWTON_TOLERANCE, DEFAULT_FAMILY, REFERENCE_FAMILY, Config,
-                   reference_step)
+from .plan import (BASELINE_FAMILY, BASELINE_NEWTON_TOLERANCE, DEFAULT_FAMILY, ENGINE_FAMILIES, FFR_LINEAR_FAMILY,
+                   REFERENCE_FAMILY, TARGET_ENGINES, Config, reference_step)
 
 #: A solver setting may become the default only if it raises no benchmark's largest
 #: relative error by more than this fraction at any measured step ...
@@ -27,6 +27,7 @@ REFERENCE_LIMIT = 3.0
 
 
 def _version(package: str):
+    """The installed version of ``package``, or None."""
     try:
         return importlib.metadata.version(package)
     except importlib.metadata.PackageNotFoundError:
@@ -34,6 +35,7 @@ def _version(package: str):
 
 
 def _machine() -> dict:
+    """The machine and the versions of Python, Exudyn, NumPy and SciPy."""
     return {"python": platform.python_version(), "platform": platform.platform(), "cpus": os.cpu_count(),
             **{name: _version(name) for name in ("exudyn", "numpy", "scipy")}}
 
@@ -53,6 +55,8 @@ def analyse(plan, benches, engines, ref_results, tasks, timed) -> dict:
               "runs": [], "baseline": [], "overhead": [], "engines_same_step": [], "scaling": [], "notes": []}
     if baseline_script() is None:
         report["notes"].append("benchmarks/handwritten_baseline.py not found: no baseline measured")
+    if "ffr" in engines:
+        report["notes"] += _ffr_notes(plan)
     for bench in benches:
         entry = report["benchmarks"][bench.name] = {"t_end": plan.end_time(bench), "references": {}}
         for engine in engines:
@@ -71,8 +75,7 @@ def analyse(plan, benches, engines, ref_results, tasks, timed) -> dict:
             row = run_row(task, data, reference, report["benchmarks"][task.benchmark]["references"][engine])
             report["runs" if task.kind == "config" else "baseline"].append(row)
         elif task.kind == "engines":
-            report["engines_same_step"].append({"benchmark": task.benchmark, "step": DEFAULT_STEP, **data,
-                                                "ratio": data["reference_solve_time"] / data["exudyn_solve_time"]})
+            report["engines_same_step"].append(same_step_row(task, data))
         elif task.kind == "overhead":
             report["overhead"].append({"benchmark": task.benchmark, "t_end": task.t_end, **data,
                                        "ratio_call_to_bare": data["call_time"] / data["bare_solve_time"],
@@ -83,6 +86,35 @@ def analyse(plan, benches, engines, ref_results, tasks, timed) -> dict:
                                       "time_per_simulated_second": data["solve_time"] / task.t_end,
                                       "steps": data["steps"], "newton_iterations": data["newton_iterations"]})
     return reanalyse(report)
+
+
+def _ffr_notes(plan) -> list:
+    """What the report's FFR numbers are measured against and how (the notes of a run with the FFR)."""
+    coarse = sorted({h for h in plan.ffr_steps + plan.ffr_linear_steps if h > plan.sample}, reverse=True)
+    notes = [f"{FFR_LINEAR_FAMILY} (the paper's linear FFR) is measured against the FFR reference of the "
+             "default options (geometric stiffening), as Exudyn's option variants against Exudyn's: its error "
+             "includes the model difference between the two, which does not shrink with the step",
+             "ffr in engines_same_step (ffr_ratio: FFR / Exudyn solve time at the same step, hence per step) and "
+             "in scaling (the pendulum's 10 modes at every element count) is reported without a target"]
+    if coarse:
+        notes.append("FFR steps above the sample interval (" + ", ".join(f"{h:g}" for h in coarse) + " s) are "
+                     "sampled on the coarsest common grid (a row's sample): their errors are the largest over "
+                     "those samples only")
+    return notes
+
+
+def same_step_row(task, data: dict) -> dict:
+    """One row of ``engines_same_step`` from an "engines" task: the median solve times (s) of each
+    engine, ``ratio`` reference / Exudyn (the target's) and ``ffr_ratio`` FFR / Exudyn (no target),
+    where measured, and each engine's time per step (s)."""
+    row = {"benchmark": task.benchmark, "step": DEFAULT_STEP, **data}
+    for engine, key in (("reference", "ratio"), ("ffr", "ffr_ratio")):
+        if f"{engine}_solve_time" in data:
+            row[key] = data[f"{engine}_solve_time"] / data["exudyn_solve_time"]
+    if data.get("steps"):
+        for engine in (*task.others, "exudyn"):
+            row[f"{engine}_time_per_step"] = data[f"{engine}_solve_time"] / data["steps"]
+    return row
 
 
 def reanalyse(report: dict) -> dict:
@@ -119,7 +151,7 @@ def run_row(task, data: dict, reference, ref_info: dict) -> dict:
     """
     config = task.config or Config(BASELINE_FAMILY, "exudyn", task.step)
     row = {"benchmark": task.benchmark, "engine": config.engine, "family": config.family, "label": config.label,
-           "step": config.step if config.step is not None else task.sample,
+           "step": config.step if config.step is not None else task.sample, "sample": config.run_sample(task.sample),
            "newton_tolerance": _newton_tolerance(config),
            "options": dict(config.options), "status": data["status"], "repeats": data["repeats"],
            "solve_time": data["solve_time"], "call_time": data.get("call_time", float("nan")),
@@ -128,7 +160,7 @@ def run_row(task, data: dict, reference, ref_info: dict) -> dict:
            "reference_errors": {n: v["estimated_error"] for n, v in ref_info["outputs"].items()}}
     top = metrics.peaks(reference)
     if data["outputs"] is not None and data["status"] == "ok":
-        row["errors"] = metrics.max_errors(data["outputs"], reference)
+        row["errors"] = metrics.max_errors(data["outputs"], _on_run_grid(reference, data.get("times")))
         row["relative_errors"] = {n: e / top[n] for n, e in row["errors"].items()}
         row["peaks"] = top
         row["max_relative_error"] = max(row["relative_errors"].values())
@@ -143,6 +175,19 @@ def run_row(task, data: dict, reference, ref_info: dict) -> dict:
                    package_process_time=data["package_process_time"],
                    package_max_relative_error=max(errors[n] / top[n] for n in errors))
     return row
+
+
+def _on_run_grid(reference, times):
+    """The outputs of ``reference`` at a run's sample ``times`` (s), a subset of the reference's own
+    (a run sampled more coarsely than the grid, :meth:`~.plan.Config.run_sample`); the reference
+    itself when ``times`` is None or its own."""
+    if times is None or len(times) == len(reference.times):
+        return reference
+    times = np.asarray(times)
+    index = np.abs(reference.times[:, None] - times[None, :]).argmin(axis=0)
+    if np.abs(reference.times[index] - times).max() > 1e-9:
+        raise ValueError("a run's sample times are not among its reference's")
+    return {name: np.asarray(values)[index] for name, values in reference.outputs.items()}
 
 
 def scaling_fit(rows) -> dict:
@@ -163,8 +208,8 @@ def scaling_fit(rows) -> dict:
 
 def default_run(report: dict, benchmark: str, engine: str = "exudyn"):
     """The report's run of ``engine`` with the package's defaults on the named case ``benchmark``
-    (family :data:`~.plan.DEFAULT_FAMILY` or :data:`~.plan.REFERENCE_FAMILY`, default step), or None."""
-    family = DEFAULT_FAMILY if engine == "exudyn" else REFERENCE_FAMILY
+    (the engine's family of :data:`~.plan.ENGINE_FAMILIES`, default step), or None."""
+    family = ENGINE_FAMILIES.get(engine, REFERENCE_FAMILY)
     for row in report["runs"]:
         if (row["benchmark"] == benchmark and row["engine"] == engine and row["status"] == "ok"
                 and row["step"] == DEFAULT_STEP and row["family"] == family):
@@ -269,10 +314,12 @@ def recommend_defaults(report: dict) -> dict:
 
 def targets(report: dict) -> list:
     """The issue's four targets, each a ratio from this run, with its limit and verdict
-    (``passed`` None when the ratio could not be measured)."""
+    (``passed`` None when the ratio could not be measured); set on the engines of
+    :data:`~.plan.TARGET_ENGINES` only."""
     out = []
 
     def add(name, value, limit, passes, detail):
+        """Append the target ``name``: ``value`` against ``limit``, passed if ``passes``."""
         out.append({"target": name, "value": value, "limit": limit,
                     "passed": bool(passes) if math.isfinite(value) else None, "detail": detail})
 
@@ -286,12 +333,14 @@ def targets(report: dict) -> list:
             worst["ratio_equal_error"] >= 1.5,
             ", ".join(f"{r['benchmark']} {r['ratio_equal_error']:.2f} ({r['equal_error_how']}; equal step "
                       f"{r['ratio_equal_step']:.2f})" for r in report["baseline_comparison"]))
-    pairs = report.get("engines_same_step", [])
+    pairs = [r for r in report.get("engines_same_step", []) if "ratio" in r]
     if pairs:
         worst = max(pairs, key=lambda r: r["ratio"])
         add("reference GA / Exudyn GA at the same step", worst["ratio"], 2.0, worst["ratio"] <= 2.0,
             ", ".join(f"{r['benchmark']} {r['ratio']:.2f}" for r in pairs) + f" (h = {DEFAULT_STEP:g} s)")
     for engine, fits in report["scaling_fit"].items():
+        if engine not in TARGET_ENGINES:
+            continue
         value = fits.get("all", float("nan"))
         add(f"scaling exponent, {engine}", value, 1.0, value <= 1.0,
             f"all counts {value:.2f}, from 20 elements {fits.get('from_20', float('nan')):.2f}")

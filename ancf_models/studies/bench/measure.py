@@ -20,7 +20,8 @@ from ...errors import SimulationError
 from ...problems.cases import case
 from ...settings import DEFAULT_SAMPLE, DEFAULT_STEP
 from ..sweeps import Case, run_cases
-from .plan import DEFAULT_FAMILY, LONG_RUN, SHORT_RUN, Config, Plan, configurations, reference_step
+from .plan import (DEFAULT_FAMILY, LONG_RUN, SAME_STEP_ENGINES, SHORT_RUN, Config, Plan, configurations,
+                   reference_step)
 
 #: The module that makes one whole-process run (see :mod:`.one`).
 ONE_MODULE = "ancf_models.studies.bench.one"
@@ -32,7 +33,8 @@ REFERENCE_FACTORS = (1, 2, 4)
 class Task:
     """One timed measurement: ``kind`` is "config", "baseline", "overhead", "engines" or "scaling";
     ``benchmark`` a case name; ``t_end``, ``sample``, ``step`` in s; ``elements`` the mesh
-    of a scaling run; ``process``: also time one whole-process run."""
+    of a scaling run; ``process``: also time one whole-process run; ``others``: the engines an
+    "engines" task times against Exudyn."""
 
     kind: str
     benchmark: str
@@ -44,6 +46,7 @@ class Task:
     elements: int = 0
     repeats: int = 3
     process: bool = False
+    others: tuple = ()
 
 
 # ---------------------------------------------------------------- references (untimed, in parallel)
@@ -84,8 +87,10 @@ def timing_tasks(plan: Plan, benches, engines) -> list:
             default = config.family == DEFAULT_FAMILY and config.step == DEFAULT_STEP
             tasks.append(Task("config", bench.name, config.engine, config, t_end, plan.sample,
                               repeats=plan.repeats, process=plan.process_runs == "all" or default))
-        if {"exudyn", "reference"} <= set(engines):
-            tasks.append(Task("engines", bench.name, "reference", t_end=t_end, repeats=max(plan.repeats, 3)))
+        others = tuple(e for e in SAME_STEP_ENGINES if e in engines)
+        if "exudyn" in engines and others:
+            tasks.append(Task("engines", bench.name, others[0], t_end=t_end, repeats=max(plan.repeats, 3),
+                              others=others))
         if "exudyn" in engines:
             tasks.append(Task("overhead", bench.name, "exudyn", t_end=t_end, repeats=max(plan.repeats, 3)))
             if baseline_script() is not None:
@@ -133,7 +138,8 @@ def _warm_up(engine: str) -> None:
         from ...api import simulate
         from ...problems.paper import Pendulum, SliderCrank
 
-        for spec in (Pendulum(elements=2), SliderCrank(moment="eq46", moment_cutoff=0.004)):
+        # modes: those of the FFR (two elements have 9 elastic coordinates; the ANCF engines ignore it)
+        for spec in (Pendulum(elements=2, modes=4), SliderCrank(moment="eq46", moment_cutoff=0.004)):
             simulate(spec, engine, t_end=0.01, step=1e-3)
         _WARM.add(engine)
 
@@ -147,6 +153,7 @@ def run_task(task: Task) -> dict:
 
 
 def _median(values) -> float:
+    """The median of ``values``, NaN if there are none."""
     return statistics.median(values) if values else float("nan")
 
 
@@ -165,8 +172,8 @@ def _timed_runs(spec, engine: str, kwargs: dict, repeats: int) -> dict:
         call.append(time.perf_counter() - start)
         solve.append(result.solve_time)
         if out["outputs"] is None:
-            out.update(outputs={n: np.asarray(v) for n, v in result.outputs.items()}, steps=result.steps,
-                       newton_iterations=result.newton_iterations)
+            out.update(outputs={n: np.asarray(v) for n, v in result.outputs.items()}, times=np.asarray(result.times),
+                       steps=result.steps, newton_iterations=result.newton_iterations)
         if call[0] > LONG_RUN or (i >= 2 and call[0] > SHORT_RUN):
             break
     out.update(repeats=len(solve), solve_time=_median(solve), call_time=_median(call),
@@ -175,6 +182,7 @@ def _timed_runs(spec, engine: str, kwargs: dict, repeats: int) -> dict:
 
 
 def _time_config(task: Task) -> dict:
+    """A "config" task: :func:`_timed_runs` of its configuration, and its whole-process run if asked for."""
     kwargs = task.config.kwargs(task.t_end, task.sample)
     out = _timed_runs(_spec(task.benchmark), task.config.engine, kwargs, task.repeats)
     out["process_time"] = float("nan")
@@ -231,8 +239,10 @@ def _time_overhead(task: Task) -> dict:
 
 
 def _time_scaling(task: Task) -> dict:
+    """A "scaling" task: :func:`_timed_runs` of the pendulum with ``task.elements`` elements, outputs dropped."""
     out = _timed_runs(_spec(task.benchmark, task.elements), task.engine, {"t_end": task.t_end}, task.repeats)
     out.pop("outputs")
+    out.pop("times", None)
     return out
 
 
@@ -300,15 +310,21 @@ def _baseline_outputs(task: Task, folder: str, report: dict) -> dict:
 
 
 def _time_engines(task: Task) -> dict:
-    """The reference engine against Exudyn, both with the package's defaults, runs interleaved."""
+    """Each engine of ``task.others`` against Exudyn, all with the package's defaults (the same step),
+    runs interleaved; the median solve times (s) and the number of steps."""
     from ...api import simulate
 
     spec = _spec(task.benchmark)
-    times = {"reference": [], "exudyn": []}
+    times = {engine: [] for engine in (*task.others, "exudyn")}
+    for engine in times:
+        _warm_up(engine)
     for _ in range(task.repeats):
         for engine in times:
-            times[engine].append(simulate(spec, engine, t_end=task.t_end).solve_time)
-    return {f"{engine}_solve_time": statistics.median(values) for engine, values in times.items()}
+            result = simulate(spec, engine, t_end=task.t_end)
+            times[engine].append(result.solve_time)
+    out = {f"{engine}_solve_time": statistics.median(values) for engine, values in times.items()}
+    out["steps"] = result.steps
+    return out
 
 
 _KINDS = {"config": _time_config, "baseline": _time_baseline, "overhead": _time_overhead,
