@@ -14,12 +14,14 @@ paper's specifications, named cases, exact solutions), :mod:`.engines`,
 """
 from .api import simulate, solve_static
 from .errors import SimulationError
-from .model.laws import Constant, ExponentialRise, Piecewise
-from .model.mechanism import (Beam, Clamp, Mechanism, Moment, Pin, PinToGround, PlacedBeam, PointForce, Slider,
-                              SpringDamper)
-from .model.outputs import ChordAngle, ChordDeflection, Coordinate, TransverseDeflection
+from .model.laws import Constant, ExponentialRise, Linear, Piecewise, SpinUp
+from .model.mechanism import (Beam, Clamp, Mechanism, Moment, Pin, PinToGround, PlacedBeam, PointForce, RigidMotion,
+                              Slider, SpringDamper)
+from .model.outputs import AxialDisplacement, ChordAngle, ChordDeflection, Coordinate, SlopeAngle, TransverseDeflection
 from .model.refs import BeamPoint, NodeRef
-from .problems.paper import MODELS, Pendulum, SliderCrank, make_model
+from .problems.catalog import MODELS, make_model
+from .problems.kane import SpinUpBeam
+from .problems.paper import Pendulum, SliderCrank
 from .result import Result
 from .settings import RunSettings, StaticSettings
 
@@ -28,5 +30,6 @@ __all__ = [
     "Beam", "BeamPoint", "Clamp", "Mechanism", "Moment", "NodeRef", "Pin", "PinToGround",
     "PlacedBeam", "PointForce", "Slider", "SpringDamper", "ChordAngle", "ChordDeflection",
     "Coordinate", "TransverseDeflection", "Result", "MODELS", "Pendulum", "SliderCrank",
-    "make_model", "RunSettings", "StaticSettings",
+    "make_model", "RunSettings", "StaticSettings", "Linear", "SpinUp", "RigidMotion", "AxialDisplacement",
+    "SlopeAngle", "SpinUpBeam",
 ]

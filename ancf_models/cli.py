@@ -21,7 +21,8 @@ from .errors import SimulationError
 from .model import checks
 from .problems.cases import CASE_NAMES, CASES
 from .problems.fields import parse_assignment, with_fields
-from .problems.paper import MODELS, MOMENT_LAWS, STATIC_MODELS, make_model
+from .problems.catalog import MODELS, STATIC_MODELS, make_model
+from .problems.paper import MOMENT_LAWS
 
 
 class _Parser(argparse.ArgumentParser):

@@ -27,6 +27,7 @@ from ancf_models.model.refs import BeamPoint, NodeRef
 from . import element
 from .banded import Band
 from .constraints import NODE_COORDINATES, CoordinateMap, coordinate_map, global_node, node_numbers
+from .driven import DrivenSlopes, bordered_correction
 from .operators import operator
 
 #: Load states are evaluated this many time steps at a time.
@@ -87,6 +88,7 @@ class System:
         couplings = [dofs] + [np.array([d]) for d in spring_dofs]
         self.map = _narrow_band(coordinate_map(mechanism), couplings)
         self.n = n = self.map.size
+        self.driven = DrivenSlopes(mechanism, self.map, lambda ref: global_node(mechanism, ref))
         # Pairs stay whole in the band: a pair's two coordinates are coupled.
         self.band = Band(n, max(1, _bandwidth(self.map, couplings)))
         self.length_scale = max(b.beam.length for b in mechanism.beams)
@@ -399,6 +401,32 @@ class System:
     def solve_mass(self, rhs):
         """``M^-1 rhs`` with the mass matrix factorised once."""
         return self.band.solve(self._mass_factors, rhs)
+
+    def constrained_accelerations(self, z, v, load: LoadState, rows):
+        """Accelerations and multipliers with the driven clamps' ``rows``
+        (:class:`~reference_solver.driven.DrivenRows`): ``M z'' + G^T lambda = F`` and
+        ``G z'' = -(n'' . s + 2 n' . s')``, the constraints' second derivative."""
+        free = self.accelerations(z, v, load)
+        dx, d_lambda, _ = bordered_correction(self.solve_mass, rows, free, -rows.velocity_term(z, v))
+        return dx, d_lambda
+
+    def initial_velocities(self):
+        """The independent velocities of the mechanism's initial motion (zero at rest).
+
+        Raises ValueError when the motion does not fit the joints (a pinned node
+        that would move, say): every absolute velocity must be reproduced.
+        """
+        table = self.mechanism.initial_velocities()
+        wanted = np.concatenate([table[ref] for ref in self.mechanism.all_nodes()])
+        if not np.any(wanted):
+            return np.zeros(self.n)
+        weights = np.bincount(self.map.column, self.map.scale ** 2, self.n)
+        v = np.bincount(self.map.column, self.map.scale * wanted, self.n) / np.where(weights > 0, weights, 1.0)
+        if not np.allclose(self.map.absolute(v) - self.map.reference, wanted, rtol=0.0,
+                           atol=1e-9 * max(1.0, np.abs(wanted).max())):
+            raise ValueError("initial_motion: the rigid motion does not fit the joints (a fixed coordinate would "
+                             "move); put its center on the pinned or clamped node")
+        return v
 
     # ------------------------------------------------------------ energy
     def energies(self, z, v) -> dict:

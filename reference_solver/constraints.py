@@ -5,7 +5,9 @@ beam (beam order, then node order), ``z`` the independent coordinates, zero
 in the reference configuration.  The joints are linear in ``q`` (eqs. 25-27):
 
 - :class:`PinToGround`: the node's position is fixed;
-- :class:`Clamp`: its position and slope are fixed;
+- :class:`Clamp`: its position and slope are fixed; a driven clamp's slope
+  stays free here, its direction is a rheonomic constraint with a multiplier
+  (:mod:`.driven`);
 - :class:`Pin`: two nodes share one position (their slopes stay free);
 - :class:`Slider`: the position moves only along the guide (its displacement
   along the guide's normal is zero).
@@ -138,7 +140,7 @@ def coordinate_map(mechanism: Mechanism) -> CoordinateMap:
                 normals.setdefault(node, []).append(joint.normal)
             else:
                 fixed_position.add(node)
-                if isinstance(joint, Clamp):
+                if isinstance(joint, Clamp) and not joint.driven:
                     fixed_slope.add(node)
         else:
             raise ValueError(f"joints: unsupported joint {joint!r}")

@@ -29,6 +29,7 @@ from .failure import SolverFailure
 from ancf_models.model.laws import segments
 
 from .assembly import System
+from .driven import bordered_correction
 from .residual import Residual
 
 #: The default method.
@@ -105,6 +106,9 @@ def integrate(system: System, settings) -> Trajectory:
         with np.errstate(all="ignore"):   # non-finite states are caught and reported
             return _GeneralizedAlpha(system, settings, {**ALPHA_OPTIONS, **options}).run()
     if method in IVP_METHODS:
+        if system.driven.count or np.any(system.initial_velocities()):
+            raise ValueError(f"options: method {method!r} integrates from rest without driven clamps; "
+                             f"use {GENERALIZED_ALPHA!r}")
         unknown = set(options) - set(IVP_OPTIONS)
         if unknown:
             raise ValueError(f"options: unknown solve_ivp option(s) {sorted(unknown)}; "
@@ -185,6 +189,8 @@ class _GeneralizedAlpha:
         self.turn = np.ones(n // 2, dtype=complex)
         self.turn_back = np.ones(n // 2, dtype=complex)
         self.turning = False
+        # driven clamps: their rows at the step's time, multipliers, J^-1 G^T (None when stale)
+        self.rows, self.multipliers, self.w = None, np.zeros(system.driven.count), None
         self.counters = {"jacobian_evaluations": 0, "jacobian_turns": 0, "jacobian_factorizations": 0,
                          "force_evaluations": 0, "newton_iterations": 0}
 
@@ -204,6 +210,7 @@ class _GeneralizedAlpha:
         if factors is None:
             raise SolverFailure(t, "singular iteration matrix")
         self.lu, self.pivots = factors
+        self.w = None
         np.conjugate(u[s.pair_elements], out=self.frame)
         self.frame[s.pair_still] = 0.0
         self.turning = False
@@ -215,6 +222,27 @@ class _GeneralizedAlpha:
         self.turn += s.pair_still
         np.conjugate(self.turn, out=self.turn_back)
         self.turning = True
+        self.w = None
+
+    def _solve(self, vector):
+        """``J^-1 vector`` with the stored, turned factorisation (a new array)."""
+        rhs = np.array(vector, dtype=float)
+        n, bandwidth = self.system.n, self.system.band.bandwidth
+        if self.turning:
+            rhs.view(np.complex128).__imul__(self.turn_back)
+        out, info = dgbtrs(self.lu, bandwidth, bandwidth, rhs, self.pivots, 0, n, self.lu.shape[0], n, 0)
+        if self.turning:
+            out.view(np.complex128).__imul__(self.turn)
+        return out
+
+    def _constrain(self, delta):
+        """Turn Newton's correction ``delta = J^-1 r`` into that of the system bordered with the
+        driven clamps' rows (in place), and correct their multipliers."""
+        rows, r = self.rows, self.residual
+        g = rows.violation(r.positions()) / self.beta_x
+        corrected, d_lambda, self.w = bordered_correction(self._solve, rows, delta, g, self.w)
+        delta[:] = corrected
+        self.multipliers -= d_lambda
 
     def run(self) -> Trajectory:
         s, st, r = self.system, self.settings, self.residual
@@ -230,12 +258,20 @@ class _GeneralizedAlpha:
         samples = iter(enumerate(sample_steps[1:].tolist(), start=1))
         next_index, next_sample = next(samples, (0, -1))
         self.pending = FRESH
+        v[:] = s.initial_velocities()
         for first, last, t0, t1 in _segment_steps(s, st):
             pieces = s.pieces(t0, t1)
-            x[:] = s.accelerations(z, v, s.loads_at(t0, pieces))
+            if s.driven.count:
+                driven = s.driven.pieces(t0, t1)
+                x[:], self.multipliers = s.constrained_accelerations(z, v, s.loads_at(t0, pieces),
+                                                                     s.driven.at(t0, driven, n))
+            else:
+                x[:] = s.accelerations(z, v, s.loads_at(t0, pieces))
             a[:] = x
             steps = range(first + 1, last + 1)
             for step, load in zip(steps, s.loads_over(np.array(steps) * h, pieces)):
+                if s.driven.count:
+                    self.rows, self.w = s.driven.at(step * h, driven, n), None
                 np.dot(before, old, out=bases)
                 r.start(load)
                 np.multiply(change, unit, out=scratch)
@@ -270,6 +306,8 @@ class _GeneralizedAlpha:
         refreshed, refreshes, previous = level, 0, math.inf
         for iteration in range(1, self.max_iterations + 1):
             rhs = evaluate()
+            if self.rows is not None:
+                rhs += self.rows.matrix.T @ self.multipliers
             if level != STORED:
                 self._refresh(level, t)
                 refreshed, refreshes = max(refreshed, level), refreshes + 1
@@ -287,6 +325,8 @@ class _GeneralizedAlpha:
                 delta, info = dgbtrs(lu, bandwidth, bandwidth, rhs, self.pivots, 0, n, lu.shape[0], n, 1)
             if info != 0:
                 raise SolverFailure(t, f"dgbtrs rejected argument {-info}")
+            if self.rows is not None:
+                self._constrain(delta)
             x -= delta
             multiply(delta, error_unit, out=scratch)
             error = sqrt(dot(scratch, scratch))

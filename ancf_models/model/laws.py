@@ -1,11 +1,14 @@
-"""Time laws of loads, as data.
+"""Time laws of loads and of driven motion, as data.
 
-A law is evaluated with an ``ops`` namespace that supplies ``exp``: NumPy
-(``numpy``) for the reference engine and plotting, Exudyn's symbolic module
-for the Exudyn engine, so each formula is written once and runs in C++ inside
-Exudyn.  Laws that jump (eq. 46) are :class:`Piecewise`; engines integrate
-each smooth piece separately and restart at the breakpoints, which keeps the
-time integration second order.
+A law is evaluated with an ``ops`` namespace that supplies ``exp``, ``sin`` and
+``cos``: NumPy (``numpy``) or ``math`` for the NumPy engines and plotting,
+Exudyn's symbolic module for the Exudyn engine, so each formula is written
+once and runs in C++ inside Exudyn.  Every smooth law gives its value and its
+exact first and second time derivatives (``derivative`` 0, 1, 2), which driven
+motion needs.  Laws that jump (eq. 46) or change their formula
+(:class:`SpinUp`) are piecewise; engines integrate each smooth piece
+separately and restart at the breakpoints, which keeps the time integration
+second order.
 """
 from __future__ import annotations
 
@@ -26,9 +29,9 @@ class Constant:
     def __post_init__(self):
         object.__setattr__(self, "value", checks.real("value", self.value))
 
-    def expression(self, t, ops):
-        """The law's value at time ``t`` (s), built with ``ops``."""
-        return self.value + 0.0 * t
+    def expression(self, t, ops, derivative: int = 0):
+        """The law's value at time ``t`` (s), or its ``derivative``-th time derivative, built with ``ops``."""
+        return (self.value if derivative == 0 else 0.0) + 0.0 * t
 
 
 @dataclass(frozen=True)
@@ -45,12 +48,54 @@ class ExponentialRise:
         object.__setattr__(self, "amplitude", checks.real("amplitude", self.amplitude))
         object.__setattr__(self, "time_constant", checks.positive("time_constant", self.time_constant))
 
-    def expression(self, t, ops):
-        """The law's value at time ``t`` (s), built with ``ops``."""
-        return self.amplitude * (1.0 - ops.exp(-t / self.time_constant))
+    def expression(self, t, ops, derivative: int = 0):
+        """The law's value at time ``t`` (s), or its ``derivative``-th time derivative, built with ``ops``."""
+        if derivative == 0:
+            return self.amplitude * (1.0 - ops.exp(-t / self.time_constant))
+        return -self.amplitude * (-1.0 / self.time_constant) ** derivative * ops.exp(-t / self.time_constant)
 
 
-Smooth = Union[Constant, ExponentialRise]
+@dataclass(frozen=True)
+class Linear:
+    """``offset + rate * t``: e.g. an angle (rad) turning at a constant ``rate`` (rad/s)."""
+
+    rate: float
+    offset: float = 0.0
+
+    def __post_init__(self):
+        object.__setattr__(self, "rate", checks.real("rate", self.rate))
+        object.__setattr__(self, "offset", checks.real("offset", self.offset))
+
+    def expression(self, t, ops, derivative: int = 0):
+        """The law's value at time ``t`` (s), or its ``derivative``-th time derivative, built with ``ops``."""
+        return ((self.offset + self.rate * t) if derivative == 0 else
+                (self.rate if derivative == 1 else 0.0) + 0.0 * t)
+
+
+@dataclass(frozen=True)
+class SpinUpRamp:
+    """The first piece of :class:`SpinUp`: ``(W/T) [t^2/2 + (T/2 pi)^2 (cos(2 pi t/T) - 1)]``,
+    whose rate rises smoothly from 0 to ``final_rate`` W (rad/s) over ``duration`` T (s)."""
+
+    final_rate: float
+    duration: float
+
+    def __post_init__(self):
+        object.__setattr__(self, "final_rate", checks.real("final_rate", self.final_rate))
+        object.__setattr__(self, "duration", checks.positive("duration", self.duration))
+
+    def expression(self, t, ops, derivative: int = 0):
+        """The law's value at time ``t`` (s), or its ``derivative``-th time derivative, built with ``ops``."""
+        w, period = self.final_rate / self.duration, self.duration
+        k = 2.0 * np.pi / period
+        if derivative == 0:
+            return w * (0.5 * t * t + (ops.cos(k * t) - 1.0) / (k * k))
+        if derivative == 1:
+            return w * (t - ops.sin(k * t) / k)
+        return w * (1.0 - ops.cos(k * t))
+
+
+Smooth = Union[Constant, ExponentialRise, Linear, SpinUpRamp]
 
 
 @dataclass(frozen=True)
@@ -75,13 +120,43 @@ class Piecewise:
             raise ValueError(f"breakpoints must increase strictly, got {self.breakpoints}")
 
 
-Law = Union[Constant, ExponentialRise, Piecewise]
+@dataclass(frozen=True)
+class SpinUp:
+    """The spin-up law of Kane, Ryan & Banerjee (1987), an angle (rad):
+    ``theta(t) = (W/T) [t^2/2 + (T/2 pi)^2 (cos(2 pi t/T) - 1)]`` for t < T and
+    ``W (t - T/2)`` after: the rate rises smoothly from 0 to ``final_rate`` W (rad/s)
+    over ``duration`` T (s), its acceleration back to 0 at T.  ``duration`` 0: spinning
+    at W from the start, ``theta = W t``.
+    """
+
+    final_rate: float
+    duration: float
+
+    def __post_init__(self):
+        object.__setattr__(self, "final_rate", checks.real("final_rate", self.final_rate))
+        object.__setattr__(self, "duration", checks.non_negative("duration", self.duration))
+
+    def as_piecewise(self):
+        """The law as smooth pieces: :class:`SpinUpRamp` then :class:`Linear` (or Linear alone)."""
+        after = Linear(self.final_rate, -0.5 * self.final_rate * self.duration)
+        if self.duration == 0.0:
+            return after
+        return Piecewise((SpinUpRamp(self.final_rate, self.duration), after), (self.duration,))
+
+
+Law = Union[Constant, ExponentialRise, Linear, SpinUpRamp, Piecewise, SpinUp]
 #: The law types, for type checks.
-LAWS = (Constant, ExponentialRise, Piecewise)
+LAWS = (Constant, ExponentialRise, Linear, SpinUpRamp, Piecewise, SpinUp)
+
+
+def _pieces(law):
+    """``law`` with any :class:`SpinUp` expanded into its pieces."""
+    return law.as_piecewise() if isinstance(law, SpinUp) else law
 
 
 def breakpoints(law: Law) -> tuple:
-    """Times (s) at which ``law`` jumps."""
+    """Times (s) at which ``law`` jumps or changes its formula."""
+    law = _pieces(law)
     return law.breakpoints if isinstance(law, Piecewise) else ()
 
 
@@ -91,6 +166,7 @@ def piece_at(law: Law, t: float) -> Smooth:
     For a segment ``(t0, t1]`` between breakpoints, call it with any time in
     the open interval, e.g. its midpoint.
     """
+    law = _pieces(law)
     if not isinstance(law, Piecewise):
         return law
     index = int(np.searchsorted(np.asarray(law.breakpoints), t, side="left"))
@@ -110,13 +186,15 @@ def constant_laws(laws) -> tuple:
     return tuple(laws)
 
 
-def evaluate(law: Law, t):
-    """The value of ``law`` at time(s) ``t`` (s) as NumPy, jumps included."""
+def evaluate(law: Law, t, derivative: int = 0):
+    """The value of ``law`` (or its ``derivative``-th time derivative) at time(s) ``t`` (s)
+    as NumPy, jumps included."""
     t = np.asarray(t, dtype=float)
+    law = _pieces(law)
     if not isinstance(law, Piecewise):
-        return np.asarray(law.expression(t, np), dtype=float)
+        return np.asarray(law.expression(t, np, derivative), dtype=float) * np.ones_like(t)
     index = np.searchsorted(np.asarray(law.breakpoints), t, side="left")
-    values = [np.asarray(p.expression(t, np), dtype=float) * np.ones_like(t) for p in law.pieces]
+    values = [np.asarray(p.expression(t, np, derivative), dtype=float) * np.ones_like(t) for p in law.pieces]
     return np.choose(index, values)
 
 

@@ -7,7 +7,7 @@ equations.  Nothing here imports a solver.
 Conventions: SI units; the plane is x-y with gravity usually along -y; angles
 in rad, counter-clockwise positive; every beam is straight and stress-free in
 its reference configuration, which is also the initial configuration (at
-rest).  Beam ``b`` with ``n`` elements has nodes ``0 .. n``; each node carries
+rest, or in the rigid motion ``Mechanism.initial_motion``).  Beam ``b`` with ``n`` elements has nodes ``0 .. n``; each node carries
 the ANCF coordinates ``[x, y, dx/ds, dy/ds]`` (position and slope, the slope
 a unit vector along the beam in the reference configuration).
 """
@@ -20,7 +20,7 @@ from typing import Union
 import numpy as np
 
 from . import checks
-from .laws import LAWS, Constant, Law, breakpoints
+from .laws import LAWS, Constant, Law, breakpoints, evaluate
 from .outputs import OUTPUTS
 from .refs import PLACES, BeamPoint, NodeRef
 
@@ -123,9 +123,31 @@ class PinToGround:
 
 @dataclass(frozen=True)
 class Clamp:
-    """The node's position and slope are fixed where they are."""
+    """The node's position and slope are fixed where they are.
+
+    With ``angle`` (a law, rad, counter-clockwise, 0 at t = 0) the clamp is driven:
+    the node's position stays fixed and the direction of its slope is the reference
+    direction turned by ``angle(t)``; the slope's length (the axial strain at the
+    node) stays free, as a real clamp allows.
+    """
 
     node: NodeRef
+    angle: object = None
+
+    def __post_init__(self):
+        if self.angle is not None:
+            if not isinstance(self.angle, LAWS):
+                raise ValueError(f"Clamp.angle must be None or one of {', '.join(t.__name__ for t in LAWS)}, "
+                                 f"got {type(self.angle).__name__}")
+            start = float(evaluate(self.angle, 0.0))
+            if abs(start) > 1e-12:
+                raise ValueError(f"Clamp.angle must be 0 at t = 0 (the reference configuration is the initial "
+                                 f"one), got {start!r} rad")
+
+    @property
+    def driven(self) -> bool:
+        """Whether the slope's direction follows a law."""
+        return self.angle is not None
 
 
 @dataclass(frozen=True)
@@ -208,6 +230,36 @@ Load = Union[Moment, PointForce, SpringDamper]
 LOADS = (Moment, PointForce, SpringDamper)
 
 
+# ---------------------------------------------------------------- initial motion
+@dataclass(frozen=True)
+class RigidMotion:
+    """An initial rigid motion: angular velocity ``angular_velocity`` (rad/s, counter-clockwise)
+    about the point ``center`` (m) plus a translation ``velocity`` (m/s).
+
+    Every material point at ``r`` moves at ``velocity + angular_velocity k x (r - center)``;
+    every slope ``r'`` turns at ``angular_velocity k x r'``.
+    """
+
+    angular_velocity: float = 0.0
+    center: tuple = (0.0, 0.0)
+    velocity: tuple = (0.0, 0.0)
+
+    def __post_init__(self):
+        object.__setattr__(self, "angular_velocity", checks.real("angular_velocity", self.angular_velocity))
+        object.__setattr__(self, "center", checks.vector2("center", self.center))
+        object.__setattr__(self, "velocity", checks.vector2("velocity", self.velocity))
+
+    def nodal_velocities(self, reference: np.ndarray) -> np.ndarray:
+        """``[vx, vy, vx', vy']`` (m/s, 1/s) of nodes with reference coordinates ``reference`` (..., 4)."""
+        w = self.angular_velocity
+        out = np.empty_like(np.asarray(reference, dtype=float))
+        out[..., 0] = self.velocity[0] - w * (reference[..., 1] - self.center[1])
+        out[..., 1] = self.velocity[1] + w * (reference[..., 0] - self.center[0])
+        out[..., 2] = -w * reference[..., 3]
+        out[..., 3] = w * reference[..., 2]
+        return out
+
+
 # ---------------------------------------------------------------- mechanism
 @dataclass(frozen=True)
 class Mechanism:
@@ -215,7 +267,9 @@ class Mechanism:
 
     ``joints`` are of :data:`JOINTS`, ``loads`` of :data:`LOADS` and ``outputs``
     of :data:`ancf_models.model.outputs.OUTPUTS`; anything else is rejected
-    with a ValueError naming the field.  Every engine reports the outputs the
+    with a ValueError naming the field.  ``initial_motion`` (a
+    :class:`RigidMotion`, default None: at rest) sets the initial velocities; the
+    initial configuration is the reference one.  Every engine reports the outputs the
     same way, from the nodal coordinates.
     """
 
@@ -224,6 +278,7 @@ class Mechanism:
     loads: tuple[Load, ...] = ()
     gravity: tuple[float, float] = (0.0, 0.0)
     outputs: tuple = ()
+    initial_motion: RigidMotion | None = None
 
     def __post_init__(self):
         object.__setattr__(self, "beams", tuple(self.beams))
@@ -253,6 +308,8 @@ class Mechanism:
                 if not isinstance(load.law, LAWS):
                     raise ValueError(f"{type(load).__name__}.law must be one of "
                                      f"{', '.join(t.__name__ for t in LAWS)}, got {type(load.law).__name__}")
+        if self.initial_motion is not None and not isinstance(self.initial_motion, RigidMotion):
+            raise ValueError(f"initial_motion must be None or a RigidMotion, got {type(self.initial_motion).__name__}")
         for pin in (j for j in self.joints if isinstance(j, Pin)):
             a, b = self.reference(pin.node_a)[:2], self.reference(pin.node_b)[:2]
             if not np.allclose(a, b, rtol=0.0, atol=1e-12 * (1.0 + np.abs(a).max())):
@@ -307,14 +364,22 @@ class Mechanism:
             return ref.beam, ref.index, 0.0
         return ref.beam, beam.elements - 1, beam.element_length
 
+    def laws(self) -> tuple:
+        """Every time law of the mechanism: of its loads and of its driven joints."""
+        return (tuple(ld.law for ld in self.loads if getattr(ld, "law", None) is not None)
+                + tuple(j.angle for j in self.joints if isinstance(j, Clamp) and j.driven))
+
     def jump_times(self) -> tuple:
-        """Times (s) at which any load law jumps, sorted."""
-        times = set()
-        for load in self.loads:
-            law = getattr(load, "law", None)
-            if law is not None:
-                times.update(breakpoints(law))
-        return tuple(sorted(times))
+        """Times (s) at which any law jumps or changes its formula, sorted."""
+        return tuple(sorted({t for law in self.laws() for t in breakpoints(law)}))
+
+    def initial_velocities(self) -> dict:
+        """NodeRef -> initial ``[vx, vy, vx', vy']`` of every node (zero when at rest)."""
+        refs = self.all_nodes()
+        reference = np.array([self.reference(ref) for ref in refs])
+        if self.initial_motion is None:
+            return {ref: np.zeros(4) for ref in refs}
+        return dict(zip(refs, self.initial_motion.nodal_velocities(reference)))
 
 
 def _node_refs(item) -> list:

@@ -87,6 +87,50 @@ class TransverseDeflection:
 
 
 @dataclass(frozen=True)
+class AxialDisplacement:
+    """Axial displacement (m) of ``tip`` in a frame attached at node ``base``:
+    ``(r_tip - r_base) . t0`` minus its reference value, ``t0`` the unit slope at ``base``
+    (e.g. the stretch and foreshortening of a spinning beam along its hub)."""
+
+    name: str
+    base: NodeRef
+    tip: object
+    unit: str = "m"
+
+    def nodes(self, mech: Mechanism) -> list:
+        return [mech.node(self.base)] + _point_nodes(mech, self.tip)
+
+    def evaluate(self, mech: Mechanism, q: Mapping) -> np.ndarray:
+        reference = {ref: mech.reference(ref)[None, :] for ref in self.nodes(mech)}
+        return _along_base(mech, self.base, self.tip, q) - _along_base(mech, self.base, self.tip, reference)[0]
+
+
+@dataclass(frozen=True)
+class SlopeAngle:
+    """Direction (rad) of the slope at ``node``: ``atan2`` of ``r'``, unwrapped continuously
+    in time (counter-clockwise positive); e.g. the angle of a driven hub."""
+
+    name: str
+    node: NodeRef
+    unit: str = "rad"
+
+    def nodes(self, mech: Mechanism) -> list:
+        return [mech.node(self.node)]
+
+    def evaluate(self, mech: Mechanism, q: Mapping) -> np.ndarray:
+        slope = q[mech.node(self.node)][:, 2:]
+        return np.unwrap(np.arctan2(slope[:, 1], slope[:, 0]))
+
+
+def _along_base(mech, base, tip, q) -> np.ndarray:
+    """``(r_tip - r_base) . t0`` per sample, ``t0`` the unit slope at node ``base``."""
+    qb = q[mech.node(base)]
+    t0 = qb[:, 2:] / np.linalg.norm(qb[:, 2:], axis=1, keepdims=True)
+    d = _point(mech, tip, q) - qb[:, :2]
+    return d[:, 0] * t0[:, 0] + d[:, 1] * t0[:, 1]
+
+
+@dataclass(frozen=True)
 class ChordDeflection:
     """Signed distance (m) of ``point`` from the chord from ``start`` to ``end``,
     positive to the left of the chord direction (``start`` towards ``end``)."""
@@ -172,4 +216,5 @@ def select(mech: Mechanism, names) -> tuple:
 
 
 #: The output types, for type checks.
-OUTPUTS = (ChordAngle, TransverseDeflection, ChordDeflection, Coordinate, Displacement)
+OUTPUTS = (ChordAngle, TransverseDeflection, AxialDisplacement, SlopeAngle, ChordDeflection, Coordinate,
+           Displacement)

@@ -196,16 +196,3 @@ class Cantilever:
             loads=(PointForce(tip, (0.0, -self.tip_force)),),
             outputs=(Displacement("tip_x_displacement", tip, axis=0),
                      Displacement("tip_y_displacement", tip, axis=1)))
-
-
-#: Model name (as on the command line) -> specification class, for dynamic runs.
-MODELS = {"pendulum": Pendulum, "slider-crank": SliderCrank}
-#: Model name -> specification class, for static solves.
-STATIC_MODELS = {"cantilever": Cantilever}
-
-
-def make_model(name: str, **fields):
-    """The specification of model ``name`` with ``fields`` changed from the paper's values."""
-    registry = {**MODELS, **STATIC_MODELS}
-    checks.one_of("model", name, tuple(registry))
-    return registry[name](**fields)

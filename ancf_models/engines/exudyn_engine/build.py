@@ -12,6 +12,7 @@ for get a sensor, stored in memory; no graphics, no solution file.
 """
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -20,8 +21,9 @@ import exudyn as exu
 from exudyn.advancedUtilities import CreateSymbolicUserFunction
 from exudyn.itemInterface import (CoordinateConstraint, LoadForceVector, LoadMassProportional,
                                   LoadTorqueVector, MarkerBodyMass, MarkerBodyPosition, MarkerBodyRigid,
-                                  MarkerNodeCoordinate, MarkerNodePosition,
-                                  NodePoint2DSlope1, NodePointGround, ObjectANCFCable2D,
+                                  MarkerNodeCoordinate, MarkerNodePosition, MarkerNodeRigid,
+                                  NodePoint2DSlope1, NodePointGround, ObjectANCFCable2D, ObjectGround,
+                                  ObjectJointGeneric,
                                   ObjectConnectorCartesianSpringDamper,
                                   ObjectConnectorCoordinate, ObjectConnectorCoordinateSpringDamper,
                                   SensorNode)
@@ -49,6 +51,7 @@ class ExudynModel:
     reference: dict
     timed_loads: list = field(default_factory=list)
     user_functions: list = field(default_factory=list)
+    driven_joints: list = field(default_factory=list)
     velocity_sensors: dict = field(default_factory=dict)
 
 
@@ -65,10 +68,13 @@ def build(mechanism: Mechanism, nodes=(), reduced_integration: int = 0, penalty=
     container = exu.SystemContainer()
     mbs = container.AddSystem()
     node_index, element_index = {}, {}
+    initial = mechanism.initial_velocities()
     for placed in mechanism.beams:
         beam = placed.beam
         for i, ref in enumerate(placed.reference_nodes()):
-            node_index[NodeRef(placed.name, i)] = mbs.AddNode(NodePoint2DSlope1(referenceCoordinates=list(ref)))
+            node = NodeRef(placed.name, i)
+            node_index[node] = mbs.AddNode(NodePoint2DSlope1(referenceCoordinates=list(ref),
+                                                             initialVelocities=list(initial[node])))
         for k in range(beam.elements):
             element_index[(placed.name, k)] = mbs.AddObject(ObjectANCFCable2D(
                 nodeNumbers=[node_index[NodeRef(placed.name, k)], node_index[NodeRef(placed.name, k + 1)]],
@@ -94,8 +100,18 @@ def build(mechanism: Mechanism, nodes=(), reduced_integration: int = 0, penalty=
             return mbs.AddObject(CoordinateConstraint(markerNumbers=markers))
         return mbs.AddObject(ObjectConnectorCoordinateSpringDamper(markerNumbers=markers, stiffness=penalty))
 
+    driven = []   # (object index, joint, reference slope angle) of the driven clamps
     for joint in mechanism.joints:
-        if isinstance(joint, (PinToGround, Clamp)):
+        if isinstance(joint, Clamp) and joint.driven:
+            if penalty is not None:
+                raise ValueError("a driven Clamp needs the generalized-alpha solver (no penalty form)")
+            ref = mechanism.reference(joint.node)
+            ground_body = mbs.AddObject(ObjectGround(referencePosition=[0.0, 0.0, 0.0]))
+            frame = mbs.AddMarker(MarkerBodyRigid(bodyNumber=ground_body, localPosition=[ref[0], ref[1], 0.0]))
+            node = mbs.AddMarker(MarkerNodeRigid(nodeNumber=node_index[mechanism.node(joint.node)]))
+            driven.append((mbs.AddObject(ObjectJointGeneric(markerNumbers=[frame, node], constrainedAxes=[1, 1, 0, 0, 0, 1])),
+                           joint, math.atan2(ref[3], ref[2])))
+        elif isinstance(joint, (PinToGround, Clamp)):
             for c in range(2 if isinstance(joint, PinToGround) else 4):
                 fix([ground_marker(), coordinate(joint.node, c)])
         elif isinstance(joint, Pin):
@@ -114,7 +130,7 @@ def build(mechanism: Mechanism, nodes=(), reduced_integration: int = 0, penalty=
         else:
             raise ValueError(f"the Exudyn engine does not know the joint {joint!r}")
 
-    model = ExudynModel(container, mbs, node_index, {}, {})
+    model = ExudynModel(container, mbs, node_index, {}, {}, driven_joints=driven)
     for load in mechanism.loads:
         if isinstance(load, (Moment, PointForce)):
             beam_name, k, x = mechanism.element_point(load.node)
@@ -164,13 +180,27 @@ def _user_function(load, piece):
     return user_function
 
 
+def _offset_function(piece, reference_angle: float):
+    """A joint-offset user function turning the node's slope to ``reference_angle + piece(t)``, for
+    symbolic conversion (the rigid-marker angle of a ``NodePoint2DSlope1`` is its slope's direction)."""
+    def user_function(mbs, t, itemNumber, offsetUserFunctionParameters):
+        return [0.0, 0.0, 0.0, 0.0, 0.0, reference_angle + piece.expression(t, exu.symbolic)]
+    return user_function
+
+
 def set_piece(model: ExudynModel, t_mid: float) -> None:
-    """Give each timed load the law piece that holds around ``t_mid`` (s), as C++ symbolic code."""
+    """Give each timed load and driven joint the law piece that holds around ``t_mid`` (s), as C++
+    symbolic code."""
     model.user_functions.clear()
     for index, load in model.timed_loads:
         function = CreateSymbolicUserFunction(model.mbs, _user_function(load, laws.piece_at(load.law, t_mid)),
                                               "loadVectorUserFunction", index)
         model.mbs.SetLoadParameter(index, "loadVectorUserFunction", function)
+        model.user_functions.append(function)
+    for index, joint, angle in model.driven_joints:
+        function = CreateSymbolicUserFunction(model.mbs, _offset_function(laws.piece_at(joint.angle, t_mid), angle),
+                                              "offsetUserFunction", itemTypeName="ObjectJointGeneric")
+        model.mbs.SetObjectParameter(index, "offsetUserFunction", function)
         model.user_functions.append(function)
 
 

@@ -120,7 +120,7 @@ def _integrate(system, settings, max_iterations: int) -> Trajectory:
     gamma_x = h * p.gamma * (1.0 - p.alpha_f) * c_a
     sample_steps = np.rint(settings.sample_times() / h).astype(int)
     zs, vs = np.zeros((len(sample_steps), n)), np.zeros((len(sample_steps), n))
-    z, v = system.reference(), np.zeros(n)
+    z, v = system.reference(), system.initial_velocities()
     zs[0] = z
     counters = {"jacobian_evaluations": 0, "jacobian_approximations": 0, "newton_iterations": 0}
     newton = _Newton(system, max_iterations, counters)
@@ -128,13 +128,15 @@ def _integrate(system, settings, max_iterations: int) -> Trajectory:
     sample = 1
     start = time.perf_counter()
     for t0, t1 in segments(0.0, settings.t_end, system.mechanism.jump_times()):
-        pieces = system.pieces(t0, t1)
+        pieces, driven = system.pieces(t0, t1), system.driven_pieces(t0, t1)
+        system.set_time(t0, driven)
         x, lam = system.consistent_accelerations(z, v, system.load_values(t0, pieces))
         a = x.copy()
         newton.lu = None
         for step in range(round(t0 / h) + 1, round(t1 / h) + 1):
             t = step * h
             values = system.load_values(t, pieces)
+            system.set_time(t, driven)
             shift = (p.alpha_f * x - p.alpha_m * a) * c_a
             z_base = z + h * v + h * h * ((0.5 - p.beta) * a + p.beta * shift)
             v_base = v + h * ((1.0 - p.gamma) * a + p.gamma * shift)
@@ -151,6 +153,7 @@ def _integrate(system, settings, max_iterations: int) -> Trajectory:
             a = (p.alpha_f * x - p.alpha_m * a + (1.0 - p.alpha_f) * x_new) * c_a
             x = x_new
             z, v = z_base + beta_x * x, v_base + gamma_x * x
+            system.check_deformation(z, t)
             if sample < len(sample_steps) and step == sample_steps[sample]:
                 zs[sample], vs[sample] = z, v
                 sample += 1
@@ -163,6 +166,7 @@ def solve_static(system, settings, max_iterations: int) -> Trajectory:
     """Equilibria at ``settings.load_factors()`` (a :class:`~ancf_models.settings.StaticSettings`),
     each load step starting from the one before; ``times`` of the result are the load factors."""
     pieces = system.constant_pieces()
+    system.set_time(0.0, system.driven_pieces(0.0, 0.0))
     factors = settings.load_factors()
     n, k = system.n, len(system.constraints)
     z, lam, zero = system.reference(), np.zeros(k), np.zeros(n)

@@ -26,7 +26,8 @@ from reference_solver import element
 from ...model.laws import constant_laws, pieces_on
 from ...model.mechanism import Clamp, Moment, Pin, PinToGround, PointForce, Slider, SpringDamper
 from .body import FlexibleBody, rotation
-from .options import DEFAULT_MODES
+from ...errors import SimulationError
+from .options import DEFAULT_MODES, NAME
 
 
 def frame_of_beam(mechanism, placed) -> tuple:
@@ -113,8 +114,16 @@ class FFRSystem:
             rows.append(r)
             values.append(value)
 
+        self._driven = []   # (row index, slope dofs, reference slope angle, angle law) of driven clamps
         for joint in mech.joints:
-            if isinstance(joint, (PinToGround, Clamp)):
+            if isinstance(joint, Clamp) and joint.driven:
+                d, ref = self.dofs(joint.node), mech.reference(joint.node)
+                for c in range(2):
+                    row({d[c]: 1.0}, ref[c])
+                angle = math.atan2(ref[3], ref[2])
+                self._driven.append((len(rows), d[2:], angle, joint.angle))
+                row({d[2]: -math.sin(angle), d[3]: math.cos(angle)}, 0.0)
+            elif isinstance(joint, (PinToGround, Clamp)):
                 d, ref = self.dofs(joint.node), mech.reference(joint.node)
                 for c in range(2 if isinstance(joint, PinToGround) else 4):
                     row({d[c]: 1.0}, ref[c])
@@ -147,6 +156,45 @@ class FFRSystem:
         keep = np.sort(order[:rank])
         self.redundant = len(jac) - rank
         self.constraints, self.constraint_values = self.constraints[keep], self.constraint_values[keep]
+        position = {int(old): new for new, old in enumerate(keep)}
+        self._driven = [(position[i], *rest) for i, *rest in self._driven if i in position]
+
+    # ------------------------------------------------------------ driven clamps (rheonomic rows)
+    def driven_pieces(self, t0: float, t1: float) -> tuple:
+        """The smooth pieces of the driven clamps' angle laws on the segment ``(t0, t1)`` (s)."""
+        return pieces_on([law for *_, law in self._driven], t0, t1)
+
+    def set_time(self, t: float, pieces: tuple) -> None:
+        """Turn the driven clamps' rows to time ``t`` (s): ``n(t) . s = 0`` with the prescribed
+        normal ``n = (-sin phi, cos phi)``, ``phi`` the reference angle plus the law."""
+        self._drive = []
+        for (i, dofs, angle, _), piece in zip(self._driven, pieces):
+            phi = angle + piece.expression(t, math)
+            self.constraints[i, dofs] = (-math.sin(phi), math.cos(phi))
+            self._drive.append((i, dofs, phi, piece.expression(t, math, 1), piece.expression(t, math, 2)))
+
+    def _driven_velocity_term(self, e, e_dot) -> np.ndarray:
+        """Per constraint row, the part of its second time derivative that the driven normal's
+        rate adds: ``n'' . s + 2 n' . s'`` (zero for the other rows)."""
+        out = np.zeros(len(self.constraints))
+        for i, dofs, phi, rate, acceleration in getattr(self, "_drive", ()):
+            normal, tangent = np.array([-math.sin(phi), math.cos(phi)]), np.array([math.cos(phi), math.sin(phi)])
+            out[i] = ((-acceleration * tangent - rate * rate * normal) @ e[dofs]
+                      - 2.0 * rate * tangent @ e_dot[dofs])
+        return out
+
+    def initial_velocities(self) -> np.ndarray:
+        """Generalized velocities of the mechanism's initial rigid motion (zero at rest): each
+        frame turns at its angular velocity and its origin moves with the motion; q' = 0."""
+        motion = self.mechanism.initial_motion
+        v = np.zeros(self.n)
+        if motion is None:
+            return v
+        for body, ps in zip(self.bodies, self._p_slices):
+            origin = body.reference_coordinates()
+            rate = motion.nodal_velocities(np.array([origin[0], origin[1], 1.0, 0.0]))
+            v[ps.start:ps.start + 3] = (rate[0], rate[1], motion.angular_velocity)
+        return v
 
     def constraint_jacobian(self, parts) -> np.ndarray:
         """``G = C B`` (constraints x n) from :meth:`state`'s ``parts``."""
@@ -248,10 +296,12 @@ class FFRSystem:
 
     def consistent_accelerations(self, z, v, values):
         """Accelerations and multipliers that satisfy the equations of motion and the
-        second time derivative of the constraints at ``(z, v)``: ``G z'' = -C gamma``."""
+        second time derivative of the constraints at ``(z, v)``: ``G z'' = -C gamma`` (and the
+        driven normals' rate terms)."""
         parts = self.state(z)
         gamma = np.concatenate([body.convective(p, v[ps]) for body, (p, _, _), ps
                                 in zip(self.bodies, parts, self._p_slices)])
+        e, e_dot = self.nodal(z, v)
         jac = self.constraint_jacobian(parts)
         zero_lam = np.zeros(len(self.constraints))
         x = np.zeros(self.n)
@@ -260,7 +310,7 @@ class FFRSystem:
             mass = self.mass(parts)
             k = len(self.constraints)
             system = np.block([[mass, jac.T], [jac, np.zeros((k, k))]])
-            rhs = np.concatenate([mass @ x - r, -self.constraints @ gamma])
+            rhs = np.concatenate([mass @ x - r, -self.constraints @ gamma - self._driven_velocity_term(e, e_dot)])
             solution = np.linalg.lstsq(system, rhs, rcond=None)[0]
             x, lam = solution[:self.n], solution[self.n:]
         return x, lam
@@ -288,6 +338,16 @@ class FFRSystem:
             modal = slice(ps.start + 3, ps.stop)
             out[modal, modal] += beta * k
         return out
+
+    def check_deformation(self, z, t: float) -> None:
+        """Raise SimulationError when a body's elastic displacement exceeds its beam's length:
+        linear modes cannot describe that, and it means the modal coordinates diverged."""
+        for body, ps in zip(self.bodies, self._p_slices):
+            moved = (body.basis @ z[ps.start + 3:ps.stop]).reshape(-1, 4)[:, :2]
+            size = float(np.abs(moved).max())
+            if not size <= body.placed.beam.length:
+                raise SimulationError(NAME, t, f"the modal deformation of beam {body.placed.name!r} "
+                                               f"({size:.3g} m) exceeds its length: the linear modes diverged")
 
     def strain_energy(self, e: np.ndarray) -> float:
         """``1/2 q^T K_ff q`` (J) of every body, from global nodal coordinates ``e``."""

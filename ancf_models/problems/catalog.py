@@ -1,0 +1,18 @@
+"""The catalogue of models by name, as the command line's ``run MODEL`` and ``static MODEL`` take them."""
+from __future__ import annotations
+
+from ..model import checks
+from .kane import SpinUpBeam
+from .paper import Cantilever, Pendulum, SliderCrank
+
+#: Model name (as on the command line) -> specification class, for dynamic runs.
+MODELS = {"pendulum": Pendulum, "slider-crank": SliderCrank, "spin-up-beam": SpinUpBeam}
+#: Model name -> specification class, for static solves.
+STATIC_MODELS = {"cantilever": Cantilever}
+
+
+def make_model(name: str, **fields):
+    """The specification of model ``name`` with ``fields`` changed from its defaults (the paper's values)."""
+    registry = {**MODELS, **STATIC_MODELS}
+    checks.one_of("model", name, tuple(registry))
+    return registry[name](**fields)
