@@ -27,6 +27,7 @@ def quick(tmp_path_factory):
 
 
 def test_quick_bench_writes_every_file(quick):
+    """Every table and figure is written, and no temporary file is left."""
     out, report = quick
     names = {p.name for p in out.iterdir()}
     expected = {"bench.json", "work_precision.csv", "baseline.csv", "scaling.csv", "scaling.png"}
@@ -39,6 +40,7 @@ def test_quick_bench_writes_every_file(quick):
 
 
 def test_quick_bench_measures_every_configuration_and_output(quick):
+    """Every configuration of every engine is measured on every case, its rows well formed."""
     _, report = quick
     engines = report["engines"]
     assert "exudyn" in engines
@@ -66,9 +68,37 @@ def test_quick_bench_measures_every_configuration_and_output(quick):
         assert default is not None and default["process_time"] > 0   # the whole-process run
         exudyn_ga = [r for r in rows if r["family"] == bm.DEFAULT_FAMILY]
         assert all(r["status"] == "ok" and r["newton_iterations"] >= r["steps"] for r in exudyn_ga)
+        assert all(r["sample"] == bm.QUICK.sample for r in rows if r["engine"] != "ffr")
+
+
+def test_quick_bench_measures_the_ffr_families(quick):
+    """The FFR's two families: their steps, options, sample grids, errors and reference."""
+    _, report = quick
+    assert "ffr" in report["engines"] and "ffr" in bm.CONFIGURED_ENGINES
+    for name, entry in report["benchmarks"].items():
+        assert entry["references"]["ffr"]["step"] == min(bm.QUICK.ffr_steps) / bm.QUICK.reference_divisor
+        rows = [r for r in report["runs"] if r["benchmark"] == name and r["engine"] == "ffr"]
+        steps = {(r["family"], r["step"]) for r in rows}
+        assert steps == {(bm.FFR_FAMILY, h) for h in bm.QUICK.ffr_steps} | {
+            (bm.FFR_LINEAR_FAMILY, h) for h in bm.QUICK.ffr_linear_steps}
+        for r in rows:
+            assert r["status"] == "ok" and r["steps"] > 0 and r["newton_iterations"] >= r["steps"]
+            assert r["options"] == ({"stiffening": "none"} if r["family"] == bm.FFR_LINEAR_FAMILY else {})
+            # a step above the sample interval is sampled on a coarser common grid
+            assert r["sample"] == (r["step"] if r["step"] > bm.QUICK.sample else bm.QUICK.sample)
+            assert all(math.isfinite(e) and e > 0 for e in r["errors"].values())
+    assert any("linear FFR" in note for note in report["notes"])
+
+
+def test_config_samples_a_long_step_on_a_coarser_common_grid():
+    """A step longer than the sample interval runs on the smallest common grid."""
+    sample = lambda step: bm.Config("f", "ffr", step).run_sample(2e-3)
+    assert [sample(h) for h in (1e-2, 5e-3, 3e-3, 2e-3, 1.25e-4, None)] == [1e-2, 1e-2, 6e-3, 2e-3, 2e-3, 2e-3]
+    assert bm.Config("f", "ffr", 5e-3).kwargs(1.0, 2e-3) == {"t_end": 1.0, "sample": 1e-2, "step": 5e-3}
 
 
 def test_quick_bench_baseline_overhead_scaling_and_targets(quick):
+    """The baseline, overhead, same-step and scaling measurements and the targets."""
     _, report = quick
     assert {r["benchmark"] for r in report["baseline"]} == set(CASE_NAMES)
     assert all(r["status"] == "ok" and r["process_time"] > r["solve_time"] > 0 for r in report["baseline"])
@@ -88,11 +118,17 @@ def test_quick_bench_baseline_overhead_scaling_and_targets(quick):
     if "reference" in report["engines"]:
         assert "reference GA / Exudyn GA at the same step" in names
         assert [r["benchmark"] for r in report["engines_same_step"]] == list(report["benchmarks"])
+    # the FFR: timed against Exudyn at the same step and scaled, with no target
+    assert math.isfinite(report["scaling_fit"]["ffr"]["all"]) and not [n for n in names if "ffr" in n]
+    for row in report["engines_same_step"]:
+        assert row["ffr_ratio"] == pytest.approx(row["ffr_solve_time"] / row["exudyn_solve_time"])
+        assert row["ffr_time_per_step"] == pytest.approx(row["ffr_solve_time"] / row["steps"])
     for t in report["targets"]:
         assert math.isfinite(t["value"]) and t["passed"] in (True, False)
 
 
 def test_quick_bench_csv_matches_json(quick):
+    """work_precision.csv holds the runs of bench.json in the shipped table's format."""
     out, report = quick
     with open(out / "work_precision.csv", newline="") as fh:
         rows = list(csv.reader(fh))
@@ -106,6 +142,7 @@ def test_quick_bench_csv_matches_json(quick):
 
 
 def test_bench_from_a_saved_report_measures_nothing(quick, tmp_path):
+    """``bench --from`` re-analyses a saved report; a missing file is an error."""
     out, report = quick
     assert main(["bench", "--from", str(out / "bench.json"), "--out", str(tmp_path / "again")]) == 0
     again = json.loads((tmp_path / "again" / "bench.json").read_text())
@@ -115,6 +152,7 @@ def test_bench_from_a_saved_report_measures_nothing(quick, tmp_path):
 
 
 def test_any_executor_runs_the_sweeps():
+    """The benchmark runs on any executors given."""
     plan = bm.Plan(steps=(1e-3,), explicit_steps=(), tolerances=(), ivp=(), reference_steps=(), repeats=1,
                    reference_divisor=2, t_end=(("pendulum", 0.02),), baseline_steps=(), scaling_elements=(),
                    process_runs="none")
@@ -129,10 +167,12 @@ class _R(dict):
 
     @property
     def outputs(self):
+        """The outputs: the dict itself."""
         return self
 
 
 def test_richardson_recovers_order_and_error():
+    """Richardson's check recovers the order and error of a made-up second-order run."""
     t = np.linspace(0.0, 1.0, 11)
     exact = np.sin(t)
     runs = [_R(y=exact + 3.0 * h**2 * t) for h in (1e-3, 2e-3, 4e-3)]
@@ -142,6 +182,7 @@ def test_richardson_recovers_order_and_error():
 
 
 def test_shipped_table_covers_every_benchmark():
+    """The shipped table has the default run of every case."""
     table = read_table()
     with open(TABLE, newline="") as fh:
         assert tuple(next(csv.reader(fh))) == tuple(TABLE_COLUMNS)
@@ -153,6 +194,7 @@ def test_shipped_table_covers_every_benchmark():
 
 
 def _table():
+    """A made-up work-precision table of the pendulum: three settings and a failed one."""
     rows = []
     for label, step, time, error in (("fast", 2e-3, 0.01, 1e-2), ("middle", 1e-3, 0.02, 1e-3),
                                      ("slow", 1e-4, 0.2, 1e-5), ("failed", 5e-4, 0.001, 0.0)):
@@ -166,6 +208,7 @@ def _table():
 
 
 def test_accuracy_picks_the_cheapest_setting_that_meets_it():
+    """``accuracy`` picks the cheapest measured setting meeting it, on the run's grid."""
     pick = lambda accuracy, **kw: settings_for_accuracy(Pendulum(), accuracy, table=_table(), **kw)
     assert pick(1e-2, sample=2e-3)[0] == {"step": 2e-3, "newton_tolerance": 1e-6}
     assert pick(1e-2)[0]["step"] == 1e-3          # 2e-3 does not divide the default 1 ms sample grid
@@ -181,11 +224,13 @@ def test_accuracy_picks_the_cheapest_setting_that_meets_it():
 
 @pytest.mark.parametrize("accuracy", [0, -1e-3, math.nan, math.inf, True, "1e-3", {}, {"angle": -1.0}])
 def test_accuracy_rejects_bad_values(accuracy):
+    """A bad ``accuracy`` is a ValueError naming it."""
     with pytest.raises(ValueError, match="accuracy"):
         settings_for_accuracy(Pendulum(), accuracy, table=_table())
 
 
 def test_accuracy_rejects_unknown_output_mechanism_and_step():
+    """Unknown outputs, a bare mechanism and a given step are ValueErrors."""
     with pytest.raises(ValueError, match="unknown output"):
         settings_for_accuracy(Pendulum(), {"slider_x": 1e-3}, table=_table())
     with pytest.raises(ValueError, match="benchmarks"):
@@ -195,6 +240,7 @@ def test_accuracy_rejects_unknown_output_mechanism_and_step():
 
 
 def test_simulate_with_accuracy_uses_the_shipped_table():
+    """``simulate(accuracy=)`` chooses the cheapest row of the shipped table that meets it."""
     table = read_table()
     accuracy = 1e-2
     result = simulate(SliderCrank(), t_end=0.1, accuracy=accuracy)
@@ -210,6 +256,7 @@ def test_simulate_with_accuracy_uses_the_shipped_table():
 
 
 def test_bench_command_rejects_bad_input(capsys):
+    """Bad models, engines and option mixes exit with status 2."""
     assert main(["bench", "--model", "nope"]) == 2
     assert main(["bench", "--quick", "--write-table"]) == 2
     assert main(["bench", "--engine", "nope"]) == 2
@@ -217,6 +264,7 @@ def test_bench_command_rejects_bad_input(capsys):
 
 
 def test_explicit_solver_with_penalty_joints_follows_generalized_alpha():
+    """RK44 with penalty joints follows generalized-alpha below its stability limit."""
     spec = Pendulum()
     ga = simulate(spec, t_end=0.1, step=1e-4)
     rk = simulate(spec, t_end=0.1, step=2e-5, sample=1e-3, options={"solver": "RK44"})
@@ -231,6 +279,7 @@ def test_explicit_solver_with_penalty_joints_follows_generalized_alpha():
 
 
 def test_dask_executor_runs_cases():
+    """A dask client's executor runs the sweeps."""
     distributed = pytest.importorskip("distributed")   # the optional "dask" extra
     from ancf_models.studies.sweeps import Case, run_cases
 

@@ -18,6 +18,11 @@ from .files import write_json
 _SETTING_STYLES = ("o-", "s-", "^-", "v--", "D--", "<--", ">--", "p:", "h:", "*:")
 
 
+def options_text(options: dict) -> str:
+    """Engine ``options`` as ``name=value, ...`` (empty for the engine's defaults)."""
+    return ", ".join(f"{k}={v}" for k, v in sorted((options or {}).items()))
+
+
 # ================================================================ figure helpers
 def _axes(ncols: int, title: str, width: float = 5.2):
     """A figure of ``ncols`` gridded panels side by side (each ``width`` inches wide) titled ``title``;
@@ -125,7 +130,9 @@ def draw_energy(report, path) -> None:
         for rho, row in radii.items():
             if row["ok"]:
                 series = row["relative_energy_error"]
-                axes[0].plot(series["time"], series["value"], label=f"{engine}, rho_inf = {rho}")
+                options = options_text(row.get("options"))
+                axes[0].plot(series["time"], series["value"],
+                             label=f"{engine}{f' ({options})' if options else ''}, rho_inf = {rho}")
     axes[0].set(xlabel="time (s)", ylabel="(E(t) - E(0)) / max T")
     _finish(fig, axes, path)
 
@@ -143,7 +150,8 @@ def draw_long(report, path) -> None:
                 axes[0].plot(angle["time"], np.array(angle["value"]) / (2 * math.pi), label=label)
                 axes[1].plot(deflection["time"], deflection["value"], lw=0.8, label=label)
         dead = entry.get("dead_centres") or []
-        axes[0].plot([d["time"] for d in dead], [d["k"] / 2 for d in dead], "k.", ms=4)
+        if dead:   # none where the finest step failed
+            axes[0].plot([d["time"] for d in dead], [d["k"] / 2 for d in dead], "k.", ms=4)
     axes[0].set(xlabel="time (s)", ylabel="crank revolutions")
     axes[1].set(xlabel="time (s)", ylabel="rod mid-point deflection (m)")
     _finish(fig, axes, path)
@@ -199,8 +207,13 @@ def _mesh_and_stiffness_lines(st) -> list:
     lines = []
     for engine, e in st["elements"].items():
         failed = [r["elements"] for r in e["runs"] if not r["ok"]]
+        meshes = {}
+        for r in e["runs"]:
+            meshes.setdefault(options_text(r.get("options")), []).append(str(r["elements"]))
+        options = [f"{text} ({', '.join(n)})" for text, n in meshes.items() if text]
         lines.append(f"elements, {engine}: up to {e['most_elements_that_run']} run"
-                     + (f"; failed: {failed}" if failed else ""))
+                     + (f"; failed: {failed}" if failed else "")
+                     + (f"; options (elements): {', '.join(options)}" if options else ""))
     for engine, steps in st["stiffness"].items():
         for h, e in steps.items():
             failed = [f"{r['youngs_modulus']:g} (t = {r['time_reached']:.3g} s)" for r in e["runs"] if not r["ok"]]
@@ -217,7 +230,9 @@ def _energy_lines(report) -> list:
     lines = []
     for engine, radii in report["studies"]["energy"].items():
         for rho, row in radii.items():
-            lines.append(f"energy, {engine}, rho_inf {rho}, {row['t_end']:g} s: "
+            options = options_text(row.get("options"))
+            lines.append(f"energy, {engine}{f' ({options}: its conservative options)' if options else ''}, "
+                         f"rho_inf {rho}, {row['t_end']:g} s: "
                          + (f"drift {_g(row['drift'])} of max kinetic energy" if row["ok"]
                             else f"FAILED at t = {row['time_reached']:.3g} s: {row['cause']}"))
     for engine in report["engines_without_velocities"]:

@@ -70,6 +70,7 @@ def measure_references(plan: Plan, benches, engines, executor: Executor | None =
                 keys.append((bench.name, engine, factor))
 
     def ref_progress(done, total, case):
+        """Report reference run ``done`` of ``total``."""
         if progress is not None:
             progress(f"[reference {done}/{total}] {case.label} ({time.perf_counter() - start:.0f} s)")
 
@@ -209,7 +210,7 @@ def process_time(benchmark: str, engine: str, kwargs: dict) -> float:
 def cli_time(benchmark: str, t_end: float) -> float:
     """Wall time (s) of one ``python -m ancf_models run`` of the named case to ``t_end`` (s)
     with the package's defaults, CSV written; NaN if it fails."""
-    from ...problems.paper import MODELS
+    from ...problems.catalog import MODELS
 
     spec = case(benchmark).spec
     model = next(name for name, kind in MODELS.items() if isinstance(spec, kind))

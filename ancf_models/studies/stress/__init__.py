@@ -15,14 +15,17 @@ The models are the named cases of :mod:`ancf_models.problems.cases`.
 
 Studies (``--quick`` runs the same code on tiny ladders):
 
-- ``step``: for each engine and integrator (:data:`INTEGRATORS`), a ladder of
+- ``step``: for each engine and integrator (:data:`INTEGRATORS`: the FFR's
+  with its default options and the paper's linear FFR among them), a ladder of
   steps on the pendulum and the slider-crank under eq. 46; the error of each
   step is its largest difference from the finest step of the same
   integrator; reported: the largest step that runs, its error, and the
   largest step whose error is within :data:`STEP_TOLERANCES`.
 - ``jump``: the eq. 46 runs of ``step`` split at the jump t_c: errors before
   and after it and their observed orders.
-- ``elements``: the pendulum with few to many elements at the default step.
+- ``elements``: the pendulum with few to many elements at the default step
+  (the FFR with the pendulum's modes, capped at what one or two elements have:
+  :func:`.plan.element_options`).
 - ``stiffness``: the pendulum from a very soft (large deformation) to a nearly
   rigid beam against the rigid pendulum; ``stiff_settings``: Exudyn's
   settings on very stiff beams (:data:`STIFF_SETTINGS`: absolute tolerance,
@@ -30,7 +33,8 @@ Studies (``--quick`` runs the same code on tiny ladders):
 - ``energy``: the undamped pendulum at two spectral radii: kinetic + strain +
   gravity energy against time (:func:`ancf_models.metrics.energies`: the
   strain energy of each engine's own element), on the engines that report
-  nodal velocities.
+  nodal velocities, each with its ``conservative_options`` (the FFR: the
+  linear FFR, since its default geometric stiffness has no energy).
 - ``long_slider_crank``: eq. 45 through several revolutions at two steps;
   ``dead_centres``: the dead-centre passages of that run;
   ``dead_centre_starts``: starts from the initial dead centre under small

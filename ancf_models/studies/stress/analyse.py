@@ -114,7 +114,7 @@ def jump_summary(plan: Plan, items, step=None) -> dict:
 # ================================================================ meshes and stiffness
 def element_summary(plan: Plan, items) -> dict:
     """Per engine: each mesh's final angle (rad), largest tip deflection (m) and angle difference
-    from the finest mesh that ran (rad), and the most elements that run."""
+    from the finest mesh that ran (rad), its engine options, and the most elements that run."""
     out = {}
     for (engine,), runs in _by(items, "engine").items():
         ran = [(m, o) for m, o in runs if o.ok]
@@ -123,7 +123,7 @@ def element_summary(plan: Plan, items) -> dict:
                                     "max_tip_deflection": metrics.peak(r["tip_deflection"]),
                                     "angle_difference_to_finest": metrics.max_difference(r["angle"],
                                                                                          finest["angle"])},
-                         elements=m["elements"]) for m, o in runs]
+                         elements=m["elements"], options=m["options"]) for m, o in runs]
         out[engine] = {"step": DEFAULT_STEP, "most_elements_that_run": max((r["elements"] for r in rows if r["ok"]),
                                                                          default=None), "runs": rows}
     return out
@@ -149,14 +149,14 @@ def stiff_settings_summary(plan: Plan, items) -> dict:
 
 
 # ================================================================ energy
-def _energy_measure(mechanism):
+def _energy_measure(mechanism, options=None):
     """A ``measure(result)`` for Outcome.record: the energy metrics of a ``velocities=True`` result
-    of ``mechanism``: drift and final error
+    of ``mechanism`` run with the engine ``options``: drift and final error
     relative to the largest kinetic energy, largest kinetic and strain energies (J), the
     relative energy error against time."""
     def measure(r):
         """The energy metrics of the result ``r``."""
-        parts = metrics.energies(mechanism, r)
+        parts = metrics.energies(mechanism, r, options)
         error = (parts["total"] - parts["total"][0]) / parts["kinetic"].max()
         return {"drift": metrics.energy_drift(parts), "final_error": float(error[-1]),
                 "kinetic_max": float(parts["kinetic"].max()), "strain_max": float(parts["strain"].max()),
@@ -165,11 +165,13 @@ def _energy_measure(mechanism):
 
 
 def energy_summary(plan: Plan, items) -> dict:
-    """Per engine and spectral radius: the energy record of the undamped pendulum."""
-    measure = _energy_measure(variant("pendulum").mechanism())
+    """Per engine and spectral radius: the energy record of the undamped pendulum, with the engine
+    options it ran with (the engine's ``conservative_options``)."""
+    mechanism = variant("pendulum").mechanism()
     out = {}
     for meta, o in items:
-        row = o.record(measure, spectral_radius=meta["spectral_radius"], step=DEFAULT_STEP, t_end=plan.energy_t_end)
+        row = o.record(_energy_measure(mechanism, meta["options"]), spectral_radius=meta["spectral_radius"],
+                       step=DEFAULT_STEP, t_end=plan.energy_t_end, options=meta["options"])
         out.setdefault(meta["engine"], {})[f"{meta['spectral_radius']:g}"] = row
     return out
 
@@ -221,8 +223,9 @@ def long_summary(plan: Plan, items) -> dict:
             entry["dead_centres"] = dead_centres(results[0], spec.crank.length, spec.rod.length, until, compared)
         out["engines"][engine] = entry
     if len(finest) > 1:
-        a, b = list(finest.values())[:2]
+        (first, a), (second, b) = list(finest.items())[:2]
         out["engines_part_at"] = _parted(a, b)
+        out["engines_compared"] = [first, second]
     return out
 
 
@@ -243,14 +246,14 @@ def dead_start_summary(plan: Plan, items) -> dict:
 
 # ================================================================ initial angle and determinism
 def initial_angle_summary(plan: Plan, items) -> dict:
-    """Per engine: each initial angle's difference from the rigid pendulum; with two engines also
-    ``engine_difference``, their largest angle difference (rad) per initial angle."""
+    """Per engine: each initial angle's difference from the rigid pendulum; with two engines or more
+    also ``engine_difference``, the largest angle difference (rad) of the first two per initial angle."""
     out = {engine: [_pendulum_row(m, o, initial_angle=m["initial_angle"]) for m, o in runs]
            for (engine,), runs in _by(items, "engine").items()}
     if len(out) > 1:
         out["engine_difference"] = [
-            {"initial_angle": a, "max_angle_difference": metrics.max_difference(runs[0][1].result["angle"],
-                                                                                runs[1][1].result["angle"])}
+            {"initial_angle": a, "engines": [runs[0][0]["engine"], runs[1][0]["engine"]],
+             "max_angle_difference": metrics.max_difference(runs[0][1].result["angle"], runs[1][1].result["angle"])}
             for (a,), runs in _by(items, "initial_angle").items() if all(o.ok for _, o in runs[:2])]
     return out
 

@@ -10,12 +10,17 @@ from ...engines import get_engine
 from ...settings import DEFAULT_STEP
 from ..sweeps import Case
 from .plan import (DETERMINISM_RUNS, ENERGY_RADII, LONG_MODEL, LONG_SAMPLE, STEP_MODELS, STIFF_SETTINGS,
-                   STIFF_SETTINGS_ENGINE, Plan, integrators, variant)
+                   STIFF_SETTINGS_ENGINE, Plan, element_options, integrators, variant)
 
 
 def _case(study: str, spec, engine: str, label: str, **settings) -> Case:
     """A Case of ``spec`` on ``engine`` with ``simulate`` keywords ``settings``, labelled ``study: label``."""
     return Case(spec, engine, settings, label=f"{study}: {label}")
+
+
+def _options(options: dict) -> dict:
+    """``simulate`` keywords giving the engine ``options``: none when there are none (the defaults)."""
+    return {"options": dict(options)} if options else {}
 
 
 def step_cases(plan: Plan, engines) -> list:
@@ -32,10 +37,11 @@ def step_cases(plan: Plan, engines) -> list:
 
 
 def element_cases(plan: Plan, engines) -> list:
-    """The pendulum with each of ``plan.elements`` elements at the default step, per engine."""
-    return [({"engine": e, "elements": n}, _case("elements", variant("pendulum", elements=n), e,
-                                                  f"{e} {n} elements", t_end=plan.pendulum_t_end,
-                                                  sample=plan.step_sample))
+    """The pendulum with each of ``plan.elements`` elements at the default step, per engine, with the
+    engine options of :func:`.plan.element_options` (the FFR's modes, capped on coarse meshes)."""
+    return [({"engine": e, "elements": n, "options": element_options(e, n)},
+             _case("elements", variant("pendulum", elements=n), e, f"{e} {n} elements", t_end=plan.pendulum_t_end,
+                   sample=plan.step_sample, **_options(element_options(e, n))))
             for e in engines for n in plan.elements]
 
 
@@ -61,10 +67,13 @@ def stiff_settings_cases(plan: Plan, engines) -> list:
 
 def energy_cases(plan: Plan, engines) -> list:
     """The undamped pendulum with nodal velocities at each of :data:`ENERGY_RADII`, on those of
-    ``engines`` that report velocities."""
-    return [({"engine": e, "spectral_radius": rho},
+    ``engines`` that report velocities, each with the engine's ``conservative_options`` (the
+    options under which its undamped equations conserve energy: the linear FFR, whose constant
+    modal stiffness has an energy, unlike the FFR's default geometric stiffness)."""
+    return [({"engine": e, "spectral_radius": rho, "options": dict(get_engine(e).conservative_options)},
              _case("energy", variant("pendulum"), e, f"{e} rho={rho:g} {plan.energy_t_end:g} s",
-                   t_end=plan.energy_t_end, sample=LONG_SAMPLE, spectral_radius=rho, velocities=True))
+                   t_end=plan.energy_t_end, sample=LONG_SAMPLE, spectral_radius=rho, velocities=True,
+                   **_options(get_engine(e).conservative_options)))
             for e in engines if get_engine(e).reports_velocities for rho in ENERGY_RADII]
 
 

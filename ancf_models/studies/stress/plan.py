@@ -24,13 +24,16 @@ class Integrator:
     explicit: bool = False
 
 
-#: Every engine's integrators for the step study.
+#: Every engine's integrators for the step study (the FFR's: its default options, geometric stiffening,
+#: and the paper's linear FFR).
 INTEGRATORS = (
     Integrator("exudyn", "exudyn generalized-alpha rho 0.9"),
     Integrator("exudyn", "exudyn generalized-alpha rho 1", {"spectral_radius": 1.0}),
     Integrator("exudyn", "exudyn RK44 (penalty joints)", {"options": {"solver": "RK44"}}, explicit=True),
     Integrator("reference", "reference generalized-alpha rho 0.9"),
     Integrator("reference", "reference generalized-alpha rho 1", {"spectral_radius": 1.0}),
+    Integrator("ffr", "ffr generalized-alpha rho 0.9"),
+    Integrator("ffr", "ffr linear rho 0.9", {"options": {"stiffening": "none"}}),
 )
 
 
@@ -87,6 +90,16 @@ LONG_SAMPLE = 1e-2
 PARTED = 1e-2
 #: Spectral radii rho_inf of the energy study.
 ENERGY_RADII = (1.0, 0.9)
+
+
+def element_options(engine: str, elements: int) -> dict:
+    """Engine options of the elements study's pendulum with ``elements`` elements: for the FFR the
+    pendulum's modes (``Pendulum.modes``) but at most the ``4 (elements + 1) - 3`` elastic coordinates
+    the mesh has under the FFR's clamped frame (so fewer on one or two elements, which the engine
+    would otherwise reject as bad input); none for the other engines."""
+    if engine != "ffr":
+        return {}
+    return {"modes": min(case("pendulum").spec.modes, 4 * (elements + 1) - 3)}
 
 
 def variant(name: str, **fields):
