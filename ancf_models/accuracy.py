@@ -12,7 +12,7 @@ import math
 import os
 from pathlib import Path
 
-from .problems.cases import CASE_NAMES, case_of
+from .problems.cases import BENCHMARK_NAMES, case_of
 from .settings import DEFAULT_SAMPLE, RunSettings
 
 #: The shipped table that ``accuracy=`` chooses from.
@@ -45,9 +45,12 @@ def read_table(path=TABLE) -> list:
 def benchmark_of(spec) -> str:
     """The named case of a model specification (raises ValueError for any other)."""
     try:
-        return case_of(spec).name
+        case = case_of(spec)
+        if not case.benchmarked:
+            raise ValueError(case.name)
+        return case.name
     except ValueError:
-        raise ValueError(f"accuracy= chooses from measurements of the benchmarks {CASE_NAMES}; "
+        raise ValueError(f"accuracy= chooses from measurements of the benchmarks {BENCHMARK_NAMES}; "
                          f"no table covers a {type(spec).__name__}: give step= instead") from None
 
 

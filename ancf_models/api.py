@@ -21,11 +21,16 @@ def as_mechanism(spec) -> Mechanism:
 
 
 def run_settings(spec, t_end=None, **settings) -> RunSettings:
-    """RunSettings for ``spec``; ``t_end`` defaults to the model's ``default_t_end``."""
+    """RunSettings for ``spec``; ``t_end`` defaults to the model's ``default_t_end``, and the
+    step and sample interval to its ``default_step`` and ``default_sample`` where it has them
+    (else the package's defaults)."""
     if t_end is None:
         t_end = getattr(spec, "default_t_end", None)
         if t_end is None:
             raise ValueError("t_end must be given for a mechanism without a default_t_end")
+    for name in ("step", "sample"):
+        if settings.get(name) is None and getattr(spec, f"default_{name}", None) is not None:
+            settings[name] = getattr(spec, f"default_{name}")
     return RunSettings(t_end=t_end, **{k: v for k, v in settings.items() if v is not None})
 
 

@@ -19,7 +19,7 @@ from .api import simulate, solve_static
 from .engines import ENGINES
 from .errors import SimulationError
 from .model import checks
-from .problems.cases import CASE_NAMES, CASES
+from .problems.cases import BENCHMARK_NAMES, CASES
 from .problems.fields import parse_assignment, with_fields
 from .problems.catalog import MODELS, STATIC_MODELS, make_model
 from .problems.paper import MOMENT_LAWS
@@ -153,13 +153,13 @@ def _bench(args) -> int:
     from .reports.bench import format_summary, write_report, write_runs_csv
     from .studies import bench
 
-    models = tuple(args.model) if args.model else CASE_NAMES
+    models = tuple(args.model) if args.model else BENCHMARK_NAMES
     for name in models:
-        checks.one_of("--model", name, CASE_NAMES)
+        checks.one_of("--model", name, BENCHMARK_NAMES)
     engines = tuple(args.engine) if args.engine else available_engines()
     for name in engines:
         checks.one_of("--engine", name, tuple(ENGINES))
-    if args.write_table and (args.quick or set(models) != set(CASE_NAMES)):
+    if args.write_table and (args.quick or set(models) != set(BENCHMARK_NAMES)):
         raise ValueError("--write-table needs the full benchmark of every model (no --quick, no --model)")
     checks.output_folder("--out", args.out)
     if args.from_report:
@@ -220,7 +220,7 @@ def parser() -> argparse.ArgumentParser:
     stress.set_defaults(handler=_stress)
     bench = commands.add_parser("bench", help="work-precision benchmark: run time against error, every engine")
     bench.add_argument("--model", action="append", default=None, metavar="NAME",
-                       help=f"benchmark to run (repeatable): {', '.join(CASE_NAMES)} (default all)")
+                       help=f"benchmark to run (repeatable): {', '.join(BENCHMARK_NAMES)} (default all)")
     bench.add_argument("--engine", action="append", default=None, metavar="NAME",
                        help="engine to run (repeatable; default every available one)")
     bench.add_argument("--quick", action="store_true", help="a few seconds: short spans, few settings")

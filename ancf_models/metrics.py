@@ -1,8 +1,8 @@
 """Metrics of results, one definition each, used by every study and by the tests.
 
 Differences and peaks of outputs, observed orders of convergence, the
-Richardson estimate, fitted rates, the time at which two runs part, and the
-energies of a run (kinetic and gravity here, strain from the engine's own element).
+Richardson estimate, fitted rates, the time at which two runs part, the
+frequency of an oscillation, and the energies of a run (kinetic and gravity here, strain from the engine's own element).
 """
 from __future__ import annotations
 
@@ -98,6 +98,21 @@ def parting_time(times, a, b, threshold: float, scale=None, after: float = -math
         np.maximum.accumulate(np.abs(np.asarray(scale, dtype=float))), 1e-12)
     above = np.flatnonzero((difference > limit) & (times > after))
     return float(times[above[0]]) if len(above) else None
+
+
+def dominant_frequency(times, values, padding: int = 64) -> float:
+    """Angular frequency (rad/s) of the strongest oscillation of a uniformly sampled history:
+    the peak of its Hann-windowed spectrum (zero-padded ``padding`` times), refined by a
+    parabola through the peak and its neighbours; its mean is removed first."""
+    times = np.asarray(times, dtype=float)
+    centred = np.asarray(values, dtype=float) - np.mean(values)
+    dt = (times[-1] - times[0]) / (len(times) - 1)
+    size = padding * len(centred)
+    spectrum = np.abs(np.fft.rfft(centred * np.hanning(len(centred)), size))
+    k = int(np.argmax(spectrum[1:-1])) + 1
+    a, b, c = np.log(spectrum[k - 1:k + 2])
+    shift = 0.5 * (a - c) / (a - 2.0 * b + c)
+    return float(2.0 * math.pi * (k + shift) / (size * dt))
 
 
 # ---------------------------------------------------------------- energies

@@ -411,22 +411,13 @@ class System:
         return dx, d_lambda
 
     def initial_velocities(self):
-        """The independent velocities of the mechanism's initial motion (zero at rest).
-
-        Raises ValueError when the motion does not fit the joints (a pinned node
-        that would move, say): every absolute velocity must be reproduced.
-        """
+        """The independent velocities of the mechanism's initial motion (zero at rest), which
+        fits the joints (the mechanism checks that): each independent coordinate takes the
+        least-squares fit of the absolute velocities it moves."""
         table = self.mechanism.initial_velocities()
         wanted = np.concatenate([table[ref] for ref in self.mechanism.all_nodes()])
-        if not np.any(wanted):
-            return np.zeros(self.n)
         weights = np.bincount(self.map.column, self.map.scale ** 2, self.n)
-        v = np.bincount(self.map.column, self.map.scale * wanted, self.n) / np.where(weights > 0, weights, 1.0)
-        if not np.allclose(self.map.absolute(v) - self.map.reference, wanted, rtol=0.0,
-                           atol=1e-9 * max(1.0, np.abs(wanted).max())):
-            raise ValueError("initial_motion: the rigid motion does not fit the joints (a fixed coordinate would "
-                             "move); put its center on the pinned or clamped node")
-        return v
+        return np.bincount(self.map.column, self.map.scale * wanted, self.n) / np.where(weights > 0, weights, 1.0)
 
     # ------------------------------------------------------------ energy
     def energies(self, z, v) -> dict:

@@ -13,7 +13,7 @@ from ancf_models import Pendulum, SliderCrank, simulate
 from ancf_models import metrics
 from ancf_models.accuracy import TABLE, TABLE_COLUMNS, read_table, settings_for_accuracy
 from ancf_models.cli import main
-from ancf_models.problems.cases import CASE_NAMES
+from ancf_models.problems.cases import BENCHMARK_NAMES
 from ancf_models.settings import DEFAULT_STEP
 from ancf_models.studies import bench as bm
 
@@ -31,7 +31,7 @@ def test_quick_bench_writes_every_file(quick):
     out, report = quick
     names = {p.name for p in out.iterdir()}
     expected = {"bench.json", "work_precision.csv", "baseline.csv", "scaling.csv", "scaling.png"}
-    expected |= {f"work_precision_{b}.png" for b in CASE_NAMES}
+    expected |= {f"work_precision_{b}.png" for b in BENCHMARK_NAMES}
     assert expected <= names
     assert not [n for n in names if n.startswith(".tmp")]
     for name in expected:
@@ -45,7 +45,7 @@ def test_quick_bench_measures_every_configuration_and_output(quick):
     engines = report["engines"]
     assert "exudyn" in engines
     configs = bm.configurations(bm.QUICK, engines)
-    assert set(report["benchmarks"]) == set(CASE_NAMES)
+    assert set(report["benchmarks"]) == set(BENCHMARK_NAMES)
     for name, entry in report["benchmarks"].items():
         rows = [r for r in report["runs"] if r["benchmark"] == name]
         assert sorted(r["label"] for r in rows) == sorted(c.label for c in configs)
@@ -100,7 +100,7 @@ def test_config_samples_a_long_step_on_a_coarser_common_grid():
 def test_quick_bench_baseline_overhead_scaling_and_targets(quick):
     """The baseline, overhead, same-step and scaling measurements and the targets."""
     _, report = quick
-    assert {r["benchmark"] for r in report["baseline"]} == set(CASE_NAMES)
+    assert {r["benchmark"] for r in report["baseline"]} == set(BENCHMARK_NAMES)
     assert all(r["status"] == "ok" and r["process_time"] > r["solve_time"] > 0 for r in report["baseline"])
     assert all(r["package_process_time"] > r["package_solve_time"] > 0 for r in report["baseline"])
     for row in report["baseline"]:   # same model, same step: the same error to Newton's tolerance
@@ -186,7 +186,7 @@ def test_shipped_table_covers_every_benchmark():
     table = read_table()
     with open(TABLE, newline="") as fh:
         assert tuple(next(csv.reader(fh))) == tuple(TABLE_COLUMNS)
-    for name in CASE_NAMES:
+    for name in BENCHMARK_NAMES:
         rows = [r for r in table if r["benchmark"] == name]
         assert any(r["family"] == bm.DEFAULT_FAMILY and r["step"] == DEFAULT_STEP and r["status"] == "ok"
                    for r in rows)

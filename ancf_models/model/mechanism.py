@@ -308,8 +308,11 @@ class Mechanism:
                 if not isinstance(load.law, LAWS):
                     raise ValueError(f"{type(load).__name__}.law must be one of "
                                      f"{', '.join(t.__name__ for t in LAWS)}, got {type(load.law).__name__}")
-        if self.initial_motion is not None and not isinstance(self.initial_motion, RigidMotion):
-            raise ValueError(f"initial_motion must be None or a RigidMotion, got {type(self.initial_motion).__name__}")
+        if self.initial_motion is not None:
+            if not isinstance(self.initial_motion, RigidMotion):
+                raise ValueError(f"initial_motion must be None or a RigidMotion, got "
+                                 f"{type(self.initial_motion).__name__}")
+            self._check_initial_motion()
         for pin in (j for j in self.joints if isinstance(j, Pin)):
             a, b = self.reference(pin.node_a)[:2], self.reference(pin.node_b)[:2]
             if not np.allclose(a, b, rtol=0.0, atol=1e-12 * (1.0 + np.abs(a).max())):
@@ -318,6 +321,28 @@ class Mechanism:
         out_names = [o.name for o in self.outputs]
         if len(set(out_names)) != len(out_names):
             raise ValueError(f"output names must be unique, got {out_names}")
+
+    def _check_initial_motion(self) -> None:
+        """ValueError unless the initial rigid motion fits every joint: fixed positions stay,
+        fixed slopes stay (a driven clamp's turn at its law's initial rate), sliders move along
+        their guides."""
+        velocities = self.initial_velocities()
+        scale = 1e-9 * max(1.0, max(np.abs(v).max() for v in velocities.values()))
+        for k, joint in enumerate(self.joints):
+            if isinstance(joint, Pin):
+                continue
+            v = velocities[self.node(joint.node)]
+            if isinstance(joint, Slider):
+                wrong = abs(v[:2] @ joint.normal)
+            else:
+                wrong = np.abs(v[:2]).max()
+                if isinstance(joint, Clamp):
+                    slope = self.reference(joint.node)[2:]
+                    rate = float(evaluate(joint.angle, 0.0, 1)) if joint.driven else 0.0
+                    wrong = max(wrong, np.abs(v[2:] - rate * np.array([-slope[1], slope[0]])).max())
+            if wrong > scale:
+                raise ValueError(f"initial_motion does not fit joints[{k}] ({type(joint).__name__} at {joint.node}): "
+                                 f"put the rotation's center on fixed nodes and match a driven clamp's initial rate")
 
     def beam(self, name: str) -> PlacedBeam:
         """The placed beam called ``name``."""

@@ -7,6 +7,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
+from .kane import SpinUpBeam
 from .paper import Pendulum, SliderCrank
 
 
@@ -35,12 +36,15 @@ class NamedCase:
 
     ``tolerances``: engine name -> {output -> Tolerance}: how far each engine's
     outputs may lie from those of :data:`REFERENCE_ENGINE` (docs/validation.md).
+    ``benchmarked``: whether the work-precision benchmark (``bench``, and so
+    ``simulate(accuracy=...)``) measures the case; ``validate`` runs every case.
     """
 
     name: str
     spec: object
     t_end: float
     tolerances: dict
+    benchmarked: bool = True
 
 
 #: The engine every other is validated against: the paper's own element (eq. 14).
@@ -64,11 +68,21 @@ CASES = (
                "ffr": {"angle": Tolerance(absolute=2e-4), "tip_deflection": Tolerance(relative=0.04)}}),
     NamedCase("slider-crank-eq46", SliderCrank(moment="eq46"), 2.0, _slider_crank(1.5e-3, 3e-4, 0.07)),
     NamedCase("slider-crank-eq45", SliderCrank(moment="eq45"), 1.2, _slider_crank(1.5e-3, 1.2e-4, 0.08)),
+    # Kane's spin-up beam (docs/spin-up.md) at its own default step; the FFR's linear kinematics
+    # lack the foreshortening of the tip's axial displacement, so only its deflection is bounded.
+    NamedCase("spin-up-beam", SpinUpBeam(), 20.0,
+              {"exudyn": {"hub_angle": Tolerance(absolute=1e-8), "tip_deflection": Tolerance(relative=0.008),
+                          "tip_axial_displacement": Tolerance(relative=0.009)},
+               "ffr": {"hub_angle": Tolerance(absolute=1e-8), "tip_deflection": Tolerance(relative=0.035)}},
+              benchmarked=False),
 )
 #: Their names, in order.
 CASE_NAMES = tuple(c.name for c in CASES)
+#: The names of the cases the work-precision benchmark measures.
+BENCHMARK_NAMES = tuple(c.name for c in CASES if c.benchmarked)
 
-#: Step (s) and sample interval (s) of the validation runs.
+#: Step (s) and sample interval (s) of the validation runs (a case's specification may
+#: set its own, ``default_step`` and ``default_sample``).
 VALIDATION_STEP = 2.5e-4
 VALIDATION_SAMPLE = 1e-3
 

@@ -25,8 +25,9 @@ class SpinUpBeam:
 
     ``final_spin`` (rad/s, default 6) reached in ``spin_up_time`` (s, default 15; 0:
     spinning rigidly at ``final_spin`` from the start) by the law
-    :class:`~ancf_models.model.laws.SpinUp`; ``elements``, ``modes`` (FFR) and the beam's
-    fields as in :class:`~ancf_models.model.mechanism.Beam`.  Outputs: ``hub_angle``
+    :class:`~ancf_models.model.laws.SpinUp`; ``elements``, ``modes`` (FFR),
+    ``stiffness_damping`` (s, default 0: undamped) and the beam's fields as in
+    :class:`~ancf_models.model.mechanism.Beam`.  Outputs: ``hub_angle``
     (rad, the clamp's slope direction), ``tip_deflection`` (m, the tip's displacement
     normal to the hub direction, in the hub frame) and ``tip_axial_displacement`` (m,
     along the hub direction, minus L).
@@ -41,9 +42,14 @@ class SpinUpBeam:
     final_spin: float = 6.0
     spin_up_time: float = 15.0
     modes: int = 10
+    stiffness_damping: float = 0.0
 
-    #: Default end time (s) of a run.
+    #: Default end time (s), step (s) and sample interval (s) of a run: at 10 elements and
+    #: this step the two ANCF engines agree on the tip deflection within 1 % of its peak
+    #: (docs/spin-up.md).
     default_t_end = 20.0
+    default_step = 1e-2
+    default_sample = 1e-2
 
     def __post_init__(self):
         self.beam  # validates the beam fields
@@ -54,7 +60,7 @@ class SpinUpBeam:
     def beam(self) -> Beam:
         """The spinning beam."""
         return Beam(self.length, self.area, self.second_moment_of_area, self.density,
-                    self.youngs_modulus, self.elements, modes=self.modes)
+                    self.youngs_modulus, self.elements, self.stiffness_damping, self.modes)
 
     def mechanism(self) -> Mechanism:
         """The spin-up beam as a mechanism description."""

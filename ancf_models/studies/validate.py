@@ -52,7 +52,8 @@ def engines(case) -> tuple:
 
 def plan(cases=CASES, step: float = VALIDATION_STEP, sample: float = VALIDATION_SAMPLE) -> list:
     """The runs: every case on each of its :func:`engines`, in that order."""
-    return [Case(c.spec, engine, dict(t_end=c.t_end, step=step, sample=sample), label=f"{c.name} {engine}")
+    return [Case(c.spec, engine, dict(t_end=c.t_end, step=getattr(c.spec, "default_step", step),
+                                      sample=getattr(c.spec, "default_sample", sample)), label=f"{c.name} {engine}")
             for c in cases for engine in engines(c)]
 
 

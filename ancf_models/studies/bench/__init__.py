@@ -79,7 +79,7 @@ import time
 from concurrent.futures import Executor
 
 from ...engines import available_engines
-from ...problems.cases import CASE_NAMES, CASES
+from ...problems.cases import BENCHMARK_NAMES, CASES
 from .analyse import (DEFAULT_ERROR_SLACK, DEFAULT_TIME_MARGIN, analyse, baseline_comparison, default_run,
                       reanalyse, recommend_defaults, reference_vs_exudyn, run_row, same_step_row, scaling_fit,
                       targets, time_at_error)
@@ -90,7 +90,7 @@ from .plan import (BASELINE_FAMILY, CONFIGURED_ENGINES, DEFAULT_FAMILY, ENGINE_F
                    SHORT_RUN, TARGET_ENGINES, Config, Plan, configurations, reference_step)
 
 
-def run_bench(plan: Plan = FULL, models=CASE_NAMES, engines=None, executor: Executor | None = None,
+def run_bench(plan: Plan = FULL, models=BENCHMARK_NAMES, engines=None, executor: Executor | None = None,
               timing_executor: Executor | None = None, progress=None) -> dict:
     """Run the benchmark; returns the report (plain data, see :func:`analyse`; ``elapsed`` in s).
 
@@ -102,9 +102,9 @@ def run_bench(plan: Plan = FULL, models=CASE_NAMES, engines=None, executor: Exec
     """
     start = time.perf_counter()
     engines = tuple(engines) if engines is not None else available_engines(CONFIGURED_ENGINES)
-    benches = [c for c in CASES if c.name in models]
+    benches = [c for c in CASES if c.benchmarked and c.name in models]
     if not benches or len(benches) != len(set(models)):
-        raise ValueError(f"models must be among {CASE_NAMES}, got {list(models)}")
+        raise ValueError(f"models must be among {BENCHMARK_NAMES}, got {list(models)}")
     references = measure_references(plan, benches, engines, executor, progress, start)
     tasks = timing_tasks(plan, benches, engines)
     timed = run_timed(tasks, timing_executor, progress, start)

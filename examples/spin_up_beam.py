@@ -1,0 +1,56 @@
+"""The spin-up beam of Kane, Ryan & Banerjee (1987) on every engine and variant.
+
+    python examples/spin_up_beam.py [OUT_DIR] [ELEMENTS]
+
+Draws ``spin_up_tip_deflection.png`` (the tip's deflection in the hub frame
+against time, 0-20 s: both ANCF engines and the FFR with geometric
+stiffening), ``spin_up_linear_ffr.png`` (the paper's linear FFR, which
+diverges once the spin passes the first bending frequency, drawn up to just
+before) and ``spin_up_axial.png`` (the tip's axial displacement: ANCF's
+foreshortening, which linear modal kinematics lack) into OUT_DIR (default
+``spin_up/``), and prints the differences that docs/spin-up.md quotes.
+"""
+import dataclasses
+import os
+import sys
+
+from ancf_models import SimulationError, SpinUpBeam, metrics, simulate
+from ancf_models.reports.figures import plot_comparison
+from ancf_models.studies.sweeps import Case, run_cases
+
+#: (label, engine, options) of the curves, the reference engine first.
+CURVES = (("reference", "reference", {}), ("exudyn", "exudyn", {}), ("ffr", "ffr", {}),
+          ("ffr linear", "ffr", {"stiffening": "none"}))
+
+
+def main(out_dir="spin_up", elements="10"):
+    os.makedirs(out_dir, exist_ok=True)
+    spec = SpinUpBeam(elements=int(elements))
+    try:
+        simulate(spec, "ffr", options={"stiffening": "none"})
+        diverged = spec.default_t_end
+    except SimulationError as error:
+        diverged = error.time
+        print(f"linear FFR: {error.cause} at t = {error.time:.3g} s")
+    t_end = round(diverged - 0.2, 1)
+    cases = [Case(spec, engine, {"options": options, "t_end": t_end if label == "ffr linear" else spec.default_t_end})
+             for label, engine, options in CURVES]
+    results = [dataclasses.replace(r, engine=label) for (label, _, _), r in zip(CURVES, run_cases(cases))]
+    reference = results[0]
+    for r in results[1:3]:
+        print(f"{r.engine}: " + ", ".join(
+            f"{n} {metrics.max_difference(r[n], reference[n]):.3g} ({metrics.max_difference(r[n], reference[n]) / metrics.peak(reference[n]):.2%} of peak)"
+            for n in r.outputs))
+    linear = results[-1]
+    shortened = dataclasses.replace(reference, times=linear.times,
+                                    outputs={n: v[:len(linear.times)] for n, v in reference.outputs.items()})
+    plot_comparison(results[:3], os.path.join(out_dir, "spin_up_tip_deflection.png"),
+                    f"spin-up beam, {spec.elements} elements: tip deflection in the hub frame", names=["tip_deflection"])
+    plot_comparison([shortened, linear], os.path.join(out_dir, "spin_up_linear_ffr.png"),
+                    f"spin-up beam: linear FFR, up to its divergence at {diverged:.3g} s", names=["tip_deflection"])
+    plot_comparison(results[:3], os.path.join(out_dir, "spin_up_axial.png"),
+                    "spin-up beam: the tip's axial displacement", names=["tip_axial_displacement"])
+
+
+if __name__ == "__main__":
+    main(*sys.argv[1:])
