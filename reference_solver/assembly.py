@@ -27,7 +27,7 @@ from ancf_models.model.refs import BeamPoint, NodeRef
 from . import element
 from .banded import Band
 from .constraints import NODE_COORDINATES, CoordinateMap, coordinate_map, global_node, node_numbers
-from .driven import DrivenSlopes, bordered_correction
+from .driven import DrivenJoints, bordered_correction
 from .operators import operator
 
 #: Load states are evaluated this many time steps at a time.
@@ -88,7 +88,7 @@ class System:
         couplings = [dofs] + [np.array([d]) for d in spring_dofs]
         self.map = _narrow_band(coordinate_map(mechanism), couplings)
         self.n = n = self.map.size
-        self.driven = DrivenSlopes(mechanism, self.map, lambda ref: global_node(mechanism, ref))
+        self.driven = DrivenJoints(mechanism, self.map, lambda ref: global_node(mechanism, ref))
         # Pairs stay whole in the band: a pair's two coordinates are coupled.
         self.band = Band(n, max(1, _bandwidth(self.map, couplings)))
         self.length_scale = max(b.beam.length for b in mechanism.beams)
@@ -403,9 +403,9 @@ class System:
         return self.band.solve(self._mass_factors, rhs)
 
     def constrained_accelerations(self, z, v, load: LoadState, rows):
-        """Accelerations and multipliers with the driven clamps' ``rows``
+        """Accelerations and multipliers with the driven joints' ``rows``
         (:class:`~reference_solver.driven.DrivenRows`): ``M z'' + G^T lambda = F`` and
-        ``G z'' = -(n'' . s + 2 n' . s')``, the constraints' second derivative."""
+        ``G z'' = -velocity term``, the constraints' second derivative."""
         free = self.accelerations(z, v, load)
         dx, d_lambda, _ = bordered_correction(self.solve_mass, rows, free, -rows.velocity_term(z, v))
         return dx, d_lambda

@@ -10,7 +10,8 @@ in the reference configuration.  The joints are linear in ``q`` (eqs. 25-27):
   (:mod:`.driven`);
 - :class:`Pin`: two nodes share one position (their slopes stay free);
 - :class:`Slider`: the position moves only along the guide (its displacement
-  along the guide's normal is zero).
+  along the guide's normal is zero); a driven slider's position stays free
+  here and is prescribed by rows with multipliers (:mod:`.driven`).
 
 Nodes pinned together form a position group; the group's position has two,
 one (along the common guide) or no free directions.  Every row of ``T`` has
@@ -137,7 +138,8 @@ def coordinate_map(mechanism: Mechanism) -> CoordinateMap:
         elif isinstance(joint, (PinToGround, Clamp, Slider)):
             node = global_node(mechanism, joint.node)
             if isinstance(joint, Slider):
-                normals.setdefault(node, []).append(joint.normal)
+                if not joint.driven:   # a driven slider's node is placed by rows with multipliers (.driven)
+                    normals.setdefault(node, []).append(joint.normal)
             else:
                 fixed_position.add(node)
                 if isinstance(joint, Clamp) and not joint.driven:

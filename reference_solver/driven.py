@@ -1,14 +1,20 @@
-"""Driven clamps: the slope's direction at a node follows a law, ``phi(t) = alpha + angle(t)``.
+"""Driven joints: rheonomic constraints kept with Lagrange multipliers.
 
-The constraint ``g = n(t) . s = 0`` (``s`` the node's slope, ``n = (-sin phi, cos phi)``
-its prescribed normal) is linear in the coordinates with coefficients that turn
-with time, and leaves the slope's length free.  It is kept with a Lagrange
-multiplier rather than eliminated: eliminating it would need a time-dependent
-basis for the node's slope, which makes the reduced mass matrix time-dependent
-and adds velocity terms, while one multiplier per driven clamp keeps the
-constant mass matrix and its factorisation.  Its time derivatives are exact
-(the law's): ``g'' = n'' . s + 2 n' . s' + n . s''``, ``n' = -phi' t``,
-``n'' = -phi'' t - phi'^2 n`` with ``t = (cos phi, sin phi)``.
+- A driven clamp: the slope's direction at a node follows ``phi(t) = alpha + angle(t)``:
+  one row ``g = n(t) . s = 0`` (``s`` the node's slope, ``n = (-sin phi, cos phi)``
+  its prescribed normal), linear in the coordinates with coefficients that turn
+  with time; the slope's length stays free.  Its time derivatives are exact (the
+  law's): ``g'' = n'' . s + 2 n' . s' + n . s''``, ``n' = -phi' t``,
+  ``n'' = -phi'' t - phi'^2 n`` with ``t = (cos phi, sin phi)``.
+- A driven slider: the node's displacement is ``d position(t)`` (``d`` the guide's
+  direction): two rows ``g = u - d position(t)``, ``g'' = u'' - d position''(t)``.
+
+They are kept with multipliers rather than eliminated: eliminating them would
+need a time-dependent basis (the clamp) or offset (the slider) in the map of
+:mod:`.constraints`, which makes the reduced mass matrix time-dependent or adds
+inertia terms, while one multiplier per row keeps the constant mass matrix and
+its factorisation; Newton's bordered system costs one back-substitution per
+row and step.
 """
 from __future__ import annotations
 
@@ -17,72 +23,81 @@ import math
 import numpy as np
 
 from ancf_models.model.laws import pieces_on
-from ancf_models.model.mechanism import Clamp
+from ancf_models.model.mechanism import Clamp, Slider
 
 
-class DrivenSlopes:
-    """The driven clamps of a system: their slope columns in ``z``, reference slopes and laws.
+class DrivenJoints:
+    """The driven clamps and sliders of a system: their columns in ``z`` and their laws.
 
-    ``count`` constraints; :meth:`at` gives their rows at a time.
+    ``count`` constraint rows (one per clamp, then two per slider); :meth:`at` gives
+    them at a time.
     """
 
     def __init__(self, mechanism, cmap, node_of):
-        self.joints = [j for j in mechanism.joints if isinstance(j, Clamp) and j.driven]
-        self.count = len(self.joints)
-        self.columns, self.reference, self.angles = [], [], []
-        for joint in self.joints:
-            node = node_of(joint.node)
-            rows = [4 * node + 2, 4 * node + 3]
-            self.columns.append(cmap.column[rows])
-            self.reference.append(cmap.reference[rows])
-            self.angles.append(math.atan2(cmap.reference[rows[1]], cmap.reference[rows[0]]))
-        self.columns, self.reference = np.array(self.columns, dtype=int).reshape(-1, 2), \
-            np.array(self.reference).reshape(-1, 2)
+        self.clamps = [j for j in mechanism.joints if isinstance(j, Clamp) and j.driven]
+        self.sliders = [j for j in mechanism.joints if isinstance(j, Slider) and j.driven]
+        self.count = len(self.clamps) + 2 * len(self.sliders)
+
+        def pair(joint, first):
+            rows = [4 * node_of(joint.node) + first, 4 * node_of(joint.node) + first + 1]
+            return cmap.column[rows], cmap.reference[rows]
+
+        slopes = [pair(j, 2) for j in self.clamps]
+        self.slope_columns = np.array([c for c, _ in slopes], dtype=int).reshape(-1, 2)
+        self.slope_reference = np.array([r for _, r in slopes]).reshape(-1, 2)
+        self.angles = np.arctan2(self.slope_reference[:, 1], self.slope_reference[:, 0])
+        self.position_columns = np.array([pair(j, 0)[0] for j in self.sliders], dtype=int).reshape(-1)
+        self.tangents = np.array([j.tangent for j in self.sliders]).reshape(-1)
 
     def laws(self) -> tuple:
-        """The angle laws of the driven clamps."""
-        return tuple(j.angle for j in self.joints)
+        """The laws of the driven clamps, then of the driven sliders."""
+        return tuple(j.angle for j in self.clamps) + tuple(j.position for j in self.sliders)
 
     def pieces(self, t0: float, t1: float) -> tuple:
-        """The smooth pieces of the angle laws on the segment ``(t0, t1)`` (s)."""
+        """The smooth pieces of the laws on the segment ``(t0, t1)`` (s)."""
         return pieces_on(self.laws(), t0, t1)
 
     def at(self, t: float, pieces: tuple, n: int) -> "DrivenRows":
         """The constraint rows at time ``t`` (s) for ``n`` independent coordinates."""
-        phi = np.array([a + p.expression(t, math) for a, p in zip(self.angles, pieces)])
-        rate = np.array([p.expression(t, math, 1) for p in pieces])
-        acceleration = np.array([p.expression(t, math, 2) for p in pieces])
-        return DrivenRows(self, n, phi, rate, acceleration)
+        values = np.array([[p.expression(t, math, k) for k in range(3)] for p in pieces]).reshape(-1, 3)
+        return DrivenRows(self, n, values[:len(self.clamps)], np.repeat(values[len(self.clamps):], 2, axis=0))
 
 
 class DrivenRows:
-    """The driven-clamp constraints at one instant: ``G`` (count, n), ``g(z)`` and the
-    velocity term of ``g''``."""
+    """The driven joints' constraints at one instant: ``G`` (count, n), ``g(z)`` and the
+    velocity term of ``g''``.  ``angle`` and ``position``: each law's value, rate and
+    acceleration (the sliders' repeated for their two rows)."""
 
-    def __init__(self, slopes: DrivenSlopes, n: int, phi, rate, acceleration):
-        self.slopes = slopes
+    def __init__(self, joints: DrivenJoints, n: int, angle, position):
+        self.joints = joints
+        phi = joints.angles + angle[:, 0]
         self.normal = np.stack([-np.sin(phi), np.cos(phi)], axis=1)
         self.tangent = np.stack([np.cos(phi), np.sin(phi)], axis=1)
-        self.rate, self.acceleration = rate, acceleration
-        self.matrix = np.zeros((slopes.count, n))
-        rows = np.arange(slopes.count)
+        self.rate, self.acceleration = angle[:, 1], angle[:, 2]
+        self.prescribed = joints.tangents * position[:, 0] if len(position) else np.zeros(0)
+        self.prescribed_acceleration = joints.tangents * position[:, 2] if len(position) else np.zeros(0)
+        self.matrix = np.zeros((joints.count, n))
+        clamps = np.arange(len(joints.clamps))
         for c in range(2):
-            self.matrix[rows, slopes.columns[:, c]] = self.normal[:, c]
+            self.matrix[clamps, joints.slope_columns[:, c]] = self.normal[:, c]
+        self.matrix[len(clamps) + np.arange(len(joints.position_columns)), joints.position_columns] = 1.0
 
-    def slopes_of(self, z) -> np.ndarray:
-        """The driven nodes' slopes ``s`` (count, 2) at independent coordinates ``z``."""
-        return self.slopes.reference + z[self.slopes.columns]
+    def _slopes(self, z) -> np.ndarray:
+        return self.joints.slope_reference + z[self.joints.slope_columns]
 
     def violation(self, z) -> np.ndarray:
-        """``g = n . s`` (dimensionless) at ``z``."""
-        return np.einsum("kc,kc->k", self.normal, self.slopes_of(z))
+        """``g`` at ``z``: the clamps' ``n . s`` (dimensionless), the sliders' ``u - d position`` (m)."""
+        return np.concatenate([np.einsum("kc,kc->k", self.normal, self._slopes(z)),
+                               z[self.joints.position_columns] - self.prescribed])
 
     def velocity_term(self, z, v) -> np.ndarray:
-        """``n'' . s + 2 n' . s'``: with it, ``g'' = G z'' + this`` (1/s^2)."""
-        s, s_dot = self.slopes_of(z), v[self.slopes.columns]
+        """With it, ``g'' = G z'' + this``: ``n'' . s + 2 n' . s'`` (1/s^2) for the clamps,
+        ``-d position''`` (m/s^2) for the sliders."""
+        s, s_dot = self._slopes(z), v[self.joints.slope_columns]
         n_dot = -self.rate[:, None] * self.tangent
         n_ddot = -self.acceleration[:, None] * self.tangent - (self.rate ** 2)[:, None] * self.normal
-        return np.einsum("kc,kc->k", n_ddot, s) + 2.0 * np.einsum("kc,kc->k", n_dot, s_dot)
+        clamps = np.einsum("kc,kc->k", n_ddot, s) + 2.0 * np.einsum("kc,kc->k", n_dot, s_dot)
+        return np.concatenate([clamps, -self.prescribed_acceleration])
 
 
 def bordered_correction(solve, rows: DrivenRows, y, residual_g, w=None):

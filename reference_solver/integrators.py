@@ -259,6 +259,7 @@ class _GeneralizedAlpha:
         next_index, next_sample = next(samples, (0, -1))
         self.pending = FRESH
         v[:] = s.initial_velocities()
+        vs[0] = v
         for first, last, t0, t1 in _segment_steps(s, st):
             pieces = s.pieces(t0, t1)
             if s.driven.count:

@@ -16,7 +16,8 @@ import pytest
 from ancf_models import (Beam, BeamPoint, Clamp, Constant, Coordinate, ExponentialRise, Mechanism, Moment, NodeRef,
                          Pendulum, Pin, PinToGround, PlacedBeam, PointForce, SimulationError, Slider, SliderCrank,
                          SpringDamper, simulate, solve_static)
-from ancf_models import metrics
+from ancf_models import SpinUp, SpinUpBeam, metrics
+from ancf_models.model.laws import evaluate
 from ancf_models.engines import ENGINES, engine_status, get_engine
 from ancf_models.problems.exact import pinned_free_frequencies, rigid_pendulum_angle
 from ancf_models.problems.paper import Cantilever, paper_crank, paper_rod
@@ -118,6 +119,36 @@ def test_velocities_line_up_across_the_restart_at_a_jump(engine):
 
 
 # ---------------------------------------------------------------- joints
+def test_driven_clamp_keeps_its_position_and_slope_direction(engine):
+    result = simulate(SpinUpBeam(), engine, t_end=6.0)
+    hub = result.coordinates[NodeRef("beam", 0)]
+    angle = evaluate(SpinUp(6.0, 15.0), result.times)
+    normal = np.stack([-np.sin(angle), np.cos(angle)], axis=1)
+    assert np.abs(hub[:, :2]).max() < 1e-9
+    assert np.abs(np.einsum("kc,kc->k", normal, hub[:, 2:])).max() < 1e-9     # the slope's direction
+    assert np.abs(np.linalg.norm(hub[:, 2:], axis=1) - 1.0).max() > 1e-6       # its length stays free
+
+
+def test_driven_slider_carries_its_node_along_the_prescribed_path(engine):
+    # the pendulum's pin on a guide at 0.3 rad, moved smoothly from rest (0.2 m/s after 0.5 s)
+    law, direction = SpinUp(0.2, 0.5), 0.3
+    mech = dataclasses.replace(Pendulum().mechanism(), joints=(Slider(NodeRef("beam", 0), direction, position=law),))
+    result = simulate(mech, engine, t_end=0.6)
+    pin = result.coordinates[NodeRef("beam", 0)]
+    path = np.outer(evaluate(law, result.times), [math.cos(direction), math.sin(direction)])
+    assert np.abs(pin[:, :2] - path).max() < 1e-9          # measured below 1e-17
+    # the moving support changes the fall: the angle differs from the fixed pendulum's
+    assert metrics.max_difference(result["angle"], simulate(Pendulum(), engine, t_end=0.6)["angle"]) > 1e-3
+
+
+def test_initial_rigid_motion(engine):
+    # Kane's beam spinning rigidly at 6 rad/s from the start: the driven hub follows 6 t exactly,
+    # and the tip starts with the rigid velocity 60 m/s
+    result = simulate(SpinUpBeam(spin_up_time=0.0), engine, t_end=1.0, velocities=True)
+    assert np.abs(result["hub_angle"] - 6.0 * result.times).max() < 1e-9
+    assert np.allclose(result.info["velocities"][NodeRef("beam", 10)][0], [0.0, 60.0, 0.0, 6.0], atol=1e-9)
+
+
 def test_double_pendulum_keeps_its_pins(engine):
     beam = Beam(length=0.3, elements=4, **STEEL)
     upper, elbow_upper, elbow_lower = NodeRef("upper", 0), NodeRef("upper", -1), NodeRef("lower", 0)

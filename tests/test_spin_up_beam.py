@@ -46,9 +46,9 @@ def test_driven_clamp_and_initial_motion_are_checked():
     with pytest.raises(ValueError, match="angle"):
         Clamp(NodeRef("beam", 0), angle=1.0)
     mech = SpinUpBeam(spin_up_time=0.0).mechanism()
-    with pytest.raises(ValueError, match="initial_motion does not fit joints"):
+    with pytest.raises(ValueError, match="initial motion does not fit joints"):
         dataclasses.replace(mech, initial_motion=RigidMotion(5.0))            # the hub turns at 6 rad/s
-    with pytest.raises(ValueError, match="initial_motion does not fit joints"):
+    with pytest.raises(ValueError, match="initial motion does not fit joints"):
         dataclasses.replace(mech, initial_motion=RigidMotion(6.0, center=(1.0, 0.0)))
     with pytest.raises(ValueError, match="spin_up_time"):
         SpinUpBeam(spin_up_time=-1.0)
@@ -87,17 +87,6 @@ def test_linear_ffr_diverges_as_the_spin_passes_the_first_bending_frequency():
     # measured: at t = 9.17 s; it passes 10 times the ANCF deflection at about 8.8 s, when the hub
     # spins at 4.0 rad/s (the first bending frequency is 3.8 rad/s)
     assert 8.0 < failure.value.time < 10.5 and "diverged" in failure.value.cause
-
-
-@pytest.mark.parametrize("engine", ["exudyn", "reference", "ffr"])
-def test_driven_clamp_keeps_its_position_and_slope_direction(engine):
-    result = simulate(SpinUpBeam(), engine, t_end=6.0)
-    hub = result.coordinates[NodeRef("beam", 0)]
-    angle = evaluate(SpinUp(6.0, 15.0), result.times)
-    normal = np.stack([-np.sin(angle), np.cos(angle)], axis=1)
-    assert np.abs(hub[:, :2]).max() < 1e-9
-    assert np.abs(np.einsum("kc,kc->k", normal, hub[:, 2:])).max() < 1e-9     # the slope's direction
-    assert np.abs(np.linalg.norm(hub[:, 2:], axis=1) - 1.0).max() > 1e-6       # its length stays free
 
 
 # ---------------------------------------------------------------- against the linear theory

@@ -135,14 +135,7 @@ class Clamp:
     angle: object = None
 
     def __post_init__(self):
-        if self.angle is not None:
-            if not isinstance(self.angle, LAWS):
-                raise ValueError(f"Clamp.angle must be None or one of {', '.join(t.__name__ for t in LAWS)}, "
-                                 f"got {type(self.angle).__name__}")
-            start = float(evaluate(self.angle, 0.0))
-            if abs(start) > 1e-12:
-                raise ValueError(f"Clamp.angle must be 0 at t = 0 (the reference configuration is the initial "
-                                 f"one), got {start!r} rad")
+        _check_drive("Clamp.angle", self.angle, "rad")
 
     @property
     def driven(self) -> bool:
@@ -163,19 +156,47 @@ class Slider:
     """The node moves on a straight guide through its reference position.
 
     ``direction`` (rad) is the guide's angle from +x; the node's displacement
-    normal to it is zero.  The slider itself is massless.
+    normal to it is zero.  The slider itself is massless.  With ``position`` (a law,
+    m, 0 at t = 0) the slider is driven: the node's displacement along the guide is
+    ``position(t)``, so its position is prescribed.
     """
 
     node: NodeRef
     direction: float = 0.0
+    position: object = None
 
     def __post_init__(self):
         object.__setattr__(self, "direction", checks.real("direction", self.direction))
+        _check_drive("Slider.position", self.position, "m")
+
+    @property
+    def driven(self) -> bool:
+        """Whether the node's position along the guide follows a law."""
+        return self.position is not None
 
     @property
     def normal(self) -> np.ndarray:
         """Unit normal of the guide, k x t."""
         return np.array([-math.sin(self.direction), math.cos(self.direction)])
+
+    @property
+    def tangent(self) -> np.ndarray:
+        """Unit direction of the guide."""
+        return np.array([math.cos(self.direction), math.sin(self.direction)])
+
+
+def _check_drive(name: str, law, unit: str) -> None:
+    """ValueError unless ``law`` is None or a law that is 0 at t = 0 (the reference
+    configuration is the initial one)."""
+    if law is None:
+        return
+    if not isinstance(law, LAWS):
+        raise ValueError(f"{name} must be None or one of {', '.join(t.__name__ for t in LAWS)}, "
+                         f"got {type(law).__name__}")
+    start = float(evaluate(law, 0.0))
+    if abs(start) > 1e-12:
+        raise ValueError(f"{name} must be 0 at t = 0 (the reference configuration is the initial one), "
+                         f"got {start!r} {unit}")
 
 
 Joint = Union[PinToGround, Clamp, Pin, Slider]
@@ -308,11 +329,9 @@ class Mechanism:
                 if not isinstance(load.law, LAWS):
                     raise ValueError(f"{type(load).__name__}.law must be one of "
                                      f"{', '.join(t.__name__ for t in LAWS)}, got {type(load.law).__name__}")
-        if self.initial_motion is not None:
-            if not isinstance(self.initial_motion, RigidMotion):
-                raise ValueError(f"initial_motion must be None or a RigidMotion, got "
-                                 f"{type(self.initial_motion).__name__}")
-            self._check_initial_motion()
+        if self.initial_motion is not None and not isinstance(self.initial_motion, RigidMotion):
+            raise ValueError(f"initial_motion must be None or a RigidMotion, got {type(self.initial_motion).__name__}")
+        self._check_initial_motion()
         for pin in (j for j in self.joints if isinstance(j, Pin)):
             a, b = self.reference(pin.node_a)[:2], self.reference(pin.node_b)[:2]
             if not np.allclose(a, b, rtol=0.0, atol=1e-12 * (1.0 + np.abs(a).max())):
@@ -323,9 +342,9 @@ class Mechanism:
             raise ValueError(f"output names must be unique, got {out_names}")
 
     def _check_initial_motion(self) -> None:
-        """ValueError unless the initial rigid motion fits every joint: fixed positions stay,
+        """ValueError unless the initial motion (rest, or ``initial_motion``) fits every joint: fixed positions stay,
         fixed slopes stay (a driven clamp's turn at its law's initial rate), sliders move along
-        their guides."""
+        their guides (a driven one at its law's initial rate)."""
         velocities = self.initial_velocities()
         scale = 1e-9 * max(1.0, max(np.abs(v).max() for v in velocities.values()))
         for k, joint in enumerate(self.joints):
@@ -333,7 +352,8 @@ class Mechanism:
                 continue
             v = velocities[self.node(joint.node)]
             if isinstance(joint, Slider):
-                wrong = abs(v[:2] @ joint.normal)
+                rate = float(evaluate(joint.position, 0.0, 1)) if joint.driven else None
+                wrong = abs(v[:2] @ joint.normal) if rate is None else np.abs(v[:2] - rate * joint.tangent).max()
             else:
                 wrong = np.abs(v[:2]).max()
                 if isinstance(joint, Clamp):
@@ -341,8 +361,9 @@ class Mechanism:
                     rate = float(evaluate(joint.angle, 0.0, 1)) if joint.driven else 0.0
                     wrong = max(wrong, np.abs(v[2:] - rate * np.array([-slope[1], slope[0]])).max())
             if wrong > scale:
-                raise ValueError(f"initial_motion does not fit joints[{k}] ({type(joint).__name__} at {joint.node}): "
-                                 f"put the rotation's center on fixed nodes and match a driven clamp's initial rate")
+                raise ValueError(f"the initial motion does not fit joints[{k}] ({type(joint).__name__} at "
+                                 f"{joint.node}): a driven joint's law must start at the rate of the initial "
+                                 f"motion (0 from rest), and a rotation's center lie on the fixed nodes")
 
     def beam(self, name: str) -> PlacedBeam:
         """The placed beam called ``name``."""
@@ -392,7 +413,8 @@ class Mechanism:
     def laws(self) -> tuple:
         """Every time law of the mechanism: of its loads and of its driven joints."""
         return (tuple(ld.law for ld in self.loads if getattr(ld, "law", None) is not None)
-                + tuple(j.angle for j in self.joints if isinstance(j, Clamp) and j.driven))
+                + tuple(j.angle for j in self.joints if isinstance(j, Clamp) and j.driven)
+                + tuple(j.position for j in self.joints if isinstance(j, Slider) and j.driven))
 
     def jump_times(self) -> tuple:
         """Times (s) at which any law jumps or changes its formula, sorted."""

@@ -52,6 +52,7 @@ class ExudynModel:
     timed_loads: list = field(default_factory=list)
     user_functions: list = field(default_factory=list)
     driven_joints: list = field(default_factory=list)
+    driven_coordinates: list = field(default_factory=list)
     velocity_sensors: dict = field(default_factory=dict)
 
 
@@ -101,6 +102,7 @@ def build(mechanism: Mechanism, nodes=(), reduced_integration: int = 0, penalty=
         return mbs.AddObject(ObjectConnectorCoordinateSpringDamper(markerNumbers=markers, stiffness=penalty))
 
     driven = []   # (object index, joint, reference slope angle) of the driven clamps
+    sliding = []  # (object index, position law, factor) of the driven sliders' coordinate constraints
     for joint in mechanism.joints:
         if isinstance(joint, Clamp) and joint.driven:
             if penalty is not None:
@@ -111,6 +113,12 @@ def build(mechanism: Mechanism, nodes=(), reduced_integration: int = 0, penalty=
             node = mbs.AddMarker(MarkerNodeRigid(nodeNumber=node_index[mechanism.node(joint.node)]))
             driven.append((mbs.AddObject(ObjectJointGeneric(markerNumbers=[frame, node], constrainedAxes=[1, 1, 0, 0, 0, 1])),
                            joint, math.atan2(ref[3], ref[2])))
+        elif isinstance(joint, Slider) and joint.driven:
+            if penalty is not None:
+                raise ValueError("a driven Slider needs the generalized-alpha solver (no penalty form)")
+            for c in range(2):   # both coordinates prescribed: displacement = tangent * position(t)
+                index = mbs.AddObject(CoordinateConstraint(markerNumbers=[ground_marker(), coordinate(joint.node, c)]))
+                sliding.append((index, joint.position, float(joint.tangent[c])))
         elif isinstance(joint, (PinToGround, Clamp)):
             for c in range(2 if isinstance(joint, PinToGround) else 4):
                 fix([ground_marker(), coordinate(joint.node, c)])
@@ -130,7 +138,7 @@ def build(mechanism: Mechanism, nodes=(), reduced_integration: int = 0, penalty=
         else:
             raise ValueError(f"the Exudyn engine does not know the joint {joint!r}")
 
-    model = ExudynModel(container, mbs, node_index, {}, {}, driven_joints=driven)
+    model = ExudynModel(container, mbs, node_index, {}, {}, driven_joints=driven, driven_coordinates=sliding)
     for load in mechanism.loads:
         if isinstance(load, (Moment, PointForce)):
             beam_name, k, x = mechanism.element_point(load.node)
@@ -188,6 +196,14 @@ def _offset_function(piece, reference_angle: float):
     return user_function
 
 
+def _coordinate_offset(piece, factor: float):
+    """A coordinate-constraint offset user function ``factor * piece(t)`` (a driven slider's
+    displacement along one axis), for symbolic conversion."""
+    def user_function(mbs, t, itemNumber, lOffset):
+        return factor * piece.expression(t, exu.symbolic)
+    return user_function
+
+
 def set_piece(model: ExudynModel, t_mid: float) -> None:
     """Give each timed load and driven joint the law piece that holds around ``t_mid`` (s), as C++
     symbolic code."""
@@ -197,9 +213,12 @@ def set_piece(model: ExudynModel, t_mid: float) -> None:
                                               "loadVectorUserFunction", index)
         model.mbs.SetLoadParameter(index, "loadVectorUserFunction", function)
         model.user_functions.append(function)
-    for index, joint, angle in model.driven_joints:
-        function = CreateSymbolicUserFunction(model.mbs, _offset_function(laws.piece_at(joint.angle, t_mid), angle),
-                                              "offsetUserFunction", itemTypeName="ObjectJointGeneric")
+    drives = [(index, _offset_function(laws.piece_at(joint.angle, t_mid), angle), "ObjectJointGeneric")
+              for index, joint, angle in model.driven_joints]
+    drives += [(index, _coordinate_offset(laws.piece_at(law, t_mid), factor), "ObjectConnectorCoordinate")
+               for index, law, factor in model.driven_coordinates]
+    for index, offset, item_type in drives:
+        function = CreateSymbolicUserFunction(model.mbs, offset, "offsetUserFunction", itemTypeName=item_type)
         model.mbs.SetObjectParameter(index, "offsetUserFunction", function)
         model.user_functions.append(function)
 

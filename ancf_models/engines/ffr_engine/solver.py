@@ -121,7 +121,7 @@ def _integrate(system, settings, max_iterations: int) -> Trajectory:
     sample_steps = np.rint(settings.sample_times() / h).astype(int)
     zs, vs = np.zeros((len(sample_steps), n)), np.zeros((len(sample_steps), n))
     z, v = system.reference(), system.initial_velocities()
-    zs[0] = z
+    zs[0], vs[0] = z, v
     counters = {"jacobian_evaluations": 0, "jacobian_approximations": 0, "newton_iterations": 0}
     newton = _Newton(system, max_iterations, counters)
     scale = system.unit

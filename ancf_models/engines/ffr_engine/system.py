@@ -32,10 +32,11 @@ from .options import DEFAULT_MODES, NAME
 
 def frame_of_beam(mechanism, placed) -> tuple:
     """The reference conditions of a beam's frame: ``("clamped", k)`` at the first of its
-    nodes that a joint fixes to ground (PinToGround or Clamp), else ``("supported", None)``
-    (the chord frame)."""
+    nodes that a joint fixes to ground or moves along a prescribed path (PinToGround, Clamp,
+    a driven Slider), else ``("supported", None)`` (the chord frame)."""
     grounded = sorted(mechanism.node(j.node).index for j in mechanism.joints
-                      if isinstance(j, (PinToGround, Clamp)) and j.node.beam == placed.name)
+                      if (isinstance(j, (PinToGround, Clamp)) or (isinstance(j, Slider) and j.driven))
+                      and j.node.beam == placed.name)
     return ("clamped", grounded[0]) if grounded else ("supported", None)
 
 
@@ -115,7 +116,14 @@ class FFRSystem:
             values.append(value)
 
         self._driven = []   # (row index, slope dofs, reference slope angle, angle law) of driven clamps
+        self._sliding = []  # (row index, reference value, factor, position law) of driven sliders' rows
         for joint in mech.joints:
+            if isinstance(joint, Slider) and joint.driven:
+                d, ref = self.dofs(joint.node), mech.reference(joint.node)
+                for c in range(2):
+                    self._sliding.append((len(rows), ref[c], float(joint.tangent[c]), joint.position))
+                    row({d[c]: 1.0}, ref[c])
+                continue
             if isinstance(joint, Clamp) and joint.driven:
                 d, ref = self.dofs(joint.node), mech.reference(joint.node)
                 for c in range(2):
@@ -158,25 +166,34 @@ class FFRSystem:
         self.constraints, self.constraint_values = self.constraints[keep], self.constraint_values[keep]
         position = {int(old): new for new, old in enumerate(keep)}
         self._driven = [(position[i], *rest) for i, *rest in self._driven if i in position]
+        self._sliding = [(position[i], *rest) for i, *rest in self._sliding if i in position]
 
     # ------------------------------------------------------------ driven clamps (rheonomic rows)
     def driven_pieces(self, t0: float, t1: float) -> tuple:
-        """The smooth pieces of the driven clamps' angle laws on the segment ``(t0, t1)`` (s)."""
-        return pieces_on([law for *_, law in self._driven], t0, t1)
+        """The smooth pieces of the driven joints' laws (clamps' angles, sliders' positions) on
+        the segment ``(t0, t1)`` (s)."""
+        return pieces_on([law for *_, law in self._driven] + [law for *_, law in self._sliding], t0, t1)
 
     def set_time(self, t: float, pieces: tuple) -> None:
-        """Turn the driven clamps' rows to time ``t`` (s): ``n(t) . s = 0`` with the prescribed
-        normal ``n = (-sin phi, cos phi)``, ``phi`` the reference angle plus the law."""
-        self._drive = []
+        """Set the driven joints' rows to time ``t`` (s): a clamp's ``n(t) . s = 0`` with the
+        prescribed normal ``n = (-sin phi, cos phi)``, ``phi`` the reference angle plus the law;
+        a slider's coordinate ``e_c = reference + d_c position(t)``."""
+        self._drive, self._slide = [], []
         for (i, dofs, angle, _), piece in zip(self._driven, pieces):
             phi = angle + piece.expression(t, math)
             self.constraints[i, dofs] = (-math.sin(phi), math.cos(phi))
             self._drive.append((i, dofs, phi, piece.expression(t, math, 1), piece.expression(t, math, 2)))
+        for (i, reference, factor, _), piece in zip(self._sliding, pieces[len(self._driven):]):
+            self.constraint_values[i] = reference + factor * piece.expression(t, math)
+            self._slide.append((i, factor * piece.expression(t, math, 2)))
 
     def _driven_velocity_term(self, e, e_dot) -> np.ndarray:
-        """Per constraint row, the part of its second time derivative that the driven normal's
-        rate adds: ``n'' . s + 2 n' . s'`` (zero for the other rows)."""
+        """Per constraint row, the part of its second time derivative that the driven joints'
+        laws add: ``n'' . s + 2 n' . s'`` for a clamp, ``-d_c position''`` for a slider (zero for
+        the other rows)."""
         out = np.zeros(len(self.constraints))
+        for i, acceleration in getattr(self, "_slide", ()):
+            out[i] = -acceleration
         for i, dofs, phi, rate, acceleration in getattr(self, "_drive", ()):
             normal, tangent = np.array([-math.sin(phi), math.cos(phi)]), np.array([math.cos(phi), math.sin(phi)])
             out[i] = ((-acceleration * tangent - rate * rate * normal) @ e[dofs]
