@@ -11,15 +11,19 @@ import numpy as np
 PINNED_FREE_BETA_L = (3.9266, 7.0686, 10.2102)
 
 
-def rigid_pendulum_angle(times, length: float, gravity: float = 9.81, initial_angle: float = 0.0) -> np.ndarray:
+def rigid_pendulum_angle(times, length: float, gravity: float = 9.81, initial_angle: float = 0.0,
+                         tip_mass_ratio: float = 0.0) -> np.ndarray:
     """Angle (rad) at ``times`` (s) of a uniform rigid rod of ``length`` (m) pinned at
     one end and released from rest at ``initial_angle`` (rad, from +x,
-    counter-clockwise) under ``gravity`` (m/s^2) along -y:
-    ``theta'' = -(3 g / 2 L) cos(theta)``, integrated tightly (DOP853, rtol 1e-12)."""
+    counter-clockwise) under ``gravity`` (m/s^2) along -y, with a point mass at its
+    free end of ``tip_mass_ratio`` times the rod's mass:
+    ``theta'' = -(g / L) (1/2 + mu) / (1/3 + mu) cos(theta)`` (``3 g / 2 L`` without it),
+    integrated tightly (DOP853, rtol 1e-12)."""
     from scipy.integrate import solve_ivp  # only here: importing scipy.integrate is slow
 
     times = np.asarray(times, dtype=float)
-    w2 = 1.5 * gravity / length
+    mu = tip_mass_ratio
+    w2 = 1.5 * gravity / length if mu == 0.0 else gravity / length * (0.5 + mu) / (1.0 / 3.0 + mu)
     sol = solve_ivp(lambda t, y: (y[1], -w2 * math.cos(y[0])), (0.0, float(times[-1])), (initial_angle, 0.0),
                     method="DOP853", rtol=1e-12, atol=1e-14, t_eval=times)
     return sol.y[0]

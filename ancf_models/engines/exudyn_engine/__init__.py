@@ -3,8 +3,10 @@
 - :mod:`.options`: the engine options and their checks;
 - :mod:`.build`: the mechanism put into Exudyn (nodes, cables, joints, loads, sensors);
 - :mod:`.run`: solving it and reporting nodal coordinates (:class:`ExudynEngine`);
-- :mod:`.energy`: the cable element's strain energy.
+- :mod:`.energy`: the cable element's strain energy;
+- :mod:`.handoff`: :func:`to_exudyn`, a mechanism handed to Exudyn with the maps into it.
 """
+from .handoff import ExudynHandoff, to_exudyn
 from .run import ExudynEngine
 
-__all__ = ["ExudynEngine"]
+__all__ = ["ExudynEngine", "ExudynHandoff", "to_exudyn"]

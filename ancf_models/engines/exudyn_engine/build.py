@@ -38,10 +38,12 @@ class ExudynModel:
     """A mechanism built into Exudyn.
 
     ``mbs`` is the MainSystem (kept alive by ``container``); ``nodes`` maps each
-    NodeRef to its Exudyn node index; ``sensors`` maps the reported NodeRefs to
-    their sensor, ``velocity_sensors`` to their velocity sensor; ``timed_loads``
-    lists the ``(load index, mechanism load)`` pairs whose law is set per time
-    segment; ``reference`` holds each sensed node's reference coordinates.
+    NodeRef to its Exudyn node index, ``elements`` each ``(beam name, element index)``
+    to its ``ObjectANCFCable2D`` and ``joints`` each joint's index in
+    ``mechanism.joints`` to the Exudyn objects that make it; ``sensors`` maps the
+    reported NodeRefs to their sensor, ``velocity_sensors`` to their velocity sensor;
+    ``timed_loads`` lists the ``(load index, mechanism load)`` pairs whose law is set
+    per time segment; ``reference`` holds each sensed node's reference coordinates.
     """
 
     container: object
@@ -54,6 +56,8 @@ class ExudynModel:
     driven_joints: list = field(default_factory=list)
     driven_coordinates: list = field(default_factory=list)
     velocity_sensors: dict = field(default_factory=dict)
+    elements: dict = field(default_factory=dict)
+    joints: dict = field(default_factory=dict)
 
 
 def build(mechanism: Mechanism, nodes=(), reduced_integration: int = 0, penalty=None,
@@ -103,7 +107,8 @@ def build(mechanism: Mechanism, nodes=(), reduced_integration: int = 0, penalty=
 
     driven = []   # (object index, joint, reference slope angle) of the driven clamps
     sliding = []  # (object index, position law, factor) of the driven sliders' coordinate constraints
-    for joint in mechanism.joints:
+    def add_joint(joint):
+        """Add ``joint``'s Exudyn objects."""
         if isinstance(joint, Clamp) and joint.driven:
             if penalty is not None:
                 raise ValueError("a driven Clamp needs the generalized-alpha solver (no penalty form)")
@@ -138,7 +143,14 @@ def build(mechanism: Mechanism, nodes=(), reduced_integration: int = 0, penalty=
         else:
             raise ValueError(f"the Exudyn engine does not know the joint {joint!r}")
 
-    model = ExudynModel(container, mbs, node_index, {}, {}, driven_joints=driven, driven_coordinates=sliding)
+    joint_objects = {}   # joint index -> the Exudyn objects that make it
+    for k, joint in enumerate(mechanism.joints):
+        first = mbs.systemData.NumberOfObjects()
+        add_joint(joint)
+        joint_objects[k] = list(range(first, mbs.systemData.NumberOfObjects()))
+
+    model = ExudynModel(container, mbs, node_index, {}, {}, driven_joints=driven, driven_coordinates=sliding,
+                        elements=element_index, joints=joint_objects)
     for load in mechanism.loads:
         if isinstance(load, (Moment, PointForce)):
             beam_name, k, x = mechanism.element_point(load.node)

@@ -45,6 +45,25 @@ def _solver_settings(options: dict) -> "exu.SimulationSettings":
     return ss
 
 
+def dynamic_settings(mechanism: Mechanism, settings, options: dict) -> "exu.SimulationSettings":
+    """Exudyn's simulation settings for a dynamic run of ``mechanism`` as the engine makes them:
+    nothing switched on that the run does not need, no adaptive step (a shrunken step would be
+    silent), the spectral radius and Newton tolerances of ``settings`` (a RunSettings) and
+    ``options`` (checked engine options), the absolute tolerance scaled to the round-off of the
+    elastic forces.  Times and the number of steps are set per segment by the caller."""
+    ss = _solver_settings(options)
+    ti = ss.timeIntegration
+    ti.adaptiveStep = False
+    ti.generalizedAlpha.spectralRadius = settings.spectral_radius
+    ti.newton.relativeTolerance = settings.newton_tolerance
+    ti.newton.useModifiedNewton = options["modified_newton"]
+    increment = options["newton_residual"] == "increment"
+    ti.newton.residualMode = 1 if increment else 0
+    ti.newton.absoluteTolerance = options["newton_absolute_tolerance"] or (
+        EXUDYN_ABSOLUTE_TOLERANCE if increment else max(EXUDYN_ABSOLUTE_TOLERANCE, round_off_tolerance(mechanism)))
+    return ss
+
+
 def _restart_from_current(mbs) -> None:
     """Make the current state the initial state of the next solve."""
     sd = mbs.systemData
@@ -109,16 +128,8 @@ class ExudynEngine(Engine):
         model = build(mechanism, nodes, options["reduced_integration"], penalty, velocities)
         mbs = model.mbs
         solve_args = {"solverType": getattr(exu.DynamicSolverType, options["solver"])} if explicit else {}
-        ss = _solver_settings(options)
+        ss = dynamic_settings(mechanism, settings, options)
         ti = ss.timeIntegration
-        ti.adaptiveStep = False  # a shrunken step would be silent; fail loudly instead
-        ti.generalizedAlpha.spectralRadius = settings.spectral_radius
-        ti.newton.relativeTolerance = settings.newton_tolerance
-        ti.newton.useModifiedNewton = options["modified_newton"]
-        increment = options["newton_residual"] == "increment"
-        ti.newton.residualMode = 1 if increment else 0
-        ti.newton.absoluteTolerance = options["newton_absolute_tolerance"] or (
-            EXUDYN_ABSOLUTE_TOLERANCE if increment else max(EXUDYN_ABSOLUTE_TOLERANCE, round_off_tolerance(mechanism)))
 
         sample_times = settings.sample_times()
         pieces = laws.segments(0.0, settings.t_end, mechanism.jump_times())
