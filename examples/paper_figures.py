@@ -14,6 +14,7 @@ import sys
 
 from ancf_models.problems.paper import Pendulum, SliderCrank
 from ancf_models.reports.figures import plot_comparison
+from ancf_models.reports.shapes import draw_shapes
 from ancf_models.studies.sweeps import Case, run_cases
 
 #: The default step (s), that of ``validate``.
@@ -34,13 +35,19 @@ FIGURES = [  # (file, spec index, output, title)
 def main(out_dir: str = "paper_figures", step: str = str(STEP)) -> None:
     os.makedirs(out_dir, exist_ok=True)
     specs = [Pendulum(), SliderCrank(moment="eq45"), SliderCrank(moment="eq46")]
-    cases = [Case(spec, engine, dict(step=float(step), options=options))
+    cases = [Case(spec, engine, dict(step=float(step), options=options, all_nodes=True))
              for spec in specs for _, engine, options in CURVES]
     results = run_cases(cases, progress=lambda done, total, case: print(f"{done}/{total} runs done"))
     labelled = [dataclasses.replace(r, engine=CURVES[k % len(CURVES)][0]) for k, r in enumerate(results)]
     for name, index, output, title in FIGURES:
         curves = labelled[len(CURVES) * index:len(CURVES) * (index + 1)]
         plot_comparison(curves, os.path.join(out_dir, name), title, names=[output])
+        print(f"wrote {os.path.join(out_dir, name)}")
+    # the slider-crank at large deformation (eq. 45), as a picture would show it: ANCF and FFR
+    for k, (label, _, _) in enumerate(CURVES[:3:2]):
+        name = f"slider_crank_eq45_configurations_{label}.png"
+        draw_shapes(specs[1].mechanism(), labelled[len(CURVES) + 2 * k], os.path.join(out_dir, name),
+                    title="slider-crank, eq. 45")
         print(f"wrote {os.path.join(out_dir, name)}")
 
 

@@ -20,10 +20,12 @@ def format_table(rows) -> str:
 
 
 def write_outputs(out_dir: str, runs, rows) -> list:
-    """Per case a CSV of every engine's outputs (columns ``<output>_<engine>``) and a PNG
-    comparing them with the reference engine's, and ``summary.csv`` of the rows, into
+    """Per case a CSV of every engine's outputs (columns ``<output>_<engine>``), a PNG
+    comparing them with the reference engine's and ``<case>_shapes.png`` (the reference
+    engine's configurations at several instants), and ``summary.csv`` of the rows, into
     ``out_dir`` (made if missing); returns the paths."""
     from .figures import plot_comparison
+    from .shapes import draw_shapes
 
     os.makedirs(out_dir, exist_ok=True)
     paths = []
@@ -36,7 +38,10 @@ def write_outputs(out_dir: str, runs, rows) -> list:
         write_csv(path, header, table.tolist())
         figure = os.path.join(out_dir, f"{case.name}.png")
         plot_comparison(list(results.values()), figure, title=case.name)
-        paths += [path, figure]
+        shapes = os.path.join(out_dir, f"{case.name}_shapes.png")
+        reference = next(iter(results.values()))
+        draw_shapes(case.spec.mechanism(), reference, shapes, title=case.name)
+        paths += [path, figure, shapes]
     summary = os.path.join(out_dir, "summary.csv")
     write_csv(summary, ["benchmark", "engine", "output", "max_difference", "peak", "ratio", "allowed", "passed"],
               [[r.benchmark, r.engine, r.output, r.max_difference, r.peak, r.ratio, r.allowed, int(r.passed)]

@@ -51,17 +51,19 @@ def engines(case) -> tuple:
 
 
 def plan(cases=CASES, step: float = VALIDATION_STEP, sample: float = VALIDATION_SAMPLE) -> list:
-    """The runs: every case on each of its :func:`engines`, in that order."""
+    """The runs: every case on each of its :func:`engines`, in that order, reporting every node
+    (for the pictures of the motion)."""
     return [Case(c.spec, engine, dict(t_end=c.t_end, step=getattr(c.spec, "default_step", step),
-                                      sample=getattr(c.spec, "default_sample", sample)), label=f"{c.name} {engine}")
+                                      sample=getattr(c.spec, "default_sample", sample), all_nodes=True),
+                 label=f"{c.name} {engine}")
             for c in cases for engine in engines(c)]
 
 
 def measure(cases=CASES, step: float = VALIDATION_STEP, sample: float = VALIDATION_SAMPLE,
-            executor=None, progress=None) -> list:
+            executor=None, progress=None, journal=None) -> list:
     """Run every case on its engines; returns ``[(case, {engine: result}), ...]`` (the
-    reference engine first)."""
-    results = iter(run_cases(plan(cases, step, sample), executor, progress))
+    reference engine first); ``journal``: see :func:`~ancf_models.studies.sweeps.sweep`."""
+    results = iter(run_cases(plan(cases, step, sample), executor, progress, journal))
     return [(c, {engine: next(results) for engine in engines(c)}) for c in cases]
 
 

@@ -1,0 +1,78 @@
+"""Pictures of the motion: the drawn curves are the beams of eq. 2 through their nodes, the
+elastic part is magnified about the chord, the files are written whole, for every engine."""
+import math
+
+import numpy as np
+import pytest
+from PIL import Image
+
+from ancf_models import NodeRef, Pendulum, SliderCrank, SpinUpBeam, simulate
+from ancf_models.cli import main
+from ancf_models.engines import ENGINES
+from ancf_models.reports import shapes
+
+
+@pytest.fixture(scope="module")
+def falling():
+    return Pendulum().mechanism(), simulate(Pendulum(), t_end=0.4, all_nodes=True)
+
+
+def test_curves_pass_through_the_nodes_and_follow_eq2(falling):
+    mech, result = falling
+    k = len(result.times) - 1
+    curve = shapes.beam_curves(mech, result.coordinates, k)[0]
+    per = shapes.POINTS + 1
+    nodes = np.array([result.coordinates[NodeRef("beam", i)][k, :2] for i in range(11)])
+    assert np.allclose(curve[::per], nodes[:-1], atol=1e-15) and np.allclose(curve[per - 1::per], nodes[1:], atol=1e-15)
+    # inside an element the curve is the Hermite interpolation, not the chord between the nodes
+    middle = curve[per // 2]
+    assert np.linalg.norm(middle - 0.5 * (nodes[0] + nodes[1])) > 0.0
+
+
+def test_magnifying_scales_only_the_elastic_part(falling):
+    mech, result = falling
+    k = len(result.times) - 1
+    true, big = (shapes.beam_curves(mech, result.coordinates, k, m)[0] for m in (1.0, 20.0))
+    start, end = true[0], true[-1]
+    chord = (end - start) / np.linalg.norm(end - start)
+    normal = np.array([-chord[1], chord[0]])
+    # the ends stay where they are; the deflection from the chord grows 20 times
+    assert np.allclose(big[0], start) and np.abs(big[-1] - end).max() < 1e-3 * np.linalg.norm(end - start)
+    assert ((big - start) @ normal).max() == pytest.approx(20 * ((true - start) @ normal).max(), rel=1e-6)
+    # a rigid motion has no elastic part: it is drawn as it is
+    rigid = {ref: mech.reference(ref)[None, :] for ref in mech.all_nodes()}
+    assert np.allclose(shapes.beam_curves(mech, rigid, 0, 50.0)[0], shapes.beam_curves(mech, rigid, 0)[0])
+
+
+def test_shapes_picture_and_animation_are_written(falling, tmp_path):
+    mech, result = falling
+    shapes.draw_shapes(mech, result, tmp_path / "s.png", magnify=20)
+    with Image.open(tmp_path / "s.png") as picture:
+        assert picture.size == (840, 660)
+    frames = shapes.animate(mech, result, tmp_path / "m.gif", speed=0.5)
+    assert frames == round(0.4 / 0.5 * shapes.FRAMES_PER_SECOND) + 1        # 25 frames per second of playback
+    with Image.open(tmp_path / "m.gif") as movie:
+        assert movie.n_frames == frames and movie.size == (600, 480)
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["m.gif", "s.png"]        # no temporary file left
+
+
+@pytest.mark.parametrize("engine", sorted(ENGINES))
+def test_cli_shapes_and_animation_on_every_engine(engine, in_tmp):
+    assert main(["run", "slider-crank", "--engine", engine, "--t-end", "0.2", "--shapes", "s.png",
+                 "--animate", "m.gif", "--speed", "0.4", "--magnify", "5"]) == 0
+    assert (in_tmp / "s.png").stat().st_size > 10_000
+    with Image.open(in_tmp / "m.gif") as movie:
+        assert movie.n_frames == 13
+
+
+@pytest.mark.parametrize("spec", [Pendulum(), SliderCrank(), SpinUpBeam()], ids=["pendulum", "slider-crank", "spin-up"])
+def test_every_benchmark_is_drawn(spec, tmp_path):
+    result = simulate(spec, "reference", t_end=0.1 if not isinstance(spec, SpinUpBeam) else 2.0, all_nodes=True)
+    shapes.draw_shapes(spec.mechanism(), result, tmp_path / "s.png")
+    assert (tmp_path / "s.png").stat().st_size > 10_000
+
+
+def test_bad_picture_arguments(capsys):
+    assert main(["run", "pendulum", "--animate", "m.gif", "--speed", "0"]) == 2
+    assert main(["run", "pendulum", "--shapes", "/no/such/folder/s.png"]) == 2
+    assert capsys.readouterr().err.count("error:") == 2
