@@ -14,6 +14,7 @@ paper's specifications, named cases, exact solutions), :mod:`.engines`,
 """
 from .api import simulate, solve_static
 from .errors import SimulationError
+from .model.files import load_model, read_model, save_model
 from .model.laws import Constant, ExponentialRise, Linear, Piecewise, SpinUp
 from .model.mechanism import (Beam, Clamp, Mechanism, Moment, Pin, PinToGround, PlacedBeam, PointForce, RigidMotion,
                               Slider, SpringDamper)
@@ -31,5 +32,5 @@ __all__ = [
     "PlacedBeam", "PointForce", "Slider", "SpringDamper", "ChordAngle", "ChordDeflection",
     "Coordinate", "TransverseDeflection", "Result", "MODELS", "Pendulum", "SliderCrank",
     "make_model", "RunSettings", "StaticSettings", "Linear", "SpinUp", "RigidMotion", "AxialDisplacement",
-    "SlopeAngle", "SpinUpBeam",
+    "SlopeAngle", "SpinUpBeam", "save_model", "load_model", "read_model",
 ]

@@ -1,0 +1,445 @@
+"""Mechanisms in files: :func:`save_model` writes a :class:`~.mechanism.Mechanism` as TOML,
+:func:`load_model` reads it back, equal to the original (floats are written with ``repr``,
+so they come back bit for bit).
+
+A specification such as ``Pendulum()`` is saved as its mechanism, with its end time, step
+and sample interval (``default_t_end`` ... where it has them) in ``[run]``: the file holds
+beams, joints and loads, not the specification's fields, so a file's fields are addressed
+by key path (``beams.beam.length``), never by the specification's names (``length``).
+
+The layout (SI units: m, kg, s, N, rad; angles counter-clockwise from +x)::
+
+    gravity = [0.0, -9.81]                  # m/s^2; default [0, 0]
+
+    [run]                                   # optional: end time, step, sample interval (s)
+    t_end = 1.0
+
+    [beams.crank]                           # one table per beam, in order; the key is its name
+    start = [0.0, 0.0]                      # m, default [0, 0]
+    angle = 0.0                             # rad, default 0
+    length = 0.152                          # and every field of Beam, as in Beam
+    area = 7.854e-05
+    second_moment_of_area = 4.909e-10
+    density = 2770.0
+    youngs_modulus = 1000000000.0
+    elements = 3
+
+    [[joints]]                              # one per joint, in order; loads and outputs alike
+    type = "Clamp"                          # PinToGround, Clamp, Pin or Slider
+    node = { beam = "crank", index = 0 }    # a node (index -1: the last)
+    angle = { type = "SpinUp", final_rate = 6.0, duration = 0.0 }    # a law (optional here)
+
+    [[loads]]
+    type = "PointForce"                     # Moment, PointForce or SpringDamper
+    node = { beam = "crank", fraction = 0.5 }   # a point along a beam (0: start, 1: end)
+    vector = [0.0, -1.0]
+    law = { type = "Piecewise", pieces = [{ type = "Constant", value = 1.0 },
+            { type = "Constant", value = 0.0 }], breakpoints = [0.7] }   # (on one line)
+
+    [[outputs]]
+    type = "ChordAngle"                     # any of ancf_models.model.outputs.OUTPUTS
+    name = "crank_angle"
+    start = { beam = "crank", index = 0 }
+    end = { beam = "crank", index = -1 }
+
+    [initial_motion]                        # optional: a RigidMotion; default at rest
+    angular_velocity = 6.0                  # rad/s, as the clamp's law starts
+
+Every joint, load, law and output is a table whose ``type`` names its class and whose other
+keys are that class's fields (a field left out takes its default; None is left out).
+A bad file raises ValueError with one line: the file, the key path and the problem, e.g.
+``m.toml: joints[2].node.beam: no beam named 'rodd'; beams are crank, rod``.
+"""
+from __future__ import annotations
+
+import dataclasses
+import numbers
+import os
+from dataclasses import MISSING, dataclass, fields
+
+from . import checks
+from .laws import LAWS
+from .mechanism import JOINTS, LOADS, Beam, Mechanism, Pin, PlacedBeam, RigidMotion
+from .outputs import OUTPUTS
+from .refs import BeamPoint, NodeRef
+
+#: The kinds of typed tables: key -> (label, the classes its ``type`` may name).
+KINDS = {"joints": ("joint", JOINTS), "loads": ("load", LOADS), "outputs": ("output", OUTPUTS), "law": ("law", LAWS)}
+#: The top-level keys of a file, in the order they are written.
+TOP_KEYS = ("gravity", "run", "beams", "joints", "loads", "outputs", "initial_motion")
+#: The keys of ``[run]``: end time, step and sample interval (s), each optional.
+RUN_KEYS = ("t_end", "step", "sample")
+_PLACEMENT = ("start", "angle")
+_PLACE_FIELDS = {"node", "node_a", "node_b", "base", "start", "end", "tip", "point", "where"}
+_LAW_FIELDS = {"law", "angle", "position"}
+_VECTOR_FIELDS = {"vector", "center", "velocity"}
+_INTEGER_FIELDS = {"elements", "modes", "axis", "index"}
+_STRING_FIELDS = {"name", "unit", "beam"}
+_HEADER = "# A planar mechanism of ANCF beams (ancf_models); SI units, angles in rad.\n"
+
+
+@dataclass(frozen=True)
+class ModelFile:
+    """A mechanism read from a file with its ``[run]`` settings (s, None where the file has none).
+
+    It serves as a specification: :func:`~ancf_models.simulate` takes it and uses the
+    file's end time, step and sample interval unless given others.
+    """
+
+    model: Mechanism
+    default_t_end: float | None = None
+    default_step: float | None = None
+    default_sample: float | None = None
+
+    def mechanism(self) -> Mechanism:
+        """The mechanism the file describes."""
+        return self.model
+
+
+# ---------------------------------------------------------------- writing
+def save_model(model, path, *, t_end=None, step=None, sample=None) -> None:
+    """Write ``model`` (a Mechanism, a specification or a :class:`ModelFile`) to the TOML file ``path``.
+
+    A specification is saved as its mechanism; ``t_end``, ``step`` and ``sample`` (s) go into
+    ``[run]``, each defaulting to the model's ``default_t_end``, ``default_step`` and
+    ``default_sample`` where it has them.  ValueError if the folder is missing or read-only.
+    """
+    text = model_text(model, t_end=t_end, step=step, sample=sample)
+    with open(checks.writable_file("path", path), "w", encoding="utf-8") as fh:
+        fh.write(text)
+
+
+def model_text(model, *, t_end=None, step=None, sample=None) -> str:
+    """The TOML text :func:`save_model` writes (arguments as there)."""
+    mech = model if isinstance(model, Mechanism) else model.mechanism()
+    run = {}
+    for key, value in zip(RUN_KEYS, (t_end, step, sample)):
+        value = getattr(model, f"default_{key}", None) if value is None else value
+        if value is not None:
+            run[key] = checks.positive(key, value)
+    data = {"gravity": list(mech.gravity), "run": run,
+            "beams": {b.name: {"start": list(b.start), "angle": b.angle, **encode(b.beam)} for b in mech.beams},
+            **{key: [encode(item) for item in getattr(mech, key)] for key in ("joints", "loads", "outputs")},
+            "initial_motion": encode(mech.initial_motion)}
+    return _HEADER + "\n".join(toml_lines({k: v for k, v in data.items() if v})) + "\n"
+
+
+def encode(value):
+    """``value`` as plain TOML data: a dataclass as a dict of its fields (None left out), with its
+    class name as ``type`` first for joints, loads, laws and outputs; tuples as lists."""
+    if dataclasses.is_dataclass(value):
+        typed = isinstance(value, JOINTS + LOADS + OUTPUTS + LAWS)
+        return {**({"type": type(value).__name__} if typed else {}),
+                **{f.name: encode(getattr(value, f.name)) for f in fields(value) if getattr(value, f.name) is not None}}
+    if isinstance(value, (tuple, list)):
+        return [encode(v) for v in value]
+    return value
+
+
+def toml_lines(table: dict, prefix: str = "") -> list:
+    """TOML lines of ``table``: plain values as ``key = value``, then non-empty dicts of
+    values as ``[section]`` and non-empty lists of dicts as ``[[section]]`` (their values inline)."""
+    lines = [f"{toml_key(k)} = {toml_value(v)}" for k, v in table.items() if not _section(v)]
+    for key, value in table.items():
+        name = prefix + toml_key(key)
+        if isinstance(value, dict) and _section(value):
+            plain = not all(_section(v) for v in value.values())
+            lines += (["", f"[{name}]"] if plain else []) + toml_lines(value, name + ".")
+        elif _section(value):
+            for item in value:
+                lines += ["", f"[[{name}]]"] + [f"{toml_key(k)} = {toml_value(v)}" for k, v in item.items()]
+    return lines
+
+
+def _section(value) -> bool:
+    """Whether ``value`` is written as a section: a non-empty dict, or a non-empty list of dicts."""
+    if isinstance(value, dict):
+        return bool(value)
+    return isinstance(value, list) and bool(value) and all(isinstance(v, dict) for v in value)
+
+
+def toml_key(key: str) -> str:
+    """``key`` bare if it may be, else as a quoted string."""
+    bare = key and all(c.isascii() and (c.isalnum() or c in "-_") for c in key)
+    return key if bare else toml_value(key)
+
+
+def toml_value(value) -> str:
+    """One TOML value: floats by ``repr`` (exact), strings quoted, lists and dicts inline."""
+    if isinstance(value, bool):
+        return "true" if value else "false"
+    if isinstance(value, numbers.Integral):
+        return str(int(value))
+    if isinstance(value, numbers.Real):
+        return repr(float(value))
+    if isinstance(value, str):
+        escaped = "".join(f"\\{c}" if c in '"\\' else f"\\u{ord(c):04x}" if ord(c) < 0x20 or ord(c) == 0x7F
+                          else c for c in value)
+        return f'"{escaped}"'
+    if isinstance(value, (list, tuple)):
+        return "[" + ", ".join(toml_value(v) for v in value) + "]"
+    if isinstance(value, dict):
+        return "{ " + ", ".join(f"{toml_key(k)} = {toml_value(v)}" for k, v in value.items()) + " }"
+    raise ValueError(f"cannot write {type(value).__name__} {value!r} to TOML")
+
+
+# ---------------------------------------------------------------- reading
+def load_model(path) -> Mechanism:
+    """The mechanism of the TOML file ``path`` (its ``[run]`` settings: :func:`read_model`)."""
+    return read_model(path).model
+
+
+def read_model(path, assignments=()) -> ModelFile:
+    """The TOML file ``path`` as a :class:`ModelFile`, after the ``--set`` texts ``assignments``
+    (``"KEY.PATH=VALUE"``, see :func:`assign`) changed its data.  ValueError, one line
+    beginning with ``path``, for a bad file; OSError if it cannot be read."""
+    with open(path, "rb") as fh:
+        raw = fh.read()
+    return parse_model(raw.decode("utf-8", errors="replace"), os.fspath(path), assignments)
+
+
+def _tomllib():
+    """Python's TOML reader, :mod:`tomllib` (Python 3.11 and later); ValueError on older Pythons."""
+    try:
+        import tomllib
+    except ModuleNotFoundError:
+        raise ValueError("reading a mechanism file needs Python 3.11 or later (tomllib)") from None
+    return tomllib
+
+
+def parse_model(text: str, source: str = "<text>", assignments=()) -> ModelFile:
+    """A :class:`ModelFile` from TOML ``text``; ``source`` names it in error messages."""
+    tomllib = _tomllib()
+    try:
+        data = tomllib.loads(text)
+    except tomllib.TOMLDecodeError as error:
+        raise ValueError(f"{source}: TOML syntax error: {error}") from None
+    try:
+        for assignment in assignments:
+            assign(data, assignment)
+        return decode(data)
+    except ValueError as error:
+        raise ValueError(f"{source}: {error}") from None
+
+
+def assign(data: dict, text: str) -> None:
+    """Apply one ``--set`` text ``"KEY.PATH=VALUE"`` to the file's ``data``.
+
+    The key path is that of error messages (``beams.rod.youngs_modulus``, ``joints[2].direction``,
+    ``gravity[1]``, ``run.t_end``); its last key may be new, and so may a top-level table (``run``,
+    ``initial_motion``).  VALUE is read as a TOML value (``1e8``, ``20``, ``[0, -1.62]``,
+    ``{ type = "Constant", value = 2.0 }``), else as text (``rod``).
+    """
+    key_path, sep, value = text.partition("=")
+    key_path, value = key_path.strip(), value.strip()
+    if not sep or not key_path or not value:
+        raise ValueError(f"--set expects KEY.PATH=VALUE, got {text!r}")
+    steps = _steps(key_path)
+    tomllib = _tomllib()
+    try:
+        parsed = tomllib.loads(f"v = {value}")
+        value = parsed["v"] if len(parsed) == 1 else value
+    except tomllib.TOMLDecodeError:
+        pass
+    node, where = data, ""
+    for step, following in zip(steps, steps[1:] + [None]):
+        if not isinstance(node, list if isinstance(step, int) else dict):
+            raise ValueError(f"--set {key_path}: {where or 'the file'} is not a "
+                             f"{'list' if isinstance(step, int) else 'table'}")
+        if isinstance(step, int) and not -len(node) <= step < len(node):
+            raise ValueError(f"--set {key_path}: {where} has {len(node)} entries, no [{step}]")
+        if following is None:
+            node[step] = value
+        elif node is data:
+            node = node.setdefault(step, [] if isinstance(following, int) else {})
+        elif isinstance(node, dict) and step not in node:
+            raise ValueError(f"--set {key_path}: {where} has no key {step!r}; it has {', '.join(node)}")
+        else:
+            node = node[step]
+        where = _join(where, step)
+
+
+def _steps(key_path: str) -> list:
+    """``"joints[2].node.beam"`` -> ``["joints", 2, "node", "beam"]``; ValueError if malformed."""
+    steps = []
+    for part in key_path.split("."):
+        name, *indices = part.split("[")
+        if name:
+            steps.append(name)
+        for index in indices:
+            if not index.endswith("]") or not index[:-1].lstrip("-").isdigit():
+                raise ValueError(f"--set {key_path}: a list index is [N], got [{index}")
+            steps.append(int(index[:-1]))
+        if not name and (not indices or not steps):
+            raise ValueError(f"--set {key_path}: empty key")
+    return steps
+
+
+def _join(path: str, step) -> str:
+    """``path`` extended by a key (``.key``) or a list index (``[n]``)."""
+    if isinstance(step, int):
+        return f"{path}[{step}]"
+    return f"{path}.{step}" if path else str(step)
+
+
+def decode(data: dict) -> ModelFile:
+    """A :class:`ModelFile` from a file's parsed data; ValueError naming the key path of the problem."""
+    _known_keys(data, TOP_KEYS, "", "a mechanism file")
+    if "beams" not in data:
+        raise ValueError("beams: missing: a mechanism needs at least one [beams.NAME] table")
+    beams = _table(data["beams"], "beams")
+    if not beams:
+        raise ValueError("beams: a mechanism needs at least one [beams.NAME] table")
+    reader = _Reader(Mechanism(beams=tuple(_beam(name, table, _join("beams", name)) for name, table in beams.items())))
+    items = {key: reader.items(data.get(key, []), key) for key in ("joints", "loads", "outputs")}
+    for k, joint in enumerate(items["joints"]):
+        if isinstance(joint, Pin):
+            _build(Mechanism, dict(beams=reader.frame.beams, joints=(joint,)), f"joints[{k}]")
+    names = [o.name for o in items["outputs"]]
+    for k, name in enumerate(names):
+        if name in names[:k]:
+            raise ValueError(f"outputs[{k}].name: another output is called {name!r}")
+    motion = data.get("initial_motion")
+    motion = None if motion is None else reader.construct(RigidMotion, motion, "initial_motion")
+    gravity = _vector(data.get("gravity", [0.0, 0.0]), "gravity")
+    run = _table(data.get("run", {}), "run")
+    _known_keys(run, RUN_KEYS, "run", "[run]")
+    mech = _build(Mechanism, dict(beams=reader.frame.beams, gravity=gravity, initial_motion=motion, **items),
+                  "initial_motion" if motion is not None else "joints")
+    return ModelFile(mech, **{f"default_{k}": _build(checks.positive, dict(name=k, value=_number(v, _join("run", k))),
+                                                     _join("run", k)) for k, v in run.items()})
+
+
+def _known_keys(table: dict, allowed, path: str, what: str) -> None:
+    """ValueError naming the first key of ``table`` not in ``allowed``."""
+    for key in table:
+        if key not in allowed:
+            raise ValueError(f"{_join(path, key)}: unknown key in {what}; allowed: {', '.join(allowed)}")
+
+
+def _beam(name: str, table, path: str) -> PlacedBeam:
+    """The placed beam ``name`` from its table (``start``, ``angle`` and the Beam fields)."""
+    table = _table(table, path)
+    _known_keys(table, _PLACEMENT + tuple(f.name for f in fields(Beam)), path, f"beam {name!r}")
+    beam = _Reader(None).construct(Beam, {k: v for k, v in table.items() if k not in _PLACEMENT}, path)
+    return _build(PlacedBeam, dict(name=name, beam=beam,
+                                   start=_vector(table.get("start", [0.0, 0.0]), _join(path, "start")),
+                                   angle=_number(table.get("angle", 0.0), _join(path, "angle"))), path)
+
+
+def _build(cls, kwargs: dict, path: str):
+    """``cls(**kwargs)``, its ValueError prefixed with ``path``."""
+    try:
+        return cls(**kwargs)
+    except ValueError as error:
+        raise ValueError(f"{path}: {error}") from None
+
+
+def _table(value, path: str) -> dict:
+    """``value`` if it is a table, else ValueError."""
+    if not isinstance(value, dict):
+        raise ValueError(f"{path}: must be a table, got {value!r}")
+    return value
+
+
+def _number(value, path: str) -> float:
+    """``value`` as float if it is a number (not a boolean), else ValueError."""
+    if isinstance(value, bool) or not isinstance(value, (int, float)):
+        raise ValueError(f"{path}: must be a number, got {value!r}")
+    return float(value)
+
+
+def _integer(value, path: str) -> int:
+    """``value`` if it is an integer (not a boolean), else ValueError."""
+    if isinstance(value, bool) or not isinstance(value, int):
+        raise ValueError(f"{path}: must be an integer, got {value!r}")
+    return value
+
+
+def _string(value, path: str) -> str:
+    """``value`` if it is a string, else ValueError."""
+    if not isinstance(value, str):
+        raise ValueError(f"{path}: must be a string, got {value!r}")
+    return value
+
+
+def _list(value, path: str) -> list:
+    """``value`` if it is a list (array), else ValueError."""
+    if not isinstance(value, list):
+        raise ValueError(f"{path}: must be a list, got {value!r}")
+    return value
+
+
+def _vector(value, path: str) -> tuple:
+    """``value`` as a pair of floats if it is a list of two numbers, else ValueError."""
+    if not isinstance(value, list) or len(value) != 2:
+        raise ValueError(f"{path}: must be a pair [x, y] of numbers, got {value!r}")
+    return tuple(_number(v, f"{path}[{i}]") for i, v in enumerate(value))
+
+
+class _Reader:
+    """Reads tables into the model's dataclasses, checking places against the beams of ``frame``."""
+
+    def __init__(self, frame: Mechanism | None):
+        """``frame``: a mechanism of the file's beams alone (None where no place is read)."""
+        self.frame = frame
+
+    def items(self, value, key: str) -> tuple:
+        """The joints, loads or outputs (``key``) from their list of tables."""
+        return tuple(self.typed(table, f"{key}[{k}]", key) for k, table in enumerate(_list(value, key)))
+
+    def typed(self, table, path: str, kind: str):
+        """The object a table with a ``type`` key describes, of the classes of ``KINDS[kind]``."""
+        label, classes = KINDS[kind]
+        table = dict(_table(table, path))
+        if "type" not in table:
+            raise ValueError(f"{path}: missing key 'type' (the {label} type: {_names(classes)})")
+        name = table.pop("type")
+        by_name = {cls.__name__: cls for cls in classes}
+        if name not in by_name:
+            raise ValueError(f"{path}.type: unknown {label} type {name!r}; one of {_names(classes)}")
+        return self.construct(by_name[name], table, path)
+
+    def construct(self, cls, table, path: str):
+        """``cls`` from ``table``: every key a field, every field without a default given."""
+        table = _table(table, path)
+        _known_keys(table, [f.name for f in fields(cls)], path, cls.__name__)
+        for f in fields(cls):
+            if f.name not in table and f.default is MISSING and f.default_factory is MISSING:
+                raise ValueError(f"{_join(path, f.name)}: missing ({cls.__name__} needs "
+                                 f"{', '.join(g.name for g in fields(cls) if g.default is MISSING)})")
+        kwargs = {f.name: self.value(f, table[f.name], _join(path, f.name)) for f in fields(cls) if f.name in table}
+        return _build(cls, kwargs, path)
+
+    def value(self, f, value, path: str):
+        """The value of field ``f`` from the file's ``value``."""
+        if f.name in _PLACE_FIELDS:
+            return self.place(value, path, node_only=f.type == "NodeRef")
+        if f.name in _LAW_FIELDS:
+            return self.typed(value, path, "law")
+        if f.name == "pieces":
+            return tuple(self.typed(v, f"{path}[{k}]", "law") for k, v in enumerate(_list(value, path)))
+        if f.name == "breakpoints":
+            return tuple(_number(v, f"{path}[{k}]") for k, v in enumerate(_list(value, path)))
+        reader = (_vector if f.name in _VECTOR_FIELDS else _integer if f.name in _INTEGER_FIELDS
+                  else _string if f.name in _STRING_FIELDS else _number)
+        return reader(value, path)
+
+    def place(self, value, path: str, node_only: bool):
+        """A node ``{ beam, index }`` or a point ``{ beam, fraction }`` on a beam of the frame."""
+        table = _table(value, path)
+        cls = NodeRef if "index" in table or node_only else BeamPoint
+        if node_only and "fraction" in table:
+            raise ValueError(f"{path}: must be a node {{ beam = NAME, index = N }}, not a point along a beam")
+        place = self.construct(cls, table, path)
+        if place.beam not in {b.name for b in self.frame.beams}:
+            raise ValueError(f"{path}.beam: no beam named {place.beam!r}; beams are "
+                             f"{', '.join(b.name for b in self.frame.beams)}")
+        if cls is NodeRef:
+            _build(self.frame.node, dict(ref=place), _join(path, "index"))
+        return place
+
+
+def _names(classes) -> str:
+    """The classes' names, comma separated."""
+    return ", ".join(cls.__name__ for cls in classes)

@@ -1,0 +1,247 @@
+"""Mechanisms in files (ancf_models.model.files): every part round-trips exactly, a file runs
+from the command line with --set on its key paths, a bad file gets one line naming the key
+path, and the example four-bar linkage runs alike on both ANCF engines."""
+import math
+import pathlib
+
+import numpy as np
+import pytest
+
+from ancf_models import (AxialDisplacement, Beam, BeamPoint, ChordAngle, ChordDeflection, Clamp, Constant, Coordinate,
+                         ExponentialRise, Linear, Mechanism, Moment, NodeRef, Pendulum, Piecewise, Pin, PinToGround,
+                         PlacedBeam, PointForce, RigidMotion, Slider, SliderCrank, SlopeAngle, SpinUp, SpinUpBeam,
+                         SpringDamper, TransverseDeflection, load_model, read_model, save_model, simulate)
+from ancf_models.cli import main
+from ancf_models.model.files import model_text
+from ancf_models.model.laws import LAWS, SpinUpRamp
+from ancf_models.model.mechanism import JOINTS, LOADS
+from ancf_models.model.outputs import OUTPUTS, Displacement
+from ancf_models.problems.catalog import MODELS, STATIC_MODELS
+
+tomllib = pytest.importorskip("tomllib")   # Python 3.11 and later
+
+FOUR_BAR = pathlib.Path(__file__).resolve().parent.parent / "examples" / "four_bar.toml"
+ROD = Beam(0.3, 1e-4, 8.3e-10, 7850.0, 2.1e11, 4)
+
+
+def _double_pendulum() -> Mechanism:
+    """The README's double pendulum."""
+    return Mechanism(beams=(PlacedBeam("upper", ROD), PlacedBeam("lower", ROD, start=(0.3, 0.0))),
+                     joints=(PinToGround(NodeRef("upper", 0)), Pin(NodeRef("upper", -1), NodeRef("lower", 0))),
+                     gravity=(0.0, -9.81), outputs=(Coordinate("tip_y", NodeRef("lower", -1), axis=1),))
+
+
+def _every_part() -> Mechanism:
+    """Every joint, load, law and output type, awkward floats and names that need quoting."""
+    odd = Beam(0.1 + 0.2, math.pi / 7e4, 1e-300, 2770.0000000000005, 1e9 / 3, 3, stiffness_damping=2e-3, modes=3)
+    crank, arm = PlacedBeam("crank", odd), PlacedBeam("rod arm", ROD, start=(0.1 + 0.2, 0.0))
+    hub, slide = PlacedBeam("hub-ü", ROD, start=(1.0, 1.0), angle=0.3), PlacedBeam('q"uote', ROD, start=(2.0, -1e-17))
+    ramp = Piecewise((SpinUpRamp(0.5, 1.0), Linear(0.5, -0.25)), (1.0,))
+    return Mechanism(
+        beams=(crank, arm, hub, slide),
+        joints=(PinToGround(NodeRef("crank", 0)), Pin(NodeRef("crank", -1), NodeRef("rod arm", 0)),
+                Slider(NodeRef("rod arm", -1), direction=-0.0), Clamp(NodeRef("hub-ü", 0), angle=SpinUp(2.0, 1.5)),
+                Slider(NodeRef('q"uote', 0), direction=0.25, position=ramp)),
+        loads=(Moment(NodeRef("crank", 0), Piecewise((ExponentialRise(0.01, 0.167), Constant(0.0)), (0.7,))),
+               Moment(BeamPoint("rod arm", 0.25), Linear(0.5, 0.1)),
+               PointForce(BeamPoint("hub-ü", 1.0), (0.0, -1.5), SpinUp(1.0, 2.0)),
+               PointForce(NodeRef('q"uote', -1), (1e-7, 3.0)),
+               SpringDamper(NodeRef("rod arm", 2), NodeRef("hub-ü", -1), 1e3, 2.5)),
+        gravity=(0.1, -9.80665),
+        outputs=(ChordAngle("a", NodeRef("crank", 0), BeamPoint("crank", 1.0)),
+                 TransverseDeflection("td", NodeRef("hub-ü", 0), BeamPoint("hub-ü", 0.7)),
+                 AxialDisplacement("ax", NodeRef("hub-ü", 0), NodeRef("hub-ü", -1)),
+                 SlopeAngle("sa", NodeRef('q"uote', 0)),
+                 ChordDeflection("cd", NodeRef("rod arm", 0), NodeRef("rod arm", -1), BeamPoint("rod arm", 0.5),
+                                 unit="mm"),
+                 Coordinate("y", NodeRef('q"uote', -1), axis=1), Displacement("d", BeamPoint("crank", 0.3))))
+
+
+MECHANISMS = {
+    **{name: cls().mechanism() for name, cls in {**MODELS, **STATIC_MODELS}.items()},
+    "slider-crank-eq46": SliderCrank(moment="eq46").mechanism(),
+    "spin-up-beam-spinning": SpinUpBeam(spin_up_time=0.0).mechanism(),
+    "double-pendulum": _double_pendulum(),
+    "every-part": _every_part(),
+    "free-beam-moving": Mechanism(beams=(PlacedBeam("b", ROD, angle=-2.5),), initial_motion=RigidMotion(
+        angular_velocity=0.3, center=(0.1, 0.2), velocity=(1.0, -2.0))),
+}
+
+
+@pytest.mark.parametrize("name", list(MECHANISMS))
+def test_every_mechanism_round_trips_exactly(name, tmp_path):
+    mech = MECHANISMS[name]
+    save_model(mech, tmp_path / "m.toml")
+    back = load_model(tmp_path / "m.toml")
+    assert back == mech
+    assert model_text(back) == (tmp_path / "m.toml").read_text()
+
+
+def test_the_round_trip_covers_every_type():
+    mech = MECHANISMS["every-part"]
+    laws = {type(law) for law in mech.laws()} | {type(p) for law in mech.laws()
+                                                   if isinstance(law, Piecewise) for p in law.pieces}
+    assert {type(j) for j in mech.joints} == set(JOINTS) and {type(ld) for ld in mech.loads} == set(LOADS)
+    assert laws == set(LAWS) and {type(o) for o in mech.outputs} == set(OUTPUTS)
+    assert mech.initial_motion is None and MECHANISMS["free-beam-moving"].initial_motion is not None
+
+
+def test_a_specification_is_saved_as_its_mechanism_with_its_run_settings(tmp_path):
+    save_model(SpinUpBeam(), tmp_path / "s.toml")
+    model = read_model(tmp_path / "s.toml")
+    assert model.model == SpinUpBeam().mechanism()
+    assert (model.default_t_end, model.default_step, model.default_sample) == (20.0, 1e-2, 1e-2)
+    save_model(Pendulum(), tmp_path / "p.toml", t_end=0.5)
+    data = tomllib.loads((tmp_path / "p.toml").read_text())
+    assert data["run"] == {"t_end": 0.5} and data["beams"]["beam"]["length"] == 0.4
+    assert data["joints"] == [{"type": "PinToGround", "node": {"beam": "beam", "index": 0}}]
+    assert load_model(tmp_path / "p.toml") == Pendulum().mechanism()
+
+
+def test_the_documented_layout_reads():
+    from ancf_models.model import files
+
+    block = files.__doc__.split("::\n\n", 1)[1].split("\n\nEvery joint")[0]
+    text = "\n".join(line[4:] for line in block.splitlines()).replace(",\n            {", ", {")
+    model = files.parse_model(text.replace("   # (on one line)", ""))
+    assert model.default_t_end == 1.0 and model.model.initial_motion == RigidMotion(6.0)
+    assert model.model.loads[0].law == Piecewise((Constant(1.0), Constant(0.0)), (0.7,))
+
+
+def test_set_changes_the_file_by_key_path(tmp_path):
+    save_model(SliderCrank(moment="eq46"), tmp_path / "s.toml")
+    model = read_model(tmp_path / "s.toml", ["beams.rod.youngs_modulus=1e8", "gravity=[0, -1.62]",
+                                             "joints[2].direction=0.5", "loads[0].law.pieces[0].amplitude=0.02",
+                                             "run.t_end=0.5", "beams.crank.elements=5", "outputs[-1].name=mid"])
+    mech = model.mechanism()
+    assert mech.beam("rod").beam.youngs_modulus == 1e8 and mech.beam("crank").beam.elements == 5
+    assert mech.gravity == (0.0, -1.62) and mech.joints[2].direction == 0.5 and model.default_t_end == 0.5
+    assert mech.loads[0].law.pieces[0].amplitude == 0.02 and mech.outputs[-1].name == "mid"
+
+
+def test_a_file_runs_from_the_command_line(in_tmp, capsys):
+    save_model(Pendulum(), in_tmp / "p.toml", t_end=0.05)
+    assert main(["run", "p.toml", "--engine", "reference", "--set", "beams.beam.elements=4",
+                 "--output", "p.csv"]) == 0
+    rows = (in_tmp / "p.csv").read_text().splitlines()
+    assert rows[0] == "time,angle,tip_deflection" and len(rows) == 52
+    assert main(["run", "p.toml", "--t-end", "0.01"]) == 0
+    assert "time 0 .. 0.01, 11 samples" in capsys.readouterr().out
+
+
+# ---------------------------------------------------------------- bad files
+def _base() -> str:
+    """The slider-crank's file (eq. 46), which the bad files change."""
+    return model_text(SliderCrank(moment="eq46"))
+
+
+#: (text replaced once in the slider-crank's file, its replacement, the message after the file's name)
+BAD_FILES = [
+    ('"rod", index = -1', '"rodd", index = -1', "joints[2].node.beam: no beam named 'rodd'; beams are crank, rod"),
+    ("gravity = ", "gravty = ", "gravty: unknown key in a mechanism file; allowed: gravity, run, beams, "),
+    ("direction = 0.0", "directon = 0.0", "joints[2].directon: unknown key in Slider; allowed: node, direction, "),
+    ("length = 0.152", 'length = "long"', "beams.crank.length: must be a number, got 'long'"),
+    ("area = 7.854e-05\n", "", "beams.crank.area: missing (Beam needs length, area, second_moment_of_area, "),
+    ('"Slider"', '"Hinge"', "joints[2].type: unknown joint type 'Hinge'; one of PinToGround, Clamp, Pin, Slider"),
+    ('"Moment"', '"Torque"', "loads[0].type: unknown load type 'Torque'; one of Moment, PointForce, "),
+    ('"ExponentialRise"', '"Exp"', "loads[0].law.pieces[0].type: unknown law type 'Exp'; one of Constant, "),
+    ('"Coordinate"', '"Position"', "outputs[1].type: unknown output type 'Position'; one of ChordAngle, "),
+    ("[[loads]]", "[[loads]", "TOML syntax error: Expected ']]' at the end of an array declaration (at line "),
+    ("density = 2770.0", "density = -2770.0", "beams.crank: density must be a finite number > 0, got -2770.0"),
+    ('"rod", index = 0', '"rod", index = 9', "joints[1].node_b.index: node index 9 out of range for beam 'rod' "),
+    ("[0.152, 0.0]", "[0.15, 0.0]", "joints[1]: pinned nodes NodeRef(beam='crank', index=-1) and NodeRef("),
+    ("elements = 3", "elements = 2.5", "beams.crank.elements: must be an integer, got 2.5"),
+    ('"crank", index = -1', '"crank", fraction = 1.0', "joints[1].node_a: must be a node { beam = NAME, index = "),
+    ('"slider_x"', '"crank_angle"', "outputs[1].name: another output is called 'crank_angle'"),
+    ('type = "PinToGround"\n', "", "joints[0]: missing key 'type' (the joint type: PinToGround, Clamp, "),
+    ("t_end = 2.0", "t_end = -2.0", "run.t_end: t_end must be a finite number > 0, got -2.0"),
+    ("law = {", "law = 0.01 # {", "loads[0].law: must be a table, got 0.01"),
+    ("fraction = 0.5", "fraction = 1.5", "outputs[2].point: fraction must lie in [0, 1], got 1.5"),
+    ("[0.7]", "[0.7, 0.5]", "loads[0].law: Piecewise needs exactly one more piece than breakpoints, "),
+    ("[0.0, -0.0]", "[0.0]", "gravity: must be a pair [x, y] of numbers, got [0.0]"),
+    ("[run]\nt_end = 2.0\n", "", "no end time: give --t-end T, or put t_end = T under [run] in the file"),
+]
+
+
+def _one_error_line(capsys, argv) -> str:
+    """Run the command line; it must fail with exit status 2 and one line on stderr, nothing on stdout."""
+    assert main(argv) == 2
+    out, err = capsys.readouterr()
+    lines = err.splitlines()
+    assert out == "" and len(lines) == 1 and lines[0].startswith("error: "), err
+    return lines[0]
+
+
+@pytest.mark.parametrize("old, new, message", BAD_FILES, ids=[b[2].split(":")[0] for b in BAD_FILES])
+def test_a_bad_file_gets_one_line_naming_the_key_path(old, new, message, in_tmp, capsys):
+    text = _base()
+    assert old in text
+    (in_tmp / "m.toml").write_text(text.replace(old, new, 1))
+    line = _one_error_line(capsys, ["run", "m.toml", "--output", "x.csv"])
+    assert line.startswith(f"error: m.toml: {message}"), line
+    assert not message.startswith("TOML") or f"(at line {text.splitlines().index(old) + 1}, column" in line
+    assert sorted(p.name for p in in_tmp.iterdir()) == ["m.toml"]
+
+
+@pytest.mark.parametrize("extra, message", [
+    (["--set", "joints[7].direction=1"], "--set joints[7].direction: joints has 3 entries, no [7]"),
+    (["--set", "gravity.x=1"], "--set gravity.x: gravity is not a table"),
+    (["--set", "beams.rod.youngs_modulus=stiff"], "beams.rod.youngs_modulus: must be a number, got 'stiff'"),
+    (["--set", "beams.rod.youngs_modulus"], "--set expects KEY.PATH=VALUE, got 'beams.rod.youngs_modulus'"),
+    (["--set", "beams.rdo.length=1"], "--set beams.rdo.length: beams has no key 'rdo'; it has crank, rod"),
+    (["--set", "joints[x].node=1"], "--set joints[x].node: a list index is [N], got [x]"),
+    (["--moment", "eq45"], "--moment: a mechanism file has its own loads"),
+])
+def test_a_bad_set_or_option_on_a_file_gets_one_line(extra, message, in_tmp, capsys):
+    (in_tmp / "m.toml").write_text(_base())
+    line = _one_error_line(capsys, ["run", "m.toml", *extra])
+    assert line.startswith("error: ") and message in line, line
+
+
+def test_a_missing_file_gets_one_line(in_tmp, capsys):
+    assert _one_error_line(capsys, ["run", "none.toml"]) == "error: model: no file 'none.toml'"
+
+
+def test_saving_into_a_missing_folder_is_a_value_error(tmp_path):
+    with pytest.raises(ValueError, match="does not exist"):
+        save_model(Pendulum(), tmp_path / "no" / "p.toml")
+
+
+# ---------------------------------------------------------------- the example four-bar linkage
+#: Largest differences between the two ANCF engines over 0.5 s at h = 1e-3 s, about twice those
+#: measured (1.25e-3 rad, 6.2e-4 rad, 1.0e-4 m, 1.7e-4 m, 1.9e-4 m: 1.3 % of the deflection's peak).
+FOUR_BAR_BOUNDS = {"crank_angle": 2.5e-3, "rocker_angle": 1.3e-3, "coupler_midpoint_x": 2e-4,
+                   "coupler_midpoint_y": 3.5e-4, "coupler_deflection": 4e-4}
+
+
+@pytest.fixture(scope="module")
+def four_bar_runs():
+    """The example four-bar's mechanism and its runs over 0.5 s on both ANCF engines."""
+    model = read_model(FOUR_BAR)
+    return model.mechanism(), {engine: simulate(model, engine=engine, t_end=0.5, step=1e-3, sample=0.01,
+                                                velocities=True) for engine in ("exudyn", "reference")}
+
+
+def test_the_four_bar_file_round_trips_and_is_consistent():
+    model = read_model(FOUR_BAR)
+    assert model.default_t_end == 1.0 and len(model.model.beams) == 3 and len(model.model.joints) == 4
+    assert read_model(FOUR_BAR).model == load_model(FOUR_BAR)
+
+
+@pytest.mark.parametrize("engine", ["exudyn", "reference"])
+def test_the_four_bar_pins_hold(four_bar_runs, engine):
+    mech, runs = four_bar_runs
+    q = {ref: values[:, :2] for ref, values in runs[engine].coordinates.items()}
+    for joint in mech.joints:
+        if isinstance(joint, Pin):
+            gap = q[mech.node(joint.node_a)] - q[mech.node(joint.node_b)]
+        else:
+            gap = q[mech.node(joint.node)] - mech.reference(joint.node)[:2]
+        assert np.abs(gap).max() < 1e-12, joint
+    assert runs[engine]["crank_angle"][-1] > runs[engine]["crank_angle"][0] + 3.0   # the crank turns
+
+
+def test_the_four_bar_engines_agree(four_bar_runs):
+    _, runs = four_bar_runs
+    for name, bound in FOUR_BAR_BOUNDS.items():
+        assert np.abs(runs["exudyn"][name] - runs["reference"][name]).max() < bound, name
