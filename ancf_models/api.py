@@ -78,8 +78,8 @@ def _result(mech, outputs, run, engine_name, step) -> Result:
 
 def simulate(spec, engine: str = "exudyn", *, t_end=None, step=None, sample=None,
              spectral_radius=None, newton_tolerance=None, outputs=None, options=None,
-             velocities: bool = False, accuracy=None) -> Result:
-    """Integrate a model from rest, 0 to ``t_end`` (s), and report its outputs.
+             velocities: bool = False, accuracy=None, all_nodes: bool = False) -> Result:
+    """Integrate a model from its initial state, 0 to ``t_end`` (s), and report its outputs.
 
     spec: a model specification (e.g. :class:`~ancf_models.problems.paper.Pendulum`)
         or a :class:`~ancf_models.model.mechanism.Mechanism`.
@@ -92,6 +92,8 @@ def simulate(spec, engine: str = "exudyn", *, t_end=None, step=None, sample=None
         then holds every node of the mechanism and ``result.info["velocities"]``
         maps each NodeRef to its velocities ``[vx, vy, vx', vy']`` (m/s, 1/s),
         shape (len(times), 4) (what energy needs); the engine must support it.
+    all_nodes: report the coordinates of every node in ``result.coordinates``
+        (what pictures of the motion need), not only those the outputs read.
     accuracy: instead of a step, the largest acceptable error of the outputs:
         a fraction of each output's peak magnitude (e.g. 1e-3), or a dict
         ``{output: absolute error}``.  The cheapest measured setting of
@@ -121,7 +123,7 @@ def simulate(spec, engine: str = "exudyn", *, t_end=None, step=None, sample=None
                             newton_tolerance=newton_tolerance, options=options or {})
     settings.check_jumps(mech.jump_times())
     solver = get_engine(engine)
-    nodes = required_nodes(mech, chosen)
+    nodes = mech.all_nodes() if all_nodes else required_nodes(mech, chosen)
     if velocities:
         if not solver.reports_velocities:
             raise ValueError(f"velocities: engine {engine!r} cannot report nodal velocities")
@@ -133,6 +135,8 @@ def simulate(spec, engine: str = "exudyn", *, t_end=None, step=None, sample=None
     result = _result(mech, chosen, run, solver.name, settings.step)
     if accuracy_info is not None:
         result.info["accuracy"] = accuracy_info
+    result.run = {"function": "simulate", "engine": solver.name, "specification": spec, "settings": settings,
+                  "outputs": [o.name for o in chosen], "velocities": velocities, "accuracy": accuracy}
     return result
 
 
@@ -158,4 +162,6 @@ def solve_static(spec, engine: str = "exudyn", *, load_steps=10, newton_toleranc
     if field is not None:
         result.times = result.times * getattr(spec, field)
         result.time_label = field
+    result.run = {"function": "solve_static", "engine": solver.name, "specification": spec, "settings": settings,
+                  "outputs": [o.name for o in chosen]}
     return result

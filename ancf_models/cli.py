@@ -3,7 +3,8 @@
 Thin: each command parses its arguments, calls a study (:mod:`ancf_models.studies`)
 or :func:`~ancf_models.simulate`, and hands the result to a report
 (:mod:`ancf_models.reports`).  Bad input is reported as one line on stderr with
-exit status 2; a failed simulation as one line with exit status 1.
+exit status 2; a failed simulation as one line with exit status 1; an interrupt
+(Ctrl-C) as one line, "interrupted", with exit status 130.
 """
 from __future__ import annotations
 
@@ -19,10 +20,15 @@ from .api import simulate, solve_static
 from .engines import ENGINES
 from .errors import SimulationError
 from .model import checks
+from .model.files import read_model
 from .problems.cases import BENCHMARK_NAMES, CASES
 from .problems.fields import parse_assignment, with_fields
 from .problems.catalog import MODELS, STATIC_MODELS, make_model
 from .problems.paper import MOMENT_LAWS
+
+
+#: The file in a sweeping command's --out folder recording its finished cases, until the command completes.
+JOURNAL = "journal.pickle"
 
 
 class _Parser(argparse.ArgumentParser):
@@ -79,21 +85,50 @@ def _options(texts) -> dict:
     return options
 
 
+def _model_file(args):
+    """The mechanism file ``args.model`` (``*.toml``) with ``--set`` applied to its key paths."""
+    checks.one_of("engine", args.engine, tuple(ENGINES))
+    if not os.path.isfile(args.model):
+        raise ValueError(f"model: no file {args.model!r}")
+    if args.moment is not None:
+        raise ValueError("--moment: a mechanism file has its own loads (change one with --set loads[0].law=...)")
+    model = read_model(args.model, args.set)
+    if args.t_end is None and model.default_t_end is None:
+        raise ValueError(f"{args.model}: no end time: give --t-end T, or put t_end = T under [run] in the file")
+    return model
+
+
 def _run(args) -> int:
-    spec = _spec(args, MODELS)
+    spec = _model_file(args) if args.model.endswith(".toml") else _spec(args, MODELS)
     if args.output:
         checks.writable_file("--output", args.output)
     if args.plot:
         checks.writable_file("--plot", args.plot)
+    for name, path in (("--shapes", args.shapes), ("--animate", args.animate)):
+        if path:
+            checks.writable_file(name, path)
+    checks.positive("--magnify", args.magnify)
+    checks.positive("--speed", args.speed)
+    pictures = bool(args.shapes or args.animate)
     result = simulate(spec, engine=args.engine, t_end=args.t_end, step=args.step, sample=args.sample,
-                      options=_options(args.option))
+                      options=_options(args.option), all_nodes=pictures)
     if args.output:
+        result.run["command"] = ["ancf-models", *args.argv]
         result.write_csv(args.output)
     else:
         print(result.summary())
     if args.plot:
         from .reports.figures import plot_outputs
         plot_outputs(result, args.plot, title=f"{args.model} ({result.engine})")
+    if pictures:
+        from .api import as_mechanism
+        from .reports.shapes import animate, draw_shapes
+
+        mechanism = as_mechanism(spec)
+        if args.shapes:
+            draw_shapes(mechanism, result, args.shapes, magnify=args.magnify, title=args.model)
+        if args.animate:
+            animate(mechanism, result, args.animate, speed=args.speed, magnify=args.magnify, title=args.model)
     return 0
 
 
@@ -103,6 +138,7 @@ def _static(args) -> int:
         checks.writable_file("--output", args.output)
     result = solve_static(spec, engine=args.engine, load_steps=args.load_steps, options=_options(args.option))
     if args.output:
+        result.run["command"] = ["ancf-models", *args.argv]
         result.write_csv(args.output)
     else:
         print(result.summary())
@@ -116,16 +152,25 @@ def _progress(start: float):
     return progress
 
 
+def _journal(args):
+    """The journal of finished cases in ``args.out`` (read back with ``--resume``, else started afresh)."""
+    from .studies.sweeps import Journal
+
+    return Journal(os.path.join(args.out, JOURNAL), resume=args.resume)
+
+
 def _validate(args) -> int:
     from .reports.validation import format_table, write_outputs
     from .studies import validate
 
     checks.output_folder("--out", args.out)
+    journal = _journal(args)
     engines = sorted({e for case in CASES for e in validate.engines(case)})
     print(f"running {len(CASES)} benchmarks on {len(engines)} engines ({', '.join(engines)}) ...", file=sys.stderr)
-    runs = validate.measure(progress=_progress(time.perf_counter()))
+    runs = validate.measure(progress=_progress(time.perf_counter()), journal=journal)
     rows = validate.analyse(runs)
     write_outputs(args.out, runs, rows)
+    journal.remove()
     passed = all(r.passed for r in rows)
     print(format_table(rows))
     print(f"figures and data in {args.out}/; {'all within tolerance' if passed else 'TOLERANCE EXCEEDED'}")
@@ -139,9 +184,11 @@ def _stress(args) -> int:
     checks.output_folder("--out", args.out)
     for name in args.engine or ():
         checks.one_of("--engine", name, tuple(ENGINES))
+    journal = _journal(args)
     report = stress.run_studies(stress.QUICK if args.quick else stress.FULL, args.engine,
-                                progress=_progress(time.perf_counter()))
+                                progress=_progress(time.perf_counter()), journal=journal)
     write_report(report, args.out)
+    journal.remove()
     print(format_envelope(report))
     print(f"data and figures in {args.out}/ ({report['wall_s']:g} s)")
     return 0
@@ -162,6 +209,7 @@ def _bench(args) -> int:
     if args.write_table and (args.quick or set(models) != set(BENCHMARK_NAMES)):
         raise ValueError("--write-table needs the full benchmark of every model (no --quick, no --model)")
     checks.output_folder("--out", args.out)
+    journal = None
     if args.from_report:
         if not os.path.isfile(args.from_report):
             raise ValueError(f"--from: no file {args.from_report!r}")
@@ -170,8 +218,12 @@ def _bench(args) -> int:
         plan = bench.QUICK if args.quick else bench.FULL
         print(f"bench: {len(models)} benchmark(s) on {', '.join(engines)} ({'quick' if args.quick else 'full'})",
               file=sys.stderr)
-        report = bench.run_bench(plan, models, engines, progress=lambda line: print(line, file=sys.stderr))
+        journal = _journal(args)
+        report = bench.run_bench(plan, models, engines, progress=lambda line: print(line, file=sys.stderr),
+                                 journal=journal)
     paths = write_report(report, args.out)
+    if journal is not None:
+        journal.remove()
     if args.write_table:
         write_runs_csv(TABLE, report["runs"])
         paths.append(str(TABLE))
@@ -181,20 +233,45 @@ def _bench(args) -> int:
 
 
 def _common(sub, models) -> None:
-    sub.add_argument("model", help=f"one of: {', '.join(models)}")
+    sub.add_argument("model", help=f"one of: {', '.join(models)}" + (", or a mechanism file NAME.toml"
+                                                                       if models is MODELS else ""))
     sub.add_argument("--engine", default="exudyn", help=f"one of: {', '.join(ENGINES)} (default exudyn)")
     sub.add_argument("--option", action="append", default=[], metavar="NAME=VALUE",
                      help="an engine option, e.g. stiffening=none, modes=5 or modes.rod=5 (engine ffr), "
                           "reduced_integration=1 (engine exudyn)")
     sub.add_argument("--set", action="append", default=[], metavar="NAME=VALUE",
-                     help="change a specification field, e.g. elements=20 or rod.youngs_modulus=1e8")
+                     help="change a specification field, e.g. elements=20 or rod.youngs_modulus=1e8; "
+                          "in a mechanism file a key path, e.g. beams.rod.youngs_modulus=1e8")
     sub.add_argument("--output", help="write the outputs to this CSV file")
+
+
+def _resume(sub) -> None:
+    """The ``--resume`` flag of a sweeping command."""
+    sub.add_argument("--resume", action="store_true",
+                     help=f"continue an interrupted run in the same --out folder: the cases it finished "
+                          f"(recorded in {JOURNAL} there) are not run again")
+
+
+class _Version(argparse.Action):
+    """``--version``: print the package's version (and Exudyn's, NumPy's, SciPy's) and exit."""
+
+    def __init__(self, option_strings, dest, **kwargs):
+        super().__init__(option_strings, dest, nargs=0, help="print the versions and exit")
+
+    def __call__(self, parser, namespace, values, option_string=None):
+        from .provenance import versions
+
+        found = versions()
+        print(f"ancf-models {found.pop('ancf-models') or 'unknown (not installed)'} ("
+              + ", ".join(f"{name} {v or 'not installed'}" for name, v in found.items()) + ")")
+        parser.exit(0)
 
 
 def parser() -> argparse.ArgumentParser:
     """The command-line parser."""
     top = _Parser(prog="python -m ancf_models",
                   description="ANCF flexible-beam benchmarks in Exudyn, cross-checked by a NumPy reference engine.")
+    top.add_argument("--version", action=_Version)
     commands = top.add_subparsers(dest="command", required=True, parser_class=_Parser)
     run = commands.add_parser("run", help="simulate a benchmark and write or summarise its outputs")
     _common(run, MODELS)
@@ -203,6 +280,14 @@ def parser() -> argparse.ArgumentParser:
     run.add_argument("--step", type=float, help="time step (s)")
     run.add_argument("--sample", type=float, help="sample interval (s), default 1e-3")
     run.add_argument("--plot", help="draw the outputs to this PNG file")
+    run.add_argument("--shapes", metavar="FILE.png",
+                     help="draw the mechanism at several instants (the beams' curves of eq. 2, coloured by time)")
+    run.add_argument("--animate", metavar="FILE.gif", help="write an animation of the motion (GIF)")
+    run.add_argument("--magnify", type=float, default=1.0,
+                     help="magnify the elastic deformation (relative to each beam's chord) in --shapes and "
+                          "--animate, e.g. 20")
+    run.add_argument("--speed", type=float, default=1.0,
+                     help="simulated seconds per second of playback of --animate (default 1)")
     run.set_defaults(handler=_run)
     static = commands.add_parser("static", help="static equilibrium with load stepping, the load path")
     _common(static, STATIC_MODELS)
@@ -210,6 +295,7 @@ def parser() -> argparse.ArgumentParser:
     static.set_defaults(handler=_static)
     check = commands.add_parser("validate", help="both engines on the paper's benchmarks: differences, figures")
     check.add_argument("--out", default="validation", help="folder for figures and CSV data (default validation/)")
+    _resume(check)
     check.set_defaults(handler=_validate)
     stress = commands.add_parser("stress", help="stability envelope of every engine: steps, meshes, stiffness, "
                                                 "long runs, energy; JSON and figures")
@@ -217,6 +303,7 @@ def parser() -> argparse.ArgumentParser:
     stress.add_argument("--quick", action="store_true", help="tiny ladders (seconds): checks the machinery only")
     stress.add_argument("--engine", action="append",
                         help="only this engine (repeatable; default: every one that loads)")
+    _resume(stress)
     stress.set_defaults(handler=_stress)
     bench = commands.add_parser("bench", help="work-precision benchmark: run time against error, every engine")
     bench.add_argument("--model", action="append", default=None, metavar="NAME",
@@ -229,15 +316,21 @@ def parser() -> argparse.ArgumentParser:
                        help="also replace the shipped table work_precision.csv (full run of all models and engines only)")
     bench.add_argument("--from", dest="from_report", metavar="BENCH.JSON",
                        help="measure nothing: re-analyse a bench.json of an earlier run, write its tables and figures")
+    _resume(bench)
     bench.set_defaults(handler=_bench)
     return top
 
 
 def main(argv=None) -> int:
-    """Run the command line; returns the exit status."""
+    """Run the command line; returns the exit status (130 after an interrupt, Ctrl-C)."""
+    argv = list(sys.argv[1:] if argv is None else argv)
     try:
         args = parser().parse_args(argv)
+        args.argv = argv
         return args.handler(args)
+    except KeyboardInterrupt:
+        print("interrupted", file=sys.stderr)
+        return 130
     except ValueError as error:
         print(f"error: {error}", file=sys.stderr)
         return 2

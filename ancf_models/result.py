@@ -1,11 +1,12 @@
 """Results of a run: sample times, named outputs and run metadata."""
 from __future__ import annotations
 
+import os
 from dataclasses import dataclass, field
 
 import numpy as np
 
-from .reports.files import write_csv
+from .reports.files import write_csv, write_json
 
 
 @dataclass
@@ -18,7 +19,10 @@ class Result:
     coordinates: NodeRef -> absolute nodal coordinates ``[x, y, x', y']``, shape (n, 4).
     engine: engine name; step: time step (s, None for static); steps: steps
     taken; newton_iterations: Newton iterations in total; solve_time: wall
-    time of the solver alone (s); info: engine-specific counters.
+    time of the solver alone (s); info: engine-specific counters; run: how it
+    was made (``function``, ``engine``, ``specification``, ``settings``, set by
+    :func:`~ancf_models.simulate` and :func:`~ancf_models.solve_static`), which
+    :meth:`write_csv` records beside the CSV.
     """
 
     times: np.ndarray
@@ -32,6 +36,7 @@ class Result:
     solve_time: float
     time_label: str = "time"
     info: dict = field(default_factory=dict)
+    run: dict = field(default_factory=dict)
 
     def __getitem__(self, name: str) -> np.ndarray:
         return self.outputs[name]
@@ -51,8 +56,13 @@ class Result:
         """Write a CSV (header ``time`` then the output names; one row per sample).
 
         Written to a temporary file in the same folder, then renamed, so a
-        failed write leaves nothing half-done.
+        failed write leaves nothing half-done.  Beside it, ``<path>.json`` records
+        the run (:func:`ancf_models.provenance.record`: specification, settings,
+        engine, versions); the CSV itself holds only the table.
         """
+        from .provenance import record
+
         names = list(self.outputs)
         table = np.column_stack([self.times] + [self.outputs[n] for n in names])
         write_csv(path, [self.time_label] + names, table.tolist())
+        write_json(f"{os.fspath(path)}.json", record(self.run, os.path.basename(os.fspath(path))))

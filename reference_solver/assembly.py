@@ -17,8 +17,6 @@ import math
 from typing import NamedTuple
 
 import numpy as np
-from scipy.sparse import coo_array
-from scipy.sparse.csgraph import reverse_cuthill_mckee
 
 from ancf_models.model.laws import constant_laws, pieces_on
 from ancf_models.model.mechanism import Mechanism, Moment, PointForce, SpringDamper
@@ -454,7 +452,31 @@ def _bandwidth(cmap: CoordinateMap, groups) -> int:
 def _narrow_band(cmap: CoordinateMap, groups) -> CoordinateMap:
     """``cmap`` with its pairs renumbered by reverse Cuthill-McKee if that narrows the band."""
     rows, cols = _couplings(cmap, groups)
-    pairs = cmap.size // 2
-    graph = coo_array((np.ones(len(rows)), (rows // 2, cols // 2)), shape=(pairs, pairs)).tocsr()
-    candidate = cmap.permuted(reverse_cuthill_mckee(graph, symmetric_mode=True))
+    candidate = cmap.permuted(reverse_cuthill_mckee(rows // 2, cols // 2, cmap.size // 2))
     return candidate if _bandwidth(candidate, groups) < _bandwidth(cmap, groups) else cmap
+
+
+def reverse_cuthill_mckee(rows, cols, count: int) -> np.ndarray:
+    """The reverse Cuthill-McKee order of the ``count`` vertices of the symmetric graph with
+    edges ``(rows[k], cols[k])``: breadth first from the unvisited vertex of least degree,
+    neighbours by increasing degree, the whole order reversed (NumPy only: SciPy's sparse
+    package costs a fifth of a second to import)."""
+    neighbours = [set() for _ in range(count)]
+    for a, b in zip(np.asarray(rows).tolist(), np.asarray(cols).tolist()):
+        if a != b:
+            neighbours[a].add(b)
+            neighbours[b].add(a)
+    degree = [len(n) for n in neighbours]
+    seen, order = [False] * count, []
+    for start in sorted(range(count), key=degree.__getitem__):
+        if seen[start]:
+            continue
+        seen[start], head = True, len(order)
+        order.append(start)
+        while head < len(order):
+            for vertex in sorted(neighbours[order[head]], key=lambda v: (degree[v], v)):
+                if not seen[vertex]:
+                    seen[vertex] = True
+                    order.append(vertex)
+            head += 1
+    return np.array(order[::-1], dtype=int)

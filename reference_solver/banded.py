@@ -7,7 +7,8 @@ the layout ``dgbtrf`` factorises in place (the top b rows are its work space).
 from __future__ import annotations
 
 import numpy as np
-from scipy.linalg import lapack
+
+from .lapack import routines
 
 
 class Band:
@@ -50,7 +51,7 @@ class Band:
 
     def factor(self, ab):
         """LU factors ``(lu, pivots)`` of the band matrix ``ab``; None if it is singular."""
-        lu, piv, info = lapack.dgbtrf(ab, self.bandwidth, self.bandwidth, overwrite_ab=True)
+        lu, piv, info = routines()[0](ab, self.bandwidth, self.bandwidth, overwrite_ab=True)
         if info != 0:
             return None
         return lu, piv
@@ -58,7 +59,7 @@ class Band:
     def solve(self, factors, rhs):
         """``A^-1 rhs`` from :meth:`factor`'s factors; ``rhs`` of shape (n,) or (n, k)."""
         lu, piv = factors
-        x, info = lapack.dgbtrs(lu, self.bandwidth, self.bandwidth, rhs, piv)
+        x, info = routines()[1](lu, self.bandwidth, self.bandwidth, rhs, piv)
         if info != 0:
             raise ValueError(f"dgbtrs rejected argument {-info}")
         return x

@@ -22,22 +22,24 @@ import time
 from dataclasses import dataclass, field
 
 import numpy as np
-from scipy.integrate import solve_ivp
-from scipy.linalg.lapack import dgbtrs
-
 from .failure import SolverFailure
 from ancf_models.model.laws import segments
 
 from .assembly import System
 from .driven import bordered_correction
+from .lapack import routines
 from .residual import Residual
 
 #: The default method.
 GENERALIZED_ALPHA = "generalized-alpha"
 #: solve_ivp methods that use the Jacobian.
-IMPLICIT_METHODS = ("Radau", "BDF", "LSODA")
+IMPLICIT_METHODS = ("Radau", "LSODA")
 #: solve_ivp methods accepted.
 IVP_METHODS = IMPLICIT_METHODS + ("RK45", "RK23", "DOP853")
+#: solve_ivp methods refused, with why: they report success on this system with a wrong answer.
+REJECTED_METHODS = {"BDF": "solve_ivp's BDF reports success on the reference system with a wrong answer "
+                           "(errors of 39-73 times the outputs' peaks, docs/performance.md); "
+                           "use 'Radau' or 'LSODA'"}
 #: Options of each kind of method, with defaults.
 ALPHA_OPTIONS = {"max_newton_iterations": 25, "refresh_contraction": 0.25}
 IVP_OPTIONS = ("rtol", "atol", "max_step", "first_step")
@@ -105,6 +107,8 @@ def integrate(system: System, settings) -> Trajectory:
                              f"allowed {sorted(ALPHA_OPTIONS)}")
         with np.errstate(all="ignore"):   # non-finite states are caught and reported
             return _GeneralizedAlpha(system, settings, {**ALPHA_OPTIONS, **options}).run()
+    if method in REJECTED_METHODS:
+        raise ValueError(f"options: method {method!r} is not accepted: {REJECTED_METHODS[method]}")
     if method in IVP_METHODS:
         if system.driven.count or np.any(system.initial_velocities()):
             raise ValueError(f"options: method {method!r} integrates from rest without driven clamps; "
@@ -230,7 +234,7 @@ class _GeneralizedAlpha:
         n, bandwidth = self.system.n, self.system.band.bandwidth
         if self.turning:
             rhs.view(np.complex128).__imul__(self.turn_back)
-        out, info = dgbtrs(self.lu, bandwidth, bandwidth, rhs, self.pivots, 0, n, self.lu.shape[0], n, 0)
+        out, info = routines()[1](self.lu, bandwidth, bandwidth, rhs, self.pivots, 0, n, self.lu.shape[0], n, 0)
         if self.turning:
             out.view(np.complex128).__imul__(self.turn)
         return out
@@ -302,7 +306,7 @@ class _GeneralizedAlpha:
         x, evaluate, rhs_complex, scratch, error_unit = r.x, r.evaluate, self.residual_complex, self.scratch, \
             self.error_unit
         turn, turn_back, multiply, dot, sqrt = self.turn, self.turn_back, np.multiply, np.dot, math.sqrt
-        n, bandwidth = self.system.n, self.system.band.bandwidth
+        n, bandwidth, dgbtrs = self.system.n, self.system.band.bandwidth, routines()[1]
         level, self.pending = self.pending, STORED
         refreshed, refreshes, previous = level, 0, math.inf
         for iteration in range(1, self.max_iterations + 1):
@@ -374,6 +378,8 @@ def _integrate_ivp(system: System, settings, method, options) -> Trajectory:
             return jac
 
         kwargs = {"jac": jacobian} if method in IMPLICIT_METHODS else {}
+        from scipy.integrate import solve_ivp   # only here: importing scipy.integrate is slow
+
         sol = solve_ivp(rhs, (t0, t1), y, method=method, dense_output=True, **kwargs, **options)
         if sol.status != 0 or not np.all(np.isfinite(sol.y[:, -1])):
             raise SolverFailure(float(sol.t[-1]), f"solve_ivp ({method}): {sol.message}")

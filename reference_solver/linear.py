@@ -7,7 +7,6 @@ eliminated as in the dynamics (ghost coordinates left out).
 from __future__ import annotations
 
 import numpy as np
-from scipy.linalg import eigh
 
 from .assembly import System
 from .constraints import NODE_COORDINATES
@@ -21,6 +20,8 @@ def natural_modes(system: System):
     free = ~system.map.ghost
     stiffness = system.band.to_dense(system.forces_and_tangent(zero, zero, system.unloaded())[1])
     mass = system.band.to_dense(system.mass_band)
+    from scipy.linalg import eigh   # only here: importing scipy.linalg is slow (reference_solver/lapack.py)
+
     values, vectors = eigh(stiffness[np.ix_(free, free)], mass[np.ix_(free, free)])
     full = np.zeros((system.n, len(values)))
     full[free] = vectors

@@ -2,7 +2,6 @@
 from __future__ import annotations
 
 import numpy as np
-from scipy.sparse import csr_array
 
 #: Above this many independent coordinates, matrix-vector products use sparse storage.
 DENSE_LIMIT = 256
@@ -10,7 +9,10 @@ DENSE_LIMIT = 256
 
 def operator(matrix):
     """``matrix`` for fast products: dense when small, CSR otherwise."""
-    return matrix if matrix.shape[0] <= DENSE_LIMIT else csr_array(matrix)
+    if matrix.shape[0] > DENSE_LIMIT:
+        from scipy.sparse import csr_array   # only here: importing scipy.sparse is slow
+        return csr_array(matrix)
+    return matrix
 
 
 def product(matrix, vector, out):

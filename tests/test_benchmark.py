@@ -4,6 +4,7 @@ penalty joints.  No test asserts a wall time."""
 import csv
 import json
 import math
+import pathlib
 from concurrent.futures import ProcessPoolExecutor, ThreadPoolExecutor
 
 import numpy as np
@@ -123,8 +124,8 @@ def test_quick_bench_baseline_overhead_scaling_and_targets(quick):
     for row in report["engines_same_step"]:
         assert row["ffr_ratio"] == pytest.approx(row["ffr_solve_time"] / row["exudyn_solve_time"])
         assert row["ffr_time_per_step"] == pytest.approx(row["ffr_solve_time"] / row["steps"])
-    for t in report["targets"]:
-        assert math.isfinite(t["value"]) and t["passed"] in (True, False)
+    for t in report["targets"]:   # a quick run measures the ratios but gives them no verdict
+        assert math.isfinite(t["value"]) and t["passed"] is None and "not measured in --quick" in t["detail"]
 
 
 def test_quick_bench_csv_matches_json(quick):
@@ -288,3 +289,18 @@ def test_dask_executor_runs_cases():
         results = run_cases(cases, executor=client.get_executor())
     assert [len(r.times) for r in results] == [11, 11]
     assert results[0]["tip_deflection"][-1] != results[1]["tip_deflection"][-1]
+
+
+def test_bench_ships_everything_it_needs(quick):
+    """The hand-written baseline ships inside the package (found wherever it is installed, and run
+    by its path), imports nothing of ancf_models, and the quick run measured it."""
+    import ast
+    import ancf_models
+
+    _, report = quick
+    script = bm.baseline_script()
+    assert script is not None and script.parent == pathlib.Path(ancf_models.__file__).parent / "studies" / "bench"
+    imported = {n.module if isinstance(n, ast.ImportFrom) else a.name for n in ast.walk(ast.parse(script.read_text()))
+                if isinstance(n, (ast.Import, ast.ImportFrom)) for a in getattr(n, "names", [])}
+    assert not [m for m in imported if m and m.startswith("ancf_models")]
+    assert report["baseline"] and not [n for n in report["notes"] if "not found" in n]

@@ -1,7 +1,11 @@
 """The command line writes the CSV files the README promises."""
 import csv
+import json
+import os
+import signal
 import subprocess
 import sys
+import time
 
 import numpy as np
 import pytest
@@ -24,7 +28,14 @@ def test_pendulum_csv(in_tmp):
     assert data.shape == (1001, 3)
     assert data[0, 0] == 0.0 and data[-1, 0] == pytest.approx(1.0)
     assert np.allclose(np.diff(data[:, 0]), 1e-3)
-    assert [p.name for p in in_tmp.iterdir()] == ["p.csv"]   # nothing else, no temporary file left
+    assert sorted(p.name for p in in_tmp.iterdir()) == ["p.csv", "p.csv.json"]   # no temporary file left
+    record = json.loads((in_tmp / "p.csv.json").read_text())
+    assert record["command"] == ["ancf-models", "run", "pendulum", "--output", "p.csv"]
+    assert record["engine"] == "exudyn" and record["specification"]["type"] == "Pendulum"
+    assert record["specification"]["fields"]["elements"] == 10
+    assert record["settings"]["fields"]["step"] == 1e-3 and record["settings"]["fields"]["t_end"] == 1.0
+    assert {"ancf-models", "exudyn", "numpy", "scipy", "python"} <= set(record["versions"])
+    assert record["versions"]["numpy"] == np.__version__
 
 
 @pytest.mark.parametrize("moment", ["eq45", "eq46"])
@@ -45,3 +56,59 @@ def test_set_changes_the_model_and_summary_prints(capsys):
 def test_plot_is_written(in_tmp):
     assert main(["run", "slider-crank", "--t-end", "0.1", "--plot", "s.png"]) == 0
     assert (in_tmp / "s.png").stat().st_size > 1000
+
+
+def test_static_csv_records_its_run(in_tmp):
+    """``static --output`` records the specification and the load stepping beside the CSV."""
+    assert main(["static", "cantilever", "--engine", "reference", "--load-steps", "2", "--output", "c.csv"]) == 0
+    record = json.loads((in_tmp / "c.csv.json").read_text())
+    assert record["function"] == "solve_static" and record["engine"] == "reference"
+    assert record["settings"] == {"type": "StaticSettings", "fields": {"load_steps": 2, "newton_tolerance": 1e-9,
+                                                                       "options": {}}}
+
+
+def test_version_flag(capsys):
+    """``--version`` prints the package's version and those it runs on."""
+    with pytest.raises(SystemExit) as info:
+        main(["--version"])
+    out = capsys.readouterr().out
+    assert info.value.code == 0 and out.startswith("ancf-models ") and "exudyn" in out and "numpy" in out
+
+
+def test_files_honour_the_umask(in_tmp):
+    """CSV, JSON and PNG files are created with mode 0666 less the umask (0644 under 022)."""
+    old = os.umask(0o022)
+    try:
+        assert main(["run", "pendulum", "--t-end", "0.01", "--output", "p.csv", "--plot", "p.png"]) == 0
+    finally:
+        os.umask(old)
+    for name in ("p.csv", "p.csv.json", "p.png"):
+        assert (in_tmp / name).stat().st_mode & 0o777 == 0o644, name
+
+
+def test_ctrl_c_stops_a_sweep_at_once(in_tmp):
+    """Ctrl-C (SIGINT to the whole process group, as a terminal sends it) during ``stress``: one line,
+    exit status 130, every process of the group gone within 2 s, no temporary file left."""
+    proc = subprocess.Popen([sys.executable, "-m", "ancf_models", "stress", "--out", "s"], stderr=subprocess.PIPE,
+                            text=True, start_new_session=True)
+    try:
+        for line in proc.stderr:   # wait until the pool has finished some cases
+            if line.startswith("[2/"):
+                break
+        sent = time.monotonic()
+        os.killpg(proc.pid, signal.SIGINT)
+        rest = proc.stderr.read()
+        proc.wait(timeout=10)
+        while time.monotonic() - sent < 2.0:
+            try:
+                os.killpg(proc.pid, 0)
+            except ProcessLookupError:
+                break
+            time.sleep(0.02)
+        else:
+            pytest.fail("processes of the interrupted command still run 2 s after Ctrl-C")
+    finally:
+        if proc.poll() is None:
+            proc.kill()
+    assert proc.returncode == 130 and rest == "interrupted\n"
+    assert os.listdir("s") == ["journal.pickle"]   # what it finished, for --resume; no temporary file

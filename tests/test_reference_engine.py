@@ -139,3 +139,11 @@ def test_reference_solver_uses_only_the_model_and_never_exudyn():
     loaded, exudyn = proc.stdout.splitlines()
     assert all(m == "ancf_models.model" or m.startswith("ancf_models.model.") for m in ast.literal_eval(loaded)), loaded
     assert "ancf_models.model.mechanism" in loaded and exudyn == "False"
+
+
+def test_bdf_is_refused_with_its_reason():
+    """solve_ivp's BDF reports success with a wrong answer on this system: the engine refuses it."""
+    from ancf_models import Pendulum, simulate
+
+    with pytest.raises(ValueError, match="BDF.*wrong answer"):
+        simulate(Pendulum(elements=2), "reference", t_end=0.01, options={"method": "BDF"})

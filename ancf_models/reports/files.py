@@ -11,7 +11,6 @@ import csv
 import json
 import math
 import os
-import tempfile
 
 import numpy as np
 
@@ -22,18 +21,29 @@ from ..model import checks
 def atomic_path(path, name: str = "output"):
     """Yield a temporary path beside ``path``; on success rename it to ``path``.
 
+    The temporary file is created with mode 0666 less the umask, as ``open`` would
+    create ``path`` itself, so the file keeps the user's permissions once renamed.
     ``name`` labels the ValueError raised when the folder is missing or read-only.
     """
     path = checks.writable_file(name, path)
-    suffix = os.path.splitext(path)[1]
-    fd, tmp = tempfile.mkstemp(dir=os.path.dirname(os.path.abspath(path)), prefix=".tmp-", suffix=suffix)
-    os.close(fd)
+    tmp = _new_file(os.path.dirname(os.path.abspath(path)), os.path.splitext(path)[1])
     try:
         yield tmp
         os.replace(tmp, path)
     finally:
         if os.path.exists(tmp):
             os.unlink(tmp)
+
+
+def _new_file(folder: str, suffix: str) -> str:
+    """Create a new empty file ``.tmp-<random><suffix>`` in ``folder`` (mode 0666 less the umask)."""
+    while True:
+        tmp = os.path.join(folder, f".tmp-{os.urandom(6).hex()}{suffix}")
+        try:
+            os.close(os.open(tmp, os.O_WRONLY | os.O_CREAT | os.O_EXCL, 0o666))
+        except FileExistsError:
+            continue
+        return tmp
 
 
 def cell(value, fmt: str = "%.12g") -> str:

@@ -6,17 +6,40 @@ raises the first failure, :func:`run_tolerant` turns failed simulations into
 cases run on a local process pool; any object with the Executor interface
 (``submit`` returning futures) can be passed instead, e.g. a
 ``dask.distributed`` client's ``get_executor()`` for a cluster.
+
+Faults and interrupts (:func:`sweep`, which both use):
+
+- A worker process that dies (a crash inside Exudyn, a kill, out of memory)
+  costs only the case it was running: on a local pool the cases the broken
+  pool lost are run again on a new one, those that were running when it broke
+  one at a time, so that the case that kills its worker is known; it is then
+  reported as failed with the cause (:data:`WORKER_DIED`), and the others
+  finish.  On a dask cluster the scheduler does the same (``KilledWorker``).
+- An interrupt (Ctrl-C) stops a local pool at once: what has not started is
+  cancelled and the workers are terminated (they ignore SIGINT themselves, so
+  that only the parent reports it).
+- With a :class:`Journal`, each finished case is written to a file as it
+  ends; a sweep given the same journal again (``--resume``) repeats none of them.
 """
 from __future__ import annotations
 
+import hashlib
 import os
+import pickle
+import signal
+import tempfile
 import time
-from concurrent.futures import Executor, ProcessPoolExecutor, as_completed
+from concurrent.futures import BrokenExecutor, Executor, ProcessPoolExecutor, as_completed
 from dataclasses import dataclass, field
 from typing import Callable, Sequence
 
 from ..api import simulate, solve_static
 from ..errors import SimulationError
+
+#: The cause of a case whose worker process died while running it.
+WORKER_DIED = "the worker process running it died"
+#: Seconds a terminated worker gets before it is killed.
+STOP_GRACE = 0.5
 
 
 @dataclass(frozen=True)
@@ -37,32 +60,237 @@ def run_case(case: Case):
     return solve(case.spec, case.engine, **case.settings)
 
 
-def local_pool(tasks: int) -> ProcessPoolExecutor:
-    """A process pool of one worker per core, at most one per task."""
-    return ProcessPoolExecutor(max_workers=max(1, min(tasks, os.cpu_count() or 1)))
+def _worker_start() -> None:
+    """Initializer of local workers: Ctrl-C is the parent's to handle (it stops the workers)."""
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+
+
+def local_pool(tasks: int, workers: int | None = None) -> ProcessPoolExecutor:
+    """A process pool of ``workers`` processes (default one per core), at most one per task,
+    whose workers leave interrupts to the parent."""
+    workers = workers or os.cpu_count() or 1
+    return ProcessPoolExecutor(max_workers=max(1, min(tasks, workers)), initializer=_worker_start)
+
+
+def stop_pool(pool: ProcessPoolExecutor) -> None:
+    """Stop ``pool`` now: cancel what has not started, terminate the workers (killed after
+    :data:`STOP_GRACE` s) and do not wait for running tasks."""
+    processes = list((getattr(pool, "_processes", None) or {}).values())
+    pool.shutdown(wait=False, cancel_futures=True)
+    for process in processes:
+        if process.is_alive():
+            process.terminate()
+    deadline = time.monotonic() + STOP_GRACE
+    for process in processes:
+        process.join(max(0.0, deadline - time.monotonic()))
+        if process.is_alive():
+            process.kill()
+            process.join(1.0)
+
+
+class WorkerDied(RuntimeError):
+    """The worker process running a case died (:data:`WORKER_DIED`); ``cause`` says how."""
+
+    def __init__(self, cause: str):
+        self.cause = cause
+        super().__init__(cause)
+
+
+def _exit_cause(exitcode) -> str:
+    """:data:`WORKER_DIED` with how, from a worker's exit code (negative: the signal)."""
+    if exitcode is not None and exitcode < 0:
+        try:
+            how = f"killed by {signal.Signals(-exitcode).name}"
+        except ValueError:
+            how = f"killed by signal {-exitcode}"
+    else:
+        how = f"exit status {exitcode}" if exitcode is not None else "exit status unknown"
+    return f"{WORKER_DIED} ({how}: a crash, a kill or no memory left)"
+
+
+class Journal:
+    """The finished items of sweeps, one pickle frame each appended to ``path`` as they end.
+
+    ``resume``: read the items a previous, interrupted sweep finished (a frame cut
+    short by the interruption is ignored); else start afresh (the file is removed).
+    Each item is known by a digest of the function run on it, its place in the sweep and its ``repr``.
+    """
+
+    def __init__(self, path, resume: bool = False):
+        self.path = os.fspath(path)
+        self.done = {}
+        if not resume:
+            self.remove()
+        elif os.path.exists(self.path):
+            with open(self.path, "rb") as fh:
+                while True:
+                    try:
+                        key, value = pickle.load(fh)
+                    except (EOFError, pickle.UnpicklingError, ValueError, TypeError):
+                        break
+                    self.done[key] = value
+
+    @staticmethod
+    def key(function, index: int, item) -> str:
+        """The digest naming ``function(item)``, item ``index`` of its sweep, in the journal."""
+        return hashlib.sha256(repr((function.__module__, function.__qualname__, index, item)).encode()).hexdigest()
+
+    def add(self, key: str, value) -> None:
+        """Append the finished item ``key`` with its ``value``, on disk before returning (the
+        journal's folder is made if missing)."""
+        os.makedirs(os.path.dirname(os.path.abspath(self.path)), exist_ok=True)
+        with open(self.path, "ab") as fh:
+            pickle.dump((key, value), fh)
+            fh.flush()
+            os.fsync(fh.fileno())
+        self.done[key] = value
+
+    def remove(self) -> None:
+        """Delete the journal's file (the sweep it served is complete)."""
+        if os.path.exists(self.path):
+            os.unlink(self.path)
+
+
+def _tracked(function, item, marker: str):
+    """``function(item)`` in a local worker, with ``marker`` existing while it runs (so that the
+    parent knows which items a broken pool was running)."""
+    with open(marker, "w"):
+        pass
+    try:
+        return function(item)
+    finally:
+        os.unlink(marker)
+
+
+def _is_death(error) -> bool:
+    """Whether ``error`` from a future means that the worker running it died."""
+    return isinstance(error, (BrokenExecutor, WorkerDied)) or type(error).__name__ == "KilledWorker"
+
+
+def sweep(function: Callable, items: Sequence, executor: Executor | None = None, progress: Callable | None = None,
+          journal: Journal | None = None, workers: int | None = None) -> list:
+    """``function(item)`` for every item, in parallel; returns ``(value, error)`` per item, in order
+    (``error`` None, or the exception it raised, or :class:`WorkerDied`).
+
+    executor: None for local process pools of ``workers`` processes (default one
+    per core) that survive dying workers, or any Executor-like object.
+    progress: ``progress(done, total, item)`` as each item ends.  journal: items
+    it holds are not run again; each item that ends is added to it, with its value
+    or its dead worker (an item that raised is run again: it may be fixed by
+    then).  KeyboardInterrupt stops the sweep at once.
+    """
+    items = list(items)
+    out = [None] * len(items)
+    keys = [Journal.key(function, i, item) for i, item in enumerate(items)] if journal is not None else None
+    todo = []
+    for i in range(len(items)):
+        if journal is not None and keys[i] in journal.done:
+            out[i] = (journal.done[keys[i]], None)
+        else:
+            todo.append(i)
+    count = [len(items) - len(todo)]
+
+    def finish(i, value, error):
+        """Record the end of item ``i``."""
+        out[i] = (value, error)
+        if journal is not None and (error is None or isinstance(error, WorkerDied)):
+            journal.add(keys[i], value if error is None else error)
+        count[0] += 1
+        if progress is not None:
+            progress(count[0], len(items), items[i])
+
+    if executor is None:
+        _run_local(function, items, todo, finish, workers)
+    else:
+        _run_on(executor, function, items, todo, finish)
+    return [(None, value) if isinstance(value, Exception) and error is None else (value, error)
+            for value, error in out]
+
+
+def _run_on(executor, function, items, todo, finish) -> None:
+    """Run the items ``todo`` on a given executor; an interrupt cancels what has not started."""
+    futures = {executor.submit(function, items[i]): i for i in todo}
+    try:
+        for future in as_completed(futures):
+            try:
+                value = future.result()
+            except Exception as error:   # noqa: BLE001 - kept per item, raised by the caller
+                finish(futures[future], None, WorkerDied(f"{WORKER_DIED} ({type(error).__name__}: {error})")
+                       if _is_death(error) else error)
+            else:
+                finish(futures[future], value, None)
+    except BaseException:
+        for future in futures:
+            future.cancel()
+        raise
+
+
+def _run_local(function, items, todo, finish, workers) -> None:
+    """Run the items ``todo`` on local pools: after a pool breaks, the items it was running run
+    one at a time (a pool breaking then names its item), the others on a new pool."""
+    suspects, todo = set(), list(todo)
+    with tempfile.TemporaryDirectory(prefix="ancf-sweep-") as folder:
+        while todo:
+            alone = [i for i in todo if i in suspects][:1]
+            batch = alone or [i for i in todo if i not in suspects]
+            pool = local_pool(len(batch), 1 if alone else workers)
+            broken = False
+            try:
+                futures = {pool.submit(_tracked, function, items[i], os.path.join(folder, str(i))): i for i in batch}
+                processes = list(pool._processes.values())
+                for future in as_completed(futures):
+                    i = futures[future]
+                    try:
+                        value = future.result()
+                    except BrokenExecutor:
+                        broken = True
+                        continue
+                    except Exception as error:   # noqa: BLE001 - kept per item, raised by the caller
+                        finish(i, None, error)
+                    else:
+                        finish(i, value, None)
+                    todo.remove(i)
+            except BaseException:
+                stop_pool(pool)
+                raise
+            pool.shutdown(wait=True)
+            if not broken:
+                continue
+            running = {int(name) for name in os.listdir(folder)} & set(todo)
+            for name in os.listdir(folder):
+                os.unlink(os.path.join(folder, name))
+            if alone:
+                finish(alone[0], None, WorkerDied(_exit_cause(processes[0].exitcode if processes else None)))
+                todo.remove(alone[0])
+            else:
+                suspects |= running or set(batch) & set(todo)
+
+
+def values_or_raise(pairs, items) -> list:
+    """The values of ``pairs`` (from :func:`sweep` over ``items``); raises the first item's error,
+    a dead worker as a SimulationError of its item's engine."""
+    for (value, error), item in zip(pairs, items):
+        if isinstance(error, WorkerDied):
+            raise SimulationError(getattr(item, "engine", "?"), 0.0,
+                                  f"{error.cause}; case {getattr(item, 'label', '') or item!r}")
+        if error is not None:
+            raise error
+    return [value for value, _ in pairs]
 
 
 def run_cases(cases: Sequence[Case], executor: Executor | None = None,
-              progress: Callable | None = None) -> list:
+              progress: Callable | None = None, journal: Journal | None = None) -> list:
     """Run ``cases`` and return their results in the order given.
 
     executor: None for a local process pool (one worker per core, at most one
         per case), or any ``concurrent.futures.Executor``-like object.
     progress: called as ``progress(done, total, case)`` as each case ends.
-    Exceptions of a case (ValueError, SimulationError) propagate.
+    journal: a :class:`Journal` of finished cases, to resume an interrupted sweep.
+    Exceptions of a case (ValueError, SimulationError; a dead worker as a
+    SimulationError) propagate, after the other cases have finished.
     """
     cases = list(cases)
-    if executor is None:
-        with local_pool(len(cases)) as pool:
-            return run_cases(cases, pool, progress)
-    futures = {executor.submit(run_case, case): i for i, case in enumerate(cases)}
-    results = [None] * len(cases)
-    for done, future in enumerate(as_completed(futures), start=1):
-        index = futures[future]
-        results[index] = future.result()
-        if progress is not None:
-            progress(done, len(cases), cases[index])
-    return results
+    return values_or_raise(sweep(run_case, cases, executor, progress, journal), cases)
 
 
 @dataclass
@@ -100,23 +328,19 @@ def _attempt(function, case) -> Outcome:
     return Outcome(result, None, None, time.perf_counter() - start)
 
 
-class _Tolerant:
-    """An Executor adapter whose futures hold an :class:`Outcome` instead of raising SimulationError."""
-
-    def __init__(self, executor):
-        self.executor = executor
-
-    def submit(self, function, *args):
-        return self.executor.submit(_attempt, function, *args)
+def attempt_case(case: Case) -> Outcome:
+    """:func:`run_case` with a SimulationError turned into a failed :class:`Outcome`."""
+    return _attempt(run_case, case)
 
 
-def run_tolerant(cases, executor=None, progress=None) -> list:
-    """:func:`run_cases` where a failed simulation is an Outcome, not an exception.
+def run_tolerant(cases, executor=None, progress=None, journal: Journal | None = None) -> list:
+    """:func:`run_cases` where a failed simulation is an Outcome, not an exception, and so is a
+    case whose worker process died (time 0, cause :data:`WORKER_DIED` and how).
 
     ``executor``: None for a local process pool; ValueError still propagates.
     """
     cases = list(cases)
-    if executor is None:
-        with local_pool(len(cases)) as pool:
-            return run_cases(cases, _Tolerant(pool), progress)
-    return run_cases(cases, _Tolerant(executor), progress)
+    pairs = sweep(attempt_case, cases, executor, progress, journal)
+    pairs = [(Outcome(None, 0.0, error.cause), None) if isinstance(error, WorkerDied) else (value, error)
+             for value, error in pairs]
+    return values_or_raise(pairs, cases)

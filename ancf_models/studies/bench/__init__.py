@@ -33,7 +33,7 @@ shortened in the quick plan):
   longer than LONG_RUN) in a fresh Python (:mod:`.one`: start-up, imports,
   build, solve, CSV written), steps, Newton iterations and, for each output,
   the largest error over time on the sample grid.
-- The hand-written baseline (``benchmarks/handwritten_baseline.py``) over a
+- The hand-written baseline (:mod:`.baseline`, shipped in the package) over a
   range of steps, run as a script in a fresh process each time, interleaved
   with the package's default at the same step.
 - The package's overhead: the whole ``simulate`` call against the bare
@@ -51,7 +51,7 @@ range of steps at the default Newton tolerance and at others, and with each
 other value of :data:`EXUDYN_VARIANTS` (full Newton, dense solver, reduced
 integration); Exudyn RK44 with penalty joints over steps around its stability
 limit; the reference engine's generalized-alpha over the same steps;
-``solve_ivp`` (Radau, BDF, LSODA) on the reference system at a few tolerances;
+``solve_ivp`` (Radau, LSODA; not BDF, which the engine refuses) on the reference system at a few tolerances;
 the FFR engine's generalized-alpha with its default options (geometric
 stiffening, the paper's modes) over a ladder reaching larger steps, since the
 modal model lacks the ANCF mesh's high frequencies (steps above the sample
@@ -91,23 +91,24 @@ from .plan import (BASELINE_FAMILY, CONFIGURED_ENGINES, DEFAULT_FAMILY, ENGINE_F
 
 
 def run_bench(plan: Plan = FULL, models=BENCHMARK_NAMES, engines=None, executor: Executor | None = None,
-              timing_executor: Executor | None = None, progress=None) -> dict:
+              timing_executor: Executor | None = None, progress=None, journal=None) -> dict:
     """Run the benchmark; returns the report (plain data, see :func:`analyse`; ``elapsed`` in s).
 
     models: names of the named cases; engines: engine names (default: those
     of :data:`~.plan.CONFIGURED_ENGINES` that load here); executor: for the
     untimed reference runs (default: a local process pool); timing_executor:
     for the timed runs, which should run one at a time (default: a local pool
-    of one worker process); progress: called with one line of text as work ends.
+    of one worker process); progress: called with one line of text as work ends;
+    journal: a :class:`~ancf_models.studies.sweeps.Journal` of finished runs (resume).
     """
     start = time.perf_counter()
     engines = tuple(engines) if engines is not None else available_engines(CONFIGURED_ENGINES)
     benches = [c for c in CASES if c.benchmarked and c.name in models]
     if not benches or len(benches) != len(set(models)):
         raise ValueError(f"models must be among {BENCHMARK_NAMES}, got {list(models)}")
-    references = measure_references(plan, benches, engines, executor, progress, start)
+    references = measure_references(plan, benches, engines, executor, progress, start, journal)
     tasks = timing_tasks(plan, benches, engines)
-    timed = run_timed(tasks, timing_executor, progress, start)
+    timed = run_timed(tasks, timing_executor, progress, start, journal)
     report = analyse(plan, benches, engines, references, tasks, timed)
     report["elapsed"] = time.perf_counter() - start
     return report

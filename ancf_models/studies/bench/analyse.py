@@ -22,6 +22,8 @@ from .plan import (BASELINE_FAMILY, BASELINE_NEWTON_TOLERANCE, DEFAULT_FAMILY, E
 DEFAULT_ERROR_SLACK = 0.01
 #: ... and saves more than this fraction of the solve time at the default step (timing noise).
 DEFAULT_TIME_MARGIN = 0.03
+#: The verdict of every target in a quick run (``Plan.quick``).
+QUICK_VERDICT = "not measured in --quick"
 #: A row's error is resolved only where it is at least this many times the reference's estimated error.
 REFERENCE_LIMIT = 3.0
 
@@ -54,7 +56,7 @@ def analyse(plan, benches, engines, ref_results, tasks, timed) -> dict:
     report = {"machine": _machine(), "plan": asdict(plan), "engines": list(engines), "benchmarks": {},
               "runs": [], "baseline": [], "overhead": [], "engines_same_step": [], "scaling": [], "notes": []}
     if baseline_script() is None:
-        report["notes"].append("benchmarks/handwritten_baseline.py not found: no baseline measured")
+        report["notes"].append("ancf_models/studies/bench/baseline.py not found: no baseline measured")
     if "ffr" in engines:
         report["notes"] += _ffr_notes(plan)
     for bench in benches:
@@ -323,6 +325,15 @@ def targets(report: dict) -> list:
         out.append({"target": name, "value": value, "limit": limit,
                     "passed": bool(passes) if math.isfinite(value) else None, "detail": detail})
 
+    _targets(report, add)
+    if report.get("plan", {}).get("quick"):   # 0.1 s runs: the per-call set-up and noise dominate the ratios
+        for t in out:
+            t.update(passed=None, detail=f"{QUICK_VERDICT} (its runs are too short for this ratio); {t['detail']}")
+    return out
+
+
+def _targets(report: dict, add) -> None:
+    """Call ``add(name, value, limit, passes, detail)`` for each target this report has measured."""
     if report["overhead"]:
         worst = max(report["overhead"], key=lambda r: r["ratio_call_to_bare"])
         add("package run / bare SolveDynamic", worst["ratio_call_to_bare"], 1.1, worst["ratio_call_to_bare"] <= 1.1,
@@ -344,4 +355,3 @@ def targets(report: dict) -> list:
         value = fits.get("all", float("nan"))
         add(f"scaling exponent, {engine}", value, 1.0, value <= 1.0,
             f"all counts {value:.2f}, from 20 elements {fits.get('from_20', float('nan')):.2f}")
-    return out

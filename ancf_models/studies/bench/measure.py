@@ -10,7 +10,7 @@ import subprocess
 import sys
 import tempfile
 import time
-from concurrent.futures import Executor, ProcessPoolExecutor
+from concurrent.futures import Executor
 from dataclasses import dataclass, replace
 from pathlib import Path
 
@@ -19,7 +19,7 @@ import numpy as np
 from ...errors import SimulationError
 from ...problems.cases import case
 from ...settings import DEFAULT_SAMPLE, DEFAULT_STEP
-from ..sweeps import Case, run_cases
+from ..sweeps import Case, Journal, run_cases, sweep, values_or_raise
 from .plan import (DEFAULT_FAMILY, LONG_RUN, SAME_STEP_ENGINES, SHORT_RUN, Config, Plan, configurations,
                    reference_step)
 
@@ -51,13 +51,14 @@ class Task:
 
 # ---------------------------------------------------------------- references (untimed, in parallel)
 def measure_references(plan: Plan, benches, engines, executor: Executor | None = None, progress=None,
-                       start: float | None = None) -> dict:
+                       start: float | None = None, journal: Journal | None = None) -> dict:
     """Each engine's reference runs of each named case in ``benches``, at the reference step
     times each of :data:`REFERENCE_FACTORS`; returns ``{(case name, engine, factor): Result}``.
 
     executor: for :func:`~ancf_models.studies.sweeps.run_cases` (None: a local
     process pool); progress: called with one line of text as each run ends
-    (``start``: the :func:`time.perf_counter` the elapsed seconds count from).
+    (``start``: the :func:`time.perf_counter` the elapsed seconds count from); journal:
+    see :func:`~ancf_models.studies.sweeps.sweep`.
     """
     start = time.perf_counter() if start is None else start
     cases, keys = [], []
@@ -74,7 +75,7 @@ def measure_references(plan: Plan, benches, engines, executor: Executor | None =
         if progress is not None:
             progress(f"[reference {done}/{total}] {case.label} ({time.perf_counter() - start:.0f} s)")
 
-    return dict(zip(keys, run_cases(cases, executor, ref_progress)))
+    return dict(zip(keys, run_cases(cases, executor, ref_progress, journal)))
 
 
 # ---------------------------------------------------------------- timed tasks
@@ -102,26 +103,24 @@ def timing_tasks(plan: Plan, benches, engines) -> list:
     return tasks
 
 
-def run_timed(tasks, executor: Executor | None = None, progress=None, start: float | None = None) -> list:
+def run_timed(tasks, executor: Executor | None = None, progress=None, start: float | None = None,
+              journal: Journal | None = None) -> list:
     """:func:`run_task` over ``tasks`` in order, one at a time; returns their results.
 
     executor: None for a local pool of ONE worker process (so that no two
-    timings share the machine), or any Executor with ``map``; progress: called
-    with one line of text as each task ends.
+    timings share the machine), or any Executor; progress: called with one line
+    of text as each task ends; journal: see :func:`~ancf_models.studies.sweeps.sweep`.
     """
     start = time.perf_counter() if start is None else start
-    pool = executor if executor is not None else ProcessPoolExecutor(max_workers=1)
-    results = []
-    try:
-        for done, (task, result) in enumerate(zip(tasks, pool.map(run_task, tasks)), start=1):
-            results.append(result)
-            if progress is not None:
-                what = task.config.label if task.config else f"{task.kind} {task.engine} {task.elements or task.step:g}"
-                progress(f"[time {done}/{len(tasks)}] {task.benchmark} {what} ({time.perf_counter() - start:.0f} s)")
-    finally:
-        if executor is None:
-            pool.shutdown()
-    return results
+
+    def timed_progress(done, total, task):
+        """Report timed task ``done`` of ``total``."""
+        if progress is not None:
+            what = task.config.label if task.config else f"{task.kind} {task.engine} {task.elements or task.step:g}"
+            progress(f"[time {done}/{total}] {task.benchmark} {what} ({time.perf_counter() - start:.0f} s)")
+
+    tasks = list(tasks)
+    return values_or_raise(sweep(run_task, tasks, executor, timed_progress, journal, workers=1), tasks)
 
 
 _WARM = set()
@@ -248,12 +247,10 @@ def _time_scaling(task: Task) -> dict:
 
 
 def baseline_script() -> Path | None:
-    """``benchmarks/handwritten_baseline.py`` of the source tree (or of the working folder), if present."""
-    for root in (Path(__file__).resolve().parents[3], Path.cwd()):
-        path = root / "benchmarks" / "handwritten_baseline.py"
-        if path.is_file():
-            return path
-    return None
+    """The hand-written baseline script shipped in the package (:mod:`.baseline`, run by its path,
+    never imported), if present."""
+    path = Path(__file__).with_name("baseline.py")
+    return path if path.is_file() else None
 
 
 def _time_baseline(task: Task) -> dict:

@@ -20,7 +20,7 @@ FFR_FAMILY = "ffr GA"
 FFR_LINEAR_FAMILY = "ffr GA stiffening=none"
 #: Each engine's generalized-alpha family with its default options (that of its converged reference).
 ENGINE_FAMILIES = {"exudyn": DEFAULT_FAMILY, "reference": REFERENCE_FAMILY, "ffr": FFR_FAMILY}
-#: The hand-written Exudyn script (``benchmarks/handwritten_baseline.py``).
+#: The hand-written Exudyn script (:mod:`ancf_models.studies.bench.baseline`, run by its path).
 BASELINE_FAMILY = "hand-written baseline"
 #: The Newton tolerance the hand-written baseline runs with (Exudyn's own default).
 BASELINE_NEWTON_TOLERANCE = 1e-8
@@ -52,7 +52,8 @@ class Plan:
     (quick mode); baseline_steps: steps (s) of the hand-written baseline;
     scaling_elements, scaling_t_end: element counts and end time (s) of the
     scaling study; process_runs: "all" configurations get a whole-process run,
-    or only "default" (any other value: none).
+    or only "default" (any other value: none); quick: its runs are too short for
+    the targets' ratios, which it reports without a verdict.
     """
 
     steps: tuple = (2e-3, 1e-3, 5e-4, 2.5e-4, 1.25e-4, 6.25e-5)
@@ -61,7 +62,7 @@ class Plan:
     ffr_linear_steps: tuple = (1e-2, 1e-3, 2.5e-4)
     explicit_steps: tuple = (1e-5, 2e-5, 2.5e-5, 3.125e-5, 4e-5)
     tolerances: tuple = (1e-4, 1e-5, 1e-8)
-    ivp: tuple = (("Radau", 1e-3), ("Radau", 1e-4), ("BDF", 1e-3), ("LSODA", 1e-3))
+    ivp: tuple = (("Radau", 1e-3), ("Radau", 1e-4), ("LSODA", 1e-3))   # not BDF: refused, a wrong answer
     reference_divisor: int = 16
     repeats: int = 5
     sample: float = 2e-3
@@ -70,6 +71,7 @@ class Plan:
     scaling_elements: tuple = (5, 10, 20, 40, 80, 160)
     scaling_t_end: float = 0.5
     process_runs: str = "all"
+    quick: bool = False
 
     def end_time(self, bench) -> float:
         """End time (s) of the named case ``bench`` (a :class:`~ancf_models.problems.cases.NamedCase`)."""
@@ -85,7 +87,7 @@ QUICK = Plan(steps=(2e-3, 1e-3), reference_steps=(2e-3, 1e-3), ffr_steps=(1e-2, 
              ivp=(("Radau", 1e-3),), reference_divisor=4, repeats=2,
              t_end=(("pendulum", 0.1), ("slider-crank-eq45", 0.1), ("slider-crank-eq46", 0.75)),
              baseline_steps=(2e-3, 1e-3), scaling_elements=(5, 10, 20), scaling_t_end=0.05,
-             process_runs="default")
+             process_runs="default", quick=True)
 
 
 @dataclass(frozen=True)

@@ -99,19 +99,20 @@ def _counted(progress, offset: int, total: int):
     return counted
 
 
-def measure(items, executor=None, progress=None) -> list:
+def measure(items, executor=None, progress=None, journal=None) -> list:
     """The :class:`~ancf_models.studies.sweeps.Outcome` of each ``(meta, Case)`` of ``items``, in order.
 
     The cases run on ``executor`` (None: a local process pool), longest first
     (:func:`.cases.cost`) so that the pool ends together; those whose meta has
     ``in_process`` run afterwards in this process.  ``progress(done, total, case)``
-    is called as each case ends.
+    is called as each case ends; ``journal``: see :func:`~ancf_models.studies.sweeps.sweep` (the
+    cases in this process are always run: they check that a pool gives the same results).
     """
     pooled = sorted((i for i, (meta, _) in enumerate(items) if not meta.get("in_process")),
                     key=lambda i: -cost(items[i][1]))
     here = [i for i, (meta, _) in enumerate(items) if meta.get("in_process")]
     done = dict(zip(pooled, run_tolerant([items[i][1] for i in pooled], executor,
-                                         _counted(progress, 0, len(items)))))
+                                         _counted(progress, 0, len(items)), journal)))
     if here:
         with ThreadPoolExecutor(max_workers=1) as this_process:
             done.update(zip(here, run_tolerant([items[i][1] for i in here], this_process,
@@ -119,7 +120,7 @@ def measure(items, executor=None, progress=None) -> list:
     return [done[i] for i in range(len(items))]
 
 
-def run_studies(plan: Plan = FULL, engines=None, executor=None, progress=None) -> dict:
+def run_studies(plan: Plan = FULL, engines=None, executor=None, progress=None, journal=None) -> dict:
     """Run every study of :data:`STUDIES` on ``engines`` (default: every registered one that loads)
     in one sweep; returns the JSON-ready report: the plan, the engines run and skipped (with why),
     those without nodal velocities, each study's summary, and the wall time (s)."""
@@ -130,7 +131,7 @@ def run_studies(plan: Plan = FULL, engines=None, executor=None, progress=None) -
         raise ValueError(f"no engine to test: {skipped}")
     planned = [(study, study.cases(plan, loaded)) for study in STUDIES]
     start = time.perf_counter()
-    outcomes = iter(measure([item for _, items in planned for item in items], executor, progress))
+    outcomes = iter(measure([item for _, items in planned for item in items], executor, progress, journal))
     report = {"plan": dataclasses.asdict(plan), "engines": list(loaded), "skipped_engines": skipped,
               "engines_without_velocities": [e for e in loaded if not get_engine(e).reports_velocities],
               "studies": {}}

@@ -10,16 +10,19 @@ file written every 0.01 s, default visualization settings), the usual
 ``verboseMode = 1``, and sensors on the nodes the plots need, written to
 files every step.
 
-Run it (from an empty folder: it writes ``solution/``)::
+It ships inside the package (``ancf_models/studies/bench/baseline.py``) so that
+``bench`` finds it wherever the package is installed.  Run it as a script, by
+its path (from an empty folder: it writes ``solution/``)::
 
-    python handwritten_baseline.py pendulum|slider-crank-eq45|slider-crank-eq46 T_END STEP
+    python .../ancf_models/studies/bench/baseline.py pendulum|slider-crank-eq45|slider-crank-eq46 T_END STEP
 
 The last line printed is ``BASELINE {json}``: the time spent building and in
 ``SolveDynamic`` (s), the steps taken and the sensor files (one per sensed node,
 rows ``t, ux, uy, ux', uy'``; the node is named ``beam:index`` as in
 ``ancf_models.mechanism.NodeRef``).  ``python -m ancf_models bench`` runs it
 and compares it with the package.  It deliberately does not import
-``ancf_models``: the model is written out by hand with the paper's values.
+``ancf_models`` (nor is it imported by it): the model is written out by hand
+with the paper's values.
 """
 import json
 import math
@@ -79,6 +82,7 @@ MODELS = {"pendulum": lambda mbs: pendulum(mbs),
 
 
 def main(argv):
+    """Build and solve the model ``argv[0]`` to ``argv[1]`` s with step ``argv[2]`` s; print the BASELINE line."""
     model, t_end, step = argv[0], float(argv[1]), float(argv[2])
     t0 = time.perf_counter()
     SC = exu.SystemContainer()

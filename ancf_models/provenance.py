@@ -1,0 +1,98 @@
+"""What a result file was made from: the record written beside it (``x.csv`` -> ``x.csv.json``).
+
+The record holds the specification and the settings as plain data (each
+dataclass as its type name and fields), the engine, and the versions of the
+package, Exudyn, NumPy and SciPy (read with :mod:`importlib.metadata`, so that
+recording them imports none of them), so that any figure can be reproduced.
+"""
+from __future__ import annotations
+
+import dataclasses
+import datetime
+import enum
+import math
+import os
+import platform
+import re
+import sys
+
+#: The distributions whose versions every record carries.
+VERSIONED = ("ancf-models", "exudyn", "numpy", "scipy")
+_INSTALLED = None
+
+
+def _installed() -> dict:
+    """Normalised distribution name -> version, from the ``<name>-<version>.dist-info`` folders on
+    ``sys.path`` (the first of each name wins, as for imports)."""
+    found = {}
+    for entry in sys.path:
+        try:
+            names = os.listdir(entry or ".")
+        except OSError:
+            continue
+        for name in names:
+            if name.endswith(".dist-info") and "-" in name:
+                dist, _, ver = name[:-len(".dist-info")].partition("-")
+                found.setdefault(_normalised(dist), ver)
+    return found
+
+
+def _normalised(name: str) -> str:
+    """A distribution name as its dist-info folder spells it (PEP 503, with underscores)."""
+    return re.sub(r"[-_.]+", "_", name).lower()
+
+
+def version(distribution: str):
+    """The installed version of ``distribution``, or None if it is not installed.
+
+    Read from the installed metadata as :func:`importlib.metadata.version` does; its
+    dist-info folder name is looked up first, since importing :mod:`importlib.metadata`
+    costs a tenth of a whole ``run`` command's start-up.
+    """
+    global _INSTALLED
+    if _INSTALLED is None:
+        _INSTALLED = _installed()
+    found = _INSTALLED.get(_normalised(distribution))
+    if found is not None:
+        return found
+    import importlib.metadata   # e.g. an .egg-info installation
+
+    try:
+        return importlib.metadata.version(distribution)
+    except importlib.metadata.PackageNotFoundError:
+        return None
+
+
+def versions() -> dict:
+    """Python's version and that of each of :data:`VERSIONED` (None where not installed)."""
+    return {"python": platform.python_version(), **{name: version(name) for name in VERSIONED}}
+
+
+def plain(value):
+    """``value`` as JSON-ready plain data: a dataclass as ``{"type": name, "fields": {...}}``,
+    tuples and lists as lists, dicts with string keys, NumPy scalars and arrays as numbers and
+    lists, non-finite floats as strings ("nan", "inf"), anything else as its ``repr``."""
+    if dataclasses.is_dataclass(value) and not isinstance(value, type):
+        return {"type": type(value).__name__,
+                "fields": {f.name: plain(getattr(value, f.name)) for f in dataclasses.fields(value)}}
+    if isinstance(value, enum.Enum):
+        return value.name
+    if isinstance(value, (bool, int, str)) or value is None:
+        return value
+    if isinstance(value, float):
+        return value if math.isfinite(value) else repr(value)
+    if isinstance(value, dict):
+        return {str(k): plain(v) for k, v in value.items()}
+    if isinstance(value, (tuple, list)):
+        return [plain(v) for v in value]
+    if hasattr(value, "tolist"):   # NumPy scalars and arrays
+        return plain(value.tolist())
+    return repr(value)
+
+
+def record(run: dict, file: str) -> dict:
+    """The JSON record of the result file ``file`` from a result's ``run`` (the function, engine,
+    specification, settings and any further entries, e.g. the command line), with the versions
+    and the time it was written."""
+    return {"file": file, **{name: plain(value) for name, value in run.items()}, "versions": versions(),
+            "written": datetime.datetime.now(datetime.timezone.utc).isoformat(timespec="seconds")}

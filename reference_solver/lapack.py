@@ -1,0 +1,46 @@
+"""LAPACK's band routines ``dgbtrf`` and ``dgbtrs`` (SciPy's f2py wrappers), loaded cheaply.
+
+``import scipy.linalg`` costs a few tenths of a second (SciPy's array-API layer
+touches every NumPy submodule, f2py and numpy.testing included), while the
+reference engine needs only two LAPACK routines.  Unless ``scipy.linalg`` is
+already imported, :func:`routines` loads SciPy's compiled LAPACK module
+``scipy/linalg/_flapack`` by itself (the same functions, in about 10 ms) and
+falls back to ``scipy.linalg.lapack`` if that fails.
+"""
+from __future__ import annotations
+
+import glob
+import importlib.machinery
+import importlib.util
+import os
+import sys
+
+_ROUTINES = None
+
+
+def _flapack():
+    """SciPy's ``_flapack`` extension module, loaded from its file without ``scipy.linalg``'s package."""
+    scipy_spec = importlib.util.find_spec("scipy")
+    folder = os.path.join(os.path.dirname(scipy_spec.origin), "linalg")
+    suffixes = importlib.machinery.EXTENSION_SUFFIXES
+    path = next(p for s in suffixes for p in glob.glob(os.path.join(folder, "_flapack" + s)))
+    loader = importlib.machinery.ExtensionFileLoader("scipy.linalg._flapack", path)
+    module = importlib.util.module_from_spec(importlib.util.spec_from_file_location(
+        "scipy.linalg._flapack", path, loader=loader))
+    loader.exec_module(module)
+    return module
+
+
+def routines() -> tuple:
+    """``(dgbtrf, dgbtrs)``: SciPy's wrappers of LAPACK's band LU factorisation and solve."""
+    global _ROUTINES
+    if _ROUTINES is None:
+        if "scipy.linalg" in sys.modules:
+            from scipy.linalg import lapack as module
+        else:
+            try:
+                module = _flapack()
+            except Exception:   # an unusual SciPy layout: the public module, at its cost
+                from scipy.linalg import lapack as module
+        _ROUTINES = (module.dgbtrf, module.dgbtrs)
+    return _ROUTINES

@@ -1,0 +1,137 @@
+"""Sweeps survive faults: a worker that dies costs only its own case; an interrupted sweep
+keeps what it finished and a resumed one repeats none of it; the same on a dask cluster."""
+import dataclasses
+import os
+import signal
+import time
+
+import pytest
+
+from ancf_models import Pendulum
+from ancf_models.errors import SimulationError
+from ancf_models.studies.sweeps import WORKER_DIED, Case, Journal, run_cases, run_tolerant
+
+@dataclasses.dataclass(frozen=True)
+class Killer:
+    """A specification whose run kills the worker process running it (as a crash inside Exudyn would)."""
+
+    default_t_end: float = 0.01
+
+    def mechanism(self):
+        """Kill this process."""
+        os.kill(os.getpid(), signal.SIGKILL)
+
+
+@dataclasses.dataclass(frozen=True)
+class Logged:
+    """A small pendulum that records each run of it as a file ``<name>-...`` in the folder ``log``."""
+
+    name: str
+    log: str
+    default_t_end: float = 0.02
+
+    def mechanism(self):
+        """The pendulum's mechanism, after recording the run."""
+        with open(os.path.join(self.log, f"{self.name}-{os.getpid()}-{time.monotonic_ns()}"), "w"):
+            pass
+        return Pendulum(elements=2).mechanism()
+
+
+def _cases(n: int, killer_at: int | None = None) -> list:
+    """``n`` small pendulum cases (labels p0, p1, ...), with a :class:`Killer` at ``killer_at``."""
+    cases = [Case(Pendulum(elements=2 + i % 2), settings={"t_end": 0.02}, label=f"p{i}") for i in range(n)]
+    if killer_at is not None:
+        cases.insert(killer_at, Case(Killer(), label="killer"))
+    return cases
+
+
+def test_a_dying_worker_costs_only_its_case():
+    """The killed worker's case is failed with the cause; every other case finishes."""
+    outcomes = run_tolerant(_cases(5, killer_at=2))
+    assert [o.ok for o in outcomes] == [True, True, False, True, True, True]
+    assert WORKER_DIED in outcomes[2].cause and "SIGKILL" in outcomes[2].cause and outcomes[2].time == 0.0
+    assert all(len(o.result.times) == 21 for o in outcomes if o.ok)
+
+
+def test_run_cases_reports_the_dead_worker_as_its_case_failing():
+    """run_cases raises a SimulationError naming the case whose worker died."""
+    with pytest.raises(SimulationError, match=WORKER_DIED) as info:
+        run_cases(_cases(2, killer_at=1))
+    assert "killer" in info.value.cause
+
+
+def _runs(folder, after=()) -> set:
+    """The names of the cases :class:`Logged` recorded as run in ``folder``, except the files ``after``."""
+    return {name.split("-")[0] for name in os.listdir(folder) if name not in after}
+
+
+def _resume_repeats_nothing(tmp_path, executor=None, settle=None):
+    """Interrupt a sweep of five logged cases once two have ended, then resume it: the resumed
+    sweep runs exactly the cases the journal does not hold (``settle()`` is called between the two)."""
+    log = tmp_path / "log"
+    log.mkdir()
+    cases = [Case(Logged(f"c{i}", str(log)), label=f"c{i}") for i in range(5)]
+    path, ended = tmp_path / "journal.pickle", []
+
+    def interrupt(done, total, case):
+        """Record the case that ended; interrupt once two have."""
+        ended.append(case.label)
+        if done >= 2:
+            raise KeyboardInterrupt
+
+    with pytest.raises(KeyboardInterrupt):
+        run_tolerant(cases, executor, interrupt, Journal(path))
+    assert len(Journal(path, resume=True).done) == len(ended) == 2
+    if settle is not None:
+        settle()
+    before = set(os.listdir(log))
+    outcomes = run_tolerant(cases, executor, None, Journal(path, resume=True))
+    assert all(o.ok for o in outcomes) and len(Journal(path, resume=True).done) == 5
+    assert _runs(log, before) & set(ended) == set()          # nothing finished ran again
+    assert _runs(log, before) >= {c.label for c in cases} - set(ended)
+    assert len(Journal(path).done) == 0 and not path.exists()   # without resume: a fresh start
+
+
+def test_a_resumed_sweep_repeats_nothing_it_finished(tmp_path):
+    """The journal keeps the cases an interrupted sweep finished; resuming runs only the others."""
+    _resume_repeats_nothing(tmp_path)
+
+
+def test_the_command_line_resumes_a_sweep(tmp_path):
+    """``--resume`` continues from the journal in the --out folder, which is gone once the command completes."""
+    from ancf_models.cli import JOURNAL, main
+
+    out = tmp_path / "stress"
+    assert main(["stress", "--quick", "--engine", "reference", "--out", str(out)]) == 0
+    assert not (out / JOURNAL).exists()
+    assert main(["stress", "--quick", "--engine", "reference", "--out", str(out), "--resume"]) == 0
+
+
+@pytest.fixture(scope="module")
+def dask_client():
+    """A local dask cluster of two worker processes (the "dask" extra, installed by .ci/run)."""
+    distributed = pytest.importorskip("distributed")
+    import dask
+
+    # a task fails at the second worker it kills (one sent to a worker as it died is retried); a
+    # worker holds only the task it runs (with more tasks than twice the threads: they are queued)
+    with dask.config.set({"distributed.scheduler.allowed-failures": 1, "distributed.scheduler.worker-saturation": 1.0}), \
+            distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None) \
+            as cluster, distributed.Client(cluster) as client:
+        yield client
+
+
+def test_dask_cluster_survives_a_dying_worker(dask_client):
+    """On a dask cluster of processes too, a killed worker costs only its case."""
+    outcomes = run_tolerant(_cases(6, killer_at=1), executor=dask_client.get_executor())
+    assert [o.ok for o in outcomes] == [True, False] + [True] * 5
+    assert WORKER_DIED in outcomes[1].cause and "KilledWorker" in outcomes[1].cause
+    results = run_cases(_cases(5), executor=dask_client.get_executor())
+    assert [len(r.times) for r in results] == [21] * 5
+
+
+def test_dask_sweep_interrupted_and_resumed(dask_client, tmp_path):
+    """An interrupted sweep on the cluster keeps what it finished; resumed, it repeats none of it."""
+    # pure=False: fresh task keys for the resumed sweep, as a new process would have (the client
+    # would otherwise still hold the interrupted sweep's cancelled tasks under the same keys)
+    _resume_repeats_nothing(tmp_path, dask_client.get_executor(pure=False))
