@@ -80,25 +80,15 @@ class TransverseDeflection:
         return [mech.node(self.base)] + _point_nodes(mech, self.tip)
 
     def evaluate(self, mech: Mechanism, q: Mapping) -> np.ndarray:
-        qb = q[mech.node(self.base)]
-        t0 = qb[:, 2:] / np.linalg.norm(qb[:, 2:], axis=1, keepdims=True)
-        d = _point(mech, self.tip, q) - qb[:, :2]
+        t0, d = _base_frame(mech, self.base, self.tip, q)
         return -d[:, 0] * t0[:, 1] + d[:, 1] * t0[:, 0]
 
 
 @dataclass(frozen=True)
-class AxialDisplacement:
+class AxialDisplacement(TransverseDeflection):
     """Axial displacement (m) of ``tip`` in a frame attached at node ``base``:
     ``(r_tip - r_base) . t0`` minus its reference value, ``t0`` the unit slope at ``base``
     (e.g. the stretch and foreshortening of a spinning beam along its hub)."""
-
-    name: str
-    base: NodeRef
-    tip: object
-    unit: str = "m"
-
-    def nodes(self, mech: Mechanism) -> list:
-        return [mech.node(self.base)] + _point_nodes(mech, self.tip)
 
     def evaluate(self, mech: Mechanism, q: Mapping) -> np.ndarray:
         reference = {ref: mech.reference(ref)[None, :] for ref in self.nodes(mech)}
@@ -122,11 +112,16 @@ class SlopeAngle:
         return np.unwrap(np.arctan2(slope[:, 1], slope[:, 0]))
 
 
-def _along_base(mech, base, tip, q) -> np.ndarray:
-    """``(r_tip - r_base) . t0`` per sample, ``t0`` the unit slope at node ``base``."""
+def _base_frame(mech, base, tip, q) -> tuple:
+    """``(t0, d)`` per sample: the unit slope at node ``base`` and ``r_tip - r_base``."""
     qb = q[mech.node(base)]
     t0 = qb[:, 2:] / np.linalg.norm(qb[:, 2:], axis=1, keepdims=True)
-    d = _point(mech, tip, q) - qb[:, :2]
+    return t0, _point(mech, tip, q) - qb[:, :2]
+
+
+def _along_base(mech, base, tip, q) -> np.ndarray:
+    """``(r_tip - r_base) . t0`` per sample, ``t0`` the unit slope at node ``base``."""
+    t0, d = _base_frame(mech, base, tip, q)
     return d[:, 0] * t0[:, 0] + d[:, 1] * t0[:, 1]
 
 
