@@ -7,8 +7,9 @@ against time, 0-20 s: both ANCF engines and the FFR with geometric
 stiffening), ``spin_up_linear_ffr.png`` (the paper's linear FFR, which
 diverges once the spin passes the first bending frequency, drawn up to just
 before) and ``spin_up_axial.png`` (the tip's axial displacement: ANCF's
-foreshortening, which linear modal kinematics lack) into OUT_DIR (default
-``spin_up/``), and prints the differences that docs/spin-up.md quotes.
+foreshortening, which linear modal kinematics lack) and ``spin_up_shapes.png``
+(the beam at eleven instants) into OUT_DIR (default ``spin_up/``), and prints
+the differences that docs/spin-up.md quotes.
 """
 import dataclasses
 import os
@@ -16,6 +17,7 @@ import sys
 
 from ancf_models import SimulationError, SpinUpBeam, metrics, simulate
 from ancf_models.reports.figures import plot_comparison
+from ancf_models.reports.shapes import draw_shapes
 from ancf_models.studies.sweeps import Case, run_cases
 
 #: (label, engine, options) of the curves, the reference engine first.
@@ -33,8 +35,8 @@ def main(out_dir="spin_up", elements="10"):
         diverged = error.time
         print(f"linear FFR: {error.cause} at t = {error.time:.3g} s")
     t_end = round(diverged - 0.2, 1)
-    cases = [Case(spec, engine, {"options": options, "t_end": t_end if label == "ffr linear" else spec.default_t_end})
-             for label, engine, options in CURVES]
+    cases = [Case(spec, engine, {"options": options, "t_end": t_end if label == "ffr linear" else spec.default_t_end,
+                                 "all_nodes": True}) for label, engine, options in CURVES]
     results = [dataclasses.replace(r, engine=label) for (label, _, _), r in zip(CURVES, run_cases(cases))]
     reference = results[0]
     for r in results[1:3]:
@@ -50,6 +52,9 @@ def main(out_dir="spin_up", elements="10"):
                     f"spin-up beam: linear FFR, up to its divergence at {diverged:.3g} s", names=["tip_deflection"])
     plot_comparison(results[:3], os.path.join(out_dir, "spin_up_axial.png"),
                     "spin-up beam: the tip's axial displacement", names=["tip_axial_displacement"])
+    # the beam at a few instants of the spin-up (reference engine, true scale)
+    draw_shapes(spec.mechanism(), reference, os.path.join(out_dir, "spin_up_shapes.png"), instants=11,
+                title="spin-up beam")
 
 
 if __name__ == "__main__":

@@ -15,7 +15,8 @@ EXAMPLES = pathlib.Path(__file__).resolve().parent.parent / "examples"
                           "slider_crank_eq45_configurations_ffr.png"}, ["1e-3"]),
     ("convergence_studies.py", {"pendulum_mesh.png", "rod_mesh.png", "cantilever_mesh.png", "eq45_parting.png"}, []),
     ("ffr_studies.py", {"ffr_modes.png", "ffr_eq45_parting.png"}, ["1e-3"]),     # a coarser step than its default
-    ("spin_up_beam.py", {"spin_up_tip_deflection.png", "spin_up_linear_ffr.png", "spin_up_axial.png"}, ["5"]),
+    ("spin_up_beam.py", {"spin_up_tip_deflection.png", "spin_up_linear_ffr.png", "spin_up_axial.png",
+                        "spin_up_shapes.png"}, ["5"]),
 ])
 def test_example_writes_its_figures(tmp_path, script, figures, extra):
     proc = subprocess.run([sys.executable, str(EXAMPLES / script), str(tmp_path), *extra], capture_output=True,
