@@ -49,7 +49,7 @@ def spinning_cantilever_frequency(beam, spin: float, elements: int = 40) -> floa
     linear theory: ``rho a w'' + (EI w'')'' - (N w')' - rho a Omega^2 w = 0`` with the
     centrifugal tension ``N = 1/2 rho a Omega^2 (L^2 - x^2)`` (stiffening) and the in-plane
     softening ``-rho a Omega^2 w``; solved by Galerkin's method with ``elements`` cubic
-    Hermite elements (converged to about 1e-8 at 40)."""
+    Hermite elements (docs/spin-up.md gives its convergence)."""
     from scipy.linalg import eigh
 
     from ..model.kinematics import hermite, quadrature

@@ -44,9 +44,8 @@ class SpinUpBeam:
     modes: int = 10
     stiffness_damping: float = 0.0
 
-    #: Default end time (s), step (s) and sample interval (s) of a run: at 10 elements and
-    #: this step the two ANCF engines agree on the tip deflection within 1 % of its peak
-    #: (docs/spin-up.md).
+    #: Default end time (s), step (s) and sample interval (s) of a run, chosen with the
+    #: default mesh from the measured convergence (docs/spin-up.md).
     default_t_end = 20.0
     default_step = 1e-2
     default_sample = 1e-2
