@@ -345,12 +345,15 @@ class Mechanism:
         """ValueError unless the initial motion (rest, or ``initial_motion``) fits every joint: fixed positions stay,
         fixed slopes stay (a driven clamp's turn at its law's initial rate), sliders move along
         their guides (a driven one at its law's initial rate)."""
-        velocities = self.initial_velocities()
-        scale = 1e-9 * max(1.0, max(np.abs(v).max() for v in velocities.values()))
+        moving = self.initial_motion is not None
+        if not moving and not any(getattr(j, "driven", False) for j in self.joints):
+            return   # at rest, and nothing is driven: nothing to check
+        velocities = self.initial_velocities() if moving else {}
+        scale = 1e-9 * max(1.0, max((np.abs(v).max() for v in velocities.values()), default=0.0))
         for k, joint in enumerate(self.joints):
             if isinstance(joint, Pin):
                 continue
-            v = velocities[self.node(joint.node)]
+            v = velocities[self.node(joint.node)] if moving else np.zeros(4)
             if isinstance(joint, Slider):
                 rate = float(evaluate(joint.position, 0.0, 1)) if joint.driven else None
                 wrong = abs(v[:2] @ joint.normal) if rate is None else np.abs(v[:2] - rate * joint.tangent).max()
@@ -423,9 +426,9 @@ class Mechanism:
     def initial_velocities(self) -> dict:
         """NodeRef -> initial ``[vx, vy, vx', vy']`` of every node (zero when at rest)."""
         refs = self.all_nodes()
-        reference = np.array([self.reference(ref) for ref in refs])
         if self.initial_motion is None:
             return {ref: np.zeros(4) for ref in refs}
+        reference = np.concatenate([b.reference_nodes() for b in self.beams])
         return dict(zip(refs, self.initial_motion.nodal_velocities(reference)))
 
 

@@ -15,6 +15,7 @@ from ..model.laws import SpinUp
 from ..model.mechanism import Beam, Clamp, Mechanism, PlacedBeam, RigidMotion
 from ..model.outputs import AxialDisplacement, SlopeAngle, TransverseDeflection
 from ..model.refs import NodeRef
+from .paper import beam_of
 
 
 @dataclass(frozen=True)
@@ -58,8 +59,7 @@ class SpinUpBeam:
     @property
     def beam(self) -> Beam:
         """The spinning beam."""
-        return Beam(self.length, self.area, self.second_moment_of_area, self.density,
-                    self.youngs_modulus, self.elements, self.stiffness_damping, self.modes)
+        return beam_of(self)
 
     def mechanism(self) -> Mechanism:
         """The spin-up beam as a mechanism description."""

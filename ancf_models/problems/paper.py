@@ -20,6 +20,13 @@ from ..model.refs import BeamPoint, NodeRef
 STANDARD_GRAVITY = 9.81
 
 
+def beam_of(spec) -> Beam:
+    """The :class:`~ancf_models.model.mechanism.Beam` of a one-beam specification, from those of
+    its fields that a Beam has (the others keep the Beam's defaults)."""
+    return Beam(**{f.name: getattr(spec, f.name) for f in dataclasses.fields(Beam)
+                   if f.name in spec.__dataclass_fields__})
+
+
 def paper_crank() -> Beam:
     """The crankshaft of section 6.2: 3 elements, 3 modes in the floating frame of reference formulation."""
     return Beam(length=0.152, area=7.854e-5, second_moment_of_area=4.909e-10,
@@ -69,8 +76,7 @@ class Pendulum:
     @property
     def beam(self) -> Beam:
         """The pendulum's beam."""
-        return Beam(self.length, self.area, self.second_moment_of_area, self.density,
-                    self.youngs_modulus, self.elements, modes=self.modes)
+        return beam_of(self)
 
     def mechanism(self) -> Mechanism:
         """The pendulum as a mechanism description."""
@@ -179,8 +185,7 @@ class Cantilever:
     @property
     def beam(self) -> Beam:
         """The cantilever's beam."""
-        return Beam(self.length, self.area, self.second_moment_of_area, self.density,
-                    self.youngs_modulus, self.elements)
+        return beam_of(self)
 
     @property
     def tip_force(self) -> float:

@@ -44,7 +44,7 @@ class FFRSystem:
     """The floating-frame equations of a :class:`~ancf_models.model.mechanism.Mechanism`.
 
     modes: beam name -> elastic modes (None: :data:`~.options.DEFAULT_MODES`, fewer if
-    the mesh has fewer); stiffening: ``"geometric"`` or ``"none"``.
+    the mesh has fewer); stiffening: ``"geometric"``, ``"axial-strain"`` or ``"none"``.
     Attributes: ``bodies``, ``n`` (generalized coordinates), ``constraints`` (rows of C),
     ``unit`` (scale of each coordinate for error norms).
     """
@@ -67,6 +67,7 @@ class FFRSystem:
         self.n, self.size_e = p0, e0
         self.unit = np.concatenate([b.unit for b in self.bodies])
         self.gravity = np.asarray(mechanism.gravity, dtype=float)
+        self._drive, self._slide = [], []   # the driven joints' rates at the time of set_time
         self._constraint_rows()
         self._drop_redundant_constraints()
         self._loads()
@@ -192,9 +193,9 @@ class FFRSystem:
         laws add: ``n'' . s + 2 n' . s'`` for a clamp, ``-d_c position''`` for a slider (zero for
         the other rows)."""
         out = np.zeros(len(self.constraints))
-        for i, acceleration in getattr(self, "_slide", ()):
+        for i, acceleration in self._slide:
             out[i] = -acceleration
-        for i, dofs, phi, rate, acceleration in getattr(self, "_drive", ()):
+        for i, dofs, phi, rate, acceleration in self._drive:
             normal, tangent = np.array([-math.sin(phi), math.cos(phi)]), np.array([math.cos(phi), math.sin(phi)])
             out[i] = ((-acceleration * tangent - rate * rate * normal) @ e[dofs]
                       - 2.0 * rate * tangent @ e_dot[dofs])
@@ -322,11 +323,11 @@ class FFRSystem:
         jac = self.constraint_jacobian(parts)
         zero_lam = np.zeros(len(self.constraints))
         x = np.zeros(self.n)
+        mass = self.mass(parts)
+        k = len(self.constraints)
+        system = np.block([[mass, jac.T], [jac, np.zeros((k, k))]])
         for _ in range(2):   # the geometric stiffness depends on the frame's acceleration
             r, _, _ = self.residual(z, v, x, zero_lam, values)
-            mass = self.mass(parts)
-            k = len(self.constraints)
-            system = np.block([[mass, jac.T], [jac, np.zeros((k, k))]])
             rhs = np.concatenate([mass @ x - r, -self.constraints @ gamma - self._driven_velocity_term(e, e_dot)])
             solution = np.linalg.lstsq(system, rhs, rcond=None)[0]
             x, lam = solution[:self.n], solution[self.n:]
