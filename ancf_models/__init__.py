@@ -14,7 +14,6 @@ paper's specifications, named cases, exact solutions), :mod:`.engines`,
 """
 from .api import simulate, solve_static
 from .errors import SimulationError
-from .model.files import load_model, read_model, save_model
 from .model.laws import Constant, ExponentialRise, Linear, Piecewise, SpinUp
 from .model.mechanism import (Beam, Clamp, Mechanism, Moment, Pin, PinToGround, PlacedBeam, PointForce, RigidMotion,
                               Slider, SpringDamper)
@@ -34,3 +33,12 @@ __all__ = [
     "make_model", "RunSettings", "StaticSettings", "Linear", "SpinUp", "RigidMotion", "AxialDisplacement",
     "SlopeAngle", "SpinUpBeam", "save_model", "load_model", "read_model",
 ]
+
+
+def __getattr__(name):
+    """The mechanism-file functions of :mod:`.model.files`, imported when first used."""
+    if name in ("load_model", "read_model", "save_model"):
+        from .model import files
+
+        return getattr(files, name)
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")

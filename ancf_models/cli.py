@@ -20,7 +20,6 @@ from .api import simulate, solve_static
 from .engines import ENGINES
 from .errors import SimulationError
 from .model import checks
-from .model.files import read_model
 from .problems.cases import BENCHMARK_NAMES, CASES
 from .problems.fields import parse_assignment, with_fields
 from .problems.catalog import MODELS, STATIC_MODELS, make_model
@@ -92,6 +91,8 @@ def _model_file(args):
         raise ValueError(f"model: no file {args.model!r}")
     if args.moment is not None:
         raise ValueError("--moment: a mechanism file has its own loads (change one with --set loads[0].law=...)")
+    from .model.files import read_model
+
     model = read_model(args.model, args.set)
     if args.t_end is None and model.default_t_end is None:
         raise ValueError(f"{args.model}: no end time: give --t-end T, or put t_end = T under [run] in the file")

@@ -9,7 +9,7 @@ import numpy as np
 from .reports.files import write_csv, write_json
 
 
-@dataclass
+@dataclass(eq=False)   # holds arrays: compared by identity
 class Result:
     """Outputs of a dynamic run (``times`` in s) or a static solve (``times`` = load factors).
 

@@ -2,11 +2,12 @@
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field
+from dataclasses import field
 
 import numpy as np
 
 from .model import checks
+from .model.values import Value
 
 #: Default time step (s) and sample interval (s) of dynamic runs: chosen from the
 #: work-precision measurements (docs/performance.md).
@@ -25,8 +26,7 @@ def _multiple(value: float, unit: float) -> int | None:
     return n if n >= 1 and abs(ratio - n) <= 1e-9 * max(1.0, ratio) else None
 
 
-@dataclass(frozen=True)
-class RunSettings:
+class RunSettings(Value):
     """Settings of a dynamic run.
 
     t_end: end time (s), the run starts at 0 from rest.
@@ -89,8 +89,7 @@ class RunSettings:
                                  f"got {self.step:g}")
 
 
-@dataclass(frozen=True)
-class StaticSettings:
+class StaticSettings(Value):
     """Settings of a static equilibrium solve with load stepping.
 
     load_steps: number of equal load increments (>= 1); loads and gravity are

@@ -106,7 +106,8 @@ def test_ctrl_c_stops_a_sweep_at_once(in_tmp):
                 break
             time.sleep(0.02)
         else:
-            pytest.fail("processes of the interrupted command still run 2 s after Ctrl-C")
+            pytest.fail(f"processes of the interrupted command still run 2 s after Ctrl-C; "
+                        f"exit status {proc.returncode}, stderr after it: {rest[-3000:]!r}")
     finally:
         if proc.poll() is None:
             proc.kill()

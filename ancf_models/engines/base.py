@@ -27,7 +27,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 
-@dataclass
+@dataclass(eq=False)   # holds arrays: compared by identity
 class EngineRun:
     """What an engine hands back.
 

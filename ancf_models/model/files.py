@@ -55,13 +55,14 @@ from __future__ import annotations
 import dataclasses
 import numbers
 import os
-from dataclasses import MISSING, dataclass, fields
+from dataclasses import MISSING, fields
 
 from . import checks
 from .laws import LAWS
 from .mechanism import JOINTS, LOADS, Beam, Mechanism, Pin, PlacedBeam, RigidMotion
 from .outputs import OUTPUTS
 from .refs import BeamPoint, NodeRef
+from .values import Value
 
 #: The kinds of typed tables: key -> (label, the classes its ``type`` may name).
 KINDS = {"joints": ("joint", JOINTS), "loads": ("load", LOADS), "outputs": ("output", OUTPUTS), "law": ("law", LAWS)}
@@ -78,8 +79,7 @@ _STRING_FIELDS = {"name", "unit", "beam"}
 _HEADER = "# A planar mechanism of ANCF beams (ancf_models); SI units, angles in rad.\n"
 
 
-@dataclass(frozen=True)
-class ModelFile:
+class ModelFile(Value):
     """A mechanism read from a file with its ``[run]`` settings (s, None where the file has none).
 
     It serves as a specification: :func:`~ancf_models.simulate` takes it and uses the

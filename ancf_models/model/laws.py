@@ -12,16 +12,15 @@ second order.
 """
 from __future__ import annotations
 
-from dataclasses import dataclass
 from typing import Sequence, Union
 
 import numpy as np
 
 from . import checks
+from .values import Value
 
 
-@dataclass(frozen=True)
-class Constant:
+class Constant(Value):
     """A constant value (units of the load it scales)."""
 
     value: float = 1.0
@@ -34,8 +33,7 @@ class Constant:
         return (self.value if derivative == 0 else 0.0) + 0.0 * t
 
 
-@dataclass(frozen=True)
-class ExponentialRise:
+class ExponentialRise(Value):
     """``amplitude * (1 - exp(-t / time_constant))``; eq. 45 of the paper.
 
     ``time_constant`` in s; the result has the units of ``amplitude``.
@@ -55,8 +53,7 @@ class ExponentialRise:
         return -self.amplitude * (-1.0 / self.time_constant) ** derivative * ops.exp(-t / self.time_constant)
 
 
-@dataclass(frozen=True)
-class Linear:
+class Linear(Value):
     """``offset + rate * t``: e.g. an angle (rad) turning at a constant ``rate`` (rad/s)."""
 
     rate: float
@@ -72,8 +69,7 @@ class Linear:
                 (self.rate if derivative == 1 else 0.0) + 0.0 * t)
 
 
-@dataclass(frozen=True)
-class SpinUpRamp:
+class SpinUpRamp(Value):
     """The first piece of :class:`SpinUp`: ``(W/T) [t^2/2 + (T/2 pi)^2 (cos(2 pi t/T) - 1)]``,
     whose rate rises smoothly from 0 to ``final_rate`` W (rad/s) over ``duration`` T (s)."""
 
@@ -98,8 +94,7 @@ class SpinUpRamp:
 Smooth = Union[Constant, ExponentialRise, Linear, SpinUpRamp]
 
 
-@dataclass(frozen=True)
-class Piecewise:
+class Piecewise(Value):
     """Smooth ``pieces`` switched at increasing ``breakpoints`` (s).
 
     Piece ``k`` holds on ``(breakpoints[k-1], breakpoints[k]]``: the value at a
@@ -120,8 +115,7 @@ class Piecewise:
             raise ValueError(f"breakpoints must increase strictly, got {self.breakpoints}")
 
 
-@dataclass(frozen=True)
-class SpinUp:
+class SpinUp(Value):
     """The spin-up law of Kane, Ryan & Banerjee (1987), an angle (rad):
     ``theta(t) = (W/T) [t^2/2 + (T/2 pi)^2 (cos(2 pi t/T) - 1)]`` for t < T and
     ``W (t - T/2)`` after: the rate rises smoothly from 0 to ``final_rate`` W (rad/s)

@@ -14,7 +14,7 @@ a unit vector along the beam in the reference configuration).
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field, fields
+from dataclasses import field, fields
 from typing import Union
 
 import numpy as np
@@ -23,10 +23,10 @@ from . import checks
 from .laws import LAWS, Constant, Law, breakpoints, evaluate
 from .outputs import OUTPUTS
 from .refs import PLACES, BeamPoint, NodeRef
+from .values import Value
 
 
-@dataclass(frozen=True)
-class Beam:
+class Beam(Value):
     """Material and mesh of one straight beam.
 
     length (m), area (m^2), second_moment_of_area (m^4), density (kg/m^3),
@@ -83,8 +83,7 @@ class Beam:
         return self.length / self.elements
 
 
-@dataclass(frozen=True)
-class PlacedBeam:
+class PlacedBeam(Value):
     """A beam named ``name``, starting at ``start`` (m) along direction ``angle`` (rad)."""
 
     name: str
@@ -114,15 +113,13 @@ class PlacedBeam:
 
 
 # ---------------------------------------------------------------- joints
-@dataclass(frozen=True)
-class PinToGround:
+class PinToGround(Value):
     """The node's position is fixed where it is; its slope is free (eq. 27 with ground)."""
 
     node: NodeRef
 
 
-@dataclass(frozen=True)
-class Clamp:
+class Clamp(Value):
     """The node's position and slope are fixed where they are.
 
     With ``angle`` (a law, rad, counter-clockwise, 0 at t = 0) the clamp is driven:
@@ -143,16 +140,14 @@ class Clamp:
         return self.angle is not None
 
 
-@dataclass(frozen=True)
-class Pin:
+class Pin(Value):
     """Two coincident nodes keep equal positions; their slopes stay independent (eq. 27)."""
 
     node_a: NodeRef
     node_b: NodeRef
 
 
-@dataclass(frozen=True)
-class Slider:
+class Slider(Value):
     """The node moves on a straight guide through its reference position.
 
     ``direction`` (rad) is the guide's angle from +x; the node's displacement
@@ -205,8 +200,7 @@ JOINTS = (PinToGround, Clamp, Pin, Slider)
 
 
 # ---------------------------------------------------------------- loads
-@dataclass(frozen=True)
-class Moment:
+class Moment(Value):
     """A concentrated moment ``law(t)`` (N m, counter-clockwise positive) at a node
     or a :class:`BeamPoint` (eq. 23)."""
 
@@ -214,8 +208,7 @@ class Moment:
     law: Law
 
 
-@dataclass(frozen=True)
-class PointForce:
+class PointForce(Value):
     """A dead force ``law(t) * vector`` (N) at a node or a :class:`BeamPoint` (eq. 17);
     ``vector`` fixed in space."""
 
@@ -227,8 +220,7 @@ class PointForce:
         object.__setattr__(self, "vector", checks.vector2("vector", self.vector))
 
 
-@dataclass(frozen=True)
-class SpringDamper:
+class SpringDamper(Value):
     """A linear Cartesian spring-damper between two nodes (eq. 24).
 
     The force on ``node_b`` is ``k (r_a - r_b - d0) + c (v_a - v_b)``, with ``d0``
@@ -252,8 +244,7 @@ LOADS = (Moment, PointForce, SpringDamper)
 
 
 # ---------------------------------------------------------------- initial motion
-@dataclass(frozen=True)
-class RigidMotion:
+class RigidMotion(Value):
     """An initial rigid motion: angular velocity ``angular_velocity`` (rad/s, counter-clockwise)
     about the point ``center`` (m) plus a translation ``velocity`` (m/s).
 
@@ -282,8 +273,7 @@ class RigidMotion:
 
 
 # ---------------------------------------------------------------- mechanism
-@dataclass(frozen=True)
-class Mechanism:
+class Mechanism(Value):
     """Beams, joints, loads, gravity (m/s^2, a vector) and outputs of a planar mechanism.
 
     ``joints`` are of :data:`JOINTS`, ``loads`` of :data:`LOADS` and ``outputs``

@@ -7,13 +7,13 @@ both engines report every output the same way.
 """
 from __future__ import annotations
 
-from dataclasses import dataclass
 from typing import TYPE_CHECKING, Mapping
 
 import numpy as np
 
 from .kinematics import point_position
 from .refs import BeamPoint, NodeRef
+from .values import Value
 
 if TYPE_CHECKING:
     from .mechanism import Mechanism
@@ -44,8 +44,7 @@ def _point_nodes(mech: Mechanism, where) -> list:
     return [start, end]
 
 
-@dataclass(frozen=True)
-class ChordAngle:
+class ChordAngle(Value):
     """Direction (rad) of the chord from ``start`` to ``end``: ``atan2`` of the chord,
     unwrapped continuously in time (counter-clockwise positive, so a pendulum
     released along +x falls to negative angles)."""
@@ -63,8 +62,7 @@ class ChordAngle:
         return np.unwrap(np.arctan2(d[:, 1], d[:, 0]))
 
 
-@dataclass(frozen=True)
-class TransverseDeflection:
+class TransverseDeflection(Value):
     """Transverse deformation (m) of ``tip`` in a frame attached at node ``base``:
     ``(r_tip - r_base) . n0`` with ``n0 = k x t0`` and ``t0`` the unit slope at
     ``base``; positive to the left of the slope direction.  This is the
@@ -84,7 +82,6 @@ class TransverseDeflection:
         return -d[:, 0] * t0[:, 1] + d[:, 1] * t0[:, 0]
 
 
-@dataclass(frozen=True)
 class AxialDisplacement(TransverseDeflection):
     """Axial displacement (m) of ``tip`` in a frame attached at node ``base``:
     ``(r_tip - r_base) . t0`` minus its reference value, ``t0`` the unit slope at ``base``
@@ -95,8 +92,7 @@ class AxialDisplacement(TransverseDeflection):
         return _along_base(mech, self.base, self.tip, q) - _along_base(mech, self.base, self.tip, reference)[0]
 
 
-@dataclass(frozen=True)
-class SlopeAngle:
+class SlopeAngle(Value):
     """Direction (rad) of the slope at ``node``: ``atan2`` of ``r'``, unwrapped continuously
     in time (counter-clockwise positive); e.g. the angle of a driven hub."""
 
@@ -125,8 +121,7 @@ def _along_base(mech, base, tip, q) -> np.ndarray:
     return d[:, 0] * t0[:, 0] + d[:, 1] * t0[:, 1]
 
 
-@dataclass(frozen=True)
-class ChordDeflection:
+class ChordDeflection(Value):
     """Signed distance (m) of ``point`` from the chord from ``start`` to ``end``,
     positive to the left of the chord direction (``start`` towards ``end``)."""
 
@@ -147,8 +142,7 @@ class ChordDeflection:
         return (chord[:, 0] * rel[:, 1] - chord[:, 1] * rel[:, 0]) / np.linalg.norm(chord, axis=1)
 
 
-@dataclass(frozen=True)
-class Coordinate:
+class Coordinate(Value):
     """Absolute coordinate ``axis`` (0: x, 1: y) of a node or beam point (m)."""
 
     name: str
@@ -167,8 +161,7 @@ class Coordinate:
         return _point(mech, self.where, q)[:, self.axis].copy()
 
 
-@dataclass(frozen=True)
-class Displacement:
+class Displacement(Value):
     """Displacement (m) along ``axis`` (0: x, 1: y) of a node or beam point from
     its reference position."""
 

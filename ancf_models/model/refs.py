@@ -1,21 +1,19 @@
 """Places on a mechanism: a node of a beam, or a point along a beam."""
 from __future__ import annotations
 
-from dataclasses import dataclass
 
 from . import checks
+from .values import Value
 
 
-@dataclass(frozen=True)
-class NodeRef:
+class NodeRef(Value):
     """Node ``index`` of beam ``beam``; negative indices count from the end (-1: last)."""
 
     beam: str
     index: int
 
 
-@dataclass(frozen=True)
-class BeamPoint:
+class BeamPoint(Value):
     """The point at arc-length fraction ``fraction`` (0: start, 1: end) of beam ``beam``."""
 
     beam: str

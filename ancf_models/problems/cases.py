@@ -5,14 +5,13 @@ One registry, :data:`CASES`, read by ``validate``, ``bench``, ``stress``,
 """
 from __future__ import annotations
 
-from dataclasses import dataclass
 
+from ..model.values import Value
 from .kane import SpinUpBeam
 from .paper import Pendulum, SliderCrank
 
 
-@dataclass(frozen=True)
-class Tolerance:
+class Tolerance(Value):
     """Largest allowed difference: ``absolute`` (output units), or ``relative``
     to the output's peak magnitude; the larger of the two when both are given."""
 
@@ -30,8 +29,7 @@ class Tolerance:
         return " or ".join(parts)
 
 
-@dataclass(frozen=True)
-class NamedCase:
+class NamedCase(Value):
     """A named case: ``spec`` over 0..``t_end`` (s).
 
     ``tolerances``: engine name -> {output -> Tolerance}: how far each engine's

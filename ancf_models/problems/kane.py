@@ -8,18 +8,17 @@ passes its first bending frequency.
 """
 from __future__ import annotations
 
-from dataclasses import dataclass
 
 from ..model import checks
 from ..model.laws import SpinUp
 from ..model.mechanism import Beam, Clamp, Mechanism, PlacedBeam, RigidMotion
 from ..model.outputs import AxialDisplacement, SlopeAngle, TransverseDeflection
 from ..model.refs import NodeRef
+from ..model.values import Value
 from .paper import beam_of
 
 
-@dataclass(frozen=True)
-class SpinUpBeam:
+class SpinUpBeam(Value):
     """Kane's beam: L = 10 m, a = 4e-4 m^2, I = 2e-7 m^4, rho = 3000 kg/m^3, E = 7e10 N/m^2
     (EA = 2.8e7 N, EI = 1.4e4 N m^2, rho a = 1.2 kg/m), clamped at the hub's axis (hub
     radius 0) along +x, no gravity.

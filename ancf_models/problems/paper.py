@@ -8,13 +8,14 @@ from __future__ import annotations
 
 import dataclasses
 import math
-from dataclasses import dataclass, field
+from dataclasses import field
 
 from ..model import checks
 from ..model.laws import Constant, ExponentialRise, Piecewise
 from ..model.mechanism import Beam, Clamp, Mechanism, Moment, Pin, PinToGround, PlacedBeam, PointForce, Slider
 from ..model.outputs import ChordAngle, ChordDeflection, Coordinate, Displacement, TransverseDeflection
 from ..model.refs import BeamPoint, NodeRef
+from ..model.values import Value
 
 #: Standard gravity (m/s^2), the pendulum's default.
 STANDARD_GRAVITY = 9.81
@@ -39,8 +40,7 @@ def paper_rod() -> Beam:
     return dataclasses.replace(paper_crank(), length=0.304, youngs_modulus=0.5e8, elements=8, modes=5)
 
 
-@dataclass(frozen=True)
-class Pendulum:
+class Pendulum(Value):
     """The free-falling flexible pendulum of section 6.1.
 
     A beam released from rest along +x, pinned at x = 0 (position only),
@@ -93,8 +93,7 @@ class Pendulum:
 MOMENT_LAWS = ("eq45", "eq46")
 
 
-@dataclass(frozen=True)
-class SliderCrank:
+class SliderCrank(Value):
     """The flexible slider-crank of section 6.2.
 
     Crank and rod start collinear along +x; the crank is pinned to ground at
@@ -155,8 +154,7 @@ class SliderCrank:
                                      BeamPoint("rod", 0.5))))
 
 
-@dataclass(frozen=True)
-class Cantilever:
+class Cantilever(Value):
     """A cantilever clamped at the origin along +x under a dead tip force along -y.
 
     The large-deflection static benchmark with an exact answer, the elastica

@@ -35,6 +35,7 @@ from typing import Callable, Sequence
 
 from ..api import simulate, solve_static
 from ..errors import SimulationError
+from ..model.values import Value
 
 #: The cause of a case whose worker process died while running it.
 WORKER_DIED = "the worker process running it died"
@@ -42,8 +43,7 @@ WORKER_DIED = "the worker process running it died"
 STOP_GRACE = 0.5
 
 
-@dataclass(frozen=True)
-class Case:
+class Case(Value):
     """One run: ``spec`` on ``engine`` with ``simulate`` (or ``solve_static`` when
     ``static``) keyword arguments ``settings``; ``label`` names it in reports."""
 
@@ -293,7 +293,7 @@ def run_cases(cases: Sequence[Case], executor: Executor | None = None,
     return values_or_raise(sweep(run_case, cases, executor, progress, journal), cases)
 
 
-@dataclass
+@dataclass(eq=False)   # holds a Result: compared by identity
 class Outcome:
     """What became of one case: its ``result``, or the SimulationError's ``time`` and ``cause``."""
 

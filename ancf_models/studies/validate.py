@@ -8,17 +8,16 @@ figures and files are :mod:`ancf_models.reports.validation`.
 """
 from __future__ import annotations
 
-from dataclasses import dataclass
 
 import numpy as np
 
 from .. import metrics
+from ..model.values import Value
 from ..problems.cases import CASES, REFERENCE_ENGINE, VALIDATION_SAMPLE, VALIDATION_STEP, Tolerance
 from .sweeps import Case, run_cases
 
 
-@dataclass(frozen=True)
-class Row:
+class Row(Value):
     """One output of one case: largest difference over time, peak, ratio, tolerance."""
 
     benchmark: str

@@ -6,7 +6,15 @@
 - :mod:`.energy`: the cable element's strain energy;
 - :mod:`.handoff`: :func:`to_exudyn`, a mechanism handed to Exudyn with the maps into it.
 """
-from .handoff import ExudynHandoff, to_exudyn
 from .run import ExudynEngine
 
 __all__ = ["ExudynEngine", "ExudynHandoff", "to_exudyn"]
+
+
+def __getattr__(name):
+    """:mod:`.handoff`'s names, imported when first used (a run does not need them)."""
+    if name in ("ExudynHandoff", "to_exudyn"):
+        from . import handoff
+
+        return getattr(handoff, name)
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")

@@ -33,7 +33,7 @@ from ...model.mechanism import Clamp, Mechanism, Moment, Pin, PinToGround, Point
 from ...model.refs import NodeRef
 
 
-@dataclass
+@dataclass(eq=False)   # holds a MainSystem: compared by identity
 class ExudynModel:
     """A mechanism built into Exudyn.
 

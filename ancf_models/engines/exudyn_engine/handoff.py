@@ -25,7 +25,7 @@ from .options import engine_options
 from .run import dynamic_settings
 
 
-@dataclass
+@dataclass(eq=False)   # holds a MainSystem: compared by identity
 class ExudynHandoff:
     """A mechanism in Exudyn, for further use.
 

@@ -11,12 +11,13 @@ import sys
 import tempfile
 import time
 from concurrent.futures import Executor
-from dataclasses import dataclass, replace
+from dataclasses import replace
 from pathlib import Path
 
 import numpy as np
 
 from ...errors import SimulationError
+from ...model.values import Value
 from ...problems.cases import case
 from ...settings import DEFAULT_SAMPLE, DEFAULT_STEP
 from ..sweeps import Case, Journal, run_cases, sweep, values_or_raise
@@ -29,8 +30,7 @@ ONE_MODULE = "ancf_models.studies.bench.one"
 REFERENCE_FACTORS = (1, 2, 4)
 
 
-@dataclass(frozen=True)
-class Task:
+class Task(Value):
     """One timed measurement: ``kind`` is "config", "baseline", "overhead", "engines" or "scaling";
     ``benchmark`` a case name; ``t_end``, ``sample``, ``step`` in s; ``elements`` the mesh
     of a scaling run; ``process``: also time one whole-process run; ``others``: the engines an

@@ -3,7 +3,8 @@ configurations (:class:`Config`) and the constants the measurements and the
 analysis share."""
 from __future__ import annotations
 
-from dataclasses import dataclass
+from ...model.values import Value
+
 
 #: A run longer than this (s) is timed once instead of ``repeats`` times (and gets no
 #: whole-process run, which would only add the start-up time to it) ...
@@ -35,8 +36,7 @@ EXUDYN_VARIANTS = (("modified_newton", (True, False)), ("linear_solver", ("spars
                    ("reduced_integration", (0, 1, 2)))
 
 
-@dataclass(frozen=True)
-class Plan:
+class Plan(Value):
     """What a benchmark run measures.
 
     steps: generalized-alpha steps (s) of the Exudyn families; reference_steps:
@@ -90,8 +90,7 @@ QUICK = Plan(steps=(2e-3, 1e-3), reference_steps=(2e-3, 1e-3), ffr_steps=(1e-2, 
              process_runs="default", quick=True)
 
 
-@dataclass(frozen=True)
-class Config:
+class Config(Value):
     """One solver configuration: ``engine`` with a fixed ``step`` (s; None: the step is
     the sample interval, for ``solve_ivp`` whose own steps are adaptive), a Newton
     tolerance (None: the default) and engine ``options`` as sorted pairs.  A step

@@ -49,9 +49,9 @@ from __future__ import annotations
 import dataclasses
 import time
 from concurrent.futures import ThreadPoolExecutor
-from dataclasses import dataclass
 
 from ...engines import engine_status, get_engine
+from ...model.values import Value
 from ..sweeps import run_tolerant
 from .analyse import (dead_centres_summary, dead_start_summary, determinism_summary, element_summary,
                       energy_summary, initial_angle_summary, jump_summary, long_summary, step_summary,
@@ -65,8 +65,7 @@ __all__ = ["Study", "STUDIES", "measure", "run_studies", "Plan", "FULL", "QUICK"
            "STEP_TOLERANCES", "STIFF_SETTINGS", "ENERGY_RADII", "LONG_SAMPLE", "PARTED"]
 
 
-@dataclass(frozen=True)
-class Study:
+class Study(Value):
     """A study: its cases ``cases(plan, engines) -> [(meta, Case)]``, its ``summary(plan,
     [(meta, Outcome)]) -> dict``, and ``derived`` further report entries ``(name,
     f(plan, [(meta, Outcome)], summary) -> dict)`` of the same outcomes."""

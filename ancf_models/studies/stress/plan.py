@@ -8,13 +8,13 @@ from __future__ import annotations
 
 import dataclasses
 import math
-from dataclasses import dataclass, field
+from dataclasses import field
 
+from ...model.values import Value
 from ...problems.cases import case
 
 
-@dataclass(frozen=True)
-class Integrator:
+class Integrator(Value):
     """An engine with fixed settings (``simulate`` keywords) and the step ladder it is tried on:
     :attr:`Plan.explicit_steps` when ``explicit``, else :attr:`Plan.steps`."""
 
@@ -46,8 +46,7 @@ def integrators(engines) -> tuple:
 STEP_TOLERANCES = {"pendulum": ("angle", 1e-3), "slider-crank-eq46": ("slider_x", 1e-4)}
 
 
-@dataclass(frozen=True)
-class Plan:
+class Plan(Value):
     """The sizes of every study (times and steps in s, moduli in N/m^2, moments in N m,
     angles in rad): :data:`FULL` for the command, :data:`QUICK` for tests."""
 
