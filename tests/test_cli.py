@@ -38,6 +38,30 @@ def test_pendulum_csv(in_tmp):
     assert record["versions"]["numpy"] == np.__version__
 
 
+#: Runs ``run pendulum --output x.csv`` in this process and prints the modules it loaded.
+LOADED = """
+import sys
+from ancf_models.cli import main
+assert main(["run", "pendulum", "--output", "x.csv", "--engine", sys.argv[1]]) == 0
+print(" ".join(sorted(sys.modules)))
+"""
+#: What a run needs on neither engine (start-up time, docs/performance.md).
+NOT_FOR_A_RUN = ("matplotlib", "scipy.integrate", "scipy.sparse", "scipy.linalg", "importlib.metadata", "tomllib",
+                 "ancf_models.studies", "ancf_models.reports.figures", "ancf_models.model.files",
+                 "ancf_models.engines.exudyn_engine.handoff", "ancf_models.engines.ffr_engine")
+
+
+@pytest.mark.parametrize("engine", ["exudyn", "reference"])
+def test_run_imports_only_what_it_uses(in_tmp, engine):
+    proc = subprocess.run([sys.executable, "-c", LOADED, engine], capture_output=True, text=True)
+    assert proc.returncode == 0, proc.stderr
+    loaded = set(proc.stdout.split())
+    assert f"ancf_models.engines.{engine}_engine" in loaded and (in_tmp / "x.csv").is_file()
+    unwanted = {m for m in loaded for n in NOT_FOR_A_RUN if m == n or m.startswith(n + ".")}
+    assert unwanted <= {"scipy.linalg._flapack"}, unwanted   # LAPACK's compiled module alone (reference_solver/lapack.py)
+    assert ("exudyn" in loaded) == (engine == "exudyn")
+
+
 @pytest.mark.parametrize("moment", ["eq45", "eq46"])
 def test_slider_crank_csv(in_tmp, moment):
     assert main(["run", "slider-crank", "--moment", moment, "--output", "s.csv", "--sample", "0.01"]) == 0
