@@ -9,7 +9,8 @@ import pytest
 
 from ancf_models import Pendulum
 from ancf_models.errors import SimulationError
-from ancf_models.studies.sweeps import WORKER_DIED, Case, Journal, run_cases, run_tolerant
+from ancf_models.studies.sweeps import POLL, WORKER_DIED, Case, Journal, run_cases, run_tolerant, sweep
+
 
 @dataclasses.dataclass(frozen=True)
 class Killer:
@@ -58,6 +59,27 @@ def test_run_cases_reports_the_dead_worker_as_its_case_failing():
     with pytest.raises(SimulationError, match=WORKER_DIED) as info:
         run_cases(_cases(2, killer_at=1))
     assert "killer" in info.value.cause
+
+
+def test_an_interrupt_swallowed_in_the_main_thread_still_stops_the_sweep():
+    """Ctrl-C that code of the main thread swallows (here the progress callback; in general a
+    finalizer running when the signal arrives) still stops the sweep, within POLL s."""
+    ended = []
+
+    def swallowing(done, total, item):
+        ended.append(done)
+        if done == 1:
+            try:
+                os.kill(os.getpid(), signal.SIGINT)
+                time.sleep(1.0)   # the KeyboardInterrupt is raised here, and lost
+            except KeyboardInterrupt:
+                pass
+
+    start = time.monotonic()
+    with pytest.raises(KeyboardInterrupt):
+        sweep(time.sleep, [0.5] * 12, progress=swallowing, workers=2)
+    assert ended[0] == 1 and len(ended) < 4 and time.monotonic() - start < 0.5 + 2 * POLL + 1.5
+    assert signal.getsignal(signal.SIGINT) is signal.default_int_handler   # restored after the sweep
 
 
 def _runs(folder, after=()) -> set:

@@ -17,19 +17,22 @@ Faults and interrupts (:func:`sweep`, which both use):
   finish.  On a dask cluster the scheduler does the same (``KilledWorker``).
 - An interrupt (Ctrl-C) stops a local pool at once: what has not started is
   cancelled and the workers are terminated (they ignore SIGINT themselves, so
-  that only the parent reports it).
+  that only the parent reports it); an interrupt that code of the main thread
+  swallowed is recorded too and still stops it, within :data:`POLL` s.
 - With a :class:`Journal`, each finished case is written to a file as it
   ends; a sweep given the same journal again (``--resume``) repeats none of them.
 """
 from __future__ import annotations
 
+import contextlib
 import hashlib
 import os
 import pickle
 import signal
 import tempfile
+import threading
 import time
-from concurrent.futures import BrokenExecutor, Executor, ProcessPoolExecutor, as_completed
+from concurrent.futures import FIRST_COMPLETED, BrokenExecutor, Executor, ProcessPoolExecutor, wait
 from dataclasses import dataclass, field
 from typing import Callable, Sequence
 
@@ -41,6 +44,10 @@ from ..model.values import Value
 WORKER_DIED = "the worker process running it died"
 #: Seconds a terminated worker gets before it is killed.
 STOP_GRACE = 0.5
+#: Seconds between two looks at the interrupt flag while a sweep waits for its cases.
+POLL = 0.2
+#: Set by Ctrl-C during a sweep (see :func:`_interrupts_recorded`).
+_INTERRUPTED = threading.Event()
 
 
 class Case(Value):
@@ -162,6 +169,44 @@ def _tracked(function, item, marker: str):
         os.unlink(marker)
 
 
+def _record_interrupt(signum, frame):
+    """SIGINT during a sweep: recorded, then raised as KeyboardInterrupt as Python does."""
+    _INTERRUPTED.set()
+    raise KeyboardInterrupt
+
+
+@contextlib.contextmanager
+def _interrupts_recorded():
+    """Record Ctrl-C for the duration of a sweep, as well as raising it.
+
+    Python discards an exception raised where it cannot propagate (a finalizer or weakref
+    callback that the main thread happens to run when the signal arrives), and code of the
+    main thread may catch it (a progress callback); the flag still stops the sweep within
+    :data:`POLL` s.  Only in the main thread, and only over Python's default handler.
+    """
+    if (threading.current_thread() is not threading.main_thread()
+            or signal.getsignal(signal.SIGINT) is not signal.default_int_handler):
+        yield
+        return
+    _INTERRUPTED.clear()
+    previous = signal.signal(signal.SIGINT, _record_interrupt)
+    try:
+        yield
+    finally:
+        signal.signal(signal.SIGINT, previous)
+
+
+def _completed(futures):
+    """``futures`` as they complete, like :func:`concurrent.futures.as_completed`; raises
+    KeyboardInterrupt as soon as an interrupt is recorded, even one that was swallowed."""
+    pending = set(futures)
+    while pending:
+        if _INTERRUPTED.is_set():
+            raise KeyboardInterrupt
+        done, pending = wait(pending, timeout=POLL, return_when=FIRST_COMPLETED)
+        yield from done
+
+
 def _is_death(error) -> bool:
     """Whether ``error`` from a future means that the worker running it died."""
     return isinstance(error, (BrokenExecutor, WorkerDied)) or type(error).__name__ == "KilledWorker"
@@ -199,10 +244,11 @@ def sweep(function: Callable, items: Sequence, executor: Executor | None = None,
         if progress is not None:
             progress(count[0], len(items), items[i])
 
-    if executor is None:
-        _run_local(function, items, todo, finish, workers)
-    else:
-        _run_on(executor, function, items, todo, finish)
+    with _interrupts_recorded():
+        if executor is None:
+            _run_local(function, items, todo, finish, workers)
+        else:
+            _run_on(executor, function, items, todo, finish)
     return [(None, value) if isinstance(value, Exception) and error is None else (value, error)
             for value, error in out]
 
@@ -211,7 +257,7 @@ def _run_on(executor, function, items, todo, finish) -> None:
     """Run the items ``todo`` on a given executor; an interrupt cancels what has not started."""
     futures = {executor.submit(function, items[i]): i for i in todo}
     try:
-        for future in as_completed(futures):
+        for future in _completed(futures):
             try:
                 value = future.result()
             except Exception as error:   # noqa: BLE001 - kept per item, raised by the caller
@@ -238,7 +284,7 @@ def _run_local(function, items, todo, finish, workers) -> None:
             try:
                 futures = {pool.submit(_tracked, function, items[i], os.path.join(folder, str(i))): i for i in batch}
                 processes = list(pool._processes.values())
-                for future in as_completed(futures):
+                for future in _completed(futures):
                     i = futures[future]
                     try:
                         value = future.result()
