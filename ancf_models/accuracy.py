@@ -89,6 +89,10 @@ def settings_for_accuracy(spec, accuracy, engine: str = "exudyn", t_end=None, sa
     if unknown:
         raise ValueError(f"accuracy: unknown output(s) {sorted(unknown)}; outputs are {sorted(known)}")
     rows = read_table() if table is None else table
+    measured = sorted({r["engine"] for r in rows if r["benchmark"] == name})
+    if engine not in measured:
+        raise ValueError(f"accuracy: the work-precision table holds no measurement of engine {engine!r} on {name} "
+                         f"(it has {', '.join(measured) or 'none'}): give step= instead")
     t_end = spec.default_t_end if t_end is None else t_end
     sample = DEFAULT_SAMPLE if sample is None else sample
     jumps = spec.mechanism().jump_times()

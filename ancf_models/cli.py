@@ -198,7 +198,7 @@ def _stress(args) -> int:
 def _bench(args) -> int:
     from .accuracy import TABLE
     from .engines import available_engines
-    from .reports.bench import format_summary, write_report, write_runs_csv
+    from .reports.bench import format_summary, update_table, write_report
     from .studies import bench
 
     models = tuple(args.model) if args.model else BENCHMARK_NAMES
@@ -226,7 +226,7 @@ def _bench(args) -> int:
     if journal is not None:
         journal.remove()
     if args.write_table:
-        write_runs_csv(TABLE, report["runs"])
+        update_table(TABLE, report["runs"], engines)
         paths.append(str(TABLE))
     print(format_summary(report))
     print(f"{len(paths)} files in {args.out}/ (measured in {report['elapsed']:.0f} s)")
@@ -314,7 +314,8 @@ def parser() -> argparse.ArgumentParser:
     bench.add_argument("--quick", action="store_true", help="a few seconds: short spans, few settings")
     bench.add_argument("--out", default="bench", help="folder for bench.json, CSV tables, figures (default bench/)")
     bench.add_argument("--write-table", action="store_true",
-                       help="also replace the shipped table work_precision.csv (full run of all models and engines only)")
+                       help="also put the runs into the shipped table work_precision.csv (a full run of every "
+                            "model; the rows of the engines run are replaced, the others kept)")
     bench.add_argument("--from", dest="from_report", metavar="BENCH.JSON",
                        help="measure nothing: re-analyse a bench.json of an earlier run, write its tables and figures")
     _resume(bench)

@@ -15,6 +15,7 @@ from ancf_models import metrics
 from ancf_models.accuracy import TABLE, TABLE_COLUMNS, read_table, settings_for_accuracy
 from ancf_models.cli import main
 from ancf_models.problems.cases import BENCHMARK_NAMES
+from ancf_models.reports.bench import update_table
 from ancf_models.settings import DEFAULT_STEP
 from ancf_models.studies import bench as bm
 
@@ -194,6 +195,33 @@ def test_shipped_table_covers_every_benchmark():
         assert all(r["solve_time"] > 0 for r in rows if r["status"] == "ok")
 
 
+def test_write_table_replaces_only_the_engines_run(quick, tmp_path):
+    """``bench --write-table`` puts the engines it ran into the table and keeps the other engines' rows."""
+    _, report = quick
+    path = tmp_path / "table.csv"
+    path.write_text(TABLE.read_text())
+    shipped = path.read_text().splitlines()
+    ffr = [r for r in report["runs"] if r["engine"] == "ffr"]
+    update_table(path, report["runs"], ("ffr",))
+    lines = path.read_text().splitlines()
+    assert [line for line in lines if ",ffr," not in line] == [line for line in shipped if ",ffr," not in line]
+    table = read_table(path)
+    assert sum(r["engine"] == "ffr" for r in table) == len(ffr) > 0
+    order = [(BENCHMARK_NAMES.index(r["benchmark"]), ("exudyn", "reference", "ffr").index(r["engine"])) for r in table]
+    assert order == sorted(order)
+    update_table(path, report["runs"], ("reference",))
+    table = read_table(path)
+    assert sum(r["engine"] == "reference" for r in table) == sum(r["engine"] == "reference" for r in report["runs"])
+    assert sum(r["engine"] == "ffr" for r in table) == len(ffr)
+    assert [line for line in path.read_text().splitlines() if ",exudyn," in line] == \
+        [line for line in shipped if ",exudyn," in line]
+    path.write_text("benchmark,engine,step\npendulum,exudyn,0.001\n")   # another format
+    with pytest.raises(ValueError, match="columns"):
+        update_table(path, report["runs"], ("ffr",))
+    update_table(path, report["runs"], ("exudyn", "ffr"))
+    assert {r["engine"] for r in read_table(path)} == {"exudyn", "ffr"}
+
+
 def _table():
     """A made-up work-precision table of the pendulum: three settings and a failed one."""
     rows = []
@@ -238,6 +266,8 @@ def test_accuracy_rejects_unknown_output_mechanism_and_step():
         simulate(Pendulum().mechanism(), t_end=0.1, accuracy=1e-2)
     with pytest.raises(ValueError, match="step"):
         simulate(Pendulum(), step=1e-3, accuracy=1e-2)
+    with pytest.raises(ValueError, match="no measurement of engine 'reference' on pendulum .it has exudyn."):
+        settings_for_accuracy(Pendulum(), 1e-2, engine="reference", table=_table())
 
 
 def test_simulate_with_accuracy_uses_the_shipped_table():

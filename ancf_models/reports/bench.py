@@ -2,9 +2,13 @@
 ``bench.json``, the CSV tables, the figures and the text summary."""
 from __future__ import annotations
 
+import csv
+import os
 from pathlib import Path
 
 from ..accuracy import TABLE_COLUMNS
+from ..engines import ENGINES
+from ..problems.cases import BENCHMARK_NAMES
 from ..settings import DEFAULT_STEP
 from .files import save_figure, write_csv, write_json
 
@@ -32,6 +36,29 @@ def write_runs_csv(path, rows) -> None:
     (:data:`ancf_models.accuracy.TABLE_COLUMNS`: times in s, errors and peaks in output units)."""
     write_csv(path, TABLE_COLUMNS, [[_table_cell(r, c) for c in TABLE_COLUMNS] for r in rows], fmt=CSV_FORMAT,
               name="--out")
+
+
+def update_table(path, rows, engines) -> None:
+    """Put the runs ``rows`` of ``engines`` into the table at ``path`` (the shipped table's
+    format): the rows of those engines are replaced, those of any other engine kept, so that
+    each engine's rows come from one run.  Rows are ordered by benchmark, then engine.
+
+    Raises ValueError if rows of other engines would have to be kept from a table whose
+    columns are not :data:`~ancf_models.accuracy.TABLE_COLUMNS`.
+    """
+    kept = []
+    if os.path.isfile(path):
+        with open(path, newline="") as fh:
+            reader = csv.DictReader(fh)
+            others = [r for r in reader if r["engine"] not in engines]
+        if others and tuple(reader.fieldnames) != tuple(TABLE_COLUMNS):
+            raise ValueError(f"{os.fspath(path)}: its columns are not today's; measure every engine to rewrite "
+                             f"it (bench --write-table without --engine)")
+        kept = [[r[c] for c in TABLE_COLUMNS] for r in others]
+    order = {name: i for i, name in enumerate((*BENCHMARK_NAMES, *ENGINES))}
+    cells = sorted([[_table_cell(r, c) for c in TABLE_COLUMNS] for r in rows if r["engine"] in engines] + kept,
+                   key=lambda row: (order.get(row[0], len(order)), order.get(row[1], len(order))))
+    write_csv(path, TABLE_COLUMNS, cells, fmt=CSV_FORMAT, name="--write-table")
 
 
 def write_report(report: dict, out_dir) -> list:

@@ -70,8 +70,8 @@ up once before its first timing.
 The shipped table ``ancf_models/work_precision.csv``, which
 ``simulate(spec, accuracy=...)`` chooses from
 (:func:`ancf_models.accuracy.settings_for_accuracy`), is the ``runs`` of a
-full benchmark of every case and engine (``bench --write-table``); measured
-times and errors are in docs/, not here.
+full benchmark of every case, engine by engine (``bench --write-table`` replaces
+the rows of the engines it ran); measured times and errors are in docs/, not here.
 """
 from __future__ import annotations
 
