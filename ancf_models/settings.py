@@ -1,7 +1,6 @@
 """Solver settings shared by every engine, validated when made."""
 from __future__ import annotations
 
-import math
 from dataclasses import field
 
 import numpy as np

@@ -14,7 +14,7 @@ a unit vector along the beam in the reference configuration).
 from __future__ import annotations
 
 import math
-from dataclasses import field, fields
+from dataclasses import fields
 from typing import Union
 
 import numpy as np
@@ -22,7 +22,7 @@ import numpy as np
 from . import checks
 from .laws import LAWS, Constant, Law, breakpoints, evaluate
 from .outputs import OUTPUTS
-from .refs import PLACES, BeamPoint, NodeRef
+from .refs import BeamPoint, NodeRef
 from .values import Value
 
 

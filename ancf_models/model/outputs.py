@@ -12,7 +12,7 @@ from typing import TYPE_CHECKING, Mapping
 import numpy as np
 
 from .kinematics import point_position
-from .refs import BeamPoint, NodeRef
+from .refs import NodeRef
 from .values import Value
 
 if TYPE_CHECKING:

@@ -7,7 +7,6 @@ The paper's parameter values live here and nowhere else.
 from __future__ import annotations
 
 import dataclasses
-import math
 from dataclasses import field
 
 from ..model import checks
