@@ -4,7 +4,7 @@ Thin: each command parses its arguments, calls a study (:mod:`ancf_models.studie
 or :func:`~ancf_models.simulate`, and hands the result to a report
 (:mod:`ancf_models.reports`).  Bad input is reported as one line on stderr with
 exit status 2; a failed simulation as one line with exit status 1; an interrupt
-(Ctrl-C) as one line, "interrupted", with exit status 130.
+(Ctrl-C) as one line, "interrupted", with exit status 130; SIGTERM as "terminated", 143.
 """
 from __future__ import annotations
 
@@ -12,10 +12,12 @@ import argparse
 import dataclasses
 import json
 import os
+import signal
 import sys
 import time
 from pathlib import Path
 
+from . import interrupts
 from .api import simulate, solve_static
 from .engines import ENGINES
 from .errors import SimulationError
@@ -155,9 +157,18 @@ def _progress(start: float):
 
 def _journal(args):
     """The journal of finished cases in ``args.out`` (read back with ``--resume``, else started afresh)."""
-    from .studies.sweeps import Journal
+    from .studies.journal import Journal
 
-    return Journal(os.path.join(args.out, JOURNAL), resume=args.resume)
+    journal = Journal(os.path.join(args.out, JOURNAL), resume=args.resume)
+    if args.resume:
+        if not journal.found:
+            print(f"--resume: no unfinished run in {args.out}/ (no {JOURNAL}): running every case",
+                  file=sys.stderr)
+        else:
+            print(f"--resume: {len(journal.done)} finished case(s) in {args.out}/{JOURNAL} are not run again"
+                  + (f" ({journal.dropped} bytes of a torn last record dropped)" if journal.dropped else ""),
+                  file=sys.stderr)
+    return journal
 
 
 def _validate(args) -> int:
@@ -327,12 +338,14 @@ def main(argv=None) -> int:
     """Run the command line; returns the exit status (130 after an interrupt, Ctrl-C)."""
     argv = list(sys.argv[1:] if argv is None else argv)
     try:
-        args = parser().parse_args(argv)
-        args.argv = argv
-        return args.handler(args)
-    except KeyboardInterrupt:
-        print("interrupted", file=sys.stderr)
-        return 130
+        with interrupts.raise_on_terminate():
+            args = parser().parse_args(argv)
+            args.argv = argv
+            return args.handler(args)
+    except KeyboardInterrupt as stop:
+        signum = stop.signum if isinstance(stop, interrupts.Interrupted) else signal.SIGINT
+        print("terminated" if signum == signal.SIGTERM else "interrupted", file=sys.stderr)
+        return 128 + signum
     except ValueError as error:
         print(f"error: {error}", file=sys.stderr)
         return 2

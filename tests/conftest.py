@@ -6,6 +6,21 @@ from ancf_models import Beam, Clamp, Coordinate, Mechanism, NodeRef, PlacedBeam,
 from ancf_models.errors import SimulationError
 from ancf_models.studies.sweeps import Case, run_cases
 
+def pytest_addoption(parser):
+    parser.addoption("--full", action="store_true",
+                     help="the full tier: also run the tests marked slow (long studies, repeated stress tests)")
+
+
+def pytest_collection_modifyitems(config, items):
+    """The everyday tier (no --full) deselects the tests marked slow."""
+    if config.getoption("--full"):
+        return
+    slow = [item for item in items if item.get_closest_marker("slow")]
+    if slow:
+        config.hook.pytest_deselected(items=slow)
+        items[:] = [item for item in items if not item.get_closest_marker("slow")]
+
+
 #: A steel section (1 cm square), for the small test mechanisms.
 STEEL = dict(area=1e-4, second_moment_of_area=1e-4**2 / 12, density=7850.0, youngs_modulus=2.1e11)
 

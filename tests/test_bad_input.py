@@ -192,6 +192,6 @@ def test_cli_rejects_with_one_line_and_status_2(argv, word, capsys, in_tmp):
 @pytest.mark.parametrize("argv, word", [(["run", "pendulum", "--set", "area=-1"], "area"),
                                         (["stress", "--out", "/no/such/folder/x"], "--out")])
 def test_bad_input_in_a_process_is_one_line_without_traceback(argv, word):
-    proc = subprocess.run([sys.executable, "-m", "ancf_models", *argv], capture_output=True, text=True)
+    proc = subprocess.run([sys.executable, "-m", "ancf_models", *argv], capture_output=True, text=True, timeout=120)
     assert proc.returncode == 2 and proc.stdout == ""
     assert len(proc.stderr.splitlines()) == 1 and "Traceback" not in proc.stderr and word in proc.stderr

@@ -20,12 +20,29 @@ from ancf_models.settings import DEFAULT_STEP
 from ancf_models.studies import bench as bm
 
 
+#: The benchmarks the everyday tier's quick run measures (the full tier: every one).
+EVERYDAY_MODELS = ("pendulum",)
+
+
 @pytest.fixture(scope="module")
-def quick(tmp_path_factory):
-    """One ``bench --quick`` run through the command line (default executors: process pools)."""
+def quick(tmp_path_factory, request):
+    """One ``bench --quick`` run through the command line (default executors: process pools): of
+    every benchmark in the full tier, of EVERYDAY_MODELS in the everyday tier."""
     out = tmp_path_factory.mktemp("bench") / "out"
-    assert main(["bench", "--quick", "--out", str(out)]) == 0
+    models = () if request.config.getoption("--full") else [a for m in EVERYDAY_MODELS for a in ("--model", m)]
+    assert main(["bench", "--quick", "--out", str(out), *models]) == 0
     return out, json.loads((out / "bench.json").read_text())
+
+
+def _measured(report) -> set:
+    """The benchmarks the quick run was asked for."""
+    return set(report["benchmarks"])
+
+
+@pytest.mark.slow
+def test_quick_bench_covers_every_benchmark(quick):
+    _, report = quick
+    assert _measured(report) == set(BENCHMARK_NAMES)
 
 
 def test_quick_bench_writes_every_file(quick):
@@ -33,7 +50,7 @@ def test_quick_bench_writes_every_file(quick):
     out, report = quick
     names = {p.name for p in out.iterdir()}
     expected = {"bench.json", "work_precision.csv", "baseline.csv", "scaling.csv", "scaling.png"}
-    expected |= {f"work_precision_{b}.png" for b in BENCHMARK_NAMES}
+    expected |= {f"work_precision_{b}.png" for b in _measured(report)}
     assert expected <= names
     assert not [n for n in names if n.startswith(".tmp")]
     for name in expected:
@@ -47,7 +64,7 @@ def test_quick_bench_measures_every_configuration_and_output(quick):
     engines = report["engines"]
     assert "exudyn" in engines
     configs = bm.configurations(bm.QUICK, engines)
-    assert set(report["benchmarks"]) == set(BENCHMARK_NAMES)
+    assert _measured(report) <= set(BENCHMARK_NAMES)
     for name, entry in report["benchmarks"].items():
         rows = [r for r in report["runs"] if r["benchmark"] == name]
         assert sorted(r["label"] for r in rows) == sorted(c.label for c in configs)
@@ -102,7 +119,7 @@ def test_config_samples_a_long_step_on_a_coarser_common_grid():
 def test_quick_bench_baseline_overhead_scaling_and_targets(quick):
     """The baseline, overhead, same-step and scaling measurements and the targets."""
     _, report = quick
-    assert {r["benchmark"] for r in report["baseline"]} == set(BENCHMARK_NAMES)
+    assert {r["benchmark"] for r in report["baseline"]} == _measured(report)
     assert all(r["status"] == "ok" and r["process_time"] > r["solve_time"] > 0 for r in report["baseline"])
     assert all(r["package_process_time"] > r["package_solve_time"] > 0 for r in report["baseline"])
     for row in report["baseline"]:   # same model, same step: the same error to Newton's tolerance

@@ -284,7 +284,12 @@ CONVERGENCE = {
 }
 
 
-@pytest.mark.parametrize("name", CONVERGENCE)
+#: the two long ladders run in the full tier only
+LONG_LADDERS = ("eq46 damped, through the jump", "pendulum damped")
+
+
+@pytest.mark.parametrize("name", [pytest.param(n, marks=pytest.mark.slow) if n in LONG_LADDERS else n
+                                  for n in CONVERGENCE])
 def test_second_order_convergence(engine, name):
     orders = step_orders(engine, *CONVERGENCE[name])
     assert all(o.min() >= 1.8 for o in orders.values()), orders

@@ -24,7 +24,7 @@ from conftest import assert_loud
 def test_failed_cli_run_is_one_line_status_1_and_writes_nothing(in_tmp):
     # eq. 46 at h = 5 ms: Newton fails just after the jump at t_c (measured by the stress study).
     proc = subprocess.run([sys.executable, "-m", "ancf_models", "run", "slider-crank", "--moment", "eq46",
-                           "--step", "5e-3", "--sample", "1e-2", "--output", "s.csv"], capture_output=True, text=True)
+                           "--step", "5e-3", "--sample", "1e-2", "--output", "s.csv"], capture_output=True, text=True, timeout=120)
     assert proc.returncode == 1 and proc.stdout == ""
     assert len(proc.stderr.splitlines()) == 1 and proc.stderr.startswith("error: exudyn engine failed at t = 0.")
     assert list(in_tmp.iterdir()) == []

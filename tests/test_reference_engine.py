@@ -134,7 +134,7 @@ print("exudyn" in sys.modules)
 
 def test_reference_solver_uses_only_the_model_and_never_exudyn():
     package = pathlib.Path(__file__).resolve().parent.parent / "ancf_models"
-    proc = subprocess.run([sys.executable, "-c", IMPORTS.format(package=str(package))], capture_output=True, text=True)
+    proc = subprocess.run([sys.executable, "-c", IMPORTS.format(package=str(package))], capture_output=True, text=True, timeout=120)
     assert proc.returncode == 0, proc.stderr
     loaded, exudyn = proc.stdout.splitlines()
     assert all(m == "ancf_models.model" or m.startswith("ancf_models.model.") for m in ast.literal_eval(loaded)), loaded

@@ -112,6 +112,7 @@ def _pulsed(spin):
 SPINS = (0.0, 2.0, 4.0, 6.0)
 
 
+@pytest.mark.slow
 def test_in_plane_bending_frequency_follows_the_spinning_cantilever_theory():
     cases = [Case(_pulsed(spin), e, {"t_end": 20.0}) for e in ANCF_ENGINES for spin in SPINS]
     beam = SpinUpBeam().beam

@@ -9,6 +9,7 @@ from ancf_models.reports import stress as stress_report
 from ancf_models.studies import stress
 
 
+@pytest.mark.slow
 def test_stress_command_quick(in_tmp, capsys):
     """``stress --quick``: every study on every engine, the FFR among them, written and well formed."""
     assert main(["stress", "--quick", "--out", "out"]) == 0

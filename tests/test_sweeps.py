@@ -1,5 +1,6 @@
 """Sweeps survive faults: a worker that dies costs only its own case; an interrupted sweep
 keeps what it finished and a resumed one repeats none of it; the same on a dask cluster."""
+import argparse
 import dataclasses
 import os
 import signal
@@ -9,6 +10,7 @@ import pytest
 
 from ancf_models import Pendulum
 from ancf_models.errors import SimulationError
+from ancf_models.interrupts import Interrupted
 from ancf_models.studies.sweeps import POLL, WORKER_DIED, Case, Journal, run_cases, run_tolerant, sweep
 
 
@@ -61,25 +63,30 @@ def test_run_cases_reports_the_dead_worker_as_its_case_failing():
     assert "killer" in info.value.cause
 
 
-def test_an_interrupt_swallowed_in_the_main_thread_still_stops_the_sweep():
-    """Ctrl-C that code of the main thread swallows (here the progress callback; in general a
-    finalizer running when the signal arrives) still stops the sweep, within POLL s."""
-    ended = []
+@pytest.mark.parametrize("signum", [signal.SIGINT, signal.SIGTERM], ids=["SIGINT", "SIGTERM"])
+def test_a_stop_signal_is_recorded_not_raised_inside_the_sweep(signum):
+    """A stop signal while the main thread runs code of its own during a sweep (here the progress
+    callback) raises nothing there: it is recorded, and the sweep stops as soon as that code returns
+    (an exception raised from the handler could land inside concurrent.futures while it holds locks)."""
+    ended, raised_in_callback = [], []
 
-    def swallowing(done, total, item):
+    def callback(done, total, item):
         ended.append(done)
         if done == 1:
             try:
-                os.kill(os.getpid(), signal.SIGINT)
-                time.sleep(1.0)   # the KeyboardInterrupt is raised here, and lost
-            except KeyboardInterrupt:
-                pass
+                os.kill(os.getpid(), signum)
+                time.sleep(0.5)
+            except BaseException as error:   # noqa: BLE001 - what the handler must not do
+                raised_in_callback.append(error)
 
     start = time.monotonic()
-    with pytest.raises(KeyboardInterrupt):
-        sweep(time.sleep, [0.5] * 12, progress=swallowing, workers=2)
-    assert ended[0] == 1 and len(ended) < 4 and time.monotonic() - start < 0.5 + 2 * POLL + 1.5
+    with pytest.raises(Interrupted) as info:
+        sweep(time.sleep, [0.5] * 12, progress=callback, workers=2)
+    assert info.value.signum == signum and info.value.exit_status == 128 + signum
+    assert raised_in_callback == [] and ended[0] == 1 and len(ended) < 4
+    assert time.monotonic() - start < 0.5 + 0.5 + 2 * POLL + 1.5
     assert signal.getsignal(signal.SIGINT) is signal.default_int_handler   # restored after the sweep
+    assert signal.getsignal(signal.SIGTERM) is signal.SIG_DFL
 
 
 def _runs(folder, after=()) -> set:
@@ -119,14 +126,19 @@ def test_a_resumed_sweep_repeats_nothing_it_finished(tmp_path):
     _resume_repeats_nothing(tmp_path)
 
 
-def test_the_command_line_resumes_a_sweep(tmp_path):
-    """``--resume`` continues from the journal in the --out folder, which is gone once the command completes."""
-    from ancf_models.cli import JOURNAL, main
+def test_the_command_line_resumes_a_sweep(tmp_path, capsys):
+    """``--resume`` continues from the journal in the --out folder (a torn one too, saying so), which
+    is gone once the command completes; with no journal there it says that it runs every case."""
+    from ancf_models.cli import JOURNAL, _journal, main
+    from ancf_models.studies.journal import MAGIC
 
     out = tmp_path / "stress"
-    assert main(["stress", "--quick", "--engine", "reference", "--out", str(out)]) == 0
-    assert not (out / JOURNAL).exists()
+    out.mkdir()
+    (out / JOURNAL).write_bytes(MAGIC + b"\0\0\0\x09torn")
     assert main(["stress", "--quick", "--engine", "reference", "--out", str(out), "--resume"]) == 0
+    assert "0 finished case(s)" in capsys.readouterr().err and not (out / JOURNAL).exists()
+    _journal(argparse.Namespace(out=str(out), resume=True))
+    assert "no unfinished run" in capsys.readouterr().err
 
 
 @pytest.fixture(scope="module")

@@ -15,39 +15,34 @@ Faults and interrupts (:func:`sweep`, which both use):
   one at a time, so that the case that kills its worker is known; it is then
   reported as failed with the cause (:data:`WORKER_DIED`), and the others
   finish.  On a dask cluster the scheduler does the same (``KilledWorker``).
-- An interrupt (Ctrl-C) stops a local pool at once: what has not started is
-  cancelled and the workers are terminated (they ignore SIGINT themselves, so
-  that only the parent reports it); an interrupt that code of the main thread
-  swallowed is recorded too and still stops it, within :data:`POLL` s.
-- With a :class:`Journal`, each finished case is written to a file as it
-  ends; a sweep given the same journal again (``--resume``) repeats none of them.
+- A stop signal (Ctrl-C's SIGINT, or SIGTERM) stops a local pool within
+  :data:`POLL` s: the signal is only recorded by its handler
+  (:mod:`ancf_models.interrupts`), the wait loop notices it, cancels what has
+  not started and terminates the workers from the main thread, and the sweep
+  raises :class:`~ancf_models.interrupts.Interrupted`.  Local workers die with
+  their parent however it ends (:mod:`.pools`).
+- With a :class:`~.journal.Journal`, each finished case is written to a file as
+  it ends; a sweep given the same journal again (``--resume``) repeats none of them.
 """
 from __future__ import annotations
 
-import contextlib
-import hashlib
-import os
-import pickle
-import signal
-import tempfile
-import threading
 import time
-from concurrent.futures import FIRST_COMPLETED, BrokenExecutor, Executor, ProcessPoolExecutor, wait
+from concurrent.futures import FIRST_COMPLETED, BrokenExecutor, Executor, wait
 from dataclasses import dataclass, field
 from typing import Callable, Sequence
 
+from .. import interrupts
 from ..api import simulate, solve_static
 from ..errors import SimulationError
 from ..model.values import Value
+from .journal import Journal
+from .pools import WORKER_DIED, Running, WorkerDied, exit_cause, local_pool, stop_pool, tracked
 
-#: The cause of a case whose worker process died while running it.
-WORKER_DIED = "the worker process running it died"
-#: Seconds a terminated worker gets before it is killed.
-STOP_GRACE = 0.5
-#: Seconds between two looks at the interrupt flag while a sweep waits for its cases.
+__all__ = ["Case", "Journal", "Outcome", "POLL", "WORKER_DIED", "WorkerDied", "attempt_case", "run_case",
+           "run_cases", "run_tolerant", "sweep", "values_or_raise"]
+
+#: Seconds between two looks at the stop signals while a sweep waits for its cases.
 POLL = 0.2
-#: Set by Ctrl-C during a sweep (see :func:`_interrupts_recorded`).
-_INTERRUPTED = threading.Event()
 
 
 class Case(Value):
@@ -67,143 +62,14 @@ def run_case(case: Case):
     return solve(case.spec, case.engine, **case.settings)
 
 
-def _worker_start() -> None:
-    """Initializer of local workers: Ctrl-C is the parent's to handle (it stops the workers)."""
-    signal.signal(signal.SIGINT, signal.SIG_IGN)
-
-
-def local_pool(tasks: int, workers: int | None = None) -> ProcessPoolExecutor:
-    """A process pool of ``workers`` processes (default one per core), at most one per task,
-    whose workers leave interrupts to the parent."""
-    workers = workers or os.cpu_count() or 1
-    return ProcessPoolExecutor(max_workers=max(1, min(tasks, workers)), initializer=_worker_start)
-
-
-def stop_pool(pool: ProcessPoolExecutor) -> None:
-    """Stop ``pool`` now: cancel what has not started, terminate the workers (killed after
-    :data:`STOP_GRACE` s) and do not wait for running tasks."""
-    processes = list((getattr(pool, "_processes", None) or {}).values())
-    pool.shutdown(wait=False, cancel_futures=True)
-    for process in processes:
-        if process.is_alive():
-            process.terminate()
-    deadline = time.monotonic() + STOP_GRACE
-    for process in processes:
-        process.join(max(0.0, deadline - time.monotonic()))
-        if process.is_alive():
-            process.kill()
-            process.join(1.0)
-
-
-class WorkerDied(RuntimeError):
-    """The worker process running a case died (:data:`WORKER_DIED`); ``cause`` says how."""
-
-    def __init__(self, cause: str):
-        self.cause = cause
-        super().__init__(cause)
-
-
-def _exit_cause(exitcode) -> str:
-    """:data:`WORKER_DIED` with how, from a worker's exit code (negative: the signal)."""
-    if exitcode is not None and exitcode < 0:
-        try:
-            how = f"killed by {signal.Signals(-exitcode).name}"
-        except ValueError:
-            how = f"killed by signal {-exitcode}"
-    else:
-        how = f"exit status {exitcode}" if exitcode is not None else "exit status unknown"
-    return f"{WORKER_DIED} ({how}: a crash, a kill or no memory left)"
-
-
-class Journal:
-    """The finished items of sweeps, one pickle frame each appended to ``path`` as they end.
-
-    ``resume``: read the items a previous, interrupted sweep finished (a frame cut
-    short by the interruption is ignored); else start afresh (the file is removed).
-    Each item is known by a digest of the function run on it, its place in the sweep and its ``repr``.
-    """
-
-    def __init__(self, path, resume: bool = False):
-        self.path = os.fspath(path)
-        self.done = {}
-        if not resume:
-            self.remove()
-        elif os.path.exists(self.path):
-            with open(self.path, "rb") as fh:
-                while True:
-                    try:
-                        key, value = pickle.load(fh)
-                    except (EOFError, pickle.UnpicklingError, ValueError, TypeError):
-                        break
-                    self.done[key] = value
-
-    @staticmethod
-    def key(function, index: int, item) -> str:
-        """The digest naming ``function(item)``, item ``index`` of its sweep, in the journal."""
-        return hashlib.sha256(repr((function.__module__, function.__qualname__, index, item)).encode()).hexdigest()
-
-    def add(self, key: str, value) -> None:
-        """Append the finished item ``key`` with its ``value``, on disk before returning (the
-        journal's folder is made if missing)."""
-        os.makedirs(os.path.dirname(os.path.abspath(self.path)), exist_ok=True)
-        with open(self.path, "ab") as fh:
-            pickle.dump((key, value), fh)
-            fh.flush()
-            os.fsync(fh.fileno())
-        self.done[key] = value
-
-    def remove(self) -> None:
-        """Delete the journal's file (the sweep it served is complete)."""
-        if os.path.exists(self.path):
-            os.unlink(self.path)
-
-
-def _tracked(function, item, marker: str):
-    """``function(item)`` in a local worker, with ``marker`` existing while it runs (so that the
-    parent knows which items a broken pool was running)."""
-    with open(marker, "w"):
-        pass
-    try:
-        return function(item)
-    finally:
-        os.unlink(marker)
-
-
-def _record_interrupt(signum, frame):
-    """SIGINT during a sweep: recorded, then raised as KeyboardInterrupt as Python does."""
-    _INTERRUPTED.set()
-    raise KeyboardInterrupt
-
-
-@contextlib.contextmanager
-def _interrupts_recorded():
-    """Record Ctrl-C for the duration of a sweep, as well as raising it.
-
-    Python discards an exception raised where it cannot propagate (a finalizer or weakref
-    callback that the main thread happens to run when the signal arrives), and code of the
-    main thread may catch it (a progress callback); the flag still stops the sweep within
-    :data:`POLL` s.  Only in the main thread, and only over Python's default handler.
-    """
-    if (threading.current_thread() is not threading.main_thread()
-            or signal.getsignal(signal.SIGINT) is not signal.default_int_handler):
-        yield
-        return
-    _INTERRUPTED.clear()
-    previous = signal.signal(signal.SIGINT, _record_interrupt)
-    try:
-        yield
-    finally:
-        signal.signal(signal.SIGINT, previous)
-
-
 def _completed(futures):
     """``futures`` as they complete, like :func:`concurrent.futures.as_completed`; raises
-    KeyboardInterrupt as soon as an interrupt is recorded, even one that was swallowed."""
+    :class:`~ancf_models.interrupts.Interrupted` within :data:`POLL` s of a stop signal."""
     pending = set(futures)
     while pending:
-        if _INTERRUPTED.is_set():
-            raise KeyboardInterrupt
+        interrupts.check()
         done, pending = wait(pending, timeout=POLL, return_when=FIRST_COMPLETED)
+        interrupts.check()
         yield from done
 
 
@@ -222,7 +88,8 @@ def sweep(function: Callable, items: Sequence, executor: Executor | None = None,
     progress: ``progress(done, total, item)`` as each item ends.  journal: items
     it holds are not run again; each item that ends is added to it, with its value
     or its dead worker (an item that raised is run again: it may be fixed by
-    then).  KeyboardInterrupt stops the sweep at once.
+    then).  SIGINT and SIGTERM stop the sweep within :data:`POLL` s
+    (:class:`~ancf_models.interrupts.Interrupted`, a KeyboardInterrupt).
     """
     items = list(items)
     out = [None] * len(items)
@@ -237,6 +104,8 @@ def sweep(function: Callable, items: Sequence, executor: Executor | None = None,
 
     def finish(i, value, error):
         """Record the end of item ``i``."""
+        if isinstance(error, WorkerDied):
+            interrupts.check()   # workers killed by the stop signal itself did not die of their case
         out[i] = (value, error)
         if journal is not None and (error is None or isinstance(error, WorkerDied)):
             journal.add(keys[i], value if error is None else error)
@@ -244,7 +113,7 @@ def sweep(function: Callable, items: Sequence, executor: Executor | None = None,
         if progress is not None:
             progress(count[0], len(items), items[i])
 
-    with _interrupts_recorded():
+    with interrupts.recorded():
         if executor is None:
             _run_local(function, items, todo, finish, workers)
         else:
@@ -273,43 +142,43 @@ def _run_on(executor, function, items, todo, finish) -> None:
 
 def _run_local(function, items, todo, finish, workers) -> None:
     """Run the items ``todo`` on local pools: after a pool breaks, the items it was running run
-    one at a time (a pool breaking then names its item), the others on a new pool."""
-    suspects, todo = set(), list(todo)
-    with tempfile.TemporaryDirectory(prefix="ancf-sweep-") as folder:
-        while todo:
-            alone = [i for i in todo if i in suspects][:1]
-            batch = alone or [i for i in todo if i not in suspects]
-            pool = local_pool(len(batch), 1 if alone else workers)
-            broken = False
-            try:
-                futures = {pool.submit(_tracked, function, items[i], os.path.join(folder, str(i))): i for i in batch}
-                processes = list(pool._processes.values())
-                for future in _completed(futures):
-                    i = futures[future]
-                    try:
-                        value = future.result()
-                    except BrokenExecutor:
-                        broken = True
-                        continue
-                    except Exception as error:   # noqa: BLE001 - kept per item, raised by the caller
-                        finish(i, None, error)
-                    else:
-                        finish(i, value, None)
-                    todo.remove(i)
-            except BaseException:
-                stop_pool(pool)
-                raise
+    one at a time (a pool breaking then names its item), the others on a new pool.  A pool that
+    breaks because a stop signal killed its workers too is not mistaken for dying workers."""
+    suspects, todo, running = set(), list(todo), Running(len(items))
+    while todo:
+        alone = [i for i in todo if i in suspects][:1]
+        batch = alone or [i for i in todo if i not in suspects]
+        pool = local_pool(len(batch), running, 1 if alone else workers)
+        broken = False
+        try:
+            futures = {pool.submit(tracked, function, items[i], i): i for i in batch}
+            processes = list(pool._processes.values())
+            for future in _completed(futures):
+                i = futures[future]
+                try:
+                    value = future.result()
+                except BrokenExecutor:
+                    broken = True
+                    continue
+                except Exception as error:   # noqa: BLE001 - kept per item, raised by the caller
+                    finish(i, None, error)
+                else:
+                    finish(i, value, None)
+                todo.remove(i)
             pool.shutdown(wait=True)
-            if not broken:
-                continue
-            running = {int(name) for name in os.listdir(folder)} & set(todo)
-            for name in os.listdir(folder):
-                os.unlink(os.path.join(folder, name))
-            if alone:
-                finish(alone[0], None, WorkerDied(_exit_cause(processes[0].exitcode if processes else None)))
-                todo.remove(alone[0])
-            else:
-                suspects |= running or set(batch) & set(todo)
+            interrupts.check()
+        except BaseException:
+            stop_pool(pool)
+            raise
+        if not broken:
+            continue
+        lost = running.items() & set(todo)
+        running.clear()
+        if alone:
+            finish(alone[0], None, WorkerDied(exit_cause(processes[0].exitcode if processes else None)))
+            todo.remove(alone[0])
+        else:
+            suspects |= lost or set(batch) & set(todo)
 
 
 def values_or_raise(pairs, items) -> list:

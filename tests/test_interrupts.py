@@ -1,0 +1,89 @@
+"""Stop signals during a sweep: Ctrl-C and SIGTERM stop the command at once with one line and their
+own exit status; the workers die with their parent however it ends; nothing is left behind; and the
+signal never deadlocks the process (it is recorded, not raised inside ``concurrent.futures``)."""
+import os
+import random
+import signal
+import subprocess
+import sys
+
+import pytest
+
+from children import Child
+
+#: Seconds a stopped command and all its workers get to be gone.
+GONE_WITHIN = 2.0
+
+
+@pytest.fixture
+def child_tmp(tmp_path, monkeypatch):
+    """The test runs in ``tmp_path``; children get ``tmp_path/tmp`` as their TMPDIR."""
+    monkeypatch.chdir(tmp_path)
+    folder = tmp_path / "tmp"
+    folder.mkdir()
+    monkeypatch.setenv("TMPDIR", str(folder))
+    return folder
+
+
+def _stopped(signum: int, line: str, status: int, child_tmp) -> None:
+    """``validate`` in a child, ``signum`` to its group once a case has ended: ``line`` as the only
+    output after it, exit ``status``, every process gone within GONE_WITHIN s, the journal kept and
+    no temporary file or folder left."""
+    with Child("validate", "--out", "s") as child:
+        child.wait_for("[1/", timeout=120)
+        child.signal_group(signum)
+        code, rest = child.finish(timeout=10)
+        assert child.group_gone_within(GONE_WITHIN), "a process of the stopped command still runs"
+    assert (code, rest) == (status, line), (code, rest, "".join(child.lines)[-2000:])
+    assert os.listdir("s") == ["journal.pickle"]   # what it finished, for --resume
+    assert os.listdir(child_tmp) == []
+
+
+def test_ctrl_c_stops_a_sweep_at_once(child_tmp):
+    """Ctrl-C (SIGINT to the whole process group, as a terminal sends it): "interrupted", status 130."""
+    _stopped(signal.SIGINT, "interrupted\n", 130, child_tmp)
+
+
+def test_sigterm_stops_a_sweep_like_ctrl_c(child_tmp):
+    """SIGTERM to the group (a batch scheduler, ``timeout``): "terminated", status 143."""
+    _stopped(signal.SIGTERM, "terminated\n", 143, child_tmp)
+
+
+@pytest.mark.parametrize("signum", [signal.SIGKILL, signal.SIGTERM], ids=["SIGKILL", "SIGTERM"])
+def test_workers_die_with_their_parent(child_tmp, signum):
+    """A signal to the parent alone (a scheduler killing the job's main process): its workers end too."""
+    with Child("validate", "--out", "v") as child:
+        child.wait_for("[1/", timeout=120)
+        os.kill(child.proc.pid, signum)
+        child.finish(timeout=10)
+        assert child.group_gone_within(GONE_WITHIN), "a worker outlived its parent"
+    assert os.listdir(child_tmp) == []
+
+
+def _busy():
+    """A process that keeps one core busy."""
+    return subprocess.Popen([sys.executable, "-c", "while True: pass"])
+
+
+@pytest.mark.slow
+def test_ctrl_c_at_random_instants_beside_a_busy_process(child_tmp):
+    """50 Ctrl-Cs at random instants of ``validate`` (planning, pool start, running, between cases),
+    with a busy process beside it: each stops the command within the deadline, with status 130."""
+    rng = random.Random(20261217)
+    busy = _busy()
+    try:
+        for attempt in range(50):
+            with Child("validate", "--out", f"v{attempt}") as child:
+                child.wait_for("running", timeout=60)
+                try:
+                    child.proc.wait(timeout=rng.uniform(0.0, 2.5))
+                except subprocess.TimeoutExpired:
+                    pass
+                child.signal_group(signal.SIGINT)
+                code, rest = child.finish(timeout=10)
+                assert child.group_gone_within(GONE_WITHIN), f"attempt {attempt}: a process still runs"
+            assert code == 130 and rest.splitlines()[-1:] == ["interrupted"], (attempt, code, rest[-2000:])
+    finally:
+        busy.kill()
+        busy.wait(timeout=5)
+    assert os.listdir(child_tmp) == []
