@@ -3,34 +3,29 @@ from __future__ import annotations
 
 import numpy as np
 
-from .engines import get_engine
+from collections.abc import Mapping, Sequence
+from typing import Any
+
+from .engines import DEFAULT_ENGINE, Engine, get_engine
 from .errors import SimulationError
-from .model.mechanism import Mechanism
 from .model.outputs import required_nodes, select
+from .model.specification import Specification, mechanism_of
 from .result import Result
 from .settings import RunSettings, StaticSettings
 
 
-def as_mechanism(spec) -> Mechanism:
-    """``spec`` itself if it is a Mechanism, else ``spec.mechanism()``."""
-    if isinstance(spec, Mechanism):
-        return spec
-    if not hasattr(spec, "mechanism"):
-        raise ValueError(f"spec must be a Mechanism or a model specification, got {type(spec).__name__}")
-    return spec.mechanism()
-
-
-def run_settings(spec, t_end=None, **settings) -> RunSettings:
+def run_settings(spec: Specification, t_end: float | None = None, **settings) -> RunSettings:
     """RunSettings for ``spec``; ``t_end`` defaults to the model's ``default_t_end``, and the
     step and sample interval to its ``default_step`` and ``default_sample`` where it has them
     (else the package's defaults)."""
     if t_end is None:
-        t_end = getattr(spec, "default_t_end", None)
+        t_end = spec.default_t_end
         if t_end is None:
             raise ValueError("t_end must be given for a mechanism without a default_t_end")
-    for name in ("step", "sample"):
-        if settings.get(name) is None and getattr(spec, f"default_{name}", None) is not None:
-            settings[name] = getattr(spec, f"default_{name}")
+    defaults = {"step": spec.default_step, "sample": spec.default_sample}
+    for name, default in defaults.items():
+        if settings.get(name) is None and default is not None:
+            settings[name] = default
     return RunSettings(t_end=t_end, **{k: v for k, v in settings.items() if v is not None})
 
 
@@ -52,7 +47,7 @@ def _check_run(run, engine_name, expected_times, nodes, velocities) -> None:
                                                                    atol=1e-9 * max(1.0, abs(expected_times[-1]))):
         raise SimulationError(engine_name, reached, f"run cut short: {len(times)} samples reported "
                               f"to t = {reached:g} instead of {len(expected_times)} to {expected_times[-1]:g}")
-    fields = [("coordinates", run.coordinates)] + ([("velocities", run.info.get("velocities"))] if velocities else [])
+    fields = [("coordinates", run.coordinates)] + ([("velocities", run.velocities)] if velocities else [])
     for label, table in fields:
         if table is None or set(table) != set(nodes):
             raise SimulationError(engine_name, reached, f"the engine did not report the {label} of every node asked for")
@@ -65,31 +60,34 @@ def _check_run(run, engine_name, expected_times, nodes, velocities) -> None:
                 raise SimulationError(engine_name, _first_bad(times, values), f"non-finite {label} at node {ref}")
 
 
-def _result(mech, outputs, run, engine_name, step) -> Result:
+def _outputs(mech, outputs, run, engine_name) -> dict:
+    """The values of ``outputs`` from the run's coordinates; SimulationError at a non-finite one."""
     values = {o.name: o.evaluate(mech, run.coordinates) for o in outputs}
     for name, v in values.items():
         if not np.all(np.isfinite(v)):
             raise SimulationError(engine_name, _first_bad(run.times, v), f"non-finite output {name!r}")
-    return Result(times=run.times, outputs=values, units={o.name: o.unit for o in outputs},
-                  coordinates=run.coordinates, engine=engine_name, step=step, steps=run.steps,
-                  newton_iterations=run.newton_iterations, solve_time=run.solve_time,
-                  time_label="time" if step is not None else "load_factor", info=run.info)
+    return values
 
 
-def simulate(spec, engine: str = "exudyn", *, t_end=None, step=None, sample=None,
-             spectral_radius=None, newton_tolerance=None, outputs=None, options=None,
-             velocities: bool = False, accuracy=None, all_nodes: bool = False) -> Result:
+def simulate(spec: Specification, engine: str | type[Engine] = DEFAULT_ENGINE, *, t_end: float | None = None,
+             step: float | None = None, sample: float | None = None, spectral_radius: float | None = None,
+             newton_tolerance: float | None = None, outputs: Sequence[str] | None = None,
+             options: Mapping[str, Any] | None = None, velocities: bool = False,
+             accuracy: float | Mapping[str, float] | None = None, all_nodes: bool = False) -> Result:
     """Integrate a model from its initial state, 0 to ``t_end`` (s), and report its outputs.
 
-    spec: a model specification (e.g. :class:`~ancf_models.problems.paper.Pendulum`)
-        or a :class:`~ancf_models.model.mechanism.Mechanism`.
-    engine: "exudyn" or "reference".
+    spec: a :class:`~ancf_models.model.specification.Specification`: a model (e.g.
+        :class:`~ancf_models.problems.paper.Pendulum`), a mechanism file's model or a
+        :class:`~ancf_models.model.mechanism.Mechanism`.
+    engine: a registered engine's name (``"exudyn"``, the default, ``"reference"``, ``"ffr"``
+        or one registered by another package, :func:`ancf_models.engines.registered_engines`)
+        or an :class:`~ancf_models.engines.base.Engine` subclass.
     t_end, step, sample (s), spectral_radius, newton_tolerance: see
         :class:`~ancf_models.settings.RunSettings`; None takes the default.
     outputs: names of the outputs to report (default: all of the model's).
     options: engine-specific options (dict).
     velocities: also report the state of every node: ``result.coordinates``
-        then holds every node of the mechanism and ``result.info["velocities"]``
+        then holds every node of the mechanism and ``result.velocities``
         maps each NodeRef to its velocities ``[vx, vy, vx', vy']`` (m/s, 1/s),
         shape (len(times), 4) (what energy needs); the engine must support it.
     all_nodes: report the coordinates of every node in ``result.coordinates``
@@ -105,7 +103,7 @@ def simulate(spec, engine: str = "exudyn", *, t_end=None, step=None, sample=None
     a run cut short or one with non-finite values raises
     :class:`~ancf_models.errors.SimulationError`, never returns.
     """
-    mech = as_mechanism(spec)
+    mech = mechanism_of(spec)
     chosen = select(mech, outputs)
     accuracy_info = None
     if accuracy is not None:
@@ -132,24 +130,27 @@ def simulate(spec, engine: str = "exudyn", *, t_end=None, step=None, sample=None
     else:
         run = solver.dynamic(mech, settings, nodes)
     _check_run(run, solver.name, settings.sample_times(), nodes, velocities)
-    result = _result(mech, chosen, run, solver.name, settings.step)
-    if accuracy_info is not None:
-        result.info["accuracy"] = accuracy_info
-    result.run = {"function": "simulate", "engine": solver.name, "specification": spec, "settings": settings,
-                  "outputs": [o.name for o in chosen], "velocities": velocities, "accuracy": accuracy}
-    return result
+    return Result(times=run.times, outputs=_outputs(mech, chosen, run, solver.name),
+                  units={o.name: o.unit for o in chosen}, coordinates=run.coordinates, engine=solver.name,
+                  step=settings.step, steps=run.steps, newton_iterations=run.newton_iterations,
+                  solve_time=run.solve_time,
+                  info={**run.info, **({"accuracy": accuracy_info} if accuracy_info is not None else {})},
+                  run={"function": "simulate", "engine": solver.name, "specification": spec, "settings": settings,
+                       "outputs": [o.name for o in chosen], "velocities": velocities, "accuracy": accuracy},
+                  velocities=run.velocities if velocities else None)
 
 
-def solve_static(spec, engine: str = "exudyn", *, load_steps=10, newton_tolerance=None,
-                 outputs=None, options=None) -> Result:
+def solve_static(spec: Specification, engine: str | type[Engine] = DEFAULT_ENGINE, *, load_steps: int = 10,
+                 newton_tolerance: float | None = None, outputs: Sequence[str] | None = None,
+                 options: Mapping[str, Any] | None = None) -> Result:
     """Static equilibrium with loads and gravity raised in ``load_steps`` equal steps.
 
     Returns the load path: ``times`` are the load factors 1/N .. 1 (or, when
-    the specification names a ``load_path_field``, that field's value times
-    the load factor), the outputs their values at each.  Only Constant load
-    laws are allowed.
+    the specification labels its load path, :meth:`~ancf_models.model.specification.Specification.load_path`,
+    the load factors times that value, ``time_label`` its label), the outputs their values at each.
+    Only Constant load laws are allowed.  ``engine`` as in :func:`simulate`.
     """
-    mech = as_mechanism(spec)
+    mech = mechanism_of(spec)
     chosen = select(mech, outputs)
     settings = StaticSettings(load_steps=load_steps, options=options or {},
                               **({} if newton_tolerance is None else {"newton_tolerance": newton_tolerance}))
@@ -157,11 +158,10 @@ def solve_static(spec, engine: str = "exudyn", *, load_steps=10, newton_toleranc
     nodes = required_nodes(mech, chosen)
     run = solver.static(mech, settings, nodes)
     _check_run(run, solver.name, settings.load_factors(), nodes, False)
-    result = _result(mech, chosen, run, solver.name, None)
-    field = getattr(spec, "load_path_field", None)
-    if field is not None:
-        result.times = result.times * getattr(spec, field)
-        result.time_label = field
-    result.run = {"function": "solve_static", "engine": solver.name, "specification": spec, "settings": settings,
-                  "outputs": [o.name for o in chosen]}
-    return result
+    label, scale = spec.load_path() or ("load_factor", 1.0)
+    return Result(times=run.times * scale, outputs=_outputs(mech, chosen, run, solver.name),
+                  units={o.name: o.unit for o in chosen}, coordinates=run.coordinates, engine=solver.name,
+                  step=None, steps=run.steps, newton_iterations=run.newton_iterations, solve_time=run.solve_time,
+                  time_label=label, info=run.info,
+                  run={"function": "solve_static", "engine": solver.name, "specification": spec,
+                       "settings": settings, "outputs": [o.name for o in chosen]})

@@ -19,13 +19,14 @@ from pathlib import Path
 
 from . import interrupts
 from .api import simulate, solve_static
-from .engines import ENGINES
+from .engines import DEFAULT_ENGINE, ENGINES, engine_name
 from .errors import SimulationError
 from .model import checks
+from .model.specification import mechanism_of
 from .problems.cases import BENCHMARK_NAMES, CASES
 from .problems.fields import parse_assignment, with_fields
 from .problems.catalog import MODELS, STATIC_MODELS, make_model
-from .problems.paper import MOMENT_LAWS
+from .problems.paper import MOMENT_LAWS, SliderCrank
 
 
 #: The file in a sweeping command's --out folder recording its finished cases, until the command completes.
@@ -39,16 +40,16 @@ class _Parser(argparse.ArgumentParser):
         raise ValueError(message)
 
 
-def _spec(args, registry):
+def _spec(args, registry, moment=None):
     checks.one_of("model", args.model, tuple(registry))
-    checks.one_of("engine", args.engine, tuple(ENGINES))
+    engine_name(args.engine)
     assignments = dict(parse_assignment(text) for text in args.set)
     spec = make_model(args.model)
-    if getattr(args, "moment", None) is not None:
-        checks.one_of("--moment", args.moment, MOMENT_LAWS)
-        if "moment" not in spec.__dataclass_fields__:
+    if moment is not None:
+        checks.one_of("--moment", moment, MOMENT_LAWS)
+        if not isinstance(spec, SliderCrank):
             raise ValueError(f"--moment: model {args.model!r} has no driving moment")
-        spec = dataclasses.replace(spec, moment=args.moment)
+        spec = dataclasses.replace(spec, moment=moment)
     return with_fields(spec, assignments)
 
 
@@ -88,7 +89,7 @@ def _options(texts) -> dict:
 
 def _model_file(args):
     """The mechanism file ``args.model`` (``*.toml``) with ``--set`` applied to its key paths."""
-    checks.one_of("engine", args.engine, tuple(ENGINES))
+    engine_name(args.engine)
     if not os.path.isfile(args.model):
         raise ValueError(f"model: no file {args.model!r}")
     if args.moment is not None:
@@ -102,7 +103,7 @@ def _model_file(args):
 
 
 def _run(args) -> int:
-    spec = _model_file(args) if args.model.endswith(".toml") else _spec(args, MODELS)
+    spec = _model_file(args) if args.model.endswith(".toml") else _spec(args, MODELS, args.moment)
     if args.output:
         checks.writable_file("--output", args.output)
     if args.plot:
@@ -116,7 +117,7 @@ def _run(args) -> int:
     result = simulate(spec, engine=args.engine, t_end=args.t_end, step=args.step, sample=args.sample,
                       options=_options(args.option), all_nodes=pictures)
     if args.output:
-        result.run["command"] = ["ancf-models", *args.argv]
+        result = result.with_run(command=["ancf-models", *args.argv])
         result.write_csv(args.output)
     else:
         print(result.summary())
@@ -124,10 +125,9 @@ def _run(args) -> int:
         from .reports.figures import plot_outputs
         plot_outputs(result, args.plot, title=f"{args.model} ({result.engine})")
     if pictures:
-        from .api import as_mechanism
         from .reports.shapes import animate, draw_shapes
 
-        mechanism = as_mechanism(spec)
+        mechanism = mechanism_of(spec)
         if args.shapes:
             draw_shapes(mechanism, result, args.shapes, magnify=args.magnify, title=args.model)
         if args.animate:
@@ -141,7 +141,7 @@ def _static(args) -> int:
         checks.writable_file("--output", args.output)
     result = solve_static(spec, engine=args.engine, load_steps=args.load_steps, options=_options(args.option))
     if args.output:
-        result.run["command"] = ["ancf-models", *args.argv]
+        result = result.with_run(command=["ancf-models", *args.argv])
         result.write_csv(args.output)
     else:
         print(result.summary())
@@ -177,9 +177,9 @@ def _validate(args) -> int:
 
     checks.output_folder("--out", args.out)
     journal = _journal(args)
-    engines = sorted({e for case in CASES for e in validate.engines(case)})
+    engines = validate.engines()
     print(f"running {len(CASES)} benchmarks on {len(engines)} engines ({', '.join(engines)}) ...", file=sys.stderr)
-    runs = validate.measure(progress=_progress(time.perf_counter()), journal=journal)
+    runs = validate.measure(progress=_progress(time.perf_counter()), journal=journal, names=engines)
     rows = validate.analyse(runs)
     write_outputs(args.out, runs, rows)
     journal.remove()
@@ -195,7 +195,7 @@ def _stress(args) -> int:
 
     checks.output_folder("--out", args.out)
     for name in args.engine or ():
-        checks.one_of("--engine", name, tuple(ENGINES))
+        engine_name(name)
     journal = _journal(args)
     report = stress.run_studies(stress.QUICK if args.quick else stress.FULL, args.engine,
                                 progress=_progress(time.perf_counter()), journal=journal)
@@ -217,7 +217,7 @@ def _bench(args) -> int:
         checks.one_of("--model", name, BENCHMARK_NAMES)
     engines = tuple(args.engine) if args.engine else available_engines()
     for name in engines:
-        checks.one_of("--engine", name, tuple(ENGINES))
+        engine_name(name)
     if args.write_table and (args.quick or set(models) != set(BENCHMARK_NAMES)):
         raise ValueError("--write-table needs the full benchmark of every model (no --quick, no --model)")
     checks.output_folder("--out", args.out)
@@ -247,7 +247,9 @@ def _bench(args) -> int:
 def _common(sub, models) -> None:
     sub.add_argument("model", help=f"one of: {', '.join(models)}" + (", or a mechanism file NAME.toml"
                                                                        if models is MODELS else ""))
-    sub.add_argument("--engine", default="exudyn", help=f"one of: {', '.join(ENGINES)} (default exudyn)")
+    sub.add_argument("--engine", default=DEFAULT_ENGINE,
+                     help=f"one of: {', '.join(ENGINES)} (default {DEFAULT_ENGINE}), or an engine another package "
+                          f"registers")
     sub.add_argument("--option", action="append", default=[], metavar="NAME=VALUE",
                      help="an engine option, e.g. stiffening=none, modes=5 or modes.rod=5 (engine ffr), "
                           "reduced_integration=1 (engine exudyn)")
@@ -305,7 +307,8 @@ def parser() -> argparse.ArgumentParser:
     _common(static, STATIC_MODELS)
     static.add_argument("--load-steps", type=int, default=10, help="equal load increments (default 10)")
     static.set_defaults(handler=_static)
-    check = commands.add_parser("validate", help="both engines on the paper's benchmarks: differences, figures")
+    check = commands.add_parser("validate", help="every engine against the reference engine on the named cases: "
+                                                    "differences, figures")
     check.add_argument("--out", default="validation", help="folder for figures and CSV data (default validation/)")
     _resume(check)
     check.set_defaults(handler=_validate)

@@ -135,9 +135,9 @@ def energies(mechanism, result, options=None) -> dict:
     the strain energy is that of the element of the engine that ran it."""
     from .engines import get_engine
 
-    if "velocities" not in result.info:
+    if result.velocities is None:
         raise ValueError("energies need a result of simulate(..., velocities=True)")
-    parts = {"kinetic": kinetic_energy(mechanism, result.info["velocities"]),
+    parts = {"kinetic": kinetic_energy(mechanism, result.velocities),
              "strain": get_engine(result.engine).strain_energy(mechanism, result.coordinates, options),
              "gravity": gravity_energy(mechanism, result.coordinates)}
     parts["total"] = parts["kinetic"] + parts["strain"] + parts["gravity"]

@@ -1,45 +1,90 @@
-"""Results of a run: sample times, named outputs and run metadata."""
+"""Results of a run: sample times, named outputs and run metadata, unchangeable once built."""
 from __future__ import annotations
 
+import dataclasses
 import os
+from collections.abc import Mapping
 from dataclasses import dataclass, field
+from typing import Any
 
 import numpy as np
 
 from .reports.files import write_csv, write_json
 
 
-@dataclass(eq=False)   # holds arrays: compared by identity
+class ReadOnlyDict(dict):
+    """A dict that cannot be changed after it is made (pickles and compares as a dict)."""
+
+    def _refuse(self, *args, **kwargs):
+        raise TypeError("a Result cannot be changed after it is built: make a new one (dataclasses.replace)")
+
+    __setitem__ = __delitem__ = clear = pop = popitem = setdefault = update = __ior__ = _refuse  # type: ignore
+
+    def __reduce__(self):
+        return type(self), (dict(self),)
+
+
+def frozen(value: Any) -> Any:
+    """``value`` made unchangeable: arrays as read-only views, dicts as :class:`ReadOnlyDict` (their
+    values frozen too), lists and tuples as tuples of frozen values; anything else as it is."""
+    if isinstance(value, np.ndarray):
+        view = value.view()
+        view.flags.writeable = False
+        return view
+    if isinstance(value, Mapping):
+        return ReadOnlyDict({key: frozen(item) for key, item in value.items()})
+    if isinstance(value, (list, tuple)):
+        return tuple(frozen(item) for item in value)
+    return value
+
+
+@dataclass(frozen=True, eq=False)   # holds arrays: compared by identity
 class Result:
-    """Outputs of a dynamic run (``times`` in s) or a static solve (``times`` = load factors).
+    """Outputs of a dynamic run (``times`` in s) or a static solve (``times`` = load factors, or
+    what ``time_label`` names).
+
+    Complete when built and unchangeable afterwards: its arrays are read-only, its dicts refuse
+    changes; :func:`dataclasses.replace` (or :meth:`with_run`) makes a new Result.
 
     outputs: output name -> NumPy array, one value per entry of ``times``
-        (units as in :mod:`ancf_models.outputs`).
+        (units as in :mod:`ancf_models.model.outputs`).
     units: output name -> unit string.
     coordinates: NodeRef -> absolute nodal coordinates ``[x, y, x', y']``, shape (n, 4).
+    velocities: NodeRef -> ``[vx, vy, vx', vy']`` (m/s, 1/s), shape (n, 4), of every node when
+        the run was asked for velocities (``simulate(..., velocities=True)``), else None.
     engine: engine name; step: time step (s, None for static); steps: steps
     taken; newton_iterations: Newton iterations in total; solve_time: wall
-    time of the solver alone (s); info: engine-specific counters; run: how it
+    time of the solver alone (s); info: engine-specific counters (and ``accuracy``, the
+    setting :func:`~ancf_models.simulate` chose for ``accuracy=``); run: how it
     was made (``function``, ``engine``, ``specification``, ``settings``, set by
     :func:`~ancf_models.simulate` and :func:`~ancf_models.solve_static`), which
     :meth:`write_csv` records beside the CSV.
     """
 
     times: np.ndarray
-    outputs: dict
-    units: dict
-    coordinates: dict
+    outputs: Mapping[str, np.ndarray]
+    units: Mapping[str, str]
+    coordinates: Mapping
     engine: str
     step: float | None
     steps: int
     newton_iterations: int
     solve_time: float
     time_label: str = "time"
-    info: dict = field(default_factory=dict)
-    run: dict = field(default_factory=dict)
+    info: Mapping[str, Any] = field(default_factory=dict)
+    run: Mapping[str, Any] = field(default_factory=dict)
+    velocities: Mapping | None = None
+
+    def __post_init__(self):
+        for f in dataclasses.fields(self):
+            object.__setattr__(self, f.name, frozen(getattr(self, f.name)))
 
     def __getitem__(self, name: str) -> np.ndarray:
         return self.outputs[name]
+
+    def with_run(self, **entries) -> Result:
+        """A new Result whose ``run`` record also holds ``entries`` (e.g. ``command``)."""
+        return dataclasses.replace(self, run={**self.run, **entries})
 
     def summary(self) -> str:
         """A few lines: run metadata, then each output's final, min and max value."""
@@ -65,4 +110,4 @@ class Result:
         names = list(self.outputs)
         table = np.column_stack([self.times] + [self.outputs[n] for n in names])
         write_csv(path, [self.time_label] + names, table.tolist())
-        write_json(f"{os.fspath(path)}.json", record(self.run, os.path.basename(os.fspath(path))))
+        write_json(f"{os.fspath(path)}.json", record(dict(self.run), os.path.basename(os.fspath(path))))

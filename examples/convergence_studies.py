@@ -16,7 +16,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 
 from ancf_models.metrics import fitted_rate  # noqa: E402
 from ancf_models.reports.files import save_figure  # noqa: E402
-from ancf_models.studies.convergence import (ENGINES, cantilever_study, parting_study,  # noqa: E402
+from ancf_models.studies.convergence import (COMPARED, cantilever_study, parting_study,  # noqa: E402
                                              pendulum_mesh_study, rod_mesh_study)
 
 
@@ -39,7 +39,7 @@ def mesh_figure(data, outputs, title, path):
 
 def cantilever_figure(data, path):
     fig, ax = plt.subplots(figsize=(5.5, 4))
-    for engine in ENGINES:
+    for engine in COMPARED:
         worst = data[engine].max(axis=1)
         ax.loglog(data["elements"], worst, "o-", label=engine)
         steps = ", ".join(f"{a}->{b}: {fitted_rate([a, b], [ea, eb]):.2f}"

@@ -15,16 +15,23 @@ same way for every engine).  What an engine can report is declared here:
 - :meth:`Engine.frequencies`: the lowest bending frequencies linearised about
   the reference configuration.
 
-To add an engine: a package under :mod:`ancf_models.engines` with a subclass
-of :class:`Engine`, and one line in :data:`ancf_models.engines.ENGINES`; the
-contract tests (``tests/test_engine_contract.py``) then run on it.
+What the studies need to know of an engine (its benchmark families, stress
+integrators, validation tolerances, line style) is its :attr:`Engine.profile`.
+
+To add an engine: a subclass of :class:`Engine` with a profile, registered by one
+line in :data:`ancf_models.engines.ENGINES` (this package) or through the entry-point
+group ``ancf_models.engines`` (another package); the contract tests
+(``tests/test_engine_contract.py``) then run on it (docs/architecture.md).
 """
 from __future__ import annotations
 
 import abc
 from dataclasses import dataclass, field
+from typing import ClassVar
 
 import numpy as np
+
+from .profile import EngineProfile
 
 
 @dataclass(eq=False)   # holds arrays: compared by identity
@@ -37,9 +44,10 @@ class EngineRun:
     steps: time steps (or load steps) taken.
     newton_iterations: Newton iterations in total.
     solve_time: wall time (s) of the solver alone, model building excluded.
-    info: further engine-specific counters (e.g. Jacobian evaluations) and,
-        when velocities were asked for, ``info["velocities"]``: NodeRef ->
-        ``[vx, vy, vx', vy']`` (m/s, 1/s) per sample, shape (len(times), 4).
+    info: further engine-specific counters (e.g. Jacobian evaluations).
+    velocities: when they were asked for, NodeRef -> ``[vx, vy, vx', vy']``
+        (m/s, 1/s) per sample, shape (len(times), 4), for each requested NodeRef;
+        else None.
     """
 
     times: np.ndarray
@@ -48,21 +56,25 @@ class EngineRun:
     newton_iterations: int
     solve_time: float
     info: dict = field(default_factory=dict)
+    velocities: dict | None = None
 
 
 class Engine(abc.ABC):
-    """An engine: a ``name``, its capabilities and the four methods below."""
+    """An engine: a ``name``, its capabilities, its profile and the four methods below."""
 
     #: The name it is registered under (and reports failures with).
-    name: str = ""
+    name: ClassVar[str] = ""
     #: True if :meth:`dynamic` accepts ``velocities=True``.
-    reports_velocities: bool = False
+    reports_velocities: ClassVar[bool] = False
     #: True if the engine's kinematics hold for large deformation (the elastica);
     #: False for a formulation of small deformation (linear modes).
-    large_deformation: bool = True
+    large_deformation: ClassVar[bool] = True
     #: Options under which the engine's undamped equations conserve energy (an energy
     #: check runs with them).
-    conservative_options: dict = {}
+    conservative_options: ClassVar[dict] = {}
+    #: What the studies need to know of it (:class:`~.profile.EngineProfile`); an engine
+    #: without one runs, but no study takes it.
+    profile: ClassVar[EngineProfile | None] = None
 
     @abc.abstractmethod
     def dynamic(self, mechanism, settings, nodes, velocities: bool = False) -> EngineRun:
@@ -72,7 +84,7 @@ class Engine(abc.ABC):
         ``options`` are this engine's, checked here: an unknown name or value
         raises ValueError); ``nodes`` the NodeRefs (non-negative indices) to
         report at ``settings.sample_times()``, with their velocities in
-        ``info["velocities"]`` when ``velocities``.  Load laws are integrated
+        :attr:`EngineRun.velocities` when ``velocities``.  Load laws are integrated
         piece by piece, restarting at their jumps.  Raises
         :class:`~ancf_models.errors.SimulationError` on any failure.
         """

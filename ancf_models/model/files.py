@@ -62,7 +62,7 @@ from .laws import LAWS
 from .mechanism import JOINTS, LOADS, Beam, Mechanism, Pin, PlacedBeam, RigidMotion
 from .outputs import OUTPUTS
 from .refs import BeamPoint, NodeRef
-from .values import Value
+from .specification import Specification, mechanism_of
 
 #: The kinds of typed tables: key -> (label, the classes its ``type`` may name).
 KINDS = {"joints": ("joint", JOINTS), "loads": ("load", LOADS), "outputs": ("output", OUTPUTS), "law": ("law", LAWS)}
@@ -79,10 +79,10 @@ _STRING_FIELDS = {"name", "unit", "beam"}
 _HEADER = "# A planar mechanism of ANCF beams (ancf_models); SI units, angles in rad.\n"
 
 
-class ModelFile(Value):
+class ModelFile(Specification):
     """A mechanism read from a file with its ``[run]`` settings (s, None where the file has none).
 
-    It serves as a specification: :func:`~ancf_models.simulate` takes it and uses the
+    It is a specification (kind ``"file"``): :func:`~ancf_models.simulate` takes it and uses the
     file's end time, step and sample interval unless given others.
     """
 
@@ -90,6 +90,8 @@ class ModelFile(Value):
     default_t_end: float | None = None
     default_step: float | None = None
     default_sample: float | None = None
+
+    kind = "file"
 
     def mechanism(self) -> Mechanism:
         """The mechanism the file describes."""
@@ -111,10 +113,11 @@ def save_model(model, path, *, t_end=None, step=None, sample=None) -> None:
 
 def model_text(model, *, t_end=None, step=None, sample=None) -> str:
     """The TOML text :func:`save_model` writes (arguments as there)."""
-    mech = model if isinstance(model, Mechanism) else model.mechanism()
+    mech = mechanism_of(model)
     run = {}
-    for key, value in zip(RUN_KEYS, (t_end, step, sample)):
-        value = getattr(model, f"default_{key}", None) if value is None else value
+    defaults = (model.default_t_end, model.default_step, model.default_sample)
+    for key, value, default in zip(RUN_KEYS, (t_end, step, sample), defaults):
+        value = default if value is None else value
         if value is not None:
             run[key] = checks.positive(key, value)
     data = {"gravity": list(mech.gravity), "run": run,

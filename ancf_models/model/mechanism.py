@@ -23,6 +23,7 @@ from . import checks
 from .laws import LAWS, Constant, Law, breakpoints, evaluate
 from .outputs import OUTPUTS
 from .refs import BeamPoint, NodeRef
+from .specification import Specification
 from .values import Value
 
 
@@ -273,7 +274,7 @@ class RigidMotion(Value):
 
 
 # ---------------------------------------------------------------- mechanism
-class Mechanism(Value):
+class Mechanism(Specification):
     """Beams, joints, loads, gravity (m/s^2, a vector) and outputs of a planar mechanism.
 
     ``joints`` are of :data:`JOINTS`, ``loads`` of :data:`LOADS` and ``outputs``
@@ -281,7 +282,8 @@ class Mechanism(Value):
     with a ValueError naming the field.  ``initial_motion`` (a
     :class:`RigidMotion`, default None: at rest) sets the initial velocities; the
     initial configuration is the reference one.  Every engine reports the outputs the
-    same way, from the nodal coordinates.
+    same way, from the nodal coordinates.  A mechanism is its own specification (no
+    default end time: a run gives one).
     """
 
     beams: tuple[PlacedBeam, ...]
@@ -290,6 +292,10 @@ class Mechanism(Value):
     gravity: tuple[float, float] = (0.0, 0.0)
     outputs: tuple = ()
     initial_motion: RigidMotion | None = None
+
+    def mechanism(self) -> Mechanism:
+        """The mechanism itself."""
+        return self
 
     def __post_init__(self):
         object.__setattr__(self, "beams", tuple(self.beams))

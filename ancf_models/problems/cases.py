@@ -1,11 +1,11 @@
-"""The named cases: the paper's benchmarks with their end times and validation tolerances.
+"""The named cases: the paper's benchmarks with their end times, and how validation tolerances are given.
 
 One registry, :data:`CASES`, read by ``validate``, ``bench``, ``stress``,
 ``simulate(accuracy=...)`` and the example scripts.
 """
 from __future__ import annotations
 
-
+from ..model.specification import Specification
 from ..model.values import Value
 from .kane import SpinUpBeam
 from .paper import Pendulum, SliderCrank
@@ -30,49 +30,28 @@ class Tolerance(Value):
 
 
 class NamedCase(Value):
-    """A named case: ``spec`` over 0..``t_end`` (s).
+    """A named case: ``spec`` (a :class:`~ancf_models.model.specification.Specification`) over
+    0..``t_end`` (s), called ``name``.
 
-    ``tolerances``: engine name -> {output -> Tolerance}: how far each engine's
-    outputs may lie from those of :data:`REFERENCE_ENGINE` (docs/validation.md).
     ``benchmarked``: whether the work-precision benchmark (``bench``, and so
-    ``simulate(accuracy=...)``) measures the case; ``validate`` runs every case.
+    ``simulate(accuracy=...)``) measures the case; ``validate`` runs every case (each
+    engine's tolerances are in its profile, :mod:`ancf_models.engines.profiles`).
     """
 
     name: str
-    spec: object
+    spec: Specification
     t_end: float
-    tolerances: dict
     benchmarked: bool = True
 
 
-#: The engine every other is validated against: the paper's own element (eq. 14).
-REFERENCE_ENGINE = "reference"
-
-
-def _slider_crank(ffr_crank: float, ffr_slider: float, ffr_midpoint: float) -> dict:
-    return {"exudyn": {"crank_angle": Tolerance(absolute=1e-4), "slider_x": Tolerance(absolute=1e-5),
-                       "rod_midpoint_deflection": Tolerance(relative=0.005)},
-            "ffr": {"crank_angle": Tolerance(absolute=ffr_crank), "slider_x": Tolerance(absolute=ffr_slider),
-                    "rod_midpoint_deflection": Tolerance(relative=ffr_midpoint)}}
-
-
-# Tolerances: about twice the differences measured at VALIDATION_STEP (docs/validation.md);
-# the FFR engine with its default options (the paper's modes, geometric stiffening).
 #: The paper's benchmarks.  eq. 45 stops at 1.2 s: later the rod deforms strongly
 #: and the formulations part (docs/validation.md).
 CASES = (
-    NamedCase("pendulum", Pendulum(), 1.0,
-              {"exudyn": {"angle": Tolerance(absolute=5e-5), "tip_deflection": Tolerance(relative=0.015)},
-               "ffr": {"angle": Tolerance(absolute=2e-4), "tip_deflection": Tolerance(relative=0.04)}}),
-    NamedCase("slider-crank-eq46", SliderCrank(moment="eq46"), 2.0, _slider_crank(1.5e-3, 3e-4, 0.07)),
-    NamedCase("slider-crank-eq45", SliderCrank(moment="eq45"), 1.2, _slider_crank(1.5e-3, 1.2e-4, 0.08)),
-    # Kane's spin-up beam (docs/spin-up.md) at its own default step; the FFR's linear kinematics
-    # lack the foreshortening of the tip's axial displacement, so only its deflection is bounded.
-    NamedCase("spin-up-beam", SpinUpBeam(), 20.0,
-              {"exudyn": {"hub_angle": Tolerance(absolute=1e-8), "tip_deflection": Tolerance(relative=0.008),
-                          "tip_axial_displacement": Tolerance(relative=0.009)},
-               "ffr": {"hub_angle": Tolerance(absolute=1e-8), "tip_deflection": Tolerance(relative=0.035)}},
-              benchmarked=False),
+    NamedCase("pendulum", Pendulum(), 1.0),
+    NamedCase("slider-crank-eq46", SliderCrank(moment="eq46"), 2.0),
+    NamedCase("slider-crank-eq45", SliderCrank(moment="eq45"), 1.2),
+    # Kane's spin-up beam (docs/spin-up.md) at its own default step
+    NamedCase("spin-up-beam", SpinUpBeam(), 20.0, benchmarked=False),
 )
 #: Their names, in order.
 CASE_NAMES = tuple(c.name for c in CASES)
@@ -93,9 +72,10 @@ def case(name: str) -> NamedCase:
     raise ValueError(f"case must be one of {', '.join(CASE_NAMES)}, got {name!r}")
 
 
-def case_of(spec) -> NamedCase:
-    """The named case whose specification is of ``spec``'s kind (and moment law); ValueError otherwise."""
+def case_of(spec: Specification) -> NamedCase:
+    """The named case whose specification has ``spec``'s name (its kind and, on the slider-crank, its
+    moment law); ValueError otherwise."""
     for c in CASES:
-        if type(spec) is type(c.spec) and getattr(spec, "moment", None) == getattr(c.spec, "moment", None):
+        if spec.name == c.spec.name:
             return c
     raise ValueError(f"no named case is a {type(spec).__name__}; the cases are {', '.join(CASE_NAMES)}")

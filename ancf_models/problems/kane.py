@@ -14,11 +14,11 @@ from ..model.laws import SpinUp
 from ..model.mechanism import Beam, Clamp, Mechanism, PlacedBeam, RigidMotion
 from ..model.outputs import AxialDisplacement, SlopeAngle, TransverseDeflection
 from ..model.refs import NodeRef
-from ..model.values import Value
+from ..model.specification import Specification
 from .paper import beam_of
 
 
-class SpinUpBeam(Value):
+class SpinUpBeam(Specification):
     """Kane's beam: L = 10 m, a = 4e-4 m^2, I = 2e-7 m^4, rho = 3000 kg/m^3, E = 7e10 N/m^2
     (EA = 2.8e7 N, EI = 1.4e4 N m^2, rho a = 1.2 kg/m), clamped at the hub's axis (hub
     radius 0) along +x, no gravity.
@@ -44,6 +44,7 @@ class SpinUpBeam(Value):
     modes: int = 10
     stiffness_damping: float = 0.0
 
+    kind = "spin-up-beam"
     #: Default end time (s), step (s) and sample interval (s) of a run, chosen with the
     #: default mesh from the measured convergence (docs/spin-up.md).
     default_t_end = 20.0

@@ -14,17 +14,17 @@ from ..model.laws import Constant, ExponentialRise, Piecewise
 from ..model.mechanism import Beam, Clamp, Mechanism, Moment, Pin, PinToGround, PlacedBeam, PointForce, Slider
 from ..model.outputs import ChordAngle, ChordDeflection, Coordinate, Displacement, TransverseDeflection
 from ..model.refs import BeamPoint, NodeRef
-from ..model.values import Value
+from ..model.specification import Specification
 
 #: Standard gravity (m/s^2), the pendulum's default.
 STANDARD_GRAVITY = 9.81
 
 
-def beam_of(spec) -> Beam:
+def beam_of(spec: Specification) -> Beam:
     """The :class:`~ancf_models.model.mechanism.Beam` of a one-beam specification, from those of
     its fields that a Beam has (the others keep the Beam's defaults)."""
-    return Beam(**{f.name: getattr(spec, f.name) for f in dataclasses.fields(Beam)
-                   if f.name in spec.__dataclass_fields__})
+    own = {f.name for f in dataclasses.fields(spec)}
+    return Beam(**{f.name: getattr(spec, f.name) for f in dataclasses.fields(Beam) if f.name in own})
 
 
 def paper_crank() -> Beam:
@@ -39,7 +39,7 @@ def paper_rod() -> Beam:
     return dataclasses.replace(paper_crank(), length=0.304, youngs_modulus=0.5e8, elements=8, modes=5)
 
 
-class Pendulum(Value):
+class Pendulum(Specification):
     """The free-falling flexible pendulum of section 6.1.
 
     A beam released from rest along +x, pinned at x = 0 (position only),
@@ -64,6 +64,7 @@ class Pendulum(Value):
     initial_angle: float = 0.0
     modes: int = 10
 
+    kind = "pendulum"
     #: Default end time (s) of a run.
     default_t_end = 1.0
 
@@ -92,7 +93,7 @@ class Pendulum(Value):
 MOMENT_LAWS = ("eq45", "eq46")
 
 
-class SliderCrank(Value):
+class SliderCrank(Specification):
     """The flexible slider-crank of section 6.2.
 
     Crank and rod start collinear along +x; the crank is pinned to ground at
@@ -114,8 +115,14 @@ class SliderCrank(Value):
     moment_cutoff: float = 0.7
     gravity: float = 0.0
 
+    kind = "slider-crank"
     #: Default end time (s) of a run.
     default_t_end = 2.0
+
+    @property
+    def name(self) -> str:
+        """``slider-crank-eq45`` or ``slider-crank-eq46``: the kind and the moment law."""
+        return f"{self.kind}-{self.moment}"
 
     def __post_init__(self):
         for name in ("crank", "rod"):
@@ -153,7 +160,7 @@ class SliderCrank(Value):
                                      BeamPoint("rod", 0.5))))
 
 
-class Cantilever(Value):
+class Cantilever(Specification):
     """A cantilever clamped at the origin along +x under a dead tip force along -y.
 
     The large-deflection static benchmark with an exact answer, the elastica
@@ -172,8 +179,7 @@ class Cantilever(Value):
     elements: int = 16
     load_parameter: float = 10.0
 
-    #: The field a static load path is labelled with (load factor x its value).
-    load_path_field = "load_parameter"
+    kind = "cantilever"
 
     def __post_init__(self):
         self.beam  # validates the beam fields
@@ -183,6 +189,10 @@ class Cantilever(Value):
     def beam(self) -> Beam:
         """The cantilever's beam."""
         return beam_of(self)
+
+    def load_path(self) -> tuple[str, float]:
+        """The load path is labelled by the load parameter: the load factors times ``load_parameter``."""
+        return "load_parameter", self.load_parameter
 
     @property
     def tip_force(self) -> float:

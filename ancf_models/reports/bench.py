@@ -7,7 +7,7 @@ import os
 from pathlib import Path
 
 from ..accuracy import TABLE_COLUMNS
-from ..engines import ENGINES
+from ..engines import engine_profile, registered_engines
 from ..problems.cases import BENCHMARK_NAMES
 from ..settings import DEFAULT_STEP
 from .files import save_figure, write_csv, write_json
@@ -17,8 +17,8 @@ CSV_FORMAT = "%.6g"
 #: The columns of ``scaling.csv``.
 SCALING_COLUMNS = ("engine", "elements", "t_end", "status", "solve_time", "time_per_simulated_second",
                    "steps", "newton_iterations")
-#: Line style of each engine's families and reference in the work-precision figure (the baseline: dotted).
-ENGINE_STYLES = {"exudyn": "-", "reference": "--", "ffr": "-."}
+#: Line style of the hand-written baseline in the work-precision figure (each engine's: its profile's).
+BASELINE_STYLE = ":"
 #: Per-output column prefix of the table -> the key of a run's dict of that quantity.
 _PER_OUTPUT = {"error": "errors", "peak": "peaks", "reference_error": "reference_errors"}
 
@@ -55,7 +55,7 @@ def update_table(path, rows, engines) -> None:
             raise ValueError(f"{os.fspath(path)}: its columns are not today's; measure every engine to rewrite "
                              f"it (bench --write-table without --engine)")
         kept = [[r[c] for c in TABLE_COLUMNS] for r in others]
-    order = {name: i for i, name in enumerate((*BENCHMARK_NAMES, *ENGINES))}
+    order = {name: i for i, name in enumerate((*BENCHMARK_NAMES, *registered_engines()))}
     cells = sorted([[_table_cell(r, c) for c in TABLE_COLUMNS] for r in rows if r["engine"] in engines] + kept,
                    key=lambda row: (order.get(row[0], len(order)), order.get(row[1], len(order))))
     write_csv(path, TABLE_COLUMNS, cells, fmt=CSV_FORMAT, name="--write-table")
@@ -82,7 +82,7 @@ def _plot_work_precision(plt, name: str, entry: dict, rows: list):
     """One benchmark's figure: log error against log solve time, one panel per output."""
     outputs = list(entry["units"])
     fig, axes = plt.subplots(1, len(outputs), figsize=(5.2 * len(outputs), 4.6), squeeze=False)
-    families = {r["family"]: ":" if "package_solve_time" in r else ENGINE_STYLES.get(r["engine"], ":")
+    families = {r["family"]: BASELINE_STYLE if "package_solve_time" in r else engine_profile(r["engine"]).line_style
                 for r in rows}   # the baseline's rows carry the package's interleaved times
     cycle = [plt.cm.tab20(i) for i in range(20)]
     for ax, output in zip(axes[0], outputs):
@@ -92,7 +92,7 @@ def _plot_work_precision(plt, name: str, entry: dict, rows: list):
                       color=cycle[k % len(cycle)], label=family)
         for engine, ref in entry["references"].items():
             ax.axhline(ref["outputs"][output]["estimated_error"], color="grey", lw=0.8,
-                       ls=ENGINE_STYLES.get(engine, ":"))
+                       ls=engine_profile(engine).line_style)
         ax.set_xlabel("solve time (s)")
         ax.set_ylabel(f"max |error| of {output} ({entry['units'][output]})")
         ax.grid(True, which="both", alpha=0.3)
@@ -139,18 +139,21 @@ def plot_report(report: dict, out_dir) -> list:
 
 
 def _untargeted_lines(report: dict) -> list:
-    """The ratios measured without a target: the FFR against Exudyn at the same step (interleaved) and
-    the scaling exponents of the engines without a scaling target."""
+    """The ratios measured without a target: the engines timed against another at the same step
+    (interleaved) and the scaling exponents, where the engine's profile sets no target on them."""
     lines = []
-    pairs = [r for r in report.get("engines_same_step", []) if "ffr_ratio" in r]
-    if pairs:
-        lines.append(f"FFR GA / Exudyn GA solve time at the same step (h = {pairs[0]['step']:g} s, no target): "
-                     + ", ".join(f"{r['benchmark']} {r['ffr_ratio']:.2f}" + (
-                         f" ({1e3 * r['ffr_time_per_step']:.3g} / {1e3 * r['exudyn_time_per_step']:.3g} ms per step)"
-                         if "ffr_time_per_step" in r else "") for r in pairs))
-    targeted = {t["target"] for t in report["targets"]}
+    kinds = {engine: {t.kind for t in engine_profile(engine).timing.targets} for engine in report["engines"]}
+    for engine in report["engines"]:
+        pairs = [r for r in report.get("engines_same_step", []) if f"{engine}_ratio" in r]
+        if pairs and "same_step" not in kinds[engine]:
+            against = pairs[0]["against"]
+            lines.append(f"{engine} / {against} solve time at the same step (h = {pairs[0]['step']:g} s, no target): "
+                         + ", ".join(f"{r['benchmark']} {r[f'{engine}_ratio']:.2f}" + (
+                             f" ({1e3 * r[f'{engine}_time_per_step']:.3g} / "
+                             f"{1e3 * r[f'{against}_time_per_step']:.3g} ms per step)"
+                             if f"{engine}_time_per_step" in r else "") for r in pairs))
     for engine, fits in report["scaling_fit"].items():
-        if f"scaling exponent, {engine}" not in targeted:
+        if "scaling" not in kinds.get(engine, ()):
             lines.append(f"scaling exponent, {engine} (no target): all counts {fits.get('all', float('nan')):.2f}, "
                          f"from 20 elements {fits.get('from_20', float('nan')):.2f}")
     return lines + [""] if lines else lines

@@ -78,7 +78,7 @@ def draw_step(report, path) -> None:
     for ax, (model, integrators) in zip(axes, study.items()):
         for label, entry in integrators.items():
             rows = [dict(r, error=r["errors"] and r["errors"][entry["primary_output"]]) for r in entry["runs"]
-                    if not r["reference"]]
+                    if not r["finest"]]
             _curve(ax, rows, "step", "error", label)
             ax.axhline(entry["tolerance"], color="k", lw=0.6, ls=":")
         ax.set(xscale="log", yscale="log", xlabel="step (s)", title=model,

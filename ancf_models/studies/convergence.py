@@ -1,4 +1,5 @@
-"""Convergence and large-deformation studies comparing the two engines.
+"""Convergence and large-deformation studies comparing the two ANCF engines: the package's default
+engine (Exudyn's cable element) and the reference engine (the paper's element).
 
 Each function plans its runs, measures them through
 :func:`ancf_models.studies.sweeps.run_cases` and returns the analysed plain data
@@ -12,22 +13,23 @@ import dataclasses
 import numpy as np
 
 from .. import metrics
+from ..engines import DEFAULT_ENGINE, REFERENCE_ENGINE
 from ..problems.elastica import tip_displacement
 from ..problems.paper import Cantilever, Pendulum, SliderCrank
 from .sweeps import Case, run_cases
 
-#: The engines compared.
-ENGINES = ("exudyn", "reference")
+#: The engines compared: the default engine first, then the reference engine.
+COMPARED = (DEFAULT_ENGINE, REFERENCE_ENGINE)
 
 
 def engine_difference(spec_for, counts, outputs, step: float, t_end=None, executor=None, progress=None) -> dict:
     """Largest difference over time between the engines, per output and element count.
 
     spec_for: element count -> specification.  Returns
-    ``{"elements": counts, output: array of max |exudyn - reference|, ...,
+    ``{"elements": counts, output: array of max |default - reference engine|, ...,
     output + "_peak": array of the reference's peak}``.
     """
-    cases = [Case(spec_for(n), engine, dict(step=step, t_end=t_end)) for n in counts for engine in ENGINES]
+    cases = [Case(spec_for(n), engine, dict(step=step, t_end=t_end)) for n in counts for engine in COMPARED]
     results = run_cases(cases, executor, progress)
     data = {"elements": np.asarray(counts)}
     for name in outputs:
@@ -58,12 +60,12 @@ def cantilever_study(counts=(4, 8, 16, 32, 64), load_parameter: float = 10.0, lo
     engine: array (len(counts), load_steps) of max(|du|, |dv|) / L}``.
     """
     cases = [Case(Cantilever(elements=n, load_parameter=load_parameter), engine,
-                  dict(load_steps=load_steps), static=True) for n in counts for engine in ENGINES]
+                  dict(load_steps=load_steps), static=True) for n in counts for engine in COMPARED]
     results = run_cases(cases, executor, progress)
     ks = results[0].times
     exact = np.array([tip_displacement(k) for k in ks])
     data = {"elements": np.asarray(counts), "load_parameter": ks}
-    for j, engine in enumerate(ENGINES):
+    for j, engine in enumerate(COMPARED):
         errors = []
         for case, r in zip(cases[j::2], results[j::2]):
             du = np.abs(-r["tip_x_displacement"] / case.spec.length - exact[:, 0])
@@ -79,12 +81,12 @@ def parting_study(moment: str = "eq45", t_end: float = 2.0, step: float = 2.5e-4
     time and, for the rod mid-point deflection, the first time their difference
     exceeds each fraction in ``thresholds`` of the running peak magnitude."""
     spec = SliderCrank(moment=moment)
-    exudyn_result, reference_result = run_cases([Case(spec, e, dict(t_end=t_end, step=step)) for e in ENGINES],
+    default_result, reference_result = run_cases([Case(spec, e, dict(t_end=t_end, step=step)) for e in COMPARED],
                                                 executor, progress)
     name = "rod_midpoint_deflection"
-    diff = np.abs(exudyn_result[name] - reference_result[name])
+    diff = np.abs(default_result[name] - reference_result[name])
     # the first samples are left out: the running peak is still about zero there
-    parted = {fraction: metrics.parting_time(reference_result.times, exudyn_result[name], reference_result[name],
+    parted = {fraction: metrics.parting_time(reference_result.times, default_result[name], reference_result[name],
                                              fraction, scale=reference_result[name], after=0.05)
               for fraction in thresholds}
-    return {"exudyn": exudyn_result, "reference": reference_result, "difference": diff, "parted_at": parted}
+    return {COMPARED[0]: default_result, COMPARED[1]: reference_result, "difference": diff, "parted_at": parted}

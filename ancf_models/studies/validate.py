@@ -1,19 +1,19 @@
 """Validation: every engine against the reference engine on the named cases.
 
-plan (:func:`plan`: the cases on every engine that a case has tolerances for
-and on the reference engine, one step) -> measure (:func:`measure`: run them)
--> analyse (:func:`analyse`: one :class:`Row` per engine and output, the
-largest difference from the reference engine against its tolerance).  The
+plan (:func:`plan`: the cases on the reference engine and on every other engine,
+:func:`engines`, one step) -> measure (:func:`measure`: run them) -> analyse
+(:func:`analyse`: one :class:`Row` per engine and output, the largest difference
+from the reference engine against the tolerance in the engine's profile).  The
 figures and files are :mod:`ancf_models.reports.validation`.
 """
 from __future__ import annotations
 
-
 import numpy as np
 
 from .. import metrics
+from ..engines import REFERENCE_ENGINE, available_engines, engine_profile
 from ..model.values import Value
-from ..problems.cases import CASES, REFERENCE_ENGINE, VALIDATION_SAMPLE, VALIDATION_STEP, Tolerance
+from ..problems.cases import CASES, VALIDATION_SAMPLE, VALIDATION_STEP, Tolerance
 from .sweeps import Case, run_cases
 
 
@@ -44,26 +44,44 @@ class Row(Value):
         return self.max_difference <= self.allowed
 
 
-def engines(case) -> tuple:
-    """The engines ``case`` is run on: the reference engine, then those it has tolerances for."""
-    return (REFERENCE_ENGINE,) + tuple(case.tolerances)
+def tolerances(engine: str, case) -> dict:
+    """``{output: Tolerance}`` of ``engine`` on the named ``case``, from the engine's profile;
+    ValueError naming what is missing."""
+    table = engine_profile(engine).tolerances
+    if case.name not in table:
+        raise ValueError(f"engine {engine!r}: its profile has no validation tolerances for the case {case.name!r} "
+                         f"(EngineProfile.tolerances has {', '.join(table) or 'none'})")
+    return table[case.name]
 
 
-def plan(cases=CASES, step: float = VALIDATION_STEP, sample: float = VALIDATION_SAMPLE) -> list:
-    """The runs: every case on each of its :func:`engines`, in that order, reporting every node
-    (for the pictures of the motion)."""
-    return [Case(c.spec, engine, dict(t_end=c.t_end, step=getattr(c.spec, "default_step", step),
-                                      sample=getattr(c.spec, "default_sample", sample), all_nodes=True),
+def engines(names=None, cases=CASES) -> tuple:
+    """The engines a validation runs: the reference engine, then the others of ``names`` (default:
+    every registered engine that loads here), each of which must have tolerances for every case
+    of ``cases`` in its profile (ValueError otherwise)."""
+    others = tuple(e for e in (available_engines() if names is None else names) if e != REFERENCE_ENGINE)
+    for engine in others:
+        for c in cases:
+            tolerances(engine, c)
+    return (REFERENCE_ENGINE, *others)
+
+
+def plan(cases=CASES, step: float = VALIDATION_STEP, sample: float = VALIDATION_SAMPLE, names=None) -> list:
+    """The runs: every case on each of :func:`engines` (of ``names``), in that order, reporting every
+    node (for the pictures of the motion); a case's own default step and sample interval replace
+    ``step`` and ``sample`` (s)."""
+    return [Case(c.spec, engine, dict(t_end=c.t_end, step=c.spec.default_step or step,
+                                      sample=c.spec.default_sample or sample, all_nodes=True),
                  label=f"{c.name} {engine}")
-            for c in cases for engine in engines(c)]
+            for c in cases for engine in engines(names, cases)]
 
 
 def measure(cases=CASES, step: float = VALIDATION_STEP, sample: float = VALIDATION_SAMPLE,
-            executor=None, progress=None, journal=None) -> list:
-    """Run every case on its engines; returns ``[(case, {engine: result}), ...]`` (the
-    reference engine first); ``journal``: see :func:`~ancf_models.studies.sweeps.sweep`."""
-    results = iter(run_cases(plan(cases, step, sample), executor, progress, journal))
-    return [(c, {engine: next(results) for engine in engines(c)}) for c in cases]
+            executor=None, progress=None, journal=None, names=None) -> list:
+    """Run every case on :func:`engines` (of ``names``); returns ``[(case, {engine: result}), ...]``
+    (the reference engine first); ``journal``: see :func:`~ancf_models.studies.sweeps.sweep`."""
+    ran = engines(names, cases)
+    results = iter(run_cases(plan(cases, step, sample, ran), executor, progress, journal))
+    return [(c, {engine: next(results) for engine in ran}) for c in cases]
 
 
 def compare(name: str, a, b, tolerances: dict) -> list:
@@ -76,6 +94,7 @@ def compare(name: str, a, b, tolerances: dict) -> list:
 
 
 def analyse(runs) -> list:
-    """The rows of every case and engine of ``runs`` (from :func:`measure`)."""
-    return [row for c, results in runs for engine, tolerances in c.tolerances.items()
-            for row in compare(c.name, results[engine], results[REFERENCE_ENGINE], tolerances)]
+    """The rows of every case and engine of ``runs`` (from :func:`measure`), each against the tolerances
+    of the engine's profile."""
+    return [row for c, results in runs for engine in results if engine != REFERENCE_ENGINE
+            for row in compare(c.name, results[engine], results[REFERENCE_ENGINE], tolerances(engine, c))]

@@ -20,6 +20,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ...model.outputs import required_nodes
+from ...model.specification import mechanism_of
 from .build import ExudynModel, build, set_piece
 from .options import engine_options
 from .run import dynamic_settings
@@ -77,9 +78,7 @@ def to_exudyn(spec, reduced_integration: int = 0) -> ExudynHandoff:
     specification with ``mechanism()``) into a new Exudyn ``MainSystem``, assembled, with
     sensors on the nodes its outputs read and its laws set for the first segment;
     ``reduced_integration`` as the engine option.  See the module documentation."""
-    from ...api import as_mechanism
-
-    mechanism = as_mechanism(spec)
+    mechanism = mechanism_of(spec)
     nodes = required_nodes(mechanism, mechanism.outputs)
     model = build(mechanism, nodes, reduced_integration)
     jumps = mechanism.jump_times()

@@ -22,6 +22,7 @@ from ...model import laws
 from ...model.mechanism import Mechanism
 from ...model.modes import bending_frequencies
 from ...model.refs import NodeRef
+from .. import profiles
 from ..base import Engine, EngineRun
 from .build import ExudynModel, build, set_constant_loads, set_piece
 from .energy import cable_strain_energy
@@ -112,11 +113,12 @@ class ExudynEngine(Engine):
     name = NAME
     #: Dynamic runs report nodal velocities when asked (``velocities=True``).
     reports_velocities = True
+    profile = profiles.EXUDYN
 
     def dynamic(self, mechanism: Mechanism, settings, nodes, velocities: bool = False) -> EngineRun:
         """See :meth:`ancf_models.engines.base.Engine.dynamic`.
 
-        With ``velocities``, ``info["velocities"]`` maps each of ``nodes`` to its
+        With ``velocities``, :attr:`~ancf_models.engines.base.EngineRun.velocities` maps each of ``nodes`` to its
         velocities ``[vx, vy, vx', vy']`` (m/s, 1/s) per sample, shape (len(times), 4).
         """
         options = engine_options(settings.options)
@@ -180,11 +182,10 @@ class ExudynEngine(Engine):
             for ref in model.sensors:
                 coordinates[ref] = _absolute(model, np.concatenate(rows["q", ref])[pick], ref)
         info = {"segments": len(pieces), "solver": options["solver"]}
-        if velocities:
-            info["velocities"] = {ref: np.concatenate(rows["v", ref])[pick][:, 1:5] for ref in model.sensors}
+        rates = {ref: np.concatenate(rows["v", ref])[pick][:, 1:5] for ref in model.sensors} if velocities else None
         if explicit:
             info["penalty_stiffness"] = penalty
-        return EngineRun(sample_times, coordinates, steps, newton, solve_time, info=info)
+        return EngineRun(sample_times, coordinates, steps, newton, solve_time, info=info, velocities=rates)
 
     def static(self, mechanism: Mechanism, settings, nodes) -> EngineRun:
         """See :meth:`ancf_models.engines.base.Engine.static`."""

@@ -6,6 +6,7 @@ import numpy as np
 import scipy.linalg
 
 from ...model.modes import bending_frequencies
+from .. import profiles
 from ..base import Engine, EngineRun
 from .options import NAME, engine_options
 from .solver import integrate, solve_static
@@ -28,6 +29,7 @@ class FFREngine(Engine):
     large_deformation = False
     #: The geometric stiffness depends on the motion, so only the linear FFR conserves energy.
     conservative_options = {"stiffening": "none"}
+    profile = profiles.FFR
 
     def dynamic(self, mechanism, settings, nodes, velocities: bool = False) -> EngineRun:
         """See :meth:`ancf_models.engines.base.Engine.dynamic`."""
@@ -84,7 +86,5 @@ class FFREngine(Engine):
                     rates[ref][k] = e_dot[dofs]
         info = dict(run.info)
         info["modes"] = {body.placed.name: body.modes for body in system.bodies}
-        if velocities:
-            info["velocities"] = rates
         return EngineRun(np.asarray(run.times, dtype=float), coordinates, run.steps, run.newton_iterations,
-                         run.solve_time, info)
+                         run.solve_time, info, velocities=rates if velocities else None)

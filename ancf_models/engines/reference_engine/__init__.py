@@ -31,6 +31,7 @@ from reference_solver.static import solve_static
 from ...errors import SimulationError
 from ...model.kinematics import element_histories
 from ...model.modes import bending_frequencies
+from .. import profiles
 from ..base import Engine, EngineRun
 
 #: The engine's name.
@@ -42,16 +43,17 @@ class ReferenceEngine(Engine):
 
     name = NAME
     reports_velocities = True
+    profile = profiles.REFERENCE
 
     def dynamic(self, mechanism, settings, nodes, velocities: bool = False) -> EngineRun:
         """Integrate from rest, 0 to ``settings.t_end``; report ``nodes`` at the sample times
-        (and their velocities in ``info["velocities"]`` when ``velocities``)."""
+        (and their velocities when ``velocities``)."""
         system = System(mechanism)
         with _failures():
             run = integrate(system, settings)
         out = self._run(system, run.times, run.positions, nodes, run)
         if velocities:
-            out.info["velocities"] = system.node_velocities(run.velocities, nodes)
+            out.velocities = system.node_velocities(run.velocities, nodes)
         return out
 
     def static(self, mechanism, settings, nodes) -> EngineRun:

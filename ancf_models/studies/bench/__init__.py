@@ -36,28 +36,32 @@ shortened in the quick plan):
 - The hand-written baseline (:mod:`.baseline`, shipped in the package) over a
   range of steps, run as a script in a fresh process each time, interleaved
   with the package's default at the same step.
-- The package's overhead: the whole ``simulate`` call against the bare
-  ``SolveDynamic`` calls of the same run with no outputs (no sensors),
-  interleaved; likewise the reference engine and the FFR engine against Exudyn
-  at the default step (``engines_same_step``).
+- What each engine's profile times it against
+  (:class:`~ancf_models.engines.profile.Timing`): the package's overhead, the
+  whole ``simulate`` call against the bare ``SolveDynamic`` calls of the same
+  run with no outputs (no sensors), interleaved; the reference engine and the
+  FFR engine against Exudyn at the default step (``engines_same_step``).
 - Scaling: time per simulated second against the pendulum's element count
   (the FFR with the pendulum's 10 modes at every count).
-- The defaults' rule (:func:`recommend_defaults`) and the four targets of the
-  issue (:func:`targets`), each a ratio from this run, on the ANCF engines
-  (:data:`~.plan.TARGET_ENGINES`); the FFR's ratios are reported without one.
+- The defaults' rule (:func:`recommend_defaults`) and the targets of the
+  engines' profiles (:func:`targets`, docs/performance.md), each a ratio from
+  this run; the FFR's ratios are reported without one.
 
-Configurations (:func:`configurations`): Exudyn generalized-alpha over a
-range of steps at the default Newton tolerance and at others, and with each
-other value of :data:`EXUDYN_VARIANTS` (full Newton, dense solver, reduced
-integration); Exudyn RK44 with penalty joints over steps around its stability
-limit; the reference engine's generalized-alpha over the same steps;
-``solve_ivp`` (Radau, LSODA; not BDF, which the engine refuses) on the reference system at a few tolerances;
-the FFR engine's generalized-alpha with its default options (geometric
-stiffening, the paper's modes) over a ladder reaching larger steps, since the
-modal model lacks the ANCF mesh's high frequencies (steps above the sample
-interval are sampled on a coarser common grid, :meth:`Config.run_sample`), and
-the paper's linear FFR (``stiffening="none"``) on a few steps, measured
-against the FFR reference of the default options.
+Configurations (:func:`configurations`): the bench families of each engine's
+profile (:attr:`~ancf_models.engines.profile.EngineProfile.bench`, the
+package's own in :mod:`ancf_models.engines.profiles`), each over its full or
+quick ladder: Exudyn generalized-alpha over a range of steps at the default
+Newton tolerance and at others, and with each other value of its options
+(full Newton, dense solver, reduced integration); Exudyn RK44 with penalty
+joints over steps around its stability limit; the reference engine's
+generalized-alpha over the same steps; ``solve_ivp`` (Radau, LSODA; not BDF,
+which the engine refuses) on the reference system at a few tolerances; the FFR
+engine's generalized-alpha with its default options (geometric stiffening, the
+paper's modes) over a ladder reaching larger steps, since the modal model lacks
+the ANCF mesh's high frequencies (steps above the sample interval are sampled
+on a coarser common grid, :meth:`Config.run_sample`), and the paper's linear
+FFR (``stiffening="none"``) on a few steps, measured against the FFR reference
+of the default options.
 
 Timing on a small machine: the reference runs (long and untimed) go through
 ``executor`` in parallel (a local process pool by default, or any
@@ -78,31 +82,32 @@ from __future__ import annotations
 import time
 from concurrent.futures import Executor
 
-from ...engines import available_engines
+from ...engines import available_engines, engine_profile
 from ...problems.cases import BENCHMARK_NAMES, CASES
 from .analyse import (DEFAULT_ERROR_SLACK, DEFAULT_TIME_MARGIN, analyse, baseline_comparison, default_run,
-                      reanalyse, recommend_defaults, reference_vs_exudyn, run_row, same_step_row, scaling_fit,
-                      targets, time_at_error)
+                      families_same_step, reanalyse, recommend_defaults, run_row, same_step_row, scaling_fit, targets,
+                      time_at_error)
 from .measure import (Task, baseline_script, cli_time, measure_references, process_time, run_task, run_timed,
                       timing_tasks)
-from .plan import (BASELINE_FAMILY, CONFIGURED_ENGINES, DEFAULT_FAMILY, ENGINE_FAMILIES, EXUDYN_VARIANTS,
-                   FFR_FAMILY, FFR_LINEAR_FAMILY, FULL, LONG_RUN, QUICK, REFERENCE_FAMILY, SAME_STEP_ENGINES,
-                   SHORT_RUN, TARGET_ENGINES, Config, Plan, configurations, reference_step)
+from .plan import BASELINE_FAMILY, FULL, LONG_RUN, QUICK, SHORT_RUN, Config, Plan, configurations, reference_step
 
 
 def run_bench(plan: Plan = FULL, models=BENCHMARK_NAMES, engines=None, executor: Executor | None = None,
               timing_executor: Executor | None = None, progress=None, journal=None) -> dict:
     """Run the benchmark; returns the report (plain data, see :func:`analyse`; ``elapsed`` in s).
 
-    models: names of the named cases; engines: engine names (default: those
-    of :data:`~.plan.CONFIGURED_ENGINES` that load here); executor: for the
+    models: names of the named cases; engines: engine names (default: every
+    registered engine that loads here; each must have a profile, ValueError
+    otherwise, :func:`~ancf_models.engines.engine_profile`); executor: for the
     untimed reference runs (default: a local process pool); timing_executor:
     for the timed runs, which should run one at a time (default: a local pool
     of one worker process); progress: called with one line of text as work ends;
     journal: a :class:`~ancf_models.studies.sweeps.Journal` of finished runs (resume).
     """
     start = time.perf_counter()
-    engines = tuple(engines) if engines is not None else available_engines(CONFIGURED_ENGINES)
+    engines = tuple(engines) if engines is not None else available_engines()
+    for engine in engines:
+        engine_profile(engine)
     benches = [c for c in CASES if c.benchmarked and c.name in models]
     if not benches or len(benches) != len(set(models)):
         raise ValueError(f"models must be among {BENCHMARK_NAMES}, got {list(models)}")
@@ -114,10 +119,8 @@ def run_bench(plan: Plan = FULL, models=BENCHMARK_NAMES, engines=None, executor:
     return report
 
 
-__all__ = ["BASELINE_FAMILY", "CONFIGURED_ENGINES", "DEFAULT_ERROR_SLACK", "DEFAULT_FAMILY", "DEFAULT_TIME_MARGIN",
-           "ENGINE_FAMILIES", "EXUDYN_VARIANTS", "FFR_FAMILY", "FFR_LINEAR_FAMILY", "FULL", "LONG_RUN", "QUICK",
-           "REFERENCE_FAMILY", "SAME_STEP_ENGINES", "SHORT_RUN", "TARGET_ENGINES", "Config", "Plan", "Task",
-           "analyse", "baseline_comparison", "baseline_script", "cli_time", "configurations", "default_run",
-           "measure_references", "process_time", "reanalyse", "recommend_defaults", "reference_step",
-           "reference_vs_exudyn", "run_bench", "run_row", "run_task", "run_timed", "same_step_row", "scaling_fit",
-           "targets", "time_at_error", "timing_tasks"]
+__all__ = ["BASELINE_FAMILY", "DEFAULT_ERROR_SLACK", "DEFAULT_TIME_MARGIN", "FULL", "LONG_RUN", "QUICK",
+           "SHORT_RUN", "Config", "Plan", "Task", "analyse", "baseline_comparison", "baseline_script", "cli_time",
+           "configurations", "default_run", "families_same_step", "measure_references", "process_time",
+           "reanalyse", "recommend_defaults", "reference_step", "run_bench", "run_row", "run_task", "run_timed",
+           "same_step_row", "scaling_fit", "targets", "time_at_error", "timing_tasks"]

@@ -3,7 +3,6 @@ report (plain data): errors against the references, the baseline comparison,
 the scaling fit, the defaults' rule and the targets."""
 from __future__ import annotations
 
-import importlib.metadata
 import math
 import os
 import platform
@@ -12,10 +11,12 @@ from dataclasses import asdict
 import numpy as np
 
 from ... import metrics
+from ...engines import DEFAULT_ENGINE, engine_profile
+from ...engines.profile import TARGET_KINDS
+from ...provenance import versions
 from ...settings import DEFAULT_NEWTON_TOLERANCE, DEFAULT_STEP
 from .measure import baseline_script
-from .plan import (BASELINE_FAMILY, BASELINE_NEWTON_TOLERANCE, DEFAULT_FAMILY, ENGINE_FAMILIES, FFR_LINEAR_FAMILY,
-                   REFERENCE_FAMILY, TARGET_ENGINES, Config, reference_step)
+from .plan import BASELINE_FAMILY, BASELINE_NEWTON_TOLERANCE, Config, reference_step
 
 #: A solver setting may become the default only if it raises no benchmark's largest
 #: relative error by more than this fraction at any measured step ...
@@ -28,18 +29,9 @@ QUICK_VERDICT = "not measured in --quick"
 REFERENCE_LIMIT = 3.0
 
 
-def _version(package: str):
-    """The installed version of ``package``, or None."""
-    try:
-        return importlib.metadata.version(package)
-    except importlib.metadata.PackageNotFoundError:
-        return None
-
-
 def _machine() -> dict:
-    """The machine and the versions of Python, Exudyn, NumPy and SciPy."""
-    return {"python": platform.python_version(), "platform": platform.platform(), "cpus": os.cpu_count(),
-            **{name: _version(name) for name in ("exudyn", "numpy", "scipy")}}
+    """The machine and the versions of Python, the package, Exudyn, NumPy and SciPy."""
+    return {"platform": platform.platform(), "cpus": os.cpu_count(), **versions()}
 
 
 def analyse(plan, benches, engines, ref_results, tasks, timed) -> dict:
@@ -57,8 +49,8 @@ def analyse(plan, benches, engines, ref_results, tasks, timed) -> dict:
               "runs": [], "baseline": [], "overhead": [], "engines_same_step": [], "scaling": [], "notes": []}
     if baseline_script() is None:
         report["notes"].append("ancf_models/studies/bench/baseline.py not found: no baseline measured")
-    if "ffr" in engines:
-        report["notes"] += _ffr_notes(plan)
+    for engine in engines:
+        report["notes"] += _notes(plan, engine)
     for bench in benches:
         entry = report["benchmarks"][bench.name] = {"t_end": plan.end_time(bench), "references": {}}
         for engine in engines:
@@ -72,14 +64,14 @@ def analyse(plan, benches, engines, ref_results, tasks, timed) -> dict:
             entry["units"] = dict(fine.units)
     for task, data in zip(tasks, timed):
         if task.kind in ("config", "baseline"):
-            engine = task.config.engine if task.config else "exudyn"
+            engine = task.config.engine if task.config else task.engine
             reference = ref_results[task.benchmark, engine, 1]
             row = run_row(task, data, reference, report["benchmarks"][task.benchmark]["references"][engine])
             report["runs" if task.kind == "config" else "baseline"].append(row)
         elif task.kind == "engines":
             report["engines_same_step"].append(same_step_row(task, data))
         elif task.kind == "overhead":
-            report["overhead"].append({"benchmark": task.benchmark, "t_end": task.t_end, **data,
+            report["overhead"].append({"benchmark": task.benchmark, "engine": task.engine, "t_end": task.t_end, **data,
                                        "ratio_call_to_bare": data["call_time"] / data["bare_solve_time"],
                                        "ratio_solve_to_bare": data["solve_time"] / data["bare_solve_time"]})
         else:
@@ -90,16 +82,15 @@ def analyse(plan, benches, engines, ref_results, tasks, timed) -> dict:
     return reanalyse(report)
 
 
-def _ffr_notes(plan) -> list:
-    """What the report's FFR numbers are measured against and how (the notes of a run with the FFR)."""
-    coarse = sorted({h for h in plan.ffr_steps + plan.ffr_linear_steps if h > plan.sample}, reverse=True)
-    notes = [f"{FFR_LINEAR_FAMILY} (the paper's linear FFR) is measured against the FFR reference of the "
-             "default options (geometric stiffening), as Exudyn's option variants against Exudyn's: its error "
-             "includes the model difference between the two, which does not shrink with the step",
-             "ffr in engines_same_step (ffr_ratio: FFR / Exudyn solve time at the same step, hence per step) and "
-             "in scaling (the pendulum's 10 modes at every element count) is reported without a target"]
+def _notes(plan, engine: str) -> list:
+    """What the report's numbers of ``engine`` are measured against and how: its profile's notes, and
+    which of its steps are sampled on a coarser grid."""
+    profile = engine_profile(engine)
+    coarse = sorted({p.step for family in profile.bench for p in plan.points(family)
+                     if p.step is not None and p.step > plan.sample}, reverse=True)
+    notes = list(profile.notes)
     if coarse:
-        notes.append("FFR steps above the sample interval (" + ", ".join(f"{h:g}" for h in coarse) + " s) are "
+        notes.append(f"{engine} steps above the sample interval (" + ", ".join(f"{h:g}" for h in coarse) + " s) are "
                      "sampled on the coarsest common grid (a row's sample): their errors are the largest over "
                      "those samples only")
     return notes
@@ -107,14 +98,13 @@ def _ffr_notes(plan) -> list:
 
 def same_step_row(task, data: dict) -> dict:
     """One row of ``engines_same_step`` from an "engines" task: the median solve times (s) of each
-    engine, ``ratio`` reference / Exudyn (the target's) and ``ffr_ratio`` FFR / Exudyn (no target),
-    where measured, and each engine's time per step (s)."""
-    row = {"benchmark": task.benchmark, "step": DEFAULT_STEP, **data}
-    for engine, key in (("reference", "ratio"), ("ffr", "ffr_ratio")):
-        if f"{engine}_solve_time" in data:
-            row[key] = data[f"{engine}_solve_time"] / data["exudyn_solve_time"]
+    engine, ``<engine>_ratio`` its solve time over that of the engine it is timed against
+    (``against``), and each engine's time per step (s)."""
+    row = {"benchmark": task.benchmark, "step": DEFAULT_STEP, "against": task.engine, **data}
+    for engine in task.others:
+        row[f"{engine}_ratio"] = data[f"{engine}_solve_time"] / data[f"{task.engine}_solve_time"]
     if data.get("steps"):
-        for engine in (*task.others, "exudyn"):
+        for engine in (*task.others, task.engine):
             row[f"{engine}_time_per_step"] = data[f"{engine}_solve_time"] / data["steps"]
     return row
 
@@ -127,7 +117,7 @@ def reanalyse(report: dict) -> dict:
         row.setdefault("reference_errors", {n: v["estimated_error"] for n, v in refs.items()})
     report["scaling_fit"] = scaling_fit(report["scaling"])
     report["baseline_comparison"] = baseline_comparison(report)
-    report["reference_vs_exudyn"] = reference_vs_exudyn(report)
+    report["families_same_step"] = families_same_step(report)
     report["defaults"] = recommend_defaults(report)
     report["targets"] = targets(report)
     return report
@@ -135,8 +125,7 @@ def reanalyse(report: dict) -> dict:
 
 def _newton_tolerance(config: Config) -> float:
     """The Newton tolerance a configuration ran with (NaN for explicit and solve_ivp runs, no Newton)."""
-    options = dict(config.options)
-    if "method" in options or options.get("solver", "generalized-alpha") != "generalized-alpha":
+    if not config.implicit:
         return float("nan")
     if config.family == BASELINE_FAMILY:
         return BASELINE_NEWTON_TOLERANCE
@@ -151,7 +140,7 @@ def run_row(task, data: dict, reference, ref_info: dict) -> dict:
     Errors are the largest differences over time from the reference (output
     units), relative errors those over the reference's peak; times in s.
     """
-    config = task.config or Config(BASELINE_FAMILY, "exudyn", task.step)
+    config = task.config or Config(BASELINE_FAMILY, task.engine, task.step)
     row = {"benchmark": task.benchmark, "engine": config.engine, "family": config.family, "label": config.label,
            "step": config.step if config.step is not None else task.sample, "sample": config.run_sample(task.sample),
            "newton_tolerance": _newton_tolerance(config),
@@ -208,10 +197,10 @@ def scaling_fit(rows) -> dict:
     return out
 
 
-def default_run(report: dict, benchmark: str, engine: str = "exudyn"):
+def default_run(report: dict, benchmark: str, engine: str = DEFAULT_ENGINE):
     """The report's run of ``engine`` with the package's defaults on the named case ``benchmark``
-    (the engine's family of :data:`~.plan.ENGINE_FAMILIES`, default step), or None."""
-    family = ENGINE_FAMILIES.get(engine, REFERENCE_FAMILY)
+    (the reference family of the engine's profile at the default step), or None."""
+    family = engine_profile(engine).reference_family
     for row in report["runs"]:
         if (row["benchmark"] == benchmark and row["engine"] == engine and row["status"] == "ok"
                 and row["step"] == DEFAULT_STEP and row["family"] == family):
@@ -252,7 +241,7 @@ def baseline_comparison(report: dict) -> list:
         if same is None:
             continue
         at_error, how = time_at_error(rows, same["package_max_relative_error"], "solve_time")
-        out.append({"benchmark": name, "step": DEFAULT_STEP,
+        out.append({"benchmark": name, "engine": same["engine"], "step": DEFAULT_STEP,
                     "default_solve_time": same["package_solve_time"],
                     "default_process_time": same["package_process_time"],
                     "default_max_relative_error": same["package_max_relative_error"],
@@ -266,37 +255,46 @@ def baseline_comparison(report: dict) -> list:
     return out
 
 
-def reference_vs_exudyn(report: dict) -> list:
-    """Per benchmark and step: reference GA solve time over Exudyn GA solve time (s/s, default settings),
-    from the runs of the two families (measured at different moments; the target uses the interleaved
+def families_same_step(report: dict) -> list:
+    """Per engine timed against another (its profile's ``timing.same_step_as``), benchmark and step: the
+    solve time of its reference family over that of the other's (s/s, default settings), from the runs of
+    the two families (measured at different moments; the target uses the interleaved
     ``engines_same_step`` measurement instead)."""
     out = []
-    for name in report["benchmarks"]:
-        exu = {r["step"]: r for r in report["runs"] if r["benchmark"] == name and r["family"] == DEFAULT_FAMILY
-               and r["status"] == "ok"}
-        for r in report["runs"]:
-            if r["benchmark"] == name and r["family"] == REFERENCE_FAMILY and r["status"] == "ok" and r["step"] in exu:
-                out.append({"benchmark": name, "step": r["step"], "reference_solve_time": r["solve_time"],
-                            "exudyn_solve_time": exu[r["step"]]["solve_time"],
-                            "ratio": r["solve_time"] / exu[r["step"]]["solve_time"]})
+    for engine in report["engines"]:
+        against = engine_profile(engine).timing.same_step_as
+        if against not in report["engines"]:
+            continue
+        mine, theirs = engine_profile(engine).reference_family, engine_profile(against).reference_family
+        for name in report["benchmarks"]:
+            other = {r["step"]: r for r in report["runs"] if r["benchmark"] == name and r["family"] == theirs
+                     and r["status"] == "ok"}
+            for r in report["runs"]:
+                if r["benchmark"] == name and r["family"] == mine and r["status"] == "ok" and r["step"] in other:
+                    out.append({"benchmark": name, "engine": engine, "against": against, "step": r["step"],
+                                "solve_time": r["solve_time"], "against_solve_time": other[r["step"]]["solve_time"],
+                                "ratio": r["solve_time"] / other[r["step"]]["solve_time"]})
     return out
 
 
 def recommend_defaults(report: dict) -> dict:
-    """The rule the Exudyn defaults follow, applied to this run's measurements.
+    """The rule the default engine's defaults follow, applied to this run's measurements.
 
-    Every generalized-alpha family of the Exudyn engine is compared with the
-    package's defaults (family "exudyn GA") step by step: its worst ratio of
+    Every variant family of the default engine (a profile family with ``variant``) is compared
+    with its reference family (its defaults, e.g. "exudyn GA") step by step: its worst ratio of
     largest relative errors over all benchmarks and steps, and its mean ratio
     of solve times at the default step.  A family qualifies when the former is
     at most ``1 + DEFAULT_ERROR_SLACK``; the recommendation is the qualifying
     family that is fastest by more than ``DEFAULT_TIME_MARGIN``, or the
     current defaults when none is.
     """
-    runs = [r for r in report["runs"] if r["engine"] == "exudyn" and r["status"] == "ok"]
-    base = {(r["benchmark"], r["step"]): r for r in runs if r["family"] == DEFAULT_FAMILY}
+    profile = engine_profile(DEFAULT_ENGINE)
+    default = profile.reference_family
+    variants = {f.name for f in profile.bench if f.variant}
+    runs = [r for r in report["runs"] if r["engine"] == DEFAULT_ENGINE and r["status"] == "ok"]
+    base = {(r["benchmark"], r["step"]): r for r in runs if r["family"] == default}
     families = []
-    for family in dict.fromkeys(r["family"] for r in runs if r["family"].startswith(DEFAULT_FAMILY + " ")):
+    for family in dict.fromkeys(r["family"] for r in runs if r["family"] in variants):
         pairs = [(r, base[r["benchmark"], r["step"]]) for r in runs
                  if r["family"] == family and (r["benchmark"], r["step"]) in base]
         failed = any(r["family"] == family and r["status"] != "ok" for r in report["runs"])
@@ -308,50 +306,68 @@ def recommend_defaults(report: dict) -> dict:
         families.append({"family": family, "worst_error_ratio": error_ratio, "time_ratio_at_default_step": time_ratio,
                          "qualifies": bool(error_ratio <= 1.0 + DEFAULT_ERROR_SLACK and not failed)})
     faster = [f for f in families if f["qualifies"] and f["time_ratio_at_default_step"] < 1.0 - DEFAULT_TIME_MARGIN]
-    best = min(faster, key=lambda f: f["time_ratio_at_default_step"])["family"] if faster else DEFAULT_FAMILY
+    best = min(faster, key=lambda f: f["time_ratio_at_default_step"])["family"] if faster else default
     return {"families": families, "recommended": best,
             "rule": f"error ratio <= {1 + DEFAULT_ERROR_SLACK:g} at every step and benchmark, "
                     f"time ratio < {1 - DEFAULT_TIME_MARGIN:g} at h = {DEFAULT_STEP:g} s"}
 
 
 def targets(report: dict) -> list:
-    """The issue's four targets, each a ratio from this run, with its limit and verdict
-    (``passed`` None when the ratio could not be measured); set on the engines of
-    :data:`~.plan.TARGET_ENGINES` only."""
+    """The performance targets of the engines' profiles (:class:`~ancf_models.engines.profile.Target`,
+    docs/performance.md), each a ratio from this run, with its limit and verdict (``passed`` None
+    when the ratio could not be measured), ordered by kind (:data:`~ancf_models.engines.profile.TARGET_KINDS`)."""
     out = []
-
-    def add(name, value, limit, passes, detail):
-        """Append the target ``name``: ``value`` against ``limit``, passed if ``passes``."""
-        out.append({"target": name, "value": value, "limit": limit,
-                    "passed": bool(passes) if math.isfinite(value) else None, "detail": detail})
-
-    _targets(report, add)
+    declared = [(engine, target) for engine in report["engines"] for target in engine_profile(engine).timing.targets]
+    for kind in TARGET_KINDS:
+        for engine, target in declared:
+            if target.kind == kind:
+                measured = _MEASURES[kind](report, engine)
+                if measured is not None:
+                    value, detail = measured
+                    out.append({"target": target.name, "value": value, "limit": target.limit,
+                                "passed": target.passes(value) if math.isfinite(value) else None, "detail": detail})
     if report.get("plan", {}).get("quick"):   # 0.1 s runs: the per-call set-up and noise dominate the ratios
         for t in out:
             t.update(passed=None, detail=f"{QUICK_VERDICT} (its runs are too short for this ratio); {t['detail']}")
     return out
 
 
-def _targets(report: dict, add) -> None:
-    """Call ``add(name, value, limit, passes, detail)`` for each target this report has measured."""
-    if report["overhead"]:
-        worst = max(report["overhead"], key=lambda r: r["ratio_call_to_bare"])
-        add("package run / bare SolveDynamic", worst["ratio_call_to_bare"], 1.1, worst["ratio_call_to_bare"] <= 1.1,
-            ", ".join(f"{r['benchmark']} {r['ratio_call_to_bare']:.3f}" for r in report["overhead"]))
-    if report["baseline_comparison"]:
-        worst = min(report["baseline_comparison"], key=lambda r: r["ratio_equal_error"])
-        add("baseline / package default at equal error", worst["ratio_equal_error"], 1.5,
-            worst["ratio_equal_error"] >= 1.5,
+def _overhead(report: dict, engine: str):
+    """The worst whole call over bare solve of ``engine``, with the ratio of each benchmark; None if unmeasured."""
+    rows = [r for r in report["overhead"] if r["engine"] == engine]
+    if not rows:
+        return None
+    return (max(r["ratio_call_to_bare"] for r in rows),
+            ", ".join(f"{r['benchmark']} {r['ratio_call_to_bare']:.3f}" for r in rows))
+
+
+def _baseline(report: dict, engine: str):
+    """The smallest speed-up over the hand-written baseline at equal error, per benchmark; None if unmeasured."""
+    rows = [r for r in report["baseline_comparison"] if r["engine"] == engine]
+    if not rows:
+        return None
+    return (min(r["ratio_equal_error"] for r in rows),
             ", ".join(f"{r['benchmark']} {r['ratio_equal_error']:.2f} ({r['equal_error_how']}; equal step "
-                      f"{r['ratio_equal_step']:.2f})" for r in report["baseline_comparison"]))
-    pairs = [r for r in report.get("engines_same_step", []) if "ratio" in r]
-    if pairs:
-        worst = max(pairs, key=lambda r: r["ratio"])
-        add("reference GA / Exudyn GA at the same step", worst["ratio"], 2.0, worst["ratio"] <= 2.0,
-            ", ".join(f"{r['benchmark']} {r['ratio']:.2f}" for r in pairs) + f" (h = {DEFAULT_STEP:g} s)")
-    for engine, fits in report["scaling_fit"].items():
-        if engine not in TARGET_ENGINES:
-            continue
-        value = fits.get("all", float("nan"))
-        add(f"scaling exponent, {engine}", value, 1.0, value <= 1.0,
-            f"all counts {value:.2f}, from 20 elements {fits.get('from_20', float('nan')):.2f}")
+                      f"{r['ratio_equal_step']:.2f})" for r in rows))
+
+
+def _same_step(report: dict, engine: str):
+    """The largest solve-time ratio of ``engine`` over the engine it is timed against, at the same step."""
+    rows = [r for r in report.get("engines_same_step", []) if f"{engine}_ratio" in r]
+    if not rows:
+        return None
+    return (max(r[f"{engine}_ratio"] for r in rows),
+            ", ".join(f"{r['benchmark']} {r[f'{engine}_ratio']:.2f}" for r in rows) + f" (h = {DEFAULT_STEP:g} s)")
+
+
+def _scaling(report: dict, engine: str):
+    """The fitted scaling exponent of ``engine`` over all element counts; None if unmeasured."""
+    if engine not in report["scaling_fit"]:
+        return None
+    fits = report["scaling_fit"][engine]
+    value = fits.get("all", float("nan"))
+    return value, f"all counts {value:.2f}, from 20 elements {fits.get('from_20', float('nan')):.2f}"
+
+
+#: Target kind -> ``measure(report, engine) -> (value, detail) | None``.
+_MEASURES = {"overhead": _overhead, "baseline": _baseline, "same_step": _same_step, "scaling": _scaling}

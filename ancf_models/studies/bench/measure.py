@@ -16,13 +16,15 @@ from pathlib import Path
 
 import numpy as np
 
+from ...engines import DEFAULT_ENGINE, engine_profile
 from ...errors import SimulationError
 from ...model.values import Value
 from ...problems.cases import case
+from ...problems.catalog import MODELS
+from ...problems.paper import SliderCrank
 from ...settings import DEFAULT_SAMPLE, DEFAULT_STEP
 from ..sweeps import Case, Journal, run_cases, sweep, values_or_raise
-from .plan import (DEFAULT_FAMILY, LONG_RUN, SAME_STEP_ENGINES, SHORT_RUN, Config, Plan, configurations,
-                   reference_step)
+from .plan import LONG_RUN, SHORT_RUN, Config, Plan, configurations, reference_step
 
 #: The module that makes one whole-process run (see :mod:`.one`).
 ONE_MODULE = "ancf_models.studies.bench.one"
@@ -34,11 +36,11 @@ class Task(Value):
     """One timed measurement: ``kind`` is "config", "baseline", "overhead", "engines" or "scaling";
     ``benchmark`` a case name; ``t_end``, ``sample``, ``step`` in s; ``elements`` the mesh
     of a scaling run; ``process``: also time one whole-process run; ``others``: the engines an
-    "engines" task times against Exudyn."""
+    "engines" task times against its ``engine`` (their profiles' ``timing.same_step_as``)."""
 
     kind: str
     benchmark: str
-    engine: str = "exudyn"
+    engine: str = DEFAULT_ENGINE
     config: Config | None = None
     t_end: float = 1.0
     sample: float = DEFAULT_SAMPLE
@@ -79,24 +81,34 @@ def measure_references(plan: Plan, benches, engines, executor: Executor | None =
 
 
 # ---------------------------------------------------------------- timed tasks
+def _is_default(config: Config) -> bool:
+    """Whether ``config`` is the package's default run: the default engine's reference family at the default step."""
+    return (config.engine == DEFAULT_ENGINE and config.step == DEFAULT_STEP
+            and config.family == engine_profile(DEFAULT_ENGINE).reference_family)
+
+
 def timing_tasks(plan: Plan, benches, engines) -> list:
-    """The timed tasks of ``plan`` on the named cases ``benches`` and ``engines``, in the order they run."""
+    """The timed tasks of ``plan`` on the named cases ``benches`` and ``engines``, in the order they run:
+    the configurations, then what each engine's profile times it against (``timing``: the engines
+    at the same step as another, the overhead, the hand-written baseline), then the scaling runs."""
     configs = configurations(plan, engines)
+    timing = {engine: engine_profile(engine).timing for engine in engines}
+    partners = dict.fromkeys(t.same_step_as for t in timing.values() if t.same_step_as in engines)
     tasks = []
     for bench in benches:
         t_end = plan.end_time(bench)
         for config in configs:
-            default = config.family == DEFAULT_FAMILY and config.step == DEFAULT_STEP
             tasks.append(Task("config", bench.name, config.engine, config, t_end, plan.sample,
-                              repeats=plan.repeats, process=plan.process_runs == "all" or default))
-        others = tuple(e for e in SAME_STEP_ENGINES if e in engines)
-        if "exudyn" in engines and others:
-            tasks.append(Task("engines", bench.name, others[0], t_end=t_end, repeats=max(plan.repeats, 3),
+                              repeats=plan.repeats, process=plan.process_runs == "all" or _is_default(config)))
+        for partner in partners:
+            others = tuple(e for e in engines if timing[e].same_step_as == partner)
+            tasks.append(Task("engines", bench.name, partner, t_end=t_end, repeats=max(plan.repeats, 3),
                               others=others))
-        if "exudyn" in engines:
-            tasks.append(Task("overhead", bench.name, "exudyn", t_end=t_end, repeats=max(plan.repeats, 3)))
-            if baseline_script() is not None:
-                tasks += [Task("baseline", bench.name, "exudyn", t_end=t_end, sample=plan.sample, step=h,
+        for engine in engines:
+            if timing[engine].overhead:
+                tasks.append(Task("overhead", bench.name, engine, t_end=t_end, repeats=max(plan.repeats, 3)))
+            if timing[engine].baseline and baseline_script() is not None:
+                tasks += [Task("baseline", bench.name, engine, t_end=t_end, sample=plan.sample, step=h,
                                repeats=plan.repeats) for h in plan.baseline_steps]
     tasks += [Task("scaling", "pendulum", engine, t_end=plan.scaling_t_end, elements=n, repeats=plan.repeats)
               for engine in engines for n in plan.scaling_elements]
@@ -206,15 +218,16 @@ def process_time(benchmark: str, engine: str, kwargs: dict) -> float:
     return elapsed if proc.returncode == 0 else float("nan")
 
 
-def cli_time(benchmark: str, t_end: float) -> float:
+def cli_time(benchmark: str, t_end: float, engine: str = DEFAULT_ENGINE) -> float:
     """Wall time (s) of one ``python -m ancf_models run`` of the named case to ``t_end`` (s)
-    with the package's defaults, CSV written; NaN if it fails."""
-    from ...problems.catalog import MODELS
-
+    on ``engine`` with the package's defaults, CSV written; NaN if it fails."""
     spec = case(benchmark).spec
-    model = next(name for name, kind in MODELS.items() if isinstance(spec, kind))
-    command = [sys.executable, "-m", "ancf_models", "run", model, "--t-end", repr(t_end)]
-    if getattr(spec, "moment", None) is not None:
+    if MODELS.get(spec.kind) is not type(spec):
+        raise ValueError(f"the named case {benchmark!r} is not a model of the command line ({', '.join(MODELS)})")
+    command = [sys.executable, "-m", "ancf_models", "run", spec.kind, "--t-end", repr(t_end)]
+    if engine != DEFAULT_ENGINE:
+        command += ["--engine", engine]
+    if isinstance(spec, SliderCrank):
         command += ["--moment", spec.moment]
     with tempfile.TemporaryDirectory() as folder:
         elapsed, proc = _wall_time(command + ["--output", os.path.join(folder, "out.csv")])
@@ -235,7 +248,7 @@ def _time_overhead(task: Task) -> dict:
         bare.append(simulate(spec, task.engine, t_end=task.t_end, outputs=[]).solve_time)
     return {"call_time": statistics.median(call), "solve_time": statistics.median(solve),
             "bare_solve_time": statistics.median(bare), "repeats": task.repeats,
-            "cli_time": cli_time(task.benchmark, task.t_end)}
+            "cli_time": cli_time(task.benchmark, task.t_end, task.engine)}
 
 
 def _time_scaling(task: Task) -> dict:
@@ -266,10 +279,10 @@ def _time_baseline(task: Task) -> dict:
     package = {"solve": [], "call": [], "process": []}
     for _ in range(task.repeats):
         start = time.perf_counter()
-        result = simulate(spec, "exudyn", **kwargs)
+        result = simulate(spec, task.engine, **kwargs)
         package["call"].append(time.perf_counter() - start)
         package["solve"].append(result.solve_time)
-        package["process"].append(process_time(task.benchmark, "exudyn", kwargs))
+        package["process"].append(process_time(task.benchmark, task.engine, kwargs))
         with tempfile.TemporaryDirectory() as folder:
             elapsed, proc = _wall_time([sys.executable, str(script), task.benchmark, repr(task.t_end),
                                         repr(task.step)], cwd=folder)
@@ -308,12 +321,12 @@ def _baseline_outputs(task: Task, folder: str, report: dict) -> dict:
 
 
 def _time_engines(task: Task) -> dict:
-    """Each engine of ``task.others`` against Exudyn, all with the package's defaults (the same step),
-    runs interleaved; the median solve times (s) and the number of steps."""
+    """Each engine of ``task.others`` against ``task.engine``, all with the package's defaults (the same
+    step), runs interleaved; the median solve times (s) and the number of steps."""
     from ...api import simulate
 
     spec = _spec(task.benchmark)
-    times = {engine: [] for engine in (*task.others, "exudyn")}
+    times: dict[str, list] = {engine: [] for engine in (*task.others, task.engine)}
     for engine in times:
         _warm_up(engine)
     for _ in range(task.repeats):

@@ -3,6 +3,8 @@ configurations (:class:`Config`) and the constants the measurements and the
 analysis share."""
 from __future__ import annotations
 
+from ...engines import engine_profile
+from ...engines.profile import BenchFamily
 from ...model.values import Value
 
 
@@ -11,58 +13,28 @@ from ...model.values import Value
 LONG_RUN = 5.0
 #: ... and one longer than this (s) at most three times.
 SHORT_RUN = 0.5
-#: The package's default configuration family (Exudyn, generalized-alpha, default settings).
-DEFAULT_FAMILY = "exudyn GA"
-#: The reference engine's generalized-alpha with the package's defaults.
-REFERENCE_FAMILY = "reference GA"
-#: The FFR engine's generalized-alpha with its default options (geometric stiffening, the paper's modes).
-FFR_FAMILY = "ffr GA"
-#: The paper's linear FFR (``stiffening="none"``), measured against the FFR reference of the default options.
-FFR_LINEAR_FAMILY = "ffr GA stiffening=none"
-#: Each engine's generalized-alpha family with its default options (that of its converged reference).
-ENGINE_FAMILIES = {"exudyn": DEFAULT_FAMILY, "reference": REFERENCE_FAMILY, "ffr": FFR_FAMILY}
 #: The hand-written Exudyn script (:mod:`ancf_models.studies.bench.baseline`, run by its path).
 BASELINE_FAMILY = "hand-written baseline"
 #: The Newton tolerance the hand-written baseline runs with (Exudyn's own default).
 BASELINE_NEWTON_TOLERANCE = 1e-8
-#: The engines :func:`configurations` has configurations for (the default engines of a run).
-CONFIGURED_ENGINES = ("exudyn", "reference", "ffr")
-#: The engines the issue's targets are set on; the FFR's ratios and scaling are reported without a target.
-TARGET_ENGINES = ("exudyn", "reference")
-#: The engines timed against Exudyn at the same step, interleaved (``engines_same_step``).
-SAME_STEP_ENGINES = ("reference", "ffr")
-#: Exudyn options varied one at a time from the engine's defaults (each other value is a family).
-EXUDYN_VARIANTS = (("modified_newton", (True, False)), ("linear_solver", ("sparse", "dense")),
-                   ("reduced_integration", (0, 1, 2)))
 
 
 class Plan(Value):
-    """What a benchmark run measures.
+    """What a benchmark run measures (the engines' families and step ladders are in their
+    profiles, :attr:`~ancf_models.engines.profile.EngineProfile.bench`).
 
-    steps: generalized-alpha steps (s) of the Exudyn families; reference_steps:
-    those of the reference engine (s); ffr_steps: those of the FFR engine with its
-    default options (s; it lacks the ANCF mesh's high axial and bending
-    frequencies, so its ladder reaches larger steps), ffr_linear_steps: those
-    of the linear FFR (s); explicit_steps: RK44 steps (s);
-    tolerances: Newton tolerances measured besides the default; ivp:
-    ``(method, rtol)`` of the ``solve_ivp`` runs; reference_divisor: reference
-    step = smallest step / divisor; repeats: timed runs per configuration;
-    sample: sample interval (s) on which errors are measured; t_end:
-    ``(case name, end time in s)`` pairs replacing the cases' own end times
-    (quick mode); baseline_steps: steps (s) of the hand-written baseline;
-    scaling_elements, scaling_t_end: element counts and end time (s) of the
-    scaling study; process_runs: "all" configurations get a whole-process run,
-    or only "default" (any other value: none); quick: its runs are too short for
-    the targets' ratios, which it reports without a verdict.
+    quick: run the families' quick ladders instead of their full ones; its runs are also too
+    short for the targets' ratios, which it reports without a verdict; families: the names of
+    the families to measure (None: every family of the engines run); reference_divisor:
+    reference step = smallest step of the engine's reference family / divisor; repeats: timed
+    runs per configuration; sample: sample interval (s) on which errors are measured; t_end:
+    ``(case name, end time in s)`` pairs replacing the cases' own end times (quick mode);
+    baseline_steps: steps (s) of the hand-written baseline; scaling_elements, scaling_t_end:
+    element counts and end time (s) of the scaling study; process_runs: "all" configurations
+    get a whole-process run, or only "default" (the default engine's default run; any other
+    value: none).
     """
 
-    steps: tuple = (2e-3, 1e-3, 5e-4, 2.5e-4, 1.25e-4, 6.25e-5)
-    reference_steps: tuple = (2e-3, 1e-3, 5e-4, 2.5e-4, 1.25e-4)
-    ffr_steps: tuple = (1e-2, 5e-3, 2e-3, 1e-3, 5e-4, 2.5e-4, 1.25e-4)
-    ffr_linear_steps: tuple = (1e-2, 1e-3, 2.5e-4)
-    explicit_steps: tuple = (1e-5, 2e-5, 2.5e-5, 3.125e-5, 4e-5)
-    tolerances: tuple = (1e-4, 1e-5, 1e-8)
-    ivp: tuple = (("Radau", 1e-3), ("Radau", 1e-4), ("LSODA", 1e-3))   # not BDF: refused, a wrong answer
     reference_divisor: int = 16
     repeats: int = 5
     sample: float = 2e-3
@@ -72,19 +44,22 @@ class Plan(Value):
     scaling_t_end: float = 0.5
     process_runs: str = "all"
     quick: bool = False
+    families: tuple | None = None
 
     def end_time(self, bench) -> float:
         """End time (s) of the named case ``bench`` (a :class:`~ancf_models.problems.cases.NamedCase`)."""
         return dict(self.t_end).get(bench.name, bench.t_end)
 
+    def points(self, family: BenchFamily) -> tuple:
+        """The :class:`~ancf_models.engines.profile.BenchPoint` s of ``family`` this plan measures."""
+        return family.quick if self.quick else family.full
+
 
 #: The full benchmark.
 FULL = Plan()
-#: Seconds, not minutes: short spans, two steps per family (one of the linear FFR, and the FFR's
-#: larger one above the sample interval), references at 1/4 of the step.
-QUICK = Plan(steps=(2e-3, 1e-3), reference_steps=(2e-3, 1e-3), ffr_steps=(1e-2, 2e-3), ffr_linear_steps=(2e-3,),
-             explicit_steps=(2e-5,), tolerances=(1e-4,),
-             ivp=(("Radau", 1e-3),), reference_divisor=4, repeats=2,
+#: Seconds, not minutes: short spans, the families' quick ladders (two steps of each engine's
+#: default family), references at 1/4 of the step.
+QUICK = Plan(reference_divisor=4, repeats=2,
              t_end=(("pendulum", 0.1), ("slider-crank-eq45", 0.1), ("slider-crank-eq46", 0.75)),
              baseline_steps=(2e-3, 1e-3), scaling_elements=(5, 10, 20), scaling_t_end=0.05,
              process_runs="default", quick=True)
@@ -93,22 +68,22 @@ QUICK = Plan(steps=(2e-3, 1e-3), reference_steps=(2e-3, 1e-3), ffr_steps=(1e-2, 
 class Config(Value):
     """One solver configuration: ``engine`` with a fixed ``step`` (s; None: the step is
     the sample interval, for ``solve_ivp`` whose own steps are adaptive), a Newton
-    tolerance (None: the default) and engine ``options`` as sorted pairs.  A step
-    longer than the sample interval is sampled on a coarser grid (:meth:`run_sample`)."""
+    tolerance (None: the default) and engine ``options`` as sorted pairs; ``point`` names it
+    within its ``family``; ``implicit``: whether it solves with Newton.  A step longer than the
+    sample interval is sampled on a coarser grid (:meth:`run_sample`)."""
 
     family: str
     engine: str
     step: float | None = None
     newton_tolerance: float | None = None
     options: tuple = ()
+    point: str = ""
+    implicit: bool = True
 
     @property
     def label(self) -> str:
-        """``<family> h=<step>``, or ``<family> rtol=<rtol>`` for a ``solve_ivp`` run."""
-        opts = dict(self.options)
-        if "rtol" in opts:
-            return f"{self.family} rtol={opts['rtol']:.0e}"
-        return f"{self.family} h={self.step:g}"
+        """``<family> <point>``: ``<family> h=<step>``, or ``<family> rtol=<rtol>`` for a ``solve_ivp`` run."""
+        return f"{self.family} {self.point or f'h={self.step:g}'}"
 
     def run_sample(self, sample: float) -> float:
         """The sample interval (s) of this configuration's runs on the grid of ``sample`` (s): ``sample``
@@ -134,49 +109,29 @@ class Config(Value):
         return out
 
 
-def _opts(**options) -> tuple:
-    """Engine options as the sorted pairs of :attr:`Config.options`."""
-    return tuple(sorted(options.items()))
-
-
 def configurations(plan: Plan, engines) -> list:
-    """Every configuration of ``plan`` on ``engines``, grouped by family.
-
-    Exudyn: the package's defaults (family :data:`DEFAULT_FAMILY`), other Newton
-    tolerances, each :data:`EXUDYN_VARIANTS` value other than the engine's
-    default, each over ``plan.steps``; RK44 with penalty joints over
-    ``plan.explicit_steps``.  Reference: generalized-alpha over
-    ``plan.reference_steps``; ``solve_ivp`` at ``plan.ivp``.  FFR: generalized-alpha
-    with the engine's default options (family :data:`FFR_FAMILY`) over
-    ``plan.ffr_steps``, the linear FFR (:data:`FFR_LINEAR_FAMILY`) over
-    ``plan.ffr_linear_steps``.
-    """
+    """Every configuration of ``plan`` on ``engines``, grouped by family: each engine's bench families
+    (:attr:`~ancf_models.engines.profile.EngineProfile.bench`) in the order of its profile, each over
+    its full or quick ladder (:meth:`Plan.points`), only those named in ``plan.families`` if given.
+    ValueError for an engine without a profile, or for a family name no engine has."""
     out = []
-    if "exudyn" in engines:
-        from ...engines.exudyn_engine.options import engine_options
-
-        defaults = engine_options({})
-        families = [(DEFAULT_FAMILY, None, ())]
-        families += [(f"exudyn GA tol {tol:.0e}", tol, ()) for tol in plan.tolerances]
-        families += [(f"exudyn GA {key}={value}", None, _opts(**{key: value}))
-                     for key, values in EXUDYN_VARIANTS for value in values if value != defaults[key]]
-        out += [Config(name, "exudyn", h, tol, options) for name, tol, options in families for h in plan.steps]
-        out += [Config("exudyn RK44 penalty", "exudyn", h, None, _opts(solver="RK44")) for h in plan.explicit_steps]
-    if "reference" in engines:
-        out += [Config(REFERENCE_FAMILY, "reference", h) for h in plan.reference_steps]
-        out += [Config(f"reference {method}", "reference", None, None,
-                       _opts(method=method, rtol=rtol, atol=rtol * 1e-3)) for method, rtol in plan.ivp]
-    if "ffr" in engines:
-        out += [Config(FFR_FAMILY, "ffr", h) for h in plan.ffr_steps]
-        out += [Config(FFR_LINEAR_FAMILY, "ffr", h, None, _opts(stiffening="none")) for h in plan.ffr_linear_steps]
+    known = set()
+    for engine in engines:
+        for family in engine_profile(engine).bench:
+            known.add(family.name)
+            if plan.families is not None and family.name not in plan.families:
+                continue
+            out += [Config(family.name, engine, point.step, family.newton_tolerance,
+                           tuple(sorted(family.options + point.options)), point.label, family.implicit)
+                    for point in plan.points(family)]
+    unknown = sorted(set(plan.families or ()) - known)
+    if unknown:
+        raise ValueError(f"Plan.families: no engine run has the families {unknown}; they have {sorted(known)}")
     return out
 
 
 def reference_step(plan: Plan, engine: str) -> float:
-    """The step (s) of ``engine``'s converged reference: its smallest measured step over ``plan.reference_divisor``."""
-    steps = getattr(plan, _ENGINE_STEPS.get(engine, "reference_steps"))
-    return min(steps) / plan.reference_divisor
-
-
-#: The Plan field of each engine's generalized-alpha steps with its default options.
-_ENGINE_STEPS = {"exudyn": "steps", "reference": "reference_steps", "ffr": "ffr_steps"}
+    """The step (s) of ``engine``'s converged reference: the smallest step of its reference family
+    (:attr:`~ancf_models.engines.profile.EngineProfile.reference_family`) over ``plan.reference_divisor``."""
+    profile = engine_profile(engine)
+    return min(p.step for p in plan.points(profile.family(profile.reference_family))) / plan.reference_divisor

@@ -15,8 +15,9 @@ The models are the named cases of :mod:`ancf_models.problems.cases`.
 
 Studies (``--quick`` runs the same code on tiny ladders):
 
-- ``step``: for each engine and integrator (:data:`INTEGRATORS`: the FFR's
-  with its default options and the paper's linear FFR among them), a ladder of
+- ``step``: for each engine and integrator (:func:`integrators`: those of each
+  engine's profile, the FFR's with its default options and the paper's linear
+  FFR among them), a ladder of
   steps on the pendulum and the slider-crank under eq. 46; the error of each
   step is its largest difference from the finest step of the same
   integrator; reported: the largest step that runs, its error, and the
@@ -28,7 +29,7 @@ Studies (``--quick`` runs the same code on tiny ladders):
   :func:`.plan.element_options`).
 - ``stiffness``: the pendulum from a very soft (large deformation) to a nearly
   rigid beam against the rigid pendulum; ``stiff_settings``: Exudyn's
-  settings on very stiff beams (:data:`STIFF_SETTINGS`: absolute tolerance,
+  settings on very stiff beams (the profile's ``stiff_settings``: absolute tolerance,
   Newton residual or increment criterion, full Newton, coarse or fine mesh).
 - ``energy``: the undamped pendulum at two spectral radii: kinetic + strain +
   gravity energy against time (:func:`ancf_models.metrics.energies`: the
@@ -50,7 +51,7 @@ import dataclasses
 import time
 from concurrent.futures import ThreadPoolExecutor
 
-from ...engines import engine_status, get_engine
+from ...engines import engine_profile, engine_status, get_engine
 from ...model.values import Value
 from ..sweeps import run_tolerant
 from .analyse import (dead_centres_summary, dead_start_summary, determinism_summary, element_summary,
@@ -58,11 +59,10 @@ from .analyse import (dead_centres_summary, dead_start_summary, determinism_summ
                       stiff_settings_summary, stiffness_summary)
 from .cases import (cost, dead_start_cases, determinism_cases, element_cases, energy_cases, initial_angle_cases,
                     long_cases, step_cases, stiff_settings_cases, stiffness_cases)
-from .plan import (ENERGY_RADII, FULL, INTEGRATORS, LONG_SAMPLE, PARTED, QUICK, STEP_TOLERANCES, STIFF_SETTINGS,
-                   Integrator, Plan)
+from .plan import ENERGY_RADII, FULL, LONG_SAMPLE, PARTED, QUICK, STEP_TOLERANCES, Integrator, Plan, integrators
 
-__all__ = ["Study", "STUDIES", "measure", "run_studies", "Plan", "FULL", "QUICK", "Integrator", "INTEGRATORS",
-           "STEP_TOLERANCES", "STIFF_SETTINGS", "ENERGY_RADII", "LONG_SAMPLE", "PARTED"]
+__all__ = ["Study", "STUDIES", "measure", "run_studies", "Plan", "FULL", "QUICK", "Integrator", "integrators",
+           "STEP_TOLERANCES", "ENERGY_RADII", "LONG_SAMPLE", "PARTED"]
 
 
 class Study(Value):
@@ -128,6 +128,8 @@ def run_studies(plan: Plan = FULL, engines=None, executor=None, progress=None, j
     skipped = {name: why for name, why in status.items() if why is not None}
     if not loaded:
         raise ValueError(f"no engine to test: {skipped}")
+    for name in loaded:
+        engine_profile(name)
     planned = [(study, study.cases(plan, loaded)) for study in STUDIES]
     start = time.perf_counter()
     outcomes = iter(measure([item for _, items in planned for item in items], executor, progress, journal))

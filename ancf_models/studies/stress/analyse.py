@@ -68,9 +68,9 @@ def step_summary(plan: Plan, items) -> dict:
             errors = None
             if o.ok and reference is not None and o.result is not reference:
                 errors = metrics.max_errors(o.result.outputs, reference)
-            rows.append(o.record(step=meta["step"], errors=errors, reference=o.result is reference))
+            rows.append(o.record(step=meta["step"], errors=errors, finest=o.result is reference))
         ran = [r for r in rows if r["ok"]]
-        accurate = [r for r in ran if r["reference"] or (r["errors"] and r["errors"][primary] <= tolerance)]
+        accurate = [r for r in ran if r["finest"] or (r["errors"] and r["errors"][primary] <= tolerance)]
         largest = max(ran, key=lambda r: r["step"]) if ran else None
         out.setdefault(model, {})[label] = {
             "primary_output": primary, "tolerance": tolerance, "reference_step": runs[0][0]["step"],
@@ -142,9 +142,9 @@ def stiffness_summary(plan: Plan, items) -> dict:
 
 
 def stiff_settings_summary(plan: Plan, items) -> dict:
-    """Per modulus: each Exudyn setting's record and difference from the rigid pendulum."""
+    """Per modulus: each engine setting's record (with its engine) and difference from the rigid pendulum."""
     return {f"{E:g}": [_pendulum_row(m, o, **{k: m[k] for k in ("settings", "elements", "step", "newton_tolerance",
-                                                                 "options", "youngs_modulus")}) for m, o in runs]
+                                                                 "options", "youngs_modulus", "engine")}) for m, o in runs]
             for (E,), runs in _by(items, "youngs_modulus").items()}
 
 

@@ -6,11 +6,12 @@ has ``in_process`` runs in this process instead of the pool.
 """
 from __future__ import annotations
 
-from ...engines import get_engine
+from ...engines import engine_profile, get_engine
+from ...model.specification import mechanism_of
 from ...settings import DEFAULT_STEP
 from ..sweeps import Case
-from .plan import (DETERMINISM_RUNS, ENERGY_RADII, LONG_MODEL, LONG_SAMPLE, STEP_MODELS, STIFF_SETTINGS,
-                   STIFF_SETTINGS_ENGINE, Plan, element_options, integrators, variant)
+from .plan import (DETERMINISM_RUNS, ENERGY_RADII, LONG_MODEL, LONG_SAMPLE, STEP_MODELS, Plan, element_options,
+                   integrators, variant)
 
 
 def _case(study: str, spec, engine: str, label: str, **settings) -> Case:
@@ -26,12 +27,12 @@ def _options(options: dict) -> dict:
 def step_cases(plan: Plan, engines) -> list:
     """Every step model on every integrator of ``engines``, over its step ladder."""
     items = []
-    for model, (spec, t_end_field) in STEP_MODELS.items():
+    for model, (spec, t_end) in STEP_MODELS.items():
         for integ in integrators(engines):
             for h in (plan.explicit_steps if integ.explicit else plan.steps):
                 meta = {"model": model, "integrator": integ.label, "step": h}
                 items.append((meta, _case("step", spec, integ.engine, f"{model} {integ.label} h={h:g}",
-                                          t_end=getattr(plan, t_end_field), step=h, sample=plan.step_sample,
+                                          t_end=t_end(plan), step=h, sample=plan.step_sample,
                                           **integ.settings)))
     return items
 
@@ -54,15 +55,14 @@ def stiffness_cases(plan: Plan, engines) -> list:
 
 
 def stiff_settings_cases(plan: Plan, engines) -> list:
-    """The very stiff pendulums on each of :data:`STIFF_SETTINGS` (none unless its engine is among ``engines``)."""
-    if STIFF_SETTINGS_ENGINE not in engines:
-        return []
-    return [({"youngs_modulus": E, "settings": label, "elements": n, "step": h, "newton_tolerance": tol,
-              "options": options},
-             _case("stiff settings", variant("pendulum", youngs_modulus=E, elements=n), STIFF_SETTINGS_ENGINE,
-                   f"E={E:g} {label}", t_end=plan.pendulum_t_end, step=h, sample=plan.step_sample,
-                   newton_tolerance=tol, options=options))
-            for E in plan.stiff_moduli for label, n, h, tol, options in STIFF_SETTINGS]
+    """The very stiff pendulums on each setting of the engines' profiles
+    (:attr:`~ancf_models.engines.profile.EngineProfile.stiff_settings`; none where a profile has none)."""
+    return [({"engine": e, "youngs_modulus": E, "settings": s.label, "elements": s.elements, "step": s.step,
+              "newton_tolerance": s.newton_tolerance, "options": dict(s.options)},
+             _case("stiff settings", variant("pendulum", youngs_modulus=E, elements=s.elements), e,
+                   f"E={E:g} {s.label}", t_end=plan.pendulum_t_end, step=s.step, sample=plan.step_sample,
+                   newton_tolerance=s.newton_tolerance, options=dict(s.options)))
+            for e in engines for E in plan.stiff_moduli for s in engine_profile(e).stiff_settings]
 
 
 def energy_cases(plan: Plan, engines) -> list:
@@ -109,7 +109,8 @@ def determinism_cases(plan: Plan, engines) -> list:
 
 
 def cost(case: Case) -> float:
-    """Steps times elements: a rough measure of a case's run time."""
-    t_end = case.settings.get("t_end", getattr(case.spec, "default_t_end", 1.0))
-    elements = sum(b.beam.elements for b in case.spec.mechanism().beams)
+    """Steps times elements: a rough measure of a case's run time (a case without an end time of its
+    own or its specification's counts as one second)."""
+    t_end = case.settings.get("t_end", case.spec.default_t_end or 1.0)
+    elements = sum(b.beam.elements for b in mechanism_of(case.spec).beams)
     return t_end / case.settings.get("step", DEFAULT_STEP) * elements

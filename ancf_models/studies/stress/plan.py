@@ -10,6 +10,7 @@ import dataclasses
 import math
 from dataclasses import field
 
+from ...engines import engine_profile
 from ...model.values import Value
 from ...problems.cases import case
 
@@ -24,22 +25,11 @@ class Integrator(Value):
     explicit: bool = False
 
 
-#: Every engine's integrators for the step study (the FFR's: its default options, geometric stiffening,
-#: and the paper's linear FFR).
-INTEGRATORS = (
-    Integrator("exudyn", "exudyn generalized-alpha rho 0.9"),
-    Integrator("exudyn", "exudyn generalized-alpha rho 1", {"spectral_radius": 1.0}),
-    Integrator("exudyn", "exudyn RK44 (penalty joints)", {"options": {"solver": "RK44"}}, explicit=True),
-    Integrator("reference", "reference generalized-alpha rho 0.9"),
-    Integrator("reference", "reference generalized-alpha rho 1", {"spectral_radius": 1.0}),
-    Integrator("ffr", "ffr generalized-alpha rho 0.9"),
-    Integrator("ffr", "ffr linear rho 0.9", {"options": {"stiffening": "none"}}),
-)
-
-
 def integrators(engines) -> tuple:
-    """The :data:`INTEGRATORS` of ``engines`` (names), in their order."""
-    return tuple(i for i in INTEGRATORS if i.engine in engines)
+    """The integrators of the step study on ``engines`` (names), in that order: each engine's
+    :attr:`~ancf_models.engines.profile.EngineProfile.stress` (ValueError for an engine without a profile)."""
+    return tuple(Integrator(engine, i.label, dict(i.settings), i.explicit)
+                 for engine in engines for i in engine_profile(engine).stress)
 
 
 #: Largest error (in each model's primary output: rad, m) that counts as accurate in the step study.
@@ -92,13 +82,10 @@ ENERGY_RADII = (1.0, 0.9)
 
 
 def element_options(engine: str, elements: int) -> dict:
-    """Engine options of the elements study's pendulum with ``elements`` elements: for the FFR the
-    pendulum's modes (``Pendulum.modes``) but at most the ``4 (elements + 1) - 3`` elastic coordinates
-    the mesh has under the FFR's clamped frame (so fewer on one or two elements, which the engine
-    would otherwise reject as bad input); none for the other engines."""
-    if engine != "ffr":
-        return {}
-    return {"modes": min(case("pendulum").spec.modes, 4 * (elements + 1) - 3)}
+    """Engine options of the elements study's pendulum with ``elements`` elements: the engine profile's
+    :attr:`~ancf_models.engines.profile.EngineProfile.mesh_options` for that mesh (e.g. the FFR's modes,
+    capped at what one or two elements have)."""
+    return engine_profile(engine).mesh_options(variant("pendulum", elements=elements), elements)
 
 
 def variant(name: str, **fields):
@@ -106,9 +93,9 @@ def variant(name: str, **fields):
     return dataclasses.replace(case(name).spec, **fields)
 
 
-#: The step study's models: named case -> (specification, end-time field of the Plan).
-STEP_MODELS = {"pendulum": (case("pendulum").spec, "pendulum_t_end"),
-               "slider-crank-eq46": (case("slider-crank-eq46").spec, "crank_t_end")}
+#: The step study's models: named case -> (specification, its end time (s) in a Plan).
+STEP_MODELS = {"pendulum": (case("pendulum").spec, lambda plan: plan.pendulum_t_end),
+               "slider-crank-eq46": (case("slider-crank-eq46").spec, lambda plan: plan.crank_t_end)}
 
 #: Runs of the determinism check: named case -> (specification, simulate keywords).
 DETERMINISM_RUNS = {"pendulum": (case("pendulum").spec, {"t_end": 0.2}),
@@ -116,22 +103,3 @@ DETERMINISM_RUNS = {"pendulum": (case("pendulum").spec, {"t_end": 0.2}),
 
 #: The model of the long runs and of the dead-centre starts: the slider-crank under eq. 45.
 LONG_MODEL = "slider-crank-eq45"
-
-_EXUDYN_OWN = {"newton_absolute_tolerance": 1e-10}
-_INCREMENT = {"newton_residual": "increment"}
-#: Exudyn settings tried on very stiff pendulums:
-#: (label, elements, step (s), Newton tolerance, Exudyn engine options).
-STIFF_SETTINGS = (
-    ("absolute tolerance 1e-10 (Exudyn's own)", 10, 2.5e-4, 1e-6, _EXUDYN_OWN),
-    ("absolute tolerance 1e-10, Newton tolerance 1e-8", 10, 2.5e-4, 1e-8, _EXUDYN_OWN),
-    ("absolute tolerance 1e-10, full Newton", 10, 2.5e-4, 1e-6, {**_EXUDYN_OWN, "modified_newton": False}),
-    ("scaled absolute tolerance (default)", 10, 2.5e-4, 1e-6, {}),
-    ("scaled, full Newton", 10, 2.5e-4, 1e-6, {"modified_newton": False}),
-    ("scaled, Newton tolerance 1e-8, h 1e-4", 10, 1e-4, 1e-8, {}),
-    ("scaled, 160 elements", 160, 2.5e-4, 1e-6, {}),
-    ("increment criterion", 10, 2.5e-4, 1e-6, _INCREMENT),
-    ("increment criterion, h 1e-4", 10, 1e-4, 1e-6, _INCREMENT),
-    ("increment criterion, 160 elements", 160, 2.5e-4, 1e-6, _INCREMENT),
-)
-#: The engine whose settings :data:`STIFF_SETTINGS` are.
-STIFF_SETTINGS_ENGINE = "exudyn"

@@ -1,0 +1,180 @@
+"""What the studies need to know of an engine: its :class:`EngineProfile`.
+
+An engine (:class:`~ancf_models.engines.base.Engine`) declares its profile as its
+``profile`` attribute; every study and report reads it through
+:func:`ancf_models.engines.engine_profile`, which refuses an engine without one
+(ValueError naming what is missing): there is no fallback to another engine's
+settings.  The profiles of the engines of this package are
+:mod:`ancf_models.engines.profiles`; an engine from outside the package (entry-point
+group ``ancf_models.engines``) declares its own the same way (docs/architecture.md).
+
+Plain values only: nothing here imports a solver, a study or a report.
+"""
+from __future__ import annotations
+
+from collections.abc import Callable, Mapping
+from dataclasses import field
+from typing import Any
+
+from ..model.values import Value
+
+#: The kinds of :class:`Target`: what the benchmark measures for each (docs/performance.md, "Targets").
+TARGET_KINDS = ("overhead", "baseline", "same_step", "scaling")
+
+
+class BenchPoint(Value):
+    """One run of a benchmark family: a fixed ``step`` (s; None: the step is the sample interval,
+    for a ``solve_ivp`` run whose own steps are adaptive), further engine ``options`` (sorted
+    pairs) and the ``label`` that names it within its family (``h=0.001``, ``rtol=1e-03``)."""
+
+    label: str
+    step: float | None = None
+    options: tuple = ()
+
+
+class BenchFamily(Value):
+    """A family of the work-precision benchmark (``bench``): one solver setting over a ladder.
+
+    name: the family's name in reports (unique over every engine); options: engine options of
+    every run (sorted pairs); newton_tolerance: None for the default; full, quick: the
+    :class:`BenchPoint` ladders of the full benchmark and of ``--quick`` (empty: not run there);
+    implicit: whether its runs solve with Newton (False for explicit and ``solve_ivp`` runs,
+    which then report no Newton tolerance); variant: a variant of the engine's default
+    settings, which the defaults' rule compares with them
+    (:func:`ancf_models.studies.bench.recommend_defaults`).
+    """
+
+    name: str
+    full: tuple
+    quick: tuple
+    options: tuple = ()
+    newton_tolerance: float | None = None
+    implicit: bool = True
+    variant: bool = False
+
+
+def step_family(name: str, full, quick, options: Mapping | None = None, newton_tolerance: float | None = None,
+                implicit: bool = True, variant: bool = False) -> BenchFamily:
+    """A :class:`BenchFamily` over the fixed steps (s) ``full`` and ``quick``, with engine ``options``."""
+    return BenchFamily(name, tuple(BenchPoint(f"h={h:g}", h) for h in full),
+                       tuple(BenchPoint(f"h={h:g}", h) for h in quick),
+                       tuple(sorted((options or {}).items())), newton_tolerance, implicit, variant)
+
+
+class Target(Value):
+    """A performance target of the benchmark on one engine (docs/performance.md, "Targets").
+
+    kind: one of :data:`TARGET_KINDS`: ``overhead`` (the whole ``simulate`` call over the bare
+    solve of the same run without outputs, at most ``limit``), ``baseline`` (the hand-written
+    baseline's solve time over the engine's at equal error, at least ``limit``), ``same_step``
+    (its solve time over that of the engine it is timed against at the same step, at most
+    ``limit``), ``scaling`` (the fitted exponent of time per simulated second against the element
+    count, at most ``limit``); name: how reports name it.
+    """
+
+    kind: str
+    name: str
+    limit: float
+
+    def __post_init__(self):
+        if self.kind not in TARGET_KINDS:
+            raise ValueError(f"Target.kind must be one of {', '.join(TARGET_KINDS)}, got {self.kind!r}")
+
+    @property
+    def at_least(self) -> bool:
+        """True when the measured value must be at least the limit (the baseline's speed-up)."""
+        return self.kind == "baseline"
+
+    def passes(self, value: float) -> bool:
+        """Whether ``value`` meets the target."""
+        return value >= self.limit if self.at_least else value <= self.limit
+
+
+class Timing(Value):
+    """What the benchmark times an engine against.
+
+    overhead: its whole ``simulate`` call against the bare solve of the same run with no
+    outputs, interleaved; baseline: its default run against the hand-written Exudyn script
+    (:mod:`ancf_models.studies.bench.baseline`), interleaved; same_step_as: the engine it is
+    timed against at the package's default step, interleaved (None: none); targets: its
+    :class:`Target` s.
+    """
+
+    overhead: bool = False
+    baseline: bool = False
+    same_step_as: str | None = None
+    targets: tuple = ()
+
+
+class StressIntegrator(Value):
+    """An integrator of the stress step study: ``label`` in reports, fixed ``simulate`` keywords
+    ``settings``, and whether it is ``explicit`` (then tried on the explicit step ladder)."""
+
+    label: str
+    settings: dict = field(default_factory=dict)
+    explicit: bool = False
+
+
+class StressSetting(Value):
+    """A solver setting tried on very stiff beams by the stress study (``stiff_settings``):
+    ``label``, the mesh (``elements``), ``step`` (s), ``newton_tolerance`` and engine ``options``."""
+
+    label: str
+    elements: int
+    step: float
+    newton_tolerance: float
+    options: dict = field(default_factory=dict)
+
+
+def no_mesh_options(spec: Any, elements: int) -> dict:
+    """The engine options of a run of ``spec`` meshed with ``elements`` elements: none."""
+    return {}
+
+
+class EngineProfile(Value):
+    """Everything the studies and reports need to know of one engine.
+
+    bench: its :class:`BenchFamily` s, in the order they are measured (at least one);
+    reference_family: the name of the family with its default settings, whose finest step (over
+    the plan's divisor) is its converged reference in the benchmark and whose run at the
+    default step is its default run; timing: what it is timed against (:class:`Timing`);
+    stress: its integrators of the stress step study (:class:`StressIntegrator`, at least one);
+    stiff_settings: its settings tried on very stiff beams (:class:`StressSetting`, may be
+    empty); tolerances: named case -> {output -> :class:`~ancf_models.problems.cases.Tolerance`},
+    how far ``validate`` lets its outputs lie from the reference engine's (every named case,
+    except on the reference engine itself); mesh_options: ``f(spec, elements) -> engine
+    options`` for a run of ``spec`` on a mesh of ``elements`` elements (e.g. the modes a
+    modal engine can have there); line_style: its matplotlib line style in figures;
+    notes: what its benchmark numbers are measured against, added to the report's notes.
+    """
+
+    bench: tuple
+    reference_family: str
+    stress: tuple
+    line_style: str
+    tolerances: dict = field(default_factory=dict)
+    timing: Timing = field(default_factory=Timing)
+    stiff_settings: tuple = ()
+    mesh_options: Callable[[Any, int], dict] = no_mesh_options
+    notes: tuple = ()
+
+    def __post_init__(self):
+        if not self.bench or not all(isinstance(f, BenchFamily) for f in self.bench):
+            raise ValueError("EngineProfile.bench must hold at least one BenchFamily")
+        names = [f.name for f in self.bench]
+        if self.reference_family not in names:
+            raise ValueError(f"EngineProfile.reference_family must be one of its bench families "
+                             f"({', '.join(names)}), got {self.reference_family!r}")
+        reference = self.family(self.reference_family)
+        if not (reference.full and reference.quick and all(p.step for p in reference.full + reference.quick)):
+            raise ValueError(f"EngineProfile.reference_family {self.reference_family!r} must have fixed steps "
+                             f"in both its ladders, full and quick")
+        if not self.stress or not all(isinstance(i, StressIntegrator) for i in self.stress):
+            raise ValueError("EngineProfile.stress must hold at least one StressIntegrator")
+
+    def family(self, name: str) -> BenchFamily:
+        """The bench family called ``name``."""
+        for family in self.bench:
+            if family.name == name:
+                return family
+        raise ValueError(f"no bench family {name!r}; the families are {', '.join(f.name for f in self.bench)}")

@@ -1,0 +1,120 @@
+"""The profiles of the package's own engines (:class:`~.profile.EngineProfile`): the one place
+where a study or a report learns what it needs of ``exudyn``, ``reference`` and ``ffr``.
+
+Each engine class sets ``profile`` to its profile here.  The step ladders, the solver
+variants and the targets' limits were chosen from the measurements in docs/performance.md
+(bench), docs/limits.md (stress) and docs/validation.md (the tolerances, about twice the
+differences measured at :data:`~ancf_models.problems.cases.VALIDATION_STEP`).
+"""
+from __future__ import annotations
+
+from ..model.specification import mechanism_of
+from ..problems.cases import Tolerance
+from .profile import (BenchFamily, BenchPoint, EngineProfile, StressIntegrator, StressSetting, Target, Timing,
+                      step_family)
+
+# ---------------------------------------------------------------- exudyn
+#: Exudyn's generalized-alpha steps (s), full and quick, of the default family and its variants.
+_EXUDYN_STEPS = (2e-3, 1e-3, 5e-4, 2.5e-4, 1.25e-4, 6.25e-5)
+_QUICK_STEPS = (2e-3, 1e-3)
+#: Exudyn option values other than the engine's defaults, each a family of its own.
+_EXUDYN_VARIANTS = (("modified_newton", False), ("linear_solver", "dense"), ("reduced_integration", 1),
+                    ("reduced_integration", 2))
+_EXUDYN_OWN = {"newton_absolute_tolerance": 1e-10}
+_INCREMENT = {"newton_residual": "increment"}
+
+EXUDYN = EngineProfile(
+    bench=(step_family("exudyn GA", _EXUDYN_STEPS, _QUICK_STEPS),
+           *(step_family(f"exudyn GA tol {tol:.0e}", _EXUDYN_STEPS, _QUICK_STEPS if tol == 1e-4 else (),
+                         newton_tolerance=tol, variant=True) for tol in (1e-4, 1e-5, 1e-8)),
+           *(step_family(f"exudyn GA {key}={value}", _EXUDYN_STEPS, _QUICK_STEPS, {key: value}, variant=True)
+             for key, value in _EXUDYN_VARIANTS),
+           step_family("exudyn RK44 penalty", (1e-5, 2e-5, 2.5e-5, 3.125e-5, 4e-5), (2e-5,), {"solver": "RK44"},
+                       implicit=False)),
+    reference_family="exudyn GA",
+    timing=Timing(overhead=True, baseline=True,
+                  targets=(Target("overhead", "package run / bare SolveDynamic", 1.1),
+                           Target("baseline", "baseline / package default at equal error", 1.5),
+                           Target("scaling", "scaling exponent, exudyn", 1.0))),
+    stress=(StressIntegrator("exudyn generalized-alpha rho 0.9"),
+            StressIntegrator("exudyn generalized-alpha rho 1", {"spectral_radius": 1.0}),
+            StressIntegrator("exudyn RK44 (penalty joints)", {"options": {"solver": "RK44"}}, explicit=True)),
+    stiff_settings=(
+        StressSetting("absolute tolerance 1e-10 (Exudyn's own)", 10, 2.5e-4, 1e-6, _EXUDYN_OWN),
+        StressSetting("absolute tolerance 1e-10, Newton tolerance 1e-8", 10, 2.5e-4, 1e-8, _EXUDYN_OWN),
+        StressSetting("absolute tolerance 1e-10, full Newton", 10, 2.5e-4, 1e-6,
+                      {**_EXUDYN_OWN, "modified_newton": False}),
+        StressSetting("scaled absolute tolerance (default)", 10, 2.5e-4, 1e-6),
+        StressSetting("scaled, full Newton", 10, 2.5e-4, 1e-6, {"modified_newton": False}),
+        StressSetting("scaled, Newton tolerance 1e-8, h 1e-4", 10, 1e-4, 1e-8),
+        StressSetting("scaled, 160 elements", 160, 2.5e-4, 1e-6),
+        StressSetting("increment criterion", 10, 2.5e-4, 1e-6, _INCREMENT),
+        StressSetting("increment criterion, h 1e-4", 10, 1e-4, 1e-6, _INCREMENT),
+        StressSetting("increment criterion, 160 elements", 160, 2.5e-4, 1e-6, _INCREMENT)),
+    tolerances={
+        "pendulum": {"angle": Tolerance(absolute=5e-5), "tip_deflection": Tolerance(relative=0.015)},
+        **{name: {"crank_angle": Tolerance(absolute=1e-4), "slider_x": Tolerance(absolute=1e-5),
+                  "rod_midpoint_deflection": Tolerance(relative=0.005)}
+           for name in ("slider-crank-eq46", "slider-crank-eq45")},
+        "spin-up-beam": {"hub_angle": Tolerance(absolute=1e-8), "tip_deflection": Tolerance(relative=0.008),
+                         "tip_axial_displacement": Tolerance(relative=0.009)}},
+    line_style="-")
+
+# ---------------------------------------------------------------- reference
+#: ``solve_ivp`` methods and relative tolerances (full, quick); not BDF, which the engine refuses.
+_IVP = (("Radau", (1e-3, 1e-4), (1e-3,)), ("LSODA", (1e-3,), ()))
+
+
+def _ivp_points(rtols) -> tuple:
+    """The points of a ``solve_ivp`` family at the relative tolerances ``rtols`` (absolute: 1e-3 of them)."""
+    return tuple(BenchPoint(f"rtol={rtol:.0e}", None, (("atol", rtol * 1e-3), ("rtol", rtol))) for rtol in rtols)
+
+
+REFERENCE = EngineProfile(
+    bench=(step_family("reference GA", (2e-3, 1e-3, 5e-4, 2.5e-4, 1.25e-4), _QUICK_STEPS),
+           *(BenchFamily(f"reference {method}", _ivp_points(full), _ivp_points(quick), (("method", method),),
+                         implicit=False) for method, full, quick in _IVP)),
+    reference_family="reference GA",
+    timing=Timing(same_step_as="exudyn",
+                  targets=(Target("same_step", "reference GA / Exudyn GA at the same step", 2.0),
+                           Target("scaling", "scaling exponent, reference", 1.0))),
+    stress=(StressIntegrator("reference generalized-alpha rho 0.9"),
+            StressIntegrator("reference generalized-alpha rho 1", {"spectral_radius": 1.0})),
+    line_style="--")
+
+# ---------------------------------------------------------------- ffr
+#: Geometric stiffening off: the paper's linear FFR.
+_LINEAR = {"stiffening": "none"}
+
+
+def _ffr_mesh_options(spec, elements: int) -> dict:
+    """The FFR's modes on a mesh of ``elements`` elements: the specification's (its beams' fewest),
+    at most the ``4 (elements + 1) - 3`` elastic coordinates such a mesh has under a clamped frame
+    (fewer on one or two elements, which the engine would otherwise reject as bad input)."""
+    most = 4 * (elements + 1) - 3
+    return {"modes": min([placed.beam.modes or most for placed in mechanism_of(spec).beams] + [most])}
+
+
+# The FFR lacks the ANCF mesh's high axial and bending frequencies, so its ladder reaches larger steps.
+# Tolerances: with its default options (the paper's modes, geometric stiffening); its linear kinematics
+# lack the foreshortening of the spin-up beam's tip, so only its deflection is bounded there.
+FFR = EngineProfile(
+    bench=(step_family("ffr GA", (1e-2, 5e-3, 2e-3, 1e-3, 5e-4, 2.5e-4, 1.25e-4), (1e-2, 2e-3)),
+           step_family("ffr GA stiffening=none", (1e-2, 1e-3, 2.5e-4), (2e-3,), _LINEAR)),
+    reference_family="ffr GA",
+    timing=Timing(same_step_as="exudyn"),
+    stress=(StressIntegrator("ffr generalized-alpha rho 0.9"),
+            StressIntegrator("ffr linear rho 0.9", {"options": dict(_LINEAR)})),
+    tolerances={
+        "pendulum": {"angle": Tolerance(absolute=2e-4), "tip_deflection": Tolerance(relative=0.04)},
+        **{name: {"crank_angle": Tolerance(absolute=1.5e-3), "slider_x": Tolerance(absolute=slider),
+                  "rod_midpoint_deflection": Tolerance(relative=midpoint)}
+           for name, slider, midpoint in (("slider-crank-eq46", 3e-4, 0.07), ("slider-crank-eq45", 1.2e-4, 0.08))},
+        "spin-up-beam": {"hub_angle": Tolerance(absolute=1e-8), "tip_deflection": Tolerance(relative=0.035)}},
+    mesh_options=_ffr_mesh_options,
+    line_style="-.",
+    notes=("ffr GA stiffening=none (the paper's linear FFR) is measured against the FFR reference of the "
+           "default options (geometric stiffening), as Exudyn's option variants against Exudyn's: its error "
+           "includes the model difference between the two, which does not shrink with the step",
+           "ffr in engines_same_step (ffr_ratio: FFR / Exudyn solve time at the same step, hence per step) and "
+           "in scaling (the pendulum's 10 modes at every element count) is reported without a target"))
