@@ -1,10 +1,22 @@
 """Shared fixtures and helpers of the test suite."""
+import contextlib
+import importlib
+import os
+import pathlib
+import sys
+
 import numpy as np
 import pytest
 
 from ancf_models import Beam, Clamp, Coordinate, Mechanism, NodeRef, PlacedBeam, metrics
+from ancf_models.engines import ENGINES, registered_engines
 from ancf_models.errors import SimulationError
 from ancf_models.studies.sweeps import Case, run_cases
+
+#: A folder holding an engine from outside the package (``ancf_twin_engine``, the reference engine
+#: under the name ``twin``) and the metadata that registers it in the entry-point group
+#: ``ancf_models.engines``: on ``sys.path``, it is installed as far as the package can tell.
+PLUGIN = pathlib.Path(__file__).resolve().parent / "plugin"
 
 def pytest_addoption(parser):
     parser.addoption("--full", action="store_true",
@@ -19,6 +31,39 @@ def pytest_collection_modifyitems(config, items):
     if slow:
         config.hook.pytest_deselected(items=slow)
         items[:] = [item for item in items if not item.get_closest_marker("slow")]
+
+
+@contextlib.contextmanager
+def plugin_on_path():
+    """The test plugin's folder on ``sys.path`` (inherited by forked pool workers) and on
+    ``PYTHONPATH`` (for child processes) while the block runs."""
+    saved_path, saved_env = list(sys.path), os.environ.get("PYTHONPATH")
+    sys.path.insert(0, str(PLUGIN))
+    os.environ["PYTHONPATH"] = os.pathsep.join([str(PLUGIN)] + ([saved_env] if saved_env else []))
+    importlib.invalidate_caches()
+    try:
+        yield PLUGIN
+    finally:
+        sys.path[:] = saved_path
+        if saved_env is None:
+            os.environ.pop("PYTHONPATH", None)
+        else:
+            os.environ["PYTHONPATH"] = saved_env
+        importlib.invalidate_caches()
+
+
+@pytest.fixture
+def plugin():
+    """The test plugin's engines registered (through the entry-point group) for the test."""
+    with plugin_on_path() as path:
+        yield path
+
+
+with plugin_on_path():
+    #: Every registered engine with the test plugin installed: the package's, then the plugin's.
+    WITH_PLUGIN = registered_engines()
+#: The test plugin's engines.
+PLUGIN_ENGINES = tuple(name for name in WITH_PLUGIN if name not in ENGINES)
 
 
 #: A steel section (1 cm square), for the small test mechanisms.

@@ -14,6 +14,7 @@ from ancf_models import Pendulum, SliderCrank, simulate
 from ancf_models import metrics
 from ancf_models.accuracy import TABLE, TABLE_COLUMNS, read_table, settings_for_accuracy
 from ancf_models.cli import main
+from ancf_models.engines import engine_profile
 from ancf_models.problems.cases import BENCHMARK_NAMES
 from ancf_models.reports.bench import update_table
 from ancf_models.settings import DEFAULT_STEP
@@ -85,7 +86,7 @@ def test_quick_bench_measures_every_configuration_and_output(quick):
                 assert math.isfinite(r["max_relative_error"])
         default = bm.default_run(report, name)
         assert default is not None and default["process_time"] > 0   # the whole-process run
-        exudyn_ga = [r for r in rows if r["family"] == bm.DEFAULT_FAMILY]
+        exudyn_ga = [r for r in rows if r["family"] == engine_profile("exudyn").reference_family]
         assert all(r["status"] == "ok" and r["newton_iterations"] >= r["steps"] for r in exudyn_ga)
         assert all(r["sample"] == bm.QUICK.sample for r in rows if r["engine"] != "ffr")
 
@@ -93,16 +94,17 @@ def test_quick_bench_measures_every_configuration_and_output(quick):
 def test_quick_bench_measures_the_ffr_families(quick):
     """The FFR's two families: their steps, options, sample grids, errors and reference."""
     _, report = quick
-    assert "ffr" in report["engines"] and "ffr" in bm.CONFIGURED_ENGINES
+    assert "ffr" in report["engines"]
+    default, linear = engine_profile("ffr").bench
+    assert (default.name, linear.name) == ("ffr GA", "ffr GA stiffening=none")
     for name, entry in report["benchmarks"].items():
-        assert entry["references"]["ffr"]["step"] == min(bm.QUICK.ffr_steps) / bm.QUICK.reference_divisor
+        assert entry["references"]["ffr"]["step"] == min(p.step for p in default.quick) / bm.QUICK.reference_divisor
         rows = [r for r in report["runs"] if r["benchmark"] == name and r["engine"] == "ffr"]
         steps = {(r["family"], r["step"]) for r in rows}
-        assert steps == {(bm.FFR_FAMILY, h) for h in bm.QUICK.ffr_steps} | {
-            (bm.FFR_LINEAR_FAMILY, h) for h in bm.QUICK.ffr_linear_steps}
+        assert steps == {(f.name, p.step) for f in (default, linear) for p in f.quick}
         for r in rows:
             assert r["status"] == "ok" and r["steps"] > 0 and r["newton_iterations"] >= r["steps"]
-            assert r["options"] == ({"stiffening": "none"} if r["family"] == bm.FFR_LINEAR_FAMILY else {})
+            assert r["options"] == ({"stiffening": "none"} if r["family"] == linear.name else {})
             # a step above the sample interval is sampled on a coarser common grid
             assert r["sample"] == (r["step"] if r["step"] > bm.QUICK.sample else bm.QUICK.sample)
             assert all(math.isfinite(e) and e > 0 for e in r["errors"].values())
@@ -140,7 +142,9 @@ def test_quick_bench_baseline_overhead_scaling_and_targets(quick):
     # the FFR: timed against Exudyn at the same step and scaled, with no target
     assert math.isfinite(report["scaling_fit"]["ffr"]["all"]) and not [n for n in names if "ffr" in n]
     for row in report["engines_same_step"]:
+        assert row["against"] == "exudyn"
         assert row["ffr_ratio"] == pytest.approx(row["ffr_solve_time"] / row["exudyn_solve_time"])
+        assert row["reference_ratio"] == pytest.approx(row["reference_solve_time"] / row["exudyn_solve_time"])
         assert row["ffr_time_per_step"] == pytest.approx(row["ffr_solve_time"] / row["steps"])
     for t in report["targets"]:   # a quick run measures the ratios but gives them no verdict
         assert math.isfinite(t["value"]) and t["passed"] is None and "not measured in --quick" in t["detail"]
@@ -172,12 +176,11 @@ def test_bench_from_a_saved_report_measures_nothing(quick, tmp_path):
 
 def test_any_executor_runs_the_sweeps():
     """The benchmark runs on any executors given."""
-    plan = bm.Plan(steps=(1e-3,), explicit_steps=(), tolerances=(), ivp=(), reference_steps=(), repeats=1,
-                   reference_divisor=2, t_end=(("pendulum", 0.02),), baseline_steps=(), scaling_elements=(),
-                   process_runs="none")
+    plan = bm.Plan(quick=True, families=("exudyn GA",), repeats=1, reference_divisor=2,
+                   t_end=(("pendulum", 0.02),), baseline_steps=(), scaling_elements=(), process_runs="none")
     with ProcessPoolExecutor(max_workers=2) as pool, ThreadPoolExecutor(max_workers=1) as timing:
         report = bm.run_bench(plan, ("pendulum",), ("exudyn",), executor=pool, timing_executor=timing)
-    assert len(report["runs"]) == len(bm.configurations(plan, ("exudyn",)))
+    assert len(report["runs"]) == len(bm.configurations(plan, ("exudyn",))) == 2
     assert all(r["status"] == "ok" for r in report["runs"])
 
 
@@ -207,7 +210,8 @@ def test_shipped_table_covers_every_benchmark():
         assert tuple(next(csv.reader(fh))) == tuple(TABLE_COLUMNS)
     for name in BENCHMARK_NAMES:
         rows = [r for r in table if r["benchmark"] == name]
-        assert any(r["family"] == bm.DEFAULT_FAMILY and r["step"] == DEFAULT_STEP and r["status"] == "ok"
+        assert any(r["family"] == engine_profile("exudyn").reference_family and r["step"] == DEFAULT_STEP
+                   and r["status"] == "ok"
                    for r in rows)
         assert all(r["solve_time"] > 0 for r in rows if r["status"] == "ok")
 

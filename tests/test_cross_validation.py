@@ -5,7 +5,7 @@ import pytest
 
 from ancf_models import Pendulum, SliderCrank
 from ancf_models import metrics
-from ancf_models.engines import get_engine
+from ancf_models.engines import engine_profile, get_engine
 from ancf_models.problems.cases import CASE_NAMES, CASES
 from ancf_models.studies import validate
 from ancf_models.studies.convergence import cantilever_study, pendulum_mesh_study
@@ -24,10 +24,11 @@ def validation_runs():
 @pytest.mark.parametrize("index", range(len(CASES)), ids=CASE_NAMES)
 def test_engines_agree_on_the_named_cases(validation_runs, index):
     case, results = validation_runs[index]
-    assert case is CASES[index] and tuple(results) == validate.engines(case) == ("reference", "exudyn", "ffr")
+    assert case is CASES[index] and tuple(results) == validate.engines() == ("reference", "exudyn", "ffr")
     assert all(r.engine == name for name, r in results.items())
     rows = validate.analyse([(case, results)])
-    assert [(r.engine, r.output) for r in rows] == [(e, o) for e, t in case.tolerances.items() for o in t]
+    assert [(r.engine, r.output) for r in rows] == [(e, o) for e in ("exudyn", "ffr")
+                                                    for o in engine_profile(e).tolerances[case.name]]
     failed = [(r.engine, r.output, r.max_difference, r.allowed) for r in rows if not r.passed]
     assert not failed, failed
 

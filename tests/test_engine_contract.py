@@ -1,12 +1,14 @@
 """The engine contract: what every registered engine must do, checked on each of them.
 
-Every test takes the ``engine`` fixture, which runs over ``sorted(ENGINES)``:
-an engine added to the registry gets the whole suite.  Known answers (the
+Every test takes the ``engine`` fixture, which runs over every registered engine, the
+test plugin's among them (an engine from outside the package, ``tests/plugin``; in the
+full tier): an engine added to the registry gets the whole suite.  Known answers (the
 rigid pendulum, Euler-Bernoulli frequencies, beam theory, the elastica),
 joints, convergence, energy, velocities, determinism, bad input and loud
 failures.  Tolerances came from measurements, quoted beside them (Exudyn /
 reference engine where they differ).
 """
+import contextlib
 import dataclasses
 import math
 
@@ -18,22 +20,25 @@ from ancf_models import (Beam, BeamPoint, Clamp, Constant, Coordinate, Exponenti
                          SpringDamper, simulate, solve_static)
 from ancf_models import SpinUp, SpinUpBeam, metrics
 from ancf_models.model.laws import evaluate
-from ancf_models.engines import ENGINES, engine_status, get_engine
+from ancf_models.engines import engine_status, get_engine
 from ancf_models.problems.exact import pinned_free_frequencies, rigid_pendulum_angle
 from ancf_models.problems.paper import Cantilever, paper_crank, paper_rod
 from ancf_models.studies.sweeps import Case, run_cases
 
-from conftest import (FREE_BEAM, STEEL, assert_loud, clamped_beam, elastica_errors, free_beam_strained, node_table,
-                      reference_vector, step_orders)
+from conftest import (FREE_BEAM, PLUGIN_ENGINES, STEEL, WITH_PLUGIN, assert_loud, clamped_beam, elastica_errors,
+                      free_beam_strained, node_table, plugin_on_path, reference_vector, step_orders)
 
 
-@pytest.fixture(params=sorted(ENGINES))
+@pytest.fixture(params=[pytest.param(name, marks=pytest.mark.slow) if name in PLUGIN_ENGINES else name
+                        for name in WITH_PLUGIN])
 def engine(request):
-    """The name of each registered engine (skipped where it does not load)."""
-    why = engine_status([request.param])[request.param]
-    if why is not None:
-        pytest.skip(f"the {request.param} engine does not load here: {why}")
-    return request.param
+    """The name of each registered engine, the test plugin's in the full tier (skipped where it does
+    not load)."""
+    with plugin_on_path() if request.param in PLUGIN_ENGINES else contextlib.nullcontext():
+        why = engine_status([request.param])[request.param]
+        if why is not None:
+            pytest.skip(f"the {request.param} engine does not load here: {why}")
+        yield request.param
 
 
 # ---------------------------------------------------------------- the pendulum
@@ -44,7 +49,7 @@ def test_default_pendulum_falls_deflects_and_reports_every_sample(engine):
     mech = Pendulum().mechanism()
     for ref in mech.all_nodes():        # the first sample is the reference configuration, at rest
         assert np.all(result.coordinates[ref][0] == mech.reference(ref))
-        assert np.all(result.info["velocities"][ref][0] == 0.0)
+        assert np.all(result.velocities[ref][0] == 0.0)
     assert result["angle"][0] == 0.0 and result["angle"].min() < -3.0   # swings past the bottom
     assert 3e-3 < np.abs(result["tip_deflection"]).max() < 1e-2        # mm-scale, as in Fig. 5
 
@@ -102,9 +107,9 @@ def test_strain_energy_vanishes_for_rigid_motion(engine):
 # ---------------------------------------------------------------- velocities
 def test_velocities_are_the_derivative_of_the_coordinates(engine):
     result = simulate(Pendulum(), engine, t_end=0.3, step=1e-4, sample=1e-4, velocities=True)
-    assert set(result.info["velocities"]) == set(Pendulum().mechanism().all_nodes())
-    tip_speed = np.abs(result.info["velocities"][NodeRef("beam", 10)][:, :2]).max()
-    for ref, v in result.info["velocities"].items():
+    assert set(result.velocities) == set(Pendulum().mechanism().all_nodes())
+    tip_speed = np.abs(result.velocities[NodeRef("beam", 10)][:, :2]).max()
+    for ref, v in result.velocities.items():
         error = np.abs((result.coordinates[ref][2:] - result.coordinates[ref][:-2]) / 2e-4 - v[1:-1])
         # Positions to 1e-4 of the tip speed (measured 3.9e-5); slopes carry axial modes at ~10 kHz
         # that central differences at 1e-4 s cannot follow (measured 2.6e-3 of their peak rate).
@@ -114,8 +119,8 @@ def test_velocities_are_the_derivative_of_the_coordinates(engine):
 def test_velocities_line_up_across_the_restart_at_a_jump(engine):
     through = simulate(SliderCrank(moment="eq46"), engine, t_end=0.8, sample=0.1, velocities=True)
     upto = simulate(SliderCrank(moment="eq46"), engine, t_end=0.7, sample=0.1, velocities=True)
-    for ref, v in upto.info["velocities"].items():
-        assert np.array_equal(through.info["velocities"][ref][:8], v)    # the first segment, sample for sample
+    for ref, v in upto.velocities.items():
+        assert np.array_equal(through.velocities[ref][:8], v)    # the first segment, sample for sample
 
 
 # ---------------------------------------------------------------- joints
@@ -146,7 +151,7 @@ def test_initial_rigid_motion(engine):
     # and the tip starts with the rigid velocity 60 m/s
     result = simulate(SpinUpBeam(spin_up_time=0.0), engine, t_end=1.0, velocities=True)
     assert np.abs(result["hub_angle"] - 6.0 * result.times).max() < 1e-9
-    assert np.allclose(result.info["velocities"][NodeRef("beam", 10)][0], [0.0, 60.0, 0.0, 6.0], atol=1e-9)
+    assert np.allclose(result.velocities[NodeRef("beam", 10)][0], [0.0, 60.0, 0.0, 6.0], atol=1e-9)
 
 
 def test_double_pendulum_keeps_its_pins(engine):

@@ -13,7 +13,6 @@ import numpy as np
 import pytest
 
 from ancf_models import Pendulum, SimulationError, SliderCrank, simulate
-from ancf_models.engines import ENGINES
 from ancf_models.engines.base import Engine, EngineRun
 from ancf_models.reports.files import write_json
 from ancf_models.studies.sweeps import Case, run_tolerant
@@ -49,16 +48,16 @@ class FakeEngine(Engine):
     def dynamic(self, mechanism, settings, nodes, velocities=False):
         times = settings.sample_times()
         rows = {ref: np.tile(mechanism.reference(ref), (len(times), 1)) for ref in nodes}
-        info = {"velocities": {ref: np.zeros((len(times), 4)) for ref in nodes}} if velocities else {}
+        rates = {ref: np.zeros((len(times), 4)) for ref in nodes} if velocities else None
         if self.BEHAVIOUR == "nan":
             next(iter(rows.values()))[3:, 1] = np.nan
         elif self.BEHAVIOUR == "inf velocity":
-            next(iter(info["velocities"].values()))[5:, 0] = np.inf
+            next(iter(rates.values()))[5:, 0] = np.inf
         elif self.BEHAVIOUR == "short":
             times, rows = times[:-2], {ref: r[:-2] for ref, r in rows.items()}
         elif self.BEHAVIOUR == "missing node":
             rows.popitem()
-        return EngineRun(times, rows, settings.steps, 0, 0.0, info)
+        return EngineRun(times, rows, settings.steps, 0, 0.0, velocities=rates)
 
     def static(self, mechanism, settings, nodes):
         raise NotImplementedError
@@ -71,9 +70,8 @@ class FakeEngine(Engine):
 
 
 @pytest.fixture
-def fake(monkeypatch):
-    """The FakeEngine registered as "fake"; returns its class."""
-    monkeypatch.setitem(ENGINES, "fake", f"{__name__}:FakeEngine")
+def fake():
+    """The FakeEngine class, which ``simulate`` takes as it is (no registration)."""
     return FakeEngine
 
 
@@ -86,7 +84,7 @@ def fake(monkeypatch):
 def test_no_result_with_nan_or_from_a_shortened_run(fake, monkeypatch, behaviour, words, before):
     monkeypatch.setattr(fake, "BEHAVIOUR", behaviour)
     with pytest.raises(SimulationError) as info:
-        simulate(Pendulum(), "fake", t_end=0.1, velocities=True)
+        simulate(Pendulum(), fake, t_end=0.1, velocities=True)
     assert_loud(info.value, "fake", before, *words)
     if behaviour == "nan":
         assert info.value.time == pytest.approx(0.003)
@@ -95,7 +93,7 @@ def test_no_result_with_nan_or_from_a_shortened_run(fake, monkeypatch, behaviour
 def test_velocities_need_an_engine_that_reports_them(fake, monkeypatch):
     monkeypatch.setattr(fake, "reports_velocities", False)
     with pytest.raises(ValueError, match="velocities"):
-        simulate(Pendulum(), "fake", t_end=0.1, velocities=True)
+        simulate(Pendulum(), fake, t_end=0.1, velocities=True)
 
 
 # ---------------------------------------------------------------- nothing half-written

@@ -11,7 +11,7 @@ from __future__ import annotations
 import numpy as np
 
 from .. import metrics
-from ..engines import REFERENCE_ENGINE, available_engines, engine_profile
+from ..engines import REFERENCE_ENGINE, available_engines, engine_name, engine_profile
 from ..model.values import Value
 from ..problems.cases import CASES, VALIDATION_SAMPLE, VALIDATION_STEP, Tolerance
 from .sweeps import Case, run_cases
@@ -49,7 +49,8 @@ def tolerances(engine: str, case) -> dict:
     ValueError naming what is missing."""
     table = engine_profile(engine).tolerances
     if case.name not in table:
-        raise ValueError(f"engine {engine!r}: its profile has no validation tolerances for the case {case.name!r} "
+        raise ValueError(f"engine {engine_name(engine)!r}: its profile has no validation tolerances for the case "
+                         f"{case.name!r} "
                          f"(EngineProfile.tolerances has {', '.join(table) or 'none'})")
     return table[case.name]
 

@@ -49,7 +49,7 @@ class ReferenceEngine(Engine):
         """Integrate from rest, 0 to ``settings.t_end``; report ``nodes`` at the sample times
         (and their velocities when ``velocities``)."""
         system = System(mechanism)
-        with _failures():
+        with _failures(self.name):
             run = integrate(system, settings)
         out = self._run(system, run.times, run.positions, nodes, run)
         if velocities:
@@ -59,7 +59,7 @@ class ReferenceEngine(Engine):
     def static(self, mechanism, settings, nodes) -> EngineRun:
         """Equilibria at ``settings.load_factors()``; report ``nodes`` at each."""
         system = System(mechanism)
-        with _failures():
+        with _failures(self.name):
             path = solve_static(system, settings)
         return self._run(system, path.load_factors, path.positions, nodes, path)
 
@@ -90,12 +90,15 @@ class ReferenceEngine(Engine):
 
 
 class _failures:
-    """Turn the solver's :class:`~reference_solver.SolverFailure` into a SimulationError."""
+    """Turn the solver's :class:`~reference_solver.SolverFailure` into a SimulationError of the engine ``name``."""
+
+    def __init__(self, name: str):
+        self.name = name
 
     def __enter__(self):
         return self
 
     def __exit__(self, kind, error, traceback):
         if isinstance(error, SolverFailure):
-            raise SimulationError(NAME, error.time, error.cause) from None
+            raise SimulationError(self.name, error.time, error.cause) from None
         return False
