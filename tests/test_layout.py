@@ -7,6 +7,7 @@ import pathlib
 import pytest
 
 from ancf_models import Constant, Mechanism, NodeRef, Pendulum, PointForce
+from ancf_models.engines import ENGINES
 from ancf_models.model.laws import LAWS
 from ancf_models.model.mechanism import JOINTS, LOADS
 from ancf_models.model.outputs import OUTPUTS
@@ -160,6 +161,40 @@ def test_the_model_imports_no_solver():
            for line, target, named in imports(module) for name in (target, named)
            if any(name == s or name.startswith(s + ".") for s in SOLVERS)]
     assert not bad, bad
+
+
+#: Where the studies and reports live: they learn what they need of an engine from its profile.
+ENGINE_FREE = ("ancf_models.studies", "ancf_models.reports")
+
+
+def _docstrings(tree) -> set:
+    """The ids of the docstring nodes of ``tree`` (module, classes, functions)."""
+    kinds = (ast.Module, ast.ClassDef, ast.FunctionDef, ast.AsyncFunctionDef)
+    return {id(node.body[0].value) for node in ast.walk(tree) if isinstance(node, kinds) and node.body
+            and isinstance(node.body[0], ast.Expr) and isinstance(node.body[0].value, ast.Constant)}
+
+
+def engine_literals(source: str, names) -> list:
+    """``(line, text)`` of every string literal of ``source`` outside docstrings (f-strings' literal
+    parts included) that is one of the engine ``names`` or starts with one and a space ("exudyn GA")."""
+    tree = ast.parse(source)
+    skip = _docstrings(tree)
+    return [(node.lineno, node.value) for node in ast.walk(tree)
+            if isinstance(node, ast.Constant) and isinstance(node.value, str) and id(node) not in skip
+            and any(node.value == name or node.value.startswith(name + " ") for name in names)]
+
+
+def test_the_literal_finder_finds_engine_names():
+    source = 'def f():\n    """exudyn in a docstring"""\n    return "exudyn", f"{x} GA", "exudyn GA", "reference_x"\n'
+    assert engine_literals(source, ENGINES) == [(3, "exudyn"), (3, "exudyn GA")]
+
+
+def test_studies_and_reports_name_no_engine():
+    """Engine knowledge lives in the engines' profiles (``ancf_models/engines/profiles.py``), not in a study."""
+    found = [(module, line, text) for module, path in MODULES.items()
+             if any(module == p or module.startswith(p + ".") for p in ENGINE_FREE)
+             for line, text in engine_literals(path.read_text(), ENGINES)]
+    assert not found, found
 
 
 def test_no_module_is_over_500_lines():

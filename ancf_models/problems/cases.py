@@ -26,7 +26,7 @@ class Tolerance(Value):
         """``0.0001`` or ``2% of peak``."""
         parts = ([f"{self.absolute:.2g}"] if self.absolute else []) + (
             [f"{100 * self.relative:g}% of peak"] if self.relative else [])
-        return " or ".join(parts)
+        return " or ".join(parts) or "0 (exact)"
 
 
 class NamedCase(Value):

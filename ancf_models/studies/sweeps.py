@@ -33,7 +33,9 @@ from typing import Callable, Sequence
 
 from .. import interrupts
 from ..api import simulate, solve_static
+from ..engines import DEFAULT_ENGINE, Engine
 from ..errors import SimulationError
+from ..model.specification import Specification
 from ..model.values import Value
 from .journal import Journal
 from .pools import WORKER_DIED, Running, WorkerDied, exit_cause, local_pool, stop_pool, tracked
@@ -46,11 +48,12 @@ POLL = 0.2
 
 
 class Case(Value):
-    """One run: ``spec`` on ``engine`` with ``simulate`` (or ``solve_static`` when
+    """One run: ``spec`` (a :class:`~ancf_models.model.specification.Specification`) on ``engine``
+    (a registered name or an Engine subclass) with ``simulate`` (or ``solve_static`` when
     ``static``) keyword arguments ``settings``; ``label`` names it in reports."""
 
-    spec: object
-    engine: str = "exudyn"
+    spec: Specification
+    engine: str | type[Engine] = DEFAULT_ENGINE
     settings: dict = field(default_factory=dict)
     static: bool = False
     label: str = ""
