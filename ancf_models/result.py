@@ -79,6 +79,11 @@ class Result:
         for f in dataclasses.fields(self):
             object.__setattr__(self, f.name, frozen(getattr(self, f.name)))
 
+    def __setstate__(self, state: dict) -> None:
+        """Unpickled as built: frozen again (arrays come back writable from a pickle)."""
+        for name, value in state.items():
+            object.__setattr__(self, name, frozen(value))
+
     def __getitem__(self, name: str) -> np.ndarray:
         return self.outputs[name]
 

@@ -1,0 +1,45 @@
+"""A Result is complete when built and cannot be changed afterwards; a new one is made instead."""
+import dataclasses
+import pickle
+
+import numpy as np
+import pytest
+
+from ancf_models import Pendulum, simulate
+
+
+@pytest.fixture(scope="module")
+def result():
+    return simulate(Pendulum(elements=2), "reference", t_end=0.02, velocities=True)
+
+
+def test_a_result_cannot_be_changed(result):
+    with pytest.raises(dataclasses.FrozenInstanceError):
+        result.times = result.times * 2
+    with pytest.raises(dataclasses.FrozenInstanceError):
+        result.extra = 1
+    for array in (result.times, result["angle"], *result.coordinates.values(), *result.velocities.values()):
+        with pytest.raises(ValueError, match="read-only"):
+            array[0] = 1.0
+    for table in (result.outputs, result.units, result.coordinates, result.velocities, result.info, result.run):
+        with pytest.raises(TypeError, match="cannot be changed"):
+            table["new"] = 1
+        with pytest.raises(TypeError, match="cannot be changed"):
+            table.update({"new": 1})
+    with pytest.raises(AttributeError):
+        result.run["outputs"].append("x")        # lists are kept as tuples
+
+
+def test_a_new_result_where_something_is_added(result):
+    recorded = result.with_run(command=["ancf-models", "run", "pendulum"])
+    assert recorded.run["command"] == ("ancf-models", "run", "pendulum") and "command" not in result.run
+    assert recorded.times is not result.times and np.array_equal(recorded.times, result.times)
+
+
+def test_a_result_pickles_and_stays_unchangeable(result):
+    copy = pickle.loads(pickle.dumps(result))
+    assert np.array_equal(copy["angle"], result["angle"]) and copy.run["specification"] == Pendulum(elements=2)
+    with pytest.raises(TypeError, match="cannot be changed"):
+        copy.info["new"] = 1
+    with pytest.raises(ValueError, match="read-only"):
+        copy.times[0] = 1.0
