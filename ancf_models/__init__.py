@@ -15,8 +15,19 @@ paper's specifications, named cases, exact solutions), :mod:`.engines`,
 from .api import simulate, solve_static
 from .errors import SimulationError
 from .model.laws import Constant, ExponentialRise, Linear, Piecewise, SpinUp
-from .model.mechanism import (Beam, Clamp, Mechanism, Moment, Pin, PinToGround, PlacedBeam, PointForce, RigidMotion,
-                              Slider, SpringDamper)
+from .model.mechanism import (
+    Beam,
+    Clamp,
+    Mechanism,
+    Moment,
+    Pin,
+    PinToGround,
+    PlacedBeam,
+    PointForce,
+    RigidMotion,
+    Slider,
+    SpringDamper,
+)
 from .model.outputs import AxialDisplacement, ChordAngle, ChordDeflection, Coordinate, SlopeAngle, TransverseDeflection
 from .model.refs import BeamPoint, NodeRef
 from .problems.catalog import MODELS, make_model

@@ -1,12 +1,12 @@
 """``simulate`` and ``solve_static``: specification -> engine -> result."""
 from __future__ import annotations
 
-import numpy as np
-
 from collections.abc import Mapping, Sequence
 from typing import Any
 
-from .engines import DEFAULT_ENGINE, Engine, get_engine
+import numpy as np
+
+from .engines import DEFAULT_ENGINE, Engine, engine_name, get_engine
 from .errors import SimulationError
 from .model.outputs import required_nodes, select
 from .model.specification import Specification, mechanism_of
@@ -50,7 +50,8 @@ def _check_run(run, engine_name, expected_times, nodes, velocities) -> None:
     fields = [("coordinates", run.coordinates)] + ([("velocities", run.velocities)] if velocities else [])
     for label, table in fields:
         if table is None or set(table) != set(nodes):
-            raise SimulationError(engine_name, reached, f"the engine did not report the {label} of every node asked for")
+            raise SimulationError(engine_name, reached,
+                                  f"the engine did not report the {label} of every node asked for")
         for ref, values in table.items():
             values = np.asarray(values)
             if values.shape != (len(times), 4):
@@ -114,7 +115,7 @@ def simulate(spec: Specification, engine: str | type[Engine] = DEFAULT_ENGINE, *
             raise ValueError(f"accuracy chooses the step and solver settings; do not also give {', '.join(given)}")
         from .accuracy import settings_for_accuracy
 
-        picked, accuracy_info = settings_for_accuracy(spec, accuracy, engine, t_end=t_end, sample=sample,
+        picked, accuracy_info = settings_for_accuracy(spec, accuracy, engine_name(engine), t_end=t_end, sample=sample,
                                                       outputs=outputs)
         step, newton_tolerance, options = picked["step"], picked.get("newton_tolerance"), picked.get("options")
     settings = run_settings(spec, t_end, step=step, sample=sample, spectral_radius=spectral_radius,
@@ -152,7 +153,7 @@ def solve_static(spec: Specification, engine: str | type[Engine] = DEFAULT_ENGIN
     """
     mech = mechanism_of(spec)
     chosen = select(mech, outputs)
-    settings = StaticSettings(load_steps=load_steps, options=options or {},
+    settings = StaticSettings(load_steps=load_steps, options=dict(options or {}),
                               **({} if newton_tolerance is None else {"newton_tolerance": newton_tolerance}))
     solver = get_engine(engine)
     nodes = required_nodes(mech, chosen)

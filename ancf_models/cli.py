@@ -24,10 +24,9 @@ from .errors import SimulationError
 from .model import checks
 from .model.specification import mechanism_of
 from .problems.cases import BENCHMARK_NAMES, CASES
-from .problems.fields import parse_assignment, with_fields
 from .problems.catalog import MODELS, STATIC_MODELS, make_model
+from .problems.fields import parse_assignment, with_fields
 from .problems.paper import MOMENT_LAWS, SliderCrank
-
 
 #: The file in a sweeping command's --out folder recording its finished cases, until the command completes.
 JOURNAL = "journal.pickle"
@@ -69,7 +68,7 @@ def _option_value(text: str):
 def _options(texts) -> dict:
     """Engine options from ``--option NAME=VALUE`` texts; ``NAME.KEY=VALUE`` sets one entry of
     a dict-valued option (e.g. ``modes.rod=5``).  The engine checks names and values."""
-    options = {}
+    options: dict = {}
     for text in texts:
         name, sep, value = text.partition("=")
         name, value = name.strip(), value.strip()

@@ -24,7 +24,7 @@ _INSTALLED = None
 def _installed() -> dict:
     """Normalised distribution name -> version, from the ``<name>-<version>.dist-info`` folders on
     ``sys.path`` (the first of each name wins, as for imports)."""
-    found = {}
+    found: dict[str, str] = {}
     for entry in sys.path:
         try:
             names = os.listdir(entry or ".")
@@ -55,7 +55,7 @@ def version(distribution: str):
     found = _INSTALLED.get(_normalised(distribution))
     if found is not None:
         return found
-    import importlib.metadata   # e.g. an .egg-info installation
+    import importlib.metadata  # e.g. an .egg-info installation
 
     try:
         return importlib.metadata.version(distribution)

@@ -18,7 +18,7 @@ class ReadOnlyDict(dict):
     def _refuse(self, *args, **kwargs):
         raise TypeError("a Result cannot be changed after it is built: make a new one (dataclasses.replace)")
 
-    __setitem__ = __delitem__ = clear = pop = popitem = setdefault = update = __ior__ = _refuse  # type: ignore
+    __setitem__ = __delitem__ = clear = pop = popitem = setdefault = update = __ior__ = _refuse
 
     def __reduce__(self):
         return type(self), (dict(self),)

@@ -69,8 +69,10 @@ class RunSettings(Value):
 
     @property
     def steps(self) -> int:
-        """Number of time steps, t_end / step."""
-        return _multiple(self.t_end, self.step)
+        """Number of time steps, t_end / step (a whole number, checked when made)."""
+        steps = _multiple(self.t_end, self.step)
+        assert steps is not None
+        return steps
 
     def sample_times(self) -> np.ndarray:
         """Sample times (s): 0, sample, 2 sample, ..., with t_end included."""

@@ -155,10 +155,10 @@ class System:
         parts = np.einsum("mck,pcd,mdl->mpkl", sx, pattern, sx)
         index, weight = self._moment_scatter
         self._moment_bands = np.zeros((len(at), 2, self.band.shape[0] * n))
-        for k in range(len(at)):
+        for im in range(len(at)):
             for j in range(2):
-                self._moment_bands[k, j] = self.band.assemble(index[64 * k:64 * (k + 1)],
-                                                              (parts[k, j] * weight[k]).ravel()).ravel()
+                self._moment_bands[im, j] = self.band.assemble(index[64 * im:64 * (im + 1)],
+                                                               (parts[im, j] * weight[im]).ravel()).ravel()
 
         # Each coordinate pair turns with the chord of an element at its node (pair_elements),
         # except those that do not turn (pair_still).
@@ -461,13 +461,14 @@ def reverse_cuthill_mckee(rows, cols, count: int) -> np.ndarray:
     edges ``(rows[k], cols[k])``: breadth first from the unvisited vertex of least degree,
     neighbours by increasing degree, the whole order reversed (NumPy only: SciPy's sparse
     package costs a fifth of a second to import)."""
-    neighbours = [set() for _ in range(count)]
+    neighbours: list[set[int]] = [set() for _ in range(count)]
     for a, b in zip(np.asarray(rows).tolist(), np.asarray(cols).tolist()):
         if a != b:
             neighbours[a].add(b)
             neighbours[b].add(a)
     degree = [len(n) for n in neighbours]
-    seen, order = [False] * count, []
+    seen = [False] * count
+    order: list[int] = []
     for start in sorted(range(count), key=degree.__getitem__):
         if seen[start]:
             continue

@@ -131,7 +131,9 @@ def coordinate_map(mechanism: Mechanism) -> CoordinateMap:
     reference = np.concatenate([b.reference_nodes() for b in mechanism.beams]).ravel()
     count = len(reference) // NODE_COORDINATES
     groups = _Groups(count)
-    fixed_position, fixed_slope, normals = set(), set(), {}
+    fixed_position: set[int] = set()
+    fixed_slope: set[int] = set()
+    normals: dict[int, list] = {}
     for joint in mechanism.joints:
         if isinstance(joint, Pin):
             groups.join(global_node(mechanism, joint.node_a), global_node(mechanism, joint.node_b))
@@ -146,7 +148,8 @@ def coordinate_map(mechanism: Mechanism) -> CoordinateMap:
                     fixed_slope.add(node)
         else:
             raise ValueError(f"joints: unsupported joint {joint!r}")
-    group_fixed, group_normals = {}, {}
+    group_fixed: dict[int, bool] = {}
+    group_normals: dict[int, list] = {}
     for node in range(count):
         root = groups.find(node)
         group_fixed[root] = group_fixed.get(root, False) or node in fixed_position

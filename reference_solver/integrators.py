@@ -22,11 +22,12 @@ import time
 from dataclasses import dataclass, field
 
 import numpy as np
-from .failure import SolverFailure
+
 from ancf_models.model.laws import segments
 
 from .assembly import System
-from .driven import bordered_correction
+from .driven import DrivenRows, bordered_correction
+from .failure import SolverFailure
 from .lapack import routines
 from .residual import Residual
 
@@ -194,7 +195,8 @@ class _GeneralizedAlpha:
         self.turn_back = np.ones(n // 2, dtype=complex)
         self.turning = False
         # driven clamps: their rows at the step's time, multipliers, J^-1 G^T (None when stale)
-        self.rows, self.multipliers, self.w = None, np.zeros(system.driven.count), None
+        self.rows: DrivenRows | None = None
+        self.multipliers, self.w = np.zeros(system.driven.count), None
         self.counters = {"jacobian_evaluations": 0, "jacobian_turns": 0, "jacobian_factorizations": 0,
                          "force_evaluations": 0, "newton_iterations": 0}
 
@@ -378,7 +380,7 @@ def _integrate_ivp(system: System, settings, method, options) -> Trajectory:
             return jac
 
         kwargs = {"jac": jacobian} if method in IMPLICIT_METHODS else {}
-        from scipy.integrate import solve_ivp   # only here: importing scipy.integrate is slow
+        from scipy.integrate import solve_ivp  # only here: importing scipy.integrate is slow
 
         sol = solve_ivp(rhs, (t0, t1), y, method=method, dense_output=True, **kwargs, **options)
         if sol.status != 0 or not np.all(np.isfinite(sol.y[:, -1])):

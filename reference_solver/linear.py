@@ -20,7 +20,7 @@ def natural_modes(system: System):
     free = ~system.map.ghost
     stiffness = system.band.to_dense(system.forces_and_tangent(zero, zero, system.unloaded())[1])
     mass = system.band.to_dense(system.mass_band)
-    from scipy.linalg import eigh   # only here: importing scipy.linalg is slow (reference_solver/lapack.py)
+    from scipy.linalg import eigh  # only here: importing scipy.linalg is slow (reference_solver/lapack.py)
 
     values, vectors = eigh(stiffness[np.ix_(free, free)], mass[np.ix_(free, free)])
     full = np.zeros((system.n, len(values)))

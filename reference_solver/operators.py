@@ -10,7 +10,7 @@ DENSE_LIMIT = 256
 def operator(matrix):
     """``matrix`` for fast products: dense when small, CSR otherwise."""
     if matrix.shape[0] > DENSE_LIMIT:
-        from scipy.sparse import csr_array   # only here: importing scipy.sparse is slow
+        from scipy.sparse import csr_array  # only here: importing scipy.sparse is slow
         return csr_array(matrix)
     return matrix
 

@@ -6,9 +6,11 @@ For Newton iterations whose unknowns are the accelerations ``x``:
 """
 from __future__ import annotations
 
+from collections.abc import Callable
+
 import numpy as np
 
-from .assembly import System
+from .assembly import LoadState, System
 from .operators import dense as _dense
 from .operators import operator as _operator
 from .operators import product as _product
@@ -45,7 +47,7 @@ class Residual:
         self.bases = np.zeros((2, n)) if bases is None else bases
         self.out = out = np.zeros(n)
         self.u = u = np.zeros(count, dtype=complex)
-        self.load = None
+        self.load: LoadState | None = None
         self.damped = s.elastic.damped
         if self.damped:
             self.evaluate, self.tangent = self._evaluate_damped, self._tangent_damped
@@ -106,13 +108,12 @@ class Residual:
         """``v`` at the current x (a new array)."""
         return self.bases[1] + self.gamma * self.x
 
-    def evaluate(self):
-        """``M x - F(z, v)`` into :attr:`out` (returned), the chords into :attr:`u`."""
-
-    def tangent(self):
-        """``(J - M, cache)`` at the x of the last :meth:`evaluate`, as
-        :meth:`System.tangent_cache` gives them with ``stiffness = beta`` and
-        ``damping = gamma``."""
+    #: ``evaluate()``: ``M x - F(z, v)`` into :attr:`out` (returned), the chords into :attr:`u`;
+    #: set when made, for the undamped or the damped element.
+    evaluate: Callable[[], np.ndarray]
+    #: ``tangent()``: ``(J - M, cache)`` at the x of the last :meth:`evaluate`, as
+    #: :meth:`System.tangent_cache` gives them with ``stiffness = beta`` and ``damping = gamma``.
+    tangent: Callable[[], tuple]
 
     def _tangent_damped(self):
         return self.system.tangent_cache(self.positions(), self.velocities(), self.load, self.beta,

@@ -13,9 +13,8 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from .failure import SolverFailure
-
 from .assembly import System
+from .failure import SolverFailure
 from .integrators import ROUNDOFF_FACTOR
 
 #: Options of a static solve, with defaults.

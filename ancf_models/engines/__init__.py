@@ -36,7 +36,7 @@ __all__ = ["DEFAULT_ENGINE", "ENGINES", "ENTRY_POINT_GROUP", "REFERENCE_ENGINE",
 
 def _entry_points() -> dict:
     """The engines registered by other packages: name -> entry point (read from the installed metadata)."""
-    from importlib.metadata import entry_points   # only here: reading the metadata costs start-up time
+    from importlib.metadata import entry_points  # only here: reading the metadata costs start-up time
 
     return {point.name: point for point in entry_points(group=ENTRY_POINT_GROUP)}
 
@@ -102,7 +102,7 @@ def engine_profile(engine: str | type[Engine]) -> EngineProfile:
 def engine_status(names=None) -> dict:
     """For each of ``names`` (default: every registered engine): None if it loads here,
     else why not (its ImportError as one line)."""
-    status = {}
+    status: dict[str, str | None] = {}
     for name in registered_engines() if names is None else names:
         try:
             engine_class(name)

@@ -10,8 +10,16 @@ from __future__ import annotations
 
 from ..model.specification import mechanism_of
 from ..problems.cases import Tolerance
-from .profile import (BenchFamily, BenchPoint, EngineProfile, StressIntegrator, StressSetting, Target, Timing,
-                      step_family)
+from .profile import (
+    BenchFamily,
+    BenchPoint,
+    EngineProfile,
+    StressIntegrator,
+    StressSetting,
+    Target,
+    Timing,
+    step_family,
+)
 
 # ---------------------------------------------------------------- exudyn
 #: Exudyn's generalized-alpha steps (s), full and quick, of the default family and its variants.

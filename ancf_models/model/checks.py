@@ -47,7 +47,7 @@ def integer_at_least(name: str, value, minimum: int) -> int:
     if isinstance(value, numbers.Integral):
         number = int(value)
     elif isinstance(value, numbers.Real) and math.isfinite(value) and float(value).is_integer():
-        number = int(value)
+        number = int(float(value))
     else:
         raise ValueError(f"{name} must be an integer >= {minimum}, got {value!r}")
     if number < minimum:

@@ -264,7 +264,7 @@ def assign(data: dict, text: str) -> None:
 
 def _steps(key_path: str) -> list:
     """``"joints[2].node.beam"`` -> ``["joints", 2, "node", "beam"]``; ValueError if malformed."""
-    steps = []
+    steps: list[str | int] = []
     for part in key_path.split("."):
         name, *indices = part.split("[")
         if name:
@@ -385,7 +385,13 @@ class _Reader:
 
     def __init__(self, frame: Mechanism | None):
         """``frame``: a mechanism of the file's beams alone (None where no place is read)."""
-        self.frame = frame
+        self._frame = frame
+
+    @property
+    def frame(self) -> Mechanism:
+        """The mechanism of the file's beams; places are read only where there is one."""
+        assert self._frame is not None, "a place read without the file's beams"
+        return self._frame
 
     def items(self, value, key: str) -> tuple:
         """The joints, loads or outputs (``key``) from their list of tables."""

@@ -28,7 +28,7 @@ def hermite(xi, derivative: int = 0):
     raise ValueError(f"derivative must be 0, 1 or 2, got {derivative!r}")
 
 
-def point_position(q_start: np.ndarray, q_end: np.ndarray, xi: float, length: float) -> np.ndarray:
+def point_position(q_start: np.ndarray, q_end: np.ndarray, xi: float | np.ndarray, length: float) -> np.ndarray:
     """Position (m) at ``xi`` of an element of ``length`` (m).
 
     ``q_start`` and ``q_end`` hold the nodal coordinates ``[x, y, x', y']`` in
@@ -38,7 +38,7 @@ def point_position(q_start: np.ndarray, q_end: np.ndarray, xi: float, length: fl
     return along(np.concatenate([q_start, q_end], axis=-1), xi, length)
 
 
-def along(e: np.ndarray, xi: float, length: float, derivative: int = 0) -> np.ndarray:
+def along(e: np.ndarray, xi: float | np.ndarray, length: float, derivative: int = 0) -> np.ndarray:
     """r, r' or r'' (``derivative`` 0, 1, 2 in the arc length, 1/m^k) at ``xi`` of elements ``e``.
 
     ``e``: element coordinates ``[r_O, r_O', r_A, r_A']``, shape (..., 8); the
@@ -71,8 +71,8 @@ def integrate_beams(mechanism, table: dict, density, rule=("gauss", 4)) -> np.nd
     evaluated at quadrature points ``xi`` (:func:`quadrature` of ``rule``) of the element
     coordinates ``e`` (samples, elements, 8) from ``table`` (see :func:`element_histories`)."""
     xs, ws = quadrature(*rule)
-    total = 0.0
+    total: np.ndarray | float = 0.0
     for placed in mechanism.beams:
         e, l = element_histories(table, placed), placed.beam.element_length
         total = total + l * sum(w * density(placed.beam, e, x, l) for x, w in zip(xs, ws)).sum(axis=1)
-    return total
+    return np.asarray(total)

@@ -143,7 +143,7 @@ Law = Union[Constant, ExponentialRise, Linear, SpinUpRamp, Piecewise, SpinUp]
 LAWS = (Constant, ExponentialRise, Linear, SpinUpRamp, Piecewise, SpinUp)
 
 
-def _pieces(law):
+def _pieces(law: Law) -> Smooth | Piecewise:
     """``law`` with any :class:`SpinUp` expanded into its pieces."""
     return law.as_piecewise() if isinstance(law, SpinUp) else law
 
@@ -160,11 +160,11 @@ def piece_at(law: Law, t: float) -> Smooth:
     For a segment ``(t0, t1]`` between breakpoints, call it with any time in
     the open interval, e.g. its midpoint.
     """
-    law = _pieces(law)
-    if not isinstance(law, Piecewise):
-        return law
-    index = int(np.searchsorted(np.asarray(law.breakpoints), t, side="left"))
-    return law.pieces[index]
+    pieces = _pieces(law)
+    if not isinstance(pieces, Piecewise):
+        return pieces
+    index = int(np.searchsorted(np.asarray(pieces.breakpoints), t, side="left"))
+    return pieces.pieces[index]
 
 
 def pieces_on(laws, t0: float, t1: float) -> tuple:
@@ -184,11 +184,11 @@ def evaluate(law: Law, t, derivative: int = 0):
     """The value of ``law`` (or its ``derivative``-th time derivative) at time(s) ``t`` (s)
     as NumPy, jumps included."""
     t = np.asarray(t, dtype=float)
-    law = _pieces(law)
-    if not isinstance(law, Piecewise):
-        return np.asarray(law.expression(t, np, derivative), dtype=float) * np.ones_like(t)
-    index = np.searchsorted(np.asarray(law.breakpoints), t, side="left")
-    values = [np.asarray(p.expression(t, np, derivative), dtype=float) * np.ones_like(t) for p in law.pieces]
+    pieces = _pieces(law)
+    if not isinstance(pieces, Piecewise):
+        return np.asarray(pieces.expression(t, np, derivative), dtype=float) * np.ones_like(t)
+    index = np.searchsorted(np.asarray(pieces.breakpoints), t, side="left")
+    values = [np.asarray(p.expression(t, np, derivative), dtype=float) * np.ones_like(t) for p in pieces.pieces]
     return np.choose(index, values)
 
 

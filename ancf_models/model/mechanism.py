@@ -7,7 +7,8 @@ equations.  Nothing here imports a solver.
 Conventions: SI units; the plane is x-y with gravity usually along -y; angles
 in rad, counter-clockwise positive; every beam is straight and stress-free in
 its reference configuration, which is also the initial configuration (at
-rest, or in the rigid motion ``Mechanism.initial_motion``).  Beam ``b`` with ``n`` elements has nodes ``0 .. n``; each node carries
+rest, or in the rigid motion ``Mechanism.initial_motion``).  Beam ``b`` with ``n`` elements has
+nodes ``0 .. n``; each node carries
 the ANCF coordinates ``[x, y, dx/ds, dy/ds]`` (position and slope, the slope
 a unit vector along the beam in the reference configuration).
 """
@@ -130,7 +131,7 @@ class Clamp(Value):
     """
 
     node: NodeRef
-    angle: object = None
+    angle: Law | None = None
 
     def __post_init__(self):
         _check_drive("Clamp.angle", self.angle, "rad")
@@ -159,7 +160,7 @@ class Slider(Value):
 
     node: NodeRef
     direction: float = 0.0
-    position: object = None
+    position: Law | None = None
 
     def __post_init__(self):
         object.__setattr__(self, "direction", checks.real("direction", self.direction))
@@ -351,13 +352,13 @@ class Mechanism(Specification):
                 continue
             v = velocities[self.node(joint.node)] if moving else np.zeros(4)
             if isinstance(joint, Slider):
-                rate = float(evaluate(joint.position, 0.0, 1)) if joint.driven else None
+                rate = float(evaluate(joint.position, 0.0, 1)) if joint.position is not None else None
                 wrong = abs(v[:2] @ joint.normal) if rate is None else np.abs(v[:2] - rate * joint.tangent).max()
             else:
                 wrong = np.abs(v[:2]).max()
                 if isinstance(joint, Clamp):
                     slope = self.reference(joint.node)[2:]
-                    rate = float(evaluate(joint.angle, 0.0, 1)) if joint.driven else 0.0
+                    rate = float(evaluate(joint.angle, 0.0, 1)) if joint.angle is not None else 0.0
                     wrong = max(wrong, np.abs(v[2:] - rate * np.array([-slope[1], slope[0]])).max())
             if wrong > scale:
                 raise ValueError(f"the initial motion does not fit joints[{k}] ({type(joint).__name__} at "
@@ -411,7 +412,7 @@ class Mechanism(Specification):
 
     def laws(self) -> tuple:
         """Every time law of the mechanism: of its loads and of its driven joints."""
-        return (tuple(ld.law for ld in self.loads if getattr(ld, "law", None) is not None)
+        return (tuple(ld.law for ld in self.loads if isinstance(ld, (Moment, PointForce)))
                 + tuple(j.angle for j in self.joints if isinstance(j, Clamp) and j.driven)
                 + tuple(j.position for j in self.joints if isinstance(j, Slider) and j.driven))
 

@@ -183,7 +183,7 @@ class Displacement(Value):
 
 def required_nodes(mech: Mechanism, outputs) -> list:
     """The distinct nodes that ``outputs`` need, in first-use order."""
-    seen = {}
+    seen: dict[NodeRef, None] = {}
     for out in outputs:
         for ref in out.nodes(mech):
             seen.setdefault(ref, None)

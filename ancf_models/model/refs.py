@@ -1,7 +1,6 @@
 """Places on a mechanism: a node of a beam, or a point along a beam."""
 from __future__ import annotations
 
-
 from . import checks
 from .values import Value
 

@@ -21,17 +21,20 @@ and copying work as for any dataclass.
 from __future__ import annotations
 
 import dataclasses
-import functools
 import typing
 
+_NAMES: dict[type, tuple] = {}
 
-@functools.lru_cache(maxsize=None)
-def _names(cls) -> tuple:
-    """``cls``'s field names: (compared, hashed, shown in repr)."""
-    fields = dataclasses.fields(cls)
-    return (tuple(f.name for f in fields if f.compare),
-            tuple(f.name for f in fields if (f.compare if f.hash is None else f.hash)),
-            tuple(f.name for f in fields if f.repr))
+
+def _names(cls: type) -> tuple:
+    """``cls``'s field names: (compared, hashed, shown in repr), worked out once per class."""
+    found = _NAMES.get(cls)
+    if found is None:
+        fields = dataclasses.fields(cls)
+        found = _NAMES[cls] = (tuple(f.name for f in fields if f.compare),
+                               tuple(f.name for f in fields if (f.compare if f.hash is None else f.hash)),
+                               tuple(f.name for f in fields if f.repr))
+    return found
 
 
 @typing.dataclass_transform(frozen_default=True)

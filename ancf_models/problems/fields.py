@@ -34,7 +34,8 @@ def parse_assignment(text: str) -> tuple:
 def with_fields(spec, assignments: dict):
     """A copy of ``spec`` with the fields named in ``assignments`` replaced (and re-validated)."""
     allowed = field_names(spec)
-    direct, nested = {}, {}
+    direct: dict[str, object] = {}
+    nested: dict[str, dict[str, float]] = {}
     for name, value in assignments.items():
         if name not in allowed:
             raise ValueError(f"unknown field {name!r} for {type(spec).__name__}; allowed: {', '.join(allowed)}")

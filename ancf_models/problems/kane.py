@@ -8,7 +8,6 @@ passes its first bending frequency.
 """
 from __future__ import annotations
 
-
 from ..model import checks
 from ..model.laws import SpinUp
 from ..model.mechanism import Beam, Clamp, Mechanism, PlacedBeam, RigidMotion

@@ -51,7 +51,7 @@ def update_table(path, rows, engines) -> None:
         with open(path, newline="") as fh:
             reader = csv.DictReader(fh)
             others = [r for r in reader if r["engine"] not in engines]
-        if others and tuple(reader.fieldnames) != tuple(TABLE_COLUMNS):
+        if others and tuple(reader.fieldnames or ()) != tuple(TABLE_COLUMNS):
             raise ValueError(f"{os.fspath(path)}: its columns are not today's; measure every engine to rewrite "
                              f"it (bench --write-table without --engine)")
         kept = [[r[c] for c in TABLE_COLUMNS] for r in others]

@@ -32,7 +32,7 @@ def plot_comparison(results, path, title: str = "", names=None) -> None:
     """Outputs ``names`` (default: all) of ``results`` (Results on the same sample times,
     the first the reference) on the same axes, one line per engine, and beneath, each
     other result's difference from the first; one column per output, to ``path``."""
-    reference, others = results[0], results[1:]
+    reference = results[0]
     names = list(reference.outputs) if names is None else list(names)
     fig, axes = plt.subplots(2, len(names), figsize=(4.6 * len(names) + 1.0, 5.2), sharex=True, squeeze=False,
                              gridspec_kw={"height_ratios": [2, 1]})

@@ -86,7 +86,8 @@ def draw_shapes(mechanism, result, path, instants: int = 9, magnify: float = 1.0
     colours = plt.cm.viridis(np.linspace(0.0, 1.0, len(frames)))
     for colour, k in zip(colours, frames):
         for n, curve in enumerate(beam_curves(mechanism, result.coordinates, k, magnify)):
-            ax.plot(curve[:, 0], curve[:, 1], color=colour, lw=1.6, label=f"t = {result.times[k]:.3g} s" if n == 0 else None)
+            ax.plot(curve[:, 0], curve[:, 1], color=colour, lw=1.6,
+                    label=f"t = {result.times[k]:.3g} s" if n == 0 else None)
     x0, x1, y0, y1 = _limits(mechanism, result, frames, magnify)
     ax.set_xlim(x0, x1)
     ax.set_ylim(y0, y1)

@@ -207,7 +207,7 @@ def _mesh_and_stiffness_lines(st) -> list:
     lines = []
     for engine, e in st["elements"].items():
         failed = [r["elements"] for r in e["runs"] if not r["ok"]]
-        meshes = {}
+        meshes: dict[str, list] = {}
         for r in e["runs"]:
             meshes.setdefault(options_text(r.get("options")), []).append(str(r["elements"]))
         options = [f"{text} ({', '.join(n)})" for text, n in meshes.items() if text]

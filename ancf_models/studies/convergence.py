@@ -67,9 +67,10 @@ def cantilever_study(counts=(4, 8, 16, 32, 64), load_parameter: float = 10.0, lo
     data = {"elements": np.asarray(counts), "load_parameter": ks}
     for j, engine in enumerate(COMPARED):
         errors = []
-        for case, r in zip(cases[j::2], results[j::2]):
-            du = np.abs(-r["tip_x_displacement"] / case.spec.length - exact[:, 0])
-            dv = np.abs(-r["tip_y_displacement"] / case.spec.length - exact[:, 1])
+        for n, r in zip(counts, results[j::2]):
+            length = Cantilever(elements=n, load_parameter=load_parameter).length
+            du = np.abs(-r["tip_x_displacement"] / length - exact[:, 0])
+            dv = np.abs(-r["tip_y_displacement"] / length - exact[:, 1])
             errors.append(np.maximum(du, dv))
         data[engine] = np.array(errors)
     return data

@@ -29,7 +29,7 @@ from __future__ import annotations
 import time
 from concurrent.futures import FIRST_COMPLETED, BrokenExecutor, Executor, wait
 from dataclasses import dataclass, field
-from typing import Callable, Sequence
+from typing import Any, Callable, Sequence
 
 from .. import interrupts
 from ..api import simulate, solve_static
@@ -37,6 +37,7 @@ from ..engines import DEFAULT_ENGINE, Engine
 from ..errors import SimulationError
 from ..model.specification import Specification
 from ..model.values import Value
+from ..result import Result
 from .journal import Journal
 from .pools import WORKER_DIED, Running, WorkerDied, exit_cause, local_pool, stop_pool, tracked
 
@@ -95,8 +96,8 @@ def sweep(function: Callable, items: Sequence, executor: Executor | None = None,
     (:class:`~ancf_models.interrupts.Interrupted`, a KeyboardInterrupt).
     """
     items = list(items)
-    out = [None] * len(items)
-    keys = [Journal.key(function, i, item) for i, item in enumerate(items)] if journal is not None else None
+    out: list[tuple[Any, BaseException | None]] = [(None, None)] * len(items)
+    keys = [Journal.key(function, i, item) for i, item in enumerate(items)] if journal is not None else []
     todo = []
     for i in range(len(items)):
         if journal is not None and keys[i] in journal.done:
@@ -215,7 +216,7 @@ def run_cases(cases: Sequence[Case], executor: Executor | None = None,
 class Outcome:
     """What became of one case: its ``result``, or the SimulationError's ``time`` and ``cause``."""
 
-    result: object = None
+    result: Result | None = None
     time: float | None = None
     cause: str | None = None
     wall: float = 0.0

@@ -14,19 +14,32 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
-
-import numpy as np
+from typing import Any
 
 import exudyn as exu
+import numpy as np
 from exudyn.advancedUtilities import CreateSymbolicUserFunction
-from exudyn.itemInterface import (CoordinateConstraint, LoadForceVector, LoadMassProportional,
-                                  LoadTorqueVector, MarkerBodyMass, MarkerBodyPosition, MarkerBodyRigid,
-                                  MarkerNodeCoordinate, MarkerNodePosition, MarkerNodeRigid,
-                                  NodePoint2DSlope1, NodePointGround, ObjectANCFCable2D, ObjectGround,
-                                  ObjectJointGeneric,
-                                  ObjectConnectorCartesianSpringDamper,
-                                  ObjectConnectorCoordinate, ObjectConnectorCoordinateSpringDamper,
-                                  SensorNode)
+from exudyn.itemInterface import (
+    CoordinateConstraint,
+    LoadForceVector,
+    LoadMassProportional,
+    LoadTorqueVector,
+    MarkerBodyMass,
+    MarkerBodyPosition,
+    MarkerBodyRigid,
+    MarkerNodeCoordinate,
+    MarkerNodePosition,
+    MarkerNodeRigid,
+    NodePoint2DSlope1,
+    NodePointGround,
+    ObjectANCFCable2D,
+    ObjectConnectorCartesianSpringDamper,
+    ObjectConnectorCoordinate,
+    ObjectConnectorCoordinateSpringDamper,
+    ObjectGround,
+    ObjectJointGeneric,
+    SensorNode,
+)
 
 from ...model import laws
 from ...model.mechanism import Clamp, Mechanism, Moment, Pin, PinToGround, PointForce, Slider, SpringDamper
@@ -46,8 +59,8 @@ class ExudynModel:
     per time segment; ``reference`` holds each sensed node's reference coordinates.
     """
 
-    container: object
-    mbs: object
+    container: Any
+    mbs: Any
     nodes: dict
     sensors: dict
     reference: dict
@@ -89,7 +102,7 @@ def build(mechanism: Mechanism, nodes=(), reduced_integration: int = 0, penalty=
                 bendingDamping=beam.stiffness_damping * beam.bending_stiffness,
                 useReducedOrderIntegration=reduced_integration))
 
-    ground = []  # the ground coordinate marker, made when first needed
+    ground: list[int] = []  # the ground coordinate marker, made when first needed
 
     def ground_marker():
         if not ground:
@@ -116,7 +129,8 @@ def build(mechanism: Mechanism, nodes=(), reduced_integration: int = 0, penalty=
             ground_body = mbs.AddObject(ObjectGround(referencePosition=[0.0, 0.0, 0.0]))
             frame = mbs.AddMarker(MarkerBodyRigid(bodyNumber=ground_body, localPosition=[ref[0], ref[1], 0.0]))
             node = mbs.AddMarker(MarkerNodeRigid(nodeNumber=node_index[mechanism.node(joint.node)]))
-            driven.append((mbs.AddObject(ObjectJointGeneric(markerNumbers=[frame, node], constrainedAxes=[1, 1, 0, 0, 0, 1])),
+            driven.append((mbs.AddObject(ObjectJointGeneric(markerNumbers=[frame, node],
+                                                            constrainedAxes=[1, 1, 0, 0, 0, 1])),
                            joint, math.atan2(ref[3], ref[2])))
         elif isinstance(joint, Slider) and joint.driven:
             if penalty is not None:
@@ -138,8 +152,8 @@ def build(mechanism: Mechanism, nodes=(), reduced_integration: int = 0, penalty=
             elif penalty is not None:
                 raise ValueError("an inclined Slider needs the generalized-alpha solver (no penalty form)")
             else:  # inclined guide: n_x u_x + n_y u_y = 0, i.e. u_x = (-n_y / n_x) u_y
-                mbs.AddObject(ObjectConnectorCoordinate(markerNumbers=[coordinate(joint.node, 0), coordinate(joint.node, 1)],
-                                                        factor1=-normal[1] / normal[0]))
+                markers = [coordinate(joint.node, 0), coordinate(joint.node, 1)]
+                mbs.AddObject(ObjectConnectorCoordinate(markerNumbers=markers, factor1=-normal[1] / normal[0]))
         else:
             raise ValueError(f"the Exudyn engine does not know the joint {joint!r}")
 

@@ -16,13 +16,18 @@ jump, a hand-made solve has to do the same.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
+from ...model.mechanism import Mechanism
 from ...model.outputs import required_nodes
 from ...model.specification import mechanism_of
 from .build import ExudynModel, build, set_piece
 from .options import engine_options
+
+if TYPE_CHECKING:
+    import exudyn as exu
 from .run import dynamic_settings
 
 
@@ -37,9 +42,9 @@ class ExudynHandoff:
     name -> {NodeRef: sensor number} (coordinates, stored in memory).
     """
 
-    container: object
-    mbs: object
-    mechanism: object
+    container: Any
+    mbs: Any
+    mechanism: Mechanism
     model: ExudynModel
     nodes: dict
     elements: dict

@@ -13,9 +13,8 @@ import contextlib
 import re
 import time
 
-import numpy as np
-
 import exudyn as exu
+import numpy as np
 
 from ...errors import SimulationError
 from ...model import laws
@@ -26,8 +25,7 @@ from .. import profiles
 from ..base import Engine, EngineRun
 from .build import ExudynModel, build, set_constant_loads, set_piece
 from .energy import cable_strain_energy
-from .options import (EXUDYN_ABSOLUTE_TOLERANCE, NAME, default_penalty_stiffness, engine_options,
-                      round_off_tolerance)
+from .options import EXUDYN_ABSOLUTE_TOLERANCE, NAME, default_penalty_stiffness, engine_options, round_off_tolerance
 
 
 def _solver_settings(options: dict) -> "exu.SimulationSettings":
@@ -140,7 +138,7 @@ class ExudynEngine(Engine):
 
         sensors = {**{("q", ref): s for ref, s in model.sensors.items()},
                    **{("v", ref): s for ref, s in model.velocity_sensors.items()}}
-        rows = {key: [] for key in sensors}
+        rows: dict[tuple, list] = {key: [] for key in sensors}
         times, steps, newton, solve_time = [], 0, 0, 0.0
         for k, (t0, t1) in enumerate(pieces):
             if k:

@@ -20,6 +20,7 @@ from __future__ import annotations
 import math
 import time
 import warnings
+from collections.abc import Callable
 
 import numpy as np
 import scipy.linalg
@@ -47,7 +48,8 @@ class _Newton:
 
     def __init__(self, system, max_iterations: int, counters: dict):
         self.system, self.max_iterations, self.counters = system, max_iterations, counters
-        self.lu, self.approximate, self.exact = None, None, False
+        self.lu, self.exact = None, False
+        self.approximate: Callable[[np.ndarray], np.ndarray] | None = None
 
     def jacobian(self, residual, x, lam, g_jac, t):
         """The iteration matrix at ``x``: ``dr/dx`` (approximate, or by forward differences),

@@ -23,10 +23,10 @@ import scipy.linalg
 
 from reference_solver import element
 
+from ...errors import SimulationError
 from ...model.laws import constant_laws, pieces_on
 from ...model.mechanism import Clamp, Moment, Pin, PinToGround, PointForce, Slider, SpringDamper
 from .body import FlexibleBody, rotation
-from ...errors import SimulationError
 from .options import DEFAULT_MODES, NAME
 
 
@@ -67,7 +67,8 @@ class FFRSystem:
         self.n, self.size_e = p0, e0
         self.unit = np.concatenate([b.unit for b in self.bodies])
         self.gravity = np.asarray(mechanism.gravity, dtype=float)
-        self._drive, self._slide = [], []   # the driven joints' rates at the time of set_time
+        self._drive: list = []   # the driven joints' rates at the time of set_time
+        self._slide: list = []
         self._constraint_rows()
         self._drop_redundant_constraints()
         self._loads()
@@ -116,8 +117,8 @@ class FFRSystem:
             rows.append(r)
             values.append(value)
 
-        self._driven = []   # (row index, slope dofs, reference slope angle, angle law) of driven clamps
-        self._sliding = []  # (row index, reference value, factor, position law) of driven sliders' rows
+        self._driven: list[tuple] = []   # (row index, slope dofs, reference slope angle, angle law) of driven clamps
+        self._sliding: list[tuple] = []  # (row index, reference value, factor, position law) of driven sliders' rows
         for joint in mech.joints:
             if isinstance(joint, Slider) and joint.driven:
                 d, ref = self.dofs(joint.node), mech.reference(joint.node)

@@ -66,14 +66,14 @@ class ReferenceEngine(Engine):
     def strain_energy(self, mechanism, coordinates: dict, options=None) -> np.ndarray:
         """Strain energy (J) per sample of the paper's element, eq. 12 (linear strains in
         each element's chord frame), from :class:`reference_solver.element.ElasticElements`."""
-        total = 0.0
+        total: np.ndarray | float = 0.0
         for placed in mechanism.beams:
             beam = placed.beam
             elastic = ElasticElements(axial_stiffness=beam.axial_stiffness, bending_stiffness=beam.bending_stiffness,
                                       length=beam.element_length, count=beam.elements)
             e = element_histories(coordinates, placed)
             total = total + np.array([elastic.energy(np.ascontiguousarray(sample)).sum() for sample in e])
-        return total
+        return np.asarray(total)
 
     def frequencies(self, mechanism, count: int = 3, options=None) -> np.ndarray:
         """See :meth:`ancf_models.engines.base.Engine.frequencies` (:func:`reference_solver.linear.natural_modes`)."""

@@ -84,11 +84,31 @@ from concurrent.futures import Executor
 
 from ...engines import available_engines, engine_profile
 from ...problems.cases import BENCHMARK_NAMES, CASES
-from .analyse import (DEFAULT_ERROR_SLACK, DEFAULT_TIME_MARGIN, analyse, baseline_comparison, default_run,
-                      families_same_step, reanalyse, recommend_defaults, run_row, same_step_row, scaling_fit, targets,
-                      time_at_error)
-from .measure import (Task, baseline_script, cli_time, measure_references, process_time, run_task, run_timed,
-                      timing_tasks)
+from .analyse import (
+    DEFAULT_ERROR_SLACK,
+    DEFAULT_TIME_MARGIN,
+    analyse,
+    baseline_comparison,
+    default_run,
+    families_same_step,
+    reanalyse,
+    recommend_defaults,
+    run_row,
+    same_step_row,
+    scaling_fit,
+    targets,
+    time_at_error,
+)
+from .measure import (
+    Task,
+    baseline_script,
+    cli_time,
+    measure_references,
+    process_time,
+    run_task,
+    run_timed,
+    timing_tasks,
+)
 from .plan import BASELINE_FAMILY, FULL, LONG_RUN, QUICK, SHORT_RUN, Config, Plan, configurations, reference_step
 
 

@@ -7,6 +7,7 @@ import math
 import os
 import platform
 from dataclasses import asdict
+from typing import Any
 
 import numpy as np
 
@@ -45,7 +46,7 @@ def analyse(plan, benches, engines, ref_results, tasks, timed) -> dict:
     engine's reference; the baseline, overhead, engine and scaling timings (s);
     then the derived parts of :func:`reanalyse`.
     """
-    report = {"machine": _machine(), "plan": asdict(plan), "engines": list(engines), "benchmarks": {},
+    report: dict[str, Any] = {"machine": _machine(), "plan": asdict(plan), "engines": list(engines), "benchmarks": {},
               "runs": [], "baseline": [], "overhead": [], "engines_same_step": [], "scaling": [], "notes": []}
     if baseline_script() is None:
         report["notes"].append("ancf_models/studies/bench/baseline.py not found: no baseline measured")
@@ -263,7 +264,7 @@ def families_same_step(report: dict) -> list:
     out = []
     for engine in report["engines"]:
         against = engine_profile(engine).timing.same_step_as
-        if against not in report["engines"]:
+        if against is None or against not in report["engines"]:
             continue
         mine, theirs = engine_profile(engine).reference_family, engine_profile(against).reference_family
         for name in report["benchmarks"]:

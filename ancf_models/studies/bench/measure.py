@@ -11,16 +11,18 @@ import sys
 import tempfile
 import time
 from concurrent.futures import Executor
-from dataclasses import replace
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 
 from ...engines import DEFAULT_ENGINE, engine_profile
 from ...errors import SimulationError
+from ...model.specification import Specification
 from ...model.values import Value
 from ...problems.cases import case
 from ...problems.catalog import MODELS
+from ...problems.fields import with_fields
 from ...problems.paper import SliderCrank
 from ...settings import DEFAULT_SAMPLE, DEFAULT_STEP
 from ..sweeps import Case, Journal, run_cases, sweep, values_or_raise
@@ -100,7 +102,7 @@ def timing_tasks(plan: Plan, benches, engines) -> list:
         for config in configs:
             tasks.append(Task("config", bench.name, config.engine, config, t_end, plan.sample,
                               repeats=plan.repeats, process=plan.process_runs == "all" or _is_default(config)))
-        for partner in partners:
+        for partner in filter(None, partners):
             others = tuple(e for e in engines if timing[e].same_step_as == partner)
             tasks.append(Task("engines", bench.name, partner, t_end=t_end, repeats=max(plan.repeats, 3),
                               others=others))
@@ -135,13 +137,13 @@ def run_timed(tasks, executor: Executor | None = None, progress=None, start: flo
     return values_or_raise(sweep(run_task, tasks, executor, timed_progress, journal, workers=1), tasks)
 
 
-_WARM = set()
+_WARM: set[str] = set()
 
 
-def _spec(benchmark: str, elements: int = 0):
+def _spec(benchmark: str, elements: int = 0) -> Specification:
     """The specification of the named case ``benchmark``, with ``elements`` elements if given."""
     spec = case(benchmark).spec
-    return replace(spec, elements=elements) if elements else spec
+    return with_fields(spec, {"elements": elements}) if elements else spec
 
 
 def _warm_up(engine: str) -> None:
@@ -173,7 +175,9 @@ def _timed_runs(spec, engine: str, kwargs: dict, repeats: int) -> dict:
     """``repeats`` runs (one if the first is long): medians, counters, first outputs, status."""
     from ...api import simulate
 
-    solve, call, out = [], [], {"status": "ok", "outputs": None, "steps": 0, "newton_iterations": 0}
+    solve: list[float] = []
+    call: list[float] = []
+    out: dict[str, Any] = {"status": "ok", "outputs": None, "steps": 0, "newton_iterations": 0}
     for i in range(repeats):
         start = time.perf_counter()
         try:
@@ -195,6 +199,7 @@ def _timed_runs(spec, engine: str, kwargs: dict, repeats: int) -> dict:
 
 def _time_config(task: Task) -> dict:
     """A "config" task: :func:`_timed_runs` of its configuration, and its whole-process run if asked for."""
+    assert task.config is not None
     kwargs = task.config.kwargs(task.t_end, task.sample)
     out = _timed_runs(_spec(task.benchmark), task.config.engine, kwargs, task.repeats)
     out["process_time"] = float("nan")
@@ -274,9 +279,11 @@ def _time_baseline(task: Task) -> dict:
 
     script = baseline_script()
     spec = _spec(task.benchmark)
-    kwargs = {"t_end": task.t_end, "step": task.step, "sample": task.sample}
-    solve, process, out = [], [], {"status": "ok", "outputs": None}
-    package = {"solve": [], "call": [], "process": []}
+    kwargs: dict[str, Any] = {"t_end": task.t_end, "step": task.step, "sample": task.sample}
+    solve: list[float] = []
+    process: list[float] = []
+    out: dict[str, Any] = {"status": "ok", "outputs": None}
+    package: dict[str, list[float]] = {"solve": [], "call": [], "process": []}
     for _ in range(task.repeats):
         start = time.perf_counter()
         result = simulate(spec, task.engine, **kwargs)

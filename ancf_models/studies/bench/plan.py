@@ -7,7 +7,6 @@ from ...engines import engine_profile
 from ...engines.profile import BenchFamily
 from ...model.values import Value
 
-
 #: A run longer than this (s) is timed once instead of ``repeats`` times (and gets no
 #: whole-process run, which would only add the start-up time to it) ...
 LONG_RUN = 5.0
@@ -101,7 +100,7 @@ class Config(Value):
         """Keyword arguments of :func:`ancf_models.simulate` for a run to ``t_end`` (s) sampled every
         ``sample`` (s), or every :meth:`run_sample` for a step longer than that."""
         step = self.step if self.step is not None else sample
-        out = {"t_end": t_end, "sample": self.run_sample(sample), "step": step}
+        out: dict[str, object] = {"t_end": t_end, "sample": self.run_sample(sample), "step": step}
         if self.newton_tolerance is not None:
             out["newton_tolerance"] = self.newton_tolerance
         if self.options:

@@ -49,16 +49,38 @@ from __future__ import annotations
 
 import dataclasses
 import time
+from collections.abc import Callable
 from concurrent.futures import ThreadPoolExecutor
+from typing import Any
 
 from ...engines import engine_profile, engine_status, get_engine
 from ...model.values import Value
 from ..sweeps import run_tolerant
-from .analyse import (dead_centres_summary, dead_start_summary, determinism_summary, element_summary,
-                      energy_summary, initial_angle_summary, jump_summary, long_summary, step_summary,
-                      stiff_settings_summary, stiffness_summary)
-from .cases import (cost, dead_start_cases, determinism_cases, element_cases, energy_cases, initial_angle_cases,
-                    long_cases, step_cases, stiff_settings_cases, stiffness_cases)
+from .analyse import (
+    dead_centres_summary,
+    dead_start_summary,
+    determinism_summary,
+    element_summary,
+    energy_summary,
+    initial_angle_summary,
+    jump_summary,
+    long_summary,
+    step_summary,
+    stiff_settings_summary,
+    stiffness_summary,
+)
+from .cases import (
+    cost,
+    dead_start_cases,
+    determinism_cases,
+    element_cases,
+    energy_cases,
+    initial_angle_cases,
+    long_cases,
+    step_cases,
+    stiff_settings_cases,
+    stiffness_cases,
+)
 from .plan import ENERGY_RADII, FULL, LONG_SAMPLE, PARTED, QUICK, STEP_TOLERANCES, Integrator, Plan, integrators
 
 __all__ = ["Study", "STUDIES", "measure", "run_studies", "Plan", "FULL", "QUICK", "Integrator", "integrators",
@@ -71,8 +93,8 @@ class Study(Value):
     f(plan, [(meta, Outcome)], summary) -> dict)`` of the same outcomes."""
 
     name: str
-    cases: object
-    summary: object
+    cases: Callable[..., list]
+    summary: Callable[..., dict]
     derived: tuple = ()
 
 
@@ -133,7 +155,7 @@ def run_studies(plan: Plan = FULL, engines=None, executor=None, progress=None, j
     planned = [(study, study.cases(plan, loaded)) for study in STUDIES]
     start = time.perf_counter()
     outcomes = iter(measure([item for _, items in planned for item in items], executor, progress, journal))
-    report = {"plan": dataclasses.asdict(plan), "engines": list(loaded), "skipped_engines": skipped,
+    report: dict[str, Any] = {"plan": dataclasses.asdict(plan), "engines": list(loaded), "skipped_engines": skipped,
               "engines_without_velocities": [e for e in loaded if not get_engine(e).reports_velocities],
               "studies": {}}
     for study, items in planned:

@@ -10,11 +10,13 @@ The metrics are :mod:`ancf_models.metrics`; errors are in the outputs' units
 from __future__ import annotations
 
 import math
+from typing import Any
 
 import numpy as np
 
 from ... import metrics
 from ...problems.exact import rigid_pendulum_angle
+from ...problems.paper import SliderCrank
 from ...settings import DEFAULT_STEP
 from .plan import LONG_MODEL, PARTED, STEP_MODELS, STEP_TOLERANCES, Plan, variant
 
@@ -22,7 +24,7 @@ from .plan import LONG_MODEL, PARTED, STEP_MODELS, STEP_TOLERANCES, Plan, varian
 # ================================================================ helpers
 def _by(items, *keys) -> dict:
     """Group ``(meta, outcome)`` items by the values of ``keys`` in their meta (insertion order)."""
-    groups = {}
+    groups: dict[tuple, list] = {}
     for meta, outcome in items:
         groups.setdefault(tuple(meta[k] for k in keys), []).append((meta, outcome))
     return groups
@@ -58,7 +60,7 @@ def step_summary(plan: Plan, items) -> dict:
     """Per model and integrator: each step's record and errors against its finest step, the
     largest step that runs (and its error), the largest step within :data:`STEP_TOLERANCES`,
     and the failing steps."""
-    out = {}
+    out: dict[str, Any] = {}
     for (model, label), runs in _by(items, "model", "integrator").items():
         runs = _by_step(runs)
         primary, tolerance = STEP_TOLERANCES[model]
@@ -87,8 +89,10 @@ def jump_summary(plan: Plan, items, step=None) -> dict:
     """The eq. 46 runs of the step study split at the jump t_c (s): per integrator, the errors
     before and after it against the finest step and their observed orders.  ``step`` (the
     step study's summary) is not needed: the split needs the results."""
-    out = {}
-    t_c = STEP_MODELS["slider-crank-eq46"][0].moment_cutoff
+    out: dict[str, Any] = {}
+    crank = STEP_MODELS["slider-crank-eq46"][0]
+    assert isinstance(crank, SliderCrank)
+    t_c = crank.moment_cutoff
     for (model, label), runs in _by(items, "model", "integrator").items():
         if model != "slider-crank-eq46":
             continue
@@ -115,14 +119,13 @@ def jump_summary(plan: Plan, items, step=None) -> dict:
 def element_summary(plan: Plan, items) -> dict:
     """Per engine: each mesh's final angle (rad), largest tip deflection (m) and angle difference
     from the finest mesh that ran (rad), its engine options, and the most elements that run."""
-    out = {}
+    out: dict[str, Any] = {}
     for (engine,), runs in _by(items, "engine").items():
         ran = [(m, o) for m, o in runs if o.ok]
-        finest = max(ran, key=lambda item: item[0]["elements"])[1].result if ran else None
+        finest = max(ran, key=lambda item: item[0]["elements"])[1].result["angle"] if ran else None
         rows = [o.record(lambda r: {"final_angle": float(r["angle"][-1]),
                                     "max_tip_deflection": metrics.peak(r["tip_deflection"]),
-                                    "angle_difference_to_finest": metrics.max_difference(r["angle"],
-                                                                                         finest["angle"])},
+                                    "angle_difference_to_finest": metrics.max_difference(r["angle"], finest)},
                          elements=m["elements"], options=m["options"]) for m, o in runs]
         out[engine] = {"step": DEFAULT_STEP, "most_elements_that_run": max((r["elements"] for r in rows if r["ok"]),
                                                                          default=None), "runs": rows}
@@ -132,7 +135,7 @@ def element_summary(plan: Plan, items) -> dict:
 def stiffness_summary(plan: Plan, items) -> dict:
     """Per engine and step: each modulus's difference from the rigid pendulum, and the softest
     and stiffest moduli (N/m^2) that run."""
-    out = {}
+    out: dict[str, Any] = {}
     for (engine, h), runs in _by(items, "engine", "step").items():
         rows = [_pendulum_row(m, o, youngs_modulus=m["youngs_modulus"]) for m, o in runs]
         ran = [r["youngs_modulus"] for r in rows if r["ok"]]
@@ -143,8 +146,8 @@ def stiffness_summary(plan: Plan, items) -> dict:
 
 def stiff_settings_summary(plan: Plan, items) -> dict:
     """Per modulus: each engine setting's record (with its engine) and difference from the rigid pendulum."""
-    return {f"{E:g}": [_pendulum_row(m, o, **{k: m[k] for k in ("settings", "elements", "step", "newton_tolerance",
-                                                                 "options", "youngs_modulus", "engine")}) for m, o in runs]
+    keys = ("settings", "elements", "step", "newton_tolerance", "options", "youngs_modulus", "engine")
+    return {f"{E:g}": [_pendulum_row(m, o, **{k: m[k] for k in keys}) for m, o in runs]
             for (E,), runs in _by(items, "youngs_modulus").items()}
 
 
@@ -168,7 +171,7 @@ def energy_summary(plan: Plan, items) -> dict:
     """Per engine and spectral radius: the energy record of the undamped pendulum, with the engine
     options it ran with (the engine's ``conservative_options``)."""
     mechanism = variant("pendulum").mechanism()
-    out = {}
+    out: dict[str, Any] = {}
     for meta, o in items:
         row = o.record(_energy_measure(mechanism, meta["options"]), spectral_radius=meta["spectral_radius"],
                        step=DEFAULT_STEP, t_end=plan.energy_t_end, options=meta["options"])
@@ -205,7 +208,7 @@ def long_summary(plan: Plan, items) -> dict:
     histories; when the two steps part (s); the dead centres of the finest step; and when the
     first two engines part."""
     spec = variant(LONG_MODEL)
-    out = {"t_end": plan.long_t_end, "parted_threshold_rad": PARTED, "engines": {}}
+    out: dict[str, Any] = {"t_end": plan.long_t_end, "parted_threshold_rad": PARTED, "engines": {}}
     finest = {}
     for (engine,), runs in _by(items, "engine").items():
         runs = _by_step(runs)
@@ -260,7 +263,7 @@ def initial_angle_summary(plan: Plan, items) -> dict:
 
 def determinism_summary(plan: Plan, items) -> dict:
     """Per engine and model: are both pool runs and the run in this process bit-identical?"""
-    out = {}
+    out: dict[str, Any] = {}
     for (engine, model), runs in _by(items, "engine", "model").items():
         copies = {m["copy"]: o for m, o in runs}
         failed = [o for o in copies.values() if not o.ok]

@@ -10,8 +10,17 @@ from ...engines import engine_profile, get_engine
 from ...model.specification import mechanism_of
 from ...settings import DEFAULT_STEP
 from ..sweeps import Case
-from .plan import (DETERMINISM_RUNS, ENERGY_RADII, LONG_MODEL, LONG_SAMPLE, STEP_MODELS, Plan, element_options,
-                   integrators, variant)
+from .plan import (
+    DETERMINISM_RUNS,
+    ENERGY_RADII,
+    LONG_MODEL,
+    LONG_SAMPLE,
+    STEP_MODELS,
+    Plan,
+    element_options,
+    integrators,
+    variant,
+)
 
 
 def _case(study: str, spec, engine: str, label: str, **settings) -> Case:
