@@ -28,11 +28,20 @@ from .model.mechanism import (
     Slider,
     SpringDamper,
 )
-from .model.outputs import AxialDisplacement, ChordAngle, ChordDeflection, Coordinate, SlopeAngle, TransverseDeflection
+from .model.outputs import (
+    AxialDisplacement,
+    ChordAngle,
+    ChordDeflection,
+    Coordinate,
+    Displacement,
+    SlopeAngle,
+    TransverseDeflection,
+)
 from .model.refs import BeamPoint, NodeRef
+from .model.specification import Specification, mechanism_of
 from .problems.catalog import MODELS, make_model
 from .problems.kane import SpinUpBeam
-from .problems.paper import Pendulum, SliderCrank
+from .problems.paper import Cantilever, Pendulum, SliderCrank
 from .result import Result
 from .settings import RunSettings, StaticSettings
 
@@ -42,7 +51,8 @@ __all__ = [
     "PlacedBeam", "PointForce", "Slider", "SpringDamper", "ChordAngle", "ChordDeflection",
     "Coordinate", "TransverseDeflection", "Result", "MODELS", "Pendulum", "SliderCrank",
     "make_model", "RunSettings", "StaticSettings", "Linear", "SpinUp", "RigidMotion", "AxialDisplacement",
-    "SlopeAngle", "SpinUpBeam", "save_model", "load_model", "read_model",
+    "SlopeAngle", "SpinUpBeam", "save_model", "load_model", "read_model", "Cantilever", "Displacement",
+    "Specification", "mechanism_of",
 ]
 
 

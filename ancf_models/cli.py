@@ -17,7 +17,7 @@ import sys
 import time
 from pathlib import Path
 
-from . import interrupts
+from . import folders, interrupts
 from .api import simulate, solve_static
 from .engines import DEFAULT_ENGINE, ENGINES, engine_name
 from .errors import SimulationError
@@ -104,12 +104,12 @@ def _model_file(args):
 def _run(args) -> int:
     spec = _model_file(args) if args.model.endswith(".toml") else _spec(args, MODELS, args.moment)
     if args.output:
-        checks.writable_file("--output", args.output)
+        folders.writable_file("--output", args.output)
     if args.plot:
-        checks.writable_file("--plot", args.plot)
+        folders.writable_file("--plot", args.plot)
     for name, path in (("--shapes", args.shapes), ("--animate", args.animate)):
         if path:
-            checks.writable_file(name, path)
+            folders.writable_file(name, path)
     checks.positive("--magnify", args.magnify)
     checks.positive("--speed", args.speed)
     pictures = bool(args.shapes or args.animate)
@@ -137,7 +137,7 @@ def _run(args) -> int:
 def _static(args) -> int:
     spec = _spec(args, STATIC_MODELS)
     if args.output:
-        checks.writable_file("--output", args.output)
+        folders.writable_file("--output", args.output)
     result = solve_static(spec, engine=args.engine, load_steps=args.load_steps, options=_options(args.option))
     if args.output:
         result = result.with_run(command=["ancf-models", *args.argv])
@@ -174,7 +174,7 @@ def _validate(args) -> int:
     from .reports.validation import format_table, write_outputs
     from .studies import validate
 
-    checks.output_folder("--out", args.out)
+    folders.output_folder("--out", args.out)
     journal = _journal(args)
     engines = validate.engines()
     print(f"running {len(CASES)} benchmarks on {len(engines)} engines ({', '.join(engines)}) ...", file=sys.stderr)
@@ -192,7 +192,7 @@ def _stress(args) -> int:
     from .reports.stress import format_envelope, write_report
     from .studies import stress
 
-    checks.output_folder("--out", args.out)
+    folders.output_folder("--out", args.out)
     for name in args.engine or ():
         engine_name(name)
     journal = _journal(args)
@@ -219,7 +219,7 @@ def _bench(args) -> int:
         engine_name(name)
     if args.write_table and (args.quick or set(models) != set(BENCHMARK_NAMES)):
         raise ValueError("--write-table needs the full benchmark of every model (no --quick, no --model)")
-    checks.output_folder("--out", args.out)
+    folders.output_folder("--out", args.out)
     journal = None
     if args.from_report:
         if not os.path.isfile(args.from_report):

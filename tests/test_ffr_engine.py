@@ -121,3 +121,16 @@ def test_cli_option_runs_the_linear_ffr(in_tmp, capsys):
     assert main(["run", "pendulum", "--engine", "ffr", "--option", "stifening=none"]) == 2
     assert capsys.readouterr().err.strip().splitlines() == [
         "error: FFR engine option must be one of 'modes', 'stiffening', 'max_newton_iterations', got 'stifening'"]
+
+
+def test_axial_strain_stiffening_keeps_the_geometric_stiffening():
+    """``stiffening="axial-strain"`` takes the axial force from the bodies' own axial deformation: on the
+    pendulum it follows the paper's element as the default does, unlike the linear FFR."""
+    reference = simulate(Pendulum(), "reference", t_end=0.15, sample=1e-2)
+    peak = np.abs(reference["tip_deflection"]).max()
+    runs = {s: simulate(Pendulum(), "ffr", t_end=0.15, sample=1e-2, options={"stiffening": s})
+            for s in ("axial-strain", "none")}
+    errors = {s: np.abs(r["tip_deflection"] - reference["tip_deflection"]).max() / peak for s, r in runs.items()}
+    assert errors["axial-strain"] < 0.005          # measured 0.26 % of the peak over 0.15 s
+    assert errors["none"] > 0.035                  # measured 7.1 %: the linear FFR loses the deflection
+    assert np.abs(runs["axial-strain"]["angle"] - reference["angle"]).max() < 4e-5    # measured 1.8e-5 rad

@@ -2,13 +2,13 @@
 
 Each check raises ``ValueError`` naming the parameter and the allowed range,
 so that bad input is rejected when a specification is made, before any
-solver runs.
+solver runs.  Checks of the file system (folders, writable files) are
+:mod:`ancf_models.folders`, outside the model.
 """
 from __future__ import annotations
 
 import math
 import numbers
-import os
 
 
 def positive(name: str, value) -> float:
@@ -70,22 +70,3 @@ def one_of(name: str, value, allowed) -> str:
         choices = ", ".join(repr(a) for a in allowed)
         raise ValueError(f"{name} must be one of {choices}, got {value!r}")
     return value
-
-
-def writable_file(name: str, path) -> str:
-    """``path`` if its folder exists and is writable, else raise (nothing is created)."""
-    folder = os.path.dirname(os.path.abspath(os.fspath(path)))
-    if not os.path.isdir(folder):
-        raise ValueError(f"{name}: folder {folder!r} does not exist")
-    if not os.access(folder, os.W_OK):
-        raise ValueError(f"{name}: folder {folder!r} is not writable")
-    return os.fspath(path)
-
-
-def output_folder(name: str, path) -> str:
-    """``path`` (absolute) if it is, or can be made as, a writable folder, else raise; nothing is created."""
-    folder = os.path.abspath(os.fspath(path))
-    if os.path.exists(folder) and not os.path.isdir(folder):
-        raise ValueError(f"{name}: {folder!r} exists and is not a folder")
-    writable_file(name, os.path.join(folder if os.path.isdir(folder) else os.path.dirname(folder), "x"))
-    return folder

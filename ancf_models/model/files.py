@@ -57,6 +57,7 @@ import numbers
 import os
 from dataclasses import MISSING, fields
 
+from .. import folders
 from . import checks
 from .laws import LAWS
 from .mechanism import JOINTS, LOADS, Beam, Mechanism, Pin, PlacedBeam, RigidMotion
@@ -107,7 +108,7 @@ def save_model(model, path, *, t_end=None, step=None, sample=None) -> None:
     ``default_sample`` where it has them.  ValueError if the folder is missing or read-only.
     """
     text = model_text(model, t_end=t_end, step=step, sample=sample)
-    with open(checks.writable_file("path", path), "w", encoding="utf-8") as fh:
+    with open(folders.writable_file("path", path), "w", encoding="utf-8") as fh:
         fh.write(text)
 
 

@@ -1,9 +1,9 @@
 """Output definitions, written once and used by every engine.
 
 An engine reports the absolute nodal coordinates ``[x, y, x', y']`` of the
-nodes an output asks for (:meth:`Output.nodes`), at the sample times; the
-output turns them into one number per sample (:meth:`Output.evaluate`).  So
-both engines report every output the same way.
+nodes an output asks for (each output's ``nodes``), at the sample times; the
+output turns them into one number per sample (its ``evaluate``).  So every
+engine reports every output the same way.
 """
 from __future__ import annotations
 

@@ -1,6 +1,7 @@
 """The paper's benchmarks as specifications: validated dataclasses whose
 defaults are the paper's values (section 6), each turned into a
-:class:`~ancf_models.mechanism.Mechanism` by :meth:`mechanism`.
+:class:`~ancf_models.model.mechanism.Mechanism` by :meth:`mechanism`; each is a
+:class:`~ancf_models.model.specification.Specification`.
 
 The paper's parameter values live here and nowhere else.
 """
@@ -44,14 +45,14 @@ class Pendulum(Specification):
 
     A beam released from rest along +x, pinned at x = 0 (position only),
     falling under gravity (m/s^2) along -y.  Beam fields as in
-    :class:`~ancf_models.mechanism.Beam`.  ``initial_angle`` (rad, default 0:
+    :class:`~ancf_models.model.mechanism.Beam`.  ``initial_angle`` (rad, default 0:
     horizontal as in the paper) turns the straight, stress-free beam about
     the pin before release, counter-clockwise positive (-pi/2 hangs down).
     ``modes``: elastic modes in the floating frame of reference formulation
     (10, as in the paper).
     Outputs: ``angle`` (rad; it starts at ``initial_angle`` wrapped into
     (-pi, pi]) and
-    ``tip_deflection`` (m), see :mod:`ancf_models.outputs`.
+    ``tip_deflection`` (m), see :mod:`ancf_models.model.outputs`.
     """
 
     length: float = 0.4

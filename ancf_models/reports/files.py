@@ -14,7 +14,7 @@ import os
 
 import numpy as np
 
-from ..model import checks
+from .. import folders
 
 
 @contextlib.contextmanager
@@ -25,7 +25,7 @@ def atomic_path(path, name: str = "output"):
     create ``path`` itself, so the file keeps the user's permissions once renamed.
     ``name`` labels the ValueError raised when the folder is missing or read-only.
     """
-    path = checks.writable_file(name, path)
+    path = folders.writable_file(name, path)
     tmp = _new_file(os.path.dirname(os.path.abspath(path)), os.path.splitext(path)[1])
     try:
         yield tmp

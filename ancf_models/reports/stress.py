@@ -10,7 +10,7 @@ import os
 
 import numpy as np
 
-from ..model import checks
+from .. import folders
 from .figures import plt, save_figure
 from .files import write_json
 
@@ -175,7 +175,7 @@ FIGURES = {"step.png": draw_step, "jump.png": draw_jump, "elements.png": draw_el
 
 def write_report(report: dict, out_dir: str) -> list:
     """Write the figures and ``stress.json`` into ``out_dir`` (made if missing); returns the paths."""
-    folder = checks.output_folder("--out", out_dir)
+    folder = folders.output_folder("--out", out_dir)
     os.makedirs(folder, exist_ok=True)
     paths = []
     for name, draw in FIGURES.items():

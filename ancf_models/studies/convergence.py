@@ -78,7 +78,7 @@ def cantilever_study(counts=(4, 8, 16, 32, 64), load_parameter: float = 10.0, lo
 
 def parting_study(moment: str = "eq45", t_end: float = 2.0, step: float = 2.5e-4, thresholds=(0.01, 0.05, 0.2),
                   executor=None, progress=None) -> dict:
-    """Where the formulations part on the slider-crank: both engines' outputs over
+    """Where the formulations part on the slider-crank: the two compared engines' outputs over
     time and, for the rod mid-point deflection, the first time their difference
     exceeds each fraction in ``thresholds`` of the running peak magnitude."""
     spec = SliderCrank(moment=moment)

@@ -7,7 +7,10 @@
 - ``stiffening``: ``"geometric"`` (default) adds to the constant modal
   stiffness the geometric stiffness of the axial force that the body's rigid
   motion and gravity produce (:meth:`~.body.FlexibleBody.geometric_stiffness`);
-  ``"none"`` is the paper's linear FFR, the constant modal stiffness alone.
+  ``"axial-strain"`` adds the geometric stiffness of the axial force taken from
+  the body's own axial deformation, ``N = EA u'`` (joint reactions included; it
+  needs axial modes among those kept, docs/ffr.md); ``"none"`` is the paper's
+  linear FFR, the constant modal stiffness alone.
 - ``max_newton_iterations`` (default 25).
 """
 from __future__ import annotations

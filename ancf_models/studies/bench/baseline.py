@@ -19,7 +19,7 @@ its path (from an empty folder: it writes ``solution/``)::
 The last line printed is ``BASELINE {json}``: the time spent building and in
 ``SolveDynamic`` (s), the steps taken and the sensor files (one per sensed node,
 rows ``t, ux, uy, ux', uy'``; the node is named ``beam:index`` as in
-``ancf_models.mechanism.NodeRef``).  ``python -m ancf_models bench`` runs it
+``ancf_models.model.refs.NodeRef``).  ``python -m ancf_models bench`` runs it
 and compares it with the package.  It deliberately does not import
 ``ancf_models`` (nor is it imported by it): the model is written out by hand
 with the paper's values.
