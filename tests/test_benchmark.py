@@ -65,6 +65,8 @@ def test_quick_bench_measures_every_configuration_and_output(quick):
     engines = report["engines"]
     assert "exudyn" in engines
     configs = bm.configurations(bm.QUICK, engines)
+    assert report["ladders"]["exudyn"]["exudyn GA"] == ["h=0.002", "h=0.001"]
+    assert sum(len(points) for families in report["ladders"].values() for points in families.values()) == len(configs)
     assert _measured(report) <= set(BENCHMARK_NAMES)
     for name, entry in report["benchmarks"].items():
         rows = [r for r in report["runs"] if r["benchmark"] == name]

@@ -12,12 +12,12 @@ from typing import Any
 import numpy as np
 
 from ... import metrics
-from ...engines import DEFAULT_ENGINE, engine_profile
+from ...engines import DEFAULT_ENGINE, engine_name, engine_profile
 from ...engines.profile import TARGET_KINDS
 from ...provenance import versions
 from ...settings import DEFAULT_NEWTON_TOLERANCE, DEFAULT_STEP
 from .measure import baseline_script
-from .plan import BASELINE_FAMILY, BASELINE_NEWTON_TOLERANCE, Config, reference_step
+from .plan import BASELINE_FAMILY, BASELINE_NEWTON_TOLERANCE, Config, configurations, reference_step
 
 #: A solver setting may become the default only if it raises no benchmark's largest
 #: relative error by more than this fraction at any measured step ...
@@ -46,8 +46,9 @@ def analyse(plan, benches, engines, ref_results, tasks, timed) -> dict:
     engine's reference; the baseline, overhead, engine and scaling timings (s);
     then the derived parts of :func:`reanalyse`.
     """
-    report: dict[str, Any] = {"machine": _machine(), "plan": asdict(plan), "engines": list(engines), "benchmarks": {},
-              "runs": [], "baseline": [], "overhead": [], "engines_same_step": [], "scaling": [], "notes": []}
+    report: dict[str, Any] = {"machine": _machine(), "plan": asdict(plan), "engines": list(engines),
+                              "ladders": ladders(plan, engines), "benchmarks": {}, "runs": [], "baseline": [],
+                              "overhead": [], "engines_same_step": [], "scaling": [], "notes": []}
     if baseline_script() is None:
         report["notes"].append("ancf_models/studies/bench/baseline.py not found: no baseline measured")
     for engine in engines:
@@ -81,6 +82,15 @@ def analyse(plan, benches, engines, ref_results, tasks, timed) -> dict:
                                       "time_per_simulated_second": data["solve_time"] / task.t_end,
                                       "steps": data["steps"], "newton_iterations": data["newton_iterations"]})
     return reanalyse(report)
+
+
+def ladders(plan, engines) -> dict:
+    """What ``plan`` measures of each engine, from its profile: engine -> family name -> the labels of
+    its runs (``h=0.001``, ``rtol=1e-03``), the families ``plan.families`` leaves out omitted."""
+    out: dict[str, dict] = {}
+    for config in configurations(plan, engines):
+        out.setdefault(engine_name(config.engine), {}).setdefault(config.family, []).append(config.point)
+    return out
 
 
 def _notes(plan, engine: str) -> list:
