@@ -1,41 +1,39 @@
 """Sweeps survive faults: a worker that dies costs only its own case; an interrupted sweep
 keeps what it finished and a resumed one repeats none of it; the same on a dask cluster."""
 import argparse
-import dataclasses
 import os
 import signal
 import time
 
 import pytest
 
-from ancf_models import Pendulum
+from ancf_models import Pendulum, Specification
 from ancf_models.errors import SimulationError
 from ancf_models.interrupts import Interrupted
 from ancf_models.studies.sweeps import POLL, WORKER_DIED, Case, Journal, run_cases, run_tolerant, sweep
 
 
-@dataclasses.dataclass(frozen=True)
-class Killer:
+class Killer(Specification):
     """A specification whose run kills the worker process running it (as a crash inside Exudyn would)."""
 
-    default_t_end: float = 0.01
+    default_t_end = 0.01
 
     def mechanism(self):
         """Kill this process."""
         os.kill(os.getpid(), signal.SIGKILL)
 
 
-@dataclasses.dataclass(frozen=True)
-class Logged:
-    """A small pendulum that records each run of it as a file ``<name>-...`` in the folder ``log``."""
+class Logged(Specification):
+    """A small pendulum that records each run of it as a file ``<tag>-...`` in the folder ``log``."""
 
-    name: str
+    tag: str
     log: str
-    default_t_end: float = 0.02
+
+    default_t_end = 0.02
 
     def mechanism(self):
         """The pendulum's mechanism, after recording the run."""
-        with open(os.path.join(self.log, f"{self.name}-{os.getpid()}-{time.monotonic_ns()}"), "w"):
+        with open(os.path.join(self.log, f"{self.tag}-{os.getpid()}-{time.monotonic_ns()}"), "w"):
             pass
         return Pendulum(elements=2).mechanism()
 
