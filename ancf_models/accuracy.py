@@ -12,6 +12,8 @@ import math
 import os
 from pathlib import Path
 
+from .engines import DEFAULT_ENGINE
+from .model.specification import Specification
 from .problems.cases import BENCHMARK_NAMES, case_of
 from .settings import DEFAULT_SAMPLE, RunSettings
 
@@ -54,8 +56,8 @@ def benchmark_of(spec) -> str:
                          f"no table covers a {type(spec).__name__}: give step= instead") from None
 
 
-def settings_for_accuracy(spec, accuracy, engine: str = "exudyn", t_end=None, sample=None, outputs=None,
-                          table=None) -> tuple:
+def settings_for_accuracy(spec: Specification, accuracy, engine: str = DEFAULT_ENGINE, t_end: float | None = None,
+                          sample: float | None = None, outputs=None, table=None) -> tuple:
     """The cheapest measured settings of ``engine`` meeting ``accuracy`` on ``spec``'s benchmark.
 
     accuracy: a float, the largest acceptable error of every output (or of
@@ -94,6 +96,8 @@ def settings_for_accuracy(spec, accuracy, engine: str = "exudyn", t_end=None, sa
         raise ValueError(f"accuracy: the work-precision table holds no measurement of engine {engine!r} on {name} "
                          f"(it has {', '.join(measured) or 'none'}): give step= instead")
     t_end = spec.default_t_end if t_end is None else t_end
+    if t_end is None:
+        raise ValueError(f"accuracy: {type(spec).__name__} has no default end time: give t_end")
     sample = DEFAULT_SAMPLE if sample is None else sample
     jumps = spec.mechanism().jump_times()
     candidates = []

@@ -2,6 +2,7 @@
 from __future__ import annotations
 
 from ..model import checks
+from ..model.specification import Specification
 from .kane import SpinUpBeam
 from .paper import Cantilever, Pendulum, SliderCrank
 
@@ -11,7 +12,7 @@ MODELS = {"pendulum": Pendulum, "slider-crank": SliderCrank, "spin-up-beam": Spi
 STATIC_MODELS = {"cantilever": Cantilever}
 
 
-def make_model(name: str, **fields):
+def make_model(name: str, **fields) -> Specification:
     """The specification of model ``name`` with ``fields`` changed from its defaults (the paper's values)."""
     registry = {**MODELS, **STATIC_MODELS}
     checks.one_of("model", name, tuple(registry))
