@@ -55,6 +55,7 @@ from __future__ import annotations
 import dataclasses
 import numbers
 import os
+from collections.abc import Sequence
 from dataclasses import MISSING, fields
 
 from .. import folders
@@ -100,7 +101,8 @@ class ModelFile(Specification):
 
 
 # ---------------------------------------------------------------- writing
-def save_model(model, path, *, t_end=None, step=None, sample=None) -> None:
+def save_model(model: Specification, path: str | os.PathLike, *, t_end: float | None = None,
+               step: float | None = None, sample: float | None = None) -> None:
     """Write ``model`` (a Mechanism, a specification or a :class:`ModelFile`) to the TOML file ``path``.
 
     A specification is saved as its mechanism; ``t_end``, ``step`` and ``sample`` (s) go into
@@ -112,7 +114,8 @@ def save_model(model, path, *, t_end=None, step=None, sample=None) -> None:
         fh.write(text)
 
 
-def model_text(model, *, t_end=None, step=None, sample=None) -> str:
+def model_text(model: Specification, *, t_end: float | None = None, step: float | None = None,
+               sample: float | None = None) -> str:
     """The TOML text :func:`save_model` writes (arguments as there)."""
     mech = mechanism_of(model)
     run = {}
@@ -188,12 +191,12 @@ def toml_value(value) -> str:
 
 
 # ---------------------------------------------------------------- reading
-def load_model(path) -> Mechanism:
+def load_model(path: str | os.PathLike) -> Mechanism:
     """The mechanism of the TOML file ``path`` (its ``[run]`` settings: :func:`read_model`)."""
     return read_model(path).model
 
 
-def read_model(path, assignments=()) -> ModelFile:
+def read_model(path: str | os.PathLike, assignments: Sequence[str] = ()) -> ModelFile:
     """The TOML file ``path`` as a :class:`ModelFile`, after the ``--set`` texts ``assignments``
     (``"KEY.PATH=VALUE"``, see :func:`assign`) changed its data.  ValueError, one line
     beginning with ``path``, for a bad file; OSError if it cannot be read."""
