@@ -7,12 +7,14 @@ import pytest
 
 from ancf_models import Pendulum, simulate
 from ancf_models.engines import (DEFAULT_ENGINE, ENGINES, REFERENCE_ENGINE, engine_class, engine_name,
-                                 engine_profile, get_engine, registered_engines)
+                                 engine_profile, get_engine)
 from ancf_models.engines.profile import EngineProfile, StressIntegrator, Target, step_family
 from ancf_models.engines.reference_engine import ReferenceEngine
 from ancf_models.problems.cases import CASES
 from ancf_models.studies import bench, stress, validate
 from ancf_models.studies.stress.plan import element_options, integrators
+
+from conftest import WITH_PLUGIN
 
 
 class Profileless(ReferenceEngine):
@@ -22,8 +24,9 @@ class Profileless(ReferenceEngine):
     profile = None
 
 
-@pytest.mark.parametrize("name", registered_engines())
-def test_every_registered_engine_has_a_profile(name):
+@pytest.mark.parametrize("name", WITH_PLUGIN)
+def test_every_registered_engine_has_a_profile(name, plugin):
+    """The package's engines and the test plugin's (registered through the entry-point group)."""
     profile = engine_profile(name)
     assert isinstance(profile, EngineProfile)
     assert profile.family(profile.reference_family).full and profile.stress and profile.line_style
