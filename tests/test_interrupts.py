@@ -26,15 +26,18 @@ def child_tmp(tmp_path, monkeypatch):
 
 
 def _stopped(signum: int, line: str, status: int, child_tmp) -> None:
-    """``validate`` in a child, ``signum`` to its group once a case has ended: ``line`` as the only
-    output after it, exit ``status``, every process gone within GONE_WITHIN s, the journal kept and
+    """``validate`` in a child, ``signum`` to its group once a case has ended: ``line`` as the last
+    output after it (after at most the progress of cases that ended meanwhile), exit ``status``, every process gone within GONE_WITHIN s, the journal kept and
     no temporary file or folder left."""
     with Child("validate", "--out", "s") as child:
         child.wait_for("[1/", timeout=120)
         child.signal_group(signum)
         code, rest = child.finish(timeout=10)
         assert child.group_gone_within(GONE_WITHIN), "a process of the stopped command still runs"
-    assert (code, rest) == (status, line), (code, rest, "".join(child.lines)[-2000:])
+    # a case that ends before the signal is noticed (within the sweep's POLL) is still reported
+    lines = rest.splitlines(keepends=True)
+    assert code == status and lines[-1:] == [line] and all(x.startswith("[") for x in lines[:-1]), \
+        (code, rest, "".join(child.lines)[-2000:])
     assert os.listdir("s") == ["journal.pickle"]   # what it finished, for --resume
     assert os.listdir(child_tmp) == []
 
