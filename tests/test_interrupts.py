@@ -27,8 +27,8 @@ def child_tmp(tmp_path, monkeypatch):
 
 def _stopped(signum: int, line: str, status: int, child_tmp) -> None:
     """``validate`` in a child, ``signum`` to its group once a case has ended: ``line`` as the last
-    output after it (after at most the progress of cases that ended meanwhile), exit ``status``, every process gone within GONE_WITHIN s, the journal kept and
-    no temporary file or folder left."""
+    output after it (after at most the progress of cases that ended meanwhile), exit ``status``,
+    every process gone within GONE_WITHIN s, the journal kept and no temporary file or folder left."""
     with Child("validate", "--out", "s") as child:
         child.wait_for("[1/", timeout=120)
         child.signal_group(signum)
