@@ -13,3 +13,8 @@ class SimulationError(RuntimeError):
     def __init__(self, engine: str, time: float, cause: str):
         self.engine, self.time, self.cause = engine, time, cause
         super().__init__(f"{engine} engine failed at t = {time:.6g}: {cause}")
+
+    def __reduce__(self):
+        # rebuilt from its three fields (the default would pass only the message): a failure in
+        # a worker process reaches the parent as itself, not as a broken pool
+        return type(self), (self.engine, self.time, self.cause)

@@ -2,15 +2,18 @@
 keeps what it finished and a resumed one repeats none of it; the same on a dask cluster."""
 import argparse
 import os
+import pickle
 import signal
 import time
 
 import pytest
 
-from ancf_models import Pendulum, Specification
+from ancf_models import Beam, Constant, NodeRef, Pendulum, PointForce, Specification
 from ancf_models.errors import SimulationError
 from ancf_models.interrupts import Interrupted
-from ancf_models.studies.sweeps import POLL, WORKER_DIED, Case, Journal, run_cases, run_tolerant, sweep
+from ancf_models.studies.sweeps import POLL, WORKER_DIED, Case, Journal, run_case, run_cases, run_tolerant, sweep
+
+from conftest import clamped_beam
 
 
 class Killer(Specification):
@@ -52,6 +55,20 @@ def test_a_dying_worker_costs_only_its_case():
     assert [o.ok for o in outcomes] == [True, True, False, True, True, True]
     assert WORKER_DIED in outcomes[2].cause and "SIGKILL" in outcomes[2].cause and outcomes[2].time == 0.0
     assert all(len(o.result.times) == 21 for o in outcomes if o.ok)
+
+
+def test_a_failed_simulation_in_a_worker_reaches_the_caller_as_itself():
+    """A SimulationError raised in a worker pickles with its fields: run_cases raises it, naming the
+    case's own failure, and the pool is not broken (no case is reported as a dead worker)."""
+    beam = Beam(length=0.1, area=1e-6, second_moment_of_area=1e-14, density=1000.0, youngs_modulus=1e9, elements=2)
+    overflowing = clamped_beam(beam, [PointForce(NodeRef("beam", -1), (1e308, 0.0), Constant(10.0))])
+    failing = Case(overflowing, settings={"t_end": 0.01, "step": 1e-3}, label="failing")
+    pairs = sweep(run_case, [failing, *_cases(2)])
+    assert type(pairs[0][1]) is SimulationError and "failed at t = " in str(pairs[0][1])
+    assert all(error is None for _, error in pairs[1:])
+    error = SimulationError("exudyn", 0.5, "SolverError: x")
+    again = pickle.loads(pickle.dumps(error))
+    assert (again.engine, again.time, again.cause, str(again)) == ("exudyn", 0.5, "SolverError: x", str(error))
 
 
 def test_run_cases_reports_the_dead_worker_as_its_case_failing():
