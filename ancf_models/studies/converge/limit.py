@@ -1,0 +1,83 @@
+"""One engine's converged limit of one case: the step and mesh ladders combined.
+
+With ``u(m, h)`` the history of an output at mesh factor m and step h, the
+finest run ``u(M, H)`` is corrected by the step ladder on the finest mesh and by
+the mesh ladder at the finest step (:func:`.analyse.extrapolate`), assuming the
+two errors add.  How far they do not is measured by the cross run ``u(M/2, 2H)``:
+the step correction on the second-finest mesh differs from that on the finest
+by the cross term, which is added to the error bar (times the safety factor).
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from .analyse import SAFETY, Direction, extrapolate, moving_max, window
+
+#: Formal orders: generalized-alpha in the step; cubic Hermite elements in the mesh
+#: (displacements; derived quantities such as slopes converge more slowly, which the
+#: observed order shows).
+STEP_ORDER = 2.0
+MESH_ORDER = 4.0
+
+
+@dataclass(eq=False)   # holds arrays: compared by identity
+class Limit:
+    """The converged limit of one output on one engine.
+
+    times: the sample grid (s, or load factors); values: the extrapolated history
+    (output units); bar: its error bar per sample (>= 0, output units); step, mesh:
+    the two :class:`~.analyse.Direction` (step None for a static case); cross: the
+    largest cross term (output units); peak: the largest magnitude of ``values``.
+    """
+
+    engine: str
+    output: str
+    times: np.ndarray
+    values: np.ndarray
+    bar: np.ndarray
+    mesh: Direction
+    step: Direction | None = None
+    cross: float = 0.0
+    peak: float = field(init=False)
+
+    def __post_init__(self):
+        self.peak = float(np.abs(self.values).max())
+
+    @property
+    def relative_bar(self) -> float:
+        """The largest error bar over the peak."""
+        return float(self.bar.max() / self.peak) if self.peak else float("inf")
+
+
+def limit(engine: str, output: str, runs: dict, meshes, steps) -> Limit:
+    """The :class:`Limit` of ``output`` from ``runs``: ``(mesh factor, step) -> Result`` of one
+    engine holding every run of the ladder (``steps`` empty for a static case)."""
+    finest_mesh = meshes[-1]
+    finest_step = steps[-1] if steps else None
+    finest = runs[(finest_mesh, finest_step)]
+    times, u = finest.times, np.asarray(finest[output], dtype=float)
+    half_width = window(times, u)
+    mesh_levels = [runs[(m, finest_step)][output] for m in meshes]
+    c_mesh, bar_mesh, mesh = extrapolate(mesh_levels, 2.0, MESH_ORDER, half_width, "mesh")
+    values, bar = u + c_mesh, bar_mesh
+    if not steps:
+        return Limit(engine, output, times, values, bar, mesh)
+    step_levels = [runs[(finest_mesh, h)][output] for h in steps]
+    c_step, bar_step, step = extrapolate(step_levels, 2.0, STEP_ORDER, half_width, "step")
+    coarser = (np.asarray(runs[(meshes[-2], steps[-1])][output]) - np.asarray(runs[(meshes[-2], steps[-2])][output]))
+    cross = np.abs(c_step - coarser / (2.0 ** step.order - 1.0))
+    values = values + c_step
+    bar = bar + bar_step + SAFETY * moving_max(cross, half_width)
+    return Limit(engine, output, times, values, bar, mesh, step, float(cross.max()))
+
+
+def agreement(a: Limit, b: Limit) -> float:
+    """How far two limits of one output agree: the largest ``|a - b| / (bar_a + bar_b)`` over
+    the samples (at most 1: they agree within their joint error bars)."""
+    joint = a.bar + b.bar
+    gap = np.abs(a.values - b.values)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        ratio = np.where(joint > 0, gap / joint, np.where(gap > 0, np.inf, 0.0))
+    return float(ratio.max())
