@@ -333,6 +333,9 @@ def parser() -> argparse.ArgumentParser:
                        help="measure nothing: re-analyse a bench.json of an earlier run, write its tables and figures")
     _resume(bench)
     bench.set_defaults(handler=_bench)
+    from .cli_accuracy import add_commands
+
+    add_commands(commands)
     return top
 
 

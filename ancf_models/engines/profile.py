@@ -145,7 +145,9 @@ class EngineProfile(Value):
     except on the reference engine itself); mesh_options: ``f(spec, elements) -> engine
     options`` for a run of ``spec`` on a mesh of ``elements`` elements (e.g. the modes a
     modal engine can have there); line_style: its matplotlib line style in figures;
-    notes: what its benchmark numbers are measured against, added to the report's notes.
+    notes: what its benchmark numbers are measured against, added to the report's notes;
+    continuum: whether its limit in step and mesh is the continuum's (the extensible
+    Euler-Bernoulli beam), so that ``converge`` extrapolates it (False for a modal engine).
     """
 
     bench: tuple
@@ -157,6 +159,7 @@ class EngineProfile(Value):
     stiff_settings: tuple = ()
     mesh_options: Callable[[Any, int], dict] = no_mesh_options
     notes: tuple = ()
+    continuum: bool = False
 
     def __post_init__(self):
         if not self.bench or not all(isinstance(f, BenchFamily) for f in self.bench):

@@ -66,7 +66,8 @@ EXUDYN = EngineProfile(
            for name in ("slider-crank-eq46", "slider-crank-eq45")},
         "spin-up-beam": {"hub_angle": Tolerance(absolute=1e-8), "tip_deflection": Tolerance(relative=0.008),
                          "tip_axial_displacement": Tolerance(relative=0.009)}},
-    line_style="-")
+    line_style="-",
+    continuum=True)
 
 # ---------------------------------------------------------------- reference
 #: ``solve_ivp`` methods and relative tolerances (full, quick); not BDF, which the engine refuses.
@@ -88,7 +89,8 @@ REFERENCE = EngineProfile(
                            Target("scaling", "scaling exponent, reference", 1.0))),
     stress=(StressIntegrator("reference generalized-alpha rho 0.9"),
             StressIntegrator("reference generalized-alpha rho 1", {"spectral_radius": 1.0})),
-    line_style="--")
+    line_style="--",
+    continuum=True)
 
 # ---------------------------------------------------------------- ffr
 #: Geometric stiffening off: the paper's linear FFR.

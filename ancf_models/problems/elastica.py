@@ -16,8 +16,6 @@ checked against.
 from __future__ import annotations
 
 import numpy as np
-from scipy.integrate import solve_ivp
-from scipy.optimize import brentq
 
 from ..model import checks
 
@@ -37,6 +35,8 @@ MATTIASSON = {
 
 def _shoot(k: float, curvature0: float, stretch: float = 0.0, dense: bool = False):
     """Integrate from the clamp with theta'(0) = ``curvature0``; ``stretch`` = k / lambda^2."""
+    from scipy.integrate import solve_ivp
+
     def rhs(s, y):
         theta, dtheta, _, _ = y
         scale = 1.0 - stretch * np.sin(theta)
@@ -54,6 +54,8 @@ def tip_displacement(load_parameter: float, slenderness: float | None = None) ->
     A force along -y on a beam along +x thus moves the tip by
     ``(-horizontal L, -vertical L)``.
     """
+    from scipy.optimize import brentq
+
     k = checks.non_negative("load_parameter", load_parameter)
     stretch = 0.0 if slenderness is None else k / checks.positive("slenderness", slenderness) ** 2
     if k == 0.0:

@@ -14,22 +14,6 @@ from ..converged import BAR
 from .files import save_figure, write_csv, write_json
 
 
-def _direction(direction) -> dict:
-    """A :class:`~ancf_models.studies.converge.analyse.Direction` as plain data."""
-    if direction is None:
-        return None
-    return {"ratio": direction.ratio, "differences": list(direction.differences),
-            "observed_orders": [o if np.isfinite(o) else None for o in direction.orders],
-            "order_used": direction.order, "asymptotic": direction.asymptotic, "safety": direction.safety}
-
-
-def limit_record(lim) -> dict:
-    """One engine's :class:`~ancf_models.studies.converge.limit.Limit` of one output, as plain data."""
-    return {"engine": lim.engine, "peak": lim.peak, "largest_bar": float(lim.bar.max()),
-            "relative_bar": lim.relative_bar, "step": _direction(lim.step), "mesh": _direction(lim.mesh),
-            "cross_term": lim.cross}
-
-
 def write_solution(folder, name: str, solution: dict, units: dict, record: dict) -> list:
     """Write the converged solution of case ``name`` into ``folder``: ``solution`` maps each
     output to ``(Limit, agreement)`` (from :func:`~ancf_models.studies.converge.solution`);
@@ -53,43 +37,58 @@ def write_solution(folder, name: str, solution: dict, units: dict, record: dict)
     return [csv_path, json_path]
 
 
-def format_table(name: str, limits: dict, solution: dict) -> str:
-    """Per output and engine: the largest error bar over the peak, the observed orders in step
-    and mesh, the cross term; then the chosen limit and the engines' agreement."""
-    lines = [f"{name}:", f"  {'output':<26} {'engine':<10} {'bar/peak':>9}  {'step orders':<18} "
-                         f"{'mesh orders':<18} agreement"]
-    for output, by_engine in limits.items():
-        chosen, agreement = solution[output]
+def format_table(report) -> str:
+    """Per output and engine of a :class:`~ancf_models.studies.converge.CaseReport`: the largest
+    error bar over the peak, the observed orders in step and mesh, the cross term, the error
+    against the exact solution where there is one; then which limit is the converged solution
+    and how far the engines' limits agree."""
+    exact = report.exact_errors
+    lines = [f"{report.case.name} (ladder: meshes x{', x'.join(map(str, report.ladder.meshes))}"
+             + (f"; steps {', '.join(f'{h:g}' for h in report.ladder.steps)} s" if report.ladder.steps else "")
+             + f"; {report.wall:.0f} s):",
+             f"  {'output':<24} {'engine':<10} {'bar/peak':>9} {'step orders':>12} {'mesh orders':>17} "
+             f"{'exact err/bar':>13}  agreement"]
+    for output, by_engine in report.limits.items():
+        chosen, agreement = report.solution[output]
         for engine, lim in by_engine.items():
-            orders = [" ".join(f"{p:.2f}" if np.isfinite(p) else "-" for p in d.orders) if d else "static"
+            orders = [" ".join(f"{p:.2f}" if np.isfinite(p) else "-" for p in d.orders) if d else "-"
                       for d in (lim.step, lim.mesh)]
+            held = exact.get(output, {}).get(engine)
+            against = f"{held['error_over_bar']:.2f}" if held else "-"
             mark = "*" if lim is chosen else " "
             tail = (f"{agreement:.2f}" if agreement is not None else "-") if lim is chosen else ""
-            lines.append(f"  {output:<26} {engine:<9}{mark} {lim.relative_bar:9.2e}  {orders[0]:<18} "
-                         f"{orders[1]:<18} {tail}")
-    lines.append("  (* the converged solution; agreement: largest |difference| of the two engines' limits "
-                 "over their joint error bars, <= 1: they agree)")
+            lines.append(f"  {output:<24} {engine:<9}{mark} {lim.relative_bar:9.2e} {orders[0]:>12} {orders[1]:>17} "
+                         f"{against:>13}  {tail}")
+    lines.append("  * the converged solution; agreement: the largest |difference| of the engines' limits over "
+                 "their joint error bars (<= 1: they agree); exact err/bar <= 1: the bar holds the exact error")
     return "\n".join(lines)
 
 
-def draw(path, name: str, limits: dict, units: dict) -> None:
-    """One panel per output: each engine's error bar over time (log scale, output units)."""
+def draw(path, report) -> None:
+    """One panel per output of a :class:`~ancf_models.studies.converge.CaseReport`: each engine's
+    error bar over time, the difference of the engines' limits and, where there is one, each
+    limit's error against the exact solution (log scale, output units)."""
     import matplotlib
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    outputs = list(limits)
+    outputs = list(report.limits)
     fig, axes = plt.subplots(len(outputs), 1, figsize=(7, 2.4 * len(outputs)), sharex=True, squeeze=False)
+    floor = 1e-300
     for ax, output in zip(axes[:, 0], outputs):
-        for engine, lim in limits[output].items():
-            ax.semilogy(lim.times, np.maximum(lim.bar, 1e-300), label=f"{engine} error bar")
-            gap = np.abs(lim.values - next(iter(limits[output].values())).values)
-            if engine != next(iter(limits[output])):
-                ax.semilogy(lim.times, np.maximum(gap, 1e-300), ":", label="difference of the limits")
-        ax.set_ylabel(f"{output} ({units.get(output, '')})")
+        limits = list(report.limits[output].values())
+        for lim in limits:
+            ax.semilogy(lim.times, np.maximum(lim.bar, floor), label=f"{lim.engine}: error bar")
+            if report.exact is not None:
+                ax.semilogy(lim.times, np.maximum(np.abs(lim.values - report.exact[output]), floor), ":",
+                            label=f"{lim.engine}: error against the exact solution")
+        for other in limits[1:]:
+            ax.semilogy(other.times, np.maximum(np.abs(other.values - limits[0].values), floor), "--",
+                        label=f"|{other.engine} - {limits[0].engine}|")
+        ax.set_ylabel(f"{output} ({report.units.get(output, '')})", fontsize=8)
         ax.legend(fontsize=7, loc="best")
-    axes[-1, 0].set_xlabel("time (s)")
-    fig.suptitle(f"{name}: error bars of the converged limits")
+    axes[-1, 0].set_xlabel("load parameter" if report.case.static else "time (s)")
+    fig.suptitle(f"{report.case.name}: error bars of the converged limits")
     fig.tight_layout()
     save_figure(fig, path)

@@ -93,8 +93,8 @@ def extrapolate(levels, ratio: float, formal_order: float, half_width: int, kind
 
     Returns ``(correction, bar, direction)``: the per-sample correction to add to the
     finest history, its error bar per sample (>= 0, output units) and the
-    :class:`Direction` of ``kind`` (``"step"`` or ``"mesh"``).  With two levels the order cannot be observed: ``assumed_order``
-    (default the formal order) is used with :data:`SAFETY`.
+    :class:`Direction` of ``kind`` (``"step"`` or ``"mesh"``).  With two levels the order
+    cannot be observed: ``assumed_order`` (default the formal order) is used with :data:`SAFETY`.
     """
     levels = [np.asarray(u, dtype=float) for u in levels]
     if len(levels) < 2:

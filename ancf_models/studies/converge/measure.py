@@ -1,8 +1,9 @@
 """Running the ladders of the ``converge`` study as one sweep."""
 from __future__ import annotations
 
+from ...problems.ladders import Ladder
 from ..sweeps import Case, run_cases
-from .plan import Ladder, refined
+from .plan import refined
 
 
 def runs(name: str, mechanism, ladder: Ladder, engines, t_end=None, sample=None, load_steps=None) -> list:

@@ -1,0 +1,80 @@
+"""The command line's accuracy commands: ``converge`` (converged solutions) and ``score`` (a time
+history of any code against them).  :func:`add_commands` adds them to the parser of
+:mod:`ancf_models.cli`, which handles their errors as it does every command's."""
+from __future__ import annotations
+
+import os
+import sys
+import time
+
+
+def _converge(args) -> int:
+    from . import folders
+    from .converged import DATA
+    from .problems.ladders import CONVERGE_NAMES, converge_case
+    from .reports.converge import draw, format_table, write_solution
+    from .studies.converge import continuum_engines, converge
+    from .studies.converge.record import record
+    from .studies.journal import Journal
+
+    names = tuple(args.case) or CONVERGE_NAMES
+    for name in names:
+        converge_case(name)
+    engines = tuple(args.engine) if args.engine else continuum_engines()
+    if args.write and args.quick:
+        raise ValueError("--write ships the converged solutions: not with --quick")
+    folders.output_folder("--out", args.out)
+    journal = Journal(os.path.join(args.out, "journal.pickle"), resume=args.resume)
+    start = time.perf_counter()
+
+    def progress(done, total, case):
+        print(f"[{done}/{total}] {case.label} done ({time.perf_counter() - start:.1f} s)", file=sys.stderr)
+
+    for name in names:
+        report = converge(name, engines, quick=args.quick, progress=progress, journal=journal)
+        print(format_table(report))
+        draw(os.path.join(args.out, f"{name}.png"), report)
+        if args.write:
+            paths = write_solution(DATA, name, report.solution, report.units, record(report))
+            print(f"wrote {', '.join(paths)}")
+    journal.remove()
+    print(f"figures in {args.out}/ ({time.perf_counter() - start:.0f} s)")
+    return 0
+
+
+def _score(args) -> int:
+    from .converged import load
+    from .reports.score import format_score, read_history
+
+    solution = load(args.case)
+    times, outputs = read_history(args.file)
+    errors = solution.errors(times, {n: v for n, v in outputs.items() if n in solution.values})
+    print(format_score(args.file, solution, errors, [n for n in outputs if n not in solution.values]))
+    return 0
+
+
+def add_commands(commands) -> None:
+    """Add ``converge`` and ``score`` to the subparsers ``commands``."""
+    from .converged import names as shipped
+    from .problems.ladders import CONVERGE_NAMES
+
+    converge = commands.add_parser(
+        "converge", help="converge cases in step and mesh on the ANCF engines: converged histories with error bars")
+    converge.add_argument("case", nargs="*", metavar="CASE",
+                          help=f"cases (default all): {', '.join(CONVERGE_NAMES)}")
+    converge.add_argument("--engine", action="append", default=None, metavar="NAME",
+                          help="engine (repeatable; default every engine converged to the continuum)")
+    converge.add_argument("--quick", action="store_true", help="tiny ladders: checks the machinery only")
+    converge.add_argument("--write", action="store_true",
+                          help="write the converged solutions into the package (ancf_models/data/converged/)")
+    converge.add_argument("--out", default="converge", help="folder for the figures (default converge/)")
+    converge.add_argument("--resume", action="store_true",
+                          help="continue an interrupted run in the same --out folder without repeating its runs")
+    converge.set_defaults(handler=_converge)
+    score = commands.add_parser(
+        "score", help="a time history of any code (CSV) against a case's converged solution: largest errors")
+    score.add_argument("file", metavar="FILE.csv",
+                       help="CSV with a header row: time first, then columns named as the case's outputs")
+    score.add_argument("--case", required=True,
+                       help=f"the case (one with a shipped converged solution: {', '.join(shipped()) or 'none yet'})")
+    score.set_defaults(handler=_score)

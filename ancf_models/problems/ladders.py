@@ -1,0 +1,150 @@
+"""The cases the ``converge`` study converges, each with its :class:`Ladder`.
+
+A :class:`Ladder` names mesh factors (every beam's elements multiplied by each)
+and steps (halving).  The runs of one engine are the step ladder on the finest
+mesh, the mesh ladder at the finest step, and one run more for the cross term
+(the second-finest mesh at the second-finest step): see
+:mod:`ancf_models.studies.converge.limit`.  A static case has no step ladder.
+
+Every named case (:data:`~ancf_models.problems.cases.CASES`) under its own name, the
+spin-up beam started at constant spin, the cantilever at several load parameters and
+slenderness ratios (against the exact extensible elastica as well), and the flexible
+four-bar of ``examples/four_bar.toml``.  The ladders were chosen from measured costs and
+observed orders (docs/accuracy.md); ``quick`` ladders only exercise the machinery.
+"""
+from __future__ import annotations
+
+import dataclasses
+import math
+from pathlib import Path
+from typing import Callable
+
+import numpy as np
+
+from ..model.specification import Specification
+from ..model.values import Value
+from .cases import case
+from .elastica import tip_displacement
+from .kane import SpinUpBeam
+from .paper import Cantilever
+
+#: The four-bar's file, in a source checkout (the study is run from one; its result ships).
+FOUR_BAR = Path(__file__).resolve().parents[2] / "examples" / "four_bar.toml"
+
+
+class Ladder(Value):
+    """Mesh factors (increasing, each twice the last) and steps (s, decreasing, each half the
+    last; empty for a static case) of a converged solution; ``newton_tolerance`` of its runs."""
+
+    meshes: tuple
+    steps: tuple = ()
+    newton_tolerance: float = 1e-8
+
+    def __post_init__(self):
+        meshes, steps = tuple(int(m) for m in self.meshes), tuple(float(h) for h in self.steps)
+        if len(meshes) < 2 or any(b != 2 * a for a, b in zip(meshes, meshes[1:])) or meshes[0] < 1:
+            raise ValueError(f"meshes must be at least two factors >= 1, each twice the last, got {self.meshes!r}")
+        if steps and (len(steps) < 2 or any(abs(b - a / 2) > 1e-12 * a for a, b in zip(steps, steps[1:]))):
+            raise ValueError(f"steps must be at least two, each half the last, got {self.steps!r}")
+        object.__setattr__(self, "meshes", meshes)
+        object.__setattr__(self, "steps", steps)
+
+    @property
+    def static(self) -> bool:
+        """Whether the ladder has no steps (a static solve)."""
+        return not self.steps
+
+    def settings(self) -> list:
+        """``(mesh factor, step)`` of every run, each once: the step ladder on the finest mesh,
+        the mesh ladder at the finest step and the cross run (step None when static)."""
+        if self.static:
+            return [(m, None) for m in self.meshes]
+        finest_mesh, finest_step = self.meshes[-1], self.steps[-1]
+        runs = [(finest_mesh, h) for h in self.steps] + [(m, finest_step) for m in self.meshes[:-1]]
+        runs.append((self.meshes[-2], self.steps[-2]))
+        return list(dict.fromkeys(runs))
+
+
+class ConvergeCase(Value):
+    """A case to converge: ``spec`` over 0..``t_end`` (s) sampled every ``sample`` s (both
+    None for a static case, solved in ``load_steps`` steps), refined along ``ladder``;
+    ``quick``: a small ladder that only exercises the machinery; ``exact``: None, or
+    ``f(spec, load_values) -> {output: values}``, an exact solution to compare with."""
+
+    name: str
+    spec: Specification | Callable[[], Specification]
+    ladder: Ladder
+    quick: Ladder
+    t_end: float | None = None
+    sample: float | None = None
+    load_steps: int = 10
+    exact: Callable | None = None
+
+    @property
+    def static(self) -> bool:
+        """Whether the case is a static load path."""
+        return self.t_end is None
+
+    def specification(self) -> Specification:
+        """The case's specification (read from its file for the four-bar)."""
+        return self.spec() if callable(self.spec) and not isinstance(self.spec, Specification) else self.spec
+
+
+def _named(name: str, ladder: Ladder, quick: Ladder, sample: float) -> ConvergeCase:
+    """The named case ``name`` of the registry, over its own span."""
+    named = case(name)
+    return ConvergeCase(name, named.spec, ladder, quick, t_end=named.t_end, sample=sample)
+
+
+def _four_bar() -> Specification:
+    """The four-bar of ``examples/four_bar.toml`` (ValueError outside a source checkout)."""
+    if not FOUR_BAR.is_file():
+        raise ValueError(f"the four-bar case reads {FOUR_BAR}, which only a source checkout has")
+    from ..model.files import read_model
+
+    return read_model(FOUR_BAR)
+
+
+def elastica(spec: Cantilever, load_values) -> dict:
+    """The extensible elastica's tip displacements (m) of ``spec`` at each load parameter of
+    ``load_values``: ``{"tip_x_displacement": ..., "tip_y_displacement": ...}``."""
+    slenderness = spec.length * math.sqrt(spec.area / spec.second_moment_of_area)
+    tips = np.array([tip_displacement(k, slenderness) for k in load_values])
+    return {"tip_x_displacement": -tips[:, 0] * spec.length, "tip_y_displacement": -tips[:, 1] * spec.length}
+
+
+def _cantilever(load_parameter: float, slenderness: float | None = None) -> ConvergeCase:
+    """The cantilever at ``load_parameter`` (P L^2 / EI), of the default section or a square one
+    of ``slenderness`` L sqrt(a / I)."""
+    spec = Cantilever(load_parameter=load_parameter, elements=4)
+    name = f"cantilever-k{load_parameter:g}"
+    if slenderness is not None:
+        side = math.sqrt(12.0) * spec.length / slenderness
+        spec = dataclasses.replace(spec, area=side**2, second_moment_of_area=side**4 / 12.0)
+        name += f"-slenderness{slenderness:g}"
+    return ConvergeCase(name, spec, Ladder((1, 2, 4, 8, 16), newton_tolerance=1e-10), Ladder((1, 2, 4)),
+                        load_steps=10, exact=elastica)
+
+
+#: The cases, in the order ``converge`` runs them by default.
+CONVERGE = (
+    _named("pendulum", Ladder((1, 2, 4, 8), (1e-5, 5e-6, 2.5e-6)), Ladder((1, 2), (1e-3, 5e-4)), 1e-3),
+    _named("slider-crank-eq45", Ladder((1, 2, 4), (2e-5, 1e-5, 5e-6)), Ladder((1, 2), (1e-3, 5e-4)), 1e-3),
+    _named("slider-crank-eq46", Ladder((1, 2, 4, 8), (2e-5, 1e-5, 5e-6)), Ladder((1, 2), (1e-3, 5e-4)), 1e-3),
+    _named("spin-up-beam", Ladder((1, 2, 4), (2e-3, 1e-3, 5e-4)), Ladder((1, 2), (1e-2, 5e-3)), 1e-2),
+    ConvergeCase("spin-up-beam-constant-spin", SpinUpBeam(spin_up_time=0.0), Ladder((1, 2, 4), (2e-5, 1e-5, 5e-6)),
+                 Ladder((1, 2), (1e-2, 5e-3)), t_end=2.0, sample=1e-2),
+    _cantilever(1.0), _cantilever(5.0), _cantilever(10.0), _cantilever(10.0, slenderness=50.0),
+    ConvergeCase("four-bar", _four_bar, Ladder((1, 2, 4, 8), (2e-5, 1e-5, 5e-6)), Ladder((1, 2), (1e-3, 5e-4)),
+                 t_end=1.0, sample=1e-3),
+)
+#: Their names, in order.
+CONVERGE_NAMES = tuple(c.name for c in CONVERGE)
+
+
+def converge_case(name: str) -> ConvergeCase:
+    """The converge case ``name``; ValueError naming the choices otherwise."""
+    for c in CONVERGE:
+        if c.name == name:
+            return c
+    raise ValueError(f"case must be one of {', '.join(CONVERGE_NAMES)}, got {name!r}")

@@ -1,0 +1,69 @@
+"""``score``: a time history of any code, read from a CSV file, against a converged solution."""
+from __future__ import annotations
+
+import csv
+import math
+
+import numpy as np
+
+#: The longest part of a bad cell an error message quotes.
+QUOTED = 40
+
+
+def read_history(path) -> tuple:
+    """``(times, {column: values})`` of a CSV file with a header row: the first column is the
+    time (s, increasing), the others are outputs named by their headers.  Bad files are a
+    ValueError naming the file and the line."""
+    try:
+        with open(path, newline="") as fh:
+            rows = list(csv.reader(fh))
+    except (OSError, UnicodeDecodeError) as error:
+        raise ValueError(f"{path}: cannot read it ({type(error).__name__}: {error})") from None
+    if len(rows) < 3:
+        raise ValueError(f"{path}: needs a header row and at least two rows of numbers")
+    header = [h.strip() for h in rows[0]]
+    if len(header) < 2 or len(set(header)) != len(header):
+        raise ValueError(f"{path}: the header must name the time and at least one output, each once")
+    table = []
+    for number, row in enumerate(rows[1:], start=2):
+        if len(row) != len(header):
+            raise ValueError(f"{path}: line {number} has {len(row)} cells, the header {len(header)}")
+        try:
+            values = [float(cell) for cell in row]
+        except ValueError:
+            bad = next(c for c in row if not _is_number(c))
+            raise ValueError(f"{path}: line {number}: not a number: {bad[:QUOTED]!r}") from None
+        if not all(math.isfinite(v) for v in values):
+            raise ValueError(f"{path}: line {number}: a value is not finite")
+        table.append(values)
+    data = np.array(table)
+    times = data[:, 0]
+    if np.any(np.diff(times) <= 0):
+        raise ValueError(f"{path}: the times (first column, {header[0]!r}) must increase")
+    return times, {name: data[:, i] for i, name in enumerate(header[1:], start=1)}
+
+
+def _is_number(cell: str) -> bool:
+    try:
+        float(cell)
+    except ValueError:
+        return False
+    return True
+
+
+def format_score(path, solution, errors: dict, ignored) -> str:
+    """Each output's largest error (absolute and relative to the converged peak, and when), with
+    the converged solution's error bar beside it; ``ignored``: columns the solution lacks."""
+    units = solution.units
+    lines = [f"{path} against the converged solution of {solution.name}:",
+             f"  {'output':<26} {'largest error':>15} {'of peak':>9} {'at':>10}  {'converged error bar':>20}"]
+    for name, e in errors.items():
+        unit = units.get(name, "")
+        note = "  (within the bar: not resolved)" if e["error"] <= e["bar"] else ""
+        lines.append(f"  {name:<26} {e['error']:11.3e} {unit:<3} {e['relative']:9.2e} {e['time']:8.4g} s  "
+                     f"{e['bar']:16.2e} {unit}{note}")
+    if not errors:
+        lines.append(f"  no column names an output of {solution.name} ({', '.join(solution.values)})")
+    if ignored:
+        lines.append(f"  columns not in the converged solution, ignored: {', '.join(ignored)}")
+    return "\n".join(lines)
