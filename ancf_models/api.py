@@ -1,6 +1,7 @@
 """``simulate`` and ``solve_static``: specification -> engine -> result."""
 from __future__ import annotations
 
+import dataclasses
 from collections.abc import Mapping, Sequence
 from typing import Any
 
@@ -74,7 +75,8 @@ def simulate(spec: Specification, engine: str | type[Engine] = DEFAULT_ENGINE, *
              step: float | None = None, sample: float | None = None, spectral_radius: float | None = None,
              newton_tolerance: float | None = None, outputs: Sequence[str] | None = None,
              options: Mapping[str, Any] | None = None, velocities: bool = False,
-             accuracy: float | Mapping[str, float] | None = None, all_nodes: bool = False) -> Result:
+             accuracy: float | Mapping[str, float] | None = None, all_nodes: bool = False,
+             estimate_error: bool = False) -> Result:
     """Integrate a model from its initial state, 0 to ``t_end`` (s), and report its outputs.
 
     spec: a :class:`~ancf_models.model.specification.Specification`: a model (e.g.
@@ -100,6 +102,12 @@ def simulate(spec: Specification, engine: str | type[Engine] = DEFAULT_ENGINE, *
         ``ancf_models/work_precision.csv``, see :mod:`ancf_models.accuracy`);
         ``result.info["accuracy"]`` says which.  Only for the benchmark models;
         not together with step, newton_tolerance, spectral_radius or options.
+    estimate_error: also repeat the run at half the step and on a finer discretisation (twice
+        the elements; the FFR: twice the modes), in parallel where there are free cores, and
+        estimate each output's largest error from them (:func:`ancf_models.estimate.estimate`).
+    ``result.errors`` states how far the outputs are from the beam's actual motion: the estimate,
+    or, for a case with a shipped converged solution (:mod:`ancf_models.converged`; the same
+    problem on any mesh), the errors against it; None: not known.
     All input is checked before any solver runs (ValueError); a failed run,
     a run cut short or one with non-finite values raises
     :class:`~ancf_models.errors.SimulationError`, never returns.
@@ -131,14 +139,20 @@ def simulate(spec: Specification, engine: str | type[Engine] = DEFAULT_ENGINE, *
     else:
         run = solver.dynamic(mech, settings, nodes)
     _check_run(run, solver.name, settings.sample_times(), nodes, velocities)
-    return Result(times=run.times, outputs=_outputs(mech, chosen, run, solver.name),
+    result = Result(times=run.times, outputs=_outputs(mech, chosen, run, solver.name),
                   units={o.name: o.unit for o in chosen}, coordinates=run.coordinates, engine=solver.name,
                   step=settings.step, steps=run.steps, newton_iterations=run.newton_iterations,
                   solve_time=run.solve_time,
                   info={**run.info, **({"accuracy": accuracy_info} if accuracy_info is not None else {})},
                   run={"function": "simulate", "engine": solver.name, "specification": spec, "settings": settings,
-                       "outputs": [o.name for o in chosen], "velocities": velocities, "accuracy": accuracy},
-                  velocities=run.velocities if velocities else None)
+                       "outputs": [o.name for o in chosen], "velocities": velocities, "accuracy": accuracy,
+                       "estimate_error": estimate_error},
+                    velocities=run.velocities if velocities else None)
+    from . import estimate
+
+    if estimate_error:
+        return estimate.with_estimate(mech, result, settings, [o.name for o in chosen])
+    return dataclasses.replace(result, errors=estimate.against_converged(mech, result))
 
 
 def solve_static(spec: Specification, engine: str | type[Engine] = DEFAULT_ENGINE, *, load_steps: int = 10,
@@ -160,9 +174,12 @@ def solve_static(spec: Specification, engine: str | type[Engine] = DEFAULT_ENGIN
     run = solver.static(mech, settings, nodes)
     _check_run(run, solver.name, settings.load_factors(), nodes, False)
     label, scale = spec.load_path() or ("load_factor", 1.0)
-    return Result(times=run.times * scale, outputs=_outputs(mech, chosen, run, solver.name),
+    result = Result(times=run.times * scale, outputs=_outputs(mech, chosen, run, solver.name),
                   units={o.name: o.unit for o in chosen}, coordinates=run.coordinates, engine=solver.name,
                   step=None, steps=run.steps, newton_iterations=run.newton_iterations, solve_time=run.solve_time,
                   time_label=label, info=run.info,
-                  run={"function": "solve_static", "engine": solver.name, "specification": spec,
-                       "settings": settings, "outputs": [o.name for o in chosen]})
+                    run={"function": "solve_static", "engine": solver.name, "specification": spec,
+                         "settings": settings, "outputs": [o.name for o in chosen]})
+    from . import estimate
+
+    return dataclasses.replace(result, errors=estimate.against_converged(mech, result))

@@ -114,7 +114,7 @@ def _run(args) -> int:
     checks.positive("--speed", args.speed)
     pictures = bool(args.shapes or args.animate)
     result = simulate(spec, engine=args.engine, t_end=args.t_end, step=args.step, sample=args.sample,
-                      options=_options(args.option), all_nodes=pictures)
+                      options=_options(args.option), all_nodes=pictures, estimate_error=args.estimate_error)
     if args.output:
         result = result.with_run(command=["ancf-models", *args.argv])
         result.write_csv(args.output)
@@ -171,7 +171,7 @@ def _journal(args):
 
 
 def _validate(args) -> int:
-    from .reports.validation import format_table, write_outputs
+    from .reports.validation import format_accuracy, format_table, write_outputs
     from .studies import validate
 
     folders.output_folder("--out", args.out)
@@ -184,6 +184,7 @@ def _validate(args) -> int:
     journal.remove()
     passed = all(r.passed for r in rows)
     print(format_table(rows))
+    print(format_accuracy(validate.accuracy(runs)))
     print(f"figures and data in {args.out}/; {'all within tolerance' if passed else 'TOLERANCE EXCEEDED'}")
     return 0 if passed else 1
 
@@ -293,6 +294,9 @@ def parser() -> argparse.ArgumentParser:
     run.add_argument("--step", type=float, help="time step (s)")
     run.add_argument("--sample", type=float, help="sample interval (s), default 1e-3")
     run.add_argument("--plot", help="draw the outputs to this PNG file")
+    run.add_argument("--estimate-error", action="store_true",
+                     help="also run at half the step and on twice the elements (the FFR: twice the modes) and "
+                          "estimate each output's largest error (in the summary and the CSV's record)")
     run.add_argument("--shapes", metavar="FILE.png",
                      help="draw the mechanism at several instants (the beams' curves of eq. 2, coloured by time)")
     run.add_argument("--animate", metavar="FILE.gif", help="write an animation of the motion (GIF)")

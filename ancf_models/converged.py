@@ -23,9 +23,9 @@ DATA = Path(__file__).with_name("data") / "converged"
 BAR = "bar:"
 
 
-def names(folder=DATA) -> tuple:
-    """The cases with a shipped converged solution."""
-    return tuple(sorted(p.stem for p in Path(folder).glob("*.csv")))
+def names(folder=None) -> tuple:
+    """The cases with a converged solution in ``folder`` (default: the shipped ones, :data:`DATA`)."""
+    return tuple(sorted(p.stem for p in Path(DATA if folder is None else folder).glob("*.csv")))
 
 
 class Error(dict):
@@ -97,9 +97,10 @@ class Converged:
         return self.errors(result.times, {n: result[n] for n in result.outputs if n in self.values})
 
 
-def load(name: str, folder=DATA) -> Converged:
-    """The shipped converged solution of case ``name``; ValueError naming those there are."""
-    path = Path(folder) / f"{name}.csv"
+def load(name: str, folder=None) -> Converged:
+    """The converged solution of case ``name`` in ``folder`` (default: the shipped one,
+    :data:`DATA`); ValueError naming those there are."""
+    path = Path(DATA if folder is None else folder) / f"{name}.csv"
     if not path.is_file():
         have = ", ".join(names(folder)) or "none"
         raise ValueError(f"no converged solution of {name!r} is shipped (there are: {have}); "

@@ -58,7 +58,9 @@ class Result:
     setting :func:`~ancf_models.simulate` chose for ``accuracy=``); run: how it
     was made (``function``, ``engine``, ``specification``, ``settings``, set by
     :func:`~ancf_models.simulate` and :func:`~ancf_models.solve_static`), which
-    :meth:`write_csv` records beside the CSV.
+    :meth:`write_csv` records beside the CSV; errors: how far the outputs are from the beam's
+    actual motion, against a converged solution or estimated (:mod:`ancf_models.estimate`),
+    None where not known.
     """
 
     times: np.ndarray
@@ -74,6 +76,7 @@ class Result:
     info: Mapping[str, Any] = field(default_factory=dict)
     run: Mapping[str, Any] = field(default_factory=dict)
     velocities: Mapping | None = None
+    errors: Mapping[str, Any] | None = None
 
     def __post_init__(self):
         for f in dataclasses.fields(self):
@@ -100,7 +103,9 @@ class Result:
         for name, values in self.outputs.items():
             lines.append(f"  {name:<26} final {values[-1]: .6e}  min {values.min(): .6e}  "
                          f"max {values.max(): .6e}  {self.units[name]}")
-        return "\n".join(lines)
+        from .estimate import statement
+
+        return "\n".join(lines + statement(self.errors))
 
     def write_csv(self, path) -> None:
         """Write a CSV (header ``time`` then the output names; one row per sample).
@@ -115,4 +120,5 @@ class Result:
         names = list(self.outputs)
         table = np.column_stack([self.times] + [self.outputs[n] for n in names])
         write_csv(path, [self.time_label] + names, table.tolist())
-        write_json(f"{os.fspath(path)}.json", record(dict(self.run), os.path.basename(os.fspath(path))))
+        write_json(f"{os.fspath(path)}.json", record({**self.run, "errors": self.errors},
+                                                     os.path.basename(os.fspath(path))))

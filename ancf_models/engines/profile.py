@@ -131,6 +131,14 @@ def no_mesh_options(spec: Any, elements: int) -> dict:
     return {}
 
 
+def twice_the_elements(mechanism: Any, options: Mapping) -> tuple:
+    """The refined discretisation of a run, for an error estimate: ``(mechanism, options)`` with
+    every beam's elements doubled (:func:`~ancf_models.model.refine.refined`), options unchanged."""
+    from ..model.refine import refined
+
+    return refined(mechanism, 2), dict(options)
+
+
 class EngineProfile(Value):
     """Everything the studies and reports need to know of one engine.
 
@@ -147,7 +155,9 @@ class EngineProfile(Value):
     modal engine can have there); line_style: its matplotlib line style in figures;
     notes: what its benchmark numbers are measured against, added to the report's notes;
     continuum: whether its limit in step and mesh is the continuum's (the extensible
-    Euler-Bernoulli beam), so that ``converge`` extrapolates it (False for a modal engine).
+    Euler-Bernoulli beam), so that ``converge`` extrapolates it (False for a modal engine);
+    refine: ``f(mechanism, options) -> (mechanism, options)``, the finer discretisation an error
+    estimate repeats a run on (default :func:`twice_the_elements`; a modal engine: more modes).
     """
 
     bench: tuple
@@ -160,6 +170,7 @@ class EngineProfile(Value):
     mesh_options: Callable[[Any, int], dict] = no_mesh_options
     notes: tuple = ()
     continuum: bool = False
+    refine: Callable[[Any, Mapping], tuple] = twice_the_elements
 
     def __post_init__(self):
         if not self.bench or not all(isinstance(f, BenchFamily) for f in self.bench):

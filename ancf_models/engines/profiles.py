@@ -105,6 +105,19 @@ def _ffr_mesh_options(spec, elements: int) -> dict:
     return {"modes": min([placed.beam.modes or most for placed in mechanism_of(spec).beams] + [most])}
 
 
+def _twice_the_modes(mechanism, options) -> tuple:
+    """The FFR's refined discretisation for an error estimate: every beam's modes doubled (the
+    options', else the beam's, else the engine's default), on twice the elements so that the mesh
+    its modes are computed on holds them."""
+    from ..model.refine import refined
+    from .ffr_engine.options import DEFAULT_MODES
+
+    given = options.get("modes")
+    modes = {p.name: (given.get(p.name) if isinstance(given, dict) else given) or p.beam.modes or DEFAULT_MODES
+             for p in mechanism.beams}
+    return refined(mechanism, 2), {**options, "modes": {name: 2 * n for name, n in modes.items()}}
+
+
 # The FFR lacks the ANCF mesh's high axial and bending frequencies, so its ladder reaches larger steps.
 # Tolerances: with its default options (the paper's modes, geometric stiffening); its linear kinematics
 # lack the foreshortening of the spin-up beam's tip, so only its deflection is bounded there.
@@ -122,6 +135,7 @@ FFR = EngineProfile(
            for name, slider, midpoint in (("slider-crank-eq46", 3e-4, 0.07), ("slider-crank-eq45", 1.2e-4, 0.08))},
         "spin-up-beam": {"hub_angle": Tolerance(absolute=1e-8), "tip_deflection": Tolerance(relative=0.035)}},
     mesh_options=_ffr_mesh_options,
+    refine=_twice_the_modes,
     line_style="-.",
     notes=("ffr GA stiffening=none (the paper's linear FFR) is measured against the FFR reference of the "
            "default options (geometric stiffening), as Exudyn's option variants against Exudyn's: its error "

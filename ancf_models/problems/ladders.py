@@ -113,16 +113,19 @@ def elastica(spec: Cantilever, load_values) -> dict:
     return {"tip_x_displacement": -tips[:, 0] * spec.length, "tip_y_displacement": -tips[:, 1] * spec.length}
 
 
-def _cantilever(load_parameter: float, slenderness: float | None = None) -> ConvergeCase:
+def _cantilever(load_parameter: float, slenderness: float | None = None, newton_tolerance: float = 1e-10
+                ) -> ConvergeCase:
     """The cantilever at ``load_parameter`` (P L^2 / EI), of the default section or a square one
-    of ``slenderness`` L sqrt(a / I)."""
+    of ``slenderness`` L sqrt(a / I), solved to ``newton_tolerance`` (Exudyn's static Newton stops
+    early at 1e-9 on the slender one's finest mesh, 4e-6 m off the elastica, and stalls at 1e-10 on
+    the thick one's: docs/accuracy.md)."""
     spec = Cantilever(load_parameter=load_parameter, elements=4)
     name = f"cantilever-k{load_parameter:g}"
     if slenderness is not None:
         side = math.sqrt(12.0) * spec.length / slenderness
         spec = dataclasses.replace(spec, area=side**2, second_moment_of_area=side**4 / 12.0)
         name += f"-slenderness{slenderness:g}"
-    return ConvergeCase(name, spec, Ladder((1, 2, 4, 8, 16), newton_tolerance=1e-10), Ladder((1, 2, 4)),
+    return ConvergeCase(name, spec, Ladder((1, 2, 4, 8, 16), newton_tolerance=newton_tolerance), Ladder((1, 2, 4)),
                         load_steps=10, exact=elastica)
 
 
@@ -134,7 +137,7 @@ CONVERGE = (
     _named("spin-up-beam", Ladder((1, 2, 4), (2e-3, 1e-3, 5e-4)), Ladder((1, 2), (1e-2, 5e-3)), 1e-2),
     ConvergeCase("spin-up-beam-constant-spin", SpinUpBeam(spin_up_time=0.0), Ladder((1, 2, 4), (2e-5, 1e-5, 5e-6)),
                  Ladder((1, 2), (1e-2, 5e-3)), t_end=2.0, sample=1e-2),
-    _cantilever(1.0), _cantilever(5.0), _cantilever(10.0), _cantilever(10.0, slenderness=50.0),
+    _cantilever(1.0), _cantilever(5.0), _cantilever(10.0), _cantilever(10.0, slenderness=50.0, newton_tolerance=1e-9),
     ConvergeCase("four-bar", _four_bar, Ladder((1, 2, 4, 8), (2e-5, 1e-5, 5e-6)), Ladder((1, 2), (1e-3, 5e-4)),
                  t_end=1.0, sample=1e-3),
 )

@@ -19,6 +19,22 @@ def format_table(rows) -> str:
     return "\n".join(lines)
 
 
+def format_accuracy(rows) -> str:
+    """The :class:`ancf_models.studies.validate.Accuracy` rows: each engine's error against the
+    converged solution, beside that solution's error bar (an error within the bar is given as
+    at most the bar)."""
+    if not rows:
+        return "no converged solution is shipped for these cases (python -m ancf_models converge --write)"
+    head = (f"{'benchmark':<19} {'engine':<9} {'output':<24} {'error vs converged':>20} {'of peak':>9}  "
+            f"{'converged error bar':>19}")
+    lines = ["against the converged solutions (ancf_models/data/converged):", head, "-" * len(head)]
+    for r in rows:
+        error = f"{r.error:.3e}" if r.resolved else f"<= {r.bar:.1e}"
+        lines.append(f"{r.benchmark:<19} {r.engine:<9} {r.output:<24} {error:>16} {r.unit:<3} {r.relative:9.2e}  "
+                     f"{r.bar:15.2e} {r.unit}")
+    return "\n".join(lines)
+
+
 def write_outputs(out_dir: str, runs, rows) -> list:
     """Per case a CSV of every engine's outputs (columns ``<output>_<engine>``), a PNG
     comparing them with the reference engine's and ``<case>_shapes.png`` (the reference

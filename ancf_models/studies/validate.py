@@ -1,10 +1,13 @@
-"""Validation: every engine against the reference engine on the named cases.
+"""Validation: every engine against the reference engine on the named cases, and every run
+against the case's converged solution.
 
 plan (:func:`plan`: the cases on the reference engine and on every other engine,
 :func:`engines`, one step) -> measure (:func:`measure`: run them) -> analyse
 (:func:`analyse`: one :class:`Row` per engine and output, the largest difference
-from the reference engine against the tolerance in the engine's profile).  The
-figures and files are :mod:`ancf_models.reports.validation`.
+from the reference engine against the tolerance in the engine's profile;
+:func:`accuracy`: one :class:`Accuracy` per engine and output, the largest error
+against the shipped converged solution, with its error bar).  The figures and
+files are :mod:`ancf_models.reports.validation`.
 """
 from __future__ import annotations
 
@@ -42,6 +45,50 @@ class Row(Value):
     def passed(self) -> bool:
         """Whether the difference is within the tolerance."""
         return self.max_difference <= self.allowed
+
+
+class Accuracy(Value):
+    """One output of one case on one engine against the case's converged solution
+    (:mod:`ancf_models.converged`): the largest error over time (output units), when (s), the
+    converged peak, and the converged solution's largest error bar (output units)."""
+
+    benchmark: str
+    engine: str
+    output: str
+    unit: str
+    error: float
+    time: float
+    peak: float
+    bar: float
+
+    @property
+    def relative(self) -> float:
+        """error / peak."""
+        return self.error / self.peak if self.peak else float("inf")
+
+    @property
+    def resolved(self) -> bool:
+        """Whether the error is larger than the converged solution's error bar (else the error
+        is only known to be at most about the bar)."""
+        return self.error > self.bar
+
+
+def accuracy(runs) -> list:
+    """:class:`Accuracy` of every run of ``runs`` (from :func:`measure`) whose case has a shipped
+    converged solution, output by output."""
+    from .. import converged
+
+    shipped = converged.names()
+    out = []
+    for c, results in runs:
+        if c.name not in shipped:
+            continue
+        solution = converged.load(c.name)
+        for engine, result in results.items():
+            for output, e in solution.error_of(result).items():
+                out.append(Accuracy(c.name, engine, output, result.units[output], e["error"], e["time"], e["peak"],
+                                    e["bar"]))
+    return out
 
 
 def tolerances(engine: str, case) -> dict:

@@ -1,8 +1,8 @@
 """The ``converge`` study: each case converged in the step and the mesh, on every engine whose
 limit is the continuum's (the ANCF engines), with an error bar for every sample.
 
-plan (:mod:`ancf_models.problems.ladders`: the cases and their ladders; :mod:`.plan`: refined
-meshes) -> measure (:mod:`.measure`: one sweep) -> analyse (:mod:`.analyse` and :mod:`.limit`:
+plan (:mod:`ancf_models.problems.ladders`: the cases and their ladders; :mod:`ancf_models.model.refine`:
+refined meshes) -> measure (:mod:`.measure`: one sweep) -> analyse (:mod:`.analyse` and :mod:`.limit`:
 Richardson extrapolation in each direction with the observed orders, each engine's limit, the
 two limits' agreement) -> the converged solution (:func:`solution`: per output the limit with
 the smaller error bar), which :mod:`ancf_models.reports.converge` writes as the package's data
@@ -15,11 +15,11 @@ import time
 from dataclasses import dataclass, field
 
 from ...engines import available_engines, engine_profile
+from ...model.refine import refined
 from ...model.specification import mechanism_of
 from ...problems.ladders import CONVERGE, CONVERGE_NAMES, ConvergeCase, Ladder, converge_case
 from .limit import Limit, agreement, limit
 from .measure import measure
-from .plan import refined
 from .record import exact_errors
 
 __all__ = ["CONVERGE", "CONVERGE_NAMES", "CaseReport", "ConvergeCase", "Ladder", "Limit", "agreement",

@@ -8,12 +8,13 @@ or more levels is ``p = log_ratio(d_k-1 / d_k)`` of its last two differences.
 The finest history is corrected by Richardson's ``(u_fine - u_next) / (ratio^p
 - 1)`` and its error bar is, per sample, a safety factor times the envelope
 (moving maximum over :func:`window` samples) of that correction: Roache's grid
-convergence index.  The order used is the observed one kept within
-``[MIN_ORDER, formal order]`` so that a ladder that converges faster than its
-method promises (a lucky cancellation) is not trusted for it and one that
-converges slower gets a wider bar; the safety factor is
-:data:`SAFETY_ASYMPTOTIC` where the ladder is in its asymptotic range (two
-observed orders agree within :data:`ORDER_SPREAD`) and :data:`SAFETY` otherwise.
+convergence index.  The ladder is in its asymptotic range when its last two
+observed orders agree within :data:`ORDER_SPREAD`; the order used is then the
+last one, else the smallest one observed, kept within ``[MIN_ORDER, formal
+order]`` so that a ladder that converges faster than its method promises (a
+lucky cancellation) is not trusted for it and one that converges slower gets
+a wider bar; the safety factor is :data:`SAFETY_ASYMPTOTIC` in the asymptotic
+range and :data:`SAFETY` otherwise.
 """
 from __future__ import annotations
 
@@ -102,11 +103,11 @@ def extrapolate(levels, ratio: float, formal_order: float, half_width: int, kind
     differences = tuple(float(np.abs(b - a).max()) for a, b in zip(levels, levels[1:]))
     orders = observed_orders(differences, ratio)
     finite = [p for p in orders if math.isfinite(p)]
-    if finite:
-        order = min(max(finite[-1], MIN_ORDER), formal_order)
+    asymptotic = len(finite) >= 2 and abs(finite[-1] - finite[-2]) <= ORDER_SPREAD
+    if finite:   # outside the asymptotic range, the slowest convergence seen is the one to trust
+        order = min(max(finite[-1] if asymptotic else min(finite), MIN_ORDER), formal_order)
     else:
         order = formal_order if assumed_order is None else assumed_order
-    asymptotic = len(finite) >= 2 and abs(finite[-1] - finite[-2]) <= ORDER_SPREAD
     safety = SAFETY_ASYMPTOTIC if asymptotic else SAFETY
     step = levels[-1] - levels[-2]
     correction = step / (ratio ** order - 1.0)

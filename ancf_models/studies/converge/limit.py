@@ -5,7 +5,8 @@ finest run ``u(M, H)`` is corrected by the step ladder on the finest mesh and by
 the mesh ladder at the finest step (:func:`.analyse.extrapolate`), assuming the
 two errors add.  How far they do not is measured by the cross run ``u(M/2, 2H)``:
 the step correction on the second-finest mesh differs from that on the finest
-by the cross term, which is added to the error bar (times the safety factor).
+by the cross term, which is added to the error bar (times the safety factor).  No bar is
+smaller than :data:`PRECISION_FLOOR` of the output's peak.
 """
 from __future__ import annotations
 
@@ -15,6 +16,9 @@ import numpy as np
 
 from .analyse import SAFETY, Direction, extrapolate, moving_max, window
 
+#: The smallest error bar, relative to the output's peak: below it the solvers' own precision
+#: (Newton tolerances, round-off), not the discretisation, decides (docs/accuracy.md).
+PRECISION_FLOOR = 1e-7
 #: Formal orders: generalized-alpha in the step; cubic Hermite elements in the mesh
 #: (displacements; derived quantities such as slopes converge more slowly, which the
 #: observed order shows).
@@ -61,7 +65,9 @@ def limit(engine: str, output: str, runs: dict, meshes, steps) -> Limit:
     half_width = window(times, u)
     mesh_levels = [runs[(m, finest_step)][output] for m in meshes]
     c_mesh, bar_mesh, mesh = extrapolate(mesh_levels, 2.0, MESH_ORDER, half_width, "mesh")
-    values, bar = u + c_mesh, bar_mesh
+    values = u + c_mesh
+    floor = PRECISION_FLOOR * float(np.abs(values).max())
+    bar = np.maximum(bar_mesh, floor)
     if not steps:
         return Limit(engine, output, times, values, bar, mesh)
     step_levels = [runs[(finest_mesh, h)][output] for h in steps]

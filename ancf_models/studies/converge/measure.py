@@ -1,9 +1,9 @@
 """Running the ladders of the ``converge`` study as one sweep."""
 from __future__ import annotations
 
+from ...model.refine import refined
 from ...problems.ladders import Ladder
 from ..sweeps import Case, run_cases
-from .plan import refined
 
 
 def runs(name: str, mechanism, ladder: Ladder, engines, t_end=None, sample=None, load_steps=None) -> list:

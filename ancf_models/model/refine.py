@@ -1,12 +1,12 @@
-"""Refined meshes of a mechanism, for the ladders of the ``converge`` study
-(:class:`~ancf_models.problems.ladders.Ladder`)."""
+"""Refined meshes of a mechanism: every element cut into equal parts, the joints, loads and
+outputs at the same points (the ladders of ``converge``, error estimates)."""
 from __future__ import annotations
 
 import dataclasses
 
-from ...model.mechanism import Mechanism
-from ...model.refs import NodeRef
-from ...model.values import Value
+from .mechanism import Mechanism
+from .refs import NodeRef
+from .values import Value
 
 
 def _refined_ref(ref: NodeRef, factor: int) -> NodeRef:

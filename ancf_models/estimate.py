@@ -1,0 +1,155 @@
+"""How far a run's outputs are from the beam's actual motion: :attr:`Result.errors`.
+
+Two sources, the same form (:func:`statement` turns either into lines):
+
+- :func:`against_converged`: a run of a case with a shipped converged solution
+  (:mod:`ancf_models.converged`; the same problem on any mesh) is compared with it:
+  each output's largest error over time, with the converged solution's error bar.
+- :func:`estimate`: any run is repeated at half the step and on twice the elements
+  (the engine's :attr:`~ancf_models.engines.profile.EngineProfile.refine`; a modal engine
+  doubles its modes) and each output's largest error over time is estimated by
+  Richardson's rule from the two differences, with the orders observed for the case
+  by ``converge`` where there are some, else the assumed orders
+  :data:`ASSUMED_STEP_ORDER` and :data:`ASSUMED_MESH_ORDER`.
+
+``errors["outputs"][name]`` holds ``error`` (output units), ``relative`` (to the peak of
+the output), and for a comparison ``bar`` (the converged solution's largest error bar),
+for an estimate ``time_part``, ``mesh_part``, ``step_order``, ``mesh_order``;
+``errors["source"]`` says which, ``errors["cost"]`` what it cost (s).
+"""
+from __future__ import annotations
+
+import dataclasses
+import time
+from functools import lru_cache
+
+import numpy as np
+
+from . import converged
+from .model.mechanism import Mechanism
+
+#: Orders assumed where no converged study observed them: generalized-alpha's in the step, and
+#: in the mesh the order observed for slope-based outputs (slower than the displacements' 4).
+ASSUMED_STEP_ORDER = 2.0
+ASSUMED_MESH_ORDER = 2.0
+#: An error larger than this fraction of the output's peak is flagged in a run's summary.
+FLAG_RELATIVE = 0.1
+#: How to ask for an estimate, named where a run has none.
+HOW_TO_ESTIMATE = "not estimated: simulate(..., estimate_error=True) or run --estimate-error"
+
+
+def problem(mechanism: Mechanism) -> Mechanism:
+    """``mechanism`` without its discretisation (every beam's elements 1, modes None): two
+    mechanisms with the same problem are the same continuum on different meshes."""
+    return dataclasses.replace(mechanism, beams=tuple(
+        dataclasses.replace(p, beam=dataclasses.replace(p.beam, elements=1, modes=None)) for p in mechanism.beams))
+
+
+@lru_cache(maxsize=None)
+def _shipped() -> tuple:
+    """``(problem, case name)`` of every shipped converged solution whose case is a named model
+    (not read from a file)."""
+    from .model.specification import Specification, mechanism_of
+    from .problems.ladders import CONVERGE
+
+    have = set(converged.names())
+    return tuple((problem(mechanism_of(c.spec)), c.name) for c in CONVERGE
+                 if c.name in have and isinstance(c.spec, Specification))
+
+
+@lru_cache(maxsize=None)
+def _load(name: str) -> converged.Converged:
+    return converged.load(name)
+
+
+def case_of(mechanism: Mechanism) -> str | None:
+    """The name of the shipped converged solution of ``mechanism``'s problem, or None."""
+    key = problem(mechanism)
+    return next((name for shipped, name in _shipped() if shipped == key), None)
+
+
+def against_converged(mechanism: Mechanism, result) -> dict | None:
+    """``result``'s errors against the converged solution of its problem (None where none is
+    shipped, or the run leaves the solution's span or asks for outputs it lacks)."""
+    name = case_of(mechanism)
+    if name is None:
+        return None
+    solution = _load(name)
+    if result.times[-1] > solution.times[-1] * (1 + 1e-9) or not set(result.outputs) <= set(solution.values):
+        return None
+    found = solution.error_of(result)
+    return {"source": f"the converged solution of {name}", "case": name,
+            "outputs": {n: {"error": e["error"], "relative": e["relative"], "bar": e["bar"], "time": e["time"]}
+                        for n, e in found.items()}}
+
+
+def _orders(name: str | None, engine: str, output: str) -> tuple:
+    """``(step order, mesh order, observed)``: the orders ``converge`` used for ``output`` of the case
+    ``name`` on ``engine`` (observed), else the assumed ones."""
+    if name is not None:
+        limits = _load(name).record.get("limits", {}).get(output, {})
+        found = limits.get(engine)
+        if found and found.get("step") and found.get("mesh"):
+            return found["step"]["order_used"], found["mesh"]["order_used"], True
+    return ASSUMED_STEP_ORDER, ASSUMED_MESH_ORDER, False
+
+
+def estimate(mechanism: Mechanism, result, half_step, finer_mesh, cost: float) -> dict:
+    """The estimated errors of ``result`` from the same run at half the step (``half_step``, a
+    Result) and on the refined mesh (``finer_mesh``), which cost ``cost`` s in all."""
+    name = case_of(mechanism)
+    out = {}
+    for output, values in result.outputs.items():
+        u = np.asarray(values, dtype=float)
+        d_time = np.abs(np.asarray(half_step[output]) - u)
+        d_mesh = np.abs(np.asarray(finer_mesh[output]) - u)
+        p, q, observed = _orders(name, result.engine, output)
+        time_part = d_time * 2.0 ** p / (2.0 ** p - 1.0)
+        mesh_part = d_mesh * 2.0 ** q / (2.0 ** q - 1.0)
+        total = time_part + mesh_part
+        peak = float(np.abs(u).max())
+        out[output] = {"error": float(total.max()), "relative": float(total.max() / peak) if peak else float("inf"),
+                       "time_part": float(time_part.max()), "mesh_part": float(mesh_part.max()),
+                       "step_order": p, "mesh_order": q, "orders": "observed" if observed else "assumed"}
+    return {"source": "estimated (the run repeated at half the step and on a refined mesh)", "outputs": out,
+            "cost": cost}
+
+
+def with_estimate(mechanism: Mechanism, result, settings, outputs):
+    """``result`` with its estimated errors (:func:`estimate`): the run repeated at half the step
+    and on the engine's finer discretisation (its profile's ``refine``), in a process pool of two
+    when this is the main process (a sweep's worker runs them one after the other)."""
+    import multiprocessing
+
+    from .engines import engine_profile
+    from .studies.sweeps import Case, run_case, run_cases
+
+    fine, options = engine_profile(result.engine).refine(mechanism, settings.options)
+    common = dict(t_end=settings.t_end, sample=settings.sample, spectral_radius=settings.spectral_radius,
+                  newton_tolerance=settings.newton_tolerance, outputs=outputs)
+    cases = [Case(mechanism, result.engine, dict(common, step=settings.step / 2, options=dict(settings.options)),
+                  label="half the step"),
+             Case(fine, result.engine, dict(common, step=settings.step, options=options), label="finer mesh")]
+    start = time.perf_counter()
+    if multiprocessing.parent_process() is None:
+        half, finer = run_cases(cases)
+    else:
+        half, finer = (run_case(c) for c in cases)
+    errors = estimate(mechanism, result, half, finer, time.perf_counter() - start)
+    return dataclasses.replace(result, errors=errors)
+
+
+def statement(errors) -> list:
+    """Lines stating ``errors`` (a Result's; None: not estimated) for a run's summary, with a flag
+    on every output off by more than :data:`FLAG_RELATIVE` of its peak."""
+    if not errors:
+        return [f"accuracy {HOW_TO_ESTIMATE}"]
+    head = f"accuracy, against {errors['source']}" if "case" in errors else f"accuracy, {errors['source']}"
+    lines = [head + (f", cost {errors['cost']:.2f} s:" if "cost" in errors else ":")]
+    for name, e in errors["outputs"].items():
+        detail = (f"converged error bar {e['bar']:.1e}" if "bar" in e else
+                  f"time part {e['time_part']:.1e}, mesh part {e['mesh_part']:.1e}; orders {e['step_order']:.2g} "
+                  f"in step, {e['mesh_order']:.2g} in mesh ({e['orders']})")
+        flag = f"  OFF BY MORE THAN {100 * FLAG_RELATIVE:g} % OF PEAK" if e["relative"] > FLAG_RELATIVE else ""
+        lines.append(f"  {name:<26} error {e['error']:.2e} ({100 * e['relative']:.2g} % of peak; {detail}){flag}")
+    return lines

@@ -1,0 +1,159 @@
+"""The converge study's machinery: Richardson extrapolation with error bars, refined meshes, the
+converged data files, and ``score``."""
+import numpy as np
+import pytest
+
+from ancf_models import Pendulum, SliderCrank, simulate
+from ancf_models.converged import BAR, Converged, load
+from ancf_models.model.refs import NodeRef
+from ancf_models.problems.ladders import CONVERGE_NAMES, Ladder, converge_case
+from ancf_models.studies.converge import converge
+from ancf_models.studies.converge.analyse import SAFETY, SAFETY_ASYMPTOTIC, extrapolate, moving_max
+from ancf_models.studies.converge.limit import PRECISION_FLOOR, agreement
+from ancf_models.model.refine import refined
+
+T = np.linspace(0.0, 1.0, 201)
+EXACT = np.sin(7.0 * T) * np.exp(-T)
+
+
+def _ladder(order: float, levels: int = 4, h0: float = 0.1, shape=np.cos(3.0 * T)) -> list:
+    """Histories u* + shape h^order at h0, h0/2, ... (coarse to fine)."""
+    return [EXACT + shape * (h0 / 2**k) ** order for k in range(levels)]
+
+
+@pytest.mark.parametrize("order", [1.0, 2.0, 4.0])
+def test_richardson_recovers_the_exact_history_and_its_order(order):
+    correction, bar, d = extrapolate(_ladder(order), 2.0, 4.0, 2, "mesh")
+    finest_error = np.abs(_ladder(order)[-1] - EXACT).max()
+    assert d.orders == pytest.approx((order,) * 2) and d.order == pytest.approx(order)
+    assert d.asymptotic and d.safety == SAFETY_ASYMPTOTIC
+    assert np.abs(_ladder(order)[-1] + correction - EXACT).max() < 1e-6 * finest_error + 1e-15
+    assert np.all(bar >= SAFETY_ASYMPTOTIC * finest_error * np.abs(np.cos(3.0 * T)) * 0.999)
+
+
+def test_an_order_faster_than_the_method_promises_is_not_trusted():
+    """A ladder converging at 6 where the method's formal order is 2 gets the bar of order 2."""
+    _, bar, d = extrapolate(_ladder(6.0), 2.0, 2.0, 2, "step")
+    step = np.abs(_ladder(6.0)[-1] - _ladder(6.0)[-2])
+    assert d.order == 2.0 and np.allclose(bar, SAFETY_ASYMPTOTIC * moving_max(step / 3.0, 2))
+
+
+def test_a_ladder_outside_its_asymptotic_range_gets_the_wider_safety_factor():
+    levels = [EXACT + np.cos(3 * T) * e for e in (1e-2, 6e-3, 1e-3, 8e-4)]   # orders -0.32, 4.64
+    _, bar, d = extrapolate(levels, 2.0, 4.0, 2, "mesh")
+    assert not d.asymptotic and d.safety == SAFETY and d.order == 0.5
+    assert np.abs(levels[-1] - EXACT).max() <= bar.max()
+
+
+def test_moving_max_is_the_envelope():
+    assert moving_max([0, 3, 0, 0, 0, 1], 1).tolist() == [3, 3, 3, 0, 1, 1]
+
+
+def test_agreement_is_the_gap_over_the_joint_bars():
+    from ancf_models.studies.converge.limit import Limit
+    from ancf_models.studies.converge.analyse import Direction
+
+    d = Direction("mesh", 2.0, (1.0,), (), 4.0, False, SAFETY)
+    a = Limit("a", "x", T, EXACT, np.full_like(T, 1e-3), d)
+    b = Limit("b", "x", T, EXACT + 1.5e-3, np.full_like(T, 1e-3), d)
+    assert agreement(a, b) == pytest.approx(0.75)
+
+
+def test_a_refined_mechanism_is_the_same_mechanism_on_a_finer_mesh():
+    """Refining the 3/8-element slider-crank by 2 moves its joints and outputs with it and runs as
+    the slider-crank meshed with 6/16 elements."""
+    coarse = SliderCrank().mechanism()
+    fine = refined(coarse, 2)
+    assert [p.beam.elements for p in fine.beams] == [6, 16]
+    assert fine.joints[1].node_a == NodeRef("crank", -1) and fine.joints[1].node_b == NodeRef("rod", 0)
+    same = Pendulum().mechanism()
+    assert refined(same, 1) is same
+    spec = Pendulum(elements=3)
+    assert refined(spec.mechanism(), 4) == Pendulum(elements=12).mechanism()
+
+
+def test_quick_converge_runs_the_ladder_of_both_engines():
+    """The quick ladder of the cantilever: both ANCF engines, their limits within their joint bars,
+    and the limits' errors against the exact elastica within their bars."""
+    report = converge("cantilever-k10", quick=True)
+    for output, (chosen, agree) in report.solution.items():
+        assert agree <= 1.0 and chosen.relative_bar >= PRECISION_FLOOR
+        for engine, e in report.exact_errors[output].items():
+            assert e["error_over_bar"] <= 1.0, (output, engine, e)
+
+
+def test_every_converge_case_builds():
+    for name in CONVERGE_NAMES:
+        entry = converge_case(name)
+        assert isinstance(entry.ladder, Ladder) and entry.specification().mechanism().outputs
+    with pytest.raises(ValueError, match="case must be one of"):
+        converge_case("no-such-case")
+
+
+def test_ladders_refuse_what_is_not_a_ladder():
+    with pytest.raises(ValueError, match="meshes"):
+        Ladder((1, 3))
+    with pytest.raises(ValueError, match="steps"):
+        Ladder((1, 2), (1e-3, 4e-4))
+
+
+def _solution(tmp_path) -> Converged:
+    """A made-up converged solution file of the pendulum (its two outputs on a 1 ms grid)."""
+    from ancf_models.reports.converge import write_solution
+    from ancf_models.studies.converge.analyse import Direction
+    from ancf_models.studies.converge.limit import Limit
+
+    run = simulate(Pendulum(elements=2), t_end=0.05)
+    d = Direction("mesh", 2.0, (1.0,), (), 4.0, False, SAFETY)
+    solution = {o: (Limit("exudyn", o, run.times, run[o], np.full_like(run.times, 1e-6), d), 0.5)
+                for o in run.outputs}
+    write_solution(tmp_path, "pendulum", solution, dict(run.units), {"note": "test"})
+    return load("pendulum", tmp_path), run
+
+
+def test_a_converged_file_reads_back_with_its_bars(tmp_path):
+    solution, run = _solution(tmp_path)
+    assert np.array_equal(solution.times, run.times) and solution.units == dict(run.units)
+    assert all(np.array_equal(solution.values[o], run[o]) for o in run.outputs)
+    assert solution.record["chosen"]["angle"] == {"engine": "exudyn", "relative_bar": pytest.approx(
+        1e-6 / np.abs(run["angle"]).max()), "agreement": 0.5}
+    header = (tmp_path / "pendulum.csv").read_text().splitlines()[0].split(",")
+    assert header == ["time", "angle", BAR + "angle", "tip_deflection", BAR + "tip_deflection"]
+    errors = solution.error_of(run)
+    assert all(e["error"] == 0.0 and e["bar"] == pytest.approx(1e-6) for e in errors.values())
+    with pytest.raises(ValueError, match="no converged solution of 'nothing'"):
+        load("nothing", tmp_path)
+
+
+def test_interpolating_a_converged_solution_widens_its_bar(tmp_path):
+    solution, run = _solution(tmp_path)
+    middle = 0.5 * (run.times[:-1] + run.times[1:])
+    values, bars = solution.at("angle", middle)
+    assert np.allclose(values, 0.5 * (run["angle"][:-1] + run["angle"][1:]))
+    assert np.all(bars > 1e-6)
+    on, bars_on = solution.at("angle", run.times)
+    assert np.allclose(bars_on, 1e-6)
+    with pytest.raises(ValueError, match="within the converged solution's span"):
+        solution.at("angle", [0.0, 1.0])
+
+
+def test_score_reports_zero_on_the_converged_file_and_names_extra_columns(tmp_path, capsys, monkeypatch):
+    import csv
+
+    import ancf_models.converged as converged
+    from ancf_models.cli import main
+
+    _solution(tmp_path)
+    with open(tmp_path / "pendulum.csv", newline="") as fh:
+        rows = list(csv.reader(fh))
+    history = tmp_path / "mine.csv"
+    with open(history, "w", newline="") as fh:
+        csv.writer(fh).writerows([rows[0][:2] + rows[0][3:4] + ["extra"]]
+                                 + [r[:2] + r[3:4] + ["1"] for r in rows[1:]])
+    monkeypatch.setattr(converged, "DATA", tmp_path)
+    assert main(["score", str(history), "--case", "pendulum"]) == 0
+    out = capsys.readouterr().out
+    assert out.count("0.000e+00") == 2 and "ignored: extra" in out
+    history.write_text("time,angle\n0,1\n0,2\n")
+    assert main(["score", str(history), "--case", "pendulum"]) == 2
+    assert "must increase" in capsys.readouterr().err

@@ -1,0 +1,62 @@
+"""Every run says what it is worth: against the shipped converged solution of its problem, or
+estimated from the run repeated at half the step and on a finer discretisation."""
+import json
+
+import numpy as np
+import pytest
+
+from ancf_models import Pendulum, simulate
+from ancf_models.estimate import FLAG_RELATIVE, HOW_TO_ESTIMATE, problem, statement
+
+def test_a_run_without_an_estimate_says_so():
+    result = simulate(Pendulum(youngs_modulus=2e9, elements=2), t_end=0.02)   # no converged solution covers it
+    assert result.errors is None and HOW_TO_ESTIMATE in result.summary()
+
+
+def test_the_estimate_lies_near_the_error_against_a_much_finer_run():
+    """Pendulum of 2 elements over 0.1 s at h = 2 ms: the estimated error of each output within a factor
+    3 of its error against the same pendulum on 16 elements at h = 0.125 ms."""
+    spec = Pendulum(elements=2)
+    result = simulate(spec, t_end=0.1, step=2e-3, sample=2e-3, estimate_error=True)
+    truth = simulate(Pendulum(elements=16), t_end=0.1, step=1.25e-4, sample=2e-3)
+    errors = result.errors["outputs"]
+    for name in result.outputs:
+        actual = np.abs(result[name] - truth[name]).max()
+        e = errors[name]
+        assert e["error"] == pytest.approx(e["time_part"] + e["mesh_part"], rel=0.5)
+        assert actual / 3 <= e["error"] <= 3 * actual, (name, e, actual)
+    assert result.errors["cost"] > 0 and "estimated" in result.errors["source"]
+    assert "time part" in result.summary() and "mesh part" in result.summary()
+
+
+def test_the_ffr_estimate_doubles_its_modes():
+    from ancf_models.engines import engine_profile
+
+    mech = Pendulum(modes=3).mechanism()
+    finer, options = engine_profile("ffr").refine(mech, {})
+    assert options == {"modes": {"beam": 6}} and finer.beams[0].beam.elements == 20
+    _, options = engine_profile("ffr").refine(mech, {"modes": 4})
+    assert options == {"modes": {"beam": 8}}
+
+
+def test_an_estimate_is_recorded_beside_the_csv(in_tmp):
+    from ancf_models.cli import main
+
+    assert main(["run", "pendulum", "--t-end", "0.02", "--set", "elements=2", "--estimate-error",
+                 "--output", "p.csv"]) == 0
+    record = json.loads((in_tmp / "p.csv.json").read_text())
+    assert set(record["errors"]["outputs"]) == {"angle", "tip_deflection"}
+    assert record["errors"]["outputs"]["angle"]["time_part"] >= 0
+
+
+def test_a_problem_is_its_mechanism_without_the_mesh():
+    assert problem(Pendulum(elements=3).mechanism()) == problem(Pendulum(elements=40, modes=2).mechanism())
+    assert problem(Pendulum().mechanism()) != problem(Pendulum(youngs_modulus=2e9).mechanism())
+
+
+def test_the_statement_flags_an_output_far_off():
+    errors = {"source": "the converged solution of x", "case": "x",
+              "outputs": {"a": {"error": 1.0, "relative": 2 * FLAG_RELATIVE, "bar": 1e-3, "time": 0.5},
+                          "b": {"error": 1e-6, "relative": 1e-6, "bar": 1e-9, "time": 0.1}}}
+    lines = statement(errors)
+    assert "OFF BY MORE THAN" in lines[1] and "OFF BY" not in lines[2]
