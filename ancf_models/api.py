@@ -151,7 +151,7 @@ def simulate(spec: Specification, engine: str | type[Engine] = DEFAULT_ENGINE, *
     from . import estimate
 
     if estimate_error:
-        return estimate.with_estimate(mech, result, settings, [o.name for o in chosen])
+        return estimate.with_estimate(mech, result, settings, [o.name for o in chosen], simulate)
     return dataclasses.replace(result, errors=estimate.against_converged(mech, result))
 
 

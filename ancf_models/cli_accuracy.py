@@ -35,7 +35,7 @@ def _converge(args) -> int:
         print(format_table(report))
         draw(os.path.join(args.out, f"{name}.png"), report)
         if args.write:
-            paths = write_solution(DATA, name, report.solution, report.units, record(report))
+            paths = write_solution(DATA, name, report.solution, report.units, record(report), report.time_label)
             print(f"wrote {', '.join(paths)}")
     journal.remove()
     print(f"figures in {args.out}/ ({time.perf_counter() - start:.0f} s)")

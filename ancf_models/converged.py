@@ -1,8 +1,9 @@
 """Converged solutions shipped with the package: each named case's outputs converged in the
 step and the mesh, with an error bar for every sample.
 
-The files are ``ancf_models/data/converged/<case>.csv`` (columns ``time``, then per output
-``<output>`` and ``bar:<output>``, in the output's unit) and ``<case>.json`` (how the solution
+The files are ``ancf_models/data/converged/<case>.csv`` (columns ``time``, or the load path's
+label of a static case, then per output ``<output>`` and ``bar:<output>``, in the output's
+unit) and ``<case>.json`` (how the solution
 was made: the ladders, observed orders, both engines' limits and their agreement, the
 versions); ``python -m ancf_models converge CASE --write`` makes them
 (:mod:`ancf_models.studies.converge`).  This module only reads them and compares runs with
@@ -37,9 +38,9 @@ class Error(dict):
 
 @dataclass(eq=False)   # holds arrays: compared by identity
 class Converged:
-    """A converged solution: ``times`` (s, or load factors of a static case), per output its
-    ``values`` and error ``bars`` (>= 0, output units), ``units``, and its ``record`` (how it
-    was made)."""
+    """A converged solution: ``times`` (s, or the load path of a static case, labelled
+    ``time_label``), per output its ``values`` and error ``bars`` (>= 0, output units),
+    ``units``, and its ``record`` (how it was made)."""
 
     name: str
     times: np.ndarray
@@ -47,6 +48,14 @@ class Converged:
     bars: dict
     units: dict
     record: dict
+    time_label: str = "time"
+
+    def covers(self, result) -> bool:
+        """Whether ``result`` (a Result) lies on this solution's span, in its time label, and asks
+        only for outputs it holds."""
+        span = 1e-9 * max(1.0, abs(self.times[-1]))
+        return (result.time_label == self.time_label and set(result.outputs) <= set(self.values)
+                and result.times[0] >= self.times[0] - span and result.times[-1] <= self.times[-1] + span)
 
     def peak(self, output: str) -> float:
         """The largest magnitude of ``output``."""
@@ -112,4 +121,4 @@ def load(name: str, folder=None) -> Converged:
     outputs = [h for h in header[1:] if not h.startswith(BAR)]
     record = json.loads(path.with_suffix(".json").read_text())
     return Converged(name, columns[header[0]], {o: columns[o] for o in outputs},
-                     {o: columns[BAR + o] for o in outputs}, dict(record.get("units", {})), record)
+                     {o: columns[BAR + o] for o in outputs}, dict(record.get("units", {})), record, header[0])

@@ -75,7 +75,7 @@ def against_converged(mechanism: Mechanism, result) -> dict | None:
     if name is None:
         return None
     solution = _load(name)
-    if result.times[-1] > solution.times[-1] * (1 + 1e-9) or not set(result.outputs) <= set(solution.values):
+    if not solution.covers(result):
         return None
     found = solution.error_of(result)
     return {"source": f"the converged solution of {name}", "case": name,
@@ -115,26 +115,40 @@ def estimate(mechanism: Mechanism, result, half_step, finer_mesh, cost: float) -
             "cost": cost}
 
 
-def with_estimate(mechanism: Mechanism, result, settings, outputs):
-    """``result`` with its estimated errors (:func:`estimate`): the run repeated at half the step
-    and on the engine's finer discretisation (its profile's ``refine``), in a process pool of two
-    when this is the main process (a sweep's worker runs them one after the other)."""
+def with_estimate(mechanism: Mechanism, result, settings, outputs, run):
+    """``result`` with its estimated errors (:func:`estimate`): ``run`` (the caller's ``simulate``)
+    repeated at half the step and on the engine's finer discretisation (its profile's
+    ``refine``), in a process pool of two when this is the main process (a sweep's worker runs
+    them one after the other).  SIGINT and SIGTERM stop the pool at once."""
     import multiprocessing
+    from concurrent.futures import FIRST_COMPLETED, wait
 
+    from . import interrupts
     from .engines import engine_profile
-    from .studies.sweeps import Case, run_case, run_cases
+    from .studies.pools import Running, local_pool, stop_pool
 
     fine, options = engine_profile(result.engine).refine(mechanism, settings.options)
     common = dict(t_end=settings.t_end, sample=settings.sample, spectral_radius=settings.spectral_radius,
                   newton_tolerance=settings.newton_tolerance, outputs=outputs)
-    cases = [Case(mechanism, result.engine, dict(common, step=settings.step / 2, options=dict(settings.options)),
-                  label="half the step"),
-             Case(fine, result.engine, dict(common, step=settings.step, options=options), label="finer mesh")]
+    jobs = [(mechanism, dict(common, step=settings.step / 2, options=dict(settings.options))),
+            (fine, dict(common, step=settings.step, options=options))]
     start = time.perf_counter()
-    if multiprocessing.parent_process() is None:
-        half, finer = run_cases(cases)
+    if multiprocessing.parent_process() is not None:
+        half, finer = (run(mech, result.engine, **kw) for mech, kw in jobs)
     else:
-        half, finer = (run_case(c) for c in cases)
+        with interrupts.recorded():
+            pool = local_pool(len(jobs), Running(len(jobs)))
+            try:
+                futures = [pool.submit(run, mech, result.engine, **kw) for mech, kw in jobs]
+                pending = set(futures)
+                while pending:
+                    _, pending = wait(pending, timeout=0.2, return_when=FIRST_COMPLETED)
+                    interrupts.check()
+                half, finer = (f.result() for f in futures)
+            except BaseException:
+                stop_pool(pool)
+                raise
+            pool.shutdown()
     errors = estimate(mechanism, result, half, finer, time.perf_counter() - start)
     return dataclasses.replace(result, errors=errors)
 

@@ -14,11 +14,12 @@ from ..converged import BAR
 from .files import save_figure, write_csv, write_json
 
 
-def write_solution(folder, name: str, solution: dict, units: dict, record: dict) -> list:
+def write_solution(folder, name: str, solution: dict, units: dict, record: dict, time_label: str = "time") -> list:
     """Write the converged solution of case ``name`` into ``folder``: ``solution`` maps each
     output to ``(Limit, agreement)`` (from :func:`~ancf_models.studies.converge.solution`);
     ``record`` (plain data: ladders, engines' limits, versions) goes into the JSON with the
-    chosen engine and agreement of each output.  Returns the paths written."""
+    chosen engine and agreement of each output; the first column is headed ``time_label`` (a static
+    case's load path label).  Returns the paths written."""
     outputs = list(solution)
     times = solution[outputs[0]][0].times
     columns = [times]
@@ -27,7 +28,7 @@ def write_solution(folder, name: str, solution: dict, units: dict, record: dict)
         if lim.times.shape != times.shape or not np.allclose(lim.times, times):
             raise ValueError(f"converged outputs of {name} lie on different sample grids")
         columns += [lim.values, lim.bar]
-    header = ["time"] + [c for o in outputs for c in (o, BAR + o)]
+    header = [time_label] + [c for o in outputs for c in (o, BAR + o)]
     csv_path, json_path = os.path.join(folder, f"{name}.csv"), os.path.join(folder, f"{name}.json")
     os.makedirs(folder, exist_ok=True)
     write_csv(csv_path, header, np.column_stack(columns).tolist(), fmt="%.17g")
@@ -35,6 +36,18 @@ def write_solution(folder, name: str, solution: dict, units: dict, record: dict)
               for o, (lim, agreement) in solution.items()}
     write_json(json_path, {**record, "case": name, "units": units, "chosen": chosen})
     return [csv_path, json_path]
+
+
+def _orders(direction, lim) -> str:
+    """The observed orders of a ladder, or why there are none: no such ladder ("-"), or
+    differences at round-off (below the limit's precision floor), where orders mean nothing."""
+    from ..studies.converge.limit import PRECISION_FLOOR
+
+    if direction is None:
+        return "-"
+    if max(direction.differences) <= PRECISION_FLOOR * lim.peak:
+        return "round-off"
+    return " ".join(f"{p:.2f}" if np.isfinite(p) else "-" for p in direction.orders)
 
 
 def format_table(report) -> str:
@@ -51,8 +64,7 @@ def format_table(report) -> str:
     for output, by_engine in report.limits.items():
         chosen, agreement = report.solution[output]
         for engine, lim in by_engine.items():
-            orders = [" ".join(f"{p:.2f}" if np.isfinite(p) else "-" for p in d.orders) if d else "-"
-                      for d in (lim.step, lim.mesh)]
+            orders = [_orders(d, lim) for d in (lim.step, lim.mesh)]
             held = exact.get(output, {}).get(engine)
             against = f"{held['error_over_bar']:.2f}" if held else "-"
             mark = "*" if lim is chosen else " "

@@ -59,7 +59,8 @@ class CaseReport:
     engines' ``limits`` (:func:`limits_of`), the ``solution`` (:func:`solution`), the units,
     the ``exact`` solution where the case has one (output -> values on the limits' grid), each
     limit's error against it (:func:`.record.exact_errors`), ``cost``: engine -> total solve time
-    (s) of its runs, and ``wall`` (s) of the whole."""
+    (s) of its runs, ``wall`` (s) of the whole, and the ``time_label`` of its samples (a static
+    case's load path label)."""
 
     case: ConvergeCase
     ladder: Ladder
@@ -70,6 +71,7 @@ class CaseReport:
     exact_errors: dict = field(default_factory=dict)
     cost: dict = field(default_factory=dict)
     wall: float = 0.0
+    time_label: str = "time"
 
 
 def converge(name: str, engines=None, quick: bool = False, executor=None, progress=None,
@@ -100,4 +102,5 @@ def converge(name: str, engines=None, quick: bool = False, executor=None, progre
     exact = entry.exact(spec, any_limit.times) if entry.exact is not None else None
     cost = {engine: sum(r.solve_time for r in by_setting.values()) for engine, by_setting in runs.items()}
     return CaseReport(entry, ladder, limits, solution(limits), {o.name: o.unit for o in mech.outputs}, exact,
-                      exact_errors(limits, exact), cost, time.perf_counter() - start)
+                      exact_errors(limits, exact), cost, time.perf_counter() - start,
+                      path[0] if path is not None else "time")
