@@ -82,6 +82,14 @@ def test_quick_converge_runs_the_ladder_of_both_engines():
             assert e["error_over_bar"] <= 1.0, (output, engine, e)
 
 
+def test_the_converged_solutions_ship():
+    """Installed or not, the package carries its converged solutions (package data)."""
+    from ancf_models.converged import names
+
+    assert {"cantilever-k1", "cantilever-k5", "cantilever-k10", "cantilever-k10-slenderness50", "spin-up-beam",
+            "slider-crank-eq45"} <= set(names())
+
+
 def test_every_converge_case_builds():
     for name in CONVERGE_NAMES:
         entry = converge_case(name)
