@@ -9,6 +9,8 @@ import numpy as np
 
 from .engines import DEFAULT_ENGINE, Engine, engine_name, get_engine
 from .errors import SimulationError
+from .model import checks
+from .model.limits import MAX_VALUES
 from .model.outputs import required_nodes, select
 from .model.specification import Specification, mechanism_of
 from .result import Result
@@ -60,6 +62,44 @@ def _check_run(run, engine_name, expected_times, nodes, velocities) -> None:
                                       f"expected {(len(times), 4)}")
             if not np.all(np.isfinite(values)):
                 raise SimulationError(engine_name, _first_bad(times, values), f"non-finite {label} at node {ref}")
+
+
+def _solve(engine, method: str, *args, **kwargs):
+    """``engine.<method>(*args, **kwargs)``; an exception that is not the package's own (a
+    ValueError raised by a NumPy, SciPy or Exudyn routine, a TypeError, a MemoryError, ...) is
+    raised as a SimulationError naming it, so that an engine's internal failure is never taken
+    for bad input.  A ValueError that the package's own code raised is bad input and passes."""
+    try:
+        return getattr(engine, method)(*args, **kwargs)
+    except (SimulationError, KeyboardInterrupt):
+        raise
+    except ValueError as error:
+        if _raised_by_the_package(error):
+            raise
+        cause = error
+    except Exception as error:  # noqa: BLE001 - any failure inside an engine is a failed simulation
+        cause = error
+    text = " ".join(str(cause).split())
+    raise SimulationError(engine.name, None, f"internal error: {type(cause).__name__}: "
+                          f"{text[:200] + '...' if len(text) > 200 else text}") from cause
+
+
+def _raised_by_the_package(error: BaseException) -> bool:
+    """Whether the innermost frame of ``error``'s traceback is a ``raise`` statement in the package
+    (``ancf_models`` or ``reference_solver``), not a library call or a library's own code."""
+    tb = error.__traceback__
+    if tb is None:
+        return False
+    while tb.tb_next is not None:
+        tb = tb.tb_next
+    module = tb.tb_frame.f_globals.get("__name__", "")
+    if module.split(".")[0] not in ("ancf_models", "reference_solver"):
+        return False
+    import dis   # only here: on the way to an error
+
+    code = tb.tb_frame.f_code.co_code
+    raises = {dis.opmap[name] for name in ("RAISE_VARARGS", "RERAISE") if name in dis.opmap}
+    return tb.tb_lasti < len(code) and code[tb.tb_lasti] in raises
 
 
 def _outputs(mech, outputs, run, engine_name) -> dict:
@@ -130,14 +170,17 @@ def simulate(spec: Specification, engine: str | type[Engine] = DEFAULT_ENGINE, *
                             newton_tolerance=newton_tolerance, options=options or {})
     settings.check_jumps(mech.jump_times())
     solver = get_engine(engine)
-    nodes = mech.all_nodes() if all_nodes else required_nodes(mech, chosen)
+    nodes = mech.all_nodes() if all_nodes or velocities else required_nodes(mech, chosen)
+    if velocities and not solver.reports_velocities:
+        raise ValueError(f"velocities: engine {checks.shown(engine)} cannot report nodal velocities")
+    values = len(settings.sample_times()) * len(nodes) * 4 * (2 if velocities else 1)
+    if values > MAX_VALUES:
+        raise ValueError(f"sample: the run would report {values:.3g} values (samples x nodes x coordinates), "
+                         f"at most {MAX_VALUES:.0e}; sample less often")
     if velocities:
-        if not solver.reports_velocities:
-            raise ValueError(f"velocities: engine {engine!r} cannot report nodal velocities")
-        nodes = mech.all_nodes()
-        run = solver.dynamic(mech, settings, nodes, velocities=True)
+        run = _solve(solver, "dynamic", mech, settings, nodes, velocities=True)
     else:
-        run = solver.dynamic(mech, settings, nodes)
+        run = _solve(solver, "dynamic", mech, settings, nodes)
     _check_run(run, solver.name, settings.sample_times(), nodes, velocities)
     result = Result(times=run.times, outputs=_outputs(mech, chosen, run, solver.name),
                   units={o.name: o.unit for o in chosen}, coordinates=run.coordinates, engine=solver.name,
@@ -171,7 +214,7 @@ def solve_static(spec: Specification, engine: str | type[Engine] = DEFAULT_ENGIN
                               **({} if newton_tolerance is None else {"newton_tolerance": newton_tolerance}))
     solver = get_engine(engine)
     nodes = required_nodes(mech, chosen)
-    run = solver.static(mech, settings, nodes)
+    run = _solve(solver, "static", mech, settings, nodes)
     _check_run(run, solver.name, settings.load_factors(), nodes, False)
     label, scale = spec.load_path() or ("load_factor", 1.0)
     result = Result(times=run.times * scale, outputs=_outputs(mech, chosen, run, solver.name),

@@ -5,6 +5,9 @@ or :func:`~ancf_models.simulate`, and hands the result to a report
 (:mod:`ancf_models.reports`).  Bad input is reported as one line on stderr with
 exit status 2; a failed simulation as one line with exit status 1; an interrupt
 (Ctrl-C) as one line, "interrupted", with exit status 130; SIGTERM as "terminated", 143.
+A file that cannot be written is bad input (status 2) when found before the simulation
+(the output's folder missing or read-only, the output a folder), else one line naming the
+file and the system's reason, with status 1 (a full disk, a folder made read-only meanwhile).
 """
 from __future__ import annotations
 
@@ -73,7 +76,7 @@ def _options(texts) -> dict:
         name, sep, value = text.partition("=")
         name, value = name.strip(), value.strip()
         if not sep or not name or not value:
-            raise ValueError(f"--option expects NAME=VALUE, got {text!r}")
+            raise ValueError(f"--option expects NAME=VALUE, got {checks.shown(text)}")
         key, dot, entry = name.partition(".")
         if dot:
             if not isinstance(options.setdefault(key, {}), dict):
@@ -90,21 +93,33 @@ def _model_file(args):
     """The mechanism file ``args.model`` (``*.toml``) with ``--set`` applied to its key paths."""
     engine_name(args.engine)
     if not os.path.isfile(args.model):
-        raise ValueError(f"model: no file {args.model!r}")
+        raise ValueError(f"model: no file {checks.shown(args.model, checks.PATH_SHOWN)}")
     if args.moment is not None:
         raise ValueError("--moment: a mechanism file has its own loads (change one with --set loads[0].law=...)")
     from .model.files import read_model
 
-    model = read_model(args.model, args.set)
+    try:
+        model = read_model(args.model, args.set)
+    except OSError as error:
+        raise ValueError(f"model: cannot read {checks.shown(args.model, checks.PATH_SHOWN)}: "
+                         f"{error.strerror or error}") from None
     if args.t_end is None and model.default_t_end is None:
         raise ValueError(f"{args.model}: no end time: give --t-end T, or put t_end = T under [run] in the file")
     return model
 
 
+def _check_output(path) -> None:
+    """ValueError unless the CSV ``path`` and its record (``path.json``) can be written."""
+    from .provenance import record_path
+
+    for file in (path, record_path(path)):
+        folders.writable_file("--output", file)
+
+
 def _run(args) -> int:
     spec = _model_file(args) if args.model.endswith(".toml") else _spec(args, MODELS, args.moment)
     if args.output:
-        folders.writable_file("--output", args.output)
+        _check_output(args.output)
     if args.plot:
         folders.writable_file("--plot", args.plot)
     for name, path in (("--shapes", args.shapes), ("--animate", args.animate)):
@@ -137,7 +152,7 @@ def _run(args) -> int:
 def _static(args) -> int:
     spec = _spec(args, STATIC_MODELS)
     if args.output:
-        folders.writable_file("--output", args.output)
+        _check_output(args.output)
     result = solve_static(spec, engine=args.engine, load_steps=args.load_steps, options=_options(args.option))
     if args.output:
         result = result.with_run(command=["ancf-models", *args.argv])
@@ -361,3 +376,12 @@ def main(argv=None) -> int:
     except SimulationError as error:
         print(f"error: {error}", file=sys.stderr)
         return 1
+    except OSError as error:    # a file that could not be written while the command ran
+        print(f"error: {_file_error(error)}", file=sys.stderr)
+        return 1
+
+
+def _file_error(error: OSError) -> str:
+    """An OSError as one line: the file it names, then the system's reason."""
+    reason = error.strerror or str(error) or type(error).__name__
+    return f"{checks.shown(error.filename, checks.PATH_SHOWN)}: {reason}" if error.filename else reason

@@ -6,13 +6,14 @@ class SimulationError(RuntimeError):
     """A solver failed, diverged, was cut short or produced non-finite values.
 
     ``engine`` names the engine, ``time`` the simulated time (s) reached (or the
-    load factor of a static solve), ``cause`` what went wrong.  No result is
-    returned alongside it.
+    load factor of a static solve; None when not known), ``cause`` what went wrong.
+    No result is returned alongside it.
     """
 
-    def __init__(self, engine: str, time: float, cause: str):
+    def __init__(self, engine: str, time: float | None, cause: str):
         self.engine, self.time, self.cause = engine, time, cause
-        super().__init__(f"{engine} engine failed at t = {time:.6g}: {cause}")
+        where = "" if time is None else f" at t = {time:.6g}"
+        super().__init__(f"{engine} engine failed{where}: {cause}")
 
     def __reduce__(self):
         # rebuilt from its three fields (the default would pass only the message): a failure in

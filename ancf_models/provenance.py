@@ -4,12 +4,19 @@ The record holds the specification and the settings as plain data (each
 dataclass as its type name and fields), the engine, and the versions of the
 package, Exudyn, NumPy and SciPy (read with :mod:`importlib.metadata`, so that
 recording them imports none of them), so that any figure can be reproduced.
+
+It also names the result file's SHA-256 checksum and size (``sha256``, ``bytes``):
+two files cannot be replaced by one rename, so a reader tells a record that does
+not describe the file beside it (written by another run, or a run stopped between
+the two renames) by the checksum; :func:`read_record` refuses such a pair.
 """
 from __future__ import annotations
 
 import dataclasses
 import datetime
 import enum
+import hashlib
+import json
 import math
 import os
 import platform
@@ -90,9 +97,33 @@ def plain(value):
     return repr(value)
 
 
-def record(run: dict, file: str) -> dict:
-    """The JSON record of the result file ``file`` from a result's ``run`` (the function, engine,
-    specification, settings and any further entries, e.g. the command line), with the versions
-    and the time it was written."""
-    return {"file": file, **{name: plain(value) for name, value in run.items()}, "versions": versions(),
+def record(run: dict, file: str, content: bytes) -> dict:
+    """The JSON record of the result file ``file`` (its name) whose bytes are ``content``, from a
+    result's ``run`` (the function, engine, specification, settings and any further entries, e.g.
+    the command line), with the file's checksum and size, the versions and the time it was written."""
+    return {"file": file, "sha256": hashlib.sha256(content).hexdigest(), "bytes": len(content),
+            **{name: plain(value) for name, value in run.items()}, "versions": versions(),
             "written": datetime.datetime.now(datetime.timezone.utc).isoformat(timespec="seconds")}
+
+
+def record_path(path) -> str:
+    """The path of the record of the result file ``path``: ``path`` + ``.json``."""
+    return f"{os.fspath(path)}.json"
+
+
+def read_record(path) -> dict:
+    """The record of the result file ``path`` (e.g. ``x.csv``), read from ``x.csv.json``, if it
+    describes that file as it is (checksum and size); else ValueError naming both.  OSError if
+    either cannot be read."""
+    with open(record_path(path), "rb") as fh:
+        try:
+            data = json.loads(fh.read())
+        except ValueError:
+            raise ValueError(f"{record_path(path)}: not a JSON record") from None
+    with open(path, "rb") as fh:
+        content = fh.read()
+    if not isinstance(data, dict) or data.get("sha256") != hashlib.sha256(content).hexdigest() \
+            or data.get("bytes") != len(content):
+        raise ValueError(f"{record_path(path)} does not describe {os.fspath(path)} as it is (checksum "
+                         f"mismatch: written by another run, or the run stopped between the two files)")
+    return data

@@ -9,7 +9,7 @@ from typing import Any
 
 import numpy as np
 
-from .reports.files import write_csv, write_json
+from .reports.files import csv_text, json_text, write_texts
 
 
 class ReadOnlyDict(dict):
@@ -110,15 +110,19 @@ class Result:
     def write_csv(self, path) -> None:
         """Write a CSV (header ``time`` then the output names; one row per sample).
 
-        Written to a temporary file in the same folder, then renamed, so a
-        failed write leaves nothing half-done.  Beside it, ``<path>.json`` records
-        the run (:func:`ancf_models.provenance.record`: specification, settings,
-        engine, versions); the CSV itself holds only the table.
+        Beside it, ``<path>.json`` records the run (:func:`ancf_models.provenance.record`:
+        specification, settings, engine, versions, the errors, and the CSV's checksum, which
+        :func:`~ancf_models.provenance.read_record` checks); the CSV itself holds only the
+        table.  Both are written to temporary files in the same folder, then renamed
+        (:func:`~ancf_models.reports.files.write_texts`), so a failed write leaves both as
+        they were.  ValueError if the folder is missing or read-only or ``path`` is a
+        folder; OSError, naming the file, if writing fails.
         """
-        from .provenance import record
+        from .provenance import record, record_path
 
         names = list(self.outputs)
         table = np.column_stack([self.times] + [self.outputs[n] for n in names])
-        write_csv(path, [self.time_label] + names, table.tolist())
-        write_json(f"{os.fspath(path)}.json", record({**self.run, "errors": self.errors},
-                                                     os.path.basename(os.fspath(path))))
+        text = csv_text([self.time_label] + names, table.tolist())
+        entry = record({**self.run, "errors": self.errors}, os.path.basename(os.fspath(path)),
+                       text.encode("utf-8"))
+        write_texts({path: text, record_path(path): json_text(entry)})

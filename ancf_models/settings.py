@@ -6,6 +6,7 @@ from dataclasses import field
 import numpy as np
 
 from .model import checks
+from .model.limits import MAX_LOAD_STEPS, MAX_SAMPLES, MAX_STEPS
 from .model.values import Value
 
 #: Default time step (s) and sample interval (s) of dynamic runs: chosen from the
@@ -25,6 +26,13 @@ def _multiple(value: float, unit: float) -> int | None:
     return n if n >= 1 and abs(ratio - n) <= 1e-9 * max(1.0, ratio) else None
 
 
+def _options(options) -> dict:
+    """A copy of the engine ``options`` if they are a dict with string keys, else ValueError."""
+    if not isinstance(options, dict) or not all(isinstance(key, str) for key in options):
+        raise ValueError(f"options must be a dict of option names to values, got {checks.shown(options)}")
+    return dict(options)
+
+
 class RunSettings(Value):
     """Settings of a dynamic run.
 
@@ -34,7 +42,9 @@ class RunSettings(Value):
     sample: interval (s) of the reported samples; t = 0 and t_end are included.
     spectral_radius: generalized-alpha spectral radius at infinity, in [0, 1].
     newton_tolerance: relative Newton tolerance, > 0.
-    options: engine-specific options (see each engine's documentation).
+    options: engine-specific options (a dict, see each engine's documentation).
+    At most :data:`~ancf_models.model.limits.MAX_STEPS` steps and
+    :data:`~ancf_models.model.limits.MAX_SAMPLES` samples.
     """
 
     t_end: float
@@ -52,6 +62,12 @@ class RunSettings(Value):
             raise ValueError(f"step must be <= t_end = {t_end:g} s, got {step:g}")
         if sample > t_end:
             raise ValueError(f"sample must be <= t_end = {t_end:g} s, got {sample:g}")
+        if t_end / step > MAX_STEPS:
+            raise ValueError(f"step must be >= t_end / {MAX_STEPS:.0e} = {t_end / MAX_STEPS:g} s (a run takes at most "
+                             f"{MAX_STEPS:.0e} steps), got {step:g}")
+        if t_end / sample > MAX_SAMPLES:
+            raise ValueError(f"sample must be >= t_end / {MAX_SAMPLES:.0e} = {t_end / MAX_SAMPLES:g} s (a run reports "
+                             f"at most {MAX_SAMPLES:.0e} samples), got {sample:g}")
         if _multiple(t_end, step) is None:
             raise ValueError(f"step must divide t_end = {t_end:g} s into whole steps, got {step:g}")
         if _multiple(sample, step) is None:
@@ -65,7 +81,7 @@ class RunSettings(Value):
         object.__setattr__(self, "spectral_radius", rho)
         object.__setattr__(self, "newton_tolerance",
                            checks.positive("newton_tolerance", self.newton_tolerance))
-        object.__setattr__(self, "options", dict(self.options))
+        object.__setattr__(self, "options", _options(self.options))
 
     @property
     def steps(self) -> int:
@@ -93,7 +109,8 @@ class RunSettings(Value):
 class StaticSettings(Value):
     """Settings of a static equilibrium solve with load stepping.
 
-    load_steps: number of equal load increments (>= 1); loads and gravity are
+    load_steps: number of equal load increments (1 to
+        :data:`~ancf_models.model.limits.MAX_LOAD_STEPS`); loads and gravity are
         scaled by k / load_steps at step k.
     newton_tolerance: relative Newton tolerance of each load step, > 0 (tight by
         default: looser ones leave the intermediate load steps off equilibrium,
@@ -107,10 +124,13 @@ class StaticSettings(Value):
     options: dict = field(default_factory=dict)
 
     def __post_init__(self):
-        object.__setattr__(self, "load_steps", checks.integer_at_least("load_steps", self.load_steps, 1))
+        load_steps = checks.integer_at_least("load_steps", self.load_steps, 1)
+        if load_steps > MAX_LOAD_STEPS:
+            raise ValueError(f"load_steps must be at most {MAX_LOAD_STEPS}, got {load_steps}")
+        object.__setattr__(self, "load_steps", load_steps)
         object.__setattr__(self, "newton_tolerance",
                            checks.positive("newton_tolerance", self.newton_tolerance))
-        object.__setattr__(self, "options", dict(self.options))
+        object.__setattr__(self, "options", _options(self.options))
 
     def load_factors(self) -> np.ndarray:
         """Load factors 1/N, 2/N, ..., 1."""

@@ -143,9 +143,13 @@ class _GeneralizedAlpha:
     Per step, with the accelerations ``x = z''_{n+1}`` as unknowns,
     ``z_{n+1} = z_base + beta' x`` and ``v_{n+1} = v_base + gamma' x``; Newton
     solves ``M x - F(z_{n+1}, v_{n+1}) = 0`` with ``J = M + beta' K + gamma' C``.
-    A correction is accepted when its position part (in units of the longest
-    beam; slopes as they are) is below ``newton_tolerance`` times the step's
-    change of the coordinates, or below the round-off floor of the forces.
+    A correction is accepted when it is below ``newton_tolerance`` times the
+    accelerations it corrects (each measured by the change of the coordinates
+    it makes over the step: positions in units of the longest beam, slopes as
+    they are), or below the round-off floor of the forces.  Relative to the
+    unknowns themselves, the criterion means the same at every stiffness; one
+    relative to the step's change of the coordinates let modified Newton's
+    slow contraction on very stiff beams pass for convergence (docs/limits.md).
 
     The state ``[z, v, a, z'']`` and the unknowns x live in the storage of a
     :class:`~reference_solver.residual.Residual`, which evaluates ``M x - F`` in
@@ -168,11 +172,11 @@ class _GeneralizedAlpha:
         self.beta_x, self.gamma_x = beta_x, gamma_x
         # Before a step, the state [z, v, a] and x = z''_n (the predictor) give z_base,
         # v_base and a_base, the parts of z, v, a at the step's end that x does not change
-        # (a_{n+1} = a_base + c_x x), and the predictor's change of the coordinates.
+        # (a_{n+1} = a_base + c_x x).
         shift = np.array([0.0, 0.0, -p.alpha_m * c_a, p.alpha_f * c_a])
         z_base = np.array([1.0, h, h * h * (0.5 - p.beta), 0.0]) + h * h * p.beta * shift
         v_base = np.array([0.0, 1.0, h * (1.0 - p.gamma), 0.0]) + h * p.gamma * shift
-        self.before = np.array([z_base, v_base, shift, z_base + [-1.0, 0.0, 0.0, beta_x]])
+        self.before = np.array([z_base, v_base, shift])
         # After it, [z, v, a] = bases + coefficients x.
         self.coefficients = np.array([beta_x, gamma_x, (1.0 - p.alpha_f) * c_a])[:, None]
         # Weights of the Newton error: position corrections per length scale, slopes as they are.
@@ -185,7 +189,7 @@ class _GeneralizedAlpha:
         moved = system.coordinate_resolution() * stiff / (system.mass_band[2 * system.band.bandwidth] + stiff)
         self.floor = ROUNDOFF_FACTOR * math.sqrt(float(np.dot(moved * moved, self.unit * self.unit)))
         n = system.n
-        self.bases = np.zeros((4, n))
+        self.bases = np.zeros((3, n))
         self.residual = Residual(system, beta_x, gamma_x, rows_before=3, bases=self.bases[:2])
         self.residual_complex = self.residual.out.view(np.complex128)
         self.scratch = np.zeros(n)
@@ -256,9 +260,9 @@ class _GeneralizedAlpha:
         sample_steps = _sample_steps(st)
         zs = np.zeros((len(sample_steps), n))
         vs = np.zeros((len(sample_steps), n))
-        state, x, bases, scratch, unit = r.before, r.x, self.bases, self.scratch, self.unit
+        state, x, bases, scratch = r.before, r.x, self.bases, self.scratch
         z, v, a = state
-        before, coefficients, change = self.before, self.coefficients, self.bases[3]
+        before, coefficients, error_unit = self.before, self.coefficients, self.error_unit
         old = r.work[:4 * n].reshape(4, n)   # [z, v, a, x]
         start = time.perf_counter()
         samples = iter(enumerate(sample_steps[1:].tolist(), start=1))
@@ -281,7 +285,7 @@ class _GeneralizedAlpha:
                     self.rows, self.w = s.driven.at(step * h, driven, n), None
                 np.dot(before, old, out=bases)
                 r.start(load)
-                np.multiply(change, unit, out=scratch)
+                np.multiply(x, error_unit, out=scratch)   # the predictor's accelerations
                 self._newton(step * h, self.tolerance * math.sqrt(np.dot(scratch, scratch)) + self.floor)
                 np.multiply(coefficients, x, out=state)
                 state += bases[:3]

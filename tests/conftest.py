@@ -1,5 +1,6 @@
 """Shared fixtures and helpers of the test suite."""
 import contextlib
+import errno
 import importlib
 import os
 import pathlib
@@ -127,3 +128,30 @@ def step_orders(engine, spec, steps, t_end, outputs) -> dict:
     results = run_cases([Case(spec, engine, dict(t_end=t_end, step=h, sample=1e-2, newton_tolerance=1e-8))
                          for h in reversed(steps)])[::-1]
     return {output: metrics.successive_orders(results, output) for output in outputs}
+
+
+def failing_writes(monkeypatch, error_number: int = errno.ENOSPC, after: int = 0) -> None:
+    """Make the atomic writer's writes (:mod:`ancf_models.reports.files`) fail with ``error_number``
+    (default: a full disk) from the ``after``-th on, each having written half its text first."""
+    from ancf_models.reports import files
+
+    real_open, count = open, [0]
+
+    class Failing:
+        def __init__(self, path, *args, **kwargs):
+            self.fh = real_open(path, *args, **kwargs)
+
+        def __enter__(self):
+            return self
+
+        def __exit__(self, *exc):
+            self.fh.close()
+
+        def write(self, text):
+            count[0] += 1
+            if count[0] <= after:
+                return self.fh.write(text)
+            self.fh.write(text[:len(text) // 2])
+            raise OSError(error_number, os.strerror(error_number))
+
+    monkeypatch.setattr(files, "open", Failing, raising=False)

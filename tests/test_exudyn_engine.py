@@ -23,8 +23,11 @@ from ancf_models.problems.paper import Cantilever
 from conftest import FREE_BEAM, assert_loud, elastica_errors, node_table
 
 STIFF = Pendulum(youngs_modulus=1e13)
-#: Exudyn's own absolute Newton tolerance: with it Newton stalls on very stiff beams.
-EXUDYN_OWN = {"newton_absolute_tolerance": 1e-10}
+#: The criterion on the residual of the equations of motion, the Jacobian kept across steps
+#: (the engine's default before the increment criterion).
+FORCE = {"newton_residual": "force", "jacobian_update": "contraction"}
+#: Exudyn's own Newton settings (absolute tolerance 1e-10 N): Newton stalls on very stiff beams.
+EXUDYN_OWN = {**FORCE, "newton_absolute_tolerance": 1e-10}
 
 
 # ---------------------------------------------------------------- what the build contains
@@ -115,8 +118,8 @@ def test_newton_failure_is_loud_and_silent_on_stdout(capfd):
 
 
 def test_scaled_absolute_tolerance_is_the_remedy():
-    # The same run with the engine's default (scaled) absolute tolerance runs to the end.
-    result = simulate(STIFF, t_end=0.05, step=2.5e-4, newton_tolerance=1e-8)
+    # The same run with the residual's absolute tolerance scaled to E a runs to the end.
+    result = simulate(STIFF, t_end=0.05, step=2.5e-4, newton_tolerance=1e-8, options=FORCE)
     assert result.steps == 200 and result.times[-1] == pytest.approx(0.05)
 
 

@@ -17,7 +17,7 @@ from ancf_models.engines.base import Engine, EngineRun
 from ancf_models.reports.files import write_json
 from ancf_models.studies.sweeps import Case, run_tolerant
 
-from conftest import assert_loud
+from conftest import assert_loud, failing_writes
 
 
 def test_failed_cli_run_is_one_line_status_1_and_writes_nothing(in_tmp):
@@ -98,19 +98,16 @@ def test_velocities_need_an_engine_that_reports_them(fake, monkeypatch):
 
 # ---------------------------------------------------------------- nothing half-written
 def test_a_failing_json_write_leaves_nothing(in_tmp, monkeypatch):
-    def broken(data, fh, **kwargs):
-        fh.write('{"half": ')
-        raise OSError("disk full")
-
-    monkeypatch.setattr(json, "dump", broken)
-    with pytest.raises(OSError, match="disk full"):
+    failing_writes(monkeypatch)
+    with pytest.raises(OSError, match="No space") as info:
         write_json(str(in_tmp / "stress.json"), {"a": 1})
+    assert info.value.filename == str(in_tmp / "stress.json")     # named as the file, not its temporary
     assert list(in_tmp.iterdir()) == []
 
 
 def test_a_failing_json_write_keeps_the_old_file(in_tmp, monkeypatch):
     write_json(str(in_tmp / "stress.json"), {"a": 1})
-    monkeypatch.setattr(json, "dump", lambda *a, **k: (_ for _ in ()).throw(OSError("disk full")))
+    failing_writes(monkeypatch)
     with pytest.raises(OSError):
         write_json(str(in_tmp / "stress.json"), {"a": 2})
     monkeypatch.undo()

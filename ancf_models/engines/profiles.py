@@ -28,8 +28,11 @@ _QUICK_STEPS = (2e-3, 1e-3)
 #: Exudyn option values other than the engine's defaults, each a family of its own.
 _EXUDYN_VARIANTS = (("modified_newton", False), ("linear_solver", "dense"), ("reduced_integration", 1),
                     ("reduced_integration", 2))
-_EXUDYN_OWN = {"newton_absolute_tolerance": 1e-10}
-_INCREMENT = {"newton_residual": "increment"}
+#: The criterion the engine had before the increment criterion with the Jacobian at every step became its
+#: default (docs/limits.md, "Newton's criterion"), and Exudyn's own absolute tolerance with it.
+_FORCE = {"newton_residual": "force", "jacobian_update": "contraction"}
+_EXUDYN_OWN = {**_FORCE, "newton_absolute_tolerance": 1e-10}
+_INCREMENT = {"newton_residual": "increment", "jacobian_update": "contraction"}
 
 EXUDYN = EngineProfile(
     bench=(step_family("exudyn GA", _EXUDYN_STEPS, _QUICK_STEPS),
@@ -52,13 +55,15 @@ EXUDYN = EngineProfile(
         StressSetting("absolute tolerance 1e-10, Newton tolerance 1e-8", 10, 2.5e-4, 1e-8, _EXUDYN_OWN),
         StressSetting("absolute tolerance 1e-10, full Newton", 10, 2.5e-4, 1e-6,
                       {**_EXUDYN_OWN, "modified_newton": False}),
-        StressSetting("scaled absolute tolerance (default)", 10, 2.5e-4, 1e-6),
-        StressSetting("scaled, full Newton", 10, 2.5e-4, 1e-6, {"modified_newton": False}),
-        StressSetting("scaled, Newton tolerance 1e-8, h 1e-4", 10, 1e-4, 1e-8),
-        StressSetting("scaled, 160 elements", 160, 2.5e-4, 1e-6),
+        StressSetting("scaled absolute tolerance", 10, 2.5e-4, 1e-6, _FORCE),
+        StressSetting("scaled, full Newton", 10, 2.5e-4, 1e-6, {**_FORCE, "modified_newton": False}),
+        StressSetting("scaled, Newton tolerance 1e-8, h 1e-4", 10, 1e-4, 1e-8, _FORCE),
+        StressSetting("scaled, 160 elements", 160, 2.5e-4, 1e-6, _FORCE),
         StressSetting("increment criterion", 10, 2.5e-4, 1e-6, _INCREMENT),
         StressSetting("increment criterion, h 1e-4", 10, 1e-4, 1e-6, _INCREMENT),
-        StressSetting("increment criterion, 160 elements", 160, 2.5e-4, 1e-6, _INCREMENT)),
+        StressSetting("increment criterion, 160 elements", 160, 2.5e-4, 1e-6, _INCREMENT),
+        StressSetting("increment, Jacobian every step (default)", 10, 2.5e-4, 1e-6),
+        StressSetting("the default, 160 elements", 160, 2.5e-4, 1e-6)),
     tolerances={
         "pendulum": {"angle": Tolerance(absolute=5e-5), "tip_deflection": Tolerance(relative=0.015)},
         **{name: {"crank_angle": Tolerance(absolute=1e-4), "slider_x": Tolerance(absolute=1e-5),

@@ -48,19 +48,23 @@ The layout (SI units: m, kg, s, N, rad; angles counter-clockwise from +x)::
 Every joint, load, law and output is a table whose ``type`` names its class and whose other
 keys are that class's fields (a field left out takes its default; None is left out).
 A bad file raises ValueError with one line: the file, the key path and the problem, e.g.
-``m.toml: joints[2].node.beam: no beam named 'rodd'; beams are crank, rod``.
+``m.toml: joints[2].node.beam: no beam named 'rodd'; beams are crank, rod``; it quotes at most
+a short part of a bad value.  A file has at most :data:`~.limits.MAX_FILE_BYTES` bytes and
+nests arrays and inline tables at most :data:`~.limits.MAX_NESTING` deep (a ``--set`` value too).
 """
 from __future__ import annotations
 
 import dataclasses
 import numbers
 import os
+import re
 from collections.abc import Sequence
 from dataclasses import MISSING, fields
 
 from .. import folders
 from . import checks
 from .laws import LAWS
+from .limits import MAX_FILE_BYTES, MAX_NESTING
 from .mechanism import JOINTS, LOADS, Beam, Mechanism, Pin, PlacedBeam, RigidMotion
 from .outputs import OUTPUTS
 from .refs import BeamPoint, NodeRef
@@ -79,6 +83,17 @@ _VECTOR_FIELDS = {"vector", "center", "velocity"}
 _INTEGER_FIELDS = {"elements", "modes", "axis", "index"}
 _STRING_FIELDS = {"name", "unit", "beam"}
 _HEADER = "# A planar mechanism of ANCF beams (ancf_models); SI units, angles in rad.\n"
+#: The most characters of a key that an error message shows.
+_KEY_SHOWN = 40
+#: What check_nesting looks at: TOML's comments and strings (whose brackets do not nest), brackets.
+_TOKENS = re.compile("|".join((
+    r"#[^\n]*",                     # a comment
+    r'"""(?:\\.|[^\\])*?"""',       # a multi-line basic string
+    r"'''.*?'''",                   # a multi-line literal string
+    r'"(?:\\.|[^"\\\n])*"',         # a basic string
+    r"'[^'\n]*'",                   # a literal string
+    r"[\[\]{}]",                    # a bracket
+)), re.DOTALL)
 
 
 class ModelFile(Specification):
@@ -201,7 +216,10 @@ def read_model(path: str | os.PathLike, assignments: Sequence[str] = ()) -> Mode
     (``"KEY.PATH=VALUE"``, see :func:`assign`) changed its data.  ValueError, one line
     beginning with ``path``, for a bad file; OSError if it cannot be read."""
     with open(path, "rb") as fh:
-        raw = fh.read()
+        raw = fh.read(MAX_FILE_BYTES + 1)
+    if len(raw) > MAX_FILE_BYTES:
+        raise ValueError(f"{checks.shown(os.fspath(path), checks.PATH_SHOWN)}: larger than {MAX_FILE_BYTES} bytes, "
+                         f"the most a mechanism file may have")
     return parse_model(raw.decode("utf-8", errors="replace"), os.fspath(path), assignments)
 
 
@@ -218,9 +236,12 @@ def parse_model(text: str, source: str = "<text>", assignments=()) -> ModelFile:
     """A :class:`ModelFile` from TOML ``text``; ``source`` names it in error messages."""
     tomllib = _tomllib()
     try:
+        check_nesting(text)
         data = tomllib.loads(text)
     except tomllib.TOMLDecodeError as error:
         raise ValueError(f"{source}: TOML syntax error: {error}") from None
+    except ValueError as error:
+        raise ValueError(f"{source}: {error}") from None
     try:
         for assignment in assignments:
             assign(data, assignment)
@@ -240,9 +261,10 @@ def assign(data: dict, text: str) -> None:
     key_path, sep, value = text.partition("=")
     key_path, value = key_path.strip(), value.strip()
     if not sep or not key_path or not value:
-        raise ValueError(f"--set expects KEY.PATH=VALUE, got {text!r}")
+        raise ValueError(f"--set expects KEY.PATH=VALUE, got {checks.shown(text)}")
     steps = _steps(key_path)
     tomllib = _tomllib()
+    check_nesting(value, f"--set {checks.cut(key_path)}: ")
     try:
         parsed = tomllib.loads(f"v = {value}")
         value = parsed["v"] if len(parsed) == 1 else value
@@ -251,16 +273,17 @@ def assign(data: dict, text: str) -> None:
     node, where = data, ""
     for step, following in zip(steps, steps[1:] + [None]):
         if not isinstance(node, list if isinstance(step, int) else dict):
-            raise ValueError(f"--set {key_path}: {where or 'the file'} is not a "
+            raise ValueError(f"--set {checks.cut(key_path)}: {where or 'the file'} is not a "
                              f"{'list' if isinstance(step, int) else 'table'}")
         if isinstance(step, int) and not -len(node) <= step < len(node):
-            raise ValueError(f"--set {key_path}: {where} has {len(node)} entries, no [{step}]")
+            raise ValueError(f"--set {checks.cut(key_path)}: {where} has {len(node)} entries, no [{step}]")
         if following is None:
             node[step] = value
         elif node is data:
             node = node.setdefault(step, [] if isinstance(following, int) else {})
         elif isinstance(node, dict) and step not in node:
-            raise ValueError(f"--set {key_path}: {where} has no key {step!r}; it has {', '.join(node)}")
+            raise ValueError(f"--set {checks.cut(key_path)}: {where} has no key {checks.shown(step)}; "
+                             f"it has {checks.cut(', '.join(map(str, node)))}")
         else:
             node = node[step]
         where = _join(where, step)
@@ -275,18 +298,37 @@ def _steps(key_path: str) -> list:
             steps.append(name)
         for index in indices:
             if not index.endswith("]") or not index[:-1].lstrip("-").isdigit():
-                raise ValueError(f"--set {key_path}: a list index is [N], got [{index}")
+                raise ValueError(f"--set {checks.cut(key_path)}: a list index is [N], got [{checks.cut(index)}")
             steps.append(int(index[:-1]))
         if not name and (not indices or not steps):
-            raise ValueError(f"--set {key_path}: empty key")
+            raise ValueError(f"--set {checks.cut(key_path)}: empty key")
     return steps
 
 
 def _join(path: str, step) -> str:
-    """``path`` extended by a key (``.key``) or a list index (``[n]``)."""
+    """``path`` extended by a key (``.key``, cut to its first characters when long) or a list
+    index (``[n]``)."""
     if isinstance(step, int):
         return f"{path}[{step}]"
-    return f"{path}.{step}" if path else str(step)
+    step = checks.cut(str(step), _KEY_SHOWN)
+    return f"{path}.{step}" if path else step
+
+
+def check_nesting(text: str, prefix: str = "") -> None:
+    """ValueError (its message starting with ``prefix``) if the TOML ``text`` nests arrays and
+    inline tables deeper than :data:`~.limits.MAX_NESTING`: Python's TOML reader is recursive.
+    Brackets inside strings and comments are not counted."""
+    depth = 0
+    for token in _TOKENS.finditer(text):
+        bracket = token.group()
+        if bracket in "[{":
+            depth += 1
+            if depth > MAX_NESTING:
+                line = text.count("\n", 0, token.start()) + 1
+                raise ValueError(f"{prefix}line {line}: arrays and tables nested deeper than {MAX_NESTING}, "
+                                 f"the most a mechanism file may nest")
+        elif bracket in "]}":
+            depth = max(0, depth - 1)
 
 
 def decode(data: dict) -> ModelFile:
@@ -305,14 +347,18 @@ def decode(data: dict) -> ModelFile:
     names = [o.name for o in items["outputs"]]
     for k, name in enumerate(names):
         if name in names[:k]:
-            raise ValueError(f"outputs[{k}].name: another output is called {name!r}")
+            raise ValueError(f"outputs[{k}].name: another output is called {checks.shown(name)}")
     motion = data.get("initial_motion")
     motion = None if motion is None else reader.construct(RigidMotion, motion, "initial_motion")
     gravity = _vector(data.get("gravity", [0.0, 0.0]), "gravity")
     run = _table(data.get("run", {}), "run")
     _known_keys(run, RUN_KEYS, "run", "[run]")
-    mech = _build(Mechanism, dict(beams=reader.frame.beams, gravity=gravity, initial_motion=motion, **items),
-                  "initial_motion" if motion is not None else "joints")
+    try:
+        mech = Mechanism(beams=reader.frame.beams, gravity=gravity, initial_motion=motion, **items)
+    except ValueError as error:   # named by its key path where the message does not name it
+        named = str(error).startswith(("outputs[", "joints[", "loads[", "redundant joints", "beams"))
+        raise ValueError(str(error) if named else f"{'initial_motion' if motion is not None else 'joints'}: "
+                                                  f"{error}") from None
     return ModelFile(mech, **{f"default_{k}": _build(checks.positive, dict(name=k, value=_number(v, _join("run", k))),
                                                      _join("run", k)) for k, v in run.items()})
 
@@ -327,7 +373,7 @@ def _known_keys(table: dict, allowed, path: str, what: str) -> None:
 def _beam(name: str, table, path: str) -> PlacedBeam:
     """The placed beam ``name`` from its table (``start``, ``angle`` and the Beam fields)."""
     table = _table(table, path)
-    _known_keys(table, _PLACEMENT + tuple(f.name for f in fields(Beam)), path, f"beam {name!r}")
+    _known_keys(table, _PLACEMENT + tuple(f.name for f in fields(Beam)), path, f"beam {checks.shown(name)}")
     beam = _Reader(None).construct(Beam, {k: v for k, v in table.items() if k not in _PLACEMENT}, path)
     return _build(PlacedBeam, dict(name=name, beam=beam,
                                    start=_vector(table.get("start", [0.0, 0.0]), _join(path, "start")),
@@ -345,42 +391,45 @@ def _build(cls, kwargs: dict, path: str):
 def _table(value, path: str) -> dict:
     """``value`` if it is a table, else ValueError."""
     if not isinstance(value, dict):
-        raise ValueError(f"{path}: must be a table, got {value!r}")
+        raise ValueError(f"{path}: must be a table, got {checks.shown(value)}")
     return value
 
 
 def _number(value, path: str) -> float:
     """``value`` as float if it is a number (not a boolean), else ValueError."""
     if isinstance(value, bool) or not isinstance(value, (int, float)):
-        raise ValueError(f"{path}: must be a number, got {value!r}")
-    return float(value)
+        raise ValueError(f"{path}: must be a number, got {checks.shown(value)}")
+    try:
+        return float(value)
+    except OverflowError:        # an integer beyond the floats
+        raise ValueError(f"{path}: must be a number of at most about 1.8e308, got {checks.shown(value)}") from None
 
 
 def _integer(value, path: str) -> int:
     """``value`` if it is an integer (not a boolean), else ValueError."""
     if isinstance(value, bool) or not isinstance(value, int):
-        raise ValueError(f"{path}: must be an integer, got {value!r}")
+        raise ValueError(f"{path}: must be an integer, got {checks.shown(value)}")
     return value
 
 
 def _string(value, path: str) -> str:
     """``value`` if it is a string, else ValueError."""
     if not isinstance(value, str):
-        raise ValueError(f"{path}: must be a string, got {value!r}")
+        raise ValueError(f"{path}: must be a string, got {checks.shown(value)}")
     return value
 
 
 def _list(value, path: str) -> list:
     """``value`` if it is a list (array), else ValueError."""
     if not isinstance(value, list):
-        raise ValueError(f"{path}: must be a list, got {value!r}")
+        raise ValueError(f"{path}: must be a list, got {checks.shown(value)}")
     return value
 
 
 def _vector(value, path: str) -> tuple:
     """``value`` as a pair of floats if it is a list of two numbers, else ValueError."""
     if not isinstance(value, list) or len(value) != 2:
-        raise ValueError(f"{path}: must be a pair [x, y] of numbers, got {value!r}")
+        raise ValueError(f"{path}: must be a pair [x, y] of numbers, got {checks.shown(value)}")
     return tuple(_number(v, f"{path}[{i}]") for i, v in enumerate(value))
 
 
@@ -409,8 +458,8 @@ class _Reader:
             raise ValueError(f"{path}: missing key 'type' (the {label} type: {_names(classes)})")
         name = table.pop("type")
         by_name = {cls.__name__: cls for cls in classes}
-        if name not in by_name:
-            raise ValueError(f"{path}.type: unknown {label} type {name!r}; one of {_names(classes)}")
+        if not isinstance(name, str) or name not in by_name:
+            raise ValueError(f"{path}.type: unknown {label} type {checks.shown(name)}; one of {_names(classes)}")
         return self.construct(by_name[name], table, path)
 
     def construct(self, cls, table, path: str):
@@ -446,8 +495,8 @@ class _Reader:
             raise ValueError(f"{path}: must be a node {{ beam = NAME, index = N }}, not a point along a beam")
         place = self.construct(cls, table, path)
         if place.beam not in {b.name for b in self.frame.beams}:
-            raise ValueError(f"{path}.beam: no beam named {place.beam!r}; beams are "
-                             f"{', '.join(b.name for b in self.frame.beams)}")
+            raise ValueError(f"{path}.beam: no beam named {checks.shown(place.beam)}; beams are "
+                             f"{checks.cut(', '.join(b.name for b in self.frame.beams))}")
         if cls is NodeRef:
             _build(self.frame.node, dict(ref=place), _join(path, "index"))
         return place

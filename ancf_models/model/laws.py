@@ -17,6 +17,7 @@ from typing import Sequence, Union
 import numpy as np
 
 from . import checks
+from .limits import MAX_BREAKPOINTS
 from .values import Value
 
 
@@ -92,19 +93,36 @@ class SpinUpRamp(Value):
 
 
 Smooth = Union[Constant, ExponentialRise, Linear, SpinUpRamp]
+#: The smooth law types: the pieces a Piecewise may hold.
+SMOOTH = (Constant, ExponentialRise, Linear, SpinUpRamp)
 
 
 class Piecewise(Value):
     """Smooth ``pieces`` switched at increasing ``breakpoints`` (s).
 
     Piece ``k`` holds on ``(breakpoints[k-1], breakpoints[k]]``: the value at a
-    breakpoint belongs to the piece before it, as in eq. 46 (``t <= t_c``).
+    breakpoint belongs to the piece before it, as in eq. 46 (``t <= t_c``).  Each piece is
+    one of the smooth laws (:data:`SMOOTH`); a Piecewise or a SpinUp inside a Piecewise is
+    refused (write its pieces into the outer one).  At most :data:`~.limits.MAX_BREAKPOINTS`
+    breakpoints.
     """
 
     pieces: tuple
     breakpoints: tuple
 
     def __post_init__(self):
+        for name in ("pieces", "breakpoints"):
+            value = getattr(self, name)
+            if not isinstance(value, (tuple, list)):
+                raise ValueError(f"Piecewise.{name} must be a list, got {checks.shown(value)}")
+        if len(self.breakpoints) > MAX_BREAKPOINTS:
+            raise ValueError(f"Piecewise.breakpoints: at most {MAX_BREAKPOINTS}, got {len(self.breakpoints)}")
+        for k, piece in enumerate(self.pieces):
+            if not isinstance(piece, SMOOTH):
+                raise ValueError(f"Piecewise.pieces[{k}] must be a smooth law ("
+                                 f"{', '.join(t.__name__ for t in SMOOTH)}), got {type(piece).__name__}: a "
+                                 f"Piecewise or SpinUp inside a Piecewise is not supported; put its pieces "
+                                 f"into the outer one")
         object.__setattr__(self, "pieces", tuple(self.pieces))
         object.__setattr__(self, "breakpoints", tuple(
             checks.positive(f"breakpoints[{i}]", b) for i, b in enumerate(self.breakpoints)))

@@ -22,7 +22,9 @@ import numpy as np
 
 from . import checks
 from .laws import LAWS, Constant, Law, breakpoints, evaluate
-from .outputs import OUTPUTS
+from .limits import MAX_ELEMENTS, MAX_NAME
+from .outputs import OUTPUTS, check_output
+from .redundancy import check_redundant_joints
 from .refs import BeamPoint, NodeRef
 from .specification import Specification
 from .values import Value
@@ -40,6 +42,7 @@ class Beam(Value):
     modes (None or an integer >= 1): how many elastic modes represent the beam in a
     modal engine (the floating frame of reference formulation, ``engine="ffr"``);
     None leaves the choice to the engine; the ANCF engines ignore it.
+    At most :data:`~ancf_models.model.limits.MAX_ELEMENTS` elements (in a whole mechanism too).
     """
 
     length: float
@@ -58,11 +61,21 @@ class Beam(Value):
                 if value is not None:
                     object.__setattr__(self, f.name, checks.integer_at_least("modes", value, 1))
             elif f.name == "elements":
-                object.__setattr__(self, f.name, checks.integer_at_least("elements", value, 1))
+                elements = checks.integer_at_least("elements", value, 1)
+                if elements > MAX_ELEMENTS:
+                    raise ValueError(f"elements must be at most {MAX_ELEMENTS}, got {elements}")
+                object.__setattr__(self, f.name, elements)
             elif f.name == "stiffness_damping":
                 object.__setattr__(self, f.name, checks.non_negative(f.name, value))
             else:
                 object.__setattr__(self, f.name, checks.positive(f.name, value))
+        derived = {"density * area": self.mass_per_length, "youngs_modulus * area": self.axial_stiffness,
+                   "youngs_modulus * second_moment_of_area": self.bending_stiffness,
+                   "stiffness_damping * youngs_modulus * area": self.stiffness_damping * self.axial_stiffness}
+        for name, value in derived.items():
+            if not (math.isfinite(value) and (value > 0.0 or name.startswith("stiffness_damping"))):
+                raise ValueError(f"{name} must be a finite number > 0 (the fields are too large or too small "
+                                 f"together), got {value!r}")
 
     @property
     def mass_per_length(self) -> float:
@@ -94,8 +107,9 @@ class PlacedBeam(Value):
     angle: float = 0.0
 
     def __post_init__(self):
-        if not isinstance(self.name, str) or not self.name:
-            raise ValueError(f"beam name must be a non-empty string, got {self.name!r}")
+        if not isinstance(self.name, str) or not 0 < len(self.name) <= MAX_NAME:
+            raise ValueError(f"beam name must be a string of 1 to {MAX_NAME} characters, "
+                             f"got {checks.shown(self.name)}")
         if not isinstance(self.beam, Beam):
             raise ValueError(f"beam {self.name!r}: beam must be a Beam, got {type(self.beam).__name__}")
         object.__setattr__(self, "start", checks.vector2(f"{self.name}.start", self.start))
@@ -299,30 +313,45 @@ class Mechanism(Specification):
         return self
 
     def __post_init__(self):
-        object.__setattr__(self, "beams", tuple(self.beams))
-        object.__setattr__(self, "joints", tuple(self.joints))
-        object.__setattr__(self, "loads", tuple(self.loads))
-        object.__setattr__(self, "outputs", tuple(self.outputs))
+        for name in ("beams", "joints", "loads", "outputs"):
+            value = getattr(self, name)
+            if not isinstance(value, (tuple, list)):
+                raise ValueError(f"{name} must be a tuple or list, got {checks.shown(value)}")
+            object.__setattr__(self, name, tuple(value))
         object.__setattr__(self, "gravity", checks.vector2("gravity", self.gravity))
         if not self.beams:
             raise ValueError("a mechanism needs at least one beam")
+        for k, placed in enumerate(self.beams):
+            if not isinstance(placed, PlacedBeam):
+                raise ValueError(f"beams[{k}] must be a PlacedBeam, got {type(placed).__name__}")
         names = [b.name for b in self.beams]
         if len(set(names)) != len(names):
-            raise ValueError(f"beam names must be unique, got {names}")
+            raise ValueError(f"beam names must be unique, got {checks.shown(names)}")
+        elements = sum(b.beam.elements for b in self.beams)
+        if elements > MAX_ELEMENTS:
+            raise ValueError(f"beams: a mechanism has at most {MAX_ELEMENTS} elements in all, got {elements}")
         for name, allowed in (("joints", JOINTS), ("loads", LOADS), ("outputs", OUTPUTS)):
             for k, item in enumerate(getattr(self, name)):
                 if not isinstance(item, allowed):
                     raise ValueError(f"{name}[{k}] must be one of {', '.join(t.__name__ for t in allowed)}, "
                                      f"got {type(item).__name__}")
-        for item in self.joints + self.loads:
-            for ref in _node_refs(item):
-                self.node(ref)
+        for name in ("joints", "loads"):
+            for k, item in enumerate(getattr(self, name)):
+                for f in fields(item):
+                    if f.name.startswith("node_") or (f.name == "node" and name == "joints"):
+                        ref = getattr(item, f.name)
+                        if not isinstance(ref, NodeRef):
+                            raise ValueError(f"{name}[{k}].{f.name} must be a NodeRef, got {checks.shown(ref)}")
+                        self.node(ref)
         for load in self.loads:
             if isinstance(load, (Moment, PointForce)):
                 if isinstance(load.node, BeamPoint):
                     self.beam(load.node.beam)
-                elif not isinstance(load.node, NodeRef):
-                    raise ValueError(f"{type(load).__name__} acts at a NodeRef or a BeamPoint, got {load.node!r}")
+                elif isinstance(load.node, NodeRef):
+                    self.node(load.node)
+                else:
+                    raise ValueError(f"{type(load).__name__} acts at a NodeRef or a BeamPoint, "
+                                     f"got {checks.shown(load.node)}")
                 if not isinstance(load.law, LAWS):
                     raise ValueError(f"{type(load).__name__}.law must be one of "
                                      f"{', '.join(t.__name__ for t in LAWS)}, got {type(load.law).__name__}")
@@ -334,9 +363,15 @@ class Mechanism(Specification):
             if not np.allclose(a, b, rtol=0.0, atol=1e-12 * (1.0 + np.abs(a).max())):
                 raise ValueError(f"pinned nodes {pin.node_a} and {pin.node_b} must coincide, "
                                  f"they are at {tuple(a)} and {tuple(b)}")
+        check_redundant_joints(self)
+        for k, out in enumerate(self.outputs):
+            try:
+                check_output(self, out)
+            except ValueError as error:
+                raise ValueError(f"outputs[{k}] ({type(out).__name__}): {error}") from None
         out_names = [o.name for o in self.outputs]
         if len(set(out_names)) != len(out_names):
-            raise ValueError(f"output names must be unique, got {out_names}")
+            raise ValueError(f"output names must be unique, got {checks.shown(out_names)}")
 
     def _check_initial_motion(self) -> None:
         """ValueError unless the initial motion (rest, or ``initial_motion``) fits every joint: fixed positions stay,
@@ -377,7 +412,7 @@ class Mechanism(Specification):
         n = self.beam(ref.beam).beam.elements
         index = ref.index + n + 1 if ref.index < 0 else ref.index
         if not 0 <= index <= n:
-            raise ValueError(f"node index {ref.index} out of range for beam {ref.beam!r} "
+            raise ValueError(f"node index {checks.shown(ref.index)} out of range for beam {ref.beam!r} "
                              f"with {n} elements (allowed {-(n + 1)} .. {n})")
         return NodeRef(ref.beam, index)
 
@@ -428,6 +463,3 @@ class Mechanism(Specification):
         reference = np.concatenate([b.reference_nodes() for b in self.beams])
         return dict(zip(refs, self.initial_motion.nodal_velocities(reference)))
 
-
-def _node_refs(item) -> list:
-    return [getattr(item, f.name) for f in fields(item) if isinstance(getattr(item, f.name), NodeRef)]

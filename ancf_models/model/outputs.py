@@ -7,12 +7,15 @@ engine reports every output the same way.
 """
 from __future__ import annotations
 
+from dataclasses import fields
 from typing import TYPE_CHECKING, Mapping
 
 import numpy as np
 
+from . import checks
 from .kinematics import point_position
-from .refs import NodeRef
+from .limits import MAX_NAME
+from .refs import BeamPoint, NodeRef
 from .values import Value
 
 if TYPE_CHECKING:
@@ -179,6 +182,39 @@ class Displacement(Value):
     def evaluate(self, mech: Mechanism, q: Mapping) -> np.ndarray:
         reference = {ref: mech.reference(ref)[None, :] for ref in self.nodes(mech)}
         return _point(mech, self.where, q)[:, self.axis] - _point(mech, self.where, reference)[0, self.axis]
+
+
+#: The fields of outputs that are places on the mechanism; those typed NodeRef must be nodes.
+_PLACE_FIELDS = ("start", "end", "base", "tip", "point", "where", "node")
+
+
+def check_output(mech: Mechanism, out) -> None:
+    """ValueError unless the output ``out`` fits ``mech``: a name (1 to :data:`~.limits.MAX_NAME`
+    characters), places that are nodes or points of its beams, a chord whose ends are apart."""
+    if not isinstance(out.name, str) or not 0 < len(out.name) <= MAX_NAME:
+        raise ValueError(f"name must be a string of 1 to {MAX_NAME} characters, got {checks.shown(out.name)}")
+    if not isinstance(out.unit, str):
+        raise ValueError(f"unit must be a string, got {checks.shown(out.unit)}")
+    for f in fields(out):
+        if f.name not in _PLACE_FIELDS:
+            continue
+        place = getattr(out, f.name)
+        allowed = (NodeRef,) if f.type == "NodeRef" else (NodeRef, BeamPoint)
+        if not isinstance(place, allowed):
+            raise ValueError(f"{f.name} must be a {' or a '.join(t.__name__ for t in allowed)}, "
+                             f"got {checks.shown(place)}")
+        if isinstance(place, NodeRef):
+            mech.node(place)
+        else:
+            mech.beam(place.beam)
+    if isinstance(out, (ChordAngle, ChordDeflection)):   # a chord from start to end: it needs a length
+        ends = [_as_node(mech, out.start), _as_node(mech, out.end)]
+        reference = {ref: mech.reference(ref)[None, :] for end in (out.start, out.end)
+                     for ref in _point_nodes(mech, end)}
+        a, b = (_point(mech, end, reference)[0] for end in (out.start, out.end))
+        if ends[0] == ends[1] or np.hypot(*(b - a)) <= 1e-12 * (1.0 + np.abs(a).max()):
+            raise ValueError(f"start and end are at one place ({ends[0]}, {ends[1]}): the chord between them "
+                             f"has no direction")
 
 
 def required_nodes(mech: Mechanism, outputs) -> list:

@@ -3,6 +3,7 @@ from __future__ import annotations
 
 import dataclasses
 
+from ..model import checks
 from ..model.mechanism import Beam
 
 
@@ -23,11 +24,11 @@ def parse_assignment(text: str) -> tuple:
     name, sep, value = text.partition("=")
     name, value = name.strip(), value.strip()
     if not sep or not name or not value:
-        raise ValueError(f"--set expects NAME=VALUE, got {text!r}")
+        raise ValueError(f"--set expects NAME=VALUE, got {checks.shown(text)}")
     try:
         number = float(value)
     except ValueError:
-        raise ValueError(f"--set {name}: value must be a number, got {value!r}") from None
+        raise ValueError(f"--set {checks.shown(name)}: value must be a number, got {checks.shown(value)}") from None
     return name, number
 
 
@@ -38,7 +39,8 @@ def with_fields(spec, assignments: dict):
     nested: dict[str, dict[str, float]] = {}
     for name, value in assignments.items():
         if name not in allowed:
-            raise ValueError(f"unknown field {name!r} for {type(spec).__name__}; allowed: {', '.join(allowed)}")
+            raise ValueError(f"unknown field {checks.shown(name)} for {type(spec).__name__}; "
+                             f"allowed: {', '.join(allowed)}")
         if "." in name:
             beam, attr = name.split(".", 1)
             nested.setdefault(beam, {})[attr] = value

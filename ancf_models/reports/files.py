@@ -2,12 +2,21 @@
 
 Every file is written to a temporary file beside its destination and renamed
 into place when complete; on any error the temporary file is removed and the
-destination is untouched.
+destination is untouched.  Several files that belong together (a CSV and its
+record) are all written to temporary files first and renamed only when every
+one is complete, so that a full disk leaves all of them as they were; their
+renames are made under an exclusive lock of their folder, so that two runs
+writing the same files leave one run's files, never a mix.
+
+A failure of the file system while writing raises :class:`OSError` naming the
+destination (not the temporary file) in its ``filename``, with the system's
+reason in ``strerror``: the command line reports it as one line.
 """
 from __future__ import annotations
 
 import contextlib
 import csv
+import io
 import json
 import math
 import os
@@ -16,6 +25,11 @@ import numpy as np
 
 from .. import folders
 
+try:
+    import fcntl
+except ImportError:        # not on Windows: renames made together are then not locked
+    fcntl = None
+
 
 @contextlib.contextmanager
 def atomic_path(path, name: str = "output"):
@@ -23,16 +37,64 @@ def atomic_path(path, name: str = "output"):
 
     The temporary file is created with mode 0666 less the umask, as ``open`` would
     create ``path`` itself, so the file keeps the user's permissions once renamed.
-    ``name`` labels the ValueError raised when the folder is missing or read-only.
+    ``name`` labels the ValueError raised when the folder is missing or read-only,
+    or when ``path`` is a folder.  An OSError while writing or renaming is raised
+    again naming ``path`` (see the module documentation).
     """
-    path = folders.writable_file(name, path)
-    tmp = _new_file(os.path.dirname(os.path.abspath(path)), os.path.splitext(path)[1])
-    try:
+    with atomic_paths([path], name) as (tmp,):
         yield tmp
-        os.replace(tmp, path)
+
+
+@contextlib.contextmanager
+def atomic_paths(paths, name: str = "output"):
+    """Yield temporary paths beside each of ``paths``; when the block ends without an error,
+    rename each to its destination, in order (see :func:`atomic_path`)."""
+    paths = [folders.writable_file(name, path) for path in paths]
+    temporary = []
+    try:
+        for path in paths:
+            temporary.append(_new_file(os.path.dirname(os.path.abspath(path)), os.path.splitext(path)[1]))
+        yield tuple(temporary)
+        with _folder_lock(os.path.dirname(os.path.abspath(paths[0])), len(paths) > 1):
+            for path, tmp in zip(paths, temporary):
+                os.replace(tmp, path)
+    except OSError as error:
+        by_name = dict(zip(temporary, paths))
+        path = by_name.get(error.filename, paths[min(len(temporary), len(paths) - 1)])
+        raise type(error)(error.errno, error.strerror or str(error), path) from None
     finally:
-        if os.path.exists(tmp):
-            os.unlink(tmp)
+        for tmp in temporary:
+            if os.path.exists(tmp):
+                os.unlink(tmp)
+
+
+@contextlib.contextmanager
+def _folder_lock(folder: str, wanted: bool = True):
+    """Hold an exclusive lock (``flock``) of ``folder`` while the block runs, where the system
+    has one and ``wanted``: files renamed together under it are never interleaved with those of
+    another writer in the same folder.  Nothing is created."""
+    if not wanted or fcntl is None:
+        yield
+        return
+    fd = os.open(folder, os.O_RDONLY)
+    try:
+        fcntl.flock(fd, fcntl.LOCK_EX)
+        yield
+    finally:
+        os.close(fd)    # releases the lock
+
+
+def write_texts(files: dict, name: str = "output") -> None:
+    """Write the texts of ``files`` (path -> str, UTF-8) together: every one to a temporary
+    file first, then each renamed into place in the order given (:func:`atomic_paths`)."""
+    with atomic_paths(list(files), name) as temporary:
+        for tmp, text in zip(temporary, files.values()):
+            try:
+                with open(tmp, "w", encoding="utf-8", newline="") as fh:
+                    fh.write(text)
+            except OSError as error:
+                error.filename = tmp   # named as its destination by atomic_paths
+                raise
 
 
 def _new_file(folder: str, suffix: str) -> str:
@@ -55,13 +117,20 @@ def cell(value, fmt: str = "%.12g") -> str:
     return str(value)
 
 
+def csv_text(header, rows, fmt: str = "%.12g") -> str:
+    """``rows`` (sequences of cells, see :func:`cell`) under ``header`` as CSV text; cells holding
+    commas are quoted."""
+    out = io.StringIO()
+    writer = csv.writer(out, lineterminator="\n")
+    writer.writerow(header)
+    writer.writerows([cell(v, fmt) for v in row] for row in rows)
+    return out.getvalue()
+
+
 def write_csv(path, header, rows, fmt: str = "%.12g", name: str = "output") -> None:
     """Write ``rows`` (sequences of cells, see :func:`cell`) under ``header`` as CSV to ``path``,
     atomically; cells holding commas are quoted."""
-    with atomic_path(path, name) as tmp, open(tmp, "w", newline="") as fh:
-        writer = csv.writer(fh, lineterminator="\n")
-        writer.writerow(header)
-        writer.writerows([cell(v, fmt) for v in row] for row in rows)
+    write_texts({path: csv_text(header, rows, fmt)}, name)
 
 
 def _jsonable(value):
@@ -72,10 +141,14 @@ def _jsonable(value):
     raise TypeError(f"not JSON serialisable: {type(value).__name__}")
 
 
+def json_text(data, allow_nan: bool = False) -> str:
+    """``data`` (NumPy values allowed) as indented JSON text."""
+    return json.dumps(data, indent=1, default=_jsonable, allow_nan=allow_nan)
+
+
 def write_json(path, data, allow_nan: bool = False, name: str = "output") -> None:
     """Write ``data`` (NumPy values allowed) as indented JSON to ``path``, atomically."""
-    with atomic_path(path, name) as tmp, open(tmp, "w") as fh:
-        json.dump(data, fh, indent=1, default=_jsonable, allow_nan=allow_nan)
+    write_texts({path: json_text(data, allow_nan)}, name)
 
 
 def save_figure(fig, path) -> None:

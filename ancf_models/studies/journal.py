@@ -85,13 +85,17 @@ class Journal:
         journal's folder is made if missing)."""
         payload = pickle.dumps((key, value), protocol=pickle.HIGHEST_PROTOCOL)
         frame = _HEAD.pack(len(payload), hashlib.sha256(payload).digest()) + payload
-        os.makedirs(os.path.dirname(os.path.abspath(self.path)), exist_ok=True)
-        with open(self.path, "ab") as fh:
-            if fh.tell() == 0:
-                frame = MAGIC + frame
-            fh.write(frame)
-            fh.flush()
-            os.fsync(fh.fileno())
+        try:
+            os.makedirs(os.path.dirname(os.path.abspath(self.path)), exist_ok=True)
+            with open(self.path, "ab") as fh:
+                if fh.tell() == 0:
+                    frame = MAGIC + frame
+                fh.write(frame)
+                fh.flush()
+                os.fsync(fh.fileno())
+        except OSError as error:   # e.g. a full disk: the error names the journal
+            error.filename = error.filename or self.path
+            raise
         self.done[key] = value
 
     def remove(self) -> None:

@@ -12,16 +12,21 @@
   of order (joint force / stiffness) and the step is limited by the stiffest mode.
 - ``penalty_stiffness`` (N/m, explicit solvers only, default None: the largest
   element axial stiffness ``E a / l`` of the mechanism).
-- ``newton_residual`` ("force", default, or "increment"; dynamic runs) and
-  ``newton_absolute_tolerance`` (default None): with "force" Newton converges when
-  the residual of the equations of motion has dropped by the relative Newton
-  tolerance or its norm is below the absolute tolerance (N, default
-  :func:`round_off_tolerance`, at least Exudyn's own 1e-10).  Exudyn's 1e-10 alone
-  lies below the round-off of the elastic forces of very stiff beams, where Newton
-  then stalls.  With "increment" (Exudyn's ``newton.residualMode`` 1) Newton
-  converges when the norm of its increment (accelerations, m/s^2 and 1/s^2) is
-  below the absolute tolerance (default 1e-10), which also holds for fine meshes
-  of very stiff beams (docs/limits.md).
+- ``newton_residual`` ("increment", default, or "force"; dynamic runs),
+  ``jacobian_update`` ("step", default, or "contraction"; dynamic runs with modified Newton) and
+  ``newton_absolute_tolerance`` (default None), the Newton criterion (docs/limits.md, "Newton's
+  criterion").  With "increment" (Exudyn's ``newton.residualMode`` 1) Newton converges when the
+  norm of its increment (accelerations, m/s^2 and 1/s^2) has dropped by the relative Newton
+  tolerance from the step's first increment, or is below the absolute tolerance (default 1e-10).
+  With "force" it converges when the residual of the equations of motion has dropped by the
+  relative tolerance from its value at the step's start, or its norm is below the absolute
+  tolerance (N, default :func:`round_off_tolerance`, at least Exudyn's own 1e-10); on very stiff
+  beams that start is dominated by elastic forces, and "converged" runs drift far from the true
+  motion.  ``jacobian_update`` "step" evaluates the Jacobian afresh at the start of every step
+  (Exudyn's ``modifiedNewtonJacUpdatePerStep``); "contraction" keeps it across steps until Newton
+  contracts too slowly (Exudyn's own), which on very stiff beams lets a stale Jacobian's slow
+  contraction pass for convergence.  docs/limits.md gives the stiffnesses over which the
+  defaults were measured to be right or to fail loudly.
 """
 from __future__ import annotations
 
@@ -32,7 +37,7 @@ from ...model.mechanism import Mechanism
 NAME = "exudyn"
 _OPTIONS = {"reduced_integration": 0, "linear_solver": "sparse", "modified_newton": True,
             "solver": "generalized-alpha", "penalty_stiffness": None, "newton_absolute_tolerance": None,
-            "newton_residual": "force"}
+            "newton_residual": "increment", "jacobian_update": "step"}
 #: Exudyn's fixed-step explicit solvers accepted by the ``solver`` option.
 EXPLICIT_SOLVERS = ("RK44", "RK67", "RK33", "ExplicitMidpoint", "ExplicitEuler")
 
@@ -46,7 +51,8 @@ def engine_options(options: dict) -> dict:
     checks.one_of("linear_solver", merged["linear_solver"], ("sparse", "dense"))
     checks.one_of("modified_newton", merged["modified_newton"], (False, True))
     checks.one_of("solver", merged["solver"], ("generalized-alpha",) + EXPLICIT_SOLVERS)
-    checks.one_of("newton_residual", merged["newton_residual"], ("force", "increment"))
+    checks.one_of("newton_residual", merged["newton_residual"], ("increment", "force"))
+    checks.one_of("jacobian_update", merged["jacobian_update"], ("step", "contraction"))
     for name in ("penalty_stiffness", "newton_absolute_tolerance"):
         if merged[name] is not None:
             merged[name] = checks.positive(name, merged[name])

@@ -56,6 +56,7 @@ def dynamic_settings(mechanism: Mechanism, settings, options: dict) -> "exu.Simu
     ti.generalizedAlpha.spectralRadius = settings.spectral_radius
     ti.newton.relativeTolerance = settings.newton_tolerance
     ti.newton.useModifiedNewton = options["modified_newton"]
+    ti.newton.modifiedNewtonJacUpdatePerStep = options["jacobian_update"] == "step"
     increment = options["newton_residual"] == "increment"
     ti.newton.residualMode = 1 if increment else 0
     ti.newton.absoluteTolerance = options["newton_absolute_tolerance"] or (

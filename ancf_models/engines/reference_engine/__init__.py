@@ -8,11 +8,12 @@ Newton with load stepping.  Engine options: see
 :func:`reference_solver.integrators.integrate` and
 :func:`reference_solver.static.solve_static`.  It does not import Exudyn.
 
-``newton_tolerance`` is relative to the step: a Newton correction is
-accepted when its norm (positions in units of the longest beam, slopes as
-they are) is below the tolerance times that of the coordinates' change over
-the time step (static: over the load step), or below the round-off floor of
-the elastic forces.  ``info`` counts ``jacobian_evaluations`` (fresh
+``newton_tolerance`` is relative to the unknowns: a Newton correction of the
+accelerations is accepted when its norm (measured by the coordinates it moves
+over the step: positions in units of the longest beam, slopes as they are) is
+below the tolerance times that of the accelerations themselves (static: of the
+load step's change of the coordinates), or below the round-off floor of the
+elastic forces.  ``info`` counts ``jacobian_evaluations`` (fresh
 analytic iteration matrices), ``jacobian_turns`` (stored element matrices
 turned to the current chords), ``jacobian_factorizations`` and
 ``force_evaluations``.

@@ -1,0 +1,150 @@
+"""Input limits checked at load (docs/limits.md, "Input limits"): every field's type, laws inside
+laws, nesting depth, sizes; an engine's internal error is never reported as bad input; messages
+quote at most a short part of a bad value; redundant joints are refused by every engine alike; a
+chord whose ends are one node is bad input.  Each of these was a traceback, a hang or a
+misreported error before (issue 22)."""
+import time
+
+import numpy as np
+import pytest
+
+from ancf_models import (Beam, Clamp, Mechanism, NodeRef, Pendulum, Pin, PinToGround, PlacedBeam, SimulationError,
+                         SliderCrank, simulate)
+from ancf_models.cli import main
+from ancf_models.engines import ENGINES, get_engine
+from ancf_models.model.files import model_text, parse_model
+from ancf_models.model.laws import Constant, Piecewise, SpinUp
+from ancf_models.model.limits import MAX_ELEMENTS, MAX_FILE_BYTES, MAX_NESTING
+from ancf_models.model.outputs import ChordDeflection
+
+from conftest import STEEL
+
+SLIDER_CRANK = model_text(SliderCrank(moment="eq46"))
+LAW = ('law = { type = "Piecewise", pieces = [{ type = "ExponentialRise", amplitude = 0.01, time_constant = 0.167 }, '
+       '{ type = "Constant", value = 0.0 }], breakpoints = [0.7] }')
+assert LAW in SLIDER_CRANK
+
+
+def _error(in_tmp, capsys, text, *extra, status=2) -> str:
+    """Write ``text`` as m.toml, run it; the one line on stderr (exit status ``status``)."""
+    (in_tmp / "m.toml").write_text(text)
+    start = time.perf_counter()
+    assert main(["run", "m.toml", "--t-end", "0.01", *extra]) == status
+    assert time.perf_counter() - start < 20           # no hang (each took well under a second)
+    out, err = capsys.readouterr()
+    lines = err.splitlines()
+    assert out == "" and len(lines) == 1 and lines[0].startswith("error: ") and len(lines[0]) < 400, err[:2000]
+    return lines[0]
+
+
+# ---------------------------------------------------------------- types
+@pytest.mark.parametrize("old, path", [
+    ('type = "PinToGround"', "joints[0].type"), ('type = "Moment"', "loads[0].type"),
+    ('type = "ChordAngle"', "outputs[0].type"), ('law = { type = "Piecewise"', "loads[0].law.type")])
+@pytest.mark.parametrize("value", ["[1, 2]", "{ a = 1 }"])
+def test_a_list_or_table_where_a_type_name_belongs(in_tmp, capsys, old, path, value):
+    text = SLIDER_CRANK.replace(old, old.replace('"PinToGround"', value).replace('"Moment"', value)
+                                .replace('"ChordAngle"', value).replace('"Piecewise"', value), 1)
+    assert f"{path}: unknown" in _error(in_tmp, capsys, text)
+
+
+@pytest.mark.parametrize("inner", ['{ type = "Piecewise", pieces = [{ type = "Constant", value = 1.0 }], '
+                                   'breakpoints = [] }', '{ type = "SpinUp", final_rate = 1.0, duration = 0.5 }'])
+def test_a_law_inside_a_piecewise_is_refused(in_tmp, capsys, inner):
+    text = SLIDER_CRANK.replace('{ type = "Constant", value = 0.0 }', inner)
+    line = _error(in_tmp, capsys, text)
+    assert "loads[0].law: Piecewise.pieces[1] must be a smooth law" in line
+    with pytest.raises(ValueError, match="smooth law"):
+        Piecewise((Constant(1.0), SpinUp(1.0, 0.5)), (0.5,))
+
+
+# ---------------------------------------------------------------- nesting
+@pytest.mark.parametrize("value", ["[" * 1000 + "]" * 1000, "{ a = " * 400 + "1" + " }" * 400,
+                                   '{ type = "Piecewise", breakpoints = [1.0], pieces = [' * 200 + "]" * 200])
+def test_deep_nesting_is_refused_before_the_toml_reader(in_tmp, capsys, value):
+    line = _error(in_tmp, capsys, SLIDER_CRANK.replace("[run]", f"x = {value}\n\n[run]"))
+    assert f"nested deeper than {MAX_NESTING}" in line
+
+
+def test_brackets_in_strings_and_comments_do_not_nest():
+    name = "x" + "[" * (2 * MAX_NESTING)
+    text = SLIDER_CRANK.replace('name = "slider_x"', f'name = "{name}"  # {"{" * (2 * MAX_NESTING)}')
+    assert parse_model(text).model.outputs[1].name == name
+
+
+# ---------------------------------------------------------------- sizes
+@pytest.mark.parametrize("elements", [1_000_000_000, 2**63 - 1, 1_000_000, MAX_ELEMENTS + 1])
+def test_too_many_elements_is_bad_input_at_once(in_tmp, capsys, elements):
+    line = _error(in_tmp, capsys, SLIDER_CRANK.replace("elements = 8", f"elements = {elements}"))
+    assert f"beams.rod: elements must be at most {MAX_ELEMENTS}" in line
+
+
+def test_too_many_elements_in_all_is_bad_input():
+    beam = Beam(length=1.0, elements=MAX_ELEMENTS // 2 + 1, **STEEL)
+    with pytest.raises(ValueError, match=f"at most {MAX_ELEMENTS} elements in all"):
+        Mechanism(beams=(PlacedBeam("a", beam), PlacedBeam("b", beam)))
+
+
+@pytest.mark.parametrize("step", ["1e-300", "1e-9"])
+def test_too_many_steps_is_bad_input_at_once(in_tmp, capsys, step):
+    assert "step must be >=" in _error(in_tmp, capsys, SLIDER_CRANK, "--t-end", "10", "--step", step)
+
+
+def test_a_huge_file_is_refused_before_it_is_parsed(in_tmp, capsys):
+    text = SLIDER_CRANK.replace("[run]", f"x = [{'1.0, ' * (MAX_FILE_BYTES // 5)}]\n\n[run]")
+    assert f"larger than {MAX_FILE_BYTES} bytes" in _error(in_tmp, capsys, text)
+
+
+def test_a_long_bad_value_is_quoted_in_part(in_tmp, capsys):
+    name = "x" * 500_000
+    line = _error(in_tmp, capsys, SLIDER_CRANK.replace('name = "slider_x"', f'name = "{name}"'))
+    assert "outputs[1]" in line and "xxx..." in line                 # _error: the line is < 400 characters
+
+
+# ---------------------------------------------------------------- internal errors
+def test_an_engines_internal_error_is_a_failed_simulation_not_bad_input(in_tmp, capsys, monkeypatch):
+    engine = get_engine("reference")
+
+    def broken(*args, **kwargs):
+        return np.zeros(3).reshape(2, 2)          # NumPy's ValueError, as from a shape mismatch
+
+    monkeypatch.setattr(type(engine), "dynamic", broken)
+    with pytest.raises(SimulationError, match="internal error: ValueError: cannot reshape"):
+        simulate(Pendulum(), "reference", t_end=0.01)
+    assert main(["run", "pendulum", "--engine", "reference", "--t-end", "0.01"]) == 1
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and "reference engine failed: internal error" in err
+
+
+def test_the_packages_own_value_errors_stay_bad_input():
+    with pytest.raises(ValueError, match="reduced_integration"):
+        simulate(Pendulum(), t_end=0.01, options={"reduced_integration": 5})
+
+
+# ---------------------------------------------------------------- redundant joints, chords
+BEAM = Beam(length=0.4, elements=2, **STEEL)
+TWO = (PlacedBeam("a", BEAM), PlacedBeam("b", BEAM, start=(0.4, 0.0)))
+PIN = Pin(NodeRef("a", -1), NodeRef("b", 0))
+
+
+@pytest.mark.parametrize("joints, named", [
+    ((PinToGround(NodeRef("a", 0)), PIN, PIN), "joints[2] (Pin at a[-1] and b[0]) joins nodes already joined by "
+                                               "joints[1]"),
+    ((PinToGround(NodeRef("a", 0)), Clamp(NodeRef("a", 0))), "joints[1] (Clamp at a[0])"),
+    ((Clamp(NodeRef("a", 0)), PIN, PinToGround(NodeRef("a", -1)), PinToGround(NodeRef("b", 0))),
+     "joints[3] (PinToGround at b[0])"),
+])
+@pytest.mark.parametrize("engine", list(ENGINES))
+def test_redundant_joints_are_refused_alike_by_every_engine(joints, named, engine):
+    with pytest.raises(ValueError, match="redundant joints") as info:
+        simulate(Mechanism(beams=TWO, joints=joints), engine, t_end=0.01)
+    assert named in str(info.value)
+
+
+def test_a_chord_whose_ends_are_one_node_is_bad_input(in_tmp, capsys):
+    text = SLIDER_CRANK.replace('start = { beam = "rod", index = 0 }\nend = { beam = "rod", index = -1 }',
+                                'start = { beam = "rod", index = 0 }\nend = { beam = "crank", index = -1 }')
+    line = _error(in_tmp, capsys, text)
+    assert "outputs[2] (ChordDeflection): start and end are at one place" in line
+    with pytest.raises(ValueError, match="one place"):
+        Mechanism(beams=TWO, outputs=(ChordDeflection("d", NodeRef("a", 1), NodeRef("a", 1), NodeRef("a", 0)),))
