@@ -69,6 +69,7 @@ def _solve(engine, method: str, *args, **kwargs):
     ValueError raised by a NumPy, SciPy or Exudyn routine, a TypeError, a MemoryError, ...) is
     raised as a SimulationError naming it, so that an engine's internal failure is never taken
     for bad input.  A ValueError that the package's own code raised is bad input and passes."""
+    cause: Exception
     try:
         return getattr(engine, method)(*args, **kwargs)
     except (SimulationError, KeyboardInterrupt):
@@ -95,7 +96,7 @@ def _raised_by_the_package(error: BaseException) -> bool:
     module = tb.tb_frame.f_globals.get("__name__", "")
     if module.split(".")[0] not in ("ancf_models", "reference_solver"):
         return False
-    import dis   # only here: on the way to an error
+    import dis  # only here: on the way to an error
 
     code = tb.tb_frame.f_code.co_code
     raises = {dis.opmap[name] for name in ("RAISE_VARARGS", "RERAISE") if name in dis.opmap}

@@ -57,15 +57,15 @@ from __future__ import annotations
 import dataclasses
 import numbers
 import os
-import re
 from collections.abc import Sequence
 from dataclasses import MISSING, fields
 
 from .. import folders
 from . import checks
 from .laws import LAWS
-from .limits import MAX_FILE_BYTES, MAX_NESTING
+from .limits import MAX_FILE_BYTES
 from .mechanism import JOINTS, LOADS, Beam, Mechanism, Pin, PlacedBeam, RigidMotion
+from .nesting import check_nesting
 from .outputs import OUTPUTS
 from .refs import BeamPoint, NodeRef
 from .specification import Specification, mechanism_of
@@ -85,15 +85,6 @@ _STRING_FIELDS = {"name", "unit", "beam"}
 _HEADER = "# A planar mechanism of ANCF beams (ancf_models); SI units, angles in rad.\n"
 #: The most characters of a key that an error message shows.
 _KEY_SHOWN = 40
-#: What check_nesting looks at: TOML's comments and strings (whose brackets do not nest), brackets.
-_TOKENS = re.compile("|".join((
-    r"#[^\n]*",                     # a comment
-    r'"""(?:\\.|[^\\])*?"""',       # a multi-line basic string
-    r"'''.*?'''",                   # a multi-line literal string
-    r'"(?:\\.|[^"\\\n])*"',         # a basic string
-    r"'[^'\n]*'",                   # a literal string
-    r"[\[\]{}]",                    # a bracket
-)), re.DOTALL)
 
 
 class ModelFile(Specification):
@@ -312,23 +303,6 @@ def _join(path: str, step) -> str:
         return f"{path}[{step}]"
     step = checks.cut(str(step), _KEY_SHOWN)
     return f"{path}.{step}" if path else step
-
-
-def check_nesting(text: str, prefix: str = "") -> None:
-    """ValueError (its message starting with ``prefix``) if the TOML ``text`` nests arrays and
-    inline tables deeper than :data:`~.limits.MAX_NESTING`: Python's TOML reader is recursive.
-    Brackets inside strings and comments are not counted."""
-    depth = 0
-    for token in _TOKENS.finditer(text):
-        bracket = token.group()
-        if bracket in "[{":
-            depth += 1
-            if depth > MAX_NESTING:
-                line = text.count("\n", 0, token.start()) + 1
-                raise ValueError(f"{prefix}line {line}: arrays and tables nested deeper than {MAX_NESTING}, "
-                                 f"the most a mechanism file may nest")
-        elif bracket in "]}":
-            depth = max(0, depth - 1)
 
 
 def decode(data: dict) -> ModelFile:

@@ -31,14 +31,14 @@ def check_redundant_joints(mechanism) -> None:
     """ValueError naming the first joint of ``mechanism`` (a Mechanism) whose constraints repeat
     those of earlier joints, and those joints."""
     joints = mechanism.joints
-    parent = {}
+    parent: dict = {}
 
     def root(node):
         while parent.get(node, node) != node:
             node = parent[node]
         return node
 
-    members = {}   # group root -> joint indices that made the group
+    members: dict = {}   # group root -> joint indices that made the group
     for k, joint in enumerate(joints):
         if not _is_pin(joint):
             continue
@@ -52,11 +52,12 @@ def check_redundant_joints(mechanism) -> None:
         parent[rb] = ra
         members[ra] = members.pop(ra, []) + members.pop(rb, []) + [k]
 
-    fixed = {}     # group root -> [(joint index, direction)] of the independent fixed directions
+    fixed: dict = {}     # group root -> [(joint index, direction)] of the independent fixed directions
     for k, joint in enumerate(joints):
         if _is_pin(joint):
             continue
         group = root(mechanism.node(joint.node))
+        directions: tuple
         if hasattr(joint, "normal") and not joint.driven:    # a Slider: the normal to its guide
             directions = (joint.normal,)
         else:   # PinToGround, Clamp (driven or not), a driven Slider: the position is fixed

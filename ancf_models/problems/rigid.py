@@ -104,14 +104,14 @@ def _constraints(bars: _Bars, q, v, t):
             if isinstance(joint, Clamp):
                 k, _ = bars.place(joint.node)
                 base = math.atan2(ref[3], ref[2])
-                law = joint.angle
-                drive = [float(laws.evaluate(law, t, d)) for d in range(3)] if joint.driven else [0.0] * 3
+                angle = joint.angle
+                drive = [float(laws.evaluate(angle, t, d)) for d in range(3)] if angle is not None else [0.0] * 3
                 row = np.zeros(n)
                 row[3 * k + 2] = 1.0
                 add(_wrap(q[3 * k + 2] - base - drive[0]), v[3 * k + 2] - drive[1], row, drive[2])
         elif isinstance(joint, Slider):
             ref = mech.reference(joint.node)
-            if joint.driven:
+            if joint.position is not None:
                 p = [float(laws.evaluate(joint.position, t, d)) for d in range(3)]
                 point_rows(joint.node, ref[:2] + p[0] * joint.tangent, p[1] * joint.tangent, p[2] * joint.tangent)
             else:
@@ -171,7 +171,7 @@ def rigid_limit(mechanism: Mechanism, times, rtol: float = 1e-10) -> dict:
     Integrated by DOP853 at relative tolerance ``rtol`` piece by piece between the load
     laws' jumps.  ValueError if the integration fails.
     """
-    from scipy.integrate import solve_ivp   # only here: importing scipy.integrate is slow
+    from scipy.integrate import solve_ivp  # only here: importing scipy.integrate is slow
 
     times = np.asarray(times, dtype=float)
     bars = _Bars(mechanism)
@@ -192,7 +192,7 @@ def rigid_limit(mechanism: Mechanism, times, rtol: float = 1e-10) -> dict:
         return np.concatenate([v, solution[:n]])
 
     y = np.concatenate([q0, v0])
-    states = []
+    states: list = []
     for t0, t1 in laws.segments(0.0, float(times[-1]), mechanism.jump_times()):
         wanted = times[((times > t0) | ((times == t0) & (not states))) & (times <= t1)]
         grid = np.union1d(wanted, [t1])

@@ -26,7 +26,8 @@ import numpy as np
 from .. import folders
 
 try:
-    import fcntl
+    import fcntl as _fcntl
+    fcntl: object | None = _fcntl
 except ImportError:        # not on Windows: renames made together are then not locked
     fcntl = None
 
@@ -78,7 +79,7 @@ def _folder_lock(folder: str, wanted: bool = True):
         return
     fd = os.open(folder, os.O_RDONLY)
     try:
-        fcntl.flock(fd, fcntl.LOCK_EX)
+        _fcntl.flock(fd, _fcntl.LOCK_EX)
         yield
     finally:
         os.close(fd)    # releases the lock
