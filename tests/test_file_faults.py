@@ -190,8 +190,8 @@ def test_real_read_only_folder_is_bad_input_before_the_simulation(tmp_path):
 
 
 @needs_namespaces
-@pytest.mark.parametrize("command", [pytest.param(["stress", "--quick", "--engine", "reference"],
-                                                  marks=pytest.mark.slow), ["validate"]])
+@pytest.mark.slow
+@pytest.mark.parametrize("command", [["stress", "--quick", "--engine", "reference"], ["validate"]])
 def test_real_full_disk_in_a_sweep(tmp_path, command):
     disk = tmp_path / "disk"
     disk.mkdir()

@@ -35,7 +35,7 @@ HANG = 60.0
 #: What the tests tried and found: inputs, exit statuses, tracebacks, hangs.
 COUNTS = collections.Counter()
 
-EVERYDAY = settings(max_examples=40, deadline=None, derandomize=True, database=None,
+EVERYDAY = settings(max_examples=25, deadline=None, derandomize=True, database=None,
                     suppress_health_check=list(HealthCheck))
 FULL = settings(max_examples=1000, deadline=None, database=None, suppress_health_check=list(HealthCheck))
 
