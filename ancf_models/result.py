@@ -60,7 +60,9 @@ class Result:
     :func:`~ancf_models.simulate` and :func:`~ancf_models.solve_static`), which
     :meth:`write_csv` records beside the CSV; errors: how far the outputs are from the beam's
     actual motion, against a converged solution or estimated (:mod:`ancf_models.estimate`),
-    None where not known.
+    None where not known.  An engine of small deformation reports how far the run went from
+    its range in ``info["small_deformation"]`` (the FFR: largest elastic rotation, limit,
+    ``within``); :meth:`summary` and the record say so.
     """
 
     times: np.ndarray
@@ -105,6 +107,12 @@ class Result:
                          f"max {values.max(): .6e}  {self.units[name]}")
         from .estimate import statement
 
+        small = self.info.get("small_deformation")
+        if small:
+            verdict = "within" if small["within"] else "OUTSIDE"
+            lines.append(f"small deformation: {verdict} the range, largest elastic rotation "
+                         f"{small['elastic_rotation']:.3g} rad (beam {small['beam']!r}, {self.time_label} "
+                         f"{small['time']:g}), limit {small['limit']:g} rad")
         return "\n".join(lines + statement(self.errors))
 
     def write_csv(self, path) -> None:
@@ -120,5 +128,7 @@ class Result:
         names = list(self.outputs)
         table = np.column_stack([self.times] + [self.outputs[n] for n in names])
         write_csv(path, [self.time_label] + names, table.tolist())
-        write_json(f"{os.fspath(path)}.json", record({**self.run, "errors": self.errors},
-                                                     os.path.basename(os.fspath(path))))
+        run = {**self.run, "errors": self.errors}
+        if "small_deformation" in self.info:
+            run["small_deformation"] = self.info["small_deformation"]
+        write_json(f"{os.fspath(path)}.json", record(run, os.path.basename(os.fspath(path))))

@@ -131,7 +131,8 @@ def test_driven_clamp_keeps_its_position_and_slope_direction(engine):
     normal = np.stack([-np.sin(angle), np.cos(angle)], axis=1)
     assert np.abs(hub[:, :2]).max() < 1e-9
     assert np.abs(np.einsum("kc,kc->k", normal, hub[:, 2:])).max() < 1e-9     # the slope's direction
-    assert np.abs(np.linalg.norm(hub[:, 2:], axis=1) - 1.0).max() > 1e-6       # its length stays free
+    if get_engine(engine).axial_deformation:                                     # its length stays free
+        assert np.abs(np.linalg.norm(hub[:, 2:], axis=1) - 1.0).max() > 1e-6
 
 
 def test_driven_slider_carries_its_node_along_the_prescribed_path(engine):

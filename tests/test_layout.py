@@ -1,6 +1,6 @@
 """The package layout: no import cycles, the reference solver uses only the model
-description, the model imports no solver, no module is over 500 lines, and a
-Mechanism holds only the types every engine knows."""
+description and only the reference engine uses it, the model imports no solver, no module
+is over 500 lines, and a Mechanism holds only the types every engine knows."""
 import ast
 import pathlib
 
@@ -153,6 +153,14 @@ def test_reference_solver_uses_only_the_model_description():
     bad = [(module, line, target) for module in MODULES if module.split(".")[0] == "reference_solver"
            for line, target, _ in imports(module)
            if target.split(".")[0] == "ancf_models" and not (target + ".").startswith("ancf_models.model.")]
+    assert not bad, bad
+
+
+def test_only_the_reference_engine_imports_the_reference_solver():
+    # reference_solver stays an independent check of the other engines
+    bad = [(module, line, named) for module in MODULES if module.split(".")[0] == "ancf_models"
+           and not (module + ".").startswith("ancf_models.engines.reference_engine.")
+           for line, target, named in imports(module) if target.split(".")[0] == "reference_solver"]
     assert not bad, bad
 
 

@@ -69,6 +69,8 @@ class Engine(abc.ABC):
     #: True if the engine's kinematics hold for large deformation (the elastica);
     #: False for a formulation of small deformation (linear modes).
     large_deformation: ClassVar[bool] = True
+    #: True if its beams stretch (slopes change length); False for axially rigid ones.
+    axial_deformation: ClassVar[bool] = True
     #: Options under which the engine's undamped equations conserve energy (an energy
     #: check runs with them).
     conservative_options: ClassVar[dict] = {}

@@ -99,9 +99,9 @@ _LINEAR = {"stiffening": "none"}
 
 def _ffr_mesh_options(spec, elements: int) -> dict:
     """The FFR's modes on a mesh of ``elements`` elements: the specification's (its beams' fewest),
-    at most the ``4 (elements + 1) - 3`` elastic coordinates such a mesh has under a clamped frame
-    (fewer on one or two elements, which the engine would otherwise reject as bad input)."""
-    most = 4 * (elements + 1) - 3
+    at most the ``2 elements`` bending modes such a mesh has under a clamped frame (fewer on one to
+    four elements, which the engine would otherwise reject as bad input)."""
+    most = 2 * elements
     return {"modes": min([placed.beam.modes or most for placed in mechanism_of(spec).beams] + [most])}
 
 
@@ -119,8 +119,8 @@ def _twice_the_modes(mechanism, options) -> tuple:
 
 
 # The FFR lacks the ANCF mesh's high axial and bending frequencies, so its ladder reaches larger steps.
-# Tolerances: with its default options (the paper's modes, geometric stiffening); its linear kinematics
-# lack the foreshortening of the spin-up beam's tip, so only its deflection is bounded there.
+# Tolerances: with its default options (the paper's modes, geometric stiffening); its axially rigid beams
+# have the foreshortening of the spin-up beam's tip but not its centrifugal stretch.
 FFR = EngineProfile(
     bench=(step_family("ffr GA", (1e-2, 5e-3, 2e-3, 1e-3, 5e-4, 2.5e-4, 1.25e-4), (1e-2, 2e-3)),
            step_family("ffr GA stiffening=none", (1e-2, 1e-3, 2.5e-4), (2e-3,), _LINEAR)),
@@ -129,11 +129,13 @@ FFR = EngineProfile(
     stress=(StressIntegrator("ffr generalized-alpha rho 0.9"),
             StressIntegrator("ffr linear rho 0.9", {"options": dict(_LINEAR)})),
     tolerances={
-        "pendulum": {"angle": Tolerance(absolute=2e-4), "tip_deflection": Tolerance(relative=0.04)},
-        **{name: {"crank_angle": Tolerance(absolute=1.5e-3), "slider_x": Tolerance(absolute=slider),
+        "pendulum": {"angle": Tolerance(absolute=3e-4), "tip_deflection": Tolerance(relative=0.045)},
+        **{name: {"crank_angle": Tolerance(absolute=crank), "slider_x": Tolerance(absolute=slider),
                   "rod_midpoint_deflection": Tolerance(relative=midpoint)}
-           for name, slider, midpoint in (("slider-crank-eq46", 3e-4, 0.07), ("slider-crank-eq45", 1.2e-4, 0.08))},
-        "spin-up-beam": {"hub_angle": Tolerance(absolute=1e-8), "tip_deflection": Tolerance(relative=0.035)}},
+           for name, crank, slider, midpoint in (("slider-crank-eq46", 6e-4, 8e-5, 0.01),
+                                                 ("slider-crank-eq45", 4e-4, 7e-5, 0.027))},
+        "spin-up-beam": {"hub_angle": Tolerance(absolute=1e-8), "tip_deflection": Tolerance(relative=0.035),
+                         "tip_axial_displacement": Tolerance(relative=0.06)}},
     mesh_options=_ffr_mesh_options,
     refine=_twice_the_modes,
     line_style="-.",

@@ -152,6 +152,12 @@ def _untargeted_lines(report: dict) -> list:
                              f" ({1e3 * r[f'{engine}_time_per_step']:.3g} / "
                              f"{1e3 * r[f'{against}_time_per_step']:.3g} ms per step)"
                              if f"{engine}_time_per_step" in r else "") for r in pairs))
+            # and against every other engine timed beside it (the FFR against the reference engine)
+            for other in sorted({k[:-len("_solve_time")] for r in pairs for k in r if k.endswith("_solve_time")}
+                                - {engine, against}):
+                lines.append(f"{engine} / {other} solve time at the same step (no target): " + ", ".join(
+                    f"{r['benchmark']} {r[f'{engine}_solve_time'] / r[f'{other}_solve_time']:.2f}"
+                    for r in pairs if f"{other}_solve_time" in r))
     for engine, fits in report["scaling_fit"].items():
         if "scaling" not in kinds.get(engine, ()):
             lines.append(f"scaling exponent, {engine} (no target): all counts {fits.get('all', float('nan')):.2f}, "

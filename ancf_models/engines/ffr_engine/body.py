@@ -1,13 +1,11 @@
 """One flexible body of the floating frame of reference formulation (section 5 of the paper).
 
-The body is a beam's own ANCF mesh expressed in a body frame (origin ``R``,
-angle ``theta``, eq. 31 and 34).  Its nodal coordinates in the frame are the
-reference shape plus a modal basis times the modal coordinates,
+The body is a beam's own mesh (:mod:`.beam`) expressed in a body frame (origin
+``R``, angle ``theta``, eq. 31 and 34).  Its nodal coordinates in the frame are
+the reference shape plus a modal basis times the modal coordinates,
 ``e_bar = e_bar0 + Phi q``, and the global nodal coordinates follow by eq. 43:
-position ``R + A u``, slope ``A u'`` (``A`` the rotation by ``theta``), so
-that eq. 44 holds, ``S e = R + A S_l q_f``.  The FFR mass matrix, its inertia
-shape integrals and the quadratic velocity terms all follow from the constant
-mass matrix of eq. 8 (:meth:`FlexibleBody.mass`).
+position ``R + A u``, slope ``A u'`` (``A`` the rotation by ``theta``), so that
+eq. 44 holds, ``S e = R + A S_l q_f``.
 
 Reference conditions fix the frame to the body by three conditions on the
 body-frame nodal coordinates, which remove the three rigid-body modes:
@@ -18,12 +16,32 @@ body-frame nodal coordinates, which remove the three rigid-body modes:
 - ``"supported"``: node 0 at the origin and the last node on the x axis (the
   frame's x axis is the chord, as in eq. 39-41 of the paper).
 
-The modes are the lowest eigenmodes of the linear beam (the stiffness of the
-undeformed ANCF mesh, eq. A2) under these conditions, mass-normalised.
+The modes are the lowest eigenmodes of the linear beam under these conditions,
+mass-normalised (``Phi^T M_a Phi = I``).
+
+**Invariants** (computed once; planar vectors as complex numbers ``x + i y``, so
+that ``i w`` is ``w`` turned by +90 degrees, and ``M_a`` the mass matrix of eq. 8):
+``mass`` m; ``first_moment`` S0 and ``first_moment_modes`` S_bar (eq. 35's
+``integral rho u0`` and ``integral rho S_l``: the first moment is
+``w = S0 + S_bar q``); ``inertia`` I00 = ``integral rho u0 . u0`` and
+``inertia_modes`` I0f = ``Phi^T M_a e_bar0`` (so that
+``m_thetatheta = I00 + 2 I0f . q + q . q``); ``turn_modes`` a0 = ``Phi^T M_a J e_bar0``
+and ``coupling`` S~ = ``Phi^T M_a J Phi`` (skew; ``m_thetaf = a0 + S~ q``), ``J``
+the quarter turn of every node's position and slope.  With them the mass matrix,
+the quadratic velocity vector and their derivatives are small dense products
+in q (:mod:`.system`).
+
+**Geometric stiffness for unit loads** (Wallrapp and Schwertassek): the modal
+matrices ``Phi^T (integral N(x) v'^T v' dx) Phi`` of the axial force ``N`` that
+each unit load produces, with the part of the beam beyond each cross-section
+(away from the frame's origin) in equilibrium under the loads on it:
+``centrifugal`` (a unit rotation rate about the origin), ``axial_load`` (a unit
+axial acceleration load ``g_x - a_x`` on the whole beam) and
+:meth:`FlexibleBody.point_geometric` (a unit axial force at a point).
 
 Coordinates of a body: ``p = [R_x, R_y, theta, q_1 .. q_m]`` (m, m, rad, and
-modal coordinates in kg^(1/2) m, mass-normalised).  Body-frame and global
-nodal coordinates are stored node by node, ``[x, y, x', y']``.
+modal coordinates in kg^(1/2) m).  Nodal coordinates are stored node by node,
+``[x, y, x', y']``.
 """
 from __future__ import annotations
 
@@ -32,14 +50,8 @@ import math
 import numpy as np
 from scipy.linalg import eigh
 
-from reference_solver import element
-
-from ...model.kinematics import hermite, quadrature
-
-#: A quarter turn: J v is v turned by +90 degrees (d A / d theta = A J).
-J = np.array([[0.0, -1.0], [1.0, 0.0]])
-#: Gauss points per element of the geometric stiffness integrals (exact for their degree 6).
-GEOMETRIC_POINTS = 4
+from ...model.kinematics import quadrature
+from . import beam as elements
 
 
 def rotation(theta: float) -> np.ndarray:
@@ -48,13 +60,9 @@ def rotation(theta: float) -> np.ndarray:
     return np.array([[c, -s], [s, c]])
 
 
-def _assembled(element_matrices: np.ndarray) -> np.ndarray:
-    """The beam's matrix (4N x 4N) assembled from its (n, 8, 8) element matrices (nodes shared)."""
-    n = len(element_matrices)
-    out = np.zeros((4 * (n + 1), 4 * (n + 1)))
-    for k, matrix in enumerate(element_matrices):
-        out[4 * k:4 * k + 8, 4 * k:4 * k + 8] += matrix
-    return out
+def pairs(vector: np.ndarray) -> np.ndarray:
+    """Nodal coordinates (..., 4N) as complex pairs (..., 2N): positions and slopes as ``x + i y``."""
+    return np.ascontiguousarray(vector, dtype=float).view(np.complex128)
 
 
 class FlexibleBody:
@@ -64,64 +72,124 @@ class FlexibleBody:
     or ``("supported", None)`` (see the module documentation); modes: how many
     elastic modes to keep.
 
-    Attributes: ``size`` (3 + modes), ``nodes`` (N), ``reference_shape`` (body-frame
-    nodal coordinates e_bar0, shape (4N,)), ``basis`` (Phi, (4N, modes)),
-    ``omega`` (the modes' angular frequencies, rad/s), ``damping`` (the beam's
-    strain-rate damping eta, s: modal damping ``eta K_ff``), ``mass_matrix`` (eq. 8
-    assembled, (4N, 4N)), ``stiffness`` (the modal stiffness ``diag(omega^2)``),
-    ``centrifugal`` and ``axial_load`` (the modal geometric stiffness of a unit
-    rotation rate and a unit axial acceleration, see :meth:`geometric_stiffness`).
+    Attributes: ``size`` (3 + modes), ``nodes`` (N), ``arc`` (nodes' arc lengths, m),
+    ``origin_arc`` (the frame origin's, m), ``reference_shape`` (e_bar0, (4N,)),
+    ``basis`` (Phi, (4N, modes)), ``omega`` (rad/s), ``stiffness`` (``diag(omega^2)``),
+    ``damping`` (the beam's strain-rate damping eta, s: modal damping ``eta K_ff``),
+    ``mass_matrix`` (eq. 8 assembled), the invariants and unit geometric stiffness of the
+    module documentation, ``unit`` (scale of each coordinate for Newton's error norm).
     """
 
-    def __init__(self, placed, frame: tuple, modes: int):
+    def __init__(self, placed, frame: tuple, modes: int | None, shortening: bool = False, default: int = 8):
         self.placed, self.frame = placed, frame
         beam = placed.beam
-        self.nodes = beam.elements + 1
+        self.nodes, self.element_length = beam.elements + 1, beam.element_length
         l = beam.element_length
-        lengths = np.full(beam.elements, l)
-        self.mass_matrix = _assembled(element.mass_matrix(beam.mass_per_length, lengths))
-        local = np.zeros((beam.elements, 8, 8))
-        local[:, 0::2, 0::2] = element.axial_matrix(beam.axial_stiffness, lengths)
-        local[:, 1::2, 1::2] = element.bending_matrix(beam.bending_stiffness, lengths)
-        linear = _assembled(local)
-        s = np.linspace(0.0, beam.length, self.nodes)
-        self.arc = s
+        self.mass_matrix = elements.assembled([elements.mass_matrix(beam.mass_per_length, l)] * beam.elements)
+        linear = elements.assembled([elements.stiffness_matrix(beam.axial_stiffness, beam.bending_stiffness, l)]
+                                    * beam.elements)
+        self.arc = np.linspace(0.0, beam.length, self.nodes)
         shape = np.zeros((self.nodes, 4))
-        shape[:, 0], shape[:, 2] = s, 1.0
+        shape[:, 0], shape[:, 2] = self.arc, 1.0
         self.reference_shape = shape.ravel()
         kind, node = frame
         if kind == "clamped":
             fixed = [4 * node, 4 * node + 1, 4 * node + 3]
-            self.origin_arc = s[node]
+            self.origin_arc = float(self.arc[node])
         elif kind == "supported":
             fixed = [0, 1, 4 * (self.nodes - 1) + 1]
             self.origin_arc = 0.0
         else:
             raise ValueError(f"frame must be ('clamped', node) or ('supported', None), got {frame!r}")
         free = np.setdiff1d(np.arange(4 * self.nodes), fixed)
-        available = len(free)
-        if not 1 <= modes <= available:
-            raise ValueError(f"modes: beam {placed.name!r} has {available} elastic coordinates under its "
-                             f"reference conditions; modes must lie in 1 .. {available}, got {modes}")
-        values, vectors = eigh(linear[np.ix_(free, free)], self.mass_matrix[np.ix_(free, free)],
-                               subset_by_index=(0, modes - 1))
-        self.basis = np.zeros((4 * self.nodes, modes))
-        self.basis[free] = vectors
+        values, vectors = eigh(linear[np.ix_(free, free)], self.mass_matrix[np.ix_(free, free)])
+        shapes = np.zeros((4 * self.nodes, len(values)))
+        shapes[free] = vectors
+        # bending modes: their transverse nodal displacements outweigh the axial ones
+        bending = np.flatnonzero((shapes[1::4] ** 2).sum(axis=0) > (shapes[0::4] ** 2).sum(axis=0))
+        modes = min(default, len(bending)) if modes is None else modes
+        if not 1 <= modes <= len(bending):
+            raise ValueError(f"modes: beam {placed.name!r} has {len(bending)} bending modes under its "
+                             f"reference conditions; modes must lie in 1 .. {len(bending)}, got {modes}")
+        values, self.basis = values[bending[:modes]], shapes[:, bending[:modes]]
         self.omega = np.sqrt(np.clip(values, 0.0, None))
         self.stiffness = np.diag(values)
         self.modes, self.size = modes, 3 + modes
-        #: Strain-rate (Kelvin-Voigt) damping eta (s): the modal damping eta K_ff.
         self.damping = beam.stiffness_damping
-        self._position_mask = np.tile([1.0, 1.0, 0.0, 0.0], self.nodes)
-        self._translation = np.array([np.tile([1.0, 0.0, 0.0, 0.0], self.nodes),
-                                      np.tile([0.0, 1.0, 0.0, 0.0], self.nodes)])
-        self._basis_pairs = np.ascontiguousarray(self.basis.T).view(np.complex128)
-        self.centrifugal, self.axial_load = self._geometric_matrices()
-        self.strain_rows, self.strain_products = self._strain_geometry()
-        # units of the coordinates for Newton's error norm: R per length, theta as it is, q by
-        # the largest nodal displacement of its mode per length
-        self.unit = np.concatenate([[1.0 / beam.length] * 2, [1.0],
-                                    np.abs(self.basis).max(axis=0) / beam.length])
+        self._invariants()
+        self.centrifugal = self._modal_geometric(self._centrifugal_force, ())
+        self.axial_load = self._modal_geometric(self._acceleration_force, ())
+        #: D(s) of every node (N, modes, modes) when the kinematics keep the shortening, else None
+        self.node_shortening = self._node_shortening() if shortening else None
+        # Newton's error norm: R per length, theta as it is, q by its mode's largest nodal
+        # displacement per length
+        self.unit = np.concatenate([[1.0 / beam.length] * 2, [1.0], np.abs(self.basis).max(axis=0) / beam.length])
+
+    # ------------------------------------------------------------ invariants
+    def _invariants(self) -> None:
+        m, phi, e0 = self.mass_matrix, self.basis, self.reference_shape
+        translation = np.zeros((4 * self.nodes, 2))
+        translation[0::4, 0] = translation[1::4, 1] = 1.0
+        turned = lambda e: (pairs(e.T) * 1j).view(float).T        # J applied to nodal columns
+        moments = translation.T @ m
+        self.mass = float(moments[0] @ translation[:, 0])
+        self.first_moment = complex(*(moments @ e0))
+        self.first_moment_modes = np.array([1.0, 1j]) @ (moments @ phi)
+        self.inertia = float(e0 @ m @ e0)
+        self.inertia_modes = phi.T @ m @ e0
+        self.turn_modes = phi.T @ m @ turned(e0)
+        self.coupling = phi.T @ m @ turned(phi)
+
+    # ------------------------------------------------------------ geometric stiffness for unit loads
+    def _far_side(self, s: np.ndarray) -> np.ndarray:
+        """+1 where the arc length ``s`` lies beyond the frame's origin, -1 before it."""
+        return np.where(s >= self.origin_arc, 1.0, -1.0)
+
+    def _centrifugal_force(self, s: np.ndarray) -> np.ndarray:
+        """Axial force (N) of a unit rotation rate about the origin: ``1/2 rho a (l_end^2 - d^2)``."""
+        rho_a, x0 = self.placed.beam.mass_per_length, self.origin_arc
+        end = np.where(s >= x0, self.placed.beam.length - x0, x0)
+        return 0.5 * rho_a * (end**2 - (s - x0) ** 2)
+
+    def _acceleration_force(self, s: np.ndarray) -> np.ndarray:
+        """Axial force (N) of a unit axial load per unit mass (1 m/s^2 along the frame's x axis)."""
+        rho_a = self.placed.beam.mass_per_length
+        return rho_a * np.where(s >= self.origin_arc, self.placed.beam.length - s, -s)
+
+    def point_geometric(self, arc: float) -> np.ndarray:
+        """The modal geometric stiffness (1/m... per N) of a unit force along the frame's x axis at
+        arc length ``arc`` (m): tension 1 N between the origin and the point when the point lies
+        beyond the origin, compression on the near side; zero at the origin itself."""
+        if abs(arc - self.origin_arc) <= 1e-12 * self.placed.beam.length:
+            return np.zeros((self.modes, self.modes))
+        x0 = self.origin_arc
+        low, high = min(arc, x0), max(arc, x0)
+        sign = 1.0 if arc > x0 else -1.0
+        return self._modal_geometric(lambda s: np.where((s > low) & (s < high), sign, 0.0), (arc,))
+
+    def _modal_geometric(self, force, breaks) -> np.ndarray:
+        """``Phi^T (integral N v'^T v' ds) Phi`` for the axial force ``N = force(s)`` (s the arc
+        length), smooth between the element ends, the frame's origin and ``breaks``."""
+        l = self.element_length
+        cuts = np.concatenate([[self.origin_arc], breaks])
+        blocks = []
+        for k in range(self.nodes - 1):
+            start = k * l
+            ends = np.concatenate([[0.0], np.sort(cuts[(cuts > start) & (cuts < start + l)] - start), [l]])
+            blocks.append(sum(elements.geometric_matrix(l, lambda x: force(start + x), a, b)
+                              for a, b in zip(ends[:-1], ends[1:])))
+        return self.basis.T @ elements.assembled(blocks) @ self.basis
+
+    # ------------------------------------------------------------ points of the beam
+    def point(self, element: int, x: float) -> tuple:
+        """A point at local ``x`` (m) of ``element``: ``(arc, position0, slope0, position_modes,
+        slope_modes)``, the body-frame position and slope of the undeformed beam and their
+        modal rows (complex; ``position = position0 + position_modes @ q``)."""
+        rows = elements.point_rows(self.nodes - 1, self.element_length, element, x)
+        local = rows @ self.reference_shape
+        modal = rows @ self.basis
+        return (element * self.element_length + x, complex(local[0], local[1]), complex(local[2], local[3]),
+                modal[0] + 1j * modal[1], modal[2] + 1j * modal[3])
 
     # ------------------------------------------------------------ kinematics (eq. 43)
     def reference_coordinates(self) -> np.ndarray:
@@ -131,38 +199,73 @@ class FlexibleBody:
         origin = np.asarray(placed.start) + self.origin_arc * np.array([c, s])
         return np.concatenate([origin, [placed.angle], np.zeros(self.modes)])
 
-    def local(self, p: np.ndarray) -> np.ndarray:
-        """Body-frame nodal coordinates ``e_bar0 + Phi q``, shape (4N,)."""
-        return self.reference_shape + self.basis @ p[3:]
+    def _node_shortening(self) -> np.ndarray:
+        """``D(s_k)`` (:meth:`point_geometric`) at every node, summed element by element from the
+        origin's node."""
+        l, m = self.element_length, self.modes
+        rows = self.basis.reshape(self.nodes, 4, m)
+        ends = np.concatenate([rows[:-1], rows[1:]], axis=1)                      # (elements, 8, m)
+        unit = elements.geometric_matrix(l, np.ones_like)
+        per_element = np.einsum("eim,ij,ejn->emn", ends, unit, ends)
+        origin = int(round(self.origin_arc / l))
+        out = np.zeros((self.nodes, m, m))
+        out[origin + 1:] = np.cumsum(per_element[origin:], axis=0)
+        out[:origin] = -np.cumsum(per_element[:origin][::-1], axis=0)[::-1]
+        return out
+
+    def local(self, p: np.ndarray, shortening: bool = True) -> np.ndarray:
+        """Body-frame nodal coordinates ``e_bar0 + Phi q``, with the shortening when kept (and
+        ``shortening``: each node's position moved towards the origin by ``1/2 q^T D(s) q``, its
+        slope's x component shortened by ``1/2 v'^2``), shape (..., 4N) for p of shape (..., size)."""
+        q = p[..., 3:]
+        out = self.reference_shape + q @ self.basis.T
+        if shortening and self.node_shortening is not None:
+            out[..., 0::4] -= 0.5 * np.einsum("...m,kmn,...n->...k", q, self.node_shortening, q)
+            out[..., 2::4] -= 0.5 * out[..., 3::4] ** 2
+        return out
 
     def coordinates(self, p: np.ndarray) -> np.ndarray:
-        """Global nodal coordinates (eq. 43), shape (4N,): positions R + A u, slopes A u'."""
-        turned = (self.local(p).view(np.complex128) * complex(math.cos(p[2]), math.sin(p[2]))).view(float)
-        turned[0::4] += p[0]
-        turned[1::4] += p[1]
-        return turned
+        """Global nodal coordinates (eq. 43), shape (..., 4N): positions R + A u, slopes A u'."""
+        turn = np.exp(1j * p[..., 2:3])
+        out = (pairs(self.local(p)) * turn).view(float)
+        out[..., 0::4] += p[..., 0:1]
+        out[..., 1::4] += p[..., 1:2]
+        return out
+
+    def velocities(self, p: np.ndarray, v: np.ndarray) -> np.ndarray:
+        """Global nodal velocities (the time derivative of :meth:`coordinates`), shape (..., 4N)."""
+        q, qd = p[..., 3:], v[..., 3:]
+        rates = qd @ self.basis.T
+        if self.node_shortening is not None:
+            rates[..., 0::4] -= np.einsum("...m,kmn,...n->...k", q, self.node_shortening, qd)
+            rates[..., 2::4] -= (q @ self.basis.T)[..., 3::4] * rates[..., 3::4]
+        turn = np.exp(1j * p[..., 2:3])
+        local = pairs(self.local(p)) * (1j * v[..., 2:3]) + pairs(rates)
+        out = (local * turn).view(float)
+        out[..., 0::4] += v[..., 0:1]
+        out[..., 1::4] += v[..., 1:2]
+        return out
+
+    def elastic_rotation(self, q: np.ndarray) -> np.ndarray:
+        """The largest rotation (rad) of the body's cross-sections relative to its frame, at its
+        nodes, for modal coordinates ``q`` (samples, modes): ``max |atan2(v', 1 + u')|``."""
+        slopes = q @ self.basis.T
+        return np.abs(np.arctan2(slopes[:, 3::4], 1.0 + slopes[:, 2::4])).max(axis=1)
 
     def jacobian(self, p: np.ndarray) -> np.ndarray:
-        """``B = de/dp`` (4N, size): translation, rotation and modal columns."""
-        u = complex(math.cos(p[2]), math.sin(p[2]))
-        out = np.empty((self.size, 4 * self.nodes))
-        out[:2] = self._translation
-        out[2] = (self.local(p).view(np.complex128) * (1j * u)).view(float)
-        out[3:] = (self._basis_pairs * u).view(float)
+        """``B = de/dp`` (4N, size) of the linear kinematics (eq. 43): translation, rotation and
+        modal columns."""
+        turn = complex(math.cos(p[2]), math.sin(p[2]))
+        out = np.zeros((self.size, 4 * self.nodes))
+        out[0, 0::4] = out[1, 1::4] = 1.0
+        out[2] = (pairs(self.local(p, False)) * (1j * turn)).view(float)
+        out[3:] = (pairs(self.basis.T) * turn).view(float)
         return out.T
 
-    def convective(self, p: np.ndarray, v: np.ndarray) -> np.ndarray:
-        """The velocity-squared part of the nodal accelerations, ``e'' - B p''``:
-        ``A (-theta'^2 e_bar + 2 theta' J Phi q')``, shape (4N,)."""
-        w = v[2]
-        u = complex(math.cos(p[2]), math.sin(p[2]))
-        local = self.local(p).view(np.complex128)
-        rate = (self.basis @ v[3:]).view(np.complex128)
-        return ((-w * w) * u * local + (2j * w * u) * rate).view(float)
-
-    def mass(self, p: np.ndarray, b: np.ndarray | None = None) -> np.ndarray:
-        """The FFR mass matrix ``B^T M_a B`` (eq. 33) from the constant mass matrix of eq. 8."""
-        b = self.jacobian(p) if b is None else b
+    def mass_by_eq43(self, p: np.ndarray) -> np.ndarray:
+        """The FFR mass matrix ``B^T M_a B`` (eq. 33) of the linear kinematics, from the constant
+        mass matrix of eq. 8."""
+        b = self.jacobian(p)
         return b.T @ self.mass_matrix @ b
 
     def frame_of(self, e: np.ndarray) -> tuple:
@@ -182,62 +285,11 @@ class FlexibleBody:
         """The modal coordinates q of global nodal coordinates ``e`` (the M-orthogonal
         projection of their body-frame deformation on the modes)."""
         origin, theta = self.frame_of(e)
-        relative = e - self._position_mask * np.resize(origin, 4 * self.nodes)
-        local = (np.ascontiguousarray(relative).view(np.complex128)
-                 * complex(math.cos(theta), -math.sin(theta))).view(float)
+        relative = e.copy()
+        relative[0::4] -= origin[0]
+        relative[1::4] -= origin[1]
+        local = (pairs(relative) * complex(math.cos(theta), -math.sin(theta))).view(float)
         return self.basis.T @ (self.mass_matrix @ (local - self.reference_shape))
-
-    # ------------------------------------------------------------ geometric stiffness
-    def _geometric_matrices(self) -> tuple:
-        """Modal geometric stiffness ``Phi^T (integral N(x) S_y'^T S_y' dx) Phi`` of the axial
-        force ``N`` of a unit rotation rate about the frame's origin (centrifugal,
-        ``1/2 rho a (l_end^2 - d^2)`` at distance d from the origin, l_end the distance
-        to the free end on that side) and of a unit axial acceleration of the frame
-        (``rho a`` times the length beyond the point, tension on the far side of the
-        origin, compression on the near side)."""
-        beam = self.placed.beam
-        rho_a, l, length, x0 = beam.mass_per_length, beam.element_length, beam.length, self.origin_arc
-        xs, ws = quadrature("gauss", GEOMETRIC_POINTS)
-        spin, axial = np.zeros((2, beam.elements, 8, 8))
-        for k in range(beam.elements):
-            for xi, w in zip(xs, ws):
-                x = (k + xi) * l
-                h = np.array(hermite(xi, 1)) * np.array([1.0, l, 1.0, l]) / l
-                slope_y = np.zeros(8)
-                slope_y[1::2] = h        # dv/dx of the body-frame transverse displacement
-                outer = np.outer(slope_y, slope_y) * w * l
-                far = length - x0 if x >= x0 else x0
-                spin[k] += 0.5 * rho_a * (far**2 - (x - x0) ** 2) * outer
-                axial[k] += rho_a * ((length - x) if x >= x0 else -x) * outer
-        return tuple(self.basis.T @ _assembled(m) @ self.basis for m in (spin, axial))
-
-    def _strain_geometry(self) -> tuple:
-        """At every Gauss point g of every element: ``EA du/dx`` per unit of each modal
-        coordinate (rows, shape (points, modes)) and ``w l (dv/dx)^T (dv/dx)`` of the modes
-        (products, shape (points, modes, modes)), for :meth:`strain_stiffness`."""
-        beam = self.placed.beam
-        l = beam.element_length
-        xs, ws = quadrature("gauss", GEOMETRIC_POINTS)
-        rows, products = [], []
-        for k in range(beam.elements):
-            basis = self.basis[4 * k:4 * k + 8]
-            for xi, w in zip(xs, ws):
-                h = np.array(hermite(xi, 1)) * np.array([1.0, l, 1.0, l]) / l
-                rows.append(beam.axial_stiffness * (h @ basis[0::2]))
-                slope = h @ basis[1::2]
-                products.append(w * l * np.outer(slope, slope))
-        return np.array(rows), np.array(products)
-
-    def strain_stiffness(self, q: np.ndarray) -> np.ndarray:
-        """The modal geometric stiffness of the axial force ``N = EA du/dx`` of the body's own
-        axial deformation (q): ``integral N (dv/dx)^T (dv/dx) dx`` on the modes."""
-        return np.tensordot(self.strain_rows @ q, self.strain_products, axes=1)
-
-    def geometric_stiffness(self, rate: float, axial_acceleration: float) -> np.ndarray:
-        """``rate^2 K_omega + a_x K_a`` (modal, N/m per kg): the geometric stiffness of the
-        axial force that a rotation rate (rad/s) and an axial acceleration ``a_x`` (m/s^2,
-        gravity minus the frame's acceleration, along the frame's x axis) produce."""
-        return rate * rate * self.centrifugal + axial_acceleration * self.axial_load
 
     # ------------------------------------------------------------ eq. 35 (an independent route)
     def shape_integral_mass(self, p: np.ndarray, points: int = 6) -> np.ndarray:
@@ -258,11 +310,10 @@ class FlexibleBody:
         m = self.modes
         s0, s_bar, u_u, u_tilde_s, m_ff = np.zeros(2), np.zeros((2, m)), 0.0, np.zeros(m), np.zeros((m, m))
         for k in range(beam.elements):
-            rows = slice(4 * k, 4 * k + 8)
             for xi, w in zip(xs, ws):
-                shape = element.shape_matrix(xi, l)
-                u0 = shape @ self.reference_shape[rows]
-                s_l = shape @ self.basis[rows]
+                shape = elements.point_rows(beam.elements, l, k, xi * l)[:2]
+                u0 = shape @ self.reference_shape
+                s_l = shape @ self.basis
                 u = u0 + s_l @ q
                 weight = rho_a * w * l
                 s0 += weight * u0
@@ -271,13 +322,31 @@ class FlexibleBody:
                 u_tilde_s += weight * u @ tilde @ s_l
                 m_ff += weight * s_l.T @ s_l
         a = rotation(p[2])
+        quarter = np.array([[0.0, -1.0], [1.0, 0.0]])
         out = np.zeros((self.size, self.size))
         out[:2, :2] = rho_a * beam.length * np.eye(2)
-        out[:2, 2] = a @ J @ (s0 + s_bar @ q)
+        out[:2, 2] = a @ quarter @ (s0 + s_bar @ q)
         out[:2, 3:] = a @ s_bar
         out[2, 2] = u_u
         out[2, 3:] = u_tilde_s
         out[3:, 3:] = m_ff
+        out[2:, :2] = out[:2, 2:].T
+        out[3:, 2] = out[2, 3:]
+        return out
+
+    def mass_by_invariants(self, p: np.ndarray) -> np.ndarray:
+        """The FFR mass matrix from the invariants (the form the system evaluates)."""
+        q, turn = p[3:], complex(math.cos(p[2]), math.sin(p[2]))
+        w = self.first_moment + self.first_moment_modes @ q
+        out = np.zeros((self.size, self.size))
+        out[:2, :2] = self.mass * np.eye(2)
+        rotated = 1j * turn * w
+        out[:2, 2] = rotated.real, rotated.imag
+        modal = turn * self.first_moment_modes
+        out[0, 3:], out[1, 3:] = modal.real, modal.imag
+        out[2, 2] = self.inertia + 2.0 * self.inertia_modes @ q + q @ q
+        out[2, 3:] = self.turn_modes + self.coupling @ q
+        out[3:, 3:] = np.eye(self.modes)
         out[2:, :2] = out[:2, 2:].T
         out[3:, 2] = out[2, 3:]
         return out

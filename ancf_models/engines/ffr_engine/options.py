@@ -3,13 +3,10 @@
 - ``modes``: elastic modes per beam, an integer for every beam or a dict
   ``{beam name: integer}``; a beam not named keeps its ``Beam.modes`` (the
   paper's specifications set 10 for the pendulum, 3 for the crank, 5 for the
-  rod), else :data:`DEFAULT_MODES` (fewer if the mesh has fewer coordinates).
-- ``stiffening``: ``"geometric"`` (default) adds to the constant modal
-  stiffness the geometric stiffness of the axial force that the body's rigid
-  motion and gravity produce (:meth:`~.body.FlexibleBody.geometric_stiffness`);
-  ``"axial-strain"`` adds the geometric stiffness of the axial force taken from
-  the body's own axial deformation, ``N = EA u'`` (joint reactions included; it
-  needs axial modes among those kept, docs/ffr.md); ``"none"`` is the paper's
+  rod), else :data:`DEFAULT_MODES` (fewer if the mesh has fewer bending modes).
+- ``stiffening``: ``"geometric"`` (default) adds the geometric stiffness of every
+  axial load (inertia, gravity, point loads, springs, joint reactions) through
+  the shortening of bending (:mod:`.stiffening`); ``"none"`` is the paper's
   linear FFR, the constant modal stiffness alone.
 - ``max_newton_iterations`` (default 25).
 """
@@ -21,8 +18,11 @@ from ...model import checks
 NAME = "ffr"
 #: Elastic modes of a beam that neither the options nor its ``Beam.modes`` set.
 DEFAULT_MODES = 8
+#: The small-deformation range of the linear modes: a run whose largest elastic rotation of a
+#: cross-section in its body's frame exceeds this (rad) says so (``Result.info["small_deformation"]``).
+SMALL_ROTATION = 0.1
 #: Values of the ``stiffening`` option.
-STIFFENING = ("geometric", "axial-strain", "none")
+STIFFENING = ("geometric", "none")
 _OPTIONS = {"modes": None, "stiffening": "geometric", "max_newton_iterations": 25}
 
 

@@ -6,9 +6,10 @@ import numpy as np
 import scipy.linalg
 
 from ...model.modes import bending_frequencies
+from ...model.refs import NodeRef
 from .. import profiles
 from ..base import Engine, EngineRun
-from .options import NAME, engine_options
+from .options import NAME, SMALL_ROTATION, engine_options
 from .solver import integrate, solve_static
 from .system import FFRSystem
 
@@ -27,6 +28,8 @@ class FFREngine(Engine):
     reports_velocities = True
     #: Linear modes in each body frame: small deformation only.
     large_deformation = False
+    #: Bending modes only: the beams do not stretch (they shorten as they bend).
+    axial_deformation = False
     #: The geometric stiffness depends on the motion, so only the linear FFR conserves energy.
     conservative_options = {"stiffening": "none"}
     profile = profiles.FFR
@@ -48,43 +51,43 @@ class FFREngine(Engine):
         """``1/2 q^T K_ff q`` per sample (J): the modal strain energy of the bodies' deformation,
         q projected from the nodal coordinates."""
         system = build(mechanism, options or {})
-        refs = mechanism.all_nodes()
-        e = np.concatenate([coordinates[ref] for ref in refs], axis=1)
-        return np.array([system.strain_energy(sample) for sample in e])
+        return system.strain_energy([np.concatenate([coordinates[NodeRef(b.name, i)]
+                                                     for i in range(b.beam.elements + 1)], axis=1)
+                                     for b in mechanism.beams])
 
     def frequencies(self, mechanism, count: int = 3, options=None) -> np.ndarray:
         """Bending frequencies of the floating-frame model linearised about rest: the mass
         matrix of eq. 33 and the modal stiffness on the null space of the joints' Jacobian."""
         system = build(mechanism, options or {})
         z = system.reference()
-        parts = system.state(z)
-        mass = system.mass(parts)
-        stiffness = np.zeros_like(mass)
-        offset = 0
-        for body in system.bodies:
-            stiffness[offset + 3:offset + body.size, offset + 3:offset + body.size] = body.stiffness
-            offset += body.size
-        jac = system.constraint_jacobian(parts)
+        mass, stiffness = np.zeros((system.n, system.n)), np.zeros((system.n, system.n))
+        nodal = []
+        for b, body in enumerate(system.bodies):
+            rows = system.body_slices(b)
+            p = body.reference_coordinates()
+            mass[np.ix_(rows, rows)] = body.mass_by_invariants(p)
+            stiffness[np.ix_(rows[3:], rows[3:])] = body.stiffness
+            jacobian = np.zeros((4 * body.nodes, system.n))
+            jacobian[:, rows] = body.jacobian(p)
+            nodal.append(jacobian)
+        points = system.points
+        jac = (points.constraints_conj @ points.jacobian(z)).real
         basis = scipy.linalg.null_space(jac) if len(jac) else np.eye(system.n)
         values, vectors = scipy.linalg.eigh(basis.T @ stiffness @ basis, basis.T @ mass @ basis)
-        b = np.zeros((system.size_e, system.n))
-        for (_, _, bb), ps, es in zip(parts, system._p_slices, system._e_slices):
-            b[es, ps] = bb
-        shapes = (b @ basis @ vectors).reshape(-1, 4, len(values))
-        reference = system.nodal(z)[0].reshape(-1, 4)
-        return bending_frequencies(reference, np.sqrt(np.clip(values, 0.0, None)), shapes, count)
+        shapes = (np.concatenate(nodal) @ basis @ vectors).reshape(-1, 4, len(values))
+        reference = np.concatenate([body.coordinates(body.reference_coordinates()) for body in system.bodies])
+        return bending_frequencies(reference.reshape(-1, 4), np.sqrt(np.clip(values, 0.0, None)), shapes, count)
 
     def _report(self, system, run, nodes, velocities) -> EngineRun:
-        rows = {ref: system.dofs(ref) for ref in nodes}
-        coordinates = {ref: np.zeros((len(run.times), 4)) for ref in nodes}
-        rates = {ref: np.zeros((len(run.times), 4)) for ref in nodes}
-        for k, (z, v) in enumerate(zip(run.positions, run.velocities)):
-            e, e_dot = system.nodal(z, v if velocities else None)
-            for ref, dofs in rows.items():
-                coordinates[ref][k] = e[dofs]
-                if velocities:
-                    rates[ref][k] = e_dot[dofs]
+        coordinates, rates = system.nodal(run.positions, run.velocities if velocities else None)
+        table, speeds = {}, {}
+        for ref in nodes:
+            b, dofs = system.dofs(ref)
+            table[ref] = coordinates[b][:, dofs]
+            if velocities:
+                speeds[ref] = rates[b][:, dofs]
         info = dict(run.info)
         info["modes"] = {body.placed.name: body.modes for body in system.bodies}
-        return EngineRun(np.asarray(run.times, dtype=float), coordinates, run.steps, run.newton_iterations,
-                         run.solve_time, info, velocities=rates if velocities else None)
+        info["small_deformation"] = system.small_deformation(run.positions, run.times, SMALL_ROTATION)
+        return EngineRun(np.asarray(run.times, dtype=float), table, run.steps, run.newton_iterations,
+                         run.solve_time, info, velocities=speeds if velocities else None)
