@@ -40,39 +40,34 @@ def _component(rows: np.ndarray, component: int) -> np.ndarray:
     return out
 
 
-def _integral(length: float, a: float, b: float, first, second, weight=None) -> np.ndarray:
-    """``integral_a^b weight(x) first^T second dx`` over the element (local x in m), with
-    ``first(xi)`` and ``second(xi)`` giving (points, 8) rows and ``weight`` (default 1) a
-    function of the local x."""
+def _integral(length: float, a: float, b: float, derivative: int, component: int, weight=None) -> np.ndarray:
+    """``integral_a^b weight(x) r^T r dx`` over the element (local x in m) of the row ``r`` of one
+    component (0: x, 1: y) of the ``derivative``-th derivative of the shape functions; ``weight``
+    (default 1) a function of the local x."""
     xs, ws = quadrature("gauss", POINTS)
     x = a + (b - a) * xs
     ws = ws * (b - a) * (1.0 if weight is None else weight(x))
-    return np.einsum("p,pi,pj->ij", ws, first(x / length), second(x / length))
+    rows = _component(_rows(x / length, length, derivative), component)
+    return np.einsum("p,pi,pj->ij", ws, rows, rows)
 
 
 def mass_matrix(mass_per_length: float, length: float) -> np.ndarray:
     """The consistent element mass matrix (kg, kg m, kg m^2) of eq. 8, (8, 8)."""
-    x_rows = lambda xi: _component(_rows(xi, length, 0), 0)
-    y_rows = lambda xi: _component(_rows(xi, length, 0), 1)
-    return mass_per_length * (_integral(length, 0.0, length, x_rows, x_rows)
-                              + _integral(length, 0.0, length, y_rows, y_rows))
+    return mass_per_length * (_integral(length, 0.0, length, 0, 0) + _integral(length, 0.0, length, 0, 1))
 
 
 def stiffness_matrix(axial_stiffness: float, bending_stiffness: float, length: float) -> np.ndarray:
     """The linear element stiffness (eq. A2), (8, 8): axial ``EA`` (N) on the x components,
     bending ``EI`` (N m^2) on the y components."""
-    axial = lambda xi: _component(_rows(xi, length, 1), 0)
-    bending = lambda xi: _component(_rows(xi, length, 2), 1)
-    return (axial_stiffness * _integral(length, 0.0, length, axial, axial)
-            + bending_stiffness * _integral(length, 0.0, length, bending, bending))
+    return (axial_stiffness * _integral(length, 0.0, length, 1, 0)
+            + bending_stiffness * _integral(length, 0.0, length, 2, 1))
 
 
 def geometric_matrix(length: float, force, a: float = 0.0, b: float | None = None) -> np.ndarray:
     """``integral_a^b N(x) v'^T v' dx`` (N m^-1 ... N m), (8, 8): the element's geometric
     stiffness of the axial force ``N = force(x)`` (N, tension positive, a function of the
     local x in m, smooth on ``[a, b]``; the whole element by default)."""
-    slope = lambda xi: _component(_rows(xi, length, 1), 1)
-    return _integral(length, a, length if b is None else b, slope, slope, force)
+    return _integral(length, a, length if b is None else b, 1, 1, force)
 
 
 def assembled(element_matrices) -> np.ndarray:

@@ -130,7 +130,10 @@ class FlexibleBody:
         m, phi, e0 = self.mass_matrix, self.basis, self.reference_shape
         translation = np.zeros((4 * self.nodes, 2))
         translation[0::4, 0] = translation[1::4, 1] = 1.0
-        turned = lambda e: (pairs(e.T) * 1j).view(float).T        # J applied to nodal columns
+
+        def turned(e):          # J applied to nodal columns
+            return (pairs(e.T) * 1j).view(float).T
+
         moments = translation.T @ m
         self.mass = float(moments[0] @ translation[:, 0])
         self.first_moment = complex(*(moments @ e0))

@@ -36,7 +36,8 @@ class Points:
 
     def __init__(self, system, shortening: bool):
         self.system, mech = system, system.mechanism
-        self._index, found = {}, []
+        self._index: dict = {}
+        found: list = []
         for item in mech.joints + mech.loads:
             for name in ("node", "node_a", "node_b"):
                 key = self._key(getattr(item, name, None))
@@ -73,7 +74,8 @@ class Points:
         self._shortening(system, forced if shortening else np.zeros_like(forced))
         # whether a force acts on an entry that moves in the body frame (else the points' forces
         # act on the frame origins alone and give nothing to the frame angles and the modes)
-        self.turning = self.shortens or bool(np.any(forced & ((self.local0 != 0.0) | np.any(self.modes != 0.0, axis=1))))
+        moving = (self.local0 != 0.0) | np.any(self.modes != 0.0, axis=1)
+        self.turning = self.shortens or bool(np.any(forced & moving))
 
     def _shortening(self, system, forced) -> None:
         """The second-order axial displacement of the forced positions: a point at arc length s
@@ -154,7 +156,7 @@ class Points:
         # C^T as real rows (re, im of each entry in turn): C^T lambda, viewed as complex
         self.constraints_pairs = np.stack([self.constraints_t.real, self.constraints_t.imag], axis=1).reshape(
             2 * len(self.constraints_t), len(self.values))
-        self.drive = []   # the driven clamps' (row, slope entry, phi, rate, acceleration) at the time set
+        self.drive: list = []   # the driven clamps' (row, slope entry, phi, rate, acceleration) at the time set
 
     def _drop_redundant(self) -> None:
         """Keep the joint rows whose Jacobian rows are independent at the reference configuration.
@@ -175,8 +177,8 @@ class Points:
         self.redundant = len(jac) - rank
         self.matrix, self.values = self.matrix[keep], self.values[keep]
         position = {int(old): new for new, old in enumerate(keep)}
-        self._driven = [(position[i], *rest) for i, *rest in self._driven if i in position]
-        self._sliding = [(position[i], *rest) for i, *rest in self._sliding if i in position]
+        self._driven = [(position[row[0]], *row[1:]) for row in self._driven if row[0] in position]
+        self._sliding = [(position[row[0]], *row[1:]) for row in self._sliding if row[0] in position]
 
     def driven_pieces(self, t0: float, t1: float) -> tuple:
         """The laws of the driven joints (clamps' angles, sliders' positions), each as its

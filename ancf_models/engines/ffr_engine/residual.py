@@ -80,11 +80,10 @@ class Residual:
         points = np.stack([pts.modes.real, pts.modes.imag], axis=1).reshape(-1, nf)   # re, im of each entry
         rows = [system.coupling, np.eye(nf), blocks[0], blocks[1], scalars, points, pts.short_units.reshape(-1, nf)]
         self._lt = np.ascontiguousarray(np.concatenate(rows).T)
-        start = 4 * nf + 4 * nb
+        start, end = 4 * nf + 4 * nb, 4 * nf + 4 * nb + len(points)
         self.cols = SimpleNamespace(coupling=slice(0, nf), modes=slice(nf, 2 * nf), centrifugal=slice(2 * nf, 3 * nf),
                                     axial=slice(3 * nf, 4 * nf), scalars=slice(4 * nf, start),
-                                    points=slice(start, start + len(points)),
-                                    shortening=slice(start + len(points), start + len(points) + len(pts.short_units) * nf))
+                                    points=slice(start, end), shortening=slice(end, end + len(pts.short_units) * nf))
         self._sums_t = np.ascontiguousarray(system.sums.T)                    # (nf, nb)
         self._mask4 = np.kron(np.eye(4), self._sums_t)                          # (4 nf, 4 nb)
         own = system.first_moment_modes[system.owner, np.arange(nf)]
@@ -132,7 +131,11 @@ class Residual:
                                          self._points_modal)
         forces = (pts.sum_positions @ force).tolist()                       # per body, on the positions
         gravity = factor * system.gravity
-        r_rows, t_rows, scalars, rates, ws, inertias, locals_, means = [], [], [], [], [], [], [], []
+        r_rows, rates, ws, locals_ = [], [], [], []
+        t_rows: list[float] = []
+        scalars: list[float] = []
+        inertias: list[float] = []
+        means: list[float] = []
         for b, (first, mass, inertia) in enumerate(self._scalars):
             omega, alpha, turn = head[1][b], head[2][b], turns[b]
             # the first moment and its rates, with the shortening -1/2 q^T D_w q

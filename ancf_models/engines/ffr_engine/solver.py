@@ -134,7 +134,8 @@ class _Integrator:
         self.matrix = _Matrix(self.counters)
         # stale: the whole iteration matrix is refreshed at the next iteration; turned: its mass and
         # joint part (which turns with the bodies) at the next step's first iteration
-        self.stale, self.stiffness, self.turned = True, None, True
+        self.stale, self.turned = True, True
+        self.stiffness: np.ndarray | None = None
         self.error_unit = beta_x * system.unit
 
     def run(self) -> Trajectory:
@@ -194,7 +195,7 @@ class _Integrator:
     def _factor(self, values, t) -> None:
         """Factorise the iteration matrix at the residual's state (after the residual there): the
         mass and the joints afresh, the stiffness and damping part afresh when stale, else kept."""
-        if self.stale:
+        if self.stale or self.stiffness is None:
             dz, dv = stiffness_and_damping(self.system, self.system.equations.state, values)
             self.stiffness = self.beta_x * dz + self.gamma_x * dv
             self.stale = False

@@ -101,7 +101,7 @@ class FFRSystem:
         return np.concatenate([z[..., 2 * b:2 * b + 2], z[..., 2 * self.nb + b:2 * self.nb + b + 1],
                                z[..., start:start + body.modes]], axis=-1)
 
-    def body_slices(self, b: int) -> tuple:
+    def body_slices(self, b: int) -> np.ndarray:
         """Indices in ``z`` of body ``b``'s ``[R_x, R_y, theta, q...]``."""
         start = 3 * self.nb + self.mode_offsets[b]
         return np.concatenate([[2 * b, 2 * b + 1, 2 * self.nb + b],
@@ -204,8 +204,8 @@ class FFRSystem:
     def strain_energy(self, e: list) -> np.ndarray:
         """``1/2 q^T K_ff q`` (J) of every body, from each body's global nodal coordinates
         (samples, 4N)."""
-        total = 0.0
+        total = np.zeros(len(e[0]))
         for body, coordinates in zip(self.bodies, e):
             q = np.array([body.modal_coordinates(sample) for sample in coordinates])
-            total = total + 0.5 * np.einsum("si,i,si->s", q, np.diag(body.stiffness), q)
+            total += 0.5 * np.einsum("si,i,si->s", q, np.diag(body.stiffness), q)
         return total
