@@ -100,5 +100,6 @@ def test_the_exudyn_variants_are_not_its_defaults():
 
 
 def test_mesh_options_cap_the_ffr_modes_on_coarse_meshes():
-    assert element_options("ffr", 1) == {"modes": 5} and element_options("ffr", 10) == {"modes": 10}
+    # one element has two bending modes under a clamped frame
+    assert element_options("ffr", 1) == {"modes": 2} and element_options("ffr", 10) == {"modes": 10}
     assert element_options("exudyn", 1) == {} == element_options("reference", 160)
