@@ -90,3 +90,36 @@ def test_ctrl_c_at_random_instants_beside_a_busy_process(child_tmp):
         busy.kill()
         busy.wait(timeout=5)
     assert os.listdir(child_tmp) == []
+
+
+#: A pool whose worker dies in the middle of sending its result: it writes a message's length and
+#: part of the message to the pool's result pipe, then waits to be stopped.
+_HALF_SENT = r'''
+import struct, sys, time
+from concurrent.futures.process import BrokenProcessPool
+from ancf_models.studies.pools import Running, local_pool, stop_pool, tracked
+
+def half_sent(_):
+    frame = sys._getframe()
+    while "result_queue" not in frame.f_locals:   # up to concurrent.futures' worker loop
+        frame = frame.f_back
+    writer = frame.f_locals["result_queue"]._writer
+    writer._send(struct.pack("!i", 1 << 20) + b"part of a result")
+    time.sleep(60)
+
+running = Running(1)
+pool = local_pool(1, running, 1)
+future = pool.submit(tracked, half_sent, None, 0)
+while not running.items():
+    time.sleep(0.01)
+time.sleep(0.5)   # the pool's manager thread now waits for the rest of the message
+stop_pool(pool)
+print(type(future.exception(timeout=10)).__name__)
+'''
+
+
+def test_a_pool_stopped_while_a_worker_sends_its_result_ends():
+    """A worker stopped halfway through sending its result (a Ctrl-C at that instant; the cause of
+    a hang of the random Ctrl-C test): the interpreter still exits, the task ends as a broken pool."""
+    proc = subprocess.run([sys.executable, "-c", _HALF_SENT], capture_output=True, text=True, timeout=30)
+    assert proc.returncode == 0 and proc.stdout.split() == ["BrokenProcessPool"], (proc.returncode, proc.stderr)

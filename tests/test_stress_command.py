@@ -35,7 +35,7 @@ def test_stress_command_quick(in_tmp, capsys):
     elements = studies["elements"]["ffr"]["runs"]
     assert all(r["ok"] for r in elements)
     modes = {r["elements"]: r["options"]["modes"] for r in elements}
-    assert modes == {n: min(10, 4 * n + 1) for n in stress.QUICK.elements}   # 4 (n + 1) - 3 coordinates
+    assert modes == {n: min(10, 2 * n) for n in stress.QUICK.elements}   # 2 n bending modes on n elements
     for name in ("stiffness", "dead_centre_starts", "initial_angle", "dead_centres"):
         assert "ffr" in studies[name]
     assert all(r["ok"] for r in studies["long_slider_crank"]["engines"]["ffr"]["runs"])
@@ -43,4 +43,5 @@ def test_stress_command_quick(in_tmp, capsys):
     rows = {r["settings"]: r for r in studies["stiff_settings"]["1e+13"]}
     failed = rows["absolute tolerance 1e-10, Newton tolerance 1e-8"]
     assert not failed["ok"] and failed["time_reached"] < 0.01 and "SolverError" in failed["cause"]
-    assert "rigid_error" not in failed and rows["scaled absolute tolerance (default)"]["ok"]
+    default, = (row for name, row in rows.items() if name.endswith("(default)"))
+    assert "rigid_error" not in failed and default["ok"]

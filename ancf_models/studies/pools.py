@@ -95,8 +95,10 @@ def local_pool(tasks: int, running: Running, workers: int | None = None) -> Proc
 
 def stop_pool(pool: ProcessPoolExecutor) -> None:
     """Stop ``pool`` now: cancel what has not started, terminate the workers (killed after
-    :data:`STOP_GRACE` s) and do not wait for running tasks.  Call it from the main thread."""
+    :data:`STOP_GRACE` s) and do not wait for running tasks, nor, at exit, for a result a worker
+    was sending when it ended.  Call it from the main thread."""
     processes = list((getattr(pool, "_processes", None) or {}).values())
+    result_queue = getattr(pool, "_result_queue", None)   # shutdown() forgets it
     pool.shutdown(wait=False, cancel_futures=True)
     for process in processes:
         if process.is_alive():
@@ -107,6 +109,12 @@ def stop_pool(pool: ProcessPoolExecutor) -> None:
         if process.is_alive():
             process.kill()
             process.join(1.0)
+    # A worker ended while sending its result leaves a partial message in the result pipe; the
+    # pool's manager thread would wait for the rest forever (and the interpreter for that thread
+    # at exit).  With the workers gone, this process holds the pipe's last write end: closing it
+    # turns the wait into an end of file, which the manager thread takes for a broken pool.
+    if result_queue is not None:
+        result_queue._writer.close()
 
 
 class WorkerDied(RuntimeError):
