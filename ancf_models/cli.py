@@ -12,31 +12,43 @@ file and the system's reason, with status 1 (a full disk, a folder made read-onl
 from __future__ import annotations
 
 import argparse
+import contextlib
 import dataclasses
 import json
 import os
+import re
 import signal
 import sys
 import time
 from pathlib import Path
 
-from . import folders, interrupts
+from . import folders, interrupts, progress
 from .api import simulate, solve_static
 from .engines import DEFAULT_ENGINE, ENGINES, engine_name
 from .errors import SimulationError
 from .model import checks
 from .model.specification import mechanism_of
-from .problems.cases import BENCHMARK_NAMES, CASES
+from .problems.cases import BENCHMARK_NAMES, CASE_NAMES, CASES
 from .problems.catalog import MODELS, STATIC_MODELS, make_model
 from .problems.fields import parse_assignment, with_fields
 from .problems.paper import MOMENT_LAWS, SliderCrank
+from .settings import DEFAULT_SAMPLE, DEFAULT_STEP
 
 #: The file in a sweeping command's --out folder recording its finished cases, until the command completes.
 JOURNAL = "journal.pickle"
+#: The installed command's name, which its usage line shows (``python -m ancf_models`` shows its own).
+PROG = "ancf-models"
+#: A negative number as a value (argparse's own pattern misses ``-1e-3``).
+_NEGATIVE_NUMBER = re.compile(r"^-(\d+\.?\d*|\.\d+)([eE][-+]?\d+)?$|^-(inf|nan)$", re.IGNORECASE)
 
 
 class _Parser(argparse.ArgumentParser):
-    """argparse that raises ValueError instead of exiting, so that errors share one path."""
+    """argparse that raises ValueError instead of exiting, so that errors share one path, and that
+    takes a negative number in any notation (``--step -1e-3``) as a value, not as an option."""
+
+    def __init__(self, *args, **kwargs):
+        super().__init__(*args, **kwargs)
+        self._negative_number_matcher = _NEGATIVE_NUMBER
 
     def error(self, message):
         raise ValueError(message)
@@ -128,45 +140,62 @@ def _run(args) -> int:
     checks.positive("--magnify", args.magnify)
     checks.positive("--speed", args.speed)
     pictures = bool(args.shapes or args.animate)
-    result = simulate(spec, engine=args.engine, t_end=args.t_end, step=args.step, sample=args.sample,
-                      options=_options(args.option), all_nodes=pictures, estimate_error=args.estimate_error)
-    if args.output:
-        result = result.with_run(command=["ancf-models", *args.argv])
-        result.write_csv(args.output)
-    else:
-        print(result.summary())
+    with progress.ticking(f"running {args.model} on {engine_name(args.engine)}"):
+        result = simulate(spec, engine=args.engine, t_end=args.t_end, step=args.step, sample=args.sample,
+                          options=_options(args.option), all_nodes=pictures, estimate_error=args.estimate_error)
+    _write_or_summarise(result, args)
     if args.plot:
         from .reports.figures import plot_outputs
         plot_outputs(result, args.plot, title=f"{args.model} ({result.engine})")
+        print(f"wrote {args.plot}")
     if pictures:
         from .reports.shapes import animate, draw_shapes
 
         mechanism = mechanism_of(spec)
         if args.shapes:
             draw_shapes(mechanism, result, args.shapes, magnify=args.magnify, title=args.model)
+            print(f"wrote {args.shapes}")
         if args.animate:
-            animate(mechanism, result, args.animate, speed=args.speed, magnify=args.magnify, title=args.model)
+            frames = animate(mechanism, result, args.animate, speed=args.speed, magnify=args.magnify,
+                             title=args.model)
+            print(f"wrote {args.animate} ({frames} frames)")
     return 0
+
+
+def _write_or_summarise(result, args) -> None:
+    """Write ``result`` to ``--output`` (with its record, saying where), else print its summary."""
+    if args.output:
+        result = result.with_run(command=["ancf-models", *args.argv])
+        result.write_csv(args.output)
+        from .provenance import record_path
+
+        print(f"wrote {args.output} and its record {record_path(args.output)}")
+    else:
+        print(result.summary())
 
 
 def _static(args) -> int:
     spec = _spec(args, STATIC_MODELS)
     if args.output:
         _check_output(args.output)
-    result = solve_static(spec, engine=args.engine, load_steps=args.load_steps, options=_options(args.option))
-    if args.output:
-        result = result.with_run(command=["ancf-models", *args.argv])
-        result.write_csv(args.output)
-    else:
-        print(result.summary())
+    with progress.ticking(f"solving {args.model} on {engine_name(args.engine)}"):
+        result = solve_static(spec, engine=args.engine, load_steps=args.load_steps, options=_options(args.option))
+    _write_or_summarise(result, args)
     return 0
 
 
-def _progress(start: float):
-    """A progress callback printing one line per finished case on stderr."""
-    def progress(done, total, case):
-        print(f"[{done}/{total}] {case.label} done ({time.perf_counter() - start:.1f} s)", file=sys.stderr)
-    return progress
+@contextlib.contextmanager
+def _sweep_progress():
+    """A progress callback ``progress(done, total, case)`` for a sweep: ``[done/total] <case> done (<s> s)`` on
+    stderr, one line rewritten in place on a terminal (erased when the block ends), else a line per case."""
+    line, start = progress.StatusLine(), time.perf_counter()
+
+    def report(done, total, case):
+        line.show(f"[{done}/{total}] {case.label} done ({time.perf_counter() - start:.1f} s)")
+    try:
+        yield report
+    finally:
+        line.close()
 
 
 def _journal(args):
@@ -193,12 +222,13 @@ def _validate(args) -> int:
     journal = _journal(args)
     engines = validate.engines()
     print(f"running {len(CASES)} benchmarks on {len(engines)} engines ({', '.join(engines)}) ...", file=sys.stderr)
-    runs = validate.measure(progress=_progress(time.perf_counter()), journal=journal, names=engines)
+    with _sweep_progress() as report:
+        runs = validate.measure(progress=report, journal=journal, names=engines)
     rows = validate.analyse(runs)
     write_outputs(args.out, runs, rows)
     journal.remove()
     passed = all(r.passed for r in rows)
-    print(format_table(rows))
+    print(format_table(rows, validate.not_compared(runs)))
     print(format_accuracy(validate.accuracy(runs)))
     print(f"figures and data in {args.out}/; {'all within tolerance' if passed else 'TOLERANCE EXCEEDED'}")
     return 0 if passed else 1
@@ -212,8 +242,9 @@ def _stress(args) -> int:
     for name in args.engine or ():
         engine_name(name)
     journal = _journal(args)
-    report = stress.run_studies(stress.QUICK if args.quick else stress.FULL, args.engine,
-                                progress=_progress(time.perf_counter()), journal=journal)
+    with _sweep_progress() as shown:
+        report = stress.run_studies(stress.QUICK if args.quick else stress.FULL, args.engine, progress=shown,
+                                    journal=journal)
     write_report(report, args.out)
     journal.remove()
     print(format_envelope(report))
@@ -246,8 +277,11 @@ def _bench(args) -> int:
         print(f"bench: {len(models)} benchmark(s) on {', '.join(engines)} ({'quick' if args.quick else 'full'})",
               file=sys.stderr)
         journal = _journal(args)
-        report = bench.run_bench(plan, models, engines, progress=lambda line: print(line, file=sys.stderr),
-                                 journal=journal)
+        line = progress.StatusLine()
+        try:
+            report = bench.run_bench(plan, models, engines, progress=line.show, journal=journal)
+        finally:
+            line.close()
     paths = write_report(report, args.out)
     if journal is not None:
         journal.remove()
@@ -259,19 +293,32 @@ def _bench(args) -> int:
     return 0
 
 
-def _common(sub, models) -> None:
+#: ``--option`` and ``--set`` help of ``run`` (models and mechanism files) and of ``static`` (the cantilever).
+_RUN_HELP = ("an engine option, e.g. stiffening=none, modes=5 or modes.rod=5 (engine ffr), reduced_integration=1 "
+             "(engine exudyn)",
+             "change a specification field, e.g. elements=20 or rod.youngs_modulus=1e8; in a mechanism file a key "
+             "path, e.g. beams.rod.youngs_modulus=1e8")
+_STATIC_HELP = ("an engine option, e.g. reduced_integration=1 (engine exudyn), modes=5 (engine ffr)",
+                "change a field of the cantilever, e.g. elements=20, load_parameter=5 (P L²/EI) or length=2")
+
+
+def _common(sub, models, helps) -> None:
+    """The model and the ``--engine``, ``--option``, ``--set`` and ``--output`` arguments of ``run`` and
+    ``static``; ``helps``: the help of ``--option`` and of ``--set``."""
     sub.add_argument("model", help=f"one of: {', '.join(models)}" + (", or a mechanism file NAME.toml"
                                                                        if models is MODELS else ""))
     sub.add_argument("--engine", default=DEFAULT_ENGINE,
                      help=f"one of: {', '.join(ENGINES)} (default {DEFAULT_ENGINE}), or an engine another package "
                           f"registers")
-    sub.add_argument("--option", action="append", default=[], metavar="NAME=VALUE",
-                     help="an engine option, e.g. stiffening=none, modes=5 or modes.rod=5 (engine ffr), "
-                          "reduced_integration=1 (engine exudyn)")
-    sub.add_argument("--set", action="append", default=[], metavar="NAME=VALUE",
-                     help="change a specification field, e.g. elements=20 or rod.youngs_modulus=1e8; "
-                          "in a mechanism file a key path, e.g. beams.rod.youngs_modulus=1e8")
-    sub.add_argument("--output", help="write the outputs to this CSV file")
+    sub.add_argument("--option", action="append", default=[], metavar="NAME=VALUE", help=helps[0])
+    sub.add_argument("--set", action="append", default=[], metavar="NAME=VALUE", help=helps[1])
+    sub.add_argument("--output", metavar="FILE.csv",
+                     help="write the outputs to this CSV file (and the run's record to FILE.csv.json)")
+
+
+def _defaults_text(attribute: str, package_default: float) -> str:
+    """``pendulum 0.001, ..., spin-up-beam 0.01`` : each model's default step or sample interval (s)."""
+    return ", ".join(f"{name} {getattr(make_model(name), attribute) or package_default:g}" for name in MODELS)
 
 
 def _resume(sub) -> None:
@@ -296,74 +343,92 @@ class _Version(argparse.Action):
         parser.exit(0)
 
 
-def parser() -> argparse.ArgumentParser:
-    """The command-line parser."""
-    top = _Parser(prog="python -m ancf_models",
-                  description="ANCF flexible-beam benchmarks in Exudyn, cross-checked by a NumPy reference engine.")
+def _command(commands, name: str, summary: str, handler):
+    """A subcommand ``name`` whose one-line ``summary`` is both its entry in the top-level help and the
+    description of its own ``--help``."""
+    sub = commands.add_parser(name, help=summary, description=summary[0].upper() + summary[1:] + ".")
+    sub.set_defaults(handler=handler)
+    return sub
+
+
+def parser(prog: str = PROG) -> argparse.ArgumentParser:
+    """The command-line parser; ``prog`` is the name its usage lines show."""
+    top = _Parser(prog=prog, description="Flexible-beam models in the absolute nodal coordinate formulation "
+                                         "(ANCF): the benchmarks of Escalona, Hussien & Shabana (1998) and any "
+                                         "planar mechanism of beams, on three engines: Exudyn's ANCFCable2D "
+                                         "(exudyn), the paper's own element in NumPy (reference) and the floating "
+                                         "frame of reference formulation (ffr).")
     top.add_argument("--version", action=_Version)
     commands = top.add_subparsers(dest="command", required=True, parser_class=_Parser)
-    run = commands.add_parser("run", help="simulate a benchmark and write or summarise its outputs")
-    _common(run, MODELS)
+    run = _command(commands, "run", "simulate a model or a mechanism file, and write or summarise its outputs", _run)
+    _common(run, MODELS, _RUN_HELP)
     run.add_argument("--moment", help=f"slider-crank driving moment: {', '.join(MOMENT_LAWS)} (default eq45)")
-    run.add_argument("--t-end", type=float, help="end time (s); default: the model's")
-    run.add_argument("--step", type=float, help="time step (s)")
-    run.add_argument("--sample", type=float, help="sample interval (s), default 1e-3")
-    run.add_argument("--plot", help="draw the outputs to this PNG file")
+    run.add_argument("--t-end", type=float, metavar="T", help="end time (s); default: the model's")
+    run.add_argument("--step", type=float, metavar="H",
+                     help=f"time step (s); default: the model's ({_defaults_text('default_step', DEFAULT_STEP)}), "
+                          f"or a mechanism file's [run] step, else {DEFAULT_STEP:g}")
+    run.add_argument("--sample", type=float, metavar="DT",
+                     help=f"sample interval (s); default: the model's "
+                          f"({_defaults_text('default_sample', DEFAULT_SAMPLE)}), or a mechanism file's [run] "
+                          f"sample, else {DEFAULT_SAMPLE:g}")
+    run.add_argument("--plot", metavar="FILE.png", help="draw the outputs against time to this PNG file")
     run.add_argument("--estimate-error", action="store_true",
                      help="also run at half the step and on twice the elements (the FFR: twice the modes) and "
                           "estimate each output's largest error (in the summary and the CSV's record)")
     run.add_argument("--shapes", metavar="FILE.png",
                      help="draw the mechanism at several instants (the beams' curves of eq. 2, coloured by time)")
     run.add_argument("--animate", metavar="FILE.gif", help="write an animation of the motion (GIF)")
-    run.add_argument("--magnify", type=float, default=1.0,
+    run.add_argument("--magnify", type=float, default=1.0, metavar="K",
                      help="magnify the elastic deformation (relative to each beam's chord) in --shapes and "
-                          "--animate, e.g. 20")
+                          "--animate, e.g. 20 (default 1)")
     run.add_argument("--speed", type=float, default=1.0,
                      help="simulated seconds per second of playback of --animate (default 1)")
-    run.set_defaults(handler=_run)
-    static = commands.add_parser("static", help="static equilibrium with load stepping, the load path")
-    _common(static, STATIC_MODELS)
-    static.add_argument("--load-steps", type=int, default=10, help="equal load increments (default 10)")
-    static.set_defaults(handler=_static)
-    check = commands.add_parser("validate", help="every engine against the reference engine on the named cases: "
-                                                    "differences, figures")
-    check.add_argument("--out", default="validation", help="folder for figures and CSV data (default validation/)")
+    static = _command(commands, "static", "static equilibrium of the cantilever under a tip force, raised in equal "
+                                          "load steps: the load path", _static)
+    _common(static, STATIC_MODELS, _STATIC_HELP)
+    static.add_argument("--load-steps", type=int, default=10, metavar="N", help="equal load increments (default 10)")
+    check = _command(commands, "validate", f"every engine against the reference engine on the {len(CASES)} named "
+                                           f"cases ({', '.join(CASE_NAMES)}): a table of the differences against "
+                                           f"the tolerances, figures and CSV data", _validate)
+    check.add_argument("--out", default="validation", metavar="DIR",
+                       help="folder for figures and CSV data (default validation/)")
     _resume(check)
-    check.set_defaults(handler=_validate)
-    stress = commands.add_parser("stress", help="stability envelope of every engine: steps, meshes, stiffness, "
-                                                "long runs, energy; JSON and figures")
-    stress.add_argument("--out", default="stress", help="folder for stress.json and the figures (default stress/)")
+    stress = _command(commands, "stress", "where each engine stops working: steps, meshes, stiffness, long runs, "
+                                          "energy; JSON and figures", _stress)
+    stress.add_argument("--out", default="stress", metavar="DIR",
+                        help="folder for stress.json and the figures (default stress/)")
     stress.add_argument("--quick", action="store_true", help="tiny ladders (seconds): checks the machinery only")
-    stress.add_argument("--engine", action="append",
+    stress.add_argument("--engine", action="append", metavar="NAME",
                         help="only this engine (repeatable; default: every one that loads)")
     _resume(stress)
-    stress.set_defaults(handler=_stress)
-    bench = commands.add_parser("bench", help="work-precision benchmark: run time against error, every engine")
+    bench = _command(commands, "bench", "work-precision benchmark: run time against error of every engine and "
+                                        "setting", _bench)
     bench.add_argument("--model", action="append", default=None, metavar="NAME",
                        help=f"benchmark to run (repeatable): {', '.join(BENCHMARK_NAMES)} (default all)")
     bench.add_argument("--engine", action="append", default=None, metavar="NAME",
                        help="engine to run (repeatable; default every available one)")
-    bench.add_argument("--quick", action="store_true", help="a few seconds: short spans, few settings")
-    bench.add_argument("--out", default="bench", help="folder for bench.json, CSV tables, figures (default bench/)")
+    bench.add_argument("--quick", action="store_true", help="short spans, few settings: checks the machinery only")
+    bench.add_argument("--out", default="bench", metavar="DIR",
+                       help="folder for bench.json, CSV tables, figures (default bench/)")
     bench.add_argument("--write-table", action="store_true",
                        help="also put the runs into the shipped table work_precision.csv (a full run of every "
                             "model; the rows of the engines run are replaced, the others kept)")
     bench.add_argument("--from", dest="from_report", metavar="BENCH.JSON",
                        help="measure nothing: re-analyse a bench.json of an earlier run, write its tables and figures")
     _resume(bench)
-    bench.set_defaults(handler=_bench)
     from .cli_accuracy import add_commands
 
     add_commands(commands)
     return top
 
 
-def main(argv=None) -> int:
-    """Run the command line; returns the exit status (130 after an interrupt, Ctrl-C)."""
+def main(argv=None, prog: str = PROG) -> int:
+    """Run the command line on ``argv`` (default: ``sys.argv[1:]``), its usage lines naming ``prog``;
+    returns the exit status (130 after an interrupt, Ctrl-C)."""
     argv = list(sys.argv[1:] if argv is None else argv)
     try:
         with interrupts.raise_on_terminate():
-            args = parser().parse_args(argv)
+            args = parser(prog).parse_args(argv)
             args.argv = argv
             return args.handler(args)
     except KeyboardInterrupt as stop:

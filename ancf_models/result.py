@@ -38,7 +38,7 @@ def frozen(value: Any) -> Any:
     return value
 
 
-@dataclass(frozen=True, eq=False)   # holds arrays: compared by identity
+@dataclass(frozen=True, eq=False, repr=False)   # holds arrays: compared by identity; a short repr
 class Result:
     """Outputs of a dynamic run (``times`` in s) or a static solve (``times`` = load factors, or
     what ``time_label`` names).
@@ -91,6 +91,15 @@ class Result:
 
     def __getitem__(self, name: str) -> np.ndarray:
         return self.outputs[name]
+
+    def __repr__(self) -> str:
+        """One line: engine, span and samples, outputs with units, steps (``summary()`` has the values)."""
+        unit = " s" if self.step else ""
+        span = (f"{self.time_label} {self.times[0]:g} .. {self.times[-1]:g}{unit}, {len(self.times)} samples"
+                if len(self.times) else "no samples")
+        outputs = ", ".join(f"{name} ({self.units.get(name, '?')})" for name in self.outputs)
+        steps = f"{self.steps} steps" + (f" of {self.step:g} s" if self.step else "")
+        return f"<Result {self.engine}: {span}; {outputs or 'no outputs'}; {steps}, solver {self.solve_time:.3g} s>"
 
     def with_run(self, **entries) -> Result:
         """A new Result whose ``run`` record also holds ``entries`` (e.g. ``command``)."""

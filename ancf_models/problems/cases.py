@@ -23,10 +23,11 @@ class Tolerance(Value):
         return max(self.absolute, self.relative * peak)
 
     def describe(self) -> str:
-        """``0.0001`` or ``2% of peak``."""
-        parts = ([f"{self.absolute:.2g}"] if self.absolute else []) + (
-            [f"{100 * self.relative:g}% of peak"] if self.relative else [])
-        return " or ".join(parts) or "0 (exact)"
+        """How the allowed difference is given: ``absolute`` (its value is :meth:`allowed`),
+        ``2 % of peak``, or both (the larger applies)."""
+        parts = (["absolute"] if self.absolute else []) + (
+            [f"{100 * self.relative:g} % of peak"] if self.relative else [])
+        return " or ".join(parts) or "exact"
 
 
 class NamedCase(Value):

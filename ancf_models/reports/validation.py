@@ -8,14 +8,22 @@ import numpy as np
 from .files import write_csv
 
 
-def format_table(rows) -> str:
-    """The comparison rows (:class:`ancf_models.studies.validate.Row`) as a fixed-width text table."""
-    head = (f"{'benchmark':<19} {'engine':<7} {'output':<24} {'max |diff|':>11} {'peak':>10} {'ratio':>9}  "
-            f"{'tolerance':<16} result")
+def format_table(rows, skipped=()) -> str:
+    """The comparison rows (:class:`ancf_models.studies.validate.Row`) as a fixed-width text table, then a
+    line for each output left out (:class:`ancf_models.studies.validate.Skipped`).
+
+    Every difference and allowed value is absolute, in the output's unit; ``diff/peak`` is the
+    difference over the reference's peak magnitude, ``used`` the difference over the allowed value
+    and ``tolerance`` how the allowed value is given (absolute, or a fraction of the peak).
+    """
+    head = (f"{'benchmark':<18} {'engine':<7} {'output':<24} {'max |diff|':>10} {'unit':<4} {'diff/peak':>9} "
+            f"{'allowed':>9} {'used':>5}  {'tolerance':<15} result")
     lines = [head, "-" * len(head)]
     for r in rows:
-        lines.append(f"{r.benchmark:<19} {r.engine:<7} {r.output:<24} {r.max_difference:11.3e} {r.peak:10.3e} "
-                     f"{r.ratio:9.2e}  {r.tolerance.describe():<16} {'pass' if r.passed else 'FAIL'}")
+        lines.append(f"{r.benchmark:<18} {r.engine:<7} {r.output:<24} {r.max_difference:10.2e} {r.unit:<4} "
+                     f"{r.ratio:9.1e} {r.allowed:9.2e} {100 * r.used:4.0f}%  "
+                     f"{r.tolerance.describe():<15} {'pass' if r.passed else 'FAIL'}")
+    lines += [f"not compared: {s.benchmark} {s.engine} {s.output}: {s.reason}" for s in skipped]
     return "\n".join(lines)
 
 

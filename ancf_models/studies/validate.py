@@ -5,6 +5,7 @@ plan (:func:`plan`: the cases on the reference engine and on every other engine,
 :func:`engines`, one step) -> measure (:func:`measure`: run them) -> analyse
 (:func:`analyse`: one :class:`Row` per engine and output, the largest difference
 from the reference engine against the tolerance in the engine's profile;
+:func:`not_compared`: the outputs an engine's profile leaves out, and why;
 :func:`accuracy`: one :class:`Accuracy` per engine and output, the largest error
 against the shipped converged solution, with its error bar).  The figures and
 files are :mod:`ancf_models.reports.validation`.
@@ -40,6 +41,13 @@ class Row(Value):
     def allowed(self) -> float:
         """The largest difference the tolerance allows at this peak."""
         return self.tolerance.allowed(self.peak)
+
+    @property
+    def used(self) -> float:
+        """max_difference / allowed: the part of the tolerance the difference takes (above 1: failed)."""
+        if self.allowed:
+            return self.max_difference / self.allowed
+        return float("inf") if self.max_difference else 0.0
 
     @property
     def passed(self) -> bool:
@@ -139,6 +147,29 @@ def compare(name: str, a, b, tolerances: dict) -> list:
         raise ValueError("compare needs results on the same sample times")
     return [Row(name, a.engine, output, a.units[output], metrics.max_difference(a[output], b[output]),
                 metrics.peak(b[output]), tolerance) for output, tolerance in tolerances.items()]
+
+
+class Skipped(Value):
+    """An output of a case that an engine reports but ``validate`` does not compare, and why."""
+
+    benchmark: str
+    engine: str
+    output: str
+    reason: str
+
+
+def not_compared(runs) -> list:
+    """A :class:`Skipped` for every output of ``runs`` (from :func:`measure`) that an engine other than the
+    reference engine reports but has no tolerance for; the reason is its profile's ``not_validated`` entry."""
+    out = []
+    for c, results in runs:
+        for engine, result in results.items():
+            if engine == REFERENCE_ENGINE:
+                continue
+            checked, reasons = tolerances(engine, c), engine_profile(engine).not_validated.get(c.name, {})
+            out += [Skipped(c.name, engine, output, reasons.get(output, "no tolerance in the engine's profile"))
+                    for output in result.outputs if output not in checked]
+    return out
 
 
 def analyse(runs) -> list:
