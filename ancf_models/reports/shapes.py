@@ -4,7 +4,8 @@
 functions of eq. 2 (not straight segments), optionally with the elastic part of
 the deformation magnified relative to the beam's chord frame;
 :func:`draw_shapes` draws several instants on one picture (stroboscopic,
-coloured by time) and :func:`animate` writes a GIF.  Both need the coordinates
+coloured by time, with a colour bar) and :func:`animate` writes a GIF; both draw
+the joints (:func:`draw_joints`: ground pins, clamps, sliders on their guides).  Both need the coordinates
 of every node (``simulate(..., all_nodes=True)``).
 """
 from __future__ import annotations
@@ -12,6 +13,7 @@ from __future__ import annotations
 import math
 
 import numpy as np
+from matplotlib.path import Path
 
 from ..model.kinematics import point_position
 from ..model.refs import NodeRef
@@ -66,8 +68,19 @@ def _limits(mechanism, result, frames, magnify):
     """Axis limits (x0, x1, y0, y1) holding every drawn curve of ``frames``, with a margin."""
     points = np.concatenate([c for k in frames for c in beam_curves(mechanism, result.coordinates, k, magnify)])
     low, high = points.min(axis=0), points.max(axis=0)
-    margin = 0.05 * max(high - low) + 1e-9
+    margin = 0.06 * max(high - low) + 1e-9
     return low[0] - margin, high[0] + margin, low[1] - margin, high[1] + margin
+
+
+def _figure(limits, width: float):
+    """A figure ``width`` inches wide whose one panel fits ``limits`` at equal scale (constrained layout),
+    with room for a colour bar beside it and a title and a legend around it."""
+    x0, x1, y0, y1 = limits
+    height = min(max((width - 1.6) * (y1 - y0) / (x1 - x0) + 1.6, 3.0), 1.1 * width)
+    fig, ax = plt.subplots(figsize=(width, height), layout="constrained")
+    ax.set_xlim(x0, x1)
+    ax.set_ylim(y0, y1)
+    return fig, ax
 
 
 def _label(ax, result, magnify: float, title: str) -> None:
@@ -78,46 +91,126 @@ def _label(ax, result, magnify: float, title: str) -> None:
     ax.set_title(title + f" ({result.engine}" + (f", elastic deformation x {magnify:g})" if magnify != 1.0 else ")"))
 
 
+#: How each kind of joint is drawn: matplotlib marker keywords (a ground pin is a pin on a support).
+_SUPPORT = dict(marker=Path([(0.0, 0.0), (-0.6, -1.0), (0.6, -1.0), (0.0, 0.0)], closed=True), ms=18, mfc="0.75", mec="k", mew=0.8, ls="none", zorder=4)
+_PIN = dict(marker="o", ms=5, mfc="white", mec="k", mew=0.9, ls="none", zorder=5)
+_CLAMP = dict(marker="s", ms=8, mfc="k", mec="k", ls="none", zorder=5)
+_HUB = dict(marker="o", ms=9, mfc="k", mec="k", ls="none", zorder=5)
+_SLIDER = dict(marker="s", ms=7, mfc="white", mew=1.2, ls="none", zorder=5)
+_GUIDE = dict(color="0.45", lw=0.9, ls="-.", zorder=1)
+
+
+def draw_joints(ax, mechanism, coordinates: dict, frames, colours=None) -> None:
+    """Draw the joints of ``mechanism`` on ``ax``: ground pins on a support, clamps as black squares
+    (a driven clamp as a black hub), sliders as their guide line and a block at the slider's node in each
+    of the instants ``frames`` (sample indices of ``coordinates``, coloured by ``colours``), pins between
+    beams as small open circles.  The symbols are labelled once, for a legend."""
+    from ..model.mechanism import Clamp, Pin, PinToGround, Slider
+
+    colours = ["k"] * len(frames) if colours is None else colours
+    seen = set()
+
+    def once(kind: str):
+        if kind in seen:
+            return None
+        seen.add(kind)
+        return kind
+
+    for joint in mechanism.joints:
+        if isinstance(joint, PinToGround):
+            x, y = mechanism.reference(joint.node)[:2]
+            ax.plot([x], [y], **_SUPPORT, label=once("ground pin"))
+            ax.plot([x], [y], **_PIN)
+        elif isinstance(joint, Clamp):
+            x, y = mechanism.reference(joint.node)[:2]
+            ax.plot([x], [y], **(_HUB if joint.driven else _CLAMP),
+                    label=once("driven clamp (hub)" if joint.driven else "clamp"))
+        elif isinstance(joint, Slider):
+            x, y = mechanism.reference(joint.node)[:2]
+            reach = 4.0 * sum(b.beam.length for b in mechanism.beams)
+            tx, ty = joint.tangent
+            ax.plot([x - reach * tx, x + reach * tx], [y - reach * ty, y + reach * ty], **_GUIDE,
+                    label=once("slider guide"))
+            track = coordinates[mechanism.node(joint.node)]
+            for k, colour in zip(frames, colours):
+                ax.plot([track[k, 0]], [track[k, 1]], **_SLIDER, mec=colour, label=once("slider"))
+        elif isinstance(joint, Pin):
+            track = coordinates[mechanism.node(joint.node_a)]
+            ax.plot(track[frames, 0], track[frames, 1], **_PIN, label=once("pin"))
+
+
+def _time_labels(ax, mechanism, result, frames, colours, magnify, limits) -> None:
+    """Write each instant's time beside the free end of the last beam where those ends spread over the
+    plane (a beam swept round a hub or a pin), skipping an end too near one already labelled; nothing
+    where they lie along a line (a slider's), whose order the colour bar tells."""
+    ends = np.array([beam_curves(mechanism, result.coordinates, k, magnify)[-1][-1] for k in frames])
+    span = max(limits[1] - limits[0], limits[3] - limits[2])
+    if min(np.ptp(ends, axis=0)) < 0.3 * span:
+        return
+    centre = np.array([0.5 * (limits[0] + limits[1]), 0.5 * (limits[2] + limits[3])])
+    placed: list = []
+    for k, colour, end in zip(frames, colours, ends):
+        if any(np.linalg.norm(end - other) < 0.07 * span for other in placed):
+            continue
+        placed.append(end)
+        away = end - centre
+        away = away / (np.linalg.norm(away) or 1.0)
+        ax.annotate(f"{result.times[k]:.3g} s", end, xytext=11 * away, textcoords="offset points", fontsize=7,
+                    color=0.7 * np.asarray(colour[:3]), ha="center", va="center")   # darker: yellow reads on white
+
+
 def draw_shapes(mechanism, result, path, instants: int = 9, magnify: float = 1.0, title: str = "") -> None:
-    """The mechanism at ``instants`` instants of ``result`` on one picture to ``path`` (PNG),
-    each beam as its curve of eq. 2, coloured by time, ``magnify`` as in :func:`beam_curves`."""
+    """The mechanism at ``instants`` instants of ``result`` on one picture to ``path`` (PNG): each beam
+    as its curve of eq. 2 (``magnify`` as in :func:`beam_curves`), coloured by time (a colour bar,
+    s), its joints drawn (:func:`draw_joints`), and, where they can be read apart, each instant's time
+    at the free end of the last beam."""
+    from matplotlib.colors import BoundaryNorm, ListedColormap
+
     frames = _frames(result, instants)
-    fig, ax = plt.subplots(figsize=(7.0, 5.5))
-    colours = plt.cm.viridis(np.linspace(0.0, 1.0, len(frames)))
+    limits = _limits(mechanism, result, frames, magnify)
+    fig, ax = _figure(limits, 7.0)
+    colours = plt.get_cmap("turbo")(np.linspace(0.05, 0.95, len(frames)))
     for colour, k in zip(colours, frames):
-        for n, curve in enumerate(beam_curves(mechanism, result.coordinates, k, magnify)):
-            ax.plot(curve[:, 0], curve[:, 1], color=colour, lw=1.6,
-                    label=f"t = {result.times[k]:.3g} s" if n == 0 else None)
-    x0, x1, y0, y1 = _limits(mechanism, result, frames, magnify)
-    ax.set_xlim(x0, x1)
-    ax.set_ylim(y0, y1)
+        for curve in beam_curves(mechanism, result.coordinates, k, magnify):
+            ax.plot(curve[:, 0], curve[:, 1], color=colour, lw=1.6, zorder=3)
+    draw_joints(ax, mechanism, result.coordinates, frames, colours)
     _label(ax, result, magnify, title or "configurations")
-    ax.legend(fontsize=7, loc="best")
-    fig.tight_layout()
+    _time_labels(ax, mechanism, result, frames, colours, magnify, limits)
+    times = result.times[frames]
+    edges = np.concatenate([[times[0]], 0.5 * (times[1:] + times[:-1]), [times[-1]]])
+    edges[0], edges[-1] = times[0] - 0.5 * (edges[1] - times[0]), times[-1] + 0.5 * (times[-1] - edges[-2])
+    bar = fig.colorbar(plt.cm.ScalarMappable(BoundaryNorm(edges, len(frames)), ListedColormap(colours)), ax=ax,
+                       ticks=times, shrink=0.9, pad=0.02)
+    bar.ax.set_yticklabels([f"{t:.3g}" for t in times], fontsize=7)
+    bar.set_label("time (s)")
+    if ax.get_legend_handles_labels()[0]:
+        ax.legend(fontsize=7, loc="upper left", bbox_to_anchor=(0.0, -0.14), ncols=5, frameon=False)
     save_figure(fig, path)
 
 
 def animate(mechanism, result, path, speed: float = 1.0, magnify: float = 1.0, title: str = "") -> int:
     """An animated GIF of ``result`` to ``path``: about :data:`FRAMES_PER_SECOND` frames per second
-    of playback, ``speed`` simulated seconds per second of playback, fixed axes, a time label;
-    written atomically.  Returns the number of frames."""
+    of playback, ``speed`` simulated seconds per second of playback, fixed axes, the joints drawn
+    (:func:`draw_joints`, the sliders at the current instant), a time label; written atomically.
+    Returns the number of frames."""
     from matplotlib.animation import FuncAnimation, PillowWriter
 
     if not (speed > 0 and math.isfinite(speed)):
         raise ValueError(f"--speed must be a finite number > 0, got {speed!r}")
     duration = (result.times[-1] - result.times[0]) / speed
     frames = _frames(result, int(round(duration * FRAMES_PER_SECOND)) + 1)
-    fig, ax = plt.subplots(figsize=(6.0, 4.8))
-    x0, x1, y0, y1 = _limits(mechanism, result, frames, magnify)
-    ax.set_xlim(x0, x1)
-    ax.set_ylim(y0, y1)
+    fig, ax = _figure(_limits(mechanism, result, frames, magnify), 6.0)
     _label(ax, result, magnify, title or "motion")
-    lines = [ax.plot([], [], lw=2.0)[0] for _ in mechanism.beams]
+    lines = [ax.plot([], [], lw=2.0, zorder=3)[0] for _ in mechanism.beams]
     clock = ax.text(0.02, 0.95, "", transform=ax.transAxes)
+    fixed = len(ax.lines)
 
     def draw(k):
         for line, curve in zip(lines, beam_curves(mechanism, result.coordinates, k, magnify)):
             line.set_data(curve[:, 0], curve[:, 1])
+        for extra in list(ax.lines)[fixed:]:
+            extra.remove()
+        draw_joints(ax, mechanism, result.coordinates, [k])
         clock.set_text(f"t = {result.times[k]:.3f} s")
         return lines + [clock]
 

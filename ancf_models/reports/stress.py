@@ -11,7 +11,7 @@ import os
 import numpy as np
 
 from .. import folders
-from .figures import plt, save_figure
+from .figures import count_axis, legend_outside, plt, save_figure, tidy_log_axes
 from .files import write_json
 
 #: Line styles of the Exudyn settings, in their order in the report.
@@ -25,9 +25,10 @@ def options_text(options: dict) -> str:
 
 # ================================================================ figure helpers
 def _axes(ncols: int, title: str, width: float = 5.2):
-    """A figure of ``ncols`` gridded panels side by side (each ``width`` inches wide) titled ``title``;
-    returns ``(figure, axes)``."""
-    fig, axes = plt.subplots(1, ncols, figsize=(width * ncols + 0.8, 4.2), squeeze=False)
+    """A figure of ``ncols`` gridded panels side by side (each ``width`` inches wide) titled ``title``,
+    laid out by matplotlib's constrained layout (room for legends outside the panels); returns
+    ``(figure, axes)``."""
+    fig, axes = plt.subplots(1, ncols, figsize=(width * ncols + 0.8, 5.0), squeeze=False, layout="constrained")
     fig.suptitle(title)
     for ax in axes[0]:
         ax.grid(True, which="both", alpha=0.3)
@@ -40,10 +41,10 @@ def _failures(ax, xs, color) -> None:
         ax.plot(xs, [0.96] * len(xs), "x", color=color, ms=8, mew=2, transform=ax.get_xaxis_transform(), clip_on=False)
 
 
-def _curve(ax, rows, x, y, label, style="o-") -> None:
+def _curve(ax, rows, x, y, label, style="o-", color=None) -> None:
     """Plot ``y`` against ``x`` of the rows that ran (and have a positive value); cross the failed ones."""
     good = [r for r in rows if r["ok"] and r.get(y)]
-    line, = ax.plot([r[x] for r in good], [r[y] for r in good], style, label=label)
+    line, = ax.plot([r[x] for r in good], [r[y] for r in good], style, label=label, color=color)
     _failures(ax, [r[x] for r in rows if not r["ok"]], line.get_color())
 
 
@@ -61,12 +62,17 @@ def _linear_if_empty(ax) -> None:
 
 
 def _finish(fig, axes, path) -> None:
-    """Add legends to the panels with lines, lay ``fig`` out and save it to ``path``."""
+    """Tidy the log axes, put the legends outside the panels (one beneath them all when every panel
+    has the same lines, else one beneath each panel) and save ``fig`` to ``path``."""
+    labelled = [ax for ax in axes if ax.get_legend_handles_labels()[1]]
     for ax in axes:
         _linear_if_empty(ax)
-        if ax.lines:
-            ax.legend(fontsize=7)
-    fig.tight_layout()
+        tidy_log_axes(ax)
+    if len({tuple(ax.get_legend_handles_labels()[1]) for ax in labelled}) <= 1:
+        legend_outside(fig, labelled)
+    else:
+        for ax in labelled:
+            ax.legend(fontsize=7, loc="upper center", bbox_to_anchor=(0.5, -0.16), ncols=2, frameon=False)
     save_figure(fig, path)
 
 
@@ -74,7 +80,8 @@ def _finish(fig, axes, path) -> None:
 def draw_step(report, path) -> None:
     """Error against step (s) of each integrator, one panel per model, with the tolerance; to ``path``."""
     study = report["studies"]["step"]
-    fig, axes = _axes(len(study), "Error against the finest step of the same integrator (x: the run failed)")
+    fig, axes = _axes(len(study), "Error against the finest step of the same integrator (x: the run failed; "
+                                  "dotted: the tolerance)")
     for ax, (model, integrators) in zip(axes, study.items()):
         for label, entry in integrators.items():
             rows = [dict(r, error=r["errors"] and r["errors"][entry["primary_output"]]) for r in entry["runs"]
@@ -87,23 +94,32 @@ def draw_step(report, path) -> None:
 
 
 def draw_jump(report, path) -> None:
-    """Slider x error (m) before and after the eq. 46 jump against step (s); to ``path``."""
-    fig, axes = _axes(1, "Slider-crank eq. 46: slider x error before and after the jump at t_c")
-    for label, entry in report["studies"]["jump"].items():
-        for side, style in (("before", "o-"), ("after", "s--")):
-            _curve(axes[0], entry["runs"], "step", f"slider_x_{side}", f"{label}, {side}", style)
+    """Slider x error (m) before and after the eq. 46 jump against step (s), one colour per
+    integrator and one line style per side of the jump; to ``path``."""
+    fig, axes = _axes(1, "Slider-crank eq. 46: slider x error before and after the jump at t_c", 6.0)
+    sides = (("before", "o-"), ("after", "s--"))
+    for k, (label, entry) in enumerate(report["studies"]["jump"].items()):
+        for side, style in sides:
+            _curve(axes[0], entry["runs"], "step", f"slider_x_{side}", label if side == "before" else None, style,
+                   color=f"C{k % 10}")
     axes[0].set(xscale="log", yscale="log", xlabel="step (s)", ylabel="max |slider x error| (m)")
+    for side, style in sides:   # the key to the line styles
+        axes[0].plot([], [], style, color="k", label=f"{side} t_c (all integrators)")
     _finish(fig, axes, path)
 
 
 def draw_elements(report, path) -> None:
     """Angle difference from the finest mesh (rad) and solver time (s) against elements; to ``path``."""
-    fig, axes = _axes(2, "Pendulum with 1 to 160 elements at the default step")
-    for engine, entry in report["studies"]["elements"].items():
+    study = report["studies"]["elements"]
+    counts = sorted({r["elements"] for entry in study.values() for r in entry["runs"]})
+    fig, axes = _axes(2, f"Pendulum with {counts[0]} to {counts[-1]} elements at the default step")
+    for engine, entry in study.items():
         _curve(axes[0], entry["runs"], "elements", "angle_difference_to_finest", engine)
         _curve(axes[1], entry["runs"], "elements", "solve_s", engine)
-    axes[0].set(xscale="log", yscale="log", xlabel="elements", ylabel="max |angle - finest mesh| (rad)")
+    axes[0].set(xscale="log", yscale="log", xlabel="elements", ylabel=f"max |angle - {counts[-1]} elements| (rad)")
     axes[1].set(xscale="log", yscale="log", xlabel="elements", ylabel="solver time (s)")
+    for ax in axes:
+        count_axis(ax, counts)
     _finish(fig, axes, path)
 
 
@@ -138,10 +154,12 @@ def draw_energy(report, path) -> None:
 
 
 def draw_long(report, path) -> None:
-    """Crank revolutions (with the dead centres) and rod mid-point deflection (m) of the long
-    slider-crank against time (s); to ``path``."""
+    """Crank revolutions (with the dead centres, where the finest steps found them) and rod mid-point
+    deflection (m) of the long slider-crank against time (s); to ``path``."""
     study = report["studies"]["long_slider_crank"]
-    fig, axes = _axes(2, "Slider-crank, eq. 45: several revolutions (dots: dead centres)")
+    revolutions = max((r["revolutions"] for e in study["engines"].values() for r in e["runs"] if r["ok"]), default=0)
+    fig, axes = _axes(2, f"Slider-crank, eq. 45: {revolutions:.2g} crank revolutions")
+    dots = False
     for engine, entry in study["engines"].items():
         for row in entry["runs"]:
             if row["ok"]:
@@ -152,6 +170,9 @@ def draw_long(report, path) -> None:
         dead = entry.get("dead_centres") or []
         if dead:   # none where the finest step failed
             axes[0].plot([d["time"] for d in dead], [d["k"] / 2 for d in dead], "k.", ms=4)
+            dots = True
+    if dots:
+        fig.suptitle(f"{fig.get_suptitle()} (dots: dead centres)")
     axes[0].set(xlabel="time (s)", ylabel="crank revolutions")
     axes[1].set(xlabel="time (s)", ylabel="rod mid-point deflection (m)")
     _finish(fig, axes, path)
