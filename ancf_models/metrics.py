@@ -57,20 +57,25 @@ def successive_orders(results, name: str, ratio: float = 2.0) -> np.ndarray:
     return np.log(differences[:-1] / differences[1:]) / math.log(ratio)
 
 
+#: The smallest observed order a Richardson estimate uses: below it a run is outside its asymptotic
+#: range (its differences do not shrink as a convergent run's do), and the estimate takes this order.
+ORDER_FLOOR = 0.5
+
+
 def richardson(fine, middle, coarse) -> dict:
     """Richardson check of a run ``fine`` (step h) against the same run at 2h and 4h.
 
     Per output: ``difference_2h = max|fine - middle|``, ``difference_4h =
     max|middle - coarse|``, ``observed_order p = log2(d4h / d2h)`` and
     ``estimated_error = d2h / (2^p - 1)`` of ``fine``, with ``p`` taken as at least
-    0.5 so that a run outside its asymptotic range is not declared exact.
+    :data:`ORDER_FLOOR` so that a run outside its asymptotic range is not declared exact.
     """
     out = {}
     for name in fine.outputs:
         d1 = max_difference(fine[name], middle[name])
         d2 = max_difference(middle[name], coarse[name])
         order = math.log2(d2 / d1) if d1 > 0 and d2 > 0 else float("nan")
-        used = max(order, 0.5) if math.isfinite(order) else 0.5
+        used = max(order, ORDER_FLOOR) if math.isfinite(order) else ORDER_FLOOR
         out[name] = {"difference_2h": d1, "difference_4h": d2, "observed_order": order,
                      "estimated_error": d1 / (2.0 ** used - 1.0)}
     return out

@@ -3,13 +3,16 @@
 from __future__ import annotations
 
 import csv
+import math
 import os
 from pathlib import Path
 
 from ..accuracy import TABLE_COLUMNS
 from ..engines import engine_profile, registered_engines
+from ..metrics import ORDER_FLOOR
 from ..problems.cases import BENCHMARK_NAMES
 from ..settings import DEFAULT_STEP
+from ..studies.bench.analyse import QUICK_VERDICT, exponent_text, scaling_text
 from .files import save_figure, write_csv, write_json
 
 #: Number format of the CSV tables.
@@ -79,9 +82,12 @@ def write_report(report: dict, out_dir) -> list:
 
 
 def _plot_work_precision(plt, name: str, entry: dict, rows: list):
-    """One benchmark's figure: log error against log solve time, one panel per output."""
+    """One benchmark's figure: log error against log solve time, one panel per output, the families'
+    legend beneath."""
+    from .figures import legend_outside, tidy_log_axes
+
     outputs = list(entry["units"])
-    fig, axes = plt.subplots(1, len(outputs), figsize=(5.2 * len(outputs), 4.6), squeeze=False)
+    fig, axes = plt.subplots(1, len(outputs), figsize=(5.2 * len(outputs), 5.4), squeeze=False, layout="constrained")
     families = {r["family"]: BASELINE_STYLE if "package_solve_time" in r else engine_profile(r["engine"]).line_style
                 for r in rows}   # the baseline's rows carry the package's interleaved times
     cycle = [plt.cm.tab20(i) for i in range(20)]
@@ -96,26 +102,29 @@ def _plot_work_precision(plt, name: str, entry: dict, rows: list):
         ax.set_xlabel("solve time (s)")
         ax.set_ylabel(f"max |error| of {output} ({entry['units'][output]})")
         ax.grid(True, which="both", alpha=0.3)
-    axes[0, 0].legend(fontsize=7)
+        tidy_log_axes(ax)
+    legend_outside(fig, axes)
     fig.suptitle(f"{name}, 0-{entry['t_end']:g} s: work-precision (grey: estimated error of each engine's "
                  "reference, in its line style)")
-    fig.tight_layout()
     return fig
 
 
 def _plot_scaling(plt, report: dict):
-    """Solve time per simulated second against element count, one line per engine."""
-    fig, ax = plt.subplots(figsize=(6, 4.5))
+    """Solve time per simulated second against element count, one line per engine, the legend beneath."""
+    from .figures import count_axis, legend_outside, tidy_log_axes
+
+    fig, ax = plt.subplots(figsize=(6, 5.0), layout="constrained")
     for engine, fits in report["scaling_fit"].items():
         rows = [r for r in report["scaling"] if r["engine"] == engine and r["status"] == "ok"]
         ax.loglog([r["elements"] for r in rows], [r["time_per_simulated_second"] for r in rows], "o-",
-                  label=f"{engine} (exponent {fits.get('all', float('nan')):.2f})")
+                  label=f"{engine} (exponent {exponent_text(fits.get('all'))})")
     ax.set_xlabel("elements")
     ax.set_ylabel("solve time per simulated second (s)")
     ax.set_title(f"pendulum, h = {DEFAULT_STEP:g} s")
     ax.grid(True, which="both", alpha=0.3)
-    ax.legend()
-    fig.tight_layout()
+    count_axis(ax, [r["elements"] for r in report["scaling"]])
+    tidy_log_axes(ax)
+    legend_outside(fig, [ax])
     return fig
 
 
@@ -160,9 +169,30 @@ def _untargeted_lines(report: dict) -> list:
                     for r in pairs if f"{other}_solve_time" in r))
     for engine, fits in report["scaling_fit"].items():
         if "scaling" not in kinds.get(engine, ()):
-            lines.append(f"scaling exponent, {engine} (no target): all counts {fits.get('all', float('nan')):.2f}, "
-                         f"from 20 elements {fits.get('from_20', float('nan')):.2f}")
+            lines.append(f"scaling exponent, {engine} (no target): {scaling_text(fits)}")
     return lines + [""] if lines else lines
+
+
+def _order_text(order) -> str:
+    """An observed order as ``p=1.72``; one below :data:`ORDER_FLOOR` (or none) is no finding: the
+    differences did not shrink as a convergent run's do, and the estimate took p = ORDER_FLOOR."""
+    if order is None or not math.isfinite(order) or order < ORDER_FLOOR:
+        return "no order observed"
+    return f"p={order:.2f}"
+
+
+def _defaults_lines(report: dict) -> list:
+    """The Exudyn solver settings against the defaults, and the recommendation (none from --quick,
+    whose runs are too short to rank settings by time)."""
+    defaults = report["defaults"]
+    quick = report.get("plan", {}).get("quick")
+    lines = [f"Exudyn solver settings against the defaults ({defaults['rule']}):"]
+    for f in defaults["families"]:
+        lines.append(f"  {f['family']:<40} time {f['time_ratio_at_default_step']:6.3f}  worst error "
+                     f"{f['worst_error_ratio']:7.3f}  {'qualifies' if f['qualifies'] and not quick else ''}")
+    lines.append(f"  recommended: {QUICK_VERDICT} (its runs are too short to rank settings)" if quick
+                 else f"  recommended: {defaults['recommended']}")
+    return lines
 
 
 def format_summary(report: dict) -> str:
@@ -174,17 +204,13 @@ def format_summary(report: dict) -> str:
         lines.append(f"{t['target']:<46} {t['value']:8.3f} {t['limit']:6.2f}  {verdict:<6}  {t['detail']}")
     lines.append("")
     lines += _untargeted_lines(report)
-    defaults = report["defaults"]
-    lines.append(f"Exudyn solver settings against the defaults ({defaults['rule']}):")
-    for f in defaults["families"]:
-        lines.append(f"  {f['family']:<40} time {f['time_ratio_at_default_step']:6.3f}  worst error "
-                     f"{f['worst_error_ratio']:7.3f}  {'qualifies' if f['qualifies'] else ''}")
-    lines.append(f"  recommended: {defaults['recommended']}")
+    lines += _defaults_lines(report)
     lines.append("")
-    lines.append("references (Richardson from h, 2h, 4h): estimated relative error, observed order")
+    lines.append(f"references (Richardson from h, 2h, 4h): estimated relative error, observed order (none "
+                 f"below {ORDER_FLOOR:g}: outside the asymptotic range, estimated with p = {ORDER_FLOOR:g})")
     for name, entry in report["benchmarks"].items():
         for engine, ref in entry["references"].items():
-            parts = [f"{o} {v['estimated_relative_error']:.1e} (p={v['observed_order']:.2f})"
+            parts = [f"{o} {v['estimated_relative_error']:.1e} ({_order_text(v['observed_order'])})"
                      for o, v in ref["outputs"].items()]
             lines.append(f"  {name} {engine} h={ref['step']:.4g}: " + ", ".join(parts))
     lines += [f"note: {n}" for n in report["notes"]]

@@ -92,7 +92,8 @@ def _label(ax, result, magnify: float, title: str) -> None:
 
 
 #: How each kind of joint is drawn: matplotlib marker keywords (a ground pin is a pin on a support).
-_SUPPORT = dict(marker=Path([(0.0, 0.0), (-0.6, -1.0), (0.6, -1.0), (0.0, 0.0)], closed=True), ms=18, mfc="0.75", mec="k", mew=0.8, ls="none", zorder=4)
+_TRIANGLE = Path([(0.0, 0.0), (-0.6, -1.0), (0.6, -1.0), (0.0, 0.0)], closed=True)   # apex at the pin
+_SUPPORT = dict(marker=_TRIANGLE, ms=18, mfc="0.75", mec="k", mew=0.8, ls="none", zorder=4)
 _PIN = dict(marker="o", ms=5, mfc="white", mec="k", mew=0.9, ls="none", zorder=5)
 _CLAMP = dict(marker="s", ms=8, mfc="k", mec="k", ls="none", zorder=5)
 _HUB = dict(marker="o", ms=9, mfc="k", mec="k", ls="none", zorder=5)

@@ -376,8 +376,18 @@ def _scaling(report: dict, engine: str):
     if engine not in report["scaling_fit"]:
         return None
     fits = report["scaling_fit"][engine]
-    value = fits.get("all", float("nan"))
-    return value, f"all counts {value:.2f}, from 20 elements {fits.get('from_20', float('nan')):.2f}"
+    return fits.get("all", float("nan")), scaling_text(fits)
+
+
+def scaling_text(fits: dict) -> str:
+    """The scaling exponents of one engine (:func:`scaling_fit`) as text, saying where a fit had too few
+    element counts instead of showing NaN."""
+    return f"all counts {exponent_text(fits.get('all'))}, from 20 elements {exponent_text(fits.get('from_20'))}"
+
+
+def exponent_text(value) -> str:
+    """A fitted exponent to two decimals, or why there is none (a fit needs two element counts)."""
+    return f"{value:.2f}" if value is not None and math.isfinite(value) else "not fitted (fewer than two counts)"
 
 
 #: Target kind -> ``measure(report, engine) -> (value, detail) | None``.
