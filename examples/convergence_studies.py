@@ -3,38 +3,48 @@ elastica, and where the formulations part at large deformation.
 
     python examples/convergence_studies.py [OUT_DIR]
 
-Writes PNG figures to OUT_DIR (default ``convergence/``) and prints the
-numbers docs/validation.md quotes.
+Writes PNG figures to OUT_DIR (default ``convergence/``), says where, and prints
+the numbers docs/validation.md quotes.
 """
 import os
 import sys
 
-import matplotlib
+from ancf_models.metrics import fitted_rate
+from ancf_models.reports.figures import count_axis, plt, tidy_log_axes
+from ancf_models.reports.files import save_figure
+from ancf_models.reports.text import order_text, parting_text
+from ancf_models.studies.convergence import (
+    COMPARED,
+    cantilever_study,
+    parting_study,
+    pendulum_mesh_study,
+    rod_mesh_study,
+)
 
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
 
-from ancf_models.metrics import fitted_rate  # noqa: E402
-from ancf_models.reports.files import save_figure  # noqa: E402
-from ancf_models.studies.convergence import (COMPARED, cantilever_study, parting_study,  # noqa: E402
-                                             pendulum_mesh_study, rod_mesh_study)
+def _mesh_axes(ax, counts, ylabel, title):
+    """Label a log-log panel of a quantity against element ``counts``."""
+    ax.set_xlabel("elements")
+    ax.set_ylabel(ylabel)
+    ax.set_title(title)
+    ax.grid(True, which="both", alpha=0.3)
+    count_axis(ax, counts)
+    tidy_log_axes(ax)
+    ax.legend()
 
 
 def mesh_figure(data, outputs, title, path):
     fig, ax = plt.subplots(figsize=(5.5, 4))
     for name in outputs:
         relative = data[name] / data[name + "_peak"]
-        rate = fitted_rate(data["elements"], data[name])
-        ax.loglog(data["elements"], relative, "o-", label=f"{name} (rate {rate:.2f})")
+        rate = order_text(fitted_rate(data["elements"], data[name]), "rate")
+        ax.loglog(data["elements"], relative, "o-", label=f"{name} ({rate})")
         print(f"{title}: {name}: max|exudyn - reference| / peak = "
-              + ", ".join(f"{n}: {r:.2e}" for n, r in zip(data["elements"], relative)) + f"; rate {rate:.2f}")
-    ax.set_xlabel("elements")
-    ax.set_ylabel("max |exudyn − reference| / peak")
-    ax.set_title(title)
-    ax.grid(True, which="both", alpha=0.3)
-    ax.legend()
+              + ", ".join(f"{n}: {r:.2e}" for n, r in zip(data["elements"], relative)) + f"; {rate}")
+    _mesh_axes(ax, data["elements"], "max |exudyn − reference| / peak", title)
     fig.tight_layout()
     save_figure(fig, path)
+    print(f"wrote {path}")
 
 
 def cantilever_figure(data, path):
@@ -42,17 +52,14 @@ def cantilever_figure(data, path):
     for engine in COMPARED:
         worst = data[engine].max(axis=1)
         ax.loglog(data["elements"], worst, "o-", label=engine)
-        steps = ", ".join(f"{a}->{b}: {fitted_rate([a, b], [ea, eb]):.2f}"
+        steps = ", ".join(f"{a}->{b}: {order_text(fitted_rate([a, b], [ea, eb]), 'rate')}"
                           for a, b, ea, eb in zip(data["elements"], data["elements"][1:], worst, worst[1:]))
         print(f"cantilever {engine}: worst tip error / L over PL^2/EI = 1..10: "
-              + ", ".join(f"{n}: {e:.2e}" for n, e in zip(data["elements"], worst)) + f"; rates {steps}")
-    ax.set_xlabel("elements")
-    ax.set_ylabel("max tip error / L (PL²/EI ≤ 10)")
-    ax.set_title("cantilever against the elastica")
-    ax.grid(True, which="both", alpha=0.3)
-    ax.legend()
+              + ", ".join(f"{n}: {e:.2e}" for n, e in zip(data["elements"], worst)) + f"; {steps}")
+    _mesh_axes(ax, data["elements"], "max tip error / L (PL²/EI ≤ 10)", "cantilever against the elastica")
     fig.tight_layout()
     save_figure(fig, path)
+    print(f"wrote {path}")
 
 
 def parting_figure(data, path):
@@ -74,7 +81,8 @@ def parting_figure(data, path):
     late = ex.times > 1.3
     print(f"eq. 45: peak |mid-point deflection| {abs(ref[name]).max():.3e} m; largest difference "
           f"before 1.3 s {data['difference'][~late].max():.2e} m, after {data['difference'][late].max():.2e} m; "
-          f"first time the difference exceeds 1%/5%/20% of the running peak: {data['parted_at']}")
+          f"the difference first exceeds {parting_text(data['parted_at'], ex.times[-1])}")
+    print(f"wrote {path}")
 
 
 def main(out_dir="convergence"):

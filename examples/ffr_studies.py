@@ -5,18 +5,22 @@
 Runs the pendulum with 2 to 20 modes (geometric stiffening and the paper's
 linear FFR) and the slider-crank with eq. 45 over 0-2 s on every engine,
 prints the differences from the reference engine (the paper's ANCF element)
-that docs/ffr.md quotes, and draws ``ffr_modes.png`` and ``ffr_eq45_parting.png``
-into OUT_DIR (default ``ffr/``).  STEP defaults to 2.5e-4 s, the step of
-``validate``.
+that docs/ffr.md quotes, and draws ``ffr_modes.png`` (the differences against
+the number of modes) and ``ffr_eq45_parting.png`` (each engine's difference from
+the reference engine over the running peak, with the parting thresholds; the
+histories themselves are ``paper_figures.py``'s Fig. 9) into OUT_DIR (default
+``ffr/``), saying where.  STEP defaults to 2.5e-4 s, the step of ``validate``.
 """
-import dataclasses
 import os
 import sys
 
+import numpy as np
+
 from ancf_models import metrics
 from ancf_models.problems.paper import Pendulum, SliderCrank
-from ancf_models.reports.figures import plot_comparison, plt
+from ancf_models.reports.figures import STYLES, count_axis, plt, tidy_log_axes
 from ancf_models.reports.files import save_figure
+from ancf_models.reports.text import parting_text
 from ancf_models.studies.sweeps import Case, run_cases
 
 MODES = (2, 5, 10, 20)
@@ -51,28 +55,47 @@ def modes_figure(table, path):
     for ax in axes:
         ax.set_xlabel("modes")
         ax.grid(True, which="both", alpha=0.3)
+        count_axis(ax, MODES)
+        tidy_log_axes(ax)
         ax.legend(fontsize=8)
     fig.suptitle("pendulum, 0-1 s: FFR against the ANCF reference engine")
     fig.tight_layout()
     save_figure(fig, path)
+    print(f"wrote {path}")
 
 
 def parting_study(step, path):
-    """eq. 45 over 0-2 s on every engine: where each parts from the reference engine."""
+    """eq. 45 over 0-2 s on every engine: where each parts from the reference engine; the figure draws
+    each difference over the reference's running peak against time, with the thresholds."""
     spec, name = SliderCrank(moment="eq45"), "rod_midpoint_deflection"
     curves = (("reference", {}), ("exudyn", {}), ("ffr", {}), ("ffr", {"stiffening": "none"}))
     results = run_cases([Case(spec, engine, {"step": step, "t_end": 2.0, "options": o}) for engine, o in curves])
     reference = results[0]
-    for (engine, options), r in zip(curves[1:], results[1:]):
-        parted = [metrics.parting_time(reference.times, r[name], reference[name], f, scale=reference[name],
-                                       after=0.05) for f in PARTING]
+    running_peak = np.maximum(np.maximum.accumulate(np.abs(reference[name])), 1e-12)
+    fig, ax = plt.subplots(figsize=(7, 4.2))
+    for k, ((engine, options), r) in enumerate(zip(curves[1:], results[1:]), start=1):
+        parted = {f: metrics.parting_time(reference.times, r[name], reference[name], f, scale=reference[name],
+                                          after=0.05) for f in PARTING}
         label = engine + (" linear" if options else "")
         print(f"eq. 45, {label:<10}: mid-point deflection parts from the reference engine by "
-              + ", ".join(f"{100 * f:g} % of the running peak at t = {t if t is None else round(t, 3)} s"
-                          for f, t in zip(PARTING, parted)))
-    labelled = [dataclasses.replace(r, engine=engine + (" linear" if options else ""))
-                for (engine, options), r in zip(curves, results)]
-    plot_comparison(labelled, path, "slider-crank, eq. 45: where the formulations part", names=[name])
+              + parting_text(parted, reference.times[-1]))
+        ax.semilogy(r.times, np.abs(r[name] - reference[name]) / running_peak, STYLES[k % len(STYLES)],
+                    color=f"C{k}", lw=0.9, label=label)
+        crossed = [t for t in parted.values() if t is not None]
+        ax.plot(crossed, [f for f, t in parted.items() if t is not None], "o", color=f"C{k}", ms=4)
+    for fraction in PARTING:
+        ax.axhline(fraction, color="k", lw=0.6, ls=":")
+    ax.set_ylim(1e-6, 2.0)
+    ax.set(xlabel="time (s)", ylabel="|difference| / running peak of the reference")
+    ax.set_title("slider-crank, eq. 45: rod mid-point deflection, difference from the reference engine\n"
+                 f"(dotted: {', '.join(f'{100 * f:g} %' for f in PARTING)}; dots: where each is first crossed)",
+                 fontsize=9)
+    ax.grid(True, which="both", alpha=0.3)
+    tidy_log_axes(ax)
+    ax.legend(fontsize=8, loc="lower right")
+    fig.tight_layout()
+    save_figure(fig, path)
+    print(f"wrote {path}")
 
 
 def main(out_dir="ffr", step="2.5e-4"):

@@ -8,8 +8,8 @@ stiffening), ``spin_up_linear_ffr.png`` (the paper's linear FFR, which
 diverges once the spin passes the first bending frequency, drawn up to just
 before) and ``spin_up_axial.png`` (the tip's axial displacement: ANCF's
 foreshortening, which linear modal kinematics lack) and ``spin_up_shapes.png``
-(the beam at eleven instants) into OUT_DIR (default ``spin_up/``), and prints
-the differences that docs/spin-up.md quotes.
+(the beam at eleven instants) into OUT_DIR (default ``spin_up/``), saying where,
+and prints the differences that docs/spin-up.md quotes.
 """
 import dataclasses
 import os
@@ -40,21 +40,30 @@ def main(out_dir="spin_up", elements="10"):
     results = [dataclasses.replace(r, engine=label) for (label, _, _), r in zip(CURVES, run_cases(cases))]
     reference = results[0]
     for r in results[1:3]:
-        print(f"{r.engine}: " + ", ".join(
-            f"{n} {metrics.max_difference(r[n], reference[n]):.3g} ({metrics.max_difference(r[n], reference[n]) / metrics.peak(reference[n]):.2%} of peak)"
+        print(f"{r.engine}: largest difference from the reference engine: " + ", ".join(
+            f"{n} {metrics.max_difference(r[n], reference[n]):.3g} {r.units[n]} "
+            f"({metrics.max_difference(r[n], reference[n]) / metrics.peak(reference[n]):.2%} of peak)"
             for n in r.outputs))
+    print("(the FFR's tip_axial_displacement is not a finding: its linear modal kinematics lack the "
+          "foreshortening, docs/spin-up.md)")
     linear = results[-1]
     shortened = dataclasses.replace(reference, times=linear.times,
                                     outputs={n: v[:len(linear.times)] for n, v in reference.outputs.items()})
-    plot_comparison(results[:3], os.path.join(out_dir, "spin_up_tip_deflection.png"),
-                    f"spin-up beam, {spec.elements} elements: tip deflection in the hub frame", names=["tip_deflection"])
-    plot_comparison([shortened, linear], os.path.join(out_dir, "spin_up_linear_ffr.png"),
-                    f"spin-up beam: linear FFR, up to its divergence at {diverged:.3g} s", names=["tip_deflection"])
-    plot_comparison(results[:3], os.path.join(out_dir, "spin_up_axial.png"),
-                    "spin-up beam: the tip's axial displacement", names=["tip_axial_displacement"])
+    figures = {
+        "spin_up_tip_deflection.png": (results[:3], f"spin-up beam, {spec.elements} elements: tip deflection in "
+                                                    f"the hub frame", "tip_deflection"),
+        "spin_up_linear_ffr.png": ([shortened, linear], f"spin-up beam: linear FFR, up to its divergence at "
+                                                        f"{diverged:.3g} s", "tip_deflection"),
+        "spin_up_axial.png": (results[:3], "spin-up beam: the tip's axial displacement (the FFR's linear modes "
+                                           "have no foreshortening)", "tip_axial_displacement"),
+    }
+    for name, (curves, title, output) in figures.items():
+        plot_comparison(curves, os.path.join(out_dir, name), title, names=[output])
+        print(f"wrote {os.path.join(out_dir, name)}")
     # the beam at a few instants of the spin-up (reference engine, true scale)
     draw_shapes(spec.mechanism(), reference, os.path.join(out_dir, "spin_up_shapes.png"), instants=11,
                 title="spin-up beam")
+    print(f"wrote {os.path.join(out_dir, 'spin_up_shapes.png')}")
 
 
 if __name__ == "__main__":

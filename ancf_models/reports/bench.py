@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import csv
-import math
 import os
 from pathlib import Path
 
@@ -14,6 +13,7 @@ from ..problems.cases import BENCHMARK_NAMES
 from ..settings import DEFAULT_STEP
 from ..studies.bench.analyse import QUICK_VERDICT, exponent_text, scaling_text
 from .files import save_figure, write_csv, write_json
+from .text import order_text
 
 #: Number format of the CSV tables.
 CSV_FORMAT = "%.6g"
@@ -173,14 +173,6 @@ def _untargeted_lines(report: dict) -> list:
     return lines + [""] if lines else lines
 
 
-def _order_text(order) -> str:
-    """An observed order as ``p=1.72``; one below :data:`ORDER_FLOOR` (or none) is no finding: the
-    differences did not shrink as a convergent run's do, and the estimate took p = ORDER_FLOOR."""
-    if order is None or not math.isfinite(order) or order < ORDER_FLOOR:
-        return "no order observed"
-    return f"p={order:.2f}"
-
-
 def _defaults_lines(report: dict) -> list:
     """The Exudyn solver settings against the defaults, and the recommendation (none from --quick,
     whose runs are too short to rank settings by time)."""
@@ -210,7 +202,7 @@ def format_summary(report: dict) -> str:
                  f"below {ORDER_FLOOR:g}: outside the asymptotic range, estimated with p = {ORDER_FLOOR:g})")
     for name, entry in report["benchmarks"].items():
         for engine, ref in entry["references"].items():
-            parts = [f"{o} {v['estimated_relative_error']:.1e} ({_order_text(v['observed_order'])})"
+            parts = [f"{o} {v['estimated_relative_error']:.1e} ({order_text(v['observed_order'])})"
                      for o, v in ref["outputs"].items()]
             lines.append(f"  {name} {engine} h={ref['step']:.4g}: " + ", ".join(parts))
     lines += [f"note: {n}" for n in report["notes"]]
