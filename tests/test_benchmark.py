@@ -16,9 +16,10 @@ from ancf_models.accuracy import TABLE, TABLE_COLUMNS, read_table, settings_for_
 from ancf_models.cli import main
 from ancf_models.engines import engine_profile
 from ancf_models.problems.cases import BENCHMARK_NAMES
-from ancf_models.reports.bench import update_table
+from ancf_models.reports.bench import format_summary, update_table
 from ancf_models.settings import DEFAULT_STEP
 from ancf_models.studies import bench as bm
+from ancf_models.studies.bench.analyse import QUICK_VERDICT
 
 
 #: The benchmarks the everyday tier's quick run measures (the full tier: every one).
@@ -150,6 +151,16 @@ def test_quick_bench_baseline_overhead_scaling_and_targets(quick):
         assert row["ffr_time_per_step"] == pytest.approx(row["ffr_solve_time"] / row["steps"])
     for t in report["targets"]:   # a quick run measures the ratios but gives them no verdict
         assert math.isfinite(t["value"]) and t["passed"] is None and "not measured in --quick" in t["detail"]
+
+
+def test_quick_bench_summary_presents_no_nan_or_negative_order(quick):
+    """The quick run's text summary: no NaN, no negative observed order, no recommendation from runs too short
+    to rank settings; the Richardson checks name every reference."""
+    _, report = quick
+    text = format_summary(report)
+    assert "nan" not in text.lower() and "p=-" not in text
+    assert f"recommended: {QUICK_VERDICT}" in text
+    assert text.count(" h=") == sum(len(e["references"]) for e in report["benchmarks"].values())
 
 
 def test_quick_bench_csv_matches_json(quick):

@@ -106,3 +106,47 @@ def test_files_honour_the_umask(in_tmp):
         os.umask(old)
     for name in ("p.csv", "p.csv.json", "p.png"):
         assert (in_tmp / name).stat().st_mode & 0o777 == 0o644, name
+
+
+def _help(argv, capsys) -> str:
+    with pytest.raises(SystemExit) as info:
+        main(argv)
+    assert info.value.code == 0
+    return capsys.readouterr().out
+
+
+def test_usage_names_the_command_it_was_run_as(capsys):
+    """The installed command's usage says ``ancf-models``; ``python -m ancf_models`` says its own."""
+    assert _help(["-h"], capsys).startswith("usage: ancf-models ")
+    proc = subprocess.run([sys.executable, "-m", "ancf_models", "run", "-h"], capture_output=True, text=True,
+                          timeout=60)
+    assert proc.returncode == 0 and proc.stdout.startswith("usage: python -m ancf_models run ")
+
+
+def test_help_matches_the_program(capsys):
+    """The top-level help names the three engines; each command's help describes it; ``static`` offers only
+    what the cantilever takes; ``run`` shows its defaults."""
+    from ancf_models.engines import ENGINES
+    from ancf_models.problems.cases import CASES
+
+    top = " ".join(_help(["-h"], capsys).split())
+    assert all(f"({engine})" in top for engine in ENGINES) and "floating frame of reference" in top
+    validate = " ".join(_help(["validate", "-h"], capsys).split())
+    assert f"on the {len(CASES)} named cases" in validate and all(c.name in validate for c in CASES)
+    static = _help(["static", "-h"], capsys)
+    assert "modes.rod" not in static and "key path" not in static and "load_parameter" in static
+    run = " ".join(_help(["run", "-h"], capsys).split())
+    assert "--step H time step (s); default: the model's (pendulum 0.001, slider-crank 0.001, spin-up-beam 0.01)" \
+        in run
+
+
+def test_negative_step_is_a_value_refused_as_bad_input(capsys):
+    """``--step -1e-3`` parses as a number and is refused before anything runs, naming the step."""
+    assert main(["run", "pendulum", "--step", "-1e-3"]) == 2
+    err = capsys.readouterr().err
+    assert err.startswith("error: step must be") and "-0.001" in err and "expected one argument" not in err
+
+
+def test_run_says_what_it_wrote(in_tmp, capsys):
+    assert main(["run", "pendulum", "--t-end", "0.01", "--output", "p.csv", "--plot", "p.png"]) == 0
+    assert capsys.readouterr().out.splitlines() == ["wrote p.csv and its record p.csv.json", "wrote p.png"]

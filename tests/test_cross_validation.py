@@ -7,6 +7,7 @@ from ancf_models import Pendulum, SliderCrank
 from ancf_models import metrics
 from ancf_models.engines import engine_profile, get_engine
 from ancf_models.problems.cases import CASE_NAMES, CASES
+from ancf_models.reports.validation import format_table
 from ancf_models.studies import validate
 from ancf_models.studies.convergence import cantilever_study, pendulum_mesh_study
 
@@ -31,6 +32,22 @@ def test_engines_agree_on_the_named_cases(validation_runs, index):
                                                     for o in engine_profile(e).tolerances[case.name]]
     failed = [(r.engine, r.output, r.max_difference, r.allowed) for r in rows if not r.passed]
     assert not failed, failed
+
+
+def test_validation_table_gives_allowed_values_and_what_it_leaves_out(validation_runs):
+    """Every row's difference and allowed value in the output's unit and the share used; a line for each
+    output left out, with the reason from the engine's profile."""
+    rows, skipped = validate.analyse(validation_runs), validate.not_compared(validation_runs)
+    assert [(s.benchmark, s.engine, s.output) for s in skipped] == [("spin-up-beam", "ffr", "tip_axial_displacement")]
+    assert "foreshortening" in skipped[0].reason
+    lines = format_table(rows, skipped).splitlines()
+    assert len(lines) == 2 + len(rows) + len(skipped)
+    for row, line in zip(rows, lines[2:]):
+        fields = line.split()
+        assert fields[:3] == [row.benchmark, row.engine, row.output] and fields[4] == row.unit, line
+        assert float(fields[3]) == pytest.approx(row.max_difference, rel=6e-3)
+        assert float(fields[6]) == pytest.approx(row.allowed, rel=6e-3) and fields[7] == f"{100 * row.used:.0f}%"
+    assert lines[-1] == f"not compared: spin-up-beam ffr tip_axial_displacement: {skipped[0].reason}"
 
 
 def test_difference_shrinks_with_the_pendulum_mesh():

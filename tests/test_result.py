@@ -43,3 +43,11 @@ def test_a_result_pickles_and_stays_unchangeable(result):
         copy.info["new"] = 1
     with pytest.raises(ValueError, match="read-only"):
         copy.times[0] = 1.0
+
+
+def test_repr_is_one_short_line(result):
+    """``print(result)`` tells what the run is, not every array it holds."""
+    text = repr(result)
+    assert text == str(result) and "\n" not in text and len(text) < 200
+    assert text.startswith("<Result reference: time 0 .. 0.02 s, 21 samples; angle (rad), tip_deflection (m); ")
+    assert "20 steps of 0.001 s" in text and "array" not in text and "[" not in text

@@ -48,12 +48,42 @@ def test_shapes_picture_and_animation_are_written(falling, tmp_path):
     mech, result = falling
     shapes.draw_shapes(mech, result, tmp_path / "s.png", magnify=20)
     with Image.open(tmp_path / "s.png") as picture:
-        assert picture.size == (840, 660)
+        assert picture.size[0] == 840 and 360 <= picture.size[1] <= 925      # 7 in wide at 120 dpi, height to fit
     frames = shapes.animate(mech, result, tmp_path / "m.gif", speed=0.5)
     assert frames == round(0.4 / 0.5 * shapes.FRAMES_PER_SECOND) + 1        # 25 frames per second of playback
     with Image.open(tmp_path / "m.gif") as movie:
-        assert movie.n_frames == frames and movie.size == (600, 480)
+        assert movie.n_frames == frames and movie.size[0] == 600
     assert sorted(p.name for p in tmp_path.iterdir()) == ["m.gif", "s.png"]        # no temporary file left
+
+
+def _drawn(mech, result, frames):
+    """The joints of ``mech`` drawn on a fresh panel at the sample indices ``frames``: ``(label, marker,
+    points)`` of each line drawn."""
+    fig, ax = shapes.plt.subplots()
+    try:
+        shapes.draw_joints(ax, mech, result.coordinates, frames)
+        return [(line.get_label(), line.get_marker(), line.get_xydata()) for line in ax.lines]
+    finally:
+        shapes.plt.close(fig)
+
+
+def test_joints_are_drawn_where_they_are():
+    """Ground pins, pins between beams and sliders on their guide at the drawn instants; a driven clamp as a hub."""
+    spec = SliderCrank()
+    result = simulate(spec, "reference", t_end=0.2, sample=0.01, all_nodes=True)
+    frames = [0, 10, 20]
+    drawn = _drawn(spec.mechanism(), result, frames)
+    labelled = {label: points for label, _, points in drawn if not label.startswith("_")}
+    assert set(labelled) == {"ground pin", "pin", "slider guide", "slider"}
+    assert labelled["ground pin"].tolist() == [[0.0, 0.0]]                         # the crank's ground end
+    assert np.allclose(labelled["pin"], result.coordinates[NodeRef("crank", 3)][frames, :2])   # crank tip
+    guide = labelled["slider guide"]
+    assert np.allclose(guide[:, 1], 0.0) and guide[0, 0] < 0.0 < 0.456 < guide[1, 0]   # the x axis, both ways
+    blocks = np.array([points[0] for _, marker, points in drawn if marker == "s"])
+    assert np.allclose(blocks, result.coordinates[NodeRef("rod", 8)][frames, :2])     # one per instant, on the node
+    spin = SpinUpBeam()
+    drawn = _drawn(spin.mechanism(), simulate(spin, "reference", t_end=0.1, all_nodes=True), [0])
+    assert [(label, marker) for label, marker, _ in drawn] == [("driven clamp (hub)", "o")]
 
 
 @pytest.mark.parametrize("engine", sorted(ENGINES))
