@@ -1,5 +1,7 @@
+"""``python -m ancf_models``: the command line (:mod:`ancf_models.cli`), its usage lines naming itself so."""
 import sys
 
 from .cli import main
 
-sys.exit(main(prog="python -m ancf_models"))
+if __name__ == "__main__":
+    sys.exit(main(prog="python -m ancf_models"))

@@ -60,11 +60,12 @@ def settings_for_accuracy(spec: Specification, accuracy, engine: str = DEFAULT_E
                           sample: float | None = None, outputs=None, table=None) -> tuple:
     """The cheapest measured settings of ``engine`` meeting ``accuracy`` on ``spec``'s benchmark.
 
-    accuracy: a float, the largest acceptable error of every output (or of
-        ``outputs``) as a fraction of its peak magnitude (e.g. 1e-3); or a dict
-        ``{output: largest absolute error in its unit}``.
-    t_end, sample: the run's (None: the defaults); settings whose step does not
-        divide them are skipped.
+    - ``accuracy``: a float, the largest acceptable error of every output (or of
+      ``outputs``) as a fraction of its peak magnitude (e.g. 1e-3); or a dict
+      ``{output: largest absolute error in its unit}``.
+    - ``t_end``, ``sample``: the run's (None: the defaults); settings whose step does not
+      divide them are skipped.
+
     A setting meets the accuracy when its measured error plus the estimated
     error of the reference it was measured against is within it, for every
     output concerned.  Returns ``(simulate keyword arguments, info)``; ``info``

@@ -120,32 +120,33 @@ def simulate(spec: Specification, engine: str | type[Engine] = DEFAULT_ENGINE, *
              estimate_error: bool = False) -> Result:
     """Integrate a model from its initial state, 0 to ``t_end`` (s), and report its outputs.
 
-    spec: a :class:`~ancf_models.model.specification.Specification`: a model (e.g.
-        :class:`~ancf_models.problems.paper.Pendulum`), a mechanism file's model or a
-        :class:`~ancf_models.model.mechanism.Mechanism`.
-    engine: a registered engine's name (``"exudyn"``, the default, ``"reference"``, ``"ffr"``
-        or one registered by another package, :func:`ancf_models.engines.registered_engines`)
-        or an :class:`~ancf_models.engines.base.Engine` subclass.
-    t_end, step, sample (s), spectral_radius, newton_tolerance: see
-        :class:`~ancf_models.settings.RunSettings`; None takes the default.
-    outputs: names of the outputs to report (default: all of the model's).
-    options: engine-specific options (dict).
-    velocities: also report the state of every node: ``result.coordinates``
-        then holds every node of the mechanism and ``result.velocities``
-        maps each NodeRef to its velocities ``[vx, vy, vx', vy']`` (m/s, 1/s),
-        shape (len(times), 4) (what energy needs); the engine must support it.
-    all_nodes: report the coordinates of every node in ``result.coordinates``
-        (what pictures of the motion need), not only those the outputs read.
-    accuracy: instead of a step, the largest acceptable error of the outputs:
-        a fraction of each output's peak magnitude (e.g. 1e-3), or a dict
-        ``{output: absolute error}``.  The cheapest measured setting of
-        ``engine`` that met it on the model's benchmark is used (the table
-        ``ancf_models/work_precision.csv``, see :mod:`ancf_models.accuracy`);
-        ``result.info["accuracy"]`` says which.  Only for the benchmark models;
-        not together with step, newton_tolerance, spectral_radius or options.
-    estimate_error: also repeat the run at half the step and on a finer discretisation (twice
-        the elements; the FFR: twice the modes), in parallel where there are free cores, and
-        estimate each output's largest error from them (:func:`ancf_models.estimate.estimate`).
+    - ``spec``: a :class:`~ancf_models.model.specification.Specification`: a model (e.g.
+      :class:`~ancf_models.problems.paper.Pendulum`), a mechanism file's model or a
+      :class:`~ancf_models.model.mechanism.Mechanism`.
+    - ``engine``: a registered engine's name (``"exudyn"``, the default, ``"reference"``, ``"ffr"``
+      or one registered by another package, :func:`ancf_models.engines.registered_engines`)
+      or an :class:`~ancf_models.engines.base.Engine` subclass.
+    - ``t_end``, ``step``, ``sample`` (s), ``spectral_radius``, ``newton_tolerance``: see
+      :class:`~ancf_models.settings.RunSettings`; None takes the default.
+    - ``outputs``: names of the outputs to report (default: all of the model's).
+    - ``options``: engine-specific options (dict).
+    - ``velocities``: also report the state of every node: ``result.coordinates``
+      then holds every node of the mechanism and ``result.velocities``
+      maps each NodeRef to its velocities ``[vx, vy, vx', vy']`` (m/s, 1/s),
+      shape (len(times), 4) (what energy needs); the engine must support it.
+    - ``all_nodes``: report the coordinates of every node in ``result.coordinates``
+      (what pictures of the motion need), not only those the outputs read.
+    - ``accuracy``: instead of a step, the largest acceptable error of the outputs:
+      a fraction of each output's peak magnitude (e.g. 1e-3), or a dict
+      ``{output: absolute error}``.  The cheapest measured setting of
+      ``engine`` that met it on the model's benchmark is used (the table
+      ``ancf_models/work_precision.csv``, see :mod:`ancf_models.accuracy`);
+      ``result.info["accuracy"]`` says which.  Only for the benchmark models;
+      not together with step, newton_tolerance, spectral_radius or options.
+    - ``estimate_error``: also repeat the run at half the step and on a finer discretisation (twice
+      the elements; the FFR: twice the modes), in parallel where there are free cores, and
+      estimate each output's largest error from them (:func:`ancf_models.estimate.estimate`).
+
     ``result.errors`` states how far the outputs are from the beam's actual motion: the estimate,
     or, for a case with a shipped converged solution (:mod:`ancf_models.converged`; the same
     problem on any mesh), the errors against it; None: not known.

@@ -122,7 +122,7 @@ def dominant_frequency(times, values, padding: int = 64) -> float:
 
 # ---------------------------------------------------------------- energies
 def kinetic_energy(mechanism, velocities: dict) -> np.ndarray:
-    """Kinetic energy (J) per sample: 1/2 integral of rho a |r_dot|^2 (exact: 4 Gauss points).
+    """Kinetic energy (J) per sample: 1/2 integral of ``rho a |r_dot|^2`` (exact: 4 Gauss points).
 
     ``velocities``: NodeRef -> ``[vx, vy, vx', vy']`` per sample, every node."""
     return integrate_beams(mechanism, velocities, lambda b, v, x, l: 0.5 * b.mass_per_length
@@ -150,5 +150,5 @@ def energies(mechanism, result, options=None) -> dict:
 
 
 def energy_drift(parts: dict) -> float:
-    """Largest |E(t) - E(0)| relative to the largest kinetic energy of the run."""
+    """Largest ``|E(t) - E(0)|`` relative to the largest kinetic energy of the run."""
     return float(np.abs(parts["total"] - parts["total"][0]).max() / parts["kinetic"].max())

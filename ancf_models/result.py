@@ -46,23 +46,25 @@ class Result:
     Complete when built and unchangeable afterwards: its arrays are read-only, its dicts refuse
     changes; :func:`dataclasses.replace` (or :meth:`with_run`) makes a new Result.
 
-    outputs: output name -> NumPy array, one value per entry of ``times``
-        (units as in :mod:`ancf_models.model.outputs`).
-    units: output name -> unit string.
-    coordinates: NodeRef -> absolute nodal coordinates ``[x, y, x', y']``, shape (n, 4).
-    velocities: NodeRef -> ``[vx, vy, vx', vy']`` (m/s, 1/s), shape (n, 4), of every node when
-        the run was asked for velocities (``simulate(..., velocities=True)``), else None.
-    engine: engine name; step: time step (s, None for static); steps: steps
-    taken; newton_iterations: Newton iterations in total; solve_time: wall
-    time of the solver alone (s); info: engine-specific counters (and ``accuracy``, the
-    setting :func:`~ancf_models.simulate` chose for ``accuracy=``); run: how it
-    was made (``function``, ``engine``, ``specification``, ``settings``, set by
-    :func:`~ancf_models.simulate` and :func:`~ancf_models.solve_static`), which
-    :meth:`write_csv` records beside the CSV; errors: how far the outputs are from the beam's
-    actual motion, against a converged solution or estimated (:mod:`ancf_models.estimate`),
-    None where not known.  An engine of small deformation reports how far the run went from
-    its range in ``info["small_deformation"]`` (the FFR: largest elastic rotation, limit,
-    ``within``); :meth:`summary` and the record say so.
+    - ``outputs``: output name -> NumPy array, one value per entry of ``times``
+      (units as in :mod:`ancf_models.model.outputs`).
+    - ``units``: output name -> unit string.
+    - ``coordinates``: NodeRef -> absolute nodal coordinates ``[x, y, x', y']``, shape (n, 4).
+    - ``velocities``: NodeRef -> ``[vx, vy, vx', vy']`` (m/s, 1/s), shape (n, 4), of every node when
+      the run was asked for velocities (``simulate(..., velocities=True)``), else None.
+    - ``engine``: engine name; ``step``: time step (s, None for static); ``steps``: steps
+      taken; ``newton_iterations``: Newton iterations in total; ``solve_time``: wall
+      time of the solver alone (s).
+    - ``info``: engine-specific counters (and ``accuracy``, the
+      setting :func:`~ancf_models.simulate` chose for ``accuracy=``).
+    - ``run``: how it was made (``function``, ``engine``, ``specification``, ``settings``, set by
+      :func:`~ancf_models.simulate` and :func:`~ancf_models.solve_static`), which
+      :meth:`write_csv` records beside the CSV.
+    - ``errors``: how far the outputs are from the beam's actual motion, against a converged
+      solution or estimated (:mod:`ancf_models.estimate`), None where not known.
+    - ``info["small_deformation"]``: from an engine of small deformation, how far the run went from
+      its range (the FFR: largest elastic rotation, limit, ``within``); :meth:`summary` and the
+      record say so.
     """
 
     times: np.ndarray

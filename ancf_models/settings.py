@@ -36,13 +36,14 @@ def _options(options) -> dict:
 class RunSettings(Value):
     """Settings of a dynamic run.
 
-    t_end: end time (s), the run starts at 0 from rest.
-    step: fixed time step (s); t_end, the sample interval and every load jump
-        inside the run must be multiples of it.
-    sample: interval (s) of the reported samples; t = 0 and t_end are included.
-    spectral_radius: generalized-alpha spectral radius at infinity, in [0, 1].
-    newton_tolerance: relative Newton tolerance, > 0.
-    options: engine-specific options (a dict, see each engine's documentation).
+    - ``t_end``: end time (s), the run starts at 0 from rest.
+    - ``step``: fixed time step (s); t_end, the sample interval and every load jump
+      inside the run must be multiples of it.
+    - ``sample``: interval (s) of the reported samples; t = 0 and t_end are included.
+    - ``spectral_radius``: generalized-alpha spectral radius at infinity, in [0, 1].
+    - ``newton_tolerance``: relative Newton tolerance, > 0.
+    - ``options``: engine-specific options (a dict, see each engine's documentation).
+
     At most :data:`~ancf_models.model.limits.MAX_STEPS` steps and
     :data:`~ancf_models.model.limits.MAX_SAMPLES` samples.
     """
@@ -109,14 +110,14 @@ class RunSettings(Value):
 class StaticSettings(Value):
     """Settings of a static equilibrium solve with load stepping.
 
-    load_steps: number of equal load increments (1 to
-        :data:`~ancf_models.model.limits.MAX_LOAD_STEPS`); loads and gravity are
-        scaled by k / load_steps at step k.
-    newton_tolerance: relative Newton tolerance of each load step, > 0 (tight by
-        default: looser ones leave the intermediate load steps off equilibrium,
-        docs/limits.md); engines add an absolute tolerance scaled to the axial
-        stiffness so that small loads do not stall at round-off.
-    options: engine-specific options.
+    - ``load_steps``: number of equal load increments (1 to
+      :data:`~ancf_models.model.limits.MAX_LOAD_STEPS`); loads and gravity are
+      scaled by k / load_steps at step k.
+    - ``newton_tolerance``: relative Newton tolerance of each load step, > 0 (tight by
+      default: looser ones leave the intermediate load steps off equilibrium,
+      docs/limits.md); engines add an absolute tolerance scaled to the axial
+      stiffness so that small loads do not stall at round-off.
+    - ``options``: engine-specific options.
     """
 
     load_steps: int = 10

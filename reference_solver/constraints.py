@@ -41,12 +41,12 @@ NODE_COORDINATES = 4
 class CoordinateMap:
     """``q = reference + T z``; row r of T is ``scale[r]`` at column ``column[r]``.
 
-    reference: absolute reference coordinates (m, dimensionless slopes), shape (N,).
-    column, scale: the single nonzero of each row of T (0 and 0.0 if fixed).
-    size: number of independent coordinates n (even: pairs, ghosts included).
-    pair_node: for each pair, the global node whose slope turns with it, or -1
-        for a pair that does not turn (a coordinate along a fixed guide).
-    ghost: bool mask of the ghost coordinates, shape (n,).
+    - ``reference``: absolute reference coordinates (m, dimensionless slopes), shape (N,).
+    - ``column``, ``scale``: the single nonzero of each row of T (0 and 0.0 if fixed).
+    - ``size``: number of independent coordinates n (even: pairs, ghosts included).
+    - ``pair_node``: for each pair, the global node whose slope turns with it, or -1
+      for a pair that does not turn (a coordinate along a fixed guide).
+    - ``ghost``: bool mask of the ghost coordinates, shape (n,).
     """
 
     reference: np.ndarray

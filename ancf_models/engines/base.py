@@ -38,16 +38,16 @@ from .profile import EngineProfile
 class EngineRun:
     """What an engine hands back.
 
-    times: sample times (s) of a dynamic run, or load factors of a static solve.
-    coordinates: for each requested NodeRef, absolute ``[x, y, x', y']`` per
-        sample, shape (len(times), 4).
-    steps: time steps (or load steps) taken.
-    newton_iterations: Newton iterations in total.
-    solve_time: wall time (s) of the solver alone, model building excluded.
-    info: further engine-specific counters (e.g. Jacobian evaluations).
-    velocities: when they were asked for, NodeRef -> ``[vx, vy, vx', vy']``
-        (m/s, 1/s) per sample, shape (len(times), 4), for each requested NodeRef;
-        else None.
+    - ``times``: sample times (s) of a dynamic run, or load factors of a static solve.
+    - ``coordinates``: for each requested NodeRef, absolute ``[x, y, x', y']`` per
+      sample, shape (len(times), 4).
+    - ``steps``: time steps (or load steps) taken.
+    - ``newton_iterations``: Newton iterations in total.
+    - ``solve_time``: wall time (s) of the solver alone, model building excluded.
+    - ``info``: further engine-specific counters (e.g. Jacobian evaluations).
+    - ``velocities``: when they were asked for, NodeRef -> ``[vx, vy, vx', vy']``
+      (m/s, 1/s) per sample, shape (len(times), 4), for each requested NodeRef;
+      else None.
     """
 
     times: np.ndarray

@@ -67,7 +67,7 @@ class ChordAngle(Value):
 
 class TransverseDeflection(Value):
     """Transverse deformation (m) of ``tip`` in a frame attached at node ``base``:
-    ``(r_tip - r_base) . n0`` with ``n0 = k x t0`` and ``t0`` the unit slope at
+    ``(r_tip - r_base) · n0`` with ``n0 = k x t0`` and ``t0`` the unit slope at
     ``base``; positive to the left of the slope direction.  This is the
     paper's floating-frame measure for the pendulum (frame rigidly attached
     at the pin)."""
@@ -87,7 +87,7 @@ class TransverseDeflection(Value):
 
 class AxialDisplacement(TransverseDeflection):
     """Axial displacement (m) of ``tip`` in a frame attached at node ``base``:
-    ``(r_tip - r_base) . t0`` minus its reference value, ``t0`` the unit slope at ``base``
+    ``(r_tip - r_base) · t0`` minus its reference value, ``t0`` the unit slope at ``base``
     (e.g. the stretch and foreshortening of a spinning beam along its hub)."""
 
     def evaluate(self, mech: Mechanism, q: Mapping) -> np.ndarray:

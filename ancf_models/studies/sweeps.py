@@ -201,10 +201,11 @@ def run_cases(cases: Sequence[Case], executor: Executor | None = None,
               progress: Callable | None = None, journal: Journal | None = None) -> list:
     """Run ``cases`` and return their results in the order given.
 
-    executor: None for a local process pool (one worker per core, at most one
-        per case), or any ``concurrent.futures.Executor``-like object.
-    progress: called as ``progress(done, total, case)`` as each case ends.
-    journal: a :class:`Journal` of finished cases, to resume an interrupted sweep.
+    - ``executor``: None for a local process pool (one worker per core, at most one
+      per case), or any ``concurrent.futures.Executor``-like object.
+    - ``progress``: called as ``progress(done, total, case)`` as each case ends.
+    - ``journal``: a :class:`Journal` of finished cases, to resume an interrupted sweep.
+
     Exceptions of a case (ValueError, SimulationError; a dead worker as a
     SimulationError) propagate, after the other cases have finished.
     """

@@ -1,6 +1,6 @@
 """What the stress studies found: ``*_summary(plan, [(meta, Outcome), ...]) -> dict`` (JSON-ready).
 
-Each summary turns the outcomes of its study's cases (:mod:`.cases`) into
+Each summary turns the outcomes of its study's cases (:mod:`ancf_models.studies.stress.cases`) into
 plain data: one record per case (:meth:`~ancf_models.studies.sweeps.Outcome.record`:
 ran or failed, time reached, cause, effort) with its metrics, and the
 study's findings (largest step that runs, stiffest modulus that runs, ...).
