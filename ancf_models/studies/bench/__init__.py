@@ -1,12 +1,12 @@
 """Work-precision benchmark: run time against error for every engine and setting.
 
-``python -m ancf_models bench [--model NAME ...] [--engine NAME ...] [--quick] [--out DIR] [--write-table]
+``ancf-models bench [--model NAME ...] [--engine NAME ...] [--quick] [--out DIR] [--write-table]
 [--from BENCH.JSON]``; a plan -> measure -> analyse pipeline returning plain data:
 
 - :mod:`.plan`: what is measured (:class:`Plan`, :data:`FULL`, :data:`QUICK`) and
   the solver configurations (:func:`configurations`);
 - :mod:`.measure`: the references and the timed runs;
-- :mod:`.analyse`: the report from the measurements (:func:`analyse`,
+- :mod:`ancf_models.studies.bench.analyse`: the report from the measurements (:func:`analyse`,
   :func:`reanalyse` of a saved report);
 - :mod:`.one`: one run in a fresh process, for the whole-process times.
 

@@ -1,7 +1,7 @@
 """What each stress study runs: ``*_cases(plan, engines) -> [(meta, Case), ...]``.
 
 ``meta`` is a plain dict of what the case varies (engine, step, modulus, ...);
-the summaries of :mod:`.analyse` group the outcomes by it.  A case whose meta
+the summaries of :mod:`ancf_models.studies.stress.analyse` group the outcomes by it.  A case whose meta
 has ``in_process`` runs in this process instead of the pool.
 """
 from __future__ import annotations
