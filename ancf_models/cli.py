@@ -12,14 +12,12 @@ file and the system's reason, with status 1 (a full disk, a folder made read-onl
 from __future__ import annotations
 
 import argparse
-import contextlib
 import dataclasses
 import json
 import os
 import re
 import signal
 import sys
-import time
 from pathlib import Path
 
 from . import folders, interrupts, progress
@@ -184,20 +182,6 @@ def _static(args) -> int:
     return 0
 
 
-@contextlib.contextmanager
-def _sweep_progress():
-    """A progress callback ``progress(done, total, case)`` for a sweep: ``[done/total] <case> done (<s> s)`` on
-    stderr, one line rewritten in place on a terminal (erased when the block ends), else a line per case."""
-    line, start = progress.StatusLine(), time.perf_counter()
-
-    def report(done, total, case):
-        line.show(f"[{done}/{total}] {case.label} done ({time.perf_counter() - start:.1f} s)")
-    try:
-        yield report
-    finally:
-        line.close()
-
-
 def _journal(args):
     """The journal of finished cases in ``args.out`` (read back with ``--resume``, else started afresh)."""
     from .studies.journal import Journal
@@ -222,7 +206,7 @@ def _validate(args) -> int:
     journal = _journal(args)
     engines = validate.engines()
     print(f"running {len(CASES)} benchmarks on {len(engines)} engines ({', '.join(engines)}) ...", file=sys.stderr)
-    with _sweep_progress() as report:
+    with progress.sweep_lines() as report:
         runs = validate.measure(progress=report, journal=journal, names=engines)
     rows = validate.analyse(runs)
     write_outputs(args.out, runs, rows)
@@ -242,7 +226,7 @@ def _stress(args) -> int:
     for name in args.engine or ():
         engine_name(name)
     journal = _journal(args)
-    with _sweep_progress() as shown:
+    with progress.sweep_lines() as shown:
         report = stress.run_studies(stress.QUICK if args.quick else stress.FULL, args.engine, progress=shown,
                                     journal=journal)
     write_report(report, args.out)

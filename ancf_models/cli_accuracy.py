@@ -4,7 +4,6 @@ history of any code against them).  :func:`add_commands` adds them to the parser
 from __future__ import annotations
 
 import os
-import sys
 import time
 
 
@@ -12,6 +11,7 @@ def _converge(args) -> int:
     from . import folders
     from .converged import DATA
     from .problems.ladders import CONVERGE_NAMES, converge_case
+    from .progress import sweep_lines
     from .reports.converge import draw, format_table, write_solution
     from .studies.converge import continuum_engines, converge
     from .studies.converge.record import record
@@ -26,12 +26,9 @@ def _converge(args) -> int:
     folders.output_folder("--out", args.out)
     journal = Journal(os.path.join(args.out, "journal.pickle"), resume=args.resume)
     start = time.perf_counter()
-
-    def progress(done, total, case):
-        print(f"[{done}/{total}] {case.label} done ({time.perf_counter() - start:.1f} s)", file=sys.stderr)
-
     for name in names:
-        report = converge(name, engines, quick=args.quick, progress=progress, journal=journal)
+        with sweep_lines() as progress:
+            report = converge(name, engines, quick=args.quick, progress=progress, journal=journal)
         print(format_table(report))
         draw(os.path.join(args.out, f"{name}.png"), report)
         if args.write:

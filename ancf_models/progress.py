@@ -72,6 +72,20 @@ class StatusLine:
                 self._shown = False
 
 
+@contextlib.contextmanager
+def sweep_lines(stream: TextIO | None = None) -> Iterator:
+    """A progress callback ``progress(done, total, case)`` for a sweep, shown on a :class:`StatusLine` as
+    ``[done/total] <case label> done (<s> s)``; the line is erased when the block ends."""
+    line, start = StatusLine(stream), time.perf_counter()
+
+    def report(done, total, case):
+        line.show(f"[{done}/{total}] {case.label} done ({time.perf_counter() - start:.1f} s)")
+    try:
+        yield report
+    finally:
+        line.close()
+
+
 def elapsed(seconds: float) -> str:
     """A wall time as ``7 s`` or ``2 min 05 s``."""
     if seconds < 60:
