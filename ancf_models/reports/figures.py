@@ -131,6 +131,8 @@ def _difference_panel(ax, results, name: str, unit: str) -> None:
     ax.set_ylabel(f"difference from {reference.engine} ({unit})")
     if ax.lines:
         ax.legend(fontsize=7)
+    else:
+        ax.set_yticks([])   # nothing drawn: no scale to read
 
 
 def plot_comparison(results, path, title: str = "", names=None) -> None:
