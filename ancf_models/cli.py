@@ -154,8 +154,9 @@ def _run(args) -> int:
             draw_shapes(mechanism, result, args.shapes, magnify=args.magnify, title=args.model)
             print(f"wrote {args.shapes}")
         if args.animate:
-            frames = animate(mechanism, result, args.animate, speed=args.speed, magnify=args.magnify,
-                             title=args.model)
+            with progress.ticking(f"writing {args.animate}"):
+                frames = animate(mechanism, result, args.animate, speed=args.speed, magnify=args.magnify,
+                                 title=args.model)
             print(f"wrote {args.animate} ({frames} frames)")
     return 0
 

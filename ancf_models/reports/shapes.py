@@ -68,7 +68,7 @@ def _limits(mechanism, result, frames, magnify):
     """Axis limits (x0, x1, y0, y1) holding every drawn curve of ``frames``, with a margin."""
     points = np.concatenate([c for k in frames for c in beam_curves(mechanism, result.coordinates, k, magnify)])
     low, high = points.min(axis=0), points.max(axis=0)
-    margin = 0.06 * max(high - low) + 1e-9
+    margin = 0.08 * max(high - low) + 1e-9   # room for the instants' time labels
     return low[0] - margin, high[0] + margin, low[1] - margin, high[1] + margin
 
 
@@ -205,6 +205,8 @@ def animate(mechanism, result, path, speed: float = 1.0, magnify: float = 1.0, t
     lines = [ax.plot([], [], lw=2.0, zorder=3)[0] for _ in mechanism.beams]
     clock = ax.text(0.02, 0.95, "", transform=ax.transAxes)
     fixed = len(ax.lines)
+    fig.canvas.draw()
+    fig.set_layout_engine("none")   # laid out once: the axes do not move between frames
 
     def draw(k):
         for line, curve in zip(lines, beam_curves(mechanism, result.coordinates, k, magnify)):
