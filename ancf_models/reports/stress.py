@@ -268,8 +268,10 @@ def _slider_crank_lines(st) -> list:
     for engine, e in long["engines"].items():
         revs = ", ".join(f"h = {r['step']:g}: " + (f"{r['revolutions']:.3g} rev" if r["ok"] else
                                                        f"failed at t = {r['time_reached']:.3g} s") for r in e["runs"])
-        parted = (f"steps part (> {long['parted_threshold_rad']:g} rad) at t = {_g(e['steps_part_at'], ' s')}"
-                  if e["steps_compared"] else "steps not compared (a run failed)")
+        threshold = f"(> {long['parted_threshold_rad']:g} rad)"
+        parted = ("steps not compared (a run failed)" if not e["steps_compared"]
+                  else f"steps do not part {threshold} within the run" if e["steps_part_at"] is None
+                  else f"steps part {threshold} at t = {_g(e['steps_part_at'], ' s')}")
         lines.append(f"slider-crank eq. 45, {engine}: {revs}; {parted}")
     for engine, rows in st["dead_centre_starts"].items():
         lines.append(f"start at the dead centre, {engine}: crank angle / M0 = "
