@@ -3,7 +3,7 @@ README as the first page, and an API reference generated from the docstrings (au
 
 Built by ``.ci/run`` with warnings as errors::
 
-    python -m sphinx -W --keep-going -b html docs docs/_build/html
+    python -m sphinx -W --keep-going -j auto -b html docs docs/_build/html
 """
 import os
 import sys
