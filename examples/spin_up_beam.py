@@ -6,8 +6,8 @@ Draws ``spin_up_tip_deflection.png`` (the tip's deflection in the hub frame
 against time, 0-20 s: both ANCF engines and the FFR with geometric
 stiffening), ``spin_up_linear_ffr.png`` (the paper's linear FFR, which
 diverges once the spin passes the first bending frequency, drawn up to just
-before) and ``spin_up_axial.png`` (the tip's axial displacement: ANCF's
-foreshortening, which linear modal kinematics lack) and ``spin_up_shapes.png``
+before), ``spin_up_axial.png`` (the tip's axial displacement: the foreshortening,
+and the centrifugal stretch that the FFR's axially rigid beams lack) and ``spin_up_shapes.png``
 (the beam at eleven instants) into OUT_DIR (default ``spin_up/``), saying where,
 and prints the differences that docs/spin-up.md quotes.
 """
@@ -44,8 +44,6 @@ def main(out_dir="spin_up", elements="10"):
             f"{n} {metrics.max_difference(r[n], reference[n]):.3g} {r.units[n]} "
             f"({metrics.max_difference(r[n], reference[n]) / metrics.peak(reference[n]):.2%} of peak)"
             for n in r.outputs))
-    print("(the FFR's tip_axial_displacement is not a finding: its linear modal kinematics lack the "
-          "foreshortening, docs/spin-up.md)")
     linear = results[-1]
     shortened = dataclasses.replace(reference, times=linear.times,
                                     outputs={n: v[:len(linear.times)] for n, v in reference.outputs.items()})
@@ -54,8 +52,7 @@ def main(out_dir="spin_up", elements="10"):
                                                     f"the hub frame", "tip_deflection"),
         "spin_up_linear_ffr.png": ([shortened, linear], f"spin-up beam: linear FFR, up to its divergence at "
                                                         f"{diverged:.3g} s", "tip_deflection"),
-        "spin_up_axial.png": (results[:3], "spin-up beam: the tip's axial displacement (the FFR's linear modes "
-                                           "have no foreshortening)", "tip_axial_displacement"),
+        "spin_up_axial.png": (results[:3], "spin-up beam: the tip's axial displacement", "tip_axial_displacement"),
     }
     for name, (curves, title, output) in figures.items():
         plot_comparison(curves, os.path.join(out_dir, name), title, names=[output])

@@ -35,11 +35,16 @@ def test_engines_agree_on_the_named_cases(validation_runs, index):
 
 
 def test_validation_table_gives_allowed_values_and_what_it_leaves_out(validation_runs):
-    """Every row's difference and allowed value in the output's unit and the share used; a line for each
-    output left out, with the reason from the engine's profile."""
-    rows, skipped = validate.analyse(validation_runs), validate.not_compared(validation_runs)
-    assert [(s.benchmark, s.engine, s.output) for s in skipped] == [("spin-up-beam", "ffr", "tip_axial_displacement")]
-    assert "foreshortening" in skipped[0].reason
+    """Every row's difference and allowed value in the output's unit and the share used; every output of the
+    package's engines is compared, and one an engine's profile gives no tolerance is listed as not compared."""
+    rows = validate.analyse(validation_runs)
+    assert validate.not_compared(validation_runs) == []
+    case, results = validation_runs[0]
+    untolerant = {case.name: {"angle": engine_profile("exudyn").tolerances[case.name]["angle"]}}
+    with pytest.MonkeyPatch.context() as patch:
+        patch.setattr(validate, "tolerances", lambda engine, c: untolerant[c.name])
+        skipped = validate.not_compared([(case, results)])
+    assert [(s.engine, s.output) for s in skipped] == [("exudyn", "tip_deflection"), ("ffr", "tip_deflection")]
     lines = format_table(rows, skipped).splitlines()
     assert len(lines) == 2 + len(rows) + len(skipped)
     for row, line in zip(rows, lines[2:]):
@@ -47,7 +52,7 @@ def test_validation_table_gives_allowed_values_and_what_it_leaves_out(validation
         assert fields[:3] == [row.benchmark, row.engine, row.output] and fields[4] == row.unit, line
         assert float(fields[3]) == pytest.approx(row.max_difference, rel=6e-3)
         assert float(fields[6]) == pytest.approx(row.allowed, rel=6e-3) and fields[7] == f"{100 * row.used:.0f}%"
-    assert lines[-1] == f"not compared: spin-up-beam ffr tip_axial_displacement: {skipped[0].reason}"
+    assert lines[-1] == "not compared: pendulum ffr tip_deflection: no tolerance in the engine's profile"
 
 
 def test_difference_shrinks_with_the_pendulum_mesh():

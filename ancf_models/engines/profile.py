@@ -150,9 +150,8 @@ class EngineProfile(Value):
     stiff_settings: its settings tried on very stiff beams (:class:`StressSetting`, may be
     empty); tolerances: named case -> {output -> :class:`~ancf_models.problems.cases.Tolerance`},
     how far ``validate`` lets its outputs lie from the reference engine's (every named case,
-    except on the reference engine itself); not_validated: named case -> {output -> reason}, the
-    outputs of a case it reports but that ``validate`` does not compare, and why (the report says
-    so beside its table); mesh_options: ``f(spec, elements) -> engine
+    except on the reference engine itself; an output it reports without a tolerance is listed
+    beside the validation table as not compared); mesh_options: ``f(spec, elements) -> engine
     options`` for a run of ``spec`` on a mesh of ``elements`` elements (e.g. the modes a
     modal engine can have there); line_style: its matplotlib line style in figures;
     notes: what its benchmark numbers are measured against, added to the report's notes;
@@ -167,7 +166,6 @@ class EngineProfile(Value):
     stress: tuple
     line_style: str
     tolerances: dict = field(default_factory=dict)
-    not_validated: dict = field(default_factory=dict)
     timing: Timing = field(default_factory=Timing)
     stiff_settings: tuple = ()
     mesh_options: Callable[[Any, int], dict] = no_mesh_options

@@ -5,7 +5,7 @@ plan (:func:`plan`: the cases on the reference engine and on every other engine,
 :func:`engines`, one step) -> measure (:func:`measure`: run them) -> analyse
 (:func:`analyse`: one :class:`Row` per engine and output, the largest difference
 from the reference engine against the tolerance in the engine's profile;
-:func:`not_compared`: the outputs an engine's profile leaves out, and why;
+:func:`not_compared`: the outputs an engine's profile leaves out;
 :func:`accuracy`: one :class:`Accuracy` per engine and output, the largest error
 against the shipped converged solution, with its error bar).  The figures and
 files are :mod:`ancf_models.reports.validation`.
@@ -160,16 +160,10 @@ class Skipped(Value):
 
 def not_compared(runs) -> list:
     """A :class:`Skipped` for every output of ``runs`` (from :func:`measure`) that an engine other than the
-    reference engine reports but has no tolerance for; the reason is its profile's ``not_validated`` entry."""
-    out = []
-    for c, results in runs:
-        for engine, result in results.items():
-            if engine == REFERENCE_ENGINE:
-                continue
-            checked, reasons = tolerances(engine, c), engine_profile(engine).not_validated.get(c.name, {})
-            out += [Skipped(c.name, engine, output, reasons.get(output, "no tolerance in the engine's profile"))
-                    for output in result.outputs if output not in checked]
-    return out
+    reference engine reports but has no tolerance for in its profile."""
+    return [Skipped(c.name, engine, output, "no tolerance in the engine's profile")
+            for c, results in runs for engine, result in results.items() if engine != REFERENCE_ENGINE
+            for output in result.outputs if output not in tolerances(engine, c)]
 
 
 def analyse(runs) -> list:
