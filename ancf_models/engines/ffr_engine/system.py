@@ -168,8 +168,9 @@ class FFRSystem:
         """``[r, g * scale]`` (n + joint rows): ``r`` the equations of motion at ``state = [z; v; x]``
         (positions, velocities, accelerations, :meth:`state`) with multipliers ``lam`` (N, N m)
         and load-law ``values``, gravity scaled by ``factor``; ``g = C e(z) - c`` the joints'
-        violation (m, dimensionless for slopes), by :class:`~.residual.Residual` (a new array
-        unless ``out`` is given; the quantities the Jacobian needs are left in ``last``)."""
+        violation (m, dimensionless for slopes), by
+        :class:`~ancf_models.engines.ffr_engine.residual.Residual` (a new array unless ``out`` is given;
+        the quantities the Jacobian needs are left in ``last``)."""
         equations = self.equations
         if state is not equations.state:
             equations.state[:] = state
