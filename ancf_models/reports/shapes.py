@@ -5,8 +5,8 @@ functions of eq. 2 (not straight segments), optionally with the elastic part of
 the deformation magnified relative to the beam's chord frame;
 :func:`draw_shapes` draws several instants on one picture (stroboscopic,
 coloured by time, with a colour bar) and :func:`animate` writes a GIF; both draw
-the joints (:func:`draw_joints`: ground pins, clamps, sliders on their guides).  Both need the coordinates
-of every node (``simulate(..., all_nodes=True)``).
+the joints (:func:`draw_joints`: ground pins, clamps, sliders on their guides)
+and need the coordinates of every node (``simulate(..., all_nodes=True)``).
 """
 from __future__ import annotations
 
@@ -16,6 +16,7 @@ import numpy as np
 from matplotlib.path import Path
 
 from ..model.kinematics import point_position
+from ..model.mechanism import Clamp, Pin, PinToGround, Slider
 from ..model.refs import NodeRef
 from .figures import plt
 from .files import atomic_path, save_figure
@@ -106,8 +107,6 @@ def draw_joints(ax, mechanism, coordinates: dict, frames, colours=None) -> None:
     (a driven clamp as a black hub), sliders as their guide line and a block at the slider's node in each
     of the instants ``frames`` (sample indices of ``coordinates``, coloured by ``colours``), pins between
     beams as small open circles.  The symbols are labelled once, for a legend."""
-    from ..model.mechanism import Clamp, Pin, PinToGround, Slider
-
     colours = ["k"] * len(frames) if colours is None else colours
     seen = set()
 
