@@ -38,7 +38,7 @@ def frozen(value: Any) -> Any:
     return value
 
 
-@dataclass(frozen=True, eq=False)   # holds arrays: compared by identity
+@dataclass(frozen=True, eq=False, repr=False)   # holds arrays: compared by identity; a short repr
 class Result:
     """Outputs of a dynamic run (``times`` in s) or a static solve (``times`` = load factors, or
     what ``time_label`` names).
@@ -46,23 +46,25 @@ class Result:
     Complete when built and unchangeable afterwards: its arrays are read-only, its dicts refuse
     changes; :func:`dataclasses.replace` (or :meth:`with_run`) makes a new Result.
 
-    outputs: output name -> NumPy array, one value per entry of ``times``
-        (units as in :mod:`ancf_models.model.outputs`).
-    units: output name -> unit string.
-    coordinates: NodeRef -> absolute nodal coordinates ``[x, y, x', y']``, shape (n, 4).
-    velocities: NodeRef -> ``[vx, vy, vx', vy']`` (m/s, 1/s), shape (n, 4), of every node when
-        the run was asked for velocities (``simulate(..., velocities=True)``), else None.
-    engine: engine name; step: time step (s, None for static); steps: steps
-    taken; newton_iterations: Newton iterations in total; solve_time: wall
-    time of the solver alone (s); info: engine-specific counters (and ``accuracy``, the
-    setting :func:`~ancf_models.simulate` chose for ``accuracy=``); run: how it
-    was made (``function``, ``engine``, ``specification``, ``settings``, set by
-    :func:`~ancf_models.simulate` and :func:`~ancf_models.solve_static`), which
-    :meth:`write_csv` records beside the CSV; errors: how far the outputs are from the beam's
-    actual motion, against a converged solution or estimated (:mod:`ancf_models.estimate`),
-    None where not known.  An engine of small deformation reports how far the run went from
-    its range in ``info["small_deformation"]`` (the FFR: largest elastic rotation, limit,
-    ``within``); :meth:`summary` and the record say so.
+    - ``outputs``: output name -> NumPy array, one value per entry of ``times``
+      (units as in :mod:`ancf_models.model.outputs`).
+    - ``units``: output name -> unit string.
+    - ``coordinates``: NodeRef -> absolute nodal coordinates ``[x, y, x', y']``, shape (n, 4).
+    - ``velocities``: NodeRef -> ``[vx, vy, vx', vy']`` (m/s, 1/s), shape (n, 4), of every node when
+      the run was asked for velocities (``simulate(..., velocities=True)``), else None.
+    - ``engine``: engine name; ``step``: time step (s, None for static); ``steps``: steps
+      taken; ``newton_iterations``: Newton iterations in total; ``solve_time``: wall
+      time of the solver alone (s).
+    - ``info``: engine-specific counters (and ``accuracy``, the
+      setting :func:`~ancf_models.simulate` chose for ``accuracy=``).
+    - ``run``: how it was made (``function``, ``engine``, ``specification``, ``settings``, set by
+      :func:`~ancf_models.simulate` and :func:`~ancf_models.solve_static`), which
+      :meth:`write_csv` records beside the CSV.
+    - ``errors``: how far the outputs are from the beam's actual motion, against a converged
+      solution or estimated (:mod:`ancf_models.estimate`), None where not known.
+    - ``info["small_deformation"]``: from an engine of small deformation, how far the run went from
+      its range (the FFR: largest elastic rotation, limit, ``within``); :meth:`summary` and the
+      record say so.
     """
 
     times: np.ndarray
@@ -91,6 +93,15 @@ class Result:
 
     def __getitem__(self, name: str) -> np.ndarray:
         return self.outputs[name]
+
+    def __repr__(self) -> str:
+        """One line: engine, span and samples, outputs with units, steps (``summary()`` has the values)."""
+        unit = " s" if self.step else ""
+        span = (f"{self.time_label} {self.times[0]:g} .. {self.times[-1]:g}{unit}, {len(self.times)} samples"
+                if len(self.times) else "no samples")
+        outputs = ", ".join(f"{name} ({self.units.get(name, '?')})" for name in self.outputs)
+        steps = f"{self.steps} steps" + (f" of {self.step:g} s" if self.step else "")
+        return f"<Result {self.engine}: {span}; {outputs or 'no outputs'}; {steps}, solver {self.solve_time:.3g} s>"
 
     def with_run(self, **entries) -> Result:
         """A new Result whose ``run`` record also holds ``entries`` (e.g. ``command``)."""

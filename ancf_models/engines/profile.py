@@ -150,7 +150,8 @@ class EngineProfile(Value):
     stiff_settings: its settings tried on very stiff beams (:class:`StressSetting`, may be
     empty); tolerances: named case -> {output -> :class:`~ancf_models.problems.cases.Tolerance`},
     how far ``validate`` lets its outputs lie from the reference engine's (every named case,
-    except on the reference engine itself); mesh_options: ``f(spec, elements) -> engine
+    except on the reference engine itself; an output it reports without a tolerance is listed
+    beside the validation table as not compared); mesh_options: ``f(spec, elements) -> engine
     options`` for a run of ``spec`` on a mesh of ``elements`` elements (e.g. the modes a
     modal engine can have there); line_style: its matplotlib line style in figures;
     notes: what its benchmark numbers are measured against, added to the report's notes;
