@@ -149,8 +149,9 @@ def test_driven_slider_carries_its_node_along_the_prescribed_path(engine):
 
 def test_initial_rigid_motion(engine):
     # Kane's beam spinning rigidly at 6 rad/s from the start: the driven hub follows 6 t exactly,
-    # and the tip starts with the rigid velocity 60 m/s
-    result = simulate(SpinUpBeam(spin_up_time=0.0), engine, t_end=1.0, velocities=True)
+    # and the tip starts with the rigid velocity 60 m/s (the spin-up's step: the start is what counts)
+    result = simulate(SpinUpBeam(spin_up_time=0.0), engine, t_end=1.0, step=SpinUpBeam.SPIN_UP_STEP,
+                      velocities=True)
     assert np.abs(result["hub_angle"] - 6.0 * result.times).max() < 1e-9
     assert np.allclose(result.velocities[NodeRef("beam", 10)][0], [0.0, 60.0, 0.0, 6.0], atol=1e-9)
 

@@ -91,13 +91,13 @@ def test_linear_ffr_diverges_as_the_spin_passes_the_first_bending_frequency():
 
 # ---------------------------------------------------------------- against the linear theory
 def test_constant_spin_stretches_the_bar_as_linear_theory_says():
-    # Spinning rigidly at 6 rad/s from the start, unstretched: the stretching beam's Coriolis
-    # forces ring its bending mode (2 cm at the tip), whose foreshortening takes 2.1 % off the
-    # undamped mean.  A strain-rate damping of 0.05 s (bending damping ratio 0.11) lets that
-    # ringing die out within 10 s; the static stretch does not depend on it.
+    # Spinning rigidly at 6 rad/s from the start, unstretched: the start rings the beam's axial
+    # mode (759 rad/s) and, through the Coriolis forces of the stretching, its bending mode.  A
+    # strain-rate damping of 0.05 s (bending damping ratio 0.11) lets that ringing die out within
+    # 10 s; the mean stretch after it is run at the spin-up's coarse step.
     spec = SpinUpBeam(spin_up_time=0.0, stiffness_damping=0.05)
     theory = spinning_bar_tip_stretch(spec.beam, spec.final_spin)
-    for result in run_cases([Case(spec, e) for e in ANCF_ENGINES]):
+    for result in run_cases([Case(spec, e, {"step": spec.SPIN_UP_STEP}) for e in ANCF_ENGINES]):
         mean = np.mean(result["tip_axial_displacement"][result.times > 10.0])
         assert mean == pytest.approx(theory, rel=0.02), result.engine      # measured 0.06 % high
 

@@ -44,16 +44,26 @@ class SpinUpBeam(Specification):
     stiffness_damping: float = 0.0
 
     kind = "spin-up-beam"
-    #: Default end time (s), step (s) and sample interval (s) of a run, chosen with the
-    #: default mesh from the measured convergence (docs/spin-up.md).
+    #: Default end time (s) and sample interval (s) of a run.
     default_t_end = 20.0
-    default_step = 1e-2
     default_sample = 1e-2
+    #: Default step (s) spinning up, chosen with the default mesh from the measured convergence
+    #: (docs/spin-up.md) ...
+    SPIN_UP_STEP = 1e-2
+    #: ... and started at constant spin: the sudden start rings the beam's bending and axial
+    #: modes, which the spin-up's step misses (docs/accuracy.md).
+    CONSTANT_SPIN_STEP = 1e-4
 
     def __post_init__(self):
         self.beam  # validates the beam fields
         object.__setattr__(self, "final_spin", checks.real("final_spin", self.final_spin))
         object.__setattr__(self, "spin_up_time", checks.non_negative("spin_up_time", self.spin_up_time))
+
+    @property
+    def default_step(self) -> float:
+        """The step (s) of a run when none is given: :attr:`SPIN_UP_STEP`, or
+        :attr:`CONSTANT_SPIN_STEP` when ``spin_up_time`` is 0."""
+        return self.SPIN_UP_STEP if self.spin_up_time > 0.0 else self.CONSTANT_SPIN_STEP
 
     @property
     def beam(self) -> Beam:
