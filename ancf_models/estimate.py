@@ -15,7 +15,8 @@ Two sources, the same form (:func:`statement` turns either into lines):
 ``errors["outputs"][name]`` holds ``error`` (output units), ``relative`` (to the peak of
 the output), and for a comparison ``bar`` (the converged solution's largest error bar),
 for an estimate ``time_part``, ``mesh_part``, ``step_order``, ``mesh_order``;
-``errors["source"]`` says which, ``errors["cost"]`` what it cost (s).
+``errors["source"]`` says which, ``errors["cost"]`` what it cost (s); an estimate that could
+not be made (its runs failed) has no outputs and says why in ``errors["unavailable"]``.
 """
 from __future__ import annotations
 
@@ -94,15 +95,18 @@ def _orders(name: str | None, engine: str, output: str) -> tuple:
     return ASSUMED_STEP_ORDER, ASSUMED_MESH_ORDER, False
 
 
-def estimate(mechanism: Mechanism, result, half_step, finer_mesh, cost: float) -> dict:
+def estimate(mechanism: Mechanism, result, half_step, finer_mesh, cost: float, mesh_base=None) -> dict:
     """The estimated errors of ``result`` from the same run at half the step (``half_step``, a
-    Result) and on the refined mesh (``finer_mesh``), which cost ``cost`` s in all."""
+    Result) and on the refined mesh (``finer_mesh``), which cost ``cost`` s in all.  The mesh
+    part is ``finer_mesh`` against ``mesh_base`` (default ``result``): a refined mesh run at
+    half the step is compared with ``half_step``."""
     name = case_of(mechanism)
+    base = result if mesh_base is None else mesh_base
     out = {}
     for output, values in result.outputs.items():
         u = np.asarray(values, dtype=float)
         d_time = np.abs(np.asarray(half_step[output]) - u)
-        d_mesh = np.abs(np.asarray(finer_mesh[output]) - u)
+        d_mesh = np.abs(np.asarray(finer_mesh[output]) - np.asarray(base[output], dtype=float))
         p, q, observed = _orders(name, result.engine, output)
         time_part = d_time * 2.0 ** p / (2.0 ** p - 1.0)
         mesh_part = d_mesh * 2.0 ** q / (2.0 ** q - 1.0)
@@ -111,45 +115,77 @@ def estimate(mechanism: Mechanism, result, half_step, finer_mesh, cost: float) -
         out[output] = {"error": float(total.max()), "relative": float(total.max() / peak) if peak else float("inf"),
                        "time_part": float(time_part.max()), "mesh_part": float(mesh_part.max()),
                        "step_order": p, "mesh_order": q, "orders": "observed" if observed else "assumed"}
-    return {"source": "estimated (the run repeated at half the step and on a refined mesh)", "outputs": out,
-            "cost": cost}
+    how = ("on a refined mesh" if mesh_base is None else
+           "on a refined mesh at half the step (at the run's step it failed)")
+    return {"source": f"estimated (the run repeated at half the step and {how})", "outputs": out, "cost": cost}
+
+
+def not_estimated(cause: str, cost: float) -> dict:
+    """The errors of a run whose estimate could not be made: no outputs, the ``cause`` said."""
+    return {"source": f"not estimated: {cause}", "outputs": {}, "cost": cost, "unavailable": cause}
+
+
+def _run_all(jobs, engine: str, run) -> list:
+    """``run(mechanism, engine, **settings)`` of every job ``(mechanism, settings)``: each its
+    Result or the SimulationError it raised; in a process pool of one worker per job when this
+    is the main process (a sweep's worker runs them one after the other).  SIGINT and SIGTERM
+    stop the pool at once."""
+    import multiprocessing
+    from concurrent.futures import FIRST_COMPLETED, wait
+
+    from . import interrupts
+    from .errors import SimulationError
+    from .studies.pools import Running, local_pool, stop_pool
+
+    def outcome(call):
+        try:
+            return call()
+        except SimulationError as error:
+            return error
+
+    if multiprocessing.parent_process() is not None or len(jobs) == 1:
+        return [outcome(lambda: run(mech, engine, **kw)) for mech, kw in jobs]
+    with interrupts.recorded():
+        pool = local_pool(len(jobs), Running(len(jobs)))
+        try:
+            futures = [pool.submit(run, mech, engine, **kw) for mech, kw in jobs]
+            pending = set(futures)
+            while pending:
+                _, pending = wait(pending, timeout=0.2, return_when=FIRST_COMPLETED)
+                interrupts.check()
+            found = [outcome(f.result) for f in futures]
+        except BaseException:
+            stop_pool(pool)
+            raise
+        pool.shutdown()
+    return found
 
 
 def with_estimate(mechanism: Mechanism, result, settings, outputs, run):
     """``result`` with its estimated errors (:func:`estimate`): ``run`` (the caller's ``simulate``)
     repeated at half the step and on the engine's finer discretisation (its profile's
-    ``refine``), in a process pool of two when this is the main process (a sweep's worker runs
-    them one after the other).  SIGINT and SIGTERM stop the pool at once."""
-    import multiprocessing
-    from concurrent.futures import FIRST_COMPLETED, wait
-
-    from . import interrupts
+    ``refine``), the two in parallel.  Where the finer discretisation fails at the run's step (a
+    fine mesh's high modes after a jump of a load), it is run at half the step and compared with
+    the half-step run; where that fails too, or the half-step run fails, the errors say so
+    (:func:`not_estimated`) and the result is otherwise unchanged."""
     from .engines import engine_profile
-    from .studies.pools import Running, local_pool, stop_pool
+    from .errors import SimulationError
 
     fine, options = engine_profile(result.engine).refine(mechanism, settings.options)
     common = dict(t_end=settings.t_end, sample=settings.sample, spectral_radius=settings.spectral_radius,
                   newton_tolerance=settings.newton_tolerance, outputs=outputs)
-    jobs = [(mechanism, dict(common, step=settings.step / 2, options=dict(settings.options))),
-            (fine, dict(common, step=settings.step, options=options))]
     start = time.perf_counter()
-    if multiprocessing.parent_process() is not None:
-        half, finer = (run(mech, result.engine, **kw) for mech, kw in jobs)
-    else:
-        with interrupts.recorded():
-            pool = local_pool(len(jobs), Running(len(jobs)))
-            try:
-                futures = [pool.submit(run, mech, result.engine, **kw) for mech, kw in jobs]
-                pending = set(futures)
-                while pending:
-                    _, pending = wait(pending, timeout=0.2, return_when=FIRST_COMPLETED)
-                    interrupts.check()
-                half, finer = (f.result() for f in futures)
-            except BaseException:
-                stop_pool(pool)
-                raise
-            pool.shutdown()
-    errors = estimate(mechanism, result, half, finer, time.perf_counter() - start)
+    half, finer = _run_all([(mechanism, dict(common, step=settings.step / 2, options=dict(settings.options))),
+                            (fine, dict(common, step=settings.step, options=options))], result.engine, run)
+    base = None
+    if isinstance(finer, SimulationError) and not isinstance(half, SimulationError):
+        base, (finer,) = half, _run_all([(fine, dict(common, step=settings.step / 2, options=options))],
+                                        result.engine, run)
+    cost = time.perf_counter() - start
+    failed = [f"the run {what} failed ({error})" for what, error in
+              (("at half the step", half), ("on the refined mesh", finer)) if isinstance(error, SimulationError)]
+    errors = (not_estimated("; ".join(failed), cost) if failed else
+              estimate(mechanism, result, half, finer, cost, mesh_base=base))
     return dataclasses.replace(result, errors=errors)
 
 
@@ -159,7 +195,7 @@ def statement(errors) -> list:
     if not errors:
         return [f"accuracy {HOW_TO_ESTIMATE}"]
     head = f"accuracy, against {errors['source']}" if "case" in errors else f"accuracy, {errors['source']}"
-    lines = [head + (f", cost {errors['cost']:.2f} s:" if "cost" in errors else ":")]
+    lines = [head + (f", cost {errors['cost']:.2f} s" if "cost" in errors else "") + (":" if errors["outputs"] else "")]
     for name, e in errors["outputs"].items():
         detail = (f"converged error bar {e['bar']:.1e}" if "bar" in e else
                   f"time part {e['time_part']:.1e}, mesh part {e['mesh_part']:.1e}; orders {e['step_order']:.2g} "

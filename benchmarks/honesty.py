@@ -49,6 +49,7 @@ def main(path="honesty.csv"):
     found = verdict(pairs)
     print(f"{found['within']} of {found['resolved']} resolved pairs within a factor 3 ({100 * found['share']:.0f} %); "
           f"{len(found['low'])} pairs above 1 % of peak estimated below a third; "
+          f"{found['not_estimated']} pairs not estimated (their refined runs failed); "
           f"{'honest' if found['passed'] else 'NOT HONEST'} ({found['pairs']} pairs in all); table in {path}")
     return 0 if found["passed"] else 1
 

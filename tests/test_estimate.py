@@ -6,6 +6,7 @@ import numpy as np
 import pytest
 
 from ancf_models import Pendulum, simulate
+from ancf_models.errors import SimulationError
 from ancf_models.estimate import FLAG_RELATIVE, HOW_TO_ESTIMATE, problem, statement
 
 def test_a_run_without_an_estimate_says_so():
@@ -60,3 +61,38 @@ def test_the_statement_flags_an_output_far_off():
                           "b": {"error": 1e-6, "relative": 1e-6, "bar": 1e-9, "time": 0.1}}}
     lines = statement(errors)
     assert "OFF BY MORE THAN" in lines[1] and "OFF BY" not in lines[2]
+
+
+class _FailingOn:
+    """``simulate`` that fails (a SimulationError, as a diverging Newton does) on a pendulum mesh of
+    ``elements`` elements at any of ``steps`` (a class: the estimate's pool pickles it)."""
+
+    def __init__(self, elements: int, steps: tuple):
+        self.elements, self.steps = elements, steps
+
+    def __call__(self, mech, engine, **settings):
+        if mech.beams[0].beam.elements == self.elements and settings["step"] in self.steps:
+            raise SimulationError(engine, 0.05, "Newton did not converge (this test's)")
+        return simulate(mech, engine, **settings)
+
+
+@pytest.mark.parametrize("fails, source", [((2e-3,), "refined mesh at half the step"),
+                                            ((2e-3, 1e-3), "not estimated")])
+def test_a_refined_run_that_fails_is_retried_at_half_the_step_or_said(fails, source):
+    """The refined mesh fails at the run's step (a fine mesh's high modes after a jump): it is run
+    at half the step and compared with the half-step run; failing there too, the errors say so."""
+    from ancf_models.api import run_settings
+    from ancf_models.estimate import with_estimate
+
+    mech = Pendulum(elements=2).mechanism()
+    result = simulate(mech, t_end=0.1, step=2e-3, sample=2e-3)
+    settings = run_settings(mech, t_end=0.1, step=2e-3, sample=2e-3)
+    found = with_estimate(mech, result, settings, list(result.outputs), _FailingOn(4, fails)).errors
+    assert source in found["source"]
+    if source == "not estimated":
+        assert found["outputs"] == {} and "refined mesh failed" in found["unavailable"]
+        assert "not estimated" in statement(found)[0]
+    else:   # the size of the plain estimate (measured 1.31 and 1.27 times it)
+        plain = simulate(mech, t_end=0.1, step=2e-3, sample=2e-3, estimate_error=True).errors["outputs"]
+        for name, e in found["outputs"].items():
+            assert e["error"] == pytest.approx(plain[name]["error"], rel=0.6), name

@@ -114,9 +114,11 @@ def analyse(subject: Subject, results: list, true: tuple) -> list:
     times, values, bars = true
     pairs = []
     for setting, result in zip(subject.settings, results):
-        for output, e in result.errors["outputs"].items():
+        found = result.errors["outputs"]
+        for output in result.outputs:
             exact = np.interp(result.times, times, values[output])
-            pairs.append(Pair(subject.label, subject.engine, setting.factor, setting.step, output, e["error"],
+            estimated = found[output]["error"] if output in found else math.nan   # not estimated
+            pairs.append(Pair(subject.label, subject.engine, setting.factor, setting.step, output, estimated,
                               float(np.abs(np.asarray(result[output]) - exact).max()), bars[output],
                               float(np.abs(values[output]).max())))
     return pairs
@@ -133,12 +135,15 @@ def measure(subjects, executor=None, progress=None, journal=None) -> list:
 
 def verdict(pairs) -> dict:
     """The two criteria over ``pairs``: ``within``, the share of resolved pairs whose estimate lies
-    within FACTOR of the true error (of ``resolved`` pairs), and ``low``: the pairs whose true error
-    exceeds LARGE of peak and whose estimate lies below 1/FACTOR of it (must be none)."""
+    within FACTOR of the true error (of ``resolved`` pairs; a pair not estimated, its estimate
+    NaN because its runs failed, counts as outside), and ``low``: the pairs whose true error
+    exceeds LARGE of peak and whose estimate lies below 1/FACTOR of it (must be none);
+    ``not_estimated``: how many pairs have no estimate."""
     resolved = [p for p in pairs if p.resolved]
     within = [p for p in resolved if 1.0 / FACTOR <= p.ratio <= FACTOR]
     low = [p for p in pairs if p.true > LARGE * p.peak and p.ratio < 1.0 / FACTOR]
     return {"pairs": len(pairs), "resolved": len(resolved), "within": len(within),
+            "not_estimated": sum(math.isnan(p.estimated) for p in pairs),
             "share": len(within) / len(resolved) if resolved else math.nan, "low": low,
             "passed": bool(resolved) and len(within) >= SHARE * len(resolved) and not low}
 
