@@ -50,8 +50,23 @@ def _score(args) -> int:
     return 0
 
 
+def _converged(args) -> int:
+    from .converged import load, names
+    from .reports.converged_values import values_table
+
+    chosen = tuple(args.case) or names()
+    unknown = [name for name in chosen if name not in names()]
+    if unknown:
+        raise ValueError(f"case: no converged solution is shipped for {', '.join(unknown)}; "
+                         f"shipped: {', '.join(names())}")
+    for name in chosen:
+        solution = load(name)
+        print(f"{name}: value ± error bar\n\n{values_table(solution)}\n")
+    return 0
+
+
 def add_commands(commands) -> None:
-    """Add ``converge`` and ``score`` to the subparsers ``commands``."""
+    """Add ``converge``, ``converged`` and ``score`` to the subparsers ``commands``."""
     from .converged import names as shipped
     from .problems.ladders import CONVERGE_NAMES
 
@@ -68,6 +83,12 @@ def add_commands(commands) -> None:
     converge.add_argument("--resume", action="store_true",
                           help="continue an interrupted run in the same --out folder without repeating its runs")
     converge.set_defaults(handler=_converge)
+    values = commands.add_parser(
+        "converged", help="the shipped converged solutions' numbers: peaks, their times and values at fixed "
+                          "instants, with error bars")
+    values.add_argument("case", nargs="*", metavar="CASE",
+                        help=f"cases (default every shipped one: {', '.join(shipped()) or 'none yet'})")
+    values.set_defaults(handler=_converged)
     score = commands.add_parser(
         "score", help="a time history of any code (CSV) against a case's converged solution: largest errors")
     score.add_argument("file", metavar="FILE.csv",

@@ -165,3 +165,32 @@ def test_score_reports_zero_on_the_converged_file_and_names_extra_columns(tmp_pa
     history.write_text("time,angle\n0,1\n0,2\n")
     assert main(["score", str(history), "--case", "pendulum"]) == 2
     assert "must increase" in capsys.readouterr().err
+
+
+def test_docs_give_the_values_of_every_shipped_converged_solution():
+    """docs/accuracy.md holds the table of every shipped solution as the ``converged`` command prints it
+    (peaks, their times, values at fixed instants, error bars), so that it cannot go stale."""
+    from pathlib import Path
+
+    from ancf_models.converged import names
+    from ancf_models.reports.converged_values import values_table
+
+    docs = (Path(__file__).parents[1] / "docs" / "accuracy.md").read_text()
+    missing = [name for name in names() if values_table(load(name)) not in docs]
+    assert not missing, f"docs/accuracy.md lacks (or has stale) values of {missing}: python -m ancf_models converged"
+
+
+def test_the_converged_command_prints_values_with_bars(capsys):
+    from ancf_models.cli import main
+
+    assert main(["converged", "cantilever-k1"]) == 0
+    out = capsys.readouterr().out
+    solution = load("cantilever-k1")
+    for name in solution.values:
+        row = next(line for line in out.splitlines() if line.startswith(f"| {name} |"))
+        peak = row.split(" | ")[2]
+        assert float(peak.split(" ± ")[0]) == pytest.approx(solution.values[name][np.abs(solution.values[name]).argmax()],
+                                                           rel=1e-6)
+        assert float(peak.split(" ± ")[1]) > 0
+    assert main(["converged", "no-such-case"]) == 2
+    assert "no converged solution is shipped for no-such-case" in capsys.readouterr().err
