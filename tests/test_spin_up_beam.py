@@ -124,3 +124,22 @@ def test_in_plane_bending_frequency_follows_the_spinning_cantilever_theory():
         errors[case.engine, spin] = measured / spinning_cantilever_frequency(beam, spin) - 1.0
     # measured -1.2e-4 .. -2.1e-3 (Exudyn), -1.2e-4 .. -6.6e-3 (reference, at 6 rad/s)
     assert max(abs(e) for e in errors.values()) < 0.01, errors
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("engine", ANCF_ENGINES)
+def test_the_constant_spin_default_is_near_the_converged_motion_or_says_so(engine):
+    """Started at constant spin, the default step (h = 1e-4 s) over the converged solution's 0-2 s:
+    every output within 10 % of its converged peak or flagged in the summary; the tip deflection
+    within 1 % (Exudyn, measured 0.45 %) and 8 % (reference: its mesh error on 10 elements, 3.9 %)."""
+    from ancf_models.estimate import FLAG_RELATIVE
+
+    result = simulate(SpinUpBeam(spin_up_time=0.0), engine, t_end=2.0)
+    assert result.step == SpinUpBeam.CONSTANT_SPIN_STEP
+    errors = result.errors["outputs"]
+    assert set(errors) == set(result.outputs)
+    lines = result.summary().splitlines()
+    for name, e in errors.items():
+        line = next(x for x in lines if x.strip().startswith(name) and "error" in x)
+        assert e["relative"] <= FLAG_RELATIVE or "OFF BY MORE THAN" in line, (name, e)
+    assert errors["tip_deflection"]["relative"] < (0.01 if engine == "exudyn" else 0.08)
