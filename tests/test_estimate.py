@@ -96,3 +96,20 @@ def test_a_refined_run_that_fails_is_retried_at_half_the_step_or_said(fails, sou
         plain = simulate(mech, t_end=0.1, step=2e-3, sample=2e-3, estimate_error=True).errors["outputs"]
         for name, e in found["outputs"].items():
             assert e["error"] == pytest.approx(plain[name]["error"], rel=0.6), name
+
+
+@pytest.mark.slow
+def test_the_estimate_is_honest_on_a_subset_of_the_table():
+    """The honesty criteria (:mod:`ancf_models.studies.honesty`) on the pendulum and eq. 45 at two
+    settings against their shipped converged solutions: every resolved pair's estimate within a
+    factor 3 of the true error (measured 1.04-1.58 times it), none below a third where large."""
+    from ancf_models import SliderCrank
+    from ancf_models.studies.honesty import FACTOR, Setting, Subject, measure, verdict
+
+    settings = (Setting(1, 1e-3), Setting(2, 5e-4))
+    pairs = measure([Subject("pendulum", Pendulum(), 1.0, 1e-3, settings, "exudyn", truth="pendulum"),
+                     Subject("slider-crank-eq45", SliderCrank(), 1.2, 1e-3, settings, "exudyn",
+                             truth="slider-crank-eq45")])
+    found = verdict(pairs)
+    assert found["pairs"] == 10 and found["resolved"] >= 8 and found["not_estimated"] == 0, found
+    assert found["passed"] and all(1 / FACTOR <= p.ratio <= FACTOR for p in pairs if p.resolved), found
