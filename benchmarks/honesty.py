@@ -7,7 +7,7 @@ engines, and compares each output's estimated largest error with its true error 
 the shipped converged solution, or, for a changed parameter set, against the converged limit
 computed here on a small ladder).  Prints the table and the two criteria of
 :mod:`ancf_models.studies.honesty`; writes the table as CSV (default honesty.csv).  Takes
-tens of minutes on 2 cores.
+about 25 minutes on 2 cores (docs/honesty.md).
 """
 import sys
 
