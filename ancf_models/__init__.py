@@ -18,18 +18,23 @@ from .model.laws import Constant, ExponentialRise, Linear, Piecewise, SpinUp
 from .model.mechanism import (
     Beam,
     Clamp,
+    ClampToBody,
     Mechanism,
     Moment,
     Pin,
     PinToGround,
     PlacedBeam,
     PointForce,
+    PointMass,
+    RigidBody,
     RigidMotion,
     Slider,
     SpringDamper,
 )
 from .model.outputs import (
+    AngularVelocity,
     AxialDisplacement,
+    BodyAngle,
     ChordAngle,
     ChordDeflection,
     Coordinate,
@@ -37,7 +42,7 @@ from .model.outputs import (
     SlopeAngle,
     TransverseDeflection,
 )
-from .model.refs import BeamPoint, NodeRef
+from .model.refs import BeamPoint, BodyPoint, BodyRef, NodeRef
 from .model.specification import Specification, mechanism_of
 from .problems.catalog import MODELS, make_model
 from .problems.kane import SpinUpBeam
@@ -52,7 +57,8 @@ __all__ = [
     "Coordinate", "TransverseDeflection", "Result", "MODELS", "Pendulum", "SliderCrank",
     "make_model", "RunSettings", "StaticSettings", "Linear", "SpinUp", "RigidMotion", "AxialDisplacement",
     "SlopeAngle", "SpinUpBeam", "save_model", "load_model", "read_model", "Cantilever", "Displacement",
-    "Specification", "mechanism_of",
+    "Specification", "mechanism_of", "RigidBody", "PointMass", "ClampToBody", "BodyPoint", "BodyRef", "BodyAngle",
+    "AngularVelocity",
 ]
 
 

@@ -11,7 +11,7 @@ from .engines import DEFAULT_ENGINE, Engine, engine_name, get_engine
 from .errors import SimulationError
 from .model import checks
 from .model.limits import MAX_VALUES
-from .model.outputs import required_nodes, select
+from .model.outputs import evaluate_outputs, needs_velocities, required_nodes, select
 from .model.specification import Specification, mechanism_of
 from .result import Result
 from .settings import RunSettings, StaticSettings
@@ -104,8 +104,9 @@ def _raised_by_the_package(error: BaseException) -> bool:
 
 
 def _outputs(mech, outputs, run, engine_name) -> dict:
-    """The values of ``outputs`` from the run's coordinates; SimulationError at a non-finite one."""
-    values = {o.name: o.evaluate(mech, run.coordinates) for o in outputs}
+    """The values of ``outputs`` from the run's coordinates (and velocities); SimulationError at a
+    non-finite one."""
+    values = evaluate_outputs(mech, outputs, run.coordinates, run.velocities)
     for name, v in values.items():
         if not np.all(np.isfinite(v)):
             raise SimulationError(engine_name, _first_bad(run.times, v), f"non-finite output {name!r}")
@@ -130,12 +131,15 @@ def simulate(spec: Specification, engine: str | type[Engine] = DEFAULT_ENGINE, *
       :class:`~ancf_models.settings.RunSettings`; None takes the default.
     - ``outputs``: names of the outputs to report (default: all of the model's).
     - ``options``: engine-specific options (dict).
-    - ``velocities``: also report the state of every node: ``result.coordinates``
-      then holds every node of the mechanism and ``result.velocities``
+    - ``velocities``: also report the state of every node and body: ``result.coordinates``
+      then holds every node and body of the mechanism and ``result.velocities``
       maps each NodeRef to its velocities ``[vx, vy, vx', vy']`` (m/s, 1/s),
-      shape (len(times), 4) (what energy needs); the engine must support it.
-    - ``all_nodes``: report the coordinates of every node in ``result.coordinates``
-      (what pictures of the motion need), not only those the outputs read.
+      and each BodyRef to the rate of its frame ``[vx, vy, -w sin, w cos]``,
+      shape (len(times), 4) (what energy needs); the engine must support it
+      (as it must for an output that reads rates, e.g. an AngularVelocity).
+    - ``all_nodes``: report the coordinates of every node and the frame of every body in
+      ``result.coordinates`` (what pictures of the motion need), not only those the
+      outputs read.
     - ``accuracy``: instead of a step, the largest acceptable error of the outputs:
       a fraction of each output's peak magnitude (e.g. 1e-3), or a dict
       ``{output: absolute error}``.  The cheapest measured setting of
@@ -172,18 +176,20 @@ def simulate(spec: Specification, engine: str | type[Engine] = DEFAULT_ENGINE, *
                             newton_tolerance=newton_tolerance, options=options or {})
     settings.check_jumps(mech.jump_times())
     solver = get_engine(engine)
-    nodes = mech.all_nodes() if all_nodes or velocities else required_nodes(mech, chosen)
-    if velocities and not solver.reports_velocities:
-        raise ValueError(f"velocities: engine {checks.shown(engine)} cannot report nodal velocities")
-    values = len(settings.sample_times()) * len(nodes) * 4 * (2 if velocities else 1)
+    nodes = mech.all_states() if all_nodes or velocities else required_nodes(mech, chosen)
+    rates = velocities or needs_velocities(chosen)
+    if rates and not solver.reports_velocities:
+        why = "velocities" if velocities else f"outputs {[o.name for o in chosen if getattr(o, 'uses_velocities', 0)]}"
+        raise ValueError(f"{why}: engine {checks.shown(engine)} cannot report nodal velocities")
+    values = len(settings.sample_times()) * len(nodes) * 4 * (2 if rates else 1)
     if values > MAX_VALUES:
         raise ValueError(f"sample: the run would report {values:.3g} values (samples x nodes x coordinates), "
                          f"at most {MAX_VALUES:.0e}; sample less often")
-    if velocities:
+    if rates:
         run = _solve(solver, "dynamic", mech, settings, nodes, velocities=True)
     else:
         run = _solve(solver, "dynamic", mech, settings, nodes)
-    _check_run(run, solver.name, settings.sample_times(), nodes, velocities)
+    _check_run(run, solver.name, settings.sample_times(), nodes, rates)
     result = Result(times=run.times, outputs=_outputs(mech, chosen, run, solver.name),
                   units={o.name: o.unit for o in chosen}, coordinates=run.coordinates, engine=solver.name,
                   step=settings.step, steps=run.steps, newton_iterations=run.newton_iterations,
@@ -212,6 +218,9 @@ def solve_static(spec: Specification, engine: str | type[Engine] = DEFAULT_ENGIN
     """
     mech = mechanism_of(spec)
     chosen = select(mech, outputs)
+    if needs_velocities(chosen):
+        raise ValueError(f"outputs: {[o.name for o in chosen if getattr(o, 'uses_velocities', 0)]} read rates, "
+                         f"which a static solve does not have; choose others with outputs=")
     settings = StaticSettings(load_steps=load_steps, options=dict(options or {}),
                               **({} if newton_tolerance is None else {"newton_tolerance": newton_tolerance}))
     solver = get_engine(engine)

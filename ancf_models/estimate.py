@@ -64,8 +64,12 @@ def _load(name: str) -> converged.Converged:
 
 
 def case_of(mechanism: Mechanism) -> str | None:
-    """The name of the shipped converged solution of ``mechanism``'s problem, or None."""
-    key = problem(mechanism)
+    """The name of the shipped converged solution of ``mechanism``'s problem, or None (also for a
+    mechanism with parts at interior nodes, which no one-element beam has: the shipped cases have none)."""
+    try:
+        key = problem(mechanism)
+    except ValueError:
+        return None
     return next((name for shipped, name in _shipped() if shipped == key), None)
 
 

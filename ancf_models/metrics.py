@@ -2,7 +2,8 @@
 
 Differences and peaks of outputs, observed orders of convergence, the
 Richardson estimate, fitted rates, the time at which two runs part, the
-frequency of an oscillation, and the energies of a run (kinetic and gravity here, strain from the engine's own element).
+frequency of an oscillation, and the energies of a run (kinetic and gravity here, strain from the engine's own
+element) and its angular momentum, of the beams, rigid bodies and point masses alike.
 """
 from __future__ import annotations
 
@@ -10,7 +11,9 @@ import math
 
 import numpy as np
 
-from .model.kinematics import along, integrate_beams
+from .model.kinematics import along, element_histories, integrate_beams, quadrature
+from .model.outputs import point_history
+from .model.refs import BodyRef
 
 
 # ---------------------------------------------------------------- differences
@@ -121,18 +124,63 @@ def dominant_frequency(times, values, padding: int = 64) -> float:
 
 
 # ---------------------------------------------------------------- energies
-def kinetic_energy(mechanism, velocities: dict) -> np.ndarray:
-    """Kinetic energy (J) per sample: 1/2 integral of ``rho a |r_dot|^2`` (exact: 4 Gauss points).
+def _rigid_parts(mechanism) -> list:
+    """``(mass (kg), inertia (kg m^2), place)`` of every rigid body (at its centre of mass) and point mass."""
+    from .model.refs import BodyPoint
 
-    ``velocities``: NodeRef -> ``[vx, vy, vx', vy']`` per sample, every node."""
-    return integrate_beams(mechanism, velocities, lambda b, v, x, l: 0.5 * b.mass_per_length
-                           * np.sum(along(v, x, l) ** 2, axis=-1))
+    return ([(b.mass, b.inertia, BodyPoint(b.name)) for b in mechanism.bodies]
+            + [(m.mass, 0.0, m.where) for m in mechanism.point_masses])
+
+
+def kinetic_energy(mechanism, velocities: dict) -> np.ndarray:
+    """Kinetic energy (J) per sample: 1/2 integral of ``rho a |r_dot|^2`` over the beams (exact: 4 Gauss
+    points), plus ``1/2 m |v|^2 (+ 1/2 J w^2)`` of every point mass (rigid body).
+
+    ``velocities``: NodeRef -> ``[vx, vy, vx', vy']`` per sample, every node, and BodyRef -> the rate
+    of its frame, every body."""
+    total = integrate_beams(mechanism, velocities, lambda b, v, x, l: 0.5 * b.mass_per_length
+                            * np.sum(along(v, x, l) ** 2, axis=-1))
+    for mass, inertia, place in _rigid_parts(mechanism):
+        v = point_history(mechanism, place, velocities)
+        total = total + 0.5 * mass * np.sum(v * v, axis=-1)
+        if inertia:   # |frame rate[2:]| = |w|
+            total = total + 0.5 * inertia * np.sum(velocities[BodyRef(place.body)][:, 2:] ** 2, axis=-1)
+    return total
 
 
 def gravity_energy(mechanism, coordinates: dict) -> np.ndarray:
-    """Potential energy (J) of gravity per sample: -integral of rho a g . r (zero at y = 0 for g along -y)."""
+    """Potential energy (J) of gravity per sample: -integral of rho a g . r over the beams, minus
+    ``m g . r`` of every rigid body's centre of mass and point mass (zero at y = 0 for g along -y)."""
     g = np.asarray(mechanism.gravity)
-    return integrate_beams(mechanism, coordinates, lambda b, e, x, l: -b.mass_per_length * (along(e, x, l) @ g))
+    total = integrate_beams(mechanism, coordinates, lambda b, e, x, l: -b.mass_per_length * (along(e, x, l) @ g))
+    for mass, _, place in _rigid_parts(mechanism):
+        total = total - mass * (point_history(mechanism, place, coordinates) @ g)
+    return total
+
+
+def angular_momentum(mechanism, result, about=(0.0, 0.0)) -> np.ndarray:
+    """Angular momentum (kg m^2/s, counter-clockwise positive) per sample about the point ``about`` (m)
+    of a ``velocities=True`` result: integral of rho a (r - about) x r_dot over the beams (exact: 4
+    Gauss points), plus ``m (r - about) x v (+ J w)`` of every point mass (rigid body)."""
+    if result.velocities is None:
+        raise ValueError("angular_momentum needs a result of simulate(..., velocities=True)")
+    q, v, centre = result.coordinates, result.velocities, np.asarray(about, dtype=float)
+
+    def moment(r, rate):
+        return (r[..., 0] - centre[0]) * rate[..., 1] - (r[..., 1] - centre[1]) * rate[..., 0]
+
+    xs, ws = quadrature("gauss", 4)
+    total: np.ndarray | float = 0.0
+    for placed in mechanism.beams:
+        e, e_dot, l = element_histories(q, placed), element_histories(v, placed), placed.beam.element_length
+        total = total + l * placed.beam.mass_per_length * sum(
+            w * moment(along(e, x, l), along(e_dot, x, l)) for x, w in zip(xs, ws)).sum(axis=1)
+    for mass, inertia, place in _rigid_parts(mechanism):
+        total = total + mass * moment(point_history(mechanism, place, q), point_history(mechanism, place, v))
+        if inertia:
+            frame, rate = q[BodyRef(place.body)], v[BodyRef(place.body)]
+            total = total + inertia * (frame[:, 2] * rate[:, 3] - frame[:, 3] * rate[:, 2])
+    return np.asarray(total)
 
 
 def energies(mechanism, result, options=None) -> dict:

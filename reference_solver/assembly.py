@@ -1,11 +1,15 @@
-"""The reduced equations of motion of a mechanism of ANCF beams.
+"""The reduced equations of motion of a mechanism of ANCF beams and rigid bodies.
 
-With the joints eliminated (``q = q_ref + T z``, :mod:`.constraints`) the
+With the joints between beams eliminated (``q = q_ref + T z``, :mod:`.constraints`) the
 equations of motion are ``M z'' = F(z, z', t)`` with the constant reduced mass
-matrix ``M = T^T M_a T`` (eq. 8 assembled) and the generalized forces
+matrix ``M = T^T M_a T`` (eq. 8 assembled, point masses included, and the rigid bodies'
+``diag(m, m, J)``, :mod:`.bodies`) and the generalized forces
 
     F = T^T (gravity (eq. 19) + point forces (eq. 17) + moments (eq. 23)
-             - elastic forces (eq. 14) + spring-dampers (eq. 24)).
+             - elastic forces (eq. 14) + spring-dampers (eq. 24)) + the loads on bodies;
+
+driven joints and the joints of rigid bodies add rows with multipliers
+(:class:`~reference_solver.driven.JointRows`).
 
 Matrices of the iteration (mass, stiffness ``K = -dF/dz``, damping
 ``C = -dF/dz'``) are banded; the independent coordinates are numbered to keep
@@ -18,15 +22,18 @@ from typing import NamedTuple
 
 import numpy as np
 
+from ancf_models.model.bodies import angular_rate
 from ancf_models.model.laws import constant_laws, pieces_on
 from ancf_models.model.mechanism import Mechanism, Moment, PointForce, SpringDamper
-from ancf_models.model.refs import BeamPoint, NodeRef
+from ancf_models.model.refs import BeamPoint, BodyPoint, BodyRef, NodeRef
 
 from . import element
 from .banded import Band
-from .constraints import NODE_COORDINATES, CoordinateMap, coordinate_map, global_node, node_numbers
-from .driven import DrivenJoints, bordered_correction
+from .bodies import Bodies, BodyJoints, add_point_masses
+from .constraints import NODE_COORDINATES, coordinate_map, global_node, node_numbers
+from .driven import DrivenJoints, JointRows, bordered_correction
 from .operators import operator
+from .ordering import bandwidth, narrow_band
 
 #: Load states are evaluated this many time steps at a time.
 LOAD_CHUNK = 1024
@@ -34,10 +41,13 @@ LOAD_CHUNK = 1024
 
 class LoadState(NamedTuple):
     """Loads at one instant: ``constant`` generalized forces independent of the state
-    (gravity and point forces, reduced, N) and the values of the moments (N m)."""
+    (gravity and point forces, reduced, N), the values of the moments on beams (N m) and of
+    the laws of the loads that scale a vector (point forces, moments on bodies), which the
+    torques of forces at body points need."""
 
     constant: np.ndarray
     moments: np.ndarray
+    point_values: np.ndarray = np.zeros(0)
 
 
 class System:
@@ -84,15 +94,19 @@ class System:
         spring_dofs = [self._position_dofs(s.node_a) + self._position_dofs(s.node_b) for s in self._springs]
 
         couplings = [dofs] + [np.array([d]) for d in spring_dofs]
-        self.map = _narrow_band(coordinate_map(mechanism), couplings)
+        self.map = narrow_band(coordinate_map(mechanism), couplings)
         self.n = n = self.map.size
-        self.driven = DrivenJoints(mechanism, self.map, lambda ref: global_node(mechanism, ref))
+        self.bodies = Bodies(mechanism, self.map, n)
+        node_of = lambda ref: global_node(mechanism, ref)   # noqa: E731
+        self.driven = JointRows([DrivenJoints(mechanism, self.map, node_of),
+                                 BodyJoints(mechanism, self.map, self.bodies, node_of)])
         # Pairs stay whole in the band: a pair's two coordinates are coupled.
-        self.band = Band(n, max(1, _bandwidth(self.map, couplings)))
+        self.band = Band(n, max(1, bandwidth(self.map, couplings)))
         self.length_scale = max(b.beam.length for b in mechanism.beams)
         free = self.map.scale != 0.0
         self.slope_coordinates = np.zeros(n, dtype=bool)
         self.slope_coordinates[self.map.column[free]] = (np.nonzero(free)[0] % NODE_COORDINATES) >= 2
+        self.slope_coordinates[self.bodies.angle_columns] = True   # dimensionless too
 
         # Elements: gather relative coordinates (G z + e0), scatter forces (T^T q), band positions.
         self._col, self._scale = self.map.column[dofs], self.map.scale[dofs]
@@ -121,22 +135,28 @@ class System:
         self._fixed_weight = (self._block_weight.reshape(-1, 4, 4, 2, 2)
                               * np.array([[1.0, 1.0], [-1.0, 1.0]])).reshape(-1, 2)
 
-        mass = element.mass_matrix(rho_a, lengths)
+        mass, gravity = element.mass_matrix(rho_a, lengths), element.gravity_forces(rho_a, lengths, mechanism.gravity)
+        add_point_masses(mechanism, self._element_at, lengths, mass, gravity)
         self.mass_band = self.band.assemble(self._k_index, (mass * self._k_weight).ravel())
         ghosts = np.nonzero(self.map.ghost)[0]
         self.mass_band.ravel()[self.band.flat_index(ghosts, ghosts)] += 1.0
+        columns, values = self.bodies.mass_diagonal()
+        self.mass_band.ravel()[self.band.flat_index(columns, columns)] += values
         self.mass = operator(self.band.to_dense(self.mass_band))
         self._mass_factors = self.band.factor(self.mass_band.copy())
         if self._mass_factors is None:
             raise ValueError("mechanism: the reduced mass matrix is singular")
-        self.gravity = self._scatter(element.gravity_forces(rho_a, lengths, mechanism.gravity))
+        self.gravity = self._scatter(gravity) + self.bodies.gravity()
         self._gravity_only = LoadState(self.gravity, np.zeros(0))
 
-        self._point_forces = [ld for ld in mechanism.loads if isinstance(ld, PointForce)]
-        self._point_vectors = np.array([self._point_vector(ld) for ld in self._point_forces]).reshape(-1, n)
+        # loads whose law scales a vector: point forces, and moments on bodies (on their rotation)
+        self._point_forces = [ld for ld in mechanism.loads if isinstance(ld, PointForce)
+                              or (isinstance(ld, Moment) and isinstance(ld.node, BodyPoint))]
+        self._point_vectors = np.array([self._point_vector(k, ld) for k, ld in enumerate(self._point_forces)]
+                                       ).reshape(-1, n)
 
         # Moments: the slopes r' = G z + s0 at their cross-sections, and their elements.
-        self._moments = [ld for ld in mechanism.loads if isinstance(ld, Moment)]
+        self._moments = [ld for ld in mechanism.loads if isinstance(ld, Moment) and not isinstance(ld.node, BodyPoint)]
         at = [self._element_at(ld.node) for ld in self._moments]
         self._moment_elements = np.array([k for k, _ in at], dtype=int)
         self._moment_xi = np.array([xi for _, xi in at], dtype=float)
@@ -223,7 +243,9 @@ class System:
         """Reduced vector ``T^T q`` of per-element generalized forces (n_elements, 8)."""
         return self._scatter_op @ element_vectors.ravel()
 
-    def _point_vector(self, load: PointForce):
+    def _point_vector(self, position: int, load):
+        if isinstance(load.node, BodyPoint):
+            return self.bodies.load_vector(position, load)
         k, xi = self._element_at(load.node)
         q = element.point_force(xi, self._lengths[k], load.vector)
         return np.bincount(self._col[k], q * self._scale[k], self.n)
@@ -241,18 +263,21 @@ class System:
         return q.reshape(q.shape[:-1] + (-1, NODE_COORDINATES))
 
     def node_coordinates(self, z, nodes) -> dict:
-        """Absolute ``[x, y, x', y']`` of each NodeRef in ``nodes`` for states ``z`` (k, n)."""
-        return {ref: self.map.reference[rows] + change for (ref, rows), change
-                in zip(self._node_rows(nodes), self.node_velocities(z, nodes).values())}
+        """Absolute ``[x, y, x', y']`` of each NodeRef in ``nodes`` for states ``z`` (k, n), the frame
+        ``[x, y, cos, sin]`` of each BodyRef."""
+        return {ref: self.bodies.frame(ref, z) if isinstance(ref, BodyRef)
+                else self.map.reference[self._node_rows(ref)] + np.asarray(z) @ self.map.rows(self._node_rows(ref)).T
+                for ref in nodes}
 
-    def node_velocities(self, v, nodes) -> dict:
-        """``[vx, vy, vx', vy']`` (m/s, 1/s) of each NodeRef in ``nodes`` for velocities ``v`` (k, n)."""
-        return {ref: np.asarray(v) @ self.map.rows(rows).T for ref, rows in self._node_rows(nodes)}
+    def node_velocities(self, z, v, nodes) -> dict:
+        """``[vx, vy, vx', vy']`` (m/s, 1/s) of each NodeRef in ``nodes`` for states ``z`` and velocities
+        ``v`` (k, n), the rate ``[vx, vy, -w sin, w cos]`` of each BodyRef's frame."""
+        return {ref: self.bodies.frame(ref, z, v) if isinstance(ref, BodyRef)
+                else np.asarray(v) @ self.map.rows(self._node_rows(ref)).T for ref in nodes}
 
-    def _node_rows(self, nodes):
-        for ref in nodes:
-            node = global_node(self.mechanism, ref)
-            yield ref, np.arange(NODE_COORDINATES * node, NODE_COORDINATES * (node + 1))
+    def _node_rows(self, ref) -> np.ndarray:
+        node = global_node(self.mechanism, ref)
+        return np.arange(NODE_COORDINATES * node, NODE_COORDINATES * (node + 1))
 
     # ------------------------------------------------------------ loads
     def laws(self) -> tuple:
@@ -280,7 +305,7 @@ class System:
         constant = self.gravity if factor == 1.0 else factor * self.gravity
         if nf:
             constant = constant + values[:nf] @ self._point_vectors
-        return LoadState(constant, values[nf:])
+        return LoadState(constant, values[nf:], values[:nf])
 
     def loads_over(self, times, pieces: tuple):
         """The :class:`LoadState` at each of ``times`` (s), one after the other, as
@@ -298,7 +323,7 @@ class System:
             moments = np.ascontiguousarray(values[:, nf:])
             if nf:
                 constants = self.gravity + values[:, :nf] @ self._point_vectors
-                yield from (LoadState(c, m) for c, m in zip(constants, moments))
+                yield from (LoadState(c, m, p) for c, m, p in zip(constants, moments, values[:, :nf]))
             else:
                 yield from (LoadState(self.gravity, m) for m in moments)
 
@@ -322,6 +347,9 @@ class System:
             f -= self._spring_k @ z
             if self._spring_c is not None:
                 f -= self._spring_c @ v
+        torques = self.bodies.torque_terms(z, load.point_values)
+        if torques is not None:
+            np.add.at(f, torques[0], torques[1])
         return f, u
 
     def forces_and_tangent(self, z, v, load: LoadState, stiffness=1.0, damping=0.0):
@@ -369,6 +397,10 @@ class System:
             f += np.bincount(self._col[km].ravel(), (q_m * self._scale[km]).ravel(), self.n)
             index, weight = self._moment_scatter
             rest = rest + self.band.assemble(index, (stiffness * k_m * weight).ravel())
+        torques = self.bodies.torque_terms(z, load.point_values)
+        if torques is not None:
+            np.add.at(f, torques[0], torques[1])
+            rest = rest + self.band.assemble(self.band.flat_index(torques[0], torques[0]), stiffness * torques[2])
         if self._spring_k is not None:
             f -= self._spring_k @ z
             rest = rest + stiffness * self._spring_bands[0]
@@ -401,9 +433,10 @@ class System:
         return self.band.solve(self._mass_factors, rhs)
 
     def constrained_accelerations(self, z, v, load: LoadState, rows):
-        """Accelerations and multipliers with the driven joints' ``rows``
-        (:class:`~reference_solver.driven.DrivenRows`): ``M z'' + G^T lambda = F`` and
-        ``G z'' = -velocity term``, the constraints' second derivative."""
+        """Accelerations and multipliers with the rows kept with multipliers ``rows``
+        (:class:`~reference_solver.driven.StackedRows`): ``M z'' + G^T lambda = F`` and
+        ``G z'' = -velocity term``, the constraints' second derivative (rows linearised at ``z``)."""
+        rows.update(z)
         free = self.accelerations(z, v, load)
         dx, d_lambda, _ = bordered_correction(self.solve_mass, rows, free, -rows.velocity_term(z, v))
         return dx, d_lambda
@@ -415,7 +448,11 @@ class System:
         table = self.mechanism.initial_velocities()
         wanted = np.concatenate([table[ref] for ref in self.mechanism.all_nodes()])
         weights = np.bincount(self.map.column, self.map.scale ** 2, self.n)
-        return np.bincount(self.map.column, self.map.scale * wanted, self.n) / np.where(weights > 0, weights, 1.0)
+        out = np.bincount(self.map.column, self.map.scale * wanted, self.n) / np.where(weights > 0, weights, 1.0)
+        for body, columns in zip(self.mechanism.bodies, self.map.body_columns):
+            frame, rate = body.frame(), table[BodyRef(body.name)]
+            out[columns] = (*rate[:2], angular_rate(frame, rate))
+        return out
 
     # ------------------------------------------------------------ energy
     def energies(self, z, v) -> dict:
@@ -429,55 +466,3 @@ class System:
             strain += 0.5 * float(z @ (self._spring_k @ z))
         return {"kinetic": 0.5 * float(v @ (self.mass @ v)), "strain": strain,
                 "gravity": -float(self.gravity @ z)}
-
-
-def _couplings(cmap: CoordinateMap, groups) -> tuple:
-    """Pairs of independent coordinates coupled through any group of absolute coordinates."""
-    rows, cols = [], []
-    for dofs in groups:
-        dofs = np.asarray(dofs).reshape(-1, np.shape(dofs)[-1])
-        free = cmap.scale[dofs] != 0.0
-        c = cmap.column[dofs]
-        pair = free[:, :, None] & free[:, None, :]
-        rows.append(np.broadcast_to(c[:, :, None], pair.shape)[pair])
-        cols.append(np.broadcast_to(c[:, None, :], pair.shape)[pair])
-    return np.concatenate(rows), np.concatenate(cols)
-
-
-def _bandwidth(cmap: CoordinateMap, groups) -> int:
-    rows, cols = _couplings(cmap, groups)
-    return int(np.abs(rows - cols).max()) if len(rows) else 0
-
-
-def _narrow_band(cmap: CoordinateMap, groups) -> CoordinateMap:
-    """``cmap`` with its pairs renumbered by reverse Cuthill-McKee if that narrows the band."""
-    rows, cols = _couplings(cmap, groups)
-    candidate = cmap.permuted(reverse_cuthill_mckee(rows // 2, cols // 2, cmap.size // 2))
-    return candidate if _bandwidth(candidate, groups) < _bandwidth(cmap, groups) else cmap
-
-
-def reverse_cuthill_mckee(rows, cols, count: int) -> np.ndarray:
-    """The reverse Cuthill-McKee order of the ``count`` vertices of the symmetric graph with
-    edges ``(rows[k], cols[k])``: breadth first from the unvisited vertex of least degree,
-    neighbours by increasing degree, the whole order reversed (NumPy only: SciPy's sparse
-    package costs a fifth of a second to import)."""
-    neighbours: list[set[int]] = [set() for _ in range(count)]
-    for a, b in zip(np.asarray(rows).tolist(), np.asarray(cols).tolist()):
-        if a != b:
-            neighbours[a].add(b)
-            neighbours[b].add(a)
-    degree = [len(n) for n in neighbours]
-    seen = [False] * count
-    order: list[int] = []
-    for start in sorted(range(count), key=degree.__getitem__):
-        if seen[start]:
-            continue
-        seen[start], head = True, len(order)
-        order.append(start)
-        while head < len(order):
-            for vertex in sorted(neighbours[order[head]], key=lambda v: (degree[v], v)):
-                if not seen[vertex]:
-                    seen[vertex] = True
-                    order.append(vertex)
-            head += 1
-    return np.array(order[::-1], dtype=int)

@@ -2,7 +2,11 @@
 
 ``q`` holds the absolute coordinates ``[x, y, x', y']`` of every node of every
 beam (beam order, then node order), ``z`` the independent coordinates, zero
-in the reference configuration.  The joints are linear in ``q`` (eqs. 25-27):
+in the reference configuration; ``z`` also holds the three coordinates of each rigid body
+(the displacement of its centre of mass and its rotation, :attr:`CoordinateMap.body_columns`),
+which no absolute coordinate uses.  A joint on a rigid body is not linear in them and is
+not eliminated here (:mod:`.bodies` keeps it with multipliers).  The joints between beams
+are linear in ``q`` (eqs. 25-27):
 
 - :class:`PinToGround`: the node's position is fixed;
 - :class:`Clamp`: its position and slope are fixed; a driven clamp's slope
@@ -19,9 +23,9 @@ at most one nonzero entry, so ``T`` is stored as a column index and a scale
 per absolute coordinate (both 0 for a fixed coordinate).
 
 The independent coordinates come in pairs ``(2k, 2k + 1)``, each a plane
-vector: the position of a group or the slope of a node.  A group that moves
-along a guide has one coordinate; it is paired with a *ghost* coordinate that
-no absolute coordinate uses.  Pairs let a solver rotate vectors of independent
+vector: the position of a group or the slope of a node, a body's centre of mass.  A group
+that moves along a guide has one coordinate, and a body's rotation is one; each is paired
+with a *ghost* coordinate that no absolute coordinate uses.  Pairs let a solver rotate vectors of independent
 coordinates node by node (:attr:`CoordinateMap.pair_node`).
 """
 from __future__ import annotations
@@ -30,8 +34,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ancf_models.model.mechanism import Clamp, Mechanism, Pin, PinToGround, Slider
-from ancf_models.model.refs import NodeRef
+from ancf_models.model.mechanism import Clamp, ClampToBody, Mechanism, Pin, PinToGround, Slider
+from ancf_models.model.refs import BodyPoint, NodeRef
 
 #: Coordinates per node: x, y, x', y'.
 NODE_COORDINATES = 4
@@ -45,8 +49,10 @@ class CoordinateMap:
     - ``column``, ``scale``: the single nonzero of each row of T (0 and 0.0 if fixed).
     - ``size``: number of independent coordinates n (even: pairs, ghosts included).
     - ``pair_node``: for each pair, the global node whose slope turns with it, or -1
-      for a pair that does not turn (a coordinate along a fixed guide).
+      for a pair that does not turn (a coordinate along a fixed guide, a body's).
     - ``ghost``: bool mask of the ghost coordinates, shape (n,).
+    - ``body_columns``: the columns of each rigid body's ``(x, y, angle)`` in ``z``, shape (bodies, 3).
+    - ``body_reference``: each body's reference ``(x, y, angle)`` (m, rad), shape (bodies, 3).
     """
 
     reference: np.ndarray
@@ -55,6 +61,8 @@ class CoordinateMap:
     size: int
     pair_node: np.ndarray
     ghost: np.ndarray
+    body_columns: np.ndarray
+    body_reference: np.ndarray
 
     def rows(self, indices) -> np.ndarray:
         """The rows ``indices`` of T as a dense array, shape ``(len(indices), n)``."""
@@ -75,7 +83,7 @@ class CoordinateMap:
         new[order] = np.arange(self.size)
         column = np.where(self.scale != 0.0, new[self.column], 0)
         return CoordinateMap(self.reference, column, self.scale, self.size, self.pair_node[pair_order],
-                             self.ghost[order])
+                             self.ghost[order], new[self.body_columns], self.body_reference)
 
 
 class _Groups:
@@ -135,9 +143,12 @@ def coordinate_map(mechanism: Mechanism) -> CoordinateMap:
     fixed_slope: set[int] = set()
     normals: dict[int, list] = {}
     for joint in mechanism.joints:
-        if isinstance(joint, Pin):
+        if isinstance(joint, ClampToBody) or any(isinstance(getattr(joint, f), BodyPoint)
+                                                 for f in ("node", "node_a", "node_b") if hasattr(joint, f)):
+            continue   # a joint of a rigid body: rows with multipliers (.bodies)
+        if isinstance(joint, Pin) and isinstance(joint.node_a, NodeRef) and isinstance(joint.node_b, NodeRef):
             groups.join(global_node(mechanism, joint.node_a), global_node(mechanism, joint.node_b))
-        elif isinstance(joint, (PinToGround, Clamp, Slider)):
+        elif isinstance(joint, (PinToGround, Clamp, Slider)) and isinstance(joint.node, NodeRef):
             node = global_node(mechanism, joint.node)
             if isinstance(joint, Slider):
                 if not joint.driven:   # a driven slider's node is placed by rows with multipliers (.driven)
@@ -184,9 +195,16 @@ def coordinate_map(mechanism: Mechanism) -> CoordinateMap:
             for k, axis in enumerate((2, 3)):
                 column[NODE_COORDINATES * node + axis] = first + k
                 scale[NODE_COORDINATES * node + axis] = 1.0
+    body_columns = []
+    for _ in mechanism.bodies:   # (x, y) and (angle, ghost): pairs that do not turn
+        position, angle = new_pair(-1), new_pair(-1)
+        body_columns.append((position, position + 1, angle))
+        ghosts.append(angle + 1)
     if not pair_node:
         raise ValueError("joints: the mechanism has no free coordinate left")
     size = 2 * len(pair_node)
     ghost = np.zeros(size, dtype=bool)
     ghost[ghosts] = True
-    return CoordinateMap(reference, column, scale, size, np.array(pair_node, dtype=int), ghost)
+    body_reference = np.array([[*b.position, b.angle] for b in mechanism.bodies]).reshape(-1, 3)
+    return CoordinateMap(reference, column, scale, size, np.array(pair_node, dtype=int), ghost,
+                         np.array(body_columns, dtype=int).reshape(-1, 3), body_reference)

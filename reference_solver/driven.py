@@ -1,4 +1,5 @@
-"""Driven joints: rheonomic constraints kept with Lagrange multipliers.
+"""Driven joints: rheonomic constraints kept with Lagrange multipliers (and every set of rows with
+multipliers stacked, :class:`JointRows`: these and the rigid bodies' joints, :mod:`.bodies`).
 
 - A driven clamp: the slope's direction at a node follows ``phi(t) = alpha + angle(t)``:
   one row ``g = n(t) . s = 0`` (``s`` the node's slope, ``n = (-sin phi, cos phi)``
@@ -24,6 +25,7 @@ import numpy as np
 
 from ancf_models.model.laws import pieces_on
 from ancf_models.model.mechanism import Clamp, Slider
+from ancf_models.model.refs import NodeRef
 
 
 class DrivenJoints:
@@ -34,8 +36,10 @@ class DrivenJoints:
     """
 
     def __init__(self, mechanism, cmap, node_of):
-        self.clamps = [j for j in mechanism.joints if isinstance(j, Clamp) and j.driven]
-        self.sliders = [j for j in mechanism.joints if isinstance(j, Slider) and j.driven]
+        # of beam nodes; a driven body's rows are the rigid bodies' (.bodies)
+        on_nodes = [j for j in mechanism.joints if getattr(j, "driven", False) and isinstance(j.node, NodeRef)]
+        self.clamps = [j for j in on_nodes if isinstance(j, Clamp)]
+        self.sliders = [j for j in on_nodes if isinstance(j, Slider)]
         self.count = len(self.clamps) + 2 * len(self.sliders)
 
         def pair(joint, first):
@@ -68,6 +72,9 @@ class DrivenRows:
     velocity term of ``g''``.  ``angle`` and ``position``: each law's value, rate and
     acceleration (the sliders' repeated for their two rows)."""
 
+    #: Linear in the coordinates: ``G`` holds for the whole step.
+    linear = True
+
     def __init__(self, joints: DrivenJoints, n: int, angle, position):
         self.joints = joints
         phi = joints.angles + angle[:, 0]
@@ -81,6 +88,9 @@ class DrivenRows:
         for c in range(2):
             self.matrix[clamps, joints.slope_columns[:, c]] = self.normal[:, c]
         self.matrix[len(clamps) + np.arange(len(joints.position_columns)), joints.position_columns] = 1.0
+
+    def update(self, z) -> None:
+        """Nothing to do: the rows are linear in ``z``."""
 
     def _slopes(self, z) -> np.ndarray:
         return self.joints.slope_reference + z[self.joints.slope_columns]
@@ -100,7 +110,70 @@ class DrivenRows:
         return np.concatenate([clamps, -self.prescribed_acceleration])
 
 
-def bordered_correction(solve, rows: DrivenRows, y, residual_g, w=None):
+class JointRows:
+    """Every constraint kept with a multiplier: the driven joints' rows (:class:`DrivenJoints`), then
+    those of the rigid bodies' joints (:class:`~.bodies.BodyJoints`), ``count`` in all; :meth:`at`
+    gives them at a time, stacked."""
+
+    def __init__(self, parts):
+        self.parts = tuple(parts)
+        self.count = sum(p.count for p in self.parts)
+        self._timeless: StackedRows | None = None   # the rows when no law drives them: made once
+
+    def laws(self) -> tuple:
+        """The laws of every part, in order."""
+        return tuple(law for p in self.parts for law in p.laws())
+
+    def pieces(self, t0: float, t1: float) -> tuple:
+        """The smooth pieces of the laws on the segment ``(t0, t1)`` (s)."""
+        return pieces_on(self.laws(), t0, t1)
+
+    def at(self, t: float, pieces: tuple, n: int) -> "StackedRows":
+        """The rows at time ``t`` (s) for ``n`` independent coordinates, with the ``pieces`` of :meth:`laws`
+        (the same object at every time when no law drives them)."""
+        if not self.laws() and self._timeless is not None:
+            return self._timeless
+        rows, first = [], 0
+        for part in self.parts:
+            count = len(part.laws())
+            if part.count:
+                rows.append(part.at(t, pieces[first:first + count], n))
+            first += count
+        stacked = StackedRows(rows)
+        if not self.laws():
+            self._timeless = stacked
+        return stacked
+
+
+class StackedRows:
+    """Rows of several parts as one: ``matrix``, :meth:`violation`, :meth:`velocity_term` and
+    :meth:`update` (re-linearise the parts that are not ``linear`` at new coordinates)."""
+
+    def __init__(self, parts):
+        self.parts = [p for p in parts if p.matrix.shape[0]]
+        self.linear = all(p.linear for p in self.parts)
+        # one part: its own matrix (updated in place), else the parts' stacked
+        self.matrix = self.parts[0].matrix if len(self.parts) == 1 else np.vstack([p.matrix for p in self.parts])
+
+    def update(self, z) -> None:
+        """Re-linearise the rows at ``z`` (their matrix then holds there)."""
+        if not self.linear:
+            for p in self.parts:
+                p.update(z)
+            if len(self.parts) > 1:
+                self.matrix = np.vstack([p.matrix for p in self.parts])
+
+    def violation(self, z) -> np.ndarray:
+        """``g`` at ``z``."""
+        return self.parts[0].violation(z) if len(self.parts) == 1 else np.concatenate([p.violation(z)
+                                                                                       for p in self.parts])
+
+    def velocity_term(self, z, v) -> np.ndarray:
+        """With it, ``g'' = G z'' + this``."""
+        return np.concatenate([p.velocity_term(z, v) for p in self.parts])
+
+
+def bordered_correction(solve, rows, y, residual_g, w=None):
     """Newton's correction ``(dx, dlambda)`` of ``[[J, G^T], [G, 0]] [dx, dl] = [r, g]`` from
     ``y = J^-1 r`` and ``w = J^-1 G^T`` (formed with ``solve`` when not given)."""
     if w is None:

@@ -26,7 +26,7 @@ import numpy as np
 from ancf_models.model.laws import segments
 
 from .assembly import System
-from .driven import DrivenRows, bordered_correction
+from .driven import StackedRows, bordered_correction
 from .failure import SolverFailure
 from .lapack import routines
 from .residual import Residual
@@ -112,8 +112,8 @@ def integrate(system: System, settings) -> Trajectory:
         raise ValueError(f"options: method {method!r} is not accepted: {REJECTED_METHODS[method]}")
     if method in IVP_METHODS:
         if system.driven.count or np.any(system.initial_velocities()):
-            raise ValueError(f"options: method {method!r} integrates from rest without driven clamps; "
-                             f"use {GENERALIZED_ALPHA!r}")
+            raise ValueError(f"options: method {method!r} integrates from rest without driven joints or "
+                             f"joints of rigid bodies; use {GENERALIZED_ALPHA!r}")
         unknown = set(options) - set(IVP_OPTIONS)
         if unknown:
             raise ValueError(f"options: unknown solve_ivp option(s) {sorted(unknown)}; "
@@ -198,8 +198,9 @@ class _GeneralizedAlpha:
         self.turn = np.ones(n // 2, dtype=complex)
         self.turn_back = np.ones(n // 2, dtype=complex)
         self.turning = False
-        # driven clamps: their rows at the step's time, multipliers, J^-1 G^T (None when stale)
-        self.rows: DrivenRows | None = None
+        # rows with multipliers (driven joints, joints of bodies) at the step's time, multipliers, J^-1 G^T
+        # (None when stale)
+        self.rows: StackedRows | None = None
         self.multipliers, self.w = np.zeros(system.driven.count), None
         self.counters = {"jacobian_evaluations": 0, "jacobian_turns": 0, "jacobian_factorizations": 0,
                          "force_evaluations": 0, "newton_iterations": 0}
@@ -318,6 +319,8 @@ class _GeneralizedAlpha:
         for iteration in range(1, self.max_iterations + 1):
             rhs = evaluate()
             if self.rows is not None:
+                if not self.rows.linear:   # re-linearised at the current coordinates (J^-1 G^T of the
+                    self.rows.update(r.positions())   # step's first iteration kept: modified Newton)
                 rhs += self.rows.matrix.T @ self.multipliers
             if level != STORED:
                 self._refresh(level, t)

@@ -2,7 +2,9 @@
 
 The mechanism is linearised about its undeformed, unloaded reference
 configuration (no stress, so no geometric stiffness), with its joints
-eliminated as in the dynamics (ghost coordinates left out).
+eliminated as in the dynamics (ghost coordinates left out); the rows kept with
+multipliers (driven joints, joints of rigid bodies) restrict the motion to the null
+space of their gradient there.
 """
 from __future__ import annotations
 
@@ -22,8 +24,16 @@ def natural_modes(system: System):
     mass = system.band.to_dense(system.mass_band)
     from scipy.linalg import eigh  # only here: importing scipy.linalg is slow (reference_solver/lapack.py)
 
-    values, vectors = eigh(stiffness[np.ix_(free, free)], mass[np.ix_(free, free)])
+    basis = np.eye(int(free.sum()))
+    if system.driven.count:
+        rows = system.driven.at(0.0, system.driven.pieces(0.0, 1.0), system.n)
+        rows.update(zero)
+        from scipy.linalg import null_space
+
+        basis = null_space(rows.matrix[:, free])
+    k, m = (basis.T @ matrix[np.ix_(free, free)] @ basis for matrix in (stiffness, mass))
+    values, vectors = eigh(0.5 * (k + k.T), 0.5 * (m + m.T))
     full = np.zeros((system.n, len(values)))
-    full[free] = vectors
+    full[free] = basis @ vectors
     shapes = full[system.map.column] * system.map.scale[:, None]
     return np.sqrt(np.clip(values, 0.0, None)), shapes.reshape(-1, NODE_COORDINATES, len(values))

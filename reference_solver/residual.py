@@ -78,11 +78,32 @@ class Residual:
         fixed = beta * s._ghost_band
         if s._spring_k is not None:
             fixed = fixed + beta * s._spring_bands[0] + gamma * s._spring_bands[1]
-        self.evaluate, self.tangent = _elastic_residual(
+        evaluate, tangent = _elastic_residual(
             s, beta, x, out, u, _operator(beta * gather), gathered_base, _operator(_block_diagonal(s.elastic._local)),
             forces, turning, moment_terms, moment_values,
             _operator(np.hstack([on_x, scatter.reshape(n, -1), turning_forces, -_dense(s._moment_force_op)])),
             work[lead:], constant, fixed)
+        self.evaluate, self.tangent = (evaluate, tangent) if not s.bodies.torques else self._with_torques(evaluate,
+                                                                                                          tangent)
+
+    def _with_torques(self, evaluate, tangent) -> tuple:
+        """``evaluate`` and ``tangent`` with the torques of the forces at body points (which turn with
+        their bodies) and their stiffness added."""
+        s, band = self.system, self.system.band
+
+        def with_torques():
+            out = evaluate()
+            columns, torques, _ = s.bodies.torque_terms(self.positions(), self.load.point_values)
+            np.subtract.at(out, columns, torques)
+            return out
+
+        def tangent_with_torques():
+            full, (fixed, q) = tangent()
+            columns, _, stiffness = s.bodies.torque_terms(self.positions(), self.load.point_values)
+            extra = band.assemble(band.flat_index(columns, columns), self.beta * stiffness)
+            return full + extra, (fixed + extra, q)
+
+        return with_torques, tangent_with_torques
 
     def start(self, load: LoadState):
         """Start a step under ``load``, once :attr:`bases` holds its ``z_base`` and ``v_base``."""

@@ -58,6 +58,10 @@ def _solve(system: System, settings) -> LoadPath:
     max_iterations = int({**STATIC_OPTIONS, **settings.options}["max_newton_iterations"])
     if max_iterations < 1:
         raise ValueError(f"options: max_newton_iterations must be >= 1, got {max_iterations}")
+    if system.mechanism.bodies:
+        raise ValueError("a static solve of a mechanism with rigid bodies is not supported by the reference "
+                         "engine (their joints are rows with multipliers); solve it dynamically, or with the "
+                         "exudyn engine")
     pieces = system.constant_pieces()
     n = system.n
     unit = np.where(system.slope_coordinates, 1.0, 1.0 / system.length_scale)

@@ -10,7 +10,7 @@ import numpy as np
 import pytest
 
 from ancf_models import Beam, Clamp, Coordinate, Mechanism, NodeRef, PlacedBeam, metrics
-from ancf_models.engines import ENGINES, registered_engines
+from ancf_models.engines import ENGINES, engine_status, registered_engines
 from ancf_models.errors import SimulationError
 from ancf_models.studies.sweeps import Case, run_cases
 
@@ -65,6 +65,19 @@ with plugin_on_path():
     WITH_PLUGIN = registered_engines()
 #: The test plugin's engines.
 PLUGIN_ENGINES = tuple(name for name in WITH_PLUGIN if name not in ENGINES)
+
+
+@pytest.fixture(params=[pytest.param(name, marks=pytest.mark.slow) if name in PLUGIN_ENGINES else name
+                        for name in WITH_PLUGIN])
+def engine(request):
+    """The name of each registered engine, the test plugin's in the full tier (skipped where it does
+    not load): the contract suites (tests/test_engine_contract.py, tests/test_rigid_contract.py) run
+    on every engine."""
+    with plugin_on_path() if request.param in PLUGIN_ENGINES else contextlib.nullcontext():
+        why = engine_status([request.param])[request.param]
+        if why is not None:
+            pytest.skip(f"the {request.param} engine does not load here: {why}")
+        yield request.param
 
 
 #: A steel section (1 cm square), for the small test mechanisms.

@@ -8,7 +8,6 @@ joints, convergence, energy, velocities, determinism, bad input and loud
 failures.  Tolerances came from measurements, quoted beside them (Exudyn /
 reference engine where they differ).
 """
-import contextlib
 import dataclasses
 import math
 
@@ -20,25 +19,13 @@ from ancf_models import (Beam, BeamPoint, Clamp, Constant, Coordinate, Exponenti
                          SpringDamper, simulate, solve_static)
 from ancf_models import SpinUp, SpinUpBeam, metrics
 from ancf_models.model.laws import evaluate
-from ancf_models.engines import engine_status, get_engine
+from ancf_models.engines import get_engine
 from ancf_models.problems.exact import pinned_free_frequencies, rigid_pendulum_angle
 from ancf_models.problems.paper import Cantilever, paper_crank, paper_rod
 from ancf_models.studies.sweeps import Case, run_cases
 
-from conftest import (FREE_BEAM, PLUGIN_ENGINES, STEEL, WITH_PLUGIN, assert_loud, clamped_beam, elastica_errors,
-                      free_beam_strained, node_table, plugin_on_path, reference_vector, step_orders)
-
-
-@pytest.fixture(params=[pytest.param(name, marks=pytest.mark.slow) if name in PLUGIN_ENGINES else name
-                        for name in WITH_PLUGIN])
-def engine(request):
-    """The name of each registered engine, the test plugin's in the full tier (skipped where it does
-    not load)."""
-    with plugin_on_path() if request.param in PLUGIN_ENGINES else contextlib.nullcontext():
-        why = engine_status([request.param])[request.param]
-        if why is not None:
-            pytest.skip(f"the {request.param} engine does not load here: {why}")
-        yield request.param
+from conftest import (FREE_BEAM, STEEL, assert_loud, clamped_beam, elastica_errors, free_beam_strained, node_table,
+                      reference_vector, step_orders)
 
 
 # ---------------------------------------------------------------- the pendulum

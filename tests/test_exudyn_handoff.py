@@ -36,6 +36,21 @@ def test_outputs_after_exudyns_own_solve_equal_the_engines():
         assert np.abs(outputs[name] - engine[name]).max() < 1e-12          # the same system and settings
 
 
+def test_a_rigid_body_is_handed_over_with_its_outputs():
+    from ancf_models.problems.hub import HubBeam
+
+    handoff = to_exudyn(HubBeam())
+    node, body = handoff.bodies["hub"]
+    assert handoff.mbs.GetNodeOutput(node, __import__("exudyn").OutputVariableType.Coordinates).shape == (3,)
+    assert [len(handoff.joints[k]) for k in range(2)] == [2, 1]    # ground and a revolute joint; a generic joint
+    handoff.mbs.SolveDynamic(handoff.simulation_settings(1.0, 1e-2))
+    times, outputs = handoff.outputs()
+    engine = simulate(HubBeam(), "exudyn", t_end=1.0)
+    assert np.allclose(times, engine.times) and outputs["hub_rate"][-1] > 0.1
+    for name in ("hub_angle", "hub_rate", "tip_deflection"):        # the rate from the velocity sensors
+        assert np.abs(outputs[name] - engine[name]).max() < 1e-12
+
+
 def test_an_added_tip_mass_changes_the_swing_as_the_rigid_pendulum_says():
     times, outputs = tip_mass_pendulum(ratio=1.0)
     with_mass = rigid_pendulum_angle(times, Pendulum().length, tip_mass_ratio=1.0)

@@ -7,10 +7,11 @@ import pathlib
 import numpy as np
 import pytest
 
-from ancf_models import (AxialDisplacement, Beam, BeamPoint, ChordAngle, ChordDeflection, Clamp, Constant, Coordinate,
-                         ExponentialRise, Linear, Mechanism, Moment, NodeRef, Pendulum, Piecewise, Pin, PinToGround,
-                         PlacedBeam, PointForce, RigidMotion, Slider, SliderCrank, SlopeAngle, SpinUp, SpinUpBeam,
-                         SpringDamper, TransverseDeflection, load_model, read_model, save_model, simulate)
+from ancf_models import (AngularVelocity, AxialDisplacement, Beam, BeamPoint, BodyAngle, BodyPoint, ChordAngle,
+                         ChordDeflection, Clamp, ClampToBody, Constant, Coordinate, ExponentialRise, Linear, Mechanism,
+                         Moment, NodeRef, Pendulum, Piecewise, Pin, PinToGround, PlacedBeam, PointForce, PointMass,
+                         RigidBody, RigidMotion, Slider, SliderCrank, SlopeAngle, SpinUp, SpinUpBeam, SpringDamper,
+                         TransverseDeflection, load_model, read_model, save_model, simulate)
 from ancf_models.cli import main
 from ancf_models.model.files import model_text
 from ancf_models.model.laws import LAWS, SpinUpRamp
@@ -32,21 +33,34 @@ def _double_pendulum() -> Mechanism:
 
 
 def _every_part() -> Mechanism:
-    """Every joint, load, law and output type, awkward floats and names that need quoting."""
+    """Every joint, load, law and output type, bodies and point masses, awkward floats and names that
+    need quoting."""
     odd = Beam(0.1 + 0.2, math.pi / 7e4, 1e-300, 2770.0000000000005, 1e9 / 3, 3, stiffness_damping=2e-3, modes=3)
     crank, arm = PlacedBeam("crank", odd), PlacedBeam("rod arm", ROD, start=(0.1 + 0.2, 0.0))
     hub, slide = PlacedBeam("hub-ü", ROD, start=(1.0, 1.0), angle=0.3), PlacedBeam('q"uote', ROD, start=(2.0, -1e-17))
     ramp = Piecewise((SpinUpRamp(0.5, 1.0), Linear(0.5, -0.25)), (1.0,))
+    end = np.array((0.1 + 0.2 + 0.3, 0.0))   # the rod arm's end
+    wheel = RigidBody("wheel", 2.5, 0.1 / 3, position=(-1.0, 0.5), angle=0.7)
+    block = RigidBody("block", 0.2, 1e-5, position=tuple(end - 0.1 * np.array([math.cos(0.4), math.sin(0.4)])),
+                      angle=0.4)
+    hub_end = np.array([1.0, 1.0]) + 0.3 * np.array([math.cos(0.3), math.sin(0.3)])
+    c, si = math.cos(-0.7), math.sin(-0.7)
+    offset = hub_end - np.array(wheel.position)
+    on_wheel = BodyPoint("wheel", (c * offset[0] - si * offset[1], si * offset[0] + c * offset[1]))
     return Mechanism(
-        beams=(crank, arm, hub, slide),
+        beams=(crank, arm, hub, slide), bodies=(wheel, block),
+        point_masses=(PointMass(NodeRef("crank", -1), 0.125), PointMass(BeamPoint("hub-ü", 1 / 3), 1e-3)),
         joints=(PinToGround(NodeRef("crank", 0)), Pin(NodeRef("crank", -1), NodeRef("rod arm", 0)),
                 Slider(NodeRef("rod arm", -1), direction=-0.0), Clamp(NodeRef("hub-ü", 0), angle=SpinUp(2.0, 1.5)),
-                Slider(NodeRef('q"uote', 0), direction=0.25, position=ramp)),
+                Slider(NodeRef('q"uote', 0), direction=0.25, position=ramp),
+                Pin(BodyPoint("block", (0.1, 0.0)), NodeRef("rod arm", -1)),
+                Clamp(BodyPoint("wheel", (0.1, 0.0)), angle=Linear(0.0)), ClampToBody(NodeRef("hub-ü", -1), on_wheel)),
         loads=(Moment(NodeRef("crank", 0), Piecewise((ExponentialRise(0.01, 0.167), Constant(0.0)), (0.7,))),
                Moment(BeamPoint("rod arm", 0.25), Linear(0.5, 0.1)),
                PointForce(BeamPoint("hub-ü", 1.0), (0.0, -1.5), SpinUp(1.0, 2.0)),
                PointForce(NodeRef('q"uote', -1), (1e-7, 3.0)),
-               SpringDamper(NodeRef("rod arm", 2), NodeRef("hub-ü", -1), 1e3, 2.5)),
+               SpringDamper(NodeRef("rod arm", 2), NodeRef("hub-ü", -1), 1e3, 2.5),
+               Moment(BodyPoint("block"), Constant(0.5)), PointForce(BodyPoint("wheel", (0.0, 0.2)), (1.0, 0.0))),
         gravity=(0.1, -9.80665),
         outputs=(ChordAngle("a", NodeRef("crank", 0), BeamPoint("crank", 1.0)),
                  TransverseDeflection("td", NodeRef("hub-ü", 0), BeamPoint("hub-ü", 0.7)),
@@ -54,7 +68,9 @@ def _every_part() -> Mechanism:
                  SlopeAngle("sa", NodeRef('q"uote', 0)),
                  ChordDeflection("cd", NodeRef("rod arm", 0), NodeRef("rod arm", -1), BeamPoint("rod arm", 0.5),
                                  unit="mm"),
-                 Coordinate("y", NodeRef('q"uote', -1), axis=1), Displacement("d", BeamPoint("crank", 0.3))))
+                 Coordinate("y", NodeRef('q"uote', -1), axis=1), Displacement("d", BeamPoint("crank", 0.3)),
+                 BodyAngle("ba", "wheel"), AngularVelocity("w", "block"),
+                 Coordinate("by", BodyPoint("block", (0.1, 0.0)), axis=1)))
 
 
 MECHANISMS = {
@@ -84,6 +100,8 @@ def test_the_round_trip_covers_every_type():
     assert {type(j) for j in mech.joints} == set(JOINTS) and {type(ld) for ld in mech.loads} == set(LOADS)
     assert laws == set(LAWS) and {type(o) for o in mech.outputs} == set(OUTPUTS)
     assert mech.initial_motion is None and MECHANISMS["free-beam-moving"].initial_motion is not None
+    assert mech.bodies and mech.point_masses and any(isinstance(j.node, BodyPoint) for j in mech.joints
+                                                     if hasattr(j, "node"))
 
 
 def test_a_specification_is_saved_as_its_mechanism_with_its_run_settings(tmp_path):
@@ -244,4 +262,19 @@ def test_the_four_bar_pins_hold(four_bar_runs, engine):
 def test_the_four_bar_engines_agree(four_bar_runs):
     _, runs = four_bar_runs
     for name, bound in FOUR_BAR_BOUNDS.items():
+        assert np.abs(runs["exudyn"][name] - runs["reference"][name]).max() < bound, name
+
+
+RIGID_CRANK = FOUR_BAR.parent / "rigid_crank.toml"
+
+
+def test_the_rigid_crank_example_runs_alike_on_both_ancf_engines():
+    model = read_model(RIGID_CRANK)
+    assert len(model.model.bodies) == 2 and len(model.model.point_masses) == 1 and model.default_t_end == 1.0
+    runs = {engine: simulate(model, engine=engine, sample=0.01) for engine in ("exudyn", "reference")}
+    angle = runs["exudyn"]["crank_angle"]
+    assert angle.min() < -2.0 and angle[-1] > 1.0              # down past the vertical, back up past the horizontal
+    # measured 4.0e-3 rad (0.19 % of peak), 0.066 rad/s (0.6 %), 4.2e-4 m, 2.5e-4 m (1.0 %)
+    for name, bound in {"crank_angle": 8e-3, "crank_rate": 0.13, "slider_x": 8.5e-4,
+                        "rod_midpoint_deflection": 5e-4}.items():
         assert np.abs(runs["exudyn"][name] - runs["reference"][name]).max() < bound, name

@@ -106,3 +106,26 @@ def test_bad_picture_arguments(capsys):
     assert main(["run", "pendulum", "--animate", "m.gif", "--speed", "0"]) == 2
     assert main(["run", "pendulum", "--shapes", "/no/such/folder/s.png"]) == 2
     assert capsys.readouterr().err.count("error:") == 2
+
+
+def test_bodies_are_drawn_as_circles_and_point_masses_as_dots(tmp_path):
+    from ancf_models.problems.hub import HubBeam
+
+    spec = HubBeam()
+    mech = spec.mechanism()
+    result = simulate(spec, t_end=1.0, all_nodes=True)
+    k = len(result.times) - 1
+    outline, = shapes.body_outlines(mech, result.coordinates, k)
+    angle = result["hub_angle"][k]
+    # from the centre along the body's turned x axis to its rim, round the rim, out to the beam's root
+    assert np.allclose(outline[0], 0.0, atol=1e-12) and np.allclose(outline[1], spec.hub.radius * np.array(
+        [math.cos(angle), math.sin(angle)]))
+    assert np.allclose(np.hypot(*outline[1:shapes.OUTLINE_POINTS + 2].T), spec.hub.radius)
+    assert np.allclose(outline[-2], result.coordinates[NodeRef("beam", 0)][k, :2], atol=1e-9)
+    shapes.draw_shapes(mech, result, tmp_path / "s.png")
+    assert (tmp_path / "s.png").stat().st_size > 10_000
+    heavy = Pendulum(tip_mass=2.0)
+    swing = simulate(heavy, t_end=0.2, all_nodes=True)
+    assert np.array_equal(shapes.point_masses(heavy.mechanism(), swing.coordinates, 5),
+                          swing.coordinates[NodeRef("beam", 10)][5:6, :2])
+    assert shapes.animate(heavy.mechanism(), swing, tmp_path / "m.gif") == 6

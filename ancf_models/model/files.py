@@ -24,10 +24,25 @@ The layout (SI units: m, kg, s, N, rad; angles counter-clockwise from +x)::
     youngs_modulus = 1000000000.0
     elements = 3
 
+    [bodies.hub]                            # optional: one table per rigid body; the key is its name
+    mass = 2.0                              # kg
+    inertia = 0.01                          # kg m^2, about the centre of mass
+    position = [0.152, 0.0]                 # m, the centre of mass; default [0, 0]
+    angle = 0.0                             # rad, default 0
+
+    [[point_masses]]                        # optional: one per point mass
+    where = { beam = "crank", index = -1 }  # a node or a point along a beam
+    mass = 0.5                              # kg
+
     [[joints]]                              # one per joint, in order; loads and outputs alike
-    type = "Clamp"                          # PinToGround, Clamp, Pin or Slider
+    type = "Clamp"                          # PinToGround, Clamp, Pin, Slider or ClampToBody
     node = { beam = "crank", index = 0 }    # a node (index -1: the last)
     angle = { type = "SpinUp", final_rate = 6.0, duration = 0.0 }    # a law (optional here)
+
+    [[joints]]
+    type = "Pin"
+    node_a = { body = "hub", local = [0.0, 0.0] }   # a point of a body, in its frame (m)
+    node_b = { beam = "crank", index = -1 }
 
     [[loads]]
     type = "PointForce"                     # Moment, PointForce or SpringDamper
@@ -55,33 +70,37 @@ nests arrays and inline tables at most :data:`~.limits.MAX_NESTING` deep (a ``--
 from __future__ import annotations
 
 import dataclasses
-import numbers
 import os
 from collections.abc import Sequence
 from dataclasses import MISSING, fields
 
 from .. import folders
 from . import checks
+from .bodies import PointMass, RigidBody
+from .joints import joined
 from .laws import LAWS
 from .limits import MAX_FILE_BYTES
-from .mechanism import JOINTS, LOADS, Beam, Mechanism, Pin, PlacedBeam, RigidMotion
+from .mechanism import JOINTS, LOADS, Beam, Mechanism, PlacedBeam, RigidMotion
 from .nesting import check_nesting
 from .outputs import OUTPUTS
-from .refs import BeamPoint, NodeRef
+from .refs import BeamPoint, BodyPoint, NodeRef
 from .specification import Specification, mechanism_of
+from .toml_text import toml_lines
 
 #: The kinds of typed tables: key -> (label, the classes its ``type`` may name).
 KINDS = {"joints": ("joint", JOINTS), "loads": ("load", LOADS), "outputs": ("output", OUTPUTS), "law": ("law", LAWS)}
 #: The top-level keys of a file, in the order they are written.
-TOP_KEYS = ("gravity", "run", "beams", "joints", "loads", "outputs", "initial_motion")
+TOP_KEYS = ("gravity", "run", "beams", "bodies", "point_masses", "joints", "loads", "outputs", "initial_motion")
 #: The keys of ``[run]``: end time, step and sample interval (s), each optional.
 RUN_KEYS = ("t_end", "step", "sample")
 _PLACEMENT = ("start", "angle")
 _PLACE_FIELDS = {"node", "node_a", "node_b", "base", "start", "end", "tip", "point", "where"}
 _LAW_FIELDS = {"law", "angle", "position"}
-_VECTOR_FIELDS = {"vector", "center", "velocity"}
+_VECTOR_FIELDS = {"vector", "center", "velocity", "position", "local"}
 _INTEGER_FIELDS = {"elements", "modes", "axis", "index"}
-_STRING_FIELDS = {"name", "unit", "beam"}
+_STRING_FIELDS = {"name", "unit", "beam", "body"}
+#: The place types by name, as field annotations name them.
+_PLACES = {cls.__name__: cls for cls in (NodeRef, BeamPoint, BodyPoint)}
 _HEADER = "# A planar mechanism of ANCF beams (ancf_models); SI units, angles in rad.\n"
 #: The most characters of a key that an error message shows.
 _KEY_SHOWN = 40
@@ -132,6 +151,8 @@ def model_text(model: Specification, *, t_end: float | None = None, step: float 
             run[key] = checks.positive(key, value)
     data = {"gravity": list(mech.gravity), "run": run,
             "beams": {b.name: {"start": list(b.start), "angle": b.angle, **encode(b.beam)} for b in mech.beams},
+            "bodies": {b.name: {k: v for k, v in encode(b).items() if k != "name"} for b in mech.bodies},
+            "point_masses": [encode(m) for m in mech.point_masses],
             **{key: [encode(item) for item in getattr(mech, key)] for key in ("joints", "loads", "outputs")},
             "initial_motion": encode(mech.initial_motion)}
     return _HEADER + "\n".join(toml_lines({k: v for k, v in data.items() if v})) + "\n"
@@ -147,53 +168,6 @@ def encode(value):
     if isinstance(value, (tuple, list)):
         return [encode(v) for v in value]
     return value
-
-
-def toml_lines(table: dict, prefix: str = "") -> list:
-    """TOML lines of ``table``: plain values as ``key = value``, then non-empty dicts of
-    values as ``[section]`` and non-empty lists of dicts as ``[[section]]`` (their values inline)."""
-    lines = [f"{toml_key(k)} = {toml_value(v)}" for k, v in table.items() if not _section(v)]
-    for key, value in table.items():
-        name = prefix + toml_key(key)
-        if isinstance(value, dict) and _section(value):
-            plain = not all(_section(v) for v in value.values())
-            lines += (["", f"[{name}]"] if plain else []) + toml_lines(value, name + ".")
-        elif _section(value):
-            for item in value:
-                lines += ["", f"[[{name}]]"] + [f"{toml_key(k)} = {toml_value(v)}" for k, v in item.items()]
-    return lines
-
-
-def _section(value) -> bool:
-    """Whether ``value`` is written as a section: a non-empty dict, or a non-empty list of dicts."""
-    if isinstance(value, dict):
-        return bool(value)
-    return isinstance(value, list) and bool(value) and all(isinstance(v, dict) for v in value)
-
-
-def toml_key(key: str) -> str:
-    """``key`` bare if it may be, else as a quoted string."""
-    bare = key and all(c.isascii() and (c.isalnum() or c in "-_") for c in key)
-    return key if bare else toml_value(key)
-
-
-def toml_value(value) -> str:
-    """One TOML value: floats by ``repr`` (exact), strings quoted, lists and dicts inline."""
-    if isinstance(value, bool):
-        return "true" if value else "false"
-    if isinstance(value, numbers.Integral):
-        return str(int(value))
-    if isinstance(value, numbers.Real):
-        return repr(float(value))
-    if isinstance(value, str):
-        escaped = "".join(f"\\{c}" if c in '"\\' else f"\\u{ord(c):04x}" if ord(c) < 0x20 or ord(c) == 0x7F
-                          else c for c in value)
-        return f'"{escaped}"'
-    if isinstance(value, (list, tuple)):
-        return "[" + ", ".join(toml_value(v) for v in value) + "]"
-    if isinstance(value, dict):
-        return "{ " + ", ".join(f"{toml_key(k)} = {toml_value(v)}" for k, v in value.items()) + " }"
-    raise ValueError(f"cannot write {type(value).__name__} {value!r} to TOML")
 
 
 # ---------------------------------------------------------------- reading
@@ -313,11 +287,16 @@ def decode(data: dict) -> ModelFile:
     beams = _table(data["beams"], "beams")
     if not beams:
         raise ValueError("beams: a mechanism needs at least one [beams.NAME] table")
-    reader = _Reader(Mechanism(beams=tuple(_beam(name, table, _join("beams", name)) for name, table in beams.items())))
+    placed = tuple(_beam(name, table, _join("beams", name)) for name, table in beams.items())
+    bodies = tuple(_body(name, table, _join("bodies", name)) for name, table in _table(data.get("bodies", {}),
+                                                                                       "bodies").items())
+    reader = _Reader(_build(Mechanism, dict(beams=placed, bodies=bodies), "bodies"))
+    masses = tuple(reader.construct(PointMass, table, f"point_masses[{k}]")
+                   for k, table in enumerate(_list(data.get("point_masses", []), "point_masses")))
     items = {key: reader.items(data.get(key, []), key) for key in ("joints", "loads", "outputs")}
     for k, joint in enumerate(items["joints"]):
-        if isinstance(joint, Pin):
-            _build(Mechanism, dict(beams=reader.frame.beams, joints=(joint,)), f"joints[{k}]")
+        if len(joined(joint)) == 2:
+            _build(Mechanism, dict(beams=placed, bodies=bodies, joints=(joint,)), f"joints[{k}]")
     names = [o.name for o in items["outputs"]]
     for k, name in enumerate(names):
         if name in names[:k]:
@@ -328,7 +307,8 @@ def decode(data: dict) -> ModelFile:
     run = _table(data.get("run", {}), "run")
     _known_keys(run, RUN_KEYS, "run", "[run]")
     try:
-        mech = Mechanism(beams=reader.frame.beams, gravity=gravity, initial_motion=motion, **items)
+        mech = Mechanism(beams=placed, bodies=bodies, point_masses=masses, gravity=gravity, initial_motion=motion,
+                         **items)
     except ValueError as error:   # named by its key path where the message does not name it
         named = str(error).startswith(("outputs[", "joints[", "loads[", "redundant joints", "beams"))
         raise ValueError(str(error) if named else f"{'initial_motion' if motion is not None else 'joints'}: "
@@ -352,6 +332,13 @@ def _beam(name: str, table, path: str) -> PlacedBeam:
     return _build(PlacedBeam, dict(name=name, beam=beam,
                                    start=_vector(table.get("start", [0.0, 0.0]), _join(path, "start")),
                                    angle=_number(table.get("angle", 0.0), _join(path, "angle"))), path)
+
+
+def _body(name: str, table, path: str) -> RigidBody:
+    """The rigid body ``name`` from its table (the RigidBody fields but its name)."""
+    table = _table(table, path)
+    _known_keys(table, tuple(f.name for f in fields(RigidBody) if f.name != "name"), path, f"body {name!r}")
+    return _Reader(None).construct(RigidBody, {**table, "name": name}, path)
 
 
 def _build(cls, kwargs: dict, path: str):
@@ -450,8 +437,8 @@ class _Reader:
     def value(self, f, value, path: str):
         """The value of field ``f`` from the file's ``value``."""
         if f.name in _PLACE_FIELDS:
-            return self.place(value, path, node_only=f.type == "NodeRef")
-        if f.name in _LAW_FIELDS:
+            return self.place(value, path, [cls for name, cls in _PLACES.items() if name in str(f.type)])
+        if f.name in _LAW_FIELDS and "Law" in str(f.type):   # a body's angle and position are numbers
             return self.typed(value, path, "law")
         if f.name == "pieces":
             return tuple(self.typed(v, f"{path}[{k}]", "law") for k, v in enumerate(_list(value, path)))
@@ -461,13 +448,23 @@ class _Reader:
                   else _string if f.name in _STRING_FIELDS else _number)
         return reader(value, path)
 
-    def place(self, value, path: str, node_only: bool):
-        """A node ``{ beam, index }`` or a point ``{ beam, fraction }`` on a beam of the frame."""
+    def place(self, value, path: str, allowed):
+        """A node ``{ beam, index }``, a point ``{ beam, fraction }`` on a beam or a point
+        ``{ body, local }`` of a body of the frame, of the place types ``allowed`` (all when empty)."""
         table = _table(value, path)
-        cls = NodeRef if "index" in table or node_only else BeamPoint
-        if node_only and "fraction" in table:
-            raise ValueError(f"{path}: must be a node {{ beam = NAME, index = N }}, not a point along a beam")
+        allowed = allowed or list(_PLACES.values())
+        cls = (BodyPoint if "body" in table else NodeRef if "index" in table or allowed == [NodeRef]
+               else BeamPoint)
+        if cls not in allowed:
+            forms = {NodeRef: "a node { beam = NAME, index = N }", BeamPoint: "a point { beam = NAME, fraction = F }",
+                     BodyPoint: "a body point { body = NAME, local = [X, Y] }"}
+            raise ValueError(f"{path}: must be {' or '.join(forms[c] for c in allowed)}")
         place = self.construct(cls, table, path)
+        if cls is BodyPoint:
+            if place.body not in {b.name for b in self.frame.bodies}:
+                raise ValueError(f"{path}.body: no body named {place.body!r}; bodies are "
+                                 f"{', '.join(b.name for b in self.frame.bodies) or 'none'}")
+            return place
         if place.beam not in {b.name for b in self.frame.beams}:
             raise ValueError(f"{path}.beam: no beam named {checks.shown(place.beam)}; beams are "
                              f"{checks.cut(', '.join(b.name for b in self.frame.beams))}")

@@ -1,6 +1,7 @@
 """A planar mechanism of straight ANCF beams, described as data.
 
-The description says *what* the mechanism is (beams, joints, loads, outputs);
+The description says *what* the mechanism is (beams, rigid bodies and point masses, joints,
+loads, outputs);
 an engine (:mod:`ancf_models.engines`) decides *how* to form and solve its
 equations.  Nothing here imports a solver.
 
@@ -10,7 +11,8 @@ its reference configuration, which is also the initial configuration (at
 rest, or in the rigid motion ``Mechanism.initial_motion``).  Beam ``b`` with ``n`` elements has
 nodes ``0 .. n``; each node carries
 the ANCF coordinates ``[x, y, dx/ds, dy/ds]`` (position and slope, the slope
-a unit vector along the beam in the reference configuration).
+a unit vector along the beam in the reference configuration).  Rigid bodies and point
+masses are :mod:`.bodies`, joints :mod:`.joints` (both re-exported here).
 """
 from __future__ import annotations
 
@@ -21,11 +23,14 @@ from typing import Union
 import numpy as np
 
 from . import checks
+from .bodies import PointMass, RigidBody, frame_point
+from .joints import JOINTS, Clamp, ClampToBody, Joint, Pin, PinToGround, Slider, joined
+from .kinematics import point_position
 from .laws import LAWS, Constant, Law, breakpoints, evaluate
 from .limits import MAX_ELEMENTS, MAX_NAME
 from .outputs import OUTPUTS, check_output
 from .redundancy import check_redundant_joints
-from .refs import BeamPoint, NodeRef
+from .refs import BeamPoint, BodyPoint, BodyRef, NodeRef
 from .specification import Specification
 from .values import Value
 
@@ -128,105 +133,23 @@ class PlacedBeam(Value):
         return out
 
 
-# ---------------------------------------------------------------- joints
-class PinToGround(Value):
-    """The node's position is fixed where it is; its slope is free (eq. 27 with ground)."""
-
-    node: NodeRef
-
-
-class Clamp(Value):
-    """The node's position and slope are fixed where they are.
-
-    With ``angle`` (a law, rad, counter-clockwise, 0 at t = 0) the clamp is driven:
-    the node's position stays fixed and the direction of its slope is the reference
-    direction turned by ``angle(t)``; the slope's length (the axial strain at the
-    node) stays free, as a real clamp allows.
-    """
-
-    node: NodeRef
-    angle: Law | None = None
-
-    def __post_init__(self):
-        _check_drive("Clamp.angle", self.angle, "rad")
-
-    @property
-    def driven(self) -> bool:
-        """Whether the slope's direction follows a law."""
-        return self.angle is not None
-
-
-class Pin(Value):
-    """Two coincident nodes keep equal positions; their slopes stay independent (eq. 27)."""
-
-    node_a: NodeRef
-    node_b: NodeRef
-
-
-class Slider(Value):
-    """The node moves on a straight guide through its reference position.
-
-    ``direction`` (rad) is the guide's angle from +x; the node's displacement
-    normal to it is zero.  The slider itself is massless.  With ``position`` (a law,
-    m, 0 at t = 0) the slider is driven: the node's displacement along the guide is
-    ``position(t)``, so its position is prescribed.
-    """
-
-    node: NodeRef
-    direction: float = 0.0
-    position: Law | None = None
-
-    def __post_init__(self):
-        object.__setattr__(self, "direction", checks.real("direction", self.direction))
-        _check_drive("Slider.position", self.position, "m")
-
-    @property
-    def driven(self) -> bool:
-        """Whether the node's position along the guide follows a law."""
-        return self.position is not None
-
-    @property
-    def normal(self) -> np.ndarray:
-        """Unit normal of the guide, k x t."""
-        return np.array([-math.sin(self.direction), math.cos(self.direction)])
-
-    @property
-    def tangent(self) -> np.ndarray:
-        """Unit direction of the guide."""
-        return np.array([math.cos(self.direction), math.sin(self.direction)])
-
-
-def _check_drive(name: str, law, unit: str) -> None:
-    """ValueError unless ``law`` is None or a law that is 0 at t = 0 (the reference
-    configuration is the initial one)."""
-    if law is None:
-        return
-    if not isinstance(law, LAWS):
-        raise ValueError(f"{name} must be None or one of {', '.join(t.__name__ for t in LAWS)}, "
-                         f"got {type(law).__name__}")
-    start = float(evaluate(law, 0.0))
-    if abs(start) > 1e-12:
-        raise ValueError(f"{name} must be 0 at t = 0 (the reference configuration is the initial one), "
-                         f"got {start!r} {unit}")
-
-
-Joint = Union[PinToGround, Clamp, Pin, Slider]
-#: The joint types every engine implements.
-JOINTS = (PinToGround, Clamp, Pin, Slider)
+__all__ = ["JOINTS", "LOADS", "Beam", "Clamp", "ClampToBody", "Joint", "Load", "Mechanism", "Moment", "Pin",
+           "PinToGround", "PlacedBeam", "PointForce", "PointMass", "RigidBody", "RigidMotion", "Slider",
+           "SpringDamper"]
 
 
 # ---------------------------------------------------------------- loads
 class Moment(Value):
-    """A concentrated moment ``law(t)`` (N m, counter-clockwise positive) at a node
-    or a :class:`BeamPoint` (eq. 23)."""
+    """A concentrated moment ``law(t)`` (N m, counter-clockwise positive) at a node, a
+    :class:`BeamPoint` (eq. 23) or a rigid body (any :class:`BodyPoint` of it)."""
 
     node: object
     law: Law
 
 
 class PointForce(Value):
-    """A dead force ``law(t) * vector`` (N) at a node or a :class:`BeamPoint` (eq. 17);
-    ``vector`` fixed in space."""
+    """A dead force ``law(t) * vector`` (N) at a node, a :class:`BeamPoint` (eq. 17) or a
+    :class:`BodyPoint`; ``vector`` fixed in space."""
 
     node: object
     vector: tuple
@@ -290,15 +213,18 @@ class RigidMotion(Value):
 
 # ---------------------------------------------------------------- mechanism
 class Mechanism(Specification):
-    """Beams, joints, loads, gravity (m/s^2, a vector) and outputs of a planar mechanism.
+    """Beams, rigid bodies, point masses, joints, loads, gravity (m/s^2, a vector) and outputs of
+    a planar mechanism.
 
-    ``joints`` are of :data:`JOINTS`, ``loads`` of :data:`LOADS` and ``outputs``
-    of :data:`ancf_models.model.outputs.OUTPUTS`; anything else is rejected
-    with a ValueError naming the field.  ``initial_motion`` (a
-    :class:`RigidMotion`, default None: at rest) sets the initial velocities; the
-    initial configuration is the reference one.  Every engine reports the outputs the
-    same way, from the nodal coordinates.  A mechanism is its own specification (no
-    default end time: a run gives one).
+    ``bodies`` are :class:`RigidBody`\\ s, ``point_masses`` :class:`PointMass`\\ es, ``joints`` of
+    :data:`JOINTS`, ``loads`` of :data:`LOADS` and ``outputs`` of
+    :data:`ancf_models.model.outputs.OUTPUTS`; anything else is rejected with a ValueError
+    naming the field, and so is a place on a beam or body that does not exist.  Beams and
+    bodies have unique names.  ``initial_motion`` (a :class:`RigidMotion`, default None: at
+    rest) sets the initial velocities of every beam and body; the initial configuration is the
+    reference one.  A body needs no joint: one without is free (under gravity it falls).  Every
+    engine reports the outputs the same way, from the nodal coordinates and the bodies'
+    frames.  A mechanism is its own specification (no default end time: a run gives one).
     """
 
     beams: tuple[PlacedBeam, ...]
@@ -307,13 +233,15 @@ class Mechanism(Specification):
     gravity: tuple[float, float] = (0.0, 0.0)
     outputs: tuple = ()
     initial_motion: RigidMotion | None = None
+    bodies: tuple[RigidBody, ...] = ()
+    point_masses: tuple[PointMass, ...] = ()
 
     def mechanism(self) -> Mechanism:
         """The mechanism itself."""
         return self
 
     def __post_init__(self):
-        for name in ("beams", "joints", "loads", "outputs"):
+        for name in ("beams", "joints", "loads", "outputs", "bodies", "point_masses"):
             value = getattr(self, name)
             if not isinstance(value, (tuple, list)):
                 raise ValueError(f"{name} must be a tuple or list, got {checks.shown(value)}")
@@ -324,45 +252,47 @@ class Mechanism(Specification):
         for k, placed in enumerate(self.beams):
             if not isinstance(placed, PlacedBeam):
                 raise ValueError(f"beams[{k}] must be a PlacedBeam, got {type(placed).__name__}")
-        names = [b.name for b in self.beams]
+        names = [b.name for b in self.beams] + [b.name for b in self.bodies if isinstance(b, RigidBody)]
         if len(set(names)) != len(names):
-            raise ValueError(f"beam names must be unique, got {checks.shown(names)}")
+            raise ValueError(f"beam and body names must be unique, got {checks.shown(names)}")
         elements = sum(b.beam.elements for b in self.beams)
         if elements > MAX_ELEMENTS:
             raise ValueError(f"beams: a mechanism has at most {MAX_ELEMENTS} elements in all, got {elements}")
-        for name, allowed in (("joints", JOINTS), ("loads", LOADS), ("outputs", OUTPUTS)):
+        kinds = (("bodies", RigidBody), ("point_masses", PointMass), ("joints", JOINTS), ("loads", LOADS),
+                 ("outputs", OUTPUTS))
+        for name, allowed in kinds:
+            allowed = allowed if isinstance(allowed, tuple) else (allowed,)
             for k, item in enumerate(getattr(self, name)):
                 if not isinstance(item, allowed):
                     raise ValueError(f"{name}[{k}] must be one of {', '.join(t.__name__ for t in allowed)}, "
                                      f"got {type(item).__name__}")
-        for name in ("joints", "loads"):
-            for k, item in enumerate(getattr(self, name)):
-                for f in fields(item):
-                    if f.name.startswith("node_") or (f.name == "node" and name == "joints"):
-                        ref = getattr(item, f.name)
-                        if not isinstance(ref, NodeRef):
-                            raise ValueError(f"{name}[{k}].{f.name} must be a NodeRef, got {checks.shown(ref)}")
-                        self.node(ref)
-        for load in self.loads:
-            if isinstance(load, (Moment, PointForce)):
-                if isinstance(load.node, BeamPoint):
-                    self.beam(load.node.beam)
-                elif isinstance(load.node, NodeRef):
-                    self.node(load.node)
-                else:
-                    raise ValueError(f"{type(load).__name__} acts at a NodeRef or a BeamPoint, "
-                                     f"got {checks.shown(load.node)}")
-                if not isinstance(load.law, LAWS):
-                    raise ValueError(f"{type(load).__name__}.law must be one of "
-                                     f"{', '.join(t.__name__ for t in LAWS)}, got {type(load.law).__name__}")
+        for k, joint in enumerate(self.joints):
+            places = joined(joint)
+            for place in places:
+                self.place(place)
+            if len(places) == 2:
+                self._check_coincide(k, joint, *places)
+        for k, load in enumerate(self.loads):
+            if isinstance(load, SpringDamper):
+                for f in ("node_a", "node_b"):
+                    ref = getattr(load, f)
+                    if not isinstance(ref, NodeRef):
+                        raise ValueError(f"loads[{k}].{f} must be a NodeRef (a SpringDamper joins two beam nodes), "
+                                         f"got {checks.shown(ref)}")
+                    self.node(ref)
+                continue
+            if not isinstance(load.node, (NodeRef, BeamPoint, BodyPoint)):
+                raise ValueError(f"{type(load).__name__} acts at a NodeRef, a BeamPoint or a BodyPoint, "
+                                 f"got {checks.shown(load.node)}")
+            self.place(load.node)
+            if not isinstance(load.law, LAWS):
+                raise ValueError(f"{type(load).__name__}.law must be one of "
+                                 f"{', '.join(t.__name__ for t in LAWS)}, got {type(load.law).__name__}")
+        for mass in self.point_masses:
+            self.place(mass.where)
         if self.initial_motion is not None and not isinstance(self.initial_motion, RigidMotion):
             raise ValueError(f"initial_motion must be None or a RigidMotion, got {type(self.initial_motion).__name__}")
         self._check_initial_motion()
-        for pin in (j for j in self.joints if isinstance(j, Pin)):
-            a, b = self.reference(pin.node_a)[:2], self.reference(pin.node_b)[:2]
-            if not np.allclose(a, b, rtol=0.0, atol=1e-12 * (1.0 + np.abs(a).max())):
-                raise ValueError(f"pinned nodes {pin.node_a} and {pin.node_b} must coincide, "
-                                 f"they are at {tuple(a)} and {tuple(b)}")
         check_redundant_joints(self)
         for k, out in enumerate(self.outputs):
             try:
@@ -373,32 +303,48 @@ class Mechanism(Specification):
         if len(set(out_names)) != len(out_names):
             raise ValueError(f"output names must be unique, got {checks.shown(out_names)}")
 
+    def _check_coincide(self, k: int, joint, a, b) -> None:
+        """ValueError unless the places ``a`` and ``b`` of ``joints[k]`` coincide in the reference
+        configuration and lie on different parts."""
+        if isinstance(a, BodyPoint) and isinstance(b, BodyPoint) and a.body == b.body:
+            raise ValueError(f"joints[{k}] ({type(joint).__name__}) joins two points of the same body {a.body!r}")
+        pa, pb = self.position(a), self.position(b)
+        if not np.allclose(pa, pb, rtol=0.0, atol=1e-12 * (1.0 + np.abs(pa).max())):
+            what = "pinned" if isinstance(joint, Pin) else "clamped"
+            noun = "nodes" if isinstance(a, NodeRef) and isinstance(b, NodeRef) else "places"
+            raise ValueError(f"{what} {noun} {a} and {b} must coincide, they are at "
+                             f"{tuple(map(float, pa))} and {tuple(map(float, pb))}")
+
     def _check_initial_motion(self) -> None:
         """ValueError unless the initial motion (rest, or ``initial_motion``) fits every joint: fixed positions stay,
-        fixed slopes stay (a driven clamp's turn at its law's initial rate), sliders move along
-        their guides (a driven one at its law's initial rate)."""
+        fixed slopes and angles stay (a driven clamp's turn at its law's initial rate), sliders move along
+        their guides (a driven one at its law's initial rate).  Pins and clamps to bodies fit any one rigid
+        motion of the whole."""
         moving = self.initial_motion is not None
         if not moving and not any(getattr(j, "driven", False) for j in self.joints):
             return   # at rest, and nothing is driven: nothing to check
         velocities = self.initial_velocities() if moving else {}
         scale = 1e-9 * max(1.0, max((np.abs(v).max() for v in velocities.values()), default=0.0))
         for k, joint in enumerate(self.joints):
-            if isinstance(joint, Pin):
+            if isinstance(joint, (Pin, ClampToBody)):
                 continue
-            v = velocities[self.node(joint.node)] if moving else np.zeros(4)
+            place = joint.node
+            state = self.reference_state(self.state_of(place))
+            rate = velocities[self.state_of(place)] if moving else np.zeros(4)
+            v = self.velocity(place, rate[None])[0]
             if isinstance(joint, Slider):
-                rate = float(evaluate(joint.position, 0.0, 1)) if joint.position is not None else None
-                wrong = abs(v[:2] @ joint.normal) if rate is None else np.abs(v[:2] - rate * joint.tangent).max()
+                drive = float(evaluate(joint.position, 0.0, 1)) if joint.position is not None else None
+                wrong = abs(v @ joint.normal) if drive is None else np.abs(v - drive * joint.tangent).max()
             else:
-                wrong = np.abs(v[:2]).max()
+                wrong = np.abs(v).max()
                 if isinstance(joint, Clamp):
-                    slope = self.reference(joint.node)[2:]
-                    rate = float(evaluate(joint.angle, 0.0, 1)) if joint.angle is not None else 0.0
-                    wrong = max(wrong, np.abs(v[2:] - rate * np.array([-slope[1], slope[0]])).max())
+                    slope = state[2:]
+                    drive = float(evaluate(joint.angle, 0.0, 1)) if joint.angle is not None else 0.0
+                    wrong = max(wrong, np.abs(rate[2:] - drive * np.array([-slope[1], slope[0]])).max())
             if wrong > scale:
                 raise ValueError(f"the initial motion does not fit joints[{k}] ({type(joint).__name__} at "
-                                 f"{joint.node}): a driven joint's law must start at the rate of the initial "
-                                 f"motion (0 from rest), and a rotation's center lie on the fixed nodes")
+                                 f"{place}): a driven joint's law must start at the rate of the initial "
+                                 f"motion (0 from rest), and a rotation's center lie on the fixed places")
 
     def beam(self, name: str) -> PlacedBeam:
         """The placed beam called ``name``."""
@@ -407,8 +353,17 @@ class Mechanism(Specification):
                 return b
         raise ValueError(f"unknown beam {name!r}; beams are {[b.name for b in self.beams]}")
 
+    def body(self, name: str) -> RigidBody:
+        """The rigid body called ``name``."""
+        for b in self.bodies:
+            if b.name == name:
+                return b
+        raise ValueError(f"unknown body {name!r}; bodies are {[b.name for b in self.bodies] or 'none'}")
+
     def node(self, ref: NodeRef) -> NodeRef:
         """``ref`` with a non-negative index, checked against the mesh."""
+        if not isinstance(ref, NodeRef):
+            raise ValueError(f"a beam node (NodeRef) was expected, got {ref!r}")
         n = self.beam(ref.beam).beam.elements
         index = ref.index + n + 1 if ref.index < 0 else ref.index
         if not 0 <= index <= n:
@@ -416,14 +371,57 @@ class Mechanism(Specification):
                              f"with {n} elements (allowed {-(n + 1)} .. {n})")
         return NodeRef(ref.beam, index)
 
+    def place(self, where):
+        """``where`` (a NodeRef, BeamPoint, BodyPoint or BodyRef) checked against the mechanism: a
+        node with a non-negative index, the others as they are; ValueError naming what is missing."""
+        if isinstance(where, NodeRef):
+            return self.node(where)
+        if isinstance(where, BeamPoint):
+            self.beam(where.beam)
+        elif isinstance(where, (BodyPoint, BodyRef)):
+            self.body(where.body)
+        else:
+            raise ValueError(f"a place must be a NodeRef, BeamPoint or BodyPoint, got {where!r}")
+        return where
+
+    def state_of(self, where):
+        """What an engine reports for a node or a body point: the node itself, or the body's BodyRef."""
+        return BodyRef(where.body) if isinstance(where, BodyPoint) else self.node(where)
+
     def reference(self, ref: NodeRef) -> np.ndarray:
         """Reference coordinates ``[x, y, x', y']`` of a node."""
         ref = self.node(ref)
         return self.beam(ref.beam).reference_nodes()[ref.index]
 
+    def reference_state(self, ref) -> np.ndarray:
+        """Reference coordinates of a node, or the reference frame ``[x, y, cos, sin]`` of a body (BodyRef)."""
+        if isinstance(ref, BodyRef):
+            return self.body(ref.body).frame()
+        return self.reference(ref)
+
+    def position(self, where) -> np.ndarray:
+        """Reference position (m) of a node, a point along a beam or a point of a body."""
+        if isinstance(where, BodyPoint):
+            return frame_point(self.body(where.body).frame(), where.local)
+        if isinstance(where, BeamPoint):
+            start, end, xi, length = self.element_of(where)
+            return point_position(self.reference(start), self.reference(end), xi, length)
+        return self.reference(where)[:2]
+
+    def velocity(self, where, rate: np.ndarray) -> np.ndarray:
+        """Velocity (m/s) per sample of a node or body point from the ``rate`` of its node's coordinates
+        or of its body's frame (shape (samples, 4))."""
+        if isinstance(where, BodyPoint):
+            return frame_point(rate, where.local)
+        return np.asarray(rate)[:, :2]
+
     def all_nodes(self) -> list:
         """Every node of every beam, in beam order, then node order."""
         return [NodeRef(b.name, i) for b in self.beams for i in range(b.beam.elements + 1)]
+
+    def all_states(self) -> list:
+        """Every node (:meth:`all_nodes`), then every rigid body's :class:`BodyRef`: all an engine reports."""
+        return self.all_nodes() + [BodyRef(b.name) for b in self.bodies]
 
     def element_of(self, point: BeamPoint) -> tuple:
         """``(NodeRef start, NodeRef end, xi, element length)`` of the element holding ``point``."""
@@ -456,10 +454,11 @@ class Mechanism(Specification):
         return tuple(sorted({t for law in self.laws() for t in breakpoints(law)}))
 
     def initial_velocities(self) -> dict:
-        """NodeRef -> initial ``[vx, vy, vx', vy']`` of every node (zero when at rest)."""
-        refs = self.all_nodes()
+        """NodeRef -> initial ``[vx, vy, vx', vy']`` of every node and BodyRef -> initial rate of its frame
+        ``[vx, vy, -w sin, w cos]`` of every body (zero when at rest)."""
+        refs = self.all_states()
         if self.initial_motion is None:
             return {ref: np.zeros(4) for ref in refs}
-        reference = np.concatenate([b.reference_nodes() for b in self.beams])
+        reference = np.array([self.reference_state(ref) for ref in refs])
         return dict(zip(refs, self.initial_motion.nodal_velocities(reference)))
 

@@ -1,9 +1,12 @@
 """Output definitions, written once and used by every engine.
 
 An engine reports the absolute nodal coordinates ``[x, y, x', y']`` of the
-nodes an output asks for (each output's ``nodes``), at the sample times; the
-output turns them into one number per sample (its ``evaluate``).  So every
-engine reports every output the same way.
+nodes an output asks for (each output's ``nodes``), and the frames
+``[x, y, cos, sin]`` of the rigid bodies it asks for (their :class:`~.refs.BodyRef`),
+at the sample times; the output turns them into one number per sample (its
+``evaluate``).  So every engine reports every output the same way.  An output whose
+``uses_velocities`` is True (:class:`AngularVelocity`) also reads their rates:
+``evaluate(mech, q, v)`` (see :func:`evaluate_outputs`).
 """
 from __future__ import annotations
 
@@ -13,9 +16,10 @@ from typing import TYPE_CHECKING, Mapping
 import numpy as np
 
 from . import checks
+from .bodies import angular_rate, frame_point
 from .kinematics import point_position
 from .limits import MAX_NAME
-from .refs import BeamPoint, NodeRef
+from .refs import BeamPoint, BodyPoint, BodyRef, NodeRef
 from .values import Value
 
 if TYPE_CHECKING:
@@ -26,23 +30,32 @@ def _as_node(mech: Mechanism, where):
     """``where`` as a NodeRef when it is a node or a beam point on a node, else unchanged."""
     if isinstance(where, NodeRef):
         return mech.node(where)
+    if isinstance(where, BodyPoint):
+        return where
     start, end, xi, _ = mech.element_of(where)
     return start if xi == 0.0 else end if xi == 1.0 else where
 
 
-def _point(mech: Mechanism, where, q: Mapping) -> np.ndarray:
-    """Position history (nt, 2) of a node or a beam point (shape functions of eq. 2)."""
+def point_history(mech: Mechanism, where, q: Mapping) -> np.ndarray:
+    """Position history (nt, 2) of a node, a beam point (shape functions of eq. 2) or a body point,
+    from the reported coordinates and frames ``q``; from their rates, its velocity (all three are
+    linear in them)."""
     where = _as_node(mech, where)
     if isinstance(where, NodeRef):
         return q[where][:, :2]
+    if isinstance(where, BodyPoint):
+        return frame_point(q[BodyRef(mech.body(where.body).name)], where.local)
     start, end, xi, length = mech.element_of(where)
     return point_position(q[start], q[end], xi, length)
 
 
-def _point_nodes(mech: Mechanism, where) -> list:
+def place_states(mech: Mechanism, where) -> list:
+    """The nodes (NodeRef) or the body (BodyRef) whose states :func:`point_history` of ``where`` reads."""
     where = _as_node(mech, where)
     if isinstance(where, NodeRef):
         return [where]
+    if isinstance(where, BodyPoint):
+        return [BodyRef(mech.body(where.body).name)]
     start, end, _, _ = mech.element_of(where)
     return [start, end]
 
@@ -58,10 +71,10 @@ class ChordAngle(Value):
     unit: str = "rad"
 
     def nodes(self, mech: Mechanism) -> list:
-        return _point_nodes(mech, self.start) + _point_nodes(mech, self.end)
+        return place_states(mech, self.start) + place_states(mech, self.end)
 
     def evaluate(self, mech: Mechanism, q: Mapping) -> np.ndarray:
-        d = _point(mech, self.end, q) - _point(mech, self.start, q)
+        d = point_history(mech, self.end, q) - point_history(mech, self.start, q)
         return np.unwrap(np.arctan2(d[:, 1], d[:, 0]))
 
 
@@ -78,7 +91,7 @@ class TransverseDeflection(Value):
     unit: str = "m"
 
     def nodes(self, mech: Mechanism) -> list:
-        return [mech.node(self.base)] + _point_nodes(mech, self.tip)
+        return [mech.node(self.base)] + place_states(mech, self.tip)
 
     def evaluate(self, mech: Mechanism, q: Mapping) -> np.ndarray:
         t0, d = _base_frame(mech, self.base, self.tip, q)
@@ -91,7 +104,7 @@ class AxialDisplacement(TransverseDeflection):
     (e.g. the stretch and foreshortening of a spinning beam along its hub)."""
 
     def evaluate(self, mech: Mechanism, q: Mapping) -> np.ndarray:
-        reference = {ref: mech.reference(ref)[None, :] for ref in self.nodes(mech)}
+        reference = {ref: mech.reference_state(ref)[None, :] for ref in self.nodes(mech)}
         return _along_base(mech, self.base, self.tip, q) - _along_base(mech, self.base, self.tip, reference)[0]
 
 
@@ -115,7 +128,7 @@ def _base_frame(mech, base, tip, q) -> tuple:
     """``(t0, d)`` per sample: the unit slope at node ``base`` and ``r_tip - r_base``."""
     qb = q[mech.node(base)]
     t0 = qb[:, 2:] / np.linalg.norm(qb[:, 2:], axis=1, keepdims=True)
-    return t0, _point(mech, tip, q) - qb[:, :2]
+    return t0, point_history(mech, tip, q) - qb[:, :2]
 
 
 def _along_base(mech, base, tip, q) -> np.ndarray:
@@ -135,18 +148,18 @@ class ChordDeflection(Value):
     unit: str = "m"
 
     def nodes(self, mech: Mechanism) -> list:
-        return (_point_nodes(mech, self.start) + _point_nodes(mech, self.end)
-                + _point_nodes(mech, self.point))
+        return (place_states(mech, self.start) + place_states(mech, self.end)
+                + place_states(mech, self.point))
 
     def evaluate(self, mech: Mechanism, q: Mapping) -> np.ndarray:
-        a = _point(mech, self.start, q)
-        chord = _point(mech, self.end, q) - a
-        rel = _point(mech, self.point, q) - a
+        a = point_history(mech, self.start, q)
+        chord = point_history(mech, self.end, q) - a
+        rel = point_history(mech, self.point, q) - a
         return (chord[:, 0] * rel[:, 1] - chord[:, 1] * rel[:, 0]) / np.linalg.norm(chord, axis=1)
 
 
 class Coordinate(Value):
-    """Absolute coordinate ``axis`` (0: x, 1: y) of a node or beam point (m)."""
+    """Absolute coordinate ``axis`` (0: x, 1: y) of a node, beam point or body point (m)."""
 
     name: str
     where: object
@@ -158,14 +171,14 @@ class Coordinate(Value):
             raise ValueError(f"axis must be 0 (x) or 1 (y), got {self.axis!r}")
 
     def nodes(self, mech: Mechanism) -> list:
-        return _point_nodes(mech, self.where)
+        return place_states(mech, self.where)
 
     def evaluate(self, mech: Mechanism, q: Mapping) -> np.ndarray:
-        return _point(mech, self.where, q)[:, self.axis].copy()
+        return point_history(mech, self.where, q)[:, self.axis].copy()
 
 
 class Displacement(Value):
-    """Displacement (m) along ``axis`` (0: x, 1: y) of a node or beam point from
+    """Displacement (m) along ``axis`` (0: x, 1: y) of a node, beam point or body point from
     its reference position."""
 
     name: str
@@ -177,11 +190,67 @@ class Displacement(Value):
         Coordinate.__post_init__(self)
 
     def nodes(self, mech: Mechanism) -> list:
-        return _point_nodes(mech, self.where)
+        return place_states(mech, self.where)
 
     def evaluate(self, mech: Mechanism, q: Mapping) -> np.ndarray:
-        reference = {ref: mech.reference(ref)[None, :] for ref in self.nodes(mech)}
-        return _point(mech, self.where, q)[:, self.axis] - _point(mech, self.where, reference)[0, self.axis]
+        reference = {ref: mech.reference_state(ref)[None, :] for ref in self.nodes(mech)}
+        moved, rest = point_history(mech, self.where, q), point_history(mech, self.where, reference)
+        return moved[:, self.axis] - rest[0, self.axis]
+
+
+class BodyAngle(Value):
+    """Angle (rad) of rigid body ``body``: the direction of its frame's x axis from +x,
+    unwrapped continuously in time (counter-clockwise positive; it starts at the body's
+    ``angle``)."""
+
+    name: str
+    body: str
+    unit: str = "rad"
+
+    def nodes(self, mech: Mechanism) -> list:
+        return [BodyRef(mech.body(self.body).name)]
+
+    def evaluate(self, mech: Mechanism, q: Mapping) -> np.ndarray:
+        frame = q[BodyRef(self.body)]
+        return np.unwrap(np.arctan2(frame[:, 3], frame[:, 2]))
+
+
+class AngularVelocity(Value):
+    """Angular velocity (rad/s, counter-clockwise positive) of rigid body ``body``; read from
+    the rates an engine reports (``uses_velocities``)."""
+
+    name: str
+    body: str
+    unit: str = "rad/s"
+
+    #: It needs the rates of its body's frame, not only the frame.
+    uses_velocities = True
+
+    def nodes(self, mech: Mechanism) -> list:
+        return [BodyRef(mech.body(self.body).name)]
+
+    def evaluate(self, mech: Mechanism, q: Mapping, v: Mapping) -> np.ndarray:
+        ref = BodyRef(self.body)
+        return angular_rate(q[ref], v[ref])
+
+
+def needs_velocities(outputs) -> bool:
+    """Whether any of ``outputs`` reads rates (``uses_velocities``), so that a run must report them."""
+    return any(getattr(o, "uses_velocities", False) for o in outputs)
+
+
+def evaluate_outputs(mech: Mechanism, outputs, q: Mapping, v: Mapping | None = None) -> dict:
+    """``{name: values}`` of ``outputs`` from the reported coordinates and frames ``q`` and, for the
+    outputs that read them, their rates ``v`` (ValueError if those are missing)."""
+    values = {}
+    for out in outputs:
+        if getattr(out, "uses_velocities", False):
+            if v is None:
+                raise ValueError(f"output {out.name!r} needs the rates of {out.nodes(mech)}; none were reported")
+            values[out.name] = out.evaluate(mech, q, v)
+        else:
+            values[out.name] = out.evaluate(mech, q)
+    return values
 
 
 #: The fields of outputs that are places on the mechanism; those typed NodeRef must be nodes.
@@ -190,35 +259,35 @@ _PLACE_FIELDS = ("start", "end", "base", "tip", "point", "where", "node")
 
 def check_output(mech: Mechanism, out) -> None:
     """ValueError unless the output ``out`` fits ``mech``: a name (1 to :data:`~.limits.MAX_NAME`
-    characters), places that are nodes or points of its beams, a chord whose ends are apart."""
+    characters), places that are nodes or points of its beams and bodies, a body that exists, a
+    chord whose ends are apart."""
     if not isinstance(out.name, str) or not 0 < len(out.name) <= MAX_NAME:
         raise ValueError(f"name must be a string of 1 to {MAX_NAME} characters, got {checks.shown(out.name)}")
     if not isinstance(out.unit, str):
         raise ValueError(f"unit must be a string, got {checks.shown(out.unit)}")
     for f in fields(out):
+        if f.name == "body":
+            mech.body(out.body)
         if f.name not in _PLACE_FIELDS:
             continue
         place = getattr(out, f.name)
-        allowed = (NodeRef,) if f.type == "NodeRef" else (NodeRef, BeamPoint)
+        allowed = (NodeRef,) if f.type == "NodeRef" else (NodeRef, BeamPoint, BodyPoint)
         if not isinstance(place, allowed):
             raise ValueError(f"{f.name} must be a {' or a '.join(t.__name__ for t in allowed)}, "
                              f"got {checks.shown(place)}")
-        if isinstance(place, NodeRef):
-            mech.node(place)
-        else:
-            mech.beam(place.beam)
+        mech.place(place)
     if isinstance(out, (ChordAngle, ChordDeflection)):   # a chord from start to end: it needs a length
         ends = [_as_node(mech, out.start), _as_node(mech, out.end)]
-        reference = {ref: mech.reference(ref)[None, :] for end in (out.start, out.end)
-                     for ref in _point_nodes(mech, end)}
-        a, b = (_point(mech, end, reference)[0] for end in (out.start, out.end))
+        reference = {ref: mech.reference_state(ref)[None, :] for end in (out.start, out.end)
+                     for ref in place_states(mech, end)}
+        a, b = (point_history(mech, end, reference)[0] for end in (out.start, out.end))
         if ends[0] == ends[1] or np.hypot(*(b - a)) <= 1e-12 * (1.0 + np.abs(a).max()):
             raise ValueError(f"start and end are at one place ({ends[0]}, {ends[1]}): the chord between them "
                              f"has no direction")
 
 
 def required_nodes(mech: Mechanism, outputs) -> list:
-    """The distinct nodes that ``outputs`` need, in first-use order."""
+    """The distinct nodes and bodies (NodeRef, BodyRef) that ``outputs`` need, in first-use order."""
     seen: dict[NodeRef, None] = {}
     for out in outputs:
         for ref in out.nodes(mech):
@@ -241,4 +310,4 @@ def select(mech: Mechanism, names) -> tuple:
 
 #: The output types, for type checks.
 OUTPUTS = (ChordAngle, TransverseDeflection, AxialDisplacement, SlopeAngle, ChordDeflection, Coordinate,
-           Displacement)
+           Displacement, BodyAngle, AngularVelocity)

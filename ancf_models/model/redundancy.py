@@ -7,11 +7,16 @@ Every joint fixes node positions (directions in the plane) or makes two nodes' p
 equal; slopes are fixed only by clamps, which fix their node's position too.  Nodes joined by
 pins share one position; the joints acting on such a group are redundant when the directions
 they fix are linearly dependent (more than two, or two parallel ones), and a pin is redundant
-when its nodes already share a position.
+when its nodes already share a position.  The joints of rigid bodies (on a
+:class:`~.refs.BodyPoint`, :class:`~.joints.ClampToBody`) are not linear in the coordinates
+and are left out here; an engine finds theirs repeated when it solves (a singular system).
 """
 from __future__ import annotations
 
 import numpy as np
+
+from .joints import joined
+from .refs import NodeRef
 
 _AXES = (np.array([1.0, 0.0]), np.array([0.0, 1.0]))
 
@@ -30,7 +35,8 @@ def _is_pin(joint) -> bool:
 def check_redundant_joints(mechanism) -> None:
     """ValueError naming the first joint of ``mechanism`` (a Mechanism) whose constraints repeat
     those of earlier joints, and those joints."""
-    joints = mechanism.joints
+    # None: a joint of a rigid body (left out)
+    joints = [j if all(isinstance(p, NodeRef) for p in joined(j)) else None for j in mechanism.joints]
     parent: dict = {}
 
     def root(node):
@@ -40,7 +46,7 @@ def check_redundant_joints(mechanism) -> None:
 
     members: dict = {}   # group root -> joint indices that made the group
     for k, joint in enumerate(joints):
-        if not _is_pin(joint):
+        if joint is None or not _is_pin(joint):
             continue
         a, b = mechanism.node(joint.node_a), mechanism.node(joint.node_b)
         if a == b:
@@ -54,7 +60,7 @@ def check_redundant_joints(mechanism) -> None:
 
     fixed: dict = {}     # group root -> [(joint index, direction)] of the independent fixed directions
     for k, joint in enumerate(joints):
-        if _is_pin(joint):
+        if joint is None or _is_pin(joint):
             continue
         group = root(mechanism.node(joint.node))
         directions: tuple

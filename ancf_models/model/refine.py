@@ -31,11 +31,11 @@ def _refine(item, factor: int):
 
 
 def refined(mechanism: Mechanism, factor: int) -> Mechanism:
-    """``mechanism`` with every beam's elements multiplied by ``factor`` (>= 1); joints, loads
+    """``mechanism`` with every beam's elements multiplied by ``factor`` (>= 1); joints, loads, point masses
     and outputs at the same points (node indices scaled; ``-1`` stays the last node)."""
     if factor == 1:
         return mechanism
     beams = tuple(dataclasses.replace(p, beam=dataclasses.replace(p.beam, elements=p.beam.elements * factor))
                   for p in mechanism.beams)
-    rest = {name: _refine(getattr(mechanism, name), factor) for name in ("joints", "loads", "outputs")}
+    rest = {name: _refine(getattr(mechanism, name), factor) for name in ("joints", "loads", "outputs", "point_masses")}
     return dataclasses.replace(mechanism, beams=beams, **rest)

@@ -1,4 +1,5 @@
-"""Places on a mechanism: a node of a beam, or a point along a beam."""
+"""Places on a mechanism: a node of a beam, a point along a beam, a point of a rigid body; and the
+rigid body itself as engines report it."""
 from __future__ import annotations
 
 import numbers
@@ -35,10 +36,39 @@ class BeamPoint(Value):
         object.__setattr__(self, "fraction", f)
 
 
+class BodyPoint(Value):
+    """The point of rigid body ``body`` at ``local`` (m) in the body's frame: from its centre of
+    mass along the body's axes, which turn with it (default: the centre of mass itself)."""
+
+    body: str
+    local: tuple = (0.0, 0.0)
+
+    def __post_init__(self):
+        _check_name("body", "body", self.body)
+        object.__setattr__(self, "local", checks.vector2("local", self.local))
+
+
+class BodyRef(Value):
+    """Rigid body ``body`` as an engine reports it: its frame ``[x, y, cos(angle), sin(angle)]``,
+    the centre of mass (m) and the unit direction of the body's x axis, as a node reports its
+    position and slope."""
+
+    body: str
+
+    def __post_init__(self):
+        _check_name("body", "body", self.body)
+
+
 def _check_beam_name(name) -> None:
+    _check_name("beam", "beam", name)
+
+
+def _check_name(field: str, part: str, name) -> None:
     if not isinstance(name, str) or not name:
-        raise ValueError(f"beam must be a beam's name (a non-empty string), got {checks.shown(name)}")
+        raise ValueError(f"{field} must be a {part}'s name (a non-empty string), got {checks.shown(name)}")
 
 
 #: What a load or an output may act at.
-PLACES = (NodeRef, BeamPoint)
+PLACES = (NodeRef, BeamPoint, BodyPoint)
+#: What a joint may join: a beam node or a point of a rigid body.
+JOINABLE = (NodeRef, BodyPoint)

@@ -7,6 +7,7 @@ from __future__ import annotations
 
 from ..model.specification import Specification
 from ..model.values import Value
+from .hub import HubBeam
 from .kane import SpinUpBeam
 from .paper import Pendulum, SliderCrank
 
@@ -53,6 +54,12 @@ CASES = (
     NamedCase("slider-crank-eq45", SliderCrank(moment="eq45"), 1.2),
     # Kane's spin-up beam (docs/spin-up.md) at its own default step
     NamedCase("spin-up-beam", SpinUpBeam(), 20.0, benchmarked=False),
+    # with rigid parts (docs/rigid-bodies.md): the pendulum with a payload of half its beam's mass at
+    # the tip, the free counterpart of the spin-up beam (a hub with inertia under a torque, at its own
+    # default step), the slider-crank with a slider block of 50 g (the rod's 66 g, the crank's 33 g)
+    NamedCase("pendulum-tip-mass", Pendulum(tip_mass=2.0), 1.0, benchmarked=False),
+    NamedCase("hub-beam", HubBeam(), 8.0, benchmarked=False),
+    NamedCase("slider-crank-eq45-slider-mass", SliderCrank(moment="eq45", slider_mass=0.05), 1.2, benchmarked=False),
 )
 #: Their names, in order.
 CASE_NAMES = tuple(c.name for c in CASES)

@@ -12,9 +12,21 @@ from dataclasses import field
 
 from ..model import checks
 from ..model.laws import Constant, ExponentialRise, Piecewise
-from ..model.mechanism import Beam, Clamp, Mechanism, Moment, Pin, PinToGround, PlacedBeam, PointForce, Slider
+from ..model.mechanism import (
+    Beam,
+    Clamp,
+    Mechanism,
+    Moment,
+    Pin,
+    PinToGround,
+    PlacedBeam,
+    PointForce,
+    PointMass,
+    RigidBody,
+    Slider,
+)
 from ..model.outputs import ChordAngle, ChordDeflection, Coordinate, Displacement, TransverseDeflection
-from ..model.refs import BeamPoint, NodeRef
+from ..model.refs import BeamPoint, BodyPoint, NodeRef
 from ..model.specification import Specification
 
 #: Standard gravity (m/s^2), the pendulum's default.
@@ -49,7 +61,9 @@ class Pendulum(Specification):
     horizontal as in the paper) turns the straight, stress-free beam about
     the pin before release, counter-clockwise positive (-pi/2 hangs down).
     ``modes``: elastic modes in the floating frame of reference formulation
-    (10, as in the paper).
+    (10, as in the paper).  ``tip_mass`` (kg, >= 0; default 0, the paper's case): a
+    :class:`~ancf_models.model.mechanism.PointMass` at the tip (a payload); with one, the
+    specification's name is ``pendulum-tip-mass``.
     Outputs: ``angle`` (rad; it starts at ``initial_angle`` wrapped into
     (-pi, pi]) and
     ``tip_deflection`` (m), see :mod:`ancf_models.model.outputs`.
@@ -64,15 +78,22 @@ class Pendulum(Specification):
     gravity: float = STANDARD_GRAVITY
     initial_angle: float = 0.0
     modes: int = 10
+    tip_mass: float = 0.0
 
     kind = "pendulum"
     #: Default end time (s) of a run.
     default_t_end = 1.0
 
+    @property
+    def name(self) -> str:
+        """``pendulum``, or ``pendulum-tip-mass`` with a tip mass."""
+        return f"{self.kind}-tip-mass" if self.tip_mass else self.kind
+
     def __post_init__(self):
         self.beam  # validates the beam fields
         object.__setattr__(self, "gravity", checks.real("gravity", self.gravity))
         object.__setattr__(self, "initial_angle", checks.real("initial_angle", self.initial_angle))
+        object.__setattr__(self, "tip_mass", checks.non_negative("tip_mass", self.tip_mass))
 
     @property
     def beam(self) -> Beam:
@@ -87,11 +108,16 @@ class Pendulum(Specification):
             joints=(PinToGround(pin),),
             gravity=(0.0, -self.gravity),
             outputs=(ChordAngle("angle", pin, tip),
-                     TransverseDeflection("tip_deflection", pin, tip)))
+                     TransverseDeflection("tip_deflection", pin, tip)),
+            point_masses=(PointMass(tip, self.tip_mass),) if self.tip_mass else ())
 
 
 #: Moment laws of section 6.2 by name.
 MOMENT_LAWS = ("eq45", "eq46")
+#: Radius of gyration (m) of the slider block of a slider-crank with a slider of mass: its
+#: moment of inertia is ``slider_mass * SLIDER_GYRATION**2`` (it turns freely on its pin, so the
+#: value does not change the motion).
+SLIDER_GYRATION = 0.01
 
 
 class SliderCrank(Specification):
@@ -104,8 +130,10 @@ class SliderCrank(Specification):
     ``moment = "eq45"``: ``M0 (1 - exp(-t / tau))``; ``"eq46"``: the same for
     t <= t_c, zero after.  ``moment_amplitude`` M0 (N m),
     ``moment_time_constant`` tau (s), ``moment_cutoff`` t_c (s), ``gravity``
-    (m/s^2) along -y, none by default.  Outputs ``crank_angle`` (rad),
-    ``slider_x`` (m) and ``rod_midpoint_deflection`` (m).
+    (m/s^2) along -y, none by default.  ``slider_mass`` (kg, >= 0; default 0: the paper's
+    massless slider): a slider block of that mass, a :class:`~ancf_models.model.mechanism.RigidBody`
+    ``slider`` on the guide, pinned to the rod's end (name ``slider-crank-eq45-slider-mass``).
+    Outputs ``crank_angle`` (rad), ``slider_x`` (m) and ``rod_midpoint_deflection`` (m).
     """
 
     crank: Beam = field(default_factory=paper_crank)
@@ -115,6 +143,7 @@ class SliderCrank(Specification):
     moment_time_constant: float = 0.167
     moment_cutoff: float = 0.7
     gravity: float = 0.0
+    slider_mass: float = 0.0
 
     kind = "slider-crank"
     #: Default end time (s) of a run.
@@ -122,8 +151,9 @@ class SliderCrank(Specification):
 
     @property
     def name(self) -> str:
-        """``slider-crank-eq45`` or ``slider-crank-eq46``: the kind and the moment law."""
-        return f"{self.kind}-{self.moment}"
+        """``slider-crank-eq45`` or ``slider-crank-eq46``: the kind and the moment law (and
+        ``-slider-mass`` with a slider of mass)."""
+        return f"{self.kind}-{self.moment}" + ("-slider-mass" if self.slider_mass else "")
 
     def __post_init__(self):
         for name in ("crank", "rod"):
@@ -135,6 +165,7 @@ class SliderCrank(Specification):
                            checks.positive("moment_time_constant", self.moment_time_constant))
         object.__setattr__(self, "moment_cutoff", checks.positive("moment_cutoff", self.moment_cutoff))
         object.__setattr__(self, "gravity", checks.real("gravity", self.gravity))
+        object.__setattr__(self, "slider_mass", checks.non_negative("slider_mass", self.slider_mass))
 
     def moment_law(self):
         """The driving moment's law (N m against time in s)."""
@@ -148,11 +179,17 @@ class SliderCrank(Specification):
         crank = PlacedBeam("crank", self.crank)
         rod = PlacedBeam("rod", self.rod, start=(self.crank.length, 0.0))
         rod_start, rod_end = NodeRef("rod", 0), NodeRef("rod", -1)
+        slider: NodeRef | BodyPoint = rod_end
+        bodies: tuple[RigidBody, ...] = ()
+        if self.slider_mass:
+            block = RigidBody("slider", self.slider_mass, self.slider_mass * SLIDER_GYRATION**2,
+                              position=(self.crank.length + self.rod.length, 0.0))
+            slider, bodies = BodyPoint("slider"), (block,)
         return Mechanism(
-            beams=(crank, rod),
+            beams=(crank, rod), bodies=bodies,
             joints=(PinToGround(NodeRef("crank", 0)),
                     Pin(NodeRef("crank", -1), rod_start),
-                    Slider(rod_end, direction=0.0)),
+                    Slider(slider, direction=0.0)) + ((Pin(rod_end, slider),) if bodies else ()),
             loads=(Moment(NodeRef("crank", 0), self.moment_law()),),
             gravity=(0.0, -self.gravity),
             outputs=(ChordAngle("crank_angle", NodeRef("crank", 0), NodeRef("crank", -1)),

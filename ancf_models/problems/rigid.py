@@ -99,7 +99,7 @@ def _constraints(bars: _Bars, q, v, t):
 
     for joint in mech.joints:
         if isinstance(joint, (PinToGround, Clamp)):
-            ref = mech.reference(joint.node)
+            ref = mech.reference(_node(joint.node))
             point_rows(joint.node, ref[:2], np.zeros(2), np.zeros(2))
             if isinstance(joint, Clamp):
                 k, _ = bars.place(joint.node)
@@ -110,7 +110,7 @@ def _constraints(bars: _Bars, q, v, t):
                 row[3 * k + 2] = 1.0
                 add(_wrap(q[3 * k + 2] - base - drive[0]), v[3 * k + 2] - drive[1], row, drive[2])
         elif isinstance(joint, Slider):
-            ref = mech.reference(joint.node)
+            ref = mech.reference(_node(joint.node))
             if joint.position is not None:
                 p = [float(laws.evaluate(joint.position, t, d)) for d in range(3)]
                 point_rows(joint.node, ref[:2] + p[0] * joint.tangent, p[1] * joint.tangent, p[2] * joint.tangent)
@@ -130,6 +130,13 @@ def _constraints(bars: _Bars, q, v, t):
         return np.zeros(0), np.zeros(0), np.zeros((0, n)), np.zeros(0)
     value, rate, jac, gamma = (np.array(col) for col in zip(*rows))
     return value, rate, jac, gamma
+
+
+def _node(where) -> NodeRef:
+    """``where``, a beam node (the limit has no rigid bodies: :func:`rigid_limit` refuses them)."""
+    if not isinstance(where, NodeRef):
+        raise ValueError(f"the rigid-body limit joins beam nodes only, got {where!r}")
+    return where
 
 
 def _wrap(angle: float) -> float:
@@ -169,10 +176,13 @@ def rigid_limit(mechanism: Mechanism, times, rtol: float = 1e-10) -> dict:
     of ``mechanism`` at ``times`` (s, increasing from 0) with every beam rigid.
 
     Integrated by DOP853 at relative tolerance ``rtol`` piece by piece between the load
-    laws' jumps.  ValueError if the integration fails.
+    laws' jumps.  ValueError if the integration fails, or for a mechanism with rigid bodies or
+    point masses (not taken yet).
     """
     from scipy.integrate import solve_ivp  # only here: importing scipy.integrate is slow
 
+    if mechanism.bodies or mechanism.point_masses:
+        raise ValueError("the rigid-body limit takes mechanisms of beams only, without rigid bodies or point masses")
     times = np.asarray(times, dtype=float)
     bars = _Bars(mechanism)
     q0, v0 = bars.initial()

@@ -1,12 +1,15 @@
-"""Pictures of the motion: the mechanism's beams drawn as the curves of eq. 2.
+"""Pictures of the motion: the mechanism's beams drawn as the curves of eq. 2, its rigid
+bodies as shapes, its point masses as dots.
 
 :func:`beam_curves` evaluates each beam between its nodes with the shape
 functions of eq. 2 (not straight segments), optionally with the elastic part of
-the deformation magnified relative to the beam's chord frame;
+the deformation magnified relative to the beam's chord frame; :func:`body_outlines`
+draws each rigid body as the circle of its radius of gyration with a radius along its
+x axis (which shows it turn) and a spoke to each point a joint or a load uses;
 :func:`draw_shapes` draws several instants on one picture (stroboscopic,
 coloured by time, with a colour bar) and :func:`animate` writes a GIF; both draw
-the joints (:func:`draw_joints`: ground pins, clamps, sliders on their guides)
-and need the coordinates of every node (``simulate(..., all_nodes=True)``).
+the joints (:func:`draw_joints`: ground pins, clamps, sliders on their guides, pins)
+and need the coordinates of every node and body (``simulate(..., all_nodes=True)``).
 """
 from __future__ import annotations
 
@@ -15,9 +18,11 @@ import math
 import numpy as np
 from matplotlib.path import Path
 
+from ..model.bodies import frame_point
+from ..model.joints import Clamp, ClampToBody, Pin, PinToGround, Slider, joined
 from ..model.kinematics import point_position
-from ..model.mechanism import Clamp, Pin, PinToGround, Slider
-from ..model.refs import NodeRef
+from ..model.outputs import point_history
+from ..model.refs import BodyPoint, BodyRef, NodeRef
 from .figures import plt
 from .files import atomic_path, save_figure
 
@@ -25,6 +30,8 @@ from .files import atomic_path, save_figure
 POINTS = 12
 #: Frames per second of playback of an animation.
 FRAMES_PER_SECOND = 25
+#: Points on a body's outline.
+OUTLINE_POINTS = 48
 
 
 def _turn(vectors: np.ndarray, angle) -> np.ndarray:
@@ -60,6 +67,39 @@ def beam_curves(mechanism, coordinates: dict, sample: int, magnify: float = 1.0)
     return curves
 
 
+def body_outlines(mechanism, coordinates: dict, sample: int) -> list:
+    """Every rigid body at sample index ``sample`` as one polyline (points, 2) (m): from its centre out
+    along its x axis, round the circle of radius :attr:`~ancf_models.model.bodies.RigidBody.radius`
+    (its radius of gyration) and back, then out to each point of it a joint or a load uses and back.
+    ``coordinates``: BodyRef -> frames ``[x, y, cos, sin]`` per sample."""
+    used: dict[str, list] = {b.name: [] for b in mechanism.bodies}
+    for place in [p for j in mechanism.joints for p in joined(j)] + [ld.node for ld in mechanism.loads
+                                                                       if hasattr(ld, "node")]:
+        if isinstance(place, BodyPoint) and place.local not in used[place.body]:
+            used[place.body].append(place.local)
+    outlines = []
+    turn = np.linspace(0.0, 2.0 * math.pi, OUTLINE_POINTS + 1)
+    for body in mechanism.bodies:
+        frame = coordinates[BodyRef(body.name)][sample]
+        r = body.radius
+        local = [(0.0, 0.0)] + [(r * math.cos(a), r * math.sin(a)) for a in turn] + [(0.0, 0.0)]
+        for point in used[body.name]:
+            local += [tuple(point), (0.0, 0.0)]
+        outlines.append(frame_point(frame, np.array(local).T))
+    return outlines
+
+
+def point_masses(mechanism, coordinates: dict, sample: int) -> np.ndarray:
+    """Positions (m) of the mechanism's point masses at sample index ``sample``, shape (masses, 2)."""
+    return np.array([point_history(mechanism, m.where, coordinates)[sample] for m in mechanism.point_masses]
+                    ).reshape(-1, 2)
+
+
+def _parts(mechanism, coordinates: dict, sample: int, magnify: float) -> list:
+    """The beams' curves, then the bodies' outlines, at sample index ``sample``."""
+    return beam_curves(mechanism, coordinates, sample, magnify) + body_outlines(mechanism, coordinates, sample)
+
+
 def _frames(result, instants: int) -> np.ndarray:
     """Sample indices of ``instants`` instants evenly spread over the run, first and last included."""
     return np.unique(np.round(np.linspace(0, len(result.times) - 1, max(2, instants))).astype(int))
@@ -67,7 +107,7 @@ def _frames(result, instants: int) -> np.ndarray:
 
 def _limits(mechanism, result, frames, magnify):
     """Axis limits (x0, x1, y0, y1) holding every drawn curve of ``frames``, with a margin."""
-    points = np.concatenate([c for k in frames for c in beam_curves(mechanism, result.coordinates, k, magnify)])
+    points = np.concatenate([c for k in frames for c in _parts(mechanism, result.coordinates, k, magnify)])
     low, high = points.min(axis=0), points.max(axis=0)
     margin = 0.08 * max(high - low) + 1e-9   # room for the instants' time labels
     return low[0] - margin, high[0] + margin, low[1] - margin, high[1] + margin
@@ -97,6 +137,7 @@ _TRIANGLE = Path([(0.0, 0.0), (-0.6, -1.0), (0.6, -1.0), (0.0, 0.0)], closed=Tru
 _SUPPORT = dict(marker=_TRIANGLE, ms=18, mfc="0.75", mec="k", mew=0.8, ls="none", zorder=4)
 _PIN = dict(marker="o", ms=5, mfc="white", mec="k", mew=0.9, ls="none", zorder=5)
 _CLAMP = dict(marker="s", ms=8, mfc="k", mec="k", ls="none", zorder=5)
+_BODY_CLAMP = dict(marker="s", ms=5, mfc="k", mec="k", ls="none", zorder=5)
 _HUB = dict(marker="o", ms=9, mfc="k", mec="k", ls="none", zorder=5)
 _SLIDER = dict(marker="s", ms=7, mfc="white", mew=1.2, ls="none", zorder=5)
 _GUIDE = dict(color="0.45", lw=0.9, ls="-.", zorder=1)
@@ -104,9 +145,10 @@ _GUIDE = dict(color="0.45", lw=0.9, ls="-.", zorder=1)
 
 def draw_joints(ax, mechanism, coordinates: dict, frames, colours=None) -> None:
     """Draw the joints of ``mechanism`` on ``ax``: ground pins on a support, clamps as black squares
-    (a driven clamp as a black hub), sliders as their guide line and a block at the slider's node in each
-    of the instants ``frames`` (sample indices of ``coordinates``, coloured by ``colours``), pins between
-    beams as small open circles.  The symbols are labelled once, for a legend."""
+    (a driven clamp as a black hub), sliders as their guide line and a block at the slider's place in
+    each of the instants ``frames`` (sample indices of ``coordinates``, coloured by ``colours``), pins
+    between beams and bodies as small open circles, beams clamped to bodies as small black squares.  A
+    joint's place is a node or a body point.  The symbols are labelled once, for a legend."""
     colours = ["k"] * len(frames) if colours is None else colours
     seen = set()
 
@@ -118,25 +160,27 @@ def draw_joints(ax, mechanism, coordinates: dict, frames, colours=None) -> None:
 
     for joint in mechanism.joints:
         if isinstance(joint, PinToGround):
-            x, y = mechanism.reference(joint.node)[:2]
+            x, y = mechanism.position(joint.node)
             ax.plot([x], [y], **_SUPPORT, label=once("ground pin"))
             ax.plot([x], [y], **_PIN)
         elif isinstance(joint, Clamp):
-            x, y = mechanism.reference(joint.node)[:2]
+            x, y = mechanism.position(joint.node)
             ax.plot([x], [y], **(_HUB if joint.driven else _CLAMP),
                     label=once("driven clamp (hub)" if joint.driven else "clamp"))
         elif isinstance(joint, Slider):
-            x, y = mechanism.reference(joint.node)[:2]
+            x, y = mechanism.position(joint.node)
             reach = 4.0 * sum(b.beam.length for b in mechanism.beams)
             tx, ty = joint.tangent
             ax.plot([x - reach * tx, x + reach * tx], [y - reach * ty, y + reach * ty], **_GUIDE,
                     label=once("slider guide"))
-            track = coordinates[mechanism.node(joint.node)]
+            track = point_history(mechanism, joint.node, coordinates)
             for k, colour in zip(frames, colours):
                 ax.plot([track[k, 0]], [track[k, 1]], **_SLIDER, mec=colour, label=once("slider"))
-        elif isinstance(joint, Pin):
-            track = coordinates[mechanism.node(joint.node_a)]
-            ax.plot(track[frames, 0], track[frames, 1], **_PIN, label=once("pin"))
+        elif isinstance(joint, (Pin, ClampToBody)):
+            track = point_history(mechanism, joined(joint)[0], coordinates)
+            pin = isinstance(joint, Pin)
+            ax.plot(track[frames, 0], track[frames, 1], **(_PIN if pin else _BODY_CLAMP),
+                    label=once("pin" if pin else "clamp to a body"))
 
 
 def _time_labels(ax, mechanism, result, frames, colours, magnify, limits) -> None:
@@ -161,18 +205,22 @@ def _time_labels(ax, mechanism, result, frames, colours, magnify, limits) -> Non
 
 def draw_shapes(mechanism, result, path, instants: int = 9, magnify: float = 1.0, title: str = "") -> None:
     """The mechanism at ``instants`` instants of ``result`` on one picture to ``path`` (PNG): each beam
-    as its curve of eq. 2 (``magnify`` as in :func:`beam_curves`), coloured by time (a colour bar,
-    s), its joints drawn (:func:`draw_joints`), and, where they can be read apart, each instant's time
-    at the free end of the last beam."""
+    as its curve of eq. 2 (``magnify`` as in :func:`beam_curves`), each body as its outline
+    (:func:`body_outlines`), each point mass as a dot, coloured by time (a colour bar, s), its joints
+    drawn (:func:`draw_joints`), and, where they can be read apart, each instant's time at the free end
+    of the last beam."""
     from matplotlib.colors import BoundaryNorm, ListedColormap
 
     frames = _frames(result, instants)
     limits = _limits(mechanism, result, frames, magnify)
     fig, ax = _figure(limits, 7.0)
     colours = plt.get_cmap("turbo")(np.linspace(0.05, 0.95, len(frames)))
+    beams = len(mechanism.beams)
     for colour, k in zip(colours, frames):
-        for curve in beam_curves(mechanism, result.coordinates, k, magnify):
-            ax.plot(curve[:, 0], curve[:, 1], color=colour, lw=1.6, zorder=3)
+        for n, curve in enumerate(_parts(mechanism, result.coordinates, k, magnify)):
+            ax.plot(curve[:, 0], curve[:, 1], color=colour, lw=1.6 if n < beams else 1.0, zorder=3)
+        dots = point_masses(mechanism, result.coordinates, k)
+        ax.plot(dots[:, 0], dots[:, 1], "o", color=colour, ms=5, zorder=4)
     draw_joints(ax, mechanism, result.coordinates, frames, colours)
     _label(ax, result, magnify, title or "configurations")
     _time_labels(ax, mechanism, result, frames, colours, magnify, limits)
@@ -201,20 +249,24 @@ def animate(mechanism, result, path, speed: float = 1.0, magnify: float = 1.0, t
     frames = _frames(result, int(round(duration * FRAMES_PER_SECOND)) + 1)
     fig, ax = _figure(_limits(mechanism, result, frames, magnify), 6.0)
     _label(ax, result, magnify, title or "motion")
-    lines = [ax.plot([], [], lw=2.0, zorder=3)[0] for _ in mechanism.beams]
+    lines = [ax.plot([], [], lw=2.0, zorder=3)[0] for _ in mechanism.beams] + [
+        ax.plot([], [], lw=1.2, color="0.3", zorder=3)[0] for _ in mechanism.bodies]
+    dots = ax.plot([], [], "o", color="0.1", ms=6, zorder=4)[0]
     clock = ax.text(0.02, 0.95, "", transform=ax.transAxes)
     fixed = len(ax.lines)
     fig.canvas.draw()
     fig.set_layout_engine("none")   # laid out once: the axes do not move between frames
 
     def draw(k):
-        for line, curve in zip(lines, beam_curves(mechanism, result.coordinates, k, magnify)):
+        for line, curve in zip(lines, _parts(mechanism, result.coordinates, k, magnify)):
             line.set_data(curve[:, 0], curve[:, 1])
+        positions = point_masses(mechanism, result.coordinates, k)
+        dots.set_data(positions[:, 0], positions[:, 1])
         for extra in list(ax.lines)[fixed:]:
             extra.remove()
         draw_joints(ax, mechanism, result.coordinates, [k])
         clock.set_text(f"t = {result.times[k]:.3f} s")
-        return lines + [clock]
+        return lines + [dots, clock]
 
     movie = FuncAnimation(fig, draw, frames=frames, blit=False)
     try:

@@ -21,7 +21,7 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 
 from ...model.mechanism import Mechanism
-from ...model.outputs import required_nodes
+from ...model.outputs import evaluate_outputs, needs_velocities, required_nodes
 from ...model.specification import mechanism_of
 from .build import ExudynModel, build, set_piece
 from .options import engine_options
@@ -38,8 +38,10 @@ class ExudynHandoff:
     mbs: the ``MainSystem`` (``container`` keeps it alive); mechanism: the description
     it was built from; model: the engine's :class:`~.build.ExudynModel`; nodes:
     NodeRef -> Exudyn node number; elements: ``(beam name, element index)`` -> object
-    number; joints: index in ``mechanism.joints`` -> object numbers; sensors: output
-    name -> {NodeRef: sensor number} (coordinates, stored in memory).
+    number; bodies: rigid body name -> ``(NodeRigidBody2D, ObjectRigidBody2D)`` numbers;
+    joints: index in ``mechanism.joints`` -> object numbers; sensors: output
+    name -> {NodeRef or BodyRef: sensor number} (coordinates, stored in memory; an output that
+    reads rates has velocity sensors too, ``model.velocity_sensors``).
     """
 
     container: Any
@@ -50,6 +52,7 @@ class ExudynHandoff:
     elements: dict
     joints: dict
     sensors: dict
+    bodies: dict
 
     def simulation_settings(self, t_end: float, step: float, sample: float | None = None,
                             **settings) -> "exu.SimulationSettings":
@@ -72,10 +75,13 @@ class ExudynHandoff:
     def outputs(self) -> tuple:
         """``(times, {output name: values})`` from the sensors' stored data after a solve
         (units as in :mod:`ancf_models.model.outputs`), times in s."""
-        stored = {ref: np.array(self.mbs.GetSensorStoredData(sensor)) for ref, sensor in self.model.sensors.items()}
+        model = self.model
+        stored = {ref: np.array(self.mbs.GetSensorStoredData(sensor)) for ref, sensor in model.sensors.items()}
         times = next(iter(stored.values()))[:, 0]
-        coordinates = {ref: data[:, 1:5] + self.model.reference[ref] for ref, data in stored.items()}
-        return times, {o.name: o.evaluate(self.mechanism, coordinates) for o in self.mechanism.outputs}
+        coordinates = {ref: model.absolute(ref, data) for ref, data in stored.items()}
+        rates = {ref: model.rates(ref, coordinates[ref], np.array(self.mbs.GetSensorStoredData(sensor)))
+                 for ref, sensor in model.velocity_sensors.items()} or None
+        return times, evaluate_outputs(self.mechanism, self.mechanism.outputs, coordinates, rates)
 
 
 def to_exudyn(spec, reduced_integration: int = 0) -> ExudynHandoff:
@@ -85,9 +91,9 @@ def to_exudyn(spec, reduced_integration: int = 0) -> ExudynHandoff:
     ``reduced_integration`` as the engine option.  See the module documentation."""
     mechanism = mechanism_of(spec)
     nodes = required_nodes(mechanism, mechanism.outputs)
-    model = build(mechanism, nodes, reduced_integration)
+    model = build(mechanism, nodes, reduced_integration, velocities=needs_velocities(mechanism.outputs))
     jumps = mechanism.jump_times()
     set_piece(model, 0.5 * jumps[0] if jumps else 1.0)
     sensors = {o.name: {ref: model.sensors[ref] for ref in o.nodes(mechanism)} for o in mechanism.outputs}
     return ExudynHandoff(model.container, model.mbs, mechanism, model, dict(model.nodes), dict(model.elements),
-                         dict(model.joints), sensors)
+                         dict(model.joints), sensors, dict(model.bodies))

@@ -20,10 +20,9 @@ from ...errors import SimulationError
 from ...model import laws
 from ...model.mechanism import Mechanism
 from ...model.modes import bending_frequencies
-from ...model.refs import NodeRef
 from .. import profiles
 from ..base import Engine, EngineRun
-from .build import ExudynModel, build, set_constant_loads, set_piece
+from .build import build, set_constant_loads, set_piece
 from .energy import cable_strain_energy
 from .options import EXUDYN_ABSOLUTE_TOLERANCE, NAME, default_penalty_stiffness, engine_options, round_off_tolerance
 
@@ -73,11 +72,6 @@ def _restart_from_current(mbs) -> None:
     sd.SetAECoordinates(sd.GetAECoordinates(configuration=current), configuration=initial)
 
 
-def _absolute(model: ExudynModel, data: np.ndarray, ref: NodeRef) -> np.ndarray:
-    """Absolute coordinates from sensor rows ``[t, ux, uy, ux', uy']``."""
-    return data[:, 1:5] + model.reference[ref]
-
-
 @contextlib.contextmanager
 def _quiet():
     """Switch Exudyn's console output off (its failure banner included) for a solve."""
@@ -118,7 +112,8 @@ class ExudynEngine(Engine):
         """See :meth:`ancf_models.engines.base.Engine.dynamic`.
 
         With ``velocities``, :attr:`~ancf_models.engines.base.EngineRun.velocities` maps each of ``nodes`` to its
-        velocities ``[vx, vy, vx', vy']`` (m/s, 1/s) per sample, shape (len(times), 4).
+        velocities ``[vx, vy, vx', vy']`` (m/s, 1/s) per sample, shape (len(times), 4) (a body to the rate of
+        its frame).
         """
         options = engine_options(settings.options)
         settings.check_jumps(mechanism.jump_times())
@@ -179,9 +174,10 @@ class ExudynEngine(Engine):
             all_times = np.concatenate(times)
             pick = _match(all_times, sample_times, settings.step)
             for ref in model.sensors:
-                coordinates[ref] = _absolute(model, np.concatenate(rows["q", ref])[pick], ref)
+                coordinates[ref] = model.absolute(ref, np.concatenate(rows["q", ref])[pick])
         info = {"segments": len(pieces), "solver": options["solver"]}
-        rates = {ref: np.concatenate(rows["v", ref])[pick][:, 1:5] for ref in model.sensors} if velocities else None
+        rates = ({ref: model.rates(ref, coordinates[ref], np.concatenate(rows["v", ref])[pick])
+                  for ref in model.sensors} if velocities else None)
         if explicit:
             info["penalty_stiffness"] = penalty
         return EngineRun(sample_times, coordinates, steps, newton, solve_time, info=info, velocities=rates)
@@ -219,7 +215,7 @@ class ExudynEngine(Engine):
         for ref, sensor in model.sensors.items():
             data = np.array(mbs.GetSensorStoredData(sensor))
             pick = _match(data[:, 0], factors, 1.0 / settings.load_steps)
-            coordinates[ref] = _absolute(model, data[pick], ref)  # finiteness: checked by the api
+            coordinates[ref] = model.absolute(ref, data[pick])  # finiteness: checked by the api
         return EngineRun(factors, coordinates, settings.load_steps, it.newtonStepsCount, solve_time)
 
     def strain_energy(self, mechanism, coordinates: dict, options=None) -> np.ndarray:

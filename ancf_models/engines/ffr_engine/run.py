@@ -15,7 +15,11 @@ from .system import FFRSystem
 
 
 def build(mechanism, options: dict) -> FFRSystem:
-    """The :class:`~.system.FFRSystem` of ``mechanism`` under the engine ``options`` (checked)."""
+    """The :class:`~.system.FFRSystem` of ``mechanism`` under the engine ``options`` (checked); ValueError
+    for rigid bodies and point masses, which it does not take yet."""
+    if mechanism.bodies or mechanism.point_masses:
+        raise ValueError("the ffr engine does not take rigid bodies or point masses yet; use the exudyn or "
+                         "the reference engine")
     merged = engine_options(options, mechanism)
     return FFRSystem(mechanism, merged["modes"], merged["stiffening"])
 

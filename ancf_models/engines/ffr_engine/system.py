@@ -31,6 +31,7 @@ import numpy as np
 from ...errors import SimulationError
 from ...model.laws import constant_laws, pieces_on
 from ...model.mechanism import Clamp, PinToGround, Slider
+from ...model.refs import NodeRef
 from .body import FlexibleBody, pairs
 from .options import DEFAULT_MODES, NAME
 from .points import Points
@@ -44,7 +45,7 @@ def frame_of_beam(mechanism, placed) -> tuple:
     a driven Slider), else ``("supported", None)`` (the chord frame)."""
     grounded = sorted(mechanism.node(j.node).index for j in mechanism.joints
                       if (isinstance(j, (PinToGround, Clamp)) or (isinstance(j, Slider) and j.driven))
-                      and j.node.beam == placed.name)
+                      and isinstance(j.node, NodeRef) and j.node.beam == placed.name)
     return ("clamped", grounded[0]) if grounded else ("supported", None)
 
 

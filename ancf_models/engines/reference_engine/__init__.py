@@ -54,7 +54,7 @@ class ReferenceEngine(Engine):
             run = integrate(system, settings)
         out = self._run(system, run.times, run.positions, nodes, run)
         if velocities:
-            out.velocities = system.node_velocities(run.velocities, nodes)
+            out.velocities = system.node_velocities(run.positions, run.velocities, nodes)
         return out
 
     def static(self, mechanism, settings, nodes) -> EngineRun:

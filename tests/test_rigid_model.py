@@ -1,0 +1,133 @@
+"""Rigid bodies and point masses in the mechanism description: places on a body, the checks
+(one line naming what is wrong, before any solver runs), the initial motion of a body, files
+and ``--set`` on them."""
+import math
+
+import numpy as np
+import pytest
+
+from ancf_models import (AngularVelocity, Beam, BeamPoint, BodyAngle, BodyPoint, BodyRef, Clamp, ClampToBody,
+                         Constant, Coordinate, Linear, Mechanism, Moment, NodeRef, Pin, PinToGround, PlacedBeam,
+                         PointForce, PointMass, RigidBody, RigidMotion, SpringDamper, simulate, solve_static)
+from ancf_models.cli import main
+from ancf_models.model.files import model_text, parse_model
+
+from conftest import STEEL
+
+ROD = PlacedBeam("rod", Beam(0.3, elements=3, **STEEL))
+HUB = RigidBody("hub", 2.0, 0.01, position=(-0.1, 0.0))
+
+
+def _hub_and_rod(**changes) -> Mechanism:
+    """A hub pinned to ground at its centre, the rod clamped to its rim at (0, 0)."""
+    parts = dict(beams=(ROD,), bodies=(HUB,),
+                 joints=(PinToGround(BodyPoint("hub")), ClampToBody(NodeRef("rod", 0), BodyPoint("hub", (0.1, 0.0)))),
+                 outputs=(BodyAngle("hub_angle", "hub"), AngularVelocity("hub_rate", "hub"),
+                          Coordinate("rim_y", BodyPoint("hub", (0.0, 0.1)), axis=1)))
+    return Mechanism(**{**parts, **changes})
+
+
+def test_a_body_point_is_placed_by_the_body_frame():
+    body = RigidBody("b", 1.0, 0.5, position=(1.0, 2.0), angle=math.pi / 2)
+    mech = Mechanism(beams=(ROD,), bodies=(body,))
+    assert np.allclose(mech.position(BodyPoint("b", (0.3, 0.1))), [0.9, 2.3])
+    assert np.allclose(mech.reference_state(BodyRef("b")), [1.0, 2.0, 0.0, 1.0])
+    assert body.radius == pytest.approx(math.sqrt(0.5))        # its radius of gyration
+    assert mech.all_states()[-1] == BodyRef("b") and BodyRef("b") not in mech.all_nodes()
+
+
+def test_outputs_of_a_body_read_its_frame_and_its_rate():
+    mech = _hub_and_rod()
+    angle = np.array([0.0, 3.0, 5.5])   # past pi: unwrapped
+    frame = np.stack([np.full(3, -0.1), np.zeros(3), np.cos(angle), np.sin(angle)], axis=1)
+    rate = 2.0 * np.stack([np.zeros(3), np.zeros(3), -np.sin(angle), np.cos(angle)], axis=1)
+    q, v = {BodyRef("hub"): frame}, {BodyRef("hub"): rate}
+    outputs = {o.name: o for o in mech.outputs}
+    assert [o.nodes(mech) for o in mech.outputs] == [[BodyRef("hub")]] * 3
+    assert np.allclose(outputs["hub_angle"].evaluate(mech, q), angle)
+    assert np.allclose(outputs["hub_rate"].evaluate(mech, q, v), 2.0)
+    assert np.allclose(outputs["rim_y"].evaluate(mech, q), 0.1 * np.cos(angle))
+
+
+def test_the_initial_motion_moves_bodies_too():
+    mech = _hub_and_rod(initial_motion=RigidMotion(3.0, center=(-0.1, 0.0)))
+    v = mech.initial_velocities()
+    assert np.allclose(v[BodyRef("hub")], [0.0, 0.0, 0.0, 3.0])           # turning at 3 rad/s about its centre
+    assert np.allclose(v[NodeRef("rod", 3)], [0.0, 1.2, 0.0, 3.0])       # the tip 0.4 m from it
+    with pytest.raises(ValueError, match=r"initial motion does not fit joints\[0\] \(PinToGround"):
+        _hub_and_rod(initial_motion=RigidMotion(3.0))                   # about a point off the pin
+    driven = _hub_and_rod(joints=(Clamp(BodyPoint("hub"), angle=Linear(3.0)),
+                                  ClampToBody(NodeRef("rod", 0), BodyPoint("hub", (0.1, 0.0)))),
+                          initial_motion=RigidMotion(3.0, center=(-0.1, 0.0)))
+    assert driven.laws() == (Linear(3.0),)
+
+
+BAD = [
+    (lambda: RigidBody("hub", 0.0, 0.01), "hub.mass must be a finite number > 0, got 0.0"),
+    (lambda: RigidBody("hub", 2.0, -1.0), "hub.inertia must be a finite number > 0, got -1.0"),
+    (lambda: RigidBody("hub", 2.0, math.nan), "hub.inertia must be a finite real number, got nan"),
+    (lambda: RigidBody("", 2.0, 1.0), "body name must be a non-empty string"),
+    (lambda: PointMass(NodeRef("rod", -1), 0.0), "PointMass.mass must be a finite number > 0, got 0.0"),
+    (lambda: PointMass(BodyPoint("hub"), 1.0), "PointMass.where must be a NodeRef or a BeamPoint"),
+    (lambda: _hub_and_rod(joints=(PinToGround(BodyPoint("hb")),)), "unknown body 'hb'; bodies are ['hub']"),
+    (lambda: _hub_and_rod(joints=(Pin(BodyPoint("hub", (0.1, 0.0)), BodyPoint("hub")),)),
+     "joints[0] (Pin) joins two points of the same body 'hub'"),
+    (lambda: _hub_and_rod(joints=(ClampToBody(NodeRef("rod", 0), BodyPoint("hub")),)),
+     "clamped places NodeRef(beam='rod', index=0) and BodyPoint(body='hub', local=(0.0, 0.0)) must coincide, "
+     "they are at (0.0, 0.0) and (-0.1, 0.0)"),
+    (lambda: ClampToBody(BodyPoint("hub"), BodyPoint("hub")), "ClampToBody.node must be a NodeRef, got"),
+    (lambda: Pin(NodeRef("rod", 0), BeamPoint("rod", 0.5)), "Pin.node_b must be a NodeRef or a BodyPoint, got"),
+    (lambda: _hub_and_rod(bodies=(HUB, RigidBody("rod", 1.0, 1.0))), "beam and body names must be unique"),
+    (lambda: _hub_and_rod(bodies=(HUB, HUB)), "beam and body names must be unique"),
+    (lambda: _hub_and_rod(bodies=(ROD,)), "bodies[0] must be one of RigidBody, got PlacedBeam"),
+    (lambda: _hub_and_rod(loads=(SpringDamper(NodeRef("rod", -1), BodyPoint("hub"), 1.0),)),
+     "SpringDamper joins two beam nodes (NodeRefs)"),
+    (lambda: _hub_and_rod(loads=(Moment(BodyPoint("wheel"), Constant(1.0)),)), "unknown body 'wheel'"),
+    (lambda: _hub_and_rod(point_masses=(PointMass(BeamPoint("rdo", 0.5), 1.0),)), "unknown beam 'rdo'"),
+    (lambda: _hub_and_rod(outputs=(BodyAngle("a", "wheel"),)), "unknown body 'wheel'"),
+    (lambda: solve_static(_hub_and_rod(), outputs=["hub_rate"]), "read rates, which a static solve does not have"),
+]
+
+
+@pytest.mark.parametrize("make, message", BAD, ids=[m.split(" ")[0] + str(k) for k, (_, m) in enumerate(BAD)])
+def test_bad_rigid_input_is_one_line_naming_it(make, message):
+    with pytest.raises(ValueError) as error:
+        make()
+    assert message in str(error.value) and "\n" not in str(error.value), str(error.value)
+
+
+def test_a_free_body_is_allowed():
+    # no joint, no initial motion: under gravity alone it falls (the engines check that it does)
+    free = Mechanism(beams=(ROD,), bodies=(RigidBody("stone", 1.0, 1e-3, position=(1.0, 1.0)),),
+                     joints=(Clamp(NodeRef("rod", 0)),), gravity=(0.0, -9.81))
+    assert free.bodies[0].name == "stone" and free.all_states()[-1] == BodyRef("stone")
+
+
+def test_a_body_in_a_file_round_trips_and_takes_set(in_tmp, capsys):
+    mech = _hub_and_rod(point_masses=(PointMass(NodeRef("rod", -1), 0.05),),
+                        loads=(Moment(BodyPoint("hub"), Constant(0.2)),
+                               PointForce(BodyPoint("hub", (0.0, 0.1)), (1.0, 0.0))))
+    text = model_text(mech, t_end=0.01)
+    assert "[bodies.hub]" in text and "[[point_masses]]" in text and 'node = { body = "hub"' in text
+    assert parse_model(text).model == mech
+    changed = parse_model(text, assignments=["bodies.hub.inertia=0.02", "point_masses[0].mass=0.1"]).model
+    assert changed.bodies[0].inertia == 0.02 and changed.point_masses[0].mass == 0.1
+    (in_tmp / "m.toml").write_text(text)
+    for assignment, message in (("bodies.hub.mass=-1", "bodies.hub: hub.mass must be a finite number > 0"),
+                                ("joints[0].node.body=wheel", "joints[0].node.body: no body named 'wheel'; "
+                                                              "bodies are hub"),
+                                ("bodies.hub.mas=1", "bodies.hub.mas: unknown key in body 'hub'")):
+        assert main(["run", "m.toml", "--set", assignment]) == 2
+        err = capsys.readouterr().err
+        assert err.startswith(f"error: m.toml: {message}") and err.count("\n") == 1, err
+
+
+def test_velocity_outputs_need_an_engine_that_reports_rates():
+    from ancf_models.engines.reference_engine import ReferenceEngine
+
+    class NoRates(ReferenceEngine):
+        name = "no-rates"
+        reports_velocities = False
+
+    with pytest.raises(ValueError, match=r"outputs \['hub_rate'\]: engine .* cannot report nodal velocities"):
+        simulate(_hub_and_rod(), NoRates, t_end=0.01)
