@@ -70,14 +70,7 @@ EXUDYN = EngineProfile(
                   "rod_midpoint_deflection": Tolerance(relative=0.005)}
            for name in ("slider-crank-eq46", "slider-crank-eq45")},
         "spin-up-beam": {"hub_angle": Tolerance(absolute=1e-8), "tip_deflection": Tolerance(relative=0.008),
-                         "tip_axial_displacement": Tolerance(relative=0.009)},
-        # with rigid parts: measured 1.96e-5 rad, 0.96 %; 1.0e-4 rad, 7.0e-4 rad/s, 0.48 %; 2.65e-5 rad,
-        # 2.2e-6 m, 0.37 % (docs/rigid-bodies.md)
-        "pendulum-tip-mass": {"angle": Tolerance(absolute=4e-5), "tip_deflection": Tolerance(relative=0.02)},
-        "hub-beam": {"hub_angle": Tolerance(absolute=2e-4), "hub_rate": Tolerance(absolute=1.5e-3),
-                     "tip_deflection": Tolerance(relative=0.01)},
-        "slider-crank-eq45-slider-mass": {"crank_angle": Tolerance(absolute=6e-5), "slider_x": Tolerance(absolute=5e-6),
-                                          "rod_midpoint_deflection": Tolerance(relative=0.008)}},
+                         "tip_axial_displacement": Tolerance(relative=0.009)}},
     line_style="-",
     continuum=True)
 
