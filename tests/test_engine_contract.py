@@ -179,6 +179,21 @@ def test_inclined_slider_keeps_its_node_on_the_guide(engine):
     assert np.abs(position @ [math.cos(angle), math.sin(angle)]).max() > 1e-3        # it slides (8.7 cm)
 
 
+def test_a_beam_pinned_at_its_last_node_swings_as_one_pinned_at_its_first(engine):
+    # the pendulum's beam laid the other way, from (0.4, 0) back to the pin at the origin: the same
+    # motion (the FFR's frame is then clamped at the last node); measured 2.1e-15 / 1.3e-12 / 5.4e-12 m
+    beam = Pendulum().beam
+    ends = {"first": (PlacedBeam("beam", beam), NodeRef("beam", 0), NodeRef("beam", -1)),
+            "last": (PlacedBeam("beam", beam, start=(0.4, 0.0), angle=math.pi), NodeRef("beam", -1), NodeRef("beam", 0))}
+    free = {}
+    for name, (placed, pin, tip) in ends.items():
+        mech = Mechanism(beams=(placed,), joints=(PinToGround(pin),), gravity=(0.0, -9.81),
+                         outputs=(Coordinate("x", tip, 0), Coordinate("y", tip, 1)))
+        result = simulate(mech, engine, t_end=0.5, sample=1e-2)
+        free[name] = np.column_stack([result["x"], result["y"]])
+    assert free["first"][:, 1].min() < -0.39 and np.abs(free["first"] - free["last"]).max() < 5e-11
+
+
 # eq. 45 only to 1.2 s: after about 1.3 s the rod bends by centimetres, its
 # chord shortens and the slider passes 0.1505 m (measured), which is physical.
 @pytest.mark.parametrize("moment, t_end", [("eq45", 1.2), ("eq46", 2.0)])

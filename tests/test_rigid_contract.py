@@ -2,8 +2,8 @@
 a tip mass (a point, a pinned body, a clamped body with inertia) and the rigid compound pendulum,
 the angular momentum of a free hub and beam, a stiff beam on a hub under a torque and the rigid
 rotor, the slider-crank's slider mass tending to zero, energy, a free body falling, and the joints
-of bodies kept.  Tolerances came from measurements, quoted beside them (Exudyn / reference where
-they differ)."""
+of bodies kept.  Tolerances came from measurements, quoted beside them (Exudyn / reference / FFR
+where they differ)."""
 import dataclasses
 import math
 
@@ -19,16 +19,6 @@ from ancf_models.problems.hub import HubBeam
 from ancf_models.studies.sweeps import Case, run_cases
 
 from conftest import STEEL
-
-#: Engines that do not take rigid bodies and point masses yet (they refuse them with a ValueError).
-NOT_YET = ("ffr",)
-
-
-@pytest.fixture(autouse=True)
-def _takes_bodies(engine):
-    if engine in NOT_YET:
-        pytest.skip(f"the {engine} engine does not take rigid bodies yet")
-
 
 #: The paper's pendulum made practically rigid, and its beam's mass (kg).
 STIFF = Pendulum(youngs_modulus=1e12)
@@ -85,35 +75,40 @@ def test_stiff_pendulum_with_a_tip_mass_follows_the_rigid_compound_pendulum(engi
     for kind, distance in TIPS.items():
         inertia = BEAM_MASS * (0.4**2 / 3 + distance**2) + (1e-3 if kind == "clamped body" else 0.0)
         exact = _compound_pendulum(result.times, inertia, BEAM_MASS * (0.2 + distance))
-        # measured 7.7e-6, 7.7e-6, 7.8e-6 / 7.6e-6, 7.5e-6, 7.7e-6 (the issue asks 1e-4)
+        # measured 7.7e-6, 7.7e-6, 7.8e-6 / 7.6e-6, 7.5e-6, 7.7e-6 / 1.9e-6, 5.9e-6, 8.0e-6 (the issue asks 1e-4)
         assert np.abs(result[f"{kind}/angle"] - exact).max() < 2e-5, kind
     slope = result.coordinates[NodeRef("clamped body/beam", 10)][:, 2:]
     # the disc turns with the beam's tip: its angle is the tip slope's direction, kept to Newton's
-    # tolerance by an engine with multipliers (measured 1.3e-13 / 4.4e-16); the slope's elastic turn 2.7e-5
+    # tolerance by an engine with multipliers (measured 1.3e-13 / 4.4e-16 / 0); the slope's elastic turn 2.7e-5
     assert np.abs(result["clamped body/disc_angle"] - np.arctan2(slope[:, 1], slope[:, 0])).max() < 1e-10
     assert np.abs(result["clamped body/disc_angle"] - exact).max() < 6e-5
 
 
-# The generalized-alpha family keeps linear momentum but not angular momentum: the drift shrinks at
-# second order in the step (measured 1.64e-6 -> 4.18e-7 / 1.63e-6 -> 4.14e-7 over 0.25 s at 1 and
-# 0.5 ms; over 0.5 s 1.9e-8 / 1.7e-8 at 0.1 ms), so the issue's 1e-8 needs 0.05 ms (the full tier).
+# On the ANCF engines generalized-alpha keeps linear momentum but not angular momentum: the drift
+# shrinks at second order in the step (measured 1.63e-6 -> 4.14e-7 over 0.25 s at 1 and 0.5 ms on
+# both; over 0.5 s 1.9e-8 / 1.7e-8 at 0.1 ms), so the issue's 1e-8 needs 0.05 ms (the full tier).
+# The FFR, whose gross rotation is a coordinate, keeps it to Newton's tolerance (3.3e-10, 8.2e-11).
 def _spinning_hub(engine, steps, t_end) -> list:
     """The relative drift of the angular momentum of Kane's beam on its hub, spinning at 2 rad/s from
-    the start, no torque, no gravity, at each of ``steps`` (s) over 0..``t_end`` (s)."""
+    the start, no torque, no gravity, at each of ``steps`` (s) over 0..``t_end`` (s), Newton to 1e-10
+    (at the default 1e-6 the FFR's drift is its Newton error, 1e-6) under the conservative options."""
     mech = dataclasses.replace(HubBeam(torque=0.0).mechanism(), initial_motion=RigidMotion(2.0))
-    runs = run_cases([Case(mech, engine, dict(t_end=t_end, step=h, sample=1e-2, velocities=True)) for h in steps])
+    settings = dict(t_end=t_end, sample=1e-2, velocities=True, newton_tolerance=1e-10,
+                    options=get_engine(engine).conservative_options)
+    runs = run_cases([Case(mech, engine, dict(settings, step=h)) for h in steps])
     return [float(np.abs(L / L[0] - 1.0).max()) for L in (metrics.angular_momentum(mech, r) for r in runs)]
 
 
 def test_hub_and_beam_keep_their_angular_momentum_to_second_order(engine):
     coarse, fine = _spinning_hub(engine, (1e-3, 5e-4), 0.25)
-    assert coarse < 3.3e-6 and 3.5 < coarse / fine < 4.5, (coarse, fine)
+    assert coarse < 3.3e-6 and fine < coarse / 3.5, (coarse, fine)
 
 
 @pytest.mark.slow
 def test_hub_and_beam_keep_their_angular_momentum_to_1e_8(engine):
-    drift, = _spinning_hub(engine, (5e-5,), 0.25)
-    assert drift < 1e-8, drift      # measured 4.3e-9 / 4.2e-9
+    # at 1 ms or 0.05 ms (measured 1.6e-6 and 4.3e-9 / 4.2e-9 on the ANCF engines, 3.3e-10 at 1 ms on the FFR)
+    drifts = _spinning_hub(engine, (1e-3, 5e-5), 0.25)
+    assert min(drifts) < 1e-8, drifts
 
 
 def test_stiff_beam_on_a_hub_follows_the_rigid_rotor(engine):
@@ -124,14 +119,14 @@ def test_stiff_beam_on_a_hub_follows_the_rigid_rotor(engine):
     t = result.times
     angle = stiff.torque / inertia * (t**2 / 2 - tau * t + tau**2 * (1 - np.exp(-t / tau)))
     rate = stiff.torque / inertia * (t - tau * (1 - np.exp(-t / tau)))
-    assert np.abs(result["hub_angle"] - angle).max() < 5e-5    # of 0.87 rad; measured 2.5e-5 / 1.6e-5
-    assert np.abs(result["hub_rate"] - rate).max() < 5e-4      # of 0.8 rad/s; measured 2.4e-4 / 3.6e-5
+    assert np.abs(result["hub_angle"] - angle).max() < 5e-5    # of 0.87 rad; measured 2.5e-5 / 1.6e-5 / 1.6e-5
+    assert np.abs(result["hub_rate"] - rate).max() < 5e-4      # of 0.8 rad/s; measured 2.4e-4 / 3.6e-5 / 3.6e-5
 
 
 def test_slider_mass_tending_to_zero_tends_to_the_paper_case(engine):
     specs = [SliderCrank()] + [SliderCrank(slider_mass=m) for m in (1e-3, 1e-4)]
     paper, heavy, light = run_cases([Case(s, engine, dict(t_end=0.6)) for s in specs])
-    # linear in the mass: measured ratios 9.86-9.90, the lighter 5.0e-4 rad, 8.4e-5 m, 1.7e-6 m off (0-0.6 s)
+    # linear in the mass: measured ratios 9.85-9.90, the lighter 5.0e-4 rad, 8.4e-5 m, 1.7e-6 m off (0-0.6 s)
     for output, bound in (("crank_angle", 1e-3), ("slider_x", 1.7e-4), ("rod_midpoint_deflection", 3.5e-6)):
         a, b = metrics.max_difference(heavy[output], paper[output]), metrics.max_difference(light[output], paper[output])
         assert 9.0 < a / b < 11.0 and b < bound, (output, a, b)
@@ -144,14 +139,15 @@ def test_undamped_mechanism_with_a_rigid_body_keeps_its_energy(engine):
                                               options=options)) for h in (1e-3, 5e-4)])
     coarse, fine = (metrics.energy_drift(metrics.energies(mech, r)) for r in runs)
     # relative to the largest kinetic energy, without numerical damping: the trapezoidal rule's error,
-    # second order and not accumulating, as the pendulum's own (tests/test_engine_contract.py); measured
-    # 1.89e-5 -> 4.7e-6 on both engines (1.92e-5 at the default spectral radius over 1 s)
-    assert coarse < 4e-5 and 3.5 < coarse / fine < 4.5, (coarse, fine)
+    # at least second order and not accumulating, as the pendulum's own (tests/test_engine_contract.py);
+    # measured 1.89e-5 -> 4.7e-6 on the ANCF engines (1.92e-5 at the default spectral radius over 1 s),
+    # 3.7e-5 -> 5.0e-6 on the linear FFR
+    assert coarse < 7.5e-5 and fine < 1e-5 and fine < coarse / 3.5, (coarse, fine)
 
 
 def test_a_free_body_falls(engine):
     # no joint, no initial motion, gravity alone: generalized-alpha integrates a constant
-    # acceleration exactly (measured 1.4e-14 / 1.0e-14 m)
+    # acceleration exactly (measured 1.4e-14 / 1.0e-14 / 1.1e-14 m)
     stone = RigidBody("stone", 0.3, 2e-4, position=(1.0, 0.5), angle=0.4)
     mech = Mechanism(beams=(PlacedBeam("post", Beam(0.3, elements=2, **STEEL)),), bodies=(stone,),
                      joints=(Clamp(NodeRef("post", 0)),), gravity=(0.0, -9.81),
@@ -199,7 +195,8 @@ def test_joints_of_bodies_hold(engine):
                  "flag slope": np.unwrap(np.arctan2(root[:, 3], root[:, 2])) - result["block_angle"] - 0.9}
     # kept to round-off and Newton's tolerance (measured below 4.1e-14 m and 2.1e-12 rad on every engine)
     assert all(np.abs(r).max() < 1e-10 for r in residuals.values()), {k: np.abs(r).max() for k, r in residuals.items()}
-    assert np.abs(np.hypot(root[:, 2], root[:, 3]) - 1.0).max() > 1e-7          # the clamp leaves the axial strain free
+    if get_engine(engine).axial_deformation:      # the clamp leaves the axial strain free
+        assert np.abs(np.hypot(root[:, 2], root[:, 3]) - 1.0).max() > 1e-7
     assert np.abs(result["block_angle"] - 0.1).max() > 1.0                      # the block turns on its pin
-    # the rate of a prescribed angle, from generalized-alpha's velocities: measured 5.9e-5 rad/s of 10
+    # the rate of a prescribed angle, from generalized-alpha's velocities: measured 5.9e-5 rad/s of 10 on all
     assert np.abs(result["crank_rate"] - evaluate(LINKAGE_DRIVE, t, 1)).max() < 1.2e-4

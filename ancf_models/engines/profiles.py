@@ -70,7 +70,14 @@ EXUDYN = EngineProfile(
                   "rod_midpoint_deflection": Tolerance(relative=0.005)}
            for name in ("slider-crank-eq46", "slider-crank-eq45")},
         "spin-up-beam": {"hub_angle": Tolerance(absolute=1e-8), "tip_deflection": Tolerance(relative=0.008),
-                         "tip_axial_displacement": Tolerance(relative=0.009)}},
+                         "tip_axial_displacement": Tolerance(relative=0.009)},
+        # with rigid parts: measured 1.96e-5 rad, 0.96 %; 1.0e-4 rad, 7.0e-4 rad/s, 0.48 %; 2.7e-5 rad,
+        # 2.2e-6 m, 0.37 % (docs/rigid-bodies.md)
+        "pendulum-tip-mass": {"angle": Tolerance(absolute=4e-5), "tip_deflection": Tolerance(relative=0.02)},
+        "hub-beam": {"hub_angle": Tolerance(absolute=2e-4), "hub_rate": Tolerance(absolute=1.5e-3),
+                     "tip_deflection": Tolerance(relative=0.01)},
+        "slider-crank-eq45-slider-mass": {"crank_angle": Tolerance(absolute=6e-5), "slider_x": Tolerance(absolute=5e-6),
+                                          "rod_midpoint_deflection": Tolerance(relative=0.008)}},
     line_style="-",
     continuum=True)
 
@@ -140,7 +147,15 @@ FFR = EngineProfile(
            for name, crank, slider, midpoint in (("slider-crank-eq46", 6e-4, 8e-5, 0.01),
                                                  ("slider-crank-eq45", 4e-4, 7e-5, 0.027))},
         "spin-up-beam": {"hub_angle": Tolerance(absolute=1e-8), "tip_deflection": Tolerance(relative=0.035),
-                         "tip_axial_displacement": Tolerance(relative=0.06)}},
+                         "tip_axial_displacement": Tolerance(relative=0.06)},
+        # with rigid parts: measured 1.4e-4 rad, 5.3 %; 1.6e-3 rad, 1.7e-3 rad/s, 0.81 %; 5.8e-4 rad,
+        # 5.6e-5 m, 1.0 % (docs/rigid-bodies.md)
+        "pendulum-tip-mass": {"angle": Tolerance(absolute=3e-4), "tip_deflection": Tolerance(relative=0.11)},
+        "hub-beam": {"hub_angle": Tolerance(absolute=3.5e-3), "hub_rate": Tolerance(absolute=3.5e-3),
+                     "tip_deflection": Tolerance(relative=0.017)},
+        "slider-crank-eq45-slider-mass": {"crank_angle": Tolerance(absolute=1.2e-3),
+                                          "slider_x": Tolerance(absolute=1.2e-4),
+                                          "rod_midpoint_deflection": Tolerance(relative=0.021)}},
     mesh_options=_ffr_mesh_options,
     refine=_twice_the_modes,
     line_style="-.",

@@ -54,13 +54,9 @@ CASES = (
     NamedCase("slider-crank-eq45", SliderCrank(moment="eq45"), 1.2),
     # Kane's spin-up beam (docs/spin-up.md) at its own default step
     NamedCase("spin-up-beam", SpinUpBeam(), 20.0, benchmarked=False),
-)
-#: The named cases with rigid parts (docs/rigid-bodies.md): the pendulum with a payload of half its
-#: beam's mass at the tip, the free counterpart of the spin-up beam (a hub with inertia under a
-#: torque, at its own default step), the slider-crank with a slider block of 50 g (the rod's 66 g,
-#: the crank's 33 g).  They join :data:`CASES` (and so ``validate``) once every engine of the package
-#: takes rigid bodies: the FFR engine, with its rewrite (issue 19).
-RIGID_CASES = (
+    # with rigid parts (docs/rigid-bodies.md): the pendulum with a payload of half its beam's mass at
+    # the tip, the free counterpart of the spin-up beam (a hub with inertia under a torque, at its own
+    # default step), the slider-crank with a slider block of 50 g (the rod's 66 g, the crank's 33 g)
     NamedCase("pendulum-tip-mass", Pendulum(tip_mass=2.0), 1.0, benchmarked=False),
     NamedCase("hub-beam", HubBeam(), 8.0, benchmarked=False),
     NamedCase("slider-crank-eq45-slider-mass", SliderCrank(moment="eq45", slider_mass=0.05), 1.2, benchmarked=False),

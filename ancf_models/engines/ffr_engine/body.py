@@ -10,9 +10,9 @@ eq. 44 holds, ``S e = R + A S_l q_f``.
 Reference conditions fix the frame to the body by three conditions on the
 body-frame nodal coordinates, which remove the three rigid-body modes:
 
-- ``"clamped"`` at node k: the node's position is the frame's point
-  ``(s_k, 0)`` and its slope points along the frame's x axis (the slope's
-  length, the axial strain there, stays free);
+- ``"clamped"`` at node k: the node is the frame's origin (the beam's
+  nodes lie at ``(s - s_k, 0)`` in the frame) and its slope points along the
+  frame's x axis (the slope's length, the axial strain there, stays free);
 - ``"supported"``: node 0 at the origin and the last node on the x axis (the
   frame's x axis is the chord, as in eq. 39-41 of the paper).
 
@@ -70,7 +70,10 @@ class FlexibleBody:
 
     placed: the :class:`~ancf_models.model.mechanism.PlacedBeam`; frame: ``("clamped", k)``
     or ``("supported", None)`` (see the module documentation); modes: how many
-    elastic modes to keep.
+    elastic modes to keep; masses: ``(element, local x (m), mass (kg))`` of the point masses on
+    the beam, whose ``m S^T S`` (eq. 2 at the point) joins the mass matrix of eq. 8, so that the
+    modes, the invariants and gravity carry them, and whose axial inertial forces (centrifugal,
+    axial acceleration) join the geometric stiffness of unit loads as point forces.
 
     Attributes: ``size`` (3 + modes), ``nodes`` (N), ``arc`` (nodes' arc lengths, m),
     ``origin_arc`` (the frame origin's, m), ``reference_shape`` (e_bar0, (4N,)),
@@ -80,18 +83,19 @@ class FlexibleBody:
     module documentation, ``unit`` (scale of each coordinate for Newton's error norm).
     """
 
-    def __init__(self, placed, frame: tuple, modes: int | None, shortening: bool = False, default: int = 8):
-        self.placed, self.frame = placed, frame
+    def __init__(self, placed, frame: tuple, modes: int | None, shortening: bool = False, default: int = 8,
+                 masses: tuple = ()):
+        self.placed, self.frame, self.name = placed, frame, placed.name
         beam = placed.beam
         self.nodes, self.element_length = beam.elements + 1, beam.element_length
         l = beam.element_length
         self.mass_matrix = elements.assembled([elements.mass_matrix(beam.mass_per_length, l)] * beam.elements)
+        for element, x, mass in masses:
+            position = elements.point_rows(beam.elements, l, element, x)[:2]
+            self.mass_matrix += mass * position.T @ position
         linear = elements.assembled([elements.stiffness_matrix(beam.axial_stiffness, beam.bending_stiffness, l)]
                                     * beam.elements)
         self.arc = np.linspace(0.0, beam.length, self.nodes)
-        shape = np.zeros((self.nodes, 4))
-        shape[:, 0], shape[:, 2] = self.arc, 1.0
-        self.reference_shape = shape.ravel()
         kind, node = frame
         if kind == "clamped":
             fixed = [4 * node, 4 * node + 1, 4 * node + 3]
@@ -101,6 +105,10 @@ class FlexibleBody:
             self.origin_arc = 0.0
         else:
             raise ValueError(f"frame must be ('clamped', node) or ('supported', None), got {frame!r}")
+        # in the frame, whose origin is the clamped node (the first node when supported)
+        shape = np.zeros((self.nodes, 4))
+        shape[:, 0], shape[:, 2] = self.arc - self.origin_arc, 1.0
+        self.reference_shape = shape.ravel()
         free = np.setdiff1d(np.arange(4 * self.nodes), fixed)
         values, vectors = eigh(linear[np.ix_(free, free)], self.mass_matrix[np.ix_(free, free)])
         shapes = np.zeros((4 * self.nodes, len(values)))
@@ -119,6 +127,10 @@ class FlexibleBody:
         self._invariants()
         self.centrifugal = self._modal_geometric(self._centrifugal_force, ())
         self.axial_load = self._modal_geometric(self._acceleration_force, ())
+        for element, x, mass in masses:   # a point mass's axial inertia: a point force on the beam
+            arc = element * l + x
+            self.centrifugal = self.centrifugal + mass * (arc - self.origin_arc) * self.point_geometric(arc)
+            self.axial_load = self.axial_load + mass * self.point_geometric(arc)
         #: D(s) of every node (N, modes, modes) when the kinematics keep the shortening, else None
         self.node_shortening = self._node_shortening() if shortening else None
         # Newton's error norm: R per length, theta as it is, q by its mode's largest nodal
@@ -278,7 +290,7 @@ class FlexibleBody:
         kind, k = self.frame
         if kind == "clamped":
             theta = math.atan2(nodes[k, 3], nodes[k, 2])
-            origin = nodes[k, :2] - rotation(theta) @ np.array([self.arc[k], 0.0])
+            origin = nodes[k, :2]
         else:
             chord = nodes[-1, :2] - nodes[0, :2]
             theta, origin = math.atan2(chord[1], chord[0]), nodes[0, :2]

@@ -75,7 +75,7 @@ def mass_and_joints(system) -> tuple:
     mass[layout.theta, layout.theta] = inertias
     m_tf = system.turn_modes + y[0, system.cols.coupling]
     mass[layout.mode_theta, layout.modes] = mass[layout.modes, layout.mode_theta] = m_tf
-    g_jac = (pts.constraints_conj @ pts.jacobian_at(turned, at, short)).real
+    g_jac = pts.gradient(pts.jacobian_at(turned, at, short))
     return mass, g_jac.T.copy(), g_jac
 
 

@@ -6,9 +6,13 @@ complex numbers stacked as ``[positions; slopes]`` (2P entries for P points):
 in the body frame ``local = local0 + modes @ q`` and globally
 ``e = R_owner + A local`` for positions, ``A local`` for slopes.
 
-Joints are rows of ``Re(conj(C) e) = c`` (complex coefficients ``C``: ``x + i y``
-weights of a point's position or slope); a row's multiplier acts on the points
-with the nodal forces ``C^T lambda``.  Loads: point forces (eq. 17), moments on
+Joints are rows of ``Re(conj(C) e) + D z = c`` (complex coefficients ``C``: ``x + i y``
+weights of a point's position or slope; ``D`` real coefficients of the frames' angles, for
+a beam clamped to a rigid body: its frame is clamped at that node, so that the node's slope
+turns with the body when the frames' angles keep their difference); a row's multiplier acts
+on the points with the nodal forces ``C^T lambda`` and on the frames with ``D^T lambda``.
+The points of rigid bodies (:mod:`.rigid`) have no modes and the body's x axis as slope.
+Loads: point forces (eq. 17), moments on
 a point's slope (eq. 23: ``i M / conj(t)``), spring-dampers between two points'
 positions (eq. 24).
 """
@@ -19,8 +23,8 @@ import math
 import numpy as np
 import scipy.linalg
 
-from ...model.mechanism import Clamp, Moment, Pin, PinToGround, PointForce, Slider, SpringDamper
-from ...model.refs import NodeRef
+from ...model.mechanism import Clamp, ClampToBody, Moment, Pin, PinToGround, PointForce, Slider, SpringDamper
+from ...model.refs import BodyPoint, NodeRef
 
 
 class Points:
@@ -39,12 +43,12 @@ class Points:
         self._index: dict = {}
         found: list = []
         for item in mech.joints + mech.loads:
-            for name in ("node", "node_a", "node_b"):
+            for name in ("node", "node_a", "node_b", "point"):
                 key = self._key(getattr(item, name, None))
                 if key is not None and key not in self._index:
                     self._index[key] = len(found)
                     b = system.body_names[key[0]]
-                    found.append((b, *system.bodies[b].point(key[1], key[2])))
+                    found.append((b, *system.bodies[b].point(*key[1:])))
         owners, arcs, local0, slope0, position, slope = zip(*found) if found else ((),) * 6
         size = self.size = len(arcs)
         nb, nf = system.nb, system.nf
@@ -97,11 +101,22 @@ class Points:
         self.shortens = bool(entries)
 
     def _key(self, where):
-        """``(beam, element, local x)`` of a NodeRef or BeamPoint (None for None)."""
+        """``(beam, element, local x)`` of a NodeRef or BeamPoint, ``(body, local x, local y)`` of a
+        BodyPoint (None for None)."""
         if where is None:
             return None
+        if isinstance(where, BodyPoint):
+            return (where.body, *where.local)
         mech = self.system.mechanism
         return mech.element_point(mech.node(where) if isinstance(where, NodeRef) else where)
+
+    def _reference(self, where) -> np.ndarray:
+        """The reference ``[x, y, x', y']`` of a node's or body point's entries (a body point's slope:
+        the body's x axis)."""
+        mech = self.system.mechanism
+        if isinstance(where, BodyPoint):
+            return np.concatenate([mech.position(where), mech.body(where.body).frame()[2:]])
+        return mech.reference(where)
 
     def _entry(self, where, slope: bool = False) -> int:
         """The entry of a place's position (or slope) in ``[positions; slopes]``."""
@@ -109,24 +124,35 @@ class Points:
 
     # ------------------------------------------------------------ joints
     def _joints(self, mech) -> None:
-        rows, values = [], []
+        rows, values, frames = [], [], []
+        system = self.system
 
-        def row(weights: dict, value: float):
+        def row(weights: dict, value: float, frame: dict | None = None):
             r = np.zeros(2 * self.size, dtype=complex)
             for entry, w in weights.items():
                 r[entry] += w
+            d = np.zeros(system.n)
+            for column, w in (frame or {}).items():
+                d[column] += w
             rows.append(r)
             values.append(value)
+            frames.append(d)
 
         self._driven = []   # (row, slope entry, reference slope angle, angle law) of driven clamps
         self._sliding = []  # (row, reference value, factor, position law) of driven sliders' rows
         for joint in mech.joints:
-            if isinstance(joint, Pin):
-                a, b = self._entry(joint.node_a), self._entry(joint.node_b)
+            if isinstance(joint, (Pin, ClampToBody)):
+                ends = (joint.node_a, joint.node_b) if isinstance(joint, Pin) else (joint.node, joint.point)
+                a, b = (self._entry(end) for end in ends)
                 for unit in (1.0, 1j):
                     row({a: unit, b: -unit}, 0.0)
+                if isinstance(joint, ClampToBody):   # the beam's frame, clamped at the node, turns with the body
+                    beam, body = system.body_names[joint.node.beam], system.body_names[joint.point.body]
+                    slope = mech.reference(joint.node)
+                    turn = math.atan2(slope[3], slope[2]) - mech.body(joint.point.body).angle
+                    row({}, turn, {2 * system.nb + beam: 1.0, 2 * system.nb + body: -1.0})
                 continue
-            p, ref = self._entry(joint.node), mech.reference(joint.node)
+            p, ref = self._entry(joint.node), self._reference(joint.node)
             if isinstance(joint, Slider) and joint.driven:
                 for c, unit in enumerate((1.0, 1j)):
                     self._sliding.append((len(rows), ref[c], float(joint.tangent[c]), joint.position))
@@ -149,7 +175,9 @@ class Points:
                 raise ValueError(f"the FFR engine does not know the joint {joint!r}")
         self.matrix = np.array(rows, dtype=complex).reshape(len(rows), 2 * self.size)
         self.values = np.array(values, dtype=float)
+        self.frame_matrix = np.array(frames).reshape(len(rows), system.n)
         self._drop_redundant()
+        self.framed = bool(np.any(self.frame_matrix))
         self.rows = len(self.values)
         self.constraints_conj = self.matrix.conj()
         self.constraints_t = self.matrix.T.copy()
@@ -166,7 +194,7 @@ class Points:
         others would make Newton's matrix singular.  ``redundant`` counts those dropped.
         """
         system = self.system
-        jac = (self.matrix.conj() @ self.jacobian(system.reference())).real
+        jac = (self.matrix.conj() @ self.jacobian(system.reference())).real + self.frame_matrix
         self.redundant = 0
         if not len(jac):
             return
@@ -175,7 +203,7 @@ class Points:
         rank = int(np.sum(diagonal > 1e-10 * max(1.0, diagonal.max())))
         keep = np.sort(order[:rank])
         self.redundant = len(jac) - rank
-        self.matrix, self.values = self.matrix[keep], self.values[keep]
+        self.matrix, self.values, self.frame_matrix = self.matrix[keep], self.values[keep], self.frame_matrix[keep]
         position = {int(old): new for new, old in enumerate(keep)}
         self._driven = [(position[row[0]], *row[1:]) for row in self._driven if row[0] in position]
         self._sliding = [(position[row[0]], *row[1:]) for row in self._sliding if row[0] in position]
@@ -321,6 +349,10 @@ class Points:
                     + self.spring_damping * (rates[a] - rates[b]))
             f = f + self.spring_scatter @ on_b
         return f
+
+    def gradient(self, jacobian: np.ndarray) -> np.ndarray:
+        """The joint rows' gradient ``G = Re(conj(C) de/dz) + D`` (rows, n) from the points' ``de/dz``."""
+        return (self.constraints_conj @ jacobian).real + self.frame_matrix
 
     def jacobian(self, z: np.ndarray) -> np.ndarray:
         """``de/dz`` (2P, n, complex) of every point's position and slope at ``z``."""

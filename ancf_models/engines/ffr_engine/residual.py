@@ -178,6 +178,9 @@ class Residual:
                 modal -= local_force[pts.short_entries].real @ short
             thetas += (pts.sum_all @ (at.conjugate() * local_force)).imag
         np.subtract((pts.constraints_conj @ e).real, pts.values, out=violation)
+        if pts.framed:   # rows on the frames' angles, and their multipliers' moments on the frames
+            violation += pts.frame_matrix @ self.state[0]
+            out[:system.n] += pts.frame_matrix.T @ lam
         if scale != 1.0:
             violation *= scale
         system.last = (turns, ws, inertias, locals_, means, self._y, e, force, turned, at, short)

@@ -15,11 +15,7 @@ from .system import FFRSystem
 
 
 def build(mechanism, options: dict) -> FFRSystem:
-    """The :class:`~.system.FFRSystem` of ``mechanism`` under the engine ``options`` (checked); ValueError
-    for rigid bodies and point masses, which it does not take yet."""
-    if mechanism.bodies or mechanism.point_masses:
-        raise ValueError("the ffr engine does not take rigid bodies or point masses yet; use the exudyn or "
-                         "the reference engine")
+    """The :class:`~.system.FFRSystem` of ``mechanism`` under the engine ``options`` (checked)."""
     merged = engine_options(options, mechanism)
     return FFRSystem(mechanism, merged["modes"], merged["stiffening"])
 
@@ -75,11 +71,12 @@ class FFREngine(Engine):
             jacobian[:, rows] = body.jacobian(p)
             nodal.append(jacobian)
         points = system.points
-        jac = (points.constraints_conj @ points.jacobian(z)).real
+        jac = points.gradient(points.jacobian(z))
         basis = scipy.linalg.null_space(jac) if len(jac) else np.eye(system.n)
         values, vectors = scipy.linalg.eigh(basis.T @ stiffness @ basis, basis.T @ mass @ basis)
-        shapes = (np.concatenate(nodal) @ basis @ vectors).reshape(-1, 4, len(values))
-        reference = np.concatenate([body.coordinates(body.reference_coordinates()) for body in system.bodies])
+        beams = len(mechanism.beams)   # the beams' nodes (the rigid bodies' frames left out)
+        shapes = (np.concatenate(nodal[:beams]) @ basis @ vectors).reshape(-1, 4, len(values))
+        reference = np.concatenate([body.coordinates(body.reference_coordinates()) for body in system.bodies[:beams]])
         return bending_frequencies(reference.reshape(-1, 4), np.sqrt(np.clip(values, 0.0, None)), shapes, count)
 
     def _report(self, system, run, nodes, velocities) -> EngineRun:
@@ -91,7 +88,7 @@ class FFREngine(Engine):
             if velocities:
                 speeds[ref] = rates[b][:, dofs]
         info = dict(run.info)
-        info["modes"] = {body.placed.name: body.modes for body in system.bodies}
+        info["modes"] = {body.name: body.modes for body in system.bodies[:len(system.mechanism.beams)]}
         info["small_deformation"] = system.small_deformation(run.positions, run.times, SMALL_ROTATION)
         return EngineRun(np.asarray(run.times, dtype=float), table, run.steps, run.newton_iterations,
                          run.solve_time, info, velocities=speeds if velocities else None)

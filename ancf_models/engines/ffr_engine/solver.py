@@ -259,7 +259,7 @@ def consistent_accelerations(system, z, v, values, t: float) -> np.ndarray:
     rates = pts.rates(turned, local, short, v)
     target = (-(pts.constraints_conj @ pts.convective(turned, local, short, v)).real
               - pts.driven_terms(e, rates))
-    jac = (pts.constraints_conj @ pts.jacobian_at(turned, local, short)).real
+    jac = pts.gradient(pts.jacobian_at(turned, local, short))
     with np.errstate(all="ignore"):
         for _ in range(10):
             r = system.residual(system.state(z, v, y[:n]), y[n:], values)

@@ -30,23 +30,41 @@ import numpy as np
 
 from ...errors import SimulationError
 from ...model.laws import constant_laws, pieces_on
-from ...model.mechanism import Clamp, PinToGround, Slider
-from ...model.refs import NodeRef
+from ...model.mechanism import Clamp, ClampToBody, PinToGround, Slider
+from ...model.refs import BodyRef, NodeRef
 from .body import FlexibleBody, pairs
 from .options import DEFAULT_MODES, NAME
 from .points import Points
 from .residual import Residual, block_rows
+from .rigid import RigidPart
 from .stiffening import Stiffening
 
 
 def frame_of_beam(mechanism, placed) -> tuple:
-    """The reference conditions of a beam's frame: ``("clamped", k)`` at the first of its
-    nodes that a joint fixes to ground or moves along a prescribed path (PinToGround, Clamp,
-    a driven Slider), else ``("supported", None)`` (the chord frame)."""
-    grounded = sorted(mechanism.node(j.node).index for j in mechanism.joints
-                      if (isinstance(j, (PinToGround, Clamp)) or (isinstance(j, Slider) and j.driven))
-                      and isinstance(j.node, NodeRef) and j.node.beam == placed.name)
+    """The reference conditions of a beam's frame: ``("clamped", k)`` at the node clamped to a
+    rigid body (ClampToBody: the frame then turns with the body), else at the first of its nodes
+    that a joint fixes to ground or moves along a prescribed path (PinToGround, Clamp, a driven
+    Slider), else ``("supported", None)`` (the chord frame).  ValueError for a beam clamped to
+    bodies at two nodes, which one frame cannot follow."""
+    on_bodies = sorted({mechanism.node(j.node).index for j in mechanism.joints
+                        if isinstance(j, ClampToBody) and j.node.beam == placed.name})
+    if len(on_bodies) > 1:
+        raise ValueError(f"the FFR engine clamps a beam to rigid bodies at one node at most; beam "
+                         f"{placed.name!r} is clamped to bodies at nodes {on_bodies}")
+    grounded = on_bodies or sorted(mechanism.node(j.node).index for j in mechanism.joints
+                                   if (isinstance(j, (PinToGround, Clamp)) or (isinstance(j, Slider) and j.driven))
+                                   and isinstance(j.node, NodeRef) and j.node.beam == placed.name)
     return ("clamped", grounded[0]) if grounded else ("supported", None)
+
+
+def _point_masses(mechanism, placed) -> tuple:
+    """``(element, local x (m), mass (kg))`` of every point mass on the beam ``placed``."""
+    out = []
+    for point in mechanism.point_masses:
+        beam, element, x = mechanism.element_point(point.where)
+        if beam == placed.name:
+            out.append((element, x, point.mass))
+    return tuple(out)
 
 
 class FFRSystem:
@@ -54,24 +72,28 @@ class FFRSystem:
 
     modes: beam name -> elastic modes (None: :data:`~.options.DEFAULT_MODES`, fewer if
     the mesh has fewer); stiffening: ``"geometric"`` or ``"none"``.
-    Attributes: ``bodies``, ``n`` (generalized coordinates), ``nb`` (bodies), ``nf``
+    Attributes: ``bodies`` (a :class:`~.body.FlexibleBody` per beam, with its point masses in
+    its mass matrix, then a :class:`~.rigid.RigidPart` per rigid body), ``n`` (generalized
+    coordinates), ``nb`` (bodies), ``nf``
     (modal coordinates), ``points`` (:class:`~.points.Points`), ``unit`` (scale of each
     coordinate for error norms), ``redundant`` (joint rows dropped).
     """
 
     def __init__(self, mechanism, modes: dict, stiffening: str):
         self.mechanism = mechanism
-        self.bodies = []
+        self.bodies: list = []
         for placed in mechanism.beams:
             self.bodies.append(FlexibleBody(placed, frame_of_beam(mechanism, placed), modes.get(placed.name),
-                                            stiffening == "geometric", DEFAULT_MODES))
+                                            stiffening == "geometric", DEFAULT_MODES, _point_masses(mechanism, placed)))
+        length = max(b.beam.length for b in mechanism.beams)
+        self.bodies += [RigidPart(body, length) for body in mechanism.bodies]
         bodies = self.bodies
         nb = self.nb = len(bodies)
         self.mode_offsets = np.cumsum([0] + [b.modes for b in bodies])[:-1]
         nf = self.nf = int(sum(b.modes for b in bodies))
         self.n = 3 * nb + nf
         self.owner = np.repeat(np.arange(nb), [b.modes for b in bodies])     # body of each mode
-        self.body_names = {b.placed.name: i for i, b in enumerate(bodies)}
+        self.body_names = {b.name: i for i, b in enumerate(bodies)}
         self.unit = np.concatenate([np.concatenate([b.unit[:2] for b in bodies]), [b.unit[2] for b in bodies],
                                     np.concatenate([b.unit[3:] for b in bodies])])
         # the invariants, stacked
@@ -109,7 +131,9 @@ class FFRSystem:
                                np.arange(start, start + self.bodies[b].modes)]).astype(int)
 
     def dofs(self, ref) -> tuple:
-        """``(body index, its four nodal coordinates)`` of a NodeRef."""
+        """``(body index, its four nodal coordinates)`` of a NodeRef, ``(body index, its frame)`` of a BodyRef."""
+        if isinstance(ref, BodyRef):
+            return self.body_names[ref.body], np.arange(4)
         ref = self.mechanism.node(ref)
         return self.body_names[ref.beam], np.arange(4 * ref.index, 4 * ref.index + 4)
 
@@ -181,24 +205,24 @@ class FFRSystem:
         """Raise SimulationError when a body's elastic displacement exceeds its beam's length
         at any of the samples ``zs``: linear modes cannot describe that, and it means the modal
         coordinates diverged."""
-        for b, body in enumerate(self.bodies):
+        for b, body in enumerate(self.bodies[:len(self.mechanism.beams)]):
             q = self.body_coordinates(zs, b)[:, 3:]
             moved = np.abs(pairs(q @ body.basis.T)[:, 0::2]).max(axis=1)
             bad = ~(moved <= body.placed.beam.length)
             if np.any(bad):
                 k = int(np.argmax(bad))
-                raise SimulationError(NAME, float(times[k]), f"the modal deformation of beam {body.placed.name!r} "
+                raise SimulationError(NAME, float(times[k]), f"the modal deformation of beam {body.name!r} "
                                       f"({moved[k]:.3g} m) exceeds its length: the linear modes diverged")
 
     def small_deformation(self, zs: np.ndarray, times: np.ndarray, limit: float) -> dict:
         """How far the samples ``zs`` are from the small-deformation range of the linear modes:
         the largest elastic rotation of any cross-section (rad), where and when, against ``limit``."""
-        worst = (0.0, self.bodies[0].placed.name, float(times[0]))
-        for b, body in enumerate(self.bodies):
+        worst = (0.0, self.bodies[0].name, float(times[0]))
+        for b, body in enumerate(self.bodies[:len(self.mechanism.beams)]):
             rotation = body.elastic_rotation(self.body_coordinates(zs, b)[:, 3:])
             k = int(np.argmax(rotation))
             if rotation[k] > worst[0]:
-                worst = (float(rotation[k]), body.placed.name, float(times[k]))
+                worst = (float(rotation[k]), body.name, float(times[k]))
         return {"measure": "largest elastic rotation of a cross-section in its body's frame (rad)",
                 "elastic_rotation": worst[0], "beam": worst[1], "time": worst[2], "limit": limit,
                 "within": worst[0] <= limit}
