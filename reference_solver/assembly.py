@@ -293,8 +293,9 @@ class System:
         return constant_laws(self.laws())
 
     def unloaded(self) -> LoadState:
-        """The :class:`LoadState` of no load at all (no gravity either)."""
-        return LoadState(np.zeros(self.n), np.zeros(len(self._moments)))
+        """The :class:`LoadState` of no load at all (no gravity either): every law zero, so that the
+        torques of forces at body points vanish too."""
+        return LoadState(np.zeros(self.n), np.zeros(len(self._moments)), np.zeros(len(self._point_forces)))
 
     def loads_at(self, t: float, pieces: tuple, factor: float = 1.0) -> LoadState:
         """The :class:`LoadState` at time ``t`` (s) with smooth ``pieces``, scaled by ``factor``."""

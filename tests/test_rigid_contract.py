@@ -1,18 +1,19 @@
 """Rigid bodies and point masses on every engine, against exact answers: the stiff pendulum with
-a tip mass (a point, a pinned body, a clamped body with inertia) and the rigid compound pendulum,
-the angular momentum of a free hub and beam, a stiff beam on a hub under a torque and the rigid
-rotor, the slider-crank's slider mass tending to zero, energy, a free body falling, and the joints
-of bodies kept.  Tolerances came from measurements, quoted beside them (Exudyn / reference / FFR
-where they differ)."""
+a tip mass (a point, a pinned body, a clamped body with inertia; a point mass inside an element)
+and the rigid compound pendulum, the angular momentum of a free hub and beam, a stiff beam on a hub
+under a torque and the rigid rotor, the slider-crank's slider mass tending to zero, energy, a free
+body falling, the joints of bodies kept, and a force at a body point turning its body.  Tolerances
+came from measurements, quoted beside them (Exudyn / reference / FFR where they differ)."""
 import dataclasses
 import math
 
 import numpy as np
 import pytest
 
-from ancf_models import (AngularVelocity, Beam, BodyAngle, BodyPoint, BodyRef, ChordAngle, Clamp, ClampToBody,
-                         Coordinate, Mechanism, NodeRef, Pendulum, Pin, PinToGround, PlacedBeam, PointMass, RigidBody,
-                         RigidMotion, Slider, SliderCrank, SpinUp, TransverseDeflection, metrics, simulate)
+from ancf_models import (AngularVelocity, Beam, BeamPoint, BodyAngle, BodyPoint, BodyRef, ChordAngle, Clamp,
+                         ClampToBody, Constant, Coordinate, Mechanism, NodeRef, Pendulum, Pin, PinToGround, PlacedBeam,
+                         PointForce, PointMass, RigidBody, RigidMotion, Slider, SliderCrank, SpinUp,
+                         TransverseDeflection, metrics, simulate)
 from ancf_models.engines import get_engine
 from ancf_models.model.laws import evaluate
 from ancf_models.problems.hub import HubBeam
@@ -40,7 +41,8 @@ def _tip_parts(pendulum: Pendulum, kind: str, name: str = "", y: float = 0.0) ->
     """The parts of ``pendulum`` (horizontal, its pin at (0, ``y``), its beam and body names prefixed with
     ``name``) with a tip mass equal to its beam's: a point mass, a body pinned at its centre (it turns
     freely, so it swings as a point), or a disc clamped 5 cm beyond the tip (its inertia adds), whose
-    angle it reports too; outputs ``angle`` and ``tip_deflection`` (prefixed)."""
+    angle it reports too; or that mass at 0.55 of the beam, inside an element; outputs ``angle`` and
+    ``tip_deflection`` (prefixed)."""
     beam, body = f"{name}beam", f"{name}tip"
     pin, tip, mass = NodeRef(beam, 0), NodeRef(beam, -1), pendulum.beam.mass_per_length * pendulum.length
     parts = dict(beams=[PlacedBeam(beam, pendulum.beam, start=(0.0, y))], joints=[PinToGround(pin)], bodies=[],
@@ -48,6 +50,8 @@ def _tip_parts(pendulum: Pendulum, kind: str, name: str = "", y: float = 0.0) ->
                                            TransverseDeflection(f"{name}tip_deflection", pin, tip)])
     if kind == "point mass":
         parts["point_masses"].append(PointMass(tip, mass))
+    elif kind == "mass inside an element":
+        parts["point_masses"].append(PointMass(BeamPoint(beam, 0.55), mass))
     elif kind == "pinned body":
         parts["bodies"].append(RigidBody(body, mass, 1e-3, position=(0.4, y)))
         parts["joints"].append(Pin(tip, BodyPoint(body)))
@@ -63,25 +67,29 @@ def _with_tip(pendulum: Pendulum, kind: str) -> Mechanism:
     return Mechanism(gravity=(0.0, -pendulum.gravity), **_tip_parts(pendulum, kind))
 
 
-#: The three tip masses of :func:`_tip_parts`, with the distance (m) of their centres from the pin.
-TIPS = {"point mass": 0.4, "pinned body": 0.4, "clamped body": 0.45}
+#: The masses of :func:`_tip_parts`: the distance (m) of their centres from the pin, and the bound
+#: (rad) on the angle's difference from the rigid compound pendulum, from the measured (Exudyn /
+#: reference / FFR) 7.6e-6, 7.6e-6, 7.7e-6 / 7.6e-6, 7.6e-6, 7.7e-6 / 1.9e-6, 5.9e-6, 8.0e-6 and, inside
+#: an element (a faster pendulum, its step error larger), 1.17e-5 / 1.17e-5 / 5.8e-6; the issue asks 1e-4.
+TIPS = {"point mass": (0.4, 1.6e-5), "pinned body": (0.4, 1.6e-5), "clamped body": (0.45, 1.6e-5),
+        "mass inside an element": (0.22, 2.4e-5)}
 
 
 def test_stiff_pendulum_with_a_tip_mass_follows_the_rigid_compound_pendulum(engine):
-    # the three side by side, 1 m apart, in one run: they move independently
+    # the four side by side, 1 m apart, in one run: they move independently
     parts = [_tip_parts(STIFF, kind, f"{kind}/", -float(k)) for k, kind in enumerate(TIPS)]
     mech = Mechanism(gravity=(0.0, -9.81), **{key: tuple(v for p in parts for v in p[key]) for key in parts[0]})
     result = simulate(mech, engine, t_end=0.5, step=5e-4)
-    for kind, distance in TIPS.items():
+    exact = {}
+    for kind, (distance, bound) in TIPS.items():
         inertia = BEAM_MASS * (0.4**2 / 3 + distance**2) + (1e-3 if kind == "clamped body" else 0.0)
-        exact = _compound_pendulum(result.times, inertia, BEAM_MASS * (0.2 + distance))
-        # measured 7.7e-6, 7.7e-6, 7.8e-6 / 7.6e-6, 7.5e-6, 7.7e-6 / 1.9e-6, 5.9e-6, 8.0e-6 (the issue asks 1e-4)
-        assert np.abs(result[f"{kind}/angle"] - exact).max() < 2e-5, kind
+        exact[kind] = _compound_pendulum(result.times, inertia, BEAM_MASS * (0.2 + distance))
+        assert np.abs(result[f"{kind}/angle"] - exact[kind]).max() < bound, kind
     slope = result.coordinates[NodeRef("clamped body/beam", 10)][:, 2:]
     # the disc turns with the beam's tip: its angle is the tip slope's direction, kept to Newton's
     # tolerance by an engine with multipliers (measured 1.3e-13 / 4.4e-16 / 0); the slope's elastic turn 2.7e-5
     assert np.abs(result["clamped body/disc_angle"] - np.arctan2(slope[:, 1], slope[:, 0])).max() < 1e-10
-    assert np.abs(result["clamped body/disc_angle"] - exact).max() < 6e-5
+    assert np.abs(result["clamped body/disc_angle"] - exact["clamped body"]).max() < 6e-5
 
 
 # On the ANCF engines generalized-alpha keeps linear momentum but not angular momentum: the drift
@@ -200,3 +208,17 @@ def test_joints_of_bodies_hold(engine):
     assert np.abs(result["block_angle"] - 0.1).max() > 1.0                      # the block turns on its pin
     # the rate of a prescribed angle, from generalized-alpha's velocities: measured 5.9e-5 rad/s of 10 on all
     assert np.abs(result["crank_rate"] - evaluate(LINKAGE_DRIVE, t, 1)).max() < 1.2e-4
+
+
+def test_a_force_at_a_body_point_turns_the_body(engine):
+    # a wheel pinned at its centre, a dead force F along -y at its rim point (r, 0): the torque
+    # -r F cos(theta) turns with it, J theta'' = -r F cos(theta), a pendulum's equation
+    wheel = RigidBody("wheel", 2.0, 0.05, position=(1.0, 0.5))
+    mech = Mechanism(beams=(PlacedBeam("post", Beam(0.3, elements=2, **STEEL)),), bodies=(wheel,),
+                     joints=(Clamp(NodeRef("post", 0)), PinToGround(BodyPoint("wheel"))),
+                     loads=(PointForce(BodyPoint("wheel", (0.2, 0.0)), (0.0, -1.0), Constant(3.0)),),
+                     outputs=(BodyAngle("angle", "wheel"),))
+    result = simulate(mech, engine, t_end=0.5, sample=1e-2)
+    exact = _compound_pendulum(result.times, 0.05, 0.2 * 3.0 / 9.81)
+    # measured 1.55e-6 rad on all three (the step's error; it swings to -1.40 rad)
+    assert exact.min() < -1.0 and np.abs(result["angle"] - exact).max() < 3e-6, np.abs(result["angle"] - exact).max()
