@@ -18,6 +18,7 @@ import os
 import re
 import signal
 import sys
+import textwrap
 from pathlib import Path
 
 from . import folders, interrupts, progress
@@ -40,11 +41,24 @@ PROG = "ancf-models"
 _NEGATIVE_NUMBER = re.compile(r"^-(\d+\.?\d*|\.\d+)([eE][-+]?\d+)?$|^-(inf|nan)$", re.IGNORECASE)
 
 
+class _Formatter(argparse.HelpFormatter):
+    """Help wrapped between words only: a name with hyphens (``hub-beam``) is never split at one."""
+
+    def _split_lines(self, text, width):
+        return textwrap.wrap(" ".join(text.split()), width, break_on_hyphens=False)
+
+    def _fill_text(self, text, width, indent):
+        return textwrap.fill(" ".join(text.split()), width, initial_indent=indent, subsequent_indent=indent,
+                             break_on_hyphens=False)
+
+
 class _Parser(argparse.ArgumentParser):
-    """argparse that raises ValueError instead of exiting, so that errors share one path, and that
-    takes a negative number in any notation (``--step -1e-3``) as a value, not as an option."""
+    """argparse that raises ValueError instead of exiting, so that errors share one path, that
+    takes a negative number in any notation (``--step -1e-3``) as a value, not as an option, and
+    that wraps its help between words (:class:`_Formatter`)."""
 
     def __init__(self, *args, **kwargs):
+        kwargs.setdefault("formatter_class", _Formatter)
         super().__init__(*args, **kwargs)
         self._negative_number_matcher = _NEGATIVE_NUMBER
 
