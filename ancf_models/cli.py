@@ -375,7 +375,8 @@ def parser(prog: str = PROG) -> argparse.ArgumentParser:
                      help="also run at half the step and on twice the elements (the FFR: twice the modes) and "
                           "estimate each output's largest error (in the summary and the CSV's record)")
     run.add_argument("--shapes", metavar="FILE.png",
-                     help="draw the mechanism at several instants (the beams' curves of eq. 2, coloured by time)")
+                     help="draw the mechanism at several instants (the beams' curves of eq. 2, the rigid bodies "
+                          "and point masses, coloured by time)")
     run.add_argument("--animate", metavar="FILE.gif", help="write an animation of the motion (GIF)")
     run.add_argument("--magnify", type=float, default=1.0, metavar="K",
                      help="magnify the elastic deformation (relative to each beam's chord) in --shapes and "

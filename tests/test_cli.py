@@ -136,8 +136,8 @@ def test_help_matches_the_program(capsys):
     static = _help(["static", "-h"], capsys)
     assert "modes.rod" not in static and "key path" not in static and "load_parameter" in static
     run = " ".join(_help(["run", "-h"], capsys).split())
-    assert "--step H time step (s); default: the model's (pendulum 0.001, slider-crank 0.001, spin-up-beam 0.01)" \
-        in run
+    assert ("--step H time step (s); default: the model's (pendulum 0.001, slider-crank 0.001, spin-up-beam 0.01, "
+            "hub-beam 0.01)") in run
 
 
 def test_negative_step_is_a_value_refused_as_bad_input(capsys):
