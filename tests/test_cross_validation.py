@@ -50,6 +50,7 @@ def test_validation_table_gives_allowed_values_and_what_it_leaves_out(validation
     for row, line in zip(rows, lines[2:]):
         fields = line.split()
         assert fields[:3] == [row.benchmark, row.engine, row.output] and fields[4] == row.unit, line
+        assert line[lines[0].index("engine"):].startswith(row.engine), line     # the columns line up
         assert float(fields[3]) == pytest.approx(row.max_difference, rel=6e-3)
         assert float(fields[6]) == pytest.approx(row.allowed, rel=6e-3) and fields[7] == f"{100 * row.used:.0f}%"
     assert lines[-1] == "not compared: pendulum ffr tip_deflection: no tolerance in the engine's profile"

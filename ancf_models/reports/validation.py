@@ -16,11 +16,12 @@ def format_table(rows, skipped=()) -> str:
     difference over the reference's peak magnitude, ``used`` the difference over the allowed value
     and ``tolerance`` how the allowed value is given (absolute, or a fraction of the peak).
     """
-    head = (f"{'benchmark':<18} {'engine':<7} {'output':<24} {'max |diff|':>10} {'unit':<4} {'diff/peak':>9} "
+    width = max([18] + [len(r.benchmark) for r in rows])      # the case names' column fits the longest
+    head = (f"{'benchmark':<{width}} {'engine':<7} {'output':<24} {'max |diff|':>10} {'unit':<4} {'diff/peak':>9} "
             f"{'allowed':>9} {'used':>5}  {'tolerance':<15} result")
     lines = [head, "-" * len(head)]
     for r in rows:
-        lines.append(f"{r.benchmark:<18} {r.engine:<7} {r.output:<24} {r.max_difference:10.2e} {r.unit:<4} "
+        lines.append(f"{r.benchmark:<{width}} {r.engine:<7} {r.output:<24} {r.max_difference:10.2e} {r.unit:<4} "
                      f"{r.ratio:9.1e} {r.allowed:9.2e} {100 * r.used:4.0f}%  "
                      f"{r.tolerance.describe():<15} {'pass' if r.passed else 'FAIL'}")
     lines += [f"not compared: {s.benchmark} {s.engine} {s.output}: {s.reason}" for s in skipped]
