@@ -6,7 +6,7 @@ import pytest
 from ancf_models import Pendulum, SliderCrank, simulate
 from ancf_models.converged import BAR, Converged, load
 from ancf_models.model.refs import NodeRef
-from ancf_models.problems.ladders import CONVERGE_NAMES, Ladder, converge_case
+from ancf_models.problems.ladders import CONVERGE_NAMES, ConvergeCase, Ladder, converge_case
 from ancf_models.studies.converge import converge
 from ancf_models.studies.converge.analyse import SAFETY, SAFETY_ASYMPTOTIC, extrapolate, moving_max
 from ancf_models.studies.converge.limit import PRECISION_FLOOR, agreement
@@ -103,6 +103,10 @@ def test_ladders_refuse_what_is_not_a_ladder():
         Ladder((1, 3))
     with pytest.raises(ValueError, match="steps"):
         Ladder((1, 2), (1e-3, 4e-4))
+    # a sample that is no whole multiple of a step is refused before any run starts
+    with pytest.raises(ValueError, match="converge case 'x': sample must be a whole multiple of step = 0.00016 s"):
+        ConvergeCase("x", Pendulum(), Ladder((1, 2), (1.6e-4, 8e-5)), Ladder((1, 2), (1e-3, 5e-4)), t_end=1.0,
+                     sample=1e-3)
 
 
 def _solution(tmp_path) -> Converged:

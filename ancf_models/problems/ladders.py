@@ -23,6 +23,7 @@ import numpy as np
 
 from ..model.specification import Specification
 from ..model.values import Value
+from ..settings import RunSettings
 from .cases import case
 from .elastica import tip_displacement
 from .kane import SpinUpBeam
@@ -79,6 +80,14 @@ class ConvergeCase(Value):
     sample: float | None = None
     load_steps: int = 10
     exact: Callable | None = None
+
+    def __post_init__(self):
+        # every run of both ladders must be a valid run, checked before the first one starts
+        for step in () if self.t_end is None else self.ladder.steps + self.quick.steps:
+            try:
+                RunSettings(t_end=self.t_end, step=step, sample=self.sample)
+            except ValueError as error:
+                raise ValueError(f"converge case {self.name!r}: {error}") from None
 
     @property
     def static(self) -> bool:
@@ -140,6 +149,14 @@ CONVERGE = (
     _cantilever(1.0), _cantilever(5.0), _cantilever(10.0), _cantilever(10.0, slenderness=50.0, newton_tolerance=1e-9),
     ConvergeCase("four-bar", _four_bar, Ladder((1, 2, 4, 8), (2e-5, 1e-5, 5e-6)), Ladder((1, 2), (1e-3, 5e-4)),
                  t_end=1.0, sample=1e-3),
+    # with rigid parts (docs/rigid-bodies.md), over their named spans: ladders within about 10 minutes of
+    # one core each (both engines, every rung; from the measured cost of one rung).  The slider-crank's
+    # steps stop at 25 us: at 10 us the reference engine's Newton stalls at round-off on the coarsest mesh
+    # (a correction of 9.4e-15 against a floor of 4.3e-15 at t = 0.09 s)
+    _named("pendulum-tip-mass", Ladder((1, 2, 4), (2e-5, 1e-5, 5e-6)), Ladder((1, 2), (1e-3, 5e-4)), 1e-3),
+    _named("hub-beam", Ladder((1, 2, 4, 8), (2e-3, 1e-3, 5e-4)), Ladder((1, 2), (1e-2, 5e-3)), 1e-2),
+    _named("slider-crank-eq45-slider-mass", Ladder((1, 2, 4), (1e-4, 5e-5, 2.5e-5)), Ladder((1, 2), (1e-3, 5e-4)),
+           1e-3),
 )
 #: Their names, in order.
 CONVERGE_NAMES = tuple(c.name for c in CONVERGE)
