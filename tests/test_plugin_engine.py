@@ -11,6 +11,7 @@ import pytest
 
 from ancf_models import Pendulum, simulate
 from ancf_models.engines import ENGINES, engine_class, engine_profile, registered_engines
+from ancf_models.problems.cases import CASE_NAMES
 
 from conftest import PLUGIN_ENGINES
 
@@ -47,7 +48,7 @@ def test_validate_takes_the_plugin_engine(plugin, tmp_path):
     assert proc.returncode == 0, proc.stderr
     rows = [line.split(",") for line in (tmp_path / "summary.csv").read_text().splitlines()[1:]]
     twin = [r for r in rows if r[1] == "twin"]
-    assert {r[0] for r in twin} == {"pendulum", "slider-crank-eq46", "slider-crank-eq45", "spin-up-beam"}
+    assert {r[0] for r in twin} == set(CASE_NAMES)             # every named case, those with rigid parts too
     assert all(float(r[3]) == 0.0 and r[7] == "1" for r in twin)      # bit-identical to the reference engine
 
 
