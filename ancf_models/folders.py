@@ -20,14 +20,18 @@ def writable_file(name: str, path) -> str:
         raise ValueError(f"{name}: {shown(text, PATH_SHOWN)} names a folder; give a file name")
     if os.path.isdir(text):
         raise ValueError(f"{name}: {shown(text, PATH_SHOWN)} is a folder; give a file name")
-    folder = os.path.dirname(os.path.abspath(text))
+    _writable_folder(name, os.path.dirname(os.path.abspath(text)))
+    return text
+
+
+def _writable_folder(name: str, folder: str) -> None:
+    """Raise unless ``folder`` exists, is a folder and is writable."""
     if not os.path.exists(folder):
         raise ValueError(f"{name}: folder {shown(folder, PATH_SHOWN)} does not exist")
     if not os.path.isdir(folder):
         raise ValueError(f"{name}: {shown(folder, PATH_SHOWN)} is not a folder")
     if not os.access(folder, os.W_OK):
         raise ValueError(f"{name}: folder {shown(folder, PATH_SHOWN)} is not writable")
-    return text
 
 
 def output_folder(name: str, path) -> str:
@@ -37,5 +41,5 @@ def output_folder(name: str, path) -> str:
     folder = os.path.abspath(os.fspath(path))
     if os.path.exists(folder) and not os.path.isdir(folder):
         raise ValueError(f"{name}: {shown(folder, PATH_SHOWN)} exists and is not a folder")
-    writable_file(name, os.path.join(folder if os.path.isdir(folder) else os.path.dirname(folder), "x"))
+    _writable_folder(name, folder if os.path.isdir(folder) else os.path.dirname(folder))
     return folder

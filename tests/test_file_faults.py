@@ -200,3 +200,15 @@ def test_real_full_disk_in_a_sweep(tmp_path, command):
     errors = [line for line in proc.stderr.splitlines() if not line.startswith("[")]   # progress lines
     _one_line("\n".join(line for line in errors if not line.startswith(("running ", "bench"))),
               f"{disk}/out/", "No space left on device")
+
+
+def test_a_new_output_folder_beside_a_folder_named_x_is_fine(tmp_path):
+    """The check of a folder to be made looks at its parent only (it once probed a file ``x`` there,
+    and a folder ``x`` beside the new one made it fail)."""
+    from ancf_models import folders
+
+    (tmp_path / "x").mkdir()
+    assert folders.output_folder("--out", tmp_path / "new") == str(tmp_path / "new")
+    assert not (tmp_path / "new").exists()   # nothing is created
+    with pytest.raises(ValueError, match="does not exist"):
+        folders.output_folder("--out", tmp_path / "missing" / "new")

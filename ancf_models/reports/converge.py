@@ -76,10 +76,17 @@ def format_table(report) -> str:
     return "\n".join(lines)
 
 
+#: The smallest value a panel of :func:`draw` shows, relative to the output's peak (a thousandth of
+#: the converged solutions' precision floor).
+DRAWN_FLOOR = 1e-10
+
+
 def draw(path, report) -> None:
     """One panel per output of a :class:`~ancf_models.studies.converge.CaseReport`: each engine's
     error bar over time, the difference of the engines' limits and, where there is one, each
-    limit's error against the exact solution (log scale, output units)."""
+    limit's error against the exact solution (log scale, output units; values below
+    :data:`DRAWN_FLOOR` of the output's peak, e.g. the limits' zero difference at the start, are
+    drawn at that level, the panel's bottom)."""
     import matplotlib
 
     matplotlib.use("Agg")
@@ -87,9 +94,9 @@ def draw(path, report) -> None:
 
     outputs = list(report.limits)
     fig, axes = plt.subplots(len(outputs), 1, figsize=(7, 2.4 * len(outputs)), sharex=True, squeeze=False)
-    floor = 1e-300
     for ax, output in zip(axes[:, 0], outputs):
         limits = list(report.limits[output].values())
+        floor = DRAWN_FLOOR * max(lim.peak for lim in limits) or DRAWN_FLOOR
         for lim in limits:
             ax.semilogy(lim.times, np.maximum(lim.bar, floor), label=f"{lim.engine}: error bar")
             if report.exact is not None:
@@ -98,6 +105,7 @@ def draw(path, report) -> None:
         for other in limits[1:]:
             ax.semilogy(other.times, np.maximum(np.abs(other.values - limits[0].values), floor), "--",
                         label=f"|{other.engine} - {limits[0].engine}|")
+        ax.set_ylim(bottom=floor)
         ax.set_ylabel(f"{output} ({report.units.get(output, '')})", fontsize=8)
         ax.legend(fontsize=7, loc="best")
     axes[-1, 0].set_xlabel("load parameter" if report.case.static else "time (s)")
