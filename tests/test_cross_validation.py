@@ -6,7 +6,8 @@ import pytest
 from ancf_models import Pendulum, SliderCrank
 from ancf_models import metrics
 from ancf_models.engines import engine_profile, get_engine
-from ancf_models.problems.cases import CASE_NAMES, CASES
+from ancf_models.model.specification import mechanism_of
+from ancf_models.problems.cases import CASES
 from ancf_models.reports.validation import format_table
 from ancf_models.studies import validate
 from ancf_models.studies.convergence import cantilever_study, pendulum_mesh_study
@@ -17,15 +18,32 @@ from conftest import FREE_BEAM, free_beam_strained, step_orders
 ANCF_ENGINES = ("exudyn", "reference")
 
 
+def _with_rigid_parts(case) -> bool:
+    mech = mechanism_of(case.spec)
+    return bool(mech.bodies or mech.point_masses)
+
+
+#: The cases with rigid parts are validated in the full tier (their exact-answer tests,
+#: tests/test_rigid_contract.py, run in the everyday tier on every engine).
+RIGID_CASES = tuple(c for c in CASES if _with_rigid_parts(c))
+
+
 @pytest.fixture(scope="module")
 def validation_runs():
-    return validate.measure()
+    return validate.measure(tuple(c for c in CASES if c not in RIGID_CASES))
 
 
-@pytest.mark.parametrize("index", range(len(CASES)), ids=CASE_NAMES)
-def test_engines_agree_on_the_named_cases(validation_runs, index):
-    case, results = validation_runs[index]
-    assert case is CASES[index] and tuple(results) == validate.engines() == ("reference", "exudyn", "ffr")
+@pytest.fixture(scope="module")
+def rigid_validation_runs():
+    return validate.measure(RIGID_CASES)
+
+
+@pytest.mark.parametrize("case", [pytest.param(c, id=c.name, marks=[pytest.mark.slow] if c in RIGID_CASES else [])
+                                  for c in CASES])
+def test_engines_agree_on_the_named_cases(request, case):
+    runs = request.getfixturevalue("rigid_validation_runs" if case in RIGID_CASES else "validation_runs")
+    (case, results), = [(c, r) for c, r in runs if c == case]
+    assert tuple(results) == validate.engines() == ("reference", "exudyn", "ffr")
     assert all(r.engine == name for name, r in results.items())
     rows = validate.analyse([(case, results)])
     assert [(r.engine, r.output) for r in rows] == [(e, o) for e in ("exudyn", "ffr")
