@@ -9,14 +9,13 @@ from __future__ import annotations
 
 from ..model import checks
 from ..model.laws import Constant, ExponentialRise, Piecewise
-from ..model.mechanism import Beam, ClampToBody, Mechanism, Moment, PinToGround, PlacedBeam, RigidBody
+from ..model.mechanism import ClampToBody, Mechanism, Moment, PinToGround, PlacedBeam, RigidBody
 from ..model.outputs import AngularVelocity, BodyAngle, TransverseDeflection
 from ..model.refs import BodyPoint, NodeRef
-from ..model.specification import Specification
-from .paper import beam_of
+from .kane import KaneBeam
 
 
-class HubBeam(Specification):
+class HubBeam(KaneBeam):
     """Kane's beam (L = 10 m, a = 4e-4 m^2, I = 2e-7 m^4, rho = 3000 kg/m^3, E = 7e10 N/m^2,
     10 elements) clamped along +x to the rim of a hub of radius ``hub_radius`` (m), mass
     ``hub_mass`` (kg) and moment of inertia ``hub_inertia`` (kg m^2) about its centre (by default a
@@ -30,14 +29,6 @@ class HubBeam(Specification):
     displacement normal to the beam's root slope, in the frame clamped to the hub).
     """
 
-    length: float = 10.0
-    area: float = 4.0e-4
-    second_moment_of_area: float = 2.0e-7
-    density: float = 3000.0
-    youngs_modulus: float = 7.0e10
-    elements: int = 10
-    modes: int = 10
-    stiffness_damping: float = 0.0
     hub_radius: float = 0.5
     hub_mass: float = 800.0
     hub_inertia: float = 100.0
@@ -58,11 +49,6 @@ class HubBeam(Specification):
         object.__setattr__(self, "torque", checks.real("torque", self.torque))
         for name in ("torque_time_constant", "torque_cutoff"):
             object.__setattr__(self, name, checks.positive(name, getattr(self, name)))
-
-    @property
-    def beam(self) -> Beam:
-        """The beam on the hub."""
-        return beam_of(self)
 
     @property
     def hub(self) -> RigidBody:

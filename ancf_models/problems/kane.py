@@ -17,7 +17,28 @@ from ..model.specification import Specification
 from .paper import beam_of
 
 
-class SpinUpBeam(Specification):
+class KaneBeam(Specification):
+    """The beam of Kane, Ryan & Banerjee, the fields of every model built on it (:class:`SpinUpBeam`,
+    :class:`~ancf_models.problems.hub.HubBeam`): L = 10 m, a = 4e-4 m^2, I = 2e-7 m^4,
+    rho = 3000 kg/m^3, E = 7e10 N/m^2 (EA = 2.8e7 N, EI = 1.4e4 N m^2, rho a = 1.2 kg/m),
+    10 elements, ``modes`` (FFR) 10, ``stiffness_damping`` (s) 0: undamped."""
+
+    length: float = 10.0
+    area: float = 4.0e-4
+    second_moment_of_area: float = 2.0e-7
+    density: float = 3000.0
+    youngs_modulus: float = 7.0e10
+    elements: int = 10
+    modes: int = 10
+    stiffness_damping: float = 0.0
+
+    @property
+    def beam(self) -> Beam:
+        """The beam."""
+        return beam_of(self)
+
+
+class SpinUpBeam(KaneBeam):
     """Kane's beam: L = 10 m, a = 4e-4 m^2, I = 2e-7 m^4, rho = 3000 kg/m^3, E = 7e10 N/m^2
     (EA = 2.8e7 N, EI = 1.4e4 N m^2, rho a = 1.2 kg/m), clamped at the hub's axis (hub
     radius 0) along +x, no gravity.
@@ -32,16 +53,8 @@ class SpinUpBeam(Specification):
     along the hub direction, minus L).
     """
 
-    length: float = 10.0
-    area: float = 4.0e-4
-    second_moment_of_area: float = 2.0e-7
-    density: float = 3000.0
-    youngs_modulus: float = 7.0e10
-    elements: int = 10
     final_spin: float = 6.0
     spin_up_time: float = 15.0
-    modes: int = 10
-    stiffness_damping: float = 0.0
 
     kind = "spin-up-beam"
     #: Default end time (s) and sample interval (s) of a run.
@@ -64,11 +77,6 @@ class SpinUpBeam(Specification):
         """The step (s) of a run when none is given: :attr:`SPIN_UP_STEP`, or
         :attr:`CONSTANT_SPIN_STEP` when ``spin_up_time`` is 0."""
         return self.SPIN_UP_STEP if self.spin_up_time > 0.0 else self.CONSTANT_SPIN_STEP
-
-    @property
-    def beam(self) -> Beam:
-        """The spinning beam."""
-        return beam_of(self)
 
     def mechanism(self) -> Mechanism:
         """The spin-up beam as a mechanism description."""
