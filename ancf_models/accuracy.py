@@ -1,8 +1,21 @@
-"""``simulate(accuracy=...)``: the cheapest measured setting that meets an accuracy.
+"""``simulate(accuracy=...)`` on a named case: the cheapest measured setting that meets an accuracy.
 
 It reads the shipped work-precision table ``work_precision.csv`` (written by
-``python -m ancf_models bench --write-table``; its columns are
-:data:`TABLE_COLUMNS`) and imports no study.
+``python -m ancf_models bench --write-table``; its columns are :data:`TABLE_COLUMNS`) and
+imports no study.  A row is one measured setting of one engine on one benchmark: the mesh
+(``mesh``: the factor on the case's own discretisation, ``elements`` per beam, the ``modes`` per
+beam of a modal engine), the step and the solver options; its solve time (s); per output its
+self-convergence error (``error:``, against the engine's own finest step on the case's own
+mesh, NaN on other meshes) and its physical error (``physical_error:``, against the case's
+converged solution, :mod:`ancf_models.converged`) with that solution's error bar
+(``physical_bar:``) and peak (``converged_peak:``), in the output's unit.
+
+A setting meets an accuracy when its physical error plus the converged solution's error bar is
+within it for every output concerned (:func:`choose`).  The table applies to a run whose
+problem is a benchmark's (:func:`table_case`: the same mechanism on any mesh, within the
+case's span) on an engine the table measured there with physical errors; the chosen setting's
+mesh then replaces the specification's.  Any other run is refined until its error estimate
+meets the accuracy (:mod:`ancf_models.adaptive`).
 """
 from __future__ import annotations
 
@@ -12,25 +25,36 @@ import math
 import os
 from pathlib import Path
 
-from .engines import DEFAULT_ENGINE
-from .model.specification import Specification
-from .problems.cases import BENCHMARK_NAMES, case_of
+from .engines import DEFAULT_ENGINE, engine_profile
+from .model.specification import Specification, mechanism_of
+from .problems.cases import CASES
 from .settings import DEFAULT_SAMPLE, RunSettings
 
 #: The shipped table that ``accuracy=`` chooses from.
 TABLE = Path(__file__).with_name("work_precision.csv")
 #: The outputs of the named cases, in the order of the table's columns.
 OUTPUT_NAMES = ("angle", "tip_deflection", "crank_angle", "slider_x", "rod_midpoint_deflection")
+#: Per-output column prefix -> the key of a benchmark run's dict of that quantity.
+PER_OUTPUT = {"error": "errors", "peak": "peaks", "reference_error": "reference_errors",
+              "physical_error": "physical_errors", "physical_bar": "physical_bars",
+              "converged_peak": "converged_peaks"}
 #: The columns of a work-precision table.
-TABLE_COLUMNS = (["benchmark", "engine", "family", "label", "step", "newton_tolerance", "options", "status",
-                  "repeats", "solve_time", "call_time", "process_time", "steps", "newton_iterations",
-                  "max_relative_error", "reference_limited"]
-                 + [f"error:{n}" for n in OUTPUT_NAMES] + [f"peak:{n}" for n in OUTPUT_NAMES]
-                 + [f"reference_error:{n}" for n in OUTPUT_NAMES])
+TABLE_COLUMNS = (["benchmark", "engine", "family", "label", "mesh", "elements", "modes", "step", "newton_tolerance",
+                  "options", "status", "repeats", "solve_time", "call_time", "process_time", "steps",
+                  "newton_iterations", "max_relative_error", "reference_limited", "max_physical_relative_error"]
+                 + [f"{prefix}:{n}" for prefix in PER_OUTPUT for n in OUTPUT_NAMES])
+#: The columns that hold text (``options``: JSON); every other one holds a number.
+TEXT_COLUMNS = ("benchmark", "engine", "family", "label", "elements", "modes", "options", "status",
+                "reference_limited")
+
+
+def _number(value) -> float:
+    """A table cell as a number: NaN for an empty cell or none."""
+    return float(value) if value not in ("", None) else math.nan
 
 
 def read_table(path=TABLE) -> list:
-    """Rows of a work-precision table as dicts (numbers as floats, options as dicts)."""
+    """Rows of a work-precision table as dicts (numbers as floats, NaN where empty; options as dicts)."""
     if not os.path.isfile(path):
         raise ValueError(f"no work-precision table {os.fspath(path)!r}: make it with "
                          f"python -m ancf_models bench --write-table")
@@ -39,41 +63,32 @@ def read_table(path=TABLE) -> list:
     for row in rows:
         row["options"] = json.loads(row["options"]) if row["options"] else {}
         for key, value in list(row.items()):
-            if key not in ("benchmark", "engine", "family", "label", "options", "status", "reference_limited"):
-                row[key] = float(value) if value != "" else float("nan")
+            if key not in TEXT_COLUMNS:
+                row[key] = _number(value)
     return rows
 
 
-def benchmark_of(spec) -> str:
-    """The named case of a model specification (raises ValueError for any other)."""
-    try:
-        case = case_of(spec)
-        if not case.benchmarked:
-            raise ValueError(case.name)
-        return case.name
-    except ValueError:
-        raise ValueError(f"accuracy= chooses from measurements of the benchmarks {BENCHMARK_NAMES}; "
-                         f"no table covers a {type(spec).__name__}: give step= instead") from None
+def table_row(run: dict) -> dict:
+    """A run of a benchmark report (``bench``'s ``runs``) as a row of the table, as :func:`read_table`
+    returns it (numbers as floats, NaN where it has none)."""
+    out: dict[str, object] = {}
+    for column in TABLE_COLUMNS:
+        prefix, _, output = column.partition(":")
+        if output:
+            out[column] = _number(run.get(PER_OUTPUT[prefix], {}).get(output))
+        elif column == "options":
+            out[column] = dict(run.get("options", {}))
+        elif column in TEXT_COLUMNS:
+            out[column] = str(run.get(column, ""))
+        else:
+            out[column] = _number(run.get(column, 1 if column == "mesh" else None))
+    return out
 
 
-def settings_for_accuracy(spec: Specification, accuracy, engine: str = DEFAULT_ENGINE, t_end: float | None = None,
-                          sample: float | None = None, outputs=None, table=None) -> tuple:
-    """The cheapest measured settings of ``engine`` meeting ``accuracy`` on ``spec``'s benchmark.
-
-    - ``accuracy``: a float, the largest acceptable error of every output (or of
-      ``outputs``) as a fraction of its peak magnitude (e.g. 1e-3); or a dict
-      ``{output: largest absolute error in its unit}``.
-    - ``t_end``, ``sample``: the run's (None: the defaults); settings whose step does not
-      divide them are skipped.
-
-    A setting meets the accuracy when its measured error plus the estimated
-    error of the reference it was measured against is within it, for every
-    output concerned.  Returns ``(simulate keyword arguments, info)``; ``info``
-    names the chosen row and these error bounds.  Raises ValueError when no measured setting
-    meets the accuracy.  The table was measured on the paper's parameters;
-    for changed parameters it is a guide, not a guarantee.
-    """
-    name = benchmark_of(spec)
+def limits_of(spec: Specification, accuracy, outputs=None) -> tuple:
+    """``(limits, relative)``: ``{output: largest error}`` of the request ``accuracy`` on ``spec``'s
+    outputs (or ``outputs``): a float is a fraction of each output's peak (``relative`` True), a dict
+    absolute errors in the outputs' units.  ValueError for a bad request or an unknown output."""
     if isinstance(accuracy, dict):
         limits = {k: float(v) for k, v in accuracy.items()}
         if not limits or not all(math.isfinite(v) and v > 0 for v in limits.values()):
@@ -84,53 +99,108 @@ def settings_for_accuracy(spec: Specification, accuracy, engine: str = DEFAULT_E
                 or accuracy <= 0:
             raise ValueError(f"accuracy must be a positive number (fraction of each output's peak) or a dict "
                              f"{{output: absolute error}}, got {accuracy!r}")
-        names = outputs if outputs is not None else [o.name for o in spec.mechanism().outputs]
+        names = outputs if outputs is not None else [o.name for o in mechanism_of(spec).outputs]
         limits = {n: float(accuracy) for n in names}
         relative = True
-    known = {o.name for o in spec.mechanism().outputs}
+    known = {o.name for o in mechanism_of(spec).outputs}
     unknown = set(limits) - known
     if unknown:
         raise ValueError(f"accuracy: unknown output(s) {sorted(unknown)}; outputs are {sorted(known)}")
-    rows = read_table() if table is None else table
-    measured = sorted({r["engine"] for r in rows if r["benchmark"] == name})
-    if engine not in measured:
-        raise ValueError(f"accuracy: the work-precision table holds no measurement of engine {engine!r} on {name} "
-                         f"(it has {', '.join(measured) or 'none'}): give step= instead")
-    t_end = spec.default_t_end if t_end is None else t_end
-    if t_end is None:
-        raise ValueError(f"accuracy: {type(spec).__name__} has no default end time: give t_end")
-    sample = DEFAULT_SAMPLE if sample is None else sample
-    jumps = spec.mechanism().jump_times()
+    return limits, relative
+
+
+def bounds(row: dict, names, relative: bool) -> dict:
+    """The error bound of each output of ``names`` of a table row: its physical error plus the
+    converged solution's error bar, over the converged peak if ``relative`` (NaN where unmeasured)."""
+    return {n: (row[f"physical_error:{n}"] + row[f"physical_bar:{n}"]) / (row[f"converged_peak:{n}"] if relative
+                                                                          else 1.0) for n in names}
+
+
+def choose(rows, name: str, engine: str, limits: dict, relative: bool, t_end: float, sample: float,
+           jumps=()) -> tuple | None:
+    """The cheapest row (by solve time) of ``rows`` (table rows) of ``engine`` on the benchmark ``name``
+    whose :func:`bounds` are within ``limits`` and whose step suits a run to ``t_end`` sampled every
+    ``sample`` (s; it divides both and the load laws' ``jumps``; a ``solve_ivp`` row runs at the
+    sample interval): ``(row, step, bounds)``, or None."""
     candidates = []
     for row in rows:
         if row["benchmark"] != name or row["engine"] != engine or row["status"] != "ok":
             continue
-        # a bound on the error against the exact solution: measured error plus the reference's own (Richardson)
-        errors = {n: (row[f"error:{n}"] + row[f"reference_error:{n}"]) / (row[f"peak:{n}"] if relative else 1.0)
-                  for n in limits}
-        if not all(errors[n] <= limits[n] for n in limits):
+        found = bounds(row, limits, relative)
+        if not all(found[n] <= limits[n] for n in limits):   # NaN (unmeasured) never meets
             continue
-        is_ivp = "rtol" in row["options"]
-        step = sample if is_ivp else row["step"]
+        step = sample if "rtol" in row["options"] else row["step"]
         try:
             RunSettings(t_end=t_end, step=step, sample=sample).check_jumps(jumps)
         except ValueError:
             continue
-        candidates.append((row["solve_time"], row, step, errors))
+        candidates.append((row["solve_time"], row, step, found))
     if not candidates:
-        best = min((r for r in rows if r["benchmark"] == name and r["engine"] == engine and r["status"] == "ok"),
-                   key=lambda r: r["max_relative_error"], default=None)
-        hint = (f"; the most accurate measured setting, {best['label']}, reaches {best['max_relative_error']:.2g} "
-                f"of peak (measured against a reference good to about "
-                f"{max(best[f'reference_error:{n}'] / best[f'peak:{n}'] for n in limits):.1g})") if best else ""
-        raise ValueError(f"accuracy {accuracy!r}: no measured {engine} setting of {name} meets it "
+        return None
+    _, row, step, found = min(candidates, key=lambda c: c[0])
+    return row, step, found
+
+
+def table_case(spec: Specification, engine: str = DEFAULT_ENGINE, t_end: float | None = None, table=None):
+    """The named case whose rows of the table answer ``accuracy=`` for ``spec`` on ``engine`` over
+    0..``t_end`` (s; None: the default): a benchmark with the same problem (the same mechanism on
+    any mesh, :func:`ancf_models.estimate.problem`) and at least as long a span, of which the table
+    holds physical errors of ``engine``; else None."""
+    from .estimate import problem
+
+    key = problem(mechanism_of(spec))
+    t_end = spec.default_t_end if t_end is None else t_end
+    rows = read_table() if table is None else table
+    for c in CASES:
+        if c.benchmarked and problem(mechanism_of(c.spec)) == key and t_end is not None and t_end <= c.t_end * (
+                1 + 1e-12) and any(r["benchmark"] == c.name and r["engine"] == engine and r["status"] == "ok"
+                                   and math.isfinite(r["max_physical_relative_error"]) for r in rows):
+            return c
+    return None
+
+
+def settings_for_accuracy(spec: Specification, accuracy, engine: str = DEFAULT_ENGINE, t_end: float | None = None,
+                          sample: float | None = None, outputs=None, table=None) -> tuple:
+    """The cheapest measured setting of ``engine`` meeting ``accuracy`` on ``spec``'s benchmark.
+
+    accuracy: a float, the largest acceptable error of every output (or of ``outputs``) as a
+        fraction of its peak magnitude (e.g. 1e-3); or a dict ``{output: largest absolute error
+        in its unit}``.
+    t_end, sample: the run's (None: the defaults); settings whose step does not divide them are
+        skipped.
+    Returns ``(model, simulate keyword arguments, info)``: the model is the case's own on the
+    chosen mesh; ``info`` names the chosen row, its mesh and its error bounds (:func:`bounds`).
+    Raises ValueError when the table does not answer for ``spec`` (:func:`table_case`) or no
+    measured setting meets the accuracy (saying how close the best came and the converged
+    solution's error bar).
+    """
+    limits, relative = limits_of(spec, accuracy, outputs)
+    rows = read_table() if table is None else table
+    named = table_case(spec, engine, t_end, rows)
+    if named is None:
+        raise ValueError(f"accuracy: the work-precision table holds no physical errors of engine {engine!r} on a "
+                         f"benchmark with the problem of this {type(spec).__name__} over its span")
+    t_end = named.t_end if t_end is None else t_end
+    sample = DEFAULT_SAMPLE if sample is None else sample
+    picked = choose(rows, named.name, engine, limits, relative, t_end, sample, mechanism_of(spec).jump_times())
+    if picked is None:
+        measured = [r for r in rows if r["benchmark"] == named.name and r["engine"] == engine and r["status"] == "ok"
+                    and math.isfinite(max(bounds(r, limits, True).values()))]
+        best = min(measured, key=lambda r: max(bounds(r, limits, True).values()), default=None)
+        hint = "" if best is None else (
+            f"; the most accurate measured setting, {best['label']}, is within "
+            f"{max(bounds(best, limits, True).values()):.2g} of peak, of which the converged solution's "
+            f"error bar is {max(best[f'physical_bar:{n}'] / best[f'converged_peak:{n}'] for n in limits):.1g}")
+        raise ValueError(f"accuracy {accuracy!r}: no measured {engine} setting of {named.name} meets it "
                          f"(with t_end = {t_end:g} s, sample = {sample:g} s){hint}")
-    _, row, step, errors = min(candidates, key=lambda c: c[0])
+    row, step, found = picked
     kwargs = {"step": step}
     if not math.isnan(row["newton_tolerance"]):
         kwargs["newton_tolerance"] = row["newton_tolerance"]
     if row["options"]:
         kwargs["options"] = dict(row["options"])
-    info = {"requested": accuracy, "benchmark": name, "chosen": row["label"], "error_bounds": errors,
+    model, kwargs = engine_profile(engine).discretised(named.spec, int(row["mesh"]), kwargs)
+    info = {"requested": accuracy, "method": "table", "benchmark": named.name, "chosen": row["label"],
+            "mesh": int(row["mesh"]), "elements": row["elements"], "modes": row["modes"], "error_bounds": found,
             "relative": relative, "measured_solve_time": row["solve_time"]}
-    return kwargs, info
+    return model, kwargs, info

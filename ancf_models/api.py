@@ -140,13 +140,17 @@ def simulate(spec: Specification, engine: str | type[Engine] = DEFAULT_ENGINE, *
     - ``all_nodes``: report the coordinates of every node and the frame of every body in
       ``result.coordinates`` (what pictures of the motion need), not only those the
       outputs read.
-    - ``accuracy``: instead of a step, the largest acceptable error of the outputs:
-      a fraction of each output's peak magnitude (e.g. 1e-3), or a dict
-      ``{output: absolute error}``.  The cheapest measured setting of
-      ``engine`` that met it on the model's benchmark is used (the table
-      ``ancf_models/work_precision.csv``, see :mod:`ancf_models.accuracy`);
-      ``result.info["accuracy"]`` says which.  Only for the benchmark models;
-      not together with step, newton_tolerance, spectral_radius or options.
+    - ``accuracy``: instead of a step and a mesh, the largest acceptable error of the outputs (or
+      of ``outputs``): a fraction of each output's peak magnitude (e.g. 1e-3), or a dict
+      ``{output: absolute error}``.  On a benchmark's problem (any mesh) the cheapest measured
+      setting of ``engine`` (mesh, step, solver settings) whose error against the converged
+      solution plus that solution's error bar meets it is run (the table
+      ``ancf_models/work_precision.csv``, :mod:`ancf_models.accuracy`; ValueError before
+      running when none does).  Any other model is run from its defaults with
+      ``estimate_error`` and refined in step and mesh until the estimate meets it, within a
+      cost limit (:mod:`ancf_models.adaptive`; :class:`~ancf_models.adaptive.AccuracyNotReached`,
+      a ValueError, when it cannot).  ``result.info["accuracy"]`` says what was chosen and why.
+      Not together with step, newton_tolerance, spectral_radius or options.
     - ``estimate_error``: also repeat the run at half the step and on a finer discretisation (twice
       the elements; the FFR: twice the modes), in parallel where there are free cores, and
       estimate each output's largest error from them (:func:`ancf_models.estimate.estimate`).
@@ -167,11 +171,20 @@ def simulate(spec: Specification, engine: str | type[Engine] = DEFAULT_ENGINE, *
                  if value is not None]
         if given:
             raise ValueError(f"accuracy chooses the step and solver settings; do not also give {', '.join(given)}")
-        from .accuracy import settings_for_accuracy
+        from .accuracy import limits_of, settings_for_accuracy, table_case
 
-        picked, accuracy_info = settings_for_accuracy(spec, accuracy, engine_name(engine), t_end=t_end, sample=sample,
-                                                      outputs=outputs)
+        limits_of(spec, accuracy, outputs)
+        t_end = spec.default_t_end if t_end is None else t_end
+        if table_case(spec, engine_name(engine), t_end) is None:
+            from .adaptive import simulate_to_accuracy
+
+            return simulate_to_accuracy(spec, accuracy, engine, t_end=t_end, sample=sample, outputs=outputs,
+                                        velocities=velocities, all_nodes=all_nodes, run=simulate)
+        spec, picked, accuracy_info = settings_for_accuracy(spec, accuracy, engine_name(engine), t_end=t_end,
+                                                            sample=sample, outputs=outputs)
         step, newton_tolerance, options = picked["step"], picked.get("newton_tolerance"), picked.get("options")
+        mech = mechanism_of(spec)
+        chosen = select(mech, outputs)
     settings = run_settings(spec, t_end, step=step, sample=sample, spectral_radius=spectral_radius,
                             newton_tolerance=newton_tolerance, options=options or {})
     settings.check_jumps(mech.jump_times())

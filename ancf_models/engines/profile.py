@@ -25,11 +25,15 @@ TARGET_KINDS = ("overhead", "baseline", "same_step", "scaling")
 class BenchPoint(Value):
     """One run of a benchmark family: a fixed ``step`` (s; None: the step is the sample interval,
     for a ``solve_ivp`` run whose own steps are adaptive), further engine ``options`` (sorted
-    pairs) and the ``label`` that names it within its family (``h=0.001``, ``rtol=1e-03``)."""
+    pairs), the ``mesh`` factor (1: the case's own discretisation; m: the engine's profile's
+    :attr:`~EngineProfile.refine` by m, e.g. every beam's elements, or a modal engine's modes,
+    times m) and the ``label`` that names it within its family (``h=0.001``, ``x2 h=0.001``,
+    ``rtol=1e-03``)."""
 
     label: str
     step: float | None = None
     options: tuple = ()
+    mesh: int = 1
 
 
 class BenchFamily(Value):
@@ -59,6 +63,18 @@ def step_family(name: str, full, quick, options: Mapping | None = None, newton_t
     return BenchFamily(name, tuple(BenchPoint(f"h={h:g}", h) for h in full),
                        tuple(BenchPoint(f"h={h:g}", h) for h in quick),
                        tuple(sorted((options or {}).items())), newton_tolerance, implicit, variant)
+
+
+def mesh_family(name: str, full: Mapping, quick: Mapping, options: Mapping | None = None) -> BenchFamily:
+    """A :class:`BenchFamily` over refined discretisations: ``full`` and ``quick`` map each mesh factor
+    (an integer above 1, :attr:`BenchPoint.mesh`) to its fixed steps (s); points labelled ``x<m> h=<step>``."""
+    def points(grid: Mapping) -> tuple:
+        for m in grid:
+            if not isinstance(m, int) or isinstance(m, bool) or m < 2:
+                raise ValueError(f"mesh_family {name!r}: mesh factors must be integers of at least 2, got {m!r}")
+        return tuple(BenchPoint(f"x{m} h={h:g}", h, mesh=m) for m, steps in grid.items() for h in steps)
+
+    return BenchFamily(name, points(full), points(quick), tuple(sorted((options or {}).items())))
 
 
 class Target(Value):
@@ -131,12 +147,13 @@ def no_mesh_options(spec: Any, elements: int) -> dict:
     return {}
 
 
-def twice_the_elements(mechanism: Any, options: Mapping) -> tuple:
-    """The refined discretisation of a run, for an error estimate: ``(mechanism, options)`` with
-    every beam's elements doubled (:func:`~ancf_models.model.refine.refined`), options unchanged."""
+def more_elements(mechanism: Any, options: Mapping, factor: int = 2) -> tuple:
+    """A refined discretisation of a run (an error estimate's, a benchmark point's): ``(mechanism,
+    options)`` with every beam's elements times ``factor`` (:func:`~ancf_models.model.refine.refined`),
+    options unchanged."""
     from ..model.refine import refined
 
-    return refined(mechanism, 2), dict(options)
+    return refined(mechanism, factor), dict(options)
 
 
 class EngineProfile(Value):
@@ -157,8 +174,10 @@ class EngineProfile(Value):
     notes: what its benchmark numbers are measured against, added to the report's notes;
     continuum: whether its limit in step and mesh is the continuum's (the extensible
     Euler-Bernoulli beam), so that ``converge`` extrapolates it (False for a modal engine);
-    refine: ``f(mechanism, options) -> (mechanism, options)``, the finer discretisation an error
-    estimate repeats a run on (default :func:`twice_the_elements`; a modal engine: more modes).
+    refine: ``f(mechanism, options, factor=2) -> (mechanism, options)``, the discretisation
+    ``factor`` times finer, which an error estimate repeats a run on (at 2), a benchmark point of
+    mesh factor m runs on and ``accuracy=`` chooses (default :func:`more_elements`; a modal
+    engine: more modes).
     """
 
     bench: tuple
@@ -171,7 +190,7 @@ class EngineProfile(Value):
     mesh_options: Callable[[Any, int], dict] = no_mesh_options
     notes: tuple = ()
     continuum: bool = False
-    refine: Callable[[Any, Mapping], tuple] = twice_the_elements
+    refine: Callable[..., tuple] = more_elements
 
     def __post_init__(self):
         if not self.bench or not all(isinstance(f, BenchFamily) for f in self.bench):
@@ -186,6 +205,18 @@ class EngineProfile(Value):
                              f"in both its ladders, full and quick")
         if not self.stress or not all(isinstance(i, StressIntegrator) for i in self.stress):
             raise ValueError("EngineProfile.stress must hold at least one StressIntegrator")
+
+    def discretised(self, spec: Any, mesh: int, kwargs: Mapping) -> tuple:
+        """``(model, simulate keyword arguments)`` of a run of the specification ``spec`` at the mesh
+        factor ``mesh`` with the keyword arguments ``kwargs``: ``spec`` itself at 1, else :attr:`refine`
+        by ``mesh`` of its mechanism and of the options in ``kwargs``."""
+        if mesh == 1:
+            return spec, dict(kwargs)
+        from ..model.specification import mechanism_of
+
+        rest = dict(kwargs)
+        model, options = self.refine(mechanism_of(spec), rest.pop("options", {}), mesh)
+        return model, {**rest, **({"options": options} if options else {})}
 
     def family(self, name: str) -> BenchFamily:
         """The bench family called ``name``."""

@@ -18,8 +18,16 @@ from .profile import (
     StressSetting,
     Target,
     Timing,
+    mesh_family,
     step_family,
 )
+
+# ---------------------------------------------------------------- both ANCF engines
+#: The refined meshes of the ANCF engines' benchmark (every beam's elements times 2 and 4) and their
+#: steps (s), down to those the pendulum's tip deflection needs for 0.1 % of its peak on 40 elements
+#: (it converges at first order in the step: docs/performance.md).
+_ANCF_MESHES = {2: (1e-3, 2.5e-4, 6.25e-5, 3.125e-5, 1.5625e-5), 4: (1e-3, 2.5e-4, 6.25e-5, 1.5625e-5, 7.8125e-6)}
+_ANCF_QUICK_MESHES = {2: (1e-3,)}
 
 # ---------------------------------------------------------------- exudyn
 #: Exudyn's generalized-alpha steps (s), full and quick, of the default family and its variants.
@@ -41,7 +49,8 @@ EXUDYN = EngineProfile(
            *(step_family(f"exudyn GA {key}={value}", _EXUDYN_STEPS, _QUICK_STEPS, {key: value}, variant=True)
              for key, value in _EXUDYN_VARIANTS),
            step_family("exudyn RK44 penalty", (1e-5, 2e-5, 2.5e-5, 3.125e-5, 4e-5), (2e-5,), {"solver": "RK44"},
-                       implicit=False)),
+                       implicit=False),
+           mesh_family("exudyn GA mesh", _ANCF_MESHES, _ANCF_QUICK_MESHES)),
     reference_family="exudyn GA",
     timing=Timing(overhead=True, baseline=True,
                   targets=(Target("overhead", "package run / bare SolveDynamic", 1.1),
@@ -94,7 +103,8 @@ def _ivp_points(rtols) -> tuple:
 REFERENCE = EngineProfile(
     bench=(step_family("reference GA", (2e-3, 1e-3, 5e-4, 2.5e-4, 1.25e-4), _QUICK_STEPS),
            *(BenchFamily(f"reference {method}", _ivp_points(full), _ivp_points(quick), (("method", method),),
-                         implicit=False) for method, full, quick in _IVP)),
+                         implicit=False) for method, full, quick in _IVP),
+           mesh_family("reference GA mesh", _ANCF_MESHES, _ANCF_QUICK_MESHES)),
     reference_family="reference GA",
     timing=Timing(same_step_as="exudyn",
                   targets=(Target("same_step", "reference GA / Exudyn GA at the same step", 2.0),
@@ -117,17 +127,17 @@ def _ffr_mesh_options(spec, elements: int) -> dict:
     return {"modes": min([placed.beam.modes or most for placed in mechanism_of(spec).beams] + [most])}
 
 
-def _twice_the_modes(mechanism, options) -> tuple:
-    """The FFR's refined discretisation for an error estimate: every beam's modes doubled (the
-    options', else the beam's, else the engine's default), on twice the elements so that the mesh
-    its modes are computed on holds them."""
+def _more_modes(mechanism, options, factor: int = 2) -> tuple:
+    """The FFR's discretisation ``factor`` times finer (an error estimate's, a benchmark point's): every
+    beam's modes times ``factor`` (the options', else the beam's, else the engine's default), on
+    ``factor`` times the elements so that the mesh its modes are computed on holds them."""
     from ..model.refine import refined
     from .ffr_engine.options import DEFAULT_MODES
 
     given = options.get("modes")
     modes = {p.name: (given.get(p.name) if isinstance(given, dict) else given) or p.beam.modes or DEFAULT_MODES
              for p in mechanism.beams}
-    return refined(mechanism, 2), {**options, "modes": {name: 2 * n for name, n in modes.items()}}
+    return refined(mechanism, factor), {**options, "modes": {name: factor * n for name, n in modes.items()}}
 
 
 # The FFR lacks the ANCF mesh's high axial and bending frequencies, so its ladder reaches larger steps.
@@ -135,7 +145,8 @@ def _twice_the_modes(mechanism, options) -> tuple:
 # have the foreshortening of the spin-up beam's tip but not its centrifugal stretch.
 FFR = EngineProfile(
     bench=(step_family("ffr GA", (1e-2, 5e-3, 2e-3, 1e-3, 5e-4, 2.5e-4, 1.25e-4), (1e-2, 2e-3)),
-           step_family("ffr GA stiffening=none", (1e-2, 1e-3, 2.5e-4), (2e-3,), _LINEAR)),
+           step_family("ffr GA stiffening=none", (1e-2, 1e-3, 2.5e-4), (2e-3,), _LINEAR),
+           mesh_family("ffr GA modes", {2: (1e-2, 2e-3, 5e-4)}, {2: (2e-3,)})),   # twice the modes
     reference_family="ffr GA",
     timing=Timing(same_step_as="exudyn"),
     stress=(StressIntegrator("ffr generalized-alpha rho 0.9"),
@@ -157,7 +168,7 @@ FFR = EngineProfile(
                                           "slider_x": Tolerance(absolute=1.2e-4),
                                           "rod_midpoint_deflection": Tolerance(relative=0.021)}},
     mesh_options=_ffr_mesh_options,
-    refine=_twice_the_modes,
+    refine=_more_modes,
     line_style="-.",
     notes=("ffr GA stiffening=none (the paper's linear FFR) is measured against the FFR reference of the "
            "default options (geometric stiffening), as Exudyn's option variants against Exudyn's: its error "

@@ -6,12 +6,13 @@ import csv
 import os
 from pathlib import Path
 
-from ..accuracy import TABLE_COLUMNS
+from ..accuracy import TABLE_COLUMNS, table_row
 from ..engines import engine_profile, registered_engines
 from ..metrics import ORDER_FLOOR
 from ..problems.cases import BENCHMARK_NAMES
 from ..settings import DEFAULT_STEP
 from ..studies.bench.analyse import QUICK_VERDICT, exponent_text, scaling_text
+from ..studies.bench.physical import EVERY_ENGINE, EVERY_OUTPUT, THRESHOLDS
 from .files import save_figure, write_csv, write_json
 from .text import order_text
 
@@ -22,23 +23,16 @@ SCALING_COLUMNS = ("engine", "elements", "t_end", "status", "solve_time", "time_
                    "steps", "newton_iterations")
 #: Line style of the hand-written baseline in the work-precision figure (each engine's: its profile's).
 BASELINE_STYLE = ":"
-#: Per-output column prefix of the table -> the key of a run's dict of that quantity.
-_PER_OUTPUT = {"error": "errors", "peak": "peaks", "reference_error": "reference_errors"}
-
-
-def _table_cell(row: dict, column: str):
-    """The value of ``column`` of the table for the run ``row`` (NaN or "" where it has none)."""
-    prefix, _, output = column.partition(":")
-    if output and prefix in _PER_OUTPUT:
-        return row.get(_PER_OUTPUT[prefix], {}).get(output, float("nan"))
-    return row.get(column, "")
+def _cells(run: dict) -> list:
+    """The cells of a report's run in the table's columns."""
+    row = table_row(run)
+    return [row[c] for c in TABLE_COLUMNS]
 
 
 def write_runs_csv(path, rows) -> None:
     """The runs (rows of a report's ``runs`` or ``baseline``) as CSV in the shipped table's format
     (:data:`ancf_models.accuracy.TABLE_COLUMNS`: times in s, errors and peaks in output units)."""
-    write_csv(path, TABLE_COLUMNS, [[_table_cell(r, c) for c in TABLE_COLUMNS] for r in rows], fmt=CSV_FORMAT,
-              name="--out")
+    write_csv(path, TABLE_COLUMNS, [_cells(r) for r in rows], fmt=CSV_FORMAT, name="--out")
 
 
 def update_table(path, rows, engines) -> None:
@@ -59,7 +53,7 @@ def update_table(path, rows, engines) -> None:
                              f"it (bench --write-table without --engine)")
         kept = [[r[c] for c in TABLE_COLUMNS] for r in others]
     order = {name: i for i, name in enumerate((*BENCHMARK_NAMES, *registered_engines()))}
-    cells = sorted([[_table_cell(r, c) for c in TABLE_COLUMNS] for r in rows if r["engine"] in engines] + kept,
+    cells = sorted([_cells(r) for r in rows if r["engine"] in engines] + kept,
                    key=lambda row: (order.get(row[0], len(order)), order.get(row[1], len(order))))
     write_csv(path, TABLE_COLUMNS, cells, fmt=CSV_FORMAT, name="--write-table")
 
@@ -109,6 +103,55 @@ def _plot_work_precision(plt, name: str, entry: dict, rows: list):
     return fig
 
 
+def _relative_physical(row: dict, output: str) -> float:
+    """A run's physical error of ``output`` over the converged peak (:data:`EVERY_OUTPUT`: the largest)."""
+    if output == EVERY_OUTPUT:
+        return row["max_physical_relative_error"]
+    return row["physical_errors"][output] / row["converged_peaks"][output]
+
+
+def _plot_physical(plt, name: str, entry: dict, rows: list, fronts: dict):
+    """One benchmark's work-precision against the physical error: per output (and every output at
+    once) log relative error against log solve time, a marker per family, each engine's cheapest
+    front as a line in its colour and the front over every engine ringed in black."""
+    panels = [*entry["converged"]["peaks"], EVERY_OUTPUT]
+    fig, axes = plt.subplots(1, len(panels), figsize=(5.2 * len(panels), 5.4), squeeze=False)
+    engines = list(dict.fromkeys(r["engine"] for r in rows))
+    colour = {e: plt.cm.tab10(i % 10) for i, e in enumerate(engines)}
+    families = list(dict.fromkeys(r["family"] for r in rows))
+    marker = {f: "os^vD<>phX*P"[i % 12] for i, f in enumerate(families)}
+    for ax, output in zip(axes[0], panels):
+        by_label = {r["label"]: r for r in rows}   # labels are unique over every engine
+        for r in rows:
+            ax.loglog(r["solve_time"], _relative_physical(r, output), marker[r["family"]], ms=3.5, alpha=0.55,
+                      color=colour[r["engine"]], ls="none")
+        for engine in engines:
+            on = [by_label[label] for label in fronts[output][engine]]
+            ax.loglog([r["solve_time"] for r in on], [_relative_physical(r, output) for r in on],
+                      engine_profile(engine).line_style, color=colour[engine], lw=1.6, drawstyle="steps-post",
+                      label=f"{engine}: cheapest front")
+        best = [by_label[label] for label in fronts[output][EVERY_ENGINE]]
+        ax.loglog([r["solve_time"] for r in best], [_relative_physical(r, output) for r in best], "o", ms=9,
+                  mfc="none", mec="black", label="cheapest front of every engine")
+        bars = entry["converged"]["bars"]
+        bar = max(bars[o] / entry["converged"]["peaks"][o] for o in bars) if output == EVERY_OUTPUT else \
+            bars[output] / entry["converged"]["peaks"][output]
+        ax.axhline(bar, color="grey", lw=1.0, label="converged solution's error bar")
+        for x in THRESHOLDS:
+            ax.axhline(x, color="grey", lw=0.6, ls=":")
+        ax.set_title(output)
+        ax.set_xlabel("solve time (s)")
+        ax.set_ylabel("max |error| / peak against the converged solution")
+        ax.grid(True, which="both", alpha=0.3)
+    handles = [plt.Line2D([], [], marker=marker[f], ls="none", color="grey", label=f) for f in families]
+    fig.legend(handles=handles + axes[0, 0].get_legend_handles_labels()[0], fontsize=6, loc="lower center",
+               ncol=6, frameon=False)
+    fig.suptitle(f"{name}, 0-{entry['t_end']:g} s: work-precision against the converged solution "
+                 f"(dotted: {', '.join(f'{100 * x:g} %' for x in THRESHOLDS)} of peak)")
+    fig.tight_layout(rect=(0, 0.16, 1, 1))
+    return fig
+
+
 def _plot_scaling(plt, report: dict):
     """Solve time per simulated second against element count, one line per engine, the legend beneath."""
     from .figures import count_axis, legend_outside, tidy_log_axes
@@ -129,8 +172,9 @@ def _plot_scaling(plt, report: dict):
 
 
 def plot_report(report: dict, out_dir) -> list:
-    """Work-precision figures ``work_precision_<benchmark>.png`` (one per benchmark) and
-    ``scaling.png`` in ``out_dir``; returns their paths."""
+    """Work-precision figures ``work_precision_<benchmark>.png`` (self-convergence errors, one per
+    benchmark), ``work_precision_physical_<benchmark>.png`` (physical errors, one per benchmark with a
+    converged solution) and ``scaling.png`` in ``out_dir``; returns their paths."""
     from .figures import plt
 
     out_dir = Path(out_dir)
@@ -138,8 +182,14 @@ def plot_report(report: dict, out_dir) -> list:
     for name, entry in report["benchmarks"].items():
         rows = [r for r in report["runs"] + report["baseline"] if r["benchmark"] == name and r["status"] == "ok"]
         path = out_dir / f"work_precision_{name}.png"
-        save_figure(_plot_work_precision(plt, name, entry, rows), path)
+        save_figure(_plot_work_precision(plt, name, entry, [r for r in rows if r["errors"]]), path)
         paths.append(path)
+        if name in report.get("fronts", {}):
+            path = out_dir / f"work_precision_physical_{name}.png"
+            physical = [r for r in report["runs"] if r["benchmark"] == name and r["status"] == "ok"
+                        and r.get("physical_errors")]
+            save_figure(_plot_physical(plt, name, entry, physical, report["fronts"][name]), path)
+            paths.append(path)
     if report["scaling"]:
         path = out_dir / "scaling.png"
         save_figure(_plot_scaling(plt, report), path)
@@ -173,6 +223,29 @@ def _untargeted_lines(report: dict) -> list:
     return lines + [""] if lines else lines
 
 
+def _setting_text(setting: dict) -> str:
+    """A run's setting in a line: its label, mesh and solve time."""
+    mesh = f"{setting['elements']} elements" + (f", {setting['modes']} modes" if setting.get("modes") else "")
+    return f"{setting['label']} ({mesh}; {setting['solve_time']:.3g} s)"
+
+
+def _physical_lines(report: dict) -> list:
+    """What each engine's default is worth and the cheapest setting reaching each fraction of peak,
+    against the converged solutions."""
+    if not report.get("defaults_worth") and not report.get("cheapest"):
+        return []
+    lines = ["physical errors (against the converged solution; bar: its largest error bar), of peak:",
+             "  the defaults:"]
+    for d in report.get("defaults_worth", []):
+        lines.append(f"    {d['benchmark']} {_setting_text(d)}: " + ", ".join(
+            f"{o} {e['relative']:.2g} (bar {e['bar_relative']:.1g})"
+            for o, e in d["outputs"].items()))
+    lines.append("  the cheapest setting within " + " / ".join(f"{100 * x:g} %" for x in THRESHOLDS)
+                 + " of peak (error + bar), per engine:")
+    for c in report.get("cheapest", []):
+        found = _setting_text(c["setting"]) if c["setting"] else "none measured"
+        lines.append(f"    {c['benchmark']} {c['output']:<24} {100 * c['threshold']:g} % {c['engine']:<10} {found}")
+    return lines + [""]
 def _defaults_lines(report: dict) -> list:
     """The Exudyn solver settings against the defaults, and the recommendation (none from --quick,
     whose runs are too short to rank settings by time)."""
@@ -196,6 +269,7 @@ def format_summary(report: dict) -> str:
         lines.append(f"{t['target']:<46} {t['value']:8.3f} {t['limit']:6.2f}  {verdict:<6}  {t['detail']}")
     lines.append("")
     lines += _untargeted_lines(report)
+    lines += _physical_lines(report)
     lines += _defaults_lines(report)
     lines.append("")
     lines.append(f"references (Richardson from h, 2h, 4h): estimated relative error, observed order (none "

@@ -17,6 +17,7 @@ from ...engines.profile import TARGET_KINDS
 from ...provenance import versions
 from ...settings import DEFAULT_NEWTON_TOLERANCE, DEFAULT_STEP
 from .measure import baseline_script
+from .physical import cheapest, converged_entry, defaults_worth, fronts, physical_errors, solution_of
 from .plan import BASELINE_FAMILY, BASELINE_NEWTON_TOLERANCE, Config, configurations, reference_step
 
 #: A solver setting may become the default only if it raises no benchmark's largest
@@ -42,9 +43,10 @@ def analyse(plan, benches, engines, ref_results, tasks, timed) -> dict:
     ref_results: ``{(case name, engine, factor): Result}`` of
     :func:`~.measure.measure_references`; tasks, timed: the timed tasks and
     their results (:func:`~.measure.run_timed`).  Per case and engine the
-    reference's Richardson check; per run its errors (output units) against its
-    engine's reference; the baseline, overhead, engine and scaling timings (s);
-    then the derived parts of :func:`reanalyse`.
+    reference's Richardson check, and the case's converged solution (its peaks and error
+    bars, :mod:`.physical`) where one is shipped; per run its errors (output units) against its
+    engine's reference and against the converged solution; the baseline, overhead, engine and
+    scaling timings (s); then the derived parts of :func:`reanalyse`.
     """
     report: dict[str, Any] = {"machine": _machine(), "plan": asdict(plan), "engines": list(engines),
                               "ladders": ladders(plan, engines), "benchmarks": {}, "runs": [], "baseline": [],
@@ -53,8 +55,13 @@ def analyse(plan, benches, engines, ref_results, tasks, timed) -> dict:
         report["notes"].append("ancf_models/studies/bench/baseline.py not found: no baseline measured")
     for engine in engines:
         report["notes"] += _notes(plan, engine)
+    solutions = {bench.name: solution_of(bench.name, plan.end_time(bench)) for bench in benches}
     for bench in benches:
-        entry = report["benchmarks"][bench.name] = {"t_end": plan.end_time(bench), "references": {}}
+        entry = report["benchmarks"][bench.name] = {"t_end": plan.end_time(bench), "references": {},
+                                                    "converged": converged_entry(solutions[bench.name])}
+        if solutions[bench.name] is None:
+            report["notes"].append(f"no converged solution of {bench.name} is shipped (python -m ancf_models "
+                                   f"converge {bench.name} --write): its runs have no physical errors")
         for engine in engines:
             fine = ref_results[bench.name, engine, 1]
             check = metrics.richardson(fine, ref_results[bench.name, engine, 2], ref_results[bench.name, engine, 4])
@@ -68,7 +75,8 @@ def analyse(plan, benches, engines, ref_results, tasks, timed) -> dict:
         if task.kind in ("config", "baseline"):
             engine = task.config.engine if task.config else task.engine
             reference = ref_results[task.benchmark, engine, 1]
-            row = run_row(task, data, reference, report["benchmarks"][task.benchmark]["references"][engine])
+            row = run_row(task, data, reference, report["benchmarks"][task.benchmark]["references"][engine],
+                          solutions[task.benchmark])
             report["runs" if task.kind == "config" else "baseline"].append(row)
         elif task.kind == "engines":
             report["engines_same_step"].append(same_step_row(task, data))
@@ -131,6 +139,9 @@ def reanalyse(report: dict) -> dict:
     report["families_same_step"] = families_same_step(report)
     report["defaults"] = recommend_defaults(report)
     report["targets"] = targets(report)
+    report["fronts"] = fronts(report)
+    report["cheapest"] = cheapest(report)
+    report["defaults_worth"] = defaults_worth(report)
     return report
 
 
@@ -143,16 +154,19 @@ def _newton_tolerance(config: Config) -> float:
     return config.newton_tolerance if config.newton_tolerance is not None else DEFAULT_NEWTON_TOLERANCE
 
 
-def run_row(task, data: dict, reference, ref_info: dict) -> dict:
+def run_row(task, data: dict, reference, ref_info: dict, solution=None) -> dict:
     """One row of the report's ``runs`` (a "config" task) or ``baseline`` (a "baseline" task).
 
     data: the task's measurement; reference: its engine's reference Result;
-    ref_info: that reference's entry of the report (its Richardson check).
-    Errors are the largest differences over time from the reference (output
-    units), relative errors those over the reference's peak; times in s.
+    ref_info: that reference's entry of the report (its Richardson check); solution: the case's
+    converged solution (None: none shipped).  Errors are the largest differences over time from
+    the reference (output units; the self-convergence error, on the case's own mesh only: a run on
+    another mesh has none), relative errors those over the reference's peak; the physical errors
+    are against ``solution`` (:func:`~.physical.physical_errors`); times in s.
     """
     config = task.config or Config(BASELINE_FAMILY, task.engine, task.step)
     row = {"benchmark": task.benchmark, "engine": config.engine, "family": config.family, "label": config.label,
+           "mesh": config.mesh, "elements": data.get("elements", ""), "modes": data.get("modes", ""),
            "step": config.step if config.step is not None else task.sample, "sample": config.run_sample(task.sample),
            "newton_tolerance": _newton_tolerance(config),
            "options": dict(config.options), "status": data["status"], "repeats": data["repeats"],
@@ -162,6 +176,10 @@ def run_row(task, data: dict, reference, ref_info: dict) -> dict:
            "reference_errors": {n: v["estimated_error"] for n, v in ref_info["outputs"].items()}}
     top = metrics.peaks(reference)
     if data["outputs"] is not None and data["status"] == "ok":
+        row.update(physical_errors(solution, data["times"], data["outputs"]))
+    if config.mesh != 1:
+        row.update(max_relative_error=float("nan"), reference_limited=False, reference_errors={})
+    elif data["outputs"] is not None and data["status"] == "ok":
         row["errors"] = metrics.max_errors(data["outputs"], _on_run_grid(reference, data.get("times")))
         row["relative_errors"] = {n: e / top[n] for n, e in row["errors"].items()}
         row["peaks"] = top

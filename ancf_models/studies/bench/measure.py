@@ -18,7 +18,7 @@ import numpy as np
 
 from ...engines import DEFAULT_ENGINE, engine_profile
 from ...errors import SimulationError
-from ...model.specification import Specification
+from ...model.specification import Specification, mechanism_of
 from ...model.values import Value
 from ...problems.cases import case
 from ...problems.catalog import MODELS
@@ -171,13 +171,25 @@ def _median(values) -> float:
     return statistics.median(values) if values else float("nan")
 
 
+def discretisation_of(model, info) -> dict:
+    """How ``model`` (a specification or mechanism) is discretised: ``elements`` per beam and, from a
+    run's ``info``, the ``modes`` per beam of a modal engine, each as text in the order of its beams
+    (``"3/8"``; "" for no modes)."""
+    beams = mechanism_of(model).beams
+    modes = info.get("modes") or {}
+    return {"elements": "/".join(str(p.beam.elements) for p in beams),
+            "modes": "/".join(str(modes[p.name]) for p in beams if p.name in modes)}
+
+
 def _timed_runs(spec, engine: str, kwargs: dict, repeats: int) -> dict:
-    """``repeats`` runs (one if the first is long): medians, counters, first outputs, status."""
+    """``repeats`` runs (one if the first is long): medians, counters, first outputs, the
+    discretisation (:func:`discretisation_of`), status."""
     from ...api import simulate
 
     solve: list[float] = []
     call: list[float] = []
-    out: dict[str, Any] = {"status": "ok", "outputs": None, "steps": 0, "newton_iterations": 0}
+    out: dict[str, Any] = {"status": "ok", "outputs": None, "steps": 0, "newton_iterations": 0,
+                           **discretisation_of(spec, {})}
     for i in range(repeats):
         start = time.perf_counter()
         try:
@@ -189,7 +201,8 @@ def _timed_runs(spec, engine: str, kwargs: dict, repeats: int) -> dict:
         solve.append(result.solve_time)
         if out["outputs"] is None:
             out.update(outputs={n: np.asarray(v) for n, v in result.outputs.items()}, times=np.asarray(result.times),
-                       steps=result.steps, newton_iterations=result.newton_iterations)
+                       steps=result.steps, newton_iterations=result.newton_iterations,
+                       **discretisation_of(spec, result.info))
         if call[0] > LONG_RUN or (i >= 2 and call[0] > SHORT_RUN):
             break
     out.update(repeats=len(solve), solve_time=_median(solve), call_time=_median(call),
@@ -200,11 +213,12 @@ def _timed_runs(spec, engine: str, kwargs: dict, repeats: int) -> dict:
 def _time_config(task: Task) -> dict:
     """A "config" task: :func:`_timed_runs` of its configuration, and its whole-process run if asked for."""
     assert task.config is not None
-    kwargs = task.config.kwargs(task.t_end, task.sample)
-    out = _timed_runs(_spec(task.benchmark), task.config.engine, kwargs, task.repeats)
+    model, kwargs = task.config.setup(_spec(task.benchmark), task.t_end, task.sample)
+    out = _timed_runs(model, task.config.engine, kwargs, task.repeats)
     out["process_time"] = float("nan")
     if task.process and out["status"] == "ok" and out["call_time"] <= LONG_RUN:
-        out["process_time"] = process_time(task.benchmark, task.config.engine, kwargs)
+        out["process_time"] = process_time(task.benchmark, task.config.engine,
+                                           task.config.kwargs(task.t_end, task.sample), task.config.mesh)
     return out
 
 
@@ -215,9 +229,10 @@ def _wall_time(command, cwd=None) -> tuple:
     return time.perf_counter() - start, proc
 
 
-def process_time(benchmark: str, engine: str, kwargs: dict) -> float:
-    """Wall time (s) of one run in a fresh Python process (:mod:`.one`), CSV written; NaN if it fails."""
-    job = json.dumps({"benchmark": benchmark, "engine": engine, "kwargs": kwargs})
+def process_time(benchmark: str, engine: str, kwargs: dict, mesh: int = 1) -> float:
+    """Wall time (s) of one run in a fresh Python process (:mod:`.one`) of the named case ``benchmark``
+    at the mesh factor ``mesh`` (:meth:`~.plan.Config.setup`), CSV written; NaN if it fails."""
+    job = json.dumps({"benchmark": benchmark, "engine": engine, "mesh": mesh, "kwargs": kwargs})
     with tempfile.TemporaryDirectory() as folder:
         elapsed, proc = _wall_time([sys.executable, "-m", ONE_MODULE, job, os.path.join(folder, "out.csv")])
     return elapsed if proc.returncode == 0 else float("nan")
@@ -301,7 +316,7 @@ def _time_baseline(task: Task) -> dict:
             solve.append(report["solve_time"])
             process.append(elapsed)
             if out["outputs"] is None:
-                out["outputs"] = _baseline_outputs(task, folder, report)
+                out["times"], out["outputs"] = _baseline_outputs(task, folder, report)
                 out.update(steps=report["steps"], newton_iterations=report["newton_iterations"])
     out.update(repeats=len(solve), solve_time=_median(solve), process_time=_median(process),
                package_solve_time=statistics.median(package["solve"]),
@@ -311,8 +326,9 @@ def _time_baseline(task: Task) -> dict:
     return out
 
 
-def _baseline_outputs(task: Task, folder: str, report: dict) -> dict:
-    """The package's outputs evaluated from the baseline's sensor files, on the sample grid."""
+def _baseline_outputs(task: Task, folder: str, report: dict) -> tuple:
+    """``(times, outputs)``: the sample grid (s) and the package's outputs on it, evaluated from the
+    baseline's sensor files."""
     from ...model.refs import NodeRef
 
     mech = _spec(task.benchmark).mechanism()
@@ -324,7 +340,7 @@ def _baseline_outputs(task: Task, folder: str, report: dict) -> dict:
         data = np.loadtxt(os.path.join(folder, path), comments="#", delimiter=",", ndmin=2)
         columns = [np.interp(times, data[:, 0], data[:, 1 + c]) for c in range(4)]
         coordinates[ref] = np.column_stack(columns) + mech.reference(ref)
-    return {o.name: o.evaluate(mech, coordinates) for o in mech.outputs}
+    return times, {o.name: o.evaluate(mech, coordinates) for o in mech.outputs}
 
 
 def _time_engines(task: Task) -> dict:

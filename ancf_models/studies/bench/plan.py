@@ -26,7 +26,8 @@ class Plan(Value):
     short for the targets' ratios, which it reports without a verdict; families: the names of
     the families to measure (None: every family of the engines run); reference_divisor:
     reference step = smallest step of the engine's reference family / divisor; repeats: timed
-    runs per configuration; sample: sample interval (s) on which errors are measured; t_end:
+    runs per configuration; sample: sample interval (s) on which errors are measured (that of the
+    converged solutions and of a run's default); t_end:
     ``(case name, end time in s)`` pairs replacing the cases' own end times (quick mode);
     baseline_steps: steps (s) of the hand-written baseline; scaling_elements, scaling_t_end:
     element counts and end time (s) of the scaling study; process_runs: "all" configurations
@@ -36,7 +37,7 @@ class Plan(Value):
 
     reference_divisor: int = 16
     repeats: int = 5
-    sample: float = 2e-3
+    sample: float = 1e-3
     t_end: tuple = ()
     baseline_steps: tuple = (2e-3, 1e-3, 5e-4, 2.5e-4, 1.25e-4)
     scaling_elements: tuple = (5, 10, 20, 40, 80, 160)
@@ -57,8 +58,8 @@ class Plan(Value):
 #: The full benchmark.
 FULL = Plan()
 #: Seconds, not minutes: short spans, the families' quick ladders (two steps of each engine's
-#: default family), references at 1/4 of the step.
-QUICK = Plan(reference_divisor=4, repeats=2,
+#: default family), references at 1/4 of the step (their 4x on the 2 ms grid).
+QUICK = Plan(reference_divisor=4, repeats=2, sample=2e-3,
              t_end=(("pendulum", 0.1), ("slider-crank-eq45", 0.1), ("slider-crank-eq46", 0.75)),
              baseline_steps=(2e-3, 1e-3), scaling_elements=(5, 10, 20), scaling_t_end=0.05,
              process_runs="default", quick=True)
@@ -67,9 +68,10 @@ QUICK = Plan(reference_divisor=4, repeats=2,
 class Config(Value):
     """One solver configuration: ``engine`` with a fixed ``step`` (s; None: the step is
     the sample interval, for ``solve_ivp`` whose own steps are adaptive), a Newton
-    tolerance (None: the default) and engine ``options`` as sorted pairs; ``point`` names it
-    within its ``family``; ``implicit``: whether it solves with Newton.  A step longer than the
-    sample interval is sampled on a coarser grid (:meth:`run_sample`)."""
+    tolerance (None: the default), engine ``options`` as sorted pairs and the ``mesh`` factor
+    (:meth:`~ancf_models.engines.profile.EngineProfile.discretised`); ``point`` names it within its
+    ``family``; ``implicit``: whether it solves with Newton.  A step longer than the sample
+    interval is sampled on a coarser grid (:meth:`run_sample`)."""
 
     family: str
     engine: str
@@ -78,6 +80,7 @@ class Config(Value):
     options: tuple = ()
     point: str = ""
     implicit: bool = True
+    mesh: int = 1
 
     @property
     def label(self) -> str:
@@ -107,6 +110,12 @@ class Config(Value):
             out["options"] = dict(self.options)
         return out
 
+    def setup(self, spec, t_end: float, sample: float) -> tuple:
+        """``(model, simulate keyword arguments)`` of this configuration's run of ``spec``: :meth:`kwargs`
+        on the engine's discretisation of its mesh factor
+        (:meth:`~ancf_models.engines.profile.EngineProfile.discretised`)."""
+        return engine_profile(self.engine).discretised(spec, self.mesh, self.kwargs(t_end, sample))
+
 
 def configurations(plan: Plan, engines) -> list:
     """Every configuration of ``plan`` on ``engines``, grouped by family: each engine's bench families
@@ -121,7 +130,7 @@ def configurations(plan: Plan, engines) -> list:
             if plan.families is not None and family.name not in plan.families:
                 continue
             out += [Config(family.name, engine, point.step, family.newton_tolerance,
-                           tuple(sorted(family.options + point.options)), point.label, family.implicit)
+                           tuple(sorted(family.options + point.options)), point.label, family.implicit, point.mesh)
                     for point in plan.points(family)]
     unknown = sorted(set(plan.families or ()) - known)
     if unknown:
