@@ -54,12 +54,17 @@ def _number(value) -> float:
 
 
 def read_table(path=TABLE) -> list:
-    """Rows of a work-precision table as dicts (numbers as floats, NaN where empty; options as dicts)."""
+    """Rows of a work-precision table as dicts (numbers as floats, NaN where empty; options as dicts);
+    ValueError for a missing table or one in another format."""
     if not os.path.isfile(path):
         raise ValueError(f"no work-precision table {os.fspath(path)!r}: make it with "
                          f"python -m ancf_models bench --write-table")
     with open(path, newline="") as fh:
-        rows = list(csv.DictReader(fh))
+        reader = csv.DictReader(fh)
+        rows = list(reader)
+    if tuple(reader.fieldnames or ()) != tuple(TABLE_COLUMNS):
+        raise ValueError(f"{os.fspath(path)}: its columns are not those of today's work-precision table; "
+                         f"regenerate it with python -m ancf_models bench --write-table")
     for row in rows:
         row["options"] = json.loads(row["options"]) if row["options"] else {}
         for key, value in list(row.items()):
@@ -150,13 +155,13 @@ def table_case(spec: Specification, engine: str = DEFAULT_ENGINE, t_end: float |
 
     key = problem(mechanism_of(spec))
     t_end = spec.default_t_end if t_end is None else t_end
+    named = next((c for c in CASES if c.benchmarked and problem(mechanism_of(c.spec)) == key), None)
+    if named is None or t_end is None or t_end > named.t_end * (1 + 1e-12):
+        return None
     rows = read_table() if table is None else table
-    for c in CASES:
-        if c.benchmarked and problem(mechanism_of(c.spec)) == key and t_end is not None and t_end <= c.t_end * (
-                1 + 1e-12) and any(r["benchmark"] == c.name and r["engine"] == engine and r["status"] == "ok"
-                                   and math.isfinite(r["max_physical_relative_error"]) for r in rows):
-            return c
-    return None
+    measured = any(r["benchmark"] == named.name and r["engine"] == engine and r["status"] == "ok"
+                   and math.isfinite(r["max_physical_relative_error"]) for r in rows)
+    return named if measured else None
 
 
 def settings_for_accuracy(spec: Specification, accuracy, engine: str = DEFAULT_ENGINE, t_end: float | None = None,

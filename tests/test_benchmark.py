@@ -1,6 +1,6 @@
 """The work-precision benchmark: ``bench --quick`` writes complete, well-formed output;
-the shipped table and ``simulate(accuracy=...)``; Exudyn's explicit solver with
-penalty joints.  No test asserts a wall time."""
+the physical errors and the cheapest fronts; the shipped table; Exudyn's explicit solver with
+penalty joints (``simulate(accuracy=...)``: tests/test_accuracy.py).  No test asserts a wall time."""
 import csv
 import json
 import math
@@ -10,12 +10,13 @@ from concurrent.futures import ProcessPoolExecutor, ThreadPoolExecutor
 import numpy as np
 import pytest
 
-from ancf_models import Pendulum, SliderCrank, simulate
+from ancf_models import Pendulum, converged, simulate
 from ancf_models import metrics
-from ancf_models.accuracy import TABLE, TABLE_COLUMNS, read_table, settings_for_accuracy
+from ancf_models.accuracy import TABLE, TABLE_COLUMNS, read_table
 from ancf_models.cli import main
 from ancf_models.engines import engine_profile
-from ancf_models.problems.cases import BENCHMARK_NAMES
+from ancf_models.model.specification import mechanism_of
+from ancf_models.problems.cases import BENCHMARK_NAMES, case
 from ancf_models.reports.bench import format_summary, update_table
 from ancf_models.settings import DEFAULT_STEP
 from ancf_models.studies import bench as bm
@@ -83,10 +84,13 @@ def test_quick_bench_measures_every_configuration_and_output(quick):
         for r in rows:
             assert r["status"] == "ok" or r["status"].startswith("failed: ")
             if r["status"] == "ok":
-                assert set(r["errors"]) == outputs and all(e >= 0 for e in r["errors"].values())
                 assert r["solve_time"] > 0 and r["call_time"] >= r["solve_time"] and r["repeats"] >= 1
                 assert r["steps"] > 0
-                assert math.isfinite(r["max_relative_error"])
+                if r["mesh"] == 1:   # the self-convergence error: against its engine's reference on the case's mesh
+                    assert set(r["errors"]) == outputs and all(e >= 0 for e in r["errors"].values())
+                    assert math.isfinite(r["max_relative_error"])
+                else:
+                    assert r["errors"] == {} and math.isnan(r["max_relative_error"])
         default = bm.default_run(report, name)
         assert default is not None and default["process_time"] > 0   # the whole-process run
         exudyn_ga = [r for r in rows if r["family"] == engine_profile("exudyn").reference_family]
@@ -95,22 +99,29 @@ def test_quick_bench_measures_every_configuration_and_output(quick):
 
 
 def test_quick_bench_measures_the_ffr_families(quick):
-    """The FFR's two families: their steps, options, sample grids, errors and reference."""
+    """The FFR's families (its default, the linear FFR, twice the modes): their steps, options, modes,
+    sample grids, errors and reference."""
     _, report = quick
     assert "ffr" in report["engines"]
-    default, linear = engine_profile("ffr").bench
-    assert (default.name, linear.name) == ("ffr GA", "ffr GA stiffening=none")
+    profile = engine_profile("ffr")
+    default, linear, modes = (profile.family(n) for n in ("ffr GA", "ffr GA stiffening=none", "ffr GA modes"))
     for name, entry in report["benchmarks"].items():
         assert entry["references"]["ffr"]["step"] == min(p.step for p in default.quick) / bm.QUICK.reference_divisor
         rows = [r for r in report["runs"] if r["benchmark"] == name and r["engine"] == "ffr"]
-        steps = {(r["family"], r["step"]) for r in rows}
-        assert steps == {(f.name, p.step) for f in (default, linear) for p in f.quick}
+        steps = {(r["family"], r["mesh"], r["step"]) for r in rows}
+        assert steps == {(f.name, p.mesh, p.step) for f in profile.bench for p in f.quick}
         for r in rows:
             assert r["status"] == "ok" and r["steps"] > 0 and r["newton_iterations"] >= r["steps"]
             assert r["options"] == ({"stiffening": "none"} if r["family"] == linear.name else {})
+            # the modes ran: the case's own, or twice them on twice the elements
+            beams = mechanism_of(case(name).spec).beams
+            assert r["modes"] == "/".join(str(p.beam.modes * r["mesh"]) for p in beams)
+            assert r["elements"] == "/".join(str(p.beam.elements * r["mesh"]) for p in beams)
             # a step above the sample interval is sampled on a coarser common grid
             assert r["sample"] == (r["step"] if r["step"] > bm.QUICK.sample else bm.QUICK.sample)
             assert all(math.isfinite(e) and e > 0 for e in r["errors"].values())
+            assert (r["mesh"] == 1) == bool(r["errors"])
+        assert {r["mesh"] for r in rows if r["family"] == modes.name} == {2}
     assert any("linear FFR" in note for note in report["notes"])
 
 
@@ -187,14 +198,101 @@ def test_bench_from_a_saved_report_measures_nothing(quick, tmp_path):
     assert main(["bench", "--from", str(tmp_path / "missing.json")]) == 2
 
 
-def test_any_executor_runs_the_sweeps():
-    """The benchmark runs on any executors given."""
-    plan = bm.Plan(quick=True, families=("exudyn GA",), repeats=1, reference_divisor=2,
-                   t_end=(("pendulum", 0.02),), baseline_steps=(), scaling_elements=(), process_runs="none")
+def test_any_executor_runs_the_sweeps_and_every_run_has_its_physical_error():
+    """The benchmark runs on any executors given; each run, on the case's mesh or a refined one,
+    is compared with the case's converged solution (eq. 45, shipped), as its own run would be."""
+    plan = bm.Plan(quick=True, families=("exudyn GA", "exudyn GA mesh"), repeats=1, reference_divisor=2, sample=2e-3,
+                   t_end=(("slider-crank-eq45", 0.02),), baseline_steps=(), scaling_elements=(), process_runs="none")
     with ProcessPoolExecutor(max_workers=2) as pool, ThreadPoolExecutor(max_workers=1) as timing:
-        report = bm.run_bench(plan, ("pendulum",), ("exudyn",), executor=pool, timing_executor=timing)
-    assert len(report["runs"]) == len(bm.configurations(plan, ("exudyn",))) == 2
+        report = bm.run_bench(plan, ("slider-crank-eq45",), ("exudyn",), executor=pool, timing_executor=timing)
+    assert len(report["runs"]) == len(bm.configurations(plan, ("exudyn",))) == 3
     assert all(r["status"] == "ok" for r in report["runs"])
+    solution = converged.load("slider-crank-eq45")
+    entry = report["benchmarks"]["slider-crank-eq45"]["converged"]
+    assert entry["bars"] == {o: float(b.max()) for o, b in solution.bars.items()}
+    for r in report["runs"]:
+        model, kwargs = bm.Config(r["family"], "exudyn", r["step"], mesh=r["mesh"]).setup(
+            case("slider-crank-eq45").spec, 0.02, plan.sample)
+        again = simulate(model, "exudyn", **kwargs)
+        assert r["elements"] == "/".join(str(p.beam.elements) for p in mechanism_of(model).beams)
+        for name, e in again.errors["outputs"].items():
+            assert r["physical_errors"][name] == pytest.approx(e["error"], rel=1e-6)
+            assert r["physical_bars"][name] == pytest.approx(e["bar"]) and e["bar"] <= entry["bars"][name] * 1.01
+        assert r["max_physical_relative_error"] == pytest.approx(
+            max(e["relative"] for e in again.errors["outputs"].values()), rel=1e-6)
+    assert {r["mesh"] for r in report["runs"]} == {1, 2}
+    # the cheapest fronts, the cheapest settings and the defaults' worth are read from these rows
+    fronts = report["fronts"]["slider-crank-eq45"]
+    assert set(fronts) == {*solution.values, bm.EVERY_OUTPUT}
+    for output, by_engine in fronts.items():
+        assert set(by_engine) == {"exudyn", bm.EVERY_ENGINE} and by_engine["exudyn"] == by_engine[bm.EVERY_ENGINE]
+        assert by_engine["exudyn"] == _non_dominated(report["runs"], output)
+    worth = report["defaults_worth"]
+    assert [(d["benchmark"], d["engine"], d["label"]) for d in worth] == [("slider-crank-eq45", "exudyn",
+                                                                          "exudyn GA h=0.001")]
+    assert {c["threshold"] for c in report["cheapest"]} == set(bm.THRESHOLDS)
+
+
+def _non_dominated(runs, output) -> list:
+    """The labels of the runs no other run dominates in solve time and physical error of ``output``
+    (relative to peak; every output: the largest), by increasing solve time."""
+    error = lambda r: (r["max_physical_relative_error"] if output == bm.EVERY_OUTPUT
+                       else r["physical_errors"][output] / r["converged_peaks"][output])
+    ok = [r for r in runs if r["status"] == "ok"]
+    beaten = lambda r: any(o is not r and o["solve_time"] <= r["solve_time"] and error(o) <= error(r)
+                           and (o["solve_time"], error(o)) != (r["solve_time"], error(r)) for o in ok)
+    return [r["label"] for r in sorted(ok, key=lambda r: r["solve_time"]) if not beaten(r)]
+
+
+@pytest.mark.parametrize("seed", range(5))
+def test_the_front_is_the_front(seed):
+    """:func:`front` keeps exactly the points no other point dominates (ties, NaN and inf included)."""
+    rng = np.random.default_rng(seed)
+    points = [tuple(p) for p in np.round(rng.uniform(0, 5, (40, 2)), 0)]   # many ties
+    points += [(math.nan, 0.0), (1.0, math.inf)]
+    on = bm.front(points)
+    finite = [i for i, p in enumerate(points) if all(map(math.isfinite, p))]
+    dominated = lambda i: any(points[j][0] <= points[i][0] and points[j][1] <= points[i][1] and points[j] != points[i]
+                              for j in finite)
+    first = {p: min(i for i in finite if points[i] == p) for p in map(points.__getitem__, finite)}
+    assert on == sorted(i for i in finite if not dominated(i) and first[points[i]] == i)
+    assert all(points[a][1] > points[b][1] for a, b in zip(sorted(on, key=lambda i: points[i]),
+                                                          sorted(on, key=lambda i: points[i])[1:]))
+
+
+def _beams(name: str):
+    return mechanism_of(case(name).spec).beams
+
+
+def test_the_shipped_table_states_the_mesh_and_the_physical_errors():
+    """The table's mesh columns say what ran, and its physical errors are those against the shipped
+    converged solutions, with their error bars and peaks; the self-convergence error is on the case's
+    own mesh only."""
+    table = read_table()
+    shipped = set(converged.names())
+    for r in table:
+        mesh = r["mesh"]
+        assert mesh == int(mesh) >= 1
+        assert r["elements"] == "/".join(str(p.beam.elements * int(mesh)) for p in _beams(r["benchmark"])), r["label"]
+        assert (r["modes"] != "") == (r["engine"] == "ffr")
+        outputs = [o.name for o in mechanism_of(case(r["benchmark"]).spec).outputs]
+        if r["status"] != "ok":
+            continue
+        assert all(math.isfinite(r[f"error:{n}"]) for n in outputs) == (mesh == 1)
+        if r["benchmark"] not in shipped:
+            assert all(math.isnan(r[f"physical_error:{n}"]) for n in outputs)
+            continue
+        solution = converged.load(r["benchmark"])
+        for n in outputs:
+            assert r[f"physical_error:{n}"] >= 0
+            assert r[f"converged_peak:{n}"] == pytest.approx(solution.peak(n), rel=1e-5)
+            assert float(solution.bars[n].max()) <= r[f"physical_bar:{n}"] * (1 + 1e-5)
+        assert r["max_physical_relative_error"] == pytest.approx(
+            max(r[f"physical_error:{n}"] / r[f"converged_peak:{n}"] for n in outputs), rel=1e-4)
+    for engine in {r["engine"] for r in table}:   # every point of every family of the engine's profile
+        labels = {f"{f.name} {p.label}" for f in engine_profile(engine).bench for p in f.full}
+        for name in BENCHMARK_NAMES:
+            assert {r["label"] for r in table if r["benchmark"] == name and r["engine"] == engine} == labels
 
 
 class _R(dict):
@@ -254,70 +352,6 @@ def test_write_table_replaces_only_the_engines_run(quick, tmp_path):
         update_table(path, report["runs"], ("ffr",))
     update_table(path, report["runs"], ("exudyn", "ffr"))
     assert {r["engine"] for r in read_table(path)} == {"exudyn", "ffr"}
-
-
-def _table():
-    """A made-up work-precision table of the pendulum: three settings and a failed one."""
-    rows = []
-    for label, step, time, error in (("fast", 2e-3, 0.01, 1e-2), ("middle", 1e-3, 0.02, 1e-3),
-                                     ("slow", 1e-4, 0.2, 1e-5), ("failed", 5e-4, 0.001, 0.0)):
-        row = {"benchmark": "pendulum", "engine": "exudyn", "family": "f", "label": label, "step": step,
-               "newton_tolerance": 1e-6, "options": {}, "status": "ok" if label != "failed" else "failed: x",
-               "solve_time": time, "max_relative_error": error}
-        row.update({"error:angle": error * 3.0, "peak:angle": 3.0, "error:tip_deflection": error * 5e-3,
-                    "peak:tip_deflection": 5e-3, "reference_error:angle": 0.0, "reference_error:tip_deflection": 0.0})
-        rows.append(row)
-    return rows
-
-
-def test_accuracy_picks_the_cheapest_setting_that_meets_it():
-    """``accuracy`` picks the cheapest measured setting meeting it, on the run's grid."""
-    pick = lambda accuracy, **kw: settings_for_accuracy(Pendulum(), accuracy, table=_table(), **kw)
-    assert pick(1e-2, sample=2e-3)[0] == {"step": 2e-3, "newton_tolerance": 1e-6}
-    assert pick(1e-2)[0]["step"] == 1e-3          # 2e-3 does not divide the default 1 ms sample grid
-    assert pick(5e-4)[0]["step"] == 1e-4
-    kwargs, info = pick({"angle": 3.5e-3})       # absolute, in rad
-    assert kwargs["step"] == 1e-3 and info["chosen"] == "middle" and not info["relative"]
-    with pytest.raises(ValueError, match="no measured"):
-        pick(1e-7)
-    table = _table()
-    table[1]["reference_error:angle"] = 1.0          # the reference itself is too far off to vouch for "middle"
-    assert settings_for_accuracy(Pendulum(), 1e-2, table=table)[1]["chosen"] == "slow"
-
-
-@pytest.mark.parametrize("accuracy", [0, -1e-3, math.nan, math.inf, True, "1e-3", {}, {"angle": -1.0}])
-def test_accuracy_rejects_bad_values(accuracy):
-    """A bad ``accuracy`` is a ValueError naming it."""
-    with pytest.raises(ValueError, match="accuracy"):
-        settings_for_accuracy(Pendulum(), accuracy, table=_table())
-
-
-def test_accuracy_rejects_unknown_output_mechanism_and_step():
-    """Unknown outputs, a bare mechanism and a given step are ValueErrors."""
-    with pytest.raises(ValueError, match="unknown output"):
-        settings_for_accuracy(Pendulum(), {"slider_x": 1e-3}, table=_table())
-    with pytest.raises(ValueError, match="benchmarks"):
-        simulate(Pendulum().mechanism(), t_end=0.1, accuracy=1e-2)
-    with pytest.raises(ValueError, match="step"):
-        simulate(Pendulum(), step=1e-3, accuracy=1e-2)
-    with pytest.raises(ValueError, match="no measurement of engine 'reference' on pendulum .it has exudyn."):
-        settings_for_accuracy(Pendulum(), 1e-2, engine="reference", table=_table())
-
-
-def test_simulate_with_accuracy_uses_the_shipped_table():
-    """``simulate(accuracy=)`` chooses the cheapest row of the shipped table that meets it."""
-    table = read_table()
-    accuracy = 1e-2
-    result = simulate(SliderCrank(), t_end=0.1, accuracy=accuracy)
-    info = result.info["accuracy"]
-    assert all(e <= accuracy for e in info["error_bounds"].values())
-    on_grid = lambda r: "rtol" in r["options"] or abs(1e-3 / r["step"] - round(1e-3 / r["step"])) < 1e-9
-    meeting = [r for r in table if r["benchmark"] == "slider-crank-eq45" and r["engine"] == "exudyn"
-               and r["status"] == "ok" and on_grid(r)
-               and all((r[f"error:{n}"] + r[f"reference_error:{n}"]) / r[f"peak:{n}"] <= accuracy
-                       for n in ("crank_angle", "slider_x", "rod_midpoint_deflection"))]
-    assert info["measured_solve_time"] == min(r["solve_time"] for r in meeting)
-    assert result.step == next(r["step"] for r in meeting if r["solve_time"] == info["measured_solve_time"])
 
 
 def test_bench_command_rejects_bad_input(capsys):

@@ -244,7 +244,8 @@ def _physical_lines(report: dict) -> list:
                  + " of peak (error + bar), per engine:")
     for c in report.get("cheapest", []):
         found = _setting_text(c["setting"]) if c["setting"] else "none measured"
-        lines.append(f"    {c['benchmark']} {c['output']:<24} {100 * c['threshold']:g} % {c['engine']:<10} {found}")
+        share = f"{100 * c['threshold']:g} %"
+        lines.append(f"    {c['benchmark']} {c['output']:<24} {share:>6} {c['engine']:<10} {found}")
     return lines + [""]
 def _defaults_lines(report: dict) -> list:
     """The Exudyn solver settings against the defaults, and the recommendation (none from --quick,

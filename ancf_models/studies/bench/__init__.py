@@ -109,6 +109,7 @@ from .measure import (
     run_timed,
     timing_tasks,
 )
+from .physical import EVERY_ENGINE, EVERY_OUTPUT, THRESHOLDS, cheapest, defaults_worth, front, fronts
 from .plan import BASELINE_FAMILY, FULL, LONG_RUN, QUICK, SHORT_RUN, Config, Plan, configurations, reference_step
 
 
@@ -139,8 +140,9 @@ def run_bench(plan: Plan = FULL, models=BENCHMARK_NAMES, engines=None, executor:
     return report
 
 
-__all__ = ["BASELINE_FAMILY", "DEFAULT_ERROR_SLACK", "DEFAULT_TIME_MARGIN", "FULL", "LONG_RUN", "QUICK",
-           "SHORT_RUN", "Config", "Plan", "Task", "analyse", "baseline_comparison", "baseline_script", "cli_time",
-           "configurations", "default_run", "families_same_step", "measure_references", "process_time",
-           "reanalyse", "recommend_defaults", "reference_step", "run_bench", "run_row", "run_task", "run_timed",
-           "same_step_row", "scaling_fit", "targets", "time_at_error", "timing_tasks"]
+__all__ = ["BASELINE_FAMILY", "DEFAULT_ERROR_SLACK", "DEFAULT_TIME_MARGIN", "EVERY_ENGINE", "EVERY_OUTPUT", "FULL",
+           "LONG_RUN", "QUICK", "SHORT_RUN", "THRESHOLDS", "Config", "Plan", "Task", "analyse", "baseline_comparison",
+           "baseline_script", "cheapest", "cli_time", "configurations", "default_run", "defaults_worth",
+           "families_same_step", "front", "fronts", "measure_references", "process_time", "reanalyse",
+           "recommend_defaults", "reference_step", "run_bench", "run_row", "run_task", "run_timed", "same_step_row",
+           "scaling_fit", "targets", "time_at_error", "timing_tasks"]

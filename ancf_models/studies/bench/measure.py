@@ -66,6 +66,12 @@ def measure_references(plan: Plan, benches, engines, executor: Executor | None =
     """
     start = time.perf_counter() if start is None else start
     cases, keys = [], []
+    for engine in engines:
+        coarsest = reference_step(plan, engine) * max(REFERENCE_FACTORS)
+        if coarsest > plan.sample * (1 + 1e-9):
+            raise ValueError(f"Plan.sample must be at least {coarsest:g} s, {max(REFERENCE_FACTORS)} times the "
+                             f"reference step of {engine}, got {plan.sample:g} s: give a larger reference_divisor "
+                             f"or a longer sample interval")
     for bench in benches:
         for engine in engines:
             h = reference_step(plan, engine)

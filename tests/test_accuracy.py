@@ -1,0 +1,192 @@
+"""``simulate(accuracy=...)``: on a benchmark's problem the cheapest measured setting (mesh and
+step) whose error against the converged solution, plus that solution's error bar, meets the
+request; on any other model the step and mesh refined until the error estimate meets it."""
+import math
+
+import numpy as np
+import pytest
+
+from ancf_models import (Beam, Coordinate, Mechanism, NodeRef, Pendulum, Pin, PinToGround, PlacedBeam, SliderCrank,
+                         converged, simulate)
+from ancf_models import adaptive
+from ancf_models.accuracy import TABLE_COLUMNS, bounds, choose, read_table, settings_for_accuracy, table_case
+from ancf_models.problems.cases import case
+
+OUTPUTS = ("angle", "tip_deflection")
+
+
+def _table():
+    """A made-up work-precision table of the pendulum: four settings (one on twice the mesh) and a
+    failed one, each with its physical errors against a converged solution of bar 1e-6 of peak."""
+    rows = []
+    for label, mesh, step, time, error in (("fast", 1, 2e-3, 0.01, 1e-2), ("middle", 1, 1e-3, 0.02, 1e-3),
+                                           ("fine", 2, 1e-3, 0.04, 1e-4), ("slow", 1, 1e-4, 0.2, 1e-5),
+                                           ("failed", 1, 5e-4, 0.001, 0.0)):
+        row = dict.fromkeys(TABLE_COLUMNS, math.nan)
+        row.update({"benchmark": "pendulum", "engine": "exudyn", "family": "f", "label": label, "mesh": mesh,
+                    "elements": str(10 * mesh), "modes": "", "step": step, "newton_tolerance": 1e-6, "options": {},
+                    "status": "ok" if label != "failed" else "failed: x", "solve_time": time,
+                    "max_physical_relative_error": error})
+        for name, peak in zip(OUTPUTS, (3.0, 5e-3)):
+            row.update({f"physical_error:{name}": error * peak, f"physical_bar:{name}": 1e-6 * peak,
+                        f"converged_peak:{name}": peak})
+        rows.append(row)
+    return rows
+
+
+def test_accuracy_picks_the_cheapest_setting_that_meets_it():
+    """The cheapest measured setting whose physical error plus the converged bar meets it, on the
+    run's grid, on its mesh."""
+    pick = lambda accuracy, **kw: settings_for_accuracy(Pendulum(), accuracy, table=_table(), **kw)
+    model, kwargs, info = pick(1.1e-2, sample=2e-3)
+    assert kwargs == {"step": 2e-3, "newton_tolerance": 1e-6} and model == Pendulum()
+    assert pick(1.1e-2)[1]["step"] == 1e-3          # 2e-3 does not divide the default 1 ms sample grid
+    model, kwargs, info = pick(5e-4)
+    assert info["chosen"] == "fine" and info["mesh"] == 2 and model.beams[0].beam.elements == 20
+    assert info["error_bounds"]["angle"] == pytest.approx(1e-4 + 1e-6)
+    assert pick(5e-5)[2]["chosen"] == "slow"
+    _, kwargs, info = pick({"angle": 3.5e-3})       # absolute, in rad
+    assert kwargs["step"] == 1e-3 and info["chosen"] == "middle" and not info["relative"]
+    with pytest.raises(ValueError, match="no measured exudyn setting of pendulum meets it.*bar is 1e-06"):
+        pick(1e-7)
+    table = _table()
+    table[2]["physical_bar:tip_deflection"] = 1.0     # the converged solution cannot vouch for "fine"
+    assert settings_for_accuracy(Pendulum(), 5e-4, table=table)[2]["chosen"] == "slow"
+
+
+def test_the_table_answers_only_for_a_benchmark_s_problem():
+    """On any mesh of a benchmark's problem within its span; not on changed parameters, a longer
+    span or an engine it did not measure with physical errors."""
+    table = _table()
+    assert table_case(Pendulum(elements=3), "exudyn", table=table).name == "pendulum"
+    assert table_case(Pendulum().mechanism(), "exudyn", 0.5, table=table).name == "pendulum"
+    assert table_case(Pendulum(youngs_modulus=2e9), "exudyn", table=table) is None
+    assert table_case(Pendulum(), "exudyn", 2.0, table=table) is None
+    assert table_case(Pendulum(), "reference", table=table) is None
+    for row in table:
+        row["max_physical_relative_error"] = math.nan   # measured before the converged solution was shipped
+    assert table_case(Pendulum(), "exudyn", table=table) is None
+
+
+@pytest.mark.parametrize("accuracy", [0, -1e-3, math.nan, math.inf, True, "1e-3", {}, {"angle": -1.0}])
+def test_accuracy_rejects_bad_values(accuracy):
+    """A bad ``accuracy`` is a ValueError naming it, before anything runs."""
+    with pytest.raises(ValueError, match="accuracy"):
+        settings_for_accuracy(Pendulum(), accuracy, table=_table())
+    with pytest.raises(ValueError, match="accuracy"):
+        simulate(Pendulum(youngs_modulus=2e9), accuracy=accuracy)
+
+
+def test_accuracy_rejects_unknown_outputs_and_a_step():
+    with pytest.raises(ValueError, match="unknown output"):
+        settings_for_accuracy(Pendulum(), {"slider_x": 1e-3}, table=_table())
+    with pytest.raises(ValueError, match="step"):
+        simulate(Pendulum(), step=1e-3, accuracy=1e-2)
+    with pytest.raises(ValueError, match="t_end"):
+        simulate(Pendulum().mechanism(), accuracy=1e-2)   # a bare mechanism has no default span
+
+
+def test_simulate_with_accuracy_uses_the_shipped_table():
+    """On eq. 45 (its converged solution shipped): the cheapest row of the shipped table meeting
+    1e-3, run as measured; it meets every output against the converged solution."""
+    table = read_table()
+    accuracy = 1e-3
+    result = simulate(SliderCrank(), t_end=0.3, accuracy=accuracy)
+    info = result.info["accuracy"]
+    assert info["method"] == "table" and all(e <= accuracy for e in info["error_bounds"].values())
+    picked = choose(table, "slider-crank-eq45", "exudyn", dict.fromkeys(result.outputs, accuracy), True, 0.3, 1e-3)
+    assert picked is not None and info["chosen"] == picked[0]["label"] and result.step == picked[1]
+    on_grid = lambda r: "rtol" in r["options"] or abs(1e-3 / r["step"] - round(1e-3 / r["step"])) < 1e-9
+    meeting = [r for r in table if r["benchmark"] == "slider-crank-eq45" and r["engine"] == "exudyn"
+               and r["status"] == "ok" and on_grid(r) and max(bounds(r, result.outputs, True).values()) <= accuracy]
+    assert info["measured_solve_time"] == min(r["solve_time"] for r in meeting)
+    for name, e in result.errors["outputs"].items():
+        assert e["relative"] + e["bar"] / converged.load("slider-crank-eq45").peak(name) <= accuracy
+
+
+def _pendulum_meets(accuracy: float):
+    """``accuracy=`` on the pendulum over its span meets every output against the converged solution."""
+    if "pendulum" not in converged.names():
+        pytest.skip("no converged solution of the pendulum is shipped yet")
+    solution = converged.load("pendulum")
+    result = simulate(Pendulum(), accuracy=accuracy)
+    assert result.info["accuracy"]["method"] == "table"
+    too_wide = []
+    for name, e in result.errors["outputs"].items():
+        bar = e["bar"] / solution.peak(name)
+        if bar > accuracy / 2:   # the check needs the converged solution's bar well inside the request
+            too_wide.append(f"{name} (bar {bar:.1e} of peak)")
+            continue
+        assert e["relative"] + bar <= accuracy, (name, e)
+    if too_wide:
+        pytest.skip(f"the converged solution's error bar does not allow checking {accuracy} on {', '.join(too_wide)}")
+    return result
+
+
+@pytest.mark.slow
+def test_accuracy_1e_2_on_the_pendulum_meets_every_output():
+    result = _pendulum_meets(1e-2)
+    assert result.info["accuracy"]["mesh"] >= 2     # the case's own 10 elements are 1.05e-2 of peak off
+
+
+@pytest.mark.slow
+def test_accuracy_1e_3_on_the_pendulum_meets_every_output():
+    result = _pendulum_meets(1e-3)
+    assert result.info["accuracy"]["mesh"] >= 4
+
+
+def _double_pendulum(elements: int = 4) -> Mechanism:
+    """The README's double pendulum."""
+    beam = Beam(length=0.3, area=1e-4, second_moment_of_area=8.3e-10, density=7850.0, youngs_modulus=2.1e11,
+                elements=elements)
+    return Mechanism(beams=(PlacedBeam("upper", beam), PlacedBeam("lower", beam, start=(0.3, 0.0))),
+                     joints=(PinToGround(NodeRef("upper", 0)), Pin(NodeRef("upper", -1), NodeRef("lower", 0))),
+                     gravity=(0.0, -9.81), outputs=(Coordinate("tip_y", NodeRef("lower", -1), axis=1),))
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("accuracy", [1e-2, 1e-5])
+def test_accuracy_on_the_readme_double_pendulum_meets_a_much_finer_run(accuracy):
+    """No table covers it: refined from the defaults until the estimate meets the request (at 1e-2
+    the defaults do; at 1e-5 the step must shrink); the run lies within it of the same pendulum on
+    four times the elements at a sixteenth of the step."""
+    result = simulate(_double_pendulum(), t_end=0.5, accuracy=accuracy)
+    info = result.info["accuracy"]
+    assert info["method"] == "estimated" and info["met"] and info["cost"] <= info["cost_limit"]
+    finer = simulate(_double_pendulum(16), t_end=0.5, step=info["step"] / 16)
+    error = np.abs(result["tip_y"] - finer["tip_y"]).max() / np.abs(finer["tip_y"]).max()
+    assert error <= accuracy, (error, info)
+    assert (len(info["tries"]) > 1) == (accuracy < 1e-4)
+
+
+def test_accuracy_says_when_it_cannot_within_the_cost_limit(monkeypatch):
+    """A request out of reach raises AccuracyNotReached (a ValueError) naming the best estimate, with
+    that run attached."""
+    monkeypatch.setattr(adaptive, "COST_LIMIT", 3.0)
+    spec = Pendulum(youngs_modulus=2e9, elements=2)      # changed parameters: no table answers
+    with pytest.raises(adaptive.AccuracyNotReached, match="not reached within the cost limit") as caught:
+        simulate(spec, t_end=0.02, accuracy=1e-9)
+    assert isinstance(caught.value, ValueError)
+    assert caught.value.result.errors["outputs"]["angle"]["relative"] > 1e-9 and caught.value.tries
+
+
+class _Run:
+    """A stand-in run with an error estimate: ``parts`` output -> (time part, mesh part), peak 1."""
+
+    def __init__(self, parts, orders=(2.0, 2.0)):
+        self.solve_time = 1.0
+        self.errors = {"cost": 1.0, "outputs": {n: {"error": t + m, "relative": t + m, "time_part": t, "mesh_part": m,
+                                                    "step_order": orders[0], "mesh_order": orders[1]}
+                                                for n, (t, m) in parts.items()}}
+
+
+def test_the_next_setting_brings_each_part_under_half_the_limit():
+    """Halvings of the step and doublings of the mesh from the estimate's parts and orders; an order
+    observed between two tries replaces a faster assumed one."""
+    limits = {"a": 1e-3}
+    assert adaptive._next([(0, 0, _Run({"a": (8e-3, 1e-4)}))], limits, True) == (2, 0)   # 8/16 = 0.5
+    assert adaptive._next([(0, 0, _Run({"a": (1e-4, 3e-3)}))], limits, True) == (0, 2)
+    assert adaptive._next([(0, 0, _Run({"a": (2e-3, 2e-3)}))], limits, True) == (1, 1)
+    # the step halved twice and the time part only quartered: first order observed, two more halvings
+    tries = [(0, 0, _Run({"a": (8e-3, 1e-4)})), (2, 0, _Run({"a": (2e-3, 1e-4)}))]
+    assert adaptive._next(tries, limits, True) == (4, 0)
