@@ -13,7 +13,6 @@ from __future__ import annotations
 
 import argparse
 import dataclasses
-import json
 import os
 import re
 import signal
@@ -254,7 +253,7 @@ def _stress(args) -> int:
 def _bench(args) -> int:
     from .accuracy import TABLE
     from .engines import available_engines
-    from .reports.bench import format_summary, update_table, write_report
+    from .reports.bench import format_summary, read_report, update_table, write_report
     from .studies import bench
 
     models = tuple(args.model) if args.model else BENCHMARK_NAMES
@@ -268,9 +267,9 @@ def _bench(args) -> int:
     folders.output_folder("--out", args.out)
     journal = None
     if args.from_report:
-        if not os.path.isfile(args.from_report):
-            raise ValueError(f"--from: no file {args.from_report!r}")
-        report = bench.reanalyse(json.loads(Path(args.from_report).read_text()))
+        report = bench.reanalyse(read_report(args.from_report))
+        if args.write_table and (report["plan"]["quick"] or set(report["benchmarks"]) != set(BENCHMARK_NAMES)):
+            raise ValueError(f"--write-table needs the full benchmark of every model; {args.from_report} is not one")
     else:
         plan = bench.QUICK if args.quick else bench.FULL
         print(f"bench: {len(models)} benchmark(s) on {', '.join(engines)} ({'quick' if args.quick else 'full'})",

@@ -17,7 +17,7 @@ from ancf_models.cli import main
 from ancf_models.engines import engine_profile
 from ancf_models.model.specification import mechanism_of
 from ancf_models.problems.cases import BENCHMARK_NAMES, case
-from ancf_models.reports.bench import format_summary, update_table
+from ancf_models.reports.bench import format_summary, read_report, update_table
 from ancf_models.settings import DEFAULT_STEP
 from ancf_models.studies import bench as bm
 from ancf_models.studies.bench.analyse import QUICK_VERDICT
@@ -52,8 +52,9 @@ def test_quick_bench_writes_every_file(quick):
     """Every table and figure is written, and no temporary file is left."""
     out, report = quick
     names = {p.name for p in out.iterdir()}
-    expected = {"bench.json", "work_precision.csv", "baseline.csv", "scaling.csv", "scaling.png"}
+    expected = {"bench.json", "histories.npz", "work_precision.csv", "baseline.csv", "scaling.csv", "scaling.png"}
     expected |= {f"work_precision_{b}.png" for b in _measured(report)}
+    expected |= {f"work_precision_physical_{b}.png" for b in _measured(report) if b in converged.names()}
     assert expected <= names
     assert not [n for n in names if n.startswith(".tmp")]
     for name in expected:
@@ -189,11 +190,20 @@ def test_quick_bench_csv_matches_json(quick):
 
 
 def test_bench_from_a_saved_report_measures_nothing(quick, tmp_path):
-    """``bench --from`` re-analyses a saved report; a missing file is an error."""
+    """``bench --from`` re-analyses a saved report, comparing its saved histories with the converged
+    solutions again; without them it keeps the physical errors it has; a missing file is an error."""
     out, report = quick
     assert main(["bench", "--from", str(out / "bench.json"), "--out", str(tmp_path / "again")]) == 0
     again = json.loads((tmp_path / "again" / "bench.json").read_text())
     assert again["targets"] == report["targets"] and again["runs"] == report["runs"]
+    assert again["cheapest"] == report["cheapest"] and again["fronts"] == report["fronts"]
+    saved = read_report(tmp_path / "again" / "bench.json")
+    labels = {r["label"] for r in report["runs"] if r["status"] == "ok"}
+    assert {label for runs in saved["histories"].values() for label in runs} >= labels
+    alone = tmp_path / "alone"
+    alone.mkdir()
+    (alone / "bench.json").write_text((out / "bench.json").read_text())   # no histories beside it
+    assert bm.reanalyse(read_report(alone / "bench.json"))["runs"] == report["runs"]
     assert (tmp_path / "again" / "scaling.png").is_file()
     assert main(["bench", "--from", str(tmp_path / "missing.json")]) == 2
 

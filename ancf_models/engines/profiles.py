@@ -26,7 +26,8 @@ from .profile import (
 #: The refined meshes of the ANCF engines' benchmark (every beam's elements times 2 and 4) and their
 #: steps (s), down to those the pendulum's tip deflection needs for 0.1 % of its peak on 40 elements
 #: (it converges at first order in the step: docs/performance.md).
-_ANCF_MESHES = {2: (1e-3, 2.5e-4, 6.25e-5, 3.125e-5, 1.5625e-5), 4: (1e-3, 2.5e-4, 6.25e-5, 1.5625e-5, 7.8125e-6)}
+_ANCF_MESHES = {2: (1e-3, 2.5e-4, 6.25e-5, 3.125e-5, 1.5625e-5),
+                4: (1e-3, 2.5e-4, 6.25e-5, 1.5625e-5, 7.8125e-6, 3.90625e-6)}
 _ANCF_QUICK_MESHES = {2: (1e-3,)}
 
 # ---------------------------------------------------------------- exudyn

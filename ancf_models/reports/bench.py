@@ -3,8 +3,11 @@
 from __future__ import annotations
 
 import csv
+import json
 import os
 from pathlib import Path
+
+import numpy as np
 
 from ..accuracy import TABLE_COLUMNS, table_row
 from ..engines import engine_profile, registered_engines
@@ -13,7 +16,7 @@ from ..problems.cases import BENCHMARK_NAMES
 from ..settings import DEFAULT_STEP
 from ..studies.bench.analyse import QUICK_VERDICT, exponent_text, scaling_text
 from ..studies.bench.physical import EVERY_ENGINE, EVERY_OUTPUT, THRESHOLDS
-from .files import save_figure, write_csv, write_json
+from .files import save_figure, write_csv, write_json, write_npz
 from .text import order_text
 
 #: Number format of the CSV tables.
@@ -21,6 +24,8 @@ CSV_FORMAT = "%.6g"
 #: The columns of ``scaling.csv``.
 SCALING_COLUMNS = ("engine", "elements", "t_end", "status", "solve_time", "time_per_simulated_second",
                    "steps", "newton_iterations")
+#: The file beside ``bench.json`` that holds the runs' time histories (:func:`write_report`, :func:`read_report`).
+HISTORIES = "histories.npz"
 #: Line style of the hand-written baseline in the work-precision figure (each engine's: its profile's).
 BASELINE_STYLE = ":"
 def _cells(run: dict) -> list:
@@ -58,15 +63,43 @@ def update_table(path, rows, engines) -> None:
     write_csv(path, TABLE_COLUMNS, cells, fmt=CSV_FORMAT, name="--write-table")
 
 
+def _write_histories(path, histories: dict) -> None:
+    """The runs' time histories (case -> run label -> ``time`` and each output) as NPZ: arrays ``h0``,
+    ``h1``, ... and ``index``, the JSON list of their ``[case, label, name]``."""
+    keys = [(case, label, name) for case, runs in histories.items() for label, h in runs.items() for name in h]
+    arrays = {f"h{i}": np.asarray(histories[c][label][name]) for i, (c, label, name) in enumerate(keys)}
+    write_npz(path, {**arrays, "index": np.array(json.dumps(keys))}, name="--out")
+
+
+def read_report(path) -> dict:
+    """A ``bench.json`` written by :func:`write_report`, with the runs' ``histories`` when the file
+    :data:`HISTORIES` is beside it (so that :func:`ancf_models.studies.bench.reanalyse` compares them
+    with the converged solutions shipped now); ValueError if it is missing."""
+    if not os.path.isfile(path):
+        raise ValueError(f"--from: no file {os.fspath(path)!r}")
+    report = json.loads(Path(path).read_text())
+    saved = Path(path).with_name(HISTORIES)
+    if saved.is_file():
+        with np.load(saved) as data:
+            histories: dict = {}
+            for i, (case, label, name) in enumerate(json.loads(str(data["index"]))):
+                histories.setdefault(case, {}).setdefault(label, {})[name] = data[f"h{i}"]
+        report["histories"] = histories
+    return report
+
+
 def write_report(report: dict, out_dir) -> list:
-    """Write ``bench.json`` (the whole report), ``work_precision.csv``, ``baseline.csv``,
-    ``scaling.csv`` and the figures (:func:`plot_report`) to ``out_dir`` (made if missing);
-    returns the paths."""
+    """Write ``bench.json`` (the whole report but the runs' time histories), :data:`HISTORIES` (those),
+    ``work_precision.csv``, ``baseline.csv``, ``scaling.csv`` and the figures (:func:`plot_report`) to
+    ``out_dir`` (made if missing); returns the paths."""
     out_dir = Path(out_dir)
     out_dir.mkdir(parents=True, exist_ok=True)
     paths = [out_dir / "bench.json", out_dir / "work_precision.csv", out_dir / "baseline.csv",
              out_dir / "scaling.csv"]
-    write_json(paths[0], report, allow_nan=True, name="--out")
+    write_json(paths[0], {k: v for k, v in report.items() if k != "histories"}, allow_nan=True, name="--out")
+    if report.get("histories"):
+        _write_histories(out_dir / HISTORIES, report["histories"])
+        paths.append(out_dir / HISTORIES)
     write_runs_csv(paths[1], report["runs"])
     write_runs_csv(paths[2], report["baseline"])
     write_csv(paths[3], SCALING_COLUMNS, [[r[c] for c in SCALING_COLUMNS] for r in report["scaling"]],

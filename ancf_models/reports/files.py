@@ -1,4 +1,4 @@
-"""Writing files so that nothing is left half-written: one atomic writer for CSV, JSON and PNG.
+"""Writing files so that nothing is left half-written: one atomic writer for CSV, JSON, NPZ and PNG.
 
 Every file is written to a temporary file beside its destination and renamed
 into place when complete; on any error the temporary file is removed and the
@@ -150,6 +150,12 @@ def json_text(data, allow_nan: bool = False) -> str:
 def write_json(path, data, allow_nan: bool = False, name: str = "output") -> None:
     """Write ``data`` (NumPy values allowed) as indented JSON to ``path``, atomically."""
     write_texts({path: json_text(data, allow_nan)}, name)
+
+
+def write_npz(path, arrays: dict, name: str = "output") -> None:
+    """Write the NumPy ``arrays`` (key -> array) compressed to ``path`` (NPZ), atomically."""
+    with atomic_path(path, name) as tmp, open(tmp, "wb") as fh:
+        np.savez_compressed(fh, **arrays)
 
 
 def save_figure(fig, path) -> None:

@@ -17,7 +17,7 @@ from ...engines.profile import TARGET_KINDS
 from ...provenance import versions
 from ...settings import DEFAULT_NEWTON_TOLERANCE, DEFAULT_STEP
 from .measure import baseline_script
-from .physical import cheapest, converged_entry, defaults_worth, fronts, physical_errors, solution_of
+from .physical import cheapest, compare, defaults_worth, fronts
 from .plan import BASELINE_FAMILY, BASELINE_NEWTON_TOLERANCE, Config, configurations, reference_step
 
 #: A solver setting may become the default only if it raises no benchmark's largest
@@ -43,25 +43,22 @@ def analyse(plan, benches, engines, ref_results, tasks, timed) -> dict:
     ref_results: ``{(case name, engine, factor): Result}`` of
     :func:`~.measure.measure_references`; tasks, timed: the timed tasks and
     their results (:func:`~.measure.run_timed`).  Per case and engine the
-    reference's Richardson check, and the case's converged solution (its peaks and error
-    bars, :mod:`.physical`) where one is shipped; per run its errors (output units) against its
-    engine's reference and against the converged solution; the baseline, overhead, engine and
-    scaling timings (s); then the derived parts of :func:`reanalyse`.
+    reference's Richardson check; per run its errors (output units) against its engine's
+    reference, and its outputs' time histories (``histories``: case -> run label -> ``time`` and
+    each output, arrays; :func:`reanalyse` compares them with the converged solutions); the
+    baseline, overhead, engine and scaling timings (s); then the derived parts of
+    :func:`reanalyse`.
     """
     report: dict[str, Any] = {"machine": _machine(), "plan": asdict(plan), "engines": list(engines),
                               "ladders": ladders(plan, engines), "benchmarks": {}, "runs": [], "baseline": [],
-                              "overhead": [], "engines_same_step": [], "scaling": [], "notes": []}
+                              "overhead": [], "engines_same_step": [], "scaling": [], "notes": [],
+                              "histories": {}}
     if baseline_script() is None:
         report["notes"].append("ancf_models/studies/bench/baseline.py not found: no baseline measured")
     for engine in engines:
         report["notes"] += _notes(plan, engine)
-    solutions = {bench.name: solution_of(bench.name, plan.end_time(bench)) for bench in benches}
     for bench in benches:
-        entry = report["benchmarks"][bench.name] = {"t_end": plan.end_time(bench), "references": {},
-                                                    "converged": converged_entry(solutions[bench.name])}
-        if solutions[bench.name] is None:
-            report["notes"].append(f"no converged solution of {bench.name} is shipped (python -m ancf_models "
-                                   f"converge {bench.name} --write): its runs have no physical errors")
+        entry = report["benchmarks"][bench.name] = {"t_end": plan.end_time(bench), "references": {}}
         for engine in engines:
             fine = ref_results[bench.name, engine, 1]
             check = metrics.richardson(fine, ref_results[bench.name, engine, 2], ref_results[bench.name, engine, 4])
@@ -75,9 +72,11 @@ def analyse(plan, benches, engines, ref_results, tasks, timed) -> dict:
         if task.kind in ("config", "baseline"):
             engine = task.config.engine if task.config else task.engine
             reference = ref_results[task.benchmark, engine, 1]
-            row = run_row(task, data, reference, report["benchmarks"][task.benchmark]["references"][engine],
-                          solutions[task.benchmark])
+            row = run_row(task, data, reference, report["benchmarks"][task.benchmark]["references"][engine])
             report["runs" if task.kind == "config" else "baseline"].append(row)
+            if data["outputs"] is not None and data["status"] == "ok":
+                report["histories"].setdefault(task.benchmark, {})[row["label"]] = {"time": data["times"],
+                                                                                     **data["outputs"]}
         elif task.kind == "engines":
             report["engines_same_step"].append(same_step_row(task, data))
         elif task.kind == "overhead":
@@ -129,11 +128,16 @@ def same_step_row(task, data: dict) -> dict:
 
 
 def reanalyse(report: dict) -> dict:
-    """Recompute the derived parts of a report (comparisons, defaults, targets) from its measurements;
-    returns the report, changed in place."""
+    """Recompute the derived parts of a report (physical errors, comparisons, defaults, targets,
+    fronts) from its measurements; returns the report, changed in place.  With its ``histories``
+    (a report just measured, or read with them), every run is compared again with the converged
+    solution its case has now (:func:`~.physical.compare`); without them, the physical errors it
+    holds are kept."""
     for row in report["runs"] + report["baseline"]:   # reports written before rows carried them
         refs = report["benchmarks"][row["benchmark"]]["references"][row["engine"]]["outputs"]
         row.setdefault("reference_errors", {n: v["estimated_error"] for n, v in refs.items()})
+    if "histories" in report:
+        compare(report)
     report["scaling_fit"] = scaling_fit(report["scaling"])
     report["baseline_comparison"] = baseline_comparison(report)
     report["families_same_step"] = families_same_step(report)
@@ -154,15 +158,14 @@ def _newton_tolerance(config: Config) -> float:
     return config.newton_tolerance if config.newton_tolerance is not None else DEFAULT_NEWTON_TOLERANCE
 
 
-def run_row(task, data: dict, reference, ref_info: dict, solution=None) -> dict:
+def run_row(task, data: dict, reference, ref_info: dict) -> dict:
     """One row of the report's ``runs`` (a "config" task) or ``baseline`` (a "baseline" task).
 
     data: the task's measurement; reference: its engine's reference Result;
-    ref_info: that reference's entry of the report (its Richardson check); solution: the case's
-    converged solution (None: none shipped).  Errors are the largest differences over time from
-    the reference (output units; the self-convergence error, on the case's own mesh only: a run on
-    another mesh has none), relative errors those over the reference's peak; the physical errors
-    are against ``solution`` (:func:`~.physical.physical_errors`); times in s.
+    ref_info: that reference's entry of the report (its Richardson check).  Errors are the largest
+    differences over time from the reference (output units; the self-convergence error, on the
+    case's own mesh only: a run on another mesh has none), relative errors those over the
+    reference's peak; times in s.  (The physical errors: :func:`reanalyse`.)
     """
     config = task.config or Config(BASELINE_FAMILY, task.engine, task.step)
     row = {"benchmark": task.benchmark, "engine": config.engine, "family": config.family, "label": config.label,
@@ -175,8 +178,6 @@ def run_row(task, data: dict, reference, ref_info: dict, solution=None) -> dict:
            "newton_iterations": data.get("newton_iterations", 0), "errors": {}, "relative_errors": {},
            "reference_errors": {n: v["estimated_error"] for n, v in ref_info["outputs"].items()}}
     top = metrics.peaks(reference)
-    if data["outputs"] is not None and data["status"] == "ok":
-        row.update(physical_errors(solution, data["times"], data["outputs"]))
     if config.mesh != 1:
         row.update(max_relative_error=float("nan"), reference_limited=False, reference_errors={})
     elif data["outputs"] is not None and data["status"] == "ok":

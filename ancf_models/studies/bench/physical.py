@@ -45,6 +45,35 @@ def converged_entry(solution) -> dict | None:
             "bars": {o: float(b.max()) for o, b in solution.bars.items()}}
 
 
+#: The fields of a report's run that :func:`physical_errors` sets.
+PHYSICAL_FIELDS = ("physical_errors", "physical_bars", "converged_peaks", "max_physical_relative_error")
+#: The start of the report's note on a case without a converged solution.
+NO_SOLUTION = "no converged solution of "
+
+
+def compare(report: dict) -> None:
+    """Compare every run of ``report`` (``runs`` and ``baseline``) from its ``histories`` with the
+    converged solution of its case shipped now (:func:`solution_of`): its :data:`PHYSICAL_FIELDS`
+    and the case's ``converged`` entry (:func:`converged_entry`) set afresh, and a note for each
+    case without one; in place."""
+    report["notes"] = [n for n in report["notes"] if not n.startswith(NO_SOLUTION)]
+    for name, entry in report["benchmarks"].items():
+        solution = solution_of(name, entry["t_end"])
+        entry["converged"] = converged_entry(solution)
+        if solution is None:
+            report["notes"].append(f"{NO_SOLUTION}{name} is shipped (python -m ancf_models converge {name} "
+                                   f"--write): its runs have no physical errors")
+        histories = report["histories"].get(name, {})
+        for row in report["runs"] + report["baseline"]:
+            if row["benchmark"] != name:
+                continue
+            for key in PHYSICAL_FIELDS:
+                row.pop(key, None)
+            if row["label"] in histories:
+                history = dict(histories[row["label"]])
+                row.update(physical_errors(solution, history.pop("time"), history))
+
+
 def physical_errors(solution, times, outputs: dict) -> dict:
     """The fields of a report's run for its ``outputs`` (name -> values at ``times``, s) against the
     converged ``solution`` (None: no fields): ``physical_errors``, ``physical_bars`` (the solution's
