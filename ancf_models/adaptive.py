@@ -104,17 +104,16 @@ def _next(tries: list, limits: dict, relative: bool) -> tuple:
     return k + dk, j + dj
 
 
-def simulate_to_accuracy(spec, accuracy, engine, *, t_end, sample, outputs, velocities, all_nodes, run):
+def simulate_to_accuracy(spec, accuracy, engine, first, *, outputs, velocities, all_nodes, run):
     """``run`` (:func:`ancf_models.simulate`) of ``spec`` on ``engine`` refined in step and mesh until
-    the error estimate meets ``accuracy`` (see the module); ``t_end``, ``sample`` (s), ``outputs``,
+    the error estimate meets ``accuracy`` (see the module), from the settings ``first`` (a
+    :class:`~ancf_models.settings.RunSettings`: its span, sample interval and step); ``outputs``,
     ``velocities`` and ``all_nodes`` as for ``run``.  Returns the run that meets it, with
     ``info["accuracy"]``: the request, ``met``, the chosen step (s) and mesh factor, every try and the
     cost (s) against the limit.  Raises :class:`AccuracyNotReached` when it cannot."""
     from .accuracy import limits_of
-    from .api import run_settings
 
     limits, relative = limits_of(spec, accuracy, outputs)
-    first = run_settings(spec, t_end, sample=sample)
     profile = engine_profile(engine)
     mech = mechanism_of(spec)
     common = dict(t_end=first.t_end, sample=first.sample, outputs=outputs, velocities=velocities,

@@ -178,8 +178,8 @@ def simulate(spec: Specification, engine: str | type[Engine] = DEFAULT_ENGINE, *
         if table_case(spec, engine_name(engine), t_end) is None:
             from .adaptive import simulate_to_accuracy
 
-            return simulate_to_accuracy(spec, accuracy, engine, t_end=t_end, sample=sample, outputs=outputs,
-                                        velocities=velocities, all_nodes=all_nodes, run=simulate)
+            return simulate_to_accuracy(spec, accuracy, engine, run_settings(spec, t_end, sample=sample),
+                                        outputs=outputs, velocities=velocities, all_nodes=all_nodes, run=simulate)
         spec, picked, accuracy_info = settings_for_accuracy(spec, accuracy, engine_name(engine), t_end=t_end,
                                                             sample=sample, outputs=outputs)
         step, newton_tolerance, options = picked["step"], picked.get("newton_tolerance"), picked.get("options")
