@@ -271,7 +271,7 @@ def _physical_lines(report: dict) -> list:
              "  the defaults:"]
     for d in report.get("defaults_worth", []):
         lines.append(f"    {d['benchmark']} {_setting_text(d)}: " + ", ".join(
-            f"{o} {e['relative']:.2g} (bar {e['bar_relative']:.1g})"
+            f"{o} {e['relative']:.2g} (bar {e['bar_relative']:.1g}; self-convergence {e['self_convergence']:.2g})"
             for o, e in d["outputs"].items()))
     lines.append("  the cheapest setting within " + " / ".join(f"{100 * x:g} %" for x in THRESHOLDS)
                  + " of peak (error + bar), per engine:")

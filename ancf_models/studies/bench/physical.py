@@ -166,7 +166,8 @@ def cheapest(report: dict, thresholds=THRESHOLDS) -> list:
 def defaults_worth(report: dict) -> list:
     """Per benchmark with a converged solution and engine: the engine's default run (its profile's
     reference family at the package's default step, the case's own mesh) and its physical error of
-    every output (output units and relative to peak, with the converged solution's bar, in both)."""
+    every output (output units and relative to peak, with the converged solution's bar, in both),
+    with its self-convergence error (relative) beside it."""
     out = []
     for name, entry in report["benchmarks"].items():
         if not entry.get("converged"):
@@ -181,6 +182,7 @@ def defaults_worth(report: dict) -> list:
             out.append({"benchmark": name, "engine": engine, **_setting(row),
                         "outputs": {o: {"error": e, "relative": e / row["converged_peaks"][o],
                                         "bar": row["physical_bars"][o],
-                                        "bar_relative": row["physical_bars"][o] / row["converged_peaks"][o]}
+                                        "bar_relative": row["physical_bars"][o] / row["converged_peaks"][o],
+                                        "self_convergence": row["relative_errors"].get(o, math.nan)}
                                     for o, e in row["physical_errors"].items()}})
     return out
