@@ -296,7 +296,9 @@ def test_the_shipped_table_states_the_mesh_and_the_physical_errors():
         for n in outputs:
             assert r[f"physical_error:{n}"] >= 0
             assert r[f"converged_peak:{n}"] == pytest.approx(solution.peak(n), rel=1e-5)
-            assert float(solution.bars[n].max()) <= r[f"physical_bar:{n}"] * (1 + 1e-5)
+            bar = float(solution.bars[n].max())   # the largest on the converged solution's grid, the run's own
+            assert r[f"physical_bar:{n}"] == pytest.approx(bar, rel=1e-5) if r["step"] <= 1e-3 else \
+                0 < r[f"physical_bar:{n}"] <= bar * (1 + 1e-5)   # a coarser run's samples: a part of the grid
         assert r["max_physical_relative_error"] == pytest.approx(
             max(r[f"physical_error:{n}"] / r[f"converged_peak:{n}"] for n in outputs), rel=1e-4)
     for engine in {r["engine"] for r in table}:   # every point of every family of the engine's profile
