@@ -168,11 +168,12 @@ def settings_for_accuracy(spec: Specification, accuracy, engine: str = DEFAULT_E
                           sample: float | None = None, outputs=None, table=None) -> tuple:
     """The cheapest measured setting of ``engine`` meeting ``accuracy`` on ``spec``'s benchmark.
 
-    accuracy: a float, the largest acceptable error of every output (or of ``outputs``) as a
-        fraction of its peak magnitude (e.g. 1e-3); or a dict ``{output: largest absolute error
-        in its unit}``.
-    t_end, sample: the run's (None: the defaults); settings whose step does not divide them are
-        skipped.
+    - ``accuracy``: a float, the largest acceptable error of every output (or of ``outputs``) as
+      a fraction of its peak magnitude (e.g. 1e-3); or a dict ``{output: largest absolute error
+      in its unit}``.
+    - ``t_end``, ``sample``: the run's (None: the defaults); settings whose step does not divide
+      them are skipped.
+
     Returns ``(model, simulate keyword arguments, info)``: the model is the case's own on the
     chosen mesh; ``info`` names the chosen row, its mesh and its error bounds (:func:`bounds`).
     Raises ValueError when the table does not answer for ``spec`` (:func:`table_case`) or no

@@ -18,7 +18,6 @@ import re
 import signal
 import sys
 import textwrap
-from pathlib import Path
 
 from . import folders, interrupts, progress
 from .api import simulate, solve_static

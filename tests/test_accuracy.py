@@ -10,7 +10,6 @@ from ancf_models import (Beam, Coordinate, Mechanism, NodeRef, Pendulum, Pin, Pi
                          converged, simulate)
 from ancf_models import adaptive
 from ancf_models.accuracy import TABLE_COLUMNS, bounds, choose, read_table, settings_for_accuracy, table_case
-from ancf_models.problems.cases import case
 
 OUTPUTS = ("angle", "tip_deflection")
 

@@ -10,8 +10,7 @@ from concurrent.futures import ProcessPoolExecutor, ThreadPoolExecutor
 import numpy as np
 import pytest
 
-from ancf_models import Pendulum, converged, simulate
-from ancf_models import metrics
+from ancf_models import Pendulum, converged, metrics, simulate
 from ancf_models.accuracy import TABLE, TABLE_COLUMNS, read_table
 from ancf_models.cli import main
 from ancf_models.engines import engine_profile
@@ -21,7 +20,6 @@ from ancf_models.reports.bench import format_summary, read_report, update_table
 from ancf_models.settings import DEFAULT_STEP
 from ancf_models.studies import bench as bm
 from ancf_models.studies.bench.analyse import QUICK_VERDICT
-
 
 #: The benchmarks the everyday tier's quick run measures (the full tier: every one).
 EVERYDAY_MODELS = ("pendulum",)
@@ -405,6 +403,7 @@ def test_bench_ships_everything_it_needs(quick):
     """The hand-written baseline ships inside the package (found wherever it is installed, and run
     by its path), imports nothing of ancf_models, and the quick run measured it."""
     import ast
+
     import ancf_models
 
     _, report = quick
