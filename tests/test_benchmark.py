@@ -170,7 +170,8 @@ def test_quick_bench_summary_presents_no_nan_or_negative_order(quick):
     text = format_summary(report)
     assert "nan" not in text.lower() and "p=-" not in text
     assert f"recommended: {QUICK_VERDICT}" in text
-    assert text.count(" h=") == sum(len(e["references"]) for e in report["benchmarks"].values())
+    checks = text.split("references (Richardson", 1)[1].split("\nnote: ")[0]
+    assert checks.count(" h=") == sum(len(e["references"]) for e in report["benchmarks"].values())
 
 
 def test_quick_bench_csv_matches_json(quick):
