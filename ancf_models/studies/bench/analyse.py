@@ -191,7 +191,7 @@ def run_row(task, data: dict, reference, ref_info: dict) -> dict:
         row["max_relative_error"] = float("nan")
         row["reference_limited"] = False
     if "package_outputs" in data:   # the package's default at the same step, timed interleaved with the baseline
-        errors = metrics.max_errors(data["package_outputs"], reference)
+        errors = metrics.max_errors(data["package_outputs"], _on_run_grid(reference, data.get("times")))
         row.update(package_solve_time=data["package_solve_time"], package_call_time=data["package_call_time"],
                    package_process_time=data["package_process_time"],
                    package_max_relative_error=max(errors[n] / top[n] for n in errors))

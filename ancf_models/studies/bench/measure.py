@@ -26,7 +26,7 @@ from ...problems.fields import with_fields
 from ...problems.paper import SliderCrank
 from ...settings import DEFAULT_SAMPLE, DEFAULT_STEP
 from ..sweeps import Case, Journal, run_cases, sweep, values_or_raise
-from .plan import LONG_RUN, SHORT_RUN, Config, Plan, configurations, reference_step
+from .plan import BASELINE_FAMILY, LONG_RUN, SHORT_RUN, Config, Plan, configurations, reference_step
 
 #: The module that makes one whole-process run (see :mod:`.one`).
 ONE_MODULE = "ancf_models.studies.bench.one"
@@ -300,7 +300,8 @@ def _time_baseline(task: Task) -> dict:
 
     script = baseline_script()
     spec = _spec(task.benchmark)
-    kwargs: dict[str, Any] = {"t_end": task.t_end, "step": task.step, "sample": task.sample}
+    sample = Config(BASELINE_FAMILY, task.engine, task.step).run_sample(task.sample)   # a step above the grid's
+    kwargs: dict[str, Any] = {"t_end": task.t_end, "step": task.step, "sample": sample}
     solve: list[float] = []
     process: list[float] = []
     out: dict[str, Any] = {"status": "ok", "outputs": None}
@@ -322,7 +323,7 @@ def _time_baseline(task: Task) -> dict:
             solve.append(report["solve_time"])
             process.append(elapsed)
             if out["outputs"] is None:
-                out["times"], out["outputs"] = _baseline_outputs(task, folder, report)
+                out["times"], out["outputs"] = _baseline_outputs(task, folder, report, sample)
                 out.update(steps=report["steps"], newton_iterations=report["newton_iterations"])
     out.update(repeats=len(solve), solve_time=_median(solve), process_time=_median(process),
                package_solve_time=statistics.median(package["solve"]),
@@ -332,13 +333,13 @@ def _time_baseline(task: Task) -> dict:
     return out
 
 
-def _baseline_outputs(task: Task, folder: str, report: dict) -> tuple:
-    """``(times, outputs)``: the sample grid (s) and the package's outputs on it, evaluated from the
-    baseline's sensor files."""
+def _baseline_outputs(task: Task, folder: str, report: dict, sample: float) -> tuple:
+    """``(times, outputs)``: the sample grid (every ``sample`` s) and the package's outputs on it,
+    evaluated from the baseline's sensor files."""
     from ...model.refs import NodeRef
 
     mech = _spec(task.benchmark).mechanism()
-    times = np.arange(0, round(task.t_end / task.sample) + 1) * task.sample
+    times = np.arange(0, round(task.t_end / sample) + 1) * sample
     coordinates = {}
     for name, path in report["sensor_files"].items():
         beam, index = name.split(":")
