@@ -131,6 +131,18 @@ def test_config_samples_a_long_step_on_a_coarser_common_grid():
     assert bm.Config("f", "ffr", 5e-3).kwargs(1.0, 2e-3) == {"t_end": 1.0, "sample": 1e-2, "step": 5e-3}
 
 
+@pytest.mark.slow
+def test_the_baseline_at_a_step_above_the_grid_runs_on_a_coarser_one():
+    """The full plan's 2 ms baseline on its 1 ms grid: the baseline and the package's default at the
+    same step both sampled every 2 ms, the same motion to about twice the difference measured."""
+    task = bm.Task("baseline", "pendulum", "exudyn", t_end=0.02, sample=1e-3, step=2e-3, repeats=1)
+    data = bm.run_task(task)
+    assert data["status"] == "ok" and np.allclose(data["times"], np.arange(11) * 2e-3)
+    for name, values in data["outputs"].items():
+        assert len(data["package_outputs"][name]) == len(values)
+        assert np.abs(data["package_outputs"][name] - values).max() <= 3e-9 * np.abs(values).max()   # 1.4e-9 measured
+
+
 def test_quick_bench_baseline_overhead_scaling_and_targets(quick):
     """The baseline, overhead, same-step and scaling measurements and the targets."""
     _, report = quick
