@@ -10,6 +10,7 @@ from ancf_models import (Beam, Coordinate, Mechanism, NodeRef, Pendulum, Pin, Pi
                          converged, simulate)
 from ancf_models import adaptive
 from ancf_models.accuracy import TABLE_COLUMNS, bounds, choose, read_table, settings_for_accuracy, table_case
+from ancf_models.settings import DEFAULT_STEP
 
 OUTPUTS = ("angle", "tip_deflection")
 
@@ -103,12 +104,13 @@ def test_simulate_with_accuracy_uses_the_shipped_table():
         assert e["relative"] + e["bar"] / converged.load("slider-crank-eq45").peak(name) <= accuracy
 
 
-def _pendulum_meets(accuracy: float):
-    """``accuracy=`` on the pendulum over its span meets every output against the converged solution."""
+def _pendulum_meets(accuracy: float, outputs=None):
+    """``accuracy=`` on the pendulum over its span meets every output (or ``outputs``) against the
+    converged solution."""
     if "pendulum" not in converged.names():
         pytest.skip("no converged solution of the pendulum is shipped yet")
     solution = converged.load("pendulum")
-    result = simulate(Pendulum(), accuracy=accuracy)
+    result = simulate(Pendulum(), accuracy=accuracy, outputs=outputs)
     assert result.info["accuracy"]["method"] == "table"
     too_wide = []
     for name, e in result.errors["outputs"].items():
@@ -125,13 +127,32 @@ def _pendulum_meets(accuracy: float):
 @pytest.mark.slow
 def test_accuracy_1e_2_on_the_pendulum_meets_every_output():
     result = _pendulum_meets(1e-2)
-    assert result.info["accuracy"]["mesh"] >= 2     # the case's own 10 elements are 1.05e-2 of peak off
+    assert result.step < DEFAULT_STEP     # the default step leaves the tip deflection about 10 % of peak off
+
+
+#: The nearest request to 1e-3 of peak on every output of the pendulum that the converged solution
+#: can check (its tip deflection's bar, docs/accuracy.md, within half of it).
+TIP_NEAREST = 2.5e-3
+
+
+def test_accuracy_1e_3_on_the_pendulum_is_refused_below_the_converged_bar():
+    """The tip deflection's converged solution is known to about 1e-3 of its peak (docs/accuracy.md),
+    so no setting can be shown within 1e-3 of it: refused before running, naming that bar."""
+    if "pendulum" not in converged.names():
+        pytest.skip("no converged solution of the pendulum is shipped yet")
+    solution = converged.load("pendulum")
+    assert solution.bars["tip_deflection"].max() / solution.peak("tip_deflection") > 1e-3
+    with pytest.raises(ValueError, match="converged solution's error bar is 0.001"):
+        simulate(Pendulum(), accuracy=1e-3)
 
 
 @pytest.mark.slow
-def test_accuracy_1e_3_on_the_pendulum_meets_every_output():
-    result = _pendulum_meets(1e-3)
-    assert result.info["accuracy"]["mesh"] >= 4
+def test_accuracy_1e_3_on_the_pendulum_angle_and_the_nearest_tip_deflection_meet_them():
+    """The nearest checkable requests to 1e-3 on every output: 1e-3 of peak on the angle alone, and
+    TIP_NEAREST of peak on both outputs."""
+    angle = _pendulum_meets(1e-3, outputs=["angle"])
+    both = _pendulum_meets(TIP_NEAREST)
+    assert both.info["accuracy"]["mesh"] >= 2 and angle.info["accuracy"]["mesh"] >= 1
 
 
 def _double_pendulum(elements: int = 4) -> Mechanism:
