@@ -295,7 +295,8 @@ def test_the_shipped_table_states_the_mesh_and_the_physical_errors():
         mesh = r["mesh"]
         assert mesh == int(mesh) >= 1
         assert r["elements"] == "/".join(str(p.beam.elements * int(mesh)) for p in _beams(r["benchmark"])), r["label"]
-        assert (r["modes"] != "") == (r["engine"] == "ffr")
+        # a failed run (the FFR on twice its modes at 10 ms diverges after eq. 46's jump) reports no modes
+        assert (r["modes"] != "") == (r["engine"] == "ffr" and r["status"] == "ok"), r["label"]
         outputs = [o.name for o in mechanism_of(case(r["benchmark"]).spec).outputs]
         if r["status"] != "ok":
             continue
