@@ -198,3 +198,19 @@ def test_the_converged_command_prints_values_with_bars(capsys):
         assert float(peak.split(" ± ")[1]) > 0
     assert main(["converged", "no-such-case"]) == 2
     assert "no converged solution is shipped for no-such-case" in capsys.readouterr().err
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("name", ["cantilever-k1", "cantilever-k5", "cantilever-k10"])
+def test_a_shipped_converged_solution_is_recomputed_within_its_bars(name):
+    """The cheap cases recomputed from their ladders: the same solution within its bars, the same
+    bars, the two engines' limits agreeing within their joint bars (as shipped: at most 1.21), and
+    the converged solution's error against the exact elastica within its bar (measured <= 0.31)."""
+    report = converge(name)
+    shipped = load(name)
+    for output, (limit, agreeing) in report.solution.items():
+        assert np.allclose(limit.times, shipped.times)
+        assert np.all(np.abs(limit.values - shipped.values[output]) <= shipped.bars[output]), output
+        assert limit.bar == pytest.approx(shipped.bars[output], rel=1e-3, abs=1e-12), output
+        assert agreeing <= 1.25, (output, agreeing)
+        assert report.exact_errors[output][limit.engine]["error_over_bar"] <= 1.0, (output, report.exact_errors[output])
