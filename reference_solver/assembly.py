@@ -3,7 +3,7 @@
 With the joints between beams eliminated (``q = q_ref + T z``, :mod:`.constraints`) the
 equations of motion are ``M z'' = F(z, z', t)`` with the constant reduced mass
 matrix ``M = T^T M_a T`` (eq. 8 assembled, point masses included, and the rigid bodies'
-``diag(m, m, J)``, :mod:`.bodies`) and the generalized forces
+``diag(m, m, J)``, :mod:`~reference_solver.bodies`) and the generalized forces
 
     F = T^T (gravity (eq. 19) + point forces (eq. 17) + moments (eq. 23)
              - elastic forces (eq. 14) + spring-dampers (eq. 24)) + the loads on bodies;

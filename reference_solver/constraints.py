@@ -5,7 +5,7 @@ beam (beam order, then node order), ``z`` the independent coordinates, zero
 in the reference configuration; ``z`` also holds the three coordinates of each rigid body
 (the displacement of its centre of mass and its rotation, :attr:`CoordinateMap.body_columns`),
 which no absolute coordinate uses.  A joint on a rigid body is not linear in them and is
-not eliminated here (:mod:`.bodies` keeps it with multipliers).  The joints between beams
+not eliminated here (:mod:`~reference_solver.bodies` keeps it with multipliers).  The joints between beams
 are linear in ``q`` (eqs. 25-27):
 
 - :class:`PinToGround`: the node's position is fixed;

@@ -1,5 +1,5 @@
 """Driven joints: rheonomic constraints kept with Lagrange multipliers (and every set of rows with
-multipliers stacked, :class:`JointRows`: these and the rigid bodies' joints, :mod:`.bodies`).
+multipliers stacked, :class:`JointRows`: these and the rigid bodies' joints, :mod:`~reference_solver.bodies`).
 
 - A driven clamp: the slope's direction at a node follows ``phi(t) = alpha + angle(t)``:
   one row ``g = n(t) . s = 0`` (``s`` the node's slope, ``n = (-sin phi, cos phi)``

@@ -12,7 +12,7 @@ rest, or in the rigid motion ``Mechanism.initial_motion``).  Beam ``b`` with ``n
 nodes ``0 .. n``; each node carries
 the ANCF coordinates ``[x, y, dx/ds, dy/ds]`` (position and slope, the slope
 a unit vector along the beam in the reference configuration).  Rigid bodies and point
-masses are :mod:`.bodies`, joints :mod:`.joints` (both re-exported here).
+masses are :mod:`~ancf_models.model.bodies`, joints :mod:`~ancf_models.model.joints` (both re-exported here).
 """
 from __future__ import annotations
 

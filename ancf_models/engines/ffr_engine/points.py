@@ -11,7 +11,7 @@ weights of a point's position or slope; ``D`` real coefficients of the frames' a
 a beam clamped to a rigid body: its frame is clamped at that node, so that the node's slope
 turns with the body when the frames' angles keep their difference); a row's multiplier acts
 on the points with the nodal forces ``C^T lambda`` and on the frames with ``D^T lambda``.
-The points of rigid bodies (:mod:`.rigid`) have no modes and the body's x axis as slope.
+The points of rigid bodies (:mod:`~ancf_models.engines.ffr_engine.rigid`) have no modes and the body's x axis as slope.
 Loads: point forces (eq. 17), moments on
 a point's slope (eq. 23: ``i M / conj(t)``), spring-dampers between two points'
 positions (eq. 24).
