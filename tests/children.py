@@ -13,6 +13,13 @@ import time
 import pytest
 
 
+def _terminal_signals() -> None:
+    """In the child before it starts: SIGINT and SIGTERM as a terminal's command gets them (not
+    ignored, even where the suite was started with them ignored)."""
+    signal.signal(signal.SIGINT, signal.SIG_DFL)
+    signal.signal(signal.SIGTERM, signal.SIG_DFL)
+
+
 class Child:
     """``python -m ancf_models ARGV...`` in its own process group, its stderr read line by line by
     a thread (so that no read blocks the test).  Use it as a context manager: leaving kills the
@@ -20,7 +27,8 @@ class Child:
 
     def __init__(self, *argv: str, cwd=None):
         self.proc = subprocess.Popen([sys.executable, "-m", "ancf_models", *argv], stderr=subprocess.PIPE,
-                                     stdout=subprocess.DEVNULL, text=True, start_new_session=True, cwd=cwd)
+                                     stdout=subprocess.DEVNULL, text=True, start_new_session=True, cwd=cwd,
+                                     preexec_fn=_terminal_signals)
         self.lines: list[str] = []
         self._queue: queue.Queue = queue.Queue()
         threading.Thread(target=self._read, daemon=True).start()

@@ -4,6 +4,7 @@ import errno
 import importlib
 import os
 import pathlib
+import signal
 import sys
 
 import numpy as np
@@ -51,6 +52,18 @@ def plugin_on_path():
         else:
             os.environ["PYTHONPATH"] = saved_env
         importlib.invalidate_caches()
+
+
+@pytest.fixture(autouse=True)
+def _sigint_as_from_a_terminal():
+    """Every test runs as if the suite were started from a terminal: Ctrl-C raises KeyboardInterrupt,
+    also where the suite was started with SIGINT ignored (a background job of a non-interactive
+    shell, nohup), which the package rightly leaves ignored."""
+    previous = signal.getsignal(signal.SIGINT)
+    if previous is signal.SIG_IGN:
+        signal.signal(signal.SIGINT, signal.default_int_handler)
+    yield
+    signal.signal(signal.SIGINT, previous)
 
 
 @pytest.fixture

@@ -123,3 +123,18 @@ def test_a_pool_stopped_while_a_worker_sends_its_result_ends():
     a hang of the random Ctrl-C test): the interpreter still exits, the task ends as a broken pool."""
     proc = subprocess.run([sys.executable, "-c", _HALF_SENT], capture_output=True, text=True, timeout=30)
     assert proc.returncode == 0 and proc.stdout.split() == ["BrokenProcessPool"], (proc.returncode, proc.stderr)
+
+
+def test_an_ignored_sigint_stays_ignored():
+    """A command started with SIGINT ignored (nohup, a background job of a script) is not made
+    interruptible by a sweep: the package replaces only default handlers."""
+    from ancf_models import interrupts
+
+    previous = signal.signal(signal.SIGINT, signal.SIG_IGN)
+    try:
+        with interrupts.recorded():
+            assert signal.getsignal(signal.SIGINT) is signal.SIG_IGN
+            assert signal.getsignal(signal.SIGTERM) is not signal.SIG_DFL   # SIGTERM is recorded
+        assert signal.getsignal(signal.SIGINT) is signal.SIG_IGN
+    finally:
+        signal.signal(signal.SIGINT, previous)
