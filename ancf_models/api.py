@@ -10,7 +10,7 @@ import numpy as np
 from .engines import DEFAULT_ENGINE, Engine, engine_name, get_engine
 from .errors import SimulationError
 from .model import checks
-from .model.limits import MAX_VALUES
+from .model.input_limits import MAX_VALUES
 from .model.outputs import evaluate_outputs, needs_velocities, required_nodes, select
 from .model.specification import Specification, mechanism_of
 from .result import Result
@@ -145,18 +145,18 @@ def simulate(spec: Specification, engine: str | type[Engine] = DEFAULT_ENGINE, *
       ``{output: absolute error}``.  On a benchmark's problem (any mesh) the cheapest measured
       setting of ``engine`` (mesh, step, solver settings) whose error against the converged
       solution plus that solution's error bar meets it is run (the table
-      ``ancf_models/work_precision.csv``, :mod:`ancf_models.accuracy`; ValueError before
+      ``ancf_models/data/work_precision.csv``, :mod:`ancf_models.accuracy.table`; ValueError before
       running when none does).  Any other model is run from its defaults with
       ``estimate_error`` and refined in step and mesh until the estimate meets it, within a
-      cost limit (:mod:`ancf_models.adaptive`; :class:`~ancf_models.adaptive.AccuracyNotReached`,
+      cost limit (:mod:`ancf_models.accuracy.adaptive`; :class:`~ancf_models.accuracy.adaptive.AccuracyNotReached`,
       a ValueError, when it cannot).  ``result.info["accuracy"]`` says what was chosen and why.
       Not together with step, newton_tolerance, spectral_radius or options.
     - ``estimate_error``: also repeat the run at half the step and on a finer discretisation (twice
       the elements; the FFR: twice the modes), in parallel where there are free cores, and
-      estimate each output's largest error from them (:func:`ancf_models.estimate.estimate`).
+      estimate each output's largest error from them (:func:`ancf_models.accuracy.estimate.estimate`).
 
     ``result.errors`` states how far the outputs are from the beam's actual motion: the estimate,
-    or, for a case with a shipped converged solution (:mod:`ancf_models.converged`; the same
+    or, for a case with a shipped converged solution (:mod:`ancf_models.accuracy.converged`; the same
     problem on any mesh), the errors against it; None: not known.
     All input is checked before any solver runs (ValueError); a failed run,
     a run cut short or one with non-finite values raises
@@ -171,12 +171,12 @@ def simulate(spec: Specification, engine: str | type[Engine] = DEFAULT_ENGINE, *
                  if value is not None]
         if given:
             raise ValueError(f"accuracy chooses the step and solver settings; do not also give {', '.join(given)}")
-        from .accuracy import limits_of, settings_for_accuracy, table_case
+        from .accuracy.table import limits_of, settings_for_accuracy, table_case
 
         limits_of(spec, accuracy, outputs)
         t_end = spec.default_t_end if t_end is None else t_end
         if table_case(spec, engine_name(engine), t_end) is None:
-            from .adaptive import simulate_to_accuracy
+            from .accuracy.adaptive import simulate_to_accuracy
 
             return simulate_to_accuracy(spec, accuracy, engine, run_settings(spec, t_end, sample=sample),
                                         outputs=outputs, velocities=velocities, all_nodes=all_nodes, run=simulate)
@@ -212,7 +212,7 @@ def simulate(spec: Specification, engine: str | type[Engine] = DEFAULT_ENGINE, *
                        "outputs": [o.name for o in chosen], "velocities": velocities, "accuracy": accuracy,
                        "estimate_error": estimate_error},
                     velocities=run.velocities if velocities else None)
-    from . import estimate
+    from .accuracy import estimate
 
     if estimate_error:
         return estimate.with_estimate(mech, result, settings, [o.name for o in chosen], simulate)
@@ -247,6 +247,6 @@ def solve_static(spec: Specification, engine: str | type[Engine] = DEFAULT_ENGIN
                   time_label=label, info=run.info,
                     run={"function": "solve_static", "engine": solver.name, "specification": spec,
                          "settings": settings, "outputs": [o.name for o in chosen]})
-    from . import estimate
+    from .accuracy import estimate
 
     return dataclasses.replace(result, errors=estimate.against_converged(mech, result))

@@ -9,7 +9,7 @@ from typing import Any
 
 import numpy as np
 
-from .reports.files import csv_text, json_text, write_texts
+from .runtime.atomic import csv_text, json_text, write_texts
 
 
 class ReadOnlyDict(dict):
@@ -61,7 +61,7 @@ class Result:
       :func:`~ancf_models.simulate` and :func:`~ancf_models.solve_static`), which
       :meth:`write_csv` records beside the CSV.
     - ``errors``: how far the outputs are from the beam's actual motion, against a converged
-      solution or estimated (:mod:`ancf_models.estimate`), None where not known.
+      solution or estimated (:mod:`ancf_models.accuracy.estimate`), None where not known.
     - ``info["small_deformation"]``: from an engine of small deformation, how far the run went from
       its range (the FFR: largest elastic rotation, limit, ``within``); :meth:`summary` and the
       record say so.
@@ -116,7 +116,7 @@ class Result:
         for name, values in self.outputs.items():
             lines.append(f"  {name:<26} final {values[-1]: .6e}  min {values.min(): .6e}  "
                          f"max {values.max(): .6e}  {self.units[name]}")
-        from .estimate import statement
+        from .accuracy.estimate import statement
 
         small = self.info.get("small_deformation")
         if small:
@@ -129,15 +129,15 @@ class Result:
     def write_csv(self, path) -> None:
         """Write a CSV (header ``time`` then the output names; one row per sample).
 
-        Beside it, ``<path>.json`` records the run (:func:`ancf_models.provenance.record`:
+        Beside it, ``<path>.json`` records the run (:func:`ancf_models.runtime.provenance.record`:
         specification, settings, engine, versions, the errors, and the CSV's checksum, which
-        :func:`~ancf_models.provenance.read_record` checks); the CSV itself holds only the
+        :func:`~ancf_models.runtime.provenance.read_record` checks); the CSV itself holds only the
         table.  Both are written to temporary files in the same folder, then renamed
-        (:func:`~ancf_models.reports.files.write_texts`), so a failed write leaves both as
+        (:func:`~ancf_models.runtime.atomic.write_texts`), so a failed write leaves both as
         they were.  ValueError if the folder is missing or read-only or ``path`` is a
         folder; OSError, naming the file, if writing fails.
         """
-        from .provenance import record, record_path
+        from .runtime.provenance import record, record_path
 
         names = list(self.outputs)
         table = np.column_stack([self.times] + [self.outputs[n] for n in names])

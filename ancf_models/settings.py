@@ -6,7 +6,7 @@ from dataclasses import field
 import numpy as np
 
 from .model import checks
-from .model.limits import MAX_LOAD_STEPS, MAX_SAMPLES, MAX_STEPS
+from .model.input_limits import MAX_LOAD_STEPS, MAX_SAMPLES, MAX_STEPS
 from .model.values import Value
 
 #: Default time step (s) and sample interval (s) of dynamic runs: chosen from the
@@ -44,8 +44,8 @@ class RunSettings(Value):
     - ``newton_tolerance``: relative Newton tolerance, > 0.
     - ``options``: engine-specific options (a dict, see each engine's documentation).
 
-    At most :data:`~ancf_models.model.limits.MAX_STEPS` steps and
-    :data:`~ancf_models.model.limits.MAX_SAMPLES` samples.
+    At most :data:`~ancf_models.model.input_limits.MAX_STEPS` steps and
+    :data:`~ancf_models.model.input_limits.MAX_SAMPLES` samples.
     """
 
     t_end: float
@@ -111,7 +111,7 @@ class StaticSettings(Value):
     """Settings of a static equilibrium solve with load stepping.
 
     - ``load_steps``: number of equal load increments (1 to
-      :data:`~ancf_models.model.limits.MAX_LOAD_STEPS`); loads and gravity are
+      :data:`~ancf_models.model.input_limits.MAX_LOAD_STEPS`); loads and gravity are
       scaled by k / load_steps at step k.
     - ``newton_tolerance``: relative Newton tolerance of each load step, > 0 (tight by
       default: looser ones leave the intermediate load steps off equilibrium,

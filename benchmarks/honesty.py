@@ -6,15 +6,15 @@ Runs every subject below at each of its settings with ``estimate_error=True``, o
 engines, and compares each output's estimated largest error with its true error (against
 the shipped converged solution, or, for a changed parameter set, against the converged limit
 computed here on a small ladder).  Prints the table and the two criteria of
-:mod:`ancf_models.studies.honesty`; writes the table as CSV (default honesty.csv).  Takes
+:mod:`ancf_models.studies.estimate_honesty`; writes the table as CSV (default honesty.csv).  Takes
 about 25 minutes on 2 cores (docs/honesty.md).
 """
 import sys
 
 from ancf_models import Pendulum, SliderCrank, SpinUpBeam
 from ancf_models.problems.ladders import Ladder
-from ancf_models.reports.files import write_csv
-from ancf_models.studies.honesty import Setting, Subject, changed, measure, verdict
+from ancf_models.runtime.atomic import write_csv
+from ancf_models.studies.estimate_honesty import Setting, Subject, changed, measure, verdict
 
 ENGINES = ("exudyn", "reference")
 DYNAMIC = tuple(Setting(f, h) for f in (1, 2) for h in (1e-3, 5e-4, 2.5e-4))

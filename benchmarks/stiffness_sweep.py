@@ -19,7 +19,7 @@ import sys
 import numpy as np
 
 from ancf_models import Pendulum, SliderCrank
-from ancf_models.model.files import read_model
+from ancf_models.model.mechanism_files import read_model
 from ancf_models.problems.rigid import rigid_outputs
 from ancf_models.studies.sweeps import Case, run_tolerant
 
@@ -77,7 +77,7 @@ def main(argv=None) -> int:
     for model in models:
         make, output = MODELS[model]
         print(f"\n{model}: largest difference of {output} (rad) over time; 'fails t' where a run failed")
-        print(f"| E (N/m^2) | rigid final | " + " | ".join(f"{e} final | {e} - rigid | {e} - reference"
+        print("| E (N/m^2) | rigid final | " + " | ".join(f"{e} final | {e} - rigid | {e} - reference"
                                                          for e in engines) + " |")
         for e in MODULI:
             ref = outcomes[model, e, "reference"]

@@ -9,11 +9,11 @@ the numbers docs/validation.md quotes.
 import os
 import sys
 
-from ancf_models.metrics import fitted_rate
+from ancf_models.accuracy.metrics import fitted_rate
 from ancf_models.reports.figures import count_axis, plt, tidy_log_axes
-from ancf_models.reports.files import save_figure
 from ancf_models.reports.text import order_text, parting_text
-from ancf_models.studies.convergence import (
+from ancf_models.runtime.atomic import save_figure
+from ancf_models.studies.formulations import (
     COMPARED,
     cantilever_study,
     parting_study,

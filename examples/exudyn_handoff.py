@@ -13,8 +13,7 @@ script prints.
 import sys
 
 import numpy as np
-from exudyn.itemInterface import (LoadForceVector, MarkerNodePosition, MassPoint2D, NodePoint2D,
-                                  ObjectJointRevolute2D)
+from exudyn.itemInterface import LoadForceVector, MarkerNodePosition, MassPoint2D, NodePoint2D, ObjectJointRevolute2D
 
 from ancf_models import NodeRef, Pendulum
 from ancf_models.engines.exudyn_engine import to_exudyn

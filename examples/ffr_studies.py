@@ -16,11 +16,11 @@ import sys
 
 import numpy as np
 
-from ancf_models import metrics
+from ancf_models.accuracy import metrics
 from ancf_models.problems.paper import Pendulum, SliderCrank
 from ancf_models.reports.figures import STYLES, count_axis, plt, tidy_log_axes
-from ancf_models.reports.files import save_figure
 from ancf_models.reports.text import parting_text
+from ancf_models.runtime.atomic import save_figure
 from ancf_models.studies.sweeps import Case, run_cases
 
 MODES = (2, 5, 10, 20)

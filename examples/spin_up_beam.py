@@ -15,7 +15,8 @@ import dataclasses
 import os
 import sys
 
-from ancf_models import SimulationError, SpinUpBeam, metrics, simulate
+from ancf_models import SimulationError, SpinUpBeam, simulate
+from ancf_models.accuracy import metrics
 from ancf_models.reports.figures import plot_comparison
 from ancf_models.reports.shapes import draw_shapes
 from ancf_models.studies.sweeps import Case, run_cases

@@ -10,7 +10,8 @@ import sys
 import numpy as np
 import pytest
 
-from ancf_models import Beam, Clamp, Coordinate, Mechanism, NodeRef, PlacedBeam, metrics
+from ancf_models import Beam, Clamp, Coordinate, Mechanism, NodeRef, PlacedBeam
+from ancf_models.accuracy import metrics
 from ancf_models.engines import ENGINES, engine_status, registered_engines
 from ancf_models.errors import SimulationError
 from ancf_models.studies.sweeps import Case, run_cases
@@ -157,9 +158,9 @@ def step_orders(engine, spec, steps, t_end, outputs) -> dict:
 
 
 def failing_writes(monkeypatch, error_number: int = errno.ENOSPC, after: int = 0) -> None:
-    """Make the atomic writer's writes (:mod:`ancf_models.reports.files`) fail with ``error_number``
+    """Make the atomic writer's writes (:mod:`ancf_models.runtime.atomic`) fail with ``error_number``
     (default: a full disk) from the ``after``-th on, each having written half its text first."""
-    from ancf_models.reports import files
+    from ancf_models.runtime import atomic as files
 
     real_open, count = open, [0]
 

@@ -6,10 +6,20 @@ import math
 import numpy as np
 import pytest
 
-from ancf_models import (Beam, Coordinate, Mechanism, NodeRef, Pendulum, Pin, PinToGround, PlacedBeam, SliderCrank,
-                         converged, simulate)
-from ancf_models import adaptive
-from ancf_models.accuracy import TABLE_COLUMNS, bounds, choose, read_table, settings_for_accuracy, table_case
+from ancf_models import (
+    Beam,
+    Coordinate,
+    Mechanism,
+    NodeRef,
+    Pendulum,
+    Pin,
+    PinToGround,
+    PlacedBeam,
+    SliderCrank,
+    simulate,
+)
+from ancf_models.accuracy import adaptive, converged
+from ancf_models.accuracy.table import TABLE_COLUMNS, bounds, choose, read_table, settings_for_accuracy, table_case
 from ancf_models.settings import DEFAULT_STEP
 
 OUTPUTS = ("angle", "tip_deflection")

@@ -10,9 +10,19 @@ import sys
 
 import pytest
 
-from ancf_models import Beam, BeamPoint, Mechanism, Pendulum, PlacedBeam, PointForce, SliderCrank, make_model, simulate
-from ancf_models import folders
+from ancf_models import (
+    Beam,
+    BeamPoint,
+    Mechanism,
+    Pendulum,
+    PlacedBeam,
+    PointForce,
+    SliderCrank,
+    make_model,
+    simulate,
+)
 from ancf_models.cli import main
+from ancf_models.runtime import path_checks
 from ancf_models.problems.fields import parse_assignment, with_fields
 from ancf_models.problems.paper import paper_crank, paper_rod
 
@@ -83,7 +93,7 @@ def _run(**kwargs):
 
 
 def _stress_out(path):
-    return Bad(["stress", "--quick", "--out", path], lambda: folders.output_folder("--out", path), "--out")
+    return Bad(["stress", "--quick", "--out", path], lambda: path_checks.output_folder("--out", path), "--out")
 
 
 def _stress_engine(name):

@@ -10,8 +10,9 @@ from concurrent.futures import ProcessPoolExecutor, ThreadPoolExecutor
 import numpy as np
 import pytest
 
-from ancf_models import Pendulum, converged, metrics, simulate
-from ancf_models.accuracy import TABLE, TABLE_COLUMNS, read_table
+from ancf_models import Pendulum, simulate
+from ancf_models.accuracy import converged, metrics
+from ancf_models.accuracy.table import TABLE, TABLE_COLUMNS, read_table
 from ancf_models.cli import main
 from ancf_models.engines import engine_profile
 from ancf_models.model.specification import mechanism_of
@@ -421,8 +422,8 @@ def test_bench_ships_everything_it_needs(quick):
     import ancf_models
 
     _, report = quick
-    script = bm.baseline_script()
-    assert script is not None and script.parent == pathlib.Path(ancf_models.__file__).parent / "studies" / "bench"
+    script = bm.baseline_script("exudyn")
+    assert script is not None and script.parent == pathlib.Path(ancf_models.__file__).parent / "engines" / "exudyn_engine"
     imported = {n.module if isinstance(n, ast.ImportFrom) else a.name for n in ast.walk(ast.parse(script.read_text()))
                 if isinstance(n, (ast.Import, ast.ImportFrom)) for a in getattr(n, "names", [])}
     assert not [m for m in imported if m and m.startswith("ancf_models")]

@@ -45,7 +45,7 @@ print(" ".join(sorted(sys.modules)))
 """
 #: What a run needs on neither engine (start-up time, docs/performance.md).
 NOT_FOR_A_RUN = ("matplotlib", "scipy.integrate", "scipy.sparse", "scipy.linalg", "importlib.metadata", "tomllib",
-                 "ancf_models.studies", "ancf_models.reports.figures", "ancf_models.model.files",
+                 "ancf_models.studies", "ancf_models.reports.figures", "ancf_models.model.mechanism_files",
                  "ancf_models.engines.exudyn_engine.handoff", "ancf_models.engines.ffr_engine")
 
 

@@ -4,13 +4,13 @@ import numpy as np
 import pytest
 
 from ancf_models import Pendulum, SliderCrank, simulate
-from ancf_models.converged import BAR, Converged, load
+from ancf_models.accuracy.converged import BAR, Converged, load
+from ancf_models.model.refine import refined
 from ancf_models.model.refs import NodeRef
 from ancf_models.problems.ladders import CONVERGE_NAMES, ConvergeCase, Ladder, converge_case
 from ancf_models.studies.converge import converge
 from ancf_models.studies.converge.analyse import SAFETY, SAFETY_ASYMPTOTIC, extrapolate, moving_max
-from ancf_models.studies.converge.limit import PRECISION_FLOOR, agreement
-from ancf_models.model.refine import refined
+from ancf_models.studies.converge.richardson import PRECISION_FLOOR, agreement
 
 T = np.linspace(0.0, 1.0, 201)
 EXACT = np.sin(7.0 * T) * np.exp(-T)
@@ -50,8 +50,8 @@ def test_moving_max_is_the_envelope():
 
 
 def test_agreement_is_the_gap_over_the_joint_bars():
-    from ancf_models.studies.converge.limit import Limit
     from ancf_models.studies.converge.analyse import Direction
+    from ancf_models.studies.converge.richardson import Limit
 
     d = Direction("mesh", 2.0, (1.0,), (), 4.0, False, SAFETY)
     a = Limit("a", "x", T, EXACT, np.full_like(T, 1e-3), d)
@@ -84,7 +84,7 @@ def test_quick_converge_runs_the_ladder_of_both_engines():
 
 def test_the_converged_solutions_ship():
     """Installed or not, the package carries its converged solutions (package data)."""
-    from ancf_models.converged import names
+    from ancf_models.accuracy.converged import names
 
     assert {"cantilever-k1", "cantilever-k5", "cantilever-k10", "cantilever-k10-slenderness50", "spin-up-beam",
             "slider-crank-eq45"} <= set(names())
@@ -113,7 +113,7 @@ def _solution(tmp_path) -> Converged:
     """A made-up converged solution file of the pendulum (its two outputs on a 1 ms grid)."""
     from ancf_models.reports.converge import write_solution
     from ancf_models.studies.converge.analyse import Direction
-    from ancf_models.studies.converge.limit import Limit
+    from ancf_models.studies.converge.richardson import Limit
 
     run = simulate(Pendulum(elements=2), t_end=0.05)
     d = Direction("mesh", 2.0, (1.0,), (), 4.0, False, SAFETY)
@@ -152,7 +152,7 @@ def test_interpolating_a_converged_solution_widens_its_bar(tmp_path):
 def test_score_reports_zero_on_the_converged_file_and_names_extra_columns(tmp_path, capsys, monkeypatch):
     import csv
 
-    import ancf_models.converged as converged
+    import ancf_models.accuracy.converged as converged
     from ancf_models.cli import main
 
     _solution(tmp_path)
@@ -176,8 +176,8 @@ def test_docs_give_the_values_of_every_shipped_converged_solution():
     (peaks, their times, values at fixed instants, error bars), so that it cannot go stale."""
     from pathlib import Path
 
-    from ancf_models.converged import names
-    from ancf_models.reports.converged_values import values_table
+    from ancf_models.accuracy.converged import names
+    from ancf_models.reports.converged import values_table
 
     docs = (Path(__file__).parents[1] / "docs" / "accuracy.md").read_text()
     missing = [name for name in names() if values_table(load(name)) not in docs]

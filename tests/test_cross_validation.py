@@ -4,14 +4,13 @@ import numpy as np
 import pytest
 
 from ancf_models import Pendulum, SliderCrank
-from ancf_models import metrics
+from ancf_models.accuracy import metrics
 from ancf_models.engines import engine_profile, get_engine
 from ancf_models.model.specification import mechanism_of
 from ancf_models.problems.cases import CASES
 from ancf_models.reports.validation import format_table
 from ancf_models.studies import validate
-from ancf_models.studies.convergence import cantilever_study, pendulum_mesh_study
-
+from ancf_models.studies.formulations import cantilever_study, pendulum_mesh_study
 from conftest import FREE_BEAM, free_beam_strained, step_orders
 
 #: The two ANCF engines: Exudyn's cable element and the paper's own (eq. 14).

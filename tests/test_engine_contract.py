@@ -14,18 +14,47 @@ import math
 import numpy as np
 import pytest
 
-from ancf_models import (Beam, BeamPoint, Clamp, Constant, Coordinate, ExponentialRise, Mechanism, Moment, NodeRef,
-                         Pendulum, Pin, PinToGround, PlacedBeam, PointForce, SimulationError, Slider, SliderCrank,
-                         SpringDamper, simulate, solve_static)
-from ancf_models import SpinUp, SpinUpBeam, metrics
-from ancf_models.model.laws import evaluate
+from ancf_models import (
+    Beam,
+    BeamPoint,
+    Clamp,
+    Constant,
+    Coordinate,
+    ExponentialRise,
+    Mechanism,
+    Moment,
+    NodeRef,
+    Pendulum,
+    Pin,
+    PinToGround,
+    PlacedBeam,
+    PointForce,
+    SimulationError,
+    Slider,
+    SliderCrank,
+    SpinUp,
+    SpinUpBeam,
+    SpringDamper,
+    simulate,
+    solve_static,
+)
+from ancf_models.accuracy import metrics
 from ancf_models.engines import get_engine
+from ancf_models.model.laws import evaluate
 from ancf_models.problems.exact import pinned_free_frequencies, rigid_pendulum_angle
 from ancf_models.problems.paper import Cantilever, paper_crank, paper_rod
 from ancf_models.studies.sweeps import Case, run_cases
-
-from conftest import (FREE_BEAM, STEEL, assert_loud, clamped_beam, elastica_errors, free_beam_strained, node_table,
-                      reference_vector, step_orders)
+from conftest import (
+    FREE_BEAM,
+    STEEL,
+    assert_loud,
+    clamped_beam,
+    elastica_errors,
+    free_beam_strained,
+    node_table,
+    reference_vector,
+    step_orders,
+)
 
 
 # ---------------------------------------------------------------- the pendulum

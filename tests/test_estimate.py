@@ -6,8 +6,9 @@ import numpy as np
 import pytest
 
 from ancf_models import Pendulum, simulate
+from ancf_models.accuracy.estimate import FLAG_RELATIVE, HOW_TO_ESTIMATE, problem, statement
 from ancf_models.errors import SimulationError
-from ancf_models.estimate import FLAG_RELATIVE, HOW_TO_ESTIMATE, problem, statement
+
 
 def test_a_run_without_an_estimate_says_so():
     result = simulate(Pendulum(youngs_modulus=2e9, elements=2), t_end=0.02)   # no converged solution covers it
@@ -81,8 +82,8 @@ class _FailingOn:
 def test_a_refined_run_that_fails_is_retried_at_half_the_step_or_said(fails, source):
     """The refined mesh fails at the run's step (a fine mesh's high modes after a jump): it is run
     at half the step and compared with the half-step run; failing there too, the errors say so."""
+    from ancf_models.accuracy.estimate import with_estimate
     from ancf_models.api import run_settings
-    from ancf_models.estimate import with_estimate
 
     mech = Pendulum(elements=2).mechanism()
     result = simulate(mech, t_end=0.1, step=2e-3, sample=2e-3)
@@ -100,11 +101,11 @@ def test_a_refined_run_that_fails_is_retried_at_half_the_step_or_said(fails, sou
 
 @pytest.mark.slow
 def test_the_estimate_is_honest_on_a_subset_of_the_table():
-    """The honesty criteria (:mod:`ancf_models.studies.honesty`) on the pendulum and eq. 45 at two
+    """The honesty criteria (:mod:`ancf_models.studies.estimate_honesty`) on the pendulum and eq. 45 at two
     settings against their shipped converged solutions: every resolved pair's estimate within a
     factor 3 of the true error (measured 1.04-1.58 times it), none below a third where large."""
     from ancf_models import SliderCrank
-    from ancf_models.studies.honesty import FACTOR, Setting, Subject, measure, verdict
+    from ancf_models.studies.estimate_honesty import FACTOR, Setting, Subject, measure, verdict
 
     settings = (Setting(1, 1e-3), Setting(2, 5e-4))
     pairs = measure([Subject("pendulum", Pendulum(), 1.0, 1e-3, settings, "exudyn", truth="pendulum"),

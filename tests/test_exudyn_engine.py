@@ -6,20 +6,18 @@ does: tests/test_engine_contract.py.)
 """
 import os
 
+import exudyn as exu
 import numpy as np
 import pytest
 
-import exudyn as exu
-
 from ancf_models import Pendulum, SimulationError, SliderCrank, simulate, solve_static
-from ancf_models import metrics
+from ancf_models.accuracy import metrics
 from ancf_models.engines import get_engine
 from ancf_models.engines.exudyn_engine import run as exudyn_run
 from ancf_models.engines.exudyn_engine.build import build
 from ancf_models.engines.exudyn_engine.run import _quiet
 from ancf_models.model.outputs import required_nodes
 from ancf_models.problems.paper import Cantilever
-
 from conftest import FREE_BEAM, assert_loud, elastica_errors, node_table
 
 STIFF = Pendulum(youngs_modulus=1e13)

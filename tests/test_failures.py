@@ -14,9 +14,8 @@ import pytest
 
 from ancf_models import Pendulum, SimulationError, SliderCrank, simulate
 from ancf_models.engines.base import Engine, EngineRun
-from ancf_models.reports.files import write_json
+from ancf_models.runtime.atomic import write_json
 from ancf_models.studies.sweeps import Case, run_tolerant
-
 from conftest import assert_loud, failing_writes
 
 

@@ -5,17 +5,33 @@ small-deformation range, and its options."""
 import numpy as np
 import pytest
 
-from ancf_models import (Beam, BeamPoint, Constant, Coordinate, Mechanism, Moment, NodeRef, Pendulum, Pin,
-                         PinToGround, PlacedBeam, PointForce, Slider, SliderCrank, SpringDamper, metrics, simulate)
+from ancf_models import (
+    Beam,
+    BeamPoint,
+    Constant,
+    Coordinate,
+    Mechanism,
+    Moment,
+    NodeRef,
+    Pendulum,
+    Pin,
+    PinToGround,
+    PlacedBeam,
+    PointForce,
+    Slider,
+    SliderCrank,
+    SpringDamper,
+    simulate,
+)
+from ancf_models.accuracy import metrics
 from ancf_models.cli import main
 from ancf_models.engines import get_engine
 from ancf_models.engines.ffr_engine.jacobian import iteration_matrix
 from ancf_models.engines.ffr_engine.run import build
 from ancf_models.errors import SimulationError
-from ancf_models.model.files import read_model
+from ancf_models.model.mechanism_files import read_model
 from ancf_models.problems.exact import rigid_pendulum_angle
 from ancf_models.studies.sweeps import Case, run_cases
-
 from conftest import STEEL, step_orders
 
 FOUR_BAR = "examples/four_bar.toml"

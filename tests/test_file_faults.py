@@ -17,12 +17,12 @@ import threading
 import numpy as np
 import pytest
 
-import ancf_models.reports.files as files
-from ancf_models import Pendulum, cli
+import ancf_models.runtime.atomic as atomic
+from ancf_models import Pendulum
+from ancf_models.cli import run as cli_run
 from ancf_models.cli import main
-from ancf_models.provenance import read_record
 from ancf_models.result import Result
-
+from ancf_models.runtime.provenance import read_record
 from conftest import failing_writes
 
 RUN = ["run", "pendulum", "--t-end", "0.01"]
@@ -40,8 +40,8 @@ def no_simulation(monkeypatch):
     """Fail the test if the command gets as far as simulating."""
     def simulate(*args, **kwargs):
         raise AssertionError("the simulation ran although the output could not be written")
-    monkeypatch.setattr(cli, "simulate", simulate)
-    monkeypatch.setattr(cli, "solve_static", simulate)
+    monkeypatch.setattr(cli_run, "simulate", simulate)
+    monkeypatch.setattr(cli_run, "solve_static", simulate)
 
 
 @pytest.mark.parametrize("output, words", [
@@ -94,13 +94,13 @@ def test_full_disk_on_the_record_leaves_the_old_pair_as_it_was(in_tmp, capsys, m
 def test_folder_made_read_only_while_running_is_one_line(in_tmp, capsys, monkeypatch):
     def refused(folder, suffix):
         raise PermissionError(errno.EACCES, os.strerror(errno.EACCES), os.path.join(folder, ".tmp-x" + suffix))
-    monkeypatch.setattr(files, "_new_file", refused)
+    monkeypatch.setattr(atomic, "_new_file", refused)
     assert main([*RUN, "--output", "p.csv"]) == 1
     _one_line(capsys.readouterr().err, "p.csv", "Permission denied")
 
 
 def test_a_model_file_that_cannot_be_read_is_bad_input(in_tmp, capsys, monkeypatch, no_simulation):
-    import ancf_models.model.files as model_files
+    import ancf_models.model.mechanism_files as model_files
 
     (in_tmp / "m.toml").write_text(model_files.model_text(Pendulum()))
 
@@ -205,7 +205,7 @@ def test_real_full_disk_in_a_sweep(tmp_path, command):
 def test_a_new_output_folder_beside_a_folder_named_x_is_fine(tmp_path):
     """The check of a folder to be made looks at its parent only (it once probed a file ``x`` there,
     and a folder ``x`` beside the new one made it fail)."""
-    from ancf_models import folders
+    from ancf_models.runtime import path_checks as folders
 
     (tmp_path / "x").mkdir()
     assert folders.output_folder("--out", tmp_path / "new") == str(tmp_path / "new")

@@ -24,8 +24,8 @@ from hypothesis import strategies as st
 
 from ancf_models import Pendulum, SimulationError, SliderCrank, simulate
 from ancf_models.cli import main
-from ancf_models.model.files import load_model, model_text, toml_lines
-from ancf_models.model.limits import MAX_ELEMENTS
+from ancf_models.model.input_limits import MAX_ELEMENTS
+from ancf_models.model.mechanism_files import load_model, model_text, toml_lines
 from ancf_models.problems.kane import SpinUpBeam
 
 FOUR_BAR = os.path.join(os.path.dirname(__file__), os.pardir, "examples", "four_bar.toml")

@@ -8,15 +8,25 @@ import time
 import numpy as np
 import pytest
 
-from ancf_models import (Beam, Clamp, Mechanism, NodeRef, Pendulum, Pin, PinToGround, PlacedBeam, SimulationError,
-                         SliderCrank, simulate)
+from ancf_models import (
+    Beam,
+    Clamp,
+    Mechanism,
+    NodeRef,
+    Pendulum,
+    Pin,
+    PinToGround,
+    PlacedBeam,
+    SimulationError,
+    SliderCrank,
+    simulate,
+)
 from ancf_models.cli import main
 from ancf_models.engines import ENGINES, get_engine
-from ancf_models.model.files import model_text, parse_model
+from ancf_models.model.input_limits import MAX_ELEMENTS, MAX_FILE_BYTES, MAX_NESTING
 from ancf_models.model.laws import Constant, Piecewise, SpinUp
-from ancf_models.model.limits import MAX_ELEMENTS, MAX_FILE_BYTES, MAX_NESTING
+from ancf_models.model.mechanism_files import model_text, parse_model
 from ancf_models.model.outputs import ChordDeflection
-
 from conftest import STEEL
 
 SLIDER_CRANK = model_text(SliderCrank(moment="eq46"))

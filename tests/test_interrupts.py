@@ -97,7 +97,7 @@ def test_ctrl_c_at_random_instants_beside_a_busy_process(child_tmp):
 _HALF_SENT = r'''
 import struct, sys, time
 from concurrent.futures.process import BrokenProcessPool
-from ancf_models.studies.pools import Running, local_pool, stop_pool, tracked
+from ancf_models.runtime.pools import Running, local_pool, stop_pool, tracked
 
 def half_sent(_):
     frame = sys._getframe()
@@ -128,7 +128,7 @@ def test_a_pool_stopped_while_a_worker_sends_its_result_ends():
 def test_an_ignored_sigint_stays_ignored():
     """A command started with SIGINT ignored (nohup, a background job of a script) is not made
     interruptible by a sweep: the package replaces only default handlers."""
-    from ancf_models import interrupts
+    from ancf_models.runtime import interrupts
 
     previous = signal.signal(signal.SIGINT, signal.SIG_IGN)
     try:

@@ -5,7 +5,7 @@ import os
 import numpy as np
 import pytest
 
-from ancf_models.studies.journal import MAGIC, Journal
+from ancf_models.runtime.journal import MAGIC, Journal
 
 VALUES = [("a", 1.5), ("b", np.arange(7.0)), ("c", {"nested": [1, 2, 3]}), ("d", None), ("e", "x" * 300)]
 

@@ -141,7 +141,7 @@ def test_import_edges_resolve_relative_imports_to_modules():
     assert "ancf_models.model.checks" in edges and "ancf_models.model" not in edges
     assert "ancf_models.engines.exudyn_engine.build" in import_edges("ancf_models.engines.exudyn_engine.run")
     assert "ancf_models.engines.get_engine" not in MODULES
-    assert "ancf_models.engines" in import_edges("ancf_models.metrics")       # inside a function
+    assert "ancf_models.engines" in import_edges("ancf_models.accuracy.metrics")       # inside a function
 
 
 def test_no_import_cycles():

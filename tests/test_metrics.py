@@ -5,7 +5,7 @@ import numpy as np
 import pytest
 
 from ancf_models import Pendulum, simulate
-from ancf_models import metrics
+from ancf_models.accuracy import metrics
 
 
 class _Run(dict):

@@ -1,4 +1,4 @@
-"""Mechanisms in files (ancf_models.model.files): every part round-trips exactly, a file runs
+"""Mechanisms in files (ancf_models.model.mechanism_files): every part round-trips exactly, a file runs
 from the command line with --set on its key paths, a bad file gets one line naming the key
 path, and the example four-bar linkage runs alike on both ANCF engines."""
 import math
@@ -7,15 +7,49 @@ import pathlib
 import numpy as np
 import pytest
 
-from ancf_models import (AngularVelocity, AxialDisplacement, Beam, BeamPoint, BodyAngle, BodyPoint, ChordAngle,
-                         ChordDeflection, Clamp, ClampToBody, Constant, Coordinate, ExponentialRise, Linear, Mechanism,
-                         Moment, NodeRef, Pendulum, Piecewise, Pin, PinToGround, PlacedBeam, PointForce, PointMass,
-                         RigidBody, RigidMotion, Slider, SliderCrank, SlopeAngle, SpinUp, SpinUpBeam, SpringDamper,
-                         TransverseDeflection, load_model, read_model, save_model, simulate)
+from ancf_models import (
+    AngularVelocity,
+    AxialDisplacement,
+    Beam,
+    BeamPoint,
+    BodyAngle,
+    BodyPoint,
+    ChordAngle,
+    ChordDeflection,
+    Clamp,
+    ClampToBody,
+    Constant,
+    Coordinate,
+    ExponentialRise,
+    Linear,
+    Mechanism,
+    Moment,
+    NodeRef,
+    Pendulum,
+    Piecewise,
+    Pin,
+    PinToGround,
+    PlacedBeam,
+    PointForce,
+    PointMass,
+    RigidBody,
+    RigidMotion,
+    Slider,
+    SliderCrank,
+    SlopeAngle,
+    SpinUp,
+    SpinUpBeam,
+    SpringDamper,
+    TransverseDeflection,
+    load_model,
+    read_model,
+    save_model,
+    simulate,
+)
 from ancf_models.cli import main
-from ancf_models.model.files import model_text
 from ancf_models.model.laws import LAWS, SpinUpRamp
 from ancf_models.model.mechanism import JOINTS, LOADS
+from ancf_models.model.mechanism_files import model_text
 from ancf_models.model.outputs import OUTPUTS, Displacement
 from ancf_models.problems.catalog import MODELS, STATIC_MODELS
 
@@ -117,7 +151,7 @@ def test_a_specification_is_saved_as_its_mechanism_with_its_run_settings(tmp_pat
 
 
 def test_the_documented_layout_reads():
-    from ancf_models.model import files
+    from ancf_models.model import mechanism_files as files
 
     block = files.__doc__.split("::\n\n", 1)[1].split("\n\nEvery joint")[0]
     text = "\n".join(line[4:] for line in block.splitlines()).replace(",\n            {", ", {")

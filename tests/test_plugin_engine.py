@@ -12,7 +12,6 @@ import pytest
 from ancf_models import Pendulum, simulate
 from ancf_models.engines import ENGINES, engine_class, engine_profile, registered_engines
 from ancf_models.problems.cases import CASE_NAMES
-
 from conftest import PLUGIN_ENGINES
 
 

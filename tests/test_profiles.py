@@ -6,14 +6,20 @@ import numpy as np
 import pytest
 
 from ancf_models import Pendulum, simulate
-from ancf_models.engines import (DEFAULT_ENGINE, ENGINES, REFERENCE_ENGINE, engine_class, engine_name,
-                                 engine_profile, get_engine)
+from ancf_models.engines import (
+    DEFAULT_ENGINE,
+    ENGINES,
+    REFERENCE_ENGINE,
+    engine_class,
+    engine_name,
+    engine_profile,
+    get_engine,
+)
 from ancf_models.engines.profile import EngineProfile, StressIntegrator, Target, step_family
 from ancf_models.engines.reference_engine import ReferenceEngine
 from ancf_models.problems.cases import CASES
 from ancf_models.studies import bench, stress, validate
 from ancf_models.studies.stress.plan import element_options, integrators
-
 from conftest import WITH_PLUGIN
 
 

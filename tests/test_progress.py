@@ -3,7 +3,7 @@ per finished case (a sweep) anywhere else."""
 import io
 import time
 
-from ancf_models import progress
+from ancf_models.runtime import progress
 
 
 class Terminal(io.StringIO):

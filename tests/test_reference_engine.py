@@ -12,12 +12,23 @@ import sys
 import numpy as np
 import pytest
 
-from ancf_models import Beam, Clamp, Mechanism, NodeRef, Pendulum, PlacedBeam, PointForce, SimulationError, \
-    SliderCrank, SpringDamper, simulate
+from ancf_models import (
+    Beam,
+    Clamp,
+    Mechanism,
+    NodeRef,
+    Pendulum,
+    PlacedBeam,
+    PointForce,
+    SimulationError,
+    SliderCrank,
+    SpringDamper,
+    simulate,
+)
 from ancf_models.settings import RunSettings, StaticSettings
 from reference_solver import System, integrate, solve_static
-from reference_solver.residual import Residual
 from reference_solver.linear import natural_modes
+from reference_solver.residual import Residual
 
 ENGINE = "reference"
 

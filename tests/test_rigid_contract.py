@@ -10,15 +10,39 @@ import math
 import numpy as np
 import pytest
 
-from ancf_models import (AngularVelocity, Beam, BeamPoint, BodyAngle, BodyPoint, BodyRef, ChordAngle, Clamp,
-                         ClampToBody, Constant, Coordinate, Mechanism, NodeRef, Pendulum, Pin, PinToGround, PlacedBeam,
-                         PointForce, PointMass, RigidBody, RigidMotion, Slider, SliderCrank, SpinUp,
-                         TransverseDeflection, metrics, simulate)
+from ancf_models import (
+    AngularVelocity,
+    Beam,
+    BeamPoint,
+    BodyAngle,
+    BodyPoint,
+    BodyRef,
+    ChordAngle,
+    Clamp,
+    ClampToBody,
+    Constant,
+    Coordinate,
+    Mechanism,
+    NodeRef,
+    Pendulum,
+    Pin,
+    PinToGround,
+    PlacedBeam,
+    PointForce,
+    PointMass,
+    RigidBody,
+    RigidMotion,
+    Slider,
+    SliderCrank,
+    SpinUp,
+    TransverseDeflection,
+    simulate,
+)
+from ancf_models.accuracy import metrics
 from ancf_models.engines import get_engine
 from ancf_models.model.laws import evaluate
 from ancf_models.problems.hub import HubBeam
 from ancf_models.studies.sweeps import Case, run_cases
-
 from conftest import STEEL
 
 #: The paper's pendulum made practically rigid, and its beam's mass (kg).

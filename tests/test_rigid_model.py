@@ -6,12 +6,34 @@ import math
 import numpy as np
 import pytest
 
-from ancf_models import (AngularVelocity, Beam, BeamPoint, BodyAngle, BodyPoint, BodyRef, Clamp, ClampToBody,
-                         Constant, Coordinate, Linear, Mechanism, Moment, NodeRef, Pin, PinToGround, PlacedBeam,
-                         PointForce, PointMass, RigidBody, RigidMotion, SpringDamper, simulate, solve_static)
+from ancf_models import (
+    AngularVelocity,
+    Beam,
+    BeamPoint,
+    BodyAngle,
+    BodyPoint,
+    BodyRef,
+    Clamp,
+    ClampToBody,
+    Constant,
+    Coordinate,
+    Linear,
+    Mechanism,
+    Moment,
+    NodeRef,
+    Pin,
+    PinToGround,
+    PlacedBeam,
+    PointForce,
+    PointMass,
+    RigidBody,
+    RigidMotion,
+    SpringDamper,
+    simulate,
+    solve_static,
+)
 from ancf_models.cli import main
-from ancf_models.model.files import model_text, parse_model
-
+from ancf_models.model.mechanism_files import model_text, parse_model
 from conftest import STEEL
 
 ROD = PlacedBeam("rod", Beam(0.3, elements=3, **STEEL))

@@ -12,7 +12,7 @@ import numpy as np
 import pytest
 
 from ancf_models import NodeRef, Pendulum, SliderCrank, simulate
-from ancf_models.model.files import read_model
+from ancf_models.model.mechanism_files import read_model
 from ancf_models.problems.exact import rigid_pendulum_angle
 from ancf_models.problems.rigid import rigid_limit, rigid_outputs
 from ancf_models.studies.sweeps import Case, run_tolerant

@@ -10,9 +10,8 @@ import pytest
 
 from ancf_models import Beam, Constant, NodeRef, Pendulum, PointForce, Specification
 from ancf_models.errors import SimulationError
-from ancf_models.interrupts import Interrupted
+from ancf_models.runtime.interrupts import Interrupted
 from ancf_models.studies.sweeps import POLL, WORKER_DIED, Case, Journal, run_case, run_cases, run_tolerant, sweep
-
 from conftest import clamped_beam
 
 
@@ -144,15 +143,16 @@ def test_a_resumed_sweep_repeats_nothing_it_finished(tmp_path):
 def test_the_command_line_resumes_a_sweep(tmp_path, capsys):
     """``--resume`` continues from the journal in the --out folder (a torn one too, saying so), which
     is gone once the command completes; with no journal there it says that it runs every case."""
-    from ancf_models.cli import JOURNAL, _journal, main
-    from ancf_models.studies.journal import MAGIC
+    from ancf_models.cli import main
+    from ancf_models.cli.arguments import JOURNAL, journal_of
+    from ancf_models.runtime.journal import MAGIC
 
     out = tmp_path / "stress"
     out.mkdir()
     (out / JOURNAL).write_bytes(MAGIC + b"\0\0\0\x09torn")
     assert main(["stress", "--quick", "--engine", "reference", "--out", str(out), "--resume"]) == 0
     assert "0 finished case(s)" in capsys.readouterr().err and not (out / JOURNAL).exists()
-    _journal(argparse.Namespace(out=str(out), resume=True))
+    journal_of(argparse.Namespace(out=str(out), resume=True))
     assert "no unfinished run" in capsys.readouterr().err
 
 

@@ -8,11 +8,11 @@ import pickle
 import pytest
 
 from ancf_models import AxialDisplacement, NodeRef, Pendulum, PinToGround, SliderCrank, TransverseDeflection
-from ancf_models.problems.paper import paper_crank
 from ancf_models.model.values import Value
+from ancf_models.problems.paper import paper_crank
 
 # every module that defines value types, so that Value.__subclasses__ sees them all
-for _module in ("ancf_models", "ancf_models.problems.cases", "ancf_models.model.files", "ancf_models.studies.sweeps",
+for _module in ("ancf_models", "ancf_models.problems.cases", "ancf_models.model.mechanism_files", "ancf_models.studies.sweeps",
                 "ancf_models.studies.validate", "ancf_models.studies.stress", "ancf_models.studies.bench.measure"):
     importlib.import_module(_module)
 

@@ -110,14 +110,16 @@ class Timing(Value):
     """What the benchmark times an engine against.
 
     overhead: its whole ``simulate`` call against the bare solve of the same run with no
-    outputs, interleaved; baseline: its default run against the hand-written Exudyn script
-    (:mod:`ancf_models.studies.bench.baseline`), interleaved; same_step_as: the engine it is
+    outputs, interleaved; baseline: the path of a hand-written script of the engine's own library
+    that its default run is timed against, interleaved (run by its path, as a new user would run
+    it; the Exudyn engine's is :mod:`ancf_models.engines.exudyn_engine.baseline`), or None;
+    same_step_as: the engine it is
     timed against at the package's default step, interleaved (None: none); targets: its
     :class:`Target` s.
     """
 
     overhead: bool = False
-    baseline: bool = False
+    baseline: str | None = None
     same_step_as: str | None = None
     targets: tuple = ()
 
@@ -224,3 +226,14 @@ class EngineProfile(Value):
             if family.name == name:
                 return family
         raise ValueError(f"no bench family {name!r}; the families are {', '.join(f.name for f in self.bench)}")
+
+
+# ---------------------------------------------------------------- ladders the ANCF engines share
+#: The refined meshes of the ANCF engines' benchmark (every beam's elements times 2 and 4) and their
+#: steps (s), down to those the pendulum's tip deflection needs for 0.1 % of its peak on 40 elements
+#: (it converges at first order in the step: docs/performance.md).
+ANCF_MESHES = {2: (1e-3, 2.5e-4, 6.25e-5, 3.125e-5, 1.5625e-5),
+               4: (1e-3, 2.5e-4, 6.25e-5, 1.5625e-5, 7.8125e-6, 3.90625e-6)}
+ANCF_QUICK_MESHES = {2: (1e-3,)}
+#: The steps (s) of a quick benchmark's step families.
+QUICK_STEPS = (2e-3, 1e-3)

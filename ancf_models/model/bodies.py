@@ -13,7 +13,7 @@ import math
 import numpy as np
 
 from . import checks
-from .limits import MAX_NAME
+from .input_limits import MAX_NAME
 from .refs import BeamPoint, NodeRef
 from .values import Value
 

@@ -3,7 +3,7 @@
 Each check raises ``ValueError`` naming the parameter and the allowed range,
 so that bad input is rejected when a specification is made, before any
 solver runs.  Checks of the file system (folders, writable files) are
-:mod:`ancf_models.folders`, outside the model.
+:mod:`ancf_models.runtime.path_checks`, outside the model.
 """
 from __future__ import annotations
 

@@ -17,7 +17,7 @@ from typing import Sequence, Union
 import numpy as np
 
 from . import checks
-from .limits import MAX_BREAKPOINTS
+from .input_limits import MAX_BREAKPOINTS
 from .values import Value
 
 

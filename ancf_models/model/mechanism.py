@@ -24,10 +24,10 @@ import numpy as np
 
 from . import checks
 from .bodies import PointMass, RigidBody, frame_point
+from .input_limits import MAX_ELEMENTS, MAX_NAME
 from .joints import JOINTS, Clamp, ClampToBody, Joint, Pin, PinToGround, Slider, joined
 from .kinematics import point_position
 from .laws import LAWS, Constant, Law, breakpoints, evaluate
-from .limits import MAX_ELEMENTS, MAX_NAME
 from .outputs import OUTPUTS, check_output
 from .redundancy import check_redundant_joints
 from .refs import BeamPoint, BodyPoint, BodyRef, NodeRef
@@ -47,7 +47,7 @@ class Beam(Value):
     modes (None or an integer >= 1): how many elastic modes represent the beam in a
     modal engine (the floating frame of reference formulation, ``engine="ffr"``);
     None leaves the choice to the engine; the ANCF engines ignore it.
-    At most :data:`~ancf_models.model.limits.MAX_ELEMENTS` elements (in a whole mechanism too).
+    At most :data:`~ancf_models.model.input_limits.MAX_ELEMENTS` elements (in a whole mechanism too).
     """
 
     length: float

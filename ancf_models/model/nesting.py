@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import re
 
-from .limits import MAX_NESTING
+from .input_limits import MAX_NESTING
 
 #: What check_nesting looks at: TOML's comments and strings (whose brackets do not nest), brackets.
 _TOKENS = re.compile("|".join((

@@ -17,8 +17,8 @@ import numpy as np
 
 from . import checks
 from .bodies import angular_rate, frame_point
+from .input_limits import MAX_NAME
 from .kinematics import point_position
-from .limits import MAX_NAME
 from .refs import BeamPoint, BodyPoint, BodyRef, NodeRef
 from .values import Value
 

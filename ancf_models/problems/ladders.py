@@ -4,7 +4,7 @@ A :class:`Ladder` names mesh factors (every beam's elements multiplied by each)
 and steps (halving).  The runs of one engine are the step ladder on the finest
 mesh, the mesh ladder at the finest step, and one run more for the cross term
 (the second-finest mesh at the second-finest step): see
-:mod:`ancf_models.studies.converge.limit`.  A static case has no step ladder.
+:mod:`ancf_models.studies.converge.richardson`.  A static case has no step ladder.
 
 Every named case (:data:`~ancf_models.problems.cases.CASES`) under its own name, the
 spin-up beam started at constant spin, the cantilever at several load parameters and
@@ -109,7 +109,7 @@ def _four_bar() -> Specification:
     """The four-bar of ``examples/four_bar.toml`` (ValueError outside a source checkout)."""
     if not FOUR_BAR.is_file():
         raise ValueError(f"the four-bar case reads {FOUR_BAR}, which only a source checkout has")
-    from ..model.files import read_model
+    from ..model.mechanism_files import read_model
 
     return read_model(FOUR_BAR)
 

@@ -9,14 +9,14 @@ from pathlib import Path
 
 import numpy as np
 
-from ..accuracy import TABLE_COLUMNS, table_row
+from ..accuracy.metrics import ORDER_FLOOR
+from ..accuracy.table import TABLE_COLUMNS, table_row
 from ..engines import engine_profile, registered_engines
-from ..metrics import ORDER_FLOOR
 from ..problems.cases import BENCHMARK_NAMES
+from ..runtime.atomic import save_figure, write_csv, write_json, write_npz
 from ..settings import DEFAULT_STEP
 from ..studies.bench.analyse import QUICK_VERDICT, exponent_text, scaling_text
 from ..studies.bench.physical import EVERY_ENGINE, EVERY_OUTPUT, THRESHOLDS
-from .files import save_figure, write_csv, write_json, write_npz
 from .text import order_text
 
 #: Number format of the CSV tables.
@@ -36,7 +36,7 @@ def _cells(run: dict) -> list:
 
 def write_runs_csv(path, rows) -> None:
     """The runs (rows of a report's ``runs`` or ``baseline``) as CSV in the shipped table's format
-    (:data:`ancf_models.accuracy.TABLE_COLUMNS`: times in s, errors and peaks in output units)."""
+    (:data:`ancf_models.accuracy.table.TABLE_COLUMNS`: times in s, errors and peaks in output units)."""
     write_csv(path, TABLE_COLUMNS, [_cells(r) for r in rows], fmt=CSV_FORMAT, name="--out")
 
 
@@ -46,7 +46,7 @@ def update_table(path, rows, engines) -> None:
     each engine's rows come from one run.  Rows are ordered by benchmark, then engine.
 
     Raises ValueError if rows of other engines would have to be kept from a table whose
-    columns are not :data:`~ancf_models.accuracy.TABLE_COLUMNS`.
+    columns are not :data:`~ancf_models.accuracy.table.TABLE_COLUMNS`.
     """
     kept = []
     if os.path.isfile(path):

@@ -1,7 +1,7 @@
 """What the ``converge`` study returns, as text, figures and the package's data files.
 
 :func:`write_solution` writes a case's converged solution where
-:mod:`ancf_models.converged` reads it: ``<case>.csv`` (time, then each output and
+:mod:`ancf_models.accuracy.converged` reads it: ``<case>.csv`` (time, then each output and
 its error bar) and ``<case>.json`` (how it was made).
 """
 from __future__ import annotations
@@ -10,8 +10,8 @@ import os
 
 import numpy as np
 
-from ..converged import BAR
-from .files import save_figure, write_csv, write_json
+from ..accuracy.converged import BAR
+from ..runtime.atomic import save_figure, write_csv, write_json
 
 
 def write_solution(folder, name: str, solution: dict, units: dict, record: dict, time_label: str = "time") -> list:
@@ -41,7 +41,7 @@ def write_solution(folder, name: str, solution: dict, units: dict, record: dict,
 def _orders(direction, lim) -> str:
     """The observed orders of a ladder, or why there are none: no such ladder ("-"), or
     differences at round-off (below the limit's precision floor), where orders mean nothing."""
-    from ..studies.converge.limit import PRECISION_FLOOR
+    from ..studies.converge.richardson import PRECISION_FLOOR
 
     if direction is None:
         return "-"

@@ -15,8 +15,8 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 from matplotlib import ticker  # noqa: E402
 
-from .. import metrics  # noqa: E402
-from .files import save_figure  # noqa: E402
+from ..accuracy import metrics
+from ..runtime.atomic import save_figure
 
 #: A difference at most this fraction of the reference's peak magnitude is round-off: the
 #: difference panel says so instead of drawing it (drawn, it is a barcode of the last digits).

@@ -23,8 +23,8 @@ from ..model.joints import Clamp, ClampToBody, Pin, PinToGround, Slider, joined
 from ..model.kinematics import point_position
 from ..model.outputs import point_history
 from ..model.refs import BodyPoint, BodyRef, NodeRef
+from ..runtime.atomic import atomic_path, save_figure
 from .figures import plt
-from .files import atomic_path, save_figure
 
 #: Points drawn per element.
 POINTS = 12

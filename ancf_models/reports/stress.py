@@ -10,9 +10,9 @@ import os
 
 import numpy as np
 
-from .. import folders
+from ..runtime import path_checks
+from ..runtime.atomic import write_json
 from .figures import count_axis, legend_outside, plt, save_figure, tidy_log_axes
-from .files import write_json
 
 #: Line styles of the Exudyn settings, in their order in the report.
 _SETTING_STYLES = ("o-", "s-", "^-", "v--", "D--", "<--", ">--", "p:", "h:", "*:")
@@ -196,7 +196,7 @@ FIGURES = {"step.png": draw_step, "jump.png": draw_jump, "elements.png": draw_el
 
 def write_report(report: dict, out_dir: str) -> list:
     """Write the figures and ``stress.json`` into ``out_dir`` (made if missing); returns the paths."""
-    folder = folders.output_folder("--out", out_dir)
+    folder = path_checks.output_folder("--out", out_dir)
     os.makedirs(folder, exist_ok=True)
     paths = []
     for name, draw in FIGURES.items():

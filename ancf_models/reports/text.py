@@ -1,7 +1,7 @@
 """Phrases that the reports and the example scripts print: observed orders and rates, parting times.
 
 A measured number is printed only where it is a finding: an order or rate below
-:data:`~ancf_models.metrics.ORDER_FLOOR` (the differences did not shrink as a
+:data:`~ancf_models.accuracy.metrics.ORDER_FLOOR` (the differences did not shrink as a
 convergent sequence's do) and a threshold never crossed are said in words, never
 as a negative order, a NaN or ``None``.
 """
@@ -9,12 +9,12 @@ from __future__ import annotations
 
 import math
 
-from ..metrics import ORDER_FLOOR
+from ..accuracy.metrics import ORDER_FLOOR
 
 
 def order_text(order, name: str = "p") -> str:
     """An observed order or convergence rate as ``p=1.72``, or ``no order observed`` where there is
-    none (NaN, None) or it is below :data:`~ancf_models.metrics.ORDER_FLOOR`."""
+    none (NaN, None) or it is below :data:`~ancf_models.accuracy.metrics.ORDER_FLOOR`."""
     if order is None or not math.isfinite(order) or order < ORDER_FLOOR:
         return "no order observed"
     return f"{name}={order:.2f}"

@@ -5,7 +5,7 @@ import os
 
 import numpy as np
 
-from .files import write_csv
+from ..runtime.atomic import write_csv
 
 
 def format_table(rows, skipped=()) -> str:

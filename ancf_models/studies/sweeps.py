@@ -17,9 +17,9 @@ Faults and interrupts (:func:`sweep`, which both use):
   finish.  On a dask cluster the scheduler does the same (``KilledWorker``).
 - A stop signal (Ctrl-C's SIGINT, or SIGTERM) stops a local pool within
   :data:`POLL` s: the signal is only recorded by its handler
-  (:mod:`ancf_models.interrupts`), the wait loop notices it, cancels what has
+  (:mod:`ancf_models.runtime.interrupts`), the wait loop notices it, cancels what has
   not started and terminates the workers from the main thread, and the sweep
-  raises :class:`~ancf_models.interrupts.Interrupted`.  Local workers die with
+  raises :class:`~ancf_models.runtime.interrupts.Interrupted`.  Local workers die with
   their parent however it ends (:mod:`.pools`).
 - With a :class:`~.journal.Journal`, each finished case is written to a file as
   it ends; a sweep given the same journal again (``--resume``) repeats none of them.
@@ -31,15 +31,15 @@ from concurrent.futures import FIRST_COMPLETED, BrokenExecutor, Executor, wait
 from dataclasses import dataclass, field
 from typing import Any, Callable, Sequence
 
-from .. import interrupts
 from ..api import simulate, solve_static
 from ..engines import DEFAULT_ENGINE, Engine
 from ..errors import SimulationError
 from ..model.specification import Specification
 from ..model.values import Value
 from ..result import Result
-from .journal import Journal
-from .pools import WORKER_DIED, Running, WorkerDied, exit_cause, local_pool, stop_pool, tracked
+from ..runtime import interrupts
+from ..runtime.journal import Journal
+from ..runtime.pools import WORKER_DIED, Running, WorkerDied, exit_cause, local_pool, stop_pool, tracked
 
 __all__ = ["Case", "Journal", "Outcome", "POLL", "WORKER_DIED", "WorkerDied", "attempt_case", "run_case",
            "run_cases", "run_tolerant", "sweep", "values_or_raise"]
@@ -68,7 +68,7 @@ def run_case(case: Case):
 
 def _completed(futures):
     """``futures`` as they complete, like :func:`concurrent.futures.as_completed`; raises
-    :class:`~ancf_models.interrupts.Interrupted` within :data:`POLL` s of a stop signal."""
+    :class:`~ancf_models.runtime.interrupts.Interrupted` within :data:`POLL` s of a stop signal."""
     pending = set(futures)
     while pending:
         interrupts.check()
@@ -93,7 +93,7 @@ def sweep(function: Callable, items: Sequence, executor: Executor | None = None,
     it holds are not run again; each item that ends is added to it, with its value
     or its dead worker (an item that raised is run again: it may be fixed by
     then).  SIGINT and SIGTERM stop the sweep within :data:`POLL` s
-    (:class:`~ancf_models.interrupts.Interrupted`, a KeyboardInterrupt).
+    (:class:`~ancf_models.runtime.interrupts.Interrupted`, a KeyboardInterrupt).
     """
     items = list(items)
     out: list[tuple[Any, BaseException | None]] = [(None, None)] * len(items)

@@ -14,7 +14,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from .. import metrics
+from ..accuracy import metrics
 from ..engines import REFERENCE_ENGINE, available_engines, engine_name, engine_profile
 from ..model.values import Value
 from ..problems.cases import CASES, VALIDATION_SAMPLE, VALIDATION_STEP, Tolerance
@@ -57,7 +57,7 @@ class Row(Value):
 
 class Accuracy(Value):
     """One output of one case on one engine against the case's converged solution
-    (:mod:`ancf_models.converged`): the largest error over time (output units), when (s), the
+    (:mod:`ancf_models.accuracy.converged`): the largest error over time (output units), when (s), the
     converged peak, and the converged solution's largest error bar (output units)."""
 
     benchmark: str
@@ -84,7 +84,7 @@ class Accuracy(Value):
 def accuracy(runs) -> list:
     """:class:`Accuracy` of every run of ``runs`` (from :func:`measure`) whose case has a shipped
     converged solution, output by output."""
-    from .. import converged
+    from ..accuracy import converged
 
     shipped = converged.names()
     out = []

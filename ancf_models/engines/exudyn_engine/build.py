@@ -55,7 +55,17 @@ from exudyn.itemInterface import (
 from ...model import laws
 from ...model.bodies import angular_rate
 from ...model.kinematics import hermite
-from ...model.mechanism import Clamp, ClampToBody, Mechanism, Moment, Pin, PinToGround, PointForce, Slider, SpringDamper
+from ...model.mechanism import (
+    Clamp,
+    ClampToBody,
+    Mechanism,
+    Moment,
+    Pin,
+    PinToGround,
+    PointForce,
+    Slider,
+    SpringDamper,
+)
 from ...model.refs import BeamPoint, BodyPoint, BodyRef, NodeRef
 
 

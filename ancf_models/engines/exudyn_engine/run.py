@@ -20,11 +20,11 @@ from ...errors import SimulationError
 from ...model import laws
 from ...model.mechanism import Mechanism
 from ...model.modes import bending_frequencies
-from .. import profiles
 from ..base import Engine, EngineRun
 from .build import build, set_constant_loads, set_piece
 from .energy import cable_strain_energy
 from .options import EXUDYN_ABSOLUTE_TOLERANCE, NAME, default_penalty_stiffness, engine_options, round_off_tolerance
+from .profile import PROFILE
 
 
 def _solver_settings(options: dict) -> "exu.SimulationSettings":
@@ -106,7 +106,7 @@ class ExudynEngine(Engine):
     name = NAME
     #: Dynamic runs report nodal velocities when asked (``velocities=True``).
     reports_velocities = True
-    profile = profiles.EXUDYN
+    profile = PROFILE
 
     def dynamic(self, mechanism: Mechanism, settings, nodes, velocities: bool = False) -> EngineRun:
         """See :meth:`ancf_models.engines.base.Engine.dynamic`.

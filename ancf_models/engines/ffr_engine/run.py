@@ -7,9 +7,9 @@ import scipy.linalg
 
 from ...model.modes import bending_frequencies
 from ...model.refs import NodeRef
-from .. import profiles
 from ..base import Engine, EngineRun
 from .options import NAME, SMALL_ROTATION, engine_options
+from .profile import PROFILE
 from .solver import integrate, solve_static
 from .system import FFRSystem
 
@@ -32,7 +32,7 @@ class FFREngine(Engine):
     axial_deformation = False
     #: The geometric stiffness depends on the motion, so only the linear FFR conserves energy.
     conservative_options = {"stiffening": "none"}
-    profile = profiles.FFR
+    profile = PROFILE
 
     def dynamic(self, mechanism, settings, nodes, velocities: bool = False) -> EngineRun:
         """See :meth:`ancf_models.engines.base.Engine.dynamic`."""

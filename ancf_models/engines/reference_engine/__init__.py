@@ -32,8 +32,8 @@ from reference_solver.static import solve_static
 from ...errors import SimulationError
 from ...model.kinematics import element_histories
 from ...model.modes import bending_frequencies
-from .. import profiles
 from ..base import Engine, EngineRun
+from .profile import PROFILE
 
 #: The engine's name.
 NAME = "reference"
@@ -44,7 +44,7 @@ class ReferenceEngine(Engine):
 
     name = NAME
     reports_velocities = True
-    profile = profiles.REFERENCE
+    profile = PROFILE
 
     def dynamic(self, mechanism, settings, nodes, velocities: bool = False) -> EngineRun:
         """Integrate from rest, 0 to ``settings.t_end``; report ``nodes`` at the sample times

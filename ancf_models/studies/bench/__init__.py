@@ -18,7 +18,7 @@ shortened in the quick plan):
 - A converged reference per engine: the engine's generalized-alpha at a step
   ``Plan.reference_divisor`` times smaller than the smallest step measured,
   checked by Richardson extrapolation from the same run at 2x and 4x that
-  step (:func:`ancf_models.metrics.richardson`): with ``d1 = max|ref(h) - ref(2h)|``,
+  step (:func:`ancf_models.accuracy.metrics.richardson`): with ``d1 = max|ref(h) - ref(2h)|``,
   ``d2 = max|ref(2h) - ref(4h)|``, the observed order is ``p = log2(d2 / d1)``
   and the reference's own error is estimated as ``d1 / (2^p - 1)`` (``p``
   taken as at least 0.5, so that a reference outside its asymptotic range is
@@ -71,9 +71,9 @@ Timing on a small machine: the reference runs (long and untimed) go through
 two timings ever share the machine, and the timed worker warms each engine
 up once before its first timing.
 
-The shipped table ``ancf_models/work_precision.csv``, which
+The shipped table ``ancf_models/data/work_precision.csv``, which
 ``simulate(spec, accuracy=...)`` chooses from
-(:func:`ancf_models.accuracy.settings_for_accuracy`), is the ``runs`` of a
+(:func:`ancf_models.accuracy.table.settings_for_accuracy`), is the ``runs`` of a
 full benchmark of every case, engine by engine (``bench --write-table`` replaces
 the rows of the engines it ran); measured times and errors are in docs/, not here.
 """

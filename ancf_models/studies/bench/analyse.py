@@ -11,10 +11,10 @@ from typing import Any
 
 import numpy as np
 
-from ... import metrics
+from ...accuracy import metrics
 from ...engines import DEFAULT_ENGINE, engine_name, engine_profile
 from ...engines.profile import TARGET_KINDS
-from ...provenance import versions
+from ...runtime.provenance import versions
 from ...settings import DEFAULT_NEWTON_TOLERANCE, DEFAULT_STEP
 from .measure import baseline_script
 from .physical import cheapest, compare, defaults_worth, fronts
@@ -53,9 +53,10 @@ def analyse(plan, benches, engines, ref_results, tasks, timed) -> dict:
                               "ladders": ladders(plan, engines), "benchmarks": {}, "runs": [], "baseline": [],
                               "overhead": [], "engines_same_step": [], "scaling": [], "notes": [],
                               "histories": {}}
-    if baseline_script() is None:
-        report["notes"].append("ancf_models/studies/bench/baseline.py not found: no baseline measured")
     for engine in engines:
+        given = engine_profile(engine).timing.baseline
+        if given is not None and baseline_script(engine) is None:
+            report["notes"].append(f"{given} not found: no baseline measured for {engine}")
         report["notes"] += _notes(plan, engine)
     for bench in benches:
         entry = report["benchmarks"][bench.name] = {"t_end": plan.end_time(bench), "references": {}}
@@ -213,7 +214,7 @@ def _on_run_grid(reference, times):
 
 def scaling_fit(rows) -> dict:
     """Per engine: exponent of time per simulated second against element count (least squares in
-    log-log, :func:`~ancf_models.metrics.fitted_exponent`), over all counts ("all") and over counts
+    log-log, :func:`~ancf_models.accuracy.metrics.fitted_exponent`), over all counts ("all") and over counts
     >= 20 ("from_20", where per-step overheads no longer dominate)."""
     out = {}
     for engine in sorted({r["engine"] for r in rows}):

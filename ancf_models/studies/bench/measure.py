@@ -29,7 +29,7 @@ from ..sweeps import Case, Journal, run_cases, sweep, values_or_raise
 from .plan import BASELINE_FAMILY, LONG_RUN, SHORT_RUN, Config, Plan, configurations, reference_step
 
 #: The module that makes one whole-process run (see :mod:`.one`).
-ONE_MODULE = "ancf_models.studies.bench.one"
+ONE_MODULE = "ancf_models.studies.bench.process_run"
 #: The factors of the reference step run for the Richardson check.
 REFERENCE_FACTORS = (1, 2, 4)
 
@@ -115,7 +115,7 @@ def timing_tasks(plan: Plan, benches, engines) -> list:
         for engine in engines:
             if timing[engine].overhead:
                 tasks.append(Task("overhead", bench.name, engine, t_end=t_end, repeats=max(plan.repeats, 3)))
-            if timing[engine].baseline and baseline_script() is not None:
+            if baseline_script(engine) is not None:
                 tasks += [Task("baseline", bench.name, engine, t_end=t_end, sample=plan.sample, step=h,
                                repeats=plan.repeats) for h in plan.baseline_steps]
     tasks += [Task("scaling", "pendulum", engine, t_end=plan.scaling_t_end, elements=n, repeats=plan.repeats)
@@ -285,11 +285,11 @@ def _time_scaling(task: Task) -> dict:
     return out
 
 
-def baseline_script() -> Path | None:
-    """The hand-written baseline script shipped in the package (:mod:`.baseline`, run by its path,
-    never imported), if present."""
-    path = Path(__file__).with_name("baseline.py")
-    return path if path.is_file() else None
+def baseline_script(engine) -> Path | None:
+    """The hand-written baseline script of ``engine`` (its profile's ``timing.baseline``, run by
+    its path, never imported), if it has one and the file is present."""
+    given = engine_profile(engine).timing.baseline
+    return Path(given) if given is not None and Path(given).is_file() else None
 
 
 def _time_baseline(task: Task) -> dict:
@@ -298,7 +298,7 @@ def _time_baseline(task: Task) -> dict:
     so that drifts of the machine's load hit both alike."""
     from ...api import simulate
 
-    script = baseline_script()
+    script = baseline_script(task.engine)
     spec = _spec(task.benchmark)
     sample = Config(BASELINE_FAMILY, task.engine, task.step).run_sample(task.sample)   # a step above the grid's
     kwargs: dict[str, Any] = {"t_end": task.t_end, "step": task.step, "sample": sample}

@@ -1,5 +1,5 @@
 """The benchmark's physical errors: every run against its case's converged solution
-(:mod:`ancf_models.converged`, the beam's motion converged in step and mesh), the cheapest
+(:mod:`ancf_models.accuracy.converged`, the beam's motion converged in step and mesh), the cheapest
 front of solve time against that error, the cheapest setting reaching a fraction of each
 output's peak, and what each engine's default setting is worth.
 
@@ -8,14 +8,14 @@ solution on the run's samples (output units), with that solution's largest error
 it; relative errors are over the converged solution's peak.  An error is known to be at most
 ``error + bar``: a setting *reaches* a fraction ``x`` of peak when ``error + bar <= x * peak``
 for the outputs concerned, the rule of ``simulate(accuracy=...)``
-(:func:`ancf_models.accuracy.choose`), which this module shares.
+(:func:`ancf_models.accuracy.table.choose`), which this module shares.
 """
 from __future__ import annotations
 
 import math
 
-from ... import converged
-from ...accuracy import choose, table_row
+from ...accuracy import converged
+from ...accuracy.table import choose, table_row
 from ...engines import engine_profile
 from ...settings import DEFAULT_SAMPLE, DEFAULT_STEP
 

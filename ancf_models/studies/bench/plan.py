@@ -12,7 +12,7 @@ from ...model.values import Value
 LONG_RUN = 5.0
 #: ... and one longer than this (s) at most three times.
 SHORT_RUN = 0.5
-#: The hand-written Exudyn script (:mod:`ancf_models.studies.bench.baseline`, run by its path).
+#: The hand-written Exudyn script (:mod:`ancf_models.engines.exudyn_engine.baseline`, run by its path).
 BASELINE_FAMILY = "hand-written baseline"
 #: The Newton tolerance the hand-written baseline runs with (Exudyn's own default).
 BASELINE_NEWTON_TOLERANCE = 1e-8

@@ -6,7 +6,7 @@ refined meshes) -> measure (:mod:`.measure`: one sweep) -> analyse (:mod:`.analy
 Richardson extrapolation in each direction with the observed orders, each engine's limit, the
 two limits' agreement) -> the converged solution (:func:`solution`: per output the limit with
 the smaller error bar), which :mod:`ancf_models.reports.converge` writes as the package's data
-(:mod:`ancf_models.converged` reads it).
+(:mod:`ancf_models.accuracy.converged` reads it).
 """
 from __future__ import annotations
 
@@ -18,9 +18,9 @@ from ...engines import available_engines, engine_profile
 from ...model.refine import refined
 from ...model.specification import mechanism_of
 from ...problems.ladders import CONVERGE, CONVERGE_NAMES, ConvergeCase, Ladder, converge_case
-from .limit import Limit, agreement, limit
 from .measure import measure
 from .record import exact_errors
+from .richardson import Limit, agreement, limit
 
 __all__ = ["CONVERGE", "CONVERGE_NAMES", "CaseReport", "ConvergeCase", "Ladder", "Limit", "agreement",
            "continuum_engines", "converge", "converge_case", "limits_of", "refined", "solution"]

@@ -68,7 +68,7 @@ def window(times, values, fraction: float = 0.05) -> int:
     """Half-width (samples) of the envelope of an error history: half the period of the
     dominant oscillation of ``values`` (an error that is a phase shift passes through zero
     twice a period), at least one sample and at most ``fraction`` of the run."""
-    from ... import metrics
+    from ...accuracy import metrics
 
     times = np.asarray(times, dtype=float)
     n = len(times)

@@ -5,7 +5,7 @@ import datetime
 
 import numpy as np
 
-from ...provenance import plain, versions
+from ...runtime.provenance import plain, versions
 
 
 def _direction(direction) -> dict | None:

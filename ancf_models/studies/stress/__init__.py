@@ -32,7 +32,7 @@ Studies (``--quick`` runs the same code on tiny ladders):
   settings on very stiff beams (the profile's ``stiff_settings``: absolute tolerance,
   Newton residual or increment criterion, full Newton, coarse or fine mesh).
 - ``energy``: the undamped pendulum at two spectral radii: kinetic + strain +
-  gravity energy against time (:func:`ancf_models.metrics.energies`: the
+  gravity energy against time (:func:`ancf_models.accuracy.metrics.energies`: the
   strain energy of each engine's own element), on the engines that report
   nodal velocities, each with its ``conservative_options`` (the FFR: the
   linear FFR, since its default geometric stiffness has no energy).

@@ -4,7 +4,7 @@ Each summary turns the outcomes of its study's cases (:mod:`ancf_models.studies.
 plain data: one record per case (:meth:`~ancf_models.studies.sweeps.Outcome.record`:
 ran or failed, time reached, cause, effort) with its metrics, and the
 study's findings (largest step that runs, stiffest modulus that runs, ...).
-The metrics are :mod:`ancf_models.metrics`; errors are in the outputs' units
+The metrics are :mod:`ancf_models.accuracy.metrics`; errors are in the outputs' units
 (rad, m), times in s, energies in J.
 """
 from __future__ import annotations
@@ -14,7 +14,7 @@ from typing import Any
 
 import numpy as np
 
-from ... import metrics
+from ...accuracy import metrics
 from ...problems.exact import rigid_pendulum_angle
 from ...problems.paper import SliderCrank
 from ...settings import DEFAULT_STEP

@@ -74,18 +74,18 @@ import os
 from collections.abc import Sequence
 from dataclasses import MISSING, fields
 
-from .. import folders
+from ..runtime import path_checks
 from . import checks
 from .bodies import PointMass, RigidBody
+from .input_limits import MAX_FILE_BYTES
 from .joints import joined
 from .laws import LAWS
-from .limits import MAX_FILE_BYTES
 from .mechanism import JOINTS, LOADS, Beam, Mechanism, PlacedBeam, RigidMotion
 from .nesting import check_nesting
 from .outputs import OUTPUTS
 from .refs import BeamPoint, BodyPoint, NodeRef
 from .specification import Specification, mechanism_of
-from .toml_text import toml_lines
+from .toml_writer import toml_lines
 
 #: The kinds of typed tables: key -> (label, the classes its ``type`` may name).
 KINDS = {"joints": ("joint", JOINTS), "loads": ("load", LOADS), "outputs": ("output", OUTPUTS), "law": ("law", LAWS)}
@@ -135,7 +135,7 @@ def save_model(model: Specification, path: str | os.PathLike, *, t_end: float | 
     ``default_sample`` where it has them.  ValueError if the folder is missing or read-only.
     """
     text = model_text(model, t_end=t_end, step=step, sample=sample)
-    with open(folders.writable_file("path", path), "w", encoding="utf-8") as fh:
+    with open(path_checks.writable_file("path", path), "w", encoding="utf-8") as fh:
         fh.write(text)
 
 

@@ -2,10 +2,10 @@
 the error estimate meets the request.
 
 For a model whose problem is no benchmark's (another mechanism, changed parameters), a longer
-span or an engine the work-precision table does not hold (:func:`ancf_models.accuracy.table_case`):
+span or an engine the work-precision table does not hold (:func:`ancf_models.accuracy.table.table_case`):
 
 1. run it at its defaults (its own mesh, its default step) with ``estimate_error``
-   (:mod:`ancf_models.estimate`: the run repeated at half the step and on the engine's twice finer
+   (:mod:`ancf_models.accuracy.estimate`: the run repeated at half the step and on the engine's twice finer
    discretisation, each output's largest error split into a time part and a mesh part);
 2. while some requested output's estimated error exceeds its limit, go to the setting that
    brings each part under half the limit by the estimated orders: the step halved ``k`` times
@@ -28,8 +28,8 @@ from __future__ import annotations
 import dataclasses
 import math
 
-from .engines import engine_profile
-from .model.specification import mechanism_of
+from ..engines import engine_profile
+from ..model.specification import mechanism_of
 
 #: The largest total cost of every run made, estimates included, over that of the first run with its estimate.
 COST_LIMIT = 100.0
@@ -111,7 +111,7 @@ def simulate_to_accuracy(spec, accuracy, engine, first, *, outputs, velocities, 
     ``velocities`` and ``all_nodes`` as for ``run``.  Returns the run that meets it, with
     ``info["accuracy"]``: the request, ``met``, the chosen step (s) and mesh factor, every try and the
     cost (s) against the limit.  Raises :class:`AccuracyNotReached` when it cannot."""
-    from .accuracy import limits_of
+    from .table import limits_of
 
     limits, relative = limits_of(spec, accuracy, outputs)
     profile = engine_profile(engine)

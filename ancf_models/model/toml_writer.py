@@ -1,5 +1,5 @@
 """TOML text of plain data (dicts, lists, numbers, strings), as mechanism files are written
-(:mod:`~ancf_models.model.files`): floats by ``repr``, so that they read back bit for bit."""
+(:mod:`~ancf_models.model.mechanism_files`): floats by ``repr``, so that they read back bit for bit."""
 from __future__ import annotations
 
 import numbers

@@ -23,7 +23,7 @@ import os
 
 import numpy as np
 
-from .. import folders
+from . import path_checks
 
 try:
     import fcntl as _fcntl
@@ -50,7 +50,7 @@ def atomic_path(path, name: str = "output"):
 def atomic_paths(paths, name: str = "output"):
     """Yield temporary paths beside each of ``paths``; when the block ends without an error,
     rename each to its destination, in order (see :func:`atomic_path`)."""
-    paths = [folders.writable_file(name, path) for path in paths]
+    paths = [path_checks.writable_file(name, path) for path in paths]
     temporary = []
     try:
         for path in paths:

@@ -92,7 +92,7 @@ def runs(subject: Subject) -> list:
 def truth(subject: Subject, executor=None, progress=None, journal=None) -> tuple:
     """``(times, {output: values}, {output: error bar})`` of ``subject``'s converged solution:
     shipped, or converged here on its ladder (the limit with the smaller bar, per output)."""
-    from .. import converged
+    from ..accuracy import converged
     from . import converge
 
     if subject.truth is not None:

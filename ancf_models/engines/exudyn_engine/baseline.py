@@ -10,11 +10,11 @@ file written every 0.01 s, default visualization settings), the usual
 ``verboseMode = 1``, and sensors on the nodes the plots need, written to
 files every step.
 
-It ships inside the package (``ancf_models/studies/bench/baseline.py``) so that
+It ships inside the package (``ancf_models/engines/exudyn_engine/baseline.py``) so that
 ``bench`` finds it wherever the package is installed.  Run it as a script, by
 its path (from an empty folder: it writes ``solution/``)::
 
-    python .../ancf_models/studies/bench/baseline.py pendulum|slider-crank-eq45|slider-crank-eq46 T_END STEP
+    python .../ancf_models/engines/exudyn_engine/baseline.py pendulum|slider-crank-eq45|slider-crank-eq46 T_END STEP
 
 The last line printed is ``BASELINE {json}``: the time spent building and in
 ``SolveDynamic`` (s), the steps taken and the sensor files (one per sensed node,

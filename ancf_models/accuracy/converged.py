@@ -18,8 +18,10 @@ from pathlib import Path
 
 import numpy as np
 
+from ..data import CONVERGED_SOLUTIONS
+
 #: Where the converged solutions are shipped.
-DATA = Path(__file__).with_name("data") / "converged"
+DATA = CONVERGED_SOLUTIONS
 #: The column prefix of an output's error bar.
 BAR = "bar:"
 

@@ -1,4 +1,4 @@
-"""One whole-process run of the benchmark: ``python -m ancf_models.studies.bench.one JOB OUT.csv``.
+"""One whole-process run of the benchmark: ``python -m ancf_models.studies.bench.process_run JOB OUT.csv``.
 
 JOB is JSON ``{"benchmark": case name, "engine": name, "mesh": mesh factor, "kwargs": simulate keyword
 arguments}`` (the mesh factor applied by the engine's profile,
@@ -10,7 +10,7 @@ from __future__ import annotations
 import json
 import sys
 
-USAGE = "usage: python -m ancf_models.studies.bench.one JOB OUT.csv (see python -m ancf_models bench)"
+USAGE = "usage: python -m ancf_models.studies.bench.process_run JOB OUT.csv (see python -m ancf_models bench)"
 
 
 def main(argv) -> int:

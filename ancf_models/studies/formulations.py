@@ -12,7 +12,7 @@ import dataclasses
 
 import numpy as np
 
-from .. import metrics
+from ..accuracy import metrics
 from ..engines import DEFAULT_ENGINE, REFERENCE_ENGINE
 from ..problems.elastica import tip_displacement
 from ..problems.paper import Cantilever, Pendulum, SliderCrank

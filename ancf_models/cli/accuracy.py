@@ -8,14 +8,14 @@ import time
 
 
 def _converge(args) -> int:
-    from . import folders
-    from .converged import DATA
-    from .problems.ladders import CONVERGE_NAMES, converge_case
-    from .progress import sweep_lines
-    from .reports.converge import draw, format_table, write_solution
-    from .studies.converge import continuum_engines, converge
-    from .studies.converge.record import record
-    from .studies.journal import Journal
+    from ..accuracy.converged import DATA
+    from ..problems.ladders import CONVERGE_NAMES, converge_case
+    from ..reports.converge import draw, format_table, write_solution
+    from ..runtime import path_checks
+    from ..runtime.journal import Journal
+    from ..runtime.progress import sweep_lines
+    from ..studies.converge import continuum_engines, converge
+    from ..studies.converge.record import record
 
     names = tuple(args.case) or CONVERGE_NAMES
     for name in names:
@@ -23,7 +23,7 @@ def _converge(args) -> int:
     engines = tuple(args.engine) if args.engine else continuum_engines()
     if args.write and args.quick:
         raise ValueError("--write ships the converged solutions: not with --quick")
-    folders.output_folder("--out", args.out)
+    path_checks.output_folder("--out", args.out)
     journal = Journal(os.path.join(args.out, "journal.pickle"), resume=args.resume)
     start = time.perf_counter()
     for name in names:
@@ -40,8 +40,8 @@ def _converge(args) -> int:
 
 
 def _score(args) -> int:
-    from .converged import load
-    from .reports.score import format_score, read_history
+    from ..accuracy.converged import load
+    from ..reports.score import format_score, read_history
 
     solution = load(args.case)
     times, outputs = read_history(args.file)
@@ -51,8 +51,8 @@ def _score(args) -> int:
 
 
 def _converged(args) -> int:
-    from .converged import load, names
-    from .reports.converged_values import values_table
+    from ..accuracy.converged import load, names
+    from ..reports.converged import values_table
 
     chosen = tuple(args.case) or names()
     unknown = [name for name in chosen if name not in names()]
@@ -67,8 +67,8 @@ def _converged(args) -> int:
 
 def add_commands(commands) -> None:
     """Add ``converge``, ``converged`` and ``score`` to the subparsers ``commands``."""
-    from .converged import names as shipped
-    from .problems.ladders import CONVERGE_NAMES
+    from ..accuracy.converged import names as shipped
+    from ..problems.ladders import CONVERGE_NAMES
 
     converge = commands.add_parser(
         "converge", help="converge cases in step and mesh on the ANCF engines: converged histories with error bars")

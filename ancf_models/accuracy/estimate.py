@@ -3,7 +3,7 @@
 Two sources, the same form (:func:`statement` turns either into lines):
 
 - :func:`against_converged`: a run of a case with a shipped converged solution
-  (:mod:`ancf_models.converged`; the same problem on any mesh) is compared with it:
+  (:mod:`ancf_models.accuracy.converged`; the same problem on any mesh) is compared with it:
   each output's largest error over time, with the converged solution's error bar.
 - :func:`estimate`: any run is repeated at half the step and on twice the elements
   (the engine's :attr:`~ancf_models.engines.profile.EngineProfile.refine`; a modal engine
@@ -26,8 +26,8 @@ from functools import lru_cache
 
 import numpy as np
 
+from ..model.mechanism import Mechanism
 from . import converged
-from .model.mechanism import Mechanism
 
 #: Orders assumed where no converged study observed them: generalized-alpha's in the step, and
 #: in the mesh the order observed for slope-based outputs (slower than the displacements' 4).
@@ -50,8 +50,8 @@ def problem(mechanism: Mechanism) -> Mechanism:
 def _shipped() -> tuple:
     """``(problem, case name)`` of every shipped converged solution whose case is a named model
     (not read from a file)."""
-    from .model.specification import Specification, mechanism_of
-    from .problems.ladders import CONVERGE
+    from ..model.specification import Specification, mechanism_of
+    from ..problems.ladders import CONVERGE
 
     have = set(converged.names())
     return tuple((problem(mechanism_of(c.spec)), c.name) for c in CONVERGE
@@ -137,9 +137,9 @@ def _run_all(jobs, engine: str, run) -> list:
     import multiprocessing
     from concurrent.futures import FIRST_COMPLETED, wait
 
-    from . import interrupts
-    from .errors import SimulationError
-    from .studies.pools import Running, local_pool, stop_pool
+    from ..errors import SimulationError
+    from ..runtime import interrupts
+    from ..runtime.pools import Running, local_pool, stop_pool
 
     def outcome(call):
         try:
@@ -172,8 +172,8 @@ def with_estimate(mechanism: Mechanism, result, settings, outputs, run):
     fine mesh's high modes after a jump of a load), it is run at half the step and compared with
     the half-step run; where that fails too, or the half-step run fails, the errors say so
     (:func:`not_estimated`) and the result is otherwise unchanged."""
-    from .engines import engine_profile
-    from .errors import SimulationError
+    from ..engines import engine_profile
+    from ..errors import SimulationError
 
     fine, options = engine_profile(result.engine).refine(mechanism, settings.options)
     common = dict(t_end=settings.t_end, sample=settings.sample, spectral_radius=settings.spectral_radius,

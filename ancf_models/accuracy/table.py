@@ -7,7 +7,7 @@ imports no study.  A row is one measured setting of one engine on one benchmark:
 beam of a modal engine), the step and the solver options; its solve time (s); per output its
 self-convergence error (``error:``, against the engine's own finest step on the case's own
 mesh, NaN on other meshes) and its physical error (``physical_error:``, against the case's
-converged solution, :mod:`ancf_models.converged`) with that solution's error bar
+converged solution, :mod:`ancf_models.accuracy.converged`) with that solution's error bar
 (``physical_bar:``) and peak (``converged_peak:``), in the output's unit.
 
 A setting meets an accuracy when its physical error plus the converged solution's error bar is
@@ -15,7 +15,7 @@ within it for every output concerned (:func:`choose`).  The table applies to a r
 problem is a benchmark's (:func:`table_case`: the same mechanism on any mesh, within the
 case's span) on an engine the table measured there with physical errors; the chosen setting's
 mesh then replaces the specification's.  Any other run is refined until its error estimate
-meets the accuracy (:mod:`ancf_models.adaptive`).
+meets the accuracy (:mod:`ancf_models.accuracy.adaptive`).
 """
 from __future__ import annotations
 
@@ -23,15 +23,15 @@ import csv
 import json
 import math
 import os
-from pathlib import Path
 
-from .engines import DEFAULT_ENGINE, engine_profile
-from .model.specification import Specification, mechanism_of
-from .problems.cases import CASES
-from .settings import DEFAULT_SAMPLE, RunSettings
+from ..data import WORK_PRECISION_TABLE
+from ..engines import DEFAULT_ENGINE, engine_profile
+from ..model.specification import Specification, mechanism_of
+from ..problems.cases import CASES
+from ..settings import DEFAULT_SAMPLE, RunSettings
 
 #: The shipped table that ``accuracy=`` chooses from.
-TABLE = Path(__file__).with_name("work_precision.csv")
+TABLE = WORK_PRECISION_TABLE
 #: The outputs of the named cases, in the order of the table's columns.
 OUTPUT_NAMES = ("angle", "tip_deflection", "crank_angle", "slider_x", "rod_midpoint_deflection")
 #: Per-output column prefix -> the key of a benchmark run's dict of that quantity.
@@ -149,7 +149,7 @@ def choose(rows, name: str, engine: str, limits: dict, relative: bool, t_end: fl
 def table_case(spec: Specification, engine: str = DEFAULT_ENGINE, t_end: float | None = None, table=None):
     """The named case whose rows of the table answer ``accuracy=`` for ``spec`` on ``engine`` over
     0..``t_end`` (s; None: the default): a benchmark with the same problem (the same mechanism on
-    any mesh, :func:`ancf_models.estimate.problem`) and at least as long a span, of which the table
+    any mesh, :func:`ancf_models.accuracy.estimate.problem`) and at least as long a span, of which the table
     holds physical errors of ``engine``; else None."""
     from .estimate import problem
 

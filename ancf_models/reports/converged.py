@@ -24,7 +24,7 @@ def instants(solution) -> np.ndarray:
 
 
 def values_table(solution) -> str:
-    """A Markdown table of ``solution`` (a :class:`~ancf_models.converged.Converged`): per output
+    """A Markdown table of ``solution`` (a :class:`~ancf_models.accuracy.converged.Converged`): per output
     its unit, its peak (the signed value of largest magnitude) with the instant it occurs, and its
     values at :func:`instants`, each ``value ± error bar``."""
     at = instants(solution)

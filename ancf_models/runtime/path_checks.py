@@ -7,7 +7,7 @@ from __future__ import annotations
 
 import os
 
-from .model.checks import PATH_SHOWN, shown
+from ..model.checks import PATH_SHOWN, shown
 
 
 def writable_file(name: str, path) -> str:

@@ -1,0 +1,147 @@
+"""What the commands share: the parser that raises ValueError, the model, engine, option and output
+arguments, the ``--resume`` flag and the journal of a sweep's finished cases."""
+from __future__ import annotations
+
+import argparse
+import dataclasses
+import os
+import re
+import sys
+import textwrap
+
+from ..engines import DEFAULT_ENGINE, ENGINES, engine_name
+from ..model import checks
+from ..problems.catalog import MODELS, make_model
+from ..problems.fields import parse_assignment, with_fields
+from ..problems.paper import MOMENT_LAWS, SliderCrank
+from ..runtime.journal import Journal
+
+#: The file in a sweeping command's --out folder recording its finished cases, until the command completes.
+JOURNAL = "journal.pickle"
+#: The installed command's name, which its usage line shows (``python -m ancf_models`` shows its own).
+PROG = "ancf-models"
+#: A negative number as a value (argparse's own pattern misses ``-1e-3``).
+_NEGATIVE_NUMBER = re.compile(r"^-(\d+\.?\d*|\.\d+)([eE][-+]?\d+)?$|^-(inf|nan)$", re.IGNORECASE)
+
+
+class Formatter(argparse.HelpFormatter):
+    """Help wrapped between words only: a name with hyphens (``hub-beam``) is never split at one."""
+
+    def _split_lines(self, text, width):
+        return textwrap.wrap(" ".join(text.split()), width, break_on_hyphens=False)
+
+    def _fill_text(self, text, width, indent):
+        return textwrap.fill(" ".join(text.split()), width, initial_indent=indent, subsequent_indent=indent,
+                             break_on_hyphens=False)
+
+
+class Parser(argparse.ArgumentParser):
+    """argparse that raises ValueError instead of exiting, so that errors share one path, that
+    takes a negative number in any notation (``--step -1e-3``) as a value, not as an option, and
+    that wraps its help between words (:class:`Formatter`)."""
+
+    def __init__(self, *args, **kwargs):
+        kwargs.setdefault("formatter_class", Formatter)
+        super().__init__(*args, **kwargs)
+        self._negative_number_matcher = _NEGATIVE_NUMBER
+
+    def error(self, message):
+        raise ValueError(message)
+
+
+def specification(args, registry, moment=None):
+    """The model ``args.model`` of ``registry`` (its ``--moment``, if given) with ``--set`` applied."""
+    checks.one_of("model", args.model, tuple(registry))
+    engine_name(args.engine)
+    assignments = dict(parse_assignment(text) for text in args.set)
+    spec = make_model(args.model)
+    if moment is not None:
+        checks.one_of("--moment", moment, MOMENT_LAWS)
+        if not isinstance(spec, SliderCrank):
+            raise ValueError(f"--moment: model {args.model!r} has no driving moment")
+        spec = dataclasses.replace(spec, moment=moment)
+    return with_fields(spec, assignments)
+
+
+def option_value(text: str):
+    """An option's value from the command line: true/false, an integer, a number, else the text."""
+    lowered = text.lower()
+    if lowered in ("true", "false"):
+        return lowered == "true"
+    for kind in (int, float):
+        try:
+            return kind(text)
+        except ValueError:
+            pass
+    return text
+
+
+def engine_options(texts) -> dict:
+    """Engine options from ``--option NAME=VALUE`` texts; ``NAME.KEY=VALUE`` sets one entry of
+    a dict-valued option (e.g. ``modes.rod=5``).  The engine checks names and values."""
+    options: dict = {}
+    for text in texts:
+        name, sep, value = text.partition("=")
+        name, value = name.strip(), value.strip()
+        if not sep or not name or not value:
+            raise ValueError(f"--option expects NAME=VALUE, got {checks.shown(text)}")
+        key, dot, entry = name.partition(".")
+        if dot:
+            if not isinstance(options.setdefault(key, {}), dict):
+                raise ValueError(f"--option {name}: {key} is already given a single value")
+            options[key][entry] = option_value(value)
+        elif isinstance(options.get(key), dict):
+            raise ValueError(f"--option {name}: {key} is already given per entry")
+        else:
+            options[key] = option_value(value)
+    return options
+
+
+def add_common(sub, models, helps) -> None:
+    """The model and the ``--engine``, ``--option``, ``--set`` and ``--output`` arguments of ``run`` and
+    ``static``; ``helps``: the help of ``--option`` and of ``--set``."""
+    sub.add_argument("model", help=f"one of: {', '.join(models)}" + (", or a mechanism file NAME.toml"
+                                                                       if models is MODELS else ""))
+    sub.add_argument("--engine", default=DEFAULT_ENGINE,
+                     help=f"one of: {', '.join(ENGINES)} (default {DEFAULT_ENGINE}), or an engine another package "
+                          f"registers")
+    sub.add_argument("--option", action="append", default=[], metavar="NAME=VALUE", help=helps[0])
+    sub.add_argument("--set", action="append", default=[], metavar="NAME=VALUE", help=helps[1])
+    sub.add_argument("--output", metavar="FILE.csv",
+                     help="write the outputs to this CSV file (and the run's record to FILE.csv.json)")
+
+
+def defaults_text(attribute: str, package_default: float) -> str:
+    """``pendulum 0.001, ..., spin-up-beam 0.01`` : each model's default step or sample interval (s)."""
+    return ", ".join(f"{name} {getattr(make_model(name), attribute) or package_default:g}" for name in MODELS)
+
+
+def add_resume(sub) -> None:
+    """The ``--resume`` flag of a sweeping command."""
+    sub.add_argument("--resume", action="store_true",
+                     help=f"continue an interrupted run in the same --out folder: the cases it finished "
+                          f"(recorded in {JOURNAL} there) are not run again")
+
+
+def journal_of(args):
+    """The journal of finished cases in ``args.out`` (read back with ``--resume``, else started afresh)."""
+    journal = Journal(os.path.join(args.out, JOURNAL), resume=args.resume)
+    if args.resume:
+        if not journal.found:
+            print(f"--resume: no unfinished run in {args.out}/ (no {JOURNAL}): running every case",
+                  file=sys.stderr)
+        else:
+            print(f"--resume: {len(journal.done)} finished case(s) in {args.out}/{JOURNAL} are not run again"
+                  + (f" ({journal.dropped} bytes of a torn last record dropped)" if journal.dropped else ""),
+                  file=sys.stderr)
+    return journal
+
+
+def add_command(commands, name: str, summary: str, handler):
+    """A subcommand ``name`` whose one-line ``summary`` is both its entry in the top-level help and the
+    description of its own ``--help``."""
+    sub = commands.add_parser(name, help=summary, description=summary[0].upper() + summary[1:] + ".")
+    sub.set_defaults(handler=handler)
+    return sub
+
+
