@@ -1,116 +1,24 @@
-"""``simulate`` and ``solve_static``: specification -> engine -> result."""
+"""``simulate`` and ``solve_static``: specification -> engine -> result, with the accuracy stated.
+
+This is the one place where ``accuracy=`` and ``estimate_error=`` are resolved: above the plain
+run (:mod:`ancf_models.engines.simulation`), which the table's choice, the refinement
+(:mod:`ancf_models.accuracy.adaptive`) and the error estimate (:mod:`ancf_models.accuracy.estimate`)
+call directly, never re-entering :func:`simulate`.
+"""
 from __future__ import annotations
 
 import dataclasses
 from collections.abc import Mapping, Sequence
 from typing import Any
 
-import numpy as np
-
-from .engines import DEFAULT_ENGINE, Engine, engine_name, get_engine
-from .errors import SimulationError
-from .model import checks
-from .model.input_limits import MAX_VALUES
-from .model.outputs import evaluate_outputs, needs_velocities, required_nodes, select
+from .accuracy.adaptive import simulate_to_accuracy
+from .accuracy.estimate import against_converged, with_estimate
+from .accuracy.table import requested_bounds, settings_for_accuracy, table_case
+from .engines import DEFAULT_ENGINE, Engine, engine_name, simulation
+from .errors import BadInput
 from .model.specification import Specification, mechanism_of
 from .result import Result
-from .settings import RunSettings, StaticSettings
-
-
-def run_settings(spec: Specification, t_end: float | None = None, **settings) -> RunSettings:
-    """RunSettings for ``spec``; ``t_end`` defaults to the model's ``default_t_end``, and the
-    step and sample interval to its ``default_step`` and ``default_sample`` where it has them
-    (else the package's defaults)."""
-    if t_end is None:
-        t_end = spec.default_t_end
-        if t_end is None:
-            raise ValueError("t_end must be given for a mechanism without a default_t_end")
-    defaults = {"step": spec.default_step, "sample": spec.default_sample}
-    for name, default in defaults.items():
-        if settings.get(name) is None and default is not None:
-            settings[name] = default
-    return RunSettings(t_end=t_end, **{k: v for k, v in settings.items() if v is not None})
-
-
-def _first_bad(times, values) -> float:
-    """The first of ``times`` at which ``values`` (one row per time) is not finite."""
-    bad = ~np.isfinite(np.asarray(values, dtype=float).reshape(len(times), -1)).all(axis=1)
-    return float(times[np.argmax(bad)])
-
-
-def _check_run(run, engine_name, expected_times, nodes, velocities) -> None:
-    """Raise SimulationError unless ``run`` reached every expected time with finite values.
-
-    Engines check their own solvers; this is the engine-independent guarantee
-    that no result comes from a shortened run or holds NaN or inf.
-    """
-    times = np.asarray(run.times, dtype=float)
-    reached = float(times[-1]) if len(times) else 0.0
-    if times.shape != expected_times.shape or not np.allclose(times, expected_times, rtol=0.0,
-                                                                   atol=1e-9 * max(1.0, abs(expected_times[-1]))):
-        raise SimulationError(engine_name, reached, f"run cut short: {len(times)} samples reported "
-                              f"to t = {reached:g} instead of {len(expected_times)} to {expected_times[-1]:g}")
-    fields = [("coordinates", run.coordinates)] + ([("velocities", run.velocities)] if velocities else [])
-    for label, table in fields:
-        if table is None or set(table) != set(nodes):
-            raise SimulationError(engine_name, reached,
-                                  f"the engine did not report the {label} of every node asked for")
-        for ref, values in table.items():
-            values = np.asarray(values)
-            if values.shape != (len(times), 4):
-                raise SimulationError(engine_name, reached, f"{label} of node {ref} have shape {values.shape}, "
-                                      f"expected {(len(times), 4)}")
-            if not np.all(np.isfinite(values)):
-                raise SimulationError(engine_name, _first_bad(times, values), f"non-finite {label} at node {ref}")
-
-
-def _solve(engine, method: str, *args, **kwargs):
-    """``engine.<method>(*args, **kwargs)``; an exception that is not the package's own (a
-    ValueError raised by a NumPy, SciPy or Exudyn routine, a TypeError, a MemoryError, ...) is
-    raised as a SimulationError naming it, so that an engine's internal failure is never taken
-    for bad input.  A ValueError that the package's own code raised is bad input and passes."""
-    cause: Exception
-    try:
-        return getattr(engine, method)(*args, **kwargs)
-    except (SimulationError, KeyboardInterrupt):
-        raise
-    except ValueError as error:
-        if _raised_by_the_package(error):
-            raise
-        cause = error
-    except Exception as error:  # noqa: BLE001 - any failure inside an engine is a failed simulation
-        cause = error
-    text = " ".join(str(cause).split())
-    raise SimulationError(engine.name, None, f"internal error: {type(cause).__name__}: "
-                          f"{text[:200] + '...' if len(text) > 200 else text}") from cause
-
-
-def _raised_by_the_package(error: BaseException) -> bool:
-    """Whether the innermost frame of ``error``'s traceback is a ``raise`` statement in the package
-    (``ancf_models`` or ``reference_solver``), not a library call or a library's own code."""
-    tb = error.__traceback__
-    if tb is None:
-        return False
-    while tb.tb_next is not None:
-        tb = tb.tb_next
-    module = tb.tb_frame.f_globals.get("__name__", "")
-    if module.split(".")[0] not in ("ancf_models", "reference_solver"):
-        return False
-    import dis  # only here: on the way to an error
-
-    code = tb.tb_frame.f_code.co_code
-    raises = {dis.opmap[name] for name in ("RAISE_VARARGS", "RERAISE") if name in dis.opmap}
-    return tb.tb_lasti < len(code) and code[tb.tb_lasti] in raises
-
-
-def _outputs(mech, outputs, run, engine_name) -> dict:
-    """The values of ``outputs`` from the run's coordinates (and velocities); SimulationError at a
-    non-finite one."""
-    values = evaluate_outputs(mech, outputs, run.coordinates, run.velocities)
-    for name, v in values.items():
-        if not np.all(np.isfinite(v)):
-            raise SimulationError(engine_name, _first_bad(run.times, v), f"non-finite output {name!r}")
-    return values
+from .settings import StaticSettings, run_settings
 
 
 def simulate(spec: Specification, engine: str | type[Engine] = DEFAULT_ENGINE, *, t_end: float | None = None,
@@ -162,61 +70,33 @@ def simulate(spec: Specification, engine: str | type[Engine] = DEFAULT_ENGINE, *
     a run cut short or one with non-finite values raises
     :class:`~ancf_models.errors.SimulationError`, never returns.
     """
-    mech = mechanism_of(spec)
-    chosen = select(mech, outputs)
+    given = [name for name, value in (("step", step), ("newton_tolerance", newton_tolerance),
+                                      ("spectral_radius", spectral_radius), ("options", options))
+             if value is not None]
+    if accuracy is not None and given:
+        raise BadInput(f"accuracy chooses the step and solver settings; do not also give {', '.join(given)}")
+    record = {"accuracy": accuracy, "estimate_error": estimate_error}
     accuracy_info = None
     if accuracy is not None:
-        given = [name for name, value in (("step", step), ("newton_tolerance", newton_tolerance),
-                                          ("spectral_radius", spectral_radius), ("options", options))
-                 if value is not None]
-        if given:
-            raise ValueError(f"accuracy chooses the step and solver settings; do not also give {', '.join(given)}")
-        from .accuracy.table import limits_of, settings_for_accuracy, table_case
-
-        limits_of(spec, accuracy, outputs)
+        requested_bounds(spec, accuracy, outputs)
         t_end = spec.default_t_end if t_end is None else t_end
         if table_case(spec, engine_name(engine), t_end) is None:
-            from .accuracy.adaptive import simulate_to_accuracy
-
             return simulate_to_accuracy(spec, accuracy, engine, run_settings(spec, t_end, sample=sample),
-                                        outputs=outputs, velocities=velocities, all_nodes=all_nodes, run=simulate)
+                                        outputs=outputs, velocities=velocities, all_nodes=all_nodes,
+                                        record=record)
         spec, picked, accuracy_info = settings_for_accuracy(spec, accuracy, engine_name(engine), t_end=t_end,
                                                             sample=sample, outputs=outputs)
         step, newton_tolerance, options = picked["step"], picked.get("newton_tolerance"), picked.get("options")
-        mech = mechanism_of(spec)
-        chosen = select(mech, outputs)
     settings = run_settings(spec, t_end, step=step, sample=sample, spectral_radius=spectral_radius,
                             newton_tolerance=newton_tolerance, options=options or {})
-    settings.check_jumps(mech.jump_times())
-    solver = get_engine(engine)
-    nodes = mech.all_states() if all_nodes or velocities else required_nodes(mech, chosen)
-    rates = velocities or needs_velocities(chosen)
-    if rates and not solver.reports_velocities:
-        why = "velocities" if velocities else f"outputs {[o.name for o in chosen if getattr(o, 'uses_velocities', 0)]}"
-        raise ValueError(f"{why}: engine {checks.shown(engine)} cannot report nodal velocities")
-    values = len(settings.sample_times()) * len(nodes) * 4 * (2 if rates else 1)
-    if values > MAX_VALUES:
-        raise ValueError(f"sample: the run would report {values:.3g} values (samples x nodes x coordinates), "
-                         f"at most {MAX_VALUES:.0e}; sample less often")
-    if rates:
-        run = _solve(solver, "dynamic", mech, settings, nodes, velocities=True)
-    else:
-        run = _solve(solver, "dynamic", mech, settings, nodes)
-    _check_run(run, solver.name, settings.sample_times(), nodes, rates)
-    result = Result(times=run.times, outputs=_outputs(mech, chosen, run, solver.name),
-                  units={o.name: o.unit for o in chosen}, coordinates=run.coordinates, engine=solver.name,
-                  step=settings.step, steps=run.steps, newton_iterations=run.newton_iterations,
-                  solve_time=run.solve_time,
-                  info={**run.info, **({"accuracy": accuracy_info} if accuracy_info is not None else {})},
-                  run={"function": "simulate", "engine": solver.name, "specification": spec, "settings": settings,
-                       "outputs": [o.name for o in chosen], "velocities": velocities, "accuracy": accuracy,
-                       "estimate_error": estimate_error},
-                    velocities=run.velocities if velocities else None)
-    from .accuracy import estimate
-
+    result = simulation.run(spec, engine, settings, outputs, velocities=velocities, all_nodes=all_nodes,
+                            record=record)
+    if accuracy_info is not None:
+        result = dataclasses.replace(result, info={**result.info, "accuracy": accuracy_info})
+    mech = mechanism_of(spec)
     if estimate_error:
-        return estimate.with_estimate(mech, result, settings, [o.name for o in chosen], simulate)
-    return dataclasses.replace(result, errors=estimate.against_converged(mech, result))
+        return with_estimate(mech, result, settings, list(result.outputs))
+    return dataclasses.replace(result, errors=against_converged(mech, result))
 
 
 def solve_static(spec: Specification, engine: str | type[Engine] = DEFAULT_ENGINE, *, load_steps: int = 10,
@@ -229,24 +109,7 @@ def solve_static(spec: Specification, engine: str | type[Engine] = DEFAULT_ENGIN
     the load factors times that value, ``time_label`` its label), the outputs their values at each.
     Only Constant load laws are allowed.  ``engine`` as in :func:`simulate`.
     """
-    mech = mechanism_of(spec)
-    chosen = select(mech, outputs)
-    if needs_velocities(chosen):
-        raise ValueError(f"outputs: {[o.name for o in chosen if getattr(o, 'uses_velocities', 0)]} read rates, "
-                         f"which a static solve does not have; choose others with outputs=")
     settings = StaticSettings(load_steps=load_steps, options=dict(options or {}),
                               **({} if newton_tolerance is None else {"newton_tolerance": newton_tolerance}))
-    solver = get_engine(engine)
-    nodes = required_nodes(mech, chosen)
-    run = _solve(solver, "static", mech, settings, nodes)
-    _check_run(run, solver.name, settings.load_factors(), nodes, False)
-    label, scale = spec.load_path() or ("load_factor", 1.0)
-    result = Result(times=run.times * scale, outputs=_outputs(mech, chosen, run, solver.name),
-                  units={o.name: o.unit for o in chosen}, coordinates=run.coordinates, engine=solver.name,
-                  step=None, steps=run.steps, newton_iterations=run.newton_iterations, solve_time=run.solve_time,
-                  time_label=label, info=run.info,
-                    run={"function": "solve_static", "engine": solver.name, "specification": spec,
-                         "settings": settings, "outputs": [o.name for o in chosen]})
-    from .accuracy import estimate
-
-    return dataclasses.replace(result, errors=estimate.against_converged(mech, result))
+    result = simulation.run_static(spec, engine, settings, outputs)
+    return dataclasses.replace(result, errors=against_converged(mechanism_of(spec), result))

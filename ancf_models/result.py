@@ -10,6 +10,12 @@ from typing import Any
 import numpy as np
 
 from .runtime.atomic import csv_text, json_text, write_texts
+from .runtime.provenance import record, record_path
+
+#: An error larger than this fraction of the output's peak is flagged in a run's summary.
+FLAG_RELATIVE = 0.1
+#: How to ask for an estimate, named where a run has none.
+HOW_TO_ESTIMATE = "not estimated: simulate(..., estimate_error=True) or run --estimate-error"
 
 
 class ReadOnlyDict(dict):
@@ -116,8 +122,6 @@ class Result:
         for name, values in self.outputs.items():
             lines.append(f"  {name:<26} final {values[-1]: .6e}  min {values.min(): .6e}  "
                          f"max {values.max(): .6e}  {self.units[name]}")
-        from .accuracy.estimate import statement
-
         small = self.info.get("small_deformation")
         if small:
             verdict = "within" if small["within"] else "OUTSIDE"
@@ -137,8 +141,6 @@ class Result:
         they were.  ValueError if the folder is missing or read-only or ``path`` is a
         folder; OSError, naming the file, if writing fails.
         """
-        from .runtime.provenance import record, record_path
-
         names = list(self.outputs)
         table = np.column_stack([self.times] + [self.outputs[n] for n in names])
         text = csv_text([self.time_label] + names, table.tolist())
@@ -147,3 +149,19 @@ class Result:
             run["small_deformation"] = self.info["small_deformation"]
         entry = record(run, os.path.basename(os.fspath(path)), text.encode("utf-8"))
         write_texts({path: text, record_path(path): json_text(entry)})
+
+
+def statement(errors) -> list:
+    """Lines stating ``errors`` (a Result's; None: not estimated) for a run's summary, with a flag
+    on every output off by more than :data:`FLAG_RELATIVE` of its peak."""
+    if not errors:
+        return [f"accuracy {HOW_TO_ESTIMATE}"]
+    head = f"accuracy, against {errors['source']}" if "case" in errors else f"accuracy, {errors['source']}"
+    lines = [head + (f", cost {errors['cost']:.2f} s" if "cost" in errors else "") + (":" if errors["outputs"] else "")]
+    for name, e in errors["outputs"].items():
+        detail = (f"converged error bar {e['bar']:.1e}" if "bar" in e else
+                  f"time part {e['time_part']:.1e}, mesh part {e['mesh_part']:.1e}; orders {e['step_order']:.2g} "
+                  f"in step, {e['mesh_order']:.2g} in mesh ({e['orders']})")
+        flag = f"  OFF BY MORE THAN {100 * FLAG_RELATIVE:g} % OF PEAK" if e["relative"] > FLAG_RELATIVE else ""
+        lines.append(f"  {name:<26} error {e['error']:.2e} ({100 * e['relative']:.2g} % of peak; {detail}){flag}")
+    return lines

@@ -2,12 +2,17 @@
 from __future__ import annotations
 
 from dataclasses import field
+from typing import TYPE_CHECKING
 
 import numpy as np
 
+from .errors import BadInput
 from .model import checks
 from .model.input_limits import MAX_LOAD_STEPS, MAX_SAMPLES, MAX_STEPS
 from .model.values import Value
+
+if TYPE_CHECKING:
+    from .model.specification import Specification
 
 #: Default time step (s) and sample interval (s) of dynamic runs: chosen from the
 #: work-precision measurements (docs/performance.md).
@@ -29,7 +34,7 @@ def _multiple(value: float, unit: float) -> int | None:
 def _options(options) -> dict:
     """A copy of the engine ``options`` if they are a dict with string keys, else ValueError."""
     if not isinstance(options, dict) or not all(isinstance(key, str) for key in options):
-        raise ValueError(f"options must be a dict of option names to values, got {checks.shown(options)}")
+        raise BadInput(f"options must be a dict of option names to values, got {checks.shown(options)}")
     return dict(options)
 
 
@@ -60,22 +65,22 @@ class RunSettings(Value):
         step = checks.positive("step", self.step)
         sample = checks.positive("sample", self.sample)
         if step > t_end:
-            raise ValueError(f"step must be <= t_end = {t_end:g} s, got {step:g}")
+            raise BadInput(f"step must be <= t_end = {t_end:g} s, got {step:g}")
         if sample > t_end:
-            raise ValueError(f"sample must be <= t_end = {t_end:g} s, got {sample:g}")
+            raise BadInput(f"sample must be <= t_end = {t_end:g} s, got {sample:g}")
         if t_end / step > MAX_STEPS:
-            raise ValueError(f"step must be >= t_end / {MAX_STEPS:.0e} = {t_end / MAX_STEPS:g} s (a run takes at most "
+            raise BadInput(f"step must be >= t_end / {MAX_STEPS:.0e} = {t_end / MAX_STEPS:g} s (a run takes at most "
                              f"{MAX_STEPS:.0e} steps), got {step:g}")
         if t_end / sample > MAX_SAMPLES:
-            raise ValueError(f"sample must be >= t_end / {MAX_SAMPLES:.0e} = {t_end / MAX_SAMPLES:g} s (a run reports "
+            raise BadInput(f"sample must be >= t_end / {MAX_SAMPLES:.0e} = {t_end / MAX_SAMPLES:g} s (a run reports "
                              f"at most {MAX_SAMPLES:.0e} samples), got {sample:g}")
         if _multiple(t_end, step) is None:
-            raise ValueError(f"step must divide t_end = {t_end:g} s into whole steps, got {step:g}")
+            raise BadInput(f"step must divide t_end = {t_end:g} s into whole steps, got {step:g}")
         if _multiple(sample, step) is None:
-            raise ValueError(f"sample must be a whole multiple of step = {step:g} s, got {sample:g}")
+            raise BadInput(f"sample must be a whole multiple of step = {step:g} s, got {sample:g}")
         rho = checks.real("spectral_radius", self.spectral_radius)
         if not 0.0 <= rho <= 1.0:
-            raise ValueError(f"spectral_radius must lie in [0, 1], got {self.spectral_radius!r}")
+            raise BadInput(f"spectral_radius must lie in [0, 1], got {self.spectral_radius!r}")
         object.__setattr__(self, "t_end", t_end)
         object.__setattr__(self, "step", step)
         object.__setattr__(self, "sample", sample)
@@ -103,7 +108,7 @@ class RunSettings(Value):
         """Raise unless every jump time inside (0, t_end) is a multiple of step."""
         for t in jump_times:
             if 0.0 < t < self.t_end and _multiple(t, self.step) is None:
-                raise ValueError(f"step must divide the load jump at t = {t:g} s into whole steps, "
+                raise BadInput(f"step must divide the load jump at t = {t:g} s into whole steps, "
                                  f"got {self.step:g}")
 
 
@@ -127,7 +132,7 @@ class StaticSettings(Value):
     def __post_init__(self):
         load_steps = checks.integer_at_least("load_steps", self.load_steps, 1)
         if load_steps > MAX_LOAD_STEPS:
-            raise ValueError(f"load_steps must be at most {MAX_LOAD_STEPS}, got {load_steps}")
+            raise BadInput(f"load_steps must be at most {MAX_LOAD_STEPS}, got {load_steps}")
         object.__setattr__(self, "load_steps", load_steps)
         object.__setattr__(self, "newton_tolerance",
                            checks.positive("newton_tolerance", self.newton_tolerance))
@@ -136,3 +141,18 @@ class StaticSettings(Value):
     def load_factors(self) -> np.ndarray:
         """Load factors 1/N, 2/N, ..., 1."""
         return np.arange(1, self.load_steps + 1) / self.load_steps
+
+
+def run_settings(spec: Specification, t_end: float | None = None, **settings) -> RunSettings:
+    """RunSettings for ``spec``; ``t_end`` defaults to the model's ``default_t_end``, and the
+    step and sample interval to its ``default_step`` and ``default_sample`` where it has them
+    (else the package's defaults)."""
+    if t_end is None:
+        t_end = spec.default_t_end
+        if t_end is None:
+            raise BadInput("t_end must be given for a mechanism without a default_t_end")
+    defaults = {"step": spec.default_step, "sample": spec.default_sample}
+    for name, default in defaults.items():
+        if settings.get(name) is None and default is not None:
+            settings[name] = default
+    return RunSettings(t_end=t_end, **{k: v for k, v in settings.items() if v is not None})

@@ -22,9 +22,9 @@ from ancf_models import (
     simulate,
 )
 from ancf_models.cli import main
-from ancf_models.runtime import path_checks
 from ancf_models.problems.fields import parse_assignment, with_fields
 from ancf_models.problems.paper import paper_crank, paper_rod
+from ancf_models.runtime import path_checks
 
 BEAM_FIELDS = ["length", "area", "second_moment_of_area", "density", "youngs_modulus"]
 NAN, INF = math.nan, math.inf

@@ -6,8 +6,10 @@ import numpy as np
 import pytest
 
 from ancf_models import Pendulum, simulate
-from ancf_models.accuracy.estimate import FLAG_RELATIVE, HOW_TO_ESTIMATE, problem, statement
+from ancf_models.accuracy.estimate import problem
+from ancf_models.engines import simulation
 from ancf_models.errors import SimulationError
+from ancf_models.result import FLAG_RELATIVE, HOW_TO_ESTIMATE, statement
 
 
 def test_a_run_without_an_estimate_says_so():
@@ -65,16 +67,16 @@ def test_the_statement_flags_an_output_far_off():
 
 
 class _FailingOn:
-    """``simulate`` that fails (a SimulationError, as a diverging Newton does) on a pendulum mesh of
+    """The plain run that fails (a SimulationError, as a diverging Newton does) on a pendulum mesh of
     ``elements`` elements at any of ``steps`` (a class: the estimate's pool pickles it)."""
 
     def __init__(self, elements: int, steps: tuple):
         self.elements, self.steps = elements, steps
 
-    def __call__(self, mech, engine, **settings):
-        if mech.beams[0].beam.elements == self.elements and settings["step"] in self.steps:
+    def __call__(self, mech, engine, settings, outputs):
+        if mech.beams[0].beam.elements == self.elements and settings.step in self.steps:
             raise SimulationError(engine, 0.05, "Newton did not converge (this test's)")
-        return simulate(mech, engine, **settings)
+        return simulation.run(mech, engine, settings, outputs)
 
 
 @pytest.mark.parametrize("fails, source", [((2e-3,), "refined mesh at half the step"),
@@ -83,7 +85,7 @@ def test_a_refined_run_that_fails_is_retried_at_half_the_step_or_said(fails, sou
     """The refined mesh fails at the run's step (a fine mesh's high modes after a jump): it is run
     at half the step and compared with the half-step run; failing there too, the errors say so."""
     from ancf_models.accuracy.estimate import with_estimate
-    from ancf_models.api import run_settings
+    from ancf_models.settings import run_settings
 
     mech = Pendulum(elements=2).mechanism()
     result = simulate(mech, t_end=0.1, step=2e-3, sample=2e-3)

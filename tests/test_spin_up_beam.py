@@ -145,7 +145,7 @@ def test_the_constant_spin_default_is_near_the_converged_motion_or_says_so(engin
     """Started at constant spin, the default step (h = 1e-4 s) over the converged solution's 0-2 s:
     every output within 10 % of its converged peak or flagged in the summary; the tip deflection
     within 1 % (Exudyn, measured 0.45 %) and 8 % (reference: its mesh error on 10 elements, 3.9 %)."""
-    from ancf_models.accuracy.estimate import FLAG_RELATIVE
+    from ancf_models.result import FLAG_RELATIVE
 
     result = simulate(SpinUpBeam(spin_up_time=0.0), engine, t_end=2.0)
     assert result.step == SpinUpBeam.CONSTANT_SPIN_STEP

@@ -28,8 +28,10 @@ from __future__ import annotations
 import dataclasses
 import math
 
-from ..engines import engine_profile
+from ..engines import engine_profile, simulation
 from ..model.specification import mechanism_of
+from .estimate import with_estimate
+from .table import requested_bounds
 
 #: The largest total cost of every run made, estimates included, over that of the first run with its estimate.
 COST_LIMIT = 100.0
@@ -104,24 +106,24 @@ def _next(tries: list, limits: dict, relative: bool) -> tuple:
     return k + dk, j + dj
 
 
-def simulate_to_accuracy(spec, accuracy, engine, first, *, outputs, velocities, all_nodes, run):
-    """``run`` (:func:`ancf_models.simulate`) of ``spec`` on ``engine`` refined in step and mesh until
-    the error estimate meets ``accuracy`` (see the module), from the settings ``first`` (a
+def simulate_to_accuracy(spec, accuracy, engine, first, *, outputs, velocities, all_nodes, record):
+    """The plain run (:func:`ancf_models.engines.simulation.run`) of ``spec`` on ``engine`` with its
+    error estimate (:func:`~.estimate.with_estimate`), refined in step and mesh until the estimate
+    meets ``accuracy`` (see the module), from the settings ``first`` (a
     :class:`~ancf_models.settings.RunSettings`: its span, sample interval and step); ``outputs``,
-    ``velocities`` and ``all_nodes`` as for ``run``.  Returns the run that meets it, with
+    ``velocities``, ``all_nodes`` and ``record`` as for that run.  Returns the run that meets it, with
     ``info["accuracy"]``: the request, ``met``, the chosen step (s) and mesh factor, every try and the
     cost (s) against the limit.  Raises :class:`AccuracyNotReached` when it cannot."""
-    from .table import limits_of
-
-    limits, relative = limits_of(spec, accuracy, outputs)
+    limits, relative = requested_bounds(spec, accuracy, outputs)
     profile = engine_profile(engine)
     mech = mechanism_of(spec)
-    common = dict(t_end=first.t_end, sample=first.sample, outputs=outputs, velocities=velocities,
-                  all_nodes=all_nodes, estimate_error=True)
 
     def attempt(k: int, j: int):
         model, options = (spec, {}) if j == 0 else profile.refine(mech, {}, 2 ** j)
-        return run(model, engine, step=first.step / 2 ** k, **({"options": options} if options else {}), **common)
+        settings = dataclasses.replace(first, step=first.step / 2 ** k, options=options)
+        result = simulation.run(model, engine, settings, outputs, velocities=velocities, all_nodes=all_nodes,
+                                record=record)
+        return with_estimate(mechanism_of(model), result, settings, list(result.outputs))
 
     tries = [(0, 0, attempt(0, 0))]
     first_cost = _cost(tries[0][2])
@@ -151,5 +153,4 @@ def simulate_to_accuracy(spec, accuracy, engine, first, *, outputs, velocities, 
     info = {"requested": accuracy, "method": "estimated", "met": True, "relative": relative,
             "step": first.step / 2 ** k, "mesh": 2 ** j, "tries": record(), "cost": spent, "cost_limit": budget,
             "estimated": {n: result.errors["outputs"][n]["relative" if relative else "error"] for n in limits}}
-    return dataclasses.replace(result, info={**result.info, "accuracy": info},
-                               run={**result.run, "accuracy": accuracy})
+    return dataclasses.replace(result, info={**result.info, "accuracy": info})

@@ -19,6 +19,7 @@ from pathlib import Path
 import numpy as np
 
 from ..data import CONVERGED_SOLUTIONS
+from ..errors import BadInput
 
 #: Where the converged solutions are shipped.
 DATA = CONVERGED_SOLUTIONS
@@ -71,7 +72,7 @@ class Converged:
         t0, t1 = self.times[0], self.times[-1]
         span = 1e-9 * max(1.0, abs(t1))
         if times.size and (times.min() < t0 - span or times.max() > t1 + span):
-            raise ValueError(f"times must lie within the converged solution's span [{t0:g}, {t1:g}] "
+            raise BadInput(f"times must lie within the converged solution's span [{t0:g}, {t1:g}] "
                              f"of {self.name}, got [{times.min():g}, {times.max():g}]")
         u, bar = self.values[output], self.bars[output]
         values = np.interp(times, self.times, u)
@@ -87,10 +88,10 @@ class Converged:
 
     def errors(self, times, outputs: dict) -> dict:
         """The :class:`Error` of each of ``outputs`` (name -> history at ``times``) that the
-        solution holds; names it lacks raise ValueError."""
+        solution holds; names it lacks raise BadInput."""
         unknown = sorted(set(outputs) - set(self.values))
         if unknown:
-            raise ValueError(f"the converged solution of {self.name} has no output {', '.join(unknown)}; "
+            raise BadInput(f"the converged solution of {self.name} has no output {', '.join(unknown)}; "
                              f"it has {', '.join(self.values)}")
         out = {}
         for name, history in outputs.items():
@@ -114,7 +115,7 @@ def load(name: str, folder=None) -> Converged:
     path = Path(DATA if folder is None else folder) / f"{name}.csv"
     if not path.is_file():
         have = ", ".join(names(folder)) or "none"
-        raise ValueError(f"no converged solution of {name!r} is shipped (there are: {have}); "
+        raise BadInput(f"no converged solution of {name!r} is shipped (there are: {have}); "
                          f"python -m ancf_models converge {name} --write makes one")
     with open(path, newline="") as fh:
         rows = list(csv.reader(fh))

@@ -1,6 +1,6 @@
 """How far a run's outputs are from the beam's actual motion: :attr:`Result.errors`.
 
-Two sources, the same form (:func:`statement` turns either into lines):
+Two sources, the same form (:func:`ancf_models.result.statement` turns either into lines):
 
 - :func:`against_converged`: a run of a case with a shipped converged solution
   (:mod:`ancf_models.accuracy.converged`; the same problem on any mesh) is compared with it:
@@ -21,22 +21,27 @@ not be made (its runs failed) has no outputs and says why in ``errors["unavailab
 from __future__ import annotations
 
 import dataclasses
+import multiprocessing
 import time
+from concurrent.futures import FIRST_COMPLETED, wait
 from functools import lru_cache
 
 import numpy as np
 
+from ..engines import engine_profile, simulation
+from ..errors import SimulationError
 from ..model.mechanism import Mechanism
+from ..model.specification import Specification, mechanism_of
+from ..problems.ladders import CONVERGE
+from ..runtime import interrupts
+from ..runtime.pools import Running, local_pool, stop_pool
+from ..settings import RunSettings
 from . import converged
 
 #: Orders assumed where no converged study observed them: generalized-alpha's in the step, and
 #: in the mesh the order observed for slope-based outputs (slower than the displacements' 4).
 ASSUMED_STEP_ORDER = 2.0
 ASSUMED_MESH_ORDER = 2.0
-#: An error larger than this fraction of the output's peak is flagged in a run's summary.
-FLAG_RELATIVE = 0.1
-#: How to ask for an estimate, named where a run has none.
-HOW_TO_ESTIMATE = "not estimated: simulate(..., estimate_error=True) or run --estimate-error"
 
 
 def problem(mechanism: Mechanism) -> Mechanism:
@@ -50,9 +55,6 @@ def problem(mechanism: Mechanism) -> Mechanism:
 def _shipped() -> tuple:
     """``(problem, case name)`` of every shipped converged solution whose case is a named model
     (not read from a file)."""
-    from ..model.specification import Specification, mechanism_of
-    from ..problems.ladders import CONVERGE
-
     have = set(converged.names())
     return tuple((problem(mechanism_of(c.spec)), c.name) for c in CONVERGE
                  if c.name in have and isinstance(c.spec, Specification))
@@ -130,17 +132,10 @@ def not_estimated(cause: str, cost: float) -> dict:
 
 
 def _run_all(jobs, engine: str, run) -> list:
-    """``run(mechanism, engine, **settings)`` of every job ``(mechanism, settings)``: each its
-    Result or the SimulationError it raised; in a process pool of one worker per job when this
-    is the main process (a sweep's worker runs them one after the other).  SIGINT and SIGTERM
+    """``run(mechanism, engine, settings, outputs)`` of every job ``(mechanism, settings, outputs)``:
+    each its Result or the SimulationError it raised; in a process pool of one worker per job when
+    this is the main process (a sweep's worker runs them one after the other).  SIGINT and SIGTERM
     stop the pool at once."""
-    import multiprocessing
-    from concurrent.futures import FIRST_COMPLETED, wait
-
-    from ..errors import SimulationError
-    from ..runtime import interrupts
-    from ..runtime.pools import Running, local_pool, stop_pool
-
     def outcome(call):
         try:
             return call()
@@ -148,11 +143,11 @@ def _run_all(jobs, engine: str, run) -> list:
             return error
 
     if multiprocessing.parent_process() is not None or len(jobs) == 1:
-        return [outcome(lambda: run(mech, engine, **kw)) for mech, kw in jobs]
+        return [outcome(lambda: run(mech, engine, settings, outputs)) for mech, settings, outputs in jobs]
     with interrupts.recorded():
         pool = local_pool(len(jobs), Running(len(jobs)))
         try:
-            futures = [pool.submit(run, mech, engine, **kw) for mech, kw in jobs]
+            futures = [pool.submit(run, mech, engine, settings, outputs) for mech, settings, outputs in jobs]
             pending = set(futures)
             while pending:
                 _, pending = wait(pending, timeout=0.2, return_when=FIRST_COMPLETED)
@@ -165,25 +160,22 @@ def _run_all(jobs, engine: str, run) -> list:
     return found
 
 
-def with_estimate(mechanism: Mechanism, result, settings, outputs, run):
-    """``result`` with its estimated errors (:func:`estimate`): ``run`` (the caller's ``simulate``)
-    repeated at half the step and on the engine's finer discretisation (its profile's
-    ``refine``), the two in parallel.  Where the finer discretisation fails at the run's step (a
-    fine mesh's high modes after a jump of a load), it is run at half the step and compared with
-    the half-step run; where that fails too, or the half-step run fails, the errors say so
-    (:func:`not_estimated`) and the result is otherwise unchanged."""
-    from ..engines import engine_profile
-    from ..errors import SimulationError
-
+def with_estimate(mechanism: Mechanism, result, settings: RunSettings, outputs, run=simulation.run):
+    """``result`` with its estimated errors (:func:`estimate`): the plain run ``run``
+    (:func:`ancf_models.engines.simulation.run`; another with its signature in a test) repeated at
+    half the step and on the engine's finer discretisation (its profile's ``refine``), the two in
+    parallel.  Where the finer discretisation fails at the run's step (a fine mesh's high modes
+    after a jump of a load), it is run at half the step and compared with the half-step run; where
+    that fails too, or the half-step run fails, the errors say so (:func:`not_estimated`) and the
+    result is otherwise unchanged."""
     fine, options = engine_profile(result.engine).refine(mechanism, settings.options)
-    common = dict(t_end=settings.t_end, sample=settings.sample, spectral_radius=settings.spectral_radius,
-                  newton_tolerance=settings.newton_tolerance, outputs=outputs)
+    half_step = dataclasses.replace(settings, step=settings.step / 2)
     start = time.perf_counter()
-    half, finer = _run_all([(mechanism, dict(common, step=settings.step / 2, options=dict(settings.options))),
-                            (fine, dict(common, step=settings.step, options=options))], result.engine, run)
+    half, finer = _run_all([(mechanism, half_step, outputs),
+                            (fine, dataclasses.replace(settings, options=options), outputs)], result.engine, run)
     base = None
     if isinstance(finer, SimulationError) and not isinstance(half, SimulationError):
-        base, (finer,) = half, _run_all([(fine, dict(common, step=settings.step / 2, options=options))],
+        base, (finer,) = half, _run_all([(fine, dataclasses.replace(half_step, options=options), outputs)],
                                         result.engine, run)
     cost = time.perf_counter() - start
     failed = [f"the run {what} failed ({error})" for what, error in
@@ -191,19 +183,3 @@ def with_estimate(mechanism: Mechanism, result, settings, outputs, run):
     errors = (not_estimated("; ".join(failed), cost) if failed else
               estimate(mechanism, result, half, finer, cost, mesh_base=base))
     return dataclasses.replace(result, errors=errors)
-
-
-def statement(errors) -> list:
-    """Lines stating ``errors`` (a Result's; None: not estimated) for a run's summary, with a flag
-    on every output off by more than :data:`FLAG_RELATIVE` of its peak."""
-    if not errors:
-        return [f"accuracy {HOW_TO_ESTIMATE}"]
-    head = f"accuracy, against {errors['source']}" if "case" in errors else f"accuracy, {errors['source']}"
-    lines = [head + (f", cost {errors['cost']:.2f} s" if "cost" in errors else "") + (":" if errors["outputs"] else "")]
-    for name, e in errors["outputs"].items():
-        detail = (f"converged error bar {e['bar']:.1e}" if "bar" in e else
-                  f"time part {e['time_part']:.1e}, mesh part {e['mesh_part']:.1e}; orders {e['step_order']:.2g} "
-                  f"in step, {e['mesh_order']:.2g} in mesh ({e['orders']})")
-        flag = f"  OFF BY MORE THAN {100 * FLAG_RELATIVE:g} % OF PEAK" if e["relative"] > FLAG_RELATIVE else ""
-        lines.append(f"  {name:<26} error {e['error']:.2e} ({100 * e['relative']:.2g} % of peak; {detail}){flag}")
-    return lines

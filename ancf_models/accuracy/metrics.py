@@ -11,6 +11,7 @@ import math
 
 import numpy as np
 
+from ..errors import BadInput
 from ..model.kinematics import along, element_histories, integrate_beams, quadrature
 from ..model.outputs import point_history
 from ..model.refs import BodyRef
@@ -163,7 +164,7 @@ def angular_momentum(mechanism, result, about=(0.0, 0.0)) -> np.ndarray:
     of a ``velocities=True`` result: integral of rho a (r - about) x r_dot over the beams (exact: 4
     Gauss points), plus ``m (r - about) x v (+ J w)`` of every point mass (rigid body)."""
     if result.velocities is None:
-        raise ValueError("angular_momentum needs a result of simulate(..., velocities=True)")
+        raise BadInput("angular_momentum needs a result of simulate(..., velocities=True)")
     q, v, centre = result.coordinates, result.velocities, np.asarray(about, dtype=float)
 
     def moment(r, rate):
@@ -189,7 +190,7 @@ def energies(mechanism, result, options=None) -> dict:
     from ..engines import get_engine
 
     if result.velocities is None:
-        raise ValueError("energies need a result of simulate(..., velocities=True)")
+        raise BadInput("energies need a result of simulate(..., velocities=True)")
     parts = {"kinetic": kinetic_energy(mechanism, result.velocities),
              "strain": get_engine(result.engine).strain_energy(mechanism, result.coordinates, options),
              "gravity": gravity_energy(mechanism, result.coordinates)}

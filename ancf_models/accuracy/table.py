@@ -26,9 +26,11 @@ import os
 
 from ..data import WORK_PRECISION_TABLE
 from ..engines import DEFAULT_ENGINE, engine_profile
+from ..errors import BadInput
 from ..model.specification import Specification, mechanism_of
 from ..problems.cases import CASES
 from ..settings import DEFAULT_SAMPLE, RunSettings
+from .estimate import problem
 
 #: The shipped table that ``accuracy=`` chooses from.
 TABLE = WORK_PRECISION_TABLE
@@ -57,13 +59,13 @@ def read_table(path=TABLE) -> list:
     """Rows of a work-precision table as dicts (numbers as floats, NaN where empty; options as dicts);
     ValueError for a missing table or one in another format."""
     if not os.path.isfile(path):
-        raise ValueError(f"no work-precision table {os.fspath(path)!r}: make it with "
+        raise BadInput(f"no work-precision table {os.fspath(path)!r}: make it with "
                          f"python -m ancf_models bench --write-table")
     with open(path, newline="") as fh:
         reader = csv.DictReader(fh)
         rows = list(reader)
     if tuple(reader.fieldnames or ()) != tuple(TABLE_COLUMNS):
-        raise ValueError(f"{os.fspath(path)}: its columns are not those of today's work-precision table; "
+        raise BadInput(f"{os.fspath(path)}: its columns are not those of today's work-precision table; "
                          f"regenerate it with python -m ancf_models bench --write-table")
     for row in rows:
         row["options"] = json.loads(row["options"]) if row["options"] else {}
@@ -90,19 +92,19 @@ def table_row(run: dict) -> dict:
     return out
 
 
-def limits_of(spec: Specification, accuracy, outputs=None) -> tuple:
+def requested_bounds(spec: Specification, accuracy, outputs=None) -> tuple:
     """``(limits, relative)``: ``{output: largest error}`` of the request ``accuracy`` on ``spec``'s
     outputs (or ``outputs``): a float is a fraction of each output's peak (``relative`` True), a dict
     absolute errors in the outputs' units.  ValueError for a bad request or an unknown output."""
     if isinstance(accuracy, dict):
         limits = {k: float(v) for k, v in accuracy.items()}
         if not limits or not all(math.isfinite(v) and v > 0 for v in limits.values()):
-            raise ValueError(f"accuracy: every value must be a positive number, got {accuracy!r}")
+            raise BadInput(f"accuracy: every value must be a positive number, got {accuracy!r}")
         relative = False
     else:
         if isinstance(accuracy, bool) or not isinstance(accuracy, (int, float)) or not math.isfinite(accuracy) \
                 or accuracy <= 0:
-            raise ValueError(f"accuracy must be a positive number (fraction of each output's peak) or a dict "
+            raise BadInput(f"accuracy must be a positive number (fraction of each output's peak) or a dict "
                              f"{{output: absolute error}}, got {accuracy!r}")
         names = outputs if outputs is not None else [o.name for o in mechanism_of(spec).outputs]
         limits = {n: float(accuracy) for n in names}
@@ -110,7 +112,7 @@ def limits_of(spec: Specification, accuracy, outputs=None) -> tuple:
     known = {o.name for o in mechanism_of(spec).outputs}
     unknown = set(limits) - known
     if unknown:
-        raise ValueError(f"accuracy: unknown output(s) {sorted(unknown)}; outputs are {sorted(known)}")
+        raise BadInput(f"accuracy: unknown output(s) {sorted(unknown)}; outputs are {sorted(known)}")
     return limits, relative
 
 
@@ -151,8 +153,6 @@ def table_case(spec: Specification, engine: str = DEFAULT_ENGINE, t_end: float |
     0..``t_end`` (s; None: the default): a benchmark with the same problem (the same mechanism on
     any mesh, :func:`ancf_models.accuracy.estimate.problem`) and at least as long a span, of which the table
     holds physical errors of ``engine``; else None."""
-    from .estimate import problem
-
     key = problem(mechanism_of(spec))
     t_end = spec.default_t_end if t_end is None else t_end
     named = next((c for c in CASES if c.benchmarked and problem(mechanism_of(c.spec)) == key), None)
@@ -180,11 +180,11 @@ def settings_for_accuracy(spec: Specification, accuracy, engine: str = DEFAULT_E
     measured setting meets the accuracy (saying how close the best came and the converged
     solution's error bar).
     """
-    limits, relative = limits_of(spec, accuracy, outputs)
+    limits, relative = requested_bounds(spec, accuracy, outputs)
     rows = read_table() if table is None else table
     named = table_case(spec, engine, t_end, rows)
     if named is None:
-        raise ValueError(f"accuracy: the work-precision table holds no physical errors of engine {engine!r} on a "
+        raise BadInput(f"accuracy: the work-precision table holds no physical errors of engine {engine!r} on a "
                          f"benchmark with the problem of this {type(spec).__name__} over its span")
     t_end = named.t_end if t_end is None else t_end
     sample = DEFAULT_SAMPLE if sample is None else sample
@@ -197,7 +197,7 @@ def settings_for_accuracy(spec: Specification, accuracy, engine: str = DEFAULT_E
             f"; the most accurate measured setting, {best['label']}, is within "
             f"{max(bounds(best, limits, True).values()):.2g} of peak, of which the converged solution's "
             f"error bar is {max(best[f'physical_bar:{n}'] / best[f'converged_peak:{n}'] for n in limits):.1g}")
-        raise ValueError(f"accuracy {accuracy!r}: no measured {engine} setting of {named.name} meets it "
+        raise BadInput(f"accuracy {accuracy!r}: no measured {engine} setting of {named.name} meets it "
                          f"(with t_end = {t_end:g} s, sample = {sample:g} s){hint}")
     row, step, found = picked
     kwargs = {"step": step}

@@ -6,6 +6,8 @@ from __future__ import annotations
 import os
 import time
 
+from ..errors import BadInput
+
 
 def _converge(args) -> int:
     from ..accuracy.converged import DATA
@@ -22,7 +24,7 @@ def _converge(args) -> int:
         converge_case(name)
     engines = tuple(args.engine) if args.engine else continuum_engines()
     if args.write and args.quick:
-        raise ValueError("--write ships the converged solutions: not with --quick")
+        raise BadInput("--write ships the converged solutions: not with --quick")
     path_checks.output_folder("--out", args.out)
     journal = Journal(os.path.join(args.out, "journal.pickle"), resume=args.resume)
     start = time.perf_counter()
@@ -57,7 +59,7 @@ def _converged(args) -> int:
     chosen = tuple(args.case) or names()
     unknown = [name for name in chosen if name not in names()]
     if unknown:
-        raise ValueError(f"case: no converged solution is shipped for {', '.join(unknown)}; "
+        raise BadInput(f"case: no converged solution is shipped for {', '.join(unknown)}; "
                          f"shipped: {', '.join(names())}")
     for name in chosen:
         solution = load(name)

@@ -10,6 +10,7 @@ import sys
 import textwrap
 
 from ..engines import DEFAULT_ENGINE, ENGINES, engine_name
+from ..errors import BadInput
 from ..model import checks
 from ..problems.catalog import MODELS, make_model
 from ..problems.fields import parse_assignment, with_fields
@@ -46,7 +47,7 @@ class Parser(argparse.ArgumentParser):
         self._negative_number_matcher = _NEGATIVE_NUMBER
 
     def error(self, message):
-        raise ValueError(message)
+        raise BadInput(message)
 
 
 def specification(args, registry, moment=None):
@@ -58,7 +59,7 @@ def specification(args, registry, moment=None):
     if moment is not None:
         checks.one_of("--moment", moment, MOMENT_LAWS)
         if not isinstance(spec, SliderCrank):
-            raise ValueError(f"--moment: model {args.model!r} has no driving moment")
+            raise BadInput(f"--moment: model {args.model!r} has no driving moment")
         spec = dataclasses.replace(spec, moment=moment)
     return with_fields(spec, assignments)
 
@@ -84,14 +85,14 @@ def engine_options(texts) -> dict:
         name, sep, value = text.partition("=")
         name, value = name.strip(), value.strip()
         if not sep or not name or not value:
-            raise ValueError(f"--option expects NAME=VALUE, got {checks.shown(text)}")
+            raise BadInput(f"--option expects NAME=VALUE, got {checks.shown(text)}")
         key, dot, entry = name.partition(".")
         if dot:
             if not isinstance(options.setdefault(key, {}), dict):
-                raise ValueError(f"--option {name}: {key} is already given a single value")
+                raise BadInput(f"--option {name}: {key} is already given a single value")
             options[key][entry] = option_value(value)
         elif isinstance(options.get(key), dict):
-            raise ValueError(f"--option {name}: {key} is already given per entry")
+            raise BadInput(f"--option {name}: {key} is already given per entry")
         else:
             options[key] = option_value(value)
     return options

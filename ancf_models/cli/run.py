@@ -5,6 +5,7 @@ import os
 
 from ..api import simulate, solve_static
 from ..engines import engine_name
+from ..errors import BadInput
 from ..model import checks
 from ..model.specification import mechanism_of
 from ..problems.catalog import MODELS, STATIC_MODELS
@@ -19,18 +20,18 @@ def _model_file(args):
     """The mechanism file ``args.model`` (``*.toml``) with ``--set`` applied to its key paths."""
     engine_name(args.engine)
     if not os.path.isfile(args.model):
-        raise ValueError(f"model: no file {checks.shown(args.model, checks.PATH_SHOWN)}")
+        raise BadInput(f"model: no file {checks.shown(args.model, checks.PATH_SHOWN)}")
     if args.moment is not None:
-        raise ValueError("--moment: a mechanism file has its own loads (change one with --set loads[0].law=...)")
+        raise BadInput("--moment: a mechanism file has its own loads (change one with --set loads[0].law=...)")
     from ..model.mechanism_files import read_model
 
     try:
         model = read_model(args.model, args.set)
     except OSError as error:
-        raise ValueError(f"model: cannot read {checks.shown(args.model, checks.PATH_SHOWN)}: "
+        raise BadInput(f"model: cannot read {checks.shown(args.model, checks.PATH_SHOWN)}: "
                          f"{error.strerror or error}") from None
     if args.t_end is None and model.default_t_end is None:
-        raise ValueError(f"{args.model}: no end time: give --t-end T, or put t_end = T under [run] in the file")
+        raise BadInput(f"{args.model}: no end time: give --t-end T, or put t_end = T under [run] in the file")
     return model
 
 

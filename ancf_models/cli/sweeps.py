@@ -5,6 +5,7 @@ from __future__ import annotations
 import sys
 
 from ..engines import engine_name
+from ..errors import BadInput
 from ..model import checks
 from ..problems.cases import BENCHMARK_NAMES, CASE_NAMES, CASES
 from ..runtime import path_checks, progress
@@ -62,13 +63,13 @@ def _bench(args) -> int:
     for name in engines:
         engine_name(name)
     if args.write_table and (args.quick or set(models) != set(BENCHMARK_NAMES)):
-        raise ValueError("--write-table needs the full benchmark of every model (no --quick, no --model)")
+        raise BadInput("--write-table needs the full benchmark of every model (no --quick, no --model)")
     path_checks.output_folder("--out", args.out)
     journal = None
     if args.from_report:
         report = bench.reanalyse(read_report(args.from_report))
         if args.write_table and (report["plan"]["quick"] or set(report["benchmarks"]) != set(BENCHMARK_NAMES)):
-            raise ValueError(f"--write-table needs the full benchmark of every model; {args.from_report} is not one")
+            raise BadInput(f"--write-table needs the full benchmark of every model; {args.from_report} is not one")
     else:
         plan = bench.QUICK if args.quick else bench.FULL
         print(f"bench: {len(models)} benchmark(s) on {', '.join(engines)} ({'quick' if args.quick else 'full'})",

@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import importlib
 
+from ..errors import BadInput
 from ..model import checks
 from .base import Engine, EngineRun
 from .profile import EngineProfile
@@ -47,7 +48,7 @@ def registered_engines() -> tuple[str, ...]:
     others = _entry_points()
     taken = sorted(set(others) & set(ENGINES))
     if taken:
-        raise ValueError(f"entry point group {ENTRY_POINT_GROUP}: {', '.join(taken)} is the name of one of "
+        raise BadInput(f"entry point group {ENTRY_POINT_GROUP}: {', '.join(taken)} is the name of one of "
                          f"this package's engines")
     return (*ENGINES, *sorted(others))
 
@@ -60,7 +61,7 @@ def engine_class(engine: str | type[Engine]) -> type[Engine]:
     """
     if isinstance(engine, type):
         if not issubclass(engine, Engine) or not engine.name:
-            raise ValueError(f"engine must be a registered name or an Engine subclass with a name, "
+            raise BadInput(f"engine must be a registered name or an Engine subclass with a name, "
                              f"got {engine.__name__}")
         return engine
     if engine in ENGINES:
@@ -72,9 +73,9 @@ def engine_class(engine: str | type[Engine]) -> type[Engine]:
             checks.one_of("engine", engine, registered_engines())
         cls = points[engine].load()
         if not (isinstance(cls, type) and issubclass(cls, Engine)):
-            raise ValueError(f"engine {engine!r}: entry point {points[engine].value} is not an Engine subclass")
+            raise BadInput(f"engine {engine!r}: entry point {points[engine].value} is not an Engine subclass")
     if cls.name != engine:
-        raise ValueError(f"engine {engine!r}: its class {cls.__name__} is named {cls.name!r}")
+        raise BadInput(f"engine {engine!r}: its class {cls.__name__} is named {cls.name!r}")
     return cls
 
 
@@ -93,7 +94,7 @@ def engine_profile(engine: str | type[Engine]) -> EngineProfile:
     has none (a study never falls back on another engine's settings)."""
     cls = engine_class(engine)
     if not isinstance(cls.profile, EngineProfile):
-        raise ValueError(f"engine {cls.name!r} has no profile: {cls.__name__}.profile must be an EngineProfile "
+        raise BadInput(f"engine {cls.name!r} has no profile: {cls.__name__}.profile must be an EngineProfile "
                          f"(its bench families, stress integrators, validation tolerances and line style; "
                          f"docs/architecture.md, 'Adding an engine'), got {cls.profile!r}")
     return cls.profile

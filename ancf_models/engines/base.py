@@ -15,6 +15,14 @@ same way for every engine).  What an engine can report is declared here:
 - :meth:`Engine.frequencies`: the lowest bending frequencies linearised about
   the reference configuration.
 
+The contract is kept in this class, as SciPy's ``OdeSolver.step`` wraps ``_step_impl``: the
+package calls the concrete :meth:`Engine.run` and :meth:`Engine.run_static`, which call the
+engine's own :meth:`Engine.dynamic` and :meth:`Engine.static` and check what every engine must
+return (every sample reached, every node asked for reported, finite values); an engine's own
+failure (any exception but :class:`~ancf_models.errors.BadInput`, which its option checks raise,
+and :class:`~ancf_models.errors.SimulationError`) is raised as a SimulationError naming it, so
+that an internal error is never taken for bad input.
+
 What the studies need to know of an engine (its benchmark families, stress
 integrators, validation tolerances, line style) is its :attr:`Engine.profile`.
 
@@ -31,7 +39,11 @@ from typing import ClassVar
 
 import numpy as np
 
+from ..errors import BadInput, SimulationError
 from .profile import EngineProfile
+
+#: The longest part of an internal error's message that a SimulationError quotes (characters).
+CAUSE_SHOWN = 200
 
 
 @dataclass(eq=False)   # holds arrays: compared by identity
@@ -114,3 +126,61 @@ class Engine(abc.ABC):
         linearised about its undeformed, unloaded reference configuration, joints
         kept (:func:`ancf_models.model.modes.bending_frequencies` says which modes
         are bending modes)."""
+
+    # ------------------------------------------------------------ the contract, kept for every engine
+    def run(self, mechanism, settings, nodes, velocities: bool = False) -> EngineRun:
+        """:meth:`dynamic`, checked: every sample of ``settings.sample_times()`` reached, the
+        coordinates (and, with ``velocities``, the velocities) of every node of ``nodes`` reported
+        with finite values; else :class:`~ancf_models.errors.SimulationError`.  Any exception of
+        the engine's own but BadInput and SimulationError is raised as a SimulationError
+        ("internal error: ...")."""
+        run = self._guarded(self.dynamic, mechanism, settings, nodes, **({"velocities": True} if velocities else {}))
+        self._check(run, settings.sample_times(), nodes, velocities)
+        return run
+
+    def run_static(self, mechanism, settings, nodes) -> EngineRun:
+        """:meth:`static`, checked as :meth:`run` checks :meth:`dynamic` (every load factor of
+        ``settings.load_factors()`` reached, finite coordinates of every node of ``nodes``)."""
+        run = self._guarded(self.static, mechanism, settings, nodes)
+        self._check(run, settings.load_factors(), nodes, False)
+        return run
+
+    def _guarded(self, method, *args, **kwargs) -> EngineRun:
+        """``method(*args, **kwargs)``, an exception that is neither bad input nor a SimulationError
+        (a ValueError of a NumPy, SciPy or Exudyn routine, a TypeError, a MemoryError, ...) raised as
+        a SimulationError naming it."""
+        try:
+            return method(*args, **kwargs)
+        except (BadInput, SimulationError, KeyboardInterrupt):
+            raise
+        except Exception as cause:  # noqa: BLE001 - any other failure inside an engine is a failed simulation
+            text = " ".join(str(cause).split())
+            shown = text[:CAUSE_SHOWN] + "..." if len(text) > CAUSE_SHOWN else text
+            raise SimulationError(self.name, None, f"internal error: {type(cause).__name__}: {shown}") from cause
+
+    def _check(self, run: EngineRun, expected_times: np.ndarray, nodes, velocities: bool) -> None:
+        """SimulationError unless ``run`` reached every expected time with finite values of every node."""
+        times = np.asarray(run.times, dtype=float)
+        reached = float(times[-1]) if len(times) else 0.0
+        if times.shape != expected_times.shape or not np.allclose(
+                times, expected_times, rtol=0.0, atol=1e-9 * max(1.0, abs(expected_times[-1]))):
+            raise SimulationError(self.name, reached, f"run cut short: {len(times)} samples reported "
+                                  f"to t = {reached:g} instead of {len(expected_times)} to {expected_times[-1]:g}")
+        fields = [("coordinates", run.coordinates)] + ([("velocities", run.velocities)] if velocities else [])
+        for label, table in fields:
+            if table is None or set(table) != set(nodes):
+                raise SimulationError(self.name, reached, f"the engine did not report the {label} of every node "
+                                      f"asked for")
+            for ref, values in table.items():
+                values = np.asarray(values)
+                if values.shape != (len(times), 4):
+                    raise SimulationError(self.name, reached, f"{label} of node {ref} have shape {values.shape}, "
+                                          f"expected {(len(times), 4)}")
+                if not np.all(np.isfinite(values)):
+                    raise SimulationError(self.name, first_bad(times, values), f"non-finite {label} at node {ref}")
+
+
+def first_bad(times, values) -> float:
+    """The first of ``times`` at which ``values`` (one row per time) is not finite."""
+    bad = ~np.isfinite(np.asarray(values, dtype=float).reshape(len(times), -1)).all(axis=1)
+    return float(times[np.argmax(bad)])

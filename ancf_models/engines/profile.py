@@ -16,6 +16,7 @@ from collections.abc import Callable, Mapping
 from dataclasses import field
 from typing import Any
 
+from ..errors import BadInput
 from ..model.values import Value
 
 #: The kinds of :class:`Target`: what the benchmark measures for each (docs/performance.md, "Targets").
@@ -71,7 +72,7 @@ def mesh_family(name: str, full: Mapping, quick: Mapping, options: Mapping | Non
     def points(grid: Mapping) -> tuple:
         for m in grid:
             if not isinstance(m, int) or isinstance(m, bool) or m < 2:
-                raise ValueError(f"mesh_family {name!r}: mesh factors must be integers of at least 2, got {m!r}")
+                raise BadInput(f"mesh_family {name!r}: mesh factors must be integers of at least 2, got {m!r}")
         return tuple(BenchPoint(f"x{m} h={h:g}", h, mesh=m) for m, steps in grid.items() for h in steps)
 
     return BenchFamily(name, points(full), points(quick), tuple(sorted((options or {}).items())))
@@ -94,7 +95,7 @@ class Target(Value):
 
     def __post_init__(self):
         if self.kind not in TARGET_KINDS:
-            raise ValueError(f"Target.kind must be one of {', '.join(TARGET_KINDS)}, got {self.kind!r}")
+            raise BadInput(f"Target.kind must be one of {', '.join(TARGET_KINDS)}, got {self.kind!r}")
 
     @property
     def at_least(self) -> bool:
@@ -196,17 +197,17 @@ class EngineProfile(Value):
 
     def __post_init__(self):
         if not self.bench or not all(isinstance(f, BenchFamily) for f in self.bench):
-            raise ValueError("EngineProfile.bench must hold at least one BenchFamily")
+            raise BadInput("EngineProfile.bench must hold at least one BenchFamily")
         names = [f.name for f in self.bench]
         if self.reference_family not in names:
-            raise ValueError(f"EngineProfile.reference_family must be one of its bench families "
+            raise BadInput(f"EngineProfile.reference_family must be one of its bench families "
                              f"({', '.join(names)}), got {self.reference_family!r}")
         reference = self.family(self.reference_family)
         if not (reference.full and reference.quick and all(p.step for p in reference.full + reference.quick)):
-            raise ValueError(f"EngineProfile.reference_family {self.reference_family!r} must have fixed steps "
+            raise BadInput(f"EngineProfile.reference_family {self.reference_family!r} must have fixed steps "
                              f"in both its ladders, full and quick")
         if not self.stress or not all(isinstance(i, StressIntegrator) for i in self.stress):
-            raise ValueError("EngineProfile.stress must hold at least one StressIntegrator")
+            raise BadInput("EngineProfile.stress must hold at least one StressIntegrator")
 
     def discretised(self, spec: Any, mesh: int, kwargs: Mapping) -> tuple:
         """``(model, simulate keyword arguments)`` of a run of the specification ``spec`` at the mesh
@@ -225,7 +226,7 @@ class EngineProfile(Value):
         for family in self.bench:
             if family.name == name:
                 return family
-        raise ValueError(f"no bench family {name!r}; the families are {', '.join(f.name for f in self.bench)}")
+        raise BadInput(f"no bench family {name!r}; the families are {', '.join(f.name for f in self.bench)}")
 
 
 # ---------------------------------------------------------------- ladders the ANCF engines share

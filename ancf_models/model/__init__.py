@@ -6,8 +6,8 @@
 - :mod:`.outputs`: output definitions, evaluated from nodal coordinates;
 - :mod:`.kinematics`: the element's shape functions (eq. 2);
 - :mod:`.modes`: which natural modes are bending modes;
-- :mod:`.checks`: input checks that raise ValueError naming the parameter;
-- :mod:`.files`: a mechanism saved to and loaded from a TOML file.
+- :mod:`.checks`: input checks that raise BadInput naming the parameter;
+- :mod:`.mechanism_files`: a mechanism saved to and loaded from a TOML file.
 
 Nothing here imports a solver.
 """

@@ -12,6 +12,7 @@ import math
 
 import numpy as np
 
+from ..errors import BadInput
 from . import checks
 from .input_limits import MAX_NAME
 from .refs import BeamPoint, NodeRef
@@ -32,7 +33,7 @@ class RigidBody(Value):
 
     def __post_init__(self):
         if not isinstance(self.name, str) or not 0 < len(self.name) <= MAX_NAME:
-            raise ValueError(f"body name must be a string of 1 to {MAX_NAME} characters, got {checks.shown(self.name)}")
+            raise BadInput(f"body name must be a string of 1 to {MAX_NAME} characters, got {checks.shown(self.name)}")
         object.__setattr__(self, "mass", checks.positive(f"{self.name}.mass", self.mass))
         object.__setattr__(self, "inertia", checks.positive(f"{self.name}.inertia", self.inertia))
         object.__setattr__(self, "position", checks.vector2(f"{self.name}.position", self.position))
@@ -58,7 +59,7 @@ class PointMass(Value):
 
     def __post_init__(self):
         if not isinstance(self.where, (NodeRef, BeamPoint)):
-            raise ValueError(f"PointMass.where must be a NodeRef or a BeamPoint, got {checks.shown(self.where)}")
+            raise BadInput(f"PointMass.where must be a NodeRef or a BeamPoint, got {checks.shown(self.where)}")
         object.__setattr__(self, "mass", checks.positive("PointMass.mass", self.mass))
 
 

@@ -11,12 +11,14 @@ import math
 import numbers
 import reprlib
 
+from ..errors import BadInput
+
 
 def positive(name: str, value) -> float:
     """Return ``value`` as float if it is a finite number > 0, else raise."""
     number = real(name, value)
     if not number > 0.0:
-        raise ValueError(f"{name} must be a finite number > 0, got {shown(value)}")
+        raise BadInput(f"{name} must be a finite number > 0, got {shown(value)}")
     return number
 
 
@@ -24,17 +26,17 @@ def non_negative(name: str, value) -> float:
     """Return ``value`` as float if it is a finite number >= 0, else raise."""
     number = real(name, value)
     if not number >= 0.0:
-        raise ValueError(f"{name} must be a finite number >= 0, got {shown(value)}")
+        raise BadInput(f"{name} must be a finite number >= 0, got {shown(value)}")
     return number
 
 
 def real(name: str, value) -> float:
     """Return ``value`` as float if it is a finite real number, else raise."""
     if isinstance(value, bool) or not isinstance(value, numbers.Real):
-        raise ValueError(f"{name} must be a finite real number, got {shown(value)}")
+        raise BadInput(f"{name} must be a finite real number, got {shown(value)}")
     number = float(value)
     if not math.isfinite(number):
-        raise ValueError(f"{name} must be a finite real number, got {shown(value)}")
+        raise BadInput(f"{name} must be a finite real number, got {shown(value)}")
     return number
 
 
@@ -44,15 +46,15 @@ def integer_at_least(name: str, value, minimum: int) -> int:
     Floats with an integral value (``10.0``) are accepted; ``10.5`` is not.
     """
     if isinstance(value, bool):
-        raise ValueError(f"{name} must be an integer >= {minimum}, got {shown(value)}")
+        raise BadInput(f"{name} must be an integer >= {minimum}, got {shown(value)}")
     if isinstance(value, numbers.Integral):
         number = int(value)
     elif isinstance(value, numbers.Real) and math.isfinite(value) and float(value).is_integer():
         number = int(float(value))
     else:
-        raise ValueError(f"{name} must be an integer >= {minimum}, got {shown(value)}")
+        raise BadInput(f"{name} must be an integer >= {minimum}, got {shown(value)}")
     if number < minimum:
-        raise ValueError(f"{name} must be an integer >= {minimum}, got {shown(value)}")
+        raise BadInput(f"{name} must be an integer >= {minimum}, got {shown(value)}")
     return number
 
 
@@ -61,7 +63,7 @@ def vector2(name: str, value) -> tuple[float, float]:
     try:
         x, y = value
     except (TypeError, ValueError):
-        raise ValueError(f"{name} must be a pair (x, y) of finite numbers, got {shown(value)}") from None
+        raise BadInput(f"{name} must be a pair (x, y) of finite numbers, got {shown(value)}") from None
     return real(f"{name}[0]", x), real(f"{name}[1]", y)
 
 
@@ -69,7 +71,7 @@ def one_of(name: str, value, allowed) -> str:
     """Return ``value`` if it is one of ``allowed``, else raise naming the choices."""
     if value not in allowed:
         choices = ", ".join(repr(a) for a in allowed)
-        raise ValueError(f"{name} must be one of {choices}, got {shown(value)}")
+        raise BadInput(f"{name} must be one of {choices}, got {shown(value)}")
     return value
 
 

@@ -20,6 +20,7 @@ from typing import Union
 
 import numpy as np
 
+from ..errors import BadInput
 from . import checks
 from .laws import LAWS, Law, evaluate
 from .refs import JOINABLE, BodyPoint, NodeRef
@@ -29,7 +30,7 @@ from .values import Value
 def _check_place(name: str, place, allowed=JOINABLE) -> None:
     """ValueError unless ``place`` is of the types ``allowed``."""
     if not isinstance(place, allowed):
-        raise ValueError(f"{name} must be a {' or a '.join(t.__name__ for t in allowed)}, got {place!r}")
+        raise BadInput(f"{name} must be a {' or a '.join(t.__name__ for t in allowed)}, got {place!r}")
 
 
 class PinToGround(Value):
@@ -133,11 +134,11 @@ def _check_drive(name: str, law, unit: str) -> None:
     if law is None:
         return
     if not isinstance(law, LAWS):
-        raise ValueError(f"{name} must be None or one of {', '.join(t.__name__ for t in LAWS)}, "
+        raise BadInput(f"{name} must be None or one of {', '.join(t.__name__ for t in LAWS)}, "
                          f"got {type(law).__name__}")
     start = float(evaluate(law, 0.0))
     if abs(start) > 1e-12:
-        raise ValueError(f"{name} must be 0 at t = 0 (the reference configuration is the initial one), "
+        raise BadInput(f"{name} must be 0 at t = 0 (the reference configuration is the initial one), "
                          f"got {start!r} {unit}")
 
 

@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from ..errors import BadInput
 from .refs import NodeRef
 
 
@@ -25,7 +26,7 @@ def hermite(xi, derivative: int = 0):
                 3.0 * xi**2 - 2.0 * xi)
     if derivative == 2:
         return 12.0 * xi - 6.0, 6.0 * xi - 4.0, 6.0 - 12.0 * xi, 6.0 * xi - 2.0
-    raise ValueError(f"derivative must be 0, 1 or 2, got {derivative!r}")
+    raise BadInput(f"derivative must be 0, 1 or 2, got {derivative!r}")
 
 
 def point_position(q_start: np.ndarray, q_end: np.ndarray, xi: float | np.ndarray, length: float) -> np.ndarray:

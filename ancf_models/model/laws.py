@@ -16,6 +16,7 @@ from typing import Sequence, Union
 
 import numpy as np
 
+from ..errors import BadInput
 from . import checks
 from .input_limits import MAX_BREAKPOINTS
 from .values import Value
@@ -114,12 +115,12 @@ class Piecewise(Value):
         for name in ("pieces", "breakpoints"):
             value = getattr(self, name)
             if not isinstance(value, (tuple, list)):
-                raise ValueError(f"Piecewise.{name} must be a list, got {checks.shown(value)}")
+                raise BadInput(f"Piecewise.{name} must be a list, got {checks.shown(value)}")
         if len(self.breakpoints) > MAX_BREAKPOINTS:
-            raise ValueError(f"Piecewise.breakpoints: at most {MAX_BREAKPOINTS}, got {len(self.breakpoints)}")
+            raise BadInput(f"Piecewise.breakpoints: at most {MAX_BREAKPOINTS}, got {len(self.breakpoints)}")
         for k, piece in enumerate(self.pieces):
             if not isinstance(piece, SMOOTH):
-                raise ValueError(f"Piecewise.pieces[{k}] must be a smooth law ("
+                raise BadInput(f"Piecewise.pieces[{k}] must be a smooth law ("
                                  f"{', '.join(t.__name__ for t in SMOOTH)}), got {type(piece).__name__}: a "
                                  f"Piecewise or SpinUp inside a Piecewise is not supported; put its pieces "
                                  f"into the outer one")
@@ -127,10 +128,10 @@ class Piecewise(Value):
         object.__setattr__(self, "breakpoints", tuple(
             checks.positive(f"breakpoints[{i}]", b) for i, b in enumerate(self.breakpoints)))
         if len(self.pieces) != len(self.breakpoints) + 1:
-            raise ValueError("Piecewise needs exactly one more piece than breakpoints, "
+            raise BadInput("Piecewise needs exactly one more piece than breakpoints, "
                              f"got {len(self.pieces)} pieces and {len(self.breakpoints)} breakpoints")
         if any(b1 <= b0 for b0, b1 in zip(self.breakpoints, self.breakpoints[1:])):
-            raise ValueError(f"breakpoints must increase strictly, got {self.breakpoints}")
+            raise BadInput(f"breakpoints must increase strictly, got {self.breakpoints}")
 
 
 class SpinUp(Value):
@@ -194,7 +195,7 @@ def constant_laws(laws) -> tuple:
     """``laws`` if every one is Constant (a static solve needs that), else ValueError."""
     for law in laws:
         if not isinstance(law, Constant):
-            raise ValueError(f"loads: a static solve needs Constant laws, got {law!r}")
+            raise BadInput(f"loads: a static solve needs Constant laws, got {law!r}")
     return tuple(laws)
 
 

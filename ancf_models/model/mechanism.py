@@ -22,6 +22,7 @@ from typing import Union
 
 import numpy as np
 
+from ..errors import BadInput
 from . import checks
 from .bodies import PointMass, RigidBody, frame_point
 from .input_limits import MAX_ELEMENTS, MAX_NAME
@@ -68,7 +69,7 @@ class Beam(Value):
             elif f.name == "elements":
                 elements = checks.integer_at_least("elements", value, 1)
                 if elements > MAX_ELEMENTS:
-                    raise ValueError(f"elements must be at most {MAX_ELEMENTS}, got {elements}")
+                    raise BadInput(f"elements must be at most {MAX_ELEMENTS}, got {elements}")
                 object.__setattr__(self, f.name, elements)
             elif f.name == "stiffness_damping":
                 object.__setattr__(self, f.name, checks.non_negative(f.name, value))
@@ -79,7 +80,7 @@ class Beam(Value):
                    "stiffness_damping * youngs_modulus * area": self.stiffness_damping * self.axial_stiffness}
         for name, value in derived.items():
             if not (math.isfinite(value) and (value > 0.0 or name.startswith("stiffness_damping"))):
-                raise ValueError(f"{name} must be a finite number > 0 (the fields are too large or too small "
+                raise BadInput(f"{name} must be a finite number > 0 (the fields are too large or too small "
                                  f"together), got {value!r}")
 
     @property
@@ -113,10 +114,10 @@ class PlacedBeam(Value):
 
     def __post_init__(self):
         if not isinstance(self.name, str) or not 0 < len(self.name) <= MAX_NAME:
-            raise ValueError(f"beam name must be a string of 1 to {MAX_NAME} characters, "
+            raise BadInput(f"beam name must be a string of 1 to {MAX_NAME} characters, "
                              f"got {checks.shown(self.name)}")
         if not isinstance(self.beam, Beam):
-            raise ValueError(f"beam {self.name!r}: beam must be a Beam, got {type(self.beam).__name__}")
+            raise BadInput(f"beam {self.name!r}: beam must be a Beam, got {type(self.beam).__name__}")
         object.__setattr__(self, "start", checks.vector2(f"{self.name}.start", self.start))
         object.__setattr__(self, "angle", checks.real(f"{self.name}.angle", self.angle))
 
@@ -244,27 +245,27 @@ class Mechanism(Specification):
         for name in ("beams", "joints", "loads", "outputs", "bodies", "point_masses"):
             value = getattr(self, name)
             if not isinstance(value, (tuple, list)):
-                raise ValueError(f"{name} must be a tuple or list, got {checks.shown(value)}")
+                raise BadInput(f"{name} must be a tuple or list, got {checks.shown(value)}")
             object.__setattr__(self, name, tuple(value))
         object.__setattr__(self, "gravity", checks.vector2("gravity", self.gravity))
         if not self.beams:
-            raise ValueError("a mechanism needs at least one beam")
+            raise BadInput("a mechanism needs at least one beam")
         for k, placed in enumerate(self.beams):
             if not isinstance(placed, PlacedBeam):
-                raise ValueError(f"beams[{k}] must be a PlacedBeam, got {type(placed).__name__}")
+                raise BadInput(f"beams[{k}] must be a PlacedBeam, got {type(placed).__name__}")
         names = [b.name for b in self.beams] + [b.name for b in self.bodies if isinstance(b, RigidBody)]
         if len(set(names)) != len(names):
-            raise ValueError(f"beam and body names must be unique, got {checks.shown(names)}")
+            raise BadInput(f"beam and body names must be unique, got {checks.shown(names)}")
         elements = sum(b.beam.elements for b in self.beams)
         if elements > MAX_ELEMENTS:
-            raise ValueError(f"beams: a mechanism has at most {MAX_ELEMENTS} elements in all, got {elements}")
+            raise BadInput(f"beams: a mechanism has at most {MAX_ELEMENTS} elements in all, got {elements}")
         kinds = (("bodies", RigidBody), ("point_masses", PointMass), ("joints", JOINTS), ("loads", LOADS),
                  ("outputs", OUTPUTS))
         for name, allowed in kinds:
             allowed = allowed if isinstance(allowed, tuple) else (allowed,)
             for k, item in enumerate(getattr(self, name)):
                 if not isinstance(item, allowed):
-                    raise ValueError(f"{name}[{k}] must be one of {', '.join(t.__name__ for t in allowed)}, "
+                    raise BadInput(f"{name}[{k}] must be one of {', '.join(t.__name__ for t in allowed)}, "
                                      f"got {type(item).__name__}")
         for k, joint in enumerate(self.joints):
             places = joined(joint)
@@ -277,42 +278,42 @@ class Mechanism(Specification):
                 for f in ("node_a", "node_b"):
                     ref = getattr(load, f)
                     if not isinstance(ref, NodeRef):
-                        raise ValueError(f"loads[{k}].{f} must be a NodeRef (a SpringDamper joins two beam nodes), "
+                        raise BadInput(f"loads[{k}].{f} must be a NodeRef (a SpringDamper joins two beam nodes), "
                                          f"got {checks.shown(ref)}")
                     self.node(ref)
                 continue
             if not isinstance(load.node, (NodeRef, BeamPoint, BodyPoint)):
-                raise ValueError(f"{type(load).__name__} acts at a NodeRef, a BeamPoint or a BodyPoint, "
+                raise BadInput(f"{type(load).__name__} acts at a NodeRef, a BeamPoint or a BodyPoint, "
                                  f"got {checks.shown(load.node)}")
             self.place(load.node)
             if not isinstance(load.law, LAWS):
-                raise ValueError(f"{type(load).__name__}.law must be one of "
+                raise BadInput(f"{type(load).__name__}.law must be one of "
                                  f"{', '.join(t.__name__ for t in LAWS)}, got {type(load.law).__name__}")
         for mass in self.point_masses:
             self.place(mass.where)
         if self.initial_motion is not None and not isinstance(self.initial_motion, RigidMotion):
-            raise ValueError(f"initial_motion must be None or a RigidMotion, got {type(self.initial_motion).__name__}")
+            raise BadInput(f"initial_motion must be None or a RigidMotion, got {type(self.initial_motion).__name__}")
         self._check_initial_motion()
         check_redundant_joints(self)
         for k, out in enumerate(self.outputs):
             try:
                 check_output(self, out)
             except ValueError as error:
-                raise ValueError(f"outputs[{k}] ({type(out).__name__}): {error}") from None
+                raise BadInput(f"outputs[{k}] ({type(out).__name__}): {error}") from None
         out_names = [o.name for o in self.outputs]
         if len(set(out_names)) != len(out_names):
-            raise ValueError(f"output names must be unique, got {checks.shown(out_names)}")
+            raise BadInput(f"output names must be unique, got {checks.shown(out_names)}")
 
     def _check_coincide(self, k: int, joint, a, b) -> None:
         """ValueError unless the places ``a`` and ``b`` of ``joints[k]`` coincide in the reference
         configuration and lie on different parts."""
         if isinstance(a, BodyPoint) and isinstance(b, BodyPoint) and a.body == b.body:
-            raise ValueError(f"joints[{k}] ({type(joint).__name__}) joins two points of the same body {a.body!r}")
+            raise BadInput(f"joints[{k}] ({type(joint).__name__}) joins two points of the same body {a.body!r}")
         pa, pb = self.position(a), self.position(b)
         if not np.allclose(pa, pb, rtol=0.0, atol=1e-12 * (1.0 + np.abs(pa).max())):
             what = "pinned" if isinstance(joint, Pin) else "clamped"
             noun = "nodes" if isinstance(a, NodeRef) and isinstance(b, NodeRef) else "places"
-            raise ValueError(f"{what} {noun} {a} and {b} must coincide, they are at "
+            raise BadInput(f"{what} {noun} {a} and {b} must coincide, they are at "
                              f"{tuple(map(float, pa))} and {tuple(map(float, pb))}")
 
     def _check_initial_motion(self) -> None:
@@ -342,7 +343,7 @@ class Mechanism(Specification):
                     drive = float(evaluate(joint.angle, 0.0, 1)) if joint.angle is not None else 0.0
                     wrong = max(wrong, np.abs(rate[2:] - drive * np.array([-slope[1], slope[0]])).max())
             if wrong > scale:
-                raise ValueError(f"the initial motion does not fit joints[{k}] ({type(joint).__name__} at "
+                raise BadInput(f"the initial motion does not fit joints[{k}] ({type(joint).__name__} at "
                                  f"{place}): a driven joint's law must start at the rate of the initial "
                                  f"motion (0 from rest), and a rotation's center lie on the fixed places")
 
@@ -351,23 +352,23 @@ class Mechanism(Specification):
         for b in self.beams:
             if b.name == name:
                 return b
-        raise ValueError(f"unknown beam {name!r}; beams are {[b.name for b in self.beams]}")
+        raise BadInput(f"unknown beam {name!r}; beams are {[b.name for b in self.beams]}")
 
     def body(self, name: str) -> RigidBody:
         """The rigid body called ``name``."""
         for b in self.bodies:
             if b.name == name:
                 return b
-        raise ValueError(f"unknown body {name!r}; bodies are {[b.name for b in self.bodies] or 'none'}")
+        raise BadInput(f"unknown body {name!r}; bodies are {[b.name for b in self.bodies] or 'none'}")
 
     def node(self, ref: NodeRef) -> NodeRef:
         """``ref`` with a non-negative index, checked against the mesh."""
         if not isinstance(ref, NodeRef):
-            raise ValueError(f"a beam node (NodeRef) was expected, got {ref!r}")
+            raise BadInput(f"a beam node (NodeRef) was expected, got {ref!r}")
         n = self.beam(ref.beam).beam.elements
         index = ref.index + n + 1 if ref.index < 0 else ref.index
         if not 0 <= index <= n:
-            raise ValueError(f"node index {checks.shown(ref.index)} out of range for beam {ref.beam!r} "
+            raise BadInput(f"node index {checks.shown(ref.index)} out of range for beam {ref.beam!r} "
                              f"with {n} elements (allowed {-(n + 1)} .. {n})")
         return NodeRef(ref.beam, index)
 
@@ -381,7 +382,7 @@ class Mechanism(Specification):
         elif isinstance(where, (BodyPoint, BodyRef)):
             self.body(where.body)
         else:
-            raise ValueError(f"a place must be a NodeRef, BeamPoint or BodyPoint, got {where!r}")
+            raise BadInput(f"a place must be a NodeRef, BeamPoint or BodyPoint, got {where!r}")
         return where
 
     def state_of(self, where):

@@ -74,6 +74,7 @@ import os
 from collections.abc import Sequence
 from dataclasses import MISSING, fields
 
+from ..errors import BadInput
 from ..runtime import path_checks
 from . import checks
 from .bodies import PointMass, RigidBody
@@ -183,7 +184,7 @@ def read_model(path: str | os.PathLike, assignments: Sequence[str] = ()) -> Mode
     with open(path, "rb") as fh:
         raw = fh.read(MAX_FILE_BYTES + 1)
     if len(raw) > MAX_FILE_BYTES:
-        raise ValueError(f"{checks.shown(os.fspath(path), checks.PATH_SHOWN)}: larger than {MAX_FILE_BYTES} bytes, "
+        raise BadInput(f"{checks.shown(os.fspath(path), checks.PATH_SHOWN)}: larger than {MAX_FILE_BYTES} bytes, "
                          f"the most a mechanism file may have")
     return parse_model(raw.decode("utf-8", errors="replace"), os.fspath(path), assignments)
 
@@ -193,7 +194,7 @@ def _tomllib():
     try:
         import tomllib
     except ModuleNotFoundError:
-        raise ValueError("reading a mechanism file needs Python 3.11 or later (tomllib)") from None
+        raise BadInput("reading a mechanism file needs Python 3.11 or later (tomllib)") from None
     return tomllib
 
 
@@ -204,15 +205,15 @@ def parse_model(text: str, source: str = "<text>", assignments=()) -> ModelFile:
         check_nesting(text)
         data = tomllib.loads(text)
     except tomllib.TOMLDecodeError as error:
-        raise ValueError(f"{source}: TOML syntax error: {error}") from None
+        raise BadInput(f"{source}: TOML syntax error: {error}") from None
     except ValueError as error:
-        raise ValueError(f"{source}: {error}") from None
+        raise BadInput(f"{source}: {error}") from None
     try:
         for assignment in assignments:
             assign(data, assignment)
         return decode(data)
     except ValueError as error:
-        raise ValueError(f"{source}: {error}") from None
+        raise BadInput(f"{source}: {error}") from None
 
 
 def assign(data: dict, text: str) -> None:
@@ -226,7 +227,7 @@ def assign(data: dict, text: str) -> None:
     key_path, sep, value = text.partition("=")
     key_path, value = key_path.strip(), value.strip()
     if not sep or not key_path or not value:
-        raise ValueError(f"--set expects KEY.PATH=VALUE, got {checks.shown(text)}")
+        raise BadInput(f"--set expects KEY.PATH=VALUE, got {checks.shown(text)}")
     steps = _steps(key_path)
     tomllib = _tomllib()
     check_nesting(value, f"--set {checks.cut(key_path)}: ")
@@ -238,16 +239,16 @@ def assign(data: dict, text: str) -> None:
     node, where = data, ""
     for step, following in zip(steps, steps[1:] + [None]):
         if not isinstance(node, list if isinstance(step, int) else dict):
-            raise ValueError(f"--set {checks.cut(key_path)}: {where or 'the file'} is not a "
+            raise BadInput(f"--set {checks.cut(key_path)}: {where or 'the file'} is not a "
                              f"{'list' if isinstance(step, int) else 'table'}")
         if isinstance(step, int) and not -len(node) <= step < len(node):
-            raise ValueError(f"--set {checks.cut(key_path)}: {where} has {len(node)} entries, no [{step}]")
+            raise BadInput(f"--set {checks.cut(key_path)}: {where} has {len(node)} entries, no [{step}]")
         if following is None:
             node[step] = value
         elif node is data:
             node = node.setdefault(step, [] if isinstance(following, int) else {})
         elif isinstance(node, dict) and step not in node:
-            raise ValueError(f"--set {checks.cut(key_path)}: {where} has no key {checks.shown(step)}; "
+            raise BadInput(f"--set {checks.cut(key_path)}: {where} has no key {checks.shown(step)}; "
                              f"it has {checks.cut(', '.join(map(str, node)))}")
         else:
             node = node[step]
@@ -263,10 +264,10 @@ def _steps(key_path: str) -> list:
             steps.append(name)
         for index in indices:
             if not index.endswith("]") or not index[:-1].lstrip("-").isdigit():
-                raise ValueError(f"--set {checks.cut(key_path)}: a list index is [N], got [{checks.cut(index)}")
+                raise BadInput(f"--set {checks.cut(key_path)}: a list index is [N], got [{checks.cut(index)}")
             steps.append(int(index[:-1]))
         if not name and (not indices or not steps):
-            raise ValueError(f"--set {checks.cut(key_path)}: empty key")
+            raise BadInput(f"--set {checks.cut(key_path)}: empty key")
     return steps
 
 
@@ -283,10 +284,10 @@ def decode(data: dict) -> ModelFile:
     """A :class:`ModelFile` from a file's parsed data; ValueError naming the key path of the problem."""
     _known_keys(data, TOP_KEYS, "", "a mechanism file")
     if "beams" not in data:
-        raise ValueError("beams: missing: a mechanism needs at least one [beams.NAME] table")
+        raise BadInput("beams: missing: a mechanism needs at least one [beams.NAME] table")
     beams = _table(data["beams"], "beams")
     if not beams:
-        raise ValueError("beams: a mechanism needs at least one [beams.NAME] table")
+        raise BadInput("beams: a mechanism needs at least one [beams.NAME] table")
     placed = tuple(_beam(name, table, _join("beams", name)) for name, table in beams.items())
     bodies = tuple(_body(name, table, _join("bodies", name)) for name, table in _table(data.get("bodies", {}),
                                                                                        "bodies").items())
@@ -300,7 +301,7 @@ def decode(data: dict) -> ModelFile:
     names = [o.name for o in items["outputs"]]
     for k, name in enumerate(names):
         if name in names[:k]:
-            raise ValueError(f"outputs[{k}].name: another output is called {checks.shown(name)}")
+            raise BadInput(f"outputs[{k}].name: another output is called {checks.shown(name)}")
     motion = data.get("initial_motion")
     motion = None if motion is None else reader.construct(RigidMotion, motion, "initial_motion")
     gravity = _vector(data.get("gravity", [0.0, 0.0]), "gravity")
@@ -311,7 +312,7 @@ def decode(data: dict) -> ModelFile:
                          **items)
     except ValueError as error:   # named by its key path where the message does not name it
         named = str(error).startswith(("outputs[", "joints[", "loads[", "redundant joints", "beams"))
-        raise ValueError(str(error) if named else f"{'initial_motion' if motion is not None else 'joints'}: "
+        raise BadInput(str(error) if named else f"{'initial_motion' if motion is not None else 'joints'}: "
                                                   f"{error}") from None
     return ModelFile(mech, **{f"default_{k}": _build(checks.positive, dict(name=k, value=_number(v, _join("run", k))),
                                                      _join("run", k)) for k, v in run.items()})
@@ -321,7 +322,7 @@ def _known_keys(table: dict, allowed, path: str, what: str) -> None:
     """ValueError naming the first key of ``table`` not in ``allowed``."""
     for key in table:
         if key not in allowed:
-            raise ValueError(f"{_join(path, key)}: unknown key in {what}; allowed: {', '.join(allowed)}")
+            raise BadInput(f"{_join(path, key)}: unknown key in {what}; allowed: {', '.join(allowed)}")
 
 
 def _beam(name: str, table, path: str) -> PlacedBeam:
@@ -346,51 +347,51 @@ def _build(cls, kwargs: dict, path: str):
     try:
         return cls(**kwargs)
     except ValueError as error:
-        raise ValueError(f"{path}: {error}") from None
+        raise BadInput(f"{path}: {error}") from None
 
 
 def _table(value, path: str) -> dict:
     """``value`` if it is a table, else ValueError."""
     if not isinstance(value, dict):
-        raise ValueError(f"{path}: must be a table, got {checks.shown(value)}")
+        raise BadInput(f"{path}: must be a table, got {checks.shown(value)}")
     return value
 
 
 def _number(value, path: str) -> float:
     """``value`` as float if it is a number (not a boolean), else ValueError."""
     if isinstance(value, bool) or not isinstance(value, (int, float)):
-        raise ValueError(f"{path}: must be a number, got {checks.shown(value)}")
+        raise BadInput(f"{path}: must be a number, got {checks.shown(value)}")
     try:
         return float(value)
     except OverflowError:        # an integer beyond the floats
-        raise ValueError(f"{path}: must be a number of at most about 1.8e308, got {checks.shown(value)}") from None
+        raise BadInput(f"{path}: must be a number of at most about 1.8e308, got {checks.shown(value)}") from None
 
 
 def _integer(value, path: str) -> int:
     """``value`` if it is an integer (not a boolean), else ValueError."""
     if isinstance(value, bool) or not isinstance(value, int):
-        raise ValueError(f"{path}: must be an integer, got {checks.shown(value)}")
+        raise BadInput(f"{path}: must be an integer, got {checks.shown(value)}")
     return value
 
 
 def _string(value, path: str) -> str:
     """``value`` if it is a string, else ValueError."""
     if not isinstance(value, str):
-        raise ValueError(f"{path}: must be a string, got {checks.shown(value)}")
+        raise BadInput(f"{path}: must be a string, got {checks.shown(value)}")
     return value
 
 
 def _list(value, path: str) -> list:
     """``value`` if it is a list (array), else ValueError."""
     if not isinstance(value, list):
-        raise ValueError(f"{path}: must be a list, got {checks.shown(value)}")
+        raise BadInput(f"{path}: must be a list, got {checks.shown(value)}")
     return value
 
 
 def _vector(value, path: str) -> tuple:
     """``value`` as a pair of floats if it is a list of two numbers, else ValueError."""
     if not isinstance(value, list) or len(value) != 2:
-        raise ValueError(f"{path}: must be a pair [x, y] of numbers, got {checks.shown(value)}")
+        raise BadInput(f"{path}: must be a pair [x, y] of numbers, got {checks.shown(value)}")
     return tuple(_number(v, f"{path}[{i}]") for i, v in enumerate(value))
 
 
@@ -416,11 +417,11 @@ class _Reader:
         label, classes = KINDS[kind]
         table = dict(_table(table, path))
         if "type" not in table:
-            raise ValueError(f"{path}: missing key 'type' (the {label} type: {_names(classes)})")
+            raise BadInput(f"{path}: missing key 'type' (the {label} type: {_names(classes)})")
         name = table.pop("type")
         by_name = {cls.__name__: cls for cls in classes}
         if not isinstance(name, str) or name not in by_name:
-            raise ValueError(f"{path}.type: unknown {label} type {checks.shown(name)}; one of {_names(classes)}")
+            raise BadInput(f"{path}.type: unknown {label} type {checks.shown(name)}; one of {_names(classes)}")
         return self.construct(by_name[name], table, path)
 
     def construct(self, cls, table, path: str):
@@ -429,7 +430,7 @@ class _Reader:
         _known_keys(table, [f.name for f in fields(cls)], path, cls.__name__)
         for f in fields(cls):
             if f.name not in table and f.default is MISSING and f.default_factory is MISSING:
-                raise ValueError(f"{_join(path, f.name)}: missing ({cls.__name__} needs "
+                raise BadInput(f"{_join(path, f.name)}: missing ({cls.__name__} needs "
                                  f"{', '.join(g.name for g in fields(cls) if g.default is MISSING)})")
         kwargs = {f.name: self.value(f, table[f.name], _join(path, f.name)) for f in fields(cls) if f.name in table}
         return _build(cls, kwargs, path)
@@ -458,15 +459,15 @@ class _Reader:
         if cls not in allowed:
             forms = {NodeRef: "a node { beam = NAME, index = N }", BeamPoint: "a point { beam = NAME, fraction = F }",
                      BodyPoint: "a body point { body = NAME, local = [X, Y] }"}
-            raise ValueError(f"{path}: must be {' or '.join(forms[c] for c in allowed)}")
+            raise BadInput(f"{path}: must be {' or '.join(forms[c] for c in allowed)}")
         place = self.construct(cls, table, path)
         if cls is BodyPoint:
             if place.body not in {b.name for b in self.frame.bodies}:
-                raise ValueError(f"{path}.body: no body named {place.body!r}; bodies are "
+                raise BadInput(f"{path}.body: no body named {place.body!r}; bodies are "
                                  f"{', '.join(b.name for b in self.frame.bodies) or 'none'}")
             return place
         if place.beam not in {b.name for b in self.frame.beams}:
-            raise ValueError(f"{path}.beam: no beam named {checks.shown(place.beam)}; beams are "
+            raise BadInput(f"{path}.beam: no beam named {checks.shown(place.beam)}; beams are "
                              f"{checks.cut(', '.join(b.name for b in self.frame.beams))}")
         if cls is NodeRef:
             _build(self.frame.node, dict(ref=place), _join(path, "index"))

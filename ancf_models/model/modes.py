@@ -3,6 +3,8 @@ from __future__ import annotations
 
 import numpy as np
 
+from ..errors import BadInput
+
 
 def bending_frequencies(reference: np.ndarray, omega: np.ndarray, shapes: np.ndarray, count: int) -> np.ndarray:
     """The ``count`` lowest of the angular frequencies ``omega`` (rad/s) whose modes move the
@@ -16,7 +18,7 @@ def bending_frequencies(reference: np.ndarray, omega: np.ndarray, shapes: np.nda
     ``count`` are found.
     """
     if not isinstance(count, (int, np.integer)) or count < 1:
-        raise ValueError(f"count must be an integer >= 1, got {count!r}")
+        raise BadInput(f"count must be an integer >= 1, got {count!r}")
     along = reference[:, 2:] / np.linalg.norm(reference[:, 2:], axis=1, keepdims=True)
     across = np.stack([-along[:, 1], along[:, 0]], axis=1)
     transverse = np.einsum("nc,ncm->nm", across, shapes[:, :2]) ** 2
@@ -24,5 +26,5 @@ def bending_frequencies(reference: np.ndarray, omega: np.ndarray, shapes: np.nda
     bending = (transverse.sum(axis=0) > axial) & (omega > 1e-6 * omega.max())
     found = omega[bending][:count]
     if len(found) < count:
-        raise ValueError(f"count: the mechanism has only {len(found)} bending modes")
+        raise BadInput(f"count: the mechanism has only {len(found)} bending modes")
     return found

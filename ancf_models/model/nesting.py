@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import re
 
+from ..errors import BadInput
 from .input_limits import MAX_NESTING
 
 #: What check_nesting looks at: TOML's comments and strings (whose brackets do not nest), brackets.
@@ -28,7 +29,7 @@ def check_nesting(text: str, prefix: str = "") -> None:
             depth += 1
             if depth > MAX_NESTING:
                 line = text.count("\n", 0, token.start()) + 1
-                raise ValueError(f"{prefix}line {line}: arrays and tables nested deeper than {MAX_NESTING}, "
+                raise BadInput(f"{prefix}line {line}: arrays and tables nested deeper than {MAX_NESTING}, "
                                  f"the most a mechanism file may nest")
         elif bracket in ("]", "}"):
             depth = max(0, depth - 1)

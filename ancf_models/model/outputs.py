@@ -15,6 +15,7 @@ from typing import TYPE_CHECKING, Mapping
 
 import numpy as np
 
+from ..errors import BadInput
 from . import checks
 from .bodies import angular_rate, frame_point
 from .input_limits import MAX_NAME
@@ -24,6 +25,15 @@ from .values import Value
 
 if TYPE_CHECKING:
     from .mechanism import Mechanism
+
+
+class Output(Value):
+    """The base of every output: a ``name`` and a ``unit`` (fields of each output), ``nodes(mech)``
+    (the states it reads) and ``evaluate(mech, q)``; :attr:`uses_velocities` says whether it
+    reads rates too (then ``evaluate(mech, q, v)``)."""
+
+    #: Whether the output reads the rates of its states (:class:`AngularVelocity`).
+    uses_velocities = False
 
 
 def _as_node(mech: Mechanism, where):
@@ -60,7 +70,7 @@ def place_states(mech: Mechanism, where) -> list:
     return [start, end]
 
 
-class ChordAngle(Value):
+class ChordAngle(Output):
     """Direction (rad) of the chord from ``start`` to ``end``: ``atan2`` of the chord,
     unwrapped continuously in time (counter-clockwise positive, so a pendulum
     released along +x falls to negative angles)."""
@@ -78,7 +88,7 @@ class ChordAngle(Value):
         return np.unwrap(np.arctan2(d[:, 1], d[:, 0]))
 
 
-class TransverseDeflection(Value):
+class TransverseDeflection(Output):
     """Transverse deformation (m) of ``tip`` in a frame attached at node ``base``:
     ``(r_tip - r_base) · n0`` with ``n0 = k x t0`` and ``t0`` the unit slope at
     ``base``; positive to the left of the slope direction.  This is the
@@ -108,7 +118,7 @@ class AxialDisplacement(TransverseDeflection):
         return _along_base(mech, self.base, self.tip, q) - _along_base(mech, self.base, self.tip, reference)[0]
 
 
-class SlopeAngle(Value):
+class SlopeAngle(Output):
     """Direction (rad) of the slope at ``node``: ``atan2`` of ``r'``, unwrapped continuously
     in time (counter-clockwise positive); e.g. the angle of a driven hub."""
 
@@ -137,7 +147,7 @@ def _along_base(mech, base, tip, q) -> np.ndarray:
     return d[:, 0] * t0[:, 0] + d[:, 1] * t0[:, 1]
 
 
-class ChordDeflection(Value):
+class ChordDeflection(Output):
     """Signed distance (m) of ``point`` from the chord from ``start`` to ``end``,
     positive to the left of the chord direction (``start`` towards ``end``)."""
 
@@ -158,7 +168,7 @@ class ChordDeflection(Value):
         return (chord[:, 0] * rel[:, 1] - chord[:, 1] * rel[:, 0]) / np.linalg.norm(chord, axis=1)
 
 
-class Coordinate(Value):
+class Coordinate(Output):
     """Absolute coordinate ``axis`` (0: x, 1: y) of a node, beam point or body point (m)."""
 
     name: str
@@ -168,7 +178,7 @@ class Coordinate(Value):
 
     def __post_init__(self):
         if self.axis not in (0, 1):
-            raise ValueError(f"axis must be 0 (x) or 1 (y), got {self.axis!r}")
+            raise BadInput(f"axis must be 0 (x) or 1 (y), got {self.axis!r}")
 
     def nodes(self, mech: Mechanism) -> list:
         return place_states(mech, self.where)
@@ -177,7 +187,7 @@ class Coordinate(Value):
         return point_history(mech, self.where, q)[:, self.axis].copy()
 
 
-class Displacement(Value):
+class Displacement(Output):
     """Displacement (m) along ``axis`` (0: x, 1: y) of a node, beam point or body point from
     its reference position."""
 
@@ -198,7 +208,7 @@ class Displacement(Value):
         return moved[:, self.axis] - rest[0, self.axis]
 
 
-class BodyAngle(Value):
+class BodyAngle(Output):
     """Angle (rad) of rigid body ``body``: the direction of its frame's x axis from +x,
     unwrapped continuously in time (counter-clockwise positive; it starts at the body's
     ``angle``)."""
@@ -215,7 +225,7 @@ class BodyAngle(Value):
         return np.unwrap(np.arctan2(frame[:, 3], frame[:, 2]))
 
 
-class AngularVelocity(Value):
+class AngularVelocity(Output):
     """Angular velocity (rad/s, counter-clockwise positive) of rigid body ``body``; read from
     the rates an engine reports (``uses_velocities``)."""
 
@@ -234,9 +244,10 @@ class AngularVelocity(Value):
         return angular_rate(q[ref], v[ref])
 
 
-def needs_velocities(outputs) -> bool:
-    """Whether any of ``outputs`` reads rates (``uses_velocities``), so that a run must report them."""
-    return any(getattr(o, "uses_velocities", False) for o in outputs)
+def rate_outputs(outputs) -> list:
+    """The names of the outputs among ``outputs`` that read rates (:attr:`Output.uses_velocities`),
+    whose run must report them."""
+    return [o.name for o in outputs if o.uses_velocities]
 
 
 def evaluate_outputs(mech: Mechanism, outputs, q: Mapping, v: Mapping | None = None) -> dict:
@@ -244,9 +255,9 @@ def evaluate_outputs(mech: Mechanism, outputs, q: Mapping, v: Mapping | None = N
     outputs that read them, their rates ``v`` (ValueError if those are missing)."""
     values = {}
     for out in outputs:
-        if getattr(out, "uses_velocities", False):
+        if out.uses_velocities:
             if v is None:
-                raise ValueError(f"output {out.name!r} needs the rates of {out.nodes(mech)}; none were reported")
+                raise BadInput(f"output {out.name!r} needs the rates of {out.nodes(mech)}; none were reported")
             values[out.name] = out.evaluate(mech, q, v)
         else:
             values[out.name] = out.evaluate(mech, q)
@@ -262,9 +273,9 @@ def check_output(mech: Mechanism, out) -> None:
     characters), places that are nodes or points of its beams and bodies, a body that exists, a
     chord whose ends are apart."""
     if not isinstance(out.name, str) or not 0 < len(out.name) <= MAX_NAME:
-        raise ValueError(f"name must be a string of 1 to {MAX_NAME} characters, got {checks.shown(out.name)}")
+        raise BadInput(f"name must be a string of 1 to {MAX_NAME} characters, got {checks.shown(out.name)}")
     if not isinstance(out.unit, str):
-        raise ValueError(f"unit must be a string, got {checks.shown(out.unit)}")
+        raise BadInput(f"unit must be a string, got {checks.shown(out.unit)}")
     for f in fields(out):
         if f.name == "body":
             mech.body(out.body)
@@ -273,7 +284,7 @@ def check_output(mech: Mechanism, out) -> None:
         place = getattr(out, f.name)
         allowed = (NodeRef,) if f.type == "NodeRef" else (NodeRef, BeamPoint, BodyPoint)
         if not isinstance(place, allowed):
-            raise ValueError(f"{f.name} must be a {' or a '.join(t.__name__ for t in allowed)}, "
+            raise BadInput(f"{f.name} must be a {' or a '.join(t.__name__ for t in allowed)}, "
                              f"got {checks.shown(place)}")
         mech.place(place)
     if isinstance(out, (ChordAngle, ChordDeflection)):   # a chord from start to end: it needs a length
@@ -282,7 +293,7 @@ def check_output(mech: Mechanism, out) -> None:
                      for ref in place_states(mech, end)}
         a, b = (point_history(mech, end, reference)[0] for end in (out.start, out.end))
         if ends[0] == ends[1] or np.hypot(*(b - a)) <= 1e-12 * (1.0 + np.abs(a).max()):
-            raise ValueError(f"start and end are at one place ({ends[0]}, {ends[1]}): the chord between them "
+            raise BadInput(f"start and end are at one place ({ends[0]}, {ends[1]}): the chord between them "
                              f"has no direction")
 
 
@@ -303,7 +314,7 @@ def select(mech: Mechanism, names) -> tuple:
     picked = []
     for name in names:
         if name not in known:
-            raise ValueError(f"unknown output {name!r}; outputs are {sorted(known)}")
+            raise BadInput(f"unknown output {name!r}; outputs are {sorted(known)}")
         picked.append(known[name])
     return tuple(picked)
 

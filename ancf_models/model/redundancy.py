@@ -15,6 +15,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from ..errors import BadInput
 from .joints import joined
 from .refs import NodeRef
 
@@ -50,10 +51,10 @@ def check_redundant_joints(mechanism) -> None:
             continue
         a, b = mechanism.node(joint.node_a), mechanism.node(joint.node_b)
         if a == b:
-            raise ValueError(f"{_describe(joints, k)} pins a node to itself: remove it")
+            raise BadInput(f"{_describe(joints, k)} pins a node to itself: remove it")
         ra, rb = root(a), root(b)
         if ra == rb:
-            raise ValueError(f"redundant joints: {_describe(joints, k)} joins nodes already joined by "
+            raise BadInput(f"redundant joints: {_describe(joints, k)} joins nodes already joined by "
                              f"{', '.join(_describe(joints, i) for i in members[ra])}: remove one")
         parent[rb] = ra
         members[ra] = members.pop(ra, []) + members.pop(rb, []) + [k]
@@ -72,6 +73,6 @@ def check_redundant_joints(mechanism) -> None:
         for direction in directions:
             if len(rows) == 2 or (rows and abs(rows[0][1][0] * direction[1] - rows[0][1][1] * direction[0]) < 1e-9):
                 others = sorted({i for i, _ in rows} | set(members.get(group, [])))
-                raise ValueError(f"redundant joints: {_describe(joints, k)} fixes a direction of a position already "
+                raise BadInput(f"redundant joints: {_describe(joints, k)} fixes a direction of a position already "
                                  f"fixed by {', '.join(_describe(joints, i) for i in others)}: remove one")
             rows.append((k, direction))

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import numbers
 
+from ..errors import BadInput
 from . import checks
 from .values import Value
 
@@ -17,7 +18,7 @@ class NodeRef(Value):
     def __post_init__(self):
         _check_beam_name(self.beam)
         if isinstance(self.index, bool) or not isinstance(self.index, numbers.Integral):
-            raise ValueError(f"index must be an integer (a node of the beam, -1: the last), "
+            raise BadInput(f"index must be an integer (a node of the beam, -1: the last), "
                              f"got {checks.shown(self.index)}")
         object.__setattr__(self, "index", int(self.index))
 
@@ -32,7 +33,7 @@ class BeamPoint(Value):
         _check_beam_name(self.beam)
         f = checks.real("fraction", self.fraction)
         if not 0.0 <= f <= 1.0:
-            raise ValueError(f"fraction must lie in [0, 1], got {checks.shown(self.fraction)}")
+            raise BadInput(f"fraction must lie in [0, 1], got {checks.shown(self.fraction)}")
         object.__setattr__(self, "fraction", f)
 
 
@@ -65,7 +66,7 @@ def _check_beam_name(name) -> None:
 
 def _check_name(field: str, part: str, name) -> None:
     if not isinstance(name, str) or not name:
-        raise ValueError(f"{field} must be a {part}'s name (a non-empty string), got {checks.shown(name)}")
+        raise BadInput(f"{field} must be a {part}'s name (a non-empty string), got {checks.shown(name)}")
 
 
 #: What a load or an output may act at.

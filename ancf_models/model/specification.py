@@ -11,6 +11,7 @@ from __future__ import annotations
 
 from typing import TYPE_CHECKING
 
+from ..errors import BadInput
 from .values import Value
 
 if TYPE_CHECKING:
@@ -64,5 +65,5 @@ def mechanism_of(spec: Specification) -> Mechanism:
     """The mechanism of ``spec`` (a :class:`Specification`: a model, a file's model, a Mechanism);
     ValueError for anything else."""
     if not isinstance(spec, Specification):
-        raise ValueError(f"spec must be a Mechanism or a model specification, got {type(spec).__name__}")
+        raise BadInput(f"spec must be a Mechanism or a model specification, got {type(spec).__name__}")
     return spec.mechanism()

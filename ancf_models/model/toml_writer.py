@@ -4,6 +4,8 @@ from __future__ import annotations
 
 import numbers
 
+from ..errors import BadInput
+
 
 def toml_lines(table: dict, prefix: str = "") -> list:
     """TOML lines of ``table``: plain values as ``key = value``, then non-empty dicts of
@@ -49,4 +51,4 @@ def toml_value(value) -> str:
         return "[" + ", ".join(toml_value(v) for v in value) + "]"
     if isinstance(value, dict):
         return "{ " + ", ".join(f"{toml_key(k)} = {toml_value(v)}" for k, v in value.items()) + " }"
-    raise ValueError(f"cannot write {type(value).__name__} {value!r} to TOML")
+    raise BadInput(f"cannot write {type(value).__name__} {value!r} to TOML")

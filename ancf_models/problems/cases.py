@@ -5,6 +5,7 @@ One registry, :data:`CASES`, read by ``validate``, ``bench``, ``stress``,
 """
 from __future__ import annotations
 
+from ..errors import BadInput
 from ..model.specification import Specification
 from ..model.values import Value
 from .hub import HubBeam
@@ -77,7 +78,7 @@ def case(name: str) -> NamedCase:
     for c in CASES:
         if c.name == name:
             return c
-    raise ValueError(f"case must be one of {', '.join(CASE_NAMES)}, got {name!r}")
+    raise BadInput(f"case must be one of {', '.join(CASE_NAMES)}, got {name!r}")
 
 
 def case_of(spec: Specification) -> NamedCase:
@@ -86,4 +87,4 @@ def case_of(spec: Specification) -> NamedCase:
     for c in CASES:
         if spec.name == c.spec.name:
             return c
-    raise ValueError(f"no named case is a {type(spec).__name__}; the cases are {', '.join(CASE_NAMES)}")
+    raise BadInput(f"no named case is a {type(spec).__name__}; the cases are {', '.join(CASE_NAMES)}")

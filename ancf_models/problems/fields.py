@@ -3,6 +3,7 @@ from __future__ import annotations
 
 import dataclasses
 
+from ..errors import BadInput
 from ..model import checks
 from ..model.mechanism import Beam
 
@@ -24,11 +25,11 @@ def parse_assignment(text: str) -> tuple:
     name, sep, value = text.partition("=")
     name, value = name.strip(), value.strip()
     if not sep or not name or not value:
-        raise ValueError(f"--set expects NAME=VALUE, got {checks.shown(text)}")
+        raise BadInput(f"--set expects NAME=VALUE, got {checks.shown(text)}")
     try:
         number = float(value)
     except ValueError:
-        raise ValueError(f"--set {checks.shown(name)}: value must be a number, got {checks.shown(value)}") from None
+        raise BadInput(f"--set {checks.shown(name)}: value must be a number, got {checks.shown(value)}") from None
     return name, number
 
 
@@ -39,7 +40,7 @@ def with_fields(spec, assignments: dict):
     nested: dict[str, dict[str, float]] = {}
     for name, value in assignments.items():
         if name not in allowed:
-            raise ValueError(f"unknown field {checks.shown(name)} for {type(spec).__name__}; "
+            raise BadInput(f"unknown field {checks.shown(name)} for {type(spec).__name__}; "
                              f"allowed: {', '.join(allowed)}")
         if "." in name:
             beam, attr = name.split(".", 1)

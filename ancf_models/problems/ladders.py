@@ -21,6 +21,7 @@ from typing import Callable
 
 import numpy as np
 
+from ..errors import BadInput
 from ..model.specification import Specification
 from ..model.values import Value
 from ..settings import RunSettings
@@ -44,9 +45,9 @@ class Ladder(Value):
     def __post_init__(self):
         meshes, steps = tuple(int(m) for m in self.meshes), tuple(float(h) for h in self.steps)
         if len(meshes) < 2 or any(b != 2 * a for a, b in zip(meshes, meshes[1:])) or meshes[0] < 1:
-            raise ValueError(f"meshes must be at least two factors >= 1, each twice the last, got {self.meshes!r}")
+            raise BadInput(f"meshes must be at least two factors >= 1, each twice the last, got {self.meshes!r}")
         if steps and (len(steps) < 2 or any(abs(b - a / 2) > 1e-12 * a for a, b in zip(steps, steps[1:]))):
-            raise ValueError(f"steps must be at least two, each half the last, got {self.steps!r}")
+            raise BadInput(f"steps must be at least two, each half the last, got {self.steps!r}")
         object.__setattr__(self, "meshes", meshes)
         object.__setattr__(self, "steps", steps)
 
@@ -87,7 +88,7 @@ class ConvergeCase(Value):
             try:
                 RunSettings(t_end=self.t_end, step=step, sample=self.sample)
             except ValueError as error:
-                raise ValueError(f"converge case {self.name!r}: {error}") from None
+                raise BadInput(f"converge case {self.name!r}: {error}") from None
 
     @property
     def static(self) -> bool:
@@ -108,7 +109,7 @@ def _named(name: str, ladder: Ladder, quick: Ladder, sample: float) -> ConvergeC
 def _four_bar() -> Specification:
     """The four-bar of ``examples/four_bar.toml`` (ValueError outside a source checkout)."""
     if not FOUR_BAR.is_file():
-        raise ValueError(f"the four-bar case reads {FOUR_BAR}, which only a source checkout has")
+        raise BadInput(f"the four-bar case reads {FOUR_BAR}, which only a source checkout has")
     from ..model.mechanism_files import read_model
 
     return read_model(FOUR_BAR)
@@ -167,4 +168,4 @@ def converge_case(name: str) -> ConvergeCase:
     for c in CONVERGE:
         if c.name == name:
             return c
-    raise ValueError(f"case must be one of {', '.join(CONVERGE_NAMES)}, got {name!r}")
+    raise BadInput(f"case must be one of {', '.join(CONVERGE_NAMES)}, got {name!r}")

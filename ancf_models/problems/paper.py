@@ -10,6 +10,7 @@ from __future__ import annotations
 import dataclasses
 from dataclasses import field
 
+from ..errors import BadInput
 from ..model import checks
 from ..model.laws import Constant, ExponentialRise, Piecewise
 from ..model.mechanism import (
@@ -158,7 +159,7 @@ class SliderCrank(Specification):
     def __post_init__(self):
         for name in ("crank", "rod"):
             if not isinstance(getattr(self, name), Beam):
-                raise ValueError(f"{name} must be a Beam, got {getattr(self, name)!r}")
+                raise BadInput(f"{name} must be a Beam, got {getattr(self, name)!r}")
         checks.one_of("moment", self.moment, MOMENT_LAWS)
         object.__setattr__(self, "moment_amplitude", checks.real("moment_amplitude", self.moment_amplitude))
         object.__setattr__(self, "moment_time_constant",

@@ -20,6 +20,7 @@ import math
 
 import numpy as np
 
+from ..errors import BadInput
 from ..model import laws
 from ..model.mechanism import Clamp, Mechanism, Moment, Pin, PinToGround, PointForce, Slider, SpringDamper
 from ..model.refs import BeamPoint, NodeRef
@@ -135,7 +136,7 @@ def _constraints(bars: _Bars, q, v, t):
 def _node(where) -> NodeRef:
     """``where``, a beam node (the limit has no rigid bodies: :func:`rigid_limit` refuses them)."""
     if not isinstance(where, NodeRef):
-        raise ValueError(f"the rigid-body limit joins beam nodes only, got {where!r}")
+        raise BadInput(f"the rigid-body limit joins beam nodes only, got {where!r}")
     return where
 
 
@@ -182,7 +183,7 @@ def rigid_limit(mechanism: Mechanism, times, rtol: float = 1e-10) -> dict:
     from scipy.integrate import solve_ivp  # only here: importing scipy.integrate is slow
 
     if mechanism.bodies or mechanism.point_masses:
-        raise ValueError("the rigid-body limit takes mechanisms of beams only, without rigid bodies or point masses")
+        raise BadInput("the rigid-body limit takes mechanisms of beams only, without rigid bodies or point masses")
     times = np.asarray(times, dtype=float)
     bars = _Bars(mechanism)
     q0, v0 = bars.initial()
@@ -208,7 +209,7 @@ def rigid_limit(mechanism: Mechanism, times, rtol: float = 1e-10) -> dict:
         grid = np.union1d(wanted, [t1])
         sol = solve_ivp(rhs, (t0, t1), y, method="DOP853", rtol=rtol, atol=rtol * 1e-2, t_eval=grid)
         if not sol.success:
-            raise ValueError(f"the rigid-body limit failed at t = {sol.t[-1]:g}: {sol.message}")
+            raise BadInput(f"the rigid-body limit failed at t = {sol.t[-1]:g}: {sol.message}")
         states.append(sol.y.T[np.isin(grid, wanted)])
         y = sol.y[:, -1]
     q = np.concatenate(states)[:, :n]

@@ -12,6 +12,7 @@ import numpy as np
 from ..accuracy.metrics import ORDER_FLOOR
 from ..accuracy.table import TABLE_COLUMNS, table_row
 from ..engines import engine_profile, registered_engines
+from ..errors import BadInput
 from ..problems.cases import BENCHMARK_NAMES
 from ..runtime.atomic import save_figure, write_csv, write_json, write_npz
 from ..settings import DEFAULT_STEP
@@ -54,7 +55,7 @@ def update_table(path, rows, engines) -> None:
             reader = csv.DictReader(fh)
             others = [r for r in reader if r["engine"] not in engines]
         if others and tuple(reader.fieldnames or ()) != tuple(TABLE_COLUMNS):
-            raise ValueError(f"{os.fspath(path)}: its columns are not today's; measure every engine to rewrite "
+            raise BadInput(f"{os.fspath(path)}: its columns are not today's; measure every engine to rewrite "
                              f"it (bench --write-table without --engine)")
         kept = [[r[c] for c in TABLE_COLUMNS] for r in others]
     order = {name: i for i, name in enumerate((*BENCHMARK_NAMES, *registered_engines()))}
@@ -76,7 +77,7 @@ def read_report(path) -> dict:
     :data:`HISTORIES` is beside it (so that :func:`ancf_models.studies.bench.reanalyse` compares them
     with the converged solutions shipped now); ValueError if it is missing."""
     if not os.path.isfile(path):
-        raise ValueError(f"--from: no file {os.fspath(path)!r}")
+        raise BadInput(f"--from: no file {os.fspath(path)!r}")
     report = json.loads(Path(path).read_text())
     saved = Path(path).with_name(HISTORIES)
     if saved.is_file():

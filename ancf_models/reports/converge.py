@@ -11,6 +11,7 @@ import os
 import numpy as np
 
 from ..accuracy.converged import BAR
+from ..errors import BadInput
 from ..runtime.atomic import save_figure, write_csv, write_json
 
 
@@ -26,7 +27,7 @@ def write_solution(folder, name: str, solution: dict, units: dict, record: dict,
     for output in outputs:
         lim, _ = solution[output]
         if lim.times.shape != times.shape or not np.allclose(lim.times, times):
-            raise ValueError(f"converged outputs of {name} lie on different sample grids")
+            raise BadInput(f"converged outputs of {name} lie on different sample grids")
         columns += [lim.values, lim.bar]
     header = [time_label] + [c for o in outputs for c in (o, BAR + o)]
     csv_path, json_path = os.path.join(folder, f"{name}.csv"), os.path.join(folder, f"{name}.json")

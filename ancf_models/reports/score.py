@@ -6,6 +6,8 @@ import math
 
 import numpy as np
 
+from ..errors import BadInput
+
 #: The longest part of a bad cell an error message quotes.
 QUOTED = 40
 
@@ -18,28 +20,28 @@ def read_history(path) -> tuple:
         with open(path, newline="") as fh:
             rows = list(csv.reader(fh))
     except (OSError, UnicodeDecodeError) as error:
-        raise ValueError(f"{path}: cannot read it ({type(error).__name__}: {error})") from None
+        raise BadInput(f"{path}: cannot read it ({type(error).__name__}: {error})") from None
     if len(rows) < 3:
-        raise ValueError(f"{path}: needs a header row and at least two rows of numbers")
+        raise BadInput(f"{path}: needs a header row and at least two rows of numbers")
     header = [h.strip() for h in rows[0]]
     if len(header) < 2 or len(set(header)) != len(header):
-        raise ValueError(f"{path}: the header must name the time and at least one output, each once")
+        raise BadInput(f"{path}: the header must name the time and at least one output, each once")
     table = []
     for number, row in enumerate(rows[1:], start=2):
         if len(row) != len(header):
-            raise ValueError(f"{path}: line {number} has {len(row)} cells, the header {len(header)}")
+            raise BadInput(f"{path}: line {number} has {len(row)} cells, the header {len(header)}")
         try:
             values = [float(cell) for cell in row]
         except ValueError:
             bad = next(c for c in row if not _is_number(c))
-            raise ValueError(f"{path}: line {number}: not a number: {bad[:QUOTED]!r}") from None
+            raise BadInput(f"{path}: line {number}: not a number: {bad[:QUOTED]!r}") from None
         if not all(math.isfinite(v) for v in values):
-            raise ValueError(f"{path}: line {number}: a value is not finite")
+            raise BadInput(f"{path}: line {number}: a value is not finite")
         table.append(values)
     data = np.array(table)
     times = data[:, 0]
     if np.any(np.diff(times) <= 0):
-        raise ValueError(f"{path}: the times (first column, {header[0]!r}) must increase")
+        raise BadInput(f"{path}: the times (first column, {header[0]!r}) must increase")
     return times, {name: data[:, i] for i, name in enumerate(header[1:], start=1)}
 
 

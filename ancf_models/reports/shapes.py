@@ -18,6 +18,7 @@ import math
 import numpy as np
 from matplotlib.path import Path
 
+from ..errors import BadInput
 from ..model.bodies import frame_point
 from ..model.joints import Clamp, ClampToBody, Pin, PinToGround, Slider, joined
 from ..model.kinematics import point_position
@@ -244,7 +245,7 @@ def animate(mechanism, result, path, speed: float = 1.0, magnify: float = 1.0, t
     from matplotlib.animation import FuncAnimation, PillowWriter
 
     if not (speed > 0 and math.isfinite(speed)):
-        raise ValueError(f"--speed must be a finite number > 0, got {speed!r}")
+        raise BadInput(f"--speed must be a finite number > 0, got {speed!r}")
     duration = (result.times[-1] - result.times[0]) / speed
     frames = _frames(result, int(round(duration * FRAMES_PER_SECOND)) + 1)
     fig, ax = _figure(_limits(mechanism, result, frames, magnify), 6.0)

@@ -23,6 +23,8 @@ import platform
 import re
 import sys
 
+from ..errors import BadInput
+
 #: The distributions whose versions every record carries.
 VERSIONED = ("ancf-models", "exudyn", "numpy", "scipy")
 _INSTALLED = None
@@ -119,11 +121,11 @@ def read_record(path) -> dict:
         try:
             data = json.loads(fh.read())
         except ValueError:
-            raise ValueError(f"{record_path(path)}: not a JSON record") from None
+            raise BadInput(f"{record_path(path)}: not a JSON record") from None
     with open(path, "rb") as fh:
         content = fh.read()
     if not isinstance(data, dict) or data.get("sha256") != hashlib.sha256(content).hexdigest() \
             or data.get("bytes") != len(content):
-        raise ValueError(f"{record_path(path)} does not describe {os.fspath(path)} as it is (checksum "
+        raise BadInput(f"{record_path(path)} does not describe {os.fspath(path)} as it is (checksum "
                          f"mismatch: written by another run, or the run stopped between the two files)")
     return data

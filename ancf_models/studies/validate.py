@@ -16,6 +16,7 @@ import numpy as np
 
 from ..accuracy import metrics
 from ..engines import REFERENCE_ENGINE, available_engines, engine_name, engine_profile
+from ..errors import BadInput
 from ..model.values import Value
 from ..problems.cases import CASES, VALIDATION_SAMPLE, VALIDATION_STEP, Tolerance
 from .sweeps import Case, run_cases
@@ -104,7 +105,7 @@ def tolerances(engine: str, case) -> dict:
     ValueError naming what is missing."""
     table = engine_profile(engine).tolerances
     if case.name not in table:
-        raise ValueError(f"engine {engine_name(engine)!r}: its profile has no validation tolerances for the case "
+        raise BadInput(f"engine {engine_name(engine)!r}: its profile has no validation tolerances for the case "
                          f"{case.name!r} "
                          f"(EngineProfile.tolerances has {', '.join(table) or 'none'})")
     return table[case.name]
@@ -144,7 +145,7 @@ def compare(name: str, a, b, tolerances: dict) -> list:
     """Rows comparing result ``a`` with the reference result ``b`` (same sample times) output
     by output; the peak is the largest magnitude of ``b``'s output."""
     if a.times.shape != b.times.shape or not np.allclose(a.times, b.times):
-        raise ValueError("compare needs results on the same sample times")
+        raise BadInput("compare needs results on the same sample times")
     return [Row(name, a.engine, output, a.units[output], metrics.max_difference(a[output], b[output]),
                 metrics.peak(b[output]), tolerance) for output, tolerance in tolerances.items()]
 

@@ -52,6 +52,7 @@ from exudyn.itemInterface import (
     SensorNode,
 )
 
+from ...errors import BadInput
 from ...model import laws
 from ...model.bodies import angular_rate
 from ...model.kinematics import hermite
@@ -203,7 +204,7 @@ def build(mechanism: Mechanism, nodes=(), reduced_integration: int = 0, penalty=
     def add_body_joint(joint):
         """Add the Exudyn joint of ``joint`` on a rigid body's point (Lagrange multipliers only)."""
         if penalty is not None:
-            raise ValueError(f"a {type(joint).__name__} on a rigid body needs the generalized-alpha solver "
+            raise BadInput(f"a {type(joint).__name__} on a rigid body needs the generalized-alpha solver "
                              f"(no penalty form)")
         if isinstance(joint, ClampToBody):
             slope = mechanism.reference(joint.node)
@@ -228,13 +229,13 @@ def build(mechanism: Mechanism, nodes=(), reduced_integration: int = 0, penalty=
             add_body_joint(joint)
         elif isinstance(joint, Clamp) and joint.driven:
             if penalty is not None:
-                raise ValueError("a driven Clamp needs the generalized-alpha solver (no penalty form)")
+                raise BadInput("a driven Clamp needs the generalized-alpha solver (no penalty form)")
             ref = mechanism.reference(joint.node)
             generic([ground_frame(joint.node), rigid_marker(joint.node)], [1, 1, 0, 0, 0, 1], joint.angle,
                     base=math.atan2(ref[3], ref[2]))
         elif isinstance(joint, Slider) and joint.driven:
             if penalty is not None:
-                raise ValueError("a driven Slider needs the generalized-alpha solver (no penalty form)")
+                raise BadInput("a driven Slider needs the generalized-alpha solver (no penalty form)")
             for c in range(2):   # both coordinates prescribed: displacement = tangent * position(t)
                 index = mbs.AddObject(CoordinateConstraint(markerNumbers=[ground_marker(), coordinate(joint.node, c)]))
                 sliding.append((index, joint.position, float(joint.tangent[c])))
@@ -250,12 +251,12 @@ def build(mechanism: Mechanism, nodes=(), reduced_integration: int = 0, penalty=
             if len(axis) == 1:
                 fix([ground_marker(), coordinate(joint.node, int(axis[0]))])
             elif penalty is not None:
-                raise ValueError("an inclined Slider needs the generalized-alpha solver (no penalty form)")
+                raise BadInput("an inclined Slider needs the generalized-alpha solver (no penalty form)")
             else:  # inclined guide: n_x u_x + n_y u_y = 0, i.e. u_x = (-n_y / n_x) u_y
                 markers = [coordinate(joint.node, 0), coordinate(joint.node, 1)]
                 mbs.AddObject(ObjectConnectorCoordinate(markerNumbers=markers, factor1=-normal[1] / normal[0]))
         else:
-            raise ValueError(f"the Exudyn engine does not know the joint {joint!r}")
+            raise BadInput(f"the Exudyn engine does not know the joint {joint!r}")
 
     joint_objects = {}   # joint index -> the Exudyn objects that make it
     for k, joint in enumerate(mechanism.joints):
@@ -284,7 +285,7 @@ def build(mechanism: Mechanism, nodes=(), reduced_integration: int = 0, penalty=
                 markerNumbers=[ma, mb], stiffness=[load.stiffness] * 2 + [0.0],
                 damping=[load.damping] * 2 + [0.0], offset=[*(rb - ra), 0.0]))
         else:
-            raise ValueError(f"the Exudyn engine does not know the load {load!r}")
+            raise BadInput(f"the Exudyn engine does not know the load {load!r}")
 
     if any(mechanism.gravity):
         weighed = list(element_index.values()) + [obj for _, obj in body_index.values()] + [m for m in masses
@@ -397,5 +398,5 @@ def set_constant_loads(model: ExudynModel) -> None:
     """Give each load its constant law's value (static solve: Exudyn scales it by the load factor)."""
     for index, load in model.timed_loads:
         if not isinstance(load.law, laws.Constant):
-            raise ValueError(f"a static solve needs Constant load laws, got {load.law!r}")
+            raise BadInput(f"a static solve needs Constant load laws, got {load.law!r}")
         model.mbs.SetLoadParameter(index, "loadVector", _load_vector(load, load.law.value))

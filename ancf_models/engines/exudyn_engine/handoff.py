@@ -21,7 +21,7 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 
 from ...model.mechanism import Mechanism
-from ...model.outputs import evaluate_outputs, needs_velocities, required_nodes
+from ...model.outputs import evaluate_outputs, rate_outputs, required_nodes
 from ...model.specification import mechanism_of
 from .build import ExudynModel, build, set_piece
 from .options import engine_options
@@ -91,7 +91,7 @@ def to_exudyn(spec, reduced_integration: int = 0) -> ExudynHandoff:
     ``reduced_integration`` as the engine option.  See the module documentation."""
     mechanism = mechanism_of(spec)
     nodes = required_nodes(mechanism, mechanism.outputs)
-    model = build(mechanism, nodes, reduced_integration, velocities=needs_velocities(mechanism.outputs))
+    model = build(mechanism, nodes, reduced_integration, velocities=bool(rate_outputs(mechanism.outputs)))
     jumps = mechanism.jump_times()
     set_piece(model, 0.5 * jumps[0] if jumps else 1.0)
     sensors = {o.name: {ref: model.sensors[ref] for ref in o.nodes(mechanism)} for o in mechanism.outputs}

@@ -43,7 +43,7 @@ EXPLICIT_SOLVERS = ("RK44", "RK67", "RK33", "ExplicitMidpoint", "ExplicitEuler")
 
 
 def engine_options(options: dict) -> dict:
-    """The Exudyn options with defaults filled in; unknown names raise ValueError."""
+    """The Exudyn options with defaults filled in; unknown names raise BadInput."""
     for key in options:
         checks.one_of("Exudyn engine option", key, tuple(_OPTIONS))
     merged = {**_OPTIONS, **options}

@@ -16,7 +16,7 @@ import time
 import exudyn as exu
 import numpy as np
 
-from ...errors import SimulationError
+from ...errors import BadInput, SimulationError
 from ...model import laws
 from ...model.mechanism import Mechanism
 from ...model.modes import bending_frequencies
@@ -186,7 +186,7 @@ class ExudynEngine(Engine):
         """See :meth:`ancf_models.engines.base.Engine.static`."""
         options = engine_options(settings.options)
         if options["solver"] != "generalized-alpha":
-            raise ValueError("solver: a static solve has no explicit solver; leave the option out")
+            raise BadInput("solver: a static solve has no explicit solver; leave the option out")
         model = build(mechanism, nodes, options["reduced_integration"])
         mbs = model.mbs
         set_constant_loads(model)

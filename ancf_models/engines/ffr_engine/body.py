@@ -50,6 +50,7 @@ import math
 import numpy as np
 from scipy.linalg import eigh
 
+from ...errors import BadInput
 from ...model.kinematics import quadrature
 from . import beam as elements
 
@@ -104,7 +105,7 @@ class FlexibleBody:
             fixed = [0, 1, 4 * (self.nodes - 1) + 1]
             self.origin_arc = 0.0
         else:
-            raise ValueError(f"frame must be ('clamped', node) or ('supported', None), got {frame!r}")
+            raise BadInput(f"frame must be ('clamped', node) or ('supported', None), got {frame!r}")
         # in the frame, whose origin is the clamped node (the first node when supported)
         shape = np.zeros((self.nodes, 4))
         shape[:, 0], shape[:, 2] = self.arc - self.origin_arc, 1.0
@@ -117,7 +118,7 @@ class FlexibleBody:
         bending = np.flatnonzero((shapes[1::4] ** 2).sum(axis=0) > (shapes[0::4] ** 2).sum(axis=0))
         modes = min(default, len(bending)) if modes is None else modes
         if not 1 <= modes <= len(bending):
-            raise ValueError(f"modes: beam {placed.name!r} has {len(bending)} bending modes under its "
+            raise BadInput(f"modes: beam {placed.name!r} has {len(bending)} bending modes under its "
                              f"reference conditions; modes must lie in 1 .. {len(bending)}, got {modes}")
         values, self.basis = values[bending[:modes]], shapes[:, bending[:modes]]
         self.omega = np.sqrt(np.clip(values, 0.0, None))

@@ -23,6 +23,7 @@ import math
 import numpy as np
 import scipy.linalg
 
+from ...errors import BadInput
 from ...model.mechanism import Clamp, ClampToBody, Moment, Pin, PinToGround, PointForce, Slider, SpringDamper
 from ...model.refs import BodyPoint, NodeRef
 
@@ -172,7 +173,7 @@ class Points:
                     for c, unit in enumerate((1.0, 1j)):
                         row({s: unit}, ref[2 + c])
             else:
-                raise ValueError(f"the FFR engine does not know the joint {joint!r}")
+                raise BadInput(f"the FFR engine does not know the joint {joint!r}")
         self.matrix = np.array(rows, dtype=complex).reshape(len(rows), 2 * self.size)
         self.values = np.array(values, dtype=float)
         self.frame_matrix = np.array(frames).reshape(len(rows), system.n)
@@ -258,7 +259,7 @@ class Points:
                 offset = mech.reference(load.node_a)[:2] - mech.reference(load.node_b)[:2]
                 springs.append((load, a, b, complex(*offset)))
             else:
-                raise ValueError(f"the FFR engine does not know the load {load!r}")
+                raise BadInput(f"the FFR engine does not know the load {load!r}")
         self._laws = tuple(f[0].law for f in forces) + tuple(m[0].law for m in moments)
         size = 2 * self.size
         self.force_count = len(forces)

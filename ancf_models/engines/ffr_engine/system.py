@@ -28,7 +28,7 @@ import math
 
 import numpy as np
 
-from ...errors import SimulationError
+from ...errors import BadInput, SimulationError
 from ...model.laws import constant_laws, pieces_on
 from ...model.mechanism import Clamp, ClampToBody, PinToGround, Slider
 from ...model.refs import BodyRef, NodeRef
@@ -49,7 +49,7 @@ def frame_of_beam(mechanism, placed) -> tuple:
     on_bodies = sorted({mechanism.node(j.node).index for j in mechanism.joints
                         if isinstance(j, ClampToBody) and j.node.beam == placed.name})
     if len(on_bodies) > 1:
-        raise ValueError(f"the FFR engine clamps a beam to rigid bodies at one node at most; beam "
+        raise BadInput(f"the FFR engine clamps a beam to rigid bodies at one node at most; beam "
                          f"{placed.name!r} is clamped to bodies at nodes {on_bodies}")
     grounded = on_bodies or sorted(mechanism.node(j.node).index for j in mechanism.joints
                                    if (isinstance(j, (PinToGround, Clamp)) or (isinstance(j, Slider) and j.driven))

@@ -83,6 +83,7 @@ import time
 from concurrent.futures import Executor
 
 from ...engines import available_engines, engine_profile
+from ...errors import BadInput
 from ...problems.cases import BENCHMARK_NAMES, CASES
 from .analyse import (
     DEFAULT_ERROR_SLACK,
@@ -131,7 +132,7 @@ def run_bench(plan: Plan = FULL, models=BENCHMARK_NAMES, engines=None, executor:
         engine_profile(engine)
     benches = [c for c in CASES if c.benchmarked and c.name in models]
     if not benches or len(benches) != len(set(models)):
-        raise ValueError(f"models must be among {BENCHMARK_NAMES}, got {list(models)}")
+        raise BadInput(f"models must be among {BENCHMARK_NAMES}, got {list(models)}")
     references = measure_references(plan, benches, engines, executor, progress, start, journal)
     tasks = timing_tasks(plan, benches, engines)
     timed = run_timed(tasks, timing_executor, progress, start, journal)

@@ -14,6 +14,7 @@ import numpy as np
 from ...accuracy import metrics
 from ...engines import DEFAULT_ENGINE, engine_name, engine_profile
 from ...engines.profile import TARGET_KINDS
+from ...errors import BadInput
 from ...runtime.provenance import versions
 from ...settings import DEFAULT_NEWTON_TOLERANCE, DEFAULT_STEP
 from .measure import baseline_script
@@ -208,7 +209,7 @@ def _on_run_grid(reference, times):
     times = np.asarray(times)
     index = np.abs(reference.times[:, None] - times[None, :]).argmin(axis=0)
     if np.abs(reference.times[index] - times).max() > 1e-9:
-        raise ValueError("a run's sample times are not among its reference's")
+        raise BadInput("a run's sample times are not among its reference's")
     return {name: np.asarray(values)[index] for name, values in reference.outputs.items()}
 
 

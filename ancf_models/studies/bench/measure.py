@@ -17,7 +17,7 @@ from typing import Any
 import numpy as np
 
 from ...engines import DEFAULT_ENGINE, engine_profile
-from ...errors import SimulationError
+from ...errors import BadInput, SimulationError
 from ...model.specification import Specification, mechanism_of
 from ...model.values import Value
 from ...problems.cases import case
@@ -69,7 +69,7 @@ def measure_references(plan: Plan, benches, engines, executor: Executor | None =
     for engine in engines:
         coarsest = reference_step(plan, engine) * max(REFERENCE_FACTORS)
         if coarsest > plan.sample * (1 + 1e-9):
-            raise ValueError(f"Plan.sample must be at least {coarsest:g} s, {max(REFERENCE_FACTORS)} times the "
+            raise BadInput(f"Plan.sample must be at least {coarsest:g} s, {max(REFERENCE_FACTORS)} times the "
                              f"reference step of {engine}, got {plan.sample:g} s: give a larger reference_divisor "
                              f"or a longer sample interval")
     for bench in benches:
@@ -168,7 +168,7 @@ def run_task(task: Task) -> dict:
     """Run one timed task in this process (the timing worker); returns plain data (times in s)."""
     _warm_up(task.engine)
     if task.kind not in _KINDS:
-        raise ValueError(f"unknown task kind {task.kind!r}")
+        raise BadInput(f"unknown task kind {task.kind!r}")
     return _KINDS[task.kind](task)
 
 
@@ -249,7 +249,7 @@ def cli_time(benchmark: str, t_end: float, engine: str = DEFAULT_ENGINE) -> floa
     on ``engine`` with the package's defaults, CSV written; NaN if it fails."""
     spec = case(benchmark).spec
     if MODELS.get(spec.kind) is not type(spec):
-        raise ValueError(f"the named case {benchmark!r} is not a model of the command line ({', '.join(MODELS)})")
+        raise BadInput(f"the named case {benchmark!r} is not a model of the command line ({', '.join(MODELS)})")
     command = [sys.executable, "-m", "ancf_models", "run", spec.kind, "--t-end", repr(t_end)]
     if engine != DEFAULT_ENGINE:
         command += ["--engine", engine]

@@ -5,6 +5,7 @@ from __future__ import annotations
 
 from ...engines import engine_profile
 from ...engines.profile import BenchFamily
+from ...errors import BadInput
 from ...model.values import Value
 
 #: A run longer than this (s) is timed once instead of ``repeats`` times (and gets no
@@ -97,7 +98,7 @@ class Config(Value):
             steps = k * sample / self.step
             if abs(steps - round(steps)) <= 1e-9 * steps:
                 return round(steps) * self.step
-        raise ValueError(f"step {self.step:g} s has no common multiple with the sample interval {sample:g} s")
+        raise BadInput(f"step {self.step:g} s has no common multiple with the sample interval {sample:g} s")
 
     def kwargs(self, t_end: float, sample: float) -> dict:
         """Keyword arguments of :func:`ancf_models.simulate` for a run to ``t_end`` (s) sampled every
@@ -134,7 +135,7 @@ def configurations(plan: Plan, engines) -> list:
                     for point in plan.points(family)]
     unknown = sorted(set(plan.families or ()) - known)
     if unknown:
-        raise ValueError(f"Plan.families: no engine run has the families {unknown}; they have {sorted(known)}")
+        raise BadInput(f"Plan.families: no engine run has the families {unknown}; they have {sorted(known)}")
     return out
 
 

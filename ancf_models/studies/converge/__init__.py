@@ -15,6 +15,7 @@ import time
 from dataclasses import dataclass, field
 
 from ...engines import available_engines, engine_profile
+from ...errors import BadInput
 from ...model.refine import refined
 from ...model.specification import mechanism_of
 from ...problems.ladders import CONVERGE, CONVERGE_NAMES, ConvergeCase, Ladder, converge_case
@@ -82,10 +83,10 @@ def converge(name: str, engines=None, quick: bool = False, executor=None, progre
     names = continuum_engines() if engines is None else tuple(engines)
     for engine in names:
         if not engine_profile(engine).continuum:
-            raise ValueError(f"engines: {engine!r} is not converged to the continuum (its profile's continuum "
+            raise BadInput(f"engines: {engine!r} is not converged to the continuum (its profile's continuum "
                              f"is False); converge runs {', '.join(continuum_engines())}")
     if not names:
-        raise ValueError("engines: none given")
+        raise BadInput("engines: none given")
     ladder = entry.quick if quick else entry.ladder
     spec = entry.specification()
     mech = mechanism_of(spec)

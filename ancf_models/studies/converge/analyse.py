@@ -22,6 +22,7 @@ import math
 
 import numpy as np
 
+from ...errors import BadInput
 from ...model.values import Value
 
 #: Safety factor of the error bar where the ladder's observed orders agree (Roache's 1.25).
@@ -99,7 +100,7 @@ def extrapolate(levels, ratio: float, formal_order: float, half_width: int, kind
     """
     levels = [np.asarray(u, dtype=float) for u in levels]
     if len(levels) < 2:
-        raise ValueError(f"a ladder needs at least 2 levels, got {len(levels)}")
+        raise BadInput(f"a ladder needs at least 2 levels, got {len(levels)}")
     differences = tuple(float(np.abs(b - a).max()) for a, b in zip(levels, levels[1:]))
     orders = observed_orders(differences, ratio)
     finite = [p for p in orders if math.isfinite(p)]

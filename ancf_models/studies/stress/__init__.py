@@ -54,6 +54,7 @@ from concurrent.futures import ThreadPoolExecutor
 from typing import Any
 
 from ...engines import engine_profile, engine_status, get_engine
+from ...errors import BadInput
 from ...model.values import Value
 from ..sweeps import run_tolerant
 from .analyse import (
@@ -149,7 +150,7 @@ def run_studies(plan: Plan = FULL, engines=None, executor=None, progress=None, j
     loaded = tuple(name for name, why in status.items() if why is None)
     skipped = {name: why for name, why in status.items() if why is not None}
     if not loaded:
-        raise ValueError(f"no engine to test: {skipped}")
+        raise BadInput(f"no engine to test: {skipped}")
     for name in loaded:
         engine_profile(name)
     planned = [(study, study.cases(plan, loaded)) for study in STUDIES]

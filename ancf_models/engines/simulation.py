@@ -1,0 +1,82 @@
+"""The plain run: a specification on an engine at given settings -> :class:`~ancf_models.result.Result`.
+
+No accuracy is chosen and no error estimated here: :func:`ancf_models.simulate` resolves
+``accuracy=`` and ``estimate_error=`` above this (:mod:`ancf_models.accuracy`), and the
+estimates and the refinement run :func:`run` itself, never ``simulate``.  Every input is
+checked before the engine runs (:class:`~ancf_models.errors.BadInput`); what the engine
+returns is checked by :meth:`~ancf_models.engines.base.Engine.run`.
+"""
+from __future__ import annotations
+
+from collections.abc import Sequence
+
+import numpy as np
+
+from ..errors import BadInput, SimulationError
+from ..model import checks
+from ..model.input_limits import MAX_VALUES
+from ..model.outputs import evaluate_outputs, rate_outputs, required_nodes, select
+from ..model.specification import Specification, mechanism_of
+from ..result import Result
+from ..settings import RunSettings, StaticSettings
+from . import Engine, get_engine
+from .base import first_bad
+
+
+def _outputs(mech, outputs, run, engine_name: str) -> dict:
+    """The values of ``outputs`` from the run's coordinates (and velocities); SimulationError at a
+    non-finite one."""
+    values = evaluate_outputs(mech, outputs, run.coordinates, run.velocities)
+    for name, v in values.items():
+        if not np.all(np.isfinite(v)):
+            raise SimulationError(engine_name, first_bad(run.times, v), f"non-finite output {name!r}")
+    return values
+
+
+def run(spec: Specification, engine: str | type[Engine], settings: RunSettings, outputs: Sequence[str] | None = None,
+        velocities: bool = False, all_nodes: bool = False, record: dict | None = None) -> Result:
+    """``spec`` integrated on ``engine`` with ``settings`` (see :func:`ancf_models.simulate` for
+    ``outputs``, ``velocities`` and ``all_nodes``); ``record``: further entries of the Result's
+    ``run`` record.  The Result has no ``errors``."""
+    mech = mechanism_of(spec)
+    chosen = select(mech, outputs)
+    settings.check_jumps(mech.jump_times())
+    solver = get_engine(engine)
+    nodes = mech.all_states() if all_nodes or velocities else required_nodes(mech, chosen)
+    rates = velocities or bool(rate_outputs(chosen))
+    if rates and not solver.reports_velocities:
+        why = "velocities" if velocities else f"outputs {rate_outputs(chosen)}"
+        raise BadInput(f"{why}: engine {checks.shown(engine)} cannot report nodal velocities")
+    values = len(settings.sample_times()) * len(nodes) * 4 * (2 if rates else 1)
+    if values > MAX_VALUES:
+        raise BadInput(f"sample: the run would report {values:.3g} values (samples x nodes x coordinates), "
+                       f"at most {MAX_VALUES:.0e}; sample less often")
+    found = solver.run(mech, settings, nodes, velocities=rates)
+    return Result(times=found.times, outputs=_outputs(mech, chosen, found, solver.name),
+                  units={o.name: o.unit for o in chosen}, coordinates=found.coordinates, engine=solver.name,
+                  step=settings.step, steps=found.steps, newton_iterations=found.newton_iterations,
+                  solve_time=found.solve_time, info=dict(found.info),
+                  run={"function": "simulate", "engine": solver.name, "specification": spec, "settings": settings,
+                       "outputs": [o.name for o in chosen], "velocities": velocities, **(record or {})},
+                  velocities=found.velocities if velocities else None)
+
+
+def run_static(spec: Specification, engine: str | type[Engine], settings: StaticSettings,
+               outputs: Sequence[str] | None = None) -> Result:
+    """The static load path of ``spec`` on ``engine`` with ``settings`` (see
+    :func:`ancf_models.solve_static`).  The Result has no ``errors``."""
+    mech = mechanism_of(spec)
+    chosen = select(mech, outputs)
+    if rate_outputs(chosen):
+        raise BadInput(f"outputs: {rate_outputs(chosen)} read rates, which a static solve does not have; "
+                       f"choose others with outputs=")
+    solver = get_engine(engine)
+    nodes = required_nodes(mech, chosen)
+    found = solver.run_static(mech, settings, nodes)
+    label, scale = spec.load_path() or ("load_factor", 1.0)
+    return Result(times=found.times * scale, outputs=_outputs(mech, chosen, found, solver.name),
+                  units={o.name: o.unit for o in chosen}, coordinates=found.coordinates, engine=solver.name,
+                  step=None, steps=found.steps, newton_iterations=found.newton_iterations,
+                  solve_time=found.solve_time, time_label=label, info=dict(found.info),
+                  run={"function": "solve_static", "engine": solver.name, "specification": spec,
+                       "settings": settings, "outputs": [o.name for o in chosen]})
