@@ -17,20 +17,15 @@ the band narrow (reverse Cuthill-McKee when it beats the natural order).
 """
 from __future__ import annotations
 
-import math
 from typing import NamedTuple
 
 import numpy as np
 
-from ancf_models.model.bodies import angular_rate
-from ancf_models.model.laws import constant_laws, pieces_on
-from ancf_models.model.mechanism import Mechanism, Moment, PointForce, SpringDamper
-from ancf_models.model.refs import BeamPoint, BodyPoint, BodyRef, NodeRef
-
 from . import element
 from .banded import Band
 from .bodies import Bodies, BodyJoints, add_point_masses
-from .constraints import NODE_COORDINATES, coordinate_map, global_node, node_numbers
+from .constraints import NODE_COORDINATES, coordinate_map, first_nodes
+from .description import BodyPoint, ElementPoint, Moment, Node, PointForce, Problem, SpringDamper, pieces_on
 from .driven import DrivenJoints, JointRows, bordered_correction
 from .operators import operator
 from .ordering import bandwidth, narrow_band
@@ -51,7 +46,7 @@ class LoadState(NamedTuple):
 
 
 class System:
-    """The reduced equations of a :class:`~ancf_models.model.mechanism.Mechanism`.
+    """The reduced equations of a :class:`~reference_solver.description.Problem`.
 
     Attributes: ``n`` (independent coordinates), ``map`` (the
     :class:`~reference_solver.constraints.CoordinateMap`), ``band`` (the
@@ -68,41 +63,40 @@ class System:
     stiffness and no force: they stay exactly zero.
     """
 
-    def __init__(self, mechanism: Mechanism):
-        if not isinstance(mechanism, Mechanism):
-            raise ValueError(f"mechanism must be a Mechanism, got {type(mechanism).__name__}")
-        for load in mechanism.loads:
+    def __init__(self, problem: Problem):
+        if not isinstance(problem, Problem):
+            raise ValueError(f"problem must be a Problem, got {type(problem).__name__}")
+        for load in problem.loads:
             if not isinstance(load, (SpringDamper, Moment, PointForce)):
                 raise ValueError(f"loads: unsupported load {load!r}")
-        self.mechanism = mechanism
-        offsets = node_numbers(mechanism)
-        self._first_element, count = {}, 0
-        for b in mechanism.beams:
-            self._first_element[b.name] = count
-            count += b.beam.elements
+        self.problem = problem
+        offsets = first_nodes(problem)
+        first_elements = np.cumsum([0] + [b.elements for b in problem.beams[:-1]]).tolist()
 
         def per_element(attribute):
-            return np.concatenate([np.full(b.beam.elements, getattr(b.beam, attribute)) for b in mechanism.beams])
+            return np.concatenate([np.full(b.elements, getattr(b, attribute)) for b in problem.beams])
 
-        starts = np.concatenate([offsets[b.name] + np.arange(b.beam.elements) for b in mechanism.beams])
+        starts = np.concatenate([first + np.arange(b.elements) for first, b in zip(offsets, problem.beams)])
         dofs = NODE_COORDINATES * starts[:, None] + np.arange(8)
         self._lengths = lengths = per_element("element_length")
         rho_a = per_element("mass_per_length")
         self.elastic = element.ElasticElements(per_element("axial_stiffness"), per_element("bending_stiffness"),
                                                lengths, per_element("stiffness_damping"))
-        self._springs = [ld for ld in mechanism.loads if isinstance(ld, SpringDamper)]
+        self._springs = [ld for ld in problem.loads if isinstance(ld, SpringDamper)]
         spring_dofs = [self._position_dofs(s.node_a) + self._position_dofs(s.node_b) for s in self._springs]
+        # each node's element and its xi there (a beam's last node: the end of its last element)
+        self._node_element = np.concatenate([first + np.minimum(np.arange(b.elements + 1), b.elements - 1)
+                                             for first, b in zip(first_elements, problem.beams)])
+        self._node_xi = np.concatenate([np.arange(b.elements + 1) == b.elements for b in problem.beams]) * 1.0
 
         couplings = [dofs] + [np.array([d]) for d in spring_dofs]
-        self.map = narrow_band(coordinate_map(mechanism), couplings)
+        self.map = narrow_band(coordinate_map(problem), couplings)
         self.n = n = self.map.size
-        self.bodies = Bodies(mechanism, self.map, n)
-        node_of = lambda ref: global_node(mechanism, ref)   # noqa: E731
-        self.driven = JointRows([DrivenJoints(mechanism, self.map, node_of),
-                                 BodyJoints(mechanism, self.map, self.bodies, node_of)])
+        self.bodies = Bodies(problem, self.map, n)
+        self.driven = JointRows([DrivenJoints(problem, self.map), BodyJoints(problem, self.map, self.bodies)])
         # Pairs stay whole in the band: a pair's two coordinates are coupled.
         self.band = Band(n, max(1, bandwidth(self.map, couplings)))
-        self.length_scale = max(b.beam.length for b in mechanism.beams)
+        self.length_scale = max(b.length for b in problem.beams)
         free = self.map.scale != 0.0
         self.slope_coordinates = np.zeros(n, dtype=bool)
         self.slope_coordinates[self.map.column[free]] = (np.nonzero(free)[0] % NODE_COORDINATES) >= 2
@@ -135,8 +129,8 @@ class System:
         self._fixed_weight = (self._block_weight.reshape(-1, 4, 4, 2, 2)
                               * np.array([[1.0, 1.0], [-1.0, 1.0]])).reshape(-1, 2)
 
-        mass, gravity = element.mass_matrix(rho_a, lengths), element.gravity_forces(rho_a, lengths, mechanism.gravity)
-        add_point_masses(mechanism, self._element_at, lengths, mass, gravity)
+        mass, gravity = element.mass_matrix(rho_a, lengths), element.gravity_forces(rho_a, lengths, problem.gravity)
+        add_point_masses(problem, self._element_at, lengths, mass, gravity)
         self.mass_band = self.band.assemble(self._k_index, (mass * self._k_weight).ravel())
         ghosts = np.nonzero(self.map.ghost)[0]
         self.mass_band.ravel()[self.band.flat_index(ghosts, ghosts)] += 1.0
@@ -150,14 +144,14 @@ class System:
         self._gravity_only = LoadState(self.gravity, np.zeros(0))
 
         # loads whose law scales a vector: point forces, and moments on bodies (on their rotation)
-        self._point_forces = [ld for ld in mechanism.loads if isinstance(ld, PointForce)
-                              or (isinstance(ld, Moment) and isinstance(ld.node, BodyPoint))]
+        self._point_forces = [ld for ld in problem.loads if isinstance(ld, PointForce)
+                              or (isinstance(ld, Moment) and isinstance(ld.where, BodyPoint))]
         self._point_vectors = np.array([self._point_vector(k, ld) for k, ld in enumerate(self._point_forces)]
                                        ).reshape(-1, n)
 
         # Moments: the slopes r' = G z + s0 at their cross-sections, and their elements.
-        self._moments = [ld for ld in mechanism.loads if isinstance(ld, Moment) and not isinstance(ld.node, BodyPoint)]
-        at = [self._element_at(ld.node) for ld in self._moments]
+        self._moments = [ld for ld in problem.loads if isinstance(ld, Moment) and not isinstance(ld.where, BodyPoint)]
+        at = [self._element_at(ld.where) for ld in self._moments]
         self._moment_elements = np.array([k for k, _ in at], dtype=int)
         self._moment_xi = np.array([xi for _, xi in at], dtype=float)
         km = self._moment_elements
@@ -182,11 +176,8 @@ class System:
 
         # Each coordinate pair turns with the chord of an element at its node (pair_elements),
         # except those that do not turn (pair_still).
-        node_element = np.concatenate([self._first_element[b.name] + np.minimum(np.arange(b.beam.elements + 1),
-                                                                                b.beam.elements - 1)
-                                       for b in mechanism.beams])
         self.pair_still = self.map.pair_node < 0
-        self.pair_elements = node_element[np.where(self.pair_still, 0, self.map.pair_node)]
+        self.pair_elements = self._node_element[np.where(self.pair_still, 0, self.map.pair_node)]
 
         self._ghost_band = self.band.from_dense(np.diag(self.map.ghost.astype(float)))
         k_spring, c_spring = np.zeros((n, n)), np.zeros((n, n))
@@ -205,22 +196,17 @@ class System:
         return self.elastic.damped or self._spring_c is not None
 
     # ------------------------------------------------------------ geometry
-    def _position_dofs(self, ref: NodeRef) -> list:
-        node = global_node(self.mechanism, ref)
-        return [NODE_COORDINATES * node, NODE_COORDINATES * node + 1]
+    @staticmethod
+    def _position_dofs(node: Node) -> list:
+        return [NODE_COORDINATES * node.index, NODE_COORDINATES * node.index + 1]
 
-    def _element_at(self, where):
-        """``(element index, xi)`` of a node or beam point."""
-        if isinstance(where, NodeRef):
-            ref = self.mechanism.node(where)
-            n = self.mechanism.beam(ref.beam).beam.elements
-            local, xi = (ref.index, 0.0) if ref.index < n else (n - 1, 1.0)
-        elif isinstance(where, BeamPoint):
-            start, _, xi, _ = self.mechanism.element_of(where)
-            ref, local = start, start.index
-        else:
-            raise ValueError(f"load location must be a NodeRef or a BeamPoint, got {where!r}")
-        return self._first_element[ref.beam] + local, xi
+    def _element_at(self, where) -> tuple:
+        """``(element index, xi)`` of a :class:`~.description.Node` or an :class:`~.description.ElementPoint`."""
+        if isinstance(where, Node):
+            return int(self._node_element[where.index]), float(self._node_xi[where.index])
+        if isinstance(where, ElementPoint):
+            return where.element, where.xi
+        raise ValueError(f"load location must be a Node or an ElementPoint, got {where!r}")
 
     def _t_rows(self, col, scale):
         """Dense rows of T for element coordinates, shape ``col.shape + (n,)``."""
@@ -244,9 +230,9 @@ class System:
         return self._scatter_op @ element_vectors.ravel()
 
     def _point_vector(self, position: int, load):
-        if isinstance(load.node, BodyPoint):
+        if isinstance(load.where, BodyPoint):
             return self.bodies.load_vector(position, load)
-        k, xi = self._element_at(load.node)
+        k, xi = self._element_at(load.where)
         q = element.point_force(xi, self._lengths[k], load.vector)
         return np.bincount(self._col[k], q * self._scale[k], self.n)
 
@@ -262,21 +248,18 @@ class System:
         q = self.map.absolute(z)
         return q.reshape(q.shape[:-1] + (-1, NODE_COORDINATES))
 
-    def node_coordinates(self, z, nodes) -> dict:
-        """Absolute ``[x, y, x', y']`` of each NodeRef in ``nodes`` for states ``z`` (k, n), the frame
-        ``[x, y, cos, sin]`` of each BodyRef."""
-        return {ref: self.bodies.frame(ref, z) if isinstance(ref, BodyRef)
-                else self.map.reference[self._node_rows(ref)] + np.asarray(z) @ self.map.rows(self._node_rows(ref)).T
-                for ref in nodes}
+    def node_coordinates(self, z, node: int) -> np.ndarray:
+        """Absolute ``[x, y, x', y']`` (m, dimensionless) of global node ``node`` for states ``z`` (samples, n),
+        shape (samples, 4)."""
+        rows = self._node_rows(node)
+        return self.map.reference[rows] + np.asarray(z) @ self.map.rows(rows).T
 
-    def node_velocities(self, z, v, nodes) -> dict:
-        """``[vx, vy, vx', vy']`` (m/s, 1/s) of each NodeRef in ``nodes`` for states ``z`` and velocities
-        ``v`` (k, n), the rate ``[vx, vy, -w sin, w cos]`` of each BodyRef's frame."""
-        return {ref: self.bodies.frame(ref, z, v) if isinstance(ref, BodyRef)
-                else np.asarray(v) @ self.map.rows(self._node_rows(ref)).T for ref in nodes}
+    def node_velocities(self, v, node: int) -> np.ndarray:
+        """``[vx, vy, vx', vy']`` (m/s, 1/s) of global node ``node`` for velocities ``v`` (samples, n)."""
+        return np.asarray(v) @ self.map.rows(self._node_rows(node)).T
 
-    def _node_rows(self, ref) -> np.ndarray:
-        node = global_node(self.mechanism, ref)
+    @staticmethod
+    def _node_rows(node: int) -> np.ndarray:
         return np.arange(NODE_COORDINATES * node, NODE_COORDINATES * (node + 1))
 
     # ------------------------------------------------------------ loads
@@ -289,8 +272,11 @@ class System:
         return pieces_on(self.laws(), t0, t1)
 
     def constant_pieces(self) -> tuple:
-        """The laws as constants, for a static solve; ValueError if one is not Constant."""
-        return constant_laws(self.laws())
+        """The laws' pieces, for a static solve; ValueError if a law is not constant."""
+        for law in self.laws():
+            if not law.constant:
+                raise ValueError(f"loads: a static solve needs Constant laws, got {law.label}")
+        return tuple(law.pieces[0] for law in self.laws())
 
     def unloaded(self) -> LoadState:
         """The :class:`LoadState` of no load at all (no gravity either): every law zero, so that the
@@ -301,7 +287,7 @@ class System:
         """The :class:`LoadState` at time ``t`` (s) with smooth ``pieces``, scaled by ``factor``."""
         if not pieces and factor == 1.0:
             return self._gravity_only
-        values = np.array([factor * float(p.expression(t, math)) for p in pieces])
+        values = np.array([factor * float(p(t)) for p in pieces])
         nf = len(self._point_forces)
         constant = self.gravity if factor == 1.0 else factor * self.gravity
         if nf:
@@ -319,7 +305,7 @@ class System:
         times = np.asarray(times, dtype=float)
         for begin in range(0, len(times), LOAD_CHUNK):
             chunk = times[begin:begin + LOAD_CHUNK]
-            values = np.stack([np.broadcast_to(np.asarray(p.expression(chunk, np), dtype=float), chunk.shape)
+            values = np.stack([np.broadcast_to(np.asarray(p(chunk), dtype=float), chunk.shape)
                                for p in pieces], axis=1)
             moments = np.ascontiguousarray(values[:, nf:])
             if nf:
@@ -443,16 +429,14 @@ class System:
         return dx, d_lambda
 
     def initial_velocities(self):
-        """The independent velocities of the mechanism's initial motion (zero at rest), which
-        fits the joints (the mechanism checks that): each independent coordinate takes the
-        least-squares fit of the absolute velocities it moves."""
-        table = self.mechanism.initial_velocities()
-        wanted = np.concatenate([table[ref] for ref in self.mechanism.all_nodes()])
+        """The independent velocities of the problem's initial motion (zero at rest), which
+        should fit the joints: each independent coordinate takes the least-squares fit of
+        the absolute velocities it moves, each body its ``velocity``."""
+        wanted = np.concatenate([b.initial_velocities() for b in self.problem.beams]).ravel()
         weights = np.bincount(self.map.column, self.map.scale ** 2, self.n)
         out = np.bincount(self.map.column, self.map.scale * wanted, self.n) / np.where(weights > 0, weights, 1.0)
-        for body, columns in zip(self.mechanism.bodies, self.map.body_columns):
-            frame, rate = body.frame(), table[BodyRef(body.name)]
-            out[columns] = (*rate[:2], angular_rate(frame, rate))
+        for body, columns in zip(self.problem.bodies, self.map.body_columns):
+            out[columns] = body.velocity
         return out
 
     # ------------------------------------------------------------ energy

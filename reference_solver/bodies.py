@@ -29,10 +29,8 @@ import math
 
 import numpy as np
 
-from ancf_models.model.laws import pieces_on
-from ancf_models.model.mechanism import Clamp, ClampToBody, Moment, Pin, PinToGround, Slider
-from ancf_models.model.refs import BodyPoint, BodyRef
-
+from .constraints import joins_a_body
+from .description import BodyPoint, Clamp, ClampToBody, Moment, Pin, PinToGround, Slider, pieces_on
 from .element import shape_matrix
 
 
@@ -42,26 +40,32 @@ def _turn(angle, local):
     return np.array([c * local[0] - s * local[1], s * local[0] + c * local[1]])
 
 
-def add_point_masses(mechanism, element_of, lengths, mass, gravity) -> None:
-    """Add every point mass of ``mechanism`` to the element mass matrices ``mass`` (elements, 8, 8) and
+def reference_point(body, local) -> tuple:
+    """The reference position ``c + R p`` (m) of the point at ``local`` (m, in the frame of ``body``, a
+    :class:`~.description.RigidBody`)."""
+    c, s = math.cos(body.angle), math.sin(body.angle)
+    return (body.position[0] + c * local[0] - s * local[1], body.position[1] + s * local[0] + c * local[1])
+
+
+def add_point_masses(problem, element_of, lengths, mass, gravity) -> None:
+    """Add every point mass of ``problem`` to the element mass matrices ``mass`` (elements, 8, 8) and
     gravity forces ``gravity`` (elements, 8), in place: ``m S^T S`` and ``m S^T g`` at its point of its
     element (``element_of(place)`` -> ``(element, xi)``)."""
-    for point in mechanism.point_masses:
+    for point in problem.point_masses:
         k, xi = element_of(point.where)
         shape = shape_matrix(xi, lengths[k])
         mass[k] += point.mass * shape.T @ shape
-        gravity[k] += point.mass * shape.T @ np.asarray(mechanism.gravity, dtype=float)
+        gravity[k] += point.mass * shape.T @ np.asarray(problem.gravity, dtype=float)
 
 
 class Bodies:
     """The rigid bodies of a system: their columns in ``z``, masses, loads and reported frames."""
 
-    def __init__(self, mechanism, cmap, n: int):
-        self.mechanism, self.n = mechanism, n
-        self.index = {b.name: k for k, b in enumerate(mechanism.bodies)}
+    def __init__(self, problem, cmap, n: int):
+        self.problem, self.n = problem, n
         self.columns, self.reference = cmap.body_columns, cmap.body_reference
         self.angle_columns = self.columns[:, 2]
-        self.masses = np.array([[b.mass, b.mass, b.inertia] for b in mechanism.bodies]).reshape(-1, 3)
+        self.masses = np.array([[b.mass, b.mass, b.inertia] for b in problem.bodies]).reshape(-1, 3)
         # forces at body points: (index among the constant-vector loads, body, local point, force vector)
         self.torques: list[tuple] = []
 
@@ -72,8 +76,8 @@ class Bodies:
     def gravity(self) -> np.ndarray:
         """Generalized gravity forces (N) on the bodies' coordinates, a vector of length n."""
         out = np.zeros(self.n)
-        for k, body in enumerate(self.mechanism.bodies):
-            out[self.columns[k, :2]] += body.mass * np.asarray(self.mechanism.gravity, dtype=float)
+        for k, body in enumerate(self.problem.bodies):
+            out[self.columns[k, :2]] += body.mass * np.asarray(self.problem.gravity, dtype=float)
         return out
 
     def load_vector(self, position: int, load) -> np.ndarray:
@@ -81,12 +85,12 @@ class Bodies:
         rotation, a force on the centre of mass (its torque, which turns, is :meth:`torque_terms`'s;
         ``position`` is the load's index among the loads whose law scales a vector)."""
         out = np.zeros(self.n)
-        k = self.index[load.node.body]
+        k = load.where.body
         if isinstance(load, Moment):
             out[self.angle_columns[k]] = 1.0
         else:
             out[self.columns[k, :2]] = load.vector
-            self.torques.append((position, k, np.asarray(load.node.local), np.asarray(load.vector)))
+            self.torques.append((position, k, np.asarray(load.where.local), np.asarray(load.vector)))
         return out
 
     def torque_terms(self, z, values) -> tuple | None:
@@ -104,10 +108,9 @@ class Bodies:
             stiffness.append(value * float(arm @ vector))
         return np.array(columns), np.array(torque), np.array(stiffness)
 
-    def frame(self, ref: BodyRef, z, v=None) -> np.ndarray:
-        """The frame ``[x, y, cos, sin]`` of body ``ref`` for states ``z`` (k, n), or with ``v`` its rate
-        ``[vx, vy, -w sin, w cos]``, shape (k, 4)."""
-        k = self.index[ref.body]
+    def frame(self, k: int, z, v=None) -> np.ndarray:
+        """The frame ``[x, y, cos, sin]`` (m, dimensionless) of body number ``k`` for states ``z`` (samples, n),
+        or with ``v`` its rate ``[vx, vy, -w sin, w cos]`` (m/s, rad/s), shape (samples, 4)."""
         x, y, angle = (self.reference[k] + np.asarray(z)[:, self.columns[k]]).T
         if v is None:
             return np.column_stack([x, y, np.cos(angle), np.sin(angle)])
@@ -123,7 +126,7 @@ def _numbers(cmap, rows) -> tuple:
 
 class BodyJoints:
     """The joints of a system's rigid bodies as constraint rows (``count`` of them); :meth:`at` gives
-    them at a time.  ``node_of(ref)``: the global node number of a NodeRef.
+    them at a time.
 
     The rows are few and small, so they are held as plain Python numbers and evaluated with
     :mod:`math` (NumPy's overhead on arrays of two or three entries would cost more than the
@@ -133,7 +136,7 @@ class BodyJoints:
     and ``("clamp", slope columns, scale, reference, rotation column, alpha)``.
     """
 
-    def __init__(self, mechanism, cmap, bodies: Bodies, node_of):
+    def __init__(self, problem, cmap, bodies: Bodies):
         self.n = cmap.size
         self.places: list[tuple] = []
         self.rows: list[tuple] = []
@@ -141,11 +144,11 @@ class BodyJoints:
 
         def place(where) -> int:
             if isinstance(where, BodyPoint):
-                k = bodies.index[where.body]
+                k = where.body
                 self.places.append(("body", tuple(int(c) for c in cmap.body_columns[k]),
                                     tuple(float(r) for r in cmap.body_reference[k]), tuple(where.local)))
             else:
-                rows = 4 * node_of(where) + np.arange(2)
+                rows = 4 * where.index + np.arange(2)
                 self.places.append(("node", *_numbers(cmap, rows)))
             return len(self.places) - 1
 
@@ -158,29 +161,28 @@ class BodyJoints:
                 drive = None if law is None else (len(laws) - 1, w[0] * direction[0] + w[1] * direction[1])
                 self.rows.append(("position", terms, w[0] * r0[0] + w[1] * r0[1], drive))
 
-        for joint in mechanism.joints:
-            places = (joint.node_a, joint.node_b) if isinstance(joint, Pin) else (joint.node,)
-            if not isinstance(joint, ClampToBody) and not any(isinstance(p, BodyPoint) for p in places):
+        for joint in problem.joints:
+            if not joins_a_body(joint):
                 continue
             if isinstance(joint, Pin):
-                position_rows(joint.node_a, joint.node_b)
+                position_rows(joint.place_a, joint.place_b)
             elif isinstance(joint, ClampToBody):
                 position_rows(joint.node, joint.point)
-                columns, scale, slope = _numbers(cmap, 4 * node_of(joint.node) + np.arange(2, 4))
-                rotation = int(cmap.body_columns[bodies.index[joint.point.body], 2])
+                columns, scale, slope = _numbers(cmap, 4 * joint.node.index + np.arange(2, 4))
+                rotation = int(cmap.body_columns[joint.point.body, 2])
                 self.rows.append(("clamp", columns, scale, slope, rotation, math.atan2(slope[1], slope[0])))
-            elif isinstance(joint, Slider):
-                r0 = tuple(float(r) for r in mechanism.position(joint.node))
-                if joint.driven:
-                    position_rows(joint.node, r0=r0, direction=tuple(joint.tangent), law=joint.position)
+            elif isinstance(joint, (Slider, PinToGround, Clamp)):   # of a body point (joins_a_body)
+                r0 = reference_point(problem.bodies[joint.place.body], joint.place.local)
+                if isinstance(joint, Slider) and joint.driven:
+                    position_rows(joint.place, r0=r0, direction=tuple(joint.tangent), law=joint.position)
+                elif isinstance(joint, Slider):
+                    position_rows(joint.place, r0=r0, normal=joint.normal)
                 else:
-                    position_rows(joint.node, r0=r0, normal=joint.normal)
-            elif isinstance(joint, (PinToGround, Clamp)):
-                position_rows(joint.node, r0=tuple(float(r) for r in mechanism.position(joint.node)))
-                if isinstance(joint, Clamp) and isinstance(joint.node, BodyPoint):
+                    position_rows(joint.place, r0=r0)
+                if isinstance(joint, Clamp):
                     if joint.driven:
                         laws.append(joint.angle)
-                    self.rows.append(("angle", int(cmap.body_columns[bodies.index[joint.node.body], 2]),
+                    self.rows.append(("angle", int(cmap.body_columns[joint.place.body, 2]),
                                       len(laws) - 1 if joint.driven else None))
             else:
                 raise ValueError(f"joints: unsupported joint of a rigid body {joint!r}")
@@ -197,7 +199,7 @@ class BodyJoints:
 
     def at(self, t: float, pieces: tuple, n: int) -> "BodyRows":
         """The rows at time ``t`` (s) for ``n`` independent coordinates (linearised by :meth:`BodyRows.update`)."""
-        return BodyRows(self, n, [[float(p.expression(t, math, k)) for k in range(3)] for p in pieces])
+        return BodyRows(self, n, [[float(p(t, k)) for k in range(3)] for p in pieces])
 
 
 class BodyRows:

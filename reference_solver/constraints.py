@@ -34,8 +34,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ancf_models.model.mechanism import Clamp, ClampToBody, Mechanism, Pin, PinToGround, Slider
-from ancf_models.model.refs import BodyPoint, NodeRef
+from .description import BodyPoint, Clamp, ClampToBody, Node, Pin, PinToGround, Problem, Slider
 
 #: Coordinates per node: x, y, x', y'.
 NODE_COORDINATES = 4
@@ -102,19 +101,9 @@ class _Groups:
         self.parent[self.find(a)] = self.find(b)
 
 
-def node_numbers(mechanism: Mechanism) -> dict:
-    """Global node number of the first node of each beam, by beam name."""
-    offsets, count = {}, 0
-    for placed in mechanism.beams:
-        offsets[placed.name] = count
-        count += placed.beam.elements + 1
-    return offsets
-
-
-def global_node(mechanism: Mechanism, ref: NodeRef) -> int:
-    """Global node number of ``ref``."""
-    ref = mechanism.node(ref)
-    return node_numbers(mechanism)[ref.beam] + ref.index
+def first_nodes(problem: Problem) -> list:
+    """Global number of the first node of each beam."""
+    return np.cumsum([0] + [beam.elements + 1 for beam in problem.beams[:-1]]).tolist()
 
 
 def _free_directions(normals, fixed):
@@ -130,26 +119,31 @@ def _free_directions(normals, fixed):
     return np.array([[n[1], -n[0]]])
 
 
-def coordinate_map(mechanism: Mechanism) -> CoordinateMap:
-    """The map ``q = q_ref + T z`` eliminating the mechanism's joints.
+def joins_a_body(joint) -> bool:
+    """Whether ``joint`` joins a rigid body (its rows are kept with multipliers, :mod:`.bodies`)."""
+    places = (joint.place_a, joint.place_b) if isinstance(joint, Pin) else (getattr(joint, "place", None),)
+    return isinstance(joint, ClampToBody) or any(isinstance(p, BodyPoint) for p in places)
+
+
+def coordinate_map(problem: Problem) -> CoordinateMap:
+    """The map ``q = q_ref + T z`` eliminating the problem's joints between beams.
 
     Independent coordinates are numbered node by node: a position group when
     its first node comes, then each node's free slope coordinates.
     """
-    reference = np.concatenate([b.reference_nodes() for b in mechanism.beams]).ravel()
+    reference = np.concatenate([b.nodes for b in problem.beams]).ravel()
     count = len(reference) // NODE_COORDINATES
     groups = _Groups(count)
     fixed_position: set[int] = set()
     fixed_slope: set[int] = set()
     normals: dict[int, list] = {}
-    for joint in mechanism.joints:
-        if isinstance(joint, ClampToBody) or any(isinstance(getattr(joint, f), BodyPoint)
-                                                 for f in ("node", "node_a", "node_b") if hasattr(joint, f)):
-            continue   # a joint of a rigid body: rows with multipliers (.bodies)
-        if isinstance(joint, Pin) and isinstance(joint.node_a, NodeRef) and isinstance(joint.node_b, NodeRef):
-            groups.join(global_node(mechanism, joint.node_a), global_node(mechanism, joint.node_b))
-        elif isinstance(joint, (PinToGround, Clamp, Slider)) and isinstance(joint.node, NodeRef):
-            node = global_node(mechanism, joint.node)
+    for joint in problem.joints:
+        if joins_a_body(joint):
+            continue
+        if isinstance(joint, Pin) and isinstance(joint.place_a, Node) and isinstance(joint.place_b, Node):
+            groups.join(joint.place_a.index, joint.place_b.index)
+        elif isinstance(joint, (PinToGround, Clamp, Slider)) and isinstance(joint.place, Node):
+            node = joint.place.index
             if isinstance(joint, Slider):
                 if not joint.driven:   # a driven slider's node is placed by rows with multipliers (.driven)
                     normals.setdefault(node, []).append(joint.normal)
@@ -196,7 +190,7 @@ def coordinate_map(mechanism: Mechanism) -> CoordinateMap:
                 column[NODE_COORDINATES * node + axis] = first + k
                 scale[NODE_COORDINATES * node + axis] = 1.0
     body_columns = []
-    for _ in mechanism.bodies:   # (x, y) and (angle, ghost): pairs that do not turn
+    for _ in problem.bodies:   # (x, y) and (angle, ghost): pairs that do not turn
         position, angle = new_pair(-1), new_pair(-1)
         body_columns.append((position, position + 1, angle))
         ghosts.append(angle + 1)
@@ -205,6 +199,6 @@ def coordinate_map(mechanism: Mechanism) -> CoordinateMap:
     size = 2 * len(pair_node)
     ghost = np.zeros(size, dtype=bool)
     ghost[ghosts] = True
-    body_reference = np.array([[*b.position, b.angle] for b in mechanism.bodies]).reshape(-1, 3)
+    body_reference = np.array([[*b.position, b.angle] for b in problem.bodies]).reshape(-1, 3)
     return CoordinateMap(reference, column, scale, size, np.array(pair_node, dtype=int), ghost,
                          np.array(body_columns, dtype=int).reshape(-1, 3), body_reference)

@@ -19,13 +19,9 @@ row and step.
 """
 from __future__ import annotations
 
-import math
-
 import numpy as np
 
-from ancf_models.model.laws import pieces_on
-from ancf_models.model.mechanism import Clamp, Slider
-from ancf_models.model.refs import NodeRef
+from .description import Clamp, Node, Slider, pieces_on
 
 
 class DrivenJoints:
@@ -35,15 +31,15 @@ class DrivenJoints:
     them at a time.
     """
 
-    def __init__(self, mechanism, cmap, node_of):
+    def __init__(self, problem, cmap):
         # of beam nodes; a driven body's rows are the rigid bodies' (.bodies)
-        on_nodes = [j for j in mechanism.joints if getattr(j, "driven", False) and isinstance(j.node, NodeRef)]
+        on_nodes = [j for j in problem.joints if getattr(j, "driven", False) and isinstance(j.place, Node)]
         self.clamps = [j for j in on_nodes if isinstance(j, Clamp)]
         self.sliders = [j for j in on_nodes if isinstance(j, Slider)]
         self.count = len(self.clamps) + 2 * len(self.sliders)
 
         def pair(joint, first):
-            rows = [4 * node_of(joint.node) + first, 4 * node_of(joint.node) + first + 1]
+            rows = [4 * joint.place.index + first, 4 * joint.place.index + first + 1]
             return cmap.column[rows], cmap.reference[rows]
 
         slopes = [pair(j, 2) for j in self.clamps]
@@ -63,7 +59,7 @@ class DrivenJoints:
 
     def at(self, t: float, pieces: tuple, n: int) -> "DrivenRows":
         """The constraint rows at time ``t`` (s) for ``n`` independent coordinates."""
-        values = np.array([[p.expression(t, math, k) for k in range(3)] for p in pieces]).reshape(-1, 3)
+        values = np.array([[p(t, k) for k in range(3)] for p in pieces]).reshape(-1, 3)
         return DrivenRows(self, n, values[:len(self.clamps)], np.repeat(values[len(self.clamps):], 2, axis=0))
 
 

@@ -44,11 +44,20 @@ from __future__ import annotations
 
 import numpy as np
 
-from ancf_models.model.kinematics import hermite
-
 #: Interleaved local slots of an element: (Hermite coordinate k, chord component c or b).
 _C_SLOT = np.diag([1.0, 0.0])
 _B_SLOT = np.diag([0.0, 1.0])
+
+
+def hermite(xi, derivative: int = 0):
+    """The four cubic Hermite functions ``(h1, h2, h3, h4)`` of eq. 2 at ``xi`` (``r = h1 r_O + l h2 r_O'
+    + h3 r_A + l h4 r_A'``), or their first derivative in ``xi`` (``derivative`` 1)."""
+    xi = np.asarray(xi, dtype=float)
+    if derivative == 0:
+        return (1.0 - 3.0 * xi**2 + 2.0 * xi**3, xi - 2.0 * xi**2 + xi**3, 3.0 * xi**2 - 2.0 * xi**3,
+                xi**3 - xi**2)
+    return (6.0 * xi**2 - 6.0 * xi, 1.0 - 4.0 * xi + 3.0 * xi**2, 6.0 * xi - 6.0 * xi**2,
+            3.0 * xi**2 - 2.0 * xi)
 
 
 def _spread(n1, n2, n3, n4, length):

@@ -23,9 +23,8 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from ancf_models.model.laws import segments
-
 from .assembly import System
+from .description import Integration
 from .driven import StackedRows, bordered_correction
 from .failure import SolverFailure
 from .lapack import routines
@@ -88,10 +87,10 @@ class AlphaParameters:
         return cls(alpha_m, alpha_f, gamma, 0.25 * (gamma + 0.5) ** 2)
 
 
-def integrate(system: System, settings) -> Trajectory:
-    """Integrate ``system`` from rest over ``[0, settings.t_end]``.
+def integrate(system: System, settings: Integration) -> Trajectory:
+    """Integrate ``system`` from its initial state over ``[0, settings.t_end]`` (s).
 
-    ``settings`` is a :class:`~ancf_models.settings.RunSettings` (or anything with its attributes); its
+    ``settings``: an :class:`~reference_solver.description.Integration`; its
     ``options["method"]`` selects ``"generalized-alpha"`` (default; options
     ``max_newton_iterations``, ``refresh_contraction``: the Newton contraction
     ratio above which the iteration matrix is refactorised) or a
@@ -100,7 +99,6 @@ def integrate(system: System, settings) -> Trajectory:
     """
     options = dict(settings.options)
     method = options.pop("method", GENERALIZED_ALPHA)
-    settings.check_jumps(system.mechanism.jump_times())
     if method == GENERALIZED_ALPHA:
         unknown = set(options) - set(ALPHA_OPTIONS)
         if unknown:
@@ -128,13 +126,13 @@ def _segment_steps(system: System, settings) -> list:
     """``(first step, last step, t0, t1)`` of each segment between load jumps."""
     h = settings.step
     out = []
-    for t0, t1 in segments(0.0, settings.t_end, system.mechanism.jump_times()):
+    for t0, t1 in system.problem.segments(settings.t_end):
         out.append((round(t0 / h), round(t1 / h), t0, t1))
     return out
 
 
 def _sample_steps(settings) -> np.ndarray:
-    return np.rint(settings.sample_times() / settings.step).astype(int)
+    return np.rint(settings.sample_times / settings.step).astype(int)
 
 
 class _GeneralizedAlpha:

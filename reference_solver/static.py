@@ -14,6 +14,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from .assembly import System
+from .description import LoadStepping
 from .failure import SolverFailure
 from .integrators import ROUNDOFF_FACTOR
 
@@ -37,10 +38,10 @@ class LoadPath:
     info: dict = field(default_factory=dict)
 
 
-def solve_static(system: System, settings) -> LoadPath:
-    """Equilibria of ``system`` at ``settings.load_factors()``.
+def solve_static(system: System, settings: LoadStepping) -> LoadPath:
+    """Equilibria of ``system`` at ``settings.load_factors``.
 
-    ``settings`` is a :class:`~ancf_models.settings.StaticSettings` (option
+    ``settings``: a :class:`~reference_solver.description.LoadStepping` (option
     ``max_newton_iterations``).  A Newton correction is accepted when its
     weighted norm (positions per length of the longest beam, slopes as they
     are) is below ``newton_tolerance`` times that of the load step's change,
@@ -51,14 +52,14 @@ def solve_static(system: System, settings) -> LoadPath:
         return _solve(system, settings)
 
 
-def _solve(system: System, settings) -> LoadPath:
+def _solve(system: System, settings: LoadStepping) -> LoadPath:
     unknown = set(settings.options) - set(STATIC_OPTIONS)
     if unknown:
         raise ValueError(f"options: unknown static option(s) {sorted(unknown)}; allowed {sorted(STATIC_OPTIONS)}")
     max_iterations = int({**STATIC_OPTIONS, **settings.options}["max_newton_iterations"])
     if max_iterations < 1:
         raise ValueError(f"options: max_newton_iterations must be >= 1, got {max_iterations}")
-    if system.mechanism.bodies:
+    if system.problem.bodies:
         raise ValueError("a static solve of a mechanism with rigid bodies is not supported by the reference "
                          "engine (their joints are rows with multipliers); solve it dynamically, or with the "
                          "exudyn engine")
@@ -67,7 +68,7 @@ def _solve(system: System, settings) -> LoadPath:
     unit = np.where(system.slope_coordinates, 1.0, 1.0 / system.length_scale)
     weights = unit * unit
     floor = ROUNDOFF_FACTOR * math.sqrt(float(np.dot(system.coordinate_resolution() ** 2, weights)))
-    factors = settings.load_factors()
+    factors = settings.load_factors
     out = np.zeros((len(factors), n))
     z, zero = np.zeros(n), np.zeros(n)
     iterations = 0

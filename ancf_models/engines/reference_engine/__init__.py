@@ -1,5 +1,8 @@
 """The reference engine: the independent NumPy/SciPy solver of :mod:`reference_solver`.
 
+The solver knows nothing of this package: :mod:`.describe` turns the mechanism and the
+settings into its plain description (:mod:`reference_solver.description`) and reads its
+states back by NodeRef and BodyRef.
 The joints are eliminated once (``q = q_ref + T z``), so the reduced mass
 matrix is constant and factorised once; dynamics by fixed-step
 generalized-alpha with the analytic Jacobian (or, with
@@ -34,6 +37,7 @@ from ...model.kinematics import element_histories
 from ...model.modes import bending_frequencies
 from .. import profiles
 from ..base import Engine, EngineRun
+from .describe import describe, integration, load_stepping
 
 #: The engine's name.
 NAME = "reference"
@@ -49,20 +53,22 @@ class ReferenceEngine(Engine):
     def dynamic(self, mechanism, settings, nodes, velocities: bool = False) -> EngineRun:
         """Integrate from rest, 0 to ``settings.t_end``; report ``nodes`` at the sample times
         (and their velocities when ``velocities``)."""
-        system = System(mechanism)
+        problem, numbers = describe(mechanism)
+        system = System(problem)
         with _failures(self.name):
-            run = integrate(system, settings)
-        out = self._run(system, run.times, run.positions, nodes, run)
+            run = integrate(system, integration(settings, mechanism))
+        out = self._run(numbers.coordinates(system, run.positions, nodes), run.times, run)
         if velocities:
-            out.velocities = system.node_velocities(run.positions, run.velocities, nodes)
+            out.velocities = numbers.velocities(system, run.positions, run.velocities, nodes)
         return out
 
     def static(self, mechanism, settings, nodes) -> EngineRun:
         """Equilibria at ``settings.load_factors()``; report ``nodes`` at each."""
-        system = System(mechanism)
+        problem, numbers = describe(mechanism)
+        system = System(problem)
         with _failures(self.name):
-            path = solve_static(system, settings)
-        return self._run(system, path.load_factors, path.positions, nodes, path)
+            path = solve_static(system, load_stepping(settings))
+        return self._run(numbers.coordinates(system, path.positions, nodes), path.load_factors, path)
 
     def strain_energy(self, mechanism, coordinates: dict, options=None) -> np.ndarray:
         """Strain energy (J) per sample of the paper's element, eq. 12 (linear strains in
@@ -78,13 +84,12 @@ class ReferenceEngine(Engine):
 
     def frequencies(self, mechanism, count: int = 3, options=None) -> np.ndarray:
         """See :meth:`ancf_models.engines.base.Engine.frequencies` (:func:`reference_solver.linear.natural_modes`)."""
-        system = System(mechanism)
+        system = System(describe(mechanism)[0])
         omega, shapes = natural_modes(system)
         return bending_frequencies(system.coordinates(np.zeros(system.n)), omega, shapes, count)
 
-    def _run(self, system, times, positions, nodes, run) -> EngineRun:
+    def _run(self, coordinates, times, run) -> EngineRun:
         # non-finite values are caught by the integrator and, for every engine, by the api
-        coordinates = system.node_coordinates(positions, nodes)
         return EngineRun(times=np.asarray(times, dtype=float), coordinates=coordinates, steps=run.steps,
                          newton_iterations=run.newton_iterations, solve_time=run.solve_time,
                          info=dict(run.info))
