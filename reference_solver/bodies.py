@@ -171,7 +171,7 @@ class BodyJoints:
                 columns, scale, slope = _numbers(cmap, 4 * joint.node.index + np.arange(2, 4))
                 rotation = int(cmap.body_columns[joint.point.body, 2])
                 self.rows.append(("clamp", columns, scale, slope, rotation, math.atan2(slope[1], slope[0])))
-            elif isinstance(joint, (Slider, PinToGround, Clamp)):   # of a body point (joins_a_body)
+            elif isinstance(joint, (Slider, PinToGround, Clamp)) and isinstance(joint.place, BodyPoint):
                 r0 = reference_point(problem.bodies[joint.place.body], joint.place.local)
                 if isinstance(joint, Slider) and joint.driven:
                     position_rows(joint.place, r0=r0, direction=tuple(joint.tangent), law=joint.position)

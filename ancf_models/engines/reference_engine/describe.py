@@ -10,6 +10,7 @@ velocities and each body's ``(vx, vy, omega)``.
 from __future__ import annotations
 
 import math
+
 import numpy as np
 
 from reference_solver import description as d
@@ -17,8 +18,7 @@ from reference_solver.assembly import System
 
 from ...model.bodies import angular_rate
 from ...model.laws import Constant, Piecewise, SpinUp, breakpoints
-from ...model.mechanism import (Clamp, ClampToBody, Mechanism, Moment, Pin, PinToGround, PointForce, Slider,
-                                SpringDamper)
+from ...model.mechanism import Clamp, ClampToBody, Mechanism, Moment, Pin, PinToGround, PointForce, Slider, SpringDamper
 from ...model.refs import BeamPoint, BodyPoint, BodyRef, NodeRef
 from ...settings import RunSettings, StaticSettings
 
@@ -28,6 +28,11 @@ def time_law(law) -> d.TimeLaw:
     expanded = law.as_piecewise() if isinstance(law, SpinUp) else law
     smooth = expanded.pieces if isinstance(expanded, Piecewise) else (expanded,)
     return d.TimeLaw(tuple(_piece(p) for p in smooth), breakpoints(law), isinstance(law, Constant), repr(law))
+
+
+def _drive(law) -> d.TimeLaw | None:
+    """The time law of a driven joint's ``law``, None for a joint that is not driven."""
+    return None if law is None else time_law(law)
 
 
 def _piece(smooth):
@@ -98,7 +103,7 @@ def describe(mechanism: Mechanism) -> tuple[d.Problem, Numbering]:
         bodies.append(d.RigidBody(body.mass, body.inertia, tuple(body.position), body.angle,
                                   (float(rate[0]), float(rate[1]), float(angular_rate(body.frame(), rate)))))
     point_masses = tuple(d.PointMass(numbers.place(p.where), p.mass) for p in mechanism.point_masses)
-    return d.Problem(beams, joints, loads, tuple(mechanism.gravity), tuple(bodies), point_masses), numbers
+    return d.Problem(beams, joints, loads, mechanism.gravity, tuple(bodies), point_masses), numbers
 
 
 def _joint(numbers: Numbering, joint):
@@ -106,11 +111,11 @@ def _joint(numbers: Numbering, joint):
     if isinstance(joint, PinToGround):
         return d.PinToGround(place(joint.node))
     if isinstance(joint, Clamp):
-        return d.Clamp(place(joint.node), None if joint.angle is None else time_law(joint.angle))
+        return d.Clamp(place(joint.node), _drive(joint.angle))
     if isinstance(joint, Pin):
         return d.Pin(place(joint.node_a), place(joint.node_b))
     if isinstance(joint, Slider):
-        return d.Slider(place(joint.node), joint.direction, None if joint.position is None else time_law(joint.position))
+        return d.Slider(place(joint.node), joint.direction, _drive(joint.position))
     if isinstance(joint, ClampToBody):
         return d.ClampToBody(place(joint.node), place(joint.point))
     raise ValueError(f"joints: unsupported joint {joint!r}")
