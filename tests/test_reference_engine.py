@@ -1,10 +1,9 @@
-"""What is particular to the reference engine: the reference solver's assembled system,
-its integrators and static solve, its options and failures, and what it imports.
+"""What is particular to the reference engine: the mechanism described for the reference solver,
+the solver's assembled system, its integrators, its options and failures, and what it imports.
 
-(Its element against the paper: tests/test_reference_element.py; what every engine
+(The solver alone, from its own description: tests/reference_solver/; what every engine
 does: tests/test_engine_contract.py.)
 """
-import ast
 import pathlib
 import subprocess
 import sys
@@ -12,12 +11,24 @@ import sys
 import numpy as np
 import pytest
 
-from ancf_models import Beam, Clamp, Mechanism, NodeRef, Pendulum, PlacedBeam, PointForce, SimulationError, \
-    SliderCrank, SpringDamper, simulate
-from ancf_models.settings import RunSettings, StaticSettings
-from reference_solver import System, integrate, solve_static
-from reference_solver.residual import Residual
+from ancf_models import (
+    BeamPoint,
+    Constant,
+    Linear,
+    NodeRef,
+    Pendulum,
+    Piecewise,
+    SimulationError,
+    SliderCrank,
+    SpinUp,
+    simulate,
+)
+from ancf_models.engines.reference_engine.describe import describe, integration, time_law
+from ancf_models.model.laws import evaluate
+from ancf_models.settings import RunSettings
+from reference_solver import System, integrate
 from reference_solver.linear import natural_modes
+from reference_solver.residual import Residual
 
 ENGINE = "reference"
 
@@ -31,7 +42,7 @@ def run(spec, **kw):
 def test_fast_residual_equals_the_plain_system_forces(spec):
     # The integrator's preallocated residual must be exactly M x - F(z, v) and its
     # tangent that of System.tangent_cache, at a random deformed state.
-    system = System(spec.mechanism())
+    system = System(describe(spec.mechanism())[0])
     rng = np.random.default_rng(3)
     beta, gamma = 2.5e-7, 5e-4
     residual = Residual(system, beta, gamma)
@@ -53,15 +64,43 @@ def test_fast_residual_equals_the_plain_system_forces(spec):
 
 
 def test_natural_modes_leave_out_ghosts_and_keep_the_rigid_mode():
-    omega, shapes = natural_modes(System(SliderCrank().mechanism()))
+    omega, shapes = natural_modes(System(describe(SliderCrank().mechanism())[0]))
     assert omega[0] < 1e-3 * omega[1]                   # the mechanism's one rigid degree of freedom
     assert not np.any(np.isclose(omega, 1.0))           # no unit ghost oscillator
     assert shapes.shape == (4 + 9, 4, len(omega))
 
 
-def test_system_rejects_what_is_not_a_mechanism():
-    with pytest.raises(ValueError, match="mechanism"):
-        System("pendulum")
+def test_describe_and_system_reject_what_is_not_a_mechanism_or_a_problem():
+    with pytest.raises(ValueError, match="mechanism must be a Mechanism"):
+        describe("pendulum")
+    with pytest.raises(ValueError, match="problem must be a Problem"):
+        System(Pendulum().mechanism())
+
+
+@pytest.mark.parametrize("law", [Constant(2.5), Linear(0.3, 0.1), SpinUp(6.0, 0.5), SpinUp(6.0, 0.0),
+                                 Piecewise((Constant(1.0), Linear(2.0)), (0.25,))], ids=lambda law: repr(law)[:12])
+def test_described_laws_are_the_package_laws(law):
+    described = time_law(law)
+    assert described.constant == isinstance(law, Constant) and described.label == repr(law)
+    times = np.linspace(0.01, 0.99, 7)
+    for t0, t1 in zip((0.0, *described.breakpoints), (*described.breakpoints, 1.0)):
+        inside = times[(times > t0) & (times <= t1)]
+        piece = described.piece_on(t0, t1)
+        for derivative in range(3):
+            expected = evaluate(law, inside, derivative)
+            assert np.array_equal(np.broadcast_to(piece(inside, derivative), inside.shape), expected)
+            assert [float(piece(float(t), derivative)) for t in inside] == pytest.approx(expected, rel=1e-15)
+
+
+def test_described_places_number_nodes_and_elements_beam_after_beam():
+    mechanism = SliderCrank().mechanism()
+    problem, numbers = describe(mechanism)
+    crank, rod = mechanism.beams
+    assert [b.elements for b in problem.beams] == [crank.beam.elements, rod.beam.elements]
+    assert numbers.node(NodeRef(rod.name, -1)) == crank.beam.elements + 1 + rod.beam.elements
+    point = numbers.place(BeamPoint(rod.name, 0.5))
+    k = int(0.5 * rod.beam.elements)
+    assert (point.element, point.xi) == (crank.beam.elements + k, 0.5 * rod.beam.elements - k)
 
 
 # ------------------------------------------------------------------ integrators
@@ -76,8 +115,10 @@ def test_solve_ivp_radau_agrees_with_generalized_alpha():
 
 
 def test_numerical_damping_removes_energy():
-    system = System(Pendulum().mechanism())
-    trajectory = integrate(system, RunSettings(t_end=0.5, step=1e-3, sample=0.5, spectral_radius=0.0))
+    mechanism = Pendulum().mechanism()
+    system = System(describe(mechanism)[0])
+    trajectory = integrate(system, integration(RunSettings(t_end=0.5, step=1e-3, sample=0.5, spectral_radius=0.0),
+                                               mechanism))
     energies = [sum(system.energies(z, v).values()) for z, v in zip(trajectory.positions, trajectory.velocities)]
     assert energies[-1] < energies[0]
 
@@ -95,50 +136,28 @@ def test_newton_failure_raises_simulation_error():
     assert failure.value.engine == ENGINE and 0.0 < failure.value.time <= 0.1
 
 
-# ------------------------------------------------------------------ statics
-def test_springs_couple_two_cantilevers_statically():
-    beam = Beam(length=1.0, area=1e-4, second_moment_of_area=1e-8 / 12, density=7850.0,
-                youngs_modulus=2.1e11, elements=4)
-    k_beam = 3 * beam.bending_stiffness / beam.length**3
-    k = 0.7 * k_beam
-    force = 1e-4 * k_beam
-    mech = Mechanism(beams=(PlacedBeam("a", beam), PlacedBeam("b", beam, start=(0.0, 0.5))),
-                     joints=(Clamp(NodeRef("a", 0)), Clamp(NodeRef("b", 0))),
-                     loads=(PointForce(NodeRef("a", -1), (0.0, -force)),
-                            SpringDamper(NodeRef("a", -1), NodeRef("b", -1), k)))
-    system = System(mech)
-    path = solve_static(system, StaticSettings(load_steps=1))
-    tips = system.node_coordinates(path.positions, [NodeRef("a", -1), NodeRef("b", -1)])
-    delta_a = -tips[NodeRef("a", -1)][-1, 1]
-    delta_b = 0.5 - tips[NodeRef("b", -1)][-1, 1]
-    expected_a = force * (k_beam + k) / (k_beam * (k_beam + 2 * k))
-    assert delta_a == pytest.approx(expected_a, rel=1e-3)
-    assert delta_b == pytest.approx(k * expected_a / (k_beam + k), rel=1e-3)
-
-
 # ------------------------------------------------------------------ what it imports
-#: Imports the reference solver with a bare ``ancf_models`` package (its __init__, which
-#: loads the api and every engine's front, not run) and prints what of ``ancf_models`` it
-#: loaded, then whether the reference engine loads Exudyn.
+#: Imports every module of the reference solver where ``import ancf_models`` fails, then the reference
+#: engine with a bare ``ancf_models`` package (its __init__, which loads the api and every engine's front,
+#: not run) and prints whether that loads Exudyn.
 IMPORTS = """
 import pkgutil, sys, types
-root = types.ModuleType("ancf_models"); root.__path__ = [{package!r}]; sys.modules["ancf_models"] = root
+sys.modules["ancf_models"] = None
 import reference_solver
 for module in pkgutil.iter_modules(reference_solver.__path__):
     __import__("reference_solver." + module.name)
-print(sorted(m for m in sys.modules if m.startswith("ancf_models.")))
+root = types.ModuleType("ancf_models"); root.__path__ = [{package!r}]; sys.modules["ancf_models"] = root
 import ancf_models.engines.reference_engine
 print("exudyn" in sys.modules)
 """
 
 
-def test_reference_solver_uses_only_the_model_and_never_exudyn():
+def test_reference_solver_imports_no_ancf_models_and_the_engine_no_exudyn():
     package = pathlib.Path(__file__).resolve().parent.parent / "ancf_models"
-    proc = subprocess.run([sys.executable, "-c", IMPORTS.format(package=str(package))], capture_output=True, text=True, timeout=120)
+    proc = subprocess.run([sys.executable, "-c", IMPORTS.format(package=str(package))], capture_output=True, text=True,
+                          timeout=120)
     assert proc.returncode == 0, proc.stderr
-    loaded, exudyn = proc.stdout.splitlines()
-    assert all(m == "ancf_models.model" or m.startswith("ancf_models.model.") for m in ast.literal_eval(loaded)), loaded
-    assert "ancf_models.model.mechanism" in loaded and exudyn == "False"
+    assert proc.stdout.split() == ["False"], proc.stdout
 
 
 def test_bdf_is_refused_with_its_reason():

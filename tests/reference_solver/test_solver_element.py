@@ -210,7 +210,7 @@ def test_gravity_forces_are_eq19_in_any_direction():
 def test_point_force_is_the_virtual_work_of_eq17(xi):
     force = np.array([2.0, -5.0])
     rng = np.random.default_rng(9)
-    e, de = rigid(0.4), rng.normal(size=8)
+    de = rng.normal(size=8)
     q = element.point_force(xi, L, force)
     delta_r = element.shape_matrix(xi, L) @ de
     assert q @ de == pytest.approx(force @ delta_r, rel=1e-13)
