@@ -1,8 +1,9 @@
-"""The package layout: no import cycles, the reference solver uses only the model
-description and only the reference engine uses it, the model imports no solver, no module
+"""The package layout: no import cycles, the reference solver imports nothing from ancf_models
+and only the reference engine uses it, the model imports no solver, no module
 is over 500 lines, and a Mechanism holds only the types every engine knows."""
 import ast
 import pathlib
+import sys
 
 import pytest
 
@@ -149,10 +150,11 @@ def test_no_import_cycles():
     assert not found, "import cycles:\n" + "\n".join(" -> ".join(c) for c in found)
 
 
-def test_reference_solver_uses_only_the_model_description():
-    bad = [(module, line, target) for module in MODULES if module.split(".")[0] == "reference_solver"
-           for line, target, _ in imports(module)
-           if target.split(".")[0] == "ancf_models" and not (target + ".").startswith("ancf_models.model.")]
+def test_reference_solver_imports_nothing_from_ancf_models():
+    # only itself, NumPy, SciPy and the standard library: it takes its own description (reference_solver.description)
+    bad = [(module, line, named) for module in MODULES if module.split(".")[0] == "reference_solver"
+           for line, target, named in imports(module)
+           if target.split(".")[0] not in ("reference_solver", "numpy", "scipy") + tuple(sys.stdlib_module_names)]
     assert not bad, bad
 
 
