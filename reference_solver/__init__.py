@@ -1,5 +1,11 @@
 """An independent NumPy/SciPy solver for planar mechanisms of ANCF beams.
 
+It takes its own plain description of the problem and imports only NumPy, SciPy and the
+standard library:
+
+- :mod:`.description`: the problem as frozen dataclasses (beams as meshes, rigid bodies,
+  point masses, joints, loads with their time laws as plain callables) and the settings
+  of a run (:class:`~.description.Integration`, :class:`~.description.LoadStepping`);
 - :mod:`.element`: the beam element of sections 2-3 of the paper (eqs. 2, 8,
   12, 14 with the misprints corrected and its analytic tangent, 17, 19, 23,
   24), vectorised over elements;
@@ -13,9 +19,10 @@
 - :mod:`.linear`: natural modes about the reference configuration;
 - :mod:`.failure`: :class:`SolverFailure`, raised when a solve fails.
 
-Of the package :mod:`ancf_models` it uses only the model description
-(:mod:`ancf_models.model`), and it never imports Exudyn; :class:`ancf_models.engines.reference_engine.ReferenceEngine`
-puts it behind the package's engine interface.
+It imports nothing of the package :mod:`ancf_models` (and never Exudyn):
+:class:`ancf_models.engines.reference_engine.ReferenceEngine` describes the package's mechanisms
+for it (:mod:`ancf_models.engines.reference_engine.describe`) and puts it behind the package's
+engine interface.  Its own tests, in ``tests/reference_solver/``, run without ancf_models.
 """
 from .assembly import System
 from .failure import SolverFailure

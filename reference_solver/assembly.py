@@ -24,7 +24,7 @@ import numpy as np
 from . import element
 from .banded import Band
 from .bodies import Bodies, BodyJoints, add_point_masses
-from .constraints import NODE_COORDINATES, coordinate_map, first_nodes
+from .constraints import NODE_COORDINATES, coordinate_map
 from .description import BodyPoint, ElementPoint, Moment, Node, PointForce, Problem, SpringDamper, pieces_on
 from .driven import DrivenJoints, JointRows, bordered_correction
 from .operators import operator
@@ -70,13 +70,12 @@ class System:
             if not isinstance(load, (SpringDamper, Moment, PointForce)):
                 raise ValueError(f"loads: unsupported load {load!r}")
         self.problem = problem
-        offsets = first_nodes(problem)
-        first_elements = np.cumsum([0] + [b.elements for b in problem.beams[:-1]]).tolist()
+        first_nodes, first_elements = problem.first_nodes(), problem.first_elements()
 
         def per_element(attribute):
             return np.concatenate([np.full(b.elements, getattr(b, attribute)) for b in problem.beams])
 
-        starts = np.concatenate([first + np.arange(b.elements) for first, b in zip(offsets, problem.beams)])
+        starts = np.concatenate([first + np.arange(b.elements) for first, b in zip(first_nodes, problem.beams)])
         dofs = NODE_COORDINATES * starts[:, None] + np.arange(8)
         self._lengths = lengths = per_element("element_length")
         rho_a = per_element("mass_per_length")

@@ -101,11 +101,6 @@ class _Groups:
         self.parent[self.find(a)] = self.find(b)
 
 
-def first_nodes(problem: Problem) -> list:
-    """Global number of the first node of each beam."""
-    return np.cumsum([0] + [beam.elements + 1 for beam in problem.beams[:-1]]).tolist()
-
-
 def _free_directions(normals, fixed):
     """Orthonormal free directions (k, 2) of a position group."""
     if fixed:

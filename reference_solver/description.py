@@ -244,6 +244,14 @@ class Problem:
     bodies: tuple[RigidBody, ...] = ()
     point_masses: tuple[PointMass, ...] = ()
 
+    def first_nodes(self) -> list[int]:
+        """The global number of each beam's first node."""
+        return np.cumsum([0] + [b.elements + 1 for b in self.beams[:-1]]).tolist()
+
+    def first_elements(self) -> list[int]:
+        """The global number of each beam's first element."""
+        return np.cumsum([0] + [b.elements for b in self.beams[:-1]]).tolist()
+
     def laws(self) -> tuple:
         """Every time law: of the loads, then of the driven joints."""
         return (tuple(ld.law for ld in self.loads if isinstance(ld, (PointForce, Moment)))

@@ -7,7 +7,7 @@ class SolverFailure(RuntimeError):
 
     ``time`` is the simulated time (s) reached (or the load factor of a static
     solve), ``cause`` what went wrong, in one line.  The package's reference
-    engine turns it into an :class:`ancf_models.errors.SimulationError`.
+    engine turns it into its own error (``ancf_models.errors.SimulationError``).
     """
 
     def __init__(self, time: float, cause: str):
