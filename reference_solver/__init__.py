@@ -17,7 +17,8 @@ standard library:
 - :mod:`.integrators`: fixed-step generalized-alpha, or ``solve_ivp``;
 - :mod:`.static`: equilibrium by Newton's method with load stepping;
 - :mod:`.linear`: natural modes about the reference configuration;
-- :mod:`.failure`: :class:`SolverFailure`, raised when a solve fails.
+- :mod:`.failure`: :class:`SolverFailure`, raised when a solve fails, and :class:`InvalidInput`
+  (a ValueError), raised before solving when the problem or the options cannot be solved as given.
 
 It imports nothing of the package :mod:`ancf_models` (and never Exudyn):
 :class:`ancf_models.engines.reference_engine.ReferenceEngine` describes the package's mechanisms
@@ -25,8 +26,8 @@ for it (:mod:`ancf_models.engines.reference_engine.describe`) and puts it behind
 engine interface.  Its own tests, in ``tests/reference_solver/``, run without ancf_models.
 """
 from .assembly import System
-from .failure import SolverFailure
+from .failure import InvalidInput, SolverFailure
 from .integrators import integrate
 from .static import solve_static
 
-__all__ = ["System", "SolverFailure", "integrate", "solve_static"]
+__all__ = ["InvalidInput", "System", "SolverFailure", "integrate", "solve_static"]

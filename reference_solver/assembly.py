@@ -27,6 +27,7 @@ from .bodies import Bodies, BodyJoints, add_point_masses
 from .constraints import NODE_COORDINATES, coordinate_map
 from .description import BodyPoint, ElementPoint, Moment, Node, PointForce, Problem, SpringDamper, pieces_on
 from .driven import DrivenJoints, JointRows, bordered_correction
+from .failure import InvalidInput
 from .operators import operator
 from .ordering import bandwidth, narrow_band
 
@@ -65,10 +66,10 @@ class System:
 
     def __init__(self, problem: Problem):
         if not isinstance(problem, Problem):
-            raise ValueError(f"problem must be a Problem, got {type(problem).__name__}")
+            raise InvalidInput(f"problem must be a Problem, got {type(problem).__name__}")
         for load in problem.loads:
             if not isinstance(load, (SpringDamper, Moment, PointForce)):
-                raise ValueError(f"loads: unsupported load {load!r}")
+                raise InvalidInput(f"loads: unsupported load {load!r}")
         self.problem = problem
         first_nodes, first_elements = problem.first_nodes(), problem.first_elements()
 
@@ -138,7 +139,7 @@ class System:
         self.mass = operator(self.band.to_dense(self.mass_band))
         self._mass_factors = self.band.factor(self.mass_band.copy())
         if self._mass_factors is None:
-            raise ValueError("mechanism: the reduced mass matrix is singular")
+            raise InvalidInput("mechanism: the reduced mass matrix is singular")
         self.gravity = self._scatter(gravity) + self.bodies.gravity()
         self._gravity_only = LoadState(self.gravity, np.zeros(0))
 
@@ -205,7 +206,7 @@ class System:
             return int(self._node_element[where.index]), float(self._node_xi[where.index])
         if isinstance(where, ElementPoint):
             return where.element, where.xi
-        raise ValueError(f"load location must be a Node or an ElementPoint, got {where!r}")
+        raise InvalidInput(f"load location must be a Node or an ElementPoint, got {where!r}")
 
     def _t_rows(self, col, scale):
         """Dense rows of T for element coordinates, shape ``col.shape + (n,)``."""
@@ -274,7 +275,7 @@ class System:
         """The laws' pieces, for a static solve; ValueError if a law is not constant."""
         for law in self.laws():
             if not law.constant:
-                raise ValueError(f"loads: a static solve needs Constant laws, got {law.label}")
+                raise InvalidInput(f"loads: a static solve needs Constant laws, got {law.label}")
         return tuple(law.pieces[0] for law in self.laws())
 
     def unloaded(self) -> LoadState:

@@ -32,6 +32,7 @@ import numpy as np
 from .constraints import joins_a_body
 from .description import BodyPoint, Clamp, ClampToBody, Moment, Pin, PinToGround, Slider, pieces_on
 from .element import shape_matrix
+from .failure import InvalidInput
 
 
 def _turn(angle, local):
@@ -185,7 +186,7 @@ class BodyJoints:
                     self.rows.append(("angle", int(cmap.body_columns[joint.place.body, 2]),
                                       len(laws) - 1 if joint.driven else None))
             else:
-                raise ValueError(f"joints: unsupported joint of a rigid body {joint!r}")
+                raise InvalidInput(f"joints: unsupported joint of a rigid body {joint!r}")
         self._laws = tuple(laws)
         self.count = len(self.rows)
 

@@ -35,6 +35,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from .description import BodyPoint, Clamp, ClampToBody, Node, Pin, PinToGround, Problem, Slider
+from .failure import InvalidInput
 
 #: Coordinates per node: x, y, x', y'.
 NODE_COORDINATES = 4
@@ -147,7 +148,7 @@ def coordinate_map(problem: Problem) -> CoordinateMap:
                 if isinstance(joint, Clamp) and not joint.driven:
                     fixed_slope.add(node)
         else:
-            raise ValueError(f"joints: unsupported joint {joint!r}")
+            raise InvalidInput(f"joints: unsupported joint {joint!r}")
     group_fixed: dict[int, bool] = {}
     group_normals: dict[int, list] = {}
     for node in range(count):
@@ -190,7 +191,7 @@ def coordinate_map(problem: Problem) -> CoordinateMap:
         body_columns.append((position, position + 1, angle))
         ghosts.append(angle + 1)
     if not pair_node:
-        raise ValueError("joints: the mechanism has no free coordinate left")
+        raise InvalidInput("joints: the mechanism has no free coordinate left")
     size = 2 * len(pair_node)
     ghost = np.zeros(size, dtype=bool)
     ghost[ghosts] = True

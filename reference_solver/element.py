@@ -44,6 +44,8 @@ from __future__ import annotations
 
 import numpy as np
 
+from .failure import InvalidInput
+
 #: Interleaved local slots of an element: (Hermite coordinate k, chord component c or b).
 _C_SLOT = np.diag([1.0, 0.0])
 _B_SLOT = np.diag([0.0, 1.0])
@@ -249,12 +251,12 @@ class ElasticElements:
         ea, ei, l, eta = (np.broadcast_to(np.asarray(v, dtype=float), shape).copy()
                           for v in (axial_stiffness, bending_stiffness, length, damping))
         if l.ndim != 1:
-            raise ValueError(f"length must be a 1-d array of element lengths, got shape {l.shape}")
+            raise InvalidInput(f"length must be a 1-d array of element lengths, got shape {l.shape}")
         for name, value in (("axial_stiffness", ea), ("bending_stiffness", ei), ("length", l)):
             if not (np.all(np.isfinite(value)) and np.all(value > 0)):
-                raise ValueError(f"{name} must be finite and > 0 for every element")
+                raise InvalidInput(f"{name} must be finite and > 0 for every element")
         if not (np.all(np.isfinite(eta)) and np.all(eta >= 0)):
-            raise ValueError("damping must be finite and >= 0 for every element")
+            raise InvalidInput("damping must be finite and >= 0 for every element")
         self.axial_stiffness, self.bending_stiffness, self.length, self.damping = ea, ei, l, eta
         self.damped = bool(np.any(eta > 0))
         a, b = axial_matrix(ea, l), bending_matrix(ei, l)

@@ -26,7 +26,7 @@ import numpy as np
 from .assembly import System
 from .description import Integration
 from .driven import StackedRows, bordered_correction
-from .failure import SolverFailure
+from .failure import InvalidInput, SolverFailure
 from .lapack import routines
 from .residual import Residual
 
@@ -80,7 +80,7 @@ class AlphaParameters:
     @classmethod
     def from_spectral_radius(cls, rho: float) -> "AlphaParameters":
         if not 0.0 <= rho <= 1.0:
-            raise ValueError(f"spectral_radius must lie in [0, 1], got {rho!r}")
+            raise InvalidInput(f"spectral_radius must lie in [0, 1], got {rho!r}")
         alpha_m = (2.0 * rho - 1.0) / (rho + 1.0)
         alpha_f = rho / (rho + 1.0)
         gamma = 0.5 - alpha_m + alpha_f
@@ -102,23 +102,23 @@ def integrate(system: System, settings: Integration) -> Trajectory:
     if method == GENERALIZED_ALPHA:
         unknown = set(options) - set(ALPHA_OPTIONS)
         if unknown:
-            raise ValueError(f"options: unknown generalized-alpha option(s) {sorted(unknown)}; "
+            raise InvalidInput(f"options: unknown generalized-alpha option(s) {sorted(unknown)}; "
                              f"allowed {sorted(ALPHA_OPTIONS)}")
         with np.errstate(all="ignore"):   # non-finite states are caught and reported
             return _GeneralizedAlpha(system, settings, {**ALPHA_OPTIONS, **options}).run()
     if method in REJECTED_METHODS:
-        raise ValueError(f"options: method {method!r} is not accepted: {REJECTED_METHODS[method]}")
+        raise InvalidInput(f"options: method {method!r} is not accepted: {REJECTED_METHODS[method]}")
     if method in IVP_METHODS:
         if system.driven.count or np.any(system.initial_velocities()):
-            raise ValueError(f"options: method {method!r} integrates from rest without driven joints or "
+            raise InvalidInput(f"options: method {method!r} integrates from rest without driven joints or "
                              f"joints of rigid bodies; use {GENERALIZED_ALPHA!r}")
         unknown = set(options) - set(IVP_OPTIONS)
         if unknown:
-            raise ValueError(f"options: unknown solve_ivp option(s) {sorted(unknown)}; "
+            raise InvalidInput(f"options: unknown solve_ivp option(s) {sorted(unknown)}; "
                              f"allowed {sorted(IVP_OPTIONS)}")
         with np.errstate(all="ignore"):
             return _integrate_ivp(system, settings, method, options)
-    raise ValueError(f"options: method must be {GENERALIZED_ALPHA!r} or one of {IVP_METHODS}, "
+    raise InvalidInput(f"options: method must be {GENERALIZED_ALPHA!r} or one of {IVP_METHODS}, "
                      f"got {method!r}")
 
 
@@ -158,10 +158,10 @@ class _GeneralizedAlpha:
         self.system, self.settings = system, settings
         self.max_iterations = int(options["max_newton_iterations"])
         if self.max_iterations < 1:
-            raise ValueError(f"options: max_newton_iterations must be >= 1, got {self.max_iterations}")
+            raise InvalidInput(f"options: max_newton_iterations must be >= 1, got {self.max_iterations}")
         self.refresh = float(options["refresh_contraction"])
         if not 0.0 < self.refresh < 1.0:
-            raise ValueError(f"options: refresh_contraction must lie in (0, 1), got {self.refresh}")
+            raise InvalidInput(f"options: refresh_contraction must lie in (0, 1), got {self.refresh}")
         p = self.p = AlphaParameters.from_spectral_radius(settings.spectral_radius)
         h = settings.step
         c_a = 1.0 / (1.0 - p.alpha_m)

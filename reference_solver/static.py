@@ -15,7 +15,7 @@ import numpy as np
 
 from .assembly import System
 from .description import LoadStepping
-from .failure import SolverFailure
+from .failure import InvalidInput, SolverFailure
 from .integrators import ROUNDOFF_FACTOR
 
 #: Options of a static solve, with defaults.
@@ -55,12 +55,12 @@ def solve_static(system: System, settings: LoadStepping) -> LoadPath:
 def _solve(system: System, settings: LoadStepping) -> LoadPath:
     unknown = set(settings.options) - set(STATIC_OPTIONS)
     if unknown:
-        raise ValueError(f"options: unknown static option(s) {sorted(unknown)}; allowed {sorted(STATIC_OPTIONS)}")
+        raise InvalidInput(f"options: unknown static option(s) {sorted(unknown)}; allowed {sorted(STATIC_OPTIONS)}")
     max_iterations = int({**STATIC_OPTIONS, **settings.options}["max_newton_iterations"])
     if max_iterations < 1:
-        raise ValueError(f"options: max_newton_iterations must be >= 1, got {max_iterations}")
+        raise InvalidInput(f"options: max_newton_iterations must be >= 1, got {max_iterations}")
     if system.problem.bodies:
-        raise ValueError("a static solve of a mechanism with rigid bodies is not supported by the reference "
+        raise InvalidInput("a static solve of a mechanism with rigid bodies is not supported by the reference "
                          "engine (their joints are rows with multipliers); solve it dynamically, or with the "
                          "exudyn engine")
     pieces = system.constant_pieces()

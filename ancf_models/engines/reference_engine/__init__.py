@@ -25,14 +25,14 @@ from __future__ import annotations
 
 import numpy as np
 
-from reference_solver import SolverFailure
+from reference_solver import InvalidInput, SolverFailure
 from reference_solver.assembly import System
 from reference_solver.element import ElasticElements
 from reference_solver.integrators import integrate
 from reference_solver.linear import natural_modes
 from reference_solver.static import solve_static
 
-from ...errors import SimulationError
+from ...errors import BadInput, SimulationError
 from ...model.kinematics import element_histories
 from ...model.modes import bending_frequencies
 from ..base import Engine, EngineRun
@@ -54,8 +54,8 @@ class ReferenceEngine(Engine):
         """Integrate from rest, 0 to ``settings.t_end``; report ``nodes`` at the sample times
         (and their velocities when ``velocities``)."""
         problem, numbers = describe(mechanism)
-        system = System(problem)
         with _failures(self.name):
+            system = System(problem)
             run = integrate(system, integration(settings, mechanism))
         out = self._run(numbers.coordinates(system, run.positions, nodes), run.times, run)
         if velocities:
@@ -65,8 +65,8 @@ class ReferenceEngine(Engine):
     def static(self, mechanism, settings, nodes) -> EngineRun:
         """Equilibria at ``settings.load_factors()``; report ``nodes`` at each."""
         problem, numbers = describe(mechanism)
-        system = System(problem)
         with _failures(self.name):
+            system = System(problem)
             path = solve_static(system, load_stepping(settings))
         return self._run(numbers.coordinates(system, path.positions, nodes), path.load_factors, path)
 
@@ -84,8 +84,9 @@ class ReferenceEngine(Engine):
 
     def frequencies(self, mechanism, count: int = 3, options=None) -> np.ndarray:
         """See :meth:`ancf_models.engines.base.Engine.frequencies` (:func:`reference_solver.linear.natural_modes`)."""
-        system = System(describe(mechanism)[0])
-        omega, shapes = natural_modes(system)
+        with _failures(self.name):
+            system = System(describe(mechanism)[0])
+            omega, shapes = natural_modes(system)
         return bending_frequencies(system.coordinates(np.zeros(system.n)), omega, shapes, count)
 
     def _run(self, coordinates, times, run) -> EngineRun:
@@ -96,7 +97,8 @@ class ReferenceEngine(Engine):
 
 
 class _failures:
-    """Turn the solver's :class:`~reference_solver.SolverFailure` into a SimulationError of the engine ``name``."""
+    """Turn the solver's :class:`~reference_solver.SolverFailure` into a SimulationError of the engine
+    ``name``, and its :class:`~reference_solver.InvalidInput` into the package's BadInput."""
 
     def __init__(self, name: str):
         self.name = name
@@ -107,4 +109,6 @@ class _failures:
     def __exit__(self, kind, error, traceback):
         if isinstance(error, SolverFailure):
             raise SimulationError(self.name, error.time, error.cause) from None
+        if isinstance(error, InvalidInput):
+            raise BadInput(str(error)) from None
         return False
