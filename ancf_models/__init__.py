@@ -7,10 +7,14 @@ Quick use::
     result = simulate(Pendulum(), engine="exudyn")
     result["angle"]        # rad, one value per sample of result.times (s)
 
-Packages: :mod:`.model` (the mechanism description), :mod:`.problems` (the
-paper's specifications, named cases, exact solutions), :mod:`.engines`,
-:mod:`.studies` (validate, convergence, stress, bench), :mod:`.reports`
-(figures, tables, files); see ``docs/architecture.md``.
+The top level is :mod:`.api` (``simulate``, ``solve_static``), :mod:`.result`, :mod:`.settings`
+and :mod:`.errors`; the packages, bottom floor first (each imports only those below it):
+:mod:`.runtime` (signals, progress, files, records, pools), :mod:`.model` (the mechanism
+description), :mod:`.problems` (the paper's specifications, named cases, exact solutions),
+:mod:`.engines` (the contract, the plain run and the three engines), :mod:`.accuracy`
+(converged solutions, estimates, the work-precision table), :mod:`.studies` (validate,
+converge, stress, bench), :mod:`.reports` (figures, tables, texts) and :mod:`.cli`; the shipped
+data is in ``data/``.  See ``docs/architecture.md``.
 """
 from .api import simulate, solve_static
 from .errors import SimulationError
@@ -48,6 +52,7 @@ from .problems.catalog import MODELS, make_model
 from .problems.kane import SpinUpBeam
 from .problems.paper import Cantilever, Pendulum, SliderCrank
 from .result import Result
+from .runtime import moved_modules
 from .settings import RunSettings, StaticSettings
 
 __all__ = [
@@ -61,11 +66,14 @@ __all__ = [
     "AngularVelocity",
 ]
 
+#: The old names of the modules that moved (``ancf_models.estimate``, ...) still import, with a warning.
+moved_modules.install()
+
 
 def __getattr__(name):
-    """The mechanism-file functions of :mod:`.model.files`, imported when first used."""
+    """The mechanism-file functions of :mod:`.model.mechanism_files`, imported when first used."""
     if name in ("load_model", "read_model", "save_model"):
-        from .model import mechanism_files
+        from .model import mechanism_files  # deferred: the TOML reader only for a file
 
         return getattr(mechanism_files, name)
     raise AttributeError(f"module {__name__!r} has no attribute {name!r}")

@@ -9,6 +9,8 @@
 """
 from __future__ import annotations
 
+import reprlib
+
 
 class BadInput(ValueError):
     """Input the package refuses, raised by its checks before anything runs; the message names the
@@ -32,3 +34,34 @@ class SimulationError(RuntimeError):
         # rebuilt from its three fields (the default would pass only the message): a failure in
         # a worker process reaches the parent as itself, not as a broken pool
         return type(self), (self.engine, self.time, self.cause)
+
+
+# ---------------------------------------------------------------- quoting a bad value
+#: The most characters of a bad value that an error message quotes (of a path: PATH_SHOWN).
+SHOWN = 60
+PATH_SHOWN = 200
+
+
+def shown(value, limit: int = SHOWN) -> str:
+    """``repr(value)``, cut to its first ``limit`` characters (marked with "...") when longer, so
+    that an error message never repeats a long bad value in full; a long or deeply nested list,
+    tuple or dict is not even built in full."""
+    text = repr(value[:limit + 1]) if isinstance(value, (str, bytes)) else _SHORT.repr(value)
+    return text if len(text) <= limit else text[:limit - 3] + "..."
+
+
+def cut(text: str, limit: int = SHOWN) -> str:
+    """``text`` as it is, or its first ``limit`` characters (marked with "...") when longer: for
+    text an error message shows bare (a key path, a list of names)."""
+    text = text if len(text) <= limit else text[:limit - 3] + "..."
+    return text if text.isprintable() else repr(text)[1:-1]     # control characters escaped
+
+
+def _short_repr():
+    short = reprlib.Repr()
+    short.maxlevel, short.maxstring, short.maxother, short.maxlong = 3, SHOWN, SHOWN, SHOWN
+    short.maxlist = short.maxtuple = short.maxdict = short.maxset = 6
+    return short
+
+
+_SHORT = _short_repr()

@@ -1,6 +1,6 @@
 """Input checks shared by every specification.
 
-Each check raises ``ValueError`` naming the parameter and the allowed range,
+Each check raises :class:`~ancf_models.errors.BadInput` (a ValueError) naming the parameter and the allowed range,
 so that bad input is rejected when a specification is made, before any
 solver runs.  Checks of the file system (folders, writable files) are
 :mod:`ancf_models.runtime.path_checks`, outside the model.
@@ -9,9 +9,13 @@ from __future__ import annotations
 
 import math
 import numbers
-import reprlib
 
-from ..errors import BadInput
+from ..errors import PATH_SHOWN, SHOWN, BadInput, cut, shown
+
+#: ``shown``, ``cut`` and the limits on quoting are defined with the errors (:mod:`ancf_models.errors`) and
+#: offered here with the checks that use them.
+__all__ = ["PATH_SHOWN", "SHOWN", "cut", "shown", "positive", "non_negative", "real", "integer_at_least",
+           "vector2", "one_of"]
 
 
 def positive(name: str, value) -> float:
@@ -73,33 +77,3 @@ def one_of(name: str, value, allowed) -> str:
         choices = ", ".join(repr(a) for a in allowed)
         raise BadInput(f"{name} must be one of {choices}, got {shown(value)}")
     return value
-
-
-#: The most characters of a bad value that an error message quotes (of a path: PATH_SHOWN).
-SHOWN = 60
-PATH_SHOWN = 200
-
-
-def shown(value, limit: int = SHOWN) -> str:
-    """``repr(value)``, cut to its first ``limit`` characters (marked with "...") when longer, so
-    that an error message never repeats a long bad value in full; a long or deeply nested list,
-    tuple or dict is not even built in full."""
-    text = repr(value[:limit + 1]) if isinstance(value, (str, bytes)) else _SHORT.repr(value)
-    return text if len(text) <= limit else text[:limit - 3] + "..."
-
-
-def cut(text: str, limit: int = SHOWN) -> str:
-    """``text`` as it is, or its first ``limit`` characters (marked with "...") when longer: for
-    text an error message shows bare (a key path, a list of names)."""
-    text = text if len(text) <= limit else text[:limit - 3] + "..."
-    return text if text.isprintable() else repr(text)[1:-1]     # control characters escaped
-
-
-def _short_repr():
-    short = reprlib.Repr()
-    short.maxlevel, short.maxstring, short.maxother, short.maxlong = 3, SHOWN, SHOWN, SHOWN
-    short.maxlist = short.maxtuple = short.maxdict = short.maxset = 6
-    return short
-
-
-_SHORT = _short_repr()

@@ -7,8 +7,7 @@ from __future__ import annotations
 
 import os
 
-from ..errors import BadInput
-from ..model.checks import PATH_SHOWN, shown
+from ..errors import PATH_SHOWN, BadInput, shown
 
 
 def writable_file(name: str, path) -> str:
