@@ -20,8 +20,6 @@ from ..studies.bench.analyse import QUICK_VERDICT, exponent_text, scaling_text
 from ..studies.bench.physical import EVERY_ENGINE, EVERY_OUTPUT, THRESHOLDS
 from .text import order_text
 
-#: Number format of the CSV tables.
-CSV_FORMAT = "%.6g"
 #: The columns of ``scaling.csv``.
 SCALING_COLUMNS = ("engine", "elements", "t_end", "status", "solve_time", "time_per_simulated_second",
                    "steps", "newton_iterations")
@@ -38,7 +36,7 @@ def _cells(run: dict) -> list:
 def write_runs_csv(path, rows) -> None:
     """The runs (rows of a report's ``runs`` or ``baseline``) as CSV in the shipped table's format
     (:data:`ancf_models.accuracy.table.TABLE_COLUMNS`: times in s, errors and peaks in output units)."""
-    write_csv(path, TABLE_COLUMNS, [_cells(r) for r in rows], fmt=CSV_FORMAT, name="--out")
+    write_csv(path, TABLE_COLUMNS, [_cells(r) for r in rows], name="--out")
 
 
 def update_table(path, rows, engines) -> None:
@@ -61,7 +59,7 @@ def update_table(path, rows, engines) -> None:
     order = {name: i for i, name in enumerate((*BENCHMARK_NAMES, *registered_engines()))}
     cells = sorted([_cells(r) for r in rows if r["engine"] in engines] + kept,
                    key=lambda row: (order.get(row[0], len(order)), order.get(row[1], len(order))))
-    write_csv(path, TABLE_COLUMNS, cells, fmt=CSV_FORMAT, name="--write-table")
+    write_csv(path, TABLE_COLUMNS, cells, name="--write-table")
 
 
 def _write_histories(path, histories: dict) -> None:
@@ -104,7 +102,7 @@ def write_report(report: dict, out_dir) -> list:
     write_runs_csv(paths[1], report["runs"])
     write_runs_csv(paths[2], report["baseline"])
     write_csv(paths[3], SCALING_COLUMNS, [[r[c] for c in SCALING_COLUMNS] for r in report["scaling"]],
-              fmt=CSV_FORMAT, name="--out")
+              name="--out")
     paths += plot_report(report, out_dir)
     return [str(p) for p in paths]
 

@@ -32,7 +32,7 @@ def write_solution(folder, name: str, solution: dict, units: dict, record: dict,
     header = [time_label] + [c for o in outputs for c in (o, BAR + o)]
     csv_path, json_path = os.path.join(folder, f"{name}.csv"), os.path.join(folder, f"{name}.json")
     os.makedirs(folder, exist_ok=True)
-    write_csv(csv_path, header, np.column_stack(columns).tolist(), fmt="%.17g")
+    write_csv(csv_path, header, np.column_stack(columns).tolist())
     chosen = {o: {"engine": lim.engine, "relative_bar": lim.relative_bar, "agreement": agreement}
               for o, (lim, agreement) in solution.items()}
     write_json(json_path, {**record, "case": name, "units": units, "chosen": chosen})

@@ -109,16 +109,18 @@ def _new_file(folder: str, suffix: str) -> str:
         return tmp
 
 
-def cell(value, fmt: str = "%.12g") -> str:
-    """A CSV cell: floats with ``fmt`` (NaN as an empty cell), dicts as sorted JSON, else ``str``."""
+def cell(value, fmt: str | None = None) -> str:
+    """A CSV cell: floats as the shortest text that reads back as the same double (``repr``), or with
+    ``fmt`` when one is given (a table that rounds on purpose); NaN as an empty cell; dicts as
+    sorted JSON; else ``str``."""
     if isinstance(value, (float, np.floating)):
-        return "" if math.isnan(value) else fmt % value
+        return "" if math.isnan(value) else repr(float(value)) if fmt is None else fmt % value
     if isinstance(value, dict):
         return json.dumps(value, sort_keys=True)
     return str(value)
 
 
-def csv_text(header, rows, fmt: str = "%.12g") -> str:
+def csv_text(header, rows, fmt: str | None = None) -> str:
     """``rows`` (sequences of cells, see :func:`cell`) under ``header`` as CSV text; cells holding
     commas are quoted."""
     out = io.StringIO()
@@ -128,7 +130,7 @@ def csv_text(header, rows, fmt: str = "%.12g") -> str:
     return out.getvalue()
 
 
-def write_csv(path, header, rows, fmt: str = "%.12g", name: str = "output") -> None:
+def write_csv(path, header, rows, fmt: str | None = None, name: str = "output") -> None:
     """Write ``rows`` (sequences of cells, see :func:`cell`) under ``header`` as CSV to ``path``,
     atomically; cells holding commas are quoted."""
     write_texts({path: csv_text(header, rows, fmt)}, name)
