@@ -117,8 +117,10 @@ def _free_directions(normals, fixed):
 
 def joins_a_body(joint) -> bool:
     """Whether ``joint`` joins a rigid body (its rows are kept with multipliers, :mod:`reference_solver.bodies`)."""
-    places = (joint.place_a, joint.place_b) if isinstance(joint, Pin) else (getattr(joint, "place", None),)
-    return isinstance(joint, ClampToBody) or any(isinstance(p, BodyPoint) for p in places)
+    if isinstance(joint, ClampToBody):
+        return True
+    places = (joint.place_a, joint.place_b) if isinstance(joint, Pin) else (joint.place,)
+    return any(isinstance(p, BodyPoint) for p in places)
 
 
 def coordinate_map(problem: Problem) -> CoordinateMap:

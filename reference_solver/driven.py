@@ -33,7 +33,8 @@ class DrivenJoints:
 
     def __init__(self, problem, cmap):
         # of beam nodes; a driven body's rows are the rigid bodies' (.bodies)
-        on_nodes = [j for j in problem.joints if getattr(j, "driven", False) and isinstance(j.place, Node)]
+        on_nodes = [j for j in problem.joints
+                    if isinstance(j, (Clamp, Slider)) and j.driven and isinstance(j.place, Node)]
         self.clamps = [j for j in on_nodes if isinstance(j, Clamp)]
         self.sliders = [j for j in on_nodes if isinstance(j, Slider)]
         self.count = len(self.clamps) + 2 * len(self.sliders)

@@ -25,4 +25,7 @@ def product(matrix, vector, out):
 
 def dense(matrix) -> np.ndarray:
     """``matrix`` as a dense NumPy array (sparse ones converted)."""
-    return matrix.toarray() if hasattr(matrix, "toarray") else np.asarray(matrix)
+    if isinstance(matrix, np.ndarray):
+        return matrix
+    from scipy.sparse import issparse  # only here: importing scipy.sparse is slow (a sparse matrix has loaded it)
+    return matrix.toarray() if issparse(matrix) else np.asarray(matrix)

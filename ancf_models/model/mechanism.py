@@ -136,7 +136,7 @@ class PlacedBeam(Value):
 
 __all__ = ["JOINTS", "LOADS", "Beam", "Clamp", "ClampToBody", "Joint", "Load", "Mechanism", "Moment", "Pin",
            "PinToGround", "PlacedBeam", "PointForce", "PointMass", "RigidBody", "RigidMotion", "Slider",
-           "SpringDamper"]
+           "SpringDamper", "loaded"]
 
 
 # ---------------------------------------------------------------- loads
@@ -181,6 +181,13 @@ class SpringDamper(Value):
 Load = Union[Moment, PointForce, SpringDamper]
 #: The load types every engine implements.
 LOADS = (Moment, PointForce, SpringDamper)
+
+
+def loaded(load) -> tuple:
+    """The places a load acts at, in field order."""
+    if isinstance(load, SpringDamper):
+        return load.node_a, load.node_b
+    return (load.node,)
 
 
 # ---------------------------------------------------------------- initial motion
@@ -322,7 +329,7 @@ class Mechanism(Specification):
         their guides (a driven one at its law's initial rate).  Pins and clamps to bodies fit any one rigid
         motion of the whole."""
         moving = self.initial_motion is not None
-        if not moving and not any(getattr(j, "driven", False) for j in self.joints):
+        if not moving and not any(isinstance(j, (Clamp, Slider)) and j.driven for j in self.joints):
             return   # at rest, and nothing is driven: nothing to check
         velocities = self.initial_velocities() if moving else {}
         scale = 1e-9 * max(1.0, max((np.abs(v).max() for v in velocities.values()), default=0.0))

@@ -16,7 +16,7 @@ from __future__ import annotations
 import numpy as np
 
 from ..errors import BadInput
-from .joints import joined
+from .joints import Pin, Slider, joined
 from .refs import NodeRef
 
 _AXES = (np.array([1.0, 0.0]), np.array([0.0, 1.0]))
@@ -30,7 +30,7 @@ def _describe(joints, k: int) -> str:
 
 def _is_pin(joint) -> bool:
     """Whether ``joint`` joins two nodes (a Pin); the others act on one node."""
-    return hasattr(joint, "node_a")
+    return isinstance(joint, Pin)
 
 
 def check_redundant_joints(mechanism) -> None:
@@ -65,7 +65,7 @@ def check_redundant_joints(mechanism) -> None:
             continue
         group = root(mechanism.node(joint.node))
         directions: tuple
-        if hasattr(joint, "normal") and not joint.driven:    # a Slider: the normal to its guide
+        if isinstance(joint, Slider) and not joint.driven:    # the normal to its guide
             directions = (joint.normal,)
         else:   # PinToGround, Clamp (driven or not), a driven Slider: the position is fixed
             directions = _AXES

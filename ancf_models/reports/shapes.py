@@ -22,6 +22,7 @@ from ..errors import BadInput
 from ..model.bodies import frame_point
 from ..model.joints import Clamp, ClampToBody, Pin, PinToGround, Slider, joined
 from ..model.kinematics import point_position
+from ..model.mechanism import loaded
 from ..model.outputs import point_history
 from ..model.refs import BodyPoint, BodyRef, NodeRef
 from ..runtime.atomic import atomic_path, save_figure
@@ -74,8 +75,7 @@ def body_outlines(mechanism, coordinates: dict, sample: int) -> list:
     (its radius of gyration) and back, then out to each point of it a joint or a load uses and back.
     ``coordinates``: BodyRef -> frames ``[x, y, cos, sin]`` per sample."""
     used: dict[str, list] = {b.name: [] for b in mechanism.bodies}
-    for place in [p for j in mechanism.joints for p in joined(j)] + [ld.node for ld in mechanism.loads
-                                                                       if hasattr(ld, "node")]:
+    for place in [p for j in mechanism.joints for p in joined(j)] + [p for ld in mechanism.loads for p in loaded(ld)]:
         if isinstance(place, BodyPoint) and place.local not in used[place.body]:
             used[place.body].append(place.local)
     outlines = []

@@ -97,6 +97,10 @@ def stop_pool(pool: ProcessPoolExecutor) -> None:
     """Stop ``pool`` now: cancel what has not started, terminate the workers (killed after
     :data:`STOP_GRACE` s) and do not wait for running tasks, nor, at exit, for a result a worker
     was sending when it ended.  Call it from the main thread."""
+    # ProcessPoolExecutor has no public way to reach its worker processes or its result queue,
+    # and terminating them is the only way to stop a running task; these private attributes
+    # (CPython's, unchanged since 3.8) are read with getattr and a default, so that a pool
+    # without them (another implementation) is only shut down.
     processes = list((getattr(pool, "_processes", None) or {}).values())
     result_queue = getattr(pool, "_result_queue", None)   # shutdown() forgets it
     pool.shutdown(wait=False, cancel_futures=True)

@@ -23,6 +23,8 @@ import platform
 import re
 import sys
 
+import numpy as np
+
 from ..errors import BadInput
 
 #: The distributions whose versions every record carries.
@@ -94,7 +96,7 @@ def plain(value):
         return {str(k): plain(v) for k, v in value.items()}
     if isinstance(value, (tuple, list)):
         return [plain(v) for v in value]
-    if hasattr(value, "tolist"):   # NumPy scalars and arrays
+    if isinstance(value, (np.ndarray, np.generic)):   # NumPy scalars and arrays
         return plain(value.tolist())
     return repr(value)
 

@@ -29,7 +29,7 @@ from __future__ import annotations
 import time
 from concurrent.futures import FIRST_COMPLETED, BrokenExecutor, Executor, wait
 from dataclasses import dataclass, field
-from typing import Any, Callable, Sequence
+from typing import Any, Callable, Protocol, Sequence
 
 from ..api import simulate, solve_static
 from ..engines import DEFAULT_ENGINE, Engine
@@ -58,6 +58,17 @@ class Case(Value):
     settings: dict = field(default_factory=dict)
     static: bool = False
     label: str = ""
+
+
+class Item(Protocol):
+    """What :func:`values_or_raise` reads of an item of a sweep (a :class:`Case`, a timed task):
+    the engine it runs and the label that names it (empty: its ``repr`` does)."""
+
+    @property
+    def engine(self) -> str | type[Engine]: ...
+
+    @property
+    def label(self) -> str: ...
 
 
 def run_case(case: Case):
@@ -185,13 +196,13 @@ def _run_local(function, items, todo, finish, workers) -> None:
             suspects |= lost or set(batch) & set(todo)
 
 
-def values_or_raise(pairs, items) -> list:
+def values_or_raise(pairs, items: Sequence[Item]) -> list:
     """The values of ``pairs`` (from :func:`sweep` over ``items``); raises the first item's error,
     a dead worker as a SimulationError of its item's engine."""
     for (value, error), item in zip(pairs, items):
         if isinstance(error, WorkerDied):
-            raise SimulationError(getattr(item, "engine", "?"), 0.0,
-                                  f"{error.cause}; case {getattr(item, 'label', '') or item!r}")
+            engine = item.engine if isinstance(item.engine, str) else item.engine.name
+            raise SimulationError(engine, 0.0, f"{error.cause}; case {item.label or item!r}")
         if error is not None:
             raise error
     return [value for value, _ in pairs]

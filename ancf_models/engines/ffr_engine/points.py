@@ -24,7 +24,8 @@ import numpy as np
 import scipy.linalg
 
 from ...errors import BadInput
-from ...model.mechanism import Clamp, ClampToBody, Moment, Pin, PinToGround, PointForce, Slider, SpringDamper
+from ...model.joints import joined
+from ...model.mechanism import Clamp, ClampToBody, Moment, Pin, PinToGround, PointForce, Slider, SpringDamper, loaded
 from ...model.refs import BodyPoint, NodeRef
 
 
@@ -43,13 +44,12 @@ class Points:
         self.system, mech = system, system.mechanism
         self._index: dict = {}
         found: list = []
-        for item in mech.joints + mech.loads:
-            for name in ("node", "node_a", "node_b", "point"):
-                key = self._key(getattr(item, name, None))
-                if key is not None and key not in self._index:
-                    self._index[key] = len(found)
-                    b = system.body_names[key[0]]
-                    found.append((b, *system.bodies[b].point(*key[1:])))
+        for where in [p for j in mech.joints for p in joined(j)] + [p for ld in mech.loads for p in loaded(ld)]:
+            key = self._key(where)
+            if key not in self._index:
+                self._index[key] = len(found)
+                b = system.body_names[key[0]]
+                found.append((b, *system.bodies[b].point(*key[1:])))
         owners, arcs, local0, slope0, position, slope = zip(*found) if found else ((),) * 6
         size = self.size = len(arcs)
         nb, nf = system.nb, system.nf
@@ -103,9 +103,7 @@ class Points:
 
     def _key(self, where):
         """``(beam, element, local x)`` of a NodeRef or BeamPoint, ``(body, local x, local y)`` of a
-        BodyPoint (None for None)."""
-        if where is None:
-            return None
+        BodyPoint."""
         if isinstance(where, BodyPoint):
             return (where.body, *where.local)
         mech = self.system.mechanism
@@ -186,6 +184,7 @@ class Points:
         self.constraints_pairs = np.stack([self.constraints_t.real, self.constraints_t.imag], axis=1).reshape(
             2 * len(self.constraints_t), len(self.values))
         self.drive: list = []   # the driven clamps' (row, slope entry, phi, rate, acceleration) at the time set
+        self.slide: list = []   # the driven sliders' (row, acceleration term) at the time set
 
     def _drop_redundant(self) -> None:
         """Keep the joint rows whose Jacobian rows are independent at the reference configuration.
@@ -237,7 +236,7 @@ class Points:
         add: ``n'' . t + 2 n' . t'`` for a clamp, ``-d_c position''`` for a slider (zero for the
         other rows); ``e`` and ``rates`` the points' coordinates and velocities."""
         out = np.zeros(self.rows)
-        for i, acceleration in getattr(self, "slide", ()):
+        for i, acceleration in self.slide:
             out[i] = -acceleration
         for i, entry, phi, rate, acceleration in self.drive:
             normal = 1j * complex(math.cos(phi), math.sin(phi))

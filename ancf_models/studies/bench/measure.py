@@ -52,6 +52,11 @@ class Task(Value):
     process: bool = False
     others: tuple = ()
 
+    @property
+    def label(self) -> str:
+        """What the task times, as progress lines and failures name it."""
+        return self.config.label if self.config else f"{self.kind} {self.engine} {self.elements or self.step:g}"
+
 
 # ---------------------------------------------------------------- references (untimed, in parallel)
 def measure_references(plan: Plan, benches, engines, executor: Executor | None = None, progress=None,
@@ -136,8 +141,7 @@ def run_timed(tasks, executor: Executor | None = None, progress=None, start: flo
     def timed_progress(done, total, task):
         """Report timed task ``done`` of ``total``."""
         if progress is not None:
-            what = task.config.label if task.config else f"{task.kind} {task.engine} {task.elements or task.step:g}"
-            progress(f"[time {done}/{total}] {task.benchmark} {what} ({time.perf_counter() - start:.0f} s)")
+            progress(f"[time {done}/{total}] {task.benchmark} {task.label} ({time.perf_counter() - start:.0f} s)")
 
     tasks = list(tasks)
     return values_or_raise(sweep(run_task, tasks, executor, timed_progress, journal, workers=1), tasks)
