@@ -1,8 +1,10 @@
 """The package layout: no import cycles, the reference solver imports nothing from ancf_models
 and only the reference engine uses it, the model imports no solver, no module
-is over 500 lines, and a Mechanism holds only the types every engine knows."""
+is over 500 lines, no module probes an object's attributes,
+and a Mechanism holds only the types every engine knows."""
 import ast
 import pathlib
+import re
 import sys
 
 import pytest
@@ -204,6 +206,78 @@ def test_studies_and_reports_name_no_engine():
     found = [(module, line, text) for module, path in MODULES.items()
              if any(module == p or module.startswith(p + ".") for p in ENGINE_FREE)
              for line, text in engine_literals(path.read_text(), ENGINES)]
+    assert not found, found
+
+
+#: The engines' and their libraries' names as prose writes them ("Exudyn solver settings", "the FFR"):
+#: each registered name capitalised and in capitals, and the libraries the engines run on.
+ENGINE_WORDS = sorted({form for name in ENGINES for form in (name.capitalize(), name.upper())}
+                      | {"Exudyn", "FFR", "reference_solver"})
+#: ``(module, text)`` of literals of ENGINE_FREE that hold one of ENGINE_WORDS and are no engine knowledge.
+#: "Reference" is also plain English ("Reference runs"): none is allowed yet, add one here with its reason.
+ENGINE_WORDS_ALLOWED: set = set()
+
+
+def engine_words(source: str, words) -> list:
+    """``(line, text)`` of every string literal of ``source`` outside docstrings (f-strings' literal parts
+    included) that holds one of ``words`` as a word ("Exudyn settings", "the FFR's modes")."""
+    tree = ast.parse(source)
+    skip = _docstrings(tree)
+    pattern = re.compile(r"\b(?:" + "|".join(map(re.escape, words)) + r")\b")
+    return sorted((node.lineno, node.value) for node in ast.walk(tree)
+                  if isinstance(node, ast.Constant) and isinstance(node.value, str) and id(node) not in skip
+                  and pattern.search(node.value))
+
+
+def test_the_word_finder_finds_engine_names_in_prose():
+    source = ('def f():\n    """Exudyn in a docstring"""\n'
+              '    return f"{x} Exudyn settings", "the FFR\'s modes", "FFRs", "exudyn", "Reference runs"\n')
+    assert engine_words(source, ENGINE_WORDS) == [(3, " Exudyn settings"), (3, "Reference runs"),
+                                                  (3, "the FFR's modes")]
+
+
+def test_studies_and_reports_name_no_engine_in_prose():
+    """How a report names an engine in prose is its profile's ``display_name``, not a literal of a study or report."""
+    found = [(module, line, text) for module, path in MODULES.items()
+             if any(module == p or module.startswith(p + ".") for p in ENGINE_FREE)
+             for line, text in engine_words(path.read_text(), ENGINE_WORDS)
+             if (module, text) not in ENGINE_WORDS_ALLOWED]
+    assert not found, found
+
+
+#: ``(module, attribute)`` of the literal getattr calls allowed, with the reason.
+PROBING_ALLOWED = {
+    # ProcessPoolExecutor has no public way to its worker processes and result queue, which
+    # stop_pool must terminate and close; read where present (CPython's private attributes)
+    ("ancf_models.runtime.pools", "_processes"),
+    ("ancf_models.runtime.pools", "_result_queue"),
+}
+
+
+def probing_calls(source: str) -> list:
+    """``(line, attribute)`` of every ``hasattr(...)`` call of ``source`` and every ``getattr(x, "name", ...)``
+    whose attribute is a string literal: an object says what it is by its type or a declared field, not by
+    the attributes it happens to have (a ``getattr(x, f.name)`` over ``dataclasses.fields`` is no probing)."""
+    out = []
+    for node in ast.walk(ast.parse(source)):
+        if not (isinstance(node, ast.Call) and isinstance(node.func, ast.Name)):
+            continue
+        name = node.args[1] if len(node.args) > 1 else None
+        literal = name.value if isinstance(name, ast.Constant) and isinstance(name.value, str) else None
+        if node.func.id == "hasattr" or (node.func.id == "getattr" and literal is not None):
+            out.append((node.lineno, literal))
+    return sorted(out)
+
+
+def test_the_probing_finder_finds_probing():
+    source = ('def f(x, names):\n    if hasattr(x, "node"):\n        return getattr(x, "driven", False)\n'
+              '    return [getattr(x, f.name) for f in fields(x)], getattr(x, names[0]), getattr(x, f"get_{x}")\n')
+    assert probing_calls(source) == [(2, "node"), (3, "driven")]
+
+
+def test_no_module_probes_attributes():
+    found = [(module, line, attribute) for module, path in MODULES.items()
+             for line, attribute in probing_calls(path.read_text()) if (module, attribute) not in PROBING_ALLOWED]
     assert not found, found
 
 

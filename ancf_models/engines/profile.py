@@ -175,6 +175,7 @@ class EngineProfile(Value):
     options`` for a run of ``spec`` on a mesh of ``elements`` elements (e.g. the modes a
     modal engine can have there); line_style: its matplotlib line style in figures;
     notes: what its benchmark numbers are measured against, added to the report's notes;
+    display_name: how reports name it in prose ("Exudyn solver settings"; empty: its registered name);
     continuum: whether its limit in step and mesh is the continuum's (the extensible
     Euler-Bernoulli beam), so that ``converge`` extrapolates it (False for a modal engine);
     refine: ``f(mechanism, options, factor=2) -> (mechanism, options)``, the discretisation
@@ -192,6 +193,7 @@ class EngineProfile(Value):
     stiff_settings: tuple = ()
     mesh_options: Callable[[Any, int], dict] = no_mesh_options
     notes: tuple = ()
+    display_name: str = ""
     continuum: bool = False
     refine: Callable[..., tuple] = more_elements
 
@@ -220,6 +222,10 @@ class EngineProfile(Value):
         rest = dict(kwargs)
         model, options = self.refine(mechanism_of(spec), rest.pop("options", {}), mesh)
         return model, {**rest, **({"options": options} if options else {})}
+
+    def shown_name(self, engine: str) -> str:
+        """How reports name the engine registered as ``engine`` in prose: :attr:`display_name`, else ``engine``."""
+        return self.display_name or engine
 
     def family(self, name: str) -> BenchFamily:
         """The bench family called ``name``."""

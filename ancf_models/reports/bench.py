@@ -282,11 +282,12 @@ def _physical_lines(report: dict) -> list:
         lines.append(f"    {c['benchmark']} {c['output']:<24} {share:>6} {c['engine']:<10} {found}")
     return lines + [""]
 def _defaults_lines(report: dict) -> list:
-    """The Exudyn solver settings against the defaults, and the recommendation (none from --quick,
-    whose runs are too short to rank settings by time)."""
+    """The default engine's solver settings against its defaults, and the recommendation (none from
+    --quick, whose runs are too short to rank settings by time)."""
     defaults = report["defaults"]
     quick = report.get("plan", {}).get("quick")
-    lines = [f"Exudyn solver settings against the defaults ({defaults['rule']}):"]
+    shown = engine_profile(defaults["engine"]).shown_name(defaults["engine"])
+    lines = [f"{shown} solver settings against the defaults ({defaults['rule']}):"]
     for f in defaults["families"]:
         lines.append(f"  {f['family']:<40} time {f['time_ratio_at_default_step']:6.3f}  worst error "
                      f"{f['worst_error_ratio']:7.3f}  {'qualifies' if f['qualifies'] and not quick else ''}")
@@ -296,8 +297,8 @@ def _defaults_lines(report: dict) -> list:
 
 
 def format_summary(report: dict) -> str:
-    """The targets, the untargeted ratios, the Exudyn settings against the defaults and the references'
-    Richardson checks as text."""
+    """The targets, the untargeted ratios, the default engine's settings against its defaults and the
+    references' Richardson checks as text."""
     lines = [f"{'target':<46} {'value':>8} {'limit':>6}  result  detail"]
     for t in report["targets"]:
         verdict = {True: "pass", False: "FAIL", None: "n/a"}[t["passed"]]

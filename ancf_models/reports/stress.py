@@ -10,11 +10,12 @@ import os
 
 import numpy as np
 
+from ..engines import engine_profile
 from ..runtime import path_checks
 from ..runtime.atomic import write_json
 from .figures import count_axis, legend_outside, plt, save_figure, tidy_log_axes
 
-#: Line styles of the Exudyn settings, in their order in the report.
+#: Line styles of the stiff settings, in their order in the report.
 _SETTING_STYLES = ("o-", "s-", "^-", "v--", "D--", "<--", ">--", "p:", "h:", "*:")
 
 
@@ -125,13 +126,15 @@ def draw_elements(report, path) -> None:
 
 def draw_stiffness(report, path) -> None:
     """Difference from the rigid pendulum (rad) against Young's modulus (N/m^2): per engine and
-    step (left), per Exudyn setting (right); to ``path``."""
-    fig, axes = _axes(2, "Pendulum against the rigid pendulum: Young's modulus (left), Exudyn settings (right)")
+    step (left), per setting of the engines' profiles' ``stiff_settings`` (right); to ``path``."""
+    rows = [r for runs in report["studies"]["stiff_settings"].values() for r in runs]
+    engines = dict.fromkeys(r["engine"] for r in rows)
+    shown = ", ".join(engine_profile(e).shown_name(e) for e in engines) or "engine"
+    fig, axes = _axes(2, f"Pendulum against the rigid pendulum: Young's modulus (left), {shown} settings (right)")
     for engine, steps in report["studies"]["stiffness"].items():
         for h, entry in steps.items():
             _curve(axes[0], entry["runs"], "youngs_modulus", "rigid_error", f"{engine}, h = {h} s")
     _rigid_axes(axes[0])
-    rows = [r for runs in report["studies"]["stiff_settings"].values() for r in runs]
     for k, label in enumerate(dict.fromkeys(r["settings"] for r in rows)):
         _curve(axes[1], [r for r in rows if r["settings"] == label], "youngs_modulus", "rigid_error", label,
                _SETTING_STYLES[k % len(_SETTING_STYLES)])

@@ -43,6 +43,7 @@ PROFILE = EngineProfile(
                        implicit=False),
            mesh_family("exudyn GA mesh", ANCF_MESHES, ANCF_QUICK_MESHES)),
     reference_family="exudyn GA",
+    display_name="Exudyn",
     timing=Timing(overhead=True, baseline=str(Path(__file__).with_name("baseline.py")),
                   targets=(Target("overhead", "package run / bare SolveDynamic", 1.1),
                            Target("baseline", "baseline / package default at equal error", 1.5),

@@ -47,6 +47,7 @@ PROFILE = EngineProfile(
            step_family("ffr GA stiffening=none", (1e-2, 1e-3, 2.5e-4), (2e-3,), _LINEAR),
            mesh_family("ffr GA modes", {2: (1e-2, 2e-3, 5e-4)}, {2: (2e-3,)})),   # twice the modes
     reference_family="ffr GA",
+    display_name="FFR",
     timing=Timing(same_step_as="exudyn"),
     stress=(StressIntegrator("ffr generalized-alpha rho 0.9"),
             StressIntegrator("ffr linear rho 0.9", {"options": dict(_LINEAR)})),

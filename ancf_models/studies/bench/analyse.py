@@ -339,7 +339,7 @@ def recommend_defaults(report: dict) -> dict:
                          "qualifies": bool(error_ratio <= 1.0 + DEFAULT_ERROR_SLACK and not failed)})
     faster = [f for f in families if f["qualifies"] and f["time_ratio_at_default_step"] < 1.0 - DEFAULT_TIME_MARGIN]
     best = min(faster, key=lambda f: f["time_ratio_at_default_step"])["family"] if faster else default
-    return {"families": families, "recommended": best,
+    return {"engine": DEFAULT_ENGINE, "families": families, "recommended": best,
             "rule": f"error ratio <= {1 + DEFAULT_ERROR_SLACK:g} at every step and benchmark, "
                     f"time ratio < {1 - DEFAULT_TIME_MARGIN:g} at h = {DEFAULT_STEP:g} s"}
 
