@@ -65,7 +65,7 @@ __all__ = [
 def __getattr__(name):
     """The mechanism-file functions of :mod:`.model.files`, imported when first used."""
     if name in ("load_model", "read_model", "save_model"):
-        from .model import mechanism_files
+        from .model import mechanism_files  # deferred: a run reads no file (tomllib; tests/test_cli.py)
 
         return getattr(mechanism_files, name)
     raise AttributeError(f"module {__name__!r} has no attribute {name!r}")

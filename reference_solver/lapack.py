@@ -36,11 +36,11 @@ def routines() -> tuple:
     global _ROUTINES
     if _ROUTINES is None:
         if "scipy.linalg" in sys.modules:
-            from scipy.linalg import lapack as module
+            from scipy.linalg import lapack as module  # only here: imported already, it costs nothing
         else:
             try:
                 module = _flapack()
             except Exception:   # an unusual SciPy layout: the public module, at its cost
-                from scipy.linalg import lapack as module
+                from scipy.linalg import lapack as module  # only here: slow to import, the last resort
         _ROUTINES = (module.dgbtrf, module.dgbtrs)
     return _ROUTINES

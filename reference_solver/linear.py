@@ -22,14 +22,12 @@ def natural_modes(system: System):
     free = ~system.map.ghost
     stiffness = system.band.to_dense(system.forces_and_tangent(zero, zero, system.unloaded())[1])
     mass = system.band.to_dense(system.mass_band)
-    from scipy.linalg import eigh  # only here: importing scipy.linalg is slow (reference_solver/lapack.py)
+    from scipy.linalg import eigh, null_space  # only here: importing scipy.linalg is slow (reference_solver/lapack.py)
 
     basis = np.eye(int(free.sum()))
     if system.driven.count:
         rows = system.driven.at(0.0, system.driven.pieces(0.0, 1.0), system.n)
         rows.update(zero)
-        from scipy.linalg import null_space
-
         basis = null_space(rows.matrix[:, free])
     k, m = (basis.T @ matrix[np.ix_(free, free)] @ basis for matrix in (stiffness, mass))
     values, vectors = eigh(0.5 * (k + k.T), 0.5 * (m + m.T))

@@ -1,11 +1,13 @@
 """The package layout: no import cycles, the reference solver imports nothing from ancf_models
 and only the reference engine uses it, the model imports no solver, no module
-is over 500 lines, no module probes an object's attributes,
-and a Mechanism holds only the types every engine knows."""
+is over 500 lines, no module probes an object's attributes, every import inside a
+function says why it is there, and a Mechanism holds only the types every engine knows."""
 import ast
+import io
 import pathlib
 import re
 import sys
+import tokenize
 
 import pytest
 
@@ -278,6 +280,43 @@ def test_the_probing_finder_finds_probing():
 def test_no_module_probes_attributes():
     found = [(module, line, attribute) for module, path in MODULES.items()
              for line, attribute in probing_calls(path.read_text()) if (module, attribute) not in PROBING_ALLOWED]
+    assert not found, found
+
+
+def function_imports(source: str) -> list:
+    """``(line, code)`` of every import inside a function of ``source`` (not under ``if TYPE_CHECKING:``)
+    with no comment on its lines or the line above saying why it is not at the top of the module."""
+    commented = {token.start[0] for token in tokenize.generate_tokens(io.StringIO(source).readline)
+                 if token.type == tokenize.COMMENT}
+    lines = source.splitlines()
+    out = []
+    stack = [(ast.parse(source), False)]
+    while stack:
+        node, inside = stack.pop()
+        if isinstance(node, (ast.Import, ast.ImportFrom)):
+            if inside and not commented & set(range(node.lineno - 1, node.end_lineno + 1)):
+                out.append((node.lineno, lines[node.lineno - 1].strip()))
+            continue
+        if isinstance(node, ast.If) and _is_type_checking(node):
+            stack.extend((child, inside) for child in node.orelse)
+            continue
+        inside = inside or isinstance(node, (ast.FunctionDef, ast.AsyncFunctionDef))
+        stack.extend((child, inside) for child in ast.iter_child_nodes(node))
+    return sorted(out)
+
+
+def test_the_import_finder_finds_imports_without_a_reason():
+    source = ("import os\nfrom typing import TYPE_CHECKING\n\n\ndef f():\n    import json\n"
+              "    import csv  # only here: a reason\n    # deferred: a reason\n    import math\n"
+              "    if TYPE_CHECKING:\n        import re\n")
+    assert function_imports(source) == [(6, "import json")]
+
+
+def test_every_import_in_a_function_says_why():
+    """An import belongs at the top of its module unless deferring it saves start-up time or breaks a cycle:
+    then a comment says which (``# only here: ...``, ``# deferred: ...``, ``# cycle: ...``)."""
+    found = [(module, line, code) for module, path in MODULES.items()
+             for line, code in function_imports(path.read_text())]
     assert not found, found
 
 

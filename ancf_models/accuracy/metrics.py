@@ -11,10 +11,11 @@ import math
 
 import numpy as np
 
+from ..engines import get_engine
 from ..errors import BadInput
 from ..model.kinematics import along, element_histories, integrate_beams, quadrature
 from ..model.outputs import point_history
-from ..model.refs import BodyRef
+from ..model.refs import BodyPoint, BodyRef
 
 
 # ---------------------------------------------------------------- differences
@@ -127,8 +128,6 @@ def dominant_frequency(times, values, padding: int = 64) -> float:
 # ---------------------------------------------------------------- energies
 def _rigid_parts(mechanism) -> list:
     """``(mass (kg), inertia (kg m^2), place)`` of every rigid body (at its centre of mass) and point mass."""
-    from ..model.refs import BodyPoint
-
     return ([(b.mass, b.inertia, BodyPoint(b.name)) for b in mechanism.bodies]
             + [(m.mass, 0.0, m.where) for m in mechanism.point_masses])
 
@@ -187,8 +186,6 @@ def angular_momentum(mechanism, result, about=(0.0, 0.0)) -> np.ndarray:
 def energies(mechanism, result, options=None) -> dict:
     """Kinetic, strain, gravity and total energy (J) per sample of a ``velocities=True`` result;
     the strain energy is that of the element of the engine that ran it."""
-    from ..engines import get_engine
-
     if result.velocities is None:
         raise BadInput("energies need a result of simulate(..., velocities=True)")
     parts = {"kinetic": kinetic_energy(mechanism, result.velocities),

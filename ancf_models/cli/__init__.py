@@ -18,6 +18,7 @@ import sys
 from ..errors import SimulationError
 from ..model import checks
 from ..runtime import interrupts
+from ..runtime.provenance import versions
 from . import accuracy, run, sweeps
 from .arguments import PROG, Parser
 
@@ -29,8 +30,6 @@ class _Version(argparse.Action):
         super().__init__(option_strings, dest, nargs=0, help="print the versions and exit")
 
     def __call__(self, parser, namespace, values, option_string=None):
-        from ..runtime.provenance import versions
-
         found = versions()
         print(f"ancf-models {found.pop('ancf-models') or 'unknown (not installed)'} ("
               + ", ".join(f"{name} {v or 'not installed'}" for name, v in found.items()) + ")")

@@ -6,18 +6,19 @@ from __future__ import annotations
 import os
 import time
 
+from ..accuracy.converged import DATA, load
+from ..accuracy.converged import names as shipped
 from ..errors import BadInput
+from ..problems.ladders import CONVERGE_NAMES, converge_case
+from ..runtime import path_checks
+from ..runtime.journal import Journal
+from ..runtime.progress import sweep_lines
 
 
 def _converge(args) -> int:
-    from ..accuracy.converged import DATA
-    from ..problems.ladders import CONVERGE_NAMES, converge_case
-    from ..reports.converge import draw, format_table, write_solution
-    from ..runtime import path_checks
-    from ..runtime.journal import Journal
-    from ..runtime.progress import sweep_lines
-    from ..studies.converge import continuum_engines, converge
-    from ..studies.converge.record import record
+    from ..reports.converge import draw, format_table, write_solution  # only here: matplotlib costs ~0.4 s of start-up
+    from ..studies.converge import continuum_engines, converge  # deferred: a study loads only for its command
+    from ..studies.converge.record import record  # deferred: a study loads only for its command
 
     names = tuple(args.case) or CONVERGE_NAMES
     for name in names:
@@ -42,8 +43,7 @@ def _converge(args) -> int:
 
 
 def _score(args) -> int:
-    from ..accuracy.converged import load
-    from ..reports.score import format_score, read_history
+    from ..reports.score import format_score, read_history  # deferred: a report loads only for its command
 
     solution = load(args.case)
     times, outputs = read_history(args.file)
@@ -53,14 +53,13 @@ def _score(args) -> int:
 
 
 def _converged(args) -> int:
-    from ..accuracy.converged import load, names
-    from ..reports.converged import values_table
+    from ..reports.converged import values_table  # deferred: a report loads only for its command
 
-    chosen = tuple(args.case) or names()
-    unknown = [name for name in chosen if name not in names()]
+    chosen = tuple(args.case) or shipped()
+    unknown = [name for name in chosen if name not in shipped()]
     if unknown:
         raise BadInput(f"case: no converged solution is shipped for {', '.join(unknown)}; "
-                         f"shipped: {', '.join(names())}")
+                         f"shipped: {', '.join(shipped())}")
     for name in chosen:
         solution = load(name)
         print(f"{name}: value ± error bar\n\n{values_table(solution)}\n")
@@ -69,9 +68,6 @@ def _converged(args) -> int:
 
 def add_commands(commands) -> None:
     """Add ``converge``, ``converged`` and ``score`` to the subparsers ``commands``."""
-    from ..accuracy.converged import names as shipped
-    from ..problems.ladders import CONVERGE_NAMES
-
     converge = commands.add_parser(
         "converge", help="converge cases in step and mesh on the ANCF engines: converged histories with error bars")
     converge.add_argument("case", nargs="*", metavar="CASE",

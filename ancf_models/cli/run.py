@@ -23,7 +23,7 @@ def _model_file(args):
         raise BadInput(f"model: no file {checks.shown(args.model, checks.PATH_SHOWN)}")
     if args.moment is not None:
         raise BadInput("--moment: a mechanism file has its own loads (change one with --set loads[0].law=...)")
-    from ..model.mechanism_files import read_model
+    from ..model.mechanism_files import read_model  # deferred: only a .toml model needs it (tomllib)
 
     try:
         model = read_model(args.model, args.set)
@@ -59,11 +59,11 @@ def _run(args) -> int:
                           options=engine_options(args.option), all_nodes=pictures, estimate_error=args.estimate_error)
     _write_or_summarise(result, args)
     if args.plot:
-        from ..reports.figures import plot_outputs
+        from ..reports.figures import plot_outputs  # only here: matplotlib costs ~0.4 s of start-up
         plot_outputs(result, args.plot, title=f"{args.model} ({result.engine})")
         print(f"wrote {args.plot}")
     if pictures:
-        from ..reports.shapes import animate, draw_shapes
+        from ..reports.shapes import animate, draw_shapes  # only here: matplotlib costs ~0.4 s of start-up
 
         mechanism = mechanism_of(spec)
         if args.shapes:

@@ -4,7 +4,8 @@ from __future__ import annotations
 
 import sys
 
-from ..engines import engine_name
+from ..accuracy.table import TABLE
+from ..engines import available_engines, engine_name
 from ..errors import BadInput
 from ..model import checks
 from ..problems.cases import BENCHMARK_NAMES, CASE_NAMES, CASES
@@ -13,8 +14,9 @@ from .arguments import add_command, add_resume, journal_of
 
 
 def _validate(args) -> int:
+    # only here: matplotlib costs ~0.4 s of start-up
     from ..reports.validation import format_accuracy, format_table, write_outputs
-    from ..studies import validate
+    from ..studies import validate  # deferred: a study loads only for its command
 
     path_checks.output_folder("--out", args.out)
     journal = journal_of(args)
@@ -33,8 +35,8 @@ def _validate(args) -> int:
 
 
 def _stress(args) -> int:
-    from ..reports.stress import format_envelope, write_report
-    from ..studies import stress
+    from ..reports.stress import format_envelope, write_report  # only here: matplotlib costs ~0.4 s of start-up
+    from ..studies import stress  # deferred: a study loads only for its command
 
     path_checks.output_folder("--out", args.out)
     for name in args.engine or ():
@@ -51,10 +53,9 @@ def _stress(args) -> int:
 
 
 def _bench(args) -> int:
-    from ..accuracy.table import TABLE
-    from ..engines import available_engines
+    # only here: matplotlib costs ~0.4 s of start-up
     from ..reports.bench import format_summary, read_report, update_table, write_report
-    from ..studies import bench
+    from ..studies import bench  # deferred: a study loads only for its command
 
     models = tuple(args.model) if args.model else BENCHMARK_NAMES
     for name in models:

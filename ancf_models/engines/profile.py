@@ -17,6 +17,7 @@ from dataclasses import field
 from typing import Any
 
 from ..errors import BadInput
+from ..model.specification import mechanism_of
 from ..model.values import Value
 
 #: The kinds of :class:`Target`: what the benchmark measures for each (docs/performance.md, "Targets").
@@ -154,7 +155,7 @@ def more_elements(mechanism: Any, options: Mapping, factor: int = 2) -> tuple:
     """A refined discretisation of a run (an error estimate's, a benchmark point's): ``(mechanism,
     options)`` with every beam's elements times ``factor`` (:func:`~ancf_models.model.refine.refined`),
     options unchanged."""
-    from ..model.refine import refined
+    from ..model.refine import refined  # deferred: only an estimate or a benchmark refines (import ancf_models)
 
     return refined(mechanism, factor), dict(options)
 
@@ -217,8 +218,6 @@ class EngineProfile(Value):
         by ``mesh`` of its mechanism and of the options in ``kwargs``."""
         if mesh == 1:
             return spec, dict(kwargs)
-        from ..model.specification import mechanism_of
-
         rest = dict(kwargs)
         model, options = self.refine(mechanism_of(spec), rest.pop("options", {}), mesh)
         return model, {**rest, **({"options": options} if options else {})}

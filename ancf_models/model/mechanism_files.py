@@ -71,6 +71,7 @@ from __future__ import annotations
 
 import dataclasses
 import os
+import tomllib
 from collections.abc import Sequence
 from dataclasses import MISSING, fields
 
@@ -189,18 +190,8 @@ def read_model(path: str | os.PathLike, assignments: Sequence[str] = ()) -> Mode
     return parse_model(raw.decode("utf-8", errors="replace"), os.fspath(path), assignments)
 
 
-def _tomllib():
-    """Python's TOML reader, :mod:`tomllib` (Python 3.11 and later); ValueError on older Pythons."""
-    try:
-        import tomllib
-    except ModuleNotFoundError:
-        raise BadInput("reading a mechanism file needs Python 3.11 or later (tomllib)") from None
-    return tomllib
-
-
 def parse_model(text: str, source: str = "<text>", assignments=()) -> ModelFile:
     """A :class:`ModelFile` from TOML ``text``; ``source`` names it in error messages."""
-    tomllib = _tomllib()
     try:
         check_nesting(text)
         data = tomllib.loads(text)
@@ -229,7 +220,6 @@ def assign(data: dict, text: str) -> None:
     if not sep or not key_path or not value:
         raise BadInput(f"--set expects KEY.PATH=VALUE, got {checks.shown(text)}")
     steps = _steps(key_path)
-    tomllib = _tomllib()
     check_nesting(value, f"--set {checks.cut(key_path)}: ")
     try:
         parsed = tomllib.loads(f"v = {value}")

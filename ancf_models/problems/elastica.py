@@ -35,7 +35,7 @@ MATTIASSON = {
 
 def _shoot(k: float, curvature0: float, stretch: float = 0.0, dense: bool = False):
     """Integrate from the clamp with theta'(0) = ``curvature0``; ``stretch`` = k / lambda^2."""
-    from scipy.integrate import solve_ivp
+    from scipy.integrate import solve_ivp  # only here: importing scipy.integrate is slow
 
     def rhs(s, y):
         theta, dtheta, _, _ = y
@@ -54,7 +54,7 @@ def tip_displacement(load_parameter: float, slenderness: float | None = None) ->
     A force along -y on a beam along +x thus moves the tip by
     ``(-horizontal L, -vertical L)``.
     """
-    from scipy.optimize import brentq
+    from scipy.optimize import brentq  # only here: importing scipy.optimize is slow
 
     k = checks.non_negative("load_parameter", load_parameter)
     stretch = 0.0 if slenderness is None else k / checks.positive("slenderness", slenderness) ** 2

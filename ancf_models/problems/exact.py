@@ -6,6 +6,8 @@ import math
 
 import numpy as np
 
+from ..model.kinematics import hermite, quadrature
+
 #: beta L of the three lowest bending modes of a pinned-free Euler-Bernoulli beam
 #: (roots of tan(beta L) = tanh(beta L)).
 PINNED_FREE_BETA_L = (3.9266, 7.0686, 10.2102)
@@ -50,9 +52,8 @@ def spinning_cantilever_frequency(beam, spin: float, elements: int = 40) -> floa
     centrifugal tension ``N = 1/2 rho a Omega^2 (L^2 - x^2)`` (stiffening) and the in-plane
     softening ``-rho a Omega^2 w``; solved by Galerkin's method with ``elements`` cubic
     Hermite elements (docs/spin-up.md gives its convergence)."""
-    from scipy.linalg import eigh
+    from scipy.linalg import eigh  # only here: importing scipy.linalg is slow
 
-    from ..model.kinematics import hermite, quadrature
 
     l = beam.length / elements
     xs, ws = quadrature("gauss", 5)

@@ -110,7 +110,7 @@ def _four_bar() -> Specification:
     """The four-bar of ``examples/four_bar.toml`` (ValueError outside a source checkout)."""
     if not FOUR_BAR.is_file():
         raise BadInput(f"the four-bar case reads {FOUR_BAR}, which only a source checkout has")
-    from ..model.mechanism_files import read_model
+    from ..model.mechanism_files import read_model  # deferred: only this case reads a file (tomllib)
 
     return read_model(FOUR_BAR)
 

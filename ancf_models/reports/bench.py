@@ -18,6 +18,7 @@ from ..runtime.atomic import save_figure, write_csv, write_json, write_npz
 from ..settings import DEFAULT_STEP
 from ..studies.bench.analyse import QUICK_VERDICT, exponent_text, scaling_text
 from ..studies.bench.physical import EVERY_ENGINE, EVERY_OUTPUT, THRESHOLDS
+from .figures import count_axis, legend_outside, plt, tidy_log_axes
 from .text import order_text
 
 #: Number format of the CSV tables.
@@ -112,8 +113,6 @@ def write_report(report: dict, out_dir) -> list:
 def _plot_work_precision(plt, name: str, entry: dict, rows: list):
     """One benchmark's figure: log error against log solve time, one panel per output, the families'
     legend beneath."""
-    from .figures import legend_outside, tidy_log_axes
-
     outputs = list(entry["units"])
     fig, axes = plt.subplots(1, len(outputs), figsize=(5.2 * len(outputs), 5.4), squeeze=False, layout="constrained")
     families = {r["family"]: BASELINE_STYLE if "package_solve_time" in r else engine_profile(r["engine"]).line_style
@@ -188,8 +187,6 @@ def _plot_physical(plt, name: str, entry: dict, rows: list, fronts: dict):
 
 def _plot_scaling(plt, report: dict):
     """Solve time per simulated second against element count, one line per engine, the legend beneath."""
-    from .figures import count_axis, legend_outside, tidy_log_axes
-
     fig, ax = plt.subplots(figsize=(6, 5.0), layout="constrained")
     for engine, fits in report["scaling_fit"].items():
         rows = [r for r in report["scaling"] if r["engine"] == engine and r["status"] == "ok"]
@@ -209,8 +206,6 @@ def plot_report(report: dict, out_dir) -> list:
     """Work-precision figures ``work_precision_<benchmark>.png`` (self-convergence errors, one per
     benchmark), ``work_precision_physical_<benchmark>.png`` (physical errors, one per benchmark with a
     converged solution) and ``scaling.png`` in ``out_dir``; returns their paths."""
-    from .figures import plt
-
     out_dir = Path(out_dir)
     paths = []
     for name, entry in report["benchmarks"].items():

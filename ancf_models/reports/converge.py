@@ -13,6 +13,8 @@ import numpy as np
 from ..accuracy.converged import BAR
 from ..errors import BadInput
 from ..runtime.atomic import save_figure, write_csv, write_json
+from ..studies.converge.richardson import PRECISION_FLOOR
+from .figures import plt
 
 
 def write_solution(folder, name: str, solution: dict, units: dict, record: dict, time_label: str = "time") -> list:
@@ -42,8 +44,6 @@ def write_solution(folder, name: str, solution: dict, units: dict, record: dict,
 def _orders(direction, lim) -> str:
     """The observed orders of a ladder, or why there are none: no such ladder ("-"), or
     differences at round-off (below the limit's precision floor), where orders mean nothing."""
-    from ..studies.converge.richardson import PRECISION_FLOOR
-
     if direction is None:
         return "-"
     if max(direction.differences) <= PRECISION_FLOOR * lim.peak:
@@ -88,11 +88,6 @@ def draw(path, report) -> None:
     limit's error against the exact solution (log scale, output units; values below
     :data:`DRAWN_FLOOR` of the output's peak, e.g. the limits' zero difference at the start, are
     drawn at that level, the panel's bottom)."""
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
     outputs = list(report.limits)
     fig, axes = plt.subplots(len(outputs), 1, figsize=(7, 2.4 * len(outputs)), sharex=True, squeeze=False)
     for ax, output in zip(axes[:, 0], outputs):

@@ -16,6 +16,8 @@ from __future__ import annotations
 import math
 
 import numpy as np
+from matplotlib.animation import FuncAnimation, PillowWriter
+from matplotlib.colors import BoundaryNorm, ListedColormap
 from matplotlib.path import Path
 
 from ..errors import BadInput
@@ -210,8 +212,6 @@ def draw_shapes(mechanism, result, path, instants: int = 9, magnify: float = 1.0
     (:func:`body_outlines`), each point mass as a dot, coloured by time (a colour bar, s), its joints
     drawn (:func:`draw_joints`), and, where they can be read apart, each instant's time at the free end
     of the last beam."""
-    from matplotlib.colors import BoundaryNorm, ListedColormap
-
     frames = _frames(result, instants)
     limits = _limits(mechanism, result, frames, magnify)
     fig, ax = _figure(limits, 7.0)
@@ -242,8 +242,6 @@ def animate(mechanism, result, path, speed: float = 1.0, magnify: float = 1.0, t
     of playback, ``speed`` simulated seconds per second of playback, fixed axes, the joints drawn
     (:func:`draw_joints`, the sliders at the current instant), a time label; written atomically.
     Returns the number of frames."""
-    from matplotlib.animation import FuncAnimation, PillowWriter
-
     if not (speed > 0 and math.isfinite(speed)):
         raise BadInput(f"--speed must be a finite number > 0, got {speed!r}")
     duration = (result.times[-1] - result.times[0]) / speed

@@ -6,6 +6,8 @@ import os
 import numpy as np
 
 from ..runtime.atomic import write_csv
+from .figures import plot_comparison
+from .shapes import draw_shapes
 
 
 def format_table(rows, skipped=()) -> str:
@@ -49,9 +51,6 @@ def write_outputs(out_dir: str, runs, rows) -> list:
     comparing them with the reference engine's and ``<case>_shapes.png`` (the reference
     engine's configurations at several instants), and ``summary.csv`` of the rows, into
     ``out_dir`` (made if missing); returns the paths."""
-    from .figures import plot_comparison
-    from .shapes import draw_shapes
-
     os.makedirs(out_dir, exist_ok=True)
     paths = []
     for case, results in runs:

@@ -160,7 +160,7 @@ def write_npz(path, arrays: dict, name: str = "output") -> None:
 
 def save_figure(fig, path) -> None:
     """Save the matplotlib figure ``fig`` to ``path`` (PNG, 120 dpi), atomically, then close it."""
-    import matplotlib.pyplot as plt
+    import matplotlib.pyplot as plt  # only here: matplotlib costs ~0.4 s of start-up (a figure has loaded it)
 
     try:
         with atomic_path(path, "figure") as tmp:

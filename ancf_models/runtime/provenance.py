@@ -66,7 +66,7 @@ def version(distribution: str):
     found = _INSTALLED.get(_normalised(distribution))
     if found is not None:
         return found
-    import importlib.metadata  # e.g. an .egg-info installation
+    import importlib.metadata  # only here (e.g. an .egg-info installation): it costs start-up time, see above
 
     try:
         return importlib.metadata.version(distribution)

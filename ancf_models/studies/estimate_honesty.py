@@ -19,9 +19,11 @@ from typing import Any
 
 import numpy as np
 
+from ..accuracy import converged
 from ..model.refine import refined
 from ..model.specification import Specification, mechanism_of
 from ..model.values import Value
+from . import converge
 from .sweeps import Case, run_cases
 
 #: A true error is resolved where it exceeds this many times the truth's error bar.
@@ -92,9 +94,6 @@ def runs(subject: Subject) -> list:
 def truth(subject: Subject, executor=None, progress=None, journal=None) -> tuple:
     """``(times, {output: values}, {output: error bar})`` of ``subject``'s converged solution:
     shipped, or converged here on its ladder (the limit with the smaller bar, per output)."""
-    from ..accuracy import converged
-    from . import converge
-
     if subject.truth is not None:
         solution = converged.load(subject.truth)
         return solution.times, solution.values, {o: float(b.max()) for o, b in solution.bars.items()}

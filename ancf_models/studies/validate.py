@@ -14,7 +14,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..accuracy import metrics
+from ..accuracy import converged, metrics
 from ..engines import REFERENCE_ENGINE, available_engines, engine_name, engine_profile
 from ..errors import BadInput
 from ..model.values import Value
@@ -85,8 +85,6 @@ class Accuracy(Value):
 def accuracy(runs) -> list:
     """:class:`Accuracy` of every run of ``runs`` (from :func:`measure`) whose case has a shipped
     converged solution, output by output."""
-    from ..accuracy import converged
-
     shipped = converged.names()
     out = []
     for c, results in runs:

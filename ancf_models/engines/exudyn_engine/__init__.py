@@ -14,7 +14,7 @@ __all__ = ["ExudynEngine", "ExudynHandoff", "to_exudyn"]
 def __getattr__(name):
     """:mod:`.handoff`'s names, imported when first used (a run does not need them)."""
     if name in ("ExudynHandoff", "to_exudyn"):
-        from . import handoff
+        from . import handoff  # deferred: a run does not need the handoff (tests/test_cli.py)
 
         return getattr(handoff, name)
     raise AttributeError(f"module {__name__!r} has no attribute {name!r}")

@@ -23,6 +23,7 @@ import numpy as np
 from ...model.mechanism import Mechanism
 from ...model.outputs import evaluate_outputs, rate_outputs, required_nodes
 from ...model.specification import mechanism_of
+from ...settings import RunSettings
 from .build import ExudynModel, build, set_piece
 from .options import engine_options
 
@@ -60,8 +61,6 @@ class ExudynHandoff:
         (s) at ``step`` (s), sensors written every ``sample`` (s, default: every step);
         ``settings``: further :class:`~ancf_models.settings.RunSettings` fields (spectral
         radius, Newton tolerance)."""
-        from ...settings import RunSettings
-
         run = RunSettings(t_end=t_end, step=step, sample=sample or step, **settings)
         ss = dynamic_settings(self.mechanism, run, engine_options({}))
         ss.timeIntegration.endTime, ss.timeIntegration.numberOfSteps = t_end, run.steps

@@ -15,6 +15,7 @@ import time
 
 import exudyn as exu
 import numpy as np
+from exudyn.solver import ComputeODE2Eigenvalues
 
 from ...errors import BadInput, SimulationError
 from ...model import laws
@@ -225,8 +226,6 @@ class ExudynEngine(Engine):
     def frequencies(self, mechanism, count: int = 3, options=None) -> np.ndarray:
         """See :meth:`ancf_models.engines.base.Engine.frequencies`: Exudyn's
         ``ComputeODE2Eigenvalues`` with the joints as constraints."""
-        from exudyn.solver import ComputeODE2Eigenvalues
-
         options = engine_options(options or {})
         model = build(mechanism, (), options["reduced_integration"])
         with _quiet():

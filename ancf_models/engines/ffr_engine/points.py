@@ -25,6 +25,7 @@ import scipy.linalg
 
 from ...errors import BadInput
 from ...model.joints import joined
+from ...model.laws import pieces_on
 from ...model.mechanism import Clamp, ClampToBody, Moment, Pin, PinToGround, PointForce, Slider, SpringDamper, loaded
 from ...model.refs import BodyPoint, NodeRef
 
@@ -211,8 +212,6 @@ class Points:
     def driven_pieces(self, t0: float, t1: float) -> tuple:
         """The laws of the driven joints (clamps' angles, sliders' positions), each as its
         smooth piece on the segment ``(t0, t1)`` (s)."""
-        from ...model.laws import pieces_on
-
         return pieces_on([law for *_, law in self._driven] + [law for *_, law in self._sliding], t0, t1)
 
     def set_time(self, t: float, pieces: tuple) -> None:

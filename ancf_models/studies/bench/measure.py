@@ -16,14 +16,16 @@ from typing import Any
 
 import numpy as np
 
+from ...api import simulate
 from ...engines import DEFAULT_ENGINE, engine_profile
 from ...errors import BadInput, SimulationError
+from ...model.refs import NodeRef
 from ...model.specification import Specification, mechanism_of
 from ...model.values import Value
 from ...problems.cases import case
 from ...problems.catalog import MODELS
 from ...problems.fields import with_fields
-from ...problems.paper import SliderCrank
+from ...problems.paper import Pendulum, SliderCrank
 from ...settings import DEFAULT_SAMPLE, DEFAULT_STEP
 from ..sweeps import Case, Journal, run_cases, sweep, values_or_raise
 from .plan import BASELINE_FAMILY, LONG_RUN, SHORT_RUN, Config, Plan, configurations, reference_step
@@ -159,9 +161,6 @@ def _spec(benchmark: str, elements: int = 0) -> Specification:
 def _warm_up(engine: str) -> None:
     """One tiny run per engine and process, so that no timing pays first-use costs."""
     if engine not in _WARM:
-        from ...api import simulate
-        from ...problems.paper import Pendulum, SliderCrank
-
         # modes: those of the FFR (two elements have 9 elastic coordinates; the ANCF engines ignore it)
         for spec in (Pendulum(elements=2, modes=4), SliderCrank(moment="eq46", moment_cutoff=0.004)):
             simulate(spec, engine, t_end=0.01, step=1e-3)
@@ -194,8 +193,6 @@ def discretisation_of(model, info) -> dict:
 def _timed_runs(spec, engine: str, kwargs: dict, repeats: int) -> dict:
     """``repeats`` runs (one if the first is long): medians, counters, first outputs, the
     discretisation (:func:`discretisation_of`), status."""
-    from ...api import simulate
-
     solve: list[float] = []
     call: list[float] = []
     out: dict[str, Any] = {"status": "ok", "outputs": None, "steps": 0, "newton_iterations": 0,
@@ -266,8 +263,6 @@ def cli_time(benchmark: str, t_end: float, engine: str = DEFAULT_ENGINE) -> floa
 
 def _time_overhead(task: Task) -> dict:
     """The package's default run, whole call, against its bare SolveDynamic calls with no outputs."""
-    from ...api import simulate
-
     spec = _spec(task.benchmark)
     call, solve, bare = [], [], []
     for _ in range(task.repeats):  # interleaved, so that drifts of the machine hit both alike
@@ -300,8 +295,6 @@ def _time_baseline(task: Task) -> dict:
     """The hand-written baseline at ``task.step``, each repeat a fresh process in an empty folder,
     interleaved with the package's default at the same step (in this process and as a whole process),
     so that drifts of the machine's load hit both alike."""
-    from ...api import simulate
-
     script = baseline_script(task.engine)
     spec = _spec(task.benchmark)
     sample = Config(BASELINE_FAMILY, task.engine, task.step).run_sample(task.sample)   # a step above the grid's
@@ -340,8 +333,6 @@ def _time_baseline(task: Task) -> dict:
 def _baseline_outputs(task: Task, folder: str, report: dict, sample: float) -> tuple:
     """``(times, outputs)``: the sample grid (every ``sample`` s) and the package's outputs on it,
     evaluated from the baseline's sensor files."""
-    from ...model.refs import NodeRef
-
     mech = _spec(task.benchmark).mechanism()
     times = np.arange(0, round(task.t_end / sample) + 1) * sample
     coordinates = {}
@@ -357,8 +348,6 @@ def _baseline_outputs(task: Task, folder: str, report: dict, sample: float) -> t
 def _time_engines(task: Task) -> dict:
     """Each engine of ``task.others`` against ``task.engine``, all with the package's defaults (the same
     step), runs interleaved; the median solve times (s) and the number of steps."""
-    from ...api import simulate
-
     spec = _spec(task.benchmark)
     times: dict[str, list] = {engine: [] for engine in (*task.others, task.engine)}
     for engine in times:

@@ -10,15 +10,15 @@ from __future__ import annotations
 import json
 import sys
 
+from ...api import simulate
+from ...engines import engine_profile
+from ...problems.cases import case
+
 USAGE = "usage: python -m ancf_models.studies.bench.process_run JOB OUT.csv (see python -m ancf_models bench)"
 
 
 def main(argv) -> int:
     """Run the job ``argv[0]`` in this process and write its CSV to ``argv[1]``; returns the exit status."""
-    from ...api import simulate
-    from ...engines import engine_profile
-    from ...problems.cases import case
-
     if len(argv) != 2:
         print(USAGE, file=sys.stderr)
         return 2

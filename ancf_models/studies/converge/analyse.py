@@ -22,6 +22,7 @@ import math
 
 import numpy as np
 
+from ...accuracy import metrics
 from ...errors import BadInput
 from ...model.values import Value
 
@@ -69,8 +70,6 @@ def window(times, values, fraction: float = 0.05) -> int:
     """Half-width (samples) of the envelope of an error history: half the period of the
     dominant oscillation of ``values`` (an error that is a phase shift passes through zero
     twice a period), at least one sample and at most ``fraction`` of the run."""
-    from ...accuracy import metrics
-
     times = np.asarray(times, dtype=float)
     n = len(times)
     if n < 8 or not np.any(np.asarray(values) != np.mean(values)):
