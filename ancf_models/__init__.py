@@ -73,7 +73,7 @@ moved_modules.install()
 def __getattr__(name):
     """The mechanism-file functions of :mod:`.model.mechanism_files`, imported when first used."""
     if name in ("load_model", "read_model", "save_model"):
-        from .model import mechanism_files  # deferred: the TOML reader only for a file
+        from .model import mechanism_files  # deferred: a run reads no file (tomllib; tests/test_cli.py)
 
         return getattr(mechanism_files, name)
     raise AttributeError(f"module {__name__!r} has no attribute {name!r}")

@@ -1,9 +1,13 @@
 """The package layout: no import cycles, the reference solver imports nothing from ancf_models
 and only the reference engine uses it, the model imports no solver, no module
-is over 500 lines, and a Mechanism holds only the types every engine knows."""
+is over 500 lines, no module probes an object's attributes, every import inside a
+function says why it is there, and a Mechanism holds only the types every engine knows."""
 import ast
+import io
 import pathlib
+import re
 import sys
+import tokenize
 
 import pytest
 
@@ -204,6 +208,115 @@ def test_studies_and_reports_name_no_engine():
     found = [(module, line, text) for module, path in MODULES.items()
              if any(module == p or module.startswith(p + ".") for p in ENGINE_FREE)
              for line, text in engine_literals(path.read_text(), ENGINES)]
+    assert not found, found
+
+
+#: The engines' and their libraries' names as prose writes them ("Exudyn solver settings", "the FFR"):
+#: each registered name capitalised and in capitals, and the libraries the engines run on.
+ENGINE_WORDS = sorted({form for name in ENGINES for form in (name.capitalize(), name.upper())}
+                      | {"Exudyn", "FFR", "reference_solver"})
+#: ``(module, text)`` of literals of ENGINE_FREE that hold one of ENGINE_WORDS and are no engine knowledge.
+#: "Reference" is also plain English ("Reference runs"): none is allowed yet, add one here with its reason.
+ENGINE_WORDS_ALLOWED: set = set()
+
+
+def engine_words(source: str, words) -> list:
+    """``(line, text)`` of every string literal of ``source`` outside docstrings (f-strings' literal parts
+    included) that holds one of ``words`` as a word ("Exudyn settings", "the FFR's modes")."""
+    tree = ast.parse(source)
+    skip = _docstrings(tree)
+    pattern = re.compile(r"\b(?:" + "|".join(map(re.escape, words)) + r")\b")
+    return sorted((node.lineno, node.value) for node in ast.walk(tree)
+                  if isinstance(node, ast.Constant) and isinstance(node.value, str) and id(node) not in skip
+                  and pattern.search(node.value))
+
+
+def test_the_word_finder_finds_engine_names_in_prose():
+    source = ('def f():\n    """Exudyn in a docstring"""\n'
+              '    return f"{x} Exudyn settings", "the FFR\'s modes", "FFRs", "exudyn", "Reference runs"\n')
+    assert engine_words(source, ENGINE_WORDS) == [(3, " Exudyn settings"), (3, "Reference runs"),
+                                                  (3, "the FFR's modes")]
+
+
+def test_studies_and_reports_name_no_engine_in_prose():
+    """How a report names an engine in prose is its profile's ``display_name``, not a literal of a study or report."""
+    found = [(module, line, text) for module, path in MODULES.items()
+             if any(module == p or module.startswith(p + ".") for p in ENGINE_FREE)
+             for line, text in engine_words(path.read_text(), ENGINE_WORDS)
+             if (module, text) not in ENGINE_WORDS_ALLOWED]
+    assert not found, found
+
+
+#: ``(module, attribute)`` of the literal getattr calls allowed, with the reason.
+PROBING_ALLOWED = {
+    # ProcessPoolExecutor has no public way to its worker processes and result queue, which
+    # stop_pool must terminate and close; read where present (CPython's private attributes)
+    ("ancf_models.runtime.pools", "_processes"),
+    ("ancf_models.runtime.pools", "_result_queue"),
+}
+
+
+def probing_calls(source: str) -> list:
+    """``(line, attribute)`` of every ``hasattr(...)`` call of ``source`` and every ``getattr(x, "name", ...)``
+    whose attribute is a string literal: an object says what it is by its type or a declared field, not by
+    the attributes it happens to have (a ``getattr(x, f.name)`` over ``dataclasses.fields`` is no probing)."""
+    out = []
+    for node in ast.walk(ast.parse(source)):
+        if not (isinstance(node, ast.Call) and isinstance(node.func, ast.Name)):
+            continue
+        name = node.args[1] if len(node.args) > 1 else None
+        literal = name.value if isinstance(name, ast.Constant) and isinstance(name.value, str) else None
+        if node.func.id == "hasattr" or (node.func.id == "getattr" and literal is not None):
+            out.append((node.lineno, literal))
+    return sorted(out)
+
+
+def test_the_probing_finder_finds_probing():
+    source = ('def f(x, names):\n    if hasattr(x, "node"):\n        return getattr(x, "driven", False)\n'
+              '    return [getattr(x, f.name) for f in fields(x)], getattr(x, names[0]), getattr(x, f"get_{x}")\n')
+    assert probing_calls(source) == [(2, "node"), (3, "driven")]
+
+
+def test_no_module_probes_attributes():
+    found = [(module, line, attribute) for module, path in MODULES.items()
+             for line, attribute in probing_calls(path.read_text()) if (module, attribute) not in PROBING_ALLOWED]
+    assert not found, found
+
+
+def function_imports(source: str) -> list:
+    """``(line, code)`` of every import inside a function of ``source`` (not under ``if TYPE_CHECKING:``)
+    with no comment on its lines or the line above saying why it is not at the top of the module."""
+    commented = {token.start[0] for token in tokenize.generate_tokens(io.StringIO(source).readline)
+                 if token.type == tokenize.COMMENT}
+    lines = source.splitlines()
+    out = []
+    stack = [(ast.parse(source), False)]
+    while stack:
+        node, inside = stack.pop()
+        if isinstance(node, (ast.Import, ast.ImportFrom)):
+            if inside and not commented & set(range(node.lineno - 1, node.end_lineno + 1)):
+                out.append((node.lineno, lines[node.lineno - 1].strip()))
+            continue
+        if isinstance(node, ast.If) and _is_type_checking(node):
+            stack.extend((child, inside) for child in node.orelse)
+            continue
+        inside = inside or isinstance(node, (ast.FunctionDef, ast.AsyncFunctionDef))
+        stack.extend((child, inside) for child in ast.iter_child_nodes(node))
+    return sorted(out)
+
+
+def test_the_import_finder_finds_imports_without_a_reason():
+    source = ("import os\nfrom typing import TYPE_CHECKING\n\n\ndef f():\n    import json\n"
+              "    import csv  # only here: a reason\n    # deferred: a reason\n    import math\n"
+              "    if TYPE_CHECKING:\n        import re\n")
+    assert function_imports(source) == [(6, "import json")]
+
+
+def test_every_import_in_a_function_says_why():
+    """An import belongs at the top of its module unless deferring it saves start-up time or breaks a cycle:
+    then a comment says which (``# only here: ...``, ``# deferred: ...``, ``# cycle: ...``)."""
+    found = [(module, line, code) for module, path in MODULES.items()
+             for line, code in function_imports(path.read_text())]
     assert not found, found
 
 

@@ -17,6 +17,7 @@ from dataclasses import field
 from typing import Any
 
 from ..errors import BadInput
+from ..model.specification import mechanism_of
 from ..model.values import Value
 
 #: The kinds of :class:`Target`: what the benchmark measures for each (docs/performance.md, "Targets").
@@ -154,7 +155,7 @@ def more_elements(mechanism: Any, options: Mapping, factor: int = 2) -> tuple:
     """A refined discretisation of a run (an error estimate's, a benchmark point's): ``(mechanism,
     options)`` with every beam's elements times ``factor`` (:func:`~ancf_models.model.refine.refined`),
     options unchanged."""
-    from ..model.refine import refined
+    from ..model.refine import refined  # deferred: only an estimate or a benchmark refines (import ancf_models)
 
     return refined(mechanism, factor), dict(options)
 
@@ -175,6 +176,7 @@ class EngineProfile(Value):
     options`` for a run of ``spec`` on a mesh of ``elements`` elements (e.g. the modes a
     modal engine can have there); line_style: its matplotlib line style in figures;
     notes: what its benchmark numbers are measured against, added to the report's notes;
+    display_name: how reports name it in prose ("Exudyn solver settings"; empty: its registered name);
     continuum: whether its limit in step and mesh is the continuum's (the extensible
     Euler-Bernoulli beam), so that ``converge`` extrapolates it (False for a modal engine);
     refine: ``f(mechanism, options, factor=2) -> (mechanism, options)``, the discretisation
@@ -192,6 +194,7 @@ class EngineProfile(Value):
     stiff_settings: tuple = ()
     mesh_options: Callable[[Any, int], dict] = no_mesh_options
     notes: tuple = ()
+    display_name: str = ""
     continuum: bool = False
     refine: Callable[..., tuple] = more_elements
 
@@ -215,11 +218,13 @@ class EngineProfile(Value):
         by ``mesh`` of its mechanism and of the options in ``kwargs``."""
         if mesh == 1:
             return spec, dict(kwargs)
-        from ..model.specification import mechanism_of
-
         rest = dict(kwargs)
         model, options = self.refine(mechanism_of(spec), rest.pop("options", {}), mesh)
         return model, {**rest, **({"options": options} if options else {})}
+
+    def shown_name(self, engine: str) -> str:
+        """How reports name the engine registered as ``engine`` in prose: :attr:`display_name`, else ``engine``."""
+        return self.display_name or engine
 
     def family(self, name: str) -> BenchFamily:
         """The bench family called ``name``."""

@@ -18,6 +18,7 @@ from ..runtime.atomic import save_figure, write_csv, write_json, write_npz
 from ..settings import DEFAULT_STEP
 from ..studies.bench.analyse import QUICK_VERDICT, exponent_text, scaling_text
 from ..studies.bench.physical import EVERY_ENGINE, EVERY_OUTPUT, THRESHOLDS
+from .figures import count_axis, legend_outside, plt, tidy_log_axes
 from .text import order_text
 
 #: The columns of ``scaling.csv``.
@@ -110,8 +111,6 @@ def write_report(report: dict, out_dir) -> list:
 def _plot_work_precision(plt, name: str, entry: dict, rows: list):
     """One benchmark's figure: log error against log solve time, one panel per output, the families'
     legend beneath."""
-    from .figures import legend_outside, tidy_log_axes
-
     outputs = list(entry["units"])
     fig, axes = plt.subplots(1, len(outputs), figsize=(5.2 * len(outputs), 5.4), squeeze=False, layout="constrained")
     families = {r["family"]: BASELINE_STYLE if "package_solve_time" in r else engine_profile(r["engine"]).line_style
@@ -186,8 +185,6 @@ def _plot_physical(plt, name: str, entry: dict, rows: list, fronts: dict):
 
 def _plot_scaling(plt, report: dict):
     """Solve time per simulated second against element count, one line per engine, the legend beneath."""
-    from .figures import count_axis, legend_outside, tidy_log_axes
-
     fig, ax = plt.subplots(figsize=(6, 5.0), layout="constrained")
     for engine, fits in report["scaling_fit"].items():
         rows = [r for r in report["scaling"] if r["engine"] == engine and r["status"] == "ok"]
@@ -207,8 +204,6 @@ def plot_report(report: dict, out_dir) -> list:
     """Work-precision figures ``work_precision_<benchmark>.png`` (self-convergence errors, one per
     benchmark), ``work_precision_physical_<benchmark>.png`` (physical errors, one per benchmark with a
     converged solution) and ``scaling.png`` in ``out_dir``; returns their paths."""
-    from .figures import plt
-
     out_dir = Path(out_dir)
     paths = []
     for name, entry in report["benchmarks"].items():
@@ -280,11 +275,12 @@ def _physical_lines(report: dict) -> list:
         lines.append(f"    {c['benchmark']} {c['output']:<24} {share:>6} {c['engine']:<10} {found}")
     return lines + [""]
 def _defaults_lines(report: dict) -> list:
-    """The Exudyn solver settings against the defaults, and the recommendation (none from --quick,
-    whose runs are too short to rank settings by time)."""
+    """The default engine's solver settings against its defaults, and the recommendation (none from
+    --quick, whose runs are too short to rank settings by time)."""
     defaults = report["defaults"]
     quick = report.get("plan", {}).get("quick")
-    lines = [f"Exudyn solver settings against the defaults ({defaults['rule']}):"]
+    shown = engine_profile(defaults["engine"]).shown_name(defaults["engine"])
+    lines = [f"{shown} solver settings against the defaults ({defaults['rule']}):"]
     for f in defaults["families"]:
         lines.append(f"  {f['family']:<40} time {f['time_ratio_at_default_step']:6.3f}  worst error "
                      f"{f['worst_error_ratio']:7.3f}  {'qualifies' if f['qualifies'] and not quick else ''}")
@@ -294,8 +290,8 @@ def _defaults_lines(report: dict) -> list:
 
 
 def format_summary(report: dict) -> str:
-    """The targets, the untargeted ratios, the Exudyn settings against the defaults and the references'
-    Richardson checks as text."""
+    """The targets, the untargeted ratios, the default engine's settings against its defaults and the
+    references' Richardson checks as text."""
     lines = [f"{'target':<46} {'value':>8} {'limit':>6}  result  detail"]
     for t in report["targets"]:
         verdict = {True: "pass", False: "FAIL", None: "n/a"}[t["passed"]]
