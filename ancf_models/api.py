@@ -12,7 +12,7 @@ from collections.abc import Mapping, Sequence
 from typing import Any
 
 from .accuracy.adaptive import simulate_to_accuracy
-from .accuracy.estimate import against_converged, with_estimate
+from .accuracy.estimate import against_converged, case_of, with_estimate
 from .accuracy.table import requested_bounds, settings_for_accuracy, table_case
 from .engines import DEFAULT_ENGINE, Engine, engine_name, simulation
 from .errors import BadInput
@@ -29,53 +29,80 @@ def simulate(spec: Specification, engine: str | type[Engine] = DEFAULT_ENGINE, *
              estimate_error: bool = False) -> Result:
     """Integrate a model from its initial state, 0 to ``t_end`` (s), and report its outputs.
 
-    - ``spec``: a :class:`~ancf_models.model.specification.Specification`: a model (e.g.
-      :class:`~ancf_models.problems.paper.Pendulum`), a mechanism file's model or a
-      :class:`~ancf_models.model.mechanism.Mechanism`.
-    - ``engine``: a registered engine's name (``"exudyn"``, the default, ``"reference"``, ``"ffr"``
-      or one registered by another package, :func:`ancf_models.engines.registered_engines`)
-      or an :class:`~ancf_models.engines.base.Engine` subclass.
-    - ``t_end``, ``step``, ``sample`` (s), ``spectral_radius``, ``newton_tolerance``: see
-      :class:`~ancf_models.settings.RunSettings`; None takes the default.
-    - ``outputs``: names of the outputs to report (default: all of the model's).
-    - ``options``: engine-specific options (dict).
-    - ``velocities``: also report the state of every node and body: ``result.coordinates``
-      then holds every node and body of the mechanism and ``result.velocities``
-      maps each NodeRef to its velocities ``[vx, vy, vx', vy']`` (m/s, 1/s),
-      and each BodyRef to the rate of its frame ``[vx, vy, -w sin, w cos]``,
-      shape (len(times), 4) (what energy needs); the engine must support it
-      (as it must for an output that reads rates, e.g. an AngularVelocity).
-    - ``all_nodes``: report the coordinates of every node and the frame of every body in
-      ``result.coordinates`` (what pictures of the motion need), not only those the
-      outputs read.
-    - ``accuracy``: instead of a step and a mesh, the largest acceptable error of the outputs (or
-      of ``outputs``): a fraction of each output's peak magnitude (e.g. 1e-3), or a dict
-      ``{output: absolute error}``.  On a benchmark's problem (any mesh) the cheapest measured
-      setting of ``engine`` (mesh, step, solver settings) whose error against the converged
-      solution plus that solution's error bar meets it is run (the table
-      ``ancf_models/data/work_precision.csv``, :mod:`ancf_models.accuracy.table`; ValueError before
-      running when none does).  Any other model is run from its defaults with
-      ``estimate_error`` and refined in step and mesh until the estimate meets it, within a
-      cost limit (:mod:`ancf_models.accuracy.adaptive`; :class:`~ancf_models.accuracy.adaptive.AccuracyNotReached`,
-      a ValueError, when it cannot).  ``result.info["accuracy"]`` says what was chosen and why.
-      Not together with step, newton_tolerance, spectral_radius or options.
-    - ``estimate_error``: also repeat the run at half the step and on a finer discretisation (twice
-      the elements; the FFR: twice the modes), in parallel where there are free cores, and
-      estimate each output's largest error from them (:func:`ancf_models.accuracy.estimate.estimate`).
+    Parameters
+    ----------
+    spec : Specification
+        A model (e.g. :class:`~ancf_models.problems.paper.Pendulum`), a mechanism file's model or a
+        :class:`~ancf_models.model.mechanism.Mechanism`
+        (:class:`~ancf_models.model.specification.Specification`).
+    engine : str or type of Engine, default "exudyn"
+        A registered engine's name (``"exudyn"``, ``"reference"``, ``"ffr"`` or one registered by
+        another package, :func:`ancf_models.engines.registered_engines`) or an
+        :class:`~ancf_models.engines.base.Engine` subclass.
+    t_end, step, sample : float, optional
+        End time, time step and sample interval (s); None takes the model's default
+        (:class:`~ancf_models.settings.RunSettings`).
+    spectral_radius, newton_tolerance : float, optional
+        The integrator's spectral radius at infinity and Newton tolerance
+        (:class:`~ancf_models.settings.RunSettings`); None takes the default.
+    outputs : sequence of str, optional
+        Names of the outputs to report (default: all of the model's).
+    options : mapping, optional
+        Engine-specific options (e.g. ``{"stiffening": "none", "modes": 5}`` for the FFR).
+    velocities : bool, default False
+        Also report the state of every node and body: ``result.coordinates`` then holds every
+        node and body of the mechanism and ``result.velocities`` maps each NodeRef to its
+        velocities ``[vx, vy, vx', vy']`` (m/s, 1/s), and each BodyRef to the rate of its frame
+        ``[vx, vy, -w sin, w cos]``, shape (len(times), 4) (what energy needs); the engine must
+        support it (as it must for an output that reads rates, e.g. an AngularVelocity).
+    accuracy : float or mapping of str to float, optional
+        Instead of a step and a mesh, the largest acceptable error of the outputs (or of
+        ``outputs``): a fraction of each output's peak magnitude (e.g. 1e-3), or a dict
+        ``{output: absolute error}``.  On a benchmark's problem (any mesh) the cheapest measured
+        setting of ``engine`` (mesh, step, solver settings) whose error against the converged
+        solution plus that solution's error bar meets it is run (the table
+        ``ancf_models/data/work_precision.csv``, :mod:`ancf_models.accuracy.table`).  Any other
+        model is run from its defaults with ``estimate_error`` and refined in step and mesh until
+        the estimate meets it, within a cost limit (:mod:`ancf_models.accuracy.adaptive`).
+        ``result.info["accuracy"]`` says what was chosen and why.  Not together with ``step``,
+        ``newton_tolerance``, ``spectral_radius`` or ``options``.
+    all_nodes : bool, default False
+        Report the coordinates of every node and the frame of every body in
+        ``result.coordinates`` (what pictures of the motion need), not only those the outputs read.
+    estimate_error : bool, default False
+        Also repeat the run at half the step and on a finer discretisation (twice the elements;
+        the FFR: twice the modes), in parallel where there are free cores, and estimate each
+        output's largest error from them (:func:`ancf_models.accuracy.estimate.estimate`).
 
-    ``result.errors`` states how far the outputs are from the beam's actual motion: the estimate,
-    or, for a case with a shipped converged solution (:mod:`ancf_models.accuracy.converged`; the same
-    problem on any mesh), the errors against it; None: not known.
-    All input is checked before any solver runs (ValueError); a failed run,
-    a run cut short or one with non-finite values raises
-    :class:`~ancf_models.errors.SimulationError`, never returns.
+    Returns
+    -------
+    Result
+        The sample times (s) and the outputs (:class:`~ancf_models.result.Result`).
+        ``result.errors`` states how far the outputs are from the beam's actual motion: the
+        estimate, or, for a case with a shipped converged solution
+        (:mod:`ancf_models.accuracy.converged`; the same problem on any mesh), the errors against
+        it; None: not known.
+
+    Raises
+    ------
+    BadInput
+        (:class:`~ancf_models.errors.BadInput`, a ValueError) for any bad input, checked before
+        any solver runs; with ``accuracy=`` on a benchmark's problem, when no measured setting
+        meets the request.
+    AccuracyNotReached
+        (:class:`~ancf_models.accuracy.adaptive.AccuracyNotReached`, a ValueError) when the
+        refinement for ``accuracy=`` cannot meet the request within its cost limit.
+    SimulationError
+        (:class:`~ancf_models.errors.SimulationError`) when the run fails, is cut short or has
+        non-finite values: it never returns a partial result.
     """
     given = [name for name, value in (("step", step), ("newton_tolerance", newton_tolerance),
                                       ("spectral_radius", spectral_radius), ("options", options))
              if value is not None]
     if accuracy is not None and given:
         raise BadInput(f"accuracy chooses the step and solver settings; do not also give {', '.join(given)}")
-    record = {"accuracy": accuracy, "estimate_error": estimate_error}
+    # the case whose shipped converged solution the problem has (None: none), which ``score`` reads
+    record = {"accuracy": accuracy, "estimate_error": estimate_error, "case": case_of(mechanism_of(spec))}
     accuracy_info = None
     if accuracy is not None:
         requested_bounds(spec, accuracy, outputs)
@@ -102,12 +129,38 @@ def simulate(spec: Specification, engine: str | type[Engine] = DEFAULT_ENGINE, *
 def solve_static(spec: Specification, engine: str | type[Engine] = DEFAULT_ENGINE, *, load_steps: int = 10,
                  newton_tolerance: float | None = None, outputs: Sequence[str] | None = None,
                  options: Mapping[str, Any] | None = None) -> Result:
-    """Static equilibrium with loads and gravity raised in ``load_steps`` equal steps.
+    """Static equilibrium with loads and gravity raised in ``load_steps`` equal steps: the load path.
 
-    Returns the load path: ``times`` are the load factors 1/N .. 1 (or, when
-    the specification labels its load path, :meth:`~ancf_models.model.specification.Specification.load_path`,
-    the load factors times that value, ``time_label`` its label), the outputs their values at each.
-    Only Constant load laws are allowed.  ``engine`` as in :func:`simulate`.
+    Parameters
+    ----------
+    spec : Specification
+        A model (e.g. :class:`~ancf_models.problems.paper.Cantilever`) or a mechanism; only
+        Constant load laws are allowed.
+    engine : str or type of Engine, default "exudyn"
+        As in :func:`simulate`.
+    load_steps : int, default 10
+        The equal load increments.
+    newton_tolerance : float, optional
+        The Newton tolerance (:class:`~ancf_models.settings.StaticSettings`); None takes the default.
+    outputs : sequence of str, optional
+        Names of the outputs to report (default: all of the model's).
+    options : mapping, optional
+        Engine-specific options.
+
+    Returns
+    -------
+    Result
+        The load path: ``times`` are the load factors 1/N .. 1 (or, when the specification
+        labels its load path, :meth:`~ancf_models.model.specification.Specification.load_path`,
+        the load factors times that value, ``time_label`` its label), the outputs their values at
+        each; ``result.errors`` against a shipped converged solution where there is one.
+
+    Raises
+    ------
+    BadInput
+        (:class:`~ancf_models.errors.BadInput`, a ValueError) for bad input, before any solver runs.
+    SimulationError
+        (:class:`~ancf_models.errors.SimulationError`) when the solve fails.
     """
     settings = StaticSettings(load_steps=load_steps, options=dict(options or {}),
                               **({} if newton_tolerance is None else {"newton_tolerance": newton_tolerance}))

@@ -9,6 +9,7 @@
 """
 from __future__ import annotations
 
+import difflib
 import reprlib
 
 
@@ -48,6 +49,15 @@ def shown(value, limit: int = SHOWN) -> str:
     tuple or dict is not even built in full."""
     text = repr(value[:limit + 1]) if isinstance(value, (str, bytes)) else _SHORT.repr(value)
     return text if len(text) <= limit else text[:limit - 3] + "..."
+
+
+def nearest(value, choices) -> str:
+    """`` (did you mean 'pendulum'?)``: the nearest of ``choices`` to the text ``value``
+    (:func:`difflib.get_close_matches`), to end a message refusing ``value``; empty where none is near."""
+    if not isinstance(value, str):
+        return ""
+    found = difflib.get_close_matches(value[:SHOWN], [str(c) for c in choices], n=1, cutoff=0.6)
+    return f" (did you mean {found[0]!r}?)" if found else ""
 
 
 def cut(text: str, limit: int = SHOWN) -> str:

@@ -2,6 +2,7 @@
 from __future__ import annotations
 
 import dataclasses
+import math
 import os
 from collections.abc import Mapping
 from dataclasses import dataclass, field
@@ -16,6 +17,30 @@ from .runtime.provenance import record, record_path
 FLAG_RELATIVE = 0.1
 #: How to ask for an estimate, named where a run has none.
 HOW_TO_ESTIMATE = "not estimated: simulate(..., estimate_error=True) or run --estimate-error"
+
+
+def percent(relative: float) -> str:
+    """A relative error (a fraction of the output's peak magnitude) as the package prints every one:
+    ``0.013 %`` (two significant digits); ``relative`` is ``error / peak``."""
+    if not math.isfinite(relative):
+        return "n/a (peak 0)"
+    return f"{100 * relative:.2g} %"
+
+
+def of_peak(relative: float) -> str:
+    """A relative error in running text: ``0.013 % of peak`` (:func:`percent` of the output's peak)."""
+    return f"{percent(relative)} of peak"
+
+
+def span_text(times, label: str = "time", unit: str = "s") -> str:
+    """The span of ``times`` in ``unit`` (none for a load path) as a summary gives it.
+
+    For example ``time 0 .. 1 s, 1001 samples``.
+    """
+    if not len(times):
+        return "no samples"
+    unit = f" {unit}" if unit else ""
+    return f"{label} {times[0]:g} .. {times[-1]:g}{unit}, {len(times)} samples"
 
 
 class ReadOnlyDict(dict):
@@ -102,9 +127,7 @@ class Result:
 
     def __repr__(self) -> str:
         """One line: engine, span and samples, outputs with units, steps (``summary()`` has the values)."""
-        unit = " s" if self.step else ""
-        span = (f"{self.time_label} {self.times[0]:g} .. {self.times[-1]:g}{unit}, {len(self.times)} samples"
-                if len(self.times) else "no samples")
+        span = span_text(self.times, self.time_label, "s" if self.step else "")
         outputs = ", ".join(f"{name} ({self.units.get(name, '?')})" for name in self.outputs)
         steps = f"{self.steps} steps" + (f" of {self.step:g} s" if self.step else "")
         return f"<Result {self.engine}: {span}; {outputs or 'no outputs'}; {steps}, solver {self.solve_time:.3g} s>"
@@ -114,11 +137,13 @@ class Result:
         return dataclasses.replace(self, run={**self.run, **entries})
 
     def summary(self) -> str:
-        """A few lines: run metadata, then each output's final, min and max value."""
+        """A few lines: run metadata, the span (s), each output's final, min and max value in its
+        unit, then the accuracy (:func:`statement`: each error in the output's unit and as a
+        percentage of the output's peak)."""
         head = (f"engine {self.engine}: {self.steps} steps"
                 + (f" of {self.step:g} s" if self.step else "")
                 + f", {self.newton_iterations} Newton iterations, solver {self.solve_time:.3f} s")
-        lines = [head, f"{self.time_label} {self.times[0]:g} .. {self.times[-1]:g}, {len(self.times)} samples"]
+        lines = [head, span_text(self.times, self.time_label, "s" if self.step else "")]
         for name, values in self.outputs.items():
             lines.append(f"  {name:<26} final {values[-1]: .6e}  min {values.min(): .6e}  "
                          f"max {values.max(): .6e}  {self.units[name]}")
@@ -128,7 +153,7 @@ class Result:
             lines.append(f"small deformation: {verdict} the range, largest elastic rotation "
                          f"{small['elastic_rotation']:.3g} rad (beam {small['beam']!r}, {self.time_label} "
                          f"{small['time']:g}), limit {small['limit']:g} rad")
-        return "\n".join(lines + statement(self.errors))
+        return "\n".join(lines + statement(self.errors, self.units))
 
     def write_csv(self, path) -> None:
         """Write a CSV (header ``time`` then the output names; one row per sample).
@@ -151,17 +176,20 @@ class Result:
         write_texts({path: text, record_path(path): json_text(entry)})
 
 
-def statement(errors) -> list:
-    """Lines stating ``errors`` (a Result's; None: not estimated) for a run's summary, with a flag
-    on every output off by more than :data:`FLAG_RELATIVE` of its peak."""
+def statement(errors, units: Mapping[str, str] | None = None) -> list:
+    """Lines stating ``errors`` (a Result's; None: not estimated) for a run's summary: each error in
+    its output's unit (``units``: output name -> unit) and as :func:`of_peak`, with a flag on every
+    output off by more than :data:`FLAG_RELATIVE` of its peak."""
+    units = units or {}
     if not errors:
         return [f"accuracy {HOW_TO_ESTIMATE}"]
     head = f"accuracy, against {errors['source']}" if "case" in errors else f"accuracy, {errors['source']}"
     lines = [head + (f", cost {errors['cost']:.2f} s" if "cost" in errors else "") + (":" if errors["outputs"] else "")]
     for name, e in errors["outputs"].items():
-        detail = (f"converged error bar {e['bar']:.1e}" if "bar" in e else
-                  f"time part {e['time_part']:.1e}, mesh part {e['mesh_part']:.1e}; orders {e['step_order']:.2g} "
-                  f"in step, {e['mesh_order']:.2g} in mesh ({e['orders']})")
+        unit = f" {units[name]}" if units.get(name) else ""
+        detail = (f"converged error bar {e['bar']:.1e}{unit}" if "bar" in e else
+                  f"time part {e['time_part']:.1e}{unit}, mesh part {e['mesh_part']:.1e}{unit}; orders "
+                  f"{e['step_order']:.2g} in step, {e['mesh_order']:.2g} in mesh ({e['orders']})")
         flag = f"  OFF BY MORE THAN {100 * FLAG_RELATIVE:g} % OF PEAK" if e["relative"] > FLAG_RELATIVE else ""
-        lines.append(f"  {name:<26} error {e['error']:.2e} ({100 * e['relative']:.2g} % of peak; {detail}){flag}")
+        lines.append(f"  {name:<26} error {e['error']:.2e}{unit} ({of_peak(e['relative'])}; {detail}){flag}")
     return lines

@@ -183,6 +183,8 @@ def test_quick_bench_summary_presents_no_nan_or_negative_order(quick):
     text = format_summary(report)
     assert "nan" not in text.lower() and "p=-" not in text
     assert f"recommended: {QUICK_VERDICT}" in text
+    assert "scaling exponent: p in" in text and "elements^p" in text           # the exponent said in words
+    assert "% of the output's peak" in text                                    # relative errors as everywhere
     checks = text.split("references (Richardson", 1)[1].split("\nnote: ")[0]
     assert checks.count(" h=") == sum(len(e["references"]) for e in report["benchmarks"].values())
 

@@ -148,5 +148,5 @@ def test_negative_step_is_a_value_refused_as_bad_input(capsys):
 
 
 def test_run_says_what_it_wrote(in_tmp, capsys):
-    assert main(["run", "pendulum", "--t-end", "0.01", "--output", "p.csv", "--plot", "p.png"]) == 0
+    assert main(["run", "pendulum", "--t-end", "0.01", "--output", "p.csv", "--plot", "p.png", "--quiet"]) == 0
     assert capsys.readouterr().out.splitlines() == ["wrote p.csv and its record p.csv.json", "wrote p.png"]

@@ -63,14 +63,17 @@ def test_validation_table_gives_allowed_values_and_what_it_leaves_out(validation
         skipped = validate.not_compared([(case, results)])
     assert [(s.engine, s.output) for s in skipped] == [("exudyn", "tip_deflection"), ("ffr", "tip_deflection")]
     lines = format_table(rows, skipped).splitlines()
-    assert len(lines) == 2 + len(rows) + len(skipped)
-    for row, line in zip(rows, lines[2:]):
+    table = [line for line in lines if not line.startswith(("of peak:", "used:"))]     # the note beneath
+    assert len(table) == 2 + len(rows) + len(skipped) and "of peak" in lines[-2]
+    for row, line in zip(rows, table[2:]):
         fields = line.split()
         assert fields[:3] == [row.benchmark, row.engine, row.output] and fields[4] == row.unit, line
-        assert line[lines[0].index("engine"):].startswith(row.engine), line     # the columns line up
+        for column, cell in (("engine", row.engine), ("unit", row.unit), ("tolerance", row.tolerance.describe())):
+            assert line[lines[0].index(column):].startswith(cell), (column, line)     # the columns line up
         assert float(fields[3]) == pytest.approx(row.max_difference, rel=6e-3)
-        assert float(fields[6]) == pytest.approx(row.allowed, rel=6e-3) and fields[7] == f"{100 * row.used:.0f}%"
-    assert lines[-1] == "not compared: pendulum ffr tip_deflection: no tolerance in the engine's profile"
+        assert fields[5:7] == [f"{100 * row.ratio:.2g}", "%"]                          # % of peak
+        assert float(fields[7]) == pytest.approx(row.allowed, rel=6e-3) and fields[8] == f"{100 * row.used:.0f}%"
+    assert table[-1] == "not compared: pendulum ffr tip_deflection: no tolerance in the engine's profile"
 
 
 def test_difference_shrinks_with_the_pendulum_mesh():

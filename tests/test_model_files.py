@@ -178,7 +178,7 @@ def test_a_file_runs_from_the_command_line(in_tmp, capsys):
     rows = (in_tmp / "p.csv").read_text().splitlines()
     assert rows[0] == "time,angle,tip_deflection" and len(rows) == 52
     assert main(["run", "p.toml", "--t-end", "0.01"]) == 0
-    assert "time 0 .. 0.01, 11 samples" in capsys.readouterr().out
+    assert "time 0 .. 0.01 s, 11 samples" in capsys.readouterr().out
 
 
 # ---------------------------------------------------------------- bad files

@@ -19,7 +19,8 @@ from pathlib import Path
 import numpy as np
 
 from ..data import CONVERGED_SOLUTIONS
-from ..errors import BadInput
+from ..errors import BadInput, nearest, shown
+from ..problems.ladders import CONVERGE_NAMES
 
 #: Where the converged solutions are shipped.
 DATA = CONVERGED_SOLUTIONS
@@ -115,8 +116,11 @@ def load(name: str, folder=None) -> Converged:
     path = Path(DATA if folder is None else folder) / f"{name}.csv"
     if not path.is_file():
         have = ", ".join(names(folder)) or "none"
-        raise BadInput(f"no converged solution of {name!r} is shipped (there are: {have}); "
-                         f"python -m ancf_models converge {name} --write makes one")
+        if name in CONVERGE_NAMES:
+            raise BadInput(f"no converged solution of {shown(name)} is shipped (there are: {have}); "
+                           f"python -m ancf_models converge {name} --write makes one")
+        raise BadInput(f"no converged solution of {shown(name)} is shipped{nearest(name, names(folder))}; "
+                       f"there are: {have}")
     with open(path, newline="") as fh:
         rows = list(csv.reader(fh))
     header, table = rows[0], np.array(rows[1:], dtype=float)

@@ -21,18 +21,20 @@ not be made (its runs failed) has no outputs and says why in ``errors["unavailab
 from __future__ import annotations
 
 import dataclasses
+import json
 import multiprocessing
 import time
 from concurrent.futures import FIRST_COMPLETED, wait
 from functools import lru_cache
+from pathlib import Path
 
 import numpy as np
 
 from ..engines import engine_profile, simulation
-from ..errors import SimulationError
+from ..errors import BadInput, SimulationError
 from ..model.mechanism import Mechanism
 from ..model.specification import Specification, mechanism_of
-from ..problems.ladders import CONVERGE
+from ..problems.ladders import CONVERGE, converge_case
 from ..runtime import interrupts
 from ..runtime.pools import Running, local_pool, stop_pool
 from ..settings import RunSettings
@@ -53,11 +55,29 @@ def problem(mechanism: Mechanism) -> Mechanism:
 
 @lru_cache(maxsize=None)
 def _shipped() -> tuple:
-    """``(problem, case name)`` of every shipped converged solution whose case is a named model
-    (not read from a file)."""
+    """``(problem, case name)`` of every shipped converged solution whose case is a named model."""
     have = set(converged.names())
     return tuple((problem(mechanism_of(c.spec)), c.name) for c in CONVERGE
                  if c.name in have and isinstance(c.spec, Specification))
+
+
+@lru_cache(maxsize=None)
+def _shipped_files() -> tuple:
+    """``(output names, case name)`` of every shipped converged solution whose case is read from a
+    file (the four-bar's ``examples/four_bar.toml``), its outputs as its record names them."""
+    have = set(converged.names())
+    return tuple((tuple(json.loads((Path(converged.DATA) / f"{c.name}.json").read_text()).get("units", {})), c.name)
+                 for c in CONVERGE if c.name in have and not isinstance(c.spec, Specification))
+
+
+@lru_cache(maxsize=None)
+def _file_problem(name: str) -> Mechanism | None:
+    """The problem of the converge case ``name``, read from its file; None where the file is not
+    there (an installed package without the examples)."""
+    try:
+        return problem(mechanism_of(converge_case(name).specification()))
+    except (BadInput, OSError):
+        return None
 
 
 @lru_cache(maxsize=None)
@@ -67,12 +87,20 @@ def _load(name: str) -> converged.Converged:
 
 def case_of(mechanism: Mechanism) -> str | None:
     """The name of the shipped converged solution of ``mechanism``'s problem, or None (also for a
-    mechanism with parts at interior nodes, which no one-element beam has: the shipped cases have none)."""
+    mechanism with parts at interior nodes, which no one-element beam has: the shipped cases have none).
+
+    The same problem is recognised however it was made: a named model, or a mechanism file whose
+    mechanism is a case's (the four-bar's file, wherever it is).  A case read from a file is read
+    only for a mechanism with that case's outputs, so that a run of another model reads no file."""
     try:
         key = problem(mechanism)
     except ValueError:
         return None
-    return next((name for shipped, name in _shipped() if shipped == key), None)
+    named = next((name for shipped, name in _shipped() if shipped == key), None)
+    if named is not None:
+        return named
+    outputs = tuple(o.name for o in key.outputs)
+    return next((name for names, name in _shipped_files() if names == outputs and _file_problem(name) == key), None)
 
 
 def against_converged(mechanism: Mechanism, result) -> dict | None:

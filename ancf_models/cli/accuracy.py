@@ -8,11 +8,13 @@ import time
 
 from ..accuracy.converged import DATA, load
 from ..accuracy.converged import names as shipped
-from ..errors import BadInput
+from ..errors import BadInput, nearest
+from ..model import checks
 from ..problems.ladders import CONVERGE_NAMES, converge_case
 from ..runtime import path_checks
 from ..runtime.journal import Journal
 from ..runtime.progress import sweep_lines
+from ..runtime.provenance import read_record, record_path
 
 
 def _converge(args) -> int:
@@ -42,10 +44,31 @@ def _converge(args) -> int:
     return 0
 
 
+def _recorded_case(path) -> str:
+    """The case named by the record of the CSV ``path`` (``path.json``, written by ``run --output``):
+    the case whose converged solution its run's problem has; BadInput, saying to give ``--case``,
+    where there is no record or it names none."""
+
+    shown = checks.shown(record_path(path), checks.PATH_SHOWN)
+    try:
+        found = read_record(path)
+    except FileNotFoundError:
+        raise BadInput(f"--case: not given, and there is no record {shown} to name the case; "
+                       f"give --case NAME") from None
+    except OSError as error:
+        raise BadInput(f"--case: not given, and the record {shown} cannot be read "
+                       f"({error.strerror or error}); give --case NAME") from None
+    case = found.get("case") or (found.get("errors") or {}).get("case")
+    if not isinstance(case, str):
+        raise BadInput(f"--case: not given, and the record {shown} names no case with a shipped converged "
+                       f"solution (its run was of another problem); give --case NAME")
+    return case
+
+
 def _score(args) -> int:
     from ..reports.score import format_score, read_history  # deferred: a report loads only for its command
 
-    solution = load(args.case)
+    solution = load(args.case or _recorded_case(args.file))
     times, outputs = read_history(args.file)
     errors = solution.errors(times, {n: v for n, v in outputs.items() if n in solution.values})
     print(format_score(args.file, solution, errors, [n for n in outputs if n not in solution.values]))
@@ -58,8 +81,8 @@ def _converged(args) -> int:
     chosen = tuple(args.case) or shipped()
     unknown = [name for name in chosen if name not in shipped()]
     if unknown:
-        raise BadInput(f"case: no converged solution is shipped for {', '.join(unknown)}; "
-                         f"shipped: {', '.join(shipped())}")
+        raise BadInput(f"case: no converged solution is shipped for {', '.join(unknown)}"
+                       f"{nearest(unknown[0], shipped())}; shipped: {', '.join(shipped())}")
     for name in chosen:
         solution = load(name)
         print(f"{name}: value ± error bar\n\n{values_table(solution)}\n")
@@ -91,6 +114,7 @@ def add_commands(commands) -> None:
         "score", help="a time history of any code (CSV) against a case's converged solution: largest errors")
     score.add_argument("file", metavar="FILE.csv",
                        help="CSV with a header row: time first, then columns named as the case's outputs")
-    score.add_argument("--case", required=True,
-                       help=f"the case (one with a shipped converged solution: {', '.join(shipped()) or 'none yet'})")
+    score.add_argument("--case",
+                       help=f"the case (one with a shipped converged solution: {', '.join(shipped()) or 'none yet'}); "
+                            f"default: the case named by the CSV's record (FILE.csv.json, written by run --output)")
     score.set_defaults(handler=_score)

@@ -51,8 +51,13 @@ class Parser(argparse.ArgumentParser):
 
 
 def specification(args, registry, moment=None):
-    """The model ``args.model`` of ``registry`` (its ``--moment``, if given) with ``--set`` applied."""
-    checks.one_of("model", args.model, tuple(registry))
+    """The model ``args.model`` of ``registry`` (its ``--moment``, if given) with ``--set`` applied;
+    an unknown name is refused naming the choices (and that ``run`` takes a file NAME.toml) and the
+    nearest of them."""
+    if args.model not in registry:
+        files = ", or a mechanism file NAME.toml" if registry is MODELS else ""
+        raise BadInput(f"model must be one of {', '.join(repr(name) for name in registry)}{files}, got "
+                       f"{checks.shown(args.model)}{checks.nearest(args.model, tuple(registry))}")
     engine_name(args.engine)
     assignments = dict(parse_assignment(text) for text in args.set)
     spec = make_model(args.model)
@@ -110,6 +115,8 @@ def add_common(sub, models, helps) -> None:
     sub.add_argument("--set", action="append", default=[], metavar="NAME=VALUE", help=helps[1])
     sub.add_argument("--output", metavar="FILE.csv",
                      help="write the outputs to this CSV file (and the run's record to FILE.csv.json)")
+    sub.add_argument("--quiet", action="store_true",
+                     help="print no summary (the outputs' values and the accuracy lines); only the files written")
 
 
 def defaults_text(attribute: str, package_default: float) -> str:

@@ -1,12 +1,16 @@
 """The commands ``run`` (one simulation) and ``static`` (a static load path)."""
 from __future__ import annotations
 
+import dataclasses
 import os
+import re
 
 from ..api import simulate, solve_static
 from ..engines import engine_name
 from ..errors import BadInput
 from ..model import checks
+from ..model.bodies import RigidBody
+from ..model.mechanism import Beam
 from ..model.specification import mechanism_of
 from ..problems.catalog import MODELS, STATIC_MODELS
 from ..problems.paper import MOMENT_LAWS
@@ -23,8 +27,13 @@ def _model_file(args):
         raise BadInput(f"model: no file {checks.shown(args.model, checks.PATH_SHOWN)}")
     if args.moment is not None:
         raise BadInput("--moment: a mechanism file has its own loads (change one with --set loads[0].law=...)")
-    from ..model.mechanism_files import read_model  # deferred: only a .toml model needs it (tomllib)
+    from ..model.mechanism_files import TOP_KEYS, read_model  # deferred: only a .toml model needs it (tomllib)
 
+    for text in args.set:
+        key = re.split(r"[.\[=]", text.strip(), maxsplit=1)[0].strip()
+        if "=" in text and key and key not in TOP_KEYS:
+            raise BadInput(f"{checks.cut(args.model, checks.PATH_SHOWN)}: --set {checks.cut(key)}: not a key of "
+                           f"a mechanism file{_key_hint(args.model, key)}")
     try:
         model = read_model(args.model, args.set)
     except OSError as error:
@@ -33,6 +42,32 @@ def _model_file(args):
     if args.t_end is None and model.default_t_end is None:
         raise BadInput(f"{args.model}: no end time: give --t-end T, or put t_end = T under [run] in the file")
     return model
+
+
+def _key_hint(path, key: str) -> str:
+    """What ``--set KEY=...`` on the mechanism file ``path`` may mean where ``KEY`` is no top-level key of
+    a file: a beam's or a body's field as its key path ``beams.NAME.KEY`` (naming the file's beams),
+    ``run.KEY``, else the nearest top-level key."""
+    from ..model.mechanism_files import RUN_KEYS, TOP_KEYS, read_model  # deferred: the TOML reader only for a file
+
+    try:
+        mechanism = read_model(path).model
+    except (ValueError, OSError):      # the file's own fault is reported when it is read
+        mechanism = None
+
+    def named(kind: str) -> str:
+        if mechanism is None:
+            return ""
+        names = [part.name for part in (mechanism.beams if kind == "beams" else mechanism.bodies)]
+        return f" ({kind}: {checks.cut(', '.join(names))})" if names else ""
+
+    if key in ("start", "angle", *(f.name for f in dataclasses.fields(Beam))):
+        return f"; a beam's {key} is set as beams.NAME.{key}{named('beams')}"
+    if key in (f.name for f in dataclasses.fields(RigidBody)):
+        return f"; a body's {key} is set as bodies.NAME.{key}{named('bodies')}"
+    if key in RUN_KEYS:
+        return f"; the run's {key} is set as run.{key}"
+    return checks.nearest(key, TOP_KEYS) + f"; the keys are {', '.join(TOP_KEYS)}"
 
 
 def _check_output(path) -> None:
@@ -78,13 +113,14 @@ def _run(args) -> int:
 
 
 def _write_or_summarise(result, args) -> None:
-    """Write ``result`` to ``--output`` (with its record, saying where), else print its summary."""
+    """Print ``result``'s summary (its accuracy lines and flags; not with ``--quiet``), then write it
+    to ``--output`` (with its record, saying where)."""
+    if not args.quiet:
+        print(result.summary())
     if args.output:
         result = result.with_run(command=["ancf-models", *args.argv])
         result.write_csv(args.output)
         print(f"wrote {args.output} and its record {record_path(args.output)}")
-    else:
-        print(result.summary())
 
 
 def _static(args) -> int:

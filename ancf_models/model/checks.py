@@ -10,11 +10,11 @@ from __future__ import annotations
 import math
 import numbers
 
-from ..errors import PATH_SHOWN, SHOWN, BadInput, cut, shown
+from ..errors import PATH_SHOWN, SHOWN, BadInput, cut, nearest, shown
 
-#: ``shown``, ``cut`` and the limits on quoting are defined with the errors (:mod:`ancf_models.errors`) and
+#: ``shown``, ``cut``, ``nearest`` and the limits on quoting are defined with the errors (:mod:`ancf_models.errors`) and
 #: offered here with the checks that use them.
-__all__ = ["PATH_SHOWN", "SHOWN", "cut", "shown", "positive", "non_negative", "real", "integer_at_least",
+__all__ = ["PATH_SHOWN", "SHOWN", "cut", "nearest", "shown", "positive", "non_negative", "real", "integer_at_least",
            "vector2", "one_of"]
 
 

@@ -130,11 +130,20 @@ class ModelFile(Specification):
 # ---------------------------------------------------------------- writing
 def save_model(model: Specification, path: str | os.PathLike, *, t_end: float | None = None,
                step: float | None = None, sample: float | None = None) -> None:
-    """Write ``model`` (a Mechanism, a specification or a :class:`ModelFile`) to the TOML file ``path``.
+    """Write ``model`` to the TOML file ``path`` (a specification is saved as its mechanism).
 
-    A specification is saved as its mechanism; ``t_end``, ``step`` and ``sample`` (s) go into
-    ``[run]``, each defaulting to the model's ``default_t_end``, ``default_step`` and
-    ``default_sample`` where it has them.  ValueError if the folder is missing or read-only.
+    Parameters
+    ----------
+    model : Specification
+        A Mechanism, a specification (e.g. ``Pendulum()``) or a :class:`ModelFile`.
+    path : str or os.PathLike
+    t_end, step, sample : float, optional
+        Written under ``[run]`` (s); by default the model's ``default_t_end``, ``default_step``, ``default_sample``.
+
+    Raises
+    ------
+    BadInput
+        (a ValueError) if the folder is missing or read-only.
     """
     text = model_text(model, t_end=t_end, step=step, sample=sample)
     with open(path_checks.writable_file("path", path), "w", encoding="utf-8") as fh:
@@ -179,9 +188,21 @@ def load_model(path: str | os.PathLike) -> Mechanism:
 
 
 def read_model(path: str | os.PathLike, assignments: Sequence[str] = ()) -> ModelFile:
-    """The TOML file ``path`` as a :class:`ModelFile`, after the ``--set`` texts ``assignments``
-    (``"KEY.PATH=VALUE"``, see :func:`assign`) changed its data.  ValueError, one line
-    beginning with ``path``, for a bad file; OSError if it cannot be read."""
+    """The TOML file ``path`` as a :class:`ModelFile`: its mechanism ``.model`` and ``[run]`` settings.
+
+    Parameters
+    ----------
+    path : str or os.PathLike
+    assignments : sequence of str, default ()
+        ``--set`` texts ``"KEY.PATH=VALUE"`` (:func:`assign`) applied to the file's data first.
+
+    Raises
+    ------
+    BadInput
+        (a ValueError) for a bad file: one line beginning with ``path`` and naming the key path.
+    OSError
+        If the file cannot be read.
+    """
     with open(path, "rb") as fh:
         raw = fh.read(MAX_FILE_BYTES + 1)
     if len(raw) > MAX_FILE_BYTES:

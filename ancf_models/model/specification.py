@@ -62,8 +62,23 @@ class Specification(Value):
 
 
 def mechanism_of(spec: Specification) -> Mechanism:
-    """The mechanism of ``spec`` (a :class:`Specification`: a model, a file's model, a Mechanism);
-    ValueError for anything else."""
+    """The mechanism a specification describes.
+
+    Parameters
+    ----------
+    spec : Specification
+        A model (e.g. ``Pendulum()``), a file's model or a Mechanism (which is its own).
+
+    Returns
+    -------
+    Mechanism
+        The planar mechanism of beams, bodies, joints, loads and outputs.
+
+    Raises
+    ------
+    BadInput
+        (a ValueError) for anything but a :class:`Specification`.
+    """
     if not isinstance(spec, Specification):
         raise BadInput(f"spec must be a Mechanism or a model specification, got {type(spec).__name__}")
     return spec.mechanism()

@@ -14,7 +14,26 @@ STATIC_MODELS = {"cantilever": Cantilever}
 
 
 def make_model(name: str, **fields) -> Specification:
-    """The specification of model ``name`` with ``fields`` changed from its defaults (the paper's values)."""
+    """The specification of a named model, with fields changed from its defaults (the paper's values).
+
+    Parameters
+    ----------
+    name : str
+        One of :data:`MODELS` (``"pendulum"``, ``"slider-crank"``, ...) or of the static models
+        (``"cantilever"``).
+    **fields
+        Fields of the model's specification to change, e.g. ``elements=20``.
+
+    Returns
+    -------
+    Specification
+        The model's specification.
+
+    Raises
+    ------
+    BadInput
+        (a ValueError) for an unknown name or a bad field value.
+    """
     registry = {**MODELS, **STATIC_MODELS}
     checks.one_of("model", name, tuple(registry))
     return registry[name](**fields)

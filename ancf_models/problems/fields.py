@@ -33,6 +33,19 @@ def parse_assignment(text: str) -> tuple:
     return name, number
 
 
+def _current(spec, name: str):
+    """The present value of the field ``name`` (``<beam>.<field>`` for a Beam's) of ``spec``."""
+    beam, dot, attr = name.partition(".")
+    return getattr(getattr(spec, beam), attr) if dot else getattr(spec, name)
+
+
+def _as_field(current, value):
+    """``value`` (a number from the command line) as an integer where the field holds one and the
+    number is integral (``elements=0`` is then refused as ``got 0``, not ``got 0.0``)."""
+    integral = isinstance(current, int) and not isinstance(current, bool)
+    return int(value) if integral and isinstance(value, float) and value.is_integer() else value
+
+
 def with_fields(spec, assignments: dict):
     """A copy of ``spec`` with the fields named in ``assignments`` replaced (and re-validated)."""
     allowed = field_names(spec)
@@ -40,8 +53,9 @@ def with_fields(spec, assignments: dict):
     nested: dict[str, dict[str, float]] = {}
     for name, value in assignments.items():
         if name not in allowed:
-            raise BadInput(f"unknown field {checks.shown(name)} for {type(spec).__name__}; "
-                             f"allowed: {', '.join(allowed)}")
+            raise BadInput(f"unknown field {checks.shown(name)} for {type(spec).__name__}"
+                           f"{checks.nearest(name, allowed)}; allowed: {', '.join(allowed)}")
+        value = _as_field(_current(spec, name), value)
         if "." in name:
             beam, attr = name.split(".", 1)
             nested.setdefault(beam, {})[attr] = value

@@ -14,6 +14,7 @@ from ..accuracy.table import TABLE_COLUMNS, table_row
 from ..engines import engine_profile, registered_engines
 from ..errors import BadInput
 from ..problems.cases import BENCHMARK_NAMES
+from ..result import percent
 from ..runtime.atomic import save_figure, write_csv, write_json, write_npz
 from ..settings import DEFAULT_STEP
 from ..studies.bench.analyse import QUICK_VERDICT, exponent_text, scaling_text
@@ -261,12 +262,12 @@ def _physical_lines(report: dict) -> list:
     against the converged solutions."""
     if not report.get("defaults_worth") and not report.get("cheapest"):
         return []
-    lines = ["physical errors (against the converged solution; bar: its largest error bar), of peak:",
-             "  the defaults:"]
+    lines = ["physical errors (against the converged solution; bar: its largest error bar), in % of the output's "
+             "peak:", "  the defaults:"]
     for d in report.get("defaults_worth", []):
         lines.append(f"    {d['benchmark']} {_setting_text(d)}: " + ", ".join(
-            f"{o} {e['relative']:.2g} (bar {e['bar_relative']:.1g}; self-convergence {e['self_convergence']:.2g})"
-            for o, e in d["outputs"].items()))
+            f"{o} {percent(e['relative'])} (bar {percent(e['bar_relative'])}; self-convergence "
+            f"{percent(e['self_convergence'])})" for o, e in d["outputs"].items()))
     lines.append("  the cheapest setting within " + " / ".join(f"{100 * x:g} %" for x in THRESHOLDS)
                  + " of peak (error + bar), per engine:")
     for c in report.get("cheapest", []):
@@ -289,6 +290,12 @@ def _defaults_lines(report: dict) -> list:
     return lines
 
 
+#: What a scaling exponent is, said under the targets.
+SCALING_NOTE = ("scaling exponent: p in 'solve time per simulated second ~ elements^p', fitted over the pendulum's "
+                "element counts:\n  1 means the cost grows in proportion to the elements (the limit), 0 that it does "
+                "not grow (as in --quick's short runs, where the fixed cost of a run dominates)")
+
+
 def format_summary(report: dict) -> str:
     """The targets, the untargeted ratios, the default engine's settings against its defaults and the
     references' Richardson checks as text."""
@@ -296,16 +303,19 @@ def format_summary(report: dict) -> str:
     for t in report["targets"]:
         verdict = {True: "pass", False: "FAIL", None: "n/a"}[t["passed"]]
         lines.append(f"{t['target']:<46} {t['value']:8.3f} {t['limit']:6.2f}  {verdict:<6}  {t['detail']}")
+    if any("scaling" in t["target"] for t in report["targets"]) or report.get("scaling_fit"):
+        lines.append(SCALING_NOTE)
     lines.append("")
     lines += _untargeted_lines(report)
     lines += _physical_lines(report)
     lines += _defaults_lines(report)
     lines.append("")
-    lines.append(f"references (Richardson from h, 2h, 4h): estimated relative error, observed order (none "
-                 f"below {ORDER_FLOOR:g}: outside the asymptotic range, estimated with p = {ORDER_FLOOR:g})")
+    lines.append(f"references (Richardson from h, 2h, 4h): estimated error in % of the output's peak, observed "
+                 f"order (none below {ORDER_FLOOR:g}: outside the asymptotic range, estimated with "
+                 f"p = {ORDER_FLOOR:g})")
     for name, entry in report["benchmarks"].items():
         for engine, ref in entry["references"].items():
-            parts = [f"{o} {v['estimated_relative_error']:.1e} ({order_text(v['observed_order'])})"
+            parts = [f"{o} {percent(v['estimated_relative_error'])} ({order_text(v['observed_order'])})"
                      for o, v in ref["outputs"].items()]
             lines.append(f"  {name} {engine} h={ref['step']:.4g}: " + ", ".join(parts))
     lines += [f"note: {n}" for n in report["notes"]]

@@ -12,6 +12,7 @@ import numpy as np
 
 from ..accuracy.converged import BAR
 from ..errors import BadInput
+from ..result import percent
 from ..runtime.atomic import save_figure, write_csv, write_json
 from ..studies.converge.richardson import PRECISION_FLOOR
 from .figures import plt
@@ -53,14 +54,15 @@ def _orders(direction, lim) -> str:
 
 def format_table(report) -> str:
     """Per output and engine of a :class:`~ancf_models.studies.converge.CaseReport`: the largest
-    error bar over the peak, the observed orders in step and mesh, the cross term, the error
+    error bar in % of the output's peak (:func:`~ancf_models.result.percent`), the observed orders
+    in step and mesh, the cross term, the error
     against the exact solution where there is one; then which limit is the converged solution
     and how far the engines' limits agree."""
     exact = report.exact_errors
     lines = [f"{report.case.name} (ladder: meshes x{', x'.join(map(str, report.ladder.meshes))}"
              + (f"; steps {', '.join(f'{h:g}' for h in report.ladder.steps)} s" if report.ladder.steps else "")
              + f"; {report.wall:.0f} s):",
-             f"  {'output':<24} {'engine':<10} {'bar/peak':>9} {'step orders':>12} {'mesh orders':>17} "
+             f"  {'output':<24} {'engine':<10} {'bar, of peak':>12} {'step orders':>12} {'mesh orders':>17} "
              f"{'exact err/bar':>13}  agreement"]
     for output, by_engine in report.limits.items():
         chosen, agreement = report.solution[output]
@@ -70,8 +72,8 @@ def format_table(report) -> str:
             against = f"{held['error_over_bar']:.2f}" if held else "-"
             mark = "*" if lim is chosen else " "
             tail = (f"{agreement:.2f}" if agreement is not None else "-") if lim is chosen else ""
-            lines.append(f"  {output:<24} {engine:<9}{mark} {lim.relative_bar:9.2e} {orders[0]:>12} {orders[1]:>17} "
-                         f"{against:>13}  {tail}")
+            lines.append(f"  {output:<24} {engine:<9}{mark} {percent(lim.relative_bar):>12} {orders[0]:>12} "
+                         f"{orders[1]:>17} {against:>13}  {tail}")
     lines.append("  * the converged solution; agreement: the largest |difference| of the engines' limits over "
                  "their joint error bars (<= 1: they agree); exact err/bar <= 1: the bar holds the exact error")
     return "\n".join(lines)

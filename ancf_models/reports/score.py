@@ -7,6 +7,7 @@ import math
 import numpy as np
 
 from ..errors import BadInput
+from ..result import percent
 
 #: The longest part of a bad cell an error message quotes.
 QUOTED = 40
@@ -54,16 +55,22 @@ def _is_number(cell: str) -> bool:
 
 
 def format_score(path, solution, errors: dict, ignored) -> str:
-    """Each output's largest error (absolute and relative to the converged peak, and when), with
-    the converged solution's error bar beside it; ``ignored``: columns the solution lacks."""
+    """Each output's largest error (in its unit and as a percentage of the converged peak,
+    :func:`~ancf_models.result.percent`, and when), with the converged solution's error bar beside
+    it; ``ignored``: columns the solution lacks."""
     units = solution.units
+    width = max([5] + [len(units.get(name, "")) for name in errors])
+    at = "at t" if solution.time_label == "time" else f"at {solution.time_label}"
+    when_width = max(10, len(at))
     lines = [f"{path} against the converged solution of {solution.name}:",
-             f"  {'output':<26} {'largest error':>15} {'of peak':>9} {'at':>10}  {'converged error bar':>20}"]
+             f"  {'output':<26} {'largest error':>{12 + width}} {'of peak':>9} {at:>{when_width}}  "
+             f"{'converged error bar':>{19 + width}}"]
     for name, e in errors.items():
         unit = units.get(name, "")
         note = "  (within the bar: not resolved)" if e["error"] <= e["bar"] else ""
-        lines.append(f"  {name:<26} {e['error']:11.3e} {unit:<3} {e['relative']:9.2e} {e['time']:8.4g} s  "
-                     f"{e['bar']:16.2e} {unit}{note}")
+        when = f"{e['time']:{when_width - 2}.4g} s" if solution.time_label == "time" else f"{e['time']:{when_width}.4g}"
+        lines.append(f"  {name:<26} {e['error']:11.3e} {unit:<{width}} {percent(e['relative']):>9} {when}  "
+                     f"{e['bar']:18.2e} {unit:<{width}}{note}".rstrip())
     if not errors:
         lines.append(f"  no column names an output of {solution.name} ({', '.join(solution.values)})")
     if ignored:

@@ -28,3 +28,18 @@ def parting_text(parted: dict, t_end: float, what: str = "of the running peak") 
     if never:
         crossed.append(f"{' and '.join(never)} {what} not within 0-{t_end:g} s")
     return "; ".join(crossed)
+
+
+def columns(head, rows, right=()) -> list:
+    """``head`` and ``rows`` (lists of cells, as text) as lines of a fixed-width table whose columns
+    each fit their widest cell, so that they line up whatever the unit (``rad/s``) or the case's
+    name; the columns numbered in ``right`` are aligned right, the others left.  The head is
+    followed by a rule; trailing spaces are cut."""
+    widths = [max(len(str(cells[i])) for cells in [head, *rows]) for i in range(len(head))]
+
+    def line(cells) -> str:
+        return "  ".join(f"{cell:>{w}}" if i in right else f"{cell:<{w}}"
+                        for i, (cell, w) in enumerate(zip(map(str, cells), widths))).rstrip()
+
+    top = line(head)
+    return [top, "-" * len(top)] + [line(cells) for cells in rows]

@@ -5,45 +5,56 @@ import os
 
 import numpy as np
 
+from ..result import percent
 from ..runtime.atomic import write_csv
 from .figures import plot_comparison
 from .shapes import draw_shapes
+from .text import columns
+
+#: The line under the validation table saying what its relative columns mean.
+TABLE_NOTE = ("of peak: the largest difference as a percentage of the reference engine's peak magnitude of the "
+              "output;\n"
+              "used: the difference over the allowed value")
+#: The lines under the table against the converged solutions saying what its entries mean.
+ACCURACY_NOTE = ("of peak: the error as a percentage of the converged output's peak magnitude;\n"
+                 "<= BAR (e.g. <= 2.2e-04 rad): the error is within the converged solution's error bar BAR, in the "
+                 "output's unit:\nnot resolved, it is at most that bar")
 
 
 def format_table(rows, skipped=()) -> str:
-    """The comparison rows (:class:`ancf_models.studies.validate.Row`) as a fixed-width text table, then a
-    line for each output left out (:class:`ancf_models.studies.validate.Skipped`).
+    """The comparison rows (:class:`ancf_models.studies.validate.Row`) as a fixed-width text table
+    (:func:`~ancf_models.reports.text.columns`: the columns line up whatever the unit or the case's
+    name), then a line for each output left out (:class:`ancf_models.studies.validate.Skipped`) and
+    :data:`TABLE_NOTE`.
 
-    Every difference and allowed value is absolute, in the output's unit; ``diff/peak`` is the
-    difference over the reference's peak magnitude, ``used`` the difference over the allowed value
-    and ``tolerance`` how the allowed value is given (absolute, or a fraction of the peak).
+    Every difference and allowed value is absolute, in the output's unit; ``of peak`` is the
+    difference as a percentage of the reference's peak magnitude
+    (:func:`~ancf_models.result.percent`), ``used`` the difference over the allowed value and
+    ``tolerance`` how the allowed value is given (absolute, or a percentage of the peak).
     """
-    width = max([18] + [len(r.benchmark) for r in rows])      # the case names' column fits the longest
-    head = (f"{'benchmark':<{width}} {'engine':<7} {'output':<24} {'max |diff|':>10} {'unit':<4} {'diff/peak':>9} "
-            f"{'allowed':>9} {'used':>5}  {'tolerance':<15} result")
-    lines = [head, "-" * len(head)]
-    for r in rows:
-        lines.append(f"{r.benchmark:<{width}} {r.engine:<7} {r.output:<24} {r.max_difference:10.2e} {r.unit:<4} "
-                     f"{r.ratio:9.1e} {r.allowed:9.2e} {100 * r.used:4.0f}%  "
-                     f"{r.tolerance.describe():<15} {'pass' if r.passed else 'FAIL'}")
+    head = ["benchmark", "engine", "output", "max |diff|", "unit", "of peak", "allowed", "used", "tolerance",
+            "result"]
+    cells = [[r.benchmark, r.engine, r.output, f"{r.max_difference:.2e}", r.unit, percent(r.ratio),
+              f"{r.allowed:.2e}", f"{100 * r.used:.0f}%", r.tolerance.describe(), "pass" if r.passed else "FAIL"]
+             for r in rows]
+    lines = columns(head, cells, right={3, 5, 6, 7})
     lines += [f"not compared: {s.benchmark} {s.engine} {s.output}: {s.reason}" for s in skipped]
-    return "\n".join(lines)
+    return "\n".join(lines + [TABLE_NOTE])
 
 
 def format_accuracy(rows) -> str:
     """The :class:`ancf_models.studies.validate.Accuracy` rows: each engine's error against the
-    converged solution, beside that solution's error bar (an error within the bar is given as
-    at most the bar)."""
+    converged solution, in the output's unit and as a percentage of its peak, beside that
+    solution's error bar (an error within the bar is given as at most the bar, ``<= BAR``), then
+    :data:`ACCURACY_NOTE`."""
     if not rows:
         return "no converged solution is shipped for these cases (python -m ancf_models converge --write)"
-    head = (f"{'benchmark':<19} {'engine':<9} {'output':<24} {'error vs converged':>20} {'of peak':>9}  "
-            f"{'converged error bar':>19}")
-    lines = ["against the converged solutions (ancf_models/data/converged):", head, "-" * len(head)]
-    for r in rows:
-        error = f"{r.error:.3e}" if r.resolved else f"<= {r.bar:.1e}"
-        lines.append(f"{r.benchmark:<19} {r.engine:<9} {r.output:<24} {error:>16} {r.unit:<3} {r.relative:9.2e}  "
-                     f"{r.bar:15.2e} {r.unit}")
-    return "\n".join(lines)
+    head = ["benchmark", "engine", "output", "error vs converged", "unit", "of peak", "converged error bar",
+            "unit"]
+    cells = [[r.benchmark, r.engine, r.output, f"{r.error:.3e}" if r.resolved else f"<= {r.bar:.1e}", r.unit,
+              percent(r.relative), f"{r.bar:.2e}", r.unit] for r in rows]
+    lines = ["against the converged solutions (ancf_models/data/converged):", *columns(head, cells, right={3, 5, 6})]
+    return "\n".join(lines + [ACCURACY_NOTE])
 
 
 def write_outputs(out_dir: str, runs, rows) -> list:
