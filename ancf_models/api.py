@@ -94,8 +94,8 @@ def simulate(spec: Specification, engine: str | type[Engine] = DEFAULT_ENGINE, *
     if accuracy_info is not None:
         result = dataclasses.replace(result, info={**result.info, "accuracy": accuracy_info})
     mech = mechanism_of(spec)
-    if estimate_error:
-        return with_estimate(mech, result, settings, list(result.outputs))
+    if estimate_error:   # the settings the run recorded: the engine's defaults for spec in its options
+        return with_estimate(mech, result, result.run["settings"], list(result.outputs))
     return dataclasses.replace(result, errors=against_converged(mech, result))
 
 

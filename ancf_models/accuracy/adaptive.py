@@ -116,14 +116,13 @@ def simulate_to_accuracy(spec, accuracy, engine, first, *, outputs, velocities, 
     cost (s) against the limit.  Raises :class:`AccuracyNotReached` when it cannot."""
     limits, relative = requested_bounds(spec, accuracy, outputs)
     profile = engine_profile(engine)
-    mech = mechanism_of(spec)
 
     def attempt(k: int, j: int):
-        model, options = (spec, {}) if j == 0 else profile.refine(mech, {}, 2 ** j)
+        model, options = (spec, {}) if j == 0 else profile.refine(spec, {}, 2 ** j)
         settings = dataclasses.replace(first, step=first.step / 2 ** k, options=options)
         result = simulation.run(model, engine, settings, outputs, velocities=velocities, all_nodes=all_nodes,
                                 record=record)
-        return with_estimate(mechanism_of(model), result, settings, list(result.outputs))
+        return with_estimate(mechanism_of(model), result, result.run["settings"], list(result.outputs))
 
     tries = [(0, 0, attempt(0, 0))]
     first_cost = _cost(tries[0][2])

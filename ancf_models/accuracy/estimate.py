@@ -5,10 +5,10 @@ Two sources, the same form (:func:`ancf_models.result.statement` turns either in
 - :func:`against_converged`: a run of a case with a shipped converged solution
   (:mod:`ancf_models.accuracy.converged`; the same problem on any mesh) is compared with it:
   each output's largest error over time, with the converged solution's error bar.
-- :func:`estimate`: any run is repeated at half the step and on twice the elements
-  (the engine's :attr:`~ancf_models.engines.profile.EngineProfile.refine`; a modal engine
-  doubles its modes) and each output's largest error over time is estimated by
-  Richardson's rule from the two differences, with the orders observed for the case
+- :func:`estimate`: any run is repeated at half the step and on a discretisation twice as
+  fine (the engine's :attr:`~ancf_models.engines.profile.EngineProfile.refine`: twice the
+  elements, or a modal engine's modes doubled) and each output's largest error over time is
+  estimated by Richardson's rule from the two differences, with the orders observed for the case
   by ``converge`` where there are some, else the assumed orders
   :data:`ASSUMED_STEP_ORDER` and :data:`ASSUMED_MESH_ORDER`.
 
@@ -45,10 +45,11 @@ ASSUMED_MESH_ORDER = 2.0
 
 
 def problem(mechanism: Mechanism) -> Mechanism:
-    """``mechanism`` without its discretisation (every beam's elements 1, modes None): two
-    mechanisms with the same problem are the same continuum on different meshes."""
+    """``mechanism`` without its mesh (every beam on one element): two mechanisms with the same
+    problem are the same continuum on different meshes (an engine's own discretisation setting is
+    one of its options, never part of the mechanism)."""
     return dataclasses.replace(mechanism, beams=tuple(
-        dataclasses.replace(p, beam=dataclasses.replace(p.beam, elements=1, modes=None)) for p in mechanism.beams))
+        dataclasses.replace(p, beam=p.beam.meshed(1)) for p in mechanism.beams))
 
 
 @lru_cache(maxsize=None)

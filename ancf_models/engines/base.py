@@ -127,6 +127,14 @@ class Engine(abc.ABC):
         kept (:func:`ancf_models.model.modes.bending_frequencies` says which modes
         are bending modes)."""
 
+    def run_options(self, spec, options) -> dict:
+        """The engine options of a run of the specification ``spec`` given ``options``: ``options``
+        with the engine's own defaults for ``spec`` filled in (default: ``options`` unchanged; the
+        FFR: the modes of each beam, :data:`~ancf_models.engines.ffr_engine.options.PAPER_MODES`).
+        The plain run (:mod:`ancf_models.engines.simulation`) runs and records these, so that a run
+        of the mechanism alone with the recorded settings is the same run."""
+        return dict(options)
+
     # ------------------------------------------------------------ the contract, kept for every engine
     def run(self, mechanism, settings, nodes, velocities: bool = False) -> EngineRun:
         """:meth:`dynamic`, checked: every sample of ``settings.sample_times()`` reached, the

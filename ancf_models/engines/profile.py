@@ -150,13 +150,14 @@ def no_mesh_options(spec: Any, elements: int) -> dict:
     return {}
 
 
-def more_elements(mechanism: Any, options: Mapping, factor: int = 2) -> tuple:
-    """A refined discretisation of a run (an error estimate's, a benchmark point's): ``(mechanism,
-    options)`` with every beam's elements times ``factor`` (:func:`~ancf_models.model.refine.refined`),
-    options unchanged."""
+def more_elements(spec: Any, options: Mapping, factor: int = 2) -> tuple:
+    """The default :attr:`EngineProfile.refine`, an ANCF engine's: ``(mechanism, options)`` of the
+    specification ``spec`` (a Mechanism is one) with every beam's elements times ``factor``
+    (:func:`~ancf_models.model.refine.refined`), options unchanged."""
     from ..model.refine import refined
+    from ..model.specification import mechanism_of
 
-    return refined(mechanism, factor), dict(options)
+    return refined(mechanism_of(spec), factor), dict(options)
 
 
 class EngineProfile(Value):
@@ -171,16 +172,26 @@ class EngineProfile(Value):
     empty); tolerances: named case -> {output -> :class:`~ancf_models.problems.cases.Tolerance`},
     how far ``validate`` lets its outputs lie from the reference engine's (every named case,
     except on the reference engine itself; an output it reports without a tolerance is listed
-    beside the validation table as not compared); mesh_options: ``f(spec, elements) -> engine
-    options`` for a run of ``spec`` on a mesh of ``elements`` elements (e.g. the modes a
-    modal engine can have there); line_style: its matplotlib line style in figures;
-    notes: what its benchmark numbers are measured against, added to the report's notes;
+    beside the validation table as not compared); line_style: its matplotlib line style in
+    figures; notes: what its benchmark numbers are measured against, added to the report's notes;
     continuum: whether its limit in step and mesh is the continuum's (the extensible
-    Euler-Bernoulli beam), so that ``converge`` extrapolates it (False for a modal engine);
-    refine: ``f(mechanism, options, factor=2) -> (mechanism, options)``, the discretisation
-    ``factor`` times finer, which an error estimate repeats a run on (at 2), a benchmark point of
-    mesh factor m runs on and ``accuracy=`` chooses (default :func:`more_elements`; a modal
-    engine: more modes).
+    Euler-Bernoulli beam), so that ``converge`` extrapolates it (False for a modal engine).
+
+    Its discretisation, which is the engine's business (the mechanism says only how many
+    elements each beam has; an engine may discretise further by its own options, e.g. the FFR's
+    ``modes``, with its own defaults, :meth:`~ancf_models.engines.base.Engine.run_options`), is
+    declared by two hooks, the only way a study changes it:
+
+    - refine: ``f(spec, options, factor=2) -> (model, options)``, a run of the specification
+      ``spec`` with the engine ``options`` on a discretisation ``factor`` times finer: what an
+      error estimate repeats a run on (at 2), a benchmark point of mesh factor m runs on
+      (:meth:`discretised`, :func:`mesh_family`) and ``accuracy=`` refines; default
+      :func:`more_elements` (every beam's elements times ``factor``), the FFR's its modes times
+      ``factor`` (on as many times the elements), an engine with a refinement option of its own
+      that option times ``factor`` (``tests/plugin/ancf_refined_engine.py``).
+    - mesh_options: ``f(spec, elements) -> engine options`` for a run of ``spec`` whose beams
+      the stress study meshes with ``elements`` elements (default none; the FFR: the modes such a
+      mesh has).
     """
 
     bench: tuple
@@ -212,13 +223,11 @@ class EngineProfile(Value):
     def discretised(self, spec: Any, mesh: int, kwargs: Mapping) -> tuple:
         """``(model, simulate keyword arguments)`` of a run of the specification ``spec`` at the mesh
         factor ``mesh`` with the keyword arguments ``kwargs``: ``spec`` itself at 1, else :attr:`refine`
-        by ``mesh`` of its mechanism and of the options in ``kwargs``."""
+        by ``mesh`` of ``spec`` and of the options in ``kwargs``."""
         if mesh == 1:
             return spec, dict(kwargs)
-        from ..model.specification import mechanism_of
-
         rest = dict(kwargs)
-        model, options = self.refine(mechanism_of(spec), rest.pop("options", {}), mesh)
+        model, options = self.refine(spec, rest.pop("options", {}), mesh)
         return model, {**rest, **({"options": options} if options else {})}
 
     def family(self, name: str) -> BenchFamily:

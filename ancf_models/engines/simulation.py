@@ -8,6 +8,7 @@ returns is checked by :meth:`~ancf_models.engines.base.Engine.run`.
 """
 from __future__ import annotations
 
+import dataclasses
 from collections.abc import Sequence
 
 import numpy as np
@@ -33,15 +34,24 @@ def _outputs(mech, outputs, run, engine_name: str) -> dict:
     return values
 
 
+def _with_options(solver: Engine, spec: Specification, settings):
+    """``settings`` with the engine options of :meth:`~.base.Engine.run_options`."""
+    options = solver.run_options(spec, settings.options)
+    return settings if options == settings.options else dataclasses.replace(settings, options=options)
+
+
 def run(spec: Specification, engine: str | type[Engine], settings: RunSettings, outputs: Sequence[str] | None = None,
         velocities: bool = False, all_nodes: bool = False, record: dict | None = None) -> Result:
     """``spec`` integrated on ``engine`` with ``settings`` (see :func:`ancf_models.simulate` for
     ``outputs``, ``velocities`` and ``all_nodes``); ``record``: further entries of the Result's
-    ``run`` record.  The Result has no ``errors``."""
+    ``run`` record.  The engine's options are those of :meth:`~.base.Engine.run_options` (its
+    defaults for ``spec`` filled in), and so are those the Result records.  The Result has no
+    ``errors``."""
     mech = mechanism_of(spec)
     chosen = select(mech, outputs)
     settings.check_jumps(mech.jump_times())
     solver = get_engine(engine)
+    settings = _with_options(solver, spec, settings)
     nodes = mech.all_states() if all_nodes or velocities else required_nodes(mech, chosen)
     rates = velocities or bool(rate_outputs(chosen))
     if rates and not solver.reports_velocities:
@@ -71,6 +81,7 @@ def run_static(spec: Specification, engine: str | type[Engine], settings: Static
         raise BadInput(f"outputs: {rate_outputs(chosen)} read rates, which a static solve does not have; "
                        f"choose others with outputs=")
     solver = get_engine(engine)
+    settings = _with_options(solver, spec, settings)
     nodes = required_nodes(mech, chosen)
     found = solver.run_static(mech, settings, nodes)
     label, scale = spec.load_path() or ("load_factor", 1.0)

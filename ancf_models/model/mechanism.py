@@ -17,7 +17,8 @@ masses are :mod:`~ancf_models.model.bodies`, joints :mod:`~ancf_models.model.joi
 from __future__ import annotations
 
 import math
-from dataclasses import fields
+import warnings
+from dataclasses import field, fields
 from typing import Union
 
 import numpy as np
@@ -36,6 +37,11 @@ from .specification import Specification
 from .values import Value
 
 
+#: The warning of a deprecated ``modes`` (``field``: where it was given).
+MODES_DEPRECATED = ("{field} is deprecated: the FFR's modes are its engine option, options={{'modes': n}} or "
+                    "{{'modes': {{beam name: n}}}} (--option modes=N, modes.BEAM=N); docs/ffr.md")
+
+
 class Beam(Value):
     """Material and mesh of one straight beam.
 
@@ -45,9 +51,10 @@ class Beam(Value):
     strain-rate (Kelvin-Voigt) damping, the axial force gets
     ``stiffness_damping * E a * d(strain)/dt`` and the bending moment
     ``stiffness_damping * E I * d(curvature)/dt``.
-    modes (None or an integer >= 1): how many elastic modes represent the beam in a
-    modal engine (the floating frame of reference formulation, ``engine="ffr"``);
-    None leaves the choice to the engine; the ANCF engines ignore it.
+    modes: deprecated (a :class:`DeprecationWarning` when given): the FFR's modes are its engine
+    option, ``options={"modes": {beam name: n}}`` (docs/ffr.md); a beam's ``modes`` is still taken by
+    the FFR where the run's options do not set them, but it is not part of the beam: it is neither
+    compared, hashed nor shown, so two beams that differ only in it are equal.
     At most :data:`~ancf_models.model.input_limits.MAX_ELEMENTS` elements (in a whole mechanism too).
     """
 
@@ -58,7 +65,7 @@ class Beam(Value):
     youngs_modulus: float
     elements: int
     stiffness_damping: float = 0.0
-    modes: int | None = None
+    modes: int | None = field(default=None, compare=False, repr=False)
 
     def __post_init__(self):
         for f in fields(self):
@@ -66,6 +73,7 @@ class Beam(Value):
             if f.name == "modes":
                 if value is not None:
                     object.__setattr__(self, f.name, checks.integer_at_least("modes", value, 1))
+                    warnings.warn(MODES_DEPRECATED.format(field="Beam.modes"), DeprecationWarning, stacklevel=3)
             elif f.name == "elements":
                 elements = checks.integer_at_least("elements", value, 1)
                 if elements > MAX_ELEMENTS:
@@ -102,6 +110,22 @@ class Beam(Value):
     def element_length(self) -> float:
         """length / elements (m)."""
         return self.length / self.elements
+
+    def meshed(self, elements: int) -> Beam:
+        """The same beam on ``elements`` elements (a deprecated ``modes`` carried over, without a
+        second warning)."""
+        return Beam(self.length, self.area, self.second_moment_of_area, self.density, self.youngs_modulus,
+                    elements, self.stiffness_damping).carrying(self.modes)
+
+    def carrying(self, modes: int | None) -> Beam:
+        """This beam with the deprecated ``modes`` (None: none), checked but not warned of: for a
+        specification that warned of its own deprecated field."""
+        if modes is not None:
+            modes = checks.integer_at_least("modes", modes, 1)
+        beam = Beam(self.length, self.area, self.second_moment_of_area, self.density, self.youngs_modulus,
+                    self.elements, self.stiffness_damping)
+        object.__setattr__(beam, "modes", modes)
+        return beam
 
 
 class PlacedBeam(Value):

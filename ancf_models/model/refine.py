@@ -35,7 +35,7 @@ def refined(mechanism: Mechanism, factor: int) -> Mechanism:
     and outputs at the same points (node indices scaled; ``-1`` stays the last node)."""
     if factor == 1:
         return mechanism
-    beams = tuple(dataclasses.replace(p, beam=dataclasses.replace(p.beam, elements=p.beam.elements * factor))
+    beams = tuple(dataclasses.replace(p, beam=p.beam.meshed(p.beam.elements * factor))
                   for p in mechanism.beams)
     rest = {name: _refine(getattr(mechanism, name), factor) for name in ("joints", "loads", "outputs", "point_masses")}
     return dataclasses.replace(mechanism, beams=beams, **rest)

@@ -23,7 +23,7 @@ class HubBeam(KaneBeam):
     which is pinned to ground at the origin; no gravity.
 
     The torque on the hub (N m, counter-clockwise) is ``torque (1 - exp(-t / torque_time_constant))``
-    up to ``torque_cutoff`` (s) and zero after.  ``elements``, ``modes`` (FFR),
+    up to ``torque_cutoff`` (s) and zero after.  ``elements``,
     ``stiffness_damping`` (s) and the beam's fields as in :class:`~ancf_models.model.mechanism.Beam`.
     Outputs: ``hub_angle`` (rad), ``hub_rate`` (rad/s) and ``tip_deflection`` (m, the tip's
     displacement normal to the beam's root slope, in the frame clamped to the hub).
@@ -43,7 +43,7 @@ class HubBeam(KaneBeam):
     default_sample = 1e-2
 
     def __post_init__(self):
-        self.beam  # validates the beam fields
+        super().__post_init__()
         self.hub   # and the hub's
         object.__setattr__(self, "hub_radius", checks.non_negative("hub_radius", self.hub_radius))
         object.__setattr__(self, "torque", checks.real("torque", self.torque))

@@ -8,20 +8,23 @@ passes its first bending frequency.
 """
 from __future__ import annotations
 
+from dataclasses import field
+
 from ..model import checks
 from ..model.laws import SpinUp
 from ..model.mechanism import Beam, Clamp, Mechanism, PlacedBeam, RigidMotion
 from ..model.outputs import AxialDisplacement, SlopeAngle, TransverseDeflection
 from ..model.refs import NodeRef
 from ..model.specification import Specification
-from .paper import beam_of
+from .paper import beam_of, warn_modes
 
 
 class KaneBeam(Specification):
     """The beam of Kane, Ryan & Banerjee, the fields of every model built on it (:class:`SpinUpBeam`,
     :class:`~ancf_models.problems.hub.HubBeam`): L = 10 m, a = 4e-4 m^2, I = 2e-7 m^4,
     rho = 3000 kg/m^3, E = 7e10 N/m^2 (EA = 2.8e7 N, EI = 1.4e4 N m^2, rho a = 1.2 kg/m),
-    10 elements, ``modes`` (FFR) 10, ``stiffness_damping`` (s) 0: undamped."""
+    10 elements, ``stiffness_damping`` (s) 0: undamped; ``modes`` deprecated (a DeprecationWarning; the
+    FFR engine's option ``modes``, whose default for this beam is 10, docs/ffr.md)."""
 
     length: float = 10.0
     area: float = 4.0e-4
@@ -29,8 +32,12 @@ class KaneBeam(Specification):
     density: float = 3000.0
     youngs_modulus: float = 7.0e10
     elements: int = 10
-    modes: int = 10
+    modes: int | None = field(default=None, compare=False, repr=False)   # deprecated
     stiffness_damping: float = 0.0
+
+    def __post_init__(self):
+        warn_modes(self, self.modes)
+        self.beam  # validates the beam fields
 
     @property
     def beam(self) -> Beam:
@@ -45,7 +52,7 @@ class SpinUpBeam(KaneBeam):
 
     ``final_spin`` (rad/s, default 6) reached in ``spin_up_time`` (s, default 15; 0:
     spinning rigidly at ``final_spin`` from the start) by the law
-    :class:`~ancf_models.model.laws.SpinUp`; ``elements``, ``modes`` (FFR),
+    :class:`~ancf_models.model.laws.SpinUp`; ``elements``,
     ``stiffness_damping`` (s, default 0: undamped) and the beam's fields as in
     :class:`~ancf_models.model.mechanism.Beam`.  Outputs: ``hub_angle``
     (rad, the clamp's slope direction), ``tip_deflection`` (m, the tip's displacement
@@ -68,7 +75,7 @@ class SpinUpBeam(KaneBeam):
     CONSTANT_SPIN_STEP = 1e-4
 
     def __post_init__(self):
-        self.beam  # validates the beam fields
+        super().__post_init__()
         object.__setattr__(self, "final_spin", checks.real("final_spin", self.final_spin))
         object.__setattr__(self, "spin_up_time", checks.non_negative("spin_up_time", self.spin_up_time))
 

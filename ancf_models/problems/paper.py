@@ -8,12 +8,14 @@ The paper's parameter values live here and nowhere else.
 from __future__ import annotations
 
 import dataclasses
+import warnings
 from dataclasses import field
 
 from ..errors import BadInput
 from ..model import checks
 from ..model.laws import Constant, ExponentialRise, Piecewise
 from ..model.mechanism import (
+    MODES_DEPRECATED,
     Beam,
     Clamp,
     Mechanism,
@@ -36,21 +38,32 @@ STANDARD_GRAVITY = 9.81
 
 def beam_of(spec: Specification) -> Beam:
     """The :class:`~ancf_models.model.mechanism.Beam` of a one-beam specification, from those of
-    its fields that a Beam has (the others keep the Beam's defaults)."""
+    its fields that a Beam has (the others keep the Beam's defaults; a deprecated ``modes``, which
+    the specification warned of, carried without a second warning)."""
     own = {f.name for f in dataclasses.fields(spec)}
-    return Beam(**{f.name: getattr(spec, f.name) for f in dataclasses.fields(Beam) if f.name in own})
+    given = {f.name: getattr(spec, f.name) for f in dataclasses.fields(Beam) if f.name in own}
+    modes = given.pop("modes", None)
+    return Beam(**given).carrying(modes)
+
+
+def warn_modes(spec: Specification, modes) -> None:
+    """The :class:`DeprecationWarning` of a specification's deprecated ``modes`` field, when it is set."""
+    if modes is not None:
+        warnings.warn(MODES_DEPRECATED.format(field=f"{type(spec).__name__}.modes"), DeprecationWarning,
+                      stacklevel=4)
 
 
 def paper_crank() -> Beam:
-    """The crankshaft of section 6.2: 3 elements, 3 modes in the floating frame of reference formulation."""
+    """The crankshaft of section 6.2: 3 elements (3 modes in the FFR engine by default: its option
+    ``modes``, docs/ffr.md)."""
     return Beam(length=0.152, area=7.854e-5, second_moment_of_area=4.909e-10,
-                density=2770.0, youngs_modulus=1.0e9, elements=3, modes=3)
+                density=2770.0, youngs_modulus=1.0e9, elements=3)
 
 
 def paper_rod() -> Beam:
-    """The connecting rod of section 6.2: the crank's section and density, E = 0.5e8;
-    8 elements, 5 modes in the floating frame of reference formulation."""
-    return dataclasses.replace(paper_crank(), length=0.304, youngs_modulus=0.5e8, elements=8, modes=5)
+    """The connecting rod of section 6.2: the crank's section and density, E = 0.5e8; 8 elements
+    (5 modes in the FFR engine by default)."""
+    return dataclasses.replace(paper_crank(), length=0.304, youngs_modulus=0.5e8, elements=8)
 
 
 class Pendulum(Specification):
@@ -61,8 +74,8 @@ class Pendulum(Specification):
     :class:`~ancf_models.model.mechanism.Beam`.  ``initial_angle`` (rad, default 0:
     horizontal as in the paper) turns the straight, stress-free beam about
     the pin before release, counter-clockwise positive (-pi/2 hangs down).
-    ``modes``: elastic modes in the floating frame of reference formulation
-    (10, as in the paper).  ``tip_mass`` (kg, >= 0; default 0, the paper's case): a
+    ``modes``: deprecated (a DeprecationWarning; the FFR engine's option ``modes``, whose default
+    for the pendulum's beam is the paper's 10, docs/ffr.md).  ``tip_mass`` (kg, >= 0; default 0, the paper's case): a
     :class:`~ancf_models.model.mechanism.PointMass` at the tip (a payload); with one, the
     specification's name is ``pendulum-tip-mass``.
     Outputs: ``angle`` (rad; it starts at ``initial_angle`` wrapped into
@@ -78,7 +91,7 @@ class Pendulum(Specification):
     elements: int = 10
     gravity: float = STANDARD_GRAVITY
     initial_angle: float = 0.0
-    modes: int = 10
+    modes: int | None = field(default=None, compare=False, repr=False)   # deprecated
     tip_mass: float = 0.0
 
     kind = "pendulum"
@@ -91,6 +104,7 @@ class Pendulum(Specification):
         return f"{self.kind}-tip-mass" if self.tip_mass else self.kind
 
     def __post_init__(self):
+        warn_modes(self, self.modes)
         self.beam  # validates the beam fields
         object.__setattr__(self, "gravity", checks.real("gravity", self.gravity))
         object.__setattr__(self, "initial_angle", checks.real("initial_angle", self.initial_angle))

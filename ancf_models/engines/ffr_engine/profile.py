@@ -15,27 +15,28 @@ from ..profile import (
     mesh_family,
     step_family,
 )
-from .options import DEFAULT_MODES
+from .options import DEFAULT_MODES, requested_modes
 
 #: Geometric stiffening off: the paper's linear FFR.
 _LINEAR = {"stiffening": "none"}
 
 
 def _ffr_mesh_options(spec, elements: int) -> dict:
-    """The FFR's modes on a mesh of ``elements`` elements: the specification's (its beams' fewest),
-    at most the ``2 elements`` bending modes such a mesh has under a clamped frame (fewer on one to
-    four elements, which the engine would otherwise reject as bad input)."""
+    """The FFR's modes on a mesh of ``elements`` elements: those of a run of the specification (its
+    beams' fewest, :func:`~.options.requested_modes`), at most the ``2 elements`` bending modes such a
+    mesh has under a clamped frame (fewer on one to four elements, which the engine would otherwise
+    reject as bad input)."""
     most = 2 * elements
-    return {"modes": min([placed.beam.modes or most for placed in mechanism_of(spec).beams] + [most])}
+    return {"modes": min([*requested_modes(spec, {}).values(), most])}
 
 
-def _more_modes(mechanism, options, factor: int = 2) -> tuple:
+def _more_modes(spec, options, factor: int = 2) -> tuple:
     """The FFR's discretisation ``factor`` times finer (an error estimate's, a benchmark point's): every
-    beam's modes times ``factor`` (the options', else the beam's, else the engine's default), on
-    ``factor`` times the elements so that the mesh its modes are computed on holds them."""
-    given = options.get("modes")
-    modes = {p.name: (given.get(p.name) if isinstance(given, dict) else given) or p.beam.modes or DEFAULT_MODES
-             for p in mechanism.beams}
+    beam's modes (:func:`~.options.requested_modes`, else :data:`~.options.DEFAULT_MODES`) times
+    ``factor``, on ``factor`` times the elements so that the mesh its modes are computed on holds them."""
+    mechanism = mechanism_of(spec)
+    asked = requested_modes(spec, options)
+    modes = {p.name: asked.get(p.name) or DEFAULT_MODES for p in mechanism.beams}
     return refined(mechanism, factor), {**options, "modes": {name: factor * n for name, n in modes.items()}}
 
 

@@ -8,7 +8,7 @@ import scipy.linalg
 from ...model.modes import bending_frequencies
 from ...model.refs import NodeRef
 from ..base import Engine, EngineRun
-from .options import NAME, SMALL_ROTATION, engine_options
+from .options import NAME, SMALL_ROTATION, engine_options, run_options
 from .profile import PROFILE
 from .solver import integrate, solve_static
 from .system import FFRSystem
@@ -33,6 +33,11 @@ class FFREngine(Engine):
     #: The geometric stiffness depends on the motion, so only the linear FFR conserves energy.
     conservative_options = {"stiffening": "none"}
     profile = PROFILE
+
+    def run_options(self, spec, options) -> dict:
+        """See :meth:`ancf_models.engines.base.Engine.run_options`: every beam's modes
+        (:func:`.options.run_options`)."""
+        return run_options(spec, options)
 
     def dynamic(self, mechanism, settings, nodes, velocities: bool = False) -> EngineRun:
         """See :meth:`ancf_models.engines.base.Engine.dynamic`."""

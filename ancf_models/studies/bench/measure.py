@@ -158,9 +158,10 @@ def _warm_up(engine: str) -> None:
         from ...api import simulate
         from ...problems.paper import Pendulum, SliderCrank
 
-        # modes: those of the FFR (two elements have 9 elastic coordinates; the ANCF engines ignore it)
-        for spec in (Pendulum(elements=2, modes=4), SliderCrank(moment="eq46", moment_cutoff=0.004)):
-            simulate(spec, engine, t_end=0.01, step=1e-3)
+        tiny = Pendulum(elements=2)   # with the options its profile gives such a mesh (e.g. a modal engine's modes)
+        for spec, options in ((tiny, engine_profile(engine).mesh_options(tiny, 2)),
+                              (SliderCrank(moment="eq46", moment_cutoff=0.004), {})):
+            simulate(spec, engine, t_end=0.01, step=1e-3, options=options)
         _WARM.add(engine)
 
 
