@@ -15,6 +15,7 @@ from ancf_models.accuracy import converged, metrics
 from ancf_models.accuracy.table import TABLE, TABLE_COLUMNS, read_table
 from ancf_models.cli import main
 from ancf_models.engines import engine_profile
+from ancf_models.engines.ffr_engine.options import PAPER_MODES
 from ancf_models.model.specification import mechanism_of
 from ancf_models.problems.cases import BENCHMARK_NAMES, case
 from ancf_models.reports.bench import format_summary, read_report, update_table
@@ -115,7 +116,7 @@ def test_quick_bench_measures_the_ffr_families(quick):
             assert r["options"] == ({"stiffening": "none"} if r["family"] == linear.name else {})
             # the modes ran: the case's own, or twice them on twice the elements
             beams = mechanism_of(case(name).spec).beams
-            assert r["modes"] == "/".join(str(p.beam.modes * r["mesh"]) for p in beams)
+            assert r["modes"] == "/".join(str(PAPER_MODES[case(name).spec.kind][p.name] * r["mesh"]) for p in beams)
             assert r["elements"] == "/".join(str(p.beam.elements * r["mesh"]) for p in beams)
             # a step above the sample interval is sampled on a coarser common grid
             assert r["sample"] == (r["step"] if r["step"] > bm.QUICK.sample else bm.QUICK.sample)

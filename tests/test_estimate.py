@@ -36,11 +36,15 @@ def test_the_estimate_lies_near_the_error_against_a_much_finer_run():
 def test_the_ffr_estimate_doubles_its_modes():
     from ancf_models.engines import engine_profile
 
-    mech = Pendulum(modes=3).mechanism()
-    finer, options = engine_profile("ffr").refine(mech, {})
-    assert options == {"modes": {"beam": 6}} and finer.beams[0].beam.elements == 20
-    _, options = engine_profile("ffr").refine(mech, {"modes": 4})
+    finer, options = engine_profile("ffr").refine(Pendulum(), {})        # the paper's 10 modes, doubled
+    assert options == {"modes": {"beam": 20}} and finer.beams[0].beam.elements == 20
+    _, options = engine_profile("ffr").refine(Pendulum().mechanism(), {"modes": {"beam": 3}})
+    assert options == {"modes": {"beam": 6}}
+    _, options = engine_profile("ffr").refine(Pendulum(), {"modes": 4})
     assert options == {"modes": {"beam": 8}}
+    with pytest.warns(DeprecationWarning, match=r"options=\{'modes'"):
+        deprecated = Pendulum(modes=3)
+    assert engine_profile("ffr").refine(deprecated, {})[1] == {"modes": {"beam": 6}}
 
 
 def test_an_estimate_is_recorded_beside_the_csv(in_tmp):
@@ -54,7 +58,7 @@ def test_an_estimate_is_recorded_beside_the_csv(in_tmp):
 
 
 def test_a_problem_is_its_mechanism_without_the_mesh():
-    assert problem(Pendulum(elements=3).mechanism()) == problem(Pendulum(elements=40, modes=2).mechanism())
+    assert problem(Pendulum(elements=3).mechanism()) == problem(Pendulum(elements=40).mechanism())
     assert problem(Pendulum().mechanism()) != problem(Pendulum(youngs_modulus=2e9).mechanism())
 
 

@@ -115,10 +115,15 @@ def test_shortening_at_the_points_is_that_of_the_reported_nodes():
 
 
 def test_reference_conditions_and_paper_modes():
-    system = build(SliderCrank().mechanism(), {})
+    ffr = get_engine("ffr")
+    system = build(SliderCrank().mechanism(), ffr.run_options(SliderCrank(), {}))
     frames = {b.placed.name: (b.frame, b.modes) for b in system.bodies}
     assert frames == {"crank": (("clamped", 0), 3), "rod": (("supported", None), 5)}
-    pendulum = build(Pendulum().mechanism(), {}).bodies[0]
+    # the paper's modes are the option's defaults for the benchmarks' beams, not part of the mechanism
+    assert ffr.run_options(SliderCrank(), {"modes": {"rod": 2}}) == {"modes": {"crank": 3, "rod": 2}}
+    assert ffr.run_options(SliderCrank(), {"modes": 4}) == {"modes": 4}
+    assert ffr.run_options(SliderCrank().mechanism(), {}) == {}
+    pendulum = build(Pendulum().mechanism(), ffr.run_options(Pendulum(), {})).bodies[0]
     assert pendulum.frame == ("clamped", 0) and pendulum.modes == 10
     # clamped-free bending modes: none moves the pinned node, turns its slope or stretches the beam
     assert np.abs(pendulum.basis[[0, 1, 3]]).max() == 0.0 and np.abs(pendulum.basis[0::4]).max() < 1e-12
@@ -127,7 +132,8 @@ def test_reference_conditions_and_paper_modes():
 
 def test_frequencies_linearised_about_rest_equal_the_reference_mesh():
     mech = Pendulum().mechanism()
-    ffr, reference = (get_engine(e).frequencies(mech, 3) for e in ("ffr", "reference"))
+    ffr = get_engine("ffr").frequencies(mech, 3, get_engine("ffr").run_options(Pendulum(), {}))   # 10 modes
+    reference = get_engine("reference").frequencies(mech, 3)
     # measured 106.370, 344.759, 719.72 rad/s: 8e-8, 2.9e-6, 2.7e-5 from the reference mesh
     assert np.allclose(ffr, reference, rtol=1e-4, atol=0.0), (ffr, reference)
 

@@ -69,7 +69,7 @@ def _double_pendulum() -> Mechanism:
 def _every_part() -> Mechanism:
     """Every joint, load, law and output type, bodies and point masses, awkward floats and names that
     need quoting."""
-    odd = Beam(0.1 + 0.2, math.pi / 7e4, 1e-300, 2770.0000000000005, 1e9 / 3, 3, stiffness_damping=2e-3, modes=3)
+    odd = Beam(0.1 + 0.2, math.pi / 7e4, 1e-300, 2770.0000000000005, 1e9 / 3, 3, stiffness_damping=2e-3)
     crank, arm = PlacedBeam("crank", odd), PlacedBeam("rod arm", ROD, start=(0.1 + 0.2, 0.0))
     hub, slide = PlacedBeam("hub-ü", ROD, start=(1.0, 1.0), angle=0.3), PlacedBeam('q"uote', ROD, start=(2.0, -1e-17))
     ramp = Piecewise((SpinUpRamp(0.5, 1.0), Linear(0.5, -0.25)), (1.0,))
@@ -272,6 +272,20 @@ def four_bar_runs():
     model = read_model(FOUR_BAR)
     return model.mechanism(), {engine: simulate(model, engine=engine, t_end=0.5, step=1e-3, sample=0.01,
                                                 velocities=True) for engine in ("exudyn", "reference")}
+
+
+def test_modes_in_a_beam_table_load_with_a_deprecation_warning_and_run_as_the_ffr_option():
+    from ancf_models.model.mechanism_files import parse_model
+
+    text = pathlib.Path(FOUR_BAR).read_text().replace("elements = 2\n", "elements = 2\nmodes = 3\n", 1)
+    with pytest.warns(DeprecationWarning, match=r"Beam.modes is deprecated.*options=\{'modes'"):
+        model = parse_model(text)
+    assert model.model == read_model(FOUR_BAR).model          # not part of the mechanism
+    assert "modes = 3" in model_text(model)                     # and kept in the file it is saved to
+    old = simulate(model, "ffr", t_end=0.01)
+    new = simulate(read_model(FOUR_BAR), "ffr", t_end=0.01, options={"modes": {"crank": 3}})
+    assert old.info["modes"] == new.info["modes"] == {"crank": 3, "coupler": 8, "rocker": 8}
+    assert all(np.array_equal(old[k], new[k]) for k in old.outputs)
 
 
 def test_the_four_bar_file_round_trips_and_is_consistent():
