@@ -36,7 +36,6 @@ from .refs import BeamPoint, BodyPoint, BodyRef, NodeRef
 from .specification import Specification
 from .values import Value
 
-
 #: The warning of a deprecated ``modes`` (``field``: where it was given).
 MODES_DEPRECATED = ("{field} is deprecated: the FFR's modes are its engine option, options={{'modes': n}} or "
                     "{{'modes': {{beam name: n}}}} (--option modes=N, modes.BEAM=N); docs/ffr.md")

@@ -19,7 +19,7 @@ from typing import Any
 
 import numpy as np
 
-from ..model.refine import refined
+from ..engines import engine_profile
 from ..model.specification import Specification, mechanism_of
 from ..model.values import Value
 from .sweeps import Case, run_cases
@@ -35,7 +35,8 @@ LARGE = 0.01
 
 
 class Setting(Value):
-    """One setting of a case: the mesh ``factor`` (every beam's elements times it) and the ``step`` (s)."""
+    """One setting of a case: the mesh ``factor`` (the engine's discretisation that many times finer, its
+    profile's ``refine``: an ANCF engine's elements) and the ``step`` (s)."""
 
     factor: int
     step: float
@@ -83,10 +84,13 @@ class Pair(Value):
 
 def runs(subject: Subject) -> list:
     """The sweep's cases of ``subject``: each setting, with its estimate."""
-    mech = mechanism_of(subject.spec)
-    return [Case(refined(mech, s.factor), subject.engine,
-                 dict(t_end=subject.t_end, step=s.step, sample=subject.sample, estimate_error=True),
-                 label=f"{subject.label} x{s.factor} h={s.step:g}") for s in subject.settings]
+    profile = engine_profile(subject.engine)
+    cases = []
+    for s in subject.settings:
+        model, settings = profile.discretised(subject.spec, s.factor, dict(t_end=subject.t_end, step=s.step,
+                                                                          sample=subject.sample, estimate_error=True))
+        cases.append(Case(model, subject.engine, settings, label=f"{subject.label} x{s.factor} h={s.step:g}"))
+    return cases
 
 
 def truth(subject: Subject, executor=None, progress=None, journal=None) -> tuple:
