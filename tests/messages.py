@@ -54,7 +54,7 @@ def _same_number(a: float, b: float) -> bool:
 
 
 def _text_pattern(fact: str) -> re.Pattern:
-    text = fact.strip().strip(_QUOTES)
+    text = fact.strip().strip(_QUOTES) or fact.strip()      # "''" (an empty name shown) is itself the fact
     if not text:
         raise ValueError(f"an empty fact ({fact!r}) is in every message: name something")
     body = r"\s*".join(re.escape(part) for part in re.findall(rf"[{_WORD}]+|\S", text))

@@ -33,8 +33,10 @@ from ancf_models import (
     solve_static,
 )
 from ancf_models.cli import main
+from ancf_models.errors import BadInput
 from ancf_models.model.mechanism_files import model_text, parse_model
 from conftest import STEEL
+from messages import assert_names, raises
 
 ROD = PlacedBeam("rod", Beam(0.3, elements=3, **STEEL))
 HUB = RigidBody("hub", 2.0, 0.01, position=(-0.1, 0.0))
@@ -76,7 +78,7 @@ def test_the_initial_motion_moves_bodies_too():
     v = mech.initial_velocities()
     assert np.allclose(v[BodyRef("hub")], [0.0, 0.0, 0.0, 3.0])           # turning at 3 rad/s about its centre
     assert np.allclose(v[NodeRef("rod", 3)], [0.0, 1.2, 0.0, 3.0])       # the tip 0.4 m from it
-    with pytest.raises(ValueError, match=r"initial motion does not fit joints\[0\] \(PinToGround"):
+    with raises(BadInput, "initial motion", "joints[0]", "PinToGround"):
         _hub_and_rod(initial_motion=RigidMotion(3.0))                   # about a point off the pin
     driven = _hub_and_rod(joints=(Clamp(BodyPoint("hub"), angle=Linear(3.0)),
                                   ClampToBody(NodeRef("rod", 0), BodyPoint("hub", (0.1, 0.0)))),
@@ -84,38 +86,38 @@ def test_the_initial_motion_moves_bodies_too():
     assert driven.laws() == (Linear(3.0),)
 
 
+#: Bad rigid input and the facts its one-line message names: the parameter, the offending value, the
+#: allowed ones (tests/messages.py).
 BAD = [
-    (lambda: RigidBody("hub", 0.0, 0.01), "hub.mass must be a finite number > 0, got 0.0"),
-    (lambda: RigidBody("hub", 2.0, -1.0), "hub.inertia must be a finite number > 0, got -1.0"),
-    (lambda: RigidBody("hub", 2.0, math.nan), "hub.inertia must be a finite real number, got nan"),
-    (lambda: RigidBody("", 2.0, 1.0), "body name must be a string of 1 to"),
-    (lambda: PointMass(NodeRef("rod", -1), 0.0), "PointMass.mass must be a finite number > 0, got 0.0"),
-    (lambda: PointMass(BodyPoint("hub"), 1.0), "PointMass.where must be a NodeRef or a BeamPoint"),
-    (lambda: _hub_and_rod(joints=(PinToGround(BodyPoint("hb")),)), "unknown body 'hb'; bodies are ['hub']"),
-    (lambda: _hub_and_rod(joints=(Pin(BodyPoint("hub", (0.1, 0.0)), BodyPoint("hub")),)),
-     "joints[0] (Pin) joins two points of the same body 'hub'"),
+    (lambda: RigidBody("hub", 0.0, 0.01), ("hub.mass", 0.0)),
+    (lambda: RigidBody("hub", 2.0, -1.0), ("hub.inertia", -1.0, 0)),
+    (lambda: RigidBody("hub", 2.0, math.nan), ("hub.inertia", math.nan)),
+    (lambda: RigidBody("", 2.0, 1.0), ("name", "''", 1, 100)),
+    (lambda: PointMass(NodeRef("rod", -1), 0.0), ("PointMass.mass", 0.0)),
+    (lambda: PointMass(BodyPoint("hub"), 1.0), ("PointMass.where", "NodeRef", "BeamPoint", "BodyPoint")),
+    (lambda: _hub_and_rod(joints=(PinToGround(BodyPoint("hb")),)), ("body", "hb", "hub")),
+    (lambda: _hub_and_rod(joints=(Pin(BodyPoint("hub", (0.1, 0.0)), BodyPoint("hub")),)), ("joints[0]", "Pin", "hub")),
     (lambda: _hub_and_rod(joints=(ClampToBody(NodeRef("rod", 0), BodyPoint("hub")),)),
-     "clamped places NodeRef(beam='rod', index=0) and BodyPoint(body='hub', local=(0.0, 0.0)) must coincide, "
-     "they are at (0.0, 0.0) and (-0.1, 0.0)"),
-    (lambda: ClampToBody(BodyPoint("hub"), BodyPoint("hub")), "ClampToBody.node must be a NodeRef, got"),
-    (lambda: Pin(NodeRef("rod", 0), BeamPoint("rod", 0.5)), "Pin.node_b must be a NodeRef or a BodyPoint, got"),
-    (lambda: _hub_and_rod(bodies=(HUB, RigidBody("rod", 1.0, 1.0))), "beam and body names must be unique"),
-    (lambda: _hub_and_rod(bodies=(HUB, HUB)), "beam and body names must be unique"),
-    (lambda: _hub_and_rod(bodies=(ROD,)), "bodies[0] must be one of RigidBody, got PlacedBeam"),
+     ("NodeRef", "rod", "BodyPoint", "hub", "(0.0, 0.0)", "(-0.1, 0.0)")),     # the two places and where they are
+    (lambda: ClampToBody(BodyPoint("hub"), BodyPoint("hub")), ("ClampToBody.node", "NodeRef", "BodyPoint")),
+    (lambda: Pin(NodeRef("rod", 0), BeamPoint("rod", 0.5)), ("Pin.node_b", "NodeRef", "BodyPoint", "BeamPoint")),
+    (lambda: _hub_and_rod(bodies=(HUB, RigidBody("rod", 1.0, 1.0))), ("names", "['rod', 'hub', 'rod']")),
+    (lambda: _hub_and_rod(bodies=(HUB, HUB)), ("names", "['rod', 'hub', 'hub']")),
+    (lambda: _hub_and_rod(bodies=(ROD,)), ("bodies[0]", "RigidBody", "PlacedBeam")),
     (lambda: _hub_and_rod(loads=(SpringDamper(NodeRef("rod", -1), BodyPoint("hub"), 1.0),)),
-     "loads[0].node_b must be a NodeRef (a SpringDamper joins two beam nodes)"),
-    (lambda: _hub_and_rod(loads=(Moment(BodyPoint("wheel"), Constant(1.0)),)), "unknown body 'wheel'"),
-    (lambda: _hub_and_rod(point_masses=(PointMass(BeamPoint("rdo", 0.5), 1.0),)), "unknown beam 'rdo'"),
-    (lambda: _hub_and_rod(outputs=(BodyAngle("a", "wheel"),)), "unknown body 'wheel'"),
-    (lambda: solve_static(_hub_and_rod(), outputs=["hub_rate"]), "read rates, which a static solve does not have"),
+     ("loads[0].node_b", "NodeRef", "BodyPoint")),
+    (lambda: _hub_and_rod(loads=(Moment(BodyPoint("wheel"), Constant(1.0)),)), ("body", "wheel", "hub")),
+    (lambda: _hub_and_rod(point_masses=(PointMass(BeamPoint("rdo", 0.5), 1.0),)), ("beam", "rdo", "rod")),
+    (lambda: _hub_and_rod(outputs=(BodyAngle("a", "wheel"),)), ("outputs[0]", "BodyAngle", "body", "wheel", "hub")),
+    (lambda: solve_static(_hub_and_rod(), outputs=["hub_rate"]), ("outputs", "hub_rate")),
 ]
 
 
-@pytest.mark.parametrize("make, message", BAD, ids=[m.split(" ")[0] + str(k) for k, (_, m) in enumerate(BAD)])
-def test_bad_rigid_input_is_one_line_naming_it(make, message):
-    with pytest.raises(ValueError) as error:
+@pytest.mark.parametrize("make, facts", BAD, ids=[f[0] + str(k) for k, (_, f) in enumerate(BAD)])
+def test_bad_rigid_input_is_one_line_naming_it(make, facts):
+    with raises(BadInput, *facts) as error:
         make()
-    assert message in str(error.value) and "\n" not in str(error.value), str(error.value)
+    assert "\n" not in str(error.value), str(error.value)
 
 
 def test_a_free_body_is_allowed():
@@ -135,13 +137,13 @@ def test_a_body_in_a_file_round_trips_and_takes_set(in_tmp, capsys):
     changed = parse_model(text, assignments=["bodies.hub.inertia=0.02", "point_masses[0].mass=0.1"]).model
     assert changed.bodies[0].inertia == 0.02 and changed.point_masses[0].mass == 0.1
     (in_tmp / "m.toml").write_text(text)
-    for assignment, message in (("bodies.hub.mass=-1", "bodies.hub: hub.mass must be a finite number > 0"),
-                                ("joints[0].node.body=wheel", "joints[0].node.body: no body named 'wheel'; "
-                                                              "bodies are hub"),
-                                ("bodies.hub.mas=1", "bodies.hub.mas: unknown key in body 'hub'")):
+    for assignment, path, facts in (("bodies.hub.mass=-1", "bodies.hub", ("hub.mass", -1, 0)),
+                                    ("joints[0].node.body=wheel", "joints[0].node.body", ("wheel", "hub")),
+                                    ("bodies.hub.mas=1", "bodies.hub.mas", ("hub", "mass", "inertia"))):
         assert main(["run", "m.toml", "--set", assignment]) == 2
         err = capsys.readouterr().err
-        assert err.startswith(f"error: m.toml: {message}") and err.count("\n") == 1, err
+        assert err.startswith("error: ") and err.count("\n") == 1, err
+        assert_names(err, "m.toml", path, *facts)          # the file, the key path, the value and the allowed ones
 
 
 def test_velocity_outputs_need_an_engine_that_reports_rates():
@@ -151,5 +153,5 @@ def test_velocity_outputs_need_an_engine_that_reports_rates():
         name = "no-rates"
         reports_velocities = False
 
-    with pytest.raises(ValueError, match=r"outputs \['hub_rate'\]: engine .* cannot report nodal velocities"):
+    with raises(BadInput, "outputs", "hub_rate", "NoRates"):        # the outputs and the engine that cannot
         simulate(_hub_and_rod(), NoRates, t_end=0.01)
