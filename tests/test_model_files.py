@@ -47,11 +47,13 @@ from ancf_models import (
     simulate,
 )
 from ancf_models.cli import main
+from ancf_models.errors import BadInput
 from ancf_models.model.laws import LAWS, SpinUpRamp
 from ancf_models.model.mechanism import JOINTS, LOADS
 from ancf_models.model.mechanism_files import model_text
 from ancf_models.model.outputs import OUTPUTS, Displacement
 from ancf_models.problems.catalog import MODELS, STATIC_MODELS
+from messages import assert_names, raises
 
 tomllib = pytest.importorskip("tomllib")   # Python 3.11 and later
 
@@ -187,31 +189,32 @@ def _base() -> str:
     return model_text(SliderCrank(moment="eq46"))
 
 
-#: (text replaced once in the slider-crank's file, its replacement, the message after the file's name)
+#: (text replaced once in the slider-crank's file, its replacement, the facts its message names after the
+#: file's name: the key path first, then the offending value and the allowed ones; tests/messages.py)
 BAD_FILES = [
-    ('"rod", index = -1', '"rodd", index = -1', "joints[2].node.beam: no beam named 'rodd'; beams are crank, rod"),
-    ("gravity = ", "gravty = ", "gravty: unknown key in a mechanism file; allowed: gravity, run, beams, "),
-    ("direction = 0.0", "directon = 0.0", "joints[2].directon: unknown key in Slider; allowed: node, direction, "),
-    ("length = 0.152", 'length = "long"', "beams.crank.length: must be a number, got 'long'"),
-    ("area = 7.854e-05\n", "", "beams.crank.area: missing (Beam needs length, area, second_moment_of_area, "),
-    ('"Slider"', '"Hinge"', "joints[2].type: unknown joint type 'Hinge'; one of PinToGround, Clamp, Pin, Slider"),
-    ('"Moment"', '"Torque"', "loads[0].type: unknown load type 'Torque'; one of Moment, PointForce, "),
-    ('"ExponentialRise"', '"Exp"', "loads[0].law.pieces[0].type: unknown law type 'Exp'; one of Constant, "),
-    ('"Coordinate"', '"Position"', "outputs[1].type: unknown output type 'Position'; one of ChordAngle, "),
-    ("[[loads]]", "[[loads]", "TOML syntax error: Expected ']]' at the end of an array declaration (at line "),
-    ("density = 2770.0", "density = -2770.0", "beams.crank: density must be a finite number > 0, got -2770.0"),
-    ('"rod", index = 0', '"rod", index = 9', "joints[1].node_b.index: node index 9 out of range for beam 'rod' "),
-    ("[0.152, 0.0]", "[0.15, 0.0]", "joints[1]: pinned nodes NodeRef(beam='crank', index=-1) and NodeRef("),
-    ("elements = 3", "elements = 2.5", "beams.crank.elements: must be an integer, got 2.5"),
-    ('"crank", index = -1', '"crank", fraction = 1.0', "joints[1].node_a: must be a node { beam = NAME, index = "),
-    ('"slider_x"', '"crank_angle"', "outputs[1].name: another output is called 'crank_angle'"),
-    ('type = "PinToGround"\n', "", "joints[0]: missing key 'type' (the joint type: PinToGround, Clamp, "),
-    ("t_end = 2.0", "t_end = -2.0", "run.t_end: t_end must be a finite number > 0, got -2.0"),
-    ("law = {", "law = 0.01 # {", "loads[0].law: must be a table, got 0.01"),
-    ("fraction = 0.5", "fraction = 1.5", "outputs[2].point: fraction must lie in [0, 1], got 1.5"),
-    ("[0.7]", "[0.7, 0.5]", "loads[0].law: Piecewise needs exactly one more piece than breakpoints, "),
-    ("[0.0, -0.0]", "[0.0]", "gravity: must be a pair [x, y] of numbers, got [0.0]"),
-    ("[run]\nt_end = 2.0\n", "", "no end time: give --t-end T, or put t_end = T under [run] in the file"),
+    ('"rod", index = -1', '"rodd", index = -1', ("joints[2].node.beam", "rodd", "crank", "rod")),
+    ("gravity = ", "gravty = ", ("gravty", "gravity", "run", "beams")),
+    ("direction = 0.0", "directon = 0.0", ("joints[2].directon", "Slider", "node", "direction")),
+    ("length = 0.152", 'length = "long"', ("beams.crank.length", "long", "number")),
+    ("area = 7.854e-05\n", "", ("beams.crank.area", "Beam", "area")),
+    ('"Slider"', '"Hinge"', ("joints[2].type", "Hinge", "PinToGround", "Clamp", "Pin", "Slider")),
+    ('"Moment"', '"Torque"', ("loads[0].type", "Torque", "Moment", "PointForce")),
+    ('"ExponentialRise"', '"Exp"', ("loads[0].law.pieces[0].type", "Exp", "Constant", "ExponentialRise")),
+    ('"Coordinate"', '"Position"', ("outputs[1].type", "Position", "ChordAngle", "Coordinate")),
+    ("[[loads]]", "[[loads]", ("TOML", "]]")),                   # and the line and column: below
+    ("density = 2770.0", "density = -2770.0", ("beams.crank", "density", -2770, 0)),
+    ('"rod", index = 0', '"rod", index = 9', ("joints[1].node_b.index", 9, "rod")),
+    ("[0.152, 0.0]", "[0.15, 0.0]", ("joints[1]", "crank", "rod")),
+    ("elements = 3", "elements = 2.5", ("beams.crank.elements", 2.5, "integer")),
+    ('"crank", index = -1', '"crank", fraction = 1.0', ("joints[1].node_a", "beam", "index")),
+    ('"slider_x"', '"crank_angle"', ("outputs[1].name", "crank_angle")),
+    ('type = "PinToGround"\n', "", ("joints[0]", "type", "PinToGround", "Clamp")),
+    ("t_end = 2.0", "t_end = -2.0", ("run.t_end", -2, 0)),
+    ("law = {", "law = 0.01 # {", ("loads[0].law", 0.01, "table")),
+    ("fraction = 0.5", "fraction = 1.5", ("outputs[2].point", "fraction", 1.5, 0, 1)),
+    ("[0.7]", "[0.7, 0.5]", ("loads[0].law", "Piecewise")),
+    ("[0.0, -0.0]", "[0.0]", ("gravity", "[0.0]")),
+    ("[run]\nt_end = 2.0\n", "", ("--t-end", "t_end", "[run]")),
 ]
 
 
@@ -224,38 +227,38 @@ def _one_error_line(capsys, argv) -> str:
     return lines[0]
 
 
-@pytest.mark.parametrize("old, new, message", BAD_FILES, ids=[b[2].split(":")[0] for b in BAD_FILES])
-def test_a_bad_file_gets_one_line_naming_the_key_path(old, new, message, in_tmp, capsys):
+@pytest.mark.parametrize("old, new, facts", BAD_FILES, ids=[b[2][0] for b in BAD_FILES])
+def test_a_bad_file_gets_one_line_naming_the_key_path(old, new, facts, in_tmp, capsys):
     text = _base()
     assert old in text
     (in_tmp / "m.toml").write_text(text.replace(old, new, 1))
     line = _one_error_line(capsys, ["run", "m.toml", "--output", "x.csv"])
-    assert line.startswith(f"error: m.toml: {message}"), line
-    assert not message.startswith("TOML") or f"(at line {text.splitlines().index(old) + 1}, column" in line
+    assert_names(line, "m.toml", *facts)
+    if facts[0] == "TOML":                               # a syntax error names its line
+        assert_names(line, "line", text.splitlines().index(old) + 1)
     assert sorted(p.name for p in in_tmp.iterdir()) == ["m.toml"]
 
 
-@pytest.mark.parametrize("extra, message", [
-    (["--set", "joints[7].direction=1"], "--set joints[7].direction: joints has 3 entries, no [7]"),
-    (["--set", "gravity.x=1"], "--set gravity.x: gravity is not a table"),
-    (["--set", "beams.rod.youngs_modulus=stiff"], "beams.rod.youngs_modulus: must be a number, got 'stiff'"),
-    (["--set", "beams.rod.youngs_modulus"], "--set expects KEY.PATH=VALUE, got 'beams.rod.youngs_modulus'"),
-    (["--set", "beams.rdo.length=1"], "--set beams.rdo.length: beams has no key 'rdo'; it has crank, rod"),
-    (["--set", "joints[x].node=1"], "--set joints[x].node: a list index is [N], got [x]"),
-    (["--moment", "eq45"], "--moment: a mechanism file has its own loads"),
+@pytest.mark.parametrize("extra, facts", [
+    (["--set", "joints[7].direction=1"], ("--set", "joints[7].direction", 3)),     # joints has 3 entries
+    (["--set", "gravity.x=1"], ("--set", "gravity.x", "table")),
+    (["--set", "beams.rod.youngs_modulus=stiff"], ("beams.rod.youngs_modulus", "stiff", "number")),
+    (["--set", "beams.rod.youngs_modulus"], ("--set", "KEY.PATH=VALUE", "beams.rod.youngs_modulus")),
+    (["--set", "beams.rdo.length=1"], ("--set", "beams.rdo.length", "rdo", "crank", "rod")),
+    (["--set", "joints[x].node=1"], ("--set", "joints[x].node", "[N]", "[x]")),
+    (["--moment", "eq45"], ("--moment", "loads")),
 ])
-def test_a_bad_set_or_option_on_a_file_gets_one_line(extra, message, in_tmp, capsys):
+def test_a_bad_set_or_option_on_a_file_gets_one_line(extra, facts, in_tmp, capsys):
     (in_tmp / "m.toml").write_text(_base())
-    line = _one_error_line(capsys, ["run", "m.toml", *extra])
-    assert line.startswith("error: ") and message in line, line
+    assert_names(_one_error_line(capsys, ["run", "m.toml", *extra]), *facts)
 
 
 def test_a_missing_file_gets_one_line(in_tmp, capsys):
-    assert _one_error_line(capsys, ["run", "none.toml"]) == "error: model: no file 'none.toml'"
+    assert_names(_one_error_line(capsys, ["run", "none.toml"]), "model", "none.toml")
 
 
-def test_saving_into_a_missing_folder_is_a_value_error(tmp_path):
-    with pytest.raises(ValueError, match="does not exist"):
+def test_saving_into_a_missing_folder_is_bad_input(tmp_path):
+    with raises(BadInput, tmp_path / "no"):
         save_model(Pendulum(), tmp_path / "no" / "p.toml")
 
 
