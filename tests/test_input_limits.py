@@ -23,11 +23,13 @@ from ancf_models import (
 )
 from ancf_models.cli import main
 from ancf_models.engines import ENGINES, get_engine
+from ancf_models.errors import BadInput
 from ancf_models.model.input_limits import MAX_ELEMENTS, MAX_FILE_BYTES, MAX_NESTING
 from ancf_models.model.laws import Constant, Piecewise, SpinUp
 from ancf_models.model.mechanism_files import model_text, parse_model
 from ancf_models.model.outputs import ChordDeflection
 from conftest import STEEL
+from messages import assert_names, raises
 
 SLIDER_CRANK = model_text(SliderCrank(moment="eq46"))
 LAW = ('law = { type = "Piecewise", pieces = [{ type = "ExponentialRise", amplitude = 0.01, time_constant = 0.167 }, '
@@ -55,7 +57,7 @@ def _error(in_tmp, capsys, text, *extra, status=2) -> str:
 def test_a_list_or_table_where_a_type_name_belongs(in_tmp, capsys, old, path, value):
     text = SLIDER_CRANK.replace(old, old.replace('"PinToGround"', value).replace('"Moment"', value)
                                 .replace('"ChordAngle"', value).replace('"Piecewise"', value), 1)
-    assert f"{path}: unknown" in _error(in_tmp, capsys, text)
+    assert_names(_error(in_tmp, capsys, text), "m.toml", path)
 
 
 @pytest.mark.parametrize("inner", ['{ type = "Piecewise", pieces = [{ type = "Constant", value = 1.0 }], '
@@ -63,8 +65,8 @@ def test_a_list_or_table_where_a_type_name_belongs(in_tmp, capsys, old, path, va
 def test_a_law_inside_a_piecewise_is_refused(in_tmp, capsys, inner):
     text = SLIDER_CRANK.replace('{ type = "Constant", value = 0.0 }', inner)
     line = _error(in_tmp, capsys, text)
-    assert "loads[0].law: Piecewise.pieces[1] must be a smooth law" in line
-    with pytest.raises(ValueError, match="smooth law"):
+    assert_names(line, "m.toml", "loads[0].law", "Piecewise.pieces[1]")
+    with raises(BadInput, "Piecewise.pieces[1]", "SpinUp"):
         Piecewise((Constant(1.0), SpinUp(1.0, 0.5)), (0.5,))
 
 
@@ -73,7 +75,7 @@ def test_a_law_inside_a_piecewise_is_refused(in_tmp, capsys, inner):
                                    '{ type = "Piecewise", breakpoints = [1.0], pieces = [' * 200 + "]" * 200])
 def test_deep_nesting_is_refused_before_the_toml_reader(in_tmp, capsys, value):
     line = _error(in_tmp, capsys, SLIDER_CRANK.replace("[run]", f"x = {value}\n\n[run]"))
-    assert f"nested deeper than {MAX_NESTING}" in line
+    assert_names(line, "m.toml", MAX_NESTING)
 
 
 def test_brackets_in_strings_and_comments_do_not_nest():
@@ -86,23 +88,23 @@ def test_brackets_in_strings_and_comments_do_not_nest():
 @pytest.mark.parametrize("elements", [1_000_000_000, 2**63 - 1, 1_000_000, MAX_ELEMENTS + 1])
 def test_too_many_elements_is_bad_input_at_once(in_tmp, capsys, elements):
     line = _error(in_tmp, capsys, SLIDER_CRANK.replace("elements = 8", f"elements = {elements}"))
-    assert f"beams.rod: elements must be at most {MAX_ELEMENTS}" in line
+    assert_names(line, "m.toml", "beams.rod", "elements", MAX_ELEMENTS, elements)
 
 
 def test_too_many_elements_in_all_is_bad_input():
     beam = Beam(length=1.0, elements=MAX_ELEMENTS // 2 + 1, **STEEL)
-    with pytest.raises(ValueError, match=f"at most {MAX_ELEMENTS} elements in all"):
+    with raises(BadInput, "elements", MAX_ELEMENTS, 2 * (MAX_ELEMENTS // 2 + 1)):
         Mechanism(beams=(PlacedBeam("a", beam), PlacedBeam("b", beam)))
 
 
 @pytest.mark.parametrize("step", ["1e-300", "1e-9"])
 def test_too_many_steps_is_bad_input_at_once(in_tmp, capsys, step):
-    assert "step must be >=" in _error(in_tmp, capsys, SLIDER_CRANK, "--t-end", "10", "--step", step)
+    assert_names(_error(in_tmp, capsys, SLIDER_CRANK, "--t-end", "10", "--step", step), "step", float(step))
 
 
 def test_a_huge_file_is_refused_before_it_is_parsed(in_tmp, capsys):
     text = SLIDER_CRANK.replace("[run]", f"x = [{'1.0, ' * (MAX_FILE_BYTES // 5)}]\n\n[run]")
-    assert f"larger than {MAX_FILE_BYTES} bytes" in _error(in_tmp, capsys, text)
+    assert_names(_error(in_tmp, capsys, text), "m.toml", MAX_FILE_BYTES)
 
 
 def test_a_long_bad_value_is_quoted_in_part(in_tmp, capsys):
@@ -119,15 +121,17 @@ def test_an_engines_internal_error_is_a_failed_simulation_not_bad_input(in_tmp, 
         return np.zeros(3).reshape(2, 2)          # NumPy's ValueError, as from a shape mismatch
 
     monkeypatch.setattr(type(engine), "dynamic", broken)
-    with pytest.raises(SimulationError, match="internal error: ValueError: cannot reshape"):
+    with raises(SimulationError, "reference", "internal", "ValueError", "reshape") as info:
         simulate(Pendulum(), "reference", t_end=0.01)
+    assert not isinstance(info.value, BadInput) and info.value.engine == "reference"
     assert main(["run", "pendulum", "--engine", "reference", "--t-end", "0.01"]) == 1
     err = capsys.readouterr().err
-    assert err.count("\n") == 1 and "reference engine failed: internal error" in err
+    assert err.count("\n") == 1, err
+    assert_names(err, "reference", "internal", "ValueError")
 
 
 def test_the_packages_own_value_errors_stay_bad_input():
-    with pytest.raises(ValueError, match="reduced_integration"):
+    with raises(BadInput, "reduced_integration", 5):
         simulate(Pendulum(), t_end=0.01, options={"reduced_integration": 5})
 
 
@@ -138,23 +142,21 @@ PIN = Pin(NodeRef("a", -1), NodeRef("b", 0))
 
 
 @pytest.mark.parametrize("joints, named", [
-    ((PinToGround(NodeRef("a", 0)), PIN, PIN), "joints[2] (Pin at a[-1] and b[0]) joins nodes already joined by "
-                                               "joints[1]"),
-    ((PinToGround(NodeRef("a", 0)), Clamp(NodeRef("a", 0))), "joints[1] (Clamp at a[0])"),
+    ((PinToGround(NodeRef("a", 0)), PIN, PIN), ("joints[2]", "Pin", "a[-1]", "b[0]", "joints[1]")),
+    ((PinToGround(NodeRef("a", 0)), Clamp(NodeRef("a", 0))), ("joints[1]", "Clamp", "a[0]")),
     ((Clamp(NodeRef("a", 0)), PIN, PinToGround(NodeRef("a", -1)), PinToGround(NodeRef("b", 0))),
-     "joints[3] (PinToGround at b[0])"),
+     ("joints[3]", "PinToGround", "b[0]")),
 ])
 @pytest.mark.parametrize("engine", list(ENGINES))
 def test_redundant_joints_are_refused_alike_by_every_engine(joints, named, engine):
-    with pytest.raises(ValueError, match="redundant joints") as info:
+    with raises(BadInput, "redundant", *named):
         simulate(Mechanism(beams=TWO, joints=joints), engine, t_end=0.01)
-    assert named in str(info.value)
 
 
 def test_a_chord_whose_ends_are_one_node_is_bad_input(in_tmp, capsys):
     text = SLIDER_CRANK.replace('start = { beam = "rod", index = 0 }\nend = { beam = "rod", index = -1 }',
                                 'start = { beam = "rod", index = 0 }\nend = { beam = "crank", index = -1 }')
     line = _error(in_tmp, capsys, text)
-    assert "outputs[2] (ChordDeflection): start and end are at one place" in line
-    with pytest.raises(ValueError, match="one place"):
+    assert_names(line, "m.toml", "outputs[2]", "ChordDeflection", "start", "end")
+    with raises(BadInput, "ChordDeflection", "start", "end"):
         Mechanism(beams=TWO, outputs=(ChordDeflection("d", NodeRef("a", 1), NodeRef("a", 1), NodeRef("a", 0)),))
