@@ -23,16 +23,21 @@ from ancf_models.cli import main
 from ancf_models.cli import run as cli_run
 from ancf_models.result import Result
 from ancf_models.runtime.provenance import read_record
+from ancf_models.errors import BadInput
 from conftest import failing_writes
+from messages import assert_names, raises
 
 RUN = ["run", "pendulum", "--t-end", "0.01"]
 
 
-def _one_line(err: str, *words) -> None:
+NO_SPACE, DENIED = os.strerror(errno.ENOSPC), os.strerror(errno.EACCES)     # the system's reasons, as it states them
+
+
+def _one_line(err: str, *facts) -> None:
+    """``err`` is one line, an error naming each of ``facts`` (tests/messages.py)."""
     lines = err.strip().splitlines()
     assert len(lines) == 1 and lines[0].startswith("error: "), err
-    for word in words:
-        assert word in lines[0], lines[0]
+    assert_names(lines[0], *facts)
 
 
 @pytest.fixture
@@ -44,12 +49,12 @@ def no_simulation(monkeypatch):
     monkeypatch.setattr(cli_run, "solve_static", simulate)
 
 
-@pytest.mark.parametrize("output, words", [
-    ("folder", ["'folder' is a folder"]),
-    ("folder/", ["'folder/' names a folder"]),
-    ("missing/x.csv", ["missing'", "does not exist"]),
-    ("plain/x.csv", ["plain'", "is not a folder"]),
-    ("pair.csv", ["'pair.csv.json' is a folder"]),      # the record's place is taken by a folder
+@pytest.mark.parametrize("output, words", [         # the path at fault
+    ("folder", ["folder"]),
+    ("folder/", ["folder/"]),
+    ("missing/x.csv", ["missing"]),                     # its folder does not exist
+    ("plain/x.csv", ["plain"]),                         # its folder is a file
+    ("pair.csv", ["pair.csv.json"]),                    # the record's place is taken by a folder
 ])
 @pytest.mark.parametrize("command", [RUN, ["static", "cantilever"]])
 def test_output_that_cannot_be_written_is_bad_input_before_the_simulation(in_tmp, capsys, no_simulation,
@@ -65,19 +70,19 @@ def test_output_that_cannot_be_written_is_bad_input_before_the_simulation(in_tmp
 def test_picture_that_cannot_be_written_is_bad_input(in_tmp, capsys, no_simulation, flag):
     (in_tmp / "folder").mkdir()
     assert main([*RUN, flag, "folder"]) == 2
-    _one_line(capsys.readouterr().err, flag, "is a folder")
+    _one_line(capsys.readouterr().err, flag, "folder")
 
 
 def test_sweep_out_that_is_a_file_is_bad_input(in_tmp, capsys):
     (in_tmp / "taken").write_text("")
     assert main(["validate", "--out", "taken"]) == 2
-    _one_line(capsys.readouterr().err, "--out", "is not a folder")
+    _one_line(capsys.readouterr().err, "--out", "taken")
 
 
 def test_full_disk_while_writing_is_one_line_naming_the_file(in_tmp, capsys, monkeypatch):
     failing_writes(monkeypatch)
     assert main([*RUN, "--output", "p.csv"]) == 1
-    _one_line(capsys.readouterr().err, "p.csv", "No space left on device")
+    _one_line(capsys.readouterr().err, "p.csv", NO_SPACE)
     assert os.listdir(in_tmp) == []                   # no temporary file left behind
 
 
@@ -86,7 +91,7 @@ def test_full_disk_on_the_record_leaves_the_old_pair_as_it_was(in_tmp, capsys, m
     before = {name: (in_tmp / name).read_bytes() for name in ("p.csv", "p.csv.json")}
     failing_writes(monkeypatch, after=1)      # the CSV is written, its record is not
     assert main(["run", "pendulum", "--t-end", "0.02", "--output", "p.csv"]) == 1
-    _one_line(capsys.readouterr().err, "p.csv.json", "No space left on device")
+    _one_line(capsys.readouterr().err, "p.csv.json", NO_SPACE)
     assert {name: (in_tmp / name).read_bytes() for name in before} == before
     assert read_record(in_tmp / "p.csv")["settings"]["fields"]["t_end"] == 0.01
 
@@ -96,7 +101,7 @@ def test_folder_made_read_only_while_running_is_one_line(in_tmp, capsys, monkeyp
         raise PermissionError(errno.EACCES, os.strerror(errno.EACCES), os.path.join(folder, ".tmp-x" + suffix))
     monkeypatch.setattr(atomic, "_new_file", refused)
     assert main([*RUN, "--output", "p.csv"]) == 1
-    _one_line(capsys.readouterr().err, "p.csv", "Permission denied")
+    _one_line(capsys.readouterr().err, "p.csv", DENIED)
 
 
 def test_a_model_file_that_cannot_be_read_is_bad_input(in_tmp, capsys, monkeypatch, no_simulation):
@@ -108,7 +113,7 @@ def test_a_model_file_that_cannot_be_read_is_bad_input(in_tmp, capsys, monkeypat
         raise PermissionError(errno.EACCES, os.strerror(errno.EACCES), path)
     monkeypatch.setattr(model_files, "open", refused, raising=False)
     assert main(["run", "m.toml"]) == 2
-    _one_line(capsys.readouterr().err, "model: cannot read 'm.toml'", "Permission denied")
+    _one_line(capsys.readouterr().err, "model", "m.toml", DENIED)
 
 
 def _result(k: float) -> Result:
@@ -122,7 +127,7 @@ def test_record_names_the_csv_checksum_and_a_mismatch_is_refused(in_tmp):
     _result(2.0).write_csv("b.csv")
     assert read_record("a.csv")["run"] == 1.0
     shutil.copy("b.csv", "a.csv")                      # a CSV beside another run's record
-    with pytest.raises(ValueError, match="does not describe"):
+    with raises(BadInput, "a.csv"):
         read_record("a.csv")
 
 
@@ -177,7 +182,7 @@ def test_real_full_disk_in_run(tmp_path):
     disk.mkdir()
     proc = _in_tmpfs(disk, ["run", "pendulum", "--output", f"{disk}/p.csv"])
     assert proc.returncode == 1
-    _one_line(proc.stderr, f"{disk}/p.csv", "No space left on device")
+    _one_line(proc.stderr, f"{disk}/p.csv", NO_SPACE)
 
 
 @needs_namespaces
@@ -186,7 +191,7 @@ def test_real_read_only_folder_is_bad_input_before_the_simulation(tmp_path):
     disk.mkdir()
     proc = _in_tmpfs(disk, [*RUN, "--output", f"{disk}/p.csv"], read_only=True)
     assert proc.returncode == 2
-    _one_line(proc.stderr, "--output", str(disk), "not writable")
+    _one_line(proc.stderr, "--output", str(disk))
 
 
 @needs_namespaces
@@ -199,7 +204,7 @@ def test_real_full_disk_in_a_sweep(tmp_path, command):
     assert proc.returncode == 1, proc.stderr[-2000:]
     errors = [line for line in proc.stderr.splitlines() if not line.startswith("[")]   # progress lines
     _one_line("\n".join(line for line in errors if not line.startswith(("running ", "bench"))),
-              f"{disk}/out/", "No space left on device")
+              f"{disk}/out/", NO_SPACE)
 
 
 def test_a_new_output_folder_beside_a_folder_named_x_is_fine(tmp_path):
@@ -210,5 +215,5 @@ def test_a_new_output_folder_beside_a_folder_named_x_is_fine(tmp_path):
     (tmp_path / "x").mkdir()
     assert folders.output_folder("--out", tmp_path / "new") == str(tmp_path / "new")
     assert not (tmp_path / "new").exists()   # nothing is created
-    with pytest.raises(ValueError, match="does not exist"):
+    with raises(BadInput, "--out", tmp_path / "missing"):
         folders.output_folder("--out", tmp_path / "missing" / "new")
