@@ -21,9 +21,9 @@ import ancf_models.runtime.atomic as atomic
 from ancf_models import Pendulum
 from ancf_models.cli import main
 from ancf_models.cli import run as cli_run
+from ancf_models.errors import BadInput
 from ancf_models.result import Result
 from ancf_models.runtime.provenance import read_record
-from ancf_models.errors import BadInput
 from conftest import failing_writes
 from messages import assert_names, raises
 

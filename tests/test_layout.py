@@ -9,9 +9,11 @@ import pytest
 
 from ancf_models import Constant, Mechanism, NodeRef, Pendulum, PointForce
 from ancf_models.engines import ENGINES
+from ancf_models.errors import BadInput
 from ancf_models.model.laws import LAWS
 from ancf_models.model.mechanism import JOINTS, LOADS
 from ancf_models.model.outputs import OUTPUTS
+from messages import raises
 
 ROOT = pathlib.Path(__file__).resolve().parent.parent
 PACKAGES = ("ancf_models", "reference_solver")
@@ -213,23 +215,17 @@ def test_no_module_is_over_500_lines():
 
 
 # ---------------------------------------------------------------- what a Mechanism holds
-def _names(types) -> str:
-    return ", ".join(t.__name__ for t in types)
-
-
 @pytest.mark.parametrize("field, allowed", [("joints", JOINTS), ("loads", LOADS), ("outputs", OUTPUTS)])
 def test_mechanism_rejects_objects_of_unknown_type(field, allowed):
     mech = Pendulum().mechanism()
     items = getattr(mech, field)
-    with pytest.raises(ValueError) as error:
+    with raises(BadInput, f"{field}[{len(items)}]", *(t.__name__ for t in allowed), "str"):
         Mechanism(**{**{f: getattr(mech, f) for f in ("beams", "joints", "loads", "gravity", "outputs")},
                      field: (*items, "pin")})
-    assert str(error.value) == f"{field}[{len(items)}] must be one of {_names(allowed)}, got str"
 
 
 def test_mechanism_rejects_a_load_law_of_unknown_type():
     mech = Pendulum().mechanism()
-    with pytest.raises(ValueError) as error:
+    with raises(BadInput, "PointForce.law", *(t.__name__ for t in LAWS), "function"):
         Mechanism(beams=mech.beams, loads=(PointForce(NodeRef("beam", -1), (0.0, 1.0), lambda t: 1.0),))
-    assert str(error.value) == f"PointForce.law must be one of {_names(LAWS)}, got function"
     assert Mechanism(beams=mech.beams, loads=(PointForce(NodeRef("beam", -1), (0.0, 1.0), Constant(2.0)),))

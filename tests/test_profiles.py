@@ -17,10 +17,12 @@ from ancf_models.engines import (
 )
 from ancf_models.engines.profile import EngineProfile, StressIntegrator, Target, step_family
 from ancf_models.engines.reference_engine import ReferenceEngine
+from ancf_models.errors import BadInput
 from ancf_models.problems.cases import CASES
 from ancf_models.studies import bench, stress, validate
 from ancf_models.studies.stress.plan import element_options, integrators
 from conftest import WITH_PLUGIN
+from messages import raises
 
 
 class Profileless(ReferenceEngine):
@@ -55,8 +57,7 @@ def test_bench_families_are_unique_over_the_engines():
     lambda: validate.engines((Profileless,)),
 ])
 def test_an_engine_without_a_profile_is_refused(study):
-    with pytest.raises(ValueError, match="engine 'profileless' has no profile: Profileless.profile must be an "
-                                         "EngineProfile"):
+    with raises(BadInput, "profileless", "Profileless.profile", "EngineProfile"):
         study()
 
 
@@ -65,20 +66,19 @@ def test_validation_needs_tolerances_for_every_case():
         name = "untolerant"
         profile = dataclasses.replace(engine_profile("reference"), tolerances={"pendulum": {}})
 
-    with pytest.raises(ValueError, match="engine 'untolerant': its profile has no validation tolerances for the "
-                                         "case 'slider-crank-eq46'"):
+    with raises(BadInput, "untolerant", "tolerances", "slider-crank-eq46"):
         validate.engines((Untolerant,))
 
 
 def test_a_profile_is_checked_when_made():
     family = step_family("f GA", (1e-3,), (1e-3,))
-    with pytest.raises(ValueError, match="reference_family must be one of its bench families"):
+    with raises(BadInput, "reference_family", "g", "f GA"):
         EngineProfile(bench=(family,), reference_family="g", stress=(StressIntegrator("f"),), line_style="-")
-    with pytest.raises(ValueError, match="stress must hold at least one"):
+    with raises(BadInput, "stress", "StressIntegrator"):
         EngineProfile(bench=(family,), reference_family="f GA", stress=(), line_style="-")
-    with pytest.raises(ValueError, match="bench must hold at least one"):
+    with raises(BadInput, "bench", "BenchFamily"):
         EngineProfile(bench=(), reference_family="f GA", stress=(StressIntegrator("f"),), line_style="-")
-    with pytest.raises(ValueError, match="kind must be one of"):
+    with raises(BadInput, "kind", "speed", "overhead", "baseline", "same_step", "scaling"):
         Target("speed", "x", 1.0)
     assert Target("baseline", "b", 1.5).passes(1.6) and not Target("scaling", "s", 1.0).passes(1.1)
 
@@ -86,9 +86,9 @@ def test_a_profile_is_checked_when_made():
 def test_engines_by_name_or_by_class():
     assert engine_class(DEFAULT_ENGINE) is type(get_engine(DEFAULT_ENGINE))
     assert engine_class(Profileless) is Profileless and engine_name(Profileless) == "profileless"
-    with pytest.raises(ValueError, match="engine must be one of 'exudyn', 'reference', 'ffr'"):
+    with raises(BadInput, "engine", "fourth", *ENGINES):
         get_engine("fourth")
-    with pytest.raises(ValueError, match="Engine subclass"):
+    with raises(BadInput, "engine", "dict", "Engine"):
         get_engine(dict)
     # a class runs as its name would: the same numbers, reported under its own name
     here, named = simulate(Pendulum(), Profileless, t_end=0.05), simulate(Pendulum(), "reference", t_end=0.05)
