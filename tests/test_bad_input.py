@@ -1,6 +1,7 @@
 """Every bad input is rejected before any solver runs: a BadInput (a ValueError) from the API,
-its message naming the parameter and the offending value (tests/messages.py: facts, not wording); exit status 2, exactly one line on stderr, nothing on stdout and nothing written
-from the command line.  (Engine options and load laws of every engine:
+its message naming the parameter and the offending value (tests/messages.py: facts, not wording);
+exit status 2, exactly one line on stderr, nothing on stdout and nothing written from the command
+line.  (Engine options and load laws of every engine:
 tests/test_engine_contract.py; objects of unknown type in a mechanism: tests/test_layout.py.)"""
 import dataclasses
 import math
@@ -119,9 +120,11 @@ BAD_INPUTS = {
     "set unknown field": Bad(["run", "pendulum", "--set", "lenght=0.4"],
                              lambda: with_fields(Pendulum(), {"lenght": 0.4}), ("lenght", "length")),
     "set unknown beam field": Bad(["run", "slider-crank", "--set", "rod.lenght=0.3"],
-                                  lambda: with_fields(SliderCrank(), {"rod.lenght": 0.3}), ("rod.lenght", "rod.length")),
+                                  lambda: with_fields(SliderCrank(), {"rod.lenght": 0.3}),
+                                  ("rod.lenght", "rod.length")),
     "set unknown beam": Bad(["run", "slider-crank", "--set", "piston.length=1"],
-                            lambda: with_fields(SliderCrank(), {"piston.length": 1.0}), ("piston.length", "rod.length")),
+                            lambda: with_fields(SliderCrank(), {"piston.length": 1.0}),
+                            ("piston.length", "rod.length")),
     "set a text field": Bad(["run", "slider-crank", "--set", "moment=46"],
                             lambda: with_fields(SliderCrank(), {"moment": 46.0}), ("moment", "moment_amplitude")),
     "set word": Bad(["run", "pendulum", "--set", "elements=ten"], lambda: Pendulum(elements="ten"),
@@ -175,7 +178,8 @@ BAD_INPUTS = {
     "model misspelt": Bad(["run", "pendulun"], lambda: make_model("pendulun"),
                           ("model", "pendulun", "pendulum", "slider-crank")),
     "option misspelt": Bad(["run", "pendulum", "--option", "newton_residul=increment"],
-                           _run(options={"newton_residul": "increment"}), ("option", "newton_residul", "newton_residual")),
+                           _run(options={"newton_residul": "increment"}),
+                           ("option", "newton_residul", "newton_residual")),
     # output folders of the stress command
     "out in a missing folder": _stress_out("/no/such/folder/stress", "/no/such/folder"),
     "out in a read-only folder": _stress_out("/proc/sys/stress", "/proc/sys"),
