@@ -20,7 +20,9 @@ from ancf_models import (
 )
 from ancf_models.accuracy import adaptive, converged
 from ancf_models.accuracy.table import TABLE_COLUMNS, bounds, choose, read_table, settings_for_accuracy, table_case
+from ancf_models.errors import BadInput
 from ancf_models.settings import DEFAULT_STEP
+from messages import raises
 
 OUTPUTS = ("angle", "tip_deflection")
 
@@ -57,7 +59,7 @@ def test_accuracy_picks_the_cheapest_setting_that_meets_it():
     assert pick(5e-5)[2]["chosen"] == "slow"
     _, kwargs, info = pick({"angle": 3.5e-3})       # absolute, in rad
     assert kwargs["step"] == 1e-3 and info["chosen"] == "middle" and not info["relative"]
-    with pytest.raises(ValueError, match="no measured exudyn setting of pendulum meets it.*bar is 1e-06"):
+    with raises(BadInput, "exudyn", "pendulum", 1e-7, 1e-6):    # the request and the converged bar it is under
         pick(1e-7)
     table = _table()
     table[2]["physical_bar:tip_deflection"] = 1.0     # the converged solution cannot vouch for "fine"
@@ -80,19 +82,19 @@ def test_the_table_answers_only_for_a_benchmark_s_problem():
 
 @pytest.mark.parametrize("accuracy", [0, -1e-3, math.nan, math.inf, True, "1e-3", {}, {"angle": -1.0}])
 def test_accuracy_rejects_bad_values(accuracy):
-    """A bad ``accuracy`` is a ValueError naming it, before anything runs."""
-    with pytest.raises(ValueError, match="accuracy"):
+    """A bad ``accuracy`` is a BadInput naming it, before anything runs."""
+    with raises(BadInput, "accuracy"):
         settings_for_accuracy(Pendulum(), accuracy, table=_table())
-    with pytest.raises(ValueError, match="accuracy"):
+    with raises(BadInput, "accuracy"):
         simulate(Pendulum(youngs_modulus=2e9), accuracy=accuracy)
 
 
 def test_accuracy_rejects_unknown_outputs_and_a_step():
-    with pytest.raises(ValueError, match="unknown output"):
+    with raises(BadInput, "output", "slider_x", "angle", "tip_deflection"):
         settings_for_accuracy(Pendulum(), {"slider_x": 1e-3}, table=_table())
-    with pytest.raises(ValueError, match="step"):
+    with raises(BadInput, "step", "accuracy"):
         simulate(Pendulum(), step=1e-3, accuracy=1e-2)
-    with pytest.raises(ValueError, match="t_end"):
+    with raises(BadInput, "t_end", "default_t_end"):
         simulate(Pendulum().mechanism(), accuracy=1e-2)   # a bare mechanism has no default span
 
 
@@ -152,7 +154,7 @@ def test_accuracy_1e_3_on_the_pendulum_is_refused_below_the_converged_bar():
         pytest.skip("no converged solution of the pendulum is shipped yet")
     solution = converged.load("pendulum")
     assert solution.bars["tip_deflection"].max() / solution.peak("tip_deflection") > 1e-3
-    with pytest.raises(ValueError, match="converged solution's error bar is 0.001"):
+    with raises(BadInput, "accuracy", 1e-3, "exudyn", "pendulum"):   # the request (1e-3, the bar too)
         simulate(Pendulum(), accuracy=1e-3)
 
 
@@ -194,7 +196,7 @@ def test_accuracy_says_when_it_cannot_within_the_cost_limit(monkeypatch):
     that run attached."""
     monkeypatch.setattr(adaptive, "COST_LIMIT", 3.0)
     spec = Pendulum(youngs_modulus=2e9, elements=2)      # changed parameters: no table answers
-    with pytest.raises(adaptive.AccuracyNotReached, match="not reached within the cost limit") as caught:
+    with raises(adaptive.AccuracyNotReached, 1e-9, "cost") as caught:
         simulate(spec, t_end=0.02, accuracy=1e-9)
     assert isinstance(caught.value, ValueError)
     assert caught.value.result.errors["outputs"]["angle"]["relative"] > 1e-9 and caught.value.tries

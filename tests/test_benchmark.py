@@ -15,12 +15,14 @@ from ancf_models.accuracy import converged, metrics
 from ancf_models.accuracy.table import TABLE, TABLE_COLUMNS, read_table
 from ancf_models.cli import main
 from ancf_models.engines import engine_profile
+from ancf_models.errors import BadInput, SimulationError
 from ancf_models.model.specification import mechanism_of
 from ancf_models.problems.cases import BENCHMARK_NAMES, case
 from ancf_models.reports.bench import format_summary, read_report, update_table
 from ancf_models.settings import DEFAULT_STEP
 from ancf_models.studies import bench as bm
 from ancf_models.studies.bench.analyse import QUICK_VERDICT
+from messages import raises
 
 #: The benchmarks the everyday tier's quick run measures (the full tier: every one).
 EVERYDAY_MODELS = ("pendulum",)
@@ -373,7 +375,7 @@ def test_write_table_replaces_only_the_engines_run(quick, tmp_path):
     assert [line for line in path.read_text().splitlines() if ",exudyn," in line] == \
         [line for line in shipped if ",exudyn," in line]
     path.write_text("benchmark,engine,step\npendulum,exudyn,0.001\n")   # another format
-    with pytest.raises(ValueError, match="columns"):
+    with raises(BadInput, path, "columns"):
         update_table(path, report["runs"], ("ffr",))
     update_table(path, report["runs"], ("exudyn", "ffr"))
     assert {r["engine"] for r in read_table(path)} == {"exudyn", "ffr"}
@@ -394,11 +396,11 @@ def test_explicit_solver_with_penalty_joints_follows_generalized_alpha():
     rk = simulate(spec, t_end=0.1, step=2e-5, sample=1e-3, options={"solver": "RK44"})
     assert rk.newton_iterations == 0 and rk.steps == 5000 and rk.info["penalty_stiffness"] > 0
     assert np.abs(rk["angle"] - ga["angle"]).max() < 1e-4
-    with pytest.raises(Exception, match="non-finite"):      # above the stability limit
+    with raises(SimulationError, "exudyn", "non-finite"):      # above the stability limit
         simulate(spec, t_end=0.1, step=1e-4, options={"solver": "RK44"})
-    with pytest.raises(ValueError, match="solver"):
+    with raises(BadInput, "solver", "nope", "RK44"):
         simulate(spec, t_end=0.1, options={"solver": "nope"})
-    with pytest.raises(ValueError, match="penalty_stiffness"):
+    with raises(BadInput, "penalty_stiffness", -1.0):
         simulate(spec, t_end=0.1, options={"solver": "RK44", "penalty_stiffness": -1.0})
 
 

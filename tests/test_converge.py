@@ -5,12 +5,14 @@ import pytest
 
 from ancf_models import Pendulum, SliderCrank, simulate
 from ancf_models.accuracy.converged import BAR, Converged, load
+from ancf_models.errors import BadInput
 from ancf_models.model.refine import refined
 from ancf_models.model.refs import NodeRef
 from ancf_models.problems.ladders import CONVERGE_NAMES, ConvergeCase, Ladder, converge_case
 from ancf_models.studies.converge import converge
 from ancf_models.studies.converge.analyse import SAFETY, SAFETY_ASYMPTOTIC, extrapolate, moving_max
 from ancf_models.studies.converge.richardson import PRECISION_FLOOR, agreement
+from messages import raises
 
 T = np.linspace(0.0, 1.0, 201)
 EXACT = np.sin(7.0 * T) * np.exp(-T)
@@ -94,17 +96,17 @@ def test_every_converge_case_builds():
     for name in CONVERGE_NAMES:
         entry = converge_case(name)
         assert isinstance(entry.ladder, Ladder) and entry.specification().mechanism().outputs
-    with pytest.raises(ValueError, match="case must be one of"):
+    with raises(BadInput, "case", "no-such-case", *CONVERGE_NAMES):
         converge_case("no-such-case")
 
 
 def test_ladders_refuse_what_is_not_a_ladder():
-    with pytest.raises(ValueError, match="meshes"):
+    with raises(BadInput, "meshes", "(1, 3)"):
         Ladder((1, 3))
-    with pytest.raises(ValueError, match="steps"):
+    with raises(BadInput, "steps", "(0.001, 0.0004)"):
         Ladder((1, 2), (1e-3, 4e-4))
     # a sample that is no whole multiple of a step is refused before any run starts
-    with pytest.raises(ValueError, match="converge case 'x': sample must be a whole multiple of step = 0.00016 s"):
+    with raises(BadInput, "x", "sample", 1e-3, "step", 1.6e-4):
         ConvergeCase("x", Pendulum(), Ladder((1, 2), (1.6e-4, 8e-5)), Ladder((1, 2), (1e-3, 5e-4)), t_end=1.0,
                      sample=1e-3)
 
@@ -133,7 +135,7 @@ def test_a_converged_file_reads_back_with_its_bars(tmp_path):
     assert header == ["time", "angle", BAR + "angle", "tip_deflection", BAR + "tip_deflection"]
     errors = solution.error_of(run)
     assert all(e["error"] == 0.0 and e["bar"] == pytest.approx(1e-6) for e in errors.values())
-    with pytest.raises(ValueError, match="no converged solution of 'nothing'"):
+    with raises(BadInput, "nothing"):
         load("nothing", tmp_path)
 
 
@@ -145,7 +147,7 @@ def test_interpolating_a_converged_solution_widens_its_bar(tmp_path):
     assert np.all(bars > 1e-6)
     on, bars_on = solution.at("angle", run.times)
     assert np.allclose(bars_on, 1e-6)
-    with pytest.raises(ValueError, match="within the converged solution's span"):
+    with raises(BadInput, 1.0, 0.05):          # the time asked for and the solution's end
         solution.at("angle", [0.0, 1.0])
 
 

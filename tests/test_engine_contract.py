@@ -40,6 +40,7 @@ from ancf_models import (
 )
 from ancf_models.accuracy import metrics
 from ancf_models.engines import get_engine
+from ancf_models.errors import BadInput
 from ancf_models.model.laws import evaluate
 from ancf_models.problems.exact import pinned_free_frequencies, rigid_pendulum_angle
 from ancf_models.problems.paper import Cantilever, paper_crank, paper_rod
@@ -55,6 +56,7 @@ from conftest import (
     reference_vector,
     step_orders,
 )
+from messages import raises
 
 
 # ---------------------------------------------------------------- the pendulum
@@ -343,16 +345,16 @@ def test_same_inputs_give_bit_identical_outputs(engine):
 
 # ---------------------------------------------------------------- bad input
 def test_unknown_option_is_rejected_naming_it(engine):
-    with pytest.raises(ValueError, match="no_such_option"):
+    with raises(BadInput, "no_such_option"):
         simulate(Pendulum(), engine, t_end=0.01, options={"no_such_option": 1})
-    with pytest.raises(ValueError, match="no_such_option"):
+    with raises(BadInput, "no_such_option"):
         solve_static(Cantilever(), engine, options={"no_such_option": 1})
 
 
 def test_static_solve_needs_constant_laws(engine):
     mech = Cantilever().mechanism()
     load = dataclasses.replace(mech.loads[0], law=ExponentialRise(1.0, 0.1))
-    with pytest.raises(ValueError, match="Constant"):
+    with raises(BadInput, "Constant", "ExponentialRise"):
         solve_static(dataclasses.replace(mech, loads=(load,)), engine)
 
 

@@ -3,11 +3,12 @@ back after Exudyn's own solve, and an Exudyn item added by the user changing the
 import sys
 
 import numpy as np
-import pytest
 
 from ancf_models import NodeRef, Pendulum, SliderCrank, simulate
 from ancf_models.engines.exudyn_engine import to_exudyn
+from ancf_models.errors import BadInput
 from ancf_models.problems.exact import rigid_pendulum_angle
+from messages import raises
 
 sys.path.insert(0, str(__import__("pathlib").Path(__file__).resolve().parent.parent / "examples"))
 from exudyn_handoff import tip_mass_pendulum  # noqa: E402
@@ -63,5 +64,5 @@ def test_a_jumping_law_needs_the_next_segment_set():
     handoff = to_exudyn(SliderCrank(moment="eq46"))
     handoff.set_segment(1.0)                 # after t_c the moment is the zero piece
     assert len(handoff.model.user_functions) == 1
-    with pytest.raises(ValueError, match="spec"):
+    with raises(BadInput, "spec", "Mechanism", "str"):
         to_exudyn("pendulum")

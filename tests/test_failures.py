@@ -5,7 +5,9 @@ run on the command line is one line and status 1; nothing is written half-way.
 (Each engine's own failures: tests/test_engine_contract.py and the engine's test file;
 bad input: tests/test_bad_input.py.)
 """
+import errno
 import json
+import os
 import subprocess
 import sys
 
@@ -14,9 +16,11 @@ import pytest
 
 from ancf_models import Pendulum, SimulationError, SliderCrank, simulate
 from ancf_models.engines.base import Engine, EngineRun
+from ancf_models.errors import BadInput
 from ancf_models.runtime.atomic import write_json
 from ancf_models.studies.sweeps import Case, run_tolerant
 from conftest import assert_loud, failing_writes
+from messages import raises
 
 
 def test_failed_cli_run_is_one_line_status_1_and_writes_nothing(in_tmp):
@@ -91,14 +95,14 @@ def test_no_result_with_nan_or_from_a_shortened_run(fake, monkeypatch, behaviour
 
 def test_velocities_need_an_engine_that_reports_them(fake, monkeypatch):
     monkeypatch.setattr(fake, "reports_velocities", False)
-    with pytest.raises(ValueError, match="velocities"):
+    with raises(BadInput, "velocities", "FakeEngine"):
         simulate(Pendulum(), fake, t_end=0.1, velocities=True)
 
 
 # ---------------------------------------------------------------- nothing half-written
 def test_a_failing_json_write_leaves_nothing(in_tmp, monkeypatch):
     failing_writes(monkeypatch)
-    with pytest.raises(OSError, match="No space") as info:
+    with raises(OSError, os.strerror(errno.ENOSPC)) as info:
         write_json(str(in_tmp / "stress.json"), {"a": 1})
     assert info.value.filename == str(in_tmp / "stress.json")     # named as the file, not its temporary
     assert list(in_tmp.iterdir()) == []

@@ -28,11 +28,12 @@ from ancf_models.cli import main
 from ancf_models.engines import get_engine
 from ancf_models.engines.ffr_engine.jacobian import iteration_matrix
 from ancf_models.engines.ffr_engine.run import build
-from ancf_models.errors import SimulationError
+from ancf_models.errors import BadInput, SimulationError
 from ancf_models.model.mechanism_files import read_model
 from ancf_models.problems.exact import rigid_pendulum_angle
 from ancf_models.studies.sweeps import Case, run_cases
 from conftest import STEEL, step_orders
+from messages import raises
 
 FOUR_BAR = "examples/four_bar.toml"
 
@@ -205,7 +206,7 @@ def test_a_soft_chain_says_it_is_outside_the_small_deformation_range():
 
 
 def test_a_run_that_fails_far_outside_the_range_says_so():
-    with pytest.raises(SimulationError, match="beyond the small-deformation range"):
+    with raises(SimulationError, "ffr", "small-deformation"):
         simulate(Pendulum(youngs_modulus=1e7), "ffr")
 
 
@@ -257,13 +258,14 @@ def test_four_bar_against_the_ancf_solution_converged_in_mesh_and_step():
     assert not ffr.info["small_deformation"]["within"]                                  # 0.28 rad
 
 
-@pytest.mark.parametrize("options, word", [
-    ({"modes": 0}, "modes"), ({"modes": 42}, "modes"), ({"modes": {"rodd": 2}}, "rodd"),
-    ({"stiffening": "nonlinear"}, "stiffening"), ({"max_newton_iterations": 0}, "max_newton_iterations"),
+@pytest.mark.parametrize("options, facts", [
+    ({"modes": 0}, ("modes", 0)), ({"modes": 42}, ("modes", 42)), ({"modes": {"rodd": 2}}, ("modes", "rodd")),
+    ({"stiffening": "nonlinear"}, ("stiffening", "nonlinear")),
+    ({"max_newton_iterations": 0}, ("max_newton_iterations", 0)),
 ])
-def test_bad_options_are_rejected_before_solving(options, word):
+def test_bad_options_are_rejected_before_solving(options, facts):
     spec = Pendulum() if "rodd" not in str(options) else SliderCrank()
-    with pytest.raises(ValueError, match=word):
+    with raises(BadInput, *facts):
         simulate(spec, "ffr", t_end=0.01, options=options)
 
 

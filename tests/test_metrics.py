@@ -6,6 +6,8 @@ import pytest
 
 from ancf_models import Pendulum, simulate
 from ancf_models.accuracy import metrics
+from ancf_models.errors import BadInput
+from messages import raises
 
 
 class _Run(dict):
@@ -21,7 +23,7 @@ def test_gravity_energy_of_a_hanging_beam():
 
 
 def test_energies_need_velocities():
-    with pytest.raises(ValueError, match="velocities"):
+    with raises(BadInput, "velocities"):
         metrics.energies(Pendulum().mechanism(), simulate(Pendulum(), t_end=0.01))
 
 

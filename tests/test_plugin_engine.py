@@ -11,8 +11,10 @@ import pytest
 
 from ancf_models import Pendulum, simulate
 from ancf_models.engines import ENGINES, engine_class, engine_profile, registered_engines
+from ancf_models.errors import BadInput
 from ancf_models.problems.cases import CASE_NAMES
 from conftest import PLUGIN_ENGINES
+from messages import raises
 
 
 def test_the_plugin_registers_through_the_entry_point_group(plugin):
@@ -23,7 +25,7 @@ def test_the_plugin_registers_through_the_entry_point_group(plugin):
 
 def test_without_the_plugin_its_engine_is_unknown():
     assert "twin" not in registered_engines()
-    with pytest.raises(ValueError, match="engine must be one of"):
+    with raises(BadInput, "engine", "twin", *ENGINES):
         engine_class("twin")
 
 

@@ -24,9 +24,11 @@ from ancf_models import (
     simulate,
 )
 from ancf_models.engines.reference_engine.describe import describe, integration, time_law
+from ancf_models.errors import BadInput
 from ancf_models.model.laws import evaluate
 from ancf_models.settings import RunSettings
-from reference_solver import System, integrate
+from messages import raises
+from reference_solver import InvalidInput, System, integrate
 from reference_solver.linear import natural_modes
 from reference_solver.residual import Residual
 
@@ -71,9 +73,9 @@ def test_natural_modes_leave_out_ghosts_and_keep_the_rigid_mode():
 
 
 def test_describe_and_system_reject_what_is_not_a_mechanism_or_a_problem():
-    with pytest.raises(ValueError, match="mechanism must be a Mechanism"):
+    with raises(ValueError, "mechanism", "Mechanism", "str"):      # the engine's own description: internal
         describe("pendulum")
-    with pytest.raises(ValueError, match="problem must be a Problem"):
+    with raises(InvalidInput, "problem", "Problem", "Mechanism"):  # the reference solver's own bad input
         System(Pendulum().mechanism())
 
 
@@ -164,5 +166,5 @@ def test_bdf_is_refused_with_its_reason():
     """solve_ivp's BDF reports success with a wrong answer on this system: the engine refuses it."""
     from ancf_models import Pendulum, simulate
 
-    with pytest.raises(ValueError, match="BDF.*wrong answer"):
+    with raises(BadInput, "method", "BDF"):
         simulate(Pendulum(elements=2), "reference", t_end=0.01, options={"method": "BDF"})

@@ -22,9 +22,11 @@ from ancf_models import (
     simulate,
 )
 from ancf_models.accuracy import metrics
+from ancf_models.errors import BadInput
 from ancf_models.model.laws import SpinUpRamp, breakpoints, evaluate, piece_at
 from ancf_models.problems.exact import spinning_bar_tip_stretch, spinning_cantilever_frequency
 from ancf_models.studies.sweeps import Case, run_cases
+from messages import raises
 
 ANCF_ENGINES = ("exudyn", "reference")
 
@@ -54,16 +56,16 @@ def test_spin_up_law_is_smooth_at_its_end_and_rigid_without_a_ramp():
 
 
 def test_driven_clamp_and_initial_motion_are_checked():
-    with pytest.raises(ValueError, match="angle must be 0 at t = 0"):
+    with raises(BadInput, "angle", 0, 0.1):
         Clamp(NodeRef("beam", 0), angle=Linear(1.0, 0.1))
-    with pytest.raises(ValueError, match="angle"):
+    with raises(BadInput, "Clamp.angle", "Constant", "float"):
         Clamp(NodeRef("beam", 0), angle=1.0)
     mech = SpinUpBeam(spin_up_time=0.0).mechanism()
-    with pytest.raises(ValueError, match="initial motion does not fit joints"):
+    with raises(BadInput, "initial motion", "joints[0]"):
         dataclasses.replace(mech, initial_motion=RigidMotion(5.0))            # the hub turns at 6 rad/s
-    with pytest.raises(ValueError, match="initial motion does not fit joints"):
+    with raises(BadInput, "initial motion", "joints[0]"):
         dataclasses.replace(mech, initial_motion=RigidMotion(6.0, center=(1.0, 0.0)))
-    with pytest.raises(ValueError, match="spin_up_time"):
+    with raises(BadInput, "spin_up_time", -1.0):
         SpinUpBeam(spin_up_time=-1.0)
 
 

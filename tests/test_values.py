@@ -8,8 +8,10 @@ import pickle
 import pytest
 
 from ancf_models import AxialDisplacement, NodeRef, Pendulum, PinToGround, SliderCrank, TransverseDeflection
+from ancf_models.errors import BadInput
 from ancf_models.model.values import Value
 from ancf_models.problems.paper import paper_crank
+from messages import raises
 
 # every module that defines value types, so that Value.__subclasses__ sees them all
 for _module in ("ancf_models", "ancf_models.problems.cases", "ancf_models.model.mechanism_files", "ancf_models.studies.sweeps",
@@ -97,7 +99,7 @@ def test_immutable_after_init():
 def test_replace_pickle_copy_as_for_dataclasses():
     spec = SliderCrank(moment="eq46")
     assert dataclasses.replace(spec, moment="eq45") == SliderCrank()
-    with pytest.raises(ValueError, match="elements"):   # replace runs the checks again
+    with raises(BadInput, "elements", 0):   # replace runs the checks again
         dataclasses.replace(paper_crank(), elements=0)
     for value in (spec, Pendulum().mechanism(), PinToGround(NodeRef("beam", 0))):
         for other in (pickle.loads(pickle.dumps(value)), copy.deepcopy(value), copy.copy(value)):
