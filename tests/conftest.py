@@ -15,6 +15,7 @@ from ancf_models.accuracy import metrics
 from ancf_models.engines import ENGINES, engine_status, registered_engines
 from ancf_models.errors import SimulationError
 from ancf_models.studies.sweeps import Case, run_cases
+from messages import assert_names
 
 #: A folder holding an engine from outside the package (``ancf_twin_engine``, the reference engine
 #: under the name ``twin``) and the metadata that registers it in the entry-point group
@@ -108,7 +109,8 @@ def in_tmp(tmp_path, monkeypatch):
 def assert_loud(error: SimulationError, engine: str, before: float, *words):
     """The error names the engine, a time reached in [0, before] and a one-line cause with ``words``."""
     assert error.engine == engine and 0.0 <= error.time <= before, (error.engine, error.time)
-    assert "\n" not in str(error) and str(error).startswith(f"{engine} engine failed at t = ")
+    assert "\n" not in str(error), str(error)
+    assert_names(error, engine, error.time)                   # the message states the engine and the time
     for word in words:
         assert word in error.cause, error.cause
 

@@ -26,7 +26,7 @@ import re
 
 import pytest
 
-__all__ = ["assert_names", "names", "raises"]
+__all__ = ["assert_names", "names", "numbers", "raises"]
 
 _QUOTES = "'\"`"
 _WORD = "A-Za-z0-9_"
@@ -35,8 +35,9 @@ _NUMBER = re.compile(rf"(?<![{_WORD}.])[-+]?(?:(?:\d+(?:\.\d+)?|\.\d+)(?:[eE][-+
                      re.IGNORECASE)
 
 
-def _numbers(message: str) -> list[float]:
-    found = []
+def numbers(message) -> list[float]:
+    """The numbers that ``message`` (a string or an exception) states, in order, however written."""
+    message, found = str(message), []
     for token in _NUMBER.findall(message):
         try:
             found.append(float(token))
@@ -67,7 +68,7 @@ def names(message, fact) -> bool:
     """Whether ``message`` (a string or an exception) holds ``fact`` as a token."""
     message = str(message)
     if isinstance(fact, (int, float)) and not isinstance(fact, bool):
-        return any(_same_number(float(fact), found) for found in _numbers(message))
+        return any(_same_number(float(fact), found) for found in numbers(message))
     return _text_pattern(str(fact)).search(message) is not None
 
 

@@ -9,6 +9,7 @@ import numpy as np
 import pytest
 
 from ancf_models.cli import main
+from messages import assert_names
 
 
 def _read(path):
@@ -144,7 +145,8 @@ def test_negative_step_is_a_value_refused_as_bad_input(capsys):
     """``--step -1e-3`` parses as a number and is refused before anything runs, naming the step."""
     assert main(["run", "pendulum", "--step", "-1e-3"]) == 2
     err = capsys.readouterr().err
-    assert err.startswith("error: step must be") and "-0.001" in err and "expected one argument" not in err
+    assert err.startswith("error: ") and "expected one argument" not in err, err     # not argparse's refusal
+    assert_names(err, "step", -0.001)
 
 
 def test_run_says_what_it_wrote(in_tmp, capsys):

@@ -12,7 +12,7 @@ from ancf_models.problems.ladders import CONVERGE_NAMES, ConvergeCase, Ladder, c
 from ancf_models.studies.converge import converge
 from ancf_models.studies.converge.analyse import SAFETY, SAFETY_ASYMPTOTIC, extrapolate, moving_max
 from ancf_models.studies.converge.richardson import PRECISION_FLOOR, agreement
-from messages import raises
+from messages import assert_names, raises
 
 T = np.linspace(0.0, 1.0, 201)
 EXACT = np.sin(7.0 * T) * np.exp(-T)
@@ -170,7 +170,7 @@ def test_score_reports_zero_on_the_converged_file_and_names_extra_columns(tmp_pa
     assert out.count("0.000e+00") == 2 and "ignored: extra" in out
     history.write_text("time,angle\n0,1\n0,2\n")
     assert main(["score", str(history), "--case", "pendulum"]) == 2
-    assert "must increase" in capsys.readouterr().err
+    assert_names(capsys.readouterr().err, history, "time")       # the file and its column of times
 
 
 def test_docs_give_the_values_of_every_shipped_converged_solution():
@@ -199,7 +199,8 @@ def test_the_converged_command_prints_values_with_bars(capsys):
                                                            rel=1e-6)
         assert float(peak.split(" ± ")[1]) > 0
     assert main(["converged", "no-such-case"]) == 2
-    assert "no converged solution is shipped for no-such-case" in capsys.readouterr().err
+    from ancf_models.accuracy.converged import names
+    assert_names(capsys.readouterr().err, "case", "no-such-case", *names())     # the case and the shipped ones
 
 
 @pytest.mark.slow

@@ -20,7 +20,7 @@ from ancf_models.errors import BadInput
 from ancf_models.runtime.atomic import write_json
 from ancf_models.studies.sweeps import Case, run_tolerant
 from conftest import assert_loud, failing_writes
-from messages import raises
+from messages import assert_names, numbers, raises
 
 
 def test_failed_cli_run_is_one_line_status_1_and_writes_nothing(in_tmp):
@@ -28,7 +28,9 @@ def test_failed_cli_run_is_one_line_status_1_and_writes_nothing(in_tmp):
     proc = subprocess.run([sys.executable, "-m", "ancf_models", "run", "slider-crank", "--moment", "eq46",
                            "--step", "5e-3", "--sample", "1e-2", "--output", "s.csv"], capture_output=True, text=True, timeout=120)
     assert proc.returncode == 1 and proc.stdout == ""
-    assert len(proc.stderr.splitlines()) == 1 and proc.stderr.startswith("error: exudyn engine failed at t = 0.")
+    assert len(proc.stderr.splitlines()) == 1 and proc.stderr.startswith("error: "), proc.stderr
+    assert_names(proc.stderr, "exudyn")                       # the engine, and the time just after t_c = 0.7 s
+    assert any(0.7 < t < 1.0 for t in numbers(proc.stderr)), proc.stderr
     assert list(in_tmp.iterdir()) == []
 
 

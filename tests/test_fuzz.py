@@ -24,9 +24,11 @@ from hypothesis import strategies as st
 
 from ancf_models import Pendulum, SimulationError, SliderCrank, simulate
 from ancf_models.cli import main
+from ancf_models.errors import BadInput
 from ancf_models.model.input_limits import MAX_ELEMENTS
 from ancf_models.model.mechanism_files import load_model, model_text, toml_lines
 from ancf_models.problems.kane import SpinUpBeam
+from messages import names
 
 FOUR_BAR = os.path.join(os.path.dirname(__file__), os.pardir, "examples", "four_bar.toml")
 ENGINES = ("exudyn", "reference", "ffr")
@@ -177,7 +179,7 @@ def _check_command(argv, folder, kind):
     if status:
         assert len(lines) == 1 and lines[0].startswith("error: ") and len(lines[0]) < 1000, lines
         if status == 1:
-            assert "engine failed" in lines[0], lines
+            assert any(names(lines[0], engine) for engine in ENGINES), lines     # the engine that failed
     else:
         data = np.loadtxt(os.path.join(folder, "out.csv"), delimiter=",", skiprows=1, ndmin=2)
         assert np.all(np.isfinite(data))
@@ -286,7 +288,7 @@ def _generated(data, engine):
     start = time.perf_counter()
     try:
         result = simulate(mechanism, engine, t_end=0.01, sample=5e-3)
-    except (ValueError, SimulationError) as error:
+    except (BadInput, SimulationError) as error:          # any other ValueError is a bug, not bad input
         COUNTS[f"generated mechanisms, Python API: {type(error).__name__}"] += 1
         assert "\n" not in str(error)
         return

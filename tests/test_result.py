@@ -6,6 +6,7 @@ import numpy as np
 import pytest
 
 from ancf_models import Pendulum, simulate
+from messages import raises
 
 
 @pytest.fixture(scope="module")
@@ -19,12 +20,12 @@ def test_a_result_cannot_be_changed(result):
     with pytest.raises(dataclasses.FrozenInstanceError):
         result.extra = 1
     for array in (result.times, result["angle"], *result.coordinates.values(), *result.velocities.values()):
-        with pytest.raises(ValueError, match="read-only"):
+        with raises(ValueError, "read-only"):                 # NumPy's read-only arrays
             array[0] = 1.0
     for table in (result.outputs, result.units, result.coordinates, result.velocities, result.info, result.run):
-        with pytest.raises(TypeError, match="cannot be changed"):
+        with raises(TypeError, "Result"):
             table["new"] = 1
-        with pytest.raises(TypeError, match="cannot be changed"):
+        with raises(TypeError, "Result"):
             table.update({"new": 1})
     with pytest.raises(AttributeError):
         result.run["outputs"].append("x")        # lists are kept as tuples
@@ -39,9 +40,9 @@ def test_a_new_result_where_something_is_added(result):
 def test_a_result_pickles_and_stays_unchangeable(result):
     copy = pickle.loads(pickle.dumps(result))
     assert np.array_equal(copy["angle"], result["angle"]) and copy.run["specification"] == Pendulum(elements=2)
-    with pytest.raises(TypeError, match="cannot be changed"):
+    with raises(TypeError, "Result"):
         copy.info["new"] = 1
-    with pytest.raises(ValueError, match="read-only"):
+    with raises(ValueError, "read-only"):
         copy.times[0] = 1.0
 
 

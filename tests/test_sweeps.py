@@ -13,6 +13,7 @@ from ancf_models.errors import SimulationError
 from ancf_models.runtime.interrupts import Interrupted
 from ancf_models.studies.sweeps import POLL, WORKER_DIED, Case, Journal, run_case, run_cases, run_tolerant, sweep
 from conftest import clamped_beam
+from messages import assert_names, names, raises
 
 
 class Killer(Specification):
@@ -63,7 +64,8 @@ def test_a_failed_simulation_in_a_worker_reaches_the_caller_as_itself():
     overflowing = clamped_beam(beam, [PointForce(NodeRef("beam", -1), (1e308, 0.0), Constant(10.0))])
     failing = Case(overflowing, settings={"t_end": 0.01, "step": 1e-3}, label="failing")
     pairs = sweep(run_case, [failing, *_cases(2)])
-    assert type(pairs[0][1]) is SimulationError and "failed at t = " in str(pairs[0][1])
+    assert type(pairs[0][1]) is SimulationError
+    assert_names(pairs[0][1], pairs[0][1].engine, pairs[0][1].time)
     assert all(error is None for _, error in pairs[1:])
     error = SimulationError("exudyn", 0.5, "SolverError: x")
     again = pickle.loads(pickle.dumps(error))
@@ -72,9 +74,9 @@ def test_a_failed_simulation_in_a_worker_reaches_the_caller_as_itself():
 
 def test_run_cases_reports_the_dead_worker_as_its_case_failing():
     """run_cases raises a SimulationError naming the case whose worker died."""
-    with pytest.raises(SimulationError, match=WORKER_DIED) as info:
+    with raises(SimulationError, "killer") as info:            # the case whose worker died
         run_cases(_cases(2, killer_at=1))
-    assert "killer" in info.value.cause
+    assert WORKER_DIED in info.value.cause
 
 
 @pytest.mark.parametrize("signum", [signal.SIGINT, signal.SIGTERM], ids=["SIGINT", "SIGTERM"])
@@ -151,9 +153,12 @@ def test_the_command_line_resumes_a_sweep(tmp_path, capsys):
     out.mkdir()
     (out / JOURNAL).write_bytes(MAGIC + b"\0\0\0\x09torn")
     assert main(["stress", "--quick", "--engine", "reference", "--out", str(out), "--resume"]) == 0
-    assert "0 finished case(s)" in capsys.readouterr().err and not (out / JOURNAL).exists()
+    assert_names(capsys.readouterr().err, "--resume", 0, out / JOURNAL)       # none finished, in that journal
+    assert not (out / JOURNAL).exists()
     journal_of(argparse.Namespace(out=str(out), resume=True))
-    assert "no unfinished run" in capsys.readouterr().err
+    err = capsys.readouterr().err
+    assert_names(err, "--resume", out, JOURNAL)                # no journal in that folder
+    assert not names(err, out / JOURNAL), err                   # which is not there
 
 
 @pytest.fixture(scope="module")

@@ -70,7 +70,7 @@ def test_repr_eq_hash_as_a_frozen_dataclass(cls):
     try:
         expected = hash(mirror)
     except TypeError as error:   # a dict-valued field: unhashable, as the dataclass is
-        with pytest.raises(TypeError, match=str(error).split("'")[1]):
+        with raises(TypeError, str(error).split("'")[1]):       # the unhashable type named
             hash(value)
     else:
         assert hash(value) == expected
@@ -87,11 +87,11 @@ def test_equality_compares_fields_and_class():
 
 def test_immutable_after_init():
     beam = paper_crank()
-    with pytest.raises(dataclasses.FrozenInstanceError, match="'elements'"):
+    with raises(dataclasses.FrozenInstanceError, "elements"):
         beam.elements = 3
-    with pytest.raises(dataclasses.FrozenInstanceError, match="'extra'"):
+    with raises(dataclasses.FrozenInstanceError, "extra"):
         beam.extra = 1
-    with pytest.raises(dataclasses.FrozenInstanceError, match="'elements'"):
+    with raises(dataclasses.FrozenInstanceError, "elements"):
         del beam.elements
     assert beam == paper_crank()
 
