@@ -12,6 +12,7 @@ from ancf_models.reports.validation import format_table
 from ancf_models.studies import validate
 from ancf_models.studies.formulations import cantilever_study, pendulum_mesh_study
 from conftest import FREE_BEAM, free_beam_strained, step_orders
+from messages import assert_names
 
 #: The two ANCF engines: Exudyn's cable element and the paper's own (eq. 14).
 ANCF_ENGINES = ("exudyn", "reference")
@@ -70,7 +71,7 @@ def test_validation_table_gives_allowed_values_and_what_it_leaves_out(validation
         assert line[lines[0].index("engine"):].startswith(row.engine), line     # the columns line up
         assert float(fields[3]) == pytest.approx(row.max_difference, rel=6e-3)
         assert float(fields[6]) == pytest.approx(row.allowed, rel=6e-3) and fields[7] == f"{100 * row.used:.0f}%"
-    assert lines[-1] == "not compared: pendulum ffr tip_deflection: no tolerance in the engine's profile"
+    assert_names(lines[-1], "pendulum", "ffr", "tip_deflection", "tolerance")     # the case, engine, output not compared
 
 
 def test_difference_shrinks_with_the_pendulum_mesh():

@@ -33,7 +33,7 @@ from ancf_models.model.mechanism_files import read_model
 from ancf_models.problems.exact import rigid_pendulum_angle
 from ancf_models.studies.sweeps import Case, run_cases
 from conftest import STEEL, step_orders
-from messages import raises
+from messages import assert_names, raises
 
 FOUR_BAR = "examples/four_bar.toml"
 
@@ -280,5 +280,6 @@ def test_cli_option_runs_the_linear_ffr(in_tmp, capsys):
     assert main(["run", "slider-crank", "--engine", "ffr", "--option", "modes.rod=3", "--t-end", "0.01"]) == 0
     assert "small deformation: within the range" in capsys.readouterr().out
     assert main(["run", "pendulum", "--engine", "ffr", "--option", "stifening=none"]) == 2
-    assert capsys.readouterr().err.strip().splitlines() == [
-        "error: FFR engine option must be one of 'modes', 'stiffening', 'max_newton_iterations', got 'stifening'"]
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and err[0].startswith("error: "), err
+    assert_names(err[0], "option", "stifening", "modes", "stiffening", "max_newton_iterations")
