@@ -26,11 +26,22 @@ def _with_rigid_parts(case) -> bool:
 #: The cases with rigid parts are validated in the full tier (their exact-answer tests,
 #: tests/test_rigid_contract.py, run in the everyday tier on every engine).
 RIGID_CASES = tuple(c for c in CASES if _with_rigid_parts(c))
+#: The cases validated in the everyday tier: the pendulum and the slider-crank under eq. 45.  The
+#: slider-crank under eq. 46 (its jump: tests/test_ffr_engine.py, and the slider's dead centres of
+#: tests/test_engine_contract.py on every engine, in the everyday tier) and the spin-up beam
+#: (tests/test_spin_up_beam.py) are validated in the full tier, as are the cases with rigid parts.
+EVERYDAY_CASES = ("pendulum", "slider-crank-eq45")
+
+
+def _flexible_cases(config) -> tuple:
+    """The cases without rigid parts that the tier validates."""
+    full = config.getoption("--full")
+    return tuple(c for c in CASES if c not in RIGID_CASES and (full or c.name in EVERYDAY_CASES))
 
 
 @pytest.fixture(scope="module")
-def validation_runs():
-    return validate.measure(tuple(c for c in CASES if c not in RIGID_CASES))
+def validation_runs(request):
+    return validate.measure(_flexible_cases(request.config))
 
 
 @pytest.fixture(scope="module")
@@ -38,7 +49,8 @@ def rigid_validation_runs():
     return validate.measure(RIGID_CASES)
 
 
-@pytest.mark.parametrize("case", [pytest.param(c, id=c.name, marks=[pytest.mark.slow] if c in RIGID_CASES else [])
+@pytest.mark.parametrize("case", [pytest.param(c, id=c.name,
+                                               marks=[] if c.name in EVERYDAY_CASES else [pytest.mark.slow])
                                   for c in CASES])
 def test_engines_agree_on_the_named_cases(request, case):
     runs = request.getfixturevalue("rigid_validation_runs" if case in RIGID_CASES else "validation_runs")
@@ -71,7 +83,7 @@ def test_validation_table_gives_allowed_values_and_what_it_leaves_out(validation
         assert line[lines[0].index("engine"):].startswith(row.engine), line     # the columns line up
         assert float(fields[3]) == pytest.approx(row.max_difference, rel=6e-3)
         assert float(fields[6]) == pytest.approx(row.allowed, rel=6e-3) and fields[7] == f"{100 * row.used:.0f}%"
-    assert_names(lines[-1], "pendulum", "ffr", "tip_deflection", "tolerance")     # the case, engine, output not compared
+    assert_names(lines[-1], "pendulum", "ffr", "tip_deflection", "tolerance")     # the one not compared
 
 
 def test_difference_shrinks_with_the_pendulum_mesh():
