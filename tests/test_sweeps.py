@@ -1,6 +1,7 @@
 """Sweeps survive faults: a worker that dies costs only its own case; an interrupted sweep
 keeps what it finished and a resumed one repeats none of it; the same on a dask cluster."""
 import argparse
+import dataclasses
 import os
 import pickle
 import signal
@@ -142,12 +143,20 @@ def test_a_resumed_sweep_repeats_nothing_it_finished(tmp_path):
     _resume_repeats_nothing(tmp_path)
 
 
-def test_the_command_line_resumes_a_sweep(tmp_path, capsys):
+def test_the_command_line_resumes_a_sweep(tmp_path, capsys, monkeypatch):
     """``--resume`` continues from the journal in the --out folder (a torn one too, saying so), which
-    is gone once the command completes; with no journal there it says that it runs every case."""
+    is gone once the command completes; with no journal there it says that it runs every case.  The
+    sweep is ``stress --quick`` on a smaller plan (every study, shorter ladders; the quick plan itself:
+    tests/test_stress_command.py, full tier)."""
     from ancf_models.cli import main
     from ancf_models.cli.arguments import JOURNAL, journal_of
     from ancf_models.runtime.journal import MAGIC
+    from ancf_models.studies import stress
+
+    monkeypatch.setattr(stress, "QUICK", dataclasses.replace(
+        stress.QUICK, steps=(1e-2, 5e-2), explicit_steps=(1e-4,), elements=(1, 2), youngs_moduli=(1e13,),
+        energy_t_end=0.1, long_t_end=0.1, long_steps=(2e-3,), dead_centre_moments=(1e-2,), dead_start_t_end=0.05,
+        initial_angles=(0.5,)))
 
     out = tmp_path / "stress"
     out.mkdir()
