@@ -27,14 +27,21 @@ def pytest_addoption(parser):
                      help="the full tier: also run the tests marked slow (long studies, repeated stress tests)")
 
 
+def _slow(item) -> bool:
+    """Marked slow, or ``slow_on(engine, ...)`` and run on one of those engines (the ``engine`` fixture)."""
+    on = item.get_closest_marker("slow_on")
+    engine = getattr(item, "callspec", None) and item.callspec.params.get("engine")
+    return item.get_closest_marker("slow") is not None or (on is not None and engine in on.args)
+
+
 def pytest_collection_modifyitems(config, items):
-    """The everyday tier (no --full) deselects the tests marked slow."""
+    """The everyday tier (no --full) deselects the tests marked slow (or slow_on their engine)."""
     if config.getoption("--full"):
         return
-    slow = [item for item in items if item.get_closest_marker("slow")]
+    slow = [item for item in items if _slow(item)]
     if slow:
         config.hook.pytest_deselected(items=slow)
-        items[:] = [item for item in items if not item.get_closest_marker("slow")]
+        items[:] = [item for item in items if not _slow(item)]
 
 
 @contextlib.contextmanager

@@ -221,7 +221,8 @@ def test_cli_rejects_with_one_line_and_status_2(argv, facts, capsys, in_tmp):
 
 
 @pytest.mark.parametrize("argv, facts", [(["run", "pendulum", "--set", "area=-1"], ["area", -1, 0]),
-                                         (["stress", "--out", "/no/such/folder/x"], ["--out", "/no/such/folder"])])
+                                         pytest.param(["stress", "--out", "/no/such/folder/x"],
+                                                      ["--out", "/no/such/folder"], marks=pytest.mark.slow)])
 def test_bad_input_in_a_process_is_one_line_without_traceback(argv, facts):
     proc = subprocess.run([sys.executable, "-m", "ancf_models", *argv], capture_output=True, text=True, timeout=120)
     assert proc.returncode == 2 and proc.stdout == ""

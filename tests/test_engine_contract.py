@@ -72,7 +72,9 @@ def test_default_pendulum_falls_deflects_and_reports_every_sample(engine):
     assert 3e-3 < np.abs(result["tip_deflection"]).max() < 1e-2        # mm-scale, as in Fig. 5
 
 
-@pytest.mark.parametrize("step, bound", [(1e-3, 2e-4), (2.5e-4, 1e-4)])
+# at a quarter of the step (full tier): the error shrinks as the step does (in the everyday tier:
+# test_second_order_convergence, below)
+@pytest.mark.parametrize("step, bound", [(1e-3, 2e-4), pytest.param(2.5e-4, 1e-4, marks=pytest.mark.slow)])
 def test_stiff_pendulum_follows_the_rigid_pendulum(engine, step, bound):
     # E = 1e13: practically rigid.  Measured 1.01e-4 / 8.9e-5 at 1 ms, 4.6e-6 / 5.6e-6 at 0.25 ms.
     result = simulate(Pendulum(youngs_modulus=1e13), engine, step=step, sample=1e-3)
@@ -89,6 +91,9 @@ def test_pendulum_released_at_an_angle(engine):
     assert np.abs(result["angle"] - rigid).max() < 5e-3       # as flexible as when horizontal (measured 2.9e-3)
 
 
+# on the FFR in the full tier: its three runs cost twice the ANCF engines'; the FFR keeps its energy in
+# the everyday tier in tests/test_rigid_contract.py (a beam with rigid parts, undamped)
+@pytest.mark.slow_on("ffr")
 def test_undamped_pendulum_keeps_its_energy(engine):
     spec = Pendulum()
     mech = spec.mechanism()

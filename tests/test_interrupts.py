@@ -47,12 +47,16 @@ def test_ctrl_c_stops_a_sweep_at_once(child_tmp):
     _stopped(signal.SIGINT, "interrupted\n", 130, child_tmp)
 
 
+@pytest.mark.slow      # as Ctrl-C (above) but for the signal and status; SIGTERM recorded: tests/test_sweeps.py
 def test_sigterm_stops_a_sweep_like_ctrl_c(child_tmp):
     """SIGTERM to the group (a batch scheduler, ``timeout``): "terminated", status 143."""
     _stopped(signal.SIGTERM, "terminated\n", 143, child_tmp)
 
 
-@pytest.mark.parametrize("signum", [signal.SIGKILL, signal.SIGTERM], ids=["SIGKILL", "SIGTERM"])
+# SIGKILL: the parent cannot clean up, its workers must notice alone; SIGTERM (full tier): it stops
+# as from a stop to its group (above), its workers with it
+@pytest.mark.parametrize("signum", [signal.SIGKILL, pytest.param(signal.SIGTERM, marks=pytest.mark.slow)],
+                         ids=["SIGKILL", "SIGTERM"])
 def test_workers_die_with_their_parent(child_tmp, signum):
     """A signal to the parent alone (a scheduler killing the job's main process): its workers end too."""
     with Child("validate", "--out", "v") as child:

@@ -86,7 +86,11 @@ def test_joints_are_drawn_where_they_are():
     assert [(label, marker) for label, marker, _ in drawn] == [("driven clamp (hub)", "o")]
 
 
-@pytest.mark.parametrize("engine", sorted(ENGINES))
+#: The drawing reads a Result's nodal coordinates, which every engine reports (the engine contract,
+#: tests/test_engine_contract.py, every tier): the everyday tier draws the FFR's (rebuilt from its
+#: modes), the full tier every engine's.
+@pytest.mark.parametrize("engine", [e if e == "ffr" else pytest.param(e, marks=pytest.mark.slow)
+                                    for e in sorted(ENGINES)])
 def test_cli_shapes_and_animation_on_every_engine(engine, in_tmp):
     assert main(["run", "slider-crank", "--engine", engine, "--t-end", "0.2", "--shapes", "s.png",
                  "--animate", "m.gif", "--speed", "0.4", "--magnify", "5"]) == 0
