@@ -2,6 +2,7 @@
 the physical errors and the cheapest fronts; the shipped table; Exudyn's explicit solver with
 penalty joints (``simulate(accuracy=...)``: tests/test_accuracy.py).  No test asserts a wall time."""
 import csv
+import functools
 import json
 import math
 import pathlib
@@ -284,8 +285,14 @@ def test_the_front_is_the_front(seed):
                                                           sorted(on, key=lambda i: points[i])[1:]))
 
 
+@functools.lru_cache(maxsize=None)
+def _mechanism(name: str):
+    """The mechanism of the benchmark ``name`` (built once: the table has hundreds of rows)."""
+    return mechanism_of(case(name).spec)
+
+
 def _beams(name: str):
-    return mechanism_of(case(name).spec).beams
+    return _mechanism(name).beams
 
 
 def test_the_shipped_table_states_the_mesh_and_the_physical_errors():
@@ -294,20 +301,21 @@ def test_the_shipped_table_states_the_mesh_and_the_physical_errors():
     own mesh only."""
     table = read_table()
     shipped = set(converged.names())
+    solutions = {name: converged.load(name) for name in shipped}       # read once, not once a row
     for r in table:
         mesh = r["mesh"]
         assert mesh == int(mesh) >= 1
         assert r["elements"] == "/".join(str(p.beam.elements * int(mesh)) for p in _beams(r["benchmark"])), r["label"]
         # a failed run (the FFR on twice its modes at 10 ms diverges after eq. 46's jump) reports no modes
         assert (r["modes"] != "") == (r["engine"] == "ffr" and r["status"] == "ok"), r["label"]
-        outputs = [o.name for o in mechanism_of(case(r["benchmark"]).spec).outputs]
+        outputs = [o.name for o in _mechanism(r["benchmark"]).outputs]
         if r["status"] != "ok":
             continue
         assert all(math.isfinite(r[f"error:{n}"]) for n in outputs) == (mesh == 1)
         if r["benchmark"] not in shipped:
             assert all(math.isnan(r[f"physical_error:{n}"]) for n in outputs)
             continue
-        solution = converged.load(r["benchmark"])
+        solution = solutions[r["benchmark"]]
         for n in outputs:
             assert r[f"physical_error:{n}"] >= 0
             assert r[f"converged_peak:{n}"] == pytest.approx(solution.peak(n), rel=1e-5)
