@@ -15,6 +15,7 @@ from ancf_models.accuracy import metrics
 from ancf_models.engines import ENGINES, engine_status, registered_engines
 from ancf_models.errors import SimulationError
 from ancf_models.studies.sweeps import Case, run_cases
+from messages import assert_names
 
 #: A folder holding an engine from outside the package (``ancf_twin_engine``, the reference engine
 #: under the name ``twin``) and the metadata that registers it in the entry-point group
@@ -26,14 +27,21 @@ def pytest_addoption(parser):
                      help="the full tier: also run the tests marked slow (long studies, repeated stress tests)")
 
 
+def _slow(item) -> bool:
+    """Marked slow, or ``slow_on(engine, ...)`` and run on one of those engines (the ``engine`` fixture)."""
+    on = item.get_closest_marker("slow_on")
+    engine = getattr(item, "callspec", None) and item.callspec.params.get("engine")
+    return item.get_closest_marker("slow") is not None or (on is not None and engine in on.args)
+
+
 def pytest_collection_modifyitems(config, items):
-    """The everyday tier (no --full) deselects the tests marked slow."""
+    """The everyday tier (no --full) deselects the tests marked slow (or slow_on their engine)."""
     if config.getoption("--full"):
         return
-    slow = [item for item in items if item.get_closest_marker("slow")]
+    slow = [item for item in items if _slow(item)]
     if slow:
         config.hook.pytest_deselected(items=slow)
-        items[:] = [item for item in items if not item.get_closest_marker("slow")]
+        items[:] = [item for item in items if not _slow(item)]
 
 
 @contextlib.contextmanager
@@ -108,7 +116,8 @@ def in_tmp(tmp_path, monkeypatch):
 def assert_loud(error: SimulationError, engine: str, before: float, *words):
     """The error names the engine, a time reached in [0, before] and a one-line cause with ``words``."""
     assert error.engine == engine and 0.0 <= error.time <= before, (error.engine, error.time)
-    assert "\n" not in str(error) and str(error).startswith(f"{engine} engine failed at t = ")
+    assert "\n" not in str(error), str(error)
+    assert_names(error, engine, error.time)                   # the message states the engine and the time
     for word in words:
         assert word in error.cause, error.cause
 

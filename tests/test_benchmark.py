@@ -2,6 +2,7 @@
 the physical errors and the cheapest fronts; the shipped table; Exudyn's explicit solver with
 penalty joints (``simulate(accuracy=...)``: tests/test_accuracy.py).  No test asserts a wall time."""
 import csv
+import functools
 import json
 import math
 import pathlib
@@ -16,12 +17,14 @@ from ancf_models.accuracy.table import TABLE, TABLE_COLUMNS, read_table
 from ancf_models.cli import main
 from ancf_models.engines import engine_profile
 from ancf_models.engines.ffr_engine.options import PAPER_MODES
+from ancf_models.errors import BadInput, SimulationError
 from ancf_models.model.specification import mechanism_of
 from ancf_models.problems.cases import BENCHMARK_NAMES, case
 from ancf_models.reports.bench import format_summary, read_report, update_table
 from ancf_models.settings import DEFAULT_STEP
 from ancf_models.studies import bench as bm
 from ancf_models.studies.bench.analyse import QUICK_VERDICT
+from messages import raises
 
 #: The benchmarks the everyday tier's quick run measures (the full tier: every one).
 EVERYDAY_MODELS = ("pendulum",)
@@ -285,8 +288,14 @@ def test_the_front_is_the_front(seed):
                                                           sorted(on, key=lambda i: points[i])[1:]))
 
 
+@functools.lru_cache(maxsize=None)
+def _mechanism(name: str):
+    """The mechanism of the benchmark ``name`` (built once: the table has hundreds of rows)."""
+    return mechanism_of(case(name).spec)
+
+
 def _beams(name: str):
-    return mechanism_of(case(name).spec).beams
+    return _mechanism(name).beams
 
 
 def test_the_shipped_table_states_the_mesh_and_the_physical_errors():
@@ -295,20 +304,21 @@ def test_the_shipped_table_states_the_mesh_and_the_physical_errors():
     own mesh only."""
     table = read_table()
     shipped = set(converged.names())
+    solutions = {name: converged.load(name) for name in shipped}       # read once, not once a row
     for r in table:
         mesh = r["mesh"]
         assert mesh == int(mesh) >= 1
         assert r["elements"] == "/".join(str(p.beam.elements * int(mesh)) for p in _beams(r["benchmark"])), r["label"]
         # a failed run (the FFR on twice its modes at 10 ms diverges after eq. 46's jump) reports no modes
         assert (r["modes"] != "") == (r["engine"] == "ffr" and r["status"] == "ok"), r["label"]
-        outputs = [o.name for o in mechanism_of(case(r["benchmark"]).spec).outputs]
+        outputs = [o.name for o in _mechanism(r["benchmark"]).outputs]
         if r["status"] != "ok":
             continue
         assert all(math.isfinite(r[f"error:{n}"]) for n in outputs) == (mesh == 1)
         if r["benchmark"] not in shipped:
             assert all(math.isnan(r[f"physical_error:{n}"]) for n in outputs)
             continue
-        solution = converged.load(r["benchmark"])
+        solution = solutions[r["benchmark"]]
         for n in outputs:
             assert r[f"physical_error:{n}"] >= 0
             assert r[f"converged_peak:{n}"] == pytest.approx(solution.peak(n), rel=1e-5)
@@ -376,7 +386,7 @@ def test_write_table_replaces_only_the_engines_run(quick, tmp_path):
     assert [line for line in path.read_text().splitlines() if ",exudyn," in line] == \
         [line for line in shipped if ",exudyn," in line]
     path.write_text("benchmark,engine,step\npendulum,exudyn,0.001\n")   # another format
-    with pytest.raises(ValueError, match="columns"):
+    with raises(BadInput, path, "columns"):
         update_table(path, report["runs"], ("ffr",))
     update_table(path, report["runs"], ("exudyn", "ffr"))
     assert {r["engine"] for r in read_table(path)} == {"exudyn", "ffr"}
@@ -397,11 +407,11 @@ def test_explicit_solver_with_penalty_joints_follows_generalized_alpha():
     rk = simulate(spec, t_end=0.1, step=2e-5, sample=1e-3, options={"solver": "RK44"})
     assert rk.newton_iterations == 0 and rk.steps == 5000 and rk.info["penalty_stiffness"] > 0
     assert np.abs(rk["angle"] - ga["angle"]).max() < 1e-4
-    with pytest.raises(Exception, match="non-finite"):      # above the stability limit
+    with raises(SimulationError, "exudyn", "non-finite"):      # above the stability limit
         simulate(spec, t_end=0.1, step=1e-4, options={"solver": "RK44"})
-    with pytest.raises(ValueError, match="solver"):
+    with raises(BadInput, "solver", "nope", "RK44"):
         simulate(spec, t_end=0.1, options={"solver": "nope"})
-    with pytest.raises(ValueError, match="penalty_stiffness"):
+    with raises(BadInput, "penalty_stiffness", -1.0):
         simulate(spec, t_end=0.1, options={"solver": "RK44", "penalty_stiffness": -1.0})
 
 

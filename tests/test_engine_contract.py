@@ -40,6 +40,7 @@ from ancf_models import (
 )
 from ancf_models.accuracy import metrics
 from ancf_models.engines import get_engine
+from ancf_models.errors import BadInput
 from ancf_models.model.laws import evaluate
 from ancf_models.problems.exact import pinned_free_frequencies, rigid_pendulum_angle
 from ancf_models.problems.paper import Cantilever, paper_crank, paper_rod
@@ -55,6 +56,7 @@ from conftest import (
     reference_vector,
     step_orders,
 )
+from messages import raises
 
 
 # ---------------------------------------------------------------- the pendulum
@@ -70,7 +72,9 @@ def test_default_pendulum_falls_deflects_and_reports_every_sample(engine):
     assert 3e-3 < np.abs(result["tip_deflection"]).max() < 1e-2        # mm-scale, as in Fig. 5
 
 
-@pytest.mark.parametrize("step, bound", [(1e-3, 2e-4), (2.5e-4, 1e-4)])
+# at a quarter of the step (full tier): the error shrinks as the step does (in the everyday tier:
+# test_second_order_convergence, below)
+@pytest.mark.parametrize("step, bound", [(1e-3, 2e-4), pytest.param(2.5e-4, 1e-4, marks=pytest.mark.slow)])
 def test_stiff_pendulum_follows_the_rigid_pendulum(engine, step, bound):
     # E = 1e13: practically rigid.  Measured 1.01e-4 / 8.9e-5 at 1 ms, 4.6e-6 / 5.6e-6 at 0.25 ms.
     result = simulate(Pendulum(youngs_modulus=1e13), engine, step=step, sample=1e-3)
@@ -87,6 +91,9 @@ def test_pendulum_released_at_an_angle(engine):
     assert np.abs(result["angle"] - rigid).max() < 5e-3       # as flexible as when horizontal (measured 2.9e-3)
 
 
+# on the FFR in the full tier: its three runs cost twice the ANCF engines'; the FFR keeps its energy in
+# the everyday tier in tests/test_rigid_contract.py (a beam with rigid parts, undamped)
+@pytest.mark.slow_on("ffr")
 def test_undamped_pendulum_keeps_its_energy(engine):
     spec = Pendulum()
     mech = spec.mechanism()
@@ -343,16 +350,16 @@ def test_same_inputs_give_bit_identical_outputs(engine):
 
 # ---------------------------------------------------------------- bad input
 def test_unknown_option_is_rejected_naming_it(engine):
-    with pytest.raises(ValueError, match="no_such_option"):
+    with raises(BadInput, "no_such_option"):
         simulate(Pendulum(), engine, t_end=0.01, options={"no_such_option": 1})
-    with pytest.raises(ValueError, match="no_such_option"):
+    with raises(BadInput, "no_such_option"):
         solve_static(Cantilever(), engine, options={"no_such_option": 1})
 
 
 def test_static_solve_needs_constant_laws(engine):
     mech = Cantilever().mechanism()
     load = dataclasses.replace(mech.loads[0], law=ExponentialRise(1.0, 0.1))
-    with pytest.raises(ValueError, match="Constant"):
+    with raises(BadInput, "Constant", "ExponentialRise"):
         solve_static(dataclasses.replace(mech, loads=(load,)), engine)
 
 

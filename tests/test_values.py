@@ -8,8 +8,10 @@ import pickle
 import pytest
 
 from ancf_models import AxialDisplacement, NodeRef, Pendulum, PinToGround, SliderCrank, TransverseDeflection
+from ancf_models.errors import BadInput
 from ancf_models.model.values import Value
 from ancf_models.problems.paper import paper_crank
+from messages import raises
 
 # every module that defines value types, so that Value.__subclasses__ sees them all
 for _module in ("ancf_models", "ancf_models.problems.cases", "ancf_models.model.mechanism_files", "ancf_models.studies.sweeps",
@@ -68,7 +70,7 @@ def test_repr_eq_hash_as_a_frozen_dataclass(cls):
     try:
         expected = hash(mirror)
     except TypeError as error:   # a dict-valued field: unhashable, as the dataclass is
-        with pytest.raises(TypeError, match=str(error).split("'")[1]):
+        with raises(TypeError, str(error).split("'")[1]):       # the unhashable type named
             hash(value)
     else:
         assert hash(value) == expected
@@ -85,11 +87,11 @@ def test_equality_compares_fields_and_class():
 
 def test_immutable_after_init():
     beam = paper_crank()
-    with pytest.raises(dataclasses.FrozenInstanceError, match="'elements'"):
+    with raises(dataclasses.FrozenInstanceError, "elements"):
         beam.elements = 3
-    with pytest.raises(dataclasses.FrozenInstanceError, match="'extra'"):
+    with raises(dataclasses.FrozenInstanceError, "extra"):
         beam.extra = 1
-    with pytest.raises(dataclasses.FrozenInstanceError, match="'elements'"):
+    with raises(dataclasses.FrozenInstanceError, "elements"):
         del beam.elements
     assert beam == paper_crank()
 
@@ -97,7 +99,7 @@ def test_immutable_after_init():
 def test_replace_pickle_copy_as_for_dataclasses():
     spec = SliderCrank(moment="eq46")
     assert dataclasses.replace(spec, moment="eq45") == SliderCrank()
-    with pytest.raises(ValueError, match="elements"):   # replace runs the checks again
+    with raises(BadInput, "elements", 0):   # replace runs the checks again
         dataclasses.replace(paper_crank(), elements=0)
     for value in (spec, Pendulum().mechanism(), PinToGround(NodeRef("beam", 0))):
         for other in (pickle.loads(pickle.dumps(value)), copy.deepcopy(value), copy.copy(value)):
