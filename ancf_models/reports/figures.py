@@ -318,7 +318,8 @@ def plot_comparison(results, path, title: str = "", names=None) -> None:
 def drawn_texts(fig) -> list:
     """Every visible, non-empty text of ``fig`` as drawn (tick labels of the ticks in view, axis labels,
     offset texts, titles, legend texts, annotations), after drawing it: ``(text, extent)`` pairs, each
-    extent matplotlib's own (:meth:`~matplotlib.text.Text.get_window_extent`, display pixels)."""
+    extent matplotlib's own (:meth:`~matplotlib.text.Text.get_window_extent`, display pixels; an
+    annotation's without its arrow)."""
     fig.canvas.draw()
     renderer = fig.canvas.get_renderer()
     ticks, texts = set(), []
@@ -329,7 +330,14 @@ def drawn_texts(fig) -> list:
             for tick in axis._update_ticks():   # the ticks in view: those drawn
                 texts += [t for t in (tick.label1, tick.label2) if t.get_visible()]
     texts += [t for t in fig.findobj(mtext.Text) if id(t) not in ticks and _shown(t)]
-    return [(t, t.get_window_extent(renderer)) for t in dict.fromkeys(texts) if t.get_text().strip()]
+    return [(t, text_extent(t, renderer)) for t in dict.fromkeys(texts) if t.get_text().strip()]
+
+
+def text_extent(text, renderer):
+    """The window extent (display pixels) of ``text``'s own letters: an annotation's without its arrow."""
+    if isinstance(text, mtext.Annotation):
+        text.update_positions(renderer)
+    return mtext.Text.get_window_extent(text, renderer)
 
 
 def _shown(text) -> bool:

@@ -15,8 +15,11 @@ from __future__ import annotations
 
 import math
 
+import matplotlib
 import numpy as np
+from matplotlib.lines import Line2D
 from matplotlib.path import Path
+from matplotlib.transforms import Bbox
 
 from ..errors import BadInput
 from ..model.bodies import frame_point
@@ -25,7 +28,7 @@ from ..model.kinematics import point_position
 from ..model.outputs import point_history
 from ..model.refs import BodyPoint, BodyRef, NodeRef
 from ..runtime.atomic import atomic_path, save_figure
-from .figures import plt
+from .figures import PALETTE, SMALLEST_FONT, TIME_COLOURS, WIDTH, legend_outside, plt, styled, text_extent, title_of
 
 #: Points drawn per element.
 POINTS = 12
@@ -129,8 +132,9 @@ def _label(ax, result, magnify: float, title: str) -> None:
     ax.set_aspect("equal")
     ax.set_xlabel("x (m)")
     ax.set_ylabel("y (m)")
-    ax.grid(True, alpha=0.3)
-    ax.set_title(title + f" ({result.engine}" + (f", elastic deformation x {magnify:g})" if magnify != 1.0 else ")"))
+    ax.grid(True)
+    ax.set_title(title_of(title) + f" ({result.engine}"
+                 + (f", elastic deformation x {magnify:g})" if magnify != 1.0 else ")"))
 
 
 #: How each kind of joint is drawn: matplotlib marker keywords (a ground pin is a pin on a support).
@@ -138,18 +142,23 @@ _TRIANGLE = Path([(0.0, 0.0), (-0.6, -1.0), (0.6, -1.0), (0.0, 0.0)], closed=Tru
 _SUPPORT = dict(marker=_TRIANGLE, ms=18, mfc="0.75", mec="k", mew=0.8, ls="none", zorder=4)
 _PIN = dict(marker="o", ms=5, mfc="white", mec="k", mew=0.9, ls="none", zorder=5)
 _CLAMP = dict(marker="s", ms=8, mfc="k", mec="k", ls="none", zorder=5)
-_BODY_CLAMP = dict(marker="s", ms=5, mfc="k", mec="k", ls="none", zorder=5)
+_BODY_CLAMP = dict(marker="s", ms=4, mew=0.6, mec="k", ls="none", zorder=5)
 _HUB = dict(marker="o", ms=9, mfc="k", mec="k", ls="none", zorder=5)
 _SLIDER = dict(marker="s", ms=7, mfc="white", mew=1.2, ls="none", zorder=5)
-_GUIDE = dict(color="0.45", lw=0.9, ls="-.", zorder=1)
+#: A slider's guide: a light band beneath the mechanism, which a configuration on it shows on.
+_GUIDE = dict(color="0.86", lw=5.0, ls="-", solid_capstyle="butt", zorder=1)
+#: A rigid body's and a point mass's entries in a legend.
+_BODY_KEY = dict(marker="o", ms=9, mfc="none", mec="0.3", mew=1.0, ls="none")
+_MASS_KEY = dict(marker="o", ms=5, mfc="0.3", mec="0.3", ls="none")
 
 
 def draw_joints(ax, mechanism, coordinates: dict, frames, colours=None) -> None:
     """Draw the joints of ``mechanism`` on ``ax``: ground pins on a support, clamps as black squares
-    (a driven clamp as a black hub), sliders as their guide line and a block at the slider's place in
-    each of the instants ``frames`` (sample indices of ``coordinates``, coloured by ``colours``), pins
-    between beams and bodies as small open circles, beams clamped to bodies as small black squares.  A
-    joint's place is a node or a body point.  The symbols are labelled once, for a legend."""
+    (a driven clamp as a black hub), sliders as their guide (a light band) and a block at the slider's
+    place in each of the instants ``frames`` (sample indices of ``coordinates``, coloured by ``colours``;
+    none on a body, whose outline is the slider), pins between beams and bodies as small open circles,
+    beams clamped to bodies as small squares in the instants' colours.  A joint's place is a node or a
+    body point.  The symbols are labelled once, for a legend."""
     colours = ["k"] * len(frames) if colours is None else colours
     seen = set()
 
@@ -174,48 +183,92 @@ def draw_joints(ax, mechanism, coordinates: dict, frames, colours=None) -> None:
             tx, ty = joint.tangent
             ax.plot([x - reach * tx, x + reach * tx], [y - reach * ty, y + reach * ty], **_GUIDE,
                     label=once("slider guide"))
+            if isinstance(joint.node, BodyPoint):   # a slider of mass: its body's outline
+                continue
             track = point_history(mechanism, joint.node, coordinates)
             for k, colour in zip(frames, colours):
                 ax.plot([track[k, 0]], [track[k, 1]], **_SLIDER, mec=colour, label=once("slider"))
-        elif isinstance(joint, (Pin, ClampToBody)):
+        elif isinstance(joint, Pin):
             track = point_history(mechanism, joined(joint)[0], coordinates)
-            pin = isinstance(joint, Pin)
-            ax.plot(track[frames, 0], track[frames, 1], **(_PIN if pin else _BODY_CLAMP),
-                    label=once("pin" if pin else "clamp to a body"))
+            ax.plot(track[frames, 0], track[frames, 1], **_PIN, label=once("pin"))
+        elif isinstance(joint, ClampToBody):
+            track = point_history(mechanism, joint.node, coordinates)
+            for k, colour in zip(frames, colours):
+                ax.plot([track[k, 0]], [track[k, 1]], **_BODY_CLAMP, mfc=colour, label=once("beam clamped to a body"))
 
 
-def _time_labels(ax, mechanism, result, frames, colours, magnify, limits) -> None:
-    """Write each instant's time beside the free end of the last beam where those ends spread over the
-    plane (a beam swept round a hub or a pin), skipping an end too near one already labelled; nothing
-    where they lie along a line (a slider's), whose order the colour bar tells."""
-    ends = np.array([beam_curves(mechanism, result.coordinates, k, magnify)[-1][-1] for k in frames])
-    span = max(limits[1] - limits[0], limits[3] - limits[2])
-    if min(np.ptp(ends, axis=0)) < 0.3 * span:
+def _keys(ax, mechanism) -> list:
+    """The legend's entries of ``ax`` (its joints', :func:`draw_joints`), then the rigid bodies' (a slider's
+    body named so) and the point masses'."""
+    handles = [h for h, label in zip(*ax.get_legend_handles_labels()) if label]
+    sliding = {j.node.body for j in mechanism.joints if isinstance(j, Slider) and isinstance(j.node, BodyPoint)}
+    if mechanism.bodies:
+        label = "slider (rigid body)" if {b.name for b in mechanism.bodies} <= sliding else \
+            "rigid body (its radius of gyration)"
+        handles.append(Line2D([], [], **_BODY_KEY, label=label))
+    if mechanism.point_masses:
+        handles.append(Line2D([], [], **_MASS_KEY, label="point mass"))
+    return handles
+
+
+def _spread_point(points: np.ndarray) -> int:
+    """The index of the point of ``points`` (instants, points, 2) whose places at the instants spread
+    farthest (the diagonal of the box round them; the last of equals, a beam's free end)."""
+    spread = np.linalg.norm(np.ptp(points, axis=0), axis=-1)
+    return int(len(spread) - 1 - np.argmax(spread[::-1] >= spread.max() * (1 - 1e-9)))
+
+
+def _time_labels(ax, mechanism, result, frames, colours, magnify) -> None:
+    """Write each instant's time beside the point of the beams whose places at the instants lie farthest
+    apart (:func:`_spread_point`), each label where it overlaps no other and stays in the panel (tried at
+    growing distances round the point, a leader line from the farther ones); an instant without such a
+    place is told by the colour bar alone."""
+    points = np.array([np.concatenate(beam_curves(mechanism, result.coordinates, k, magnify)) for k in frames])
+    if not len(points[0]):
         return
-    centre = np.array([0.5 * (limits[0] + limits[1]), 0.5 * (limits[2] + limits[3])])
-    placed: list = []
-    for k, colour, end in zip(frames, colours, ends):
-        if any(np.linalg.norm(end - other) < 0.07 * span for other in placed):
-            continue
-        placed.append(end)
-        away = end - centre
-        away = away / (np.linalg.norm(away) or 1.0)
-        ax.annotate(f"{result.times[k]:.3g} s", end, xytext=11 * away, textcoords="offset points", fontsize=7,
-                    color=0.7 * np.asarray(colour[:3]), ha="center", va="center")   # darker: yellow reads on white
+    track = points[:, _spread_point(points)]
+    centre = track.mean(axis=0)
+    fig = ax.figure
+    fig.canvas.draw()
+    renderer = fig.canvas.get_renderer()
+    panel = ax.get_window_extent(renderer)
+    mark = 4.0 * fig.dpi / 72.0   # the labelled places themselves stay readable: 4 pt round each
+    taken = [Bbox.from_extents(*(xy - mark), *(xy + mark)) for xy in ax.transData.transform(track)]
+    for k, colour, place in zip(frames, colours, track):
+        away = ax.transData.transform(place) - ax.transData.transform(centre)
+        away = away / (np.linalg.norm(away) or 1.0) if np.linalg.norm(away) > 1e-9 else np.array([0.0, 1.0])
+        ink = 0.7 * np.asarray(matplotlib.colors.to_rgb(colour))     # darker: a light colour reads on white
+        for radius, turn in ((r, t) for r in (10, 18, 28, 40, 54, 70, 90)
+                             for t in (0, 30, -30, 60, -60, 90, -90, 120, -120, 150, -150, 180)):
+            c, s = math.cos(math.radians(turn)), math.sin(math.radians(turn))
+            offset = radius * np.array([c * away[0] - s * away[1], s * away[0] + c * away[1]])
+            label = ax.annotate(f"{result.times[k]:.3g} s", place, xytext=tuple(offset), textcoords="offset points",
+                                color=ink, ha="center", va="center", fontsize=SMALLEST_FONT, zorder=6,
+                                bbox=dict(boxstyle="square,pad=0.05", fc="white", ec="none", alpha=0.75),
+                                arrowprops=dict(arrowstyle="-", color=ink, lw=0.6, shrinkA=1, shrinkB=1)
+                                if radius > 10 else None)
+            label.set_in_layout(False)
+            box = text_extent(label, renderer)   # the text's, not its leader line's
+            if (panel.x0 <= box.x0 and box.x1 <= panel.x1 and panel.y0 <= box.y0 and box.y1 <= panel.y1
+                    and not any(box.overlaps(other) for other in taken)):
+                taken.append(box)
+                break
+            label.remove()
 
 
+@styled
 def draw_shapes(mechanism, result, path, instants: int = 9, magnify: float = 1.0, title: str = "") -> None:
     """The mechanism at ``instants`` instants of ``result`` on one picture to ``path`` (PNG): each beam
     as its curve of eq. 2 (``magnify`` as in :func:`beam_curves`), each body as its outline
-    (:func:`body_outlines`), each point mass as a dot, coloured by time (a colour bar, s), its joints
-    drawn (:func:`draw_joints`), and, where they can be read apart, each instant's time at the free end
-    of the last beam."""
+    (:func:`body_outlines`), each point mass as a dot, coloured by time (:data:`~.figures.TIME_COLOURS`,
+    neighbours apart; a colour bar, s), its joints drawn (:func:`draw_joints`), a legend beneath, and
+    each instant's time beside the beams where it can be read (:func:`_time_labels`)."""
     from matplotlib.colors import BoundaryNorm, ListedColormap
 
     frames = _frames(result, instants)
     limits = _limits(mechanism, result, frames, magnify)
-    fig, ax = _figure(limits, 7.0)
-    colours = plt.get_cmap("turbo")(np.linspace(0.05, 0.95, len(frames)))
+    fig, ax = _figure(limits, WIDTH)
+    colours = [TIME_COLOURS[i % len(TIME_COLOURS)] for i in range(len(frames))]
     beams = len(mechanism.beams)
     for colour, k in zip(colours, frames):
         for n, curve in enumerate(_parts(mechanism, result.coordinates, k, magnify)):
@@ -224,24 +277,24 @@ def draw_shapes(mechanism, result, path, instants: int = 9, magnify: float = 1.0
         ax.plot(dots[:, 0], dots[:, 1], "o", color=colour, ms=5, zorder=4)
     draw_joints(ax, mechanism, result.coordinates, frames, colours)
     _label(ax, result, magnify, title or "configurations")
-    _time_labels(ax, mechanism, result, frames, colours, magnify, limits)
     times = result.times[frames]
     edges = np.concatenate([[times[0]], 0.5 * (times[1:] + times[:-1]), [times[-1]]])
     edges[0], edges[-1] = times[0] - 0.5 * (edges[1] - times[0]), times[-1] + 0.5 * (times[-1] - edges[-2])
     bar = fig.colorbar(plt.cm.ScalarMappable(BoundaryNorm(edges, len(frames)), ListedColormap(colours)), ax=ax,
                        ticks=times, shrink=0.9, pad=0.02)
-    bar.ax.set_yticklabels([f"{t:.3g}" for t in times], fontsize=7)
+    bar.ax.set_yticklabels([f"{t:.3g}" for t in times])
     bar.set_label("time (s)")
-    if ax.get_legend_handles_labels()[0]:
-        ax.legend(fontsize=7, loc="upper left", bbox_to_anchor=(0.0, -0.14), ncols=5, frameon=False)
+    legend_outside(fig, [ax], handles=_keys(ax, mechanism))
+    _time_labels(ax, mechanism, result, frames, colours, magnify)
     save_figure(fig, path)
 
 
+@styled
 def animate(mechanism, result, path, speed: float = 1.0, magnify: float = 1.0, title: str = "") -> int:
     """An animated GIF of ``result`` to ``path``: about :data:`FRAMES_PER_SECOND` frames per second
-    of playback, ``speed`` simulated seconds per second of playback, fixed axes, the joints drawn
-    (:func:`draw_joints`, the sliders at the current instant), a time label; written atomically.
-    Returns the number of frames."""
+    of playback, ``speed`` simulated seconds per second of playback, fixed axes, each beam in a colour of
+    its own named in the legend beneath, the joints drawn (:func:`draw_joints`, the sliders at the current
+    instant), a time label; written atomically.  Returns the number of frames."""
     from matplotlib.animation import FuncAnimation, PillowWriter
 
     if not (speed > 0 and math.isfinite(speed)):
@@ -250,11 +303,14 @@ def animate(mechanism, result, path, speed: float = 1.0, magnify: float = 1.0, t
     frames = _frames(result, int(round(duration * FRAMES_PER_SECOND)) + 1)
     fig, ax = _figure(_limits(mechanism, result, frames, magnify), 6.0)
     _label(ax, result, magnify, title or "motion")
-    lines = [ax.plot([], [], lw=2.0, zorder=3)[0] for _ in mechanism.beams] + [
+    lines = [ax.plot([], [], lw=2.0, zorder=3, color=PALETTE[k % len(PALETTE)], label=f"beam {placed.name}")[0]
+             for k, placed in enumerate(mechanism.beams)] + [
         ax.plot([], [], lw=1.2, color="0.3", zorder=3)[0] for _ in mechanism.bodies]
     dots = ax.plot([], [], "o", color="0.1", ms=6, zorder=4)[0]
-    clock = ax.text(0.02, 0.95, "", transform=ax.transAxes)
+    clock = ax.text(0.02, 0.95, "", transform=ax.transAxes, va="top")
     fixed = len(ax.lines)
+    draw_joints(ax, mechanism, result.coordinates, frames[:1])
+    legend_outside(fig, [ax], handles=_keys(ax, mechanism))
     fig.canvas.draw()
     fig.set_layout_engine("none")   # laid out once: the axes do not move between frames
 
