@@ -29,6 +29,7 @@ SCALING_COLUMNS = ("engine", "elements", "t_end", "status", "solve_time", "time_
 HISTORIES = "histories.npz"
 #: Line style of the hand-written baseline in the work-precision figure (each engine's: its profile's).
 BASELINE_STYLE = ":"
+
 def _cells(run: dict) -> list:
     """The cells of a report's run in the table's columns."""
     row = table_row(run)
@@ -109,31 +110,57 @@ def write_report(report: dict, out_dir) -> list:
     return [str(p) for p in paths]
 
 
+def _panels(plt, count: int, entries: int, height: float = 2.9):
+    """A figure of ``count`` panels (two side by side, as many rows as needed) at the package's width, with
+    room beneath for a legend of ``entries`` entries in two columns, constrained layout; returns
+    ``(figure, the used axes)``, the spare one removed."""
+    from .figures import WIDTH
+
+    columns = min(2, count)
+    rows = -(-count // columns)
+    fig, axes = plt.subplots(rows, columns, figsize=(WIDTH, 0.8 + height * rows + 0.17 * -(-entries // 2)),
+                             squeeze=False, layout="constrained")
+    for ax in axes.ravel()[count:]:
+        ax.remove()
+    return fig, list(axes.ravel()[:count])
+
+
+def _family_styles(rows) -> dict:
+    """Family -> its style (:func:`~.figures.family_styles`): the baseline's rows (which carry the package's
+    interleaved times) dotted, every other family in its engine's line style; a colour and marker each."""
+    from .figures import family_styles
+
+    return family_styles([(r["family"], None if "package_solve_time" in r else r["engine"]) for r in rows],
+                         BASELINE_STYLE)
+
+
 def _plot_work_precision(plt, name: str, entry: dict, rows: list):
-    """One benchmark's figure: log error against log solve time, one panel per output, the families'
-    legend beneath."""
-    from .figures import legend_outside, tidy_log_axes
+    """One benchmark's figure: log error against log solve time, one panel per output, each family in a
+    colour and marker of its own, each engine's finest-step solution's estimated error a grey line in its
+    line style; the legend beneath."""
+    from matplotlib.lines import Line2D
+
+    from .figures import legend_outside, output_words, tidy_log_axes
 
     outputs = list(entry["units"])
-    fig, axes = plt.subplots(1, len(outputs), figsize=(5.2 * len(outputs), 5.4), squeeze=False, layout="constrained")
-    families = {r["family"]: BASELINE_STYLE if "package_solve_time" in r else engine_profile(r["engine"]).line_style
-                for r in rows}   # the baseline's rows carry the package's interleaved times
-    cycle = [plt.cm.tab20(i) for i in range(20)]
-    for ax, output in zip(axes[0], outputs):
-        for k, (family, style) in enumerate(families.items()):
+    families = _family_styles(rows)
+    fig, axes = _panels(plt, len(outputs), len(families) + len(entry["references"]))
+    for ax, output in zip(axes, outputs):
+        for family, style in families.items():
             points = sorted((r["solve_time"], r["errors"][output]) for r in rows if r["family"] == family)
-            ax.loglog([p[0] for p in points], [p[1] for p in points], style, marker="o", ms=3,
-                      color=cycle[k % len(cycle)], label=family)
+            ax.loglog([p[0] for p in points], [p[1] for p in points], **style, label=family)
         for engine, ref in entry["references"].items():
-            ax.axhline(ref["outputs"][output]["estimated_error"], color="grey", lw=0.8,
+            ax.axhline(ref["outputs"][output]["estimated_error"], color="0.45", lw=1.0,
                        ls=engine_profile(engine).line_style)
         ax.set_xlabel("solve time (s)")
-        ax.set_ylabel(f"max |error| of {output} ({entry['units'][output]})")
-        ax.grid(True, which="both", alpha=0.3)
+        ax.set_ylabel(f"max |error| ({entry['units'][output]})")
+        ax.set_title(output_words(output))
+        ax.grid(True, which="both")
         tidy_log_axes(ax)
-    legend_outside(fig, axes)
-    fig.suptitle(f"{name}, 0-{entry['t_end']:g} s: work-precision (grey: estimated error of each engine's "
-                 "reference, in its line style)")
+    lines = [Line2D([], [], color="0.45", lw=1.0, ls=engine_profile(engine).line_style,
+                    label=f"{engine}: error of its finest step (estimated)") for engine in entry["references"]]
+    legend_outside(fig, axes, handles=[h for ax in axes[:1] for h in ax.get_legend_handles_labels()[0]] + lines)
+    fig.suptitle(f"{name}, 0–{entry['t_end']:g} s: error against the finest step of each engine, by solve time")
     return fig
 
 
@@ -144,61 +171,86 @@ def _relative_physical(row: dict, output: str) -> float:
     return row["physical_errors"][output] / row["converged_peaks"][output]
 
 
+#: How the thresholds of the physical work-precision figure are drawn: dark, dashed, labelled.
+_THRESHOLD = dict(color="0.2", lw=1.0, ls=(0, (5, 3)))
+
+
 def _plot_physical(plt, name: str, entry: dict, rows: list, fronts: dict):
     """One benchmark's work-precision against the physical error: per output (and every output at
-    once) log relative error against log solve time, a marker per family, each engine's cheapest
-    front as a line in its colour and the front over every engine ringed in black."""
+    once) log relative error against log solve time, a colour and marker per family, each engine's
+    cheapest front as a line in its style and the front over every engine ringed in black; the
+    thresholds (:data:`THRESHOLDS`) dashed and inside the panels; the legend beneath."""
+    from matplotlib.lines import Line2D
+
+    from .figures import curve_styles, legend_outside, output_words, tidy_log_axes
+
     panels = [*entry["converged"]["peaks"], EVERY_OUTPUT]
-    fig, axes = plt.subplots(1, len(panels), figsize=(5.2 * len(panels), 5.4), squeeze=False)
     engines = list(dict.fromkeys(r["engine"] for r in rows))
-    colour = {e: plt.cm.tab10(i % 10) for i, e in enumerate(engines)}
-    families = list(dict.fromkeys(r["family"] for r in rows))
-    marker = {f: "os^vD<>phX*P"[i % 12] for i, f in enumerate(families)}
-    for ax, output in zip(axes[0], panels):
+    engine_styles = curve_styles(engines)
+    families = _family_styles(rows)
+    fig, axes = _panels(plt, len(panels), len(families) + len(engines) + 3)
+    for ax, output in zip(axes, panels):
         by_label = {r["label"]: r for r in rows}   # labels are unique over every engine
         for r in rows:
-            ax.loglog(r["solve_time"], _relative_physical(r, output), marker[r["family"]], ms=3.5, alpha=0.55,
-                      color=colour[r["engine"]], ls="none")
+            style = families[r["family"]]
+            ax.loglog(r["solve_time"], _relative_physical(r, output), style["marker"], ms=4, alpha=0.7,
+                      color=style["color"], ls="none")
         for engine in engines:
             on = [by_label[label] for label in fronts[output][engine]]
             ax.loglog([r["solve_time"] for r in on], [_relative_physical(r, output) for r in on],
-                      engine_profile(engine).line_style, color=colour[engine], lw=1.6, drawstyle="steps-post",
-                      label=f"{engine}: cheapest front")
+                      ls=engine_styles[engine]["ls"], color=engine_styles[engine]["color"], lw=1.6,
+                      drawstyle="steps-post", label=f"{engine}: cheapest front")
         best = [by_label[label] for label in fronts[output][EVERY_ENGINE]]
         ax.loglog([r["solve_time"] for r in best], [_relative_physical(r, output) for r in best], "o", ms=9,
                   mfc="none", mec="black", label="cheapest front of every engine")
         bars = entry["converged"]["bars"]
         bar = max(bars[o] / entry["converged"]["peaks"][o] for o in bars) if output == EVERY_OUTPUT else \
             bars[output] / entry["converged"]["peaks"][output]
-        ax.axhline(bar, color="grey", lw=1.0, label="converged solution's error bar")
+        ax.axhline(bar, color="0.6", lw=2.0, label="error bar of the converged solution")
         for x in THRESHOLDS:
-            ax.axhline(x, color="grey", lw=0.6, ls=":")
-        ax.set_title(output)
+            ax.axhline(x, **_THRESHOLD)
+        low, high = ax.get_ylim()
+        ax.set_ylim(min(low, min(THRESHOLDS) / 3), max(high, 3 * max(THRESHOLDS)))   # the thresholds inside
+        ax.set_title(output_words(output))
         ax.set_xlabel("solve time (s)")
-        ax.set_ylabel("max |error| / peak against the converged solution")
-        ax.grid(True, which="both", alpha=0.3)
-    handles = [plt.Line2D([], [], marker=marker[f], ls="none", color="grey", label=f) for f in families]
-    fig.legend(handles=handles + axes[0, 0].get_legend_handles_labels()[0], fontsize=6, loc="lower center",
-               ncol=6, frameon=False)
-    fig.suptitle(f"{name}, 0-{entry['t_end']:g} s: work-precision against the converged solution "
-                 f"(dotted: {', '.join(f'{100 * x:g} %' for x in THRESHOLDS)} of peak)")
-    fig.tight_layout(rect=(0, 0.16, 1, 1))
+        ax.set_ylabel("max |error| / peak\n(against the converged solution)")
+        ax.grid(True, which="both")
+        tidy_log_axes(ax)
+    handles = [Line2D([], [], marker=style["marker"], ls="none", color=style["color"], label=family)
+               for family, style in families.items()]
+    handles += axes[0].get_legend_handles_labels()[0]
+    handles.append(Line2D([], [], **_THRESHOLD, label=" and ".join(f"{100 * x:g} %" for x in THRESHOLDS) + " of peak"))
+    legend_outside(fig, axes, handles=handles)
+    fig.suptitle(f"{name}, 0–{entry['t_end']:g} s: error against the converged solution, by solve time")
     return fig
 
 
-def _plot_scaling(plt, report: dict):
-    """Solve time per simulated second against element count, one line per engine, the legend beneath."""
-    from .figures import count_axis, legend_outside, tidy_log_axes
+def _scaling_label(engine: str, rows: list, fits: dict) -> str:
+    """A scaling line's legend entry: the engine, its exponent, and its modes where they stay the same at
+    every element count (a modal engine: its cost follows its modes, not the elements)."""
+    modes = {r.get("modes") for r in rows}
+    fixed = f", {modes.pop()} modes at every count" if len(modes) == 1 and next(iter(modes)) else ""
+    return f"{engine} (exponent {exponent_text(fits.get('all'))}{fixed})"
 
-    fig, ax = plt.subplots(figsize=(6, 5.0), layout="constrained")
+
+def _plot_scaling(plt, report: dict):
+    """Solve time per simulated second against element count, one line per engine (a modal engine's label
+    saying its modes), the legend beneath; the title says whether the run is ``--quick``."""
+    from .figures import WIDTH, count_axis, curve_styles, legend_outside, tidy_log_axes
+
+    fig, ax = plt.subplots(figsize=(WIDTH, 4.6), layout="constrained")
+    styles = curve_styles(list(report["scaling_fit"]))
     for engine, fits in report["scaling_fit"].items():
         rows = [r for r in report["scaling"] if r["engine"] == engine and r["status"] == "ok"]
-        ax.loglog([r["elements"] for r in rows], [r["time_per_simulated_second"] for r in rows], "o-",
-                  label=f"{engine} (exponent {exponent_text(fits.get('all'))})")
-    ax.set_xlabel("elements")
+        ax.loglog([r["elements"] for r in rows], [r["time_per_simulated_second"] for r in rows], **styles[engine],
+                  ms=6, label=_scaling_label(engine, rows, fits))
+    ax.set_xlabel("elements of the pendulum's beam")
     ax.set_ylabel("solve time per simulated second (s)")
-    ax.set_title(f"pendulum, h = {DEFAULT_STEP:g} s")
-    ax.grid(True, which="both", alpha=0.3)
+    span = report["scaling"][0]["t_end"] if report["scaling"] else 0.0
+    quick = report.get("plan", {}).get("quick")
+    ax.set_title(f"pendulum, h = {DEFAULT_STEP:g} s, 0–{span:g} s per run"
+                 + ("\na --quick run: its timings check the machinery only" if quick else ""))
+    ax.grid(True, which="both")
     count_axis(ax, [r["elements"] for r in report["scaling"]])
     tidy_log_axes(ax)
     legend_outside(fig, [ax])
@@ -208,26 +260,27 @@ def _plot_scaling(plt, report: dict):
 def plot_report(report: dict, out_dir) -> list:
     """Work-precision figures ``work_precision_<benchmark>.png`` (self-convergence errors, one per
     benchmark), ``work_precision_physical_<benchmark>.png`` (physical errors, one per benchmark with a
-    converged solution) and ``scaling.png`` in ``out_dir``; returns their paths."""
-    from .figures import plt
+    converged solution) and ``scaling.png`` in ``out_dir``, in the package's style; returns their paths."""
+    from .figures import STYLE, plt
 
     out_dir = Path(out_dir)
     paths = []
-    for name, entry in report["benchmarks"].items():
-        rows = [r for r in report["runs"] + report["baseline"] if r["benchmark"] == name and r["status"] == "ok"]
-        path = out_dir / f"work_precision_{name}.png"
-        save_figure(_plot_work_precision(plt, name, entry, [r for r in rows if r["errors"]]), path)
-        paths.append(path)
-        if name in report.get("fronts", {}):
-            path = out_dir / f"work_precision_physical_{name}.png"
-            physical = [r for r in report["runs"] if r["benchmark"] == name and r["status"] == "ok"
-                        and r.get("physical_errors")]
-            save_figure(_plot_physical(plt, name, entry, physical, report["fronts"][name]), path)
+    with plt.rc_context(STYLE):
+        for name, entry in report["benchmarks"].items():
+            rows = [r for r in report["runs"] + report["baseline"] if r["benchmark"] == name and r["status"] == "ok"]
+            path = out_dir / f"work_precision_{name}.png"
+            save_figure(_plot_work_precision(plt, name, entry, [r for r in rows if r["errors"]]), path)
             paths.append(path)
-    if report["scaling"]:
-        path = out_dir / "scaling.png"
-        save_figure(_plot_scaling(plt, report), path)
-        paths.append(path)
+            if name in report.get("fronts", {}):
+                path = out_dir / f"work_precision_physical_{name}.png"
+                physical = [r for r in report["runs"] if r["benchmark"] == name and r["status"] == "ok"
+                            and r.get("physical_errors")]
+                save_figure(_plot_physical(plt, name, entry, physical, report["fronts"][name]), path)
+                paths.append(path)
+        if report["scaling"]:
+            path = out_dir / "scaling.png"
+            save_figure(_plot_scaling(plt, report), path)
+            paths.append(path)
     return paths
 
 

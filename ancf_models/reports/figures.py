@@ -99,9 +99,10 @@ STYLE = {"font.size": 9.0, "axes.titlesize": 9.0, "axes.labelsize": 9.0, "xtick.
          "axes.formatter.limits": (-4, 5), "legend.frameon": False, "grid.alpha": 0.3, "axes.axisbelow": True}
 #: Colours that tell curves apart, also in grey and to the colour-blind (Okabe & Ito), in order: each
 #: registered engine takes the one of its place among them (:func:`curve_styles`), then variants, families.
-PALETTE = ("#0072B2", "#D55E00", "#009E73", "#CC79A7", "#E69F00", "#56B4E9", "#000000", "#8C510A")
+PALETTE = ("#0072B2", "#D55E00", "#009E73", "#CC79A7", "#E69F00", "#56B4E9", "#000000", "#8C510A", "#882255",
+           "#999933")
 #: Markers, in the same order; their number is prime to the palette's, so that colour and marker together
-#: tell up to 88 families apart.
+#: tell up to 110 families apart (the first ten by colour alone).
 MARKERS = ("o", "s", "^", "D", "v", "P", "X", "<", ">", "h", "*")
 #: Colours of instants in time (the pictures of the motion, :mod:`.shapes`): in order of hue, neighbours
 #: of different lightness (Tol's "muted" scheme, then black and grey).
@@ -180,13 +181,13 @@ def curve_styles(labels) -> dict:
     return styles
 
 
-def family_styles(families) -> dict:
-    """``(family, engine)`` pairs -> per family the keywords of :func:`curve_styles` (``engine`` None: dotted):
+def family_styles(families, other: str = ":") -> dict:
+    """``(family, engine)`` pairs -> per family the keywords of :func:`curve_styles` (``engine`` None: ``other``):
     every family its own colour and marker, in its engine's line style."""
     from ..engines import engine_profile
 
     return {family: {"color": PALETTE[k % len(PALETTE)], "marker": MARKERS[k % len(MARKERS)],
-                     "ls": engine_profile(engine).line_style if engine else ":"}
+                     "ls": engine_profile(engine).line_style if engine else other}
             for k, (family, engine) in enumerate(dict.fromkeys(families))}
 
 
@@ -212,7 +213,7 @@ def legend_outside(fig, axes, title: str | None = None, handles=None, **kwargs):
         return None
     size = plt.rcParams["legend.fontsize"]
     size = size if isinstance(size, (int, float)) else SMALLEST_FONT
-    column = 0.75 + 0.0085 * size * max(len(label) for label in found)   # inches
+    column = 0.7 + 0.0068 * size * max(len(label) for label in found)   # inches
     columns = max(1, min(len(found), int(fig.get_figwidth() / column)))
     return fig.legend(list(found.values()), list(found), loc="outside lower center", title=title, ncols=columns,
                       **kwargs)

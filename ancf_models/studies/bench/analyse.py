@@ -89,6 +89,7 @@ def analyse(plan, benches, engines, ref_results, tasks, timed) -> dict:
             report["scaling"].append({"engine": task.engine, "elements": task.elements, "t_end": task.t_end,
                                       "status": data["status"], "solve_time": data["solve_time"],
                                       "time_per_simulated_second": data["solve_time"] / task.t_end,
+                                      "modes": data.get("modes", ""),
                                       "steps": data["steps"], "newton_iterations": data["newton_iterations"]})
     return reanalyse(report)
 
