@@ -156,10 +156,11 @@ def output_label(name: str, unit: str) -> str:
 
 
 def engine_of(label: str):
-    """The registered engine a curve ``label`` names (``exudyn``, ``ffr linear``: ``ffr``), or None."""
+    """The registered engine a curve ``label`` names (``exudyn``; ``ffr linear``, ``ffr, h = 0.001 s``: ``ffr``),
+    or None."""
     from ..engines import registered_engines
 
-    return next((e for e in registered_engines() if label == e or label.startswith(e + " ")), None)
+    return next((e for e in registered_engines() if label == e or label.startswith((e + " ", e + ","))), None)
 
 
 def curve_styles(labels) -> dict:

@@ -12,10 +12,18 @@ import numpy as np
 
 from ..runtime import path_checks
 from ..runtime.atomic import write_json
-from .figures import count_axis, legend_outside, plt, save_figure, tidy_log_axes
-
-#: Line styles of the Exudyn settings, in their order in the report.
-_SETTING_STYLES = ("o-", "s-", "^-", "v--", "D--", "<--", ">--", "p:", "h:", "*:")
+from .figures import (
+    WIDTH,
+    count_axis,
+    curve_styles,
+    legend_outside,
+    output_label,
+    output_words,
+    plt,
+    save_figure,
+    styled,
+    tidy_log_axes,
+)
 
 
 def options_text(options: dict) -> str:
@@ -24,14 +32,14 @@ def options_text(options: dict) -> str:
 
 
 # ================================================================ figure helpers
-def _axes(ncols: int, title: str, width: float = 5.2):
-    """A figure of ``ncols`` gridded panels side by side (each ``width`` inches wide) titled ``title``,
-    laid out by matplotlib's constrained layout (room for legends outside the panels); returns
+def _axes(ncols: int, title: str, height: float = 5.0):
+    """A figure of ``ncols`` gridded panels side by side at the package's width, ``height`` inches tall, titled
+    ``title``, laid out by matplotlib's constrained layout (room for legends outside the panels); returns
     ``(figure, axes)``."""
-    fig, axes = plt.subplots(1, ncols, figsize=(width * ncols + 0.8, 5.0), squeeze=False, layout="constrained")
+    fig, axes = plt.subplots(1, ncols, figsize=(WIDTH, height), squeeze=False, layout="constrained")
     fig.suptitle(title)
     for ax in axes[0]:
-        ax.grid(True, which="both", alpha=0.3)
+        ax.grid(True, which="both")
     return fig, axes[0]
 
 
@@ -41,16 +49,18 @@ def _failures(ax, xs, color) -> None:
         ax.plot(xs, [0.96] * len(xs), "x", color=color, ms=8, mew=2, transform=ax.get_xaxis_transform(), clip_on=False)
 
 
-def _curve(ax, rows, x, y, label, style="o-", color=None) -> None:
-    """Plot ``y`` against ``x`` of the rows that ran (and have a positive value); cross the failed ones."""
+def _curve(ax, rows, x, y, label, style: dict) -> None:
+    """Plot ``y`` against ``x`` of the rows that ran (and have a positive value) in ``style``
+    (:func:`~.figures.curve_styles`); cross the failed ones."""
     good = [r for r in rows if r["ok"] and r.get(y)]
-    line, = ax.plot([r[x] for r in good], [r[y] for r in good], style, label=label, color=color)
+    line, = ax.plot([r[x] for r in good], [r[y] for r in good], label=label, **style)
     _failures(ax, [r[x] for r in rows if not r["ok"]], line.get_color())
 
 
 def _rigid_axes(ax) -> None:
     """Label ``ax`` as a log-log plot of the difference from the rigid pendulum against E."""
-    ax.set(xscale="log", yscale="log", xlabel="E (N/m²)", ylabel="max |angle - rigid| (rad)")
+    ax.set(xscale="log", yscale="log", xlabel="Young's modulus E (N/m²)",
+           ylabel="max |angle − rigid pendulum's| (rad)")
 
 
 def _linear_if_empty(ax) -> None:
@@ -72,101 +82,124 @@ def _finish(fig, axes, path) -> None:
         legend_outside(fig, labelled)
     else:
         for ax in labelled:
-            ax.legend(fontsize=7, loc="upper center", bbox_to_anchor=(0.5, -0.16), ncols=2, frameon=False)
+            ax.legend(loc="upper center", bbox_to_anchor=(0.5, -0.16), ncols=1)
     save_figure(fig, path)
 
 
 # ================================================================ figures
+@styled
 def draw_step(report, path) -> None:
     """Error against step (s) of each integrator, one panel per model, with the tolerance; to ``path``."""
     study = report["studies"]["step"]
-    fig, axes = _axes(len(study), "Error against the finest step of the same integrator (x: the run failed; "
-                                  "dotted: the tolerance)")
+    fig, axes = _axes(len(study), "Error against the finest step of the same integrator\n(x: the run failed; "
+                                  "dotted: the tolerance)", 6.0)
+    styles = curve_styles([label for integrators in study.values() for label in integrators])
     for ax, (model, integrators) in zip(axes, study.items()):
         for label, entry in integrators.items():
             rows = [dict(r, error=r["errors"] and r["errors"][entry["primary_output"]]) for r in entry["runs"]
                     if not r["finest"]]
-            _curve(ax, rows, "step", "error", label)
-            ax.axhline(entry["tolerance"], color="k", lw=0.6, ls=":")
+            _curve(ax, rows, "step", "error", label, styles[label])
+            ax.axhline(entry["tolerance"], color="k", lw=0.8, ls=":")
         ax.set(xscale="log", yscale="log", xlabel="step (s)", title=model,
-               ylabel=f"max |{entry['primary_output']} error|")
+               ylabel=f"max |error| of the {output_words(entry['primary_output'])}")
     _finish(fig, axes, path)
 
 
+@styled
 def draw_jump(report, path) -> None:
     """Slider x error (m) before and after the eq. 46 jump against step (s), one colour per
     integrator and one line style per side of the jump; to ``path``."""
-    fig, axes = _axes(1, "Slider-crank eq. 46: slider x error before and after the jump at t_c", 6.0)
-    sides = (("before", "o-"), ("after", "s--"))
-    for k, (label, entry) in enumerate(report["studies"]["jump"].items()):
-        for side, style in sides:
-            _curve(axes[0], entry["runs"], "step", f"slider_x_{side}", label if side == "before" else None, style,
-                   color=f"C{k % 10}")
-    axes[0].set(xscale="log", yscale="log", xlabel="step (s)", ylabel="max |slider x error| (m)")
-    for side, style in sides:   # the key to the line styles
-        axes[0].plot([], [], style, color="k", label=f"{side} t_c (all integrators)")
+    fig, axes = _axes(1, "Slider-crank eq. 46: slider position error before and after the jump at t_c", 5.4)
+    sides = (("before", "-"), ("after", ":"))
+    styles = curve_styles(report["studies"]["jump"])
+    for label, entry in report["studies"]["jump"].items():
+        for side, line in sides:
+            _curve(axes[0], entry["runs"], "step", f"slider_x_{side}", label if side == "before" else None,
+                   {**styles[label], "ls": line})
+    axes[0].set(xscale="log", yscale="log", xlabel="step (s)",
+                ylabel=f"max |error| of the {output_label('slider_x', 'm')}")
+    for side, line in sides:   # the key to the line styles
+        axes[0].plot([], [], ls=line, color="k", label=f"{side} t_c (all integrators)")
     _finish(fig, axes, path)
 
 
+@styled
 def draw_elements(report, path) -> None:
     """Angle difference from the finest mesh (rad) and solver time (s) against elements; to ``path``."""
     study = report["studies"]["elements"]
     counts = sorted({r["elements"] for entry in study.values() for r in entry["runs"]})
-    fig, axes = _axes(2, f"Pendulum with {counts[0]} to {counts[-1]} elements at the default step")
+    fig, axes = _axes(2, f"Pendulum with {counts[0]} to {counts[-1]} elements at the default step", 4.2)
+    styles = curve_styles(study)
     for engine, entry in study.items():
-        _curve(axes[0], entry["runs"], "elements", "angle_difference_to_finest", engine)
-        _curve(axes[1], entry["runs"], "elements", "solve_s", engine)
-    axes[0].set(xscale="log", yscale="log", xlabel="elements", ylabel=f"max |angle - {counts[-1]} elements| (rad)")
+        _curve(axes[0], entry["runs"], "elements", "angle_difference_to_finest", engine, styles[engine])
+        _curve(axes[1], entry["runs"], "elements", "solve_s", engine, styles[engine])
+    axes[0].set(xscale="log", yscale="log", xlabel="elements",
+                ylabel=f"max |angle − angle on {counts[-1]} elements| (rad)")
     axes[1].set(xscale="log", yscale="log", xlabel="elements", ylabel="solver time (s)")
     for ax in axes:
         count_axis(ax, counts)
     _finish(fig, axes, path)
 
 
+@styled
 def draw_stiffness(report, path) -> None:
     """Difference from the rigid pendulum (rad) against Young's modulus (N/m^2): per engine and
     step (left), per Exudyn setting (right); to ``path``."""
-    fig, axes = _axes(2, "Pendulum against the rigid pendulum: Young's modulus (left), Exudyn settings (right)")
+    fig, axes = _axes(2, "Pendulum against the rigid pendulum:\nYoung's modulus (left), Exudyn settings (right)",
+                      6.4)
+    labels = [f"{engine} h = {h} s" for engine, steps in report["studies"]["stiffness"].items() for h in steps]
+    styles = curve_styles(labels)
     for engine, steps in report["studies"]["stiffness"].items():
         for h, entry in steps.items():
-            _curve(axes[0], entry["runs"], "youngs_modulus", "rigid_error", f"{engine}, h = {h} s")
+            _curve(axes[0], entry["runs"], "youngs_modulus", "rigid_error", f"{engine}, h = {h} s",
+                   styles[f"{engine} h = {h} s"])
     _rigid_axes(axes[0])
     rows = [r for runs in report["studies"]["stiff_settings"].values() for r in runs]
-    for k, label in enumerate(dict.fromkeys(r["settings"] for r in rows)):
+    settings = list(dict.fromkeys(r["settings"] for r in rows))
+    styles = curve_styles(settings)
+    for label in settings:
         _curve(axes[1], [r for r in rows if r["settings"] == label], "youngs_modulus", "rigid_error", label,
-               _SETTING_STYLES[k % len(_SETTING_STYLES)])
+               styles[label])
     _rigid_axes(axes[1])
     _finish(fig, axes, path)
 
 
+@styled
 def draw_energy(report, path) -> None:
     """Relative energy error of the undamped pendulum against time (s), per engine and rho_inf; to ``path``."""
-    fig, axes = _axes(1, "Undamped pendulum: energy error (kinetic + strain + gravity) / max kinetic energy", 8.0)
+    fig, axes = _axes(1, "Undamped pendulum: energy error (kinetic + strain + gravity) / max kinetic energy", 4.6)
+    labels = {(engine, rho): f"{engine} rho_inf = {rho}" for engine, radii in report["studies"]["energy"].items()
+              for rho in radii}
+    styles = curve_styles(labels.values())
     for engine, radii in report["studies"]["energy"].items():
         for rho, row in radii.items():
             if row["ok"]:
                 series = row["relative_energy_error"]
                 options = options_text(row.get("options"))
-                axes[0].plot(series["time"], series["value"],
+                axes[0].plot(series["time"], series["value"], **{**styles[labels[engine, rho]], "marker": None},
                              label=f"{engine}{f' ({options})' if options else ''}, rho_inf = {rho}")
-    axes[0].set(xlabel="time (s)", ylabel="(E(t) - E(0)) / max T")
+    axes[0].set(xlabel="time (s)", ylabel="(E(t) − E(0)) / max kinetic energy")
     _finish(fig, axes, path)
 
 
+@styled
 def draw_long(report, path) -> None:
     """Crank revolutions (with the dead centres, where the finest steps found them) and rod mid-point
     deflection (m) of the long slider-crank against time (s); to ``path``."""
     study = report["studies"]["long_slider_crank"]
     revolutions = max((r["revolutions"] for e in study["engines"].values() for r in e["runs"] if r["ok"]), default=0)
-    fig, axes = _axes(2, f"Slider-crank, eq. 45: {revolutions:.2g} crank revolutions")
+    fig, axes = _axes(2, f"Slider-crank, eq. 45: {revolutions:.2g} crank revolutions", 4.4)
     dots = False
+    styles = curve_styles([f"{engine} h = {row['step']:g}" for engine, entry in study["engines"].items()
+                           for row in entry["runs"]])
     for engine, entry in study["engines"].items():
         for row in entry["runs"]:
             if row["ok"]:
                 angle, deflection = row["series"]["crank_angle"], row["series"]["rod_midpoint_deflection"]
-                label = f"{engine}, h = {row['step']:g}"
-                axes[0].plot(angle["time"], np.array(angle["value"]) / (2 * math.pi), label=label)
-                axes[1].plot(deflection["time"], deflection["value"], lw=0.8, label=label)
+                label = f"{engine}, h = {row['step']:g} s"
+                style = {**styles[f"{engine} h = {row['step']:g}"], "marker": None}
+                axes[0].plot(angle["time"], np.array(angle["value"]) / (2 * math.pi), label=label, **style)
+                axes[1].plot(deflection["time"], 1e3 * np.asarray(deflection["value"]), lw=0.8, label=label, **style)
         dead = entry.get("dead_centres") or []
         if dead:   # none where the finest step failed
             axes[0].plot([d["time"] for d in dead], [d["k"] / 2 for d in dead], "k.", ms=4)
@@ -174,17 +207,20 @@ def draw_long(report, path) -> None:
     if dots:
         fig.suptitle(f"{fig.get_suptitle()} (dots: dead centres)")
     axes[0].set(xlabel="time (s)", ylabel="crank revolutions")
-    axes[1].set(xlabel="time (s)", ylabel="rod mid-point deflection (m)")
+    axes[1].set(xlabel="time (s)", ylabel=output_label("rod_midpoint_deflection", "mm"))
     _finish(fig, axes, path)
 
 
+@styled
 def draw_initial_angle(report, path) -> None:
     """Difference from the rigid pendulum (rad) against the initial angle (rad), per engine; to ``path``."""
-    fig, axes = _axes(1, "Pendulum released at an angle: difference from the rigid pendulum")
-    for engine, rows in report["studies"]["initial_angle"].items():
-        if engine != "engine_difference":
-            _curve(axes[0], rows, "initial_angle", "rigid_error", engine)
-    axes[0].set(yscale="log", xlabel="initial angle (rad)", ylabel="max |angle - rigid| (rad)")
+    fig, axes = _axes(1, "Pendulum released at an angle: difference from the rigid pendulum", 4.4)
+    engines = [engine for engine in report["studies"]["initial_angle"] if engine != "engine_difference"]
+    styles = curve_styles(engines)
+    for engine in engines:
+        _curve(axes[0], report["studies"]["initial_angle"][engine], "initial_angle", "rigid_error", engine,
+               styles[engine])
+    axes[0].set(yscale="log", xlabel="initial angle (rad)", ylabel="max |angle − rigid pendulum's| (rad)")
     _finish(fig, axes, path)
 
 
