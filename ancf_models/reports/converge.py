@@ -85,31 +85,37 @@ DRAWN_FLOOR = 1e-10
 def draw(path, report) -> None:
     """One panel per output of a :class:`~ancf_models.studies.converge.CaseReport`: each engine's
     error bar over time, the difference of the engines' limits and, where there is one, each
-    limit's error against the exact solution (log scale, output units; values below
+    limit's error against the exact solution (log scale, in the output's unit; values below
     :data:`DRAWN_FLOOR` of the output's peak, e.g. the limits' zero difference at the start, are
-    drawn at that level, the panel's bottom)."""
-    import matplotlib
+    drawn at that level, the panel's bottom); each engine in its colour, the legend beneath."""
+    from .figures import WIDTH, curve_styles, legend_outside, output_words, plt, styled
 
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
+    @styled
+    def drawn():
+        outputs = list(report.limits)
+        fig, axes = plt.subplots(len(outputs), 1, figsize=(WIDTH, 1.6 + 2.3 * len(outputs)), sharex=True,
+                                 squeeze=False, layout="constrained")
+        for ax, output in zip(axes[:, 0], outputs):
+            limits = list(report.limits[output].values())
+            styles = curve_styles([lim.engine for lim in limits])
+            floor = DRAWN_FLOOR * max(lim.peak for lim in limits) or DRAWN_FLOOR
+            for lim in limits:
+                colour = styles[lim.engine]["color"]
+                ax.semilogy(lim.times, np.maximum(lim.bar, floor), color=colour, ls="-",
+                            label=f"{lim.engine}: error bar")
+                if report.exact is not None:
+                    ax.semilogy(lim.times, np.maximum(np.abs(lim.values - report.exact[output]), floor), ":",
+                                color=colour, label=f"{lim.engine}: error against the exact solution")
+            for other in limits[1:]:
+                ax.semilogy(other.times, np.maximum(np.abs(other.values - limits[0].values), floor), "--",
+                            color="0.3", label=f"|{other.engine} − {limits[0].engine}|")
+            ax.set_ylim(bottom=floor)
+            ax.set_title(output_words(output))
+            ax.set_ylabel(f"error ({report.units.get(output, '')})")
+            ax.grid(True, which="both")
+        axes[-1, 0].set_xlabel("load parameter" if report.case.static else "time (s)")
+        legend_outside(fig, axes)
+        fig.suptitle(f"{report.case.name}: error bars of the converged limits")
+        save_figure(fig, path)
 
-    outputs = list(report.limits)
-    fig, axes = plt.subplots(len(outputs), 1, figsize=(7, 2.4 * len(outputs)), sharex=True, squeeze=False)
-    for ax, output in zip(axes[:, 0], outputs):
-        limits = list(report.limits[output].values())
-        floor = DRAWN_FLOOR * max(lim.peak for lim in limits) or DRAWN_FLOOR
-        for lim in limits:
-            ax.semilogy(lim.times, np.maximum(lim.bar, floor), label=f"{lim.engine}: error bar")
-            if report.exact is not None:
-                ax.semilogy(lim.times, np.maximum(np.abs(lim.values - report.exact[output]), floor), ":",
-                            label=f"{lim.engine}: error against the exact solution")
-        for other in limits[1:]:
-            ax.semilogy(other.times, np.maximum(np.abs(other.values - limits[0].values), floor), "--",
-                        label=f"|{other.engine} - {limits[0].engine}|")
-        ax.set_ylim(bottom=floor)
-        ax.set_ylabel(f"{output} ({report.units.get(output, '')})", fontsize=8)
-        ax.legend(fontsize=7, loc="best")
-    axes[-1, 0].set_xlabel("load parameter" if report.case.static else "time (s)")
-    fig.suptitle(f"{report.case.name}: error bars of the converged limits")
-    fig.tight_layout()
-    save_figure(fig, path)
+    drawn()
