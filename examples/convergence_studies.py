@@ -10,7 +10,17 @@ import os
 import sys
 
 from ancf_models.accuracy.metrics import fitted_rate
-from ancf_models.reports.figures import count_axis, plt, tidy_log_axes
+from ancf_models.reports.figures import (
+    WIDTH,
+    count_axis,
+    curve_styles,
+    legend_outside,
+    output_label,
+    output_words,
+    plt,
+    styled,
+    tidy_log_axes,
+)
 from ancf_models.reports.text import order_text, parting_text
 from ancf_models.runtime.atomic import save_figure
 from ancf_models.studies.formulations import (
@@ -27,56 +37,61 @@ def _mesh_axes(ax, counts, ylabel, title):
     ax.set_xlabel("elements")
     ax.set_ylabel(ylabel)
     ax.set_title(title)
-    ax.grid(True, which="both", alpha=0.3)
+    ax.grid(True, which="both")
     count_axis(ax, counts)
     tidy_log_axes(ax)
-    ax.legend()
+    legend_outside(ax.figure, [ax])
 
 
+@styled
 def mesh_figure(data, outputs, title, path):
-    fig, ax = plt.subplots(figsize=(5.5, 4))
-    for name in outputs:
+    fig, ax = plt.subplots(figsize=(WIDTH, 4.2), layout="constrained")
+    for k, name in enumerate(outputs):
         relative = data[name] / data[name + "_peak"]
         rate = order_text(fitted_rate(data["elements"], data[name]), "rate")
-        ax.loglog(data["elements"], relative, "o-", label=f"{name} ({rate})")
+        ax.loglog(data["elements"], relative, "o-", label=f"{output_words(name)} ({rate})", marker="osD^v"[k % 5])
         print(f"{title}: {name}: max|exudyn - reference| / peak = "
               + ", ".join(f"{n}: {r:.2e}" for n, r in zip(data["elements"], relative)) + f"; {rate}")
-    _mesh_axes(ax, data["elements"], "max |exudyn − reference| / peak", title)
-    fig.tight_layout()
+    _mesh_axes(ax, data["elements"], f"max |{' − '.join(COMPARED)}| / peak", title)
     save_figure(fig, path)
     print(f"wrote {path}")
 
 
+@styled
 def cantilever_figure(data, path):
-    fig, ax = plt.subplots(figsize=(5.5, 4))
+    fig, ax = plt.subplots(figsize=(WIDTH, 4.2), layout="constrained")
+    styles = curve_styles(COMPARED)
     for engine in COMPARED:
         worst = data[engine].max(axis=1)
-        ax.loglog(data["elements"], worst, "o-", label=engine)
+        ax.loglog(data["elements"], worst, label=engine, **styles[engine])
         steps = ", ".join(f"{a}->{b}: {order_text(fitted_rate([a, b], [ea, eb]), 'rate')}"
                           for a, b, ea, eb in zip(data["elements"], data["elements"][1:], worst, worst[1:]))
         print(f"cantilever {engine}: worst tip error / L over PL^2/EI = 1..10: "
               + ", ".join(f"{n}: {e:.2e}" for n, e in zip(data["elements"], worst)) + f"; {steps}")
     _mesh_axes(ax, data["elements"], "max tip error / L (PL²/EI ≤ 10)", "cantilever against the elastica")
-    fig.tight_layout()
     save_figure(fig, path)
     print(f"wrote {path}")
 
 
+@styled
 def parting_figure(data, path):
     name = "rod_midpoint_deflection"
     ex, ref = data["exudyn"], data["reference"]
-    fig, (top, bottom) = plt.subplots(2, 1, figsize=(7, 5), sharex=True, gridspec_kw={"height_ratios": [2, 1]})
-    top.plot(ex.times, ex[name], label="exudyn (axial strain |r'|-1, curvature)")
-    top.plot(ref.times, ref[name], "--", label="reference (eq. 14, linear strains in the chord frame)")
-    top.set_ylabel(f"{name} (m)")
-    top.legend(fontsize=8)
-    bottom.plot(ex.times, data["difference"], "k", lw=0.8)
-    bottom.set_ylabel("|difference| (m)")
+    fig, (top, bottom) = plt.subplots(2, 1, figsize=(WIDTH, 5.4), sharex=True, gridspec_kw={"height_ratios": [3, 2]},
+                                      layout="constrained")
+    styles = curve_styles([ex.engine, ref.engine])
+    top.plot(ex.times, 1e3 * ex[name], label=f"{ex.engine} (axial strain |r'| − 1, curvature)", lw=1.1,
+             **{**styles[ex.engine], "marker": None})
+    top.plot(ref.times, 1e3 * ref[name], label=f"{ref.engine} (eq. 14, linear strains in the chord frame)", lw=1.1,
+             **{**styles[ref.engine], "marker": None})
+    top.set_ylabel(output_label(name, "mm"))
+    bottom.plot(ex.times, 1e3 * data["difference"], "k", lw=0.8, label=f"|{ex.engine} − {ref.engine}|")
+    bottom.set_ylabel("|difference| (mm)")
     bottom.set_xlabel("time (s)")
     for ax in (top, bottom):
-        ax.grid(True, alpha=0.3)
-    top.set_title("slider-crank, eq. 45: the formulations at large deformation")
-    fig.tight_layout()
+        ax.grid(True)
+    fig.suptitle("slider-crank, eq. 45: the formulations at large deformation")
+    legend_outside(fig, [top, bottom])
     save_figure(fig, path)
     late = ex.times > 1.3
     print(f"eq. 45: peak |mid-point deflection| {abs(ref[name]).max():.3e} m; largest difference "

@@ -18,7 +18,7 @@ import numpy as np
 
 from ancf_models.accuracy import metrics
 from ancf_models.problems.paper import Pendulum, SliderCrank
-from ancf_models.reports.figures import STYLES, count_axis, plt, tidy_log_axes
+from ancf_models.reports.figures import WIDTH, count_axis, curve_styles, legend_outside, plt, styled, tidy_log_axes
 from ancf_models.reports.text import parting_text
 from ancf_models.runtime.atomic import save_figure
 from ancf_models.studies.sweeps import Case, run_cases
@@ -45,25 +45,28 @@ def modes_study(step):
     return table
 
 
+@styled
 def modes_figure(table, path):
-    fig, axes = plt.subplots(1, 2, figsize=(10, 4))
+    fig, axes = plt.subplots(1, 2, figsize=(WIDTH, 3.8), layout="constrained")
+    styles = curve_styles([f"ffr stiffening={variant}" for variant in VARIANTS])
     for variant in VARIANTS:
         for ax, k in zip(axes, (0, 1)):
-            ax.semilogy(MODES, [table[variant, m][k] for m in MODES], "o-", label=f"FFR, stiffening={variant}")
-    axes[0].set_ylabel("max |angle - ANCF| (rad)")
-    axes[1].set_ylabel("max |tip deflection - ANCF| / peak")
+            ax.semilogy(MODES, [table[variant, m][k] for m in MODES], label=f"FFR, stiffening={variant}",
+                        **styles[f"ffr stiffening={variant}"])
+    axes[0].set_ylabel("max |angle − ANCF| (rad)")
+    axes[1].set_ylabel("max |tip deflection − ANCF| / peak")
     for ax in axes:
         ax.set_xlabel("modes")
-        ax.grid(True, which="both", alpha=0.3)
+        ax.grid(True, which="both")
         count_axis(ax, MODES)
         tidy_log_axes(ax)
-        ax.legend(fontsize=8)
-    fig.suptitle("pendulum, 0-1 s: FFR against the ANCF reference engine")
-    fig.tight_layout()
+    legend_outside(fig, axes)
+    fig.suptitle("pendulum, 0–1 s: FFR against the ANCF reference engine")
     save_figure(fig, path)
     print(f"wrote {path}")
 
 
+@styled
 def parting_study(step, path):
     """eq. 45 over 0-2 s on every engine: where each parts from the reference engine; the figure draws
     each difference over the reference's running peak against time, with the thresholds."""
@@ -72,28 +75,28 @@ def parting_study(step, path):
     results = run_cases([Case(spec, engine, {"step": step, "t_end": 2.0, "options": o}) for engine, o in curves])
     reference = results[0]
     running_peak = np.maximum(np.maximum.accumulate(np.abs(reference[name])), 1e-12)
-    fig, ax = plt.subplots(figsize=(7, 4.2))
-    for k, ((engine, options), r) in enumerate(zip(curves[1:], results[1:]), start=1):
+    fig, ax = plt.subplots(figsize=(WIDTH, 4.6), layout="constrained")
+    styles = curve_styles([engine + (" linear" if options else "") for engine, options in curves])
+    for (engine, options), r in zip(curves[1:], results[1:]):
         parted = {f: metrics.parting_time(reference.times, r[name], reference[name], f, scale=reference[name],
                                           after=0.05) for f in PARTING}
         label = engine + (" linear" if options else "")
         print(f"eq. 45, {label:<10}: mid-point deflection parts from the reference engine by "
               + parting_text(parted, reference.times[-1]))
-        ax.semilogy(r.times, np.abs(r[name] - reference[name]) / running_peak, STYLES[k % len(STYLES)],
-                    color=f"C{k}", lw=0.9, label=label)
+        ax.semilogy(r.times, np.abs(r[name] - reference[name]) / running_peak, lw=0.9, label=label,
+                    **{**styles[label], "marker": None})
         crossed = [t for t in parted.values() if t is not None]
-        ax.plot(crossed, [f for f, t in parted.items() if t is not None], "o", color=f"C{k}", ms=4)
+        ax.plot(crossed, [f for f, t in parted.items() if t is not None], styles[label]["marker"],
+                color=styles[label]["color"], ms=5)
     for fraction in PARTING:
         ax.axhline(fraction, color="k", lw=0.6, ls=":")
     ax.set_ylim(1e-6, 2.0)
     ax.set(xlabel="time (s)", ylabel="|difference| / running peak of the reference")
     ax.set_title("slider-crank, eq. 45: rod mid-point deflection, difference from the reference engine\n"
-                 f"(dotted: {', '.join(f'{100 * f:g} %' for f in PARTING)}; dots: where each is first crossed)",
-                 fontsize=9)
-    ax.grid(True, which="both", alpha=0.3)
+                 f"(dotted: {', '.join(f'{100 * f:g} %' for f in PARTING)}; markers: where each is first crossed)")
+    ax.grid(True, which="both")
     tidy_log_axes(ax)
-    ax.legend(fontsize=8, loc="lower right")
-    fig.tight_layout()
+    legend_outside(fig, [ax])
     save_figure(fig, path)
     print(f"wrote {path}")
 
