@@ -49,7 +49,7 @@ def mesh_figure(data, outputs, title, path):
     for k, name in enumerate(outputs):
         relative = data[name] / data[name + "_peak"]
         rate = order_text(fitted_rate(data["elements"], data[name]), "rate")
-        ax.loglog(data["elements"], relative, "o-", label=f"{output_words(name)} ({rate})", marker="osD^v"[k % 5])
+        ax.loglog(data["elements"], relative, "-", label=f"{output_words(name)} ({rate})", marker="osD^v"[k % 5])
         print(f"{title}: {name}: max|exudyn - reference| / peak = "
               + ", ".join(f"{n}: {r:.2e}" for n, r in zip(data["elements"], relative)) + f"; {rate}")
     _mesh_axes(ax, data["elements"], f"max |{' − '.join(COMPARED)}| / peak", title)
