@@ -7,6 +7,7 @@ run and do not count)."""
 import ast
 import importlib
 import sys
+import types
 
 import pytest
 from test_layout import MODULES, ROOT, import_graph
@@ -83,6 +84,15 @@ def test_a_moved_module_still_imports_by_its_old_name_with_a_warning(old):
         stand_in = importlib.import_module(old)
     public = [name for name in vars(importlib.import_module(new)) if not name.startswith("_")][:5]
     assert public and all(getattr(stand_in, name) is getattr(importlib.import_module(new), name) for name in public)
+
+
+@pytest.mark.parametrize("old", sorted(MOVED))
+def test_no_old_name_replaces_what_its_package_holds_now(old):
+    """Importing a stand-in sets it as an attribute of its package: none may take the name of a function or
+    class the package defines now."""
+    parent, _, child = old.rpartition(".")
+    now = vars(importlib.import_module(parent)).get(child)
+    assert now is None or isinstance(now, types.ModuleType), (old, now)
 
 
 def test_names_that_moved_on_their_own_are_found_where_they_went():

@@ -16,7 +16,10 @@ import sys
 import types
 import warnings
 
-#: Old module -> (new module, {name: module it moved to on its own}).
+#: Old module -> (new module, {name: module it moved to on its own}).  An old name that its package now
+#: gives to something else is not here: ``studies/converge/limit.py`` is ``richardson.py``, and
+#: ``ancf_models.studies.converge.limit`` is its function ``limit`` (a stand-in module imported under
+#: that name would replace the function in the package).
 MOVED: dict[str, tuple[str, dict[str, str]]] = {
     "ancf_models.adaptive": ("ancf_models.accuracy.adaptive", {}),
     "ancf_models.estimate": ("ancf_models.accuracy.estimate",
@@ -34,7 +37,6 @@ MOVED: dict[str, tuple[str, dict[str, str]]] = {
     "ancf_models.studies.convergence": ("ancf_models.studies.formulations", {}),
     "ancf_models.studies.honesty": ("ancf_models.studies.estimate_honesty", {}),
     "ancf_models.studies.bench.one": ("ancf_models.studies.bench.process_run", {}),
-    "ancf_models.studies.converge.limit": ("ancf_models.studies.converge.richardson", {}),
     "ancf_models.reports.converged_values": ("ancf_models.reports.converged", {}),
     "ancf_models.model.limits": ("ancf_models.model.input_limits", {}),
     "ancf_models.model.files": ("ancf_models.model.mechanism_files", {}),
