@@ -43,16 +43,30 @@ class _SparseMinorLabels(ticker.LogFormatterSciNotation):
 
     def __init__(self):
         super().__init__(labelOnlyBase=False, minor_thresholds=(math.inf, math.inf))
+        self._labelled: frozenset | None = None
 
-    def __call__(self, x, pos=None):
+    def set_locs(self, locs=None):
+        """Decide once per drawing which minor ticks are labelled (not once per label: the axis's tick
+        locations cost a locator call each)."""
+        super().set_locs(locs)
+        self._labelled = self._labelled_minors()
+
+    def _labelled_minors(self) -> frozenset:
+        """The minor tick locations in view that get a label."""
         low, high = sorted(self.axis.get_view_interval())
         majors = [v for v in self.axis.get_majorticklocs() if low <= v <= high]
-        minors = [v for v in self.axis.get_minorticklocs() if low <= v <= high]
-        if x <= 0 or len(majors) >= 2:
-            return ""
+        minors = [v for v in self.axis.get_minorticklocs() if low <= v <= high and v > 0]
+        if len(majors) >= 2:
+            return frozenset()
         some = _SOME_MINORS[isinstance(self.axis, matplotlib.axis.XAxis)]
         chosen = [v for v in minors if any(math.isclose(_mantissa(v), m, rel_tol=1e-6) for m in some)]
-        if len(minors) > _ALL_MINORS and len(majors) + len(chosen) >= 2 and x not in chosen:
+        if len(minors) > _ALL_MINORS and len(majors) + len(chosen) >= 2:
+            return frozenset(chosen)
+        return frozenset(minors)
+
+    def __call__(self, x, pos=None):
+        labelled = self._labelled if self._labelled is not None else self._labelled_minors()
+        if x <= 0 or x not in labelled:
             return ""
         return super().__call__(x, pos)
 
