@@ -6,6 +6,7 @@ import csv
 import json
 import os
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 from matplotlib.lines import Line2D
@@ -21,7 +22,6 @@ from ..settings import DEFAULT_STEP
 from ..studies.bench.analyse import QUICK_VERDICT, exponent_text, scaling_text
 from ..studies.bench.physical import EVERY_ENGINE, EVERY_OUTPUT, THRESHOLDS
 from .figures import (
-    STYLE,
     WIDTH,
     count_axis,
     curve_styles,
@@ -175,7 +175,7 @@ def _relative_physical(row: dict, output: str) -> float:
 
 
 #: How the thresholds of the physical work-precision figure are drawn: dark, dashed, labelled.
-_THRESHOLD = dict(color="0.2", lw=1.0, ls=(0, (5, 3)))
+_THRESHOLD: dict[str, Any] = dict(color="0.2", lw=1.0, ls=(0, (5, 3)))
 
 
 def _plot_physical(plt, name: str, entry: dict, rows: list, fronts: dict):
@@ -254,28 +254,28 @@ def _plot_scaling(plt, report: dict):
     return fig
 
 
+@styled
 def plot_report(report: dict, out_dir) -> list:
     """Work-precision figures ``work_precision_<benchmark>.png`` (self-convergence errors, one per
     benchmark), ``work_precision_physical_<benchmark>.png`` (physical errors, one per benchmark with a
     converged solution) and ``scaling.png`` in ``out_dir``, in the package's style; returns their paths."""
     out_dir = Path(out_dir)
     paths = []
-    with plt.rc_context(STYLE):
-        for name, entry in report["benchmarks"].items():
-            rows = [r for r in report["runs"] + report["baseline"] if r["benchmark"] == name and r["status"] == "ok"]
-            path = out_dir / f"work_precision_{name}.png"
-            save_figure(_plot_work_precision(plt, name, entry, [r for r in rows if r["errors"]]), path)
+    for name, entry in report["benchmarks"].items():
+        rows = [r for r in report["runs"] + report["baseline"] if r["benchmark"] == name and r["status"] == "ok"]
+        path = out_dir / f"work_precision_{name}.png"
+        save_figure(_plot_work_precision(plt, name, entry, [r for r in rows if r["errors"]]), path)
+        paths.append(path)
+        if name in report.get("fronts", {}):
+            path = out_dir / f"work_precision_physical_{name}.png"
+            physical = [r for r in report["runs"] if r["benchmark"] == name and r["status"] == "ok"
+                        and r.get("physical_errors")]
+            save_figure(_plot_physical(plt, name, entry, physical, report["fronts"][name]), path)
             paths.append(path)
-            if name in report.get("fronts", {}):
-                path = out_dir / f"work_precision_physical_{name}.png"
-                physical = [r for r in report["runs"] if r["benchmark"] == name and r["status"] == "ok"
-                            and r.get("physical_errors")]
-                save_figure(_plot_physical(plt, name, entry, physical, report["fronts"][name]), path)
-                paths.append(path)
-        if report["scaling"]:
-            path = out_dir / "scaling.png"
-            save_figure(_plot_scaling(plt, report), path)
-            paths.append(path)
+    if report["scaling"]:
+        path = out_dir / "scaling.png"
+        save_figure(_plot_scaling(plt, report), path)
+        paths.append(path)
     return paths
 
 

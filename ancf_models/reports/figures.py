@@ -14,6 +14,7 @@ from __future__ import annotations
 import functools
 import math
 import pathlib
+from typing import Any
 
 import matplotlib
 
@@ -53,12 +54,15 @@ class _SparseMinorLabels(ticker.LogFormatterSciNotation):
 
     def _labelled_minors(self) -> frozenset:
         """The minor tick locations in view that get a label."""
-        low, high = sorted(self.axis.get_view_interval())
-        majors = [v for v in self.axis.get_majorticklocs() if low <= v <= high]
-        minors = [v for v in self.axis.get_minorticklocs() if low <= v <= high and v > 0]
+        axis = self.axis
+        if not isinstance(axis, matplotlib.axis.Axis):   # formatting outside an axis: every tick
+            return frozenset(self.locs)
+        low, high = sorted(axis.get_view_interval())
+        majors = [v for v in axis.get_majorticklocs() if low <= v <= high]
+        minors = [v for v in axis.get_minorticklocs() if low <= v <= high and v > 0]
         if len(majors) >= 2:
             return frozenset()
-        some = _SOME_MINORS[isinstance(self.axis, matplotlib.axis.XAxis)]
+        some = _SOME_MINORS[isinstance(axis, matplotlib.axis.XAxis)]
         chosen = [v for v in minors if any(math.isclose(_mantissa(v), m, rel_tol=1e-6) for m in some)]
         if len(minors) > _ALL_MINORS and len(majors) + len(chosen) >= 2:
             return frozenset(chosen)
@@ -108,7 +112,7 @@ WIDTH = 7.0
 SMALLEST_FONT = 8.0
 #: The package's matplotlib settings, applied by :func:`styled`: fonts of 8 pt and more, no offset text
 #: (values are shown in a unit that needs none, :func:`display_unit`), legends without frames.
-STYLE = {"font.size": 9.0, "axes.titlesize": 9.0, "axes.labelsize": 9.0, "xtick.labelsize": 8.0,
+STYLE: dict[str, Any] = {"font.size": 9.0, "axes.titlesize": 9.0, "axes.labelsize": 9.0, "xtick.labelsize": 8.0,
          "ytick.labelsize": 8.0, "legend.fontsize": 8.0, "legend.title_fontsize": 8.0, "figure.titlesize": 10.0,
          "lines.linewidth": 1.3, "lines.markersize": 4.5, "axes.formatter.useoffset": False,
          "axes.formatter.limits": (-4, 5), "legend.frameon": False, "grid.alpha": 0.3, "axes.axisbelow": True}
@@ -333,7 +337,8 @@ def drawn_texts(fig) -> list:
     annotation's without its arrow)."""
     fig.canvas.draw()
     renderer = fig.canvas.get_renderer()
-    ticks, texts = set(), []
+    ticks: set = set()
+    texts: list = []
     for ax in fig.axes:
         for axis in ax._axis_map.values():
             for tick in axis.get_major_ticks() + axis.get_minor_ticks():

@@ -14,6 +14,7 @@ and need the coordinates of every node and body (``simulate(..., all_nodes=True)
 from __future__ import annotations
 
 import math
+from typing import Any
 
 import matplotlib
 import numpy as np
@@ -150,8 +151,8 @@ _SLIDER = dict(marker="s", ms=7, mfc="white", mew=1.2, ls="none", zorder=5)
 #: A slider's guide: a light band beneath the mechanism, which a configuration on it shows on.
 _GUIDE = dict(color="0.86", lw=5.0, ls="-", solid_capstyle="butt", zorder=1)
 #: A rigid body's and a point mass's entries in a legend.
-_BODY_KEY = dict(marker="o", ms=9, mfc="none", mec="0.3", mew=1.0, ls="none")
-_MASS_KEY = dict(marker="o", ms=5, mfc="0.3", mec="0.3", ls="none")
+_BODY_KEY: dict[str, Any] = dict(marker="o", ms=9, mfc="none", mec="0.3", mew=1.0, ls="none")
+_MASS_KEY: dict[str, Any] = dict(marker="o", ms=5, mfc="0.3", mec="0.3", ls="none")
 
 
 def draw_joints(ax, mechanism, coordinates: dict, frames, colours=None) -> None:
