@@ -29,6 +29,7 @@ from .figures import (
     legend_outside,
     output_words,
     plt,
+    styled,
     tidy_log_axes,
 )
 from .text import order_text
