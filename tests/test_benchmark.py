@@ -26,17 +26,18 @@ from ancf_models.studies import bench as bm
 from ancf_models.studies.bench.analyse import QUICK_VERDICT
 from messages import raises
 
-#: The benchmarks the everyday tier's quick run measures (the full tier: every one).
-EVERYDAY_MODELS = ("pendulum",)
+# ``bench --quick`` is a sweep of seconds per benchmark: the tests of its report are the full tier's; the
+# everyday tier measures a few runs through the sweeps' executors
+# (test_any_executor_runs_the_sweeps_and_every_run_has_its_physical_error) and draws the figures of a saved
+# report (tests/test_figures.py).
 
 
 @pytest.fixture(scope="module")
-def quick(tmp_path_factory, request):
-    """One ``bench --quick`` run through the command line (default executors: process pools): of
-    every benchmark in the full tier, of EVERYDAY_MODELS in the everyday tier."""
+def quick(tmp_path_factory):
+    """One ``bench --quick`` run of every benchmark through the command line (default executors:
+    process pools); the tests taking it are the full tier's."""
     out = tmp_path_factory.mktemp("bench") / "out"
-    models = () if request.config.getoption("--full") else [a for m in EVERYDAY_MODELS for a in ("--model", m)]
-    assert main(["bench", "--quick", "--out", str(out), *models]) == 0
+    assert main(["bench", "--quick", "--out", str(out)]) == 0
     return out, json.loads((out / "bench.json").read_text())
 
 
@@ -51,6 +52,7 @@ def test_quick_bench_covers_every_benchmark(quick):
     assert _measured(report) == set(BENCHMARK_NAMES)
 
 
+@pytest.mark.slow
 def test_quick_bench_writes_every_file(quick):
     """Every table and figure is written, and no temporary file is left."""
     out, report = quick
@@ -65,6 +67,7 @@ def test_quick_bench_writes_every_file(quick):
             assert (out / name).stat().st_size > 10_000
 
 
+@pytest.mark.slow
 def test_quick_bench_measures_every_configuration_and_output(quick):
     """Every configuration of every engine is measured on every case, its rows well formed."""
     _, report = quick
@@ -102,6 +105,7 @@ def test_quick_bench_measures_every_configuration_and_output(quick):
         assert all(r["sample"] == bm.QUICK.sample for r in rows if r["engine"] != "ffr")
 
 
+@pytest.mark.slow
 def test_quick_bench_measures_the_ffr_families(quick):
     """The FFR's families (its default, the linear FFR, twice the modes): their steps, options, modes,
     sample grids, errors and reference."""
@@ -148,6 +152,7 @@ def test_the_baseline_at_a_step_above_the_grid_runs_on_a_coarser_one():
         assert np.abs(data["package_outputs"][name] - values).max() <= 3e-9 * np.abs(values).max()   # 1.4e-9 measured
 
 
+@pytest.mark.slow
 def test_quick_bench_baseline_overhead_scaling_and_targets(quick):
     """The baseline, overhead, same-step and scaling measurements and the targets."""
     _, report = quick
@@ -180,6 +185,7 @@ def test_quick_bench_baseline_overhead_scaling_and_targets(quick):
         assert math.isfinite(t["value"]) and t["passed"] is None and "not measured in --quick" in t["detail"]
 
 
+@pytest.mark.slow
 def test_quick_bench_summary_presents_no_nan_or_negative_order(quick):
     """The quick run's text summary: no NaN, no negative observed order, no recommendation from runs too short
     to rank settings; the Richardson checks name every reference."""
@@ -193,6 +199,7 @@ def test_quick_bench_summary_presents_no_nan_or_negative_order(quick):
     assert checks.count(" h=") == sum(len(e["references"]) for e in report["benchmarks"].values())
 
 
+@pytest.mark.slow
 def test_quick_bench_csv_matches_json(quick):
     """work_precision.csv holds the runs of bench.json in the shipped table's format."""
     out, report = quick
@@ -207,6 +214,7 @@ def test_quick_bench_csv_matches_json(quick):
             assert row[f"error:{name}"] == pytest.approx(error, rel=1e-5)
 
 
+@pytest.mark.slow
 def test_bench_from_a_saved_report_measures_nothing(quick, tmp_path):
     """``bench --from`` re-analyses a saved report, comparing its saved histories with the converged
     solutions again; without them it keeps the physical errors it has; a missing file is an error."""
@@ -365,6 +373,7 @@ def test_shipped_table_covers_every_benchmark():
         assert all(r["solve_time"] > 0 for r in rows if r["status"] == "ok")
 
 
+@pytest.mark.slow
 def test_write_table_replaces_only_the_engines_run(quick, tmp_path):
     """``bench --write-table`` puts the engines it ran into the table and keeps the other engines' rows."""
     _, report = quick
@@ -427,6 +436,7 @@ def test_dask_executor_runs_cases():
     assert results[0]["tip_deflection"][-1] != results[1]["tip_deflection"][-1]
 
 
+@pytest.mark.slow
 def test_bench_ships_everything_it_needs(quick):
     """The hand-written baseline ships inside the package (found wherever it is installed, and run
     by its path), imports nothing of ancf_models, and the quick run measured it."""

@@ -183,6 +183,7 @@ def test_bench_figures_keep_their_texts_apart(faults):
                       "scaling.png": []}
 
 
+@pytest.mark.slow   # seven figures of a saved report (the everyday tier: bench's, validation's, the shapes')
 def test_stress_figures_keep_their_texts_apart(faults):
     """``stress``'s figures, from a quick run's report (its series thinned)."""
     report = json.loads((DATA / "stress_quick.json").read_text())

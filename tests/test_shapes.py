@@ -44,16 +44,22 @@ def test_magnifying_scales_only_the_elastic_part(falling):
     assert np.allclose(shapes.beam_curves(mech, rigid, 0, 50.0)[0], shapes.beam_curves(mech, rigid, 0)[0])
 
 
-def test_shapes_picture_and_animation_are_written(falling, tmp_path):
+def test_shapes_picture_is_written(falling, tmp_path):
     mech, result = falling
     shapes.draw_shapes(mech, result, tmp_path / "s.png", magnify=20)
     with Image.open(tmp_path / "s.png") as picture:
         assert picture.size[0] == 840 and 360 <= picture.size[1] <= 925      # 7 in wide at 120 dpi, height to fit
+    assert [p.name for p in tmp_path.iterdir()] == ["s.png"]                # no temporary file left
+
+
+@pytest.mark.slow   # a GIF of 21 frames (the everyday tier checks an animation's first frame: tests/test_figures.py)
+def test_animation_is_written(falling, tmp_path):
+    mech, result = falling
     frames = shapes.animate(mech, result, tmp_path / "m.gif", speed=0.5)
     assert frames == round(0.4 / 0.5 * shapes.FRAMES_PER_SECOND) + 1        # 25 frames per second of playback
     with Image.open(tmp_path / "m.gif") as movie:
         assert movie.n_frames == frames and movie.size[0] == 600
-    assert sorted(p.name for p in tmp_path.iterdir()) == ["m.gif", "s.png"]        # no temporary file left
+    assert [p.name for p in tmp_path.iterdir()] == ["m.gif"]                # no temporary file left
 
 
 def _drawn(mech, result, frames):
@@ -87,10 +93,10 @@ def test_joints_are_drawn_where_they_are():
 
 
 #: The drawing reads a Result's nodal coordinates, which every engine reports (the engine contract,
-#: tests/test_engine_contract.py, every tier): the everyday tier draws the FFR's (rebuilt from its
-#: modes), the full tier every engine's.
-@pytest.mark.parametrize("engine", [e if e == "ffr" else pytest.param(e, marks=pytest.mark.slow)
-                                    for e in sorted(ENGINES)])
+#: tests/test_engine_contract.py, every tier); the command line's pictures and GIFs of every engine are
+#: the full tier's (the everyday tier draws the reference engine's in test_every_benchmark_is_drawn).
+@pytest.mark.slow
+@pytest.mark.parametrize("engine", sorted(ENGINES))
 def test_cli_shapes_and_animation_on_every_engine(engine, in_tmp):
     assert main(["run", "slider-crank", "--engine", engine, "--t-end", "0.2", "--shapes", "s.png",
                  "--animate", "m.gif", "--speed", "0.4", "--magnify", "5"]) == 0
@@ -132,4 +138,4 @@ def test_bodies_are_drawn_as_circles_and_point_masses_as_dots(tmp_path):
     swing = simulate(heavy, t_end=0.2, all_nodes=True)
     assert np.array_equal(shapes.point_masses(heavy.mechanism(), swing.coordinates, 5),
                           swing.coordinates[NodeRef("beam", 10)][5:6, :2])
-    assert shapes.animate(heavy.mechanism(), swing, tmp_path / "m.gif") == 6
+    assert shapes.animate(heavy.mechanism(), swing, tmp_path / "m.gif") == 6     # 6 frames

@@ -147,11 +147,14 @@ def test_the_command_line_resumes_a_sweep(tmp_path, capsys, monkeypatch):
     """``--resume`` continues from the journal in the --out folder (a torn one too, saying so), which
     is gone once the command completes; with no journal there it says that it runs every case.  The
     sweep is ``stress --quick`` on a smaller plan (every study, shorter ladders; the quick plan itself:
-    tests/test_stress_command.py, full tier)."""
+    tests/test_stress_command.py, full tier), its figures not drawn (tests/test_figures.py draws them)."""
     from ancf_models.cli import main
     from ancf_models.cli.arguments import JOURNAL, journal_of
+    from ancf_models.reports import stress as stress_report
     from ancf_models.runtime.journal import MAGIC
     from ancf_models.studies import stress
+
+    monkeypatch.setattr(stress_report, "FIGURES", {})
 
     monkeypatch.setattr(stress, "QUICK", dataclasses.replace(
         stress.QUICK, steps=(1e-2, 5e-2), explicit_steps=(1e-4,), elements=(1, 2), youngs_moduli=(1e13,),
