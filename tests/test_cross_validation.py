@@ -89,6 +89,7 @@ def test_validation_table_gives_allowed_values_and_what_it_leaves_out(validation
     assert_names(table[-1], "pendulum", "ffr", "tip_deflection", "tolerance")     # the one not compared
 
 
+@pytest.mark.slow   # a mesh study of three runs per engine (every tier: the engines' own mesh convergence, test_engine_contract)
 def test_difference_shrinks_with_the_pendulum_mesh():
     data = pendulum_mesh_study(counts=(5, 10, 20))
     for name in ("angle", "tip_deflection"):

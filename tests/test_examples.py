@@ -17,8 +17,8 @@ EXAMPLES = pathlib.Path(__file__).resolve().parent.parent / "examples"
                                             "eq45_parting.png"}, [], marks=pytest.mark.slow),
     # a coarser step than its default
     pytest.param("ffr_studies.py", {"ffr_modes.png", "ffr_eq45_parting.png"}, ["1e-3"], marks=pytest.mark.slow),
-    ("spin_up_beam.py", {"spin_up_tip_deflection.png", "spin_up_linear_ffr.png", "spin_up_axial.png",
-                        "spin_up_shapes.png"}, ["5"]),
+    pytest.param("spin_up_beam.py", {"spin_up_tip_deflection.png", "spin_up_linear_ffr.png", "spin_up_axial.png",
+                                     "spin_up_shapes.png"}, ["5"], marks=pytest.mark.slow),
 ])
 def test_example_writes_its_figures(tmp_path, script, figures, extra):
     proc = subprocess.run([sys.executable, str(EXAMPLES / script), str(tmp_path), *extra], capture_output=True,

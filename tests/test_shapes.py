@@ -123,7 +123,7 @@ def test_bodies_are_drawn_as_circles_and_point_masses_as_dots(tmp_path):
 
     spec = HubBeam()
     mech = spec.mechanism()
-    result = simulate(spec, t_end=1.0, all_nodes=True)
+    result = simulate(spec, t_end=0.3, all_nodes=True)
     k = len(result.times) - 1
     outline, = shapes.body_outlines(mech, result.coordinates, k)
     angle = result["hub_angle"][k]

@@ -187,6 +187,7 @@ def dask_client():
         yield client
 
 
+@pytest.mark.slow   # a worker killed and replaced (the everyday tier: a dask sweep interrupted and resumed)
 def test_dask_cluster_survives_a_dying_worker(dask_client):
     """On a dask cluster of processes too, a killed worker costs only its case."""
     outcomes = run_tolerant(_cases(6, killer_at=1), executor=dask_client.get_executor())
