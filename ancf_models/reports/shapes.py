@@ -220,11 +220,25 @@ def _spread_point(points: np.ndarray) -> int:
     return int(len(spread) - 1 - np.argmax(spread[::-1] >= spread.max() * (1 - 1e-9)))
 
 
+def _marker_boxes(ax) -> list:
+    """The display boxes (pixels) of every marker drawn on ``ax``: joints, sliders' blocks, point masses."""
+    half = 0.5 * ax.figure.dpi / 72.0
+    boxes = []
+    for line in ax.lines:
+        marker = line.get_marker()
+        if isinstance(marker, str) and marker in ("None", "none", "", " "):
+            continue
+        size = half * line.get_markersize()
+        points = ax.transData.transform(np.column_stack([line.get_xdata(), line.get_ydata()]))
+        boxes += [Bbox.from_extents(x - size, y - size, x + size, y + size) for x, y in points]
+    return boxes
+
+
 def _time_labels(ax, mechanism, result, frames, colours, magnify) -> None:
     """Write each instant's time beside the point of the beams whose places at the instants lie farthest
-    apart (:func:`_spread_point`), each label where it overlaps no other and stays in the panel (tried at
-    growing distances round the point, a leader line from the farther ones); an instant without such a
-    place is told by the colour bar alone."""
+    apart (:func:`_spread_point`), each label where it overlaps no other label and no marker
+    (:func:`_marker_boxes`) and stays in the panel (tried at growing distances round the point, a leader
+    line from the farther ones); an instant without such a place is told by the colour bar alone."""
     points = np.array([np.concatenate(beam_curves(mechanism, result.coordinates, k, magnify)) for k in frames])
     if not len(points[0]):
         return
@@ -236,6 +250,7 @@ def _time_labels(ax, mechanism, result, frames, colours, magnify) -> None:
     panel = ax.get_window_extent(renderer)
     mark = 4.0 * fig.dpi / 72.0   # the labelled places themselves stay readable: 4 pt round each
     taken = [Bbox.from_extents(*(xy - mark), *(xy + mark)) for xy in ax.transData.transform(track)]
+    taken += _marker_boxes(ax)
     for k, colour, place in zip(frames, colours, track):
         away = ax.transData.transform(place) - ax.transData.transform(centre)
         away = away / (np.linalg.norm(away) or 1.0) if np.linalg.norm(away) > 1e-9 else np.array([0.0, 1.0])
@@ -246,7 +261,7 @@ def _time_labels(ax, mechanism, result, frames, colours, magnify) -> None:
             offset = radius * np.array([c * away[0] - s * away[1], s * away[0] + c * away[1]])
             label = ax.annotate(f"{result.times[k]:.3g} s", place, xytext=tuple(offset), textcoords="offset points",
                                 color=ink, ha="center", va="center", fontsize=SMALLEST_FONT, zorder=6,
-                                bbox=dict(boxstyle="square,pad=0.05", fc="white", ec="none", alpha=0.75),
+                                bbox=dict(boxstyle="square,pad=0.05", fc="white", ec="none", alpha=0.9),
                                 arrowprops=dict(arrowstyle="-", color=ink, lw=0.6, shrinkA=1, shrinkB=1)
                                 if radius > 10 else None)
             label.set_in_layout(False)
