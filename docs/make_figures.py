@@ -77,12 +77,12 @@ def draw_pairs(out: pathlib.Path) -> None:
 
 
 def make(tmp: pathlib.Path, folder: pathlib.Path, checkout: pathlib.Path | None) -> None:
-    """Run the examples (every one, or with ``checkout`` only :data:`SHOWN`'s, that checkout's) and the
-    README's picture and :func:`draw_pairs` (on ``checkout``'s package if given), keeping their figures in
-    ``folder``."""
-    env = dict(os.environ, PYTHONPATH=str(checkout)) if checkout else None
-    common = dict(check=True, cwd=checkout or ROOT, env=env)   # cwd: ``-m`` puts it first on the path
-    examples = (checkout or ROOT) / "examples"
+    """Run the examples (every one, or with ``checkout`` only :data:`SHOWN`'s), ``ancf-models run`` for the
+    README's picture and :func:`draw_pairs`, all with the code of ``checkout`` (default: this checkout),
+    keeping their figures in ``folder``."""
+    code = checkout or ROOT   # every figure drawn by this code, whatever is installed
+    common = dict(check=True, cwd=code, env=dict(os.environ, PYTHONPATH=str(code)))   # cwd: ``-m`` puts it first
+    examples = code / "examples"
     figures = {SHOWN[0]: (SHOWN[1],)} if checkout else FIGURES
     for script, names in figures.items():
         out = tmp / script
