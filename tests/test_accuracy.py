@@ -1,6 +1,7 @@
 """``simulate(accuracy=...)``: on a benchmark's problem the cheapest measured setting (mesh and
 step) whose error against the converged solution, plus that solution's error bar, meets the
 request; on any other model the step and mesh refined until the error estimate meets it."""
+import dataclasses
 import math
 
 import numpy as np
@@ -19,6 +20,7 @@ from ancf_models import (
     simulate,
 )
 from ancf_models.accuracy import adaptive, converged
+from ancf_models.accuracy.estimate import not_estimated
 from ancf_models.accuracy.table import TABLE_COLUMNS, bounds, choose, read_table, settings_for_accuracy, table_case
 from ancf_models.errors import BadInput
 from ancf_models.settings import DEFAULT_STEP
@@ -200,6 +202,26 @@ def test_accuracy_says_when_it_cannot_within_the_cost_limit(monkeypatch):
         simulate(spec, t_end=0.02, accuracy=1e-9)
     assert isinstance(caught.value, ValueError)
     assert caught.value.result.errors["outputs"]["angle"]["relative"] > 1e-9 and caught.value.tries
+
+
+def test_accuracy_refined_past_its_first_try_meets_it():
+    """The first setting's estimate misses the request, the next one meets it (measured 3.5 and 0.55 times
+    the limit): the later tries' runs are recorded as the first's."""
+    result = simulate(Pendulum(youngs_modulus=2e9, elements=2), t_end=0.05, accuracy=3e-2)
+    info = result.info["accuracy"]
+    assert info["met"] and len(info["tries"]) == 2 and result.run["accuracy"] == 3e-2
+
+
+def test_accuracy_whose_estimate_cannot_be_made_is_refused_saying_why(monkeypatch):
+    """A run whose estimate was not made cannot be checked: AccuracyNotReached naming the cause, with
+    the run attached, never a KeyError."""
+    def not_made(mechanism, result, settings, outputs):
+        return dataclasses.replace(result, errors=not_estimated("the run on the refined mesh was refused (x)", 0.0))
+
+    monkeypatch.setattr(adaptive, "with_estimate", not_made)
+    with raises(adaptive.AccuracyNotReached, "accuracy", 1e-2, "refined mesh") as caught:
+        simulate(Pendulum(youngs_modulus=2e9, elements=2), t_end=0.02, accuracy=1e-2)
+    assert caught.value.result.errors["outputs"] == {}
 
 
 class _Run:

@@ -8,8 +8,12 @@ import pytest
 from ancf_models import Pendulum, simulate
 from ancf_models.accuracy.estimate import problem
 from ancf_models.engines import simulation
-from ancf_models.errors import SimulationError
+from ancf_models.errors import BadInput, SimulationError
+from ancf_models.model.mechanism_files import read_model
+from ancf_models.problems.ladders import FOUR_BAR
 from ancf_models.result import FLAG_RELATIVE, HOW_TO_ESTIMATE, statement
+
+from messages import assert_names
 
 
 def test_a_run_without_an_estimate_says_so():
@@ -70,17 +74,52 @@ def test_the_statement_flags_an_output_far_off():
     assert "OFF BY MORE THAN" in lines[1] and "OFF BY" not in lines[2]
 
 
-class _FailingOn:
-    """The plain run that fails (a SimulationError, as a diverging Newton does) on a pendulum mesh of
-    ``elements`` elements at any of ``steps`` (a class: the estimate's pool pickles it)."""
+def test_the_ffr_refinement_keeps_to_the_modes_each_mesh_has():
+    """The four-bar's crank (2 elements) has 4 bending modes, which its run keeps (of the default 8): its
+    refinement doubles those 4 on 4 elements, not the default's 8 past the 8 such a mesh has; a beam whose
+    finer mesh has fewer modes than twice the run's keeps all it has (the coupler's chord frame: 23 of 24)."""
+    from ancf_models.engines import engine_profile
+    from ancf_models.engines.ffr_engine.system import available_modes
 
-    def __init__(self, elements: int, steps: tuple):
-        self.elements, self.steps = elements, steps
+    spec = read_model(FOUR_BAR).model
+    finer, options = engine_profile("ffr").refine(spec, {})
+    assert options["modes"] == {"crank": 8, "coupler": 16, "rocker": 16}
+    finer, options = engine_profile("ffr").refine(spec, {"modes": {"coupler": 12}})
+    assert options["modes"]["coupler"] == available_modes(finer)["coupler"] == 23
+
+
+def test_the_ffr_estimate_of_the_four_bar_is_made():
+    result = simulate(read_model(FOUR_BAR).model, "ffr", t_end=0.01, estimate_error=True)
+    assert set(result.errors["outputs"]) == set(result.outputs), result.errors
+
+
+class _FailingOn:
+    """The plain run that fails (a SimulationError, as a diverging Newton does; or ``refused``, a
+    BadInput of the engine's checks) on a pendulum mesh of ``elements`` elements at any of ``steps``
+    (a class: the estimate's pool pickles it)."""
+
+    def __init__(self, elements: int, steps: tuple, refused: bool = False):
+        self.elements, self.steps, self.refused = elements, steps, refused
 
     def __call__(self, mech, engine, settings, outputs):
         if mech.beams[0].beam.elements == self.elements and settings.step in self.steps:
+            if self.refused:
+                raise BadInput("modes: must lie in 1 .. 8, got 16 (this test's)")
             raise SimulationError(engine, 0.05, "Newton did not converge (this test's)")
         return simulation.run(mech, engine, settings, outputs)
+
+
+def test_a_refined_run_the_engine_refuses_leaves_the_run_not_estimated():
+    """An estimate never costs the run: a refined discretisation the engine refuses is said, not raised."""
+    from ancf_models.accuracy.estimate import with_estimate
+    from ancf_models.settings import run_settings
+
+    mech = Pendulum(elements=2).mechanism()
+    result = simulate(mech, t_end=0.02, step=2e-3, sample=2e-3)
+    settings = run_settings(mech, t_end=0.02, step=2e-3, sample=2e-3)
+    found = with_estimate(mech, result, settings, list(result.outputs), _FailingOn(4, (2e-3,), refused=True))
+    assert found.errors["outputs"] == {} and np.array_equal(found["angle"], result["angle"])
+    assert_names(found.errors["unavailable"], "refined mesh", "modes", 16)
 
 
 @pytest.mark.parametrize("fails, source", [((2e-3,), "refined mesh at half the step"),

@@ -57,9 +57,10 @@ def _cost(result) -> float:
 
 
 def _excess(result, limits: dict, relative: bool) -> dict:
-    """Each requested output's estimated error over its limit (<= 1: met)."""
+    """Each requested output's estimated error over its limit (<= 1: met; inf: not estimated)."""
     out = result.errors["outputs"]
-    return {n: (out[n]["relative"] if relative else out[n]["error"]) / limits[n] for n in limits}
+    return {n: (out[n]["relative"] if relative else out[n]["error"]) / limits[n] if n in out else math.inf
+            for n in limits}
 
 
 def _parts(result, limits: dict, relative: bool) -> dict:
@@ -128,11 +129,20 @@ def simulate_to_accuracy(spec, accuracy, engine, first, *, outputs, velocities, 
     first_cost = _cost(tries[0][2])
     budget, spent = COST_LIMIT * first_cost, first_cost
 
-    def record() -> list:
+    def tried() -> list:
         """What each try gave: its step (s), mesh factor, cost (s) and largest estimate over its limit."""
         return [{"step": first.step / 2 ** k, "mesh": 2 ** j, "cost": _cost(r),
                  "excess": max(_excess(r, limits, relative).values())} for k, j, r in tries]
 
+    def unchecked(k: int, j: int, result) -> None:
+        """Raise AccuracyNotReached where the estimate of the try ``(k, j)`` could not be made."""
+        if "unavailable" in result.errors:
+            raise AccuracyNotReached(
+                f"accuracy {accuracy!r}: cannot be checked: the error estimate of the run at h = "
+                f"{first.step / 2 ** k:g} s on the mesh x{2 ** j} was not made ({result.errors['unavailable']}); "
+                f"give step= and the mesh yourself", result, tried())
+
+    unchecked(0, 0, tries[0][2])
     while max(_excess(tries[-1][2], limits, relative).values()) > 1.0:
         k, j = _next(tries, limits, relative)
         predicted = first_cost * 2 ** (k + j)
@@ -145,11 +155,12 @@ def simulate_to_accuracy(spec, accuracy, engine, first, *, outputs, velocities, 
                 f"on the mesh x{2 ** best[1]}, leaves {worst[0]} at {worst[1]:.3g} times its limit by its error "
                 f"estimate; the next, h = {first.step / 2 ** k:g} s on the mesh x{2 ** j}, would cost about "
                 f"{predicted:.3g} s more ({spent:.3g} s spent); give step= and the mesh yourself",
-                best[2], record())
+                best[2], tried())
         tries.append((k, j, attempt(k, j)))
         spent += _cost(tries[-1][2])
+        unchecked(*tries[-1])
     k, j, result = tries[-1]
     info = {"requested": accuracy, "method": "estimated", "met": True, "relative": relative,
-            "step": first.step / 2 ** k, "mesh": 2 ** j, "tries": record(), "cost": spent, "cost_limit": budget,
+            "step": first.step / 2 ** k, "mesh": 2 ** j, "tries": tried(), "cost": spent, "cost_limit": budget,
             "estimated": {n: result.errors["outputs"][n]["relative" if relative else "error"] for n in limits}}
     return dataclasses.replace(result, info={**result.info, "accuracy": info})

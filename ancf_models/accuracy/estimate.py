@@ -162,13 +162,14 @@ def not_estimated(cause: str, cost: float) -> dict:
 
 def _run_all(jobs, engine: str, run) -> list:
     """``run(mechanism, engine, settings, outputs)`` of every job ``(mechanism, settings, outputs)``:
-    each its Result or the SimulationError it raised; in a process pool of one worker per job when
+    each its Result or the SimulationError or BadInput it raised (a refined run the engine refuses: the
+    run itself was accepted, so the estimate's, not the user's); in a process pool of one worker per job when
     this is the main process (a sweep's worker runs them one after the other).  SIGINT and SIGTERM
     stop the pool at once."""
     def outcome(call):
         try:
             return call()
-        except SimulationError as error:
+        except (SimulationError, BadInput) as error:
             return error
 
     if multiprocessing.parent_process() is not None or len(jobs) == 1:
@@ -195,20 +196,27 @@ def with_estimate(mechanism: Mechanism, result, settings: RunSettings, outputs, 
     half the step and on the engine's finer discretisation (its profile's ``refine``), the two in
     parallel.  Where the finer discretisation fails at the run's step (a fine mesh's high modes
     after a jump of a load), it is run at half the step and compared with the half-step run; where
-    that fails too, or the half-step run fails, the errors say so (:func:`not_estimated`) and the
-    result is otherwise unchanged."""
-    fine, options = engine_profile(result.engine).refine(mechanism, settings.options)
-    half_step = dataclasses.replace(settings, step=settings.step / 2)
+    that fails too, or the half-step run fails, or the engine refuses the finer discretisation or
+    the run at half the step (BadInput of its own checks: the run itself was accepted), the errors
+    say so (:func:`not_estimated`) and the result is otherwise unchanged: an estimate never costs
+    the run."""
     start = time.perf_counter()
+    try:
+        fine, options = engine_profile(result.engine).refine(mechanism, settings.options)
+    except BadInput as error:
+        return dataclasses.replace(result, errors=not_estimated(
+            f"the finer discretisation cannot be made ({error})", time.perf_counter() - start))
+    half_step = dataclasses.replace(settings, step=settings.step / 2)
     half, finer = _run_all([(mechanism, half_step, outputs),
                             (fine, dataclasses.replace(settings, options=options), outputs)], result.engine, run)
     base = None
-    if isinstance(finer, SimulationError) and not isinstance(half, SimulationError):
+    if isinstance(finer, SimulationError) and not isinstance(half, Exception):
         base, (finer,) = half, _run_all([(fine, dataclasses.replace(half_step, options=options), outputs)],
                                         result.engine, run)
     cost = time.perf_counter() - start
-    failed = [f"the run {what} failed ({error})" for what, error in
-              (("at half the step", half), ("on the refined mesh", finer)) if isinstance(error, SimulationError)]
+    failed = [f"the run {what} {'was refused' if isinstance(error, BadInput) else 'failed'} ({error})"
+              for what, error in (("at half the step", half), ("on the refined mesh", finer))
+              if isinstance(error, Exception)]
     errors = (not_estimated("; ".join(failed), cost) if failed else
               estimate(mechanism, result, half, finer, cost, mesh_base=base))
     return dataclasses.replace(result, errors=errors)

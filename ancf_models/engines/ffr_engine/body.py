@@ -66,6 +66,41 @@ def pairs(vector: np.ndarray) -> np.ndarray:
     return np.ascontiguousarray(vector, dtype=float).view(np.complex128)
 
 
+def _eigenmodes(placed, frame: tuple, masses: tuple) -> tuple:
+    """The linear modes of the beam ``placed`` under the reference conditions ``frame``, with the point
+    ``masses`` (as :class:`FlexibleBody` takes them): ``(mass matrix, nodes' arc lengths (m), the frame
+    origin's arc length (m), eigenvalues (rad^2/s^2), mode shapes (4N, k), indices of the bending modes)``."""
+    beam = placed.beam
+    nodes, l = beam.elements + 1, beam.element_length
+    mass_matrix = elements.assembled([elements.mass_matrix(beam.mass_per_length, l)] * beam.elements)
+    for element, x, mass in masses:
+        position = elements.point_rows(beam.elements, l, element, x)[:2]
+        mass_matrix += mass * position.T @ position
+    linear = elements.assembled([elements.stiffness_matrix(beam.axial_stiffness, beam.bending_stiffness, l)]
+                                * beam.elements)
+    arc = np.linspace(0.0, beam.length, nodes)
+    kind, node = frame
+    if kind == "clamped":
+        fixed, origin_arc = [4 * node, 4 * node + 1, 4 * node + 3], float(arc[node])
+    elif kind == "supported":
+        fixed, origin_arc = [0, 1, 4 * (nodes - 1) + 1], 0.0
+    else:
+        raise BadInput(f"frame must be ('clamped', node) or ('supported', None), got {frame!r}")
+    free = np.setdiff1d(np.arange(4 * nodes), fixed)
+    values, vectors = eigh(linear[np.ix_(free, free)], mass_matrix[np.ix_(free, free)])
+    shapes = np.zeros((4 * nodes, len(values)))
+    shapes[free] = vectors
+    # bending modes: their transverse nodal displacements outweigh the axial ones
+    bending = np.flatnonzero((shapes[1::4] ** 2).sum(axis=0) > (shapes[0::4] ** 2).sum(axis=0))
+    return mass_matrix, arc, origin_arc, values, shapes, bending
+
+
+def bending_modes(placed, frame: tuple, masses: tuple = ()) -> int:
+    """How many bending modes the mesh of the beam ``placed`` has under the reference conditions
+    ``frame`` with the point ``masses``: the most elastic modes the engine can keep of it."""
+    return len(_eigenmodes(placed, frame, masses)[5])
+
+
 class FlexibleBody:
     """The floating-frame model of one placed beam.
 
@@ -90,32 +125,11 @@ class FlexibleBody:
         beam = placed.beam
         self.nodes, self.element_length = beam.elements + 1, beam.element_length
         l = beam.element_length
-        self.mass_matrix = elements.assembled([elements.mass_matrix(beam.mass_per_length, l)] * beam.elements)
-        for element, x, mass in masses:
-            position = elements.point_rows(beam.elements, l, element, x)[:2]
-            self.mass_matrix += mass * position.T @ position
-        linear = elements.assembled([elements.stiffness_matrix(beam.axial_stiffness, beam.bending_stiffness, l)]
-                                    * beam.elements)
-        self.arc = np.linspace(0.0, beam.length, self.nodes)
-        kind, node = frame
-        if kind == "clamped":
-            fixed = [4 * node, 4 * node + 1, 4 * node + 3]
-            self.origin_arc = float(self.arc[node])
-        elif kind == "supported":
-            fixed = [0, 1, 4 * (self.nodes - 1) + 1]
-            self.origin_arc = 0.0
-        else:
-            raise BadInput(f"frame must be ('clamped', node) or ('supported', None), got {frame!r}")
+        self.mass_matrix, self.arc, self.origin_arc, values, shapes, bending = _eigenmodes(placed, frame, masses)
         # in the frame, whose origin is the clamped node (the first node when supported)
         shape = np.zeros((self.nodes, 4))
         shape[:, 0], shape[:, 2] = self.arc - self.origin_arc, 1.0
         self.reference_shape = shape.ravel()
-        free = np.setdiff1d(np.arange(4 * self.nodes), fixed)
-        values, vectors = eigh(linear[np.ix_(free, free)], self.mass_matrix[np.ix_(free, free)])
-        shapes = np.zeros((4 * self.nodes, len(values)))
-        shapes[free] = vectors
-        # bending modes: their transverse nodal displacements outweigh the axial ones
-        bending = np.flatnonzero((shapes[1::4] ** 2).sum(axis=0) > (shapes[0::4] ** 2).sum(axis=0))
         modes = min(default, len(bending)) if modes is None else modes
         if not 1 <= modes <= len(bending):
             raise BadInput(f"modes: beam {placed.name!r} has {len(bending)} bending modes under its "

@@ -16,6 +16,7 @@ from ..profile import (
     step_family,
 )
 from .options import DEFAULT_MODES, requested_modes
+from .system import available_modes
 
 #: Geometric stiffening off: the paper's linear FFR.
 _LINEAR = {"stiffening": "none"}
@@ -32,12 +33,18 @@ def _ffr_mesh_options(spec, elements: int) -> dict:
 
 def _more_modes(spec, options, factor: int = 2) -> tuple:
     """The FFR's discretisation ``factor`` times finer (an error estimate's, a benchmark point's): every
-    beam's modes (:func:`~.options.requested_modes`, else :data:`~.options.DEFAULT_MODES`) times
-    ``factor``, on ``factor`` times the elements so that the mesh its modes are computed on holds them."""
+    beam's modes in the run of ``spec`` with ``options`` (:func:`~.options.requested_modes`, else
+    :data:`~.options.DEFAULT_MODES` or fewer where the beam's mesh has fewer, as the run takes them) times
+    ``factor``, on ``factor`` times the elements so that the mesh its modes are computed on holds them.
+    Where the finer mesh still has fewer bending modes than that (a chord frame's mesh), the beam keeps
+    all it has: the finest discretisation there is of ``factor`` times the elements."""
     mechanism = mechanism_of(spec)
     asked = requested_modes(spec, options)
-    modes = {p.name: asked.get(p.name) or DEFAULT_MODES for p in mechanism.beams}
-    return refined(mechanism, factor), {**options, "modes": {name: factor * n for name, n in modes.items()}}
+    has = available_modes(mechanism) if any(p.name not in asked for p in mechanism.beams) else {}
+    run = {p.name: asked.get(p.name) or min(DEFAULT_MODES, has[p.name]) for p in mechanism.beams}
+    finer = refined(mechanism, factor)
+    most = available_modes(finer)
+    return finer, {**options, "modes": {name: min(factor * n, most[name]) for name, n in run.items()}}
 
 
 # The FFR lacks the ANCF mesh's high axial and bending frequencies, so its ladder reaches larger steps.

@@ -32,7 +32,7 @@ from ...errors import BadInput, SimulationError
 from ...model.laws import constant_laws, pieces_on
 from ...model.mechanism import Clamp, ClampToBody, PinToGround, Slider
 from ...model.refs import BodyRef, NodeRef
-from .body import FlexibleBody, pairs
+from .body import FlexibleBody, bending_modes, pairs
 from .options import DEFAULT_MODES, NAME
 from .points import Points
 from .residual import Residual, block_rows
@@ -65,6 +65,14 @@ def _point_masses(mechanism, placed) -> tuple:
         if beam == placed.name:
             out.append((element, x, point.mass))
     return tuple(out)
+
+
+
+def available_modes(mechanism) -> dict:
+    """beam name -> the most elastic modes the engine can keep of the beam in ``mechanism``: the
+    bending modes of its mesh under its frame's reference conditions, with its point masses."""
+    return {p.name: bending_modes(p, frame_of_beam(mechanism, p), _point_masses(mechanism, p))
+            for p in mechanism.beams}
 
 
 class FFRSystem:
