@@ -2,6 +2,7 @@
 (one line naming what is wrong, before any solver runs), the initial motion of a body, files
 and ``--set`` on them."""
 import math
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -36,7 +37,7 @@ from ancf_models.cli import main
 from ancf_models.errors import BadInput
 from ancf_models.model.mechanism_files import model_text, parse_model
 from conftest import STEEL
-from messages import assert_names, raises
+from messages import assert_names, names, raises
 
 ROD = PlacedBeam("rod", Beam(0.3, elements=3, **STEEL))
 HUB = RigidBody("hub", 2.0, 0.01, position=(-0.1, 0.0))
@@ -118,6 +119,53 @@ def test_bad_rigid_input_is_one_line_naming_it(make, facts):
     with raises(BadInput, *facts) as error:
         make()
     assert "\n" not in str(error.value), str(error.value)
+
+
+WHEEL = RigidBody("wheel", 1.0, 0.01, position=(0.3, 0.0))
+_RIM = BodyPoint("hub", (0.1, 0.0))
+#: Joints that repeat each other's constraints through rigid bodies, and the joints the refusal names: the
+#: redundant one first, then those it repeats (Exudyn and the reference engine found them singular, the FFR
+#: solved them).
+REDUNDANT = [
+    ("clamped and pinned", (HUB,), (Clamp(BodyPoint("hub")), ClampToBody(NodeRef("rod", 0), _RIM),
+                                    PinToGround(BodyPoint("hub"))), (2, 0)),
+    ("a node clamped to a body twice", (HUB,), (PinToGround(BodyPoint("hub")), ClampToBody(NodeRef("rod", 0), _RIM),
+                                                ClampToBody(NodeRef("rod", 0), _RIM)), (2, 1)),
+    ("a node clamped and on a clamped body", (HUB,), (Clamp(BodyPoint("hub")), ClampToBody(NodeRef("rod", 0), _RIM),
+                                                      Clamp(NodeRef("rod", 0))), (2, 0, 1)),
+    ("two bodies pinned, each to ground", (HUB, WHEEL),
+     (PinToGround(BodyPoint("hub")), ClampToBody(NodeRef("rod", 0), _RIM), PinToGround(BodyPoint("wheel")),
+      Pin(NodeRef("rod", -1), BodyPoint("wheel")), PinToGround(NodeRef("rod", -1))), (4, 2, 3)),
+]
+
+
+@pytest.mark.parametrize("bodies, joints, named", [r[1:] for r in REDUNDANT], ids=[r[0] for r in REDUNDANT])
+def test_redundant_joints_of_bodies_are_refused_naming_them(bodies, joints, named):
+    with raises(BadInput, "redundant", *(f"joints[{k}]" for k in named)) as error:
+        _hub_and_rod(bodies=bodies, joints=joints)
+    assert "\n" not in str(error.value)
+
+
+def test_joints_of_bodies_that_do_not_repeat_each_other_are_allowed():
+    """A body clamped to ground through a clamped node; two bodies pinned to each other, one grounded."""
+    _hub_and_rod(joints=(Clamp(NodeRef("rod", 0)), ClampToBody(NodeRef("rod", 0), _RIM)))
+    _hub_and_rod(bodies=(HUB, WHEEL), joints=(PinToGround(BodyPoint("hub")), ClampToBody(NodeRef("rod", 0), _RIM),
+                                              Pin(NodeRef("rod", -1), BodyPoint("wheel"))))
+
+
+RIGID_CRANK = Path(__file__).resolve().parents[1] / "examples" / "rigid_crank.toml"
+
+
+@pytest.mark.parametrize("joint, facts", [
+    ('node_a = { body = "crank" }\nnode_b = { body = "crank", local = [0.05, 0.0] }', ("crank",)),
+    ('node_a = { beam = "rod", index = 1 }\nnode_b = { beam = "rod", index = 1 }', ("rod",)),
+    ('node_a = { beam = "rod", index = 0 }\nnode_b = { beam = "rod", index = 1 }', ("rod", 0.1, 0.15))])
+def test_a_bad_joint_in_a_file_is_named_by_its_own_index(joint, facts):
+    """The rigid crank's file has four joints: a fifth, bad, is joints[4] in its message, never joints[0]."""
+    text = RIGID_CRANK.read_text().replace("[[loads]]", f'[[joints]]\ntype = "Pin"\n{joint}\n\n[[loads]]', 1)
+    with raises(BadInput, "joints[4]", *facts) as error:
+        parse_model(text)
+    assert not names(error.value, "joints[0]"), str(error.value)
 
 
 def test_a_free_body_is_allowed():

@@ -31,7 +31,7 @@ from .joints import JOINTS, Clamp, ClampToBody, Joint, Pin, PinToGround, Slider,
 from .kinematics import point_position
 from .laws import LAWS, Constant, Law, breakpoints, evaluate
 from .outputs import OUTPUTS, check_output
-from .redundancy import check_redundant_joints
+from .redundancy import check_redundant_body_joints, check_redundant_joints
 from .refs import BeamPoint, BodyPoint, BodyRef, NodeRef
 from .specification import Specification
 from .values import Value
@@ -300,7 +300,10 @@ class Mechanism(Specification):
         for k, joint in enumerate(self.joints):
             places = joined(joint)
             for place in places:
-                self.place(place)
+                try:
+                    self.place(place)
+                except ValueError as error:
+                    raise BadInput(f"joints[{k}] ({type(joint).__name__}): {error}") from None
             if len(places) == 2:
                 self._check_coincide(k, joint, *places)
         for k, load in enumerate(self.loads):
@@ -325,6 +328,7 @@ class Mechanism(Specification):
             raise BadInput(f"initial_motion must be None or a RigidMotion, got {type(self.initial_motion).__name__}")
         self._check_initial_motion()
         check_redundant_joints(self)
+        check_redundant_body_joints(self)
         for k, out in enumerate(self.outputs):
             try:
                 check_output(self, out)
@@ -343,8 +347,8 @@ class Mechanism(Specification):
         if not np.allclose(pa, pb, rtol=0.0, atol=1e-12 * (1.0 + np.abs(pa).max())):
             what = "pinned" if isinstance(joint, Pin) else "clamped"
             noun = "nodes" if isinstance(a, NodeRef) and isinstance(b, NodeRef) else "places"
-            raise BadInput(f"{what} {noun} {a} and {b} must coincide, they are at "
-                             f"{tuple(map(float, pa))} and {tuple(map(float, pb))}")
+            raise BadInput(f"joints[{k}] ({type(joint).__name__}): {what} {noun} {a} and {b} must coincide, "
+                           f"they are at {tuple(map(float, pa))} and {tuple(map(float, pb))}")
 
     def _check_initial_motion(self) -> None:
         """ValueError unless the initial motion (rest, or ``initial_motion``) fits every joint: fixed positions stay,

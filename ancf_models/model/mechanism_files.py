@@ -80,7 +80,6 @@ from ..runtime import path_checks
 from . import checks
 from .bodies import PointMass, RigidBody
 from .input_limits import MAX_FILE_BYTES
-from .joints import joined
 from .laws import LAWS
 from .mechanism import JOINTS, LOADS, Beam, Mechanism, PlacedBeam, RigidMotion
 from .nesting import check_nesting
@@ -306,9 +305,6 @@ def decode(data: dict) -> ModelFile:
     masses = tuple(reader.construct(PointMass, table, f"point_masses[{k}]")
                    for k, table in enumerate(_list(data.get("point_masses", []), "point_masses")))
     items = {key: reader.items(data.get(key, []), key) for key in ("joints", "loads", "outputs")}
-    for k, joint in enumerate(items["joints"]):
-        if len(joined(joint)) == 2:
-            _build(Mechanism, dict(beams=placed, bodies=bodies, joints=(joint,)), f"joints[{k}]")
     names = [o.name for o in items["outputs"]]
     for k, name in enumerate(names):
         if name in names[:k]:
