@@ -17,6 +17,7 @@ from ancf_models import (
     Pin,
     PinToGround,
     PlacedBeam,
+    RigidBody,
     SimulationError,
     SliderCrank,
     simulate,
@@ -27,7 +28,7 @@ from ancf_models.errors import BadInput
 from ancf_models.model.input_limits import MAX_ELEMENTS, MAX_FILE_BYTES, MAX_NESTING
 from ancf_models.model.laws import Constant, Piecewise, SpinUp
 from ancf_models.model.mechanism_files import model_text, parse_model
-from ancf_models.model.outputs import ChordDeflection
+from ancf_models.model.outputs import ChordAngle, ChordDeflection
 from conftest import STEEL
 from messages import assert_names, raises
 
@@ -160,3 +161,27 @@ def test_a_chord_whose_ends_are_one_node_is_bad_input(in_tmp, capsys):
     assert_names(line, "m.toml", "outputs[2]", "ChordDeflection", "start", "end")
     with raises(BadInput, "ChordDeflection", "start", "end"):
         Mechanism(beams=TWO, outputs=(ChordDeflection("d", NodeRef("a", 1), NodeRef("a", 1), NodeRef("a", 0)),))
+
+
+# ---------------------------------------------------------------- places relative to the mechanism's lengths
+def _rod_at(x: float, bodies=()) -> Mechanism:
+    """A 0.3 m rod of 3 elements starting at (x, 0), its chord angle an output."""
+    return Mechanism(beams=(PlacedBeam("rod", Beam(0.3, elements=3, **STEEL), start=(x, 0.0)),), bodies=bodies,
+                     outputs=(ChordAngle("angle", NodeRef("rod", 0), NodeRef("rod", -1)),))
+
+
+def test_a_rod_far_from_the_origin_is_refused_for_its_round_off_not_as_one_place():
+    """0.3 m at x = 1e12 m: doubles there are 1.2e-4 m apart, far above 1e-8 of its 0.1 m elements."""
+    with raises(BadInput, "beams.rod.start", 1e12, 1e-8, 0.1) as error:
+        _rod_at(1e12)
+    assert "one place" not in str(error.value)
+    with raises(BadInput, "bodies.far.position", 1e12):
+        _rod_at(0.0, bodies=(RigidBody("far", 1.0, 1.0, position=(1e12, 0.0)),))
+    _rod_at(1e5)    # doubles 1.5e-11 m apart: accepted
+
+
+def test_places_are_one_place_relative_to_the_mechanism_s_length_not_its_coordinates():
+    """At x = 1e5 m a pin's places 1e-7 m apart (1e-12 of the coordinates) do not coincide: 3.3e-7 of the rod."""
+    other = PlacedBeam("other", Beam(0.3, elements=3, **STEEL), start=(1e5 + 0.3 + 1e-7, 0.0))
+    with raises(BadInput, "joints[0]", "coincide"):
+        Mechanism(beams=(_rod_at(1e5).beams[0], other), joints=(Pin(NodeRef("rod", -1), NodeRef("other", 0)),))

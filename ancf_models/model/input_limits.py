@@ -24,3 +24,10 @@ MAX_NAME = 100
 MAX_FILE_BYTES = 1 << 20
 #: Arrays and inline tables inside each other in a mechanism file (or a --set value).
 MAX_NESTING = 16
+#: The finest spacing of doubles a mechanism's coordinates may have, as a fraction of its shortest
+#: element's length: farther from the origin (``|x|`` above about this fraction times the element
+#: length over 2.2e-16), strains below it are lost to round-off in every engine.
+POSITION_RESOLUTION = 1e-8
+#: Places nearer than this fraction of a mechanism's longest beam (or than the rounding of doubles
+#: there) are one place: the ends of a chord, the places a joint joins.
+ONE_PLACE = 1e-9

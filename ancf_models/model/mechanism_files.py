@@ -318,7 +318,7 @@ def decode(data: dict) -> ModelFile:
         mech = Mechanism(beams=placed, bodies=bodies, point_masses=masses, gravity=gravity, initial_motion=motion,
                          **items)
     except ValueError as error:   # named by its key path where the message does not name it
-        named = str(error).startswith(("outputs[", "joints[", "loads[", "redundant joints", "beams"))
+        named = str(error).startswith(("outputs[", "joints[", "loads[", "redundant joints", "beams", "bodies"))
         raise BadInput(str(error) if named else f"{'initial_motion' if motion is not None else 'joints'}: "
                                                   f"{error}") from None
     return ModelFile(mech, **{f"default_{k}": _build(checks.positive, dict(name=k, value=_number(v, _join("run", k))),

@@ -292,7 +292,7 @@ def check_output(mech: Mechanism, out) -> None:
         reference = {ref: mech.reference_state(ref)[None, :] for end in (out.start, out.end)
                      for ref in place_states(mech, end)}
         a, b = (point_history(mech, end, reference)[0] for end in (out.start, out.end))
-        if ends[0] == ends[1] or np.hypot(*(b - a)) <= 1e-12 * (1.0 + np.abs(a).max()):
+        if ends[0] == ends[1] or mech.one_place(a, b):
             raise BadInput(f"start and end are at one place ({ends[0]}, {ends[1]}): the chord between them "
                              f"has no direction")
 
