@@ -1,17 +1,22 @@
 """What the summaries and messages tell a newcomer: units on every number, one convention for
 relative errors (``% of peak``), the summary with ``--output`` too, the case a file or a CSV is
 of, and the nearest valid name where a name is wrong (issue 28)."""
+import csv
 import json
 import shutil
+import tempfile
+import tracemalloc
 from pathlib import Path
 
 import pytest
 
 from ancf_models.cli import main
 from ancf_models.problems.cases import Tolerance
+from ancf_models.reports.score import read_history
 from ancf_models.reports.validation import format_accuracy, format_table
 from ancf_models.result import of_peak, percent, statement
 from ancf_models.studies.validate import Accuracy, Row
+from messages import assert_names
 
 FOUR_BAR = Path(__file__).resolve().parent.parent / "examples" / "four_bar.toml"
 
@@ -71,6 +76,45 @@ def test_score_takes_the_case_from_the_csvs_record(in_tmp, capsys):
     assert main(["score", "bare.csv"]) == 2
     err = capsys.readouterr().err
     assert "bare.csv.json" in err and "--case" in err
+    assert main(["score", "pend.csv", "--case", "slider-crank-eq45"]) == 2      # the record says pendulum
+    err = capsys.readouterr().err
+    assert_names(err, "--case", "slider-crank-eq45", "pend.csv.json", "pendulum")
+    assert len(err.splitlines()) == 1 and "Traceback" not in err
+    assert main(["score", "pend.csv", "--case", "pendulum"]) == 0 and "note" not in capsys.readouterr().out
+
+
+def _score_error(capsys, *argv) -> str:
+    """The one line ``score`` writes on stderr, exiting with 2 (bad input), no traceback."""
+    assert main(["score", *argv]) == 2
+    out, err = capsys.readouterr()
+    assert len(err.splitlines()) == 1 and err.startswith("error: "), err[-2000:]
+    return err
+
+
+def test_score_refuses_a_cell_longer_than_csv_s_limit_in_one_line(in_tmp, capsys):
+    (in_tmp / "x.csv").write_text("time,angle\n0,0\n0.1," + "1" * (csv.field_size_limit() + 1) + "\n0.2,0\n")
+    assert_names(_score_error(capsys, "x.csv", "--case", "pendulum"), "x.csv", "line 3", csv.field_size_limit())
+
+
+def test_score_refuses_a_file_where_no_column_names_an_output(in_tmp, capsys):
+    (in_tmp / "x.csv").write_text("time,foo,bar\n0,0,0\n0.1,0,0\n0.2,0,0\n")
+    assert_names(_score_error(capsys, "x.csv", "--case", "pendulum"), "x.csv", "pendulum", "angle",
+                 "tip_deflection", "foo")
+
+
+def test_score_keeps_only_the_columns_it_scores():
+    """The CSV is read row by row, keeping the scored columns: 5000 rows of 10 columns, one kept, peak
+    memory a fraction of the file's size (all its rows as lists of strings took about 8 times it)."""
+    rows = 5000
+    path = Path(tempfile.mkdtemp()) / "wide.csv"
+    path.write_text("time," + ",".join(f"c{i}" for i in range(9)) + "\n"
+                    + "".join(f"{k * 1e-3:.6f}" + ",0.123456789" * 9 + "\n" for k in range(rows)))
+    tracemalloc.start()
+    times, outputs = read_history(path, keep={"c4"})
+    peak = tracemalloc.get_traced_memory()[1]
+    tracemalloc.stop()
+    assert list(outputs) == ["c4"] and len(times) == rows and outputs["c4"][-1] == 0.123456789
+    assert peak < path.stat().st_size / 2, (peak, path.stat().st_size)
 
 
 def test_a_wrong_case_of_score_gets_the_nearest_name_not_advice_to_converge_it(in_tmp, capsys):

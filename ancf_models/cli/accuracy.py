@@ -44,34 +44,59 @@ def _converge(args) -> int:
     return 0
 
 
-def _recorded_case(path) -> str:
-    """The case named by the record of the CSV ``path`` (``path.json``, written by ``run --output``):
-    the case whose converged solution its run's problem has; BadInput, saying to give ``--case``,
-    where there is no record or it names none."""
-
+def _recorded_case(path) -> tuple:
+    """``(case, why)``: the case named by the record of the CSV ``path`` (``path.json``, written by
+    ``run --output``), the case whose converged solution its run's problem has; None and why where
+    there is no record, it cannot be read, it does not describe the CSV, or it names none."""
     shown = checks.shown(record_path(path), checks.PATH_SHOWN)
     try:
         found = read_record(path)
     except FileNotFoundError:
-        raise BadInput(f"--case: not given, and there is no record {shown} to name the case; "
-                       f"give --case NAME") from None
+        return None, f"there is no record {shown} to name the case"
     except OSError as error:
-        raise BadInput(f"--case: not given, and the record {shown} cannot be read "
-                       f"({error.strerror or error}); give --case NAME") from None
+        return None, f"the record {shown} cannot be read ({error.strerror or error})"
+    except BadInput as error:
+        return None, str(error)
     case = found.get("case") or (found.get("errors") or {}).get("case")
     if not isinstance(case, str):
-        raise BadInput(f"--case: not given, and the record {shown} names no case with a shipped converged "
-                       f"solution (its run was of another problem); give --case NAME")
-    return case
+        return None, (f"the record {shown} names no case with a shipped converged solution (its run was of "
+                      f"another problem)")
+    return case, ""
+
+
+def _case_of(path, given: str | None) -> tuple:
+    """``(case, note)``: the case to score the CSV ``path`` against, ``--case`` (``given``) or its
+    record's, and a note where ``--case`` is followed though the record beside the CSV does not
+    confirm it (names no case, or does not describe the CSV); BadInput where neither names one, or
+    ``--case`` contradicts the record's."""
+    recorded, why = _recorded_case(path)
+    if given is None:
+        if recorded is None:
+            raise BadInput(f"--case: not given, and {why}; give --case NAME")
+        return recorded, ""
+    if recorded is not None and recorded != given:
+        raise BadInput(f"--case {checks.shown(given)}: the record {checks.shown(record_path(path), checks.PATH_SHOWN)} "
+                       f"says the run was of the case {recorded!r}; give --case {recorded} or leave --case out")
+    confirmed = recorded is not None or not os.path.exists(record_path(path))   # a CSV of any code has none
+    return given, "" if confirmed else f"note: --case {given} as given ({why})"
 
 
 def _score(args) -> int:
-    from ..reports.score import format_score, read_history  # deferred: a report loads only for its command
+    from ..reports.score import format_score, header_of, read_history  # deferred: a report loads only for its command
 
-    solution = load(args.case or _recorded_case(args.file))
-    times, outputs = read_history(args.file)
-    errors = solution.errors(times, {n: v for n, v in outputs.items() if n in solution.values})
-    print(format_score(args.file, solution, errors, [n for n in outputs if n not in solution.values]))
+    case, note = _case_of(args.file, args.case)
+    solution = load(case)
+    columns = header_of(args.file)[1:]
+    scored = [n for n in columns if n in solution.values]
+    if not scored:
+        raise BadInput(f"{args.file}: no column names an output of {solution.name} "
+                       f"({', '.join(solution.values)}); its columns after the time: "
+                       f"{checks.shown(', '.join(columns)) if columns else 'none'}")
+    times, outputs = read_history(args.file, keep=set(scored))
+    print(format_score(args.file, solution, solution.errors(times, outputs),
+                       [n for n in columns if n not in solution.values]))
+    if note:
+        print(note)
     return 0
 
 

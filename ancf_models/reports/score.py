@@ -1,8 +1,10 @@
 """``score``: a time history of any code, read from a CSV file, against a converged solution."""
 from __future__ import annotations
 
+import contextlib
 import csv
 import math
+from array import array
 
 import numpy as np
 
@@ -13,22 +15,49 @@ from ..result import percent
 QUOTED = 40
 
 
-def read_history(path) -> tuple:
-    """``(times, {column: values})`` of a CSV file with a header row: the first column is the
-    time (s, increasing), the others are outputs named by their headers.  Bad files are a
-    ValueError naming the file and the line."""
+@contextlib.contextmanager
+def _csv_rows(path):
+    """A csv reader of the file ``path``, row by row; a file that cannot be read, or a row csv cannot
+    parse (a cell longer than its field limit), as a BadInput naming the file (and the line)."""
     try:
         with open(path, newline="") as fh:
-            rows = list(csv.reader(fh))
+            rows = csv.reader(fh)
+            try:
+                yield rows
+            except csv.Error as error:
+                raise BadInput(f"{path}: line {rows.line_num}: not a CSV row ({error}; a cell may hold at most "
+                               f"{csv.field_size_limit()} characters)") from None
     except (OSError, UnicodeDecodeError) as error:
         raise BadInput(f"{path}: cannot read it ({type(error).__name__}: {error})") from None
-    if len(rows) < 3:
-        raise BadInput(f"{path}: needs a header row and at least two rows of numbers")
-    header = [h.strip() for h in rows[0]]
+
+
+def read_history(path, keep=None) -> tuple:
+    """``(times, {column: values})`` of a CSV file with a header row: the first column is the
+    time (s, increasing), the others are outputs named by their headers; of these only the columns
+    ``keep`` names are kept (all by default), and the file is read row by row, so that memory holds
+    only the kept values.  Bad files are a BadInput naming the file and the line: a row of the wrong
+    length, a cell that is not a finite number, a cell longer than csv's field limit, times that do
+    not increase."""
+    with _csv_rows(path) as rows:
+        return _history(path, rows, keep)
+
+
+def header_of(path) -> list:
+    """The column names of the CSV file ``path`` (its first row, stripped), the rest unread;
+    BadInput as :func:`read_history`'s."""
+    with _csv_rows(path) as rows:
+        return [h.strip() for h in next(rows, [])]
+
+
+def _history(path, rows, keep) -> tuple:
+    """:func:`read_history` of the rows of a csv reader."""
+    header = [h.strip() for h in next(rows, [])]
     if len(header) < 2 or len(set(header)) != len(header):
         raise BadInput(f"{path}: the header must name the time and at least one output, each once")
-    table = []
-    for number, row in enumerate(rows[1:], start=2):
+    kept = [0] + [i for i, name in enumerate(header[1:], start=1) if keep is None or name in keep]
+    columns: list = [array("d") for _ in kept]
+    for row in rows:
+        number = rows.line_num
         if len(row) != len(header):
             raise BadInput(f"{path}: line {number} has {len(row)} cells, the header {len(header)}")
         try:
@@ -38,12 +67,14 @@ def read_history(path) -> tuple:
             raise BadInput(f"{path}: line {number}: not a number: {bad[:QUOTED]!r}") from None
         if not all(math.isfinite(v) for v in values):
             raise BadInput(f"{path}: line {number}: a value is not finite")
-        table.append(values)
-    data = np.array(table)
-    times = data[:, 0]
-    if np.any(np.diff(times) <= 0):
-        raise BadInput(f"{path}: the times (first column, {header[0]!r}) must increase")
-    return times, {name: data[:, i] for i, name in enumerate(header[1:], start=1)}
+        if columns[0] and values[0] <= columns[0][-1]:
+            raise BadInput(f"{path}: line {number}: the times (first column, {header[0]!r}) must increase")
+        for column, i in zip(columns, kept):
+            column.append(values[i])
+    if len(columns[0]) < 2:
+        raise BadInput(f"{path}: needs a header row and at least two rows of numbers")
+    times, *outputs = (np.frombuffer(column, dtype=float) for column in columns)
+    return times, {header[i]: values for i, values in zip(kept[1:], outputs)}
 
 
 def _is_number(cell: str) -> bool:
