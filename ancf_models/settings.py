@@ -31,6 +31,21 @@ def _multiple(value: float, unit: float) -> int | None:
     return n if n >= 1 and abs(ratio - n) <= 1e-9 * max(1.0, ratio) else None
 
 
+def _too_many(span: float, interval: float, most: int) -> bool:
+    """Whether ``span / interval`` exceeds ``most`` by more than round-off (1e-9 relative): an interval
+    of ``span / most`` itself, however the division rounds, is allowed."""
+    return span / interval > most * (1.0 + 1e-9)
+
+
+def _apart(bound: float, got: float) -> tuple:
+    """``bound`` and ``got`` written with the fewest significant digits (6 at least) that tell them apart."""
+    for digits in range(6, 18):
+        a, b = f"{bound:.{digits}g}", f"{got:.{digits}g}"
+        if a != b or bound == got:
+            return a, b
+    return repr(bound), repr(got)
+
+
 def _options(options) -> dict:
     """A copy of the engine ``options`` if they are a dict with string keys, else ValueError."""
     if not isinstance(options, dict) or not all(isinstance(key, str) for key in options):
@@ -68,12 +83,14 @@ class RunSettings(Value):
             raise BadInput(f"step must be <= t_end = {t_end:g} s, got {step:g}")
         if sample > t_end:
             raise BadInput(f"sample must be <= t_end = {t_end:g} s, got {sample:g}")
-        if t_end / step > MAX_STEPS:
-            raise BadInput(f"step must be >= t_end / {MAX_STEPS:.0e} = {t_end / MAX_STEPS:g} s (a run takes at most "
-                             f"{MAX_STEPS:.0e} steps), got {step:g}")
-        if t_end / sample > MAX_SAMPLES:
-            raise BadInput(f"sample must be >= t_end / {MAX_SAMPLES:.0e} = {t_end / MAX_SAMPLES:g} s (a run reports "
-                             f"at most {MAX_SAMPLES:.0e} samples), got {sample:g}")
+        if _too_many(t_end, step, MAX_STEPS):
+            bound, got = _apart(t_end / MAX_STEPS, step)
+            raise BadInput(f"step must be >= t_end / {MAX_STEPS:.0e} = {bound} s (a run takes at most "
+                           f"{MAX_STEPS:.0e} steps), got {got}")
+        if _too_many(t_end, sample, MAX_SAMPLES):
+            bound, got = _apart(t_end / MAX_SAMPLES, sample)
+            raise BadInput(f"sample must be >= t_end / {MAX_SAMPLES:.0e} = {bound} s (a run reports at most "
+                           f"{MAX_SAMPLES:.0e} samples after t = 0), got {got}")
         if _multiple(t_end, step) is None:
             raise BadInput(f"step must divide t_end = {t_end:g} s into whole steps, got {step:g}")
         if _multiple(sample, step) is None:

@@ -28,6 +28,7 @@ from ancf_models.errors import BadInput
 from ancf_models.problems.fields import parse_assignment, with_fields
 from ancf_models.problems.paper import paper_crank, paper_rod
 from ancf_models.runtime import path_checks
+from ancf_models.settings import RunSettings
 from messages import assert_names, raises
 
 BEAM_FIELDS = ["length", "area", "second_moment_of_area", "density", "youngs_modulus"]
@@ -81,6 +82,24 @@ def test_a_load_on_an_unknown_beam_is_rejected():
 def test_simulate_rejects_bad_settings(kwargs, facts):
     with raises(BadInput, *facts):
         simulate(Pendulum(), **kwargs)
+
+
+def test_a_sample_interval_at_the_bound_is_accepted_and_one_below_names_the_real_bound():
+    """0.2 s / 2e-7 s is 1e6 intervals, the most (0.2 / 2e-7 rounds to 1000000.0000000001): allowed. Below
+    the bound the message states the bound and the value, which differ."""
+    settings = RunSettings(t_end=0.2, step=2e-7, sample=2e-7)
+    assert settings.sample == 2e-7
+    with raises(BadInput, "sample", 2e-7, 1e-7):
+        RunSettings(t_end=0.2, step=1e-7, sample=1e-7)
+    with raises(BadInput, "step", 2e-8, 1e-8):
+        RunSettings(t_end=0.2, step=1e-8, sample=1e-3)
+
+
+def test_accuracy_naming_an_output_that_outputs_leaves_out_is_refused():
+    with raises(BadInput, "accuracy", "angle", "outputs", "tip_deflection"):
+        simulate(Pendulum(), accuracy={"angle": 1e-3}, outputs=["tip_deflection"])
+    with raises(BadInput, "accuracy", "x"):
+        simulate(Pendulum(), accuracy={"angle": "x"})
 
 
 # ---------------------------------------------------------------- the command line and the API

@@ -26,7 +26,7 @@ import os
 
 from ..data import WORK_PRECISION_TABLE
 from ..engines import DEFAULT_ENGINE, engine_profile
-from ..errors import BadInput
+from ..errors import BadInput, shown
 from ..model.specification import Specification, mechanism_of
 from ..problems.cases import CASES
 from ..settings import DEFAULT_SAMPLE, RunSettings
@@ -97,10 +97,16 @@ def requested_bounds(spec: Specification, accuracy, outputs=None) -> tuple:
     outputs (or ``outputs``): a float is a fraction of each output's peak (``relative`` True), a dict
     absolute errors in the outputs' units.  ValueError for a bad request or an unknown output."""
     if isinstance(accuracy, dict):
+        if not accuracy or not all(isinstance(v, (int, float)) and not isinstance(v, bool) and math.isfinite(v)
+                                   and v > 0 for v in accuracy.values()):
+            raise BadInput(f"accuracy: every value must be a positive number, got {shown(accuracy)}")
         limits = {k: float(v) for k, v in accuracy.items()}
-        if not limits or not all(math.isfinite(v) and v > 0 for v in limits.values()):
-            raise BadInput(f"accuracy: every value must be a positive number, got {accuracy!r}")
         relative = False
+        left_out = [] if outputs is None else [n for n in limits if n not in outputs]
+        if left_out:
+            raise BadInput(f"accuracy names {', '.join(map(shown, left_out))}, which outputs= leaves out "
+                           f"(outputs: {shown(list(outputs))}): its error would go unchecked; add it to "
+                           f"outputs or leave it out of accuracy")
     else:
         if isinstance(accuracy, bool) or not isinstance(accuracy, (int, float)) or not math.isfinite(accuracy) \
                 or accuracy <= 0:
