@@ -100,6 +100,8 @@ def test_accuracy_naming_an_output_that_outputs_leaves_out_is_refused():
         simulate(Pendulum(), accuracy={"angle": 1e-3}, outputs=["tip_deflection"])
     with raises(BadInput, "accuracy", "x"):
         simulate(Pendulum(), accuracy={"angle": "x"})
+    with raises(BadInput, "accuracy", "outputs"):     # found by tests/test_fuzz.py: was max() of nothing
+        simulate(Pendulum(youngs_modulus=2e9, elements=2), t_end=0.01, accuracy=1.0, outputs=[])
 
 
 # ---------------------------------------------------------------- the command line and the API

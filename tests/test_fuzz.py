@@ -1,6 +1,8 @@
-"""Property-based tests (Hypothesis): generated mechanisms and mutated mechanism files end in a
-one-line error with exit status 2 (bad input), a one-line SimulationError with exit status 1, or
-a finite result (exit status 0); never a traceback, never a hang.
+"""Property-based tests (Hypothesis): generated mechanisms (beams, rigid bodies, point masses) and
+mutated mechanism files end in a one-line error with exit status 2 (bad input), a one-line
+SimulationError with exit status 1, or a finite result (exit status 0); never a traceback, never a
+hang.  Random ``accuracy=`` requests end in a one-line BadInput or AccuracyNotReached, a
+SimulationError, or a result that met them.
 
 The everyday tier tries a few dozen inputs, derandomized (the same ones on every run); the full
 tier (``--full``) a few hundred, random.  Each test counts what it tried in :data:`COUNTS`; set
@@ -257,6 +259,17 @@ def mechanisms(draw):
         kind = draw(JOINT_TYPES)
         joints.append({"type": kind, **({"node_a": draw(node), "node_b": draw(node)} if kind == "Pin"
                                         else {"node": draw(node)})})
+    ends = [({"beam": name, "index": 0}, beams[name]["start"]) for name in names] + [
+        ({"beam": names[-1], "index": -1}, start)]
+    bodies = {}
+    for k in range(draw(st.sampled_from([0, 0, 1, 2]))):
+        body, joint_list = draw(rigid_body(f"r{k}", ends))
+        bodies[f"r{k}"] = body
+        joints += joint_list
+    body_place = st.builds(lambda b, x, y: {"body": b, "local": [x, y]}, st.sampled_from(sorted(bodies) or ["r0"]),
+                           st.floats(-0.1, 0.1), st.floats(-0.1, 0.1))
+    masses = [{"where": draw(place), "mass": draw(mostly(st.floats(1e-3, 1.0), FLOATS))}
+              for _ in range(draw(st.sampled_from([0, 0, 1, 2])))]
     loads = []
     for _ in range(draw(st.integers(0, 2))):
         kind = draw(st.sampled_from(["Moment", "PointForce", "SpringDamper"]))
@@ -273,11 +286,42 @@ def mechanisms(draw):
                   "TransverseDeflection": ("base", "tip"), "AxialDisplacement": ("base", "tip")}[kind]
         outputs.append({"type": kind, "name": f"o{k}",
                         **{f: draw(node if f in ("node", "base") else place) for f in fields}})
+    for k, name in enumerate(sorted(bodies)[:draw(st.integers(0, len(bodies)))]):
+        outputs.append({"type": draw(st.sampled_from(["BodyAngle", "AngularVelocity"])), "name": f"body{k}",
+                        "body": name})
+    if bodies and draw(st.booleans()):
+        outputs.append({"type": "Coordinate", "name": "body_y", "where": draw(body_place), "axis": 1})
+        loads.append({"type": "Moment", "node": draw(body_place), "law": draw(mostly(NICE_LAWS, LAWS))})
     return {"gravity": [0.0, draw(st.sampled_from([0.0, -9.81]))], "beams": beams, "joints": joints,
-            "loads": loads, "outputs": outputs}
+            "loads": loads, "outputs": outputs, **({"bodies": bodies} if bodies else {}),
+            **({"point_masses": masses} if masses else {})}
+
+
+@st.composite
+def rigid_body(draw, name, ends):
+    """``(body table, joints)``: a rigid body ``name`` (as mechanism-file data) near one of the chain's
+    ends ``ends`` (``(node, position)``), with zero to two joints: to that node (a Pin, a ClampToBody: the
+    body's point there, mostly), to ground (PinToGround, Clamp, Slider), or repeating another."""
+    node, (x, y) = draw(st.sampled_from(ends))
+    dx, dy = draw(mostly(st.tuples(st.floats(-0.1, 0.1), st.floats(-0.1, 0.1)), st.tuples(FLOATS, FLOATS)))
+    angle = draw(st.floats(-math.pi, math.pi))
+    body = {"mass": draw(mostly(st.floats(1e-2, 10.0), FLOATS)), "inertia": draw(mostly(st.floats(1e-4, 1.0), FLOATS)),
+            "position": [x + dx, y + dy], "angle": angle}
+    if not all(isinstance(v, float) and math.isfinite(v) for v in (dx, dy)):
+        dx, dy = 0.0, 0.0
+    c, s = math.cos(angle), math.sin(angle)
+    there = {"body": name, "local": [-(c * dx + s * dy), s * dx - c * dy]}    # the body's point at the node
+    there = draw(mostly(st.just(there), st.builds(lambda a, b: {"body": name, "local": [a, b]}, FLOATS, FLOATS)))
+    choices = {"Pin": {"node_a": there, "node_b": node}, "ClampToBody": {"node": node, "point": there},
+               "PinToGround": {"node": there}, "Clamp": {"node": {"body": name}},
+               "Slider": {"node": {"body": name}, "direction": draw(st.floats(-math.pi, math.pi))}}
+    kinds = draw(st.lists(st.sampled_from(sorted(choices)), max_size=2))
+    return body, [{"type": kind, **choices[kind]} for kind in kinds]
 
 
 def _generated(data, engine):
+    for part in ("bodies", "point_masses"):
+        COUNTS[f"generated mechanisms: with {part}"] += bool(data.get(part))
     text = _as_text(data)
     _run_file(text, engine, "1e-3", "generated mechanisms")
     try:                                    # the same mechanism through the Python API
@@ -322,3 +366,45 @@ def test_generated_mechanisms_end_well(data, engine):
 @given(mechanisms(), st.sampled_from(ENGINES))
 def test_generated_mechanisms_end_well_long(data, engine):
     _generated(data, engine)
+
+
+# ---------------------------------------------------------------- accuracy= values
+ACCURACY_OUTPUTS = st.sampled_from(["angle", "tip_deflection", "slider_x", ""])
+ACCURACIES = st.integers(0, 2).flatmap(lambda k: st.one_of(
+    FLOATS, st.booleans(), STRINGS, st.lists(FLOATS, max_size=2),
+    st.dictionaries(ACCURACY_OUTPUTS, st.one_of(FLOATS, st.floats(1e-3, 1.0), STRINGS, st.booleans()), max_size=2))
+    if k else st.one_of(st.floats(0.05, 1.0), st.builds(lambda e: {"angle": e}, st.floats(1e-3, 1e-1))))
+#: Fewer examples than the other properties: a request that is met runs its error estimate.
+ACCURACY_EVERYDAY = settings(EVERYDAY, max_examples=8)
+
+
+def _accuracy(accuracy, outputs, engine):
+    """``simulate(accuracy=...)`` on a pendulum no table holds: a one-line BadInput or
+    AccuracyNotReached (both ValueErrors), a SimulationError, or a finite result that says it met the request."""
+    COUNTS["accuracy: inputs"] += 1
+    try:
+        result = simulate(Pendulum(elements=2, youngs_modulus=2e9), engine, t_end=0.01, sample=5e-3,
+                          accuracy=accuracy, outputs=outputs)
+    except (ValueError, SimulationError) as error:    # BadInput, or AccuracyNotReached: a ValueError too
+        COUNTS[f"accuracy: {type(error).__name__}"] += 1
+        assert "\n" not in str(error) and (not isinstance(error, ValueError) or isinstance(error, BadInput)
+                                           or type(error).__name__ == "AccuracyNotReached"), repr(error)
+        return
+    except BaseException:
+        COUNTS["accuracy: tracebacks"] += 1
+        raise
+    COUNTS["accuracy: met"] += 1
+    assert result.info["accuracy"]["met"] and all(np.all(np.isfinite(v)) for v in result.outputs.values())
+
+
+@ACCURACY_EVERYDAY
+@given(ACCURACIES, st.one_of(st.none(), st.lists(ACCURACY_OUTPUTS, max_size=2)), st.sampled_from(ENGINES))
+def test_accuracy_values_end_well(accuracy, outputs, engine):
+    _accuracy(accuracy, outputs, engine)
+
+
+@pytest.mark.slow
+@settings(FULL, max_examples=200)
+@given(ACCURACIES, st.one_of(st.none(), st.lists(ACCURACY_OUTPUTS, max_size=2)), st.sampled_from(ENGINES))
+def test_accuracy_values_end_well_long(accuracy, outputs, engine):
+    _accuracy(accuracy, outputs, engine)

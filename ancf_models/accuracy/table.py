@@ -113,6 +113,9 @@ def requested_bounds(spec: Specification, accuracy, outputs=None) -> tuple:
             raise BadInput(f"accuracy must be a positive number (fraction of each output's peak) or a dict "
                              f"{{output: absolute error}}, got {accuracy!r}")
         names = outputs if outputs is not None else [o.name for o in mechanism_of(spec).outputs]
+        if not names:
+            raise BadInput(f"accuracy {accuracy!r}: no output to meet it (outputs: {shown(names)}); name at least "
+                           f"one output")
         limits = {n: float(accuracy) for n in names}
         relative = True
     known = {o.name for o in mechanism_of(spec).outputs}
