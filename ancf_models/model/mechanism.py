@@ -26,11 +26,12 @@ import numpy as np
 from ..errors import BadInput
 from . import checks
 from .bodies import PointMass, RigidBody, frame_point
-from .input_limits import MAX_ELEMENTS, MAX_NAME, ONE_PLACE, POSITION_RESOLUTION
+from .input_limits import MAX_ELEMENTS, MAX_NAME
 from .joints import JOINTS, Clamp, ClampToBody, Joint, Pin, PinToGround, Slider, joined
 from .kinematics import point_position
 from .laws import LAWS, Constant, Law, breakpoints, evaluate
 from .outputs import OUTPUTS, check_output
+from .places import check_coincide, check_resolution
 from .redundancy import check_redundant_body_joints, check_redundant_joints
 from .refs import BeamPoint, BodyPoint, BodyRef, NodeRef
 from .specification import Specification
@@ -297,7 +298,7 @@ class Mechanism(Specification):
                 if not isinstance(item, allowed):
                     raise BadInput(f"{name}[{k}] must be one of {', '.join(t.__name__ for t in allowed)}, "
                                      f"got {type(item).__name__}")
-        self._check_resolution()
+        check_resolution(self)
         for k, joint in enumerate(self.joints):
             places = joined(joint)
             for place in places:
@@ -306,7 +307,7 @@ class Mechanism(Specification):
                 except ValueError as error:
                     raise BadInput(f"joints[{k}] ({type(joint).__name__}): {error}") from None
             if len(places) == 2:
-                self._check_coincide(k, joint, *places)
+                check_coincide(self, k, joint, *places)
         for k, load in enumerate(self.loads):
             if isinstance(load, SpringDamper):
                 for f in ("node_a", "node_b"):
@@ -343,42 +344,6 @@ class Mechanism(Specification):
     def length_scale(self) -> float:
         """The mechanism's length (m): its longest beam's, the scale of its checks of places."""
         return max(p.beam.length for p in self.beams)
-
-    def one_place(self, a, b) -> bool:
-        """Whether the positions ``a`` and ``b`` (m) are one place: nearer than :data:`ONE_PLACE` of
-        :attr:`length_scale`, or than the rounding of doubles where they are (8 of their spacings)."""
-        a, b = np.asarray(a, dtype=float), np.asarray(b, dtype=float)
-        far = max(float(np.abs(a).max()), float(np.abs(b).max()))
-        return float(np.hypot(*(b - a))) <= ONE_PLACE * self.length_scale + 8 * float(np.spacing(far))
-
-    def _check_resolution(self) -> None:
-        """BadInput naming the first beam's ``start`` (body's ``position``) so far from the origin that
-        doubles there are farther apart than :data:`POSITION_RESOLUTION` of the shortest element's
-        length: every engine would lose the beams' deformation to round-off."""
-        shortest = min(p.beam.element_length for p in self.beams)
-        limit = POSITION_RESOLUTION * shortest
-        bound = limit / float(np.finfo(float).eps)     # |x| up to about here: spacing <= limit
-        places = [(f"beams.{p.name}.start", p.start, p.reference_nodes()[[0, -1], :2]) for p in self.beams]
-        places += [(f"bodies.{b.name}.position", b.position, np.asarray([b.position])) for b in self.bodies]
-        for name, given, points in places:
-            spacing = float(np.spacing(np.abs(points).max()))
-            if spacing > limit:
-                raise BadInput(f"{name}: {checks.shown(tuple(given))} m lies so far from the origin that doubles "
-                               f"there are {spacing:.2g} m apart, more than {POSITION_RESOLUTION:g} of the shortest "
-                               f"element's length {shortest:.3g} m: the deformation cannot be resolved; place the "
-                               f"mechanism within about {bound:.2g} m of the origin")
-
-    def _check_coincide(self, k: int, joint, a, b) -> None:
-        """ValueError unless the places ``a`` and ``b`` of ``joints[k]`` coincide in the reference
-        configuration and lie on different parts."""
-        if isinstance(a, BodyPoint) and isinstance(b, BodyPoint) and a.body == b.body:
-            raise BadInput(f"joints[{k}] ({type(joint).__name__}) joins two points of the same body {a.body!r}")
-        pa, pb = self.position(a), self.position(b)
-        if not self.one_place(pa, pb):
-            what = "pinned" if isinstance(joint, Pin) else "clamped"
-            noun = "nodes" if isinstance(a, NodeRef) and isinstance(b, NodeRef) else "places"
-            raise BadInput(f"joints[{k}] ({type(joint).__name__}): {what} {noun} {a} and {b} must coincide, "
-                           f"they are at {tuple(map(float, pa))} and {tuple(map(float, pb))}")
 
     def _check_initial_motion(self) -> None:
         """ValueError unless the initial motion (rest, or ``initial_motion``) fits every joint: fixed positions stay,

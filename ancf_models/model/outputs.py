@@ -20,6 +20,7 @@ from . import checks
 from .bodies import angular_rate, frame_point
 from .input_limits import MAX_NAME
 from .kinematics import point_position
+from .places import one_place
 from .refs import BeamPoint, BodyPoint, BodyRef, NodeRef
 from .values import Value
 
@@ -292,7 +293,7 @@ def check_output(mech: Mechanism, out) -> None:
         reference = {ref: mech.reference_state(ref)[None, :] for end in (out.start, out.end)
                      for ref in place_states(mech, end)}
         a, b = (point_history(mech, end, reference)[0] for end in (out.start, out.end))
-        if ends[0] == ends[1] or mech.one_place(a, b):
+        if ends[0] == ends[1] or one_place(mech, a, b):
             raise BadInput(f"start and end are at one place ({ends[0]}, {ends[1]}): the chord between them "
                              f"has no direction")
 
