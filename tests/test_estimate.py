@@ -109,6 +109,18 @@ class _FailingOn:
         return simulation.run(mech, engine, settings, outputs)
 
 
+def test_a_refinement_that_cannot_be_made_leaves_the_run_not_estimated():
+    """600 elements refined twice pass the 1000 the package allows: the run is returned, not estimated."""
+    from ancf_models.accuracy.estimate import with_estimate
+    from ancf_models.settings import run_settings
+
+    result = simulate(Pendulum(elements=2), t_end=0.01)
+    big = Pendulum(elements=600).mechanism()
+    found = with_estimate(big, result, run_settings(big, t_end=0.01), list(result.outputs))
+    assert found.errors["outputs"] == {} and np.array_equal(found["angle"], result["angle"])
+    assert_names(found.errors["unavailable"], "elements", 1000, 1200)
+
+
 def test_a_refined_run_the_engine_refuses_leaves_the_run_not_estimated():
     """An estimate never costs the run: a refined discretisation the engine refuses is said, not raised."""
     from ancf_models.accuracy.estimate import with_estimate
