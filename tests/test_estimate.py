@@ -6,12 +6,14 @@ import numpy as np
 import pytest
 
 from ancf_models import Pendulum, simulate
-from ancf_models.accuracy.estimate import problem
-from ancf_models.engines import simulation
+from ancf_models.accuracy.estimate import problem, with_estimate
+from ancf_models.engines import engine_profile, simulation
+from ancf_models.engines.ffr_engine.system import available_modes
 from ancf_models.errors import BadInput, SimulationError
 from ancf_models.model.mechanism_files import read_model
 from ancf_models.problems.ladders import FOUR_BAR
 from ancf_models.result import FLAG_RELATIVE, HOW_TO_ESTIMATE, statement
+from ancf_models.settings import run_settings
 
 from messages import assert_names
 
@@ -78,9 +80,6 @@ def test_the_ffr_refinement_keeps_to_the_modes_each_mesh_has():
     """The four-bar's crank (2 elements) has 4 bending modes, which its run keeps (of the default 8): its
     refinement doubles those 4 on 4 elements, not the default's 8 past the 8 such a mesh has; a beam whose
     finer mesh has fewer modes than twice the run's keeps all it has (the coupler's chord frame: 23 of 24)."""
-    from ancf_models.engines import engine_profile
-    from ancf_models.engines.ffr_engine.system import available_modes
-
     spec = read_model(FOUR_BAR).model
     finer, options = engine_profile("ffr").refine(spec, {})
     assert options["modes"] == {"crank": 8, "coupler": 16, "rocker": 16}
@@ -111,9 +110,6 @@ class _FailingOn:
 
 def test_a_refinement_that_cannot_be_made_leaves_the_run_not_estimated():
     """600 elements refined twice pass the 1000 the package allows: the run is returned, not estimated."""
-    from ancf_models.accuracy.estimate import with_estimate
-    from ancf_models.settings import run_settings
-
     result = simulate(Pendulum(elements=2), t_end=0.01)
     big = Pendulum(elements=600).mechanism()
     found = with_estimate(big, result, run_settings(big, t_end=0.01), list(result.outputs))
@@ -123,9 +119,6 @@ def test_a_refinement_that_cannot_be_made_leaves_the_run_not_estimated():
 
 def test_a_refined_run_the_engine_refuses_leaves_the_run_not_estimated():
     """An estimate never costs the run: a refined discretisation the engine refuses is said, not raised."""
-    from ancf_models.accuracy.estimate import with_estimate
-    from ancf_models.settings import run_settings
-
     mech = Pendulum(elements=2).mechanism()
     result = simulate(mech, t_end=0.02, step=2e-3, sample=2e-3)
     settings = run_settings(mech, t_end=0.02, step=2e-3, sample=2e-3)
