@@ -136,6 +136,11 @@ REDUNDANT = [
     ("two bodies pinned, each to ground", (HUB, WHEEL),
      (PinToGround(BodyPoint("hub")), ClampToBody(NodeRef("rod", 0), _RIM), PinToGround(BodyPoint("wheel")),
       Pin(NodeRef("rod", -1), BodyPoint("wheel")), PinToGround(NodeRef("rod", -1))), (4, 2, 3)),
+    # two links pinned to ground and to each other, in line: a toggle, free to first order (Exudyn's and
+    # the reference engine's Jacobians were singular, the FFR let it fall)
+    ("a toggle", (HUB, RigidBody("link", 1.0, 0.01, position=(0.1, 0.0))),
+     (PinToGround(BodyPoint("hub")), PinToGround(BodyPoint("link", (0.1, 0.0))),
+      Pin(_RIM, BodyPoint("link", (-0.1, 0.0)))), (2, 0, 1)),
 ]
 
 
