@@ -16,7 +16,8 @@ Two sources, the same form (:func:`ancf_models.result.statement` turns either in
 the output), and for a comparison ``bar`` (the converged solution's largest error bar),
 for an estimate ``time_part``, ``mesh_part``, ``step_order``, ``mesh_order``;
 ``errors["source"]`` says which, ``errors["cost"]`` what it cost (s); an estimate that could
-not be made (its runs failed) has no outputs and says why in ``errors["unavailable"]``.
+not be made (its finer discretisation cannot be made, or its runs failed or were refused) has no
+outputs and says why in ``errors["unavailable"]``.
 """
 from __future__ import annotations
 
