@@ -31,7 +31,8 @@ from .joints import JOINTS, Clamp, ClampToBody, Joint, Pin, PinToGround, Slider,
 from .kinematics import point_position
 from .laws import LAWS, Constant, Law, breakpoints, evaluate
 from .outputs import OUTPUTS, check_output
-from .redundancy import check_redundant_joints
+from .places import check_coincide, check_resolution
+from .redundancy import check_redundant_body_joints, check_redundant_joints
 from .refs import BeamPoint, BodyPoint, BodyRef, NodeRef
 from .specification import Specification
 from .values import Value
@@ -297,12 +298,16 @@ class Mechanism(Specification):
                 if not isinstance(item, allowed):
                     raise BadInput(f"{name}[{k}] must be one of {', '.join(t.__name__ for t in allowed)}, "
                                      f"got {type(item).__name__}")
+        check_resolution(self)
         for k, joint in enumerate(self.joints):
             places = joined(joint)
             for place in places:
-                self.place(place)
+                try:
+                    self.place(place)
+                except ValueError as error:
+                    raise BadInput(f"joints[{k}] ({type(joint).__name__}): {error}") from None
             if len(places) == 2:
-                self._check_coincide(k, joint, *places)
+                check_coincide(self, k, joint, *places)
         for k, load in enumerate(self.loads):
             if isinstance(load, SpringDamper):
                 for f in ("node_a", "node_b"):
@@ -325,6 +330,7 @@ class Mechanism(Specification):
             raise BadInput(f"initial_motion must be None or a RigidMotion, got {type(self.initial_motion).__name__}")
         self._check_initial_motion()
         check_redundant_joints(self)
+        check_redundant_body_joints(self)
         for k, out in enumerate(self.outputs):
             try:
                 check_output(self, out)
@@ -334,17 +340,10 @@ class Mechanism(Specification):
         if len(set(out_names)) != len(out_names):
             raise BadInput(f"output names must be unique, got {checks.shown(out_names)}")
 
-    def _check_coincide(self, k: int, joint, a, b) -> None:
-        """ValueError unless the places ``a`` and ``b`` of ``joints[k]`` coincide in the reference
-        configuration and lie on different parts."""
-        if isinstance(a, BodyPoint) and isinstance(b, BodyPoint) and a.body == b.body:
-            raise BadInput(f"joints[{k}] ({type(joint).__name__}) joins two points of the same body {a.body!r}")
-        pa, pb = self.position(a), self.position(b)
-        if not np.allclose(pa, pb, rtol=0.0, atol=1e-12 * (1.0 + np.abs(pa).max())):
-            what = "pinned" if isinstance(joint, Pin) else "clamped"
-            noun = "nodes" if isinstance(a, NodeRef) and isinstance(b, NodeRef) else "places"
-            raise BadInput(f"{what} {noun} {a} and {b} must coincide, they are at "
-                             f"{tuple(map(float, pa))} and {tuple(map(float, pb))}")
+    @property
+    def length_scale(self) -> float:
+        """The mechanism's length (m): its longest beam's, the scale of its checks of places."""
+        return max(p.beam.length for p in self.beams)
 
     def _check_initial_motion(self) -> None:
         """ValueError unless the initial motion (rest, or ``initial_motion``) fits every joint: fixed positions stay,

@@ -80,7 +80,6 @@ from ..runtime import path_checks
 from . import checks
 from .bodies import PointMass, RigidBody
 from .input_limits import MAX_FILE_BYTES
-from .joints import joined
 from .laws import LAWS
 from .mechanism import JOINTS, LOADS, Beam, Mechanism, PlacedBeam, RigidMotion
 from .nesting import check_nesting
@@ -306,9 +305,6 @@ def decode(data: dict) -> ModelFile:
     masses = tuple(reader.construct(PointMass, table, f"point_masses[{k}]")
                    for k, table in enumerate(_list(data.get("point_masses", []), "point_masses")))
     items = {key: reader.items(data.get(key, []), key) for key in ("joints", "loads", "outputs")}
-    for k, joint in enumerate(items["joints"]):
-        if len(joined(joint)) == 2:
-            _build(Mechanism, dict(beams=placed, bodies=bodies, joints=(joint,)), f"joints[{k}]")
     names = [o.name for o in items["outputs"]]
     for k, name in enumerate(names):
         if name in names[:k]:
@@ -322,7 +318,7 @@ def decode(data: dict) -> ModelFile:
         mech = Mechanism(beams=placed, bodies=bodies, point_masses=masses, gravity=gravity, initial_motion=motion,
                          **items)
     except ValueError as error:   # named by its key path where the message does not name it
-        named = str(error).startswith(("outputs[", "joints[", "loads[", "redundant joints", "beams"))
+        named = str(error).startswith(("outputs[", "joints[", "loads[", "redundant joints", "beams", "bodies"))
         raise BadInput(str(error) if named else f"{'initial_motion' if motion is not None else 'joints'}: "
                                                   f"{error}") from None
     return ModelFile(mech, **{f"default_{k}": _build(checks.positive, dict(name=k, value=_number(v, _join("run", k))),
