@@ -175,6 +175,8 @@ def _relative_physical(row: dict, output: str) -> float:
     return row["physical_errors"][output] / row["converged_peaks"][output]
 
 
+#: The colour of the engines' cheapest fronts (told apart by their engines' line styles).
+_FRONT_COLOUR = "black"
 #: How the thresholds of the physical work-precision figure are drawn: dark, dashed, labelled.
 _THRESHOLD: dict[str, Any] = dict(color="0.2", lw=1.0, ls=(0, (5, 3)))
 
@@ -182,7 +184,8 @@ _THRESHOLD: dict[str, Any] = dict(color="0.2", lw=1.0, ls=(0, (5, 3)))
 def _plot_physical(plt, name: str, entry: dict, rows: list, fronts: dict):
     """One benchmark's work-precision against the physical error: per output (and every output at
     once) log relative error against log solve time, a colour and marker per family, each engine's
-    cheapest front as a line in its style and the front over every engine ringed in black; the
+    cheapest front as a dark line in its engine's line style (no family's colour, so that a front is never
+    taken for a family) and the front over every engine ringed in black; the
     thresholds (:data:`THRESHOLDS`) dashed and inside the panels; the legend beneath."""
     panels = [*entry["converged"]["peaks"], EVERY_OUTPUT]
     engines = list(dict.fromkeys(r["engine"] for r in rows))
@@ -198,7 +201,7 @@ def _plot_physical(plt, name: str, entry: dict, rows: list, fronts: dict):
         for engine in engines:
             on = [by_label[label] for label in fronts[output][engine]]
             ax.loglog([r["solve_time"] for r in on], [_relative_physical(r, output) for r in on],
-                      ls=engine_styles[engine]["ls"], color=engine_styles[engine]["color"], lw=1.6,
+                      ls=engine_styles[engine]["ls"], color=_FRONT_COLOUR, lw=1.6,
                       drawstyle="steps-post", label=f"{engine}: cheapest front")
         best = [by_label[label] for label in fronts[output][EVERY_ENGINE]]
         ax.loglog([r["solve_time"] for r in best], [_relative_physical(r, output) for r in best], "o", ms=9,
