@@ -47,7 +47,7 @@ def test_the_refined_engine_runs_the_reference_engine_on_its_own_discretisation(
     assert not np.array_equal(own["tip_deflection"], coarse["tip_deflection"])
     at_one = simulate(spec, "refined", t_end=0.02, options={"refinement": 1})
     assert np.array_equal(at_one["tip_deflection"], coarse["tip_deflection"])
-    with pytest.raises(ValueError, match="refinement"):
+    with raises(BadInput, "refinement", 0):
         simulate(spec, "refined", t_end=0.02, options={"refinement": 0})
 
 
