@@ -128,14 +128,19 @@ def simulate(spec: Specification, engine: str | type[Engine] = DEFAULT_ENGINE, *
 
 def solve_static(spec: Specification, engine: str | type[Engine] = DEFAULT_ENGINE, *, load_steps: int = 10,
                  newton_tolerance: float | None = None, outputs: Sequence[str] | None = None,
-                 options: Mapping[str, Any] | None = None) -> Result:
+                 options: Mapping[str, Any] | None = None, estimate_error: bool = False) -> Result:
     """Static equilibrium with loads and gravity raised in ``load_steps`` equal steps: the load path.
+
+    Every force (N), moment (N m, counter-clockwise positive) and the gravity (m/s^2) is scaled by
+    the load factor k / ``load_steps`` at step k, from the reference configuration; the joints hold
+    as they are there.
 
     Parameters
     ----------
     spec : Specification
-        A model (e.g. :class:`~ancf_models.problems.paper.Cantilever`) or a mechanism; only
-        Constant load laws are allowed.
+        A model (e.g. :class:`~ancf_models.problems.paper.Cantilever`), a mechanism file's model
+        (:func:`~ancf_models.load_model`) or a mechanism; only Constant load laws and no driven
+        joint are allowed (:func:`ancf_models.engines.simulation.check_static`).
     engine : str or type of Engine, default "exudyn"
         As in :func:`simulate`.
     load_steps : int, default 10
@@ -146,6 +151,11 @@ def solve_static(spec: Specification, engine: str | type[Engine] = DEFAULT_ENGIN
         Names of the outputs to report (default: all of the model's).
     options : mapping, optional
         Engine-specific options.
+    estimate_error : bool, default False
+        Also solve the load path with twice the load steps and on a finer discretisation (twice
+        the elements; the FFR: twice the modes), in parallel where there are free cores, and
+        estimate each output's largest error from them
+        (:func:`ancf_models.accuracy.estimate.with_estimate`).
 
     Returns
     -------
@@ -153,7 +163,8 @@ def solve_static(spec: Specification, engine: str | type[Engine] = DEFAULT_ENGIN
         The load path: ``times`` are the load factors 1/N .. 1 (or, when the specification
         labels its load path, :meth:`~ancf_models.model.specification.Specification.load_path`,
         the load factors times that value, ``time_label`` its label), the outputs their values at
-        each; ``result.errors`` against a shipped converged solution where there is one.
+        each; ``result.errors`` the estimate with ``estimate_error``, else the errors against a
+        shipped converged solution where there is one (None: not known).
 
     Raises
     ------
@@ -164,5 +175,9 @@ def solve_static(spec: Specification, engine: str | type[Engine] = DEFAULT_ENGIN
     """
     settings = StaticSettings(load_steps=load_steps, options=dict(options or {}),
                               **({} if newton_tolerance is None else {"newton_tolerance": newton_tolerance}))
-    result = simulation.run_static(spec, engine, settings, outputs)
-    return dataclasses.replace(result, errors=against_converged(mechanism_of(spec), result))
+    mech = mechanism_of(spec)
+    record = {"estimate_error": estimate_error, "case": case_of(mech)}
+    result = simulation.run_static(spec, engine, settings, outputs, record=record)
+    if estimate_error:   # the settings the run recorded: the engine's defaults for spec in its options
+        return with_estimate(mech, result, result.run["settings"], list(result.outputs), run=simulation.run_static)
+    return dataclasses.replace(result, errors=against_converged(mech, result))

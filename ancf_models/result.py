@@ -17,6 +17,8 @@ from .runtime.provenance import record, record_path
 FLAG_RELATIVE = 0.1
 #: How to ask for an estimate, named where a run has none.
 HOW_TO_ESTIMATE = "not estimated: simulate(..., estimate_error=True) or run --estimate-error"
+#: How to ask for an estimate, named where a static solve (a load path) has none.
+HOW_TO_ESTIMATE_STATIC = "not estimated: solve_static(..., estimate_error=True) or static --estimate-error"
 
 
 def percent(relative: float) -> str:
@@ -153,7 +155,7 @@ class Result:
             lines.append(f"small deformation: {verdict} the range, largest elastic rotation "
                          f"{small['elastic_rotation']:.3g} rad (beam {small['beam']!r}, {self.time_label} "
                          f"{small['time']:g}), limit {small['limit']:g} rad")
-        return "\n".join(lines + statement(self.errors, self.units))
+        return "\n".join(lines + statement(self.errors, self.units, static=self.run.get("function") == "solve_static"))
 
     def write_csv(self, path) -> None:
         """Write a CSV (header ``time`` then the output names; one row per sample).
@@ -176,20 +178,23 @@ class Result:
         write_texts({path: text, record_path(path): json_text(entry)})
 
 
-def statement(errors, units: Mapping[str, str] | None = None) -> list:
+def statement(errors, units: Mapping[str, str] | None = None, static: bool = False) -> list:
     """Lines stating ``errors`` (a Result's; None: not estimated) for a run's summary: each error in
     its output's unit (``units``: output name -> unit) and as :func:`of_peak`, with a flag on every
-    output off by more than :data:`FLAG_RELATIVE` of its peak."""
+    output off by more than :data:`FLAG_RELATIVE` of its peak; ``static``: the errors of a static
+    solve's load path (the way to an estimate named is then ``static --estimate-error``, and an
+    estimate's step part is that of the load steps)."""
     units = units or {}
     if not errors:
-        return [f"accuracy {HOW_TO_ESTIMATE}"]
+        return [f"accuracy {HOW_TO_ESTIMATE_STATIC if static else HOW_TO_ESTIMATE}"]
+    stepped = "load-step part" if static else "time part"
     head = f"accuracy, against {errors['source']}" if "case" in errors else f"accuracy, {errors['source']}"
     lines = [head + (f", cost {errors['cost']:.2f} s" if "cost" in errors else "") + (":" if errors["outputs"] else "")]
     for name, e in errors["outputs"].items():
         unit = f" {units[name]}" if units.get(name) else ""
         detail = (f"converged error bar {e['bar']:.1e}{unit}" if "bar" in e else
-                  f"time part {e['time_part']:.1e}{unit}, mesh part {e['mesh_part']:.1e}{unit}; orders "
-                  f"{e['step_order']:.2g} in step, {e['mesh_order']:.2g} in mesh ({e['orders']})")
+                  f"{stepped} {e['time_part']:.1e}{unit}, mesh part {e['mesh_part']:.1e}{unit}; orders "
+                  f"{e['step_order']:.2g} in {'load step' if static else 'step'}, {e['mesh_order']:.2g} in mesh ({e['orders']})")
         flag = f"  OFF BY MORE THAN {100 * FLAG_RELATIVE:g} % OF PEAK" if e["relative"] > FLAG_RELATIVE else ""
         lines.append(f"  {name:<26} error {e['error']:.2e}{unit} ({of_peak(e['relative'])}; {detail}){flag}")
     return lines

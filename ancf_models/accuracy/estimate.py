@@ -5,7 +5,8 @@ Two sources, the same form (:func:`ancf_models.result.statement` turns either in
 - :func:`against_converged`: a run of a case with a shipped converged solution
   (:mod:`ancf_models.accuracy.converged`; the same problem on any mesh) is compared with it:
   each output's largest error over time, with the converged solution's error bar.
-- :func:`estimate`: any run is repeated at half the step and on a discretisation twice as
+- :func:`estimate`: any run is repeated at half the step (a static solve's load path: with twice
+  the load steps) and on a discretisation twice as
   fine (the engine's :attr:`~ancf_models.engines.profile.EngineProfile.refine`: twice the
   elements, or a modal engine's modes doubled) and each output's largest error over time is
   estimated by Richardson's rule from the two differences, with the orders observed for the case
@@ -37,13 +38,15 @@ from ..model.specification import Specification, mechanism_of
 from ..problems.ladders import CONVERGE, converge_case
 from ..runtime import interrupts
 from ..runtime.pools import Running, local_pool, stop_pool
-from ..settings import RunSettings
+from ..settings import RunSettings, StaticSettings
 from . import converged
 
 #: Orders assumed where no converged study observed them: generalized-alpha's in the step, and
 #: in the mesh the order observed for slope-based outputs (slower than the displacements' 4).
 ASSUMED_STEP_ORDER = 2.0
 ASSUMED_MESH_ORDER = 2.0
+#: What the repeated run of :func:`halved` is called: a dynamic run's, a static solve's.
+_HALVED = ("at half the step", "with twice the load steps")
 
 
 def problem(mechanism: Mechanism) -> Mechanism:
@@ -137,10 +140,11 @@ def estimate(mechanism: Mechanism, result, half_step, finer_mesh, cost: float, m
     half the step is compared with ``half_step``."""
     name = case_of(mechanism)
     base = result if mesh_base is None else mesh_base
+    static = isinstance(result.run.get("settings"), StaticSettings)
     out = {}
     for output, values in result.outputs.items():
         u = np.asarray(values, dtype=float)
-        d_time = np.abs(np.asarray(half_step[output]) - u)
+        d_time = np.abs(_at(half_step, output, len(u)) - u)
         d_mesh = np.abs(np.asarray(finer_mesh[output]) - np.asarray(base[output], dtype=float))
         p, q, observed = _orders(name, result.engine, output)
         time_part = d_time * 2.0 ** p / (2.0 ** p - 1.0)
@@ -150,9 +154,28 @@ def estimate(mechanism: Mechanism, result, half_step, finer_mesh, cost: float, m
         out[output] = {"error": float(total.max()), "relative": float(total.max() / peak) if peak else float("inf"),
                        "time_part": float(time_part.max()), "mesh_part": float(mesh_part.max()),
                        "step_order": p, "mesh_order": q, "orders": "observed" if observed else "assumed"}
+    repeated = _HALVED[static]
     how = ("on a refined mesh" if mesh_base is None else
-           "on a refined mesh at half the step (at the run's step it failed)")
-    return {"source": f"estimated (the run repeated at half the step and {how})", "outputs": out, "cost": cost}
+           f"on a refined mesh {repeated} (at the run's {'load steps' if static else 'step'} it failed)")
+    run = "load path" if static else "run"
+    return {"source": f"estimated (the {run} repeated {repeated} and {how})", "outputs": out, "cost": cost}
+
+
+def _at(result, output: str, count: int) -> np.ndarray:
+    """``result[output]`` at the ``count`` samples of the run it repeats: a run at half the step has
+    the run's samples; a load path with twice the load steps has the run's load factors at every
+    second one (its own labels may differ: the repeat runs the mechanism, not its specification)."""
+    values = np.asarray(result[output], dtype=float)
+    every = len(values) // count
+    return values[every - 1::every]
+
+
+def halved(settings: RunSettings | StaticSettings) -> RunSettings | StaticSettings:
+    """``settings`` refined in their steps: a dynamic run's at half the step, a static solve's with
+    twice the load steps (its load factors include the run's)."""
+    if isinstance(settings, StaticSettings):
+        return dataclasses.replace(settings, load_steps=2 * settings.load_steps)
+    return dataclasses.replace(settings, step=settings.step / 2)
 
 
 def not_estimated(cause: str, cost: float) -> dict:
@@ -189,16 +212,18 @@ def _run_all(jobs, engine: str, run) -> list:
     return found
 
 
-def with_estimate(mechanism: Mechanism, result, settings: RunSettings, outputs, run=simulation.run):
+def with_estimate(mechanism: Mechanism, result, settings: RunSettings | StaticSettings, outputs,
+                  run=simulation.run):
     """``result`` with its estimated errors (:func:`estimate`): the plain run ``run``
-    (:func:`ancf_models.engines.simulation.run`; another with its signature in a test) repeated at
-    half the step and on the engine's finer discretisation (its profile's ``refine``), the two in
-    parallel.  Where the finer discretisation fails at the run's step (a fine mesh's high modes
-    after a jump of a load), it is run at half the step and compared with the half-step run; where
-    that fails too, or the half-step run fails, the errors say so (:func:`not_estimated`) and the
-    result is otherwise unchanged."""
+    (:func:`ancf_models.engines.simulation.run`, or :func:`~ancf_models.engines.simulation.run_static`
+    for a static solve's load path with StaticSettings; another with their signature in a test)
+    repeated at half the step (a load path: with twice the load steps, :func:`halved`) and on the
+    engine's finer discretisation (its profile's ``refine``), the two in parallel.  Where the finer
+    discretisation fails at the run's step (a fine mesh's high modes after a jump of a load), it is
+    run at half the step and compared with the half-step run; where that fails too, or the half-step
+    run fails, the errors say so (:func:`not_estimated`) and the result is otherwise unchanged."""
     fine, options = engine_profile(result.engine).refine(mechanism, settings.options)
-    half_step = dataclasses.replace(settings, step=settings.step / 2)
+    half_step = halved(settings)
     start = time.perf_counter()
     half, finer = _run_all([(mechanism, half_step, outputs),
                             (fine, dataclasses.replace(settings, options=options), outputs)], result.engine, run)
@@ -208,7 +233,8 @@ def with_estimate(mechanism: Mechanism, result, settings: RunSettings, outputs, 
                                         result.engine, run)
     cost = time.perf_counter() - start
     failed = [f"the run {what} failed ({error})" for what, error in
-              (("at half the step", half), ("on the refined mesh", finer)) if isinstance(error, SimulationError)]
+              ((_HALVED[isinstance(settings, StaticSettings)], half), ("on the refined mesh", finer))
+              if isinstance(error, SimulationError)]
     errors = (not_estimated("; ".join(failed), cost) if failed else
               estimate(mechanism, result, half, finer, cost, mesh_base=base))
     return dataclasses.replace(result, errors=errors)

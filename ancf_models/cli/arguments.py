@@ -52,12 +52,13 @@ class Parser(argparse.ArgumentParser):
 
 def specification(args, registry, moment=None):
     """The model ``args.model`` of ``registry`` (its ``--moment``, if given) with ``--set`` applied;
-    an unknown name is refused naming the choices (and that ``run`` takes a file NAME.toml) and the
-    nearest of them."""
+    an unknown name is refused naming the choices (and that a mechanism file NAME.toml is taken) and
+    the nearest of them; a model of ``run`` given to ``static`` is refused saying so."""
     if args.model not in registry:
-        files = ", or a mechanism file NAME.toml" if registry is MODELS else ""
-        raise BadInput(f"model must be one of {', '.join(repr(name) for name in registry)}{files}, got "
-                       f"{checks.shown(args.model)}{checks.nearest(args.model, tuple(registry))}")
+        elsewhere = (f" ({args.model!r} is a model of run: its loads are laws of time)"
+                     if registry is not MODELS and args.model in MODELS else "")
+        raise BadInput(f"model must be one of {', '.join(repr(name) for name in registry)}, or a mechanism file "
+                       f"NAME.toml, got {checks.shown(args.model)}{elsewhere or checks.nearest(args.model, tuple(registry))}")
     engine_name(args.engine)
     assignments = dict(parse_assignment(text) for text in args.set)
     spec = make_model(args.model)
@@ -104,10 +105,9 @@ def engine_options(texts) -> dict:
 
 
 def add_common(sub, models, helps) -> None:
-    """The model and the ``--engine``, ``--option``, ``--set`` and ``--output`` arguments of ``run`` and
-    ``static``; ``helps``: the help of ``--option`` and of ``--set``."""
-    sub.add_argument("model", help=f"one of: {', '.join(models)}" + (", or a mechanism file NAME.toml"
-                                                                       if models is MODELS else ""))
+    """The model (a name of ``models`` or a mechanism file) and the ``--engine``, ``--option``, ``--set``
+    and ``--output`` arguments of ``run`` and ``static``; ``helps``: the help of ``--option`` and of ``--set``."""
+    sub.add_argument("model", help=f"one of: {', '.join(models)}, or a mechanism file NAME.toml")
     sub.add_argument("--engine", default=DEFAULT_ENGINE,
                      help=f"one of: {', '.join(ENGINES)} (default {DEFAULT_ENGINE}), or an engine another package "
                           f"registers")

@@ -10,12 +10,14 @@ from ..engines import engine_name
 from ..errors import BadInput
 from ..model import checks
 from ..model.bodies import RigidBody
+from ..model.input_limits import MAX_LOAD_STEPS
 from ..model.mechanism import Beam
 from ..model.specification import mechanism_of
 from ..problems.catalog import MODELS, STATIC_MODELS
 from ..problems.paper import MOMENT_LAWS
 from ..runtime import path_checks, progress
 from ..runtime.provenance import record_path
+from ..engines.simulation import check_static
 from ..settings import DEFAULT_SAMPLE, DEFAULT_STEP
 from .arguments import add_command, add_common, defaults_text, engine_options, specification
 
@@ -25,8 +27,6 @@ def _model_file(args):
     engine_name(args.engine)
     if not os.path.isfile(args.model):
         raise BadInput(f"model: no file {checks.shown(args.model, checks.PATH_SHOWN)}")
-    if args.moment is not None:
-        raise BadInput("--moment: a mechanism file has its own loads (change one with --set loads[0].law=...)")
     from ..model.mechanism_files import TOP_KEYS, read_model  # deferred: only a .toml model needs it (tomllib)
 
     for text in args.set:
@@ -39,6 +39,14 @@ def _model_file(args):
     except OSError as error:
         raise BadInput(f"model: cannot read {checks.shown(args.model, checks.PATH_SHOWN)}: "
                          f"{error.strerror or error}") from None
+    return model
+
+
+def _run_file(args):
+    """The mechanism file of ``run``: its own loads (no ``--moment``) and an end time."""
+    if args.moment is not None:
+        raise BadInput("--moment: a mechanism file has its own loads (change one with --set loads[0].law=...)")
+    model = _model_file(args)
     if args.t_end is None and model.default_t_end is None:
         raise BadInput(f"{args.model}: no end time: give --t-end T, or put t_end = T under [run] in the file")
     return model
@@ -78,7 +86,7 @@ def _check_output(path) -> None:
 
 
 def _run(args) -> int:
-    spec = _model_file(args) if args.model.endswith(".toml") else specification(args, MODELS, args.moment)
+    spec = _run_file(args) if args.model.endswith(".toml") else specification(args, MODELS, args.moment)
     if args.output:
         _check_output(args.output)
     if args.plot:
@@ -124,11 +132,22 @@ def _write_or_summarise(result, args) -> None:
 
 
 def _static(args) -> int:
-    spec = specification(args, STATIC_MODELS)
+    spec = _model_file(args) if args.model.endswith(".toml") else specification(args, STATIC_MODELS)
+    mechanism = mechanism_of(spec)
+    check_static(mechanism)
+    if checks.integer_at_least("--load-steps", args.load_steps, 1) > MAX_LOAD_STEPS:
+        raise BadInput(f"--load-steps must be at most {MAX_LOAD_STEPS}, got {args.load_steps}")
+    outputs = [o.name for o in mechanism.outputs if not o.uses_velocities]
+    if not outputs:
+        raise BadInput(f"{args.model}: every output reads rates, which a static solve does not have")
     if args.output:
         _check_output(args.output)
     with progress.ticking(f"solving {args.model} on {engine_name(args.engine)}"):
-        result = solve_static(spec, engine=args.engine, load_steps=args.load_steps, options=engine_options(args.option))
+        result = solve_static(spec, engine=args.engine, load_steps=args.load_steps, outputs=outputs,
+                              options=engine_options(args.option), estimate_error=args.estimate_error)
+    left_out = [o.name for o in mechanism.outputs if o.uses_velocities]
+    if left_out and not args.quiet:
+        print(f"left out (they read rates, which a static solve does not have): {', '.join(left_out)}")
     _write_or_summarise(result, args)
     return 0
 
@@ -139,7 +158,8 @@ _RUN_HELP = ("an engine option, e.g. stiffening=none, modes=5 or modes.rod=5 (en
              "change a specification field, e.g. elements=20 or rod.youngs_modulus=1e8; in a mechanism file a key "
              "path, e.g. beams.rod.youngs_modulus=1e8")
 _STATIC_HELP = ("an engine option, e.g. reduced_integration=1 (engine exudyn), modes=5 (engine ffr)",
-                "change a field of the cantilever, e.g. elements=20, load_parameter=5 (P L²/EI) or length=2")
+                "change a field of the cantilever, e.g. elements=20, load_parameter=5 (P L²/EI) or length=2; in a "
+                "mechanism file a key path, e.g. beams.rod.youngs_modulus=1e8 or gravity=[0,-9.81]")
 
 
 def add_commands(commands) -> None:
@@ -168,7 +188,10 @@ def add_commands(commands) -> None:
                           "--animate, e.g. 20 (default 1)")
     run.add_argument("--speed", type=float, default=1.0,
                      help="simulated seconds per second of playback of --animate (default 1)")
-    static = add_command(commands, "static", "static equilibrium of the cantilever under a tip force, raised in equal "
-                                          "load steps: the load path", _static)
+    static = add_command(commands, "static", "static equilibrium of the cantilever or a mechanism file: its gravity, "
+                                          "forces and moments raised in equal load steps, the load path", _static)
     add_common(static, STATIC_MODELS, _STATIC_HELP)
     static.add_argument("--load-steps", type=int, default=10, metavar="N", help="equal load increments (default 10)")
+    static.add_argument("--estimate-error", action="store_true",
+                        help="also solve with twice the load steps and on twice the elements (the FFR: twice the "
+                             "modes) and estimate each output's largest error (in the summary and the CSV's record)")

@@ -16,6 +16,9 @@ import numpy as np
 from ..errors import BadInput, SimulationError
 from ..model import checks
 from ..model.input_limits import MAX_VALUES
+from ..model.joints import Clamp, Slider
+from ..model.laws import Constant
+from ..model.mechanism import Moment, PointForce
 from ..model.outputs import evaluate_outputs, rate_outputs, required_nodes, select
 from ..model.specification import Specification, mechanism_of
 from ..result import Result
@@ -71,11 +74,27 @@ def run(spec: Specification, engine: str | type[Engine], settings: RunSettings, 
                   velocities=found.velocities if velocities else None)
 
 
+def check_static(mech) -> None:
+    """BadInput unless ``mech`` has a static equilibrium to solve for: every load's law Constant (it
+    is raised along the load path), no driven joint (a law of time, which a static solve has not)."""
+    for k, load in enumerate(mech.loads):
+        if isinstance(load, (Moment, PointForce)) and not isinstance(load.law, Constant):
+            raise BadInput(f"loads[{k}].law: a static solve needs a Constant law (raised along the load path), "
+                           f"got {checks.shown(load.law)}")
+    for k, joint in enumerate(mech.joints):
+        if isinstance(joint, (Clamp, Slider)) and joint.driven:
+            field = "angle" if isinstance(joint, Clamp) else "position"
+            raise BadInput(f"joints[{k}].{field}: a static solve has no driven joint (a law of time); leave the "
+                           f"law out to hold the joint where it is")
+
+
 def run_static(spec: Specification, engine: str | type[Engine], settings: StaticSettings,
-               outputs: Sequence[str] | None = None) -> Result:
+               outputs: Sequence[str] | None = None, record: dict | None = None) -> Result:
     """The static load path of ``spec`` on ``engine`` with ``settings`` (see
-    :func:`ancf_models.solve_static`).  The Result has no ``errors``."""
+    :func:`ancf_models.solve_static`; ``record``: further entries of the Result's ``run`` record).
+    The Result has no ``errors``."""
     mech = mechanism_of(spec)
+    check_static(mech)
     chosen = select(mech, outputs)
     if rate_outputs(chosen):
         raise BadInput(f"outputs: {rate_outputs(chosen)} read rates, which a static solve does not have; "
@@ -90,4 +109,4 @@ def run_static(spec: Specification, engine: str | type[Engine], settings: Static
                   step=None, steps=found.steps, newton_iterations=found.newton_iterations,
                   solve_time=found.solve_time, time_label=label, info=dict(found.info),
                   run={"function": "solve_static", "engine": solver.name, "specification": spec,
-                       "settings": settings, "outputs": [o.name for o in chosen]})
+                       "settings": settings, "outputs": [o.name for o in chosen], **(record or {})})
