@@ -125,8 +125,8 @@ def test_usage_names_the_command_it_was_run_as(capsys):
 
 
 def test_help_matches_the_program(capsys):
-    """The top-level help names the three engines; each command's help describes it; ``static`` offers only
-    what the cantilever takes; ``run`` shows its defaults."""
+    """The top-level help names the three engines; each command's help describes it; ``static`` offers
+    what the cantilever and a mechanism file take (and no dynamic option); ``run`` shows its defaults."""
     from ancf_models.engines import ENGINES
     from ancf_models.problems.cases import CASES
 
@@ -135,7 +135,9 @@ def test_help_matches_the_program(capsys):
     validate = " ".join(_help(["validate", "-h"], capsys).split())
     assert f"on the {len(CASES)} named cases" in validate and all(c.name in validate for c in CASES)
     static = _help(["static", "-h"], capsys)
-    assert "modes.rod" not in static and "key path" not in static and "load_parameter" in static
+    assert "modes.rod" not in static and "--t-end" not in static and "--moment" not in static
+    assert all(fact in " ".join(static.split()) for fact in ("load_parameter", "key path", "NAME.toml",
+                                                             "--estimate-error"))
     run = " ".join(_help(["run", "-h"], capsys).split())
     assert ("--step H time step (s); default: the model's (pendulum 0.001, slider-crank 0.001, spin-up-beam 0.01, "
             "hub-beam 0.01)") in run
