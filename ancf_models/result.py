@@ -187,14 +187,14 @@ def statement(errors, units: Mapping[str, str] | None = None, static: bool = Fal
     units = units or {}
     if not errors:
         return [f"accuracy {HOW_TO_ESTIMATE_STATIC if static else HOW_TO_ESTIMATE}"]
-    stepped = "load-step part" if static else "time part"
+    stepped, step = ("load-step part", "load step") if static else ("time part", "step")
     head = f"accuracy, against {errors['source']}" if "case" in errors else f"accuracy, {errors['source']}"
     lines = [head + (f", cost {errors['cost']:.2f} s" if "cost" in errors else "") + (":" if errors["outputs"] else "")]
     for name, e in errors["outputs"].items():
         unit = f" {units[name]}" if units.get(name) else ""
         detail = (f"converged error bar {e['bar']:.1e}{unit}" if "bar" in e else
                   f"{stepped} {e['time_part']:.1e}{unit}, mesh part {e['mesh_part']:.1e}{unit}; orders "
-                  f"{e['step_order']:.2g} in {'load step' if static else 'step'}, {e['mesh_order']:.2g} in mesh ({e['orders']})")
+                  f"{e['step_order']:.2g} in {step}, {e['mesh_order']:.2g} in mesh ({e['orders']})")
         flag = f"  OFF BY MORE THAN {100 * FLAG_RELATIVE:g} % OF PEAK" if e["relative"] > FLAG_RELATIVE else ""
         lines.append(f"  {name:<26} error {e['error']:.2e}{unit} ({of_peak(e['relative'])}; {detail}){flag}")
     return lines

@@ -57,8 +57,9 @@ def specification(args, registry, moment=None):
     if args.model not in registry:
         elsewhere = (f" ({args.model!r} is a model of run: its loads are laws of time)"
                      if registry is not MODELS and args.model in MODELS else "")
+        hint = elsewhere or checks.nearest(args.model, tuple(registry))
         raise BadInput(f"model must be one of {', '.join(repr(name) for name in registry)}, or a mechanism file "
-                       f"NAME.toml, got {checks.shown(args.model)}{elsewhere or checks.nearest(args.model, tuple(registry))}")
+                       f"NAME.toml, got {checks.shown(args.model)}{hint}")
     engine_name(args.engine)
     assignments = dict(parse_assignment(text) for text in args.set)
     spec = make_model(args.model)

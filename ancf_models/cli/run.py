@@ -7,6 +7,7 @@ import re
 
 from ..api import simulate, solve_static
 from ..engines import engine_name
+from ..engines.simulation import check_static
 from ..errors import BadInput
 from ..model import checks
 from ..model.bodies import RigidBody
@@ -17,7 +18,6 @@ from ..problems.catalog import MODELS, STATIC_MODELS
 from ..problems.paper import MOMENT_LAWS
 from ..runtime import path_checks, progress
 from ..runtime.provenance import record_path
-from ..engines.simulation import check_static
 from ..settings import DEFAULT_SAMPLE, DEFAULT_STEP
 from .arguments import add_command, add_common, defaults_text, engine_options, specification
 
