@@ -13,7 +13,9 @@ same way for every engine).  What an engine can report is declared here:
   nodal coordinates (energy checks add the kinetic and gravity energies,
   which every engine shares);
 - :meth:`Engine.frequencies`: the lowest bending frequencies linearised about
-  the reference configuration.
+  the reference configuration;
+- :meth:`Engine.modes` (optional): every natural mode, linearised about the
+  reference configuration or a static equilibrium, joints kept.
 
 The contract is kept in this class, as SciPy's ``OdeSolver.step`` wraps ``_step_impl``: the
 package calls the concrete :meth:`Engine.run` and :meth:`Engine.run_static`, which call the
@@ -69,6 +71,29 @@ class EngineRun:
     solve_time: float
     info: dict = field(default_factory=dict)
     velocities: dict | None = None
+
+
+#: What a linearisation is about: the reference configuration (undeformed, unloaded) or the static
+#: equilibrium under the mechanism's loads and gravity.
+ABOUT = ("reference", "static")
+
+
+@dataclass(eq=False)   # holds arrays: compared by identity
+class EngineModes:
+    """An engine's natural modes of a mechanism.
+
+    - ``omega``: angular frequencies (rad/s), ascending, >= 0 (rigid modes at about 0), shape (modes,).
+    - ``shapes``: each mode as displacements ``[dx, dy, dx', dy']`` of every node of
+      ``mechanism.all_nodes()`` (m, and slope changes), any scale, shape (n_nodes, 4, modes).
+    - ``configuration``: the nodes' absolute coordinates ``[x, y, x', y']`` the mechanism was
+      linearised about, shape (n_nodes, 4).
+    - ``info``: engine-specific counters (e.g. the static solve's Newton iterations).
+    """
+
+    omega: np.ndarray
+    shapes: np.ndarray
+    configuration: np.ndarray
+    info: dict = field(default_factory=dict)
 
 
 class Engine(abc.ABC):
@@ -127,6 +152,14 @@ class Engine(abc.ABC):
         kept (:func:`ancf_models.model.modes.bending_frequencies` says which modes
         are bending modes)."""
 
+    def modes(self, mechanism, about: str, settings) -> EngineModes:
+        """Every natural mode of ``mechanism`` linearised about ``about`` (:data:`ABOUT`: its reference
+        configuration, or its static equilibrium under its loads and gravity, solved with ``settings``,
+        a :class:`~ancf_models.settings.StaticSettings`, whose options are this engine's), the joints
+        kept (their constraints eliminated or on the null space of their Jacobian).  An engine without
+        it refuses with BadInput naming itself (the default)."""
+        raise BadInput(f"engine: {self.name!r} does not compute natural modes; use another engine")
+
     def run_options(self, spec, options) -> dict:
         """The engine options of a run of the specification ``spec`` given ``options``: ``options``
         with the engine's own defaults for ``spec`` filled in (default: ``options`` unchanged; the
@@ -153,7 +186,25 @@ class Engine(abc.ABC):
         self._check(run, settings.load_factors(), nodes, False)
         return run
 
-    def _guarded(self, method, *args, **kwargs) -> EngineRun:
+    def natural_modes(self, mechanism, about: str, settings) -> EngineModes:
+        """:meth:`modes`, checked: ``about`` one of :data:`ABOUT` (BadInput before anything runs);
+        finite, ascending, non-negative frequencies; finite shapes of every node; else
+        :class:`~ancf_models.errors.SimulationError` (an engine's own failure raised as one)."""
+        if about not in ABOUT:
+            raise BadInput(f"about must be one of {', '.join(map(repr, ABOUT))}, got {about!r}")
+        found = self._guarded(self.modes, mechanism, about, settings)
+        omega, shapes = np.asarray(found.omega, dtype=float), np.asarray(found.shapes, dtype=float)
+        nodes = len(mechanism.all_nodes())
+        if omega.ndim != 1 or shapes.shape != (nodes, 4, len(omega)):
+            raise SimulationError(self.name, None, f"modes of shape {shapes.shape} for {len(omega)} frequencies, "
+                                  f"expected {(nodes, 4, len(omega))}")
+        if not (np.all(np.isfinite(omega)) and np.all(np.isfinite(shapes))):
+            raise SimulationError(self.name, None, "non-finite natural frequencies or mode shapes")
+        if np.any(omega < 0) or np.any(np.diff(omega) < 0):
+            raise SimulationError(self.name, None, "natural frequencies negative or not ascending")
+        return EngineModes(omega, shapes, np.asarray(found.configuration, dtype=float), dict(found.info))
+
+    def _guarded(self, method, *args, **kwargs):
         """``method(*args, **kwargs)``, an exception that is neither bad input nor a SimulationError
         (a ValueError of a NumPy, SciPy or Exudyn routine, a TypeError, a MemoryError, ...) raised as
         a SimulationError naming it."""

@@ -21,7 +21,8 @@ from ...errors import BadInput, SimulationError
 from ...model import laws
 from ...model.mechanism import Mechanism
 from ...model.modes import bending_frequencies
-from ..base import Engine, EngineRun
+from ...settings import StaticSettings
+from ..base import Engine, EngineModes, EngineRun
 from .build import build, set_constant_loads, set_piece
 from .energy import cable_strain_energy
 from .options import EXUDYN_ABSOLUTE_TOLERANCE, NAME, default_penalty_stiffness, engine_options, round_off_tolerance
@@ -186,38 +187,16 @@ class ExudynEngine(Engine):
     def static(self, mechanism: Mechanism, settings, nodes) -> EngineRun:
         """See :meth:`ancf_models.engines.base.Engine.static`."""
         options = engine_options(settings.options)
-        if options["solver"] != "generalized-alpha":
-            raise BadInput("solver: a static solve has no explicit solver; leave the option out")
         model = build(mechanism, nodes, options["reduced_integration"])
         mbs = model.mbs
-        set_constant_loads(model)
-        ss = _solver_settings(options)
-        st = ss.staticSolver
-        st.numberOfLoadSteps = settings.load_steps
-        st.adaptiveStep = False
-        st.newton.relativeTolerance = settings.newton_tolerance
-        # Round-off of the elastic forces is about 1e-16 EA; a relative tolerance
-        # alone stalls there under small loads, so accept residuals below 1e-13 EA.
-        st.newton.absoluteTolerance = options["newton_absolute_tolerance"] or round_off_tolerance(mechanism)
-        st.newton.useModifiedNewton = options["modified_newton"]
-        ss.solution.sensors.writePeriod = 0.5 / settings.load_steps
-        start = time.perf_counter()
-        try:
-            with _quiet():
-                ok = mbs.SolveStatic(ss)
-        except Exception as error:
-            raise SimulationError(NAME, _time_reached(mbs, 0.0, "staticSolver"), _cause(error)) from None
-        solve_time = time.perf_counter() - start
-        it = mbs.sys["staticSolver"].it
-        if not ok:
-            raise SimulationError(NAME, it.currentTime, "SolveStatic returned failure (Newton did not converge)")
+        solve_time, newton = _solve_static(model, mechanism, settings, options)
         factors = settings.load_factors()
         coordinates = {}
         for ref, sensor in model.sensors.items():
             data = np.array(mbs.GetSensorStoredData(sensor))
             pick = _match(data[:, 0], factors, 1.0 / settings.load_steps)
             coordinates[ref] = model.absolute(ref, data[pick])  # finiteness: checked by the api
-        return EngineRun(factors, coordinates, settings.load_steps, it.newtonStepsCount, solve_time)
+        return EngineRun(factors, coordinates, settings.load_steps, newton, solve_time)
 
     def strain_energy(self, mechanism, coordinates: dict, options=None) -> np.ndarray:
         """See :meth:`ancf_models.engines.base.Engine.strain_energy` (:mod:`.energy`)."""
@@ -225,16 +204,66 @@ class ExudynEngine(Engine):
 
     def frequencies(self, mechanism, count: int = 3, options=None) -> np.ndarray:
         """See :meth:`ancf_models.engines.base.Engine.frequencies`: Exudyn's
-        ``ComputeODE2Eigenvalues`` with the joints as constraints."""
-        options = engine_options(options or {})
+        ``ComputeODE2Eigenvalues`` with the joints as constraints (:meth:`modes`)."""
+        found = self.modes(mechanism, "reference", StaticSettings(options=dict(options or {})))
+        return bending_frequencies(found.configuration, found.omega, found.shapes, count)
+
+    def modes(self, mechanism, about: str, settings) -> EngineModes:
+        """See :meth:`ancf_models.engines.base.Engine.modes`: Exudyn's ``ComputeODE2Eigenvalues``, the
+        joints' constraints on the null space of their Jacobian (its SVD), about the reference
+        configuration or, after ``SolveStatic`` (as :meth:`static`), about the equilibrium made the
+        initial state.  Eigenvalues are taken with their signs: one below round-off of the largest is a
+        rigid mode; a clearly negative one (an unstable equilibrium) is a SimulationError."""
+        options = engine_options(settings.options)
         model = build(mechanism, (), options["reduced_integration"])
+        mbs, info = model.mbs, {}
+        if about == "static":
+            info["solve_time"], info["newton_iterations"] = _solve_static(model, mechanism, settings, options)
+            _restart_from_current(mbs)
         with _quiet():
-            squared, vectors = ComputeODE2Eigenvalues(model.mbs, exu.SimulationSettings())
+            squared, vectors = ComputeODE2Eigenvalues(mbs, exu.SimulationSettings(), useAbsoluteValues=False)
+        squared = np.asarray(squared, dtype=float)
+        floor = 1e-9 * float(np.abs(squared).max())
+        if squared.min() < -floor:
+            raise SimulationError(NAME, None, f"the equilibrium is unstable: an eigenvalue {squared.min():.3g} "
+                                  f"(rad/s)^2 < 0")
         refs = mechanism.all_nodes()
-        rows = np.array([model.mbs.GetNodeODE2Index(model.nodes[ref]) for ref in refs])
+        rows = np.array([mbs.GetNodeODE2Index(model.nodes[ref]) for ref in refs])
         shapes = np.asarray(vectors)[rows[:, None] + np.arange(4)]
-        reference = np.array([mechanism.reference(ref) for ref in refs])
-        return bending_frequencies(reference, np.sqrt(np.abs(np.asarray(squared))), shapes, count)
+        displacement = mbs.systemData.GetODE2Coordinates(configuration=exu.ConfigurationType.Initial)
+        configuration = np.array([mechanism.reference(ref) for ref in refs]) + np.asarray(displacement)[
+            rows[:, None] + np.arange(4)]
+        return EngineModes(np.sqrt(np.clip(squared, 0.0, None)), shapes, configuration, info)
+
+
+def _solve_static(model, mechanism: Mechanism, settings, options: dict) -> tuple:
+    """``SolveStatic`` of the built ``model`` with its constant loads raised in ``settings.load_steps``
+    (a StaticSettings) equal steps; ``(solve time in s, Newton iterations)``; SimulationError on failure."""
+    if options["solver"] != "generalized-alpha":
+        raise BadInput("solver: a static solve has no explicit solver; leave the option out")
+    mbs = model.mbs
+    set_constant_loads(model)
+    ss = _solver_settings(options)
+    st = ss.staticSolver
+    st.numberOfLoadSteps = settings.load_steps
+    st.adaptiveStep = False
+    st.newton.relativeTolerance = settings.newton_tolerance
+    # Round-off of the elastic forces is about 1e-16 EA; a relative tolerance
+    # alone stalls there under small loads, so accept residuals below 1e-13 EA.
+    st.newton.absoluteTolerance = options["newton_absolute_tolerance"] or round_off_tolerance(mechanism)
+    st.newton.useModifiedNewton = options["modified_newton"]
+    ss.solution.sensors.writePeriod = 0.5 / settings.load_steps
+    start = time.perf_counter()
+    try:
+        with _quiet():
+            ok = mbs.SolveStatic(ss)
+    except Exception as error:
+        raise SimulationError(NAME, _time_reached(mbs, 0.0, "staticSolver"), _cause(error)) from None
+    solve_time = time.perf_counter() - start
+    it = mbs.sys["staticSolver"].it
+    if not ok:
+        raise SimulationError(NAME, it.currentTime, "SolveStatic returned failure (Newton did not converge)")
+    return solve_time, it.newtonStepsCount
 
 
 def _match(times: np.ndarray, wanted: np.ndarray, unit: float) -> np.ndarray:

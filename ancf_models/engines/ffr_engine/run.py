@@ -7,7 +7,9 @@ import scipy.linalg
 
 from ...model.modes import bending_frequencies
 from ...model.refs import NodeRef
-from ..base import Engine, EngineRun
+from ...errors import BadInput
+from ...settings import StaticSettings
+from ..base import Engine, EngineModes, EngineRun
 from .options import NAME, SMALL_ROTATION, engine_options, run_options
 from .profile import PROFILE
 from .solver import integrate, solve_static
@@ -61,9 +63,19 @@ class FFREngine(Engine):
                                      for b in mechanism.beams])
 
     def frequencies(self, mechanism, count: int = 3, options=None) -> np.ndarray:
-        """Bending frequencies of the floating-frame model linearised about rest: the mass
-        matrix of eq. 33 and the modal stiffness on the null space of the joints' Jacobian."""
-        system = build(mechanism, options or {})
+        """Bending frequencies of the floating-frame model linearised about rest (:meth:`modes`)."""
+        found = self.modes(mechanism, "reference", StaticSettings(options=dict(options or {})))
+        return bending_frequencies(found.configuration, found.omega, found.shapes, count)
+
+    def modes(self, mechanism, about: str, settings) -> EngineModes:
+        """See :meth:`ancf_models.engines.base.Engine.modes`: the floating-frame model linearised about
+        rest, the mass matrix of eq. 33 and the modal stiffness on the null space of the joints'
+        Jacobian.  Only about the reference configuration: about a static equilibrium the geometric
+        stiffness of the stresses would be needed, which the modal model does not form (BadInput)."""
+        if about != "reference":
+            raise BadInput(f"about: engine {NAME!r} computes natural modes about the reference configuration "
+                           f"only, got {about!r}; use the exudyn or reference engine")
+        system = build(mechanism, settings.options)
         z = system.reference()
         mass, stiffness = np.zeros((system.n, system.n)), np.zeros((system.n, system.n))
         nodal = []
@@ -82,7 +94,7 @@ class FFREngine(Engine):
         beams = len(mechanism.beams)   # the beams' nodes (the rigid bodies' frames left out)
         shapes = (np.concatenate(nodal[:beams]) @ basis @ vectors).reshape(-1, 4, len(values))
         reference = np.concatenate([body.coordinates(body.reference_coordinates()) for body in system.bodies[:beams]])
-        return bending_frequencies(reference.reshape(-1, 4), np.sqrt(np.clip(values, 0.0, None)), shapes, count)
+        return EngineModes(np.sqrt(np.clip(values, 0.0, None)), shapes, reference.reshape(-1, 4))
 
     def _report(self, system, run, nodes, velocities) -> EngineRun:
         coordinates, rates = system.nodal(run.positions, run.velocities if velocities else None)

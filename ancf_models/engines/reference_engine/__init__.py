@@ -35,7 +35,8 @@ from reference_solver.static import solve_static
 from ...errors import BadInput, SimulationError
 from ...model.kinematics import element_histories
 from ...model.modes import bending_frequencies
-from ..base import Engine, EngineRun
+from ...settings import StaticSettings
+from ..base import Engine, EngineModes, EngineRun
 from .describe import describe, integration, load_stepping
 from .profile import PROFILE
 
@@ -84,10 +85,23 @@ class ReferenceEngine(Engine):
 
     def frequencies(self, mechanism, count: int = 3, options=None) -> np.ndarray:
         """See :meth:`ancf_models.engines.base.Engine.frequencies` (:func:`reference_solver.linear.natural_modes`)."""
+        found = self.modes(mechanism, "reference", StaticSettings(options=dict(options or {})))
+        return bending_frequencies(found.configuration, found.omega, found.shapes, count)
+
+    def modes(self, mechanism, about: str, settings) -> EngineModes:
+        """See :meth:`ancf_models.engines.base.Engine.modes`: the reduced mass matrix and the tangent
+        stiffness (about a static equilibrium: at the end of :meth:`static`'s load path, under its
+        loads) on the joints' eliminated coordinates (:func:`reference_solver.linear.natural_modes`)."""
         with _failures(self.name):
             system = System(describe(mechanism)[0])
-            omega, shapes = natural_modes(system)
-        return bending_frequencies(system.coordinates(np.zeros(system.n)), omega, shapes, count)
+            z, load, info = None, None, {}
+            if about == "static":
+                path = solve_static(system, load_stepping(settings))
+                z, load = path.positions[-1], system.loads_at(0.0, system.constant_pieces())
+                info = {"load_steps": path.steps, "newton_iterations": path.newton_iterations}
+            omega, shapes = natural_modes(system, z, load)
+        configuration = system.coordinates(np.zeros(system.n) if z is None else z)
+        return EngineModes(omega, shapes, configuration, info)
 
     def _run(self, coordinates, times, run) -> EngineRun:
         # non-finite values are caught by the integrator and, for every engine, by the api
