@@ -16,7 +16,7 @@ description), :mod:`.problems` (the paper's specifications, named cases, exact s
 converge, stress, bench), :mod:`.reports` (figures, tables, texts) and :mod:`.cli`; the shipped
 data is in ``data/``.  See ``docs/architecture.md``.
 """
-from .api import simulate, solve_static
+from .api import natural_frequencies, simulate, solve_static
 from .errors import SimulationError
 from .model.laws import Constant, ExponentialRise, Linear, Piecewise, SpinUp
 from .model.mechanism import (
@@ -51,7 +51,7 @@ from .model.specification import Specification, mechanism_of
 from .problems.catalog import MODELS, make_model
 from .problems.kane import SpinUpBeam
 from .problems.paper import Cantilever, Pendulum, SliderCrank
-from .result import Result
+from .result import Modes, Result
 from .runtime import moved_modules
 from .settings import RunSettings, StaticSettings
 
@@ -63,7 +63,7 @@ __all__ = [
     "make_model", "RunSettings", "StaticSettings", "Linear", "SpinUp", "RigidMotion", "AxialDisplacement",
     "SlopeAngle", "SpinUpBeam", "save_model", "load_model", "read_model", "Cantilever", "Displacement",
     "Specification", "mechanism_of", "RigidBody", "PointMass", "ClampToBody", "BodyPoint", "BodyRef", "BodyAngle",
-    "AngularVelocity",
+    "AngularVelocity", "natural_frequencies", "Modes",
 ]
 
 #: The old names of the modules that moved (``ancf_models.estimate``, ...) still import, with a warning.

@@ -1,4 +1,5 @@
-"""``simulate`` and ``solve_static``: specification -> engine -> result, with the accuracy stated.
+"""``simulate``, ``solve_static`` and ``natural_frequencies``: specification -> engine -> result, with
+the accuracy stated.
 
 This is the one place where ``accuracy=`` and ``estimate_error=`` are resolved: above the plain
 run (:mod:`ancf_models.engines.simulation`), which the table's choice, the refinement
@@ -17,7 +18,7 @@ from .accuracy.table import requested_bounds, settings_for_accuracy, table_case
 from .engines import DEFAULT_ENGINE, Engine, engine_name, simulation
 from .errors import BadInput
 from .model.specification import Specification, mechanism_of
-from .result import Result
+from .result import Modes, Result
 from .settings import StaticSettings, run_settings
 
 
@@ -181,3 +182,52 @@ def solve_static(spec: Specification, engine: str | type[Engine] = DEFAULT_ENGIN
     if estimate_error:   # the settings the run recorded: the engine's defaults for spec in its options
         return with_estimate(mech, result, result.run["settings"], list(result.outputs), run=simulation.run_static)
     return dataclasses.replace(result, errors=against_converged(mech, result))
+
+
+def natural_frequencies(spec: Specification, engine: str | type[Engine] = DEFAULT_ENGINE, *, count: int = 6,
+                        about: str = "reference", load_steps: int = 10, newton_tolerance: float | None = None,
+                        options: Mapping[str, Any] | None = None) -> Modes:
+    """The ``count`` lowest natural modes of a mechanism: its frequencies and mode shapes.
+
+    The mechanism is linearised about its reference configuration (undeformed, unloaded; no
+    stress, so no geometric stiffness) or about its static equilibrium under its loads and gravity
+    (:func:`solve_static`: the tangent stiffness there, with the stresses' geometric stiffness),
+    undamped; its joints are kept (eliminated, or the motion restricted to the null space of their
+    Jacobian), so a mechanism that can move (a pin) has rigid modes at about 0.
+
+    Parameters
+    ----------
+    spec : Specification
+        A model, a mechanism file's model or a mechanism (as :func:`simulate`).
+    engine : str or type of Engine, default "exudyn"
+        As in :func:`simulate`; "exudyn" (Exudyn's ``ComputeODE2Eigenvalues``), "reference" (its mass
+        and tangent stiffness matrices) and "ffr" (its modal matrices, ``about="reference"`` only; its
+        beams do not stretch, so it has no axial modes).
+    count : int, default 6
+        How many modes, the lowest, at most the mechanism's coordinates.
+    about : {"reference", "static"}, default "reference"
+        The configuration linearised about.
+    load_steps, newton_tolerance : optional
+        The static solve's load stepping (``about="static"``; :class:`~ancf_models.settings.StaticSettings`).
+    options : mapping, optional
+        Engine-specific options.
+
+    Returns
+    -------
+    Modes
+        ``omega`` (rad/s) and ``hertz`` (Hz), ascending; ``kinds`` ("rigid", "bending", "axial");
+        ``shapes``: NodeRef -> the node's displacement ``[dx, dy, dx', dy']`` in each mode, each mode
+        scaled to a largest nodal displacement of 1 m, that displacement's largest component positive
+        (:class:`~ancf_models.result.Modes`).
+
+    Raises
+    ------
+    BadInput
+        (a ValueError) for bad input before any solver runs (``count``, ``about``, an engine that
+        cannot compute the modes asked for, a static equilibrium of loads that are laws of time).
+    SimulationError
+        When the static solve or the eigenvalue problem fails (an unstable equilibrium included).
+    """
+    settings = StaticSettings(load_steps=load_steps, options=dict(options or {}),
+                              **({} if newton_tolerance is None else {"newton_tolerance": newton_tolerance}))
+    return simulation.run_modes(spec, engine, settings, count, about)

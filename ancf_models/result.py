@@ -198,3 +198,71 @@ def statement(errors, units: Mapping[str, str] | None = None, static: bool = Fal
         flag = f"  OFF BY MORE THAN {100 * FLAG_RELATIVE:g} % OF PEAK" if e["relative"] > FLAG_RELATIVE else ""
         lines.append(f"  {name:<26} error {e['error']:.2e}{unit} ({of_peak(e['relative'])}; {detail}){flag}")
     return lines
+
+
+@dataclass(frozen=True, eq=False, repr=False)   # holds arrays: compared by identity; a short repr
+class Modes:
+    """Natural modes of a mechanism linearised about its reference configuration or its static
+    equilibrium (:func:`ancf_models.natural_frequencies`), unchangeable once built.
+
+    - ``omega``: angular frequencies (rad/s), ascending, >= 0 (rigid modes at about 0);
+      :attr:`hertz` the same in Hz.
+    - ``kinds``: each mode's kind, ``"rigid"``, ``"bending"`` or ``"axial"``
+      (:func:`ancf_models.model.modes.mode_kinds`).
+    - ``shapes``: NodeRef -> the node's displacement ``[dx, dy, dx', dy']`` in each mode, shape
+      (modes, 4); each mode scaled so that its largest nodal displacement (m) is 1, and signed so that
+      the largest component of that displacement is positive (a mode's sign and size are arbitrary).
+    - ``configuration``: NodeRef -> the absolute coordinates ``[x, y, x', y']`` linearised about.
+    - ``engine``, ``about`` (``"reference"`` or ``"static"``), ``info`` (engine counters), ``run``
+      (how they were made, which :meth:`write_csv` records).
+    """
+
+    omega: np.ndarray
+    kinds: tuple
+    shapes: Mapping
+    configuration: Mapping
+    engine: str
+    about: str
+    info: Mapping[str, Any] = field(default_factory=dict)
+    run: Mapping[str, Any] = field(default_factory=dict)
+
+    def __post_init__(self):
+        for f in dataclasses.fields(self):
+            object.__setattr__(self, f.name, frozen(getattr(self, f.name)))
+
+    @property
+    def hertz(self) -> np.ndarray:
+        """The natural frequencies (Hz), ``omega / (2 pi)``."""
+        return self.omega / (2.0 * math.pi)
+
+    def __repr__(self) -> str:
+        span = f"{self.hertz[0]:.4g} .. {self.hertz[-1]:.4g} Hz" if len(self.omega) else "none"
+        return f"<Modes {self.engine} about the {self.about} configuration: {len(self.omega)} modes, {span}>"
+
+    def with_run(self, **entries) -> Modes:
+        """New Modes whose ``run`` record also holds ``entries`` (e.g. ``command``)."""
+        return dataclasses.replace(self, run={**self.run, **entries})
+
+    def summary(self) -> str:
+        """One line of what was linearised, then one per mode: its number, kind, frequency (Hz) and
+        angular frequency (rad/s)."""
+        about = "its static equilibrium" if self.about == "static" else "its reference configuration"
+        lines = [f"engine {self.engine}: {len(self.omega)} natural modes, linearised about {about}",
+                 f"  {'mode':>4}  {'kind':<8} {'frequency':>14} {'angular frequency':>20}"]
+        lines += [f"  {k + 1:>4}  {kind:<8} {hz:>11.6g} Hz {w:>14.6g} rad/s"
+                  for k, (kind, hz, w) in enumerate(zip(self.kinds, self.hertz, self.omega))]
+        return "\n".join(lines)
+
+    def write_csv(self, path) -> None:
+        """Write a CSV, one row per mode: ``mode``, ``kind``, ``frequency_hz``, ``angular_frequency``
+        (rad/s), then the mode shape, the displacement of every node (``<beam>[<index>].dx``, ``.dy``
+        in m, ``.dslope_x``, ``.dslope_y``); beside it ``<path>.json`` records how the modes were made
+        (as :meth:`Result.write_csv`, written together, atomically)."""
+        names = ("dx", "dy", "dslope_x", "dslope_y")
+        header = ["mode", "kind", "frequency_hz", "angular_frequency"] + [
+            f"{ref.beam}[{ref.index}].{name}" for ref in self.shapes for name in names]
+        rows = [[k + 1, kind, hz, w] + [float(v) for ref in self.shapes for v in self.shapes[ref][k]]
+                for k, (kind, hz, w) in enumerate(zip(self.kinds, self.hertz, self.omega))]
+        text = csv_text(header, rows)
+        entry = record({**self.run, "about": self.about}, os.path.basename(os.fspath(path)), text.encode("utf-8"))
+        write_texts({path: text, record_path(path): json_text(entry)})

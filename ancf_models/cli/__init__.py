@@ -1,4 +1,4 @@
-"""Command line: ``python -m ancf_models validate | run | static | stress | bench ...``.
+"""Command line: ``python -m ancf_models validate | run | static | modes | stress | bench ...``.
 
 Thin: each command parses its arguments, calls a study (:mod:`ancf_models.studies`)
 or :func:`~ancf_models.simulate`, and hands the result to a report
@@ -19,7 +19,7 @@ from ..errors import SimulationError
 from ..model import checks
 from ..runtime import interrupts
 from ..runtime.provenance import versions
-from . import accuracy, run, sweeps
+from . import accuracy, modes, run, sweeps
 from .arguments import PROG, Parser
 
 
@@ -45,7 +45,7 @@ def parser(prog: str = PROG) -> argparse.ArgumentParser:
                                          "frame of reference formulation (ffr).")
     top.add_argument("--version", action=_Version)
     commands = top.add_subparsers(dest="command", required=True, parser_class=Parser)
-    for group in (run, sweeps, accuracy):
+    for group in (run, modes, sweeps, accuracy):
         group.add_commands(commands)
     return top
 

@@ -1,5 +1,5 @@
-"""What the commands share: the parser that raises ValueError, the model, engine, option and output
-arguments, the ``--resume`` flag and the journal of a sweep's finished cases."""
+"""What the commands share: the parser that raises ValueError, the model (a name or a mechanism file),
+engine, option and output arguments, the ``--resume`` flag and the journal of a sweep's finished cases."""
 from __future__ import annotations
 
 import argparse
@@ -12,10 +12,15 @@ import textwrap
 from ..engines import DEFAULT_ENGINE, ENGINES, engine_name
 from ..errors import BadInput
 from ..model import checks
+from ..model.bodies import RigidBody
+from ..model.input_limits import MAX_LOAD_STEPS
+from ..model.mechanism import Beam
 from ..problems.catalog import MODELS, make_model
 from ..problems.fields import parse_assignment, with_fields
 from ..problems.paper import MOMENT_LAWS, SliderCrank
+from ..runtime import path_checks
 from ..runtime.journal import Journal
+from ..runtime.provenance import record_path
 
 #: The file in a sweeping command's --out folder recording its finished cases, until the command completes.
 JOURNAL = "journal.pickle"
@@ -154,3 +159,66 @@ def add_command(commands, name: str, summary: str, handler):
     return sub
 
 
+def model_file(args):
+    """The mechanism file ``args.model`` (``*.toml``) with ``--set`` applied to its key paths."""
+    engine_name(args.engine)
+    if not os.path.isfile(args.model):
+        raise BadInput(f"model: no file {checks.shown(args.model, checks.PATH_SHOWN)}")
+    from ..model.mechanism_files import TOP_KEYS, read_model  # deferred: only a .toml model needs it (tomllib)
+
+    for text in args.set:
+        key = re.split(r"[.\[=]", text.strip(), maxsplit=1)[0].strip()
+        if "=" in text and key and key not in TOP_KEYS:
+            raise BadInput(f"{checks.cut(args.model, checks.PATH_SHOWN)}: --set {checks.cut(key)}: not a key of "
+                           f"a mechanism file{key_hint(args.model, key)}")
+    try:
+        model = read_model(args.model, args.set)
+    except OSError as error:
+        raise BadInput(f"model: cannot read {checks.shown(args.model, checks.PATH_SHOWN)}: "
+                         f"{error.strerror or error}") from None
+    return model
+
+
+def key_hint(path, key: str) -> str:
+    """What ``--set KEY=...`` on the mechanism file ``path`` may mean where ``KEY`` is no top-level key of
+    a file: a beam's or a body's field as its key path ``beams.NAME.KEY`` (naming the file's beams),
+    ``run.KEY``, else the nearest top-level key."""
+    from ..model.mechanism_files import RUN_KEYS, TOP_KEYS, read_model  # deferred: the TOML reader only for a file
+
+    try:
+        mechanism = read_model(path).model
+    except (ValueError, OSError):      # the file's own fault is reported when it is read
+        mechanism = None
+
+    def named(kind: str) -> str:
+        if mechanism is None:
+            return ""
+        names = [part.name for part in (mechanism.beams if kind == "beams" else mechanism.bodies)]
+        return f" ({kind}: {checks.cut(', '.join(names))})" if names else ""
+
+    if key in ("start", "angle", *(f.name for f in dataclasses.fields(Beam))):
+        return f"; a beam's {key} is set as beams.NAME.{key}{named('beams')}"
+    if key in (f.name for f in dataclasses.fields(RigidBody)):
+        return f"; a body's {key} is set as bodies.NAME.{key}{named('bodies')}"
+    if key in RUN_KEYS:
+        return f"; the run's {key} is set as run.{key}"
+    return checks.nearest(key, TOP_KEYS) + f"; the keys are {', '.join(TOP_KEYS)}"
+
+
+def check_output(path) -> None:
+    """ValueError unless the CSV ``path`` and its record (``path.json``) can be written."""
+    for file in (path, record_path(path)):
+        path_checks.writable_file("--output", file)
+
+
+def add_load_steps(sub) -> None:
+    """The ``--load-steps`` argument of a command that solves a static load path."""
+    sub.add_argument("--load-steps", type=int, default=10, metavar="N",
+                     help="equal load increments of the static solve (default 10)")
+
+
+def load_steps(args) -> int:
+    """``--load-steps``, checked (1 to the input limit) before anything runs."""
+    if checks.integer_at_least("--load-steps", args.load_steps, 1) > MAX_LOAD_STEPS:
+        raise BadInput(f"--load-steps must be at most {MAX_LOAD_STEPS}, got {args.load_steps}")
+    return args.load_steps

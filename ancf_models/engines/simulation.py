@@ -19,12 +19,13 @@ from ..model.input_limits import MAX_VALUES
 from ..model.joints import Clamp, Slider
 from ..model.laws import Constant
 from ..model.mechanism import Moment, PointForce
+from ..model.modes import mode_kinds
 from ..model.outputs import evaluate_outputs, rate_outputs, required_nodes, select
 from ..model.specification import Specification, mechanism_of
-from ..result import Result
+from ..result import Modes, Result
 from ..settings import RunSettings, StaticSettings
 from . import Engine, get_engine
-from .base import first_bad
+from .base import ABOUT, first_bad
 
 
 def _outputs(mech, outputs, run, engine_name: str) -> dict:
@@ -110,3 +111,39 @@ def run_static(spec: Specification, engine: str | type[Engine], settings: Static
                   solve_time=found.solve_time, time_label=label, info=dict(found.info),
                   run={"function": "solve_static", "engine": solver.name, "specification": spec,
                        "settings": settings, "outputs": [o.name for o in chosen], **(record or {})})
+
+
+def run_modes(spec: Specification, engine: str | type[Engine], settings: StaticSettings, count: int,
+              about: str = "reference") -> Modes:
+    """The ``count`` lowest natural modes of ``spec`` on ``engine`` linearised ``about`` its reference
+    configuration or its static equilibrium (solved with ``settings``; see
+    :func:`ancf_models.natural_frequencies`), each shape scaled to a largest nodal displacement of 1 m
+    and signed so that that displacement's largest component is positive."""
+    mech = mechanism_of(spec)
+    coordinates = 4 * len(mech.all_nodes()) + 3 * len(mech.bodies)
+    count = checks.integer_at_least("count", count, 1)
+    if count > coordinates:
+        raise BadInput(f"count must be at most {coordinates} (the mechanism's coordinates), got {count}")
+    checks.one_of("about", about, ABOUT)
+    if about == "static":
+        check_static(mech)
+    solver = get_engine(engine)
+    settings = _with_options(solver, spec, settings)
+    found = solver.natural_modes(mech, about, settings)
+    if len(found.omega) < count:
+        raise BadInput(f"count: the mechanism has only {len(found.omega)} natural modes on engine "
+                       f"{solver.name!r}, got {count}")
+    omega, shapes = found.omega[:count], found.shapes[:, :, :count].copy()
+    for k in range(count):
+        moved = shapes[:, :2, k]
+        node = int(np.argmax(np.hypot(moved[:, 0], moved[:, 1])))
+        largest = moved[node, int(np.argmax(np.abs(moved[node])))]
+        if largest != 0.0:
+            shapes[:, :, k] /= np.hypot(*moved[node]) * np.sign(largest)
+    refs = mech.all_nodes()
+    return Modes(omega=omega, kinds=mode_kinds(found.configuration, found.omega, found.shapes)[:count],
+                 shapes={ref: shapes[i].T for i, ref in enumerate(refs)},
+                 configuration={ref: found.configuration[i] for i, ref in enumerate(refs)},
+                 engine=solver.name, about=about, info=dict(found.info),
+                 run={"function": "natural_frequencies", "engine": solver.name, "specification": spec,
+                      "settings": settings, "count": count, "about": about})

@@ -5,9 +5,9 @@ from __future__ import annotations
 import numpy as np
 import scipy.linalg
 
+from ...errors import BadInput
 from ...model.modes import bending_frequencies
 from ...model.refs import NodeRef
-from ...errors import BadInput
 from ...settings import StaticSettings
 from ..base import Engine, EngineModes, EngineRun
 from .options import NAME, SMALL_ROTATION, engine_options, run_options
