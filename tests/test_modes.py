@@ -136,3 +136,15 @@ def test_modes_command(in_tmp, capsys):
                         (["cantilever", "--engine", "ffr", "--about", "static"], ["ffr", "about"])):
         assert main(["modes", *argv]) == 2, argv
         assert_names(capsys.readouterr().err, *facts)
+
+
+def test_engines_agree_on_a_mechanism_with_pins_and_a_slider():
+    """The slider-crank's joints (a pin to the ground, a pin between the beams, a slider) kept on every engine:
+    its rigid mode at 0 and the next four frequencies agree, the exudyn engine's with the reference engine's to
+    round-off (8e-12 measured; 1e-9 allowed), the FFR's with its paper's modes to 3.6e-4 (7.3e-4 allowed)."""
+    spec = make_model("slider-crank")
+    found = {engine: natural_frequencies(spec, engine=engine, count=5) for engine in ("exudyn", "reference", "ffr")}
+    reference = found["reference"].omega
+    assert all(modes.kinds == ("rigid",) + ("bending",) * 4 for modes in found.values())
+    assert np.abs(found["exudyn"].omega[1:] / reference[1:] - 1).max() < 1e-9
+    assert np.abs(found["ffr"].omega[1:] / reference[1:] - 1).max() < 7.3e-4
