@@ -17,12 +17,13 @@ from .constraints import NODE_COORDINATES
 
 
 def natural_modes(system: System, z=None, load=None):
-    """``(omega, shapes)``: angular frequencies (rad/s, ascending; rigid modes at about 0)
+    """``(omega, shapes)``: angular frequencies (rad/s, ascending; rigid modes at about 0, on either side)
     and the mode shapes as absolute nodal displacements ``[x, y, x', y']``, shape
     (n_nodes, 4, modes), mass-normalised; linearised about the coordinates ``z`` (default: the
     reference configuration) under the :class:`~reference_solver.assembly.LoadState` ``load``
     (default: none).  The symmetric part of the tangent stiffness is taken; a negative
-    eigenvalue (an unstable equilibrium) gives an angular frequency of 0."""
+    eigenvalue ``-w^2`` (an unstable equilibrium, or round-off about a rigid mode) is returned as
+    the angular frequency ``-w``."""
     zero = np.zeros(system.n)
     z = zero if z is None else np.asarray(z, dtype=float)
     free = ~system.map.ghost
@@ -41,4 +42,4 @@ def natural_modes(system: System, z=None, load=None):
     full = np.zeros((system.n, len(values)))
     full[free] = basis @ vectors
     shapes = full[system.map.column] * system.map.scale[:, None]
-    return np.sqrt(np.clip(values, 0.0, None)), shapes.reshape(-1, NODE_COORDINATES, len(values))
+    return np.sign(values) * np.sqrt(np.abs(values)), shapes.reshape(-1, NODE_COORDINATES, len(values))

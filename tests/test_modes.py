@@ -9,11 +9,14 @@ import pytest
 
 from ancf_models import (
     Beam,
+    Clamp,
     Displacement,
     Mechanism,
     NodeRef,
     PinToGround,
     PlacedBeam,
+    PointForce,
+    SimulationError,
     make_model,
     natural_frequencies,
     save_model,
@@ -148,3 +151,24 @@ def test_engines_agree_on_a_mechanism_with_pins_and_a_slider():
     assert all(modes.kinds == ("rigid",) + ("bending",) * 4 for modes in found.values())
     assert np.abs(found["exudyn"].omega[1:] / reference[1:] - 1).max() < 1e-9
     assert np.abs(found["ffr"].omega[1:] / reference[1:] - 1).max() < 7.3e-4
+
+
+@pytest.mark.parametrize("engine", ["exudyn", "reference"])
+def test_a_buckled_column_is_an_unstable_equilibrium(engine):
+    """About the straight equilibrium of a column under 2.5 times Euler's load pi^2 EI / (4 L^2) the linearised
+    equations have a negative eigenvalue: a SimulationError naming the engine, never a frequency; under half
+    of it the first bending frequency has dropped (below sqrt(1 - P / P_cr) omega_0 * 1.05, Galef's estimate)."""
+    beam = Beam(length=1.0, area=1e-4, second_moment_of_area=8.333e-10, density=7850.0, youngs_modulus=2.1e11,
+                elements=4)
+    critical = math.pi ** 2 * beam.bending_stiffness / 4
+
+    def column(share):
+        return Mechanism(beams=(PlacedBeam("col", beam, angle=math.pi / 2),), joints=(Clamp(NodeRef("col", 0)),),
+                         loads=(PointForce(NodeRef("col", -1), (0.0, -share * critical)),),
+                         outputs=(Displacement("tip_x", NodeRef("col", -1), axis=0),))
+
+    with raises(SimulationError, engine, "unstable"):
+        natural_frequencies(column(2.5), engine=engine, count=2, about="static", load_steps=1)
+    unloaded = natural_frequencies(column(0.5), engine=engine, count=1).omega[0]
+    loaded = natural_frequencies(column(0.5), engine=engine, count=1, about="static", load_steps=1).omega[0]
+    assert math.sqrt(0.5) * unloaded < loaded < 1.05 * math.sqrt(0.5) * unloaded

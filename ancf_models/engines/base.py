@@ -42,6 +42,7 @@ from typing import ClassVar
 import numpy as np
 
 from ..errors import BadInput, SimulationError
+from ..model.modes import RIGID_FRACTION
 from .profile import EngineProfile
 
 #: The longest part of an internal error's message that a SimulationError quotes (characters).
@@ -82,7 +83,9 @@ ABOUT = ("reference", "static")
 class EngineModes:
     """An engine's natural modes of a mechanism.
 
-    - ``omega``: angular frequencies (rad/s), ascending, >= 0 (rigid modes at about 0), shape (modes,).
+    - ``omega``: angular frequencies (rad/s), ascending, shape (modes,); rigid modes at about 0, and a
+      negative eigenvalue ``-w^2`` of the linearised equations (an unstable equilibrium, or round-off
+      about a rigid mode) as ``-w``.
     - ``shapes``: each mode as displacements ``[dx, dy, dx', dy']`` of every node of
       ``mechanism.all_nodes()`` (m, and slope changes), any scale, shape (n_nodes, 4, modes).
     - ``configuration``: the nodes' absolute coordinates ``[x, y, x', y']`` the mechanism was
@@ -188,8 +191,10 @@ class Engine(abc.ABC):
 
     def natural_modes(self, mechanism, about: str, settings) -> EngineModes:
         """:meth:`modes`, checked: ``about`` one of :data:`ABOUT` (BadInput before anything runs);
-        finite, ascending, non-negative frequencies; finite shapes of every node; else
-        :class:`~ancf_models.errors.SimulationError` (an engine's own failure raised as one)."""
+        finite, ascending frequencies and finite shapes of every node; no negative frequency below
+        round-off (:data:`~ancf_models.model.modes.RIGID_FRACTION` of the largest: an unstable
+        configuration); else :class:`~ancf_models.errors.SimulationError` (an engine's own failure
+        raised as one).  Negative frequencies within round-off are reported as 0."""
         if about not in ABOUT:
             raise BadInput(f"about must be one of {', '.join(map(repr, ABOUT))}, got {about!r}")
         found = self._guarded(self.modes, mechanism, about, settings)
@@ -200,9 +205,14 @@ class Engine(abc.ABC):
                                   f"expected {(nodes, 4, len(omega))}")
         if not (np.all(np.isfinite(omega)) and np.all(np.isfinite(shapes))):
             raise SimulationError(self.name, None, "non-finite natural frequencies or mode shapes")
-        if np.any(omega < 0) or np.any(np.diff(omega) < 0):
-            raise SimulationError(self.name, None, "natural frequencies negative or not ascending")
-        return EngineModes(omega, shapes, np.asarray(found.configuration, dtype=float), dict(found.info))
+        if np.any(np.diff(omega) < 0):
+            raise SimulationError(self.name, None, "natural frequencies not ascending")
+        unstable = int(np.sum(omega < -RIGID_FRACTION * np.abs(omega).max())) if len(omega) else 0
+        if unstable:
+            raise SimulationError(self.name, None, f"the configuration is unstable: the linearised equations have "
+                                  f"{unstable} negative eigenvalue(s), the lowest {-omega[0] ** 2:.4g} (rad/s)^2")
+        return EngineModes(np.clip(omega, 0.0, None), shapes, np.asarray(found.configuration, dtype=float),
+                           dict(found.info))
 
     def _guarded(self, method, *args, **kwargs):
         """``method(*args, **kwargs)``, an exception that is neither bad input nor a SimulationError

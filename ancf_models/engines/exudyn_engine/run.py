@@ -212,8 +212,9 @@ class ExudynEngine(Engine):
         """See :meth:`ancf_models.engines.base.Engine.modes`: Exudyn's ``ComputeODE2Eigenvalues``, the
         joints' constraints on the null space of their Jacobian (its SVD), about the reference
         configuration or, after ``SolveStatic`` (as :meth:`static`), about the equilibrium made the
-        initial state.  Eigenvalues are taken with their signs: one below round-off of the largest is a
-        rigid mode; a clearly negative one (an unstable equilibrium) is a SimulationError."""
+        initial state.  Eigenvalues are taken with their signs (``useAbsoluteValues=False``): a negative
+        one ``-w^2`` is reported as ``-w``, which :meth:`~ancf_models.engines.base.Engine.natural_modes`
+        judges."""
         options = engine_options(settings.options)
         model = build(mechanism, (), options["reduced_integration"])
         mbs, info = model.mbs, {}
@@ -223,17 +224,13 @@ class ExudynEngine(Engine):
         with _quiet():
             squared, vectors = ComputeODE2Eigenvalues(mbs, exu.SimulationSettings(), useAbsoluteValues=False)
         squared = np.asarray(squared, dtype=float)
-        floor = 1e-9 * float(np.abs(squared).max())
-        if squared.min() < -floor:
-            raise SimulationError(NAME, None, f"the equilibrium is unstable: an eigenvalue {squared.min():.3g} "
-                                  f"(rad/s)^2 < 0")
         refs = mechanism.all_nodes()
         rows = np.array([mbs.GetNodeODE2Index(model.nodes[ref]) for ref in refs])
         shapes = np.asarray(vectors)[rows[:, None] + np.arange(4)]
         displacement = mbs.systemData.GetODE2Coordinates(configuration=exu.ConfigurationType.Initial)
         configuration = np.array([mechanism.reference(ref) for ref in refs]) + np.asarray(displacement)[
             rows[:, None] + np.arange(4)]
-        return EngineModes(np.sqrt(np.clip(squared, 0.0, None)), shapes, configuration, info)
+        return EngineModes(np.sign(squared) * np.sqrt(np.abs(squared)), shapes, configuration, info)
 
 
 def _solve_static(model, mechanism: Mechanism, settings, options: dict) -> tuple:

@@ -94,7 +94,7 @@ class FFREngine(Engine):
         beams = len(mechanism.beams)   # the beams' nodes (the rigid bodies' frames left out)
         shapes = (np.concatenate(nodal[:beams]) @ basis @ vectors).reshape(-1, 4, len(values))
         reference = np.concatenate([body.coordinates(body.reference_coordinates()) for body in system.bodies[:beams]])
-        return EngineModes(np.sqrt(np.clip(values, 0.0, None)), shapes, reference.reshape(-1, 4))
+        return EngineModes(np.sign(values) * np.sqrt(np.abs(values)), shapes, reference.reshape(-1, 4))
 
     def _report(self, system, run, nodes, velocities) -> EngineRun:
         coordinates, rates = system.nodal(run.positions, run.velocities if velocities else None)
