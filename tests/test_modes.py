@@ -63,6 +63,8 @@ def test_cantilever_bending_frequencies_and_first_shape(engine):
     phi = np.cosh(bl * x) - np.cos(bl * x) - sigma * (np.sinh(bl * x) - np.sin(bl * x))
     dy = np.array([modes.shapes[NodeRef("beam", i)][0, 1] for i in range(beam.elements + 1)])
     assert np.abs(dy - phi / phi[-1]).max() < 8e-9
+    with pytest.raises(ValueError):     # unchangeable once built, as a Result
+        modes.omega[0] = 0.0
 
 
 def _rod(elements=8, angle=0.0, gravity=(0.0, 0.0), youngs_modulus=2.1e11):

@@ -7,7 +7,21 @@ import pathlib
 import numpy as np
 import pytest
 
-from ancf_models import load_model, solve_static
+from ancf_models import (
+    AngularVelocity,
+    Beam,
+    BodyPoint,
+    Clamp,
+    ClampToBody,
+    Displacement,
+    Mechanism,
+    NodeRef,
+    PlacedBeam,
+    RigidBody,
+    load_model,
+    save_model,
+    solve_static,
+)
 from ancf_models.cli import main
 from ancf_models.errors import BadInput
 from ancf_models.model.laws import ExponentialRise
@@ -151,3 +165,19 @@ def test_bad_input(loaded, capsys):
                                                                                   law=ExponentialRise(0.2, 0.1))))
     with raises(BadInput, "loads[1].law"):
         solve_static(rising)
+
+
+def test_outputs_that_read_rates_are_left_out(in_tmp, capsys):
+    """A file's outputs that read rates (an AngularVelocity) have no value in a static solve: the command
+    leaves them out and says so, and reports the others."""
+    beam = Beam(length=1.0, area=1e-4, second_moment_of_area=8.333e-10, density=7850.0, youngs_modulus=2.1e11,
+                elements=2)
+    save_model(Mechanism(beams=(PlacedBeam("b", beam),), bodies=(RigidBody("tip", 0.5, 1e-4, position=(1.0, 0.0)),),
+                         joints=(Clamp(NodeRef("b", 0)), ClampToBody(NodeRef("b", -1), BodyPoint("tip"))),
+                         gravity=(0.0, -9.81),
+                         outputs=(Displacement("tip_y", NodeRef("b", -1), axis=1), AngularVelocity("tip_rate", "tip"))),
+               "body.toml")
+    assert main(["static", "body.toml", "--load-steps", "2", "--output", "b.csv"]) == 0
+    assert_names(capsys.readouterr().out, "left out", "tip_rate")
+    header, _ = _read("b.csv")
+    assert header == ["load_factor", "tip_y"]
