@@ -110,9 +110,12 @@ def engine_options(texts) -> dict:
     return options
 
 
-def add_common(sub, models, helps) -> None:
-    """The model (a name of ``models`` or a mechanism file) and the ``--engine``, ``--option``, ``--set``
-    and ``--output`` arguments of ``run`` and ``static``; ``helps``: the help of ``--option`` and of ``--set``."""
+def add_common(sub, models, helps, written: str = "the outputs",
+               summary: str = "the outputs' values and the accuracy lines") -> None:
+    """The model (a name of ``models`` or a mechanism file) and the ``--engine``, ``--option``, ``--set``,
+    ``--output`` and ``--quiet`` arguments of ``run``, ``static`` and ``modes``; ``helps``: the help of
+    ``--option`` and of ``--set``; ``written``: what ``--output`` writes; ``summary``: what ``--quiet``
+    leaves unprinted."""
     sub.add_argument("model", help=f"one of: {', '.join(models)}, or a mechanism file NAME.toml")
     sub.add_argument("--engine", default=DEFAULT_ENGINE,
                      help=f"one of: {', '.join(ENGINES)} (default {DEFAULT_ENGINE}), or an engine another package "
@@ -120,9 +123,8 @@ def add_common(sub, models, helps) -> None:
     sub.add_argument("--option", action="append", default=[], metavar="NAME=VALUE", help=helps[0])
     sub.add_argument("--set", action="append", default=[], metavar="NAME=VALUE", help=helps[1])
     sub.add_argument("--output", metavar="FILE.csv",
-                     help="write the outputs to this CSV file (and the run's record to FILE.csv.json)")
-    sub.add_argument("--quiet", action="store_true",
-                     help="print no summary (the outputs' values and the accuracy lines); only the files written")
+                     help=f"write {written} to this CSV file (and the run's record to FILE.csv.json)")
+    sub.add_argument("--quiet", action="store_true", help=f"print no summary ({summary}); only the files written")
 
 
 def defaults_text(attribute: str, package_default: float) -> str:

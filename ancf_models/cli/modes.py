@@ -50,7 +50,8 @@ def add_commands(commands) -> None:
     sub = add_command(commands, "modes", "natural frequencies (Hz and rad/s) and mode shapes of a model or a "
                                          "mechanism file, linearised about its reference configuration or its "
                                          "static equilibrium, joints kept", _modes)
-    add_common(sub, _NAMED, _HELP)
+    add_common(sub, _NAMED, _HELP, written="the modes (frequencies and shapes)",
+               summary="the table of frequencies")
     sub.add_argument("--count", type=int, default=6, metavar="N", help="how many modes, the lowest (default 6)")
     sub.add_argument("--about", default="reference", metavar="|".join(ABOUT),
                      help="linearise about the reference configuration (undeformed, unloaded; the default) or "
