@@ -185,15 +185,19 @@ def solve_static(spec: Specification, engine: str | type[Engine] = DEFAULT_ENGIN
 
 
 def natural_frequencies(spec: Specification, engine: str | type[Engine] = DEFAULT_ENGINE, *, count: int = 6,
-                        about: str = "reference", load_steps: int = 10, newton_tolerance: float | None = None,
-                        options: Mapping[str, Any] | None = None) -> Modes:
+                        about: str = "reference", spin: float | None = None, load_steps: int = 10,
+                        newton_tolerance: float | None = None, options: Mapping[str, Any] | None = None) -> Modes:
     """The ``count`` lowest natural modes of a mechanism: its frequencies and mode shapes.
 
     The mechanism is linearised about its reference configuration (undeformed, unloaded; no
     stress, so no geometric stiffness) or about its static equilibrium under its loads and gravity
     (:func:`solve_static`: the tangent stiffness there, with the stresses' geometric stiffness),
     undamped; its joints are kept (eliminated, or the motion restricted to the null space of their
-    Jacobian), so a mechanism that can move (a pin) has rigid modes at about 0.
+    Jacobian), so a mechanism that can move (a pin) has rigid modes at about 0.  With
+    ``about="spin"`` the mechanism spins at ``spin`` about the origin: its joints to the ground and its
+    loads turn with it (a clamp at the origin is a hub; a driven joint is held where its law starts),
+    and it is linearised about its steady state in the spinning frame (centrifugal stiffening and
+    softening, Coriolis forces), the frequencies being those seen in that frame.
 
     Parameters
     ----------
@@ -205,8 +209,11 @@ def natural_frequencies(spec: Specification, engine: str | type[Engine] = DEFAUL
         beams do not stretch, so it has no axial modes).
     count : int, default 6
         How many modes, the lowest, at most the mechanism's coordinates.
-    about : {"reference", "static"}, default "reference"
-        The configuration linearised about.
+    about : {"reference", "static", "spin"}, default "reference"
+        The configuration linearised about ("spin": the reference engine only; no gravity, no rigid
+        bodies).
+    spin : float, optional
+        With ``about="spin"``, the spin rate (rad/s, counter-clockwise about the origin).
     load_steps, newton_tolerance : optional
         The static solve's load stepping (``about="static"``; :class:`~ancf_models.settings.StaticSettings`).
     options : mapping, optional
@@ -230,4 +237,4 @@ def natural_frequencies(spec: Specification, engine: str | type[Engine] = DEFAUL
     """
     settings = StaticSettings(load_steps=load_steps, options=dict(options or {}),
                               **({} if newton_tolerance is None else {"newton_tolerance": newton_tolerance}))
-    return simulation.run_modes(spec, engine, settings, count, about)
+    return simulation.run_modes(spec, engine, settings, count, about, spin)

@@ -209,12 +209,15 @@ class Modes:
       :attr:`hertz` the same in Hz.
     - ``kinds``: each mode's kind, ``"rigid"``, ``"bending"`` or ``"axial"``
       (:func:`ancf_models.model.modes.mode_kinds`).
-    - ``shapes``: NodeRef -> the node's displacement ``[dx, dy, dx', dy']`` in each mode, shape
-      (modes, 4); each mode scaled so that its largest nodal displacement (m) is 1, and signed so that
-      the largest component of that displacement is positive (a mode's sign and size are arbitrary).
+    - ``shapes``: NodeRef (every node, its index counted from 0) -> the node's displacement
+      ``[dx, dy, dx', dy']`` in each mode, shape (modes, 4); each mode scaled so that its largest nodal
+      displacement (m) is 1, and signed so that the largest component of that displacement is positive
+      (a mode's sign and size are arbitrary).
     - ``configuration``: NodeRef -> the absolute coordinates ``[x, y, x', y']`` linearised about.
-    - ``engine``, ``about`` (``"reference"`` or ``"static"``), ``info`` (engine counters), ``run``
-      (how they were made, which :meth:`write_csv` records).
+    - ``engine``, ``about`` (``"reference"``, ``"static"`` or ``"spin"``), ``spin`` (rad/s,
+      counter-clockwise, about the origin: the frame's rate for ``"spin"``, the frequencies and shapes
+      then in the spinning frame; else 0), ``info`` (engine counters), ``run`` (how they were made,
+      which :meth:`write_csv` records).
     """
 
     omega: np.ndarray
@@ -223,6 +226,7 @@ class Modes:
     configuration: Mapping
     engine: str
     about: str
+    spin: float = 0.0
     info: Mapping[str, Any] = field(default_factory=dict)
     run: Mapping[str, Any] = field(default_factory=dict)
 
@@ -246,7 +250,9 @@ class Modes:
     def summary(self) -> str:
         """One line of what was linearised, then one per mode: its number, kind, frequency (Hz) and
         angular frequency (rad/s)."""
-        about = "its static equilibrium" if self.about == "static" else "its reference configuration"
+        about = {"static": "its static equilibrium",
+                 "spin": f"its steady state spinning at {self.spin:g} rad/s about the origin (in the spinning "
+                         f"frame)"}.get(self.about, "its reference configuration")
         lines = [f"engine {self.engine}: {len(self.omega)} natural modes, linearised about {about}",
                  f"  {'mode':>4}  {'kind':<8} {'frequency':>14} {'angular frequency':>20}"]
         lines += [f"  {k + 1:>4}  {kind:<8} {hz:>11.6g} Hz {w:>14.6g} rad/s"

@@ -131,6 +131,9 @@ class System:
 
         mass, gravity = element.mass_matrix(rho_a, lengths), element.gravity_forces(rho_a, lengths, problem.gravity)
         add_point_masses(problem, self._element_at, lengths, mass, gravity)
+        #: the element mass matrices (point masses in them), shape (n_elements, 8, 8), and the absolute
+        #: coordinates each element's rows belong to, shape (n_elements, 8)
+        self.element_mass, self.element_dofs = mass, dofs
         self.mass_band = self.band.assemble(self._k_index, (mass * self._k_weight).ravel())
         ghosts = np.nonzero(self.map.ghost)[0]
         self.mass_band.ravel()[self.band.flat_index(ghosts, ghosts)] += 1.0

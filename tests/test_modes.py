@@ -25,6 +25,7 @@ from ancf_models.cli import main
 from ancf_models.engines.base import Engine
 from ancf_models.engines.reference_engine import ReferenceEngine
 from ancf_models.errors import BadInput
+from ancf_models.problems.exact import spinning_bar_tip_stretch, spinning_cantilever_frequency
 from messages import assert_names, raises
 
 #: beta_i L of the clamped-free Euler-Bernoulli beam's first three bending modes.
@@ -108,8 +109,8 @@ def test_bad_input():
         natural_frequencies(spec, count=0)
     with raises(BadInput, "count", 12, 13):
         natural_frequencies(spec, engine="reference", count=13)
-    with raises(BadInput, "about", "spin", "reference", "static"):
-        natural_frequencies(spec, about="spin")
+    with raises(BadInput, "about", "turn", "reference", "static"):
+        natural_frequencies(spec, about="turn")
     with raises(BadInput, "about", "ffr", "reference"):
         natural_frequencies(spec, engine="ffr", about="static")
 
@@ -137,7 +138,8 @@ def test_modes_command(in_tmp, capsys):
     assert record["function"] == "natural_frequencies" and record["about"] == "reference"
     assert record["command"][:3] == ["ancf-models", "modes", "rod.toml"]
     for argv, facts in ((["cantilevr"], ["cantilever", "NAME.toml"]), (["cantilever", "--count", "0"], ["--count"]),
-                        (["cantilever", "--about", "spin"], ["--about", "static"]),
+                        (["cantilever", "--about", "turn"], ["--about", "static", "spin=OMEGA"]),
+                        (["cantilever", "--about", "spin"], ["--about", "spin=OMEGA"]),
                         (["cantilever", "--engine", "ffr", "--about", "static"], ["ffr", "about"])):
         assert main(["modes", *argv]) == 2, argv
         assert_names(capsys.readouterr().err, *facts)
@@ -174,3 +176,25 @@ def test_a_buckled_column_is_an_unstable_equilibrium(engine):
     unloaded = natural_frequencies(column(0.5), engine=engine, count=1).omega[0]
     loaded = natural_frequencies(column(0.5), engine=engine, count=1, about="static", load_steps=1).omega[0]
     assert math.sqrt(0.5) * unloaded < loaded < 1.05 * math.sqrt(0.5) * unloaded
+
+
+def test_spinning_beam_in_its_spinning_frame():
+    """Kane's beam (L = 10 m, EI = 1.4e4 N m^2, rho a = 1.2 kg/m, 20 elements) spinning at 6 rad/s about its
+    clamp, on the reference engine: its steady stretch is rho Omega^2 L^3 / (3 E) (6.2e-5 above it measured,
+    tolerance 1.3e-4), and its first in-plane bending frequency in the spinning frame that of the linear
+    theory of a spinning cantilever, ``spinning_cantilever_frequency`` (centrifugal stiffening and softening;
+    1.26e-3 below it measured, tolerance 2.6e-3); at 0 rad/s it is the clamped-free beam's."""
+    spec = make_model("spin-up-beam", elements=20)
+    spinning = natural_frequencies(spec, engine="reference", count=2, about="spin", spin=6.0)
+    stretch = spinning.configuration[NodeRef("beam", spec.elements)][0] - spec.length
+    assert stretch == pytest.approx(spinning_bar_tip_stretch(spec.beam, 6.0), rel=1.3e-4)
+    assert spinning.omega[0] == pytest.approx(spinning_cantilever_frequency(spec.beam, 6.0), rel=2.6e-3)
+    assert spinning.about == "spin" and spinning.spin == 6.0 and spinning.kinds == ("bending", "bending")
+    still = natural_frequencies(spec, engine="reference", count=1, about="spin", spin=0.0)
+    assert still.omega[0] == pytest.approx(natural_frequencies(spec, engine="reference", count=1).omega[0], rel=1e-9)
+    with raises(BadInput, "exudyn", "reference"):
+        natural_frequencies(spec, about="spin", spin=6.0)
+    with raises(BadInput, "spin"):
+        natural_frequencies(spec, engine="reference", about="spin")
+    with raises(BadInput, "gravity"):
+        natural_frequencies(_rod(gravity=(0.0, -9.81)), engine="reference", about="spin", spin=1.0)

@@ -3,7 +3,7 @@ from __future__ import annotations
 
 from ..api import natural_frequencies
 from ..engines import engine_name
-from ..engines.base import ABOUT
+from ..errors import BadInput
 from ..model import checks
 from ..problems.catalog import MODELS, STATIC_MODELS
 from ..runtime import progress
@@ -27,15 +27,29 @@ _HELP = ("an engine option, e.g. reduced_integration=1 (engine exudyn), modes=10
          "beams.rod.youngs_modulus=1e8")
 
 
+def _about(text: str) -> tuple:
+    """``(about, spin)`` of ``--about reference|static|spin=OMEGA`` (OMEGA in rad/s)."""
+    name, sep, value = text.partition("=")
+    if name == "spin":
+        if not sep:
+            raise BadInput("--about spin needs the spin rate: spin=OMEGA (rad/s), e.g. spin=6")
+        try:
+            return "spin", checks.real("--about spin", float(value))
+        except ValueError:
+            raise BadInput(f"--about spin=OMEGA: OMEGA must be a number (rad/s), got {checks.shown(value)}") from None
+    checks.one_of("--about", text, ("reference", "static", "spin=OMEGA"))
+    return text, None
+
+
 def _modes(args) -> int:
     spec = model_file(args) if args.model.endswith(".toml") else specification(args, _NAMED)
     checks.integer_at_least("--count", args.count, 1)
-    checks.one_of("--about", args.about, ABOUT)
+    about, spin = _about(args.about)
     steps = load_steps(args)
     if args.output:
         check_output(args.output)
     with progress.ticking(f"natural modes of {args.model} on {engine_name(args.engine)}"):
-        modes = natural_frequencies(spec, engine=args.engine, count=args.count, about=args.about,
+        modes = natural_frequencies(spec, engine=args.engine, count=args.count, about=about, spin=spin,
                                     load_steps=steps, options=engine_options(args.option))
     if not args.quiet:
         print(modes.summary())
@@ -53,7 +67,9 @@ def add_commands(commands) -> None:
     add_common(sub, _NAMED, _HELP, written="the modes (frequencies and shapes)",
                summary="the table of frequencies")
     sub.add_argument("--count", type=int, default=6, metavar="N", help="how many modes, the lowest (default 6)")
-    sub.add_argument("--about", default="reference", metavar="|".join(ABOUT),
-                     help="linearise about the reference configuration (undeformed, unloaded; the default) or "
-                          "the static equilibrium under the loads and gravity (solved as static does)")
+    sub.add_argument("--about", default="reference", metavar="reference|static|spin=OMEGA",
+                     help="linearise about the reference configuration (undeformed, unloaded; the default), "
+                          "the static equilibrium under the loads and gravity (solved as static does), or the "
+                          "steady state spinning at OMEGA rad/s about the origin (frequencies in the spinning "
+                          "frame; engine reference)")
     add_load_steps(sub)

@@ -74,9 +74,10 @@ class EngineRun:
     velocities: dict | None = None
 
 
-#: What a linearisation is about: the reference configuration (undeformed, unloaded) or the static
-#: equilibrium under the mechanism's loads and gravity.
-ABOUT = ("reference", "static")
+#: What a linearisation is about: the reference configuration (undeformed, unloaded), the static
+#: equilibrium under the mechanism's loads and gravity, or the steady state spinning at a constant rate
+#: about the origin (in the spinning frame).
+ABOUT = ("reference", "static", "spin")
 
 
 @dataclass(eq=False)   # holds arrays: compared by identity
@@ -155,12 +156,14 @@ class Engine(abc.ABC):
         kept (:func:`ancf_models.model.modes.bending_frequencies` says which modes
         are bending modes)."""
 
-    def modes(self, mechanism, about: str, settings) -> EngineModes:
+    def modes(self, mechanism, about: str, settings, spin: float = 0.0) -> EngineModes:
         """Every natural mode of ``mechanism`` linearised about ``about`` (:data:`ABOUT`: its reference
-        configuration, or its static equilibrium under its loads and gravity, solved with ``settings``,
-        a :class:`~ancf_models.settings.StaticSettings`, whose options are this engine's), the joints
-        kept (their constraints eliminated or on the null space of their Jacobian).  An engine without
-        it refuses with BadInput naming itself (the default)."""
+        configuration; its static equilibrium under its loads and gravity, solved with ``settings``,
+        a :class:`~ancf_models.settings.StaticSettings`, whose options are this engine's; or, in a
+        frame spinning at ``spin`` rad/s counter-clockwise about the origin, its steady state there),
+        the joints kept (their constraints eliminated or on the null space of their Jacobian).  An
+        engine without it refuses with BadInput naming itself (the default), and so does one without
+        the ``about`` asked for."""
         raise BadInput(f"engine: {self.name!r} does not compute natural modes; use another engine")
 
     def run_options(self, spec, options) -> dict:
@@ -189,7 +192,7 @@ class Engine(abc.ABC):
         self._check(run, settings.load_factors(), nodes, False)
         return run
 
-    def natural_modes(self, mechanism, about: str, settings) -> EngineModes:
+    def natural_modes(self, mechanism, about: str, settings, spin: float = 0.0) -> EngineModes:
         """:meth:`modes`, checked: ``about`` one of :data:`ABOUT` (BadInput before anything runs);
         finite, ascending frequencies and finite shapes of every node; no negative frequency below
         round-off (:data:`~ancf_models.model.modes.RIGID_FRACTION` of the largest: an unstable
@@ -197,7 +200,7 @@ class Engine(abc.ABC):
         raised as one).  Negative frequencies within round-off are reported as 0."""
         if about not in ABOUT:
             raise BadInput(f"about must be one of {', '.join(map(repr, ABOUT))}, got {about!r}")
-        found = self._guarded(self.modes, mechanism, about, settings)
+        found = self._guarded(self.modes, mechanism, about, settings, **({"spin": spin} if about == "spin" else {}))
         omega, shapes = np.asarray(found.omega, dtype=float), np.asarray(found.shapes, dtype=float)
         nodes = len(mechanism.all_nodes())
         if omega.ndim != 1 or shapes.shape != (nodes, 4, len(omega)):

@@ -75,13 +75,18 @@ def run(spec: Specification, engine: str | type[Engine], settings: RunSettings, 
                   velocities=found.velocities if velocities else None)
 
 
-def check_static(mech) -> None:
-    """BadInput unless ``mech`` has a static equilibrium to solve for: every load's law Constant (it
-    is raised along the load path), no driven joint (a law of time, which a static solve has not)."""
+def check_constant_loads(mech) -> None:
+    """BadInput unless every load's law of ``mech`` is Constant (raised along a load path)."""
     for k, load in enumerate(mech.loads):
         if isinstance(load, (Moment, PointForce)) and not isinstance(load.law, Constant):
             raise BadInput(f"loads[{k}].law: a static solve needs a Constant law (raised along the load path), "
                            f"got {checks.shown(load.law)}")
+
+
+def check_static(mech) -> None:
+    """BadInput unless ``mech`` has a static equilibrium to solve for: every load's law Constant (it
+    is raised along the load path), no driven joint (a law of time, which a static solve has not)."""
+    check_constant_loads(mech)
     for k, joint in enumerate(mech.joints):
         if isinstance(joint, (Clamp, Slider)) and joint.driven:
             field = "angle" if isinstance(joint, Clamp) else "position"
@@ -113,12 +118,27 @@ def run_static(spec: Specification, engine: str | type[Engine], settings: Static
                        "settings": settings, "outputs": [o.name for o in chosen], **(record or {})})
 
 
+def _check_spin(mech, spin) -> float:
+    """``spin`` (rad/s) checked for a spinning steady state of ``mech``: a finite number; no gravity
+    (it would turn in the spinning frame), no rigid body, Constant loads."""
+    if spin is None:
+        raise BadInput("spin: about 'spin' needs the spin rate (rad/s), e.g. spin=6.0 (--about spin=6.0)")
+    spin = checks.real("spin", spin)
+    if any(mech.gravity):
+        raise BadInput(f"gravity: a spinning mechanism's steady state has no gravity (it would turn in the "
+                       f"spinning frame), got {checks.shown(mech.gravity)}")
+    if mech.bodies:
+        raise BadInput("bodies: a spinning mechanism with rigid bodies is not supported; leave them out")
+    check_constant_loads(mech)
+    return spin
+
+
 def run_modes(spec: Specification, engine: str | type[Engine], settings: StaticSettings, count: int,
-              about: str = "reference") -> Modes:
+              about: str = "reference", spin: float | None = None) -> Modes:
     """The ``count`` lowest natural modes of ``spec`` on ``engine`` linearised ``about`` its reference
-    configuration or its static equilibrium (solved with ``settings``; see
-    :func:`ancf_models.natural_frequencies`), each shape scaled to a largest nodal displacement of 1 m
-    and signed so that that displacement's largest component is positive."""
+    configuration, its static equilibrium or its steady state spinning at ``spin`` rad/s (solved with
+    ``settings``; see :func:`ancf_models.natural_frequencies`), each shape scaled to a largest nodal
+    displacement of 1 m and signed so that that displacement's largest component is positive."""
     mech = mechanism_of(spec)
     coordinates = 4 * len(mech.all_nodes()) + 3 * len(mech.bodies)
     count = checks.integer_at_least("count", count, 1)
@@ -127,9 +147,10 @@ def run_modes(spec: Specification, engine: str | type[Engine], settings: StaticS
     checks.one_of("about", about, ABOUT)
     if about == "static":
         check_static(mech)
+    rate = _check_spin(mech, spin) if about == "spin" else 0.0
     solver = get_engine(engine)
     settings = _with_options(solver, spec, settings)
-    found = solver.natural_modes(mech, about, settings)
+    found = solver.natural_modes(mech, about, settings, rate)
     if len(found.omega) < count:
         raise BadInput(f"count: the mechanism has only {len(found.omega)} natural modes on engine "
                        f"{solver.name!r}, got {count}")
@@ -144,6 +165,6 @@ def run_modes(spec: Specification, engine: str | type[Engine], settings: StaticS
     return Modes(omega=omega, kinds=mode_kinds(found.configuration, found.omega, found.shapes)[:count],
                  shapes={ref: shapes[i].T for i, ref in enumerate(refs)},
                  configuration={ref: found.configuration[i] for i, ref in enumerate(refs)},
-                 engine=solver.name, about=about, info=dict(found.info),
+                 engine=solver.name, about=about, spin=rate, info=dict(found.info),
                  run={"function": "natural_frequencies", "engine": solver.name, "specification": spec,
-                      "settings": settings, "count": count, "about": about})
+                      "settings": settings, "count": count, "about": about, "spin": rate})

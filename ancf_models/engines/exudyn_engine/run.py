@@ -208,13 +208,15 @@ class ExudynEngine(Engine):
         found = self.modes(mechanism, "reference", StaticSettings(options=dict(options or {})))
         return bending_frequencies(found.configuration, found.omega, found.shapes, count)
 
-    def modes(self, mechanism, about: str, settings) -> EngineModes:
+    def modes(self, mechanism, about: str, settings, spin: float = 0.0) -> EngineModes:
         """See :meth:`ancf_models.engines.base.Engine.modes`: Exudyn's ``ComputeODE2Eigenvalues``, the
         joints' constraints on the null space of their Jacobian (its SVD), about the reference
         configuration or, after ``SolveStatic`` (as :meth:`static`), about the equilibrium made the
         initial state.  Eigenvalues are taken with their signs (``useAbsoluteValues=False``): a negative
         one ``-w^2`` is reported as ``-w``, which :meth:`~ancf_models.engines.base.Engine.natural_modes`
-        judges."""
+        judges.  Not about a spinning steady state (BadInput)."""
+        if about == "spin":
+            raise BadInput(f"about: engine {NAME!r} does not linearise a spinning mechanism; use the reference engine")
         options = engine_options(settings.options)
         model = build(mechanism, (), options["reduced_integration"])
         mbs, info = model.mbs, {}

@@ -67,14 +67,15 @@ class FFREngine(Engine):
         found = self.modes(mechanism, "reference", StaticSettings(options=dict(options or {})))
         return bending_frequencies(found.configuration, found.omega, found.shapes, count)
 
-    def modes(self, mechanism, about: str, settings) -> EngineModes:
+    def modes(self, mechanism, about: str, settings, spin: float = 0.0) -> EngineModes:
         """See :meth:`ancf_models.engines.base.Engine.modes`: the floating-frame model linearised about
         rest, the mass matrix of eq. 33 and the modal stiffness on the null space of the joints'
         Jacobian.  Only about the reference configuration: about a static equilibrium the geometric
         stiffness of the stresses would be needed, which the modal model does not form (BadInput)."""
         if about != "reference":
             raise BadInput(f"about: engine {NAME!r} computes natural modes about the reference configuration "
-                           f"only, got {about!r}; use the exudyn or reference engine")
+                           f"only, got {about!r}; use the {'reference' if about == 'spin' else 'exudyn or reference'} "
+                           f"engine")
         system = build(mechanism, settings.options)
         z = system.reference()
         mass, stiffness = np.zeros((system.n, system.n)), np.zeros((system.n, system.n))

@@ -30,6 +30,7 @@ from reference_solver.assembly import System
 from reference_solver.element import ElasticElements
 from reference_solver.integrators import integrate
 from reference_solver.linear import natural_modes
+from reference_solver.spinning import spinning_modes, steady_state
 from reference_solver.static import solve_static
 
 from ...errors import BadInput, SimulationError
@@ -88,13 +89,18 @@ class ReferenceEngine(Engine):
         found = self.modes(mechanism, "reference", StaticSettings(options=dict(options or {})))
         return bending_frequencies(found.configuration, found.omega, found.shapes, count)
 
-    def modes(self, mechanism, about: str, settings) -> EngineModes:
+    def modes(self, mechanism, about: str, settings, spin: float = 0.0) -> EngineModes:
         """See :meth:`ancf_models.engines.base.Engine.modes`: the reduced mass matrix and the tangent
         stiffness (about a static equilibrium: at the end of :meth:`static`'s load path, under its
-        loads) on the joints' eliminated coordinates (:func:`reference_solver.linear.natural_modes`)."""
+        loads) on the joints' eliminated coordinates (:func:`reference_solver.linear.natural_modes`);
+        spinning: the steady state and the gyroscopic modes of :mod:`reference_solver.spinning`."""
         with _failures(self.name):
             system = System(describe(mechanism)[0])
             z, load, info = None, None, {}
+            if about == "spin":
+                z, iterations = steady_state(system, spin, load_stepping(settings))
+                omega, shapes = spinning_modes(system, spin, z)
+                return EngineModes(omega, shapes, system.coordinates(z), {"newton_iterations": iterations})
             if about == "static":
                 path = solve_static(system, load_stepping(settings))
                 z, load = path.positions[-1], system.loads_at(0.0, system.constant_pieces())
