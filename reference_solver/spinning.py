@@ -80,7 +80,8 @@ def steady_state(system: System, spin: float, settings: LoadStepping):
             iterations += 1
             if not np.all(np.isfinite(z)):
                 raise SolverFailure(float(factor), "non-finite state in the Newton iteration")
-            if np.linalg.norm(delta) <= max(settings.newton_tolerance * np.linalg.norm(z), 1e-14 * system.length_scale):
+            limit = max(settings.newton_tolerance * float(np.linalg.norm(z)), 1e-14 * system.length_scale)
+            if float(np.linalg.norm(delta)) <= limit:
                 break
         else:
             raise SolverFailure(float(factor), "Newton did not converge to the spinning steady state")
