@@ -1,4 +1,5 @@
-"""``simulate`` and ``solve_static``: specification -> engine -> result, with the accuracy stated.
+"""``simulate``, ``solve_static`` and ``natural_frequencies``: specification -> engine -> result, with
+the accuracy stated.
 
 This is the one place where ``accuracy=`` and ``estimate_error=`` are resolved: above the plain
 run (:mod:`ancf_models.engines.simulation`), which the table's choice, the refinement
@@ -17,7 +18,7 @@ from .accuracy.table import requested_bounds, settings_for_accuracy, table_case
 from .engines import DEFAULT_ENGINE, Engine, engine_name, simulation
 from .errors import BadInput
 from .model.specification import Specification, mechanism_of
-from .result import Result
+from .result import Modes, Result
 from .settings import StaticSettings, run_settings
 
 
@@ -128,14 +129,19 @@ def simulate(spec: Specification, engine: str | type[Engine] = DEFAULT_ENGINE, *
 
 def solve_static(spec: Specification, engine: str | type[Engine] = DEFAULT_ENGINE, *, load_steps: int = 10,
                  newton_tolerance: float | None = None, outputs: Sequence[str] | None = None,
-                 options: Mapping[str, Any] | None = None) -> Result:
+                 options: Mapping[str, Any] | None = None, estimate_error: bool = False) -> Result:
     """Static equilibrium with loads and gravity raised in ``load_steps`` equal steps: the load path.
+
+    Every force (N), moment (N m, counter-clockwise positive) and the gravity (m/s^2) is scaled by
+    the load factor k / ``load_steps`` at step k, from the reference configuration; the joints hold
+    as they are there.
 
     Parameters
     ----------
     spec : Specification
-        A model (e.g. :class:`~ancf_models.problems.paper.Cantilever`) or a mechanism; only
-        Constant load laws are allowed.
+        A model (e.g. :class:`~ancf_models.problems.paper.Cantilever`), a mechanism file's model
+        (:func:`~ancf_models.load_model`) or a mechanism; only Constant load laws and no driven
+        joint are allowed (:func:`ancf_models.engines.simulation.check_static`).
     engine : str or type of Engine, default "exudyn"
         As in :func:`simulate`.
     load_steps : int, default 10
@@ -146,6 +152,11 @@ def solve_static(spec: Specification, engine: str | type[Engine] = DEFAULT_ENGIN
         Names of the outputs to report (default: all of the model's).
     options : mapping, optional
         Engine-specific options.
+    estimate_error : bool, default False
+        Also solve the load path with twice the load steps and on a finer discretisation (twice
+        the elements; the FFR: twice the modes), in parallel where there are free cores, and
+        estimate each output's largest error from them
+        (:func:`ancf_models.accuracy.estimate.with_estimate`).
 
     Returns
     -------
@@ -153,7 +164,8 @@ def solve_static(spec: Specification, engine: str | type[Engine] = DEFAULT_ENGIN
         The load path: ``times`` are the load factors 1/N .. 1 (or, when the specification
         labels its load path, :meth:`~ancf_models.model.specification.Specification.load_path`,
         the load factors times that value, ``time_label`` its label), the outputs their values at
-        each; ``result.errors`` against a shipped converged solution where there is one.
+        each; ``result.errors`` the estimate with ``estimate_error``, else the errors against a
+        shipped converged solution where there is one (None: not known).
 
     Raises
     ------
@@ -164,5 +176,65 @@ def solve_static(spec: Specification, engine: str | type[Engine] = DEFAULT_ENGIN
     """
     settings = StaticSettings(load_steps=load_steps, options=dict(options or {}),
                               **({} if newton_tolerance is None else {"newton_tolerance": newton_tolerance}))
-    result = simulation.run_static(spec, engine, settings, outputs)
-    return dataclasses.replace(result, errors=against_converged(mechanism_of(spec), result))
+    mech = mechanism_of(spec)
+    record = {"estimate_error": estimate_error, "case": case_of(mech)}
+    result = simulation.run_static(spec, engine, settings, outputs, record=record)
+    if estimate_error:   # the settings the run recorded: the engine's defaults for spec in its options
+        return with_estimate(mech, result, result.run["settings"], list(result.outputs), run=simulation.run_static)
+    return dataclasses.replace(result, errors=against_converged(mech, result))
+
+
+def natural_frequencies(spec: Specification, engine: str | type[Engine] = DEFAULT_ENGINE, *, count: int = 6,
+                        about: str = "reference", spin: float | None = None, load_steps: int = 10,
+                        newton_tolerance: float | None = None, options: Mapping[str, Any] | None = None) -> Modes:
+    """The ``count`` lowest natural modes of a mechanism: its frequencies and mode shapes.
+
+    The mechanism is linearised about its reference configuration (undeformed, unloaded; no
+    stress, so no geometric stiffness) or about its static equilibrium under its loads and gravity
+    (:func:`solve_static`: the tangent stiffness there, with the stresses' geometric stiffness),
+    undamped; its joints are kept (eliminated, or the motion restricted to the null space of their
+    Jacobian), so a mechanism that can move (a pin) has rigid modes at about 0.  With
+    ``about="spin"`` the mechanism spins at ``spin`` about the origin: its joints to the ground and its
+    loads turn with it (a clamp at the origin is a hub; a driven joint is held where its law starts),
+    and it is linearised about its steady state in the spinning frame (centrifugal stiffening and
+    softening, Coriolis forces), the frequencies being those seen in that frame.
+
+    Parameters
+    ----------
+    spec : Specification
+        A model, a mechanism file's model or a mechanism (as :func:`simulate`).
+    engine : str or type of Engine, default "exudyn"
+        As in :func:`simulate`; "exudyn" (Exudyn's ``ComputeODE2Eigenvalues``), "reference" (its mass
+        and tangent stiffness matrices) and "ffr" (its modal matrices, ``about="reference"`` only; its
+        beams do not stretch, so it has no axial modes).
+    count : int, default 6
+        How many modes, the lowest, at most the mechanism's coordinates.
+    about : {"reference", "static", "spin"}, default "reference"
+        The configuration linearised about ("spin": the reference engine only; no gravity, no rigid
+        bodies).
+    spin : float, optional
+        With ``about="spin"``, the spin rate (rad/s, counter-clockwise about the origin).
+    load_steps, newton_tolerance : optional
+        The static solve's load stepping (``about="static"``; :class:`~ancf_models.settings.StaticSettings`).
+    options : mapping, optional
+        Engine-specific options.
+
+    Returns
+    -------
+    Modes
+        ``omega`` (rad/s) and ``hertz`` (Hz), ascending; ``kinds`` ("rigid", "bending", "axial");
+        ``shapes``: NodeRef -> the node's displacement ``[dx, dy, dx', dy']`` in each mode, each mode
+        scaled to a largest nodal displacement of 1 m, that displacement's largest component positive
+        (:class:`~ancf_models.result.Modes`).
+
+    Raises
+    ------
+    BadInput
+        (a ValueError) for bad input before any solver runs (``count``, ``about``, an engine that
+        cannot compute the modes asked for, a static equilibrium of loads that are laws of time).
+    SimulationError
+        When the static solve or the eigenvalue problem fails (an unstable equilibrium included).
+    """
+    settings = StaticSettings(load_steps=load_steps, options=dict(options or {}),
+                              **({} if newton_tolerance is None else {"newton_tolerance": newton_tolerance}))
+    return simulation.run_modes(spec, engine, settings, count, about, spin)

@@ -17,6 +17,8 @@ from .runtime.provenance import record, record_path
 FLAG_RELATIVE = 0.1
 #: How to ask for an estimate, named where a run has none.
 HOW_TO_ESTIMATE = "not estimated: simulate(..., estimate_error=True) or run --estimate-error"
+#: How to ask for an estimate, named where a static solve (a load path) has none.
+HOW_TO_ESTIMATE_STATIC = "not estimated: solve_static(..., estimate_error=True) or static --estimate-error"
 
 
 def percent(relative: float) -> str:
@@ -153,7 +155,7 @@ class Result:
             lines.append(f"small deformation: {verdict} the range, largest elastic rotation "
                          f"{small['elastic_rotation']:.3g} rad (beam {small['beam']!r}, {self.time_label} "
                          f"{small['time']:g}), limit {small['limit']:g} rad")
-        return "\n".join(lines + statement(self.errors, self.units))
+        return "\n".join(lines + statement(self.errors, self.units, static=self.run.get("function") == "solve_static"))
 
     def write_csv(self, path) -> None:
         """Write a CSV (header ``time`` then the output names; one row per sample).
@@ -176,20 +178,97 @@ class Result:
         write_texts({path: text, record_path(path): json_text(entry)})
 
 
-def statement(errors, units: Mapping[str, str] | None = None) -> list:
+def statement(errors, units: Mapping[str, str] | None = None, static: bool = False) -> list:
     """Lines stating ``errors`` (a Result's; None: not estimated) for a run's summary: each error in
     its output's unit (``units``: output name -> unit) and as :func:`of_peak`, with a flag on every
-    output off by more than :data:`FLAG_RELATIVE` of its peak."""
+    output off by more than :data:`FLAG_RELATIVE` of its peak; ``static``: the errors of a static
+    solve's load path (the way to an estimate named is then ``static --estimate-error``, and an
+    estimate's step part is that of the load steps)."""
     units = units or {}
     if not errors:
-        return [f"accuracy {HOW_TO_ESTIMATE}"]
+        return [f"accuracy {HOW_TO_ESTIMATE_STATIC if static else HOW_TO_ESTIMATE}"]
+    stepped, step = ("load-step part", "load step") if static else ("time part", "step")
     head = f"accuracy, against {errors['source']}" if "case" in errors else f"accuracy, {errors['source']}"
     lines = [head + (f", cost {errors['cost']:.2f} s" if "cost" in errors else "") + (":" if errors["outputs"] else "")]
     for name, e in errors["outputs"].items():
         unit = f" {units[name]}" if units.get(name) else ""
         detail = (f"converged error bar {e['bar']:.1e}{unit}" if "bar" in e else
-                  f"time part {e['time_part']:.1e}{unit}, mesh part {e['mesh_part']:.1e}{unit}; orders "
-                  f"{e['step_order']:.2g} in step, {e['mesh_order']:.2g} in mesh ({e['orders']})")
+                  f"{stepped} {e['time_part']:.1e}{unit}, mesh part {e['mesh_part']:.1e}{unit}; orders "
+                  f"{e['step_order']:.2g} in {step}, {e['mesh_order']:.2g} in mesh ({e['orders']})")
         flag = f"  OFF BY MORE THAN {100 * FLAG_RELATIVE:g} % OF PEAK" if e["relative"] > FLAG_RELATIVE else ""
         lines.append(f"  {name:<26} error {e['error']:.2e}{unit} ({of_peak(e['relative'])}; {detail}){flag}")
     return lines
+
+
+@dataclass(frozen=True, eq=False, repr=False)   # holds arrays: compared by identity; a short repr
+class Modes:
+    """Natural modes of a mechanism linearised about its reference configuration or its static
+    equilibrium (:func:`ancf_models.natural_frequencies`), unchangeable once built.
+
+    - ``omega``: angular frequencies (rad/s), ascending, >= 0 (rigid modes at about 0);
+      :attr:`hertz` the same in Hz.
+    - ``kinds``: each mode's kind, ``"rigid"``, ``"bending"`` or ``"axial"``
+      (:func:`ancf_models.model.modes.mode_kinds`).
+    - ``shapes``: NodeRef (every node, its index counted from 0) -> the node's displacement
+      ``[dx, dy, dx', dy']`` in each mode, shape (modes, 4); each mode scaled so that its largest nodal
+      displacement (m) is 1, and signed so that the largest component of that displacement is positive
+      (a mode's sign and size are arbitrary).
+    - ``configuration``: NodeRef -> the absolute coordinates ``[x, y, x', y']`` linearised about.
+    - ``engine``, ``about`` (``"reference"``, ``"static"`` or ``"spin"``), ``spin`` (rad/s,
+      counter-clockwise, about the origin: the frame's rate for ``"spin"``, the frequencies and shapes
+      then in the spinning frame; else 0), ``info`` (engine counters), ``run`` (how they were made,
+      which :meth:`write_csv` records).
+    """
+
+    omega: np.ndarray
+    kinds: tuple
+    shapes: Mapping
+    configuration: Mapping
+    engine: str
+    about: str
+    spin: float = 0.0
+    info: Mapping[str, Any] = field(default_factory=dict)
+    run: Mapping[str, Any] = field(default_factory=dict)
+
+    def __post_init__(self):
+        for f in dataclasses.fields(self):
+            object.__setattr__(self, f.name, frozen(getattr(self, f.name)))
+
+    @property
+    def hertz(self) -> np.ndarray:
+        """The natural frequencies (Hz), ``omega / (2 pi)``."""
+        return self.omega / (2.0 * math.pi)
+
+    def __repr__(self) -> str:
+        span = f"{self.hertz[0]:.4g} .. {self.hertz[-1]:.4g} Hz" if len(self.omega) else "none"
+        return f"<Modes {self.engine} about the {self.about} configuration: {len(self.omega)} modes, {span}>"
+
+    def with_run(self, **entries) -> Modes:
+        """New Modes whose ``run`` record also holds ``entries`` (e.g. ``command``)."""
+        return dataclasses.replace(self, run={**self.run, **entries})
+
+    def summary(self) -> str:
+        """One line of what was linearised, then one per mode: its number, kind, frequency (Hz) and
+        angular frequency (rad/s)."""
+        about = {"static": "its static equilibrium",
+                 "spin": f"its steady state spinning at {self.spin:g} rad/s about the origin (in the spinning "
+                         f"frame)"}.get(self.about, "its reference configuration")
+        lines = [f"engine {self.engine}: {len(self.omega)} natural modes, linearised about {about}",
+                 f"  {'mode':>4}  {'kind':<8} {'frequency':>14} {'angular frequency':>20}"]
+        lines += [f"  {k + 1:>4}  {kind:<8} {hz:>11.6g} Hz {w:>14.6g} rad/s"
+                  for k, (kind, hz, w) in enumerate(zip(self.kinds, self.hertz, self.omega))]
+        return "\n".join(lines)
+
+    def write_csv(self, path) -> None:
+        """Write a CSV, one row per mode: ``mode``, ``kind``, ``frequency_hz``, ``angular_frequency``
+        (rad/s), then the mode shape, the displacement of every node (``<beam>[<index>].dx``, ``.dy``
+        in m, ``.dslope_x``, ``.dslope_y``); beside it ``<path>.json`` records how the modes were made
+        (as :meth:`Result.write_csv`, written together, atomically)."""
+        names = ("dx", "dy", "dslope_x", "dslope_y")
+        header = ["mode", "kind", "frequency_hz", "angular_frequency"] + [
+            f"{ref.beam}[{ref.index}].{name}" for ref in self.shapes for name in names]
+        rows = [[k + 1, kind, hz, w] + [float(v) for ref in self.shapes for v in self.shapes[ref][k]]
+                for k, (kind, hz, w) in enumerate(zip(self.kinds, self.hertz, self.omega))]
+        text = csv_text(header, rows)
+        entry = record({**self.run, "about": self.about}, os.path.basename(os.fspath(path)), text.encode("utf-8"))
+        write_texts({path: text, record_path(path): json_text(entry)})

@@ -1,5 +1,5 @@
-"""What the commands share: the parser that raises ValueError, the model, engine, option and output
-arguments, the ``--resume`` flag and the journal of a sweep's finished cases."""
+"""What the commands share: the parser that raises ValueError, the model (a name or a mechanism file),
+engine, option and output arguments, the ``--resume`` flag and the journal of a sweep's finished cases."""
 from __future__ import annotations
 
 import argparse
@@ -12,10 +12,15 @@ import textwrap
 from ..engines import DEFAULT_ENGINE, ENGINES, engine_name
 from ..errors import BadInput
 from ..model import checks
+from ..model.bodies import RigidBody
+from ..model.input_limits import MAX_LOAD_STEPS
+from ..model.mechanism import Beam
 from ..problems.catalog import MODELS, make_model
 from ..problems.fields import parse_assignment, with_fields
 from ..problems.paper import MOMENT_LAWS, SliderCrank
+from ..runtime import path_checks
 from ..runtime.journal import Journal
+from ..runtime.provenance import record_path
 
 #: The file in a sweeping command's --out folder recording its finished cases, until the command completes.
 JOURNAL = "journal.pickle"
@@ -52,12 +57,14 @@ class Parser(argparse.ArgumentParser):
 
 def specification(args, registry, moment=None):
     """The model ``args.model`` of ``registry`` (its ``--moment``, if given) with ``--set`` applied;
-    an unknown name is refused naming the choices (and that ``run`` takes a file NAME.toml) and the
-    nearest of them."""
+    an unknown name is refused naming the choices (and that a mechanism file NAME.toml is taken) and
+    the nearest of them; a model of ``run`` given to ``static`` is refused saying so."""
     if args.model not in registry:
-        files = ", or a mechanism file NAME.toml" if registry is MODELS else ""
-        raise BadInput(f"model must be one of {', '.join(repr(name) for name in registry)}{files}, got "
-                       f"{checks.shown(args.model)}{checks.nearest(args.model, tuple(registry))}")
+        elsewhere = (f" ({args.model!r} is a model of run: its loads are laws of time)"
+                     if registry is not MODELS and args.model in MODELS else "")
+        hint = elsewhere or checks.nearest(args.model, tuple(registry))
+        raise BadInput(f"model must be one of {', '.join(repr(name) for name in registry)}, or a mechanism file "
+                       f"NAME.toml, got {checks.shown(args.model)}{hint}")
     engine_name(args.engine)
     assignments = dict(parse_assignment(text) for text in args.set)
     spec = make_model(args.model)
@@ -103,20 +110,21 @@ def engine_options(texts) -> dict:
     return options
 
 
-def add_common(sub, models, helps) -> None:
-    """The model and the ``--engine``, ``--option``, ``--set`` and ``--output`` arguments of ``run`` and
-    ``static``; ``helps``: the help of ``--option`` and of ``--set``."""
-    sub.add_argument("model", help=f"one of: {', '.join(models)}" + (", or a mechanism file NAME.toml"
-                                                                       if models is MODELS else ""))
+def add_common(sub, models, helps, written: str = "the outputs",
+               summary: str = "the outputs' values and the accuracy lines") -> None:
+    """The model (a name of ``models`` or a mechanism file) and the ``--engine``, ``--option``, ``--set``,
+    ``--output`` and ``--quiet`` arguments of ``run``, ``static`` and ``modes``; ``helps``: the help of
+    ``--option`` and of ``--set``; ``written``: what ``--output`` writes; ``summary``: what ``--quiet``
+    leaves unprinted."""
+    sub.add_argument("model", help=f"one of: {', '.join(models)}, or a mechanism file NAME.toml")
     sub.add_argument("--engine", default=DEFAULT_ENGINE,
                      help=f"one of: {', '.join(ENGINES)} (default {DEFAULT_ENGINE}), or an engine another package "
                           f"registers")
     sub.add_argument("--option", action="append", default=[], metavar="NAME=VALUE", help=helps[0])
     sub.add_argument("--set", action="append", default=[], metavar="NAME=VALUE", help=helps[1])
     sub.add_argument("--output", metavar="FILE.csv",
-                     help="write the outputs to this CSV file (and the run's record to FILE.csv.json)")
-    sub.add_argument("--quiet", action="store_true",
-                     help="print no summary (the outputs' values and the accuracy lines); only the files written")
+                     help=f"write {written} to this CSV file (and the run's record to FILE.csv.json)")
+    sub.add_argument("--quiet", action="store_true", help=f"print no summary ({summary}); only the files written")
 
 
 def defaults_text(attribute: str, package_default: float) -> str:
@@ -153,3 +161,66 @@ def add_command(commands, name: str, summary: str, handler):
     return sub
 
 
+def model_file(args):
+    """The mechanism file ``args.model`` (``*.toml``) with ``--set`` applied to its key paths."""
+    engine_name(args.engine)
+    if not os.path.isfile(args.model):
+        raise BadInput(f"model: no file {checks.shown(args.model, checks.PATH_SHOWN)}")
+    from ..model.mechanism_files import TOP_KEYS, read_model  # deferred: only a .toml model needs it (tomllib)
+
+    for text in args.set:
+        key = re.split(r"[.\[=]", text.strip(), maxsplit=1)[0].strip()
+        if "=" in text and key and key not in TOP_KEYS:
+            raise BadInput(f"{checks.cut(args.model, checks.PATH_SHOWN)}: --set {checks.cut(key)}: not a key of "
+                           f"a mechanism file{key_hint(args.model, key)}")
+    try:
+        model = read_model(args.model, args.set)
+    except OSError as error:
+        raise BadInput(f"model: cannot read {checks.shown(args.model, checks.PATH_SHOWN)}: "
+                         f"{error.strerror or error}") from None
+    return model
+
+
+def key_hint(path, key: str) -> str:
+    """What ``--set KEY=...`` on the mechanism file ``path`` may mean where ``KEY`` is no top-level key of
+    a file: a beam's or a body's field as its key path ``beams.NAME.KEY`` (naming the file's beams),
+    ``run.KEY``, else the nearest top-level key."""
+    from ..model.mechanism_files import RUN_KEYS, TOP_KEYS, read_model  # deferred: the TOML reader only for a file
+
+    try:
+        mechanism = read_model(path).model
+    except (ValueError, OSError):      # the file's own fault is reported when it is read
+        mechanism = None
+
+    def named(kind: str) -> str:
+        if mechanism is None:
+            return ""
+        names = [part.name for part in (mechanism.beams if kind == "beams" else mechanism.bodies)]
+        return f" ({kind}: {checks.cut(', '.join(names))})" if names else ""
+
+    if key in ("start", "angle", *(f.name for f in dataclasses.fields(Beam))):
+        return f"; a beam's {key} is set as beams.NAME.{key}{named('beams')}"
+    if key in (f.name for f in dataclasses.fields(RigidBody)):
+        return f"; a body's {key} is set as bodies.NAME.{key}{named('bodies')}"
+    if key in RUN_KEYS:
+        return f"; the run's {key} is set as run.{key}"
+    return checks.nearest(key, TOP_KEYS) + f"; the keys are {', '.join(TOP_KEYS)}"
+
+
+def check_output(path) -> None:
+    """ValueError unless the CSV ``path`` and its record (``path.json``) can be written."""
+    for file in (path, record_path(path)):
+        path_checks.writable_file("--output", file)
+
+
+def add_load_steps(sub) -> None:
+    """The ``--load-steps`` argument of a command that solves a static load path."""
+    sub.add_argument("--load-steps", type=int, default=10, metavar="N",
+                     help="equal load increments of the static solve (default 10)")
+
+
+def load_steps(args) -> int:
+    """``--load-steps``, checked (1 to the input limit) before anything runs."""
+    if checks.integer_at_least("--load-steps", args.load_steps, 1) > MAX_LOAD_STEPS:
+        raise BadInput(f"--load-steps must be at most {MAX_LOAD_STEPS}, got {args.load_steps}")
+    return args.load_steps
