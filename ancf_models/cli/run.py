@@ -101,13 +101,15 @@ def _static(args) -> int:
     return 0
 
 
-#: ``--option`` and ``--set`` help of ``run`` (models and mechanism files) and of ``static`` (the cantilever).
+#: ``--option`` and ``--set`` help of ``run`` (models and mechanism files) and of ``static`` (the cantilever,
+#: the roll-up and mechanism files).
 _RUN_HELP = ("an engine option, e.g. stiffening=none, modes=5 or modes.rod=5 (engine ffr), reduced_integration=1 "
              "(engine exudyn)",
              "change a specification field, e.g. elements=20 or rod.youngs_modulus=1e8; in a mechanism file a key "
              "path, e.g. beams.rod.youngs_modulus=1e8")
 _STATIC_HELP = ("an engine option, e.g. reduced_integration=1 (engine exudyn), modes=5 (engine ffr)",
-                "change a field of the cantilever, e.g. elements=20, load_parameter=5 (P L²/EI) or length=2; in a "
+                "change a field of the model, e.g. elements=20, load_parameter=5 (the cantilever's P L²/EI), "
+                "turns=0.5 (the roll-up's end moment over 2 pi EI/L) or length=2; in a "
                 "mechanism file a key path, e.g. beams.rod.youngs_modulus=1e8 or gravity=[0,-9.81]")
 
 
@@ -137,7 +139,7 @@ def add_commands(commands) -> None:
                           "--animate, e.g. 20 (default 1)")
     run.add_argument("--speed", type=float, default=1.0,
                      help="simulated seconds per second of playback of --animate (default 1)")
-    static = add_command(commands, "static", "static equilibrium of the cantilever or a mechanism file: its gravity, "
+    static = add_command(commands, "static", "static equilibrium of the cantilever, the roll-up or a mechanism file: its gravity, "
                                           "forces and moments raised in equal load steps, the load path", _static)
     add_common(static, STATIC_MODELS, _STATIC_HELP)
     add_load_steps(static)

@@ -3,6 +3,7 @@ from __future__ import annotations
 
 from ..model import checks
 from ..model.specification import Specification
+from .classic import RollUp
 from .hub import HubBeam
 from .kane import SpinUpBeam
 from .paper import Cantilever, Pendulum, SliderCrank
@@ -10,7 +11,7 @@ from .paper import Cantilever, Pendulum, SliderCrank
 #: Model name (as on the command line) -> specification class, for dynamic runs.
 MODELS = {"pendulum": Pendulum, "slider-crank": SliderCrank, "spin-up-beam": SpinUpBeam, "hub-beam": HubBeam}
 #: Model name -> specification class, for static solves.
-STATIC_MODELS = {"cantilever": Cantilever}
+STATIC_MODELS = {"cantilever": Cantilever, "roll-up": RollUp}
 
 
 def make_model(name: str, **fields) -> Specification:
@@ -20,7 +21,7 @@ def make_model(name: str, **fields) -> Specification:
     ----------
     name : str
         One of :data:`MODELS` (``"pendulum"``, ``"slider-crank"``, ...) or of the static models
-        (``"cantilever"``).
+        (``"cantilever"``, ``"roll-up"``).
     **fields
         Fields of the model's specification to change, e.g. ``elements=20``.
 
