@@ -139,8 +139,9 @@ def add_commands(commands) -> None:
                           "--animate, e.g. 20 (default 1)")
     run.add_argument("--speed", type=float, default=1.0,
                      help="simulated seconds per second of playback of --animate (default 1)")
-    static = add_command(commands, "static", "static equilibrium of the cantilever, the roll-up or a mechanism file: its gravity, "
-                                          "forces and moments raised in equal load steps, the load path", _static)
+    static = add_command(commands, "static", "static equilibrium of the cantilever, the roll-up or a mechanism file: "
+                                             "its gravity, forces and moments raised in equal load steps, the load "
+                                             "path", _static)
     add_common(static, STATIC_MODELS, _STATIC_HELP)
     add_load_steps(static)
     static.add_argument("--estimate-error", action="store_true",
