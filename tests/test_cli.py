@@ -140,7 +140,7 @@ def test_help_matches_the_program(capsys):
                                                              "--estimate-error"))
     run = " ".join(_help(["run", "-h"], capsys).split())
     assert ("--step H time step (s); default: the model's (pendulum 0.001, slider-crank 0.001, spin-up-beam 0.01, "
-            "hub-beam 0.01)") in run
+            "hub-beam 0.01, flexible-pendulum 0.001)") in run
 
 
 def test_negative_step_is_a_value_refused_as_bad_input(capsys):

@@ -3,13 +3,14 @@ from __future__ import annotations
 
 from ..model import checks
 from ..model.specification import Specification
-from .classic import RollUp
+from .classic import FlexiblePendulum, RollUp
 from .hub import HubBeam
 from .kane import SpinUpBeam
 from .paper import Cantilever, Pendulum, SliderCrank
 
 #: Model name (as on the command line) -> specification class, for dynamic runs.
-MODELS = {"pendulum": Pendulum, "slider-crank": SliderCrank, "spin-up-beam": SpinUpBeam, "hub-beam": HubBeam}
+MODELS = {"pendulum": Pendulum, "slider-crank": SliderCrank, "spin-up-beam": SpinUpBeam, "hub-beam": HubBeam,
+          "flexible-pendulum": FlexiblePendulum}
 #: Model name -> specification class, for static solves.
 STATIC_MODELS = {"cantilever": Cantilever, "roll-up": RollUp}
 

@@ -1,5 +1,13 @@
 """Classic large-deformation benchmarks of planar beams, beside the paper's.
 
+:class:`FlexiblePendulum`: the very flexible pendulum of Berzeri & Shabana ("Development of
+simple models for the elastic forces in the absolute nodal co-ordinate formulation", Journal of
+Sound and Vibration 235 (2000) 539-565), the large-deformation twin of the paper's pendulum: the
+same section and density, 1.2 m long, E = 0.7 MPa, released horizontal under gravity.  It bends
+so far (its tip passes within a few tenths of a metre of the pin's vertical) that a deflection
+measured from the slope at the pin is ill-conditioned, so its outputs are the tip's position in
+the global frame, which any code has (nodal slopes or not), and the chord angle.
+
 :class:`RollUp`: a cantilever rolled up by an end moment, the first check of a beam element
 for large rotations (e.g. Simo & Vu-Quoc, "A three-dimensional finite-strain rod model. Part II",
 Computer Methods in Applied Mechanics and Engineering 58 (1986) 79-116, section 7.1).  Under a
@@ -9,6 +17,7 @@ and its tip is back at the clamp.  The exact tip displacements are :func:`rolled
 """
 from __future__ import annotations
 
+import dataclasses
 import math
 
 import numpy as np
@@ -16,10 +25,33 @@ import numpy as np
 from ..model import checks
 from ..model.laws import Constant
 from ..model.mechanism import Beam, Clamp, Mechanism, Moment, PlacedBeam
-from ..model.outputs import Displacement
+from ..model.outputs import ChordAngle, Coordinate, Displacement
 from ..model.refs import NodeRef
 from ..model.specification import Specification
-from .paper import beam_of
+from .paper import Pendulum, beam_of
+
+
+class FlexiblePendulum(Pendulum):
+    """The very flexible pendulum of Berzeri & Shabana (2000): the paper's pendulum (a beam
+    released from rest along +x, pinned at x = 0, falling under gravity along -y) with their
+    length 1.2 m and Young's modulus 0.7e6 N/m^2 (section 0.0018 m^2, 1.215e-8 m^4, 5540 kg/m^3
+    as the paper's), on 32 elements by default.  Every field as :class:`Pendulum`'s.
+
+    Outputs: ``angle`` (rad, the chord from the pin to the tip, as the pendulum's), ``tip_x`` and
+    ``tip_y`` (m, the tip's position in the global frame, the pin at the origin).
+    """
+
+    length: float = 1.2
+    youngs_modulus: float = 0.7e6
+    elements: int = 32
+
+    kind = "flexible-pendulum"
+
+    def mechanism(self) -> Mechanism:
+        """The pendulum's mechanism with the tip's global position as its outputs."""
+        pin, tip = NodeRef("beam", 0), NodeRef("beam", -1)
+        return dataclasses.replace(super().mechanism(), outputs=(
+            ChordAngle("angle", pin, tip), Coordinate("tip_x", tip, axis=0), Coordinate("tip_y", tip, axis=1)))
 
 
 class RollUp(Specification):

@@ -7,7 +7,7 @@ mesh, the mesh ladder at the finest step, and one run more for the cross term
 :mod:`ancf_models.studies.converge.richardson`.  A static case has no step ladder.
 
 Every named case (:data:`~ancf_models.problems.cases.CASES`) under its own name, the
-spin-up beam started at constant spin, the cantilever at several load parameters and
+spin-up beam started at constant spin, the very flexible pendulum, the cantilever at several load parameters and
 slenderness ratios (against the exact extensible elastica as well), the cantilever rolled up by an
 end moment (against its exact circle), and the flexible
 four-bar of ``examples/four_bar.toml``.  The ladders were chosen from measured costs and
@@ -27,7 +27,7 @@ from ..model.specification import Specification
 from ..model.values import Value
 from ..settings import RunSettings
 from .cases import case
-from .classic import RollUp, roll_up_exact
+from .classic import FlexiblePendulum, RollUp, roll_up_exact
 from .elastica import tip_displacement
 from .kane import SpinUpBeam
 from .paper import Cantilever
@@ -150,6 +150,9 @@ CONVERGE = (
     ConvergeCase("spin-up-beam-constant-spin", SpinUpBeam(spin_up_time=0.0), Ladder((1, 2, 4), (2e-5, 1e-5, 5e-6)),
                  Ladder((1, 2), (1e-2, 5e-3)), t_end=2.0, sample=1e-2),
     _cantilever(1.0), _cantilever(5.0), _cantilever(10.0), _cantilever(10.0, slenderness=50.0, newton_tolerance=1e-9),
+    # the very flexible pendulum of Berzeri & Shabana (problems/classic.py): its tip's global position
+    ConvergeCase("flexible-pendulum", FlexiblePendulum(elements=16), Ladder((1, 2, 4, 8), (1e-4, 5e-5, 2.5e-5)),
+                 Ladder((1, 2), (1e-3, 5e-4)), t_end=1.0, sample=1e-3),
     # the cantilever rolled up into a full circle by an end moment: exact (problems/classic.py)
     ConvergeCase("roll-up", RollUp(elements=4), Ladder((1, 2, 4, 8, 16), newton_tolerance=1e-10), Ladder((1, 2, 4)),
                  load_steps=10, exact=roll_up_exact),
