@@ -42,3 +42,18 @@ def test_a_run_is_scored_against_the_shipped_solution():
     result = simulate(FlexiblePendulum(elements=8), "exudyn", t_end=0.2)
     assert result.errors["case"] == "flexible-pendulum"
     assert set(result.errors["outputs"]) == {"angle", "tip_x", "tip_y"}
+
+
+def test_a_code_without_nodal_slopes_is_scored_on_the_tip_alone(tmp_path, capsys):
+    """A file of the tip's global position only (what a Cosserat rod or a chain of rigid links has) is
+    scored on it, and the output it lacks is named as not scored."""
+    from ancf_models.cli import main
+
+    result = simulate(FlexiblePendulum(elements=8), "reference", t_end=0.2)
+    history = tmp_path / "rod.csv"
+    rows = np.column_stack([result.times, result["tip_x"], result["tip_y"]])
+    np.savetxt(history, rows, delimiter=",", header="time,tip_x,tip_y", comments="")
+    assert main(["score", str(history), "--case", "flexible-pendulum"]) == 0
+    out = capsys.readouterr().out
+    assert "tip_x" in out and "tip_y" in out
+    assert "not scored: angle" in out

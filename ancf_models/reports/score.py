@@ -88,7 +88,8 @@ def _is_number(cell: str) -> bool:
 def format_score(path, solution, errors: dict, ignored) -> str:
     """Each output's largest error (in its unit and as a percentage of the converged peak,
     :func:`~ancf_models.result.percent`, and when), with the converged solution's error bar beside
-    it; ``ignored``: columns the solution lacks."""
+    it; ``ignored``: columns the solution lacks; the solution's outputs the file lacks are named as not
+    scored."""
     units = solution.units
     width = max([5] + [len(units.get(name, "")) for name in errors])
     at = "at t" if solution.time_label == "time" else f"at {solution.time_label}"
@@ -104,6 +105,9 @@ def format_score(path, solution, errors: dict, ignored) -> str:
                      f"{e['bar']:18.2e} {unit:<{width}}{note}".rstrip())
     if not errors:
         lines.append(f"  no column names an output of {solution.name} ({', '.join(solution.values)})")
+    lacking = [name for name in solution.values if name not in errors]
+    if errors and lacking:
+        lines.append(f"  outputs of {solution.name} the file has no column for, not scored: {', '.join(lacking)}")
     if ignored:
         lines.append(f"  columns not in the converged solution, ignored: {', '.join(ignored)}")
     return "\n".join(lines)
