@@ -55,11 +55,12 @@ def rigid_validation_runs():
 def test_engines_agree_on_the_named_cases(request, case):
     runs = request.getfixturevalue("rigid_validation_runs" if case in RIGID_CASES else "validation_runs")
     (case, results), = [(c, r) for c, r in runs if c == case]
-    assert tuple(results) == validate.engines() == ("reference", "exudyn", "ffr")
+    assert validate.engines() == ("reference", "exudyn", "ffr")
+    assert tuple(results) == validate.engines_for(case)                  # those whose profile runs the case
     assert all(r.engine == name for name, r in results.items())
     rows = validate.analyse([(case, results)])
-    assert [(r.engine, r.output) for r in rows] == [(e, o) for e in ("exudyn", "ffr")
-                                                    for o in engine_profile(e).tolerances[case.name]]
+    assert [(r.engine, r.output) for r in rows] == [(e, o) for e in tuple(results)[1:]
+                                                    for o in validate.tolerances(e, case)]
     failed = [(r.engine, r.output, r.max_difference, r.allowed) for r in rows if not r.passed]
     assert not failed, failed
 
@@ -68,7 +69,9 @@ def test_validation_table_gives_allowed_values_and_what_it_leaves_out(validation
     """Every row's difference and allowed value in the output's unit and the share used; every output of the
     package's engines is compared, and one an engine's profile gives no tolerance is listed as not compared."""
     rows = validate.analyse(validation_runs)
-    assert validate.not_compared(validation_runs) == []
+    assert validate.not_compared(validation_runs) == [          # only the cases an engine does not run
+        validate.Skipped(c.name, e, "every output", f"not run: {validate.outside(e, c).reason}")
+        for c, _ in validation_runs for e in validate.engines() if validate.outside(e, c)]
     case, results = validation_runs[0]
     untolerant = {case.name: {"angle": engine_profile("exudyn").tolerances[case.name]["angle"]}}
     with pytest.MonkeyPatch.context() as patch:
@@ -87,6 +90,17 @@ def test_validation_table_gives_allowed_values_and_what_it_leaves_out(validation
         assert fields[5:7] == [f"{100 * row.ratio:.2g}", "%"]                          # % of peak
         assert float(fields[7]) == pytest.approx(row.allowed, rel=6e-3) and fields[8] == f"{100 * row.used:.0f}%"
     assert_names(table[-1], "pendulum", "ffr", "tip_deflection", "tolerance")     # the one not compared
+
+
+def test_an_engine_outside_its_range_is_not_run_and_says_why():
+    """The FFR's profile declares the very flexible pendulum outside its linear modes' range: validate
+    plans no FFR run of it and lists it as not run, with that reason."""
+    case = next(c for c in CASES if c.name == "flexible-pendulum")
+    assert validate.engines_for(case) == ("reference", "exudyn")
+    assert [c.label for c in validate.plan((case,))] == ["flexible-pendulum reference", "flexible-pendulum exudyn"]
+    skipped, = validate.not_compared([(case, {})])
+    assert (skipped.engine, skipped.output) == ("ffr", "every output")
+    assert_names(skipped.reason, "not run", "small-deformation range")
 
 
 @pytest.mark.slow   # a mesh study of three runs per engine (every tier: the engines' own mesh convergence, test_engine_contract)

@@ -28,7 +28,7 @@ def _validate(args) -> int:
     write_outputs(args.out, runs, rows)
     journal.remove()
     passed = all(r.passed for r in rows)
-    print(format_table(rows, validate.not_compared(runs)))
+    print(format_table(rows, validate.not_compared(runs, engines)))
     print(format_accuracy(validate.accuracy(runs)))
     print(f"figures and data in {args.out}/; {'all within tolerance' if passed else 'TOLERANCE EXCEEDED'}")
     return 0 if passed else 1

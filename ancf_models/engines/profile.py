@@ -169,7 +169,8 @@ class EngineProfile(Value):
     default step is its default run; timing: what it is timed against (:class:`Timing`);
     stress: its integrators of the stress step study (:class:`StressIntegrator`, at least one);
     stiff_settings: its settings tried on very stiff beams (:class:`StressSetting`, may be
-    empty); tolerances: named case -> {output -> :class:`~ancf_models.problems.cases.Tolerance`},
+    empty); tolerances: named case -> {output -> :class:`~ancf_models.problems.cases.Tolerance`}
+    (or :class:`~ancf_models.problems.cases.Outside`: the engine does not run the case, and why),
     how far ``validate`` lets its outputs lie from the reference engine's (every named case,
     except on the reference engine itself; an output it reports without a tolerance is listed
     beside the validation table as not compared); line_style: its matplotlib line style in

@@ -8,6 +8,7 @@ from __future__ import annotations
 from ..errors import BadInput
 from ..model.specification import Specification
 from ..model.values import Value
+from .classic import FlexiblePendulum
 from .hub import HubBeam
 from .kane import SpinUpBeam
 from .paper import Pendulum, SliderCrank
@@ -30,6 +31,13 @@ class Tolerance(Value):
         parts = (["absolute"] if self.absolute else []) + (
             [f"{100 * self.relative:g} % of peak"] if self.relative else [])
         return " or ".join(parts) or "exact"
+
+
+class Outside(Value):
+    """In an engine profile's tolerances: the engine does not run the case, for ``reason`` (e.g. the
+    case lies outside its formulation's range); ``validate`` names it as not run."""
+
+    reason: str
 
 
 class NamedCase(Value):
@@ -61,6 +69,8 @@ CASES = (
     NamedCase("pendulum-tip-mass", Pendulum(tip_mass=2.0), 1.0, benchmarked=False),
     NamedCase("hub-beam", HubBeam(), 8.0, benchmarked=False),
     NamedCase("slider-crank-eq45-slider-mass", SliderCrank(moment="eq45", slider_mass=0.05), 1.2, benchmarked=False),
+    # a classic large-deformation benchmark (problems/classic.py): Berzeri & Shabana's very flexible pendulum
+    NamedCase("flexible-pendulum", FlexiblePendulum(), 1.0, benchmarked=False),
 )
 #: Their names, in order.
 CASE_NAMES = tuple(c.name for c in CASES)

@@ -18,7 +18,7 @@ from ..accuracy import converged, metrics
 from ..engines import REFERENCE_ENGINE, available_engines, engine_name, engine_profile
 from ..errors import BadInput
 from ..model.values import Value
-from ..problems.cases import CASES, VALIDATION_SAMPLE, VALIDATION_STEP, Tolerance
+from ..problems.cases import CASES, VALIDATION_SAMPLE, VALIDATION_STEP, Outside, Tolerance
 from .sweeps import Case, run_cases
 
 
@@ -99,8 +99,15 @@ def accuracy(runs) -> list:
 
 
 def tolerances(engine: str, case) -> dict:
-    """``{output: Tolerance}`` of ``engine`` on the named ``case``, from the engine's profile;
+    """``{output: Tolerance}`` of ``engine`` on the named ``case``, from the engine's profile (empty
+    where the profile says the engine does not run the case, :class:`~ancf_models.problems.cases.Outside`);
     ValueError naming what is missing."""
+    found = _declared(engine, case)
+    return {} if isinstance(found, Outside) else found
+
+
+def _declared(engine: str, case):
+    """What ``engine``'s profile declares for the named ``case``: its tolerances, or an Outside."""
     table = engine_profile(engine).tolerances
     if case.name not in table:
         raise BadInput(f"engine {engine_name(engine)!r}: its profile has no validation tolerances for the case "
@@ -109,25 +116,38 @@ def tolerances(engine: str, case) -> dict:
     return table[case.name]
 
 
+def outside(engine: str, case) -> Outside | None:
+    """Why ``engine`` does not run the named ``case`` (its profile's Outside), or None where it does."""
+    found = _declared(engine, case) if engine != REFERENCE_ENGINE else None
+    return found if isinstance(found, Outside) else None
+
+
 def engines(names=None, cases=CASES) -> tuple:
     """The engines a validation runs: the reference engine, then the others of ``names`` (default:
-    every registered engine that loads here), each of which must have tolerances for every case
-    of ``cases`` in its profile (ValueError otherwise)."""
+    every registered engine that loads here), each of which must have tolerances (or an Outside) for
+    every case of ``cases`` in its profile (ValueError otherwise)."""
     others = tuple(e for e in (available_engines() if names is None else names) if e != REFERENCE_ENGINE)
     for engine in others:
         for c in cases:
-            tolerances(engine, c)
+            _declared(engine, c)
     return (REFERENCE_ENGINE, *others)
 
 
+def engines_for(case, names=None) -> tuple:
+    """The engines of :func:`engines` that run the named ``case`` (not those whose profile says it is
+    :class:`~ancf_models.problems.cases.Outside` them)."""
+    return tuple(e for e in engines(names, (case,)) if outside(e, case) is None)
+
+
 def plan(cases=CASES, step: float = VALIDATION_STEP, sample: float = VALIDATION_SAMPLE, names=None) -> list:
-    """The runs: every case on each of :func:`engines` (of ``names``), in that order, reporting every
-    node (for the pictures of the motion); a case's own default step and sample interval replace
+    """The runs: every case on each of its :func:`engines_for` (of ``names``), in that order, reporting
+    every node (for the pictures of the motion); a case's own default step and sample interval replace
     ``step`` and ``sample`` (s)."""
+    engines(names, cases)   # every profile declares every case, before anything runs
     return [Case(c.spec, engine, dict(t_end=c.t_end, step=c.spec.default_step or step,
                                       sample=c.spec.default_sample or sample, all_nodes=True),
                  label=f"{c.name} {engine}")
-            for c in cases for engine in engines(names, cases)]
+            for c in cases for engine in engines_for(c, names)]
 
 
 def measure(cases=CASES, step: float = VALIDATION_STEP, sample: float = VALIDATION_SAMPLE,
@@ -136,7 +156,7 @@ def measure(cases=CASES, step: float = VALIDATION_STEP, sample: float = VALIDATI
     (the reference engine first); ``journal``: see :func:`~ancf_models.studies.sweeps.sweep`."""
     ran = engines(names, cases)
     results = iter(run_cases(plan(cases, step, sample, ran), executor, progress, journal))
-    return [(c, {engine: next(results) for engine in ran}) for c in cases]
+    return [(c, {engine: next(results) for engine in engines_for(c, ran)}) for c in cases]
 
 
 def compare(name: str, a, b, tolerances: dict) -> list:
@@ -157,12 +177,16 @@ class Skipped(Value):
     reason: str
 
 
-def not_compared(runs) -> list:
-    """A :class:`Skipped` for every output of ``runs`` (from :func:`measure`) that an engine other than the
-    reference engine reports but has no tolerance for in its profile."""
-    return [Skipped(c.name, engine, output, "no tolerance in the engine's profile")
-            for c, results in runs for engine, result in results.items() if engine != REFERENCE_ENGINE
-            for output in result.outputs if output not in tolerances(engine, c)]
+def not_compared(runs, names=None) -> list:
+    """A :class:`Skipped` for every output of ``runs`` (from :func:`measure`, of the engines ``names``)
+    that an engine other than the reference engine reports but has no tolerance for in its profile, and
+    one (output "every output") for every case an engine does not run, with its profile's reason."""
+    skipped = [Skipped(c.name, engine, output, "no tolerance in the engine's profile")
+               for c, results in runs for engine, result in results.items() if engine != REFERENCE_ENGINE
+               for output in result.outputs if output not in tolerances(engine, c)]
+    return skipped + [Skipped(c.name, engine, "every output", f"not run: {reason.reason}")
+                      for c, _ in runs for engine in engines(names, (c,))
+                      if (reason := outside(engine, c)) is not None]
 
 
 def analyse(runs) -> list:

@@ -61,6 +61,8 @@ MEASURED = {
     "pendulum-tip-mass": {"angle": 3.3e-05, "tip_deflection": 0.00017},
     "hub-beam": {"hub_angle": 0.00015, "hub_rate": 0.0012, "tip_deflection": 0.0023},
     "slider-crank-eq45-slider-mass": {"crank_angle": 4.6e-05, "slider_x": 3.8e-06, "rod_midpoint_deflection": 2.5e-05},
+    # twice the measured 1.8e-2 rad, 1.9e-2 m and 2.1e-2 m: the paper's element converges slowly on this beam
+    "flexible-pendulum": {"angle": 0.037, "tip_x": 0.037, "tip_y": 0.042},
 }
 
 

@@ -78,7 +78,11 @@ PROFILE = EngineProfile(
         "hub-beam": {"hub_angle": Tolerance(absolute=2e-4), "hub_rate": Tolerance(absolute=1.5e-3),
                      "tip_deflection": Tolerance(relative=0.01)},
         "slider-crank-eq45-slider-mass": {"crank_angle": Tolerance(absolute=6e-5), "slider_x": Tolerance(absolute=5e-6),
-                                          "rod_midpoint_deflection": Tolerance(relative=0.008)}},
+                                          "rod_midpoint_deflection": Tolerance(relative=0.008)},
+        # measured 1.8e-2 rad, 1.3 % and 1.6 % of the peaks: the paper's element converges at about first
+        # order in the mesh on this very flexible beam (docs/accuracy.md)
+        "flexible-pendulum": {"angle": Tolerance(absolute=3.5e-2), "tip_x": Tolerance(relative=0.026),
+                              "tip_y": Tolerance(relative=0.031)}},
     line_style="-",
     continuum=True)
 

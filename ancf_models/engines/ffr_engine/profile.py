@@ -7,7 +7,7 @@ from __future__ import annotations
 
 from ...model.refine import refined
 from ...model.specification import mechanism_of
-from ...problems.cases import Tolerance
+from ...problems.cases import Outside, Tolerance
 from ..profile import (
     EngineProfile,
     StressIntegrator,
@@ -74,7 +74,10 @@ PROFILE = EngineProfile(
                      "tip_deflection": Tolerance(relative=0.017)},
         "slider-crank-eq45-slider-mass": {"crank_angle": Tolerance(absolute=1.2e-3),
                                           "slider_x": Tolerance(absolute=1.2e-4),
-                                          "rod_midpoint_deflection": Tolerance(relative=0.021)}},
+                                          "rod_midpoint_deflection": Tolerance(relative=0.021)},
+        # its linear modes leave their range and diverge at about 0.48 s (docs/accuracy.md)
+        "flexible-pendulum": Outside("a large deformation, outside the small-deformation range of its linear "
+                                     "modes (they diverge)")},
     mesh_options=_ffr_mesh_options,
     refine=_more_modes,
     line_style="-.",
