@@ -217,3 +217,20 @@ def test_a_shipped_converged_solution_is_recomputed_within_its_bars(name):
         assert limit.bar == pytest.approx(shipped.bars[output], rel=1e-3, abs=1e-12), output
         assert agreeing <= 1.25, (output, agreeing)
         assert report.exact_errors[output][limit.engine]["error_over_bar"] <= 1.0, (output, report.exact_errors[output])
+
+
+def test_the_benchmarks_page_gives_the_bars_of_every_shipped_solution():
+    """docs/benchmarks.md holds the table of how tight each shipped solution is, as bars_table makes it, so
+    that it cannot go stale; the table says no where a bar exceeds a tenth of the accuracy."""
+    from pathlib import Path
+
+    from ancf_models.accuracy.converged import names
+    from ancf_models.reports.converged import bars_table
+
+    table = bars_table([load(name) for name in names()])
+    assert table in (Path(__file__).parents[1] / "docs" / "benchmarks.md").read_text(), \
+        "docs/benchmarks.md lacks (or has a stale) table of bars: reports.converged.bars_table"
+    rows = {tuple(cells[:2]): cells for cells in ([c.strip() for c in line.strip("|").split("|")]
+                                                  for line in table.splitlines()[2:])}
+    assert rows[("slider-crank-eq46", "rod_midpoint_deflection")][-2:] == ["no", "no"]    # 0.9 % of its peak
+    assert rows[("pendulum", "angle")][-2:] == ["yes", "yes"]

@@ -39,3 +39,28 @@ def values_table(solution) -> str:
                  f"{solution.times[i]:g}", *(_with_bar(float(values[j]), float(bars[j])) for j in k)]
         lines.append("| " + " | ".join(cells) + " |")
     return "\n".join(lines)
+
+
+#: The accuracies a converged solution is asked to serve (fractions of the output's peak).  It serves one
+#: where its error bar is at most :data:`SERVING_SHARE` of it: a code's error at that accuracy is then
+#: measured to about a tenth, enough to say whether the code meets it.
+SERVED = (1e-2, 1e-3)
+#: The largest share of a served accuracy that the error bar may take.
+SERVING_SHARE = 0.1
+
+
+def bars_table(solutions) -> str:
+    """A Markdown table of the ``solutions`` (:class:`~ancf_models.accuracy.converged.Converged` s), one row
+    per output: its unit, peak magnitude, largest error bar (output units) and that bar over the peak,
+    and for each of :data:`SERVED` whether the bar is at most :data:`SERVING_SHARE` of it (the solution can
+    then score a code to that accuracy: ``yes``; else ``no``)."""
+    head = ["case", "output", "unit", "peak", "largest bar", "bar / peak",
+            *(f"serves {100 * x:g} %" for x in SERVED)]
+    lines = ["| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
+    for solution in solutions:
+        for name in solution.values:
+            peak, bar = solution.peak(name), float(np.max(solution.bars[name]))
+            cells = [solution.name, name, solution.units.get(name, ""), f"{peak:.4g}", f"{bar:.2g}",
+                     f"{bar / peak:.2g}", *("yes" if bar <= SERVING_SHARE * x * peak else "no" for x in SERVED)]
+            lines.append("| " + " | ".join(cells) + " |")
+    return "\n".join(lines)
