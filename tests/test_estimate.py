@@ -164,3 +164,20 @@ def test_the_estimate_is_honest_on_a_subset_of_the_table():
     found = verdict(pairs)
     assert found["pairs"] == 10 and found["resolved"] >= 8 and found["not_estimated"] == 0, found
     assert found["passed"] and all(1 / FACTOR <= p.ratio <= FACTOR for p in pairs if p.resolved), found
+
+
+def test_the_ffrs_estimate_includes_its_model_error():
+    """Refining the FFR's modes and step does not see what its linear modes leave out: its estimate also
+    runs the mechanism on the reference engine (its profile's model_check) and counts the difference.  On
+    the spin-up beam over 0-3 s the FFR's tip deflection is 1.28e-4 m from the converged solution; the
+    estimate says 1.36e-4 m, of which 1.31e-4 m is the model part (without it: 5.5e-6 m, 23 times low)."""
+    from ancf_models.accuracy.estimate import against_converged
+    from ancf_models.problems.kane import SpinUpBeam
+
+    assert engine_profile("ffr").model_check == "reference" and not engine_profile("exudyn").model_check
+    result = simulate(SpinUpBeam(), "ffr", t_end=3.0, estimate_error=True)
+    assert "reference engine for the model error" in result.errors["source"]
+    actual = against_converged(SpinUpBeam().mechanism(), result)["outputs"]["tip_deflection"]["error"]
+    estimated = result.errors["outputs"]["tip_deflection"]
+    assert actual / 3 <= estimated["error"] <= 3 * actual
+    assert estimated["model_part"] > 10 * (estimated["time_part"] + estimated["mesh_part"])

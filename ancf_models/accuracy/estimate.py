@@ -134,11 +134,14 @@ def _orders(name: str | None, engine: str, output: str) -> tuple:
     return ASSUMED_STEP_ORDER, ASSUMED_MESH_ORDER, False
 
 
-def estimate(mechanism: Mechanism, result, half_step, finer_mesh, cost: float, mesh_base=None) -> dict:
+def estimate(mechanism: Mechanism, result, half_step, finer_mesh, cost: float, mesh_base=None, model=None) -> dict:
     """The estimated errors of ``result`` from the same run at half the step (``half_step``, a
     Result) and on the refined mesh (``finer_mesh``), which cost ``cost`` s in all.  The mesh
     part is ``finer_mesh`` against ``mesh_base`` (default ``result``): a refined mesh run at
-    half the step is compared with ``half_step``."""
+    half the step is compared with ``half_step``.  ``model``: the same run on the engine of the
+    formulation ``result``'s engine approximates (its profile's ``model_check``), or None; its
+    difference from ``result`` is the model part, added whole (no refinement of the engine's own
+    shrinks it; it also holds the other engine's discretisation error, so it errs high)."""
     name = case_of(mechanism)
     base = result if mesh_base is None else mesh_base
     static = isinstance(result.run.get("settings"), StaticSettings)
@@ -150,16 +153,20 @@ def estimate(mechanism: Mechanism, result, half_step, finer_mesh, cost: float, m
         p, q, observed = _orders(name, result.engine, output)
         time_part = d_time * 2.0 ** p / (2.0 ** p - 1.0)
         mesh_part = d_mesh * 2.0 ** q / (2.0 ** q - 1.0)
-        total = time_part + mesh_part
+        model_part = np.zeros_like(u) if model is None else np.abs(np.asarray(model[output], dtype=float) - u)
+        total = time_part + mesh_part + model_part
         peak = float(np.abs(u).max())
         out[output] = {"error": float(total.max()), "relative": float(total.max() / peak) if peak else float("inf"),
                        "time_part": float(time_part.max()), "mesh_part": float(mesh_part.max()),
                        "step_order": p, "mesh_order": q, "orders": "observed" if observed else "assumed"}
+        if model is not None:
+            out[output]["model_part"] = float(model_part.max())
     repeated = _HALVED[static]
     how = ("on a refined mesh" if mesh_base is None else
            f"on a refined mesh {repeated} (at the run's {'load steps' if static else 'step'} it failed)")
+    against = "" if model is None else f", and on the {model.engine} engine for the model error"
     run = "load path" if static else "run"
-    return {"source": f"estimated (the {run} repeated {repeated} and {how})", "outputs": out, "cost": cost}
+    return {"source": f"estimated (the {run} repeated {repeated} and {how}{against})", "outputs": out, "cost": cost}
 
 
 def _at(result, output: str, count: int) -> np.ndarray:
@@ -184,8 +191,8 @@ def not_estimated(cause: str, cost: float) -> dict:
     return {"source": f"not estimated: {cause}", "outputs": {}, "cost": cost, "unavailable": cause}
 
 
-def _run_all(jobs, engine: str, run) -> list:
-    """``run(mechanism, engine, settings, outputs)`` of every job ``(mechanism, settings, outputs)``:
+def _run_all(jobs, run) -> list:
+    """``run(mechanism, engine, settings, outputs)`` of every job ``(mechanism, engine, settings, outputs)``:
     each its Result or the SimulationError or BadInput it raised (a refined run the engine refuses: the
     run itself was accepted, so the estimate's, not the user's); in a process pool of one worker per job when
     this is the main process (a sweep's worker runs them one after the other).  SIGINT and SIGTERM
@@ -197,11 +204,11 @@ def _run_all(jobs, engine: str, run) -> list:
             return error
 
     if multiprocessing.parent_process() is not None or len(jobs) == 1:
-        return [outcome(lambda: run(mech, engine, settings, outputs)) for mech, settings, outputs in jobs]
+        return [outcome(lambda: run(*job)) for job in jobs]
     with interrupts.recorded():
         pool = local_pool(len(jobs), Running(len(jobs)))
         try:
-            futures = [pool.submit(run, mech, engine, settings, outputs) for mech, settings, outputs in jobs]
+            futures = [pool.submit(run, *job) for job in jobs]
             pending = set(futures)
             while pending:
                 _, pending = wait(pending, timeout=0.2, return_when=FIRST_COMPLETED)
@@ -219,30 +226,37 @@ def with_estimate(mechanism: Mechanism, result, settings: RunSettings | StaticSe
     """``result`` with its estimated errors (:func:`estimate`): the plain run ``run``
     (:func:`ancf_models.engines.simulation.run`, or :func:`~ancf_models.engines.simulation.run_static`
     for a static solve's load path with StaticSettings; another with their signature in a test)
-    repeated at half the step (a load path: with twice the load steps, :func:`halved`) and on the
-    engine's finer discretisation (its profile's ``refine``), the two in parallel.  Where the finer
+    repeated at half the step (a load path: with twice the load steps, :func:`halved`), on the
+    engine's finer discretisation (its profile's ``refine``) and, for an engine whose profile names a
+    ``model_check``, on that engine (its model error), all in parallel.  Where the finer
     discretisation fails at the run's step (a fine mesh's high modes after a jump of a load), it is
     run at half the step and compared with the half-step run; where that fails too, or the half-step
-    run fails, or the engine refuses the finer discretisation or the run at half the step (BadInput
+    run or the model check fails, or the engine refuses the finer discretisation or the run at half the step (BadInput
     of its own checks: the run itself was accepted), the errors say so (:func:`not_estimated`) and the
     result is otherwise unchanged: an estimate never costs the run."""
     start = time.perf_counter()
+    profile = engine_profile(result.engine)
     try:
-        fine, options = engine_profile(result.engine).refine(mechanism, settings.options)
+        fine, options = profile.refine(mechanism, settings.options)
     except BadInput as error:
         return dataclasses.replace(result, errors=not_estimated(
             f"the finer discretisation cannot be made ({error})", time.perf_counter() - start))
     half_step = halved(settings)
-    half, finer = _run_all([(mechanism, half_step, outputs),
-                            (fine, dataclasses.replace(settings, options=options), outputs)], result.engine, run)
+    jobs = [(mechanism, result.engine, half_step, outputs),
+            (fine, result.engine, dataclasses.replace(settings, options=options), outputs)]
+    if profile.model_check:   # the nonlinear formulation, at its own default options
+        jobs.append((mechanism, profile.model_check, dataclasses.replace(settings, options={}), outputs))
+    half, finer, *checked = _run_all(jobs, run)
+    model = checked[0] if checked and not isinstance(checked[0], Exception) else None
     base = None
     if isinstance(finer, SimulationError) and not isinstance(half, Exception):
-        base, (finer,) = half, _run_all([(fine, dataclasses.replace(half_step, options=options), outputs)],
-                                        result.engine, run)
+        base, (finer,) = half, _run_all([(fine, result.engine, dataclasses.replace(half_step, options=options),
+                                          outputs)], run)
     cost = time.perf_counter() - start
     failed = [f"the run {what} {'was refused' if isinstance(error, BadInput) else 'failed'} ({error})"
-              for what, error in ((_HALVED[isinstance(settings, StaticSettings)], half), ("on the refined mesh", finer))
+              for what, error in ((_HALVED[isinstance(settings, StaticSettings)], half), ("on the refined mesh", finer),
+                                  *((f"on the {profile.model_check} engine", c) for c in checked))
               if isinstance(error, Exception)]
     errors = (not_estimated("; ".join(failed), cost) if failed else
-              estimate(mechanism, result, half, finer, cost, mesh_base=base))
+              estimate(mechanism, result, half, finer, cost, mesh_base=base, model=model))
     return dataclasses.replace(result, errors=errors)

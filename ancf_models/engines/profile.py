@@ -177,7 +177,11 @@ class EngineProfile(Value):
     figures; notes: what its benchmark numbers are measured against, added to the report's notes;
     display_name: how reports name it in prose ("Exudyn solver settings"; empty: its registered name);
     continuum: whether its limit in step and mesh is the continuum's (the extensible
-    Euler-Bernoulli beam), so that ``converge`` extrapolates it (False for a modal engine).
+    Euler-Bernoulli beam), so that ``converge`` extrapolates it (False for a modal engine);
+    model_check: for an engine whose formulation approximates the continuum (not only discretises it),
+    the registered engine of the nonlinear formulation it approximates: an error estimate runs the same
+    mechanism there at the same step and counts the difference as the engine's model error, which no
+    refinement of its own shows (the FFR's: the reference engine); empty: none.
 
     Its discretisation, which is the engine's business (the mechanism says only how many
     elements each beam has; an engine may discretise further by its own options, e.g. the FFR's
@@ -207,6 +211,7 @@ class EngineProfile(Value):
     notes: tuple = ()
     display_name: str = ""
     continuum: bool = False
+    model_check: str = ""
     refine: Callable[..., tuple] = more_elements
 
     def __post_init__(self):

@@ -80,6 +80,7 @@ PROFILE = EngineProfile(
                                      "modes (they diverge)")},
     mesh_options=_ffr_mesh_options,
     refine=_more_modes,
+    model_check="reference",   # its linear modes approximate the nonlinear beam the ANCF engines discretise
     line_style="-.",
     notes=("ffr GA stiffening=none (the paper's linear FFR) is measured against the FFR reference of the "
            "default options (geometric stiffening), as Exudyn's option variants against Exudyn's: its error "
