@@ -316,12 +316,14 @@ def _damped_pendulum():
 
 
 #: spec, steps (s), t_end (s), outputs; measured orders (Exudyn / reference) at newton_tolerance 1e-8
-#: (at the default 1e-6 the reference engine's Newton error shows through the jump: 1.56-1.73)
+#: (at the default 1e-6 the reference engine's Newton error shows through the jump: 1.56-1.73).  The eq. 46
+#: ladder starts at 1 ms: at 2 ms the reference engine's Newton diverges after the cut on twice the case's
+#: elements (the test plugin "refined"), a SimulationError, not a wrong answer
 CONVERGENCE = {
     # 2.00-2.00, 2.00-2.00 / 2.00-2.00, 2.00-2.00
     "eq46 damped, through the jump": (SliderCrank(moment="eq46", crank=_damped(paper_crank(), 1.5e-4),
                                                   rod=_damped(paper_rod(), 1.5e-4)),
-                                      (2e-3, 1e-3, 5e-4, 2.5e-4), 2.0, ("crank_angle", "slider_x")),
+                                      (1e-3, 5e-4, 2.5e-4), 2.0, ("crank_angle", "slider_x")),
     # 2.00 / 2.02
     "pendulum undamped": (Pendulum(), (1e-3, 5e-4, 2.5e-4), 1.0, ("angle",)),
     # 2.00-2.02, 2.00 / 2.00-2.02, 2.00

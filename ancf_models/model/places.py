@@ -33,7 +33,8 @@ def check_resolution(mechanism) -> None:
     places = [(f"beams.{p.name}.start", p.start, p.reference_nodes()[[0, -1], :2]) for p in mechanism.beams]
     places += [(f"bodies.{b.name}.position", b.position, np.asarray([b.position])) for b in mechanism.bodies]
     for name, given, points in places:
-        spacing = float(np.spacing(np.abs(points).max()))
+        with np.errstate(over="ignore"):   # at the largest doubles the spacing is inf: far too far
+            spacing = float(np.spacing(np.abs(points).max()))
         if spacing > limit:
             raise BadInput(f"{name}: {checks.shown(tuple(given))} m lies so far from the origin that doubles "
                            f"there are {spacing:.2g} m apart, more than {POSITION_RESOLUTION:g} of the shortest "
