@@ -137,7 +137,7 @@ class ExudynEngine(Engine):
         sensors = {**{("q", ref): s for ref, s in model.sensors.items()},
                    **{("v", ref): s for ref, s in model.velocity_sensors.items()}}
         rows: dict[tuple, list] = {key: [] for key in sensors}
-        times, steps, newton, solve_time = [], 0, 0, 0.0
+        times, steps, newton, jacobians, solve_time = [], 0, 0, 0, 0.0
         for k, (t0, t1) in enumerate(pieces):
             if k:
                 _restart_from_current(mbs)
@@ -161,6 +161,7 @@ class ExudynEngine(Engine):
                                       f"instead of {n_steps} to {t1:g}")
             steps += taken
             newton += it.newtonStepsCount
+            jacobians += it.newtonJacobiCount
             for key, sensor in sensors.items():
                 data = np.array(mbs.GetSensorStoredData(sensor))
                 rows[key].append(data[1:] if k else data)
@@ -177,7 +178,7 @@ class ExudynEngine(Engine):
             pick = _match(all_times, sample_times, settings.step)
             for ref in model.sensors:
                 coordinates[ref] = model.absolute(ref, np.concatenate(rows["q", ref])[pick])
-        info = {"segments": len(pieces), "solver": options["solver"]}
+        info = {"segments": len(pieces), "solver": options["solver"], "jacobians": jacobians}
         rates = ({ref: model.rates(ref, coordinates[ref], np.concatenate(rows["v", ref])[pick])
                   for ref in model.sensors} if velocities else None)
         if explicit:
