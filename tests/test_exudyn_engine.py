@@ -13,6 +13,7 @@ import pytest
 from ancf_models import Pendulum, SimulationError, SliderCrank, simulate, solve_static
 from ancf_models.accuracy import metrics
 from ancf_models.engines import get_engine
+from ancf_models.engines.exudyn_engine import options as exudyn_options
 from ancf_models.engines.exudyn_engine import run as exudyn_run
 from ancf_models.engines.exudyn_engine.build import build
 from ancf_models.engines.exudyn_engine.run import _quiet
@@ -26,6 +27,9 @@ STIFF = Pendulum(youngs_modulus=1e13)
 FORCE = {"newton_residual": "force", "jacobian_update": "contraction"}
 #: Exudyn's own Newton settings (absolute tolerance 1e-10 N): Newton stalls on very stiff beams.
 EXUDYN_OWN = {**FORCE, "newton_absolute_tolerance": 1e-10}
+#: The increment criterion with the Jacobian at every step (the engine's default before "auto", and
+#: what "auto" picks on stiff beams).
+INCREMENT_STEP = {"newton_residual": "increment", "jacobian_update": "step"}
 
 
 # ---------------------------------------------------------------- what the build contains
@@ -119,6 +123,40 @@ def test_scaled_absolute_tolerance_is_the_remedy():
     # The same run with the residual's absolute tolerance scaled to E a runs to the end.
     result = simulate(STIFF, t_end=0.05, step=2.5e-4, newton_tolerance=1e-8, options=FORCE)
     assert result.steps == 200 and result.times[-1] == pytest.approx(0.05)
+
+
+def test_auto_newton_criterion_is_exudyns_own_on_the_papers_pendulum_and_as_cheap():
+    # docs/limits.md, "Newton's criterion": on the paper's pendulum (1 s, h = 1e-3 s) "auto" is Exudyn's own
+    # criterion, measured 5.8 Newton iterations and 0.25 Jacobian evaluations per step; the increment
+    # criterion with the Jacobian at every step (the default before) took 3.1 and 1.
+    result = simulate(Pendulum())
+    assert result.info["newton_criterion"] == ("force", "contraction")
+    assert result.info["jacobians"] <= 0.5 * result.steps              # about twice the measured
+    assert result.newton_iterations <= 12 * result.steps
+    before = simulate(Pendulum(), t_end=0.1, options=INCREMENT_STEP)
+    assert before.info["newton_criterion"] == ("increment", "step") and before.info["jacobians"] == before.steps
+
+
+def test_auto_newton_criterion_on_a_very_stiff_beam_is_the_increment_with_a_jacobian_every_step():
+    result = simulate(STIFF, t_end=0.02)
+    assert result.info["newton_criterion"] == ("increment", "step")
+    assert result.info["jacobians"] >= result.steps
+    # either half may be set alone; the other stays chosen by the stiffness
+    assert simulate(STIFF, t_end=0.02, options={"jacobian_update": "contraction"}).info["newton_criterion"] == (
+        "increment", "contraction")
+
+
+def test_axial_frequency_decides_the_auto_criterion():
+    # sqrt(E / rho) / l: the paper's pendulum 1e9 N/m^2, 5540 kg/m^3, 0.04 m elements
+    pendulum = Pendulum().mechanism()
+    assert exudyn_options.axial_frequency(pendulum) == pytest.approx((1e9 / 5540.0) ** 0.5 / 0.04)
+    assert exudyn_options.axial_frequency(SliderCrank().mechanism()) == pytest.approx((1e9 / 2770.0) ** 0.5 / (0.152 / 3))
+    auto = exudyn_options.engine_options({})
+    assert exudyn_options.newton_criterion(pendulum, auto) == ("force", "contraction")
+    stiffer = Pendulum(youngs_modulus=1e10).mechanism()          # 3.4e4 rad/s, above the bound
+    assert exudyn_options.axial_frequency(stiffer) > exudyn_options.AUTO_FORCE_FREQUENCY
+    assert exudyn_options.newton_criterion(stiffer, auto) == ("increment", "step")
+    assert exudyn_options.newton_criterion(pendulum, exudyn_options.engine_options(INCREMENT_STEP)) == ("increment", "step")
 
 
 # ---------------------------------------------------------------- what Exudyn would not report

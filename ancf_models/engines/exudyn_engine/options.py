@@ -12,9 +12,9 @@
   of order (joint force / stiffness) and the step is limited by the stiffest mode.
 - ``penalty_stiffness`` (N/m, explicit solvers only, default None: the largest
   element axial stiffness ``E a / l`` of the mechanism).
-- ``newton_residual`` ("increment", default, or "force"; dynamic runs),
-  ``jacobian_update`` ("step", default, or "contraction"; dynamic runs with modified Newton) and
-  ``newton_absolute_tolerance`` (default None), the Newton criterion (docs/limits.md, "Newton's
+- ``newton_residual`` ("auto", default, "increment" or "force"; dynamic runs),
+  ``jacobian_update`` ("auto", default, "step" or "contraction"; dynamic runs with modified Newton)
+  and ``newton_absolute_tolerance`` (default None), the Newton criterion (docs/limits.md, "Newton's
   criterion").  With "increment" (Exudyn's ``newton.residualMode`` 1) Newton converges when the
   norm of its increment (accelerations, m/s^2 and 1/s^2) has dropped by the relative Newton
   tolerance from the step's first increment, or is below the absolute tolerance (default 1e-10).
@@ -25,8 +25,11 @@
   motion.  ``jacobian_update`` "step" evaluates the Jacobian afresh at the start of every step
   (Exudyn's ``modifiedNewtonJacUpdatePerStep``); "contraction" keeps it across steps until Newton
   contracts too slowly (Exudyn's own), which on very stiff beams lets a stale Jacobian's slow
-  contraction pass for convergence.  docs/limits.md gives the stiffnesses over which the
-  defaults were measured to be right or to fail loudly.
+  contraction pass for convergence.  "auto" chooses from the mechanism's axial stiffness
+  (:func:`newton_criterion`): Exudyn's own "force" with "contraction" (the cheaper) where the
+  largest axial element frequency :func:`axial_frequency` is at most :data:`AUTO_FORCE_FREQUENCY`,
+  else "increment" with "step".  docs/limits.md gives the stiffnesses over which the defaults
+  were measured to be right or to fail loudly.
 """
 from __future__ import annotations
 
@@ -37,7 +40,7 @@ from ...model.mechanism import Mechanism
 NAME = "exudyn"
 _OPTIONS = {"reduced_integration": 0, "linear_solver": "sparse", "modified_newton": True,
             "solver": "generalized-alpha", "penalty_stiffness": None, "newton_absolute_tolerance": None,
-            "newton_residual": "increment", "jacobian_update": "step"}
+            "newton_residual": "auto", "jacobian_update": "auto"}
 #: Exudyn's fixed-step explicit solvers accepted by the ``solver`` option.
 EXPLICIT_SOLVERS = ("RK44", "RK67", "RK33", "ExplicitMidpoint", "ExplicitEuler")
 
@@ -51,8 +54,8 @@ def engine_options(options: dict) -> dict:
     checks.one_of("linear_solver", merged["linear_solver"], ("sparse", "dense"))
     checks.one_of("modified_newton", merged["modified_newton"], (False, True))
     checks.one_of("solver", merged["solver"], ("generalized-alpha",) + EXPLICIT_SOLVERS)
-    checks.one_of("newton_residual", merged["newton_residual"], ("increment", "force"))
-    checks.one_of("jacobian_update", merged["jacobian_update"], ("step", "contraction"))
+    checks.one_of("newton_residual", merged["newton_residual"], ("auto", "increment", "force"))
+    checks.one_of("jacobian_update", merged["jacobian_update"], ("auto", "step", "contraction"))
     for name in ("penalty_stiffness", "newton_absolute_tolerance"):
         if merged[name] is not None:
             merged[name] = checks.positive(name, merged[name])
@@ -75,3 +78,31 @@ def round_off_tolerance(mechanism: Mechanism) -> float:
 def default_penalty_stiffness(mechanism: Mechanism) -> float:
     """The largest element axial stiffness ``E a / l`` (N/m) of ``mechanism``."""
     return max(b.beam.axial_stiffness / b.beam.element_length for b in mechanism.beams)
+
+
+#: The largest axial element frequency (rad/s, :func:`axial_frequency`) at which the "auto" Newton
+#: criterion is Exudyn's own ("force" residual, Jacobian kept across steps); above it the increment
+#: criterion with the Jacobian at every step (docs/limits.md, "Newton's criterion").
+AUTO_FORCE_FREQUENCY = 3e4
+
+
+def axial_frequency(mechanism: Mechanism) -> float:
+    """The largest axial element frequency ``sqrt(E / rho) / l`` (rad/s) over the beams of
+    ``mechanism`` (``l`` the element length, m): the axial wave's speed over an element's length.
+    0 for a mechanism without beams."""
+    return max(((b.beam.youngs_modulus / b.beam.density) ** 0.5 / b.beam.element_length
+                for b in mechanism.beams), default=0.0)
+
+
+def newton_criterion(mechanism: Mechanism, options: dict) -> tuple:
+    """``(newton_residual, jacobian_update)`` of a dynamic run of ``mechanism`` with the checked
+    engine ``options``, "auto" resolved: "force" and "contraction" where :func:`axial_frequency`
+    is at most :data:`AUTO_FORCE_FREQUENCY`, else "increment" and "step"."""
+    soft = axial_frequency(mechanism) <= AUTO_FORCE_FREQUENCY
+    residual = options["newton_residual"]
+    update = options["jacobian_update"]
+    if residual == "auto":
+        residual = "force" if soft else "increment"
+    if update == "auto":
+        update = "contraction" if soft else "step"
+    return residual, update

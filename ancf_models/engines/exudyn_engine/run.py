@@ -25,7 +25,14 @@ from ...settings import StaticSettings
 from ..base import Engine, EngineModes, EngineRun
 from .build import build, set_constant_loads, set_piece
 from .energy import cable_strain_energy
-from .options import EXUDYN_ABSOLUTE_TOLERANCE, NAME, default_penalty_stiffness, engine_options, round_off_tolerance
+from .options import (
+    EXUDYN_ABSOLUTE_TOLERANCE,
+    NAME,
+    default_penalty_stiffness,
+    engine_options,
+    newton_criterion,
+    round_off_tolerance,
+)
 from .profile import PROFILE
 
 
@@ -49,16 +56,17 @@ def dynamic_settings(mechanism: Mechanism, settings, options: dict) -> "exu.Simu
     """Exudyn's simulation settings for a dynamic run of ``mechanism`` as the engine makes them:
     nothing switched on that the run does not need, no adaptive step (a shrunken step would be
     silent), the spectral radius and Newton tolerances of ``settings`` (a RunSettings) and
-    ``options`` (checked engine options), the absolute tolerance scaled to the round-off of the
-    elastic forces.  Times and the number of steps are set per segment by the caller."""
+    ``options`` (checked engine options; the Newton criterion :func:`.options.newton_criterion`), the
+    absolute tolerance of the "force" criterion scaled to the round-off of the elastic forces.  Times and the number of steps are set per segment by the caller."""
     ss = _solver_settings(options)
     ti = ss.timeIntegration
     ti.adaptiveStep = False
     ti.generalizedAlpha.spectralRadius = settings.spectral_radius
     ti.newton.relativeTolerance = settings.newton_tolerance
     ti.newton.useModifiedNewton = options["modified_newton"]
-    ti.newton.modifiedNewtonJacUpdatePerStep = options["jacobian_update"] == "step"
-    increment = options["newton_residual"] == "increment"
+    residual, update = newton_criterion(mechanism, options)
+    ti.newton.modifiedNewtonJacUpdatePerStep = update == "step"
+    increment = residual == "increment"
     ti.newton.residualMode = 1 if increment else 0
     ti.newton.absoluteTolerance = options["newton_absolute_tolerance"] or (
         EXUDYN_ABSOLUTE_TOLERANCE if increment else max(EXUDYN_ABSOLUTE_TOLERANCE, round_off_tolerance(mechanism)))
@@ -115,7 +123,9 @@ class ExudynEngine(Engine):
 
         With ``velocities``, :attr:`~ancf_models.engines.base.EngineRun.velocities` maps each of ``nodes`` to its
         velocities ``[vx, vy, vx', vy']`` (m/s, 1/s) per sample, shape (len(times), 4) (a body to the rate of
-        its frame).
+        its frame).  :attr:`~ancf_models.engines.base.EngineRun.info` holds ``jacobians`` (Jacobian
+        evaluations in total) and, under generalized-alpha, ``newton_criterion``
+        (:func:`.options.newton_criterion`).
         """
         options = engine_options(settings.options)
         settings.check_jumps(mechanism.jump_times())
@@ -179,6 +189,8 @@ class ExudynEngine(Engine):
             for ref in model.sensors:
                 coordinates[ref] = model.absolute(ref, np.concatenate(rows["q", ref])[pick])
         info = {"segments": len(pieces), "solver": options["solver"], "jacobians": jacobians}
+        if not explicit:
+            info["newton_criterion"] = newton_criterion(mechanism, options)
         rates = ({ref: model.rates(ref, coordinates[ref], np.concatenate(rows["v", ref])[pick])
                   for ref in model.sensors} if velocities else None)
         if explicit:
