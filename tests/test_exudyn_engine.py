@@ -150,13 +150,15 @@ def test_axial_frequency_decides_the_auto_criterion():
     # sqrt(E / rho) / l: the paper's pendulum 1e9 N/m^2, 5540 kg/m^3, 0.04 m elements
     pendulum = Pendulum().mechanism()
     assert exudyn_options.axial_frequency(pendulum) == pytest.approx((1e9 / 5540.0) ** 0.5 / 0.04)
-    assert exudyn_options.axial_frequency(SliderCrank().mechanism()) == pytest.approx((1e9 / 2770.0) ** 0.5 / (0.152 / 3))
+    crank = (1e9 / 2770.0) ** 0.5 / (0.152 / 3)                  # the slider-crank's crank, stiffer than its rod
+    assert exudyn_options.axial_frequency(SliderCrank().mechanism()) == pytest.approx(crank)
     auto = exudyn_options.engine_options({})
     assert exudyn_options.newton_criterion(pendulum, auto) == ("force", "contraction")
     stiffer = Pendulum(youngs_modulus=1e10).mechanism()          # 3.4e4 rad/s, above the bound
     assert exudyn_options.axial_frequency(stiffer) > exudyn_options.AUTO_FORCE_FREQUENCY
     assert exudyn_options.newton_criterion(stiffer, auto) == ("increment", "step")
-    assert exudyn_options.newton_criterion(pendulum, exudyn_options.engine_options(INCREMENT_STEP)) == ("increment", "step")
+    chosen = exudyn_options.engine_options(INCREMENT_STEP)
+    assert exudyn_options.newton_criterion(pendulum, chosen) == ("increment", "step")
 
 
 # ---------------------------------------------------------------- what Exudyn would not report

@@ -57,7 +57,8 @@ def dynamic_settings(mechanism: Mechanism, settings, options: dict) -> "exu.Simu
     nothing switched on that the run does not need, no adaptive step (a shrunken step would be
     silent), the spectral radius and Newton tolerances of ``settings`` (a RunSettings) and
     ``options`` (checked engine options; the Newton criterion :func:`.options.newton_criterion`), the
-    absolute tolerance of the "force" criterion scaled to the round-off of the elastic forces.  Times and the number of steps are set per segment by the caller."""
+    absolute tolerance of the "force" criterion scaled to the round-off of the elastic forces.  Times
+    and the number of steps are set per segment by the caller."""
     ss = _solver_settings(options)
     ti = ss.timeIntegration
     ti.adaptiveStep = False
