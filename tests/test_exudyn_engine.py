@@ -153,12 +153,15 @@ def test_axial_frequency_decides_the_auto_criterion():
     crank = (1e9 / 2770.0) ** 0.5 / (0.152 / 3)                  # the slider-crank's crank, stiffer than its rod
     assert exudyn_options.axial_frequency(SliderCrank().mechanism()) == pytest.approx(crank)
     auto = exudyn_options.engine_options({})
-    assert exudyn_options.newton_criterion(pendulum, auto) == ("force", "contraction")
+    for step in (5e-4, 1e-3, 2e-3):                                 # omega h 5.3, 10.6, 21
+        assert exudyn_options.newton_criterion(pendulum, step, auto) == ("force", "contraction")
+    for step in (2.5e-4, 1e-2):                                     # omega h 2.7 (the step's error is small), 106
+        assert exudyn_options.newton_criterion(pendulum, step, auto) == ("increment", "step")
     stiffer = Pendulum(youngs_modulus=1e10).mechanism()          # 3.4e4 rad/s, above the bound
     assert exudyn_options.axial_frequency(stiffer) > exudyn_options.AUTO_FORCE_FREQUENCY
-    assert exudyn_options.newton_criterion(stiffer, auto) == ("increment", "step")
+    assert exudyn_options.newton_criterion(stiffer, 2.5e-4, auto) == ("increment", "step")
     chosen = exudyn_options.engine_options(INCREMENT_STEP)
-    assert exudyn_options.newton_criterion(pendulum, chosen) == ("increment", "step")
+    assert exudyn_options.newton_criterion(pendulum, 1e-3, chosen) == ("increment", "step")
 
 
 # ---------------------------------------------------------------- what Exudyn would not report

@@ -26,10 +26,11 @@
   (Exudyn's ``modifiedNewtonJacUpdatePerStep``); "contraction" keeps it across steps until Newton
   contracts too slowly (Exudyn's own), which on very stiff beams lets a stale Jacobian's slow
   contraction pass for convergence.  "auto" chooses from the mechanism's axial stiffness
-  (:func:`newton_criterion`): Exudyn's own "force" with "contraction" (the cheaper) where the
-  largest axial element frequency :func:`axial_frequency` is at most :data:`AUTO_FORCE_FREQUENCY`,
-  else "increment" with "step".  docs/limits.md gives the stiffnesses over which the defaults
-  were measured to be right or to fail loudly.
+  and the step (:func:`newton_criterion`): Exudyn's own "force" with "contraction" (the cheaper)
+  where the largest axial element frequency :func:`axial_frequency` is at most
+  :data:`AUTO_FORCE_FREQUENCY` and that frequency times the step lies in
+  :data:`AUTO_FORCE_STEP_ANGLE`, else "increment" with "step".  docs/limits.md gives the
+  stiffnesses and steps over which the defaults were measured to be right or to fail loudly.
 """
 from __future__ import annotations
 
@@ -81,9 +82,14 @@ def default_penalty_stiffness(mechanism: Mechanism) -> float:
 
 
 #: The largest axial element frequency (rad/s, :func:`axial_frequency`) at which the "auto" Newton
-#: criterion is Exudyn's own ("force" residual, Jacobian kept across steps); above it the increment
-#: criterion with the Jacobian at every step (docs/limits.md, "Newton's criterion").
+#: criterion may be Exudyn's own ("force" residual, Jacobian kept across steps): on stiffer beams its
+#: relative residual passes wrong motions (docs/limits.md, "Newton's criterion").
 AUTO_FORCE_FREQUENCY = 3e4
+#: The range of the axial element frequency times the step, ``omega h`` (rad), in which "auto" is
+#: Exudyn's own criterion: below it the step's error falls under that criterion's Newton error, above
+#: it the Jacobian kept across steps is evaluated again so often that the Jacobian at every step costs
+#: less (docs/limits.md, "Newton's criterion").
+AUTO_FORCE_STEP_ANGLE = (5.0, 25.0)
 
 
 def axial_frequency(mechanism: Mechanism) -> float:
@@ -94,11 +100,14 @@ def axial_frequency(mechanism: Mechanism) -> float:
                 for b in mechanism.beams), default=0.0)
 
 
-def newton_criterion(mechanism: Mechanism, options: dict) -> tuple:
-    """``(newton_residual, jacobian_update)`` of a dynamic run of ``mechanism`` with the checked
-    engine ``options``, "auto" resolved: "force" and "contraction" where :func:`axial_frequency`
-    is at most :data:`AUTO_FORCE_FREQUENCY`, else "increment" and "step"."""
-    soft = axial_frequency(mechanism) <= AUTO_FORCE_FREQUENCY
+def newton_criterion(mechanism: Mechanism, step: float, options: dict) -> tuple:
+    """``(newton_residual, jacobian_update)`` of a dynamic run of ``mechanism`` at ``step`` (s) with
+    the checked engine ``options``, "auto" resolved: "force" and "contraction" where the axial element
+    frequency ``omega`` (:func:`axial_frequency`, rad/s) is at most :data:`AUTO_FORCE_FREQUENCY` and
+    ``omega * step`` lies in :data:`AUTO_FORCE_STEP_ANGLE`, else "increment" and "step"."""
+    omega = axial_frequency(mechanism)
+    low, high = AUTO_FORCE_STEP_ANGLE
+    soft = omega <= AUTO_FORCE_FREQUENCY and low <= omega * step <= high
     residual = options["newton_residual"]
     update = options["jacobian_update"]
     if residual == "auto":

@@ -65,7 +65,7 @@ def dynamic_settings(mechanism: Mechanism, settings, options: dict) -> "exu.Simu
     ti.generalizedAlpha.spectralRadius = settings.spectral_radius
     ti.newton.relativeTolerance = settings.newton_tolerance
     ti.newton.useModifiedNewton = options["modified_newton"]
-    residual, update = newton_criterion(mechanism, options)
+    residual, update = newton_criterion(mechanism, settings.step, options)
     ti.newton.modifiedNewtonJacUpdatePerStep = update == "step"
     increment = residual == "increment"
     ti.newton.residualMode = 1 if increment else 0
@@ -191,7 +191,7 @@ class ExudynEngine(Engine):
                 coordinates[ref] = model.absolute(ref, np.concatenate(rows["q", ref])[pick])
         info = {"segments": len(pieces), "solver": options["solver"], "jacobians": jacobians}
         if not explicit:
-            info["newton_criterion"] = newton_criterion(mechanism, options)
+            info["newton_criterion"] = newton_criterion(mechanism, settings.step, options)
         rates = ({ref: model.rates(ref, coordinates[ref], np.concatenate(rows["v", ref])[pick])
                   for ref in model.sensors} if velocities else None)
         if explicit:
