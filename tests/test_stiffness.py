@@ -71,6 +71,23 @@ def test_exudyn_at_1e14_follows_the_rigid_limit(model):
     assert _rigid_difference(spec, result, output) < {"pendulum": 4e-5, "four-bar": 1e-5}[model]
 
 
+@pytest.mark.parametrize("model, e", [("four-bar", 5.8e9), ("slider-crank", 2e9)])
+def test_exudyn_auto_criterion_is_right_where_it_is_exudyns_own(model, e):
+    # At h = 5e-4 s, near the largest axial element frequency at which "auto" is Exudyn's own
+    # criterion (the four-bar 2.9e4 rad/s, the slider-crank's rod 2.2e4, of 3e4): its Newton error
+    # (against the increment criterion converged to 1e-10) measured 2.6e-6 and 1.9e-6 rad, the
+    # step's error (against h/4) 7.6e-4 and 1.6e-4 rad.
+    make, output, _ = MODELS[model]
+    spec = make(e)
+    default = simulate(spec, step=5e-4, sample=1e-2)
+    assert default.info["newton_criterion"] == ("force", "contraction")
+    tight = simulate(spec, step=5e-4, sample=1e-2, newton_tolerance=1e-10,
+                     options={"newton_residual": "increment", "jacobian_update": "step"})
+    fine = simulate(spec, step=1.25e-4, sample=1e-2)
+    newton = np.abs(default[output] - tight[output]).max()
+    assert newton < 1e-5 and newton < 0.1 * np.abs(default[output] - fine[output]).max()
+
+
 def test_reference_newton_error_is_far_below_the_step_error_on_a_very_stiff_beam():
     # Pendulum at E = 1e15 over 0.5 s: the default against Newton converged to 1e-10.  The
     # former criterion (relative to the step's change of the coordinates) left 4.4e-5 rad,
