@@ -27,8 +27,11 @@ _EXUDYN_STEPS = (2e-3, 1e-3, 5e-4, 2.5e-4, 1.25e-4, 6.25e-5)
 #: Exudyn option values other than the engine's defaults, each a family of its own.
 _EXUDYN_VARIANTS = (("modified_newton", False), ("linear_solver", "dense"), ("reduced_integration", 1),
                     ("reduced_integration", 2))
-#: The criterion the engine had before the increment criterion with the Jacobian at every step became its
-#: default (docs/limits.md, "Newton's criterion"), and Exudyn's own absolute tolerance with it.
+#: Exudyn's own criterion (the engine's default before the increment criterion with the Jacobian at every
+#: step; now what the default "auto" picks on soft beams at moderate steps, docs/limits.md, "Newton's
+#: criterion"), and Exudyn's own absolute tolerance with it.  On the very stiff beams of ``stiff_settings``
+#: (E >= 1e12 N/m^2) "auto" is always the increment criterion with the Jacobian at every step, so the
+#: rows with no options are that criterion.
 _FORCE = {"newton_residual": "force", "jacobian_update": "contraction"}
 _EXUDYN_OWN = {**_FORCE, "newton_absolute_tolerance": 1e-10}
 _INCREMENT = {"newton_residual": "increment", "jacobian_update": "contraction"}
