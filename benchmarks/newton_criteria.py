@@ -19,6 +19,7 @@ CASES = {"pendulum": (Pendulum(), "angle"), "slider-crank eq45": (SliderCrank(mo
          "slider-crank eq46": (SliderCrank(moment="eq46"), "crank_angle")}
 INCREMENT_STEP = {"newton_residual": "increment", "jacobian_update": "step"}
 SETTINGS = {"increment, Jacobian every step (default before)": INCREMENT_STEP,
+            "increment, Jacobian kept": {"newton_residual": "increment", "jacobian_update": "contraction"},
             "Exudyn's own (force, contraction)": {"newton_residual": "force", "jacobian_update": "contraction"},
             "auto (default)": {}}
 OWN = "Exudyn's own (force, contraction)"
