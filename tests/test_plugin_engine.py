@@ -86,13 +86,20 @@ def test_validate_takes_the_plugin_engine(plugin, tmp_path):
 
 
 @pytest.mark.slow
-def test_bench_quick_takes_the_plugin_engine(plugin, tmp_path):
+def _bench_quick(engine: str, folder) -> dict:
+    """``bench --quick`` of the pendulum on ``engine`` and the reference engine, in a process of its own
+    (as a user runs it): its report."""
     proc = subprocess.run([sys.executable, "-m", "ancf_models", "bench", "--quick", "--model", "pendulum",
-                           "--engine", "twin", "--engine", "reference", "--out", str(tmp_path)],
+                           "--engine", engine, "--engine", "reference", "--out", str(folder)],
                           capture_output=True, text=True, timeout=600)
     assert proc.returncode == 0, proc.stderr
-    report = json.loads((tmp_path / "bench.json").read_text())
-    assert report["engines"] == ["twin", "reference"]
+    report = json.loads((folder / "bench.json").read_text())
+    assert report["engines"] == [engine, "reference"]
+    return report
+
+
+def test_bench_quick_takes_the_plugin_engine(plugin, tmp_path):
+    report = _bench_quick("twin", tmp_path)
     twin = [r for r in report["runs"] if r["engine"] == "twin"]
     assert [r["label"] for r in twin] == ["twin GA h=0.002", "twin GA h=0.001"]
     assert all(r["status"] == "ok" and r["max_relative_error"] > 0 for r in twin)
@@ -105,12 +112,7 @@ def test_bench_quick_takes_the_plugin_engine(plugin, tmp_path):
 
 @pytest.mark.slow
 def test_bench_quick_takes_the_engine_with_its_own_discretisation(plugin, tmp_path):
-    proc = subprocess.run([sys.executable, "-m", "ancf_models", "bench", "--quick", "--model", "pendulum",
-                           "--engine", "refined", "--engine", "reference", "--out", str(tmp_path)],
-                          capture_output=True, text=True, timeout=600)
-    assert proc.returncode == 0, proc.stderr
-    report = json.loads((tmp_path / "bench.json").read_text())
-    assert report["engines"] == ["refined", "reference"]
+    report = _bench_quick("refined", tmp_path)
     own = [r for r in report["runs"] if r["engine"] == "refined"]
     assert [r["label"] for r in own] == ["refined GA h=0.002", "refined GA h=0.001",
                                          "refined GA refinement=1 h=0.002", "refined GA finer x2 h=0.002"]

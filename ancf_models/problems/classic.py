@@ -24,11 +24,10 @@ import numpy as np
 
 from ..model import checks
 from ..model.laws import Constant
-from ..model.mechanism import Beam, Clamp, Mechanism, Moment, PlacedBeam
+from ..model.mechanism import Clamp, Mechanism, Moment, PlacedBeam
 from ..model.outputs import ChordAngle, Coordinate, Displacement
 from ..model.refs import NodeRef
-from ..model.specification import Specification
-from .paper import Pendulum, beam_of
+from .paper import ClampedBeam, Pendulum
 
 
 class FlexiblePendulum(Pendulum):
@@ -54,34 +53,24 @@ class FlexiblePendulum(Pendulum):
             ChordAngle("angle", pin, tip), Coordinate("tip_x", tip, axis=0), Coordinate("tip_y", tip, axis=1)))
 
 
-class RollUp(Specification):
+class RollUp(ClampedBeam):
     """A cantilever clamped at the origin along +x, rolled up by a moment at its free end.
 
     The moment is ``turns`` 2 pi E I / L (N m, counter-clockwise positive): ``turns`` = 1 rolls the
-    beam into a full circle of radius L / (2 pi).  Defaults: steel (E = 2.1e11 N/m^2, 7850 kg/m^3),
-    1 m long, square 10 mm section, 16 elements.  Outputs ``tip_x_displacement`` and
-    ``tip_y_displacement`` (m, from the undeformed tip, global axes; at one turn -L and 0).  A
-    static case: its load path is labelled by the turns, the load factors times ``turns``.
+    beam into a full circle of radius L / (2 pi).  The beam's fields and defaults are
+    :class:`~ancf_models.problems.paper.ClampedBeam`'s (steel, 1 m, square 10 mm section, 16
+    elements).  Outputs ``tip_x_displacement`` and ``tip_y_displacement`` (m, from the undeformed
+    tip, global axes; at one turn -L and 0).  A static case: its load path is labelled by the turns,
+    the load factors times ``turns``.
     """
 
-    length: float = 1.0
-    area: float = 1.0e-4
-    second_moment_of_area: float = 1.0e-8 / 12.0
-    density: float = 7850.0
-    youngs_modulus: float = 2.1e11
-    elements: int = 16
     turns: float = 1.0
 
     kind = "roll-up"
 
     def __post_init__(self):
-        self.beam  # validates the beam fields
+        super().__post_init__()
         object.__setattr__(self, "turns", checks.non_negative("turns", self.turns))
-
-    @property
-    def beam(self) -> Beam:
-        """The rolled-up beam."""
-        return beam_of(self)
 
     def load_path(self) -> tuple[str, float]:
         """The load path is labelled by the turns: the load factors times ``turns``."""

@@ -213,16 +213,10 @@ class SliderCrank(Specification):
                                      BeamPoint("rod", 0.5))))
 
 
-class Cantilever(Specification):
-    """A cantilever clamped at the origin along +x under a dead tip force along -y.
-
-    The large-deflection static benchmark with an exact answer, the elastica
-    (:mod:`ancf_models.problems.elastica`): ``load_parameter`` = P L^2 / (E I).
-    Defaults: steel (E = 2.1e11 N/m^2, 7850 kg/m^3), 1 m long, square 10 mm
-    section, 16 elements.  Outputs ``tip_x_displacement`` and
-    ``tip_y_displacement`` (m, from the undeformed tip, global axes; both
-    negative under load).
-    """
+class ClampedBeam(Specification):
+    """A beam clamped at the origin along +x, of steel by default (E = 2.1e11 N/m^2, 7850 kg/m^3), 1 m
+    long, square 10 mm section, 16 elements: the fields the static benchmarks share (:class:`Cantilever`,
+    :class:`~ancf_models.problems.classic.RollUp`), each adding its load."""
 
     length: float = 1.0
     area: float = 1.0e-4
@@ -230,18 +224,34 @@ class Cantilever(Specification):
     density: float = 7850.0
     youngs_modulus: float = 2.1e11
     elements: int = 16
+
+    def __post_init__(self):
+        self.beam  # validates the beam fields
+
+    @property
+    def beam(self) -> Beam:
+        """The clamped beam."""
+        return beam_of(self)
+
+
+class Cantilever(ClampedBeam):
+    """A cantilever clamped at the origin along +x under a dead tip force along -y.
+
+    The large-deflection static benchmark with an exact answer, the elastica
+    (:mod:`ancf_models.problems.elastica`): ``load_parameter`` = P L^2 / (E I).
+    The beam's fields and defaults are :class:`ClampedBeam`'s (steel, 1 m, square 10 mm
+    section, 16 elements).  Outputs ``tip_x_displacement`` and
+    ``tip_y_displacement`` (m, from the undeformed tip, global axes; both
+    negative under load).
+    """
+
     load_parameter: float = 10.0
 
     kind = "cantilever"
 
     def __post_init__(self):
-        self.beam  # validates the beam fields
+        super().__post_init__()
         object.__setattr__(self, "load_parameter", checks.non_negative("load_parameter", self.load_parameter))
-
-    @property
-    def beam(self) -> Beam:
-        """The cantilever's beam."""
-        return beam_of(self)
 
     def load_path(self) -> tuple[str, float]:
         """The load path is labelled by the load parameter: the load factors times ``load_parameter``."""
