@@ -35,14 +35,17 @@ def test_a_journal_reads_back_what_was_added(tmp_path):
     assert not Journal(path).done and not path.exists()   # without resume: a fresh start
 
 
-def test_a_tear_at_any_byte_keeps_what_came_before_and_what_comes_after(tmp_path):
-    """Cut the file at every byte: resume keeps the whole frames before the cut, never fails, and a
-    frame added after the resume is read by the next one (the torn tail was cut off)."""
+def test_a_tear_at_any_byte_keeps_what_came_before_and_what_comes_after(tmp_path, request):
+    """Cut the file at every byte (the everyday tier: every byte of the first frame, a byte either side
+    of every frame's end and every 7th byte): resume keeps the whole frames before the cut, never fails,
+    and a frame added after the resume is read by the next one (the torn tail was cut off)."""
     whole = tmp_path / "whole"
     ends = _written(whole)
     data = whole.read_bytes()
     path = tmp_path / "j"
-    for cut in range(len(data)):
+    cuts = range(len(data)) if request.config.getoption("--full") else sorted(
+        {*range(ends[0] + 1), *(e + d for e in ends for d in (-1, 0, 1)), *range(0, len(data), 7)} & {*range(len(data))})
+    for cut in cuts:
         path.write_bytes(data[:cut])
         journal = Journal(path, resume=True)
         kept = sum(end <= cut for end in ends)
