@@ -6,10 +6,10 @@ Newton's iteration matrix for the unknowns ``[x, lambda]`` of a step, with
     [[dr/dx + beta' dr/dz + gamma' dr/dv,  dr/dlambda],
      [G,                                    0        ]].
 
-:func:`mass_and_joints` gives the part that turns with the bodies and is
-cheap: ``dr/dx`` (the mass matrix of eq. 33 with the shortened first moment),
-``dr/dlambda = G^T`` and the joints' Jacobian ``G`` (of the points' shortened
-positions); :func:`geometric` the geometric stiffness of :mod:`.stiffening`;
+:func:`mass_entries` and :func:`joints` give the part that turns with the
+bodies and is cheap: ``dr/dx`` (the mass matrix of eq. 33 with the shortened
+first moment), ``dr/dlambda = G^T`` and the joints' Jacobian ``G`` (of the
+points' shortened positions); :func:`geometric` the geometric stiffness of :mod:`.stiffening`;
 :func:`stiffness_and_damping` the rest of ``dr/dz`` (modal stiffness, the
 quadratic velocity and gravity terms' dependence on the frame angles and
 modes, the joints' and loads' forces turning with the bodies, the loads' own
@@ -19,7 +19,7 @@ damping terms).  A static solve uses ``dr/dz`` alone (``inertia=False``,
 ``tests/test_ffr_engine.py`` checks the matrix against finite differences of
 the residual.
 
-Both read the quantities the residual leaves in ``system.last``, so each is
+All read the quantities the residual leaves in ``system.last``, so each is
 called right after :meth:`~.system.FFRSystem.residual` at the same state.
 """
 from __future__ import annotations
@@ -36,18 +36,21 @@ def iteration_matrix(system, state, lam, values, factor: float, beta: float, gam
 
 
 def assemble(system, stiffness: np.ndarray, beta: float, inertia: bool = True) -> np.ndarray:
-    """The iteration matrix from :func:`mass_and_joints` and :func:`geometric` at the last
-    residual's state and a given ``beta' dr/dz + gamma' dr/dv`` without the geometric
-    stiffness (``stiffness``, (n, n); ``beta`` = beta')."""
-    n, m0 = system.n, 3 * system.nb
-    mass, dl, g_jac = mass_and_joints(system)
-    out = np.zeros((n + len(g_jac), n + len(g_jac)))
-    out[:n, :n] = stiffness
+    """The iteration matrix from :func:`mass_entries`, :func:`joints` and :func:`geometric` at the
+    last residual's state and a given ``beta' dr/dz + gamma' dr/dv`` without the geometric
+    stiffness (``stiffness``, (n, n); ``beta`` = beta').  The mass matrix's constant entries
+    (``layout.mass``) are added as they stand, its moving ones in one scatter."""
+    n, m0, layout = system.n, 3 * system.nb, system.layout
+    g_jac = joints(system)
+    out = np.zeros((layout.size, layout.size))
+    if inertia:
+        np.add(stiffness, layout.mass, out=out[:n, :n])
+        out.reshape(-1)[layout.mass_at] += mass_entries(system)
+    else:
+        out[:n, :n] = stiffness
     if system.stiffening.active:
         out[m0:n, m0:n] += beta * geometric(system)
-    if inertia:
-        out[:n, :n] += mass
-    out[:n, n:] = dl
+    out[:n, n:] = g_jac.T
     out[n:, :n] = g_jac
     return out
 
@@ -58,37 +61,32 @@ def _shortening(system, y, row: int = 0):
     return y[row, system.cols.centrifugal], y[row, system.cols.axial]
 
 
-def mass_and_joints(system) -> tuple:
-    """``(dr/dx, dr/dlambda, G)`` at the state of the last residual."""
-    pts, layout = system.points, system.layout
-    turns, ws, inertias, _, _, y, _, _, turned, at, short = system.last
-    turn, w = np.array(turns), np.array(ws)
-    _, axial = _shortening(system, y)
-    mass = layout.mass.copy()
-    rotated = 1j * turn * w
-    mass[layout.r_x, layout.theta] = mass[layout.theta, layout.r_x] = rotated.real
-    mass[layout.r_y, layout.theta] = mass[layout.theta, layout.r_y] = rotated.imag
-    # d w / dq = S_bar - D_w q, turned with the frame
-    modal = turn[system.owner] * (layout.own_moment - axial)
-    mass[layout.mode_x, layout.modes] = mass[layout.modes, layout.mode_x] = modal.real
-    mass[layout.mode_y, layout.modes] = mass[layout.modes, layout.mode_y] = modal.imag
-    mass[layout.theta, layout.theta] = inertias
-    m_tf = system.turn_modes + y[0, system.cols.coupling]
-    mass[layout.mode_theta, layout.modes] = mass[layout.modes, layout.mode_theta] = m_tf
-    g_jac = pts.gradient(pts.jacobian_at(turned, at, short))
-    return mass, g_jac.T.copy(), g_jac
+def mass_entries(system) -> np.ndarray:
+    """The entries of ``dr/dx`` (the mass matrix of eq. 33 with the shortened first moment) that
+    move with the state, at the last residual, in the order of ``layout.mass_at``: ``i w`` turned
+    with the frame (kg m, the frame angle against the origin), ``d w / dq = S_bar - D_w q`` turned
+    with the frame (the modes against the origin), ``m_thetatheta`` (kg m^2) and
+    ``m_thetaf = a0 + S~ q``."""
+    last, layout, cols = system.last, system.layout, system.cols
+    moments = np.concatenate([1j * np.array(last.ws), layout.own_moment - _shortening(system, last.y)[1]])
+    turned = last.turn[layout.mass_turn] * moments
+    m_tf = system.turn_modes + last.y[0, cols.coupling]
+    return np.concatenate([turned.real, turned.imag, last.inertias, m_tf])[layout.mass_pick]
+
+
+def joints(system) -> np.ndarray:
+    """The joints' Jacobian ``G`` (rows, n) at the state of the last residual."""
+    pts, last = system.points, system.last
+    return pts.gradient(pts.jacobian_at(last.turned, last.at, last.short))
 
 
 def geometric(system) -> np.ndarray:
     """The geometric stiffness ``K_G`` (nf, nf) at the last residual's loads (:mod:`.stiffening`):
-    ``omega_bar^2 D_c - Re(a_loc) D_w`` of every body and ``-Re(f) K_s`` of every shortening point."""
-    turns, _, _, locals_, means, _, _, force, turned, _, short = system.last
-    out = np.tensordot([m * m for m in means] + [-a.real for a in locals_], system.stiffening.units, axes=1)
-    if short is not None:
-        pts = system.points
-        entries = pts.short_entries
-        out -= np.tensordot((turned[entries].conjugate() * force[entries]).real, pts.short_units, axes=1)
-    return out
+    ``omega_bar^2 D_c - Re(a_loc) D_w`` of every body and ``-Re(f) K_s`` of every shortening point,
+    one product with the stacked unit matrices."""
+    last, nf = system.last, system.nf
+    coefficients = np.concatenate([last.coefficients[system.layout.loads], last.pulls])
+    return (coefficients @ system.stiffening.flat).reshape(nf, nf)
 
 
 def stiffness_and_damping(system, state, values) -> tuple:
@@ -96,8 +94,9 @@ def stiffness_and_damping(system, state, values) -> tuple:
     without :func:`geometric`."""
     nb, n = system.nb, system.n
     pts = system.points
-    turns, ws, inertias, locals_, means, y, e, force, turned, at, short = system.last
-    turn, w, local = np.array(turns), np.array(ws), np.array(locals_)
+    last = system.last
+    y, e, force, turned, at, short = last.y, last.e, last.force, last.turned, last.at, last.short
+    turn, w, local, inertias, means = last.turn, np.array(last.ws), np.array(last.locals), last.inertias, last.means
     centrifugal, axial = _shortening(system, y)
     rates_a, accelerations_a = _shortening(system, y, 1)[1], _shortening(system, y, 2)[1]
     omega, alpha = state[1, 2 * nb:3 * nb], state[2, 2 * nb:3 * nb]

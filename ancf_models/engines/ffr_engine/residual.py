@@ -32,7 +32,14 @@ class Residual:
 
     ``state`` (3, n): the state the integrator writes and :meth:`evaluate` reads; ``out``
     (n + rows): where :meth:`evaluate` writes.  ``last``: the quantities the Jacobian needs
-    (:mod:`.jacobian`), of the last evaluation.
+    (:mod:`.jacobian`), of the last evaluation: per body the frame's turn ``exp(i theta)``
+    (array), the first moments ``ws`` (kg m), ``inertias`` ``m_thetatheta`` (kg m^2), the
+    frame origins' accelerations less gravity in the frame ``locals`` (m/s^2) and the mean
+    rotation rates ``means`` (rad/s); ``y`` (the modal products, :meth:`_layout`); the points'
+    ``e``, ``force`` (N), ``turned`` and body-frame ``at``, their shortening rows ``short``
+    (None without); ``coefficients`` of the modal rows' features (``cols.loads``: those of
+    ``D_c`` and ``D_w``) and ``pulls``, the axial forces on the shortening points in their
+    frames (N).
     """
 
     def __init__(self, system):
@@ -60,6 +67,7 @@ class Residual:
         self._dynamic5 = self._features[8 * nb:]
         self._scratch = np.zeros(nf)
         self._views(self.out)
+        self.last = SimpleNamespace(pulls=np.zeros(0))
 
     def _layout(self) -> None:
         """The constant matrices.
@@ -70,7 +78,8 @@ class Residual:
         points' shortening ``K_s z`` (``cols`` names the parts); ``constant_modes`` maps each
         body's ``[Re a_loc, Im a_loc, theta'', -theta'^2]`` to the modal forces
         ``Re(conj(S_bar) a_loc) + a0 theta'' - theta'^2 I0f``; ``layout`` says where the mass
-        matrix's entries go."""
+        matrix's entries go, and ``layout.loads`` which of the modal rows' coefficients are those
+        of ``D_c`` and ``D_w``."""
         system = self.system
         nb, nf, pts = system.nb, system.nf, system.points
         blocks = system.stiffening.units.reshape(2, nb, nf, nf).sum(axis=1)   # D_c and D_w of all bodies
@@ -97,7 +106,27 @@ class Residual:
         mass[3 * nb + modes, 3 * nb + modes] = 1.0
         self.layout = SimpleNamespace(mass=mass, r_x=2 * bodies, r_y=2 * bodies + 1, theta=2 * nb + bodies,
                                       modes=3 * nb + modes, mode_x=2 * system.owner, mode_y=2 * system.owner + 1,
-                                      mode_theta=2 * nb + system.owner, own_moment=own)
+                                      mode_theta=2 * nb + system.owner, own_moment=own, size=system.n + pts.rows,
+                                      mass_turn=np.concatenate([bodies, system.owner]), loads=slice(6 * nb, 8 * nb))
+        self._moving_mass(self.layout)
+
+    @staticmethod
+    def _moving_mass(layout) -> None:
+        """Where the mass matrix's moving entries (:func:`~.jacobian.mass_entries`) go in the
+        iteration matrix: ``mass_at`` (flat indices) and ``mass_pick`` (which of ``[Re, Im`` of the
+        turned ``i w`` and ``d w / dq``, ``m_thetatheta, m_thetaf]`` each is); both halves of the
+        symmetric pairs."""
+        nb, nf = len(layout.theta), len(layout.modes)
+        re_w, re_q = np.arange(nb), nb + np.arange(nf)
+        im_w, im_q = re_w + nb + nf, re_q + nb + nf
+        inertias, m_tf = 2 * (nb + nf) + np.arange(nb), 3 * nb + 2 * nf + np.arange(nf)
+        pairs = [(layout.r_x, layout.theta, re_w), (layout.r_y, layout.theta, im_w),
+                 (layout.mode_x, layout.modes, re_q), (layout.mode_y, layout.modes, im_q),
+                 (layout.mode_theta, layout.modes, m_tf)]
+        rows = np.concatenate([r for r, _, _ in pairs] + [c for _, c, _ in pairs] + [layout.theta])
+        cols = np.concatenate([c for _, c, _ in pairs] + [r for r, _, _ in pairs] + [layout.theta])
+        layout.mass_at = rows * layout.size + cols
+        layout.mass_pick = np.concatenate([k for _, _, k in pairs] * 2 + [inertias])
 
     def _views(self, out) -> None:
         nb, n = self.system.nb, self.system.n
@@ -108,7 +137,7 @@ class Residual:
         multipliers ``lam`` (N, N m) and load-law ``values``, gravity scaled by ``factor``;
         ``g = C e(z) - c`` the joints' violation (m, dimensionless for slopes).  Written into
         ``out`` (default :attr:`out`)."""
-        system, nb = self.system, self.system.nb
+        system, nb, last = self.system, self.system.nb, self.last
         pts = system.points
         if out is None:
             out = self.out
@@ -126,8 +155,9 @@ class Residual:
         head = self._head.tolist()
         accelerations = self.state[2, :2 * nb].view(np.complex128).tolist()
         turns = [complex(math.cos(theta), math.sin(theta)) for theta in head[0]]
+        rotations = np.array(turns)
         short = self._short if pts.shortens else None
-        e, force, turned, at = pts.state(self._origin, np.array(turns), q, short, self.state[1], lam, values,
+        e, force, turned, at = pts.state(self._origin, rotations, q, short, self.state[1], lam, values,
                                          self._points_modal)
         forces = (pts.sum_positions @ force).tolist()                       # per body, on the positions
         gravity = factor * system.gravity
@@ -164,7 +194,8 @@ class Residual:
         #   + 2 theta' S~ q' + omega_bar^2 D_c q - Re(a_loc) D_w q (+ damping, the points' forces)
         np.multiply(self._per_mode[:, None, :], self._sums_t.T[None], out=self._dynamic4)
         np.multiply(self._coupling_rate, self._sums_t.T, out=self._dynamic5)
-        np.dot(scalars + [c for column in zip(*rates) for c in column], self._features, out=modal)
+        coefficients = np.array(scalars + [c for column in zip(*rates) for c in column])
+        np.dot(coefficients, self._features, out=modal)
         modal += self._qdd
         modal += system.stiffness * q
         if system.damped:
@@ -175,7 +206,8 @@ class Residual:
             local_force = turned.conjugate() * force
             modal += (pts.modes_h @ local_force).real
             if short is not None:
-                modal -= local_force[pts.short_entries].real @ short
+                last.pulls = local_force[pts.short_entries].real
+                modal -= last.pulls @ short
             thetas += (pts.sum_all @ (at.conjugate() * local_force)).imag
         np.subtract((pts.constraints_conj @ e).real, pts.values, out=violation)
         if pts.framed:   # rows on the frames' angles, and their multipliers' moments on the frames
@@ -183,5 +215,7 @@ class Residual:
             out[:system.n] += pts.frame_matrix.T @ lam
         if scale != 1.0:
             violation *= scale
-        system.last = (turns, ws, inertias, locals_, means, self._y, e, force, turned, at, short)
+        last.turn, last.ws, last.inertias, last.locals, last.means = rotations, ws, inertias, locals_, means
+        last.y, last.e, last.force, last.turned, last.at, last.short = self._y, e, force, turned, at, short
+        last.coefficients = coefficients
         return out

@@ -39,7 +39,10 @@ class Stiffening:
 
     mode: ``"geometric"`` or ``"none"``.  Attributes: ``active``; ``units`` (2 nb, nf, nf):
     every body's ``D_c`` then every body's ``D_w`` (:class:`~.body.FlexibleBody`'s
-    ``centrifugal`` and ``axial_load``), each in its body's block of the modes.
+    ``centrifugal`` and ``axial_load``), each in its body's block of the modes; ``flat``
+    (2 nb + S, nf nf): those and minus every shortening point's ``K_s``
+    (:class:`~.points.Points`), one row each, so that ``K_G`` of coefficients
+    ``[omega_bar^2, -Re(a_loc), Re(f)]`` is one product.
     """
 
     def __init__(self, system, mode: str):
@@ -51,3 +54,5 @@ class Stiffening:
                 block = slice(system.mode_offsets[b], system.mode_offsets[b] + body.modes)
                 self.units[b, block, block] = body.centrifugal
                 self.units[nb + b, block, block] = body.axial_load
+        self.flat = np.concatenate([self.units.reshape(2 * nb, nf * nf),
+                                    -system.points.short_units.reshape(-1, nf * nf)])

@@ -114,7 +114,7 @@ class FFRSystem:
         self.points = Points(self, stiffening == "geometric")
         self.stiffening = Stiffening(self, stiffening)
         self.equations = Residual(self)
-        self.cols, self.layout = self.equations.cols, self.equations.layout
+        self.cols, self.layout, self.last = self.equations.cols, self.equations.layout, self.equations.last
 
     # ------------------------------------------------------------ layout
     def body_coordinates(self, z: np.ndarray, b: int) -> np.ndarray:
