@@ -65,9 +65,9 @@ class Points:
         self.place = np.zeros((2 * size, nb), dtype=complex)
         self.place[np.arange(size), self.owner] = 1.0
         self.sum_positions = self.place.real.T.copy().astype(complex)
-        self.sum_all = np.zeros((nb, 2 * size))
+        self.sum_all = np.zeros((nb, 2 * size), dtype=complex)
         self.sum_all[self.owner2, np.arange(2 * size)] = 1.0
-        self.spread = self.sum_all.T.astype(complex)
+        self.spread = self.sum_all.T.copy()
         self._entries = np.arange(2 * size)
         self._jacobian = np.zeros((2 * size, system.n), dtype=complex)
         self._jacobian[:, 0:2 * nb:2] = self.place
@@ -265,14 +265,14 @@ class Points:
         for k, (_, entry, vector) in enumerate(forces):
             self.force_matrix[entry, k] = vector
         self.moment_entries = np.array([entry for _, entry in moments], dtype=int)
-        self.moment_scatter = np.zeros((size, len(moments)))
+        self.moment_scatter = np.zeros((size, len(moments)), dtype=complex)
         self.moment_scatter[self.moment_entries, np.arange(len(moments))] = 1.0
         self.spring_a = np.array([a for _, a, _, _ in springs], dtype=int)
         self.spring_b = np.array([b for _, _, b, _ in springs], dtype=int)
         self.spring_stiffness = np.array([s.stiffness for s, *_ in springs])
         self.spring_damping = np.array([s.damping for s, *_ in springs])
         self.spring_offset = np.array([o for *_, o in springs], dtype=complex)
-        self.spring_scatter = np.zeros((size, len(springs)))
+        self.spring_scatter = np.zeros((size, len(springs)), dtype=complex)
         self.spring_scatter[self.spring_b, np.arange(len(springs))] += 1.0
         self.spring_scatter[self.spring_a, np.arange(len(springs))] -= 1.0
         self.loaded = bool(forces or moments or springs)
@@ -286,12 +286,13 @@ class Points:
         """``K_s q`` of every shortening entry, (S, nf), or None when none shortens."""
         return np.tensordot(self.short_units, q, axes=1) if self.shortens else None
 
-    def local_at(self, q, short, modal=None) -> np.ndarray:
+    def local_at(self, q, short, modal=None, squares=None) -> np.ndarray:
         """The body-frame positions and slopes ``local0 + modes q`` (and the shortening);
-        ``modal``: ``modes q`` when the caller has it."""
+        ``modal``: ``modes q``, ``squares``: ``q . K_s q`` of every shortening entry, when the
+        caller has them."""
         local = self.local0 + (self.modes @ q if modal is None else modal)
         if short is not None:
-            local[self.short_entries] -= 0.5 * (short @ q)
+            local[self.short_entries] -= 0.5 * (short @ q if squares is None else squares)
         return local
 
     def effective_modes(self, short) -> np.ndarray:
@@ -302,20 +303,21 @@ class Points:
         out[self.short_entries] -= short
         return out
 
-    def state(self, position, turn, q, short, v, lam, values, modal=None) -> tuple:
+    def state(self, position, turn, q, short, v, lam, values, modal=None, squares=None) -> tuple:
         """``(e, force, turned, local)`` at frame origins ``position`` (complex, per body), frame
         turns ``turn`` (``exp(i theta)`` per body), modal coordinates ``q`` (and their
-        :meth:`shortened` rows, and ``modes q`` when given as ``modal``), velocities ``v`` (for
+        :meth:`shortened` rows, and ``modes q`` and ``q . K_s q`` when given as ``modal`` and
+        ``squares``, :meth:`local_at`), velocities ``v`` (for
         the dampers), multipliers ``lam`` and load-law ``values``: the points' global
         coordinates, the nodal forces in the residual's sign (``C^T lambda`` minus the loads),
         the turn of each entry and the body-frame coordinates."""
         turned = turn[self.owner2]
-        local = self.local_at(q, short, modal)
+        local = self.local_at(q, short, modal, squares)
         e = turned * local
         e[:self.size] += position[self.owner]
-        force = (self.constraints_pairs @ lam).view(np.complex128)
+        force = np.dot(self.constraints_pairs, lam).view(np.complex128)
         if self.loaded:
-            force = force - self.external(e, turned, local, short, v, values)
+            self.subtract_loads(force, e, turned, local, short, v, values)
         return e, force, turned, local
 
     def rates(self, turned, local, short, v) -> np.ndarray:
@@ -335,19 +337,19 @@ class Points:
             out[self.short_entries] -= turned[self.short_entries] * (self.shortened(qd) @ qd)
         return out
 
-    def external(self, e, turned, local, short, v, values) -> np.ndarray:
-        """The loads' forces on the points (complex, [positions; slopes]): point forces with the
-        laws' ``values``, moments on slopes, spring-dampers between positions."""
-        f = self.force_matrix @ values[:self.force_count]
+    def subtract_loads(self, force, e, turned, local, short, v, values) -> None:
+        """Subtract the loads' forces on the points (N, complex, [positions; slopes]) from
+        ``force``: point forces with the laws' ``values``, moments on slopes, spring-dampers
+        between positions."""
+        if self.force_count:
+            force -= self.force_matrix @ values[:self.force_count]
         if len(self.moment_entries):
-            f = f + self.moment_scatter @ (1j * values[self.force_count:] / e[self.moment_entries].conj())
+            force -= np.dot(self.moment_scatter, 1j * values[self.force_count:] / e[self.moment_entries].conj())
         if len(self.spring_a):
             rates = self.rates(turned, local, short, v)
             a, b = self.spring_a, self.spring_b
-            on_b = (self.spring_stiffness * (e[a] - e[b] - self.spring_offset)
-                    + self.spring_damping * (rates[a] - rates[b]))
-            f = f + self.spring_scatter @ on_b
-        return f
+            force -= self.spring_scatter @ (self.spring_stiffness * (e[a] - e[b] - self.spring_offset)
+                                            + self.spring_damping * (rates[a] - rates[b]))
 
     def gradient(self, jacobian: np.ndarray) -> np.ndarray:
         """The joint rows' gradient ``G = Re(conj(C) de/dz) + D`` (rows, n) from the points' ``de/dz``."""

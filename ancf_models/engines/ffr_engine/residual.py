@@ -49,23 +49,22 @@ class Residual:
         self.out = np.zeros(n + system.points.rows)
         self._layout()
         m0 = 3 * nb
-        self._modes, self._head = self.state[:, m0:], self.state[:, 2 * nb:m0]
+        self._modes, self._head = self.state[:, m0:], self.state[:, :m0]
         self._origin = self.state[0, :2 * nb].view(np.complex128)
         self._q, self._qd, self._qdd = self.state[0, m0:], self.state[1, m0:], self.state[2, m0:]
         self._y = np.zeros((3, self._lt.shape[1]))
         y = self._y
-        self._y_scalars, self._y_blocks = y[:, self.cols.scalars], y[:, :4 * nf]
         self._per_mode, self._coupling_rate = y[0, :4 * nf].reshape(4, nf), y[1, :nf]
-        self._axial_rate = y[1, self.cols.axial]
         self._short = y[0, self.cols.shortening].reshape(-1, nf)
         self._points_modal = y[0, self.cols.points].view(np.complex128)
-        self._gather, self._dots = np.zeros((4 * nf, 4 * nb)), np.zeros((3, 4 * nb))
-        self._tile = np.tile(np.arange(nf), 4)
-        self._features = np.zeros((9 * nb, nf))
-        self._features[:4 * nb] = self._constant_modes.T
-        self._dynamic4 = self._features[4 * nb:8 * nb].reshape(4, nb, nf)
-        self._dynamic5 = self._features[8 * nb:]
-        self._scratch = np.zeros(nf)
+        self._products()
+        # the modal rows' features, nine per body (:meth:`evaluate` names them)
+        features = self._features = np.zeros((nb, 9, nf))
+        features[:, :4] = self._constant_modes.T.reshape(nb, 4, nf)
+        self._dynamic4, self._dynamic5 = features[:, 4:8], features[:, 8]
+        self._by_mode4, self._by_mode5 = self._per_mode[None], self._coupling_rate[None]
+        self._masks4, self._masks5 = self._sums_t.T[:, None], self._sums_t.T
+        self._features_flat = features.reshape(9 * nb, nf)
         self._views(self.out)
         self.last = SimpleNamespace(pulls=np.zeros(0))
 
@@ -94,12 +93,16 @@ class Residual:
                                     axial=slice(3 * nf, 4 * nf), scalars=slice(4 * nf, start),
                                     points=slice(start, end), shortening=slice(end, end + len(pts.short_units) * nf))
         self._sums_t = np.ascontiguousarray(system.sums.T)                    # (nf, nb)
-        self._mask4 = np.kron(np.eye(4), self._sums_t)                          # (4 nf, 4 nb)
         own = system.first_moment_modes[system.owner, np.arange(nf)]
         self._constant_modes = np.zeros((nf, 4 * nb))
         for k, column in enumerate((own.real, own.imag, system.turn_modes, system.inertia_modes)):
             self._constant_modes[np.arange(nf), 4 * system.owner + k] = column
-        self._scalars = [(complex(body.first_moment), body.mass, body.inertia) for body in system.bodies]
+        # per body: its invariants, and where its numbers are in the state's head and in ``dots``
+        # (:meth:`_products`): the body sums Re, Im S_bar z, I0f . z, a0 . z, then q . S~ z,
+        # q . z, q . D_w z, q' . D_w z
+        self._scalars = [(complex(body.first_moment), body.mass, body.inertia, 2 * nb + b, 2 * b,
+                          4 * nb + b, 5 * nb + b, 6 * nb + b, 7 * nb + b, b, nb + b, 3 * nb + b, 8 * nb + b)
+                         for b, body in enumerate(system.bodies)]
         bodies, modes = np.arange(nb), np.arange(nf)
         mass = np.zeros((system.n, system.n))
         mass[2 * bodies, 2 * bodies] = mass[2 * bodies + 1, 2 * bodies + 1] = system.mass
@@ -107,8 +110,33 @@ class Residual:
         self.layout = SimpleNamespace(mass=mass, r_x=2 * bodies, r_y=2 * bodies + 1, theta=2 * nb + bodies,
                                       modes=3 * nb + modes, mode_x=2 * system.owner, mode_y=2 * system.owner + 1,
                                       mode_theta=2 * nb + system.owner, own_moment=own, size=system.n + pts.rows,
-                                      mass_turn=np.concatenate([bodies, system.owner]), loads=slice(6 * nb, 8 * nb))
+                                      mass_turn=np.concatenate([bodies, system.owner]),
+                                      loads=np.concatenate([9 * bodies + 6, 9 * bodies + 7]))
         self._moving_mass(self.layout)
+
+    def _products(self) -> None:
+        """The per-body dot products of the modal products ``y`` as one product ``y @ W``.
+
+        ``W`` (width of ``y``, 9 nb + S) holds, in its columns (``dots`` after :meth:`evaluate`):
+        ``0:4 nb``, ``q`` in each body's modes of the blocks ``[S~ z, z, D_c z, D_w z]`` (so that
+        row ``r`` of the product is ``q . block`` of ``z`` the state's row ``r``); ``4 nb:8 nb``,
+        the body sums ``y[:, cols.scalars]`` as they stand (constant ones); ``8 nb:9 nb``, ``q'``
+        on the ``D_w z`` block (row 1: ``q' . D_w q'``); then ``q`` on each shortening point's
+        ``K_s z`` (row 0: ``q . K_s q``).  :meth:`evaluate` writes ``q`` and ``q'`` into it
+        through the views made here (``copy=False``: views or an error)."""
+        system, cols = self.system, self.cols
+        nb, nf, short = system.nb, system.nf, len(system.points.short_units)
+        weights = self._weights = np.zeros((self._lt.shape[1], 9 * nb + short))
+        weights[cols.scalars, 4 * nb:8 * nb] = np.eye(4 * nb)
+        self._dots = np.zeros((3, weights.shape[1]))
+        self._mask4 = np.kron(np.eye(4), self._sums_t).reshape(4, nf, 4, nb)
+        self._gather4 = np.reshape(weights[:4 * nf, :4 * nb], (4, nf, 4, nb), copy=False)
+        self._q4 = self._q[None, :, None, None]
+        self._gather_rate, self._qd_column = weights[cols.axial, 8 * nb:9 * nb], self._qd[:, None]
+        self._mask_short = np.eye(short)[:, None, :] * np.ones((1, nf, 1))
+        self._gather_short = np.reshape(weights[cols.shortening, 9 * nb:], (short, nf, short), copy=False)
+        self._q_short = self._q[None, :, None]
+        self._squares = self._dots[0, 9 * nb:]
 
     @staticmethod
     def _moving_mass(layout) -> None:
@@ -145,57 +173,59 @@ class Residual:
             self._views(out)
         _, rows, thetas, modal, violation = self._out_views
         q = self._q
-        np.matmul(self._modes, self._lt, out=self._y)
-        sums = self._y_scalars.tolist()
-        # per body: q . [S~ z, z, D_c z, D_w z] for z = q, q', q'' (rows 0..2, blocks of nb)
-        np.multiply(self._mask4, q[self._tile][:, None], out=self._gather)
-        dots = np.matmul(self._y_blocks, self._gather, out=self._dots).tolist()
-        np.multiply(self._axial_rate, self._qd, out=self._scratch)
-        spins = (self._scratch @ self._sums_t).tolist()                     # q' . D_w q'
+        np.dot(self._modes, self._lt, out=self._y)
+        np.multiply(self._mask4, self._q4, out=self._gather4)
+        np.multiply(self._sums_t, self._qd_column, out=self._gather_rate)
+        if pts.shortens:
+            np.multiply(self._mask_short, self._q_short, out=self._gather_short)
+        # per body (rows: z = q, q', q''): q . [S~ z, z, D_c z, D_w z], the body sums, q' . D_w z
+        dots = np.dot(self._y, self._weights, out=self._dots).tolist()
         head = self._head.tolist()
-        accelerations = self.state[2, :2 * nb].view(np.complex128).tolist()
-        turns = [complex(math.cos(theta), math.sin(theta)) for theta in head[0]]
+        turns = [complex(math.cos(theta), math.sin(theta)) for theta in head[0][2 * nb:]]
         rotations = np.array(turns)
         short = self._short if pts.shortens else None
         e, force, turned, at = pts.state(self._origin, rotations, q, short, self.state[1], lam, values,
-                                         self._points_modal)
-        forces = (pts.sum_positions @ force).tolist()                       # per body, on the positions
+                                         self._points_modal, self._squares)
+        forces = np.dot(pts.sum_positions, force).tolist()                  # per body, on the positions
         gravity = factor * system.gravity
-        r_rows, rates, ws, locals_ = [], [], [], []
+        d0, d1, d2 = dots
+        r_rows, ws, locals_ = [], [], []
         t_rows: list[float] = []
-        scalars: list[float] = []
+        coefficients: list[float] = []
         inertias: list[float] = []
         means: list[float] = []
-        for b, (first, mass, inertia) in enumerate(self._scalars):
-            omega, alpha, turn = head[1][b], head[2][b], turns[b]
+        for (first, mass, inertia, theta, x, re, im, i0f, a0, skew, square, axial, spin), turn, pull in zip(
+                self._scalars, turns, forces):
+            omega, alpha = head[1][theta], head[2][theta]
             # the first moment and its rates, with the shortening -1/2 q^T D_w q
-            w = first + complex(sums[0][b], sums[0][nb + b]) - 0.5 * dots[0][3 * nb + b]
-            rate = complex(sums[1][b], sums[1][nb + b]) - dots[1][3 * nb + b]
-            acceleration = complex(sums[2][b], sums[2][nb + b]) - dots[2][3 * nb + b] - spins[b]
-            m_tt = inertia + 2.0 * sums[0][2 * nb + b] + dots[0][nb + b]
+            w = first + complex(d0[re], d0[im]) - 0.5 * d0[axial]
+            rate = complex(d1[re], d1[im]) - d1[axial]
+            acceleration = complex(d2[re], d2[im]) - d2[axial] - d1[spin]
+            m_tt = inertia + 2.0 * d0[i0f] + d0[square]
             # m_thetaf = a0 + S~ q, and S~ is skew: (S~ q) . u = -q . (S~ u)
-            tf_rate, tf_acceleration = sums[1][3 * nb + b] - dots[1][b], sums[2][3 * nb + b] - dots[2][b]
-            load = accelerations[b] - gravity
+            tf_rate, tf_acceleration = d1[a0] - d1[skew], d2[a0] - d2[skew]
+            load = complex(head[2][x], head[2][x + 1]) - gravity
             local = turn.conjugate() * load
             r_rows.append(mass * load + turn * ((1j * alpha - omega * omega) * w + acceleration + 2j * omega * rate)
-                          + forces[b])
+                          + pull)
             t_rows.append((w.conjugate() * local).imag + m_tt * alpha + tf_acceleration
-                          + 2.0 * omega * (sums[1][2 * nb + b] + dots[1][nb + b]))
+                          + 2.0 * omega * (d1[i0f] + d1[square]))
             # the mean rotation rate: the angular momentum about the frame's origin, in the frame's
             # translation, over the inertia about it (the frame's own rate carries the root's vibration)
             mean = omega + tf_rate / m_tt
-            scalars += (local.real, local.imag, alpha, -omega * omega)
-            rates.append((alpha, -omega * omega, mean * mean, -local.real, 2.0 * omega))
+            # the coefficients of the features [Re S_bar, Im S_bar, a0, I0f | S~ q, q, D_c q, D_w q | S~ q']
+            coefficients += (local.real, local.imag, alpha, -omega * omega, alpha, -omega * omega, mean * mean,
+                             -local.real, 2.0 * omega)
             ws.append(w)
             inertias.append(m_tt)
             locals_.append(local)
             means.append(mean)
         # modal rows: Re(conj(S_bar) a) + m_thetaf theta'' + q'' + (K - theta'^2) q - theta'^2 I0f
         #   + 2 theta' S~ q' + omega_bar^2 D_c q - Re(a_loc) D_w q (+ damping, the points' forces)
-        np.multiply(self._per_mode[:, None, :], self._sums_t.T[None], out=self._dynamic4)
-        np.multiply(self._coupling_rate, self._sums_t.T, out=self._dynamic5)
-        coefficients = np.array(scalars + [c for column in zip(*rates) for c in column])
-        np.dot(coefficients, self._features, out=modal)
+        np.multiply(self._by_mode4, self._masks4, out=self._dynamic4)
+        np.multiply(self._by_mode5, self._masks5, out=self._dynamic5)
+        factors = np.array(coefficients)
+        np.dot(factors, self._features_flat, out=modal)
         modal += self._qdd
         modal += system.stiffness * q
         if system.damped:
@@ -204,12 +234,12 @@ class Residual:
         thetas[:] = t_rows
         if pts.turning:
             local_force = turned.conjugate() * force
-            modal += (pts.modes_h @ local_force).real
+            modal += np.dot(pts.modes_h, local_force).real
             if short is not None:
                 last.pulls = local_force[pts.short_entries].real
-                modal -= last.pulls @ short
-            thetas += (pts.sum_all @ (at.conjugate() * local_force)).imag
-        np.subtract((pts.constraints_conj @ e).real, pts.values, out=violation)
+                modal -= np.dot(last.pulls, short)
+            thetas += np.dot(pts.sum_all, at.conjugate() * local_force).imag
+        np.subtract(np.dot(pts.constraints_conj, e).real, pts.values, out=violation)
         if pts.framed:   # rows on the frames' angles, and their multipliers' moments on the frames
             violation += pts.frame_matrix @ self.state[0]
             out[:system.n] += pts.frame_matrix.T @ lam
@@ -217,5 +247,5 @@ class Residual:
             violation *= scale
         last.turn, last.ws, last.inertias, last.locals, last.means = rotations, ws, inertias, locals_, means
         last.y, last.e, last.force, last.turned, last.at, last.short = self._y, e, force, turned, at, short
-        last.coefficients = coefficients
+        last.coefficients = factors
         return out
