@@ -286,13 +286,13 @@ class Points:
         """``K_s q`` of every shortening entry, (S, nf), or None when none shortens."""
         return np.tensordot(self.short_units, q, axes=1) if self.shortens else None
 
-    def local_at(self, q, short, modal=None, squares=None) -> np.ndarray:
-        """The body-frame positions and slopes ``local0 + modes q`` (and the shortening);
-        ``modal``: ``modes q``, ``squares``: ``q . K_s q`` of every shortening entry, when the
-        caller has them."""
+    def local_at(self, q, short, modal=None, shortening=None) -> np.ndarray:
+        """The body-frame positions and slopes ``local0 + modes q`` (less the shortening);
+        ``modal``: ``modes q``, ``shortening``: ``1/2 q . K_s q`` of every shortening entry (m),
+        when the caller has them."""
         local = self.local0 + (self.modes @ q if modal is None else modal)
         if short is not None:
-            local[self.short_entries] -= 0.5 * (short @ q if squares is None else squares)
+            local[self.short_entries] -= 0.5 * (short @ q) if shortening is None else shortening
         return local
 
     def effective_modes(self, short) -> np.ndarray:
@@ -303,16 +303,16 @@ class Points:
         out[self.short_entries] -= short
         return out
 
-    def state(self, position, turn, q, short, v, lam, values, modal=None, squares=None) -> tuple:
+    def state(self, position, turn, q, short, v, lam, values, modal=None, shortening=None) -> tuple:
         """``(e, force, turned, local)`` at frame origins ``position`` (complex, per body), frame
         turns ``turn`` (``exp(i theta)`` per body), modal coordinates ``q`` (and their
-        :meth:`shortened` rows, and ``modes q`` and ``q . K_s q`` when given as ``modal`` and
-        ``squares``, :meth:`local_at`), velocities ``v`` (for
+        :meth:`shortened` rows, and ``modes q`` and ``1/2 q . K_s q`` when given as ``modal`` and
+        ``shortening``, :meth:`local_at`), velocities ``v`` (for
         the dampers), multipliers ``lam`` and load-law ``values``: the points' global
         coordinates, the nodal forces in the residual's sign (``C^T lambda`` minus the loads),
         the turn of each entry and the body-frame coordinates."""
         turned = turn[self.owner2]
-        local = self.local_at(q, short, modal, squares)
+        local = self.local_at(q, short, modal, shortening)
         e = turned * local
         e[:self.size] += position[self.owner]
         force = np.dot(self.constraints_pairs, lam).view(np.complex128)

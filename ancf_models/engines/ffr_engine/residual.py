@@ -121,9 +121,9 @@ class Residual:
         ``0:4 nb``, ``q`` in each body's modes of the blocks ``[S~ z, z, D_c z, D_w z]`` (so that
         row ``r`` of the product is ``q . block`` of ``z`` the state's row ``r``); ``4 nb:8 nb``,
         the body sums ``y[:, cols.scalars]`` as they stand (constant ones); ``8 nb:9 nb``, ``q'``
-        on the ``D_w z`` block (row 1: ``q' . D_w q'``); then ``q`` on each shortening point's
-        ``K_s z`` (row 0: ``q . K_s q``).  :meth:`evaluate` writes ``q`` and ``q'`` into it
-        through the views made here (``copy=False``: views or an error)."""
+        on the ``D_w z`` block (row 1: ``q' . D_w q'``); then ``q / 2`` on each shortening
+        point's ``K_s z`` (row 0: its shortening ``1/2 q . K_s q``, m).  :meth:`evaluate` writes
+        ``q`` and ``q'`` into it through the views made here (``copy=False``: views or an error)."""
         system, cols = self.system, self.cols
         nb, nf, short = system.nb, system.nf, len(system.points.short_units)
         weights = self._weights = np.zeros((self._lt.shape[1], 9 * nb + short))
@@ -133,10 +133,10 @@ class Residual:
         self._gather4 = np.reshape(weights[:4 * nf, :4 * nb], (4, nf, 4, nb), copy=False)
         self._q4 = self._q[None, :, None, None]
         self._gather_rate, self._qd_column = weights[cols.axial, 8 * nb:9 * nb], self._qd[:, None]
-        self._mask_short = np.eye(short)[:, None, :] * np.ones((1, nf, 1))
+        self._mask_short = 0.5 * np.eye(short)[:, None, :] * np.ones((1, nf, 1))
         self._gather_short = np.reshape(weights[cols.shortening, 9 * nb:], (short, nf, short), copy=False)
         self._q_short = self._q[None, :, None]
-        self._squares = self._dots[0, 9 * nb:]
+        self._shortening = self._dots[0, 9 * nb:]
 
     @staticmethod
     def _moving_mass(layout) -> None:
@@ -185,7 +185,7 @@ class Residual:
         rotations = np.array(turns)
         short = self._short if pts.shortens else None
         e, force, turned, at = pts.state(self._origin, rotations, q, short, self.state[1], lam, values,
-                                         self._points_modal, self._squares)
+                                         self._points_modal, self._shortening)
         forces = np.dot(pts.sum_positions, force).tolist()                  # per body, on the positions
         gravity = factor * system.gravity
         d0, d1, d2 = dots

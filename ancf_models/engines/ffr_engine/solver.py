@@ -182,9 +182,9 @@ class _Integrator:
                 values = system.load_values(t, pieces)
                 if driven:
                     system.points.set_time(t, driven)
-                base = before @ old
+                base = np.dot(before, old)
                 change = base[2] * unit
-                y = self._newton(base, y, values, tolerance * math.sqrt(float(change @ change)) + ROUNDOFF, t)
+                y = self._newton(base, y, values, tolerance * math.sqrt(float(np.dot(change, change))) + ROUNDOFF, t)
                 np.dot(after, old, out=new)
                 new += last * y[:n]
                 old[:] = new
@@ -225,7 +225,7 @@ class _Integrator:
             delta = matrix.solve(buffer)
             y -= delta
             scaled = delta[:n] * error_unit
-            error = math.sqrt(float(scaled @ scaled))
+            error = math.sqrt(float(np.dot(scaled, scaled)))
             contraction = error / previous if previous else math.inf    # no estimate at a first iteration
             left = contraction * error / (1.0 - contraction) if contraction < 1.0 else math.inf
             if error <= threshold or left <= KAPPA * threshold:
