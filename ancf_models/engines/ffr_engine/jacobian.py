@@ -69,7 +69,7 @@ def mass_entries(system) -> np.ndarray:
     ``m_thetaf = a0 + S~ q``."""
     last, layout, cols = system.last, system.layout, system.cols
     moments = np.concatenate([1j * np.array(last.ws), layout.own_moment - _shortening(system, last.y)[1]])
-    turned = last.turn[layout.mass_turn] * moments
+    turned = np.array(last.turns)[layout.mass_turn] * moments
     m_tf = system.turn_modes + last.y[0, cols.coupling]
     return np.concatenate([turned.real, turned.imag, last.inertias, m_tf])[layout.mass_pick]
 
@@ -96,7 +96,8 @@ def stiffness_and_damping(system, state, values) -> tuple:
     pts = system.points
     last = system.last
     y, e, force, turned, at, short = last.y, last.e, last.force, last.turned, last.at, last.short
-    turn, w, local, inertias, means = last.turn, np.array(last.ws), np.array(last.locals), last.inertias, last.means
+    turn, w, local = np.array(last.turns), np.array(last.ws), np.array(last.locals)
+    inertias, means = last.inertias, last.means
     centrifugal, axial = _shortening(system, y)
     rates_a, accelerations_a = _shortening(system, y, 1)[1], _shortening(system, y, 2)[1]
     omega, alpha = state[1, 2 * nb:3 * nb], state[2, 2 * nb:3 * nb]

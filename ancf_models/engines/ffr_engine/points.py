@@ -303,22 +303,20 @@ class Points:
         out[self.short_entries] -= short
         return out
 
-    def state(self, position, turn, q, short, v, lam, values, modal=None, shortening=None) -> tuple:
-        """``(e, force, turned, local)`` at frame origins ``position`` (complex, per body), frame
-        turns ``turn`` (``exp(i theta)`` per body), modal coordinates ``q`` (and their
+    def state(self, position, turned, q, short, v, lam, values, modal=None, shortening=None) -> tuple:
+        """``(e, force, local)`` at frame origins ``position`` (complex, per body), the turn
+        ``exp(i theta)`` of each entry's frame ``turned``, modal coordinates ``q`` (and their
         :meth:`shortened` rows, and ``modes q`` and ``1/2 q . K_s q`` when given as ``modal`` and
-        ``shortening``, :meth:`local_at`), velocities ``v`` (for
-        the dampers), multipliers ``lam`` and load-law ``values``: the points' global
-        coordinates, the nodal forces in the residual's sign (``C^T lambda`` minus the loads),
-        the turn of each entry and the body-frame coordinates."""
-        turned = turn[self.owner2]
+        ``shortening``, :meth:`local_at`), velocities ``v`` (for the dampers), multipliers ``lam``
+        and load-law ``values``: the points' global coordinates, the nodal forces in the
+        residual's sign (``C^T lambda`` minus the loads) and the body-frame coordinates."""
         local = self.local_at(q, short, modal, shortening)
         e = turned * local
         e[:self.size] += position[self.owner]
         force = np.dot(self.constraints_pairs, lam).view(np.complex128)
         if self.loaded:
             self.subtract_loads(force, e, turned, local, short, v, values)
-        return e, force, turned, local
+        return e, force, local
 
     def rates(self, turned, local, short, v) -> np.ndarray:
         """The points' velocities (complex, [positions; slopes]) at generalized velocities ``v``."""

@@ -33,7 +33,7 @@ class Residual:
     ``state`` (3, n): the state the integrator writes and :meth:`evaluate` reads; ``out``
     (n + rows): where :meth:`evaluate` writes.  ``last``: the quantities the Jacobian needs
     (:mod:`.jacobian`), of the last evaluation: per body the frame's turn ``exp(i theta)``
-    (array), the first moments ``ws`` (kg m), ``inertias`` ``m_thetatheta`` (kg m^2), the
+    (``turns``), the first moments ``ws`` (kg m), ``inertias`` ``m_thetatheta`` (kg m^2), the
     frame origins' accelerations less gravity in the frame ``locals`` (m/s^2) and the mean
     rotation rates ``means`` (rad/s); ``y`` (the modal products, :meth:`_layout`); the points'
     ``e``, ``force`` (N), ``turned`` and body-frame ``at``, their shortening rows ``short``
@@ -57,6 +57,8 @@ class Residual:
         self._per_mode, self._coupling_rate = y[0, :4 * nf].reshape(4, nf), y[1, :nf]
         self._short = y[0, self.cols.shortening].reshape(-1, nf)
         self._points_modal = y[0, self.cols.points].view(np.complex128)
+        self._stiffness_q = y[0, self.cols.stiffness]
+        self._owner2 = system.points.owner2.tolist()
         self._products()
         # the modal rows' features, nine per body (:meth:`evaluate` names them)
         features = self._features = np.zeros((nb, 9, nf))
@@ -73,9 +75,9 @@ class Residual:
 
         ``L^T`` maps the modal rows of the state ``[z; v; x]`` to ``[S~ z, z, D_c z, D_w z]`` (the
         coupling of eq. 36, the modal coordinates, the shortening's block-diagonal matrices of
-        :mod:`.stiffening`), the body sums ``Re S_bar z, Im S_bar z, I0f . z, a0 . z`` and the
-        points' shortening ``K_s z`` (``cols`` names the parts); ``constant_modes`` maps each
-        body's ``[Re a_loc, Im a_loc, theta'', -theta'^2]`` to the modal forces
+        :mod:`.stiffening`), the body sums ``Re S_bar z, Im S_bar z, I0f . z, a0 . z``, the
+        points' shortening ``K_s z`` and the modal stiffness ``K z`` (``cols`` names the parts);
+        ``constant_modes`` maps each body's ``[Re a_loc, Im a_loc, theta'', -theta'^2]`` to the modal forces
         ``Re(conj(S_bar) a_loc) + a0 theta'' - theta'^2 I0f``; ``layout`` says where the mass
         matrix's entries go, and ``layout.loads`` which of the modal rows' coefficients are those
         of ``D_c`` and ``D_w``."""
@@ -86,12 +88,14 @@ class Residual:
                                   block_rows(system, lambda b: b.inertia_modes),
                                   block_rows(system, lambda b: b.turn_modes)])
         points = np.stack([pts.modes.real, pts.modes.imag], axis=1).reshape(-1, nf)   # re, im of each entry
-        rows = [system.coupling, np.eye(nf), blocks[0], blocks[1], scalars, points, pts.short_units.reshape(-1, nf)]
+        rows = [system.coupling, np.eye(nf), blocks[0], blocks[1], scalars, points, pts.short_units.reshape(-1, nf),
+                np.diag(system.stiffness)]
         self._lt = np.ascontiguousarray(np.concatenate(rows).T)
         start, end = 4 * nf + 4 * nb, 4 * nf + 4 * nb + len(points)
         self.cols = SimpleNamespace(coupling=slice(0, nf), modes=slice(nf, 2 * nf), centrifugal=slice(2 * nf, 3 * nf),
                                     axial=slice(3 * nf, 4 * nf), scalars=slice(4 * nf, start),
-                                    points=slice(start, end), shortening=slice(end, end + len(pts.short_units) * nf))
+                                    points=slice(start, end), shortening=slice(end, end + len(pts.short_units) * nf),
+                                    stiffness=slice(end + len(pts.short_units) * nf, None))
         self._sums_t = np.ascontiguousarray(system.sums.T)                    # (nf, nb)
         own = system.first_moment_modes[system.owner, np.arange(nf)]
         self._constant_modes = np.zeros((nf, 4 * nb))
@@ -182,10 +186,10 @@ class Residual:
         dots = np.dot(self._y, self._weights, out=self._dots).tolist()
         head = self._head.tolist()
         turns = [complex(math.cos(theta), math.sin(theta)) for theta in head[0][2 * nb:]]
-        rotations = np.array(turns)
+        turned = np.array([turns[b] for b in self._owner2], dtype=complex)
         short = self._short if pts.shortens else None
-        e, force, turned, at = pts.state(self._origin, rotations, q, short, self.state[1], lam, values,
-                                         self._points_modal, self._shortening)
+        e, force, at = pts.state(self._origin, turned, q, short, self.state[1], lam, values, self._points_modal,
+                                 self._shortening)
         forces = np.dot(pts.sum_positions, force).tolist()                  # per body, on the positions
         gravity = factor * system.gravity
         d0, d1, d2 = dots
@@ -227,7 +231,7 @@ class Residual:
         factors = np.array(coefficients)
         np.dot(factors, self._features_flat, out=modal)
         modal += self._qdd
-        modal += system.stiffness * q
+        modal += self._stiffness_q
         if system.damped:
             modal += system.damping * self._qd
         rows[:] = r_rows
@@ -245,7 +249,7 @@ class Residual:
             out[:system.n] += pts.frame_matrix.T @ lam
         if scale != 1.0:
             violation *= scale
-        last.turn, last.ws, last.inertias, last.locals, last.means = rotations, ws, inertias, locals_, means
+        last.turns, last.ws, last.inertias, last.locals, last.means = turns, ws, inertias, locals_, means
         last.y, last.e, last.force, last.turned, last.at, last.short = self._y, e, force, turned, at, short
         last.coefficients = factors
         return out
