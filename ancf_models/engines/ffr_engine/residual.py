@@ -4,8 +4,9 @@ The equations of motion of :mod:`.system` at a state ``[z; v; x]`` (positions,
 velocities, accelerations): each body's translation (complex), rotation and
 modal rows, and the joints' violation.  Every modal quantity of every body
 comes from one product of the state's modal rows with a constant matrix
-(``L^T``, :meth:`Residual._layout`); the per-body scalars (first moment ``w``
-and its rates, ``m_thetatheta``, the mean rotation rate, the frame's
+(``L^T``, :meth:`Residual._layout`), and every per-body dot product of those
+from one more (:meth:`Residual._products`); the per-body scalars (first moment
+``w`` and its rates, ``m_thetatheta``, the mean rotation rate, the frame's
 acceleration) are then a few Python numbers per body; the modal rows are one
 product of the per-body coefficients with a feature matrix.  The arrays live in
 buffers made once, so that a call allocates little; no Python loop runs over
@@ -36,10 +37,10 @@ class Residual:
     (``turns``), the first moments ``ws`` (kg m), ``inertias`` ``m_thetatheta`` (kg m^2), the
     frame origins' accelerations less gravity in the frame ``locals`` (m/s^2) and the mean
     rotation rates ``means`` (rad/s); ``y`` (the modal products, :meth:`_layout`); the points'
-    ``e``, ``force`` (N), ``turned`` and body-frame ``at``, their shortening rows ``short``
-    (None without); ``coefficients`` of the modal rows' features (``cols.loads``: those of
-    ``D_c`` and ``D_w``) and ``pulls``, the axial forces on the shortening points in their
-    frames (N).
+    ``e``, ``force`` (N), the turn of each entry's frame ``turned`` and the body-frame ``at``,
+    their shortening rows ``short`` (None without); ``coefficients`` of the modal rows'
+    features (``layout.loads``: those of ``D_c`` and ``D_w``) and ``pulls``, the axial forces
+    on the shortening points in their frames (N).
     """
 
     def __init__(self, system):
