@@ -9,8 +9,8 @@ Newton's iteration matrix for the unknowns ``[x, lambda]`` of a step, with
 :func:`mass_entries` and :func:`joints` give the part that turns with the
 bodies and is cheap: ``dr/dx`` (the mass matrix of eq. 33 with the shortened
 first moment), ``dr/dlambda = G^T`` and the joints' Jacobian ``G`` (of the
-points' shortened positions); :func:`geometric` the geometric stiffness of :mod:`.stiffening`;
-:func:`stiffness_and_damping` the rest of ``dr/dz`` (modal stiffness, the
+points' shortened positions); :func:`geometric` the geometric stiffness of
+:mod:`.stiffening`; :func:`stiffness_and_damping` the rest of ``dr/dz`` (modal stiffness, the
 quadratic velocity and gravity terms' dependence on the frame angles and
 modes, the joints' and loads' forces turning with the bodies, the loads' own
 stiffness, the centrifugal magnitude's rates) and ``dr/dv`` (gyroscopic and
