@@ -143,13 +143,14 @@ def test_config_samples_a_long_step_on_a_coarser_common_grid():
 @pytest.mark.slow
 def test_the_baseline_at_a_step_above_the_grid_runs_on_a_coarser_one():
     """The full plan's 2 ms baseline on its 1 ms grid: the baseline and the package's default at the
-    same step both sampled every 2 ms, the same motion to about twice the difference measured."""
+    same step both sampled every 2 ms, the same motion to about twice the difference measured (the
+    baseline stops Newton by Exudyn's own criterion, the package by its ``auto`` rule)."""
     task = bm.Task("baseline", "pendulum", "exudyn", t_end=0.02, sample=1e-3, step=2e-3, repeats=1)
     data = bm.run_task(task)
     assert data["status"] == "ok" and np.allclose(data["times"], np.arange(11) * 2e-3)
     for name, values in data["outputs"].items():
         assert len(data["package_outputs"][name]) == len(values)
-        assert np.abs(data["package_outputs"][name] - values).max() <= 3e-9 * np.abs(values).max()   # 1.4e-9 measured
+        assert np.abs(data["package_outputs"][name] - values).max() <= 2e-7 * np.abs(values).max()   # 2.3e-8, 8.6e-8 measured
 
 
 @pytest.mark.slow

@@ -142,3 +142,29 @@ def test_an_ignored_sigint_stays_ignored():
         assert signal.getsignal(signal.SIGINT) is signal.SIG_IGN
     finally:
         signal.signal(signal.SIGINT, previous)
+
+
+#: A pool stopped while its worker runs a long task; then whether its manager thread still runs.
+_STOPPED_MANAGER = r'''
+import time
+from ancf_models.runtime.pools import Running, local_pool, stop_pool, tracked
+
+running = Running(1)
+pool = local_pool(1, running, 1)
+future = pool.submit(tracked, time.sleep, 60, 0)
+manager = pool._executor_manager_thread   # started by the first submit
+while not running.items():
+    time.sleep(0.01)
+stop_pool(pool)
+print(manager.is_alive())
+'''
+
+
+def test_a_stopped_pool_leaves_no_manager_thread_to_race_the_exit():
+    """``stop_pool`` returns once the pool's manager thread has ended: at exit CPython writes to
+    that thread's wake-up pipe without the lock of its close, and an exit during the close printed
+    "OSError: [Errno 9] Bad file descriptor" after "interrupted" (one Ctrl-C in 50 of the random test)."""
+    for _ in range(3):
+        proc = subprocess.run([sys.executable, "-c", _STOPPED_MANAGER], capture_output=True, text=True, timeout=30)
+        assert proc.returncode == 0 and proc.stdout.split() == ["False"] and proc.stderr == "", \
+            (proc.returncode, proc.stdout, proc.stderr)

@@ -25,6 +25,8 @@ from concurrent.futures import ProcessPoolExecutor
 WORKER_DIED = "the worker process running it died"
 #: Seconds a terminated worker gets before it is killed.
 STOP_GRACE = 0.5
+#: Seconds the pool's manager thread gets to end once a stopped pool's workers are gone.
+MANAGER_GRACE = 2.0
 #: Seconds between two looks of a worker's watchdog at its parent (where ``prctl`` is not available).
 ORPHAN_POLL = 0.5
 _PR_SET_PDEATHSIG = 1
@@ -96,13 +98,15 @@ def local_pool(tasks: int, running: Running, workers: int | None = None) -> Proc
 def stop_pool(pool: ProcessPoolExecutor) -> None:
     """Stop ``pool`` now: cancel what has not started, terminate the workers (killed after
     :data:`STOP_GRACE` s) and do not wait for running tasks, nor, at exit, for a result a worker
-    was sending when it ended.  Call it from the main thread."""
+    was sending when it ended; return once the pool's manager thread has ended (at most
+    :data:`MANAGER_GRACE` s after the workers).  Call it from the main thread."""
     # ProcessPoolExecutor has no public way to reach its worker processes or its result queue,
     # and terminating them is the only way to stop a running task; these private attributes
     # (CPython's, unchanged since 3.8) are read with getattr and a default, so that a pool
     # without them (another implementation) is only shut down.
     processes = list((getattr(pool, "_processes", None) or {}).values())
     result_queue = getattr(pool, "_result_queue", None)   # shutdown() forgets it
+    manager = getattr(pool, "_executor_manager_thread", None)   # and this
     pool.shutdown(wait=False, cancel_futures=True)
     for process in processes:
         if process.is_alive():
@@ -119,6 +123,12 @@ def stop_pool(pool: ProcessPoolExecutor) -> None:
     # turns the wait into an end of file, which the manager thread takes for a broken pool.
     if result_queue is not None:
         result_queue._writer.close()
+    # The manager thread, seeing the workers gone, closes its wake-up pipe; at exit CPython (3.11)
+    # writes to every such pipe without the lock that guards the close, so that an exit during
+    # the close fails with "OSError: [Errno 9] Bad file descriptor" after the command's last line.
+    # Once the thread has ended, its pipe is marked closed and the exit does not write to it.
+    if manager is not None:
+        manager.join(MANAGER_GRACE)
 
 
 class WorkerDied(RuntimeError):
