@@ -14,6 +14,7 @@ from typing import Any
 
 from .accuracy.adaptive import simulate_to_accuracy
 from .accuracy.estimate import against_converged, case_of, with_estimate
+from .accuracy.indicator import beside, indicated
 from .accuracy.table import requested_bounds, settings_for_accuracy, table_case
 from .engines import DEFAULT_ENGINE, Engine, engine_name, simulation
 from .errors import BadInput
@@ -109,9 +110,9 @@ def simulate(spec: Specification, engine: str | type[Engine] = DEFAULT_ENGINE, *
         requested_bounds(spec, accuracy, outputs)
         t_end = spec.default_t_end if t_end is None else t_end
         if table_case(spec, engine_name(engine), t_end) is None:
-            return simulate_to_accuracy(spec, accuracy, engine, run_settings(spec, t_end, sample=sample),
-                                        outputs=outputs, velocities=velocities, all_nodes=all_nodes,
-                                        record=record)
+            met = simulate_to_accuracy(spec, accuracy, engine, run_settings(spec, t_end, sample=sample),
+                                       outputs=outputs, velocities=velocities, all_nodes=all_nodes, record=record)
+            return dataclasses.replace(met, errors=beside(met.errors, met, mechanism_of(spec).jump_times()))
         spec, picked, accuracy_info = settings_for_accuracy(spec, accuracy, engine_name(engine), t_end=t_end,
                                                             sample=sample, outputs=outputs)
         step, newton_tolerance, options = picked["step"], picked.get("newton_tolerance"), picked.get("options")
@@ -122,9 +123,12 @@ def simulate(spec: Specification, engine: str | type[Engine] = DEFAULT_ENGINE, *
     if accuracy_info is not None:
         result = dataclasses.replace(result, info={**result.info, "accuracy": accuracy_info})
     mech = mechanism_of(spec)
+    jumps = mech.jump_times()
     if estimate_error:   # the settings the run recorded: the engine's defaults for spec in its options
-        return with_estimate(mech, result, result.run["settings"], list(result.outputs))
-    return dataclasses.replace(result, errors=against_converged(mech, result))
+        estimated = with_estimate(mech, result, result.run["settings"], list(result.outputs))
+        return dataclasses.replace(estimated, errors=beside(estimated.errors, result, jumps))
+    found = against_converged(mech, result)
+    return dataclasses.replace(result, errors=indicated(result, jumps) if found is None else beside(found, result, jumps))
 
 
 def solve_static(spec: Specification, engine: str | type[Engine] = DEFAULT_ENGINE, *, load_steps: int = 10,

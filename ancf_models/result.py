@@ -187,6 +187,8 @@ def statement(errors, units: Mapping[str, str] | None = None, static: bool = Fal
     units = units or {}
     if not errors:
         return [f"accuracy {HOW_TO_ESTIMATE_STATIC if static else HOW_TO_ESTIMATE}"]
+    if errors.get("indicated"):
+        return indication(errors, units)
     stepped, step = ("load-step part", "load step") if static else ("time part", "step")
     head = f"accuracy, against {errors['source']}" if "case" in errors else f"accuracy, {errors['source']}"
     lines = [head + (f", cost {errors['cost']:.2f} s" if "cost" in errors else "") + (":" if errors["outputs"] else "")]
@@ -197,6 +199,25 @@ def statement(errors, units: Mapping[str, str] | None = None, static: bool = Fal
                   f"{e['step_order']:.2g} in {step}, {e['mesh_order']:.2g} in mesh ({e['orders']})")
         flag = f"  OFF BY MORE THAN {100 * FLAG_RELATIVE:g} % OF PEAK" if e["relative"] > FLAG_RELATIVE else ""
         lines.append(f"  {name:<26} error {e['error']:.2e}{unit} ({of_peak(e['relative'])}; {detail}){flag}")
+    return lines
+
+
+def indication(errors, units: Mapping[str, str]) -> list:
+    """Lines stating an indicated accuracy (:mod:`ancf_models.accuracy.indicator`: the time-step part
+    alone, from the run itself): each output's step part in its unit and as :func:`of_peak`, flagged
+    as an estimate is where it exceeds :data:`FLAG_RELATIVE` of the peak, and then a line saying that
+    the other outputs, coupled to it, may be as far off."""
+    lines = [f"accuracy {HOW_TO_ESTIMATE}", f"{errors['source']}:"]
+    flagged = False
+    for name, e in errors["outputs"].items():
+        unit = f" {units[name]}" if units.get(name) else ""
+        flag = e["relative"] > FLAG_RELATIVE
+        flagged |= flag
+        lines.append(f"  {name:<26} step part {e['step_part']:.1e}{unit} ({of_peak(e['relative'])})"
+                     + (f"  OFF BY MORE THAN {100 * FLAG_RELATIVE:g} % OF PEAK" if flag else ""))
+    if flagged:
+        lines.append(f"  an output is off by more than {100 * FLAG_RELATIVE:g} % of its peak by its step part alone: "
+                     f"the others move with it and may be as far off; run again with a smaller step")
     return lines
 
 

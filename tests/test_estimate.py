@@ -19,8 +19,9 @@ from messages import assert_names
 
 
 def test_a_run_without_an_estimate_says_so():
+    """No estimate and no converged solution: the summary says how to ask for one, beside the indicator."""
     result = simulate(Pendulum(youngs_modulus=2e9, elements=2), t_end=0.02)   # no converged solution covers it
-    assert result.errors is None and HOW_TO_ESTIMATE in result.summary()
+    assert result.errors["indicated"] and HOW_TO_ESTIMATE in result.summary()
 
 
 def test_the_estimate_lies_near_the_error_against_a_much_finer_run():

@@ -1,0 +1,109 @@
+"""The accuracy indicated from a run itself (:mod:`ancf_models.accuracy.indicator`): its time-step part."""
+import json
+import math
+import pathlib
+
+import numpy as np
+import pytest
+
+from ancf_models import Pendulum, SliderCrank, mechanism_of, simulate
+from ancf_models.accuracy.indicator import STEP_CONSTANT, step_part
+from ancf_models.model.mechanism_files import load_model
+from ancf_models.result import FLAG_RELATIVE, HOW_TO_ESTIMATE
+
+#: The example mechanism files.
+EXAMPLES = pathlib.Path(__file__).resolve().parent.parent / "examples"
+
+
+def test_a_sampled_sine_gives_the_trapezoidal_phase_error():
+    """y = A sin(w t) stepped at h over T: the sum of h^3 |y'''| / 12, A (w h)^2 w T (2 / pi) / 12
+    (the mean of |cos| is 2 / pi), within 1 %."""
+    amplitude, w, h, span = 0.3, 40.0, 1e-3, 2.0
+    t = np.arange(0.0, span + h / 2, h)
+    expected = amplitude * (w * h) ** 2 * w * span * (2 / math.pi) * STEP_CONSTANT
+    assert step_part(t, amplitude * np.sin(w * t), h) == pytest.approx(expected, rel=1e-2)
+
+
+def test_sampling_every_fourth_step_indicates_the_same_step_error():
+    """The same smooth output sampled every step or every 4th: the same indicator (within 3 %; 1.1 %
+    measured, the fourth-order terms of the coarser differences)."""
+    h, w = 1e-3, 25.0
+    fine = np.arange(0.0, 1.0 + h / 2, h)
+    coarse = fine[::4]
+    assert step_part(coarse, np.sin(w * coarse), h) == pytest.approx(step_part(fine, np.sin(w * fine), h), rel=3e-2)
+
+
+def test_a_kink_at_a_jump_of_a_law_is_left_out():
+    """Two parabolas meeting with a kink at 0.5 s (a load switched there): their third differences
+    vanish but across the kink; with the jump time given, nothing is indicated."""
+    h = 1e-3
+    t = np.arange(0.0, 1.0 + h / 2, h)
+    y = np.where(t < 0.5, t ** 2, 0.25 + (t - 0.5) - 3 * (t - 0.5) ** 2)
+    assert step_part(t, y, h) > 5e-7   # the kink's h^2 (2 + 6) / 12
+    assert step_part(t, y, h, jump_times=(0.5,)) < 1e-12   # round-off of the parabolas alone
+
+
+def test_the_indicator_is_capped_at_the_outputs_range():
+    """Noise at every sample (a motion the step cannot follow): no more than the output's range."""
+    t = np.arange(0.0, 1.0005, 1e-3)
+    y = np.random.default_rng(3).uniform(-1.0, 1.0, len(t))
+    assert step_part(t, y, 1e-3) == pytest.approx(y.max() - y.min())
+
+
+def test_on_a_pendulum_the_indicator_lies_near_the_step_error():
+    """The paper's pendulum on 2 elements over 0.2 s at h = 2 ms: each output's indicated step part
+    within a factor 3 of its difference from the same mesh at h = 0.125 ms (the step error alone)."""
+    spec = Pendulum(elements=2, youngs_modulus=2e9)   # no converged solution: the indicator is the errors
+    run = simulate(spec, t_end=0.2, step=2e-3, sample=2e-3)
+    fine = simulate(spec, t_end=0.2, step=1.25e-4, sample=2e-3)
+    assert run.errors["indicated"]
+    for name, e in run.errors["outputs"].items():
+        actual = np.abs(run[name] - fine[name]).max()
+        assert 1 / 3 <= e["step_part"] / actual <= 3, (name, e["step_part"], actual)
+
+
+@pytest.mark.parametrize("engine", ["exudyn", "reference", "ffr"])
+def test_every_engine_indicates_on_a_mechanism_file(engine):
+    """A mechanism file (no converged solution) on every engine: the errors are the indicator's, one
+    per output, finite, and the summary states them after how to ask for an estimate."""
+    result = simulate(load_model(EXAMPLES / "rigid_crank.toml"), engine=engine, t_end=0.1)
+    assert result.errors["indicated"] and set(result.errors["outputs"]) == set(result.outputs)
+    assert all(math.isfinite(e["step_part"]) and e["step_part"] >= 0 for e in result.errors["outputs"].values())
+    lines = result.summary().splitlines()
+    start = next(k for k, line in enumerate(lines) if HOW_TO_ESTIMATE in line)
+    assert "time-step part only" in lines[start + 1] and len(lines) == start + 2 + len(result.outputs)
+
+
+def test_a_step_far_too_long_is_flagged_with_the_coupled_outputs():
+    """The pendulum at h = 10 ms: the tip deflection's step part exceeds 10 % of its peak; the summary
+    flags it and says that the other outputs may be as far off."""
+    result = simulate(Pendulum(youngs_modulus=2e9), t_end=0.5, step=1e-2, sample=1e-2)
+    tip = result.errors["outputs"]["tip_deflection"]
+    assert tip["relative"] > FLAG_RELATIVE
+    summary = result.summary()
+    assert "OFF BY MORE THAN 10 % OF PEAK" in summary and "the others move with it" in summary
+
+
+def test_estimates_and_comparisons_carry_the_indicator_for_the_record(tmp_path):
+    """A named case's comparison with its converged solution and an estimate both keep the indicator
+    under ``errors["indicator"]``; the record beside a CSV holds it."""
+    compared = simulate(Pendulum(), t_end=0.2)
+    assert "case" in compared.errors and set(compared.errors["indicator"]) == {"angle", "tip_deflection"}
+    estimated = simulate(Pendulum(elements=2), t_end=0.05, estimate_error=True)
+    assert "time_part" in estimated.errors["outputs"]["angle"] and "angle" in estimated.errors["indicator"]
+    compared.write_csv(tmp_path / "p.csv")
+    recorded = json.loads((tmp_path / "p.csv.json").read_text())
+    assert recorded["errors"]["indicator"]["tip_deflection"]["step_part"] == pytest.approx(
+        compared.errors["indicator"]["tip_deflection"]["step_part"])
+
+
+def test_a_law_that_jumps_is_not_indicated_at_its_kink():
+    """The slider-crank with eq. 46 (its moment cut at 0.7 s) keeps the windows across the cut out:
+    the indicator equals that of the run's outputs with the jump given."""
+    spec = SliderCrank(moment="eq46")
+    result = simulate(spec, t_end=0.8)
+    jumps = mechanism_of(spec).jump_times()
+    assert 0.7 in jumps
+    for name, values in result.outputs.items():
+        assert result.errors["indicator"][name]["step_part"] == step_part(result.times, values, result.step, jumps)
+        assert step_part(result.times, values, result.step, jumps) < step_part(result.times, values, result.step)
