@@ -1,4 +1,5 @@
 """The accuracy indicated from a run itself (:mod:`ancf_models.accuracy.indicator`): its time-step part."""
+import dataclasses
 import json
 import math
 import pathlib
@@ -6,8 +7,10 @@ import pathlib
 import numpy as np
 import pytest
 
-from ancf_models import Pendulum, SliderCrank, mechanism_of, simulate
+from ancf_models import (BodyPoint, ClampToBody, NodeRef, Pendulum, RigidBody, SliderCrank, mechanism_of,
+                         simulate)
 from ancf_models.accuracy.indicator import STEP_CONSTANT, step_part
+from ancf_models.engines import engine_profile
 from ancf_models.model.mechanism_files import load_model
 from ancf_models.result import FLAG_RELATIVE, HOW_TO_ESTIMATE
 
@@ -107,3 +110,20 @@ def test_a_law_that_jumps_is_not_indicated_at_its_kink():
     for name, values in result.outputs.items():
         assert result.errors["indicator"][name]["step_part"] == step_part(result.times, values, result.step, jumps)
         assert step_part(result.times, values, result.step, jumps) < step_part(result.times, values, result.step)
+
+
+def test_a_run_far_off_is_never_silent_with_rigid_parts():
+    """The pendulum with a disc clamped at its tip (no converged solution) at h = 2 ms over 1 s: its tip
+    deflection is more than 10 % of peak off the same mechanism on twice the elements at a 16th of the
+    step (14.8 % measured); the indicator says so (26.6 %, within a factor 3) and the summary flags it."""
+    pendulum = mechanism_of(Pendulum())
+    tip = NodeRef("beam", pendulum.beams[0].beam.elements)
+    disc = dataclasses.replace(pendulum, bodies=(RigidBody("disc", 1.0, 2e-3, position=(0.4, 0.0)),),
+                               joints=pendulum.joints + (ClampToBody(tip, BodyPoint("disc")),))
+    run = simulate(disc, t_end=1.0, step=2e-3, sample=2e-3)
+    fine, _ = engine_profile("exudyn").refine(disc, {})
+    truth = simulate(fine, t_end=1.0, step=2e-3 / 16, sample=2e-3)
+    actual = np.abs(run["tip_deflection"] - truth["tip_deflection"]).max() / np.abs(truth["tip_deflection"]).max()
+    indicated = run.errors["outputs"]["tip_deflection"]["relative"]
+    assert actual > FLAG_RELATIVE and 1 / 3 <= indicated / actual <= 3, (actual, indicated)
+    assert "OFF BY MORE THAN 10 % OF PEAK" in run.summary()
