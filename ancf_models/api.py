@@ -128,7 +128,8 @@ def simulate(spec: Specification, engine: str | type[Engine] = DEFAULT_ENGINE, *
         estimated = with_estimate(mech, result, result.run["settings"], list(result.outputs))
         return dataclasses.replace(estimated, errors=beside(estimated.errors, result, jumps))
     found = against_converged(mech, result)
-    return dataclasses.replace(result, errors=indicated(result, jumps) if found is None else beside(found, result, jumps))
+    errors = indicated(result, jumps) if found is None else beside(found, result, jumps)
+    return dataclasses.replace(result, errors=errors)
 
 
 def solve_static(spec: Specification, engine: str | type[Engine] = DEFAULT_ENGINE, *, load_steps: int = 10,

@@ -8,8 +8,9 @@ it and half it: each run with ``estimate_error=True``, so that it carries both t
 compared with the converged solution (the true error).  Then mechanisms with rigid parts that
 have no converged solution (point masses inside an element and at the tip, a disc clamped at the
 tip, the rigid crank of ``examples/rigid_crank.toml``), their truth the same mechanism on twice
-the elements at a 16th of the step, on Exudyn (the continuum every engine approximates).  Prints one row per output and the summary docs/honesty.md
-quotes; writes the rows as CSV (default indicator_calibration.csv).  A few minutes on 2 cores.
+the elements at a 16th of the step, on Exudyn (the continuum every engine approximates).  Prints
+one row per output and the summary docs/honesty.md quotes; writes the rows as CSV (default
+indicator_calibration.csv).  A few minutes on 2 cores.
 """
 import dataclasses
 import math
@@ -17,7 +18,17 @@ import sys
 
 import numpy as np
 
-from ancf_models import BeamPoint, BodyPoint, ClampToBody, NodeRef, Pendulum, PointMass, RigidBody, mechanism_of, simulate
+from ancf_models import (
+    BeamPoint,
+    BodyPoint,
+    ClampToBody,
+    NodeRef,
+    Pendulum,
+    PointMass,
+    RigidBody,
+    mechanism_of,
+    simulate,
+)
 from ancf_models.accuracy import converged
 from ancf_models.accuracy.estimate import against_converged
 from ancf_models.engines import engine_profile
@@ -108,9 +119,10 @@ def measure():
 
 
 def summary(rows) -> list:
-    """Lines: per engine, of the pairs whose true error exceeds ROUND_OFF, how many pairs have an indicator within FACTOR of the estimate and of the
-    true error, and how many of those off by more than FLAG_RELATIVE of peak the summary leaves silent
-    (the indicator below the flag and the run not reported outside its engine's small-deformation range)."""
+    """Lines: per engine, of the pairs whose true error exceeds ROUND_OFF, how many have an indicator
+    within FACTOR of the estimate and of the true error, and how many of those off by more than
+    FLAG_RELATIVE of peak the summary leaves silent (the indicator below the flag and the run not
+    reported outside its engine's small-deformation range)."""
     lines = []
     for engine in ENGINES + ("all",):
         mine = [r for r in rows if engine in ("all", r["engine"])]
@@ -136,8 +148,9 @@ def main(path="indicator_calibration.csv"):
     print(f"{'case':40s} {'engine':9s} {'step':>8s} {'output':26s} {'indicator':>9s} {'estimate':>9s} "
           f"{'true':>9s} {'ind/true':>8s} {'est/true':>8s}")
     for r in rows:
+        ratios = f"{r['indicator'] / r['true']:8.2g} {r['estimate'] / r['true']:8.2g}"
         print(f"{r['case']:40s} {r['engine']:9s} {r['step']:8.2g} {r['output']:26s} {r['indicator']:9.2e} "
-              f"{r['estimate']:9.2e} {r['true']:9.2e} {r['indicator'] / r['true']:8.2g} {r['estimate'] / r['true']:8.2g}")
+              f"{r['estimate']:9.2e} {r['true']:9.2e} {ratios}")
     print("\n".join(summary(rows)))
     names = list(rows[0])
     write_csv(path, names, [[r[n] for n in names] for r in rows])

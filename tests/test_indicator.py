@@ -7,8 +7,7 @@ import pathlib
 import numpy as np
 import pytest
 
-from ancf_models import (BodyPoint, ClampToBody, NodeRef, Pendulum, RigidBody, SliderCrank, mechanism_of,
-                         simulate)
+from ancf_models import BodyPoint, ClampToBody, NodeRef, Pendulum, RigidBody, SliderCrank, mechanism_of, simulate
 from ancf_models.accuracy.indicator import STEP_CONSTANT, step_part
 from ancf_models.engines import engine_profile
 from ancf_models.model.mechanism_files import load_model
