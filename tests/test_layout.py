@@ -255,6 +255,7 @@ PROBING_ALLOWED = {
     # stop_pool must terminate and close; read where present (CPython's private attributes)
     ("ancf_models.runtime.pools", "_processes"),
     ("ancf_models.runtime.pools", "_result_queue"),
+    ("ancf_models.runtime.pools", "_executor_manager_thread"),   # joined, so that the exit does not race it
 }
 
 
