@@ -309,6 +309,41 @@ def _untargeted_lines(report: dict) -> list:
     return lines + [""] if lines else lines
 
 
+#: The columns of the floor's lines in the summary (:func:`floor_lines`).
+FLOOR_COLUMNS = ("benchmark", "engine", "unknowns", "floor flops/step", "(residual / matrix / solve)",
+                 "floor µs/step", "measured µs/step", "measured/floor")
+
+
+def floor_lines(report: dict) -> list:
+    """Each engine's floor beside its measured time per step on each benchmark (the rows of
+    ``engines_same_step`` that carry one, :mod:`ancf_models.studies.bench.floor`): the unknowns
+    of its iteration matrix, the flops of one step in all and by part, the floor's time at the
+    dense rate measured beside it, the measured solve time per step and their ratio; none for a
+    report without floors."""
+    rows = [(r, engine) for r in report.get("engines_same_step", []) for engine in report["engines"]
+            if f"{engine}_floor" in r]
+    if not rows:
+        return []
+    rates = sorted({f"{r['rate'] / 1e9:.3g}" for r, _ in rows}, key=float)
+    span = rates[0] if len(rates) == 1 else f"{rates[0]}-{rates[-1]}"
+    widths = (18, 10, 8, 16, 28, 13, 16, 14)
+
+    def line(cells) -> str:
+        return ("  " + " ".join(f"{c:<{w}}" for c, w in zip(cells, widths))).rstrip()
+
+    lines = [f"the floor: the arithmetic of one step by the engine's formulation (docs/performance.md), at the "
+             f"dense rate measured beside it ({span} Gflop/s), beside the "
+             f"measured solve time per step (h = {rows[0][0]['step']:g} s):", line(FLOOR_COLUMNS)]
+    for r, engine in rows:
+        floor = r[f"{engine}_floor"]
+        parts = " / ".join(f"{floor['flops'][p]:.0f}" for p in ("residual", "iteration_matrix", "solve"))
+        cells = (r["benchmark"], engine, str(floor["unknowns"]), f"{floor['total']:.0f}", f"({parts})",
+                 f"{1e6 * r[f'{engine}_floor_time_per_step']:.3g}", f"{1e6 * r[f'{engine}_time_per_step']:.3g}",
+                 f"{r[f'{engine}_measured_over_floor']:.3g}")
+        lines.append(line(cells))
+    return lines + [""]
+
+
 def _setting_text(setting: dict) -> str:
     """A run's setting in a line: its label, mesh and solve time."""
     mesh = f"{setting['elements']} elements" + (f", {setting['modes']} modes" if setting.get("modes") else "")
@@ -365,6 +400,7 @@ def format_summary(report: dict) -> str:
         lines.append(SCALING_NOTE)
     lines.append("")
     lines += _untargeted_lines(report)
+    lines += floor_lines(report)
     lines += _physical_lines(report)
     lines += _defaults_lines(report)
     lines.append("")

@@ -17,6 +17,7 @@ from ...engines.profile import TARGET_KINDS
 from ...errors import BadInput
 from ...runtime.provenance import versions
 from ...settings import DEFAULT_NEWTON_TOLERANCE, DEFAULT_STEP
+from .floor import floor_time
 from .measure import baseline_script
 from .physical import cheapest, compare, defaults_worth, fronts
 from .plan import BASELINE_FAMILY, BASELINE_NEWTON_TOLERANCE, Config, configurations, reference_step
@@ -120,13 +121,19 @@ def _notes(plan, engine: str) -> list:
 def same_step_row(task, data: dict) -> dict:
     """One row of ``engines_same_step`` from an "engines" task: the median solve times (s) of each
     engine, ``<engine>_ratio`` its solve time over that of the engine it is timed against
-    (``against``), and each engine's time per step (s)."""
+    (``against``), and each engine's time per step (s); with its floor (:mod:`.floor`),
+    ``<engine>_floor_flops_per_step``, ``<engine>_floor_time_per_step`` (s, at the ``rate``
+    measured beside it) and ``<engine>_measured_over_floor``."""
     row = {"benchmark": task.benchmark, "step": DEFAULT_STEP, "against": task.engine, **data}
     for engine in task.others:
         row[f"{engine}_ratio"] = data[f"{engine}_solve_time"] / data[f"{task.engine}_solve_time"]
     if data.get("steps"):
         for engine in (*task.others, task.engine):
-            row[f"{engine}_time_per_step"] = data[f"{engine}_solve_time"] / data["steps"]
+            per_step = row[f"{engine}_time_per_step"] = data[f"{engine}_solve_time"] / data["steps"]
+            if f"{engine}_floor" in data:
+                flops = row[f"{engine}_floor_flops_per_step"] = data[f"{engine}_floor"]["total"]
+                floor = row[f"{engine}_floor_time_per_step"] = floor_time(flops, data["rate"])
+                row[f"{engine}_measured_over_floor"] = per_step / floor
     return row
 
 

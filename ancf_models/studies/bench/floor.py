@@ -299,7 +299,7 @@ def _ffr(mechanism, options, info) -> dict:
     points = system.points
     owners = np.bincount(points.owner, minlength=system.nb) if points.size else np.zeros(system.nb, dtype=int)
     residual = matrix = 0
-    for body, count in zip(system.bodies, owners):
+    for body, count in zip(system.bodies, owners.tolist()):
         body_residual, body_matrix = ffr_body_flops(body.modes, geometric)
         residual += body_residual + count * (FFR_POINT_RESIDUAL[0] * body.modes + FFR_POINT_RESIDUAL[1])
         matrix += body_matrix + count * (FFR_POINT_MATRIX[0] * body.modes + FFR_POINT_MATRIX[1])
