@@ -182,6 +182,10 @@ def test_quick_bench_baseline_overhead_scaling_and_targets(quick):
         assert row["ffr_ratio"] == pytest.approx(row["ffr_solve_time"] / row["exudyn_solve_time"])
         assert row["reference_ratio"] == pytest.approx(row["reference_solve_time"] / row["exudyn_solve_time"])
         assert row["ffr_time_per_step"] == pytest.approx(row["ffr_solve_time"] / row["steps"])
+        for engine in report["engines"]:   # the floor beside every time (studies/bench/floor.py)
+            floor = row[f"{engine}_floor_time_per_step"]
+            assert 0 < floor < row[f"{engine}_time_per_step"] and row[f"{engine}_floor_flops_per_step"] > 0
+            assert row[f"{engine}_measured_over_floor"] == pytest.approx(row[f"{engine}_time_per_step"] / floor)
     for t in report["targets"]:   # a quick run measures the ratios but gives them no verdict
         assert math.isfinite(t["value"]) and t["passed"] is None and "not measured in --quick" in t["detail"]
 
@@ -196,6 +200,7 @@ def test_quick_bench_summary_presents_no_nan_or_negative_order(quick):
     assert f"recommended: {QUICK_VERDICT}" in text
     assert "scaling exponent: p in" in text and "elements^p" in text           # the exponent said in words
     assert "% of the output's peak" in text                                    # relative errors as everywhere
+    assert "floor µs/step" in text and "measured/floor" in text                # the floor beside every time
     checks = text.split("references (Richardson", 1)[1].split("\nnote: ")[0]
     assert checks.count(" h=") == sum(len(e["references"]) for e in report["benchmarks"].values())
 

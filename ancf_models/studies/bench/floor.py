@@ -326,7 +326,7 @@ def counters(result) -> dict:
     method = info.get("method", info.get("solver"))
     if not newton or method != "generalized-alpha" or any(k is not None and k not in info for k in keys):
         raise BadInput(f"the floor counts generalized-alpha runs with Newton's counters; this {result.engine} run "
-                       f"reports none")
+                       f"({method}) reports none")
     matrices, turns, factorisations = (int(info[k]) if k is not None else 0 for k in keys)
     return {"residuals": newton, "matrices": matrices, "turns": turns, "factorisations": factorisations,
             "substitutions": newton}
