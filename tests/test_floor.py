@@ -1,11 +1,16 @@
-"""The floor of a step (ancf_models.studies.bench.floor): its counts against hand-computed values on one
-element, their growth with the problem's size, the counters of a run, the bench's columns, bad input."""
+"""The floor of a step (ancf_models.studies.bench.floor, the engines' counts of ancf_models.engines.arithmetic):
+the counts against hand-computed values on one element, their growth with the problem's size, the counters of a
+run, the bench's columns, bad input."""
 import dataclasses
 import json
 
 import pytest
 
 from ancf_models import Pendulum, simulate
+from ancf_models.engines import arithmetic
+from ancf_models.engines.base import Engine
+from ancf_models.engines.exudyn_engine.arithmetic import cable_flops
+from ancf_models.engines.ffr_engine.arithmetic import body_flops
 from ancf_models.reports.bench import FLOOR_COLUMNS, floor_lines
 from ancf_models.studies.bench import floor
 from ancf_models.studies.bench.analyse import same_step_row
@@ -23,21 +28,22 @@ def one_element():
 def test_dense_and_band_lu_count_as_gaussian_elimination():
     # dense n x n: 2/3 n^3 - 1/2 n^2 - 1/6 n; forward and back substitution 2 n^2 - n
     for n in (1, 2, 3, 8, 15):
-        assert floor.band_lu_flops(n, n - 1) == (4 * n**3 - 3 * n**2 - n) // 6
-        assert floor.band_substitution_flops(n, n - 1) == 2 * n * n - n
-    assert floor.band_lu_flops(3, 2) == 13                       # by hand: 2 + 2*2*2, 1 + 2*1*1, 0
-    assert floor.band_lu_flops(4, 1) == 9                        # tridiagonal: 3 pivots of 1 + 2
-    assert floor.band_lu_flops(30, 29) / floor.band_lu_flops(15, 14) == pytest.approx(8, rel=0.1)   # n^3
+        assert arithmetic.band_lu_flops(n, n - 1) == (4 * n**3 - 3 * n**2 - n) // 6
+        assert arithmetic.band_substitution_flops(n, n - 1) == 2 * n * n - n
+    assert arithmetic.band_lu_flops(3, 2) == 13                       # by hand: 2 + 2*2*2, 1 + 2*1*1, 0
+    assert arithmetic.band_lu_flops(4, 1) == 9                        # tridiagonal: 3 pivots of 1 + 2
+    assert arithmetic.band_lu_flops(30, 29) / arithmetic.band_lu_flops(15, 14) == pytest.approx(8, rel=0.1)  # n^3
     for n in (8, 50, 100):   # a band: n - b pivots of b + 2 b^2 (linear in n), then a dense tail of b
-        assert floor.band_lu_flops(n, 7) == (n - 7) * (7 + 2 * 49) + floor.band_lu_flops(7, 6)
+        assert arithmetic.band_lu_flops(n, 7) == (n - 7) * (7 + 2 * 49) + arithmetic.band_lu_flops(7, 6)
 
 
 def test_elimination_of_a_pattern_costs_what_its_band_costs():
     chain = [(i, i + 1) for i in range(4)]                       # tridiagonal, 5 x 5
-    assert floor.elimination_flops(5, chain) == (floor.band_lu_flops(5, 1), floor.band_substitution_flops(5, 1))
-    assert floor.elimination_flops(6, [range(6)]) == (floor.band_lu_flops(6, 5), floor.band_substitution_flops(6, 5))
-    # an arrow eliminated from its tip first: no fill, 3 pivots of one neighbour (the hub last)
-    assert floor.elimination_flops(4, [(0, 3), (1, 3), (2, 3)]) == (9, 4 * 3 + 4)
+    band = arithmetic.band_lu_flops, arithmetic.band_substitution_flops
+    assert arithmetic.elimination_flops(5, chain) == (band[0](5, 1), band[1](5, 1))
+    assert arithmetic.elimination_flops(6, [range(6)]) == (band[0](6, 5), band[1](6, 5))
+    # an arrow eliminated from its tips first: no fill, 3 pivots of one neighbour (the hub last)
+    assert arithmetic.elimination_flops(4, [(0, 3), (1, 3), (2, 3)]) == (9, 4 * 3 + 4)
 
 
 def test_one_element_by_hand(one_element):
@@ -49,7 +55,7 @@ def test_one_element_by_hand(one_element):
     assert exudyn["residual"] == 5 * 42 + 3 * 86 + 8 + 72 + 6 * 8 + 2 * 2 == 600
     assert exudyn["matrix"] == 5 * 175 + 3 * 688 + 128 == 3067
     # the two constraint rows (one neighbour each) first, then the element's dense 8 x 8
-    assert exudyn["factorisation"] == 2 * 3 + floor.band_lu_flops(8, 7) == 314
+    assert exudyn["factorisation"] == 2 * 3 + arithmetic.band_lu_flops(8, 7) == 314
     reference = floor.step_floor(one_element["reference"])
     # the pin eliminated: 6 coordinates, a band as wide as the matrix; the chord element's 107 flops
     assert (reference["unknowns"], reference["bandwidth"], reference["solver"]) == (6, 5, "band LU")
@@ -86,15 +92,15 @@ def test_a_step_is_the_evaluations_times_the_runs_counters(one_element):
 @pytest.mark.parametrize("engine", ["exudyn", "reference"])
 def test_twice_the_elements_twice_the_arithmetic(engine):
     """ANCF: the residual, the iteration matrix and the (sparse or band) LU grow with the elements."""
-    coarse, fine = (floor.evaluation_flops(simulate(Pendulum(elements=n), engine, t_end=0.002)) for n in (10, 20))
+    coarse, fine = (floor.step_floor(simulate(Pendulum(elements=n), engine, t_end=0.002)) for n in (10, 20))
     for part in ("residual", "matrix", "factorisation", "substitution"):
         assert fine[part] / coarse[part] == pytest.approx(2, rel=0.1), part
 
 
 def test_the_ffr_body_grows_with_the_square_of_its_modes():
-    small, large = floor.ffr_body_flops(10, True), floor.ffr_body_flops(20, True)
+    small, large = body_flops(10, True), body_flops(20, True)
     assert 3 < large[0] / small[0] < 4 and 3 < large[1] / small[1] < 4
-    assert floor.ffr_body_flops(10, False)[0] < small[0]          # stiffening costs arithmetic
+    assert body_flops(10, False)[0] < small[0]          # stiffening costs arithmetic
 
 
 def test_the_bench_row_and_summary_carry_the_floor(one_element):
@@ -126,15 +132,15 @@ def test_the_rate_is_positive_and_the_floor_time_its_quotient():
 def test_bad_input_is_refused_in_words(one_element):
     result = one_element["exudyn"]
     with raises(ValueError, "bandwidth", 3):
-        floor.band_lu_flops(3, 3)
+        arithmetic.band_lu_flops(3, 3)
     with raises(ValueError, "0 .. 2", 3):
-        floor.elimination_flops(3, [(0, 3)])
+        arithmetic.elimination_flops(3, [(0, 3)])
     with raises(ValueError, "reduced_integration", 2):
-        floor.cable_flops(2)
+        cable_flops(2)
     with raises(ValueError, "modes", -1):
-        floor.ffr_body_flops(-1, True)
-    with raises(ValueError, "twin", *floor.ENGINES):
-        floor.step_floor(dataclasses.replace(result, engine="twin"))
+        body_flops(-1, True)
+    with raises(ValueError, "simulate", "solve_static"):
+        floor.step_floor(dataclasses.replace(result, run={**result.run, "function": "solve_static"}))
     with raises(ValueError, "rigid bodies", "point masses"):
         floor.step_floor(dataclasses.replace(result, run={**result.run, "specification": Pendulum(tip_mass=0.1)}))
     with raises(ValueError, "generalized-alpha", "RK44"):
@@ -145,3 +151,9 @@ def test_bad_input_is_refused_in_words(one_element):
         floor.floor_time(1.0, 0.0)
     with raises(ValueError, "size", 0):
         floor.attainable_rate(size=0)
+
+
+def test_an_engine_that_counts_nothing_has_no_floor(one_element, monkeypatch):
+    """The contract's default: no count, no floor (a plugin engine in the bench: no floor columns)."""
+    monkeypatch.setattr(type(floor.get_engine("exudyn")), "arithmetic", Engine.arithmetic)
+    assert floor.step_floor(one_element["exudyn"]) is None

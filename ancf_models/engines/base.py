@@ -15,7 +15,9 @@ same way for every engine).  What an engine can report is declared here:
 - :meth:`Engine.frequencies`: the lowest bending frequencies linearised about
   the reference configuration;
 - :meth:`Engine.modes` (optional): every natural mode, linearised about the
-  reference configuration or a static equilibrium, joints kept.
+  reference configuration or a static equilibrium, joints kept;
+- :meth:`Engine.arithmetic` (optional): the floating-point operations one time step of a
+  run needs by the engine's formulation (:mod:`.arithmetic`).
 
 The contract is kept in this class, as SciPy's ``OdeSolver.step`` wraps ``_step_impl``: the
 package calls the concrete :meth:`Engine.run` and :meth:`Engine.run_static`, which call the
@@ -165,6 +167,13 @@ class Engine(abc.ABC):
         engine without it refuses with BadInput naming itself (the default), and so does one without
         the ``about`` asked for."""
         raise BadInput(f"engine: {self.name!r} does not compute natural modes; use another engine")
+
+    def arithmetic(self, result) -> dict | None:
+        """The sizes of the problem that ``result`` (a :class:`~ancf_models.result.Result` of this
+        engine's dynamic run) solved and the flops of one evaluation of each part of its steps, with
+        the run's counters (:func:`.arithmetic.evaluation`); ValueError for a run the count does not
+        cover.  None (the default): the engine does not count its formulation."""
+        return None
 
     def run_options(self, spec, options) -> dict:
         """The engine options of a run of the specification ``spec`` given ``options``: ``options``

@@ -23,6 +23,7 @@ from ...model.mechanism import Mechanism
 from ...model.modes import bending_frequencies
 from ...settings import StaticSettings
 from ..base import Engine, EngineModes, EngineRun
+from . import arithmetic
 from .build import build, set_constant_loads, set_piece
 from .energy import cable_strain_energy
 from .options import (
@@ -118,6 +119,10 @@ class ExudynEngine(Engine):
     #: Dynamic runs report nodal velocities when asked (``velocities=True``).
     reports_velocities = True
     profile = PROFILE
+
+    def arithmetic(self, result) -> dict:
+        """See :meth:`ancf_models.engines.base.Engine.arithmetic` (:mod:`.arithmetic`)."""
+        return arithmetic.arithmetic(result)
 
     def dynamic(self, mechanism: Mechanism, settings, nodes, velocities: bool = False) -> EngineRun:
         """See :meth:`ancf_models.engines.base.Engine.dynamic`.

@@ -10,16 +10,11 @@ from ...model.modes import bending_frequencies
 from ...model.refs import NodeRef
 from ...settings import StaticSettings
 from ..base import Engine, EngineModes, EngineRun
+from . import arithmetic
 from .options import NAME, SMALL_ROTATION, engine_options, run_options
 from .profile import PROFILE
 from .solver import integrate, solve_static
-from .system import FFRSystem
-
-
-def build(mechanism, options: dict) -> FFRSystem:
-    """The :class:`~.system.FFRSystem` of ``mechanism`` under the engine ``options`` (checked)."""
-    merged = engine_options(options, mechanism)
-    return FFRSystem(mechanism, merged["modes"], merged["stiffening"])
+from .system import build
 
 
 class FFREngine(Engine):
@@ -35,6 +30,10 @@ class FFREngine(Engine):
     #: The geometric stiffness depends on the motion, so only the linear FFR conserves energy.
     conservative_options = {"stiffening": "none"}
     profile = PROFILE
+
+    def arithmetic(self, result) -> dict:
+        """See :meth:`ancf_models.engines.base.Engine.arithmetic` (:mod:`.arithmetic`)."""
+        return arithmetic.arithmetic(result)
 
     def run_options(self, spec, options) -> dict:
         """See :meth:`ancf_models.engines.base.Engine.run_options`: every beam's modes

@@ -33,7 +33,7 @@ from ...model.laws import constant_laws, pieces_on
 from ...model.mechanism import Clamp, ClampToBody, PinToGround, Slider
 from ...model.refs import BodyRef, NodeRef
 from .body import FlexibleBody, bending_modes, pairs
-from .options import DEFAULT_MODES, NAME
+from .options import DEFAULT_MODES, NAME, engine_options
 from .points import Points
 from .residual import Residual, block_rows
 from .rigid import RigidPart
@@ -243,3 +243,9 @@ class FFRSystem:
             q = np.array([body.modal_coordinates(sample) for sample in coordinates])
             total += 0.5 * np.einsum("si,i,si->s", q, np.diag(body.stiffness), q)
         return total
+
+
+def build(mechanism, options: dict) -> FFRSystem:
+    """The :class:`FFRSystem` of ``mechanism`` under the engine ``options`` (checked)."""
+    merged = engine_options(options, mechanism)
+    return FFRSystem(mechanism, merged["modes"], merged["stiffening"])

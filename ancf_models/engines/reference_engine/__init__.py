@@ -38,6 +38,7 @@ from ...model.kinematics import element_histories
 from ...model.modes import bending_frequencies
 from ...settings import StaticSettings
 from ..base import Engine, EngineModes, EngineRun
+from . import arithmetic
 from .describe import describe, integration, load_stepping
 from .profile import PROFILE
 
@@ -51,6 +52,10 @@ class ReferenceEngine(Engine):
     name = NAME
     reports_velocities = True
     profile = PROFILE
+
+    def arithmetic(self, result) -> dict:
+        """See :meth:`ancf_models.engines.base.Engine.arithmetic` (:mod:`.arithmetic`)."""
+        return arithmetic.arithmetic(result)
 
     def dynamic(self, mechanism, settings, nodes, velocities: bool = False) -> EngineRun:
         """Integrate from rest, 0 to ``settings.t_end``; report ``nodes`` at the sample times

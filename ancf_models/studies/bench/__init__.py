@@ -8,7 +8,9 @@
 - :mod:`.measure`: the references and the timed runs;
 - :mod:`ancf_models.studies.bench.analyse`: the report from the measurements (:func:`analyse`,
   :func:`reanalyse` of a saved report);
-- :mod:`.one`: one run in a fresh process, for the whole-process times.
+- :mod:`.one`: one run in a fresh process, for the whole-process times;
+- :mod:`.floor`: the arithmetic one step needs by each engine's formulation, set
+  beside the measured time per step (the engines at the same step).
 
 Its report (tables, figures, text) is :mod:`ancf_models.reports.bench`.
 

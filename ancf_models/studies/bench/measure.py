@@ -28,7 +28,6 @@ from ...problems.fields import with_fields
 from ...problems.paper import Pendulum, SliderCrank
 from ...settings import DEFAULT_SAMPLE, DEFAULT_STEP
 from ..sweeps import Case, Journal, run_cases, sweep, values_or_raise
-from .floor import ENGINES as FLOOR_ENGINES
 from .floor import attainable_rate, step_floor
 from .plan import BASELINE_FAMILY, LONG_RUN, SHORT_RUN, Config, Plan, configurations, reference_step
 
@@ -350,9 +349,9 @@ def _baseline_outputs(task: Task, folder: str, report: dict, sample: float) -> t
 
 def _time_engines(task: Task) -> dict:
     """Each engine of ``task.others`` against ``task.engine``, all with the package's defaults (the same
-    step), runs interleaved; the median solve times (s), the number of steps, each engine's floor
-    (``<engine>_floor``: :func:`~.floor.step_floor` of its last run) and this machine's dense rate
-    beside them (``rate``, flops/s: :func:`~.floor.attainable_rate`)."""
+    step), runs interleaved; the median solve times (s), the number of steps, the floor of each engine
+    that counts one (``<engine>_floor``: :func:`~.floor.step_floor` of its last run) and this
+    machine's dense rate beside them (``rate``, flops/s: :func:`~.floor.attainable_rate`)."""
     spec = _spec(task.benchmark)
     times: dict[str, list] = {engine: [] for engine in (*task.others, task.engine)}
     last = {}
@@ -364,7 +363,8 @@ def _time_engines(task: Task) -> dict:
             times[engine].append(result.solve_time)
     out: dict[str, Any] = {f"{engine}_solve_time": statistics.median(values) for engine, values in times.items()}
     out["steps"] = result.steps
-    out.update({f"{engine}_floor": step_floor(run) for engine, run in last.items() if engine in FLOOR_ENGINES})
+    floors = {engine: step_floor(run) for engine, run in last.items()}
+    out.update({f"{engine}_floor": floor for engine, floor in floors.items() if floor is not None})
     out["rate"] = attainable_rate()
     return out
 
