@@ -17,7 +17,7 @@ same way for every engine).  What an engine can report is declared here:
 - :meth:`Engine.modes` (optional): every natural mode, linearised about the
   reference configuration or a static equilibrium, joints kept;
 - :meth:`Engine.arithmetic` (optional): the floating-point operations one time step of a
-  run needs by the engine's formulation (:mod:`.arithmetic`).
+  run needs by the engine's formulation (:mod:`ancf_models.engines.arithmetic`).
 
 The contract is kept in this class, as SciPy's ``OdeSolver.step`` wraps ``_step_impl``: the
 package calls the concrete :meth:`Engine.run` and :meth:`Engine.run_static`, which call the
@@ -171,7 +171,7 @@ class Engine(abc.ABC):
     def arithmetic(self, result) -> dict | None:
         """The sizes of the problem that ``result`` (a :class:`~ancf_models.result.Result` of this
         engine's dynamic run) solved and the flops of one evaluation of each part of its steps, with
-        the run's counters (:func:`.arithmetic.evaluation`); ValueError for a run the count does not
+        the run's counters (:func:`ancf_models.engines.arithmetic.evaluation`); ValueError for a run the count does not
         cover.  None (the default): the engine does not count its formulation."""
         return None
 

@@ -121,7 +121,8 @@ class ExudynEngine(Engine):
     profile = PROFILE
 
     def arithmetic(self, result) -> dict:
-        """See :meth:`ancf_models.engines.base.Engine.arithmetic` (:mod:`.arithmetic`)."""
+        """See :meth:`ancf_models.engines.base.Engine.arithmetic`; the count:
+        :mod:`ancf_models.engines.exudyn_engine.arithmetic`."""
         return arithmetic.arithmetic(result)
 
     def dynamic(self, mechanism: Mechanism, settings, nodes, velocities: bool = False) -> EngineRun:

@@ -32,7 +32,8 @@ class FFREngine(Engine):
     profile = PROFILE
 
     def arithmetic(self, result) -> dict:
-        """See :meth:`ancf_models.engines.base.Engine.arithmetic` (:mod:`.arithmetic`)."""
+        """See :meth:`ancf_models.engines.base.Engine.arithmetic`; the count:
+        :mod:`ancf_models.engines.ffr_engine.arithmetic`."""
         return arithmetic.arithmetic(result)
 
     def run_options(self, spec, options) -> dict:

@@ -54,7 +54,8 @@ class ReferenceEngine(Engine):
     profile = PROFILE
 
     def arithmetic(self, result) -> dict:
-        """See :meth:`ancf_models.engines.base.Engine.arithmetic` (:mod:`.arithmetic`)."""
+        """See :meth:`ancf_models.engines.base.Engine.arithmetic`; the count:
+        :mod:`ancf_models.engines.reference_engine.arithmetic`."""
         return arithmetic.arithmetic(result)
 
     def dynamic(self, mechanism, settings, nodes, velocities: bool = False) -> EngineRun:
