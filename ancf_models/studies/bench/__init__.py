@@ -8,7 +8,7 @@
 - :mod:`.measure`: the references and the timed runs;
 - :mod:`ancf_models.studies.bench.analyse`: the report from the measurements (:func:`analyse`,
   :func:`reanalyse` of a saved report);
-- :mod:`.one`: one run in a fresh process, for the whole-process times;
+- :mod:`.process_run`: one run in a fresh process, for the whole-process times;
 - :mod:`.floor`: the arithmetic one step needs by each engine's formulation, set
   beside the measured time per step (the engines at the same step).
 
@@ -32,7 +32,7 @@ shortened in the quick plan):
   over ``Plan.repeats`` runs (one run only when a run takes longer than
   :data:`~.plan.LONG_RUN` s, at most three when longer than
   :data:`~.plan.SHORT_RUN` s), the whole-process time of one run (not of runs
-  longer than LONG_RUN) in a fresh Python (:mod:`.one`: start-up, imports,
+  longer than LONG_RUN) in a fresh Python (:mod:`.process_run`: start-up, imports,
   build, solve, CSV written), steps, Newton iterations and, for each output,
   the largest error over time on the sample grid.
 - The hand-written baseline (:mod:`.baseline`, shipped in the package) over a
