@@ -213,6 +213,10 @@ def indication(errors, units: Mapping[str, str]) -> list:
     lines = [f"accuracy {HOW_TO_ESTIMATE}", f"{errors['source']}:"]
     flagged = False
     for name, e in errors["outputs"].items():
+        if e["step_part"] is None:
+            lines.append(f"  {name:<26} step part not indicated (fewer than four evenly spaced samples "
+                         f"between jumps of the laws)")
+            continue
         unit = f" {units[name]}" if units.get(name) else ""
         flag = e["relative"] > FLAG_RELATIVE
         flagged |= flag

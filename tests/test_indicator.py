@@ -126,3 +126,13 @@ def test_a_run_far_off_is_never_silent_with_rigid_parts():
     indicated = run.errors["outputs"]["tip_deflection"]["relative"]
     assert actual > FLAG_RELATIVE and 1 / 3 <= indicated / actual <= 3, (actual, indicated)
     assert "OFF BY MORE THAN 10 % OF PEAK" in run.summary()
+
+
+def test_too_few_samples_are_not_indicated(tmp_path):
+    """Three samples (a run of two steps): nothing to indicate by; the summary says so, and the
+    record is written (no NaN in it)."""
+    result = simulate(Pendulum(youngs_modulus=2e9), t_end=0.002, sample=1e-3)
+    assert all(e["step_part"] is None and e["relative"] is None for e in result.errors["outputs"].values())
+    assert "step part not indicated (fewer than four evenly spaced samples" in result.summary()
+    result.write_csv(tmp_path / "short.csv")
+    assert json.loads((tmp_path / "short.csv.json").read_text())["errors"]["outputs"]["angle"]["step_part"] is None

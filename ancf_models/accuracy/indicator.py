@@ -31,13 +31,14 @@ STEP_CONSTANT = 1.0 / 12.0
 SOURCE = "indicated from the run itself: its time-step part only, no mesh part, no model error"
 
 
-def step_part(times, values, step: float, jump_times=()) -> float:
+def step_part(times, values, step: float, jump_times=()) -> float | None:
     """The indicated time-step error of one output (its units) sampled at ``times`` (s) by a
-    run with steps of ``step`` s, the laws jumping at ``jump_times`` (s): see the module."""
+    run with steps of ``step`` s, the laws jumping at ``jump_times`` (s): see the module.  None
+    where no window of four evenly spaced samples between jumps is there to indicate it."""
     t = np.asarray(times, dtype=float)
     y = np.asarray(values, dtype=float)
     if len(y) < 4 or not step > 0:
-        return 0.0
+        return None
     spacing = np.diff(t)
     k = np.maximum(np.rint(spacing / step), 1.0)
     even = np.isclose(spacing[:-2], spacing[1:-1], rtol=1e-9) & np.isclose(spacing[1:-1], spacing[2:], rtol=1e-9)
@@ -47,6 +48,8 @@ def step_part(times, values, step: float, jump_times=()) -> float:
         if t[0] < jump < t[-1]:
             inside |= (start + 1e-9 * step < jump) & (jump < end - 1e-9 * step)
     kept = even & ~inside
+    if not kept.any():
+        return None
     per_window = np.where(kept, np.abs(np.diff(y, 3)) * STEP_CONSTANT / k[1:-1] ** 2, 0.0)
     return float(min(per_window.sum(), y.max() - y.min()))
 
@@ -58,11 +61,13 @@ def _relative(error: float, values) -> float:
 
 def indicator_outputs(result, jump_times=()) -> dict:
     """Output name -> ``{"error", "relative", "step_part"}`` of ``result`` (a dynamic Result):
-    the step part (output units) and its fraction of the output's peak magnitude."""
+    the step part (output units) and its fraction of the output's peak magnitude (None, both,
+    where :func:`step_part` has nothing to go by)."""
     out = {}
     for name, values in result.outputs.items():
         error = step_part(result.times, values, result.step, jump_times)
-        out[name] = {"error": error, "relative": _relative(error, values), "step_part": error}
+        relative = None if error is None else _relative(error, values)
+        out[name] = {"error": error, "relative": relative, "step_part": error}
     return out
 
 
