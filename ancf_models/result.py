@@ -17,6 +17,8 @@ from .runtime.provenance import record, record_path
 FLAG_RELATIVE = 0.1
 #: How to ask for an estimate, named where a run has none.
 HOW_TO_ESTIMATE = "not estimated: simulate(..., estimate_error=True) or run --estimate-error"
+#: What an accuracy indicated by the run itself (:mod:`ancf_models.accuracy.indicator`) states of itself.
+INDICATED = "indicated from the run itself: its time-step part only, no mesh part, no model error"
 #: How to ask for an estimate, named where a static solve (a load path) has none.
 HOW_TO_ESTIMATE_STATIC = "not estimated: solve_static(..., estimate_error=True) or static --estimate-error"
 
@@ -191,7 +193,7 @@ def statement(errors, units: Mapping[str, str] | None = None, static: bool = Fal
     if not errors:
         return [f"accuracy {HOW_TO_ESTIMATE_STATIC if static else HOW_TO_ESTIMATE}"]
     if errors.get("indicated"):
-        return indication(errors, units)
+        return [f"accuracy {HOW_TO_ESTIMATE}"] + indication(errors["outputs"], units)
     stepped, step = ("load-step part", "load step") if static else ("time part", "step")
     head = f"accuracy, against {errors['source']}" if "case" in errors else f"accuracy, {errors['source']}"
     lines = [head + (f", cost {errors['cost']:.2f} s" if "cost" in errors else "") + (":" if errors["outputs"] else "")]
@@ -202,17 +204,20 @@ def statement(errors, units: Mapping[str, str] | None = None, static: bool = Fal
                   f"{e['step_order']:.2g} in {step}, {e['mesh_order']:.2g} in mesh ({e['orders']})")
         flag = f"  OFF BY MORE THAN {100 * FLAG_RELATIVE:g} % OF PEAK" if e["relative"] > FLAG_RELATIVE else ""
         lines.append(f"  {name:<26} error {e['error']:.2e}{unit} ({of_peak(e['relative'])}; {detail}){flag}")
+    if not errors["outputs"] and errors.get("indicator"):   # an estimate that could not be made
+        lines += indication(errors["indicator"], units)
     return lines
 
 
-def indication(errors, units: Mapping[str, str]) -> list:
-    """Lines stating an indicated accuracy (:mod:`ancf_models.accuracy.indicator`: the time-step part
-    alone, from the run itself): each output's step part in its unit and as :func:`of_peak`, flagged
-    as an estimate is where it exceeds :data:`FLAG_RELATIVE` of the peak, and then a line saying that
-    the other outputs, coupled to it, may be as far off."""
-    lines = [f"accuracy {HOW_TO_ESTIMATE}", f"{errors['source']}:"]
+def indication(indicated: Mapping[str, Any], units: Mapping[str, str]) -> list:
+    """Lines stating an indicated accuracy (``indicated``: output name -> its indicator,
+    :mod:`ancf_models.accuracy.indicator`: the time-step part alone, from the run itself): what it
+    is (:data:`INDICATED`), then each output's step part in its unit and as :func:`of_peak`,
+    flagged as an estimate is where it exceeds :data:`FLAG_RELATIVE` of the peak, and then a line
+    saying that the other outputs, coupled to it, may be as far off."""
+    lines = [f"{INDICATED}:"]
     flagged = False
-    for name, e in errors["outputs"].items():
+    for name, e in indicated.items():
         if e["step_part"] is None:
             lines.append(f"  {name:<26} step part not indicated (fewer than four evenly spaced samples "
                          f"between jumps of the laws)")

@@ -136,3 +136,13 @@ def test_too_few_samples_are_not_indicated(tmp_path):
     assert "step part not indicated (fewer than four evenly spaced samples" in result.summary()
     result.write_csv(tmp_path / "short.csv")
     assert json.loads((tmp_path / "short.csv.json").read_text())["errors"]["outputs"]["angle"]["step_part"] is None
+
+
+def test_an_estimate_that_cannot_be_made_shows_the_indicator():
+    """Asked for an estimate whose refinement cannot be made (600 elements twice pass the 1000
+    allowed): the summary says why, then what the run indicates of itself."""
+    result = simulate(Pendulum(elements=600, youngs_modulus=2e9), t_end=0.005, estimate_error=True)
+    assert "unavailable" in result.errors and set(result.errors["indicator"]) == set(result.outputs)
+    lines = result.summary().splitlines()
+    head = next(k for k, line in enumerate(lines) if "not estimated: the finer discretisation" in line)
+    assert lines[head + 1].startswith("indicated from the run itself") and "step part" in lines[head + 2]

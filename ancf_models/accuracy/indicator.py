@@ -25,10 +25,10 @@ from __future__ import annotations
 
 import numpy as np
 
+from ..result import INDICATED
+
 #: The trapezoidal rule's error per step in ``h^3 y'''`` (and generalized-alpha's, nearly).
 STEP_CONSTANT = 1.0 / 12.0
-#: What an indicated accuracy states of itself.
-SOURCE = "indicated from the run itself: its time-step part only, no mesh part, no model error"
 
 
 def step_part(times, values, step: float, jump_times=()) -> float | None:
@@ -73,8 +73,8 @@ def indicator_outputs(result, jump_times=()) -> dict:
 
 def indicated(result, jump_times=()) -> dict:
     """The errors of a run that has no other (``Result.errors``): the indicator of every output,
-    ``"indicated": True`` and :data:`SOURCE`."""
-    return {"source": SOURCE, "indicated": True, "outputs": indicator_outputs(result, jump_times)}
+    ``"indicated": True`` and what it is (:data:`ancf_models.result.INDICATED`)."""
+    return {"source": INDICATED, "indicated": True, "outputs": indicator_outputs(result, jump_times)}
 
 
 def beside(errors: dict, result, jump_times=()) -> dict:
