@@ -164,7 +164,6 @@ def test_a_stopped_pool_leaves_no_manager_thread_to_race_the_exit():
     """``stop_pool`` returns once the pool's manager thread has ended: at exit CPython writes to
     that thread's wake-up pipe without the lock of its close, and an exit during the close printed
     "OSError: [Errno 9] Bad file descriptor" after "interrupted" (one Ctrl-C in 50 of the random test)."""
-    for _ in range(3):
-        proc = subprocess.run([sys.executable, "-c", _STOPPED_MANAGER], capture_output=True, text=True, timeout=30)
-        assert proc.returncode == 0 and proc.stdout.split() == ["False"] and proc.stderr == "", \
-            (proc.returncode, proc.stdout, proc.stderr)
+    proc = subprocess.run([sys.executable, "-c", _STOPPED_MANAGER], capture_output=True, text=True, timeout=30)
+    assert proc.returncode == 0 and proc.stdout.split() == ["False"] and proc.stderr == "", \
+        (proc.returncode, proc.stdout, proc.stderr)   # without the join: "True", 3 runs of 3
