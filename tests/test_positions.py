@@ -1,7 +1,7 @@
-"""Outputs any code has (issue 27): the pendulum's and the tip-mass pendulum's tip positions in the
-global frame, converged and shipped (``pendulum-positions``, ``pendulum-tip-mass-positions``), so that a
-code without nodal slopes (a Cosserat rod, a chain of rigid links) can be scored; every other named
-case's outputs are positions, chords and angles of chords already."""
+"""Outputs any code has (issue 27): code-neutral twins of the named cases, converged and shipped, so that
+a code without nodal slopes (a Cosserat rod, a chain of rigid links) can be scored: the pendulum's and
+the tip-mass pendulum's tip position in the global frame (their ``tip_deflection`` is measured from the
+slope at the pin), the slider-cranks' rod mid-point position besides their outputs."""
 import numpy as np
 import pytest
 
@@ -9,34 +9,42 @@ from ancf_models import mechanism_of, simulate
 from ancf_models.accuracy import converged
 from ancf_models.problems.ladders import converge_case
 
-CASES = {"pendulum-positions": "pendulum", "pendulum-tip-mass-positions": "pendulum-tip-mass"}
+#: Each twin: its parent case, the positions it adds, and the largest bar over peak it may have (about
+#: twice the largest measured: docs/benchmarks.md).
+TWINS = {"pendulum-positions": ("pendulum", ("tip_x", "tip_y"), 5e-6),
+         "pendulum-tip-mass-positions": ("pendulum-tip-mass", ("tip_x", "tip_y"), 1e-6),
+         "slider-crank-eq45-positions": ("slider-crank-eq45", ("rod_midpoint_x", "rod_midpoint_y"), 1e-6),
+         "slider-crank-eq46-positions": ("slider-crank-eq46", ("rod_midpoint_x", "rod_midpoint_y"), 1e-3)}
 
 
-@pytest.mark.parametrize("name", CASES)
-def test_the_positions_are_shipped_with_bars_fit_to_score_to_a_thousandth(name):
-    """Each output's largest error bar below 1e-5 of its peak (measured 8e-7 to 2.3e-6 on the
-    pendulum): a code can be scored to 0.1 % of peak."""
+@pytest.mark.parametrize("name", TWINS)
+def test_the_positions_are_shipped_with_their_bars(name):
+    """The positions' largest error bars over their peaks within about twice those measured."""
+    parent, positions, largest = TWINS[name]
     solution = converged.load(name)
-    assert set(solution.values) == {"angle", "tip_x", "tip_y"}
-    for output, bar in solution.bars.items():
-        assert bar.max() < 1e-5 * solution.peak(output), (output, bar.max() / solution.peak(output))
+    assert set(positions) <= set(solution.values)
+    for output in positions:
+        assert solution.bars[output].max() < largest * solution.peak(output), \
+            (output, solution.bars[output].max() / solution.peak(output))
 
 
-@pytest.mark.parametrize("name, parent", CASES.items())
-def test_the_positions_solution_agrees_with_its_cases_angle(name, parent):
-    """The same problem converged twice, with different outputs: the chord angles of the two shipped
-    solutions agree within their joint error bars."""
-    positions, original = converged.load(name), converged.load(parent)
-    assert np.allclose(positions.times, original.times)
-    gap = np.abs(positions.values["angle"] - original.values["angle"])
-    assert np.all(gap <= positions.bars["angle"] + original.bars["angle"])
+@pytest.mark.parametrize("name", TWINS)
+def test_a_twin_agrees_with_its_case_on_every_output_they_share(name):
+    """The same problem converged twice, with different outputs: the outputs both have agree within
+    their joint error bars."""
+    twin, original = converged.load(name), converged.load(TWINS[name][0])
+    shared = set(twin.values) & set(original.values)
+    assert shared and np.allclose(twin.times, original.times)
+    for output in shared:
+        gap = np.abs(twin.values[output] - original.values[output])
+        assert np.all(gap <= twin.bars[output] + original.bars[output]), output
 
 
-def test_a_run_of_the_positions_mechanism_is_compared_with_its_solution():
+def test_a_run_of_a_twin_is_compared_with_its_solution():
     spec = converge_case("pendulum-positions").specification()
     result = simulate(spec, t_end=0.2)
-    assert result.errors["case"] == "pendulum-positions" and set(result.errors["outputs"]) == {"angle", "tip_x",
-                                                                                                "tip_y"}
+    assert result.errors["case"] == "pendulum-positions"
+    assert set(result.errors["outputs"]) == {"angle", "tip_x", "tip_y"}
     assert [o.name for o in mechanism_of(spec).outputs] == ["angle", "tip_x", "tip_y"]
 
 

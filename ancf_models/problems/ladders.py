@@ -23,8 +23,8 @@ from typing import Callable
 import numpy as np
 
 from ..errors import BadInput
-from ..model.outputs import ChordAngle, Coordinate
-from ..model.refs import NodeRef
+from ..model.outputs import Coordinate
+from ..model.refs import BeamPoint, NodeRef
 from ..model.specification import Specification
 from ..model.values import Value
 from ..settings import RunSettings
@@ -32,7 +32,7 @@ from .cases import case
 from .classic import FlexiblePendulum, RollUp, roll_up_exact
 from .elastica import tip_displacement
 from .kane import SpinUpBeam
-from .paper import Cantilever, Pendulum
+from .paper import Cantilever, Pendulum, SliderCrank
 
 #: The four-bar's file, in a source checkout (the study is run from one; its result ships).
 FOUR_BAR = Path(__file__).resolve().parents[2] / "examples" / "four_bar.toml"
@@ -119,14 +119,23 @@ def _four_bar() -> Specification:
     return read_model(FOUR_BAR)
 
 
-def _positions(spec: Specification) -> Specification:
-    """The pendulum ``spec``'s mechanism with outputs any code has, slopes or not: ``angle`` (rad,
-    the chord from the pin to the tip, as the pendulum's), ``tip_x`` and ``tip_y`` (m, the tip's
-    position in the global frame, the pin at the origin); ``tip_deflection`` needs the slope at
-    the pin, which a code of rigid segments or Cosserat rods does not have."""
-    pin, tip = NodeRef("beam", 0), NodeRef("beam", -1)
-    return dataclasses.replace(spec.mechanism(), outputs=(
-        ChordAngle("angle", pin, tip), Coordinate("tip_x", tip, axis=0), Coordinate("tip_y", tip, axis=1)))
+def _positions(spec: Specification, drop: tuple = (), add: tuple = ()) -> Specification:
+    """``spec``'s mechanism with outputs any code has, slopes or not: its own outputs but those
+    named in ``drop`` (measured from a nodal slope, which a chain of rigid links or a Cosserat rod
+    does not have), and the positions ``add`` (m, in the global frame)."""
+    mechanism = spec.mechanism()
+    kept = tuple(o for o in mechanism.outputs if o.name not in drop)
+    return dataclasses.replace(mechanism, outputs=kept + tuple(add))
+
+
+#: The pendulum's tip in the global frame, the pin at the origin (for ``tip_deflection``, from the slope at the pin).
+_TIP = NodeRef("beam", -1)
+_PENDULUM_TIP = dict(drop=("tip_deflection",),
+                     add=(Coordinate("tip_x", _TIP, axis=0), Coordinate("tip_y", _TIP, axis=1)))
+#: The slider-crank's rod mid-point in the global frame (beside its outputs, positions and chords already).
+_MIDPOINT = BeamPoint("rod", 0.5)
+_ROD_MIDPOINT = dict(add=(Coordinate("rod_midpoint_x", _MIDPOINT, axis=0),
+                          Coordinate("rod_midpoint_y", _MIDPOINT, axis=1)))
 
 
 def elastica(spec: Cantilever, load_values) -> dict:
@@ -158,8 +167,12 @@ CONVERGE = (
     _named("pendulum", Ladder((1, 2, 4, 8), (1e-5, 5e-6, 2.5e-6)), Ladder((1, 2), (1e-3, 5e-4)), 1e-3),
     _named("slider-crank-eq45", Ladder((1, 2, 4), (2e-5, 1e-5, 5e-6)), Ladder((1, 2), (1e-3, 5e-4)), 1e-3),
     # the pendulum's code-neutral outputs (every other named case's outputs are positions and chords already)
-    ConvergeCase("pendulum-positions", _positions(Pendulum()), Ladder((1, 2, 4), (2e-5, 1e-5, 5e-6)),
+    ConvergeCase("pendulum-positions", _positions(Pendulum(), **_PENDULUM_TIP), Ladder((1, 2, 4), (2e-5, 1e-5, 5e-6)),
                  Ladder((1, 2), (1e-3, 5e-4)), t_end=1.0, sample=1e-3),
+    ConvergeCase("slider-crank-eq45-positions", _positions(SliderCrank(), **_ROD_MIDPOINT),
+                 Ladder((1, 2, 4), (2e-5, 1e-5, 5e-6)), Ladder((1, 2), (1e-3, 5e-4)), t_end=1.2, sample=1e-3),
+    ConvergeCase("slider-crank-eq46-positions", _positions(SliderCrank(moment="eq46"), **_ROD_MIDPOINT),
+                 Ladder((1, 2, 4), (2e-5, 1e-5, 5e-6)), Ladder((1, 2), (1e-3, 5e-4)), t_end=2.0, sample=1e-3),
     _named("slider-crank-eq46", Ladder((1, 2, 4, 8), (2e-5, 1e-5, 5e-6)), Ladder((1, 2), (1e-3, 5e-4)), 1e-3),
     _named("spin-up-beam", Ladder((1, 2, 4), (2e-3, 1e-3, 5e-4)), Ladder((1, 2), (1e-2, 5e-3)), 1e-2),
     ConvergeCase("spin-up-beam-constant-spin", SpinUpBeam(spin_up_time=0.0), Ladder((1, 2, 4), (2e-5, 1e-5, 5e-6)),
@@ -178,7 +191,7 @@ CONVERGE = (
     # steps stop at 25 us: at 10 us the reference engine's Newton stalls at round-off on the coarsest mesh
     # (a correction of 9.4e-15 against a floor of 4.3e-15 at t = 0.09 s)
     _named("pendulum-tip-mass", Ladder((1, 2, 4), (2e-5, 1e-5, 5e-6)), Ladder((1, 2), (1e-3, 5e-4)), 1e-3),
-    ConvergeCase("pendulum-tip-mass-positions", _positions(case("pendulum-tip-mass").spec),
+    ConvergeCase("pendulum-tip-mass-positions", _positions(case("pendulum-tip-mass").spec, **_PENDULUM_TIP),
                  Ladder((1, 2, 4), (2e-5, 1e-5, 5e-6)), Ladder((1, 2), (1e-3, 5e-4)), t_end=1.0, sample=1e-3),
     _named("hub-beam", Ladder((1, 2, 4, 8), (2e-3, 1e-3, 5e-4)), Ladder((1, 2), (1e-2, 5e-3)), 1e-2),
     _named("slider-crank-eq45-slider-mass", Ladder((1, 2, 4), (1e-4, 5e-5, 2.5e-5)), Ladder((1, 2), (1e-3, 5e-4)),
