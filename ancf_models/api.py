@@ -136,7 +136,8 @@ def simulate(spec: Specification, engine: str | type[Engine] = DEFAULT_ENGINE, *
 
 def solve_static(spec: Specification, engine: str | type[Engine] = DEFAULT_ENGINE, *, load_steps: int = 10,
                  newton_tolerance: float | None = None, outputs: Sequence[str] | None = None,
-                 options: Mapping[str, Any] | None = None, estimate_error: bool = False) -> Result:
+                 options: Mapping[str, Any] | None = None, estimate_error: bool = False,
+                 all_nodes: bool = False) -> Result:
     """Static equilibrium with loads and gravity raised in ``load_steps`` equal steps: the load path.
 
     Every force (N), moment (N m, counter-clockwise positive) and the gravity (m/s^2) is scaled by
@@ -164,6 +165,9 @@ def solve_static(spec: Specification, engine: str | type[Engine] = DEFAULT_ENGIN
         the elements; the FFR: twice the modes), in parallel where there are free cores, and
         estimate each output's largest error from them
         (:func:`ancf_models.accuracy.estimate.with_estimate`).
+    all_nodes : bool, default False
+        Report every node's and body's coordinates (pictures of the load path), not only those the
+        outputs need.
 
     Returns
     -------
@@ -185,7 +189,7 @@ def solve_static(spec: Specification, engine: str | type[Engine] = DEFAULT_ENGIN
                               **({} if newton_tolerance is None else {"newton_tolerance": newton_tolerance}))
     mech = mechanism_of(spec)
     record = {"estimate_error": estimate_error, "case": case_of(mech)}
-    result = simulation.run_static(spec, engine, settings, outputs, record=record)
+    result = simulation.run_static(spec, engine, settings, outputs, all_nodes=all_nodes, record=record)
     if estimate_error:   # the settings the run recorded: the engine's defaults for spec in its options
         return with_estimate(mech, result, result.run["settings"], list(result.outputs), run=simulation.run_static)
     return dataclasses.replace(result, errors=against_converged(mech, result))

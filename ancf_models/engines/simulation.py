@@ -95,10 +95,10 @@ def check_static(mech) -> None:
 
 
 def run_static(spec: Specification, engine: str | type[Engine], settings: StaticSettings,
-               outputs: Sequence[str] | None = None, record: dict | None = None) -> Result:
+               outputs: Sequence[str] | None = None, all_nodes: bool = False, record: dict | None = None) -> Result:
     """The static load path of ``spec`` on ``engine`` with ``settings`` (see
-    :func:`ancf_models.solve_static`; ``record``: further entries of the Result's ``run`` record).
-    The Result has no ``errors``."""
+    :func:`ancf_models.solve_static` for ``outputs`` and ``all_nodes``; ``record``: further entries
+    of the Result's ``run`` record).  The Result has no ``errors``."""
     mech = mechanism_of(spec)
     check_static(mech)
     chosen = select(mech, outputs)
@@ -107,7 +107,7 @@ def run_static(spec: Specification, engine: str | type[Engine], settings: Static
                        f"choose others with outputs=")
     solver = get_engine(engine)
     settings = _with_options(solver, spec, settings)
-    nodes = required_nodes(mech, chosen)
+    nodes = mech.all_states() if all_nodes else required_nodes(mech, chosen)
     found = solver.run_static(mech, settings, nodes)
     label, scale = spec.load_path() or ("load_factor", 1.0)
     return Result(times=found.times * scale, outputs=_outputs(mech, chosen, found, solver.name),

@@ -8,7 +8,7 @@ from __future__ import annotations
 from ..errors import BadInput
 from ..model.specification import Specification
 from ..model.values import Value
-from .classic import FlexiblePendulum
+from .classic import FlexiblePendulum, RollUp
 from .hub import HubBeam
 from .kane import SpinUpBeam
 from .paper import Pendulum, SliderCrank
@@ -42,17 +42,24 @@ class Outside(Value):
 
 class NamedCase(Value):
     """A named case: ``spec`` (a :class:`~ancf_models.model.specification.Specification`) over
-    0..``t_end`` (s), called ``name``.
+    0..``t_end`` (s), called ``name``; or, ``static``, its load path solved in ``load_steps``
+    (``t_end`` None).
 
     ``benchmarked``: whether the work-precision benchmark (``bench``, and so
-    ``simulate(accuracy=...)``) measures the case; ``validate`` runs every case (each
-    engine's tolerances are in its profile, :mod:`ancf_models.engines.profiles`).
+    ``simulate(accuracy=...)``) measures the case (never a static one); ``validate`` runs every
+    case (each engine's tolerances are in its profile, :mod:`ancf_models.engines.profile`).
     """
 
     name: str
     spec: Specification
-    t_end: float
+    t_end: float | None
     benchmarked: bool = True
+    static: bool = False
+    load_steps: int = 10
+
+    def __post_init__(self):
+        if self.static != (self.t_end is None) or (self.static and self.benchmarked):
+            raise BadInput(f"case {self.name!r}: a static case has no t_end and no benchmark, a dynamic one a t_end")
 
 
 #: The paper's benchmarks.  eq. 45 stops at 1.2 s: later the rod deforms strongly
@@ -71,7 +78,11 @@ CASES = (
     NamedCase("slider-crank-eq45-slider-mass", SliderCrank(moment="eq45", slider_mass=0.05), 1.2, benchmarked=False),
     # a classic large-deformation benchmark (problems/classic.py): Berzeri & Shabana's very flexible pendulum
     NamedCase("flexible-pendulum", FlexiblePendulum(), 1.0, benchmarked=False),
+    # and a static one: the cantilever rolled up into a circle by an end moment, exact
+    NamedCase("roll-up", RollUp(), None, benchmarked=False, static=True),
 )
+#: The dynamic cases (every one but the static load paths).
+DYNAMIC_CASES = tuple(c for c in CASES if not c.static)
 #: Their names, in order.
 CASE_NAMES = tuple(c.name for c in CASES)
 #: The names of the cases the work-precision benchmark measures.

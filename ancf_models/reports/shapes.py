@@ -260,7 +260,7 @@ def _time_labels(ax, mechanism, result, frames, colours, magnify) -> None:
                              for t in (0, 30, -30, 60, -60, 90, -90, 120, -120, 150, -150, 180)):
             c, s = math.cos(math.radians(turn)), math.sin(math.radians(turn))
             offset = radius * np.array([c * away[0] - s * away[1], s * away[0] + c * away[1]])
-            label = ax.annotate(f"{result.times[k]:.3g} s", place, xytext=tuple(offset), textcoords="offset points",
+            label = ax.annotate(_instant(result, k), place, xytext=tuple(offset), textcoords="offset points",
                                 color=ink, ha="center", va="center", fontsize=SMALLEST_FONT, zorder=6,
                                 bbox=dict(boxstyle="square,pad=0.05", fc="white", ec="none", alpha=0.9),
                                 arrowprops=dict(arrowstyle="-", color=ink, lw=0.6, shrinkA=1, shrinkB=1)
@@ -275,6 +275,13 @@ def _time_labels(ax, mechanism, result, frames, colours, magnify) -> None:
 
 
 @styled
+def _instant(result, k: int) -> str:
+    """Sample ``k``'s label: ``0.25 s`` of a run, ``turns 0.3`` of a load path (its ``time_label``)."""
+    if result.step:
+        return f"{result.times[k]:.3g} s"
+    return f"{result.time_label.replace('_', ' ')} {result.times[k]:.3g}"
+
+
 def draw_shapes(mechanism, result, path, instants: int = 9, magnify: float = 1.0, title: str = "") -> None:
     """The mechanism at ``instants`` instants of ``result`` on one picture to ``path`` (PNG): each beam
     as its curve of eq. 2 (``magnify`` as in :func:`beam_curves`), each body as its outline
@@ -299,7 +306,7 @@ def draw_shapes(mechanism, result, path, instants: int = 9, magnify: float = 1.0
     bar = fig.colorbar(plt.cm.ScalarMappable(BoundaryNorm(edges, len(frames)), ListedColormap(colours)), ax=ax,
                        ticks=times, shrink=0.9, pad=0.02)
     bar.ax.set_yticklabels([f"{t:.3g}" for t in times])
-    bar.set_label("time (s)")
+    bar.set_label("time (s)" if result.step else result.time_label.replace("_", " "))
     legend_outside(fig, [ax], handles=_keys(ax, mechanism))
     _time_labels(ax, mechanism, result, frames, colours, magnify)
     save_figure(fig, path)

@@ -142,12 +142,19 @@ def engines_for(case, names=None) -> tuple:
 def plan(cases=CASES, step: float = VALIDATION_STEP, sample: float = VALIDATION_SAMPLE, names=None) -> list:
     """The runs: every case on each of its :func:`engines_for` (of ``names``), in that order, reporting
     every node (for the pictures of the motion); a case's own default step and sample interval replace
-    ``step`` and ``sample`` (s)."""
+    ``step`` and ``sample`` (s); a static case solves its load path."""
     engines(names, cases)   # every profile declares every case, before anything runs
-    return [Case(c.spec, engine, dict(t_end=c.t_end, step=c.spec.default_step or step,
-                                      sample=c.spec.default_sample or sample, all_nodes=True),
-                 label=f"{c.name} {engine}")
+    return [Case(c.spec, engine, _settings(c, step, sample), static=c.static, label=f"{c.name} {engine}")
             for c in cases for engine in engines_for(c, names)]
+
+
+def _settings(c, step: float, sample: float) -> dict:
+    """The keyword arguments of a validation run of the named case ``c``: its load steps (static), or its
+    span at its own default step and sample interval, else ``step`` and ``sample`` (s); every node."""
+    if c.static:
+        return dict(load_steps=c.load_steps, all_nodes=True)
+    return dict(t_end=c.t_end, step=c.spec.default_step or step, sample=c.spec.default_sample or sample,
+                all_nodes=True)
 
 
 def measure(cases=CASES, step: float = VALIDATION_STEP, sample: float = VALIDATION_SAMPLE,

@@ -63,6 +63,8 @@ MEASURED = {
     "slider-crank-eq45-slider-mass": {"crank_angle": 4.6e-05, "slider_x": 3.8e-06, "rod_midpoint_deflection": 2.5e-05},
     # twice the measured 1.8e-2 rad, 1.9e-2 m and 2.1e-2 m: the paper's element converges slowly on this beam
     "flexible-pendulum": {"angle": 0.037, "tip_x": 0.037, "tip_y": 0.042},
+    # twice the measured 3.6e-2 m and 3.3e-2 m: the paper's element does not converge to the circle
+    "roll-up": {"tip_x_displacement": 0.072, "tip_y_displacement": 0.066},
 }
 
 

@@ -85,7 +85,10 @@ PROFILE = EngineProfile(
         # measured 1.8e-2 rad, 1.3 % and 1.6 % of the peaks: the paper's element converges at about first
         # order in the mesh on this very flexible beam (docs/accuracy.md)
         "flexible-pendulum": {"angle": Tolerance(absolute=3.5e-2), "tip_x": Tolerance(relative=0.026),
-                              "tip_y": Tolerance(relative=0.031)}},
+                              "tip_y": Tolerance(relative=0.031)},
+        # measured 3.7 % and 5.4 % of the peaks at 16 elements: the paper's element does not converge to the
+        # exact circle (Exudyn's is 1.0e-4 m from it, docs/accuracy.md)
+        "roll-up": {"tip_x_displacement": Tolerance(relative=0.074), "tip_y_displacement": Tolerance(relative=0.11)}},
     line_style="-",
     continuum=True)
 

@@ -77,7 +77,9 @@ PROFILE = EngineProfile(
                                           "rod_midpoint_deflection": Tolerance(relative=0.021)},
         # its linear modes leave their range and diverge at about 0.48 s (docs/accuracy.md)
         "flexible-pendulum": Outside("a large deformation, outside the small-deformation range of its linear "
-                                     "modes (they diverge)")},
+                                     "modes (they diverge)"),
+        # the tip turns by a whole circle: 1.02 rad of elastic rotation at the first load step, 0.86 L off
+        "roll-up": Outside("a rotation of a whole turn, outside the small-deformation range of its linear modes")},
     mesh_options=_ffr_mesh_options,
     refine=_more_modes,
     model_check="reference",   # its linear modes approximate the nonlinear beam the ANCF engines discretise
