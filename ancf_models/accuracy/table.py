@@ -165,7 +165,7 @@ def table_case(spec: Specification, engine: str = DEFAULT_ENGINE, t_end: float |
     key = problem(mechanism_of(spec))
     t_end = spec.default_t_end if t_end is None else t_end
     named = next((c for c in CASES if c.benchmarked and problem(mechanism_of(c.spec)) == key), None)
-    if named is None or t_end is None or t_end > named.t_end * (1 + 1e-12):
+    if named is None or named.t_end is None or t_end is None or t_end > named.t_end * (1 + 1e-12):
         return None
     rows = read_table() if table is None else table
     measured = any(r["benchmark"] == named.name and r["engine"] == engine and r["status"] == "ok"
