@@ -105,8 +105,10 @@ def simulate(spec: Specification, engine: str | type[Engine] = DEFAULT_ENGINE, *
              if value is not None]
     if accuracy is not None and given:
         raise BadInput(f"accuracy chooses the step and solver settings; do not also give {', '.join(given)}")
+    given_mechanism = mechanism_of(spec)
+    jumps = given_mechanism.jump_times()   # of the laws: the same on any mesh accuracy= chooses
     # the case whose shipped converged solution the problem has (None: none), which ``score`` reads
-    record = {"accuracy": accuracy, "estimate_error": estimate_error, "case": case_of(mechanism_of(spec))}
+    record = {"accuracy": accuracy, "estimate_error": estimate_error, "case": case_of(given_mechanism)}
     accuracy_info = None
     if accuracy is not None:
         requested_bounds(spec, accuracy, outputs)
@@ -114,7 +116,7 @@ def simulate(spec: Specification, engine: str | type[Engine] = DEFAULT_ENGINE, *
         if table_case(spec, engine_name(engine), t_end) is None:
             met = simulate_to_accuracy(spec, accuracy, engine, run_settings(spec, t_end, sample=sample),
                                        outputs=outputs, velocities=velocities, all_nodes=all_nodes, record=record)
-            return dataclasses.replace(met, errors=beside(met.errors, met, mechanism_of(spec).jump_times()))
+            return dataclasses.replace(met, errors=beside(met.errors, met, jumps))
         spec, picked, accuracy_info = settings_for_accuracy(spec, accuracy, engine_name(engine), t_end=t_end,
                                                             sample=sample, outputs=outputs)
         step, newton_tolerance, options = picked["step"], picked.get("newton_tolerance"), picked.get("options")
@@ -124,8 +126,7 @@ def simulate(spec: Specification, engine: str | type[Engine] = DEFAULT_ENGINE, *
                             record=record)
     if accuracy_info is not None:
         result = dataclasses.replace(result, info={**result.info, "accuracy": accuracy_info})
-    mech = mechanism_of(spec)
-    jumps = mech.jump_times()
+    mech = mechanism_of(spec)   # of the spec accuracy= may have chosen
     if estimate_error:   # the settings the run recorded: the engine's defaults for spec in its options
         estimated = with_estimate(mech, result, result.run["settings"], list(result.outputs))
         return dataclasses.replace(estimated, errors=beside(estimated.errors, result, jumps))

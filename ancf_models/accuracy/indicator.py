@@ -55,8 +55,10 @@ def step_part(times, values, step: float, jump_times=()) -> float | None:
 
 
 def _relative(error: float, values) -> float:
+    """``error`` over the output's peak magnitude; 0 for an output that stays 0 (its range, and so
+    the capped error, is 0 too)."""
     peak = float(np.abs(np.asarray(values, dtype=float)).max())
-    return error / peak if peak else (0.0 if error == 0 else float("inf"))
+    return error / peak if peak else 0.0
 
 
 def indicator_outputs(result, jump_times=()) -> dict:

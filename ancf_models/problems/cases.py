@@ -81,8 +81,6 @@ CASES = (
     # and a static one: the cantilever rolled up into a circle by an end moment, exact
     NamedCase("roll-up", RollUp(), None, benchmarked=False, static=True),
 )
-#: The dynamic cases (every one but the static load paths).
-DYNAMIC_CASES = tuple(c for c in CASES if not c.static)
 #: Their names, in order.
 CASE_NAMES = tuple(c.name for c in CASES)
 #: The names of the cases the work-precision benchmark measures.
