@@ -109,9 +109,11 @@ def integrate(system: System, settings: Integration) -> Trajectory:
     if method in REJECTED_METHODS:
         raise InvalidInput(f"options: method {method!r} is not accepted: {REJECTED_METHODS[method]}")
     if method in IVP_METHODS:
-        if system.driven.count or np.any(system.initial_velocities()):
+        if method in IMPLICIT_METHODS and (system.driven.count or np.any(system.initial_velocities())):
             raise InvalidInput(f"options: method {method!r} integrates from rest without driven joints or "
-                             f"joints of rigid bodies; use {GENERALIZED_ALPHA!r}")
+                             f"joints of rigid bodies (its Jacobian has no rows with multipliers); use an "
+                             f"explicit one ({', '.join(m for m in IVP_METHODS if m not in IMPLICIT_METHODS)}) "
+                             f"or {GENERALIZED_ALPHA!r}")
         unknown = set(options) - set(IVP_OPTIONS)
         if unknown:
             raise InvalidInput(f"options: unknown solve_ivp option(s) {sorted(unknown)}; "
@@ -359,20 +361,28 @@ class _GeneralizedAlpha:
 
 
 def _integrate_ivp(system: System, settings, method, options) -> Trajectory:
-    """Integrate the first-order form ``y = [z, z']`` with :func:`scipy.integrate.solve_ivp`."""
+    """Integrate the first-order form ``y = [z, z']`` with a :func:`scipy.integrate.solve_ivp` method."""
     s, n = system, system.n
     h = settings.step
     sample_steps = _sample_steps(settings)
     out = np.zeros((len(sample_steps), 2 * n))
-    y = np.zeros(2 * n)
+    y = np.concatenate([np.zeros(n), s.initial_velocities()])
+    out[0] = y
     counters = {"force_evaluations": 0, "jacobian_evaluations": 0, "lu_decompositions": 0}
-    steps = 0
+    steps, drift = 0, 0.0
     start = time.perf_counter()
     for first, last, t0, t1 in _segment_steps(s, settings):
         pieces = s.pieces(t0, t1)
+        driven = s.driven.pieces(t0, t1) if s.driven.count else None
 
         def rhs(t, y):
-            return np.concatenate([y[n:], s.accelerations(y[:n], y[n:], s.loads_at(t, pieces))])
+            load = s.loads_at(t, pieces)
+            if driven is None:
+                accelerations = s.accelerations(y[:n], y[n:], load)
+            else:   # the rows with multipliers at their second derivative (index 1): they drift by the
+                # integrator's error alone, which its tolerance bounds (the violation is checked at the end)
+                accelerations = s.constrained_accelerations(y[:n], y[n:], load, s.driven.at(t, driven, n))[0]
+            return np.concatenate([y[n:], accelerations])
 
         def jacobian(t, y):
             load = s.loads_at(t, pieces)
@@ -385,18 +395,32 @@ def _integrate_ivp(system: System, settings, method, options) -> Trajectory:
             return jac
 
         kwargs = {"jac": jacobian} if method in IMPLICIT_METHODS else {}
-        from scipy.integrate import solve_ivp  # only here: importing scipy.integrate is slow
+        import scipy.integrate  # only here: importing it is slow
 
-        sol = solve_ivp(rhs, (t0, t1), y, method=method, dense_output=True, **kwargs, **options)
-        if sol.status != 0 or not np.all(np.isfinite(sol.y[:, -1])):
-            raise SolverFailure(float(sol.t[-1]), f"solve_ivp ({method}): {sol.message}")
-        inside = (sample_steps > first) & (sample_steps <= last)
-        out[inside] = sol.sol(np.clip(sample_steps[inside] * h, t0, t1)).T
-        y = sol.y[:, -1]
-        steps += len(sol.t) - 1
-        counters["force_evaluations"] += sol.nfev
-        counters["jacobian_evaluations"] += sol.njev
-        counters["lu_decompositions"] += sol.nlu
+        solver = getattr(scipy.integrate, method)(rhs, t0, y, t1, **kwargs, **options)
+        # stepped here, each step's interpolant used for the samples it covers and dropped:
+        # memory in proportion to the samples, not to the steps (millions on a fine mesh)
+        wanted = np.flatnonzero((sample_steps > first) & (sample_steps <= last))
+        at = 0
+        while solver.status == "running":
+            message = solver.step()
+            if solver.status == "failed" or not np.all(np.isfinite(solver.y)):
+                raise SolverFailure(float(solver.t), f"solve_ivp ({method}): {message or 'not finite'}")
+            steps += 1
+            done = at + int(np.searchsorted(sample_steps[wanted[at:]] * h, solver.t, side="right"))
+            if done > at:
+                times = np.clip(sample_steps[wanted[at:done]] * h, t0, t1)
+                out[wanted[at:done]] = solver.dense_output()(times).T
+                at = done
+        out[wanted[at:]] = solver.y
+        y = solver.y
+        if driven is not None:
+            violation = float(np.abs(s.driven.at(t1, driven, n).violation(y[:n])).max())
+            drift = max(drift, violation)
+        counters["force_evaluations"] += solver.nfev
+        counters["jacobian_evaluations"] += solver.njev
+        counters["lu_decompositions"] += solver.nlu
     solve_time = time.perf_counter() - start
     return Trajectory(sample_steps * h, out[:, :n], out[:, n:], steps, 0, solve_time,
-                      dict(counters, method=method, jacobian_factorizations=counters["lu_decompositions"]))
+                      dict(counters, method=method, jacobian_factorizations=counters["lu_decompositions"],
+                           **({"constraint_drift": drift} if s.driven.count else {})))

@@ -21,6 +21,7 @@ from ancf_models import (
     SimulationError,
     SliderCrank,
     SpinUp,
+    SpinUpBeam,
     simulate,
 )
 from ancf_models.engines.reference_engine.describe import describe, integration, time_law
@@ -114,6 +115,22 @@ def test_solve_ivp_radau_agrees_with_generalized_alpha():
     assert np.abs(alpha["tip_deflection"] - radau["tip_deflection"]).max() < 2e-5   # measured 3.3e-6
     assert radau.info["method"] == "Radau" and radau.steps > 0
     assert alpha.info["method"] == "generalized-alpha" and alpha.info["jacobian_factorizations"] >= 1
+
+
+def test_an_explicit_adaptive_method_runs_a_driven_mechanism_set_moving():
+    """DOP853 on the beam spun at constant rate from its first instant (a driven clamp, initial
+    velocities): the rows at their second derivative, drifting by the integrator's error alone;
+    the same history as generalized-alpha at a fine step.  An implicit method is refused there."""
+    spec = SpinUpBeam(elements=2, spin_up_time=0.0)
+    alpha = run(spec, t_end=0.05, step=1e-5, sample=5e-3)
+    dop = run(spec, t_end=0.05, sample=5e-3, options={"method": "DOP853", "rtol": 1e-8, "atol": 1e-11})
+    assert dop.info["constraint_drift"] < 1e-12                                   # measured 1.1e-14
+    # measured over the peak: hub angle 3.5e-14, tip deflection 1.6e-5, axial 1.1e-4 (alpha's step error)
+    for output in ("hub_angle", "tip_deflection", "tip_axial_displacement"):
+        peak = np.abs(dop[output]).max()
+        assert np.abs(alpha[output] - dop[output]).max() < 2.5e-4 * peak, output
+    with raises(ValueError, "Radau", "driven"):
+        run(spec, t_end=0.01, options={"method": "Radau"})
 
 
 def test_numerical_damping_removes_energy():

@@ -198,6 +198,11 @@ class EngineProfile(Value):
     - mesh_options: ``f(spec, elements) -> engine options`` for a run of ``spec`` whose beams
       the stress study meshes with ``elements`` elements (default none; the FFR: the modes such a
       mesh has).
+
+    adaptive: for an engine with an error-controlled time integrator of high order,
+    ``f(rtol) -> engine options`` of a run integrated to the relative tolerance ``rtol``: the
+    ``converge`` study's time ladder on it is then in tolerances, not steps
+    (:class:`~ancf_models.problems.ladders.Ladder`, docs/accuracy.md); None: it has none.
     """
 
     bench: tuple
@@ -213,6 +218,7 @@ class EngineProfile(Value):
     continuum: bool = False
     model_check: str = ""
     refine: Callable[..., tuple] = more_elements
+    adaptive: Callable[[float], dict] | None = None
 
     def __post_init__(self):
         if not self.bench or not all(isinstance(f, BenchFamily) for f in self.bench):

@@ -40,34 +40,53 @@ FOUR_BAR = Path(__file__).resolve().parents[2] / "examples" / "four_bar.toml"
 
 class Ladder(Value):
     """Mesh factors (increasing, each twice the last) and steps (s, decreasing, each half the
-    last; empty for a static case) of a converged solution; ``newton_tolerance`` of its runs."""
+    last; empty for a static case) of a converged solution; ``newton_tolerance`` of its runs.
+
+    ``tolerances`` (optional, decreasing, each a tenth of the last): the relative tolerances of
+    the time ladder of an engine with an error-controlled integrator of high order (its
+    profile's :attr:`~ancf_models.engines.profile.EngineProfile.adaptive`), which replaces the
+    step ladder on that engine; the other engines keep the steps."""
 
     meshes: tuple
     steps: tuple = ()
     newton_tolerance: float = 1e-8
+    tolerances: tuple = ()
 
     def __post_init__(self):
         meshes, steps = tuple(int(m) for m in self.meshes), tuple(float(h) for h in self.steps)
+        tolerances = tuple(float(t) for t in self.tolerances)
         if len(meshes) < 2 or any(b != 2 * a for a, b in zip(meshes, meshes[1:])) or meshes[0] < 1:
             raise BadInput(f"meshes must be at least two factors >= 1, each twice the last, got {self.meshes!r}")
         if steps and (len(steps) < 2 or any(abs(b - a / 2) > 1e-12 * a for a, b in zip(steps, steps[1:]))):
             raise BadInput(f"steps must be at least two, each half the last, got {self.steps!r}")
+        if tolerances and (not steps or len(tolerances) < 2 or not 0.0 < tolerances[-1] < tolerances[0] < 1.0
+                           or any(abs(b - a / 10) > 1e-9 * a for a, b in zip(tolerances, tolerances[1:]))):
+            raise BadInput(f"tolerances must be at least two in (0, 1), each a tenth of the last, beside steps "
+                           f"(for the engines without an adaptive integrator), got {self.tolerances!r}")
         object.__setattr__(self, "meshes", meshes)
         object.__setattr__(self, "steps", steps)
+        object.__setattr__(self, "tolerances", tolerances)
 
     @property
     def static(self) -> bool:
         """Whether the ladder has no steps (a static solve)."""
         return not self.steps
 
-    def settings(self) -> list:
-        """``(mesh factor, step)`` of every run, each once: the step ladder on the finest mesh,
-        the mesh ladder at the finest step and the cross run (step None when static)."""
+    def rungs(self, adaptive: bool = False) -> tuple:
+        """The time ladder of an engine: its tolerances where it has an ``adaptive`` integrator and
+        the ladder has tolerances, else the steps (s; empty when static)."""
+        return self.tolerances if adaptive and self.tolerances else self.steps
+
+    def settings(self, adaptive: bool = False) -> list:
+        """``(mesh factor, time rung)`` of every run of an engine, each once: the time ladder
+        (:meth:`rungs`) on the finest mesh, the mesh ladder at the finest rung and the cross run
+        (the second-finest mesh at the second-finest rung); rung None when static."""
         if self.static:
             return [(m, None) for m in self.meshes]
-        finest_mesh, finest_step = self.meshes[-1], self.steps[-1]
-        runs = [(finest_mesh, h) for h in self.steps] + [(m, finest_step) for m in self.meshes[:-1]]
-        runs.append((self.meshes[-2], self.steps[-2]))
+        rungs = self.rungs(adaptive)
+        finest_mesh, finest = self.meshes[-1], rungs[-1]
+        runs = [(finest_mesh, h) for h in rungs] + [(m, finest) for m in self.meshes[:-1]]
+        runs.append((self.meshes[-2], rungs[-2]))
         return list(dict.fromkeys(runs))
 
 

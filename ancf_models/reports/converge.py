@@ -49,20 +49,23 @@ def _orders(direction, lim) -> str:
         return "-"
     if max(direction.differences) <= PRECISION_FLOOR * lim.peak:
         return "round-off"
-    return " ".join(f"{p:.2f}" if np.isfinite(p) else "-" for p in direction.orders)
+    shown = " ".join(f"{p:.2f}" if np.isfinite(p) else "-" for p in direction.orders)
+    return f"tol {shown}" if direction.kind == "tolerance" else shown
 
 
 def format_table(report) -> str:
     """Per output and engine of a :class:`~ancf_models.studies.converge.CaseReport`: the largest
     error bar in % of the output's peak (:func:`~ancf_models.result.percent`), the observed orders
-    in step and mesh, the cross term, the error
+    in time (steps, or tolerances) and mesh, the cross term, the error
     against the exact solution where there is one; then which limit is the converged solution
     and how far the engines' limits agree."""
     exact = report.exact_errors
     lines = [f"{report.case.name} (ladder: meshes x{', x'.join(map(str, report.ladder.meshes))}"
              + (f"; steps {', '.join(f'{h:g}' for h in report.ladder.steps)} s" if report.ladder.steps else "")
+             + (f"; tolerances {', '.join(f'{t:g}' for t in report.ladder.tolerances)} on an adaptive engine"
+                if report.ladder.tolerances else "")
              + f"; {report.wall:.0f} s):",
-             f"  {'output':<24} {'engine':<10} {'bar, of peak':>12} {'step orders':>12} {'mesh orders':>17} "
+             f"  {'output':<24} {'engine':<10} {'bar, of peak':>12} {'time orders':>14} {'mesh orders':>17} "
              f"{'exact err/bar':>13}  agreement"]
     for output, by_engine in report.limits.items():
         chosen, agreement = report.solution[output]
@@ -72,7 +75,7 @@ def format_table(report) -> str:
             against = f"{held['error_over_bar']:.2f}" if held else "-"
             mark = "*" if lim is chosen else " "
             tail = (f"{agreement:.2f}" if agreement is not None else "-") if lim is chosen else ""
-            lines.append(f"  {output:<24} {engine:<9}{mark} {percent(lim.relative_bar):>12} {orders[0]:>12} "
+            lines.append(f"  {output:<24} {engine:<9}{mark} {percent(lim.relative_bar):>12} {orders[0]:>14} "
                          f"{orders[1]:>17} {against:>13}  {tail}")
     lines.append("  * the converged solution; agreement: the largest |difference| of the engines' limits over "
                  "their joint error bars (<= 1: they agree); exact err/bar <= 1: the bar holds the exact error")

@@ -22,6 +22,18 @@ from ..profile import (
 _IVP = (("Radau", (1e-3, 1e-4), (1e-3,)), ("LSODA", (1e-3,), ()))
 
 
+#: The converged solutions' adaptive integrator (docs/accuracy.md): explicit, eighth order, error-controlled.
+ADAPTIVE_METHOD = "DOP853"
+#: Its absolute tolerance per unit of its relative one (coordinates in m and 1, velocities in m/s and 1/s).
+ADAPTIVE_ATOL = 1e-3
+
+
+def adaptive_options(rtol: float) -> dict:
+    """The engine options of a run integrated by :data:`ADAPTIVE_METHOD` to the relative tolerance ``rtol``
+    (absolute: :data:`ADAPTIVE_ATOL` times it)."""
+    return {"method": ADAPTIVE_METHOD, "rtol": rtol, "atol": rtol * ADAPTIVE_ATOL}
+
+
 def _ivp_points(rtols) -> tuple:
     """The points of a ``solve_ivp`` family at the relative tolerances ``rtols`` (absolute: 1e-3 of them)."""
     return tuple(BenchPoint(f"rtol={rtol:.0e}", None, (("atol", rtol * 1e-3), ("rtol", rtol))) for rtol in rtols)
@@ -39,5 +51,6 @@ PROFILE = EngineProfile(
     stress=(StressIntegrator("reference generalized-alpha rho 0.9"),
             StressIntegrator("reference generalized-alpha rho 1", {"spectral_radius": 1.0})),
     line_style="--",
-    continuum=True)
+    continuum=True,
+    adaptive=adaptive_options)
 

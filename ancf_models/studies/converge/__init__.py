@@ -19,7 +19,7 @@ from ...errors import BadInput
 from ...model.refine import refined
 from ...model.specification import mechanism_of
 from ...problems.ladders import CONVERGE, CONVERGE_NAMES, ConvergeCase, Ladder, converge_case
-from .measure import measure
+from .measure import adaptive_rungs, measure
 from .record import exact_errors
 from .richardson import Limit, agreement, limit
 
@@ -36,7 +36,9 @@ def continuum_engines(names=None) -> tuple:
 def limits_of(runs: dict, ladder: Ladder, outputs) -> dict:
     """Each engine's :class:`Limit` of each of ``outputs``, from ``runs`` (:func:`.measure.measure`):
     ``{output: {engine: Limit}}``."""
-    return {output: {engine: limit(engine, output, by_setting, ladder.meshes, ladder.steps)
+    rungs = {engine: (ladder.rungs(adaptive_rungs(ladder, engine)), "tolerance" if adaptive_rungs(ladder, engine)
+                      else "step") for engine in runs}
+    return {output: {engine: limit(engine, output, by_setting, ladder.meshes, *rungs[engine])
                      for engine, by_setting in runs.items()}
             for output in outputs}
 

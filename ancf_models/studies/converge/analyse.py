@@ -114,3 +114,27 @@ def extrapolate(levels, ratio: float, formal_order: float, half_width: int, kind
     bar = safety * moving_max(np.abs(correction), half_width)
     return correction, bar, Direction(kind=kind, ratio=ratio, differences=differences, orders=orders,
                                       order=order, asymptotic=asymptotic, safety=safety)
+
+
+def tolerance_bar(levels, half_width: int):
+    """The error bar of a time ladder in the relative tolerance of an error-controlled integrator
+    (``levels``: histories, each at a tenth of the last's tolerance, coarse to fine).
+
+    Returns ``(bar, direction)``: no extrapolation (an adaptive integrator's error is not a power
+    of its tolerance); the finest history's bar per sample is the envelope of its difference to the
+    next-coarser one, which is that run's error to within the finest's own: with errors in
+    proportion to the tolerances, nine times the finest's (observed "orders" are decades of error
+    per decade of tolerance, 1 in proportion).  The :class:`Direction`'s kind is ``"tolerance"``,
+    ratio 10, order the last observed one (1, in proportion, where none is), safety 1."""
+    levels = [np.asarray(u, dtype=float) for u in levels]
+    if len(levels) < 2:
+        raise BadInput(f"a ladder needs at least 2 levels, got {len(levels)}")
+    differences = tuple(float(np.abs(b - a).max()) for a, b in zip(levels, levels[1:]))
+    orders = observed_orders(differences, 10.0)
+    bar = moving_max(np.abs(levels[-1] - levels[-2]), half_width)
+    asymptotic = len(orders) >= 2 and all(math.isfinite(p) for p in orders[-2:]) and \
+        abs(orders[-1] - orders[-2]) <= ORDER_SPREAD
+    return bar, Direction(kind="tolerance", ratio=10.0, differences=differences, orders=orders,
+                          order=orders[-1] if orders and math.isfinite(orders[-1]) else 1.0, asymptotic=asymptotic,
+                          safety=1.0)
+

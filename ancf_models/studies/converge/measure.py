@@ -15,16 +15,28 @@ def runs(name: str, mechanism, ladder: Ladder, engines, t_end=None, sample=None,
     out = []
     elements = sum(p.beam.elements for p in mechanism.beams)
     for engine in engines:
-        for factor, step in ladder.settings():
-            label = f"{name} {engine} x{factor}" + (f" h={step:g}" if step is not None else "")
+        profile = engine_profile(engine)
+        adaptive = adaptive_rungs(ladder, engine)
+        for factor, rung in ladder.settings(adaptive):
             if ladder.static:
                 given = dict(load_steps=load_steps, newton_tolerance=ladder.newton_tolerance)
+                label, cost = "", float(factor)
+            elif adaptive:   # the engine's own step control; an explicit one's steps shrink like the elements squared
+                given = dict(t_end=t_end, sample=sample, options=profile.adaptive(rung))
+                label, cost = f" rtol={rung:g}", factor ** 2 * 1e5 * t_end
             else:
-                given = dict(t_end=t_end, step=step, sample=sample, newton_tolerance=ladder.newton_tolerance)
-            mech, settings = engine_profile(engine).discretised(mechanism, factor, given)
-            cost = elements * factor * (1.0 if step is None else t_end / step)
-            out.append((cost, (engine, factor, step, Case(mech, engine, settings, static=ladder.static, label=label))))
+                given = dict(t_end=t_end, step=rung, sample=sample, newton_tolerance=ladder.newton_tolerance)
+                label, cost = f" h={rung:g}", factor * t_end / rung
+            mech, settings = profile.discretised(mechanism, factor, given)
+            case = Case(mech, engine, settings, static=ladder.static, label=f"{name} {engine} x{factor}{label}")
+            out.append((elements * cost, (engine, factor, rung, case)))
     return [run for _, run in sorted(out, key=lambda c: -c[0])]
+
+
+def adaptive_rungs(ladder: Ladder, engine: str) -> bool:
+    """Whether ``engine``'s time ladder of ``ladder`` is in tolerances (it has an adaptive integrator and
+    the ladder tolerances), not steps."""
+    return bool(ladder.tolerances) and engine_profile(engine).adaptive is not None
 
 
 def measure(name: str, mechanism, ladder: Ladder, engines, executor=None, progress=None, journal=None,

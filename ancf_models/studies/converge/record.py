@@ -12,7 +12,7 @@ def _direction(direction) -> dict | None:
     """A :class:`~.analyse.Direction` as plain data (None: no such ladder)."""
     if direction is None:
         return None
-    return {"ratio": direction.ratio, "differences": list(direction.differences),
+    return {"kind": direction.kind, "ratio": direction.ratio, "differences": list(direction.differences),
             "observed_orders": [o if np.isfinite(o) else None for o in direction.orders],
             "order_used": direction.order, "asymptotic": direction.asymptotic, "safety": direction.safety}
 

@@ -7,6 +7,11 @@ two errors add.  How far they do not is measured by the cross run ``u(M/2, 2H)``
 the step correction on the second-finest mesh differs from that on the finest
 by the cross term, which is added to the error bar (times the safety factor).  No bar is
 smaller than :data:`PRECISION_FLOOR` of the output's peak.
+
+On an engine with an error-controlled integrator the time ladder is in its relative tolerance
+(:func:`.analyse.tolerance_bar`): not extrapolated, the finest run's difference to the next-coarser
+tolerance is the time part of its bar, and the cross term is how much that difference changes
+from the finest mesh to the second-finest.
 """
 from __future__ import annotations
 
@@ -14,7 +19,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from .analyse import SAFETY, Direction, extrapolate, moving_max, window
+from .analyse import SAFETY, Direction, extrapolate, moving_max, tolerance_bar, window
 
 #: The smallest error bar, relative to the output's peak: below it the solvers' own precision
 #: (Newton tolerances, round-off), not the discretisation, decides (docs/accuracy.md).
@@ -55,9 +60,11 @@ class Limit:
         return float(self.bar.max() / self.peak) if self.peak else float("inf")
 
 
-def limit(engine: str, output: str, runs: dict, meshes, steps) -> Limit:
-    """The :class:`Limit` of ``output`` from ``runs``: ``(mesh factor, step) -> Result`` of one
-    engine holding every run of the ladder (``steps`` empty for a static case)."""
+def limit(engine: str, output: str, runs: dict, meshes, steps, kind: str = "step") -> Limit:
+    """The :class:`Limit` of ``output`` from ``runs``: ``(mesh factor, time rung) -> Result`` of one
+    engine holding every run of the ladder; ``steps``: its time rungs, the steps (s; empty for a
+    static case) or, with ``kind`` ``"tolerance"``, the relative tolerances of an adaptive
+    integrator (no extrapolation in time: :func:`.analyse.tolerance_bar`)."""
     finest_mesh = meshes[-1]
     finest_step = steps[-1] if steps else None
     finest = runs[(finest_mesh, finest_step)]
@@ -71,9 +78,14 @@ def limit(engine: str, output: str, runs: dict, meshes, steps) -> Limit:
     if not steps:
         return Limit(engine, output, times, values, bar, mesh)
     step_levels = [runs[(finest_mesh, h)][output] for h in steps]
-    c_step, bar_step, step = extrapolate(step_levels, 2.0, STEP_ORDER, half_width, "step")
     coarser = (np.asarray(runs[(meshes[-2], steps[-1])][output]) - np.asarray(runs[(meshes[-2], steps[-2])][output]))
-    cross = np.abs(c_step - coarser / (2.0 ** step.order - 1.0))
+    if kind == "tolerance":   # the bar is the difference itself; the cross term how much it changes with the mesh
+        bar_step, step = tolerance_bar(step_levels, half_width)
+        c_step = np.zeros_like(u)
+        cross = np.abs((step_levels[-1] - step_levels[-2]) - coarser)
+    else:
+        c_step, bar_step, step = extrapolate(step_levels, 2.0, STEP_ORDER, half_width, "step")
+        cross = np.abs(c_step - coarser / (2.0 ** step.order - 1.0))
     values = values + c_step
     bar = bar + bar_step + SAFETY * moving_max(cross, half_width)
     return Limit(engine, output, times, values, bar, mesh, step, float(cross.max()))
