@@ -77,16 +77,27 @@ class Ladder(Value):
         the ladder has tolerances, else the steps (s; empty when static)."""
         return self.tolerances if adaptive and self.tolerances else self.steps
 
+    def time_meshes(self, adaptive: bool = False) -> tuple:
+        """``(time mesh, cross mesh)``: the mesh factors of an engine's time ladder and of its cross
+        run.  With steps: the finest mesh and the second-finest.  With tolerances (an ``adaptive``
+        engine) on three meshes or more: the second-finest and the third-finest, a quarter of the
+        cost, because an explicit error-controlled integrator's steps only shrink on a finer mesh
+        (its stability bounds them there), so its time error does not grow; the cross term measures
+        how much it changes from one mesh to the next."""
+        if adaptive and self.tolerances and len(self.meshes) >= 3:
+            return self.meshes[-2], self.meshes[-3]
+        return self.meshes[-1], self.meshes[-2]
+
     def settings(self, adaptive: bool = False) -> list:
         """``(mesh factor, time rung)`` of every run of an engine, each once: the time ladder
-        (:meth:`rungs`) on the finest mesh, the mesh ladder at the finest rung and the cross run
-        (the second-finest mesh at the second-finest rung); rung None when static."""
+        (:meth:`rungs`) on the time mesh (:meth:`time_meshes`), the mesh ladder at the finest rung
+        and the cross run (the cross mesh at the second-finest rung); rung None when static."""
         if self.static:
             return [(m, None) for m in self.meshes]
         rungs = self.rungs(adaptive)
-        finest_mesh, finest = self.meshes[-1], rungs[-1]
-        runs = [(finest_mesh, h) for h in rungs] + [(m, finest) for m in self.meshes[:-1]]
-        runs.append((self.meshes[-2], rungs[-2]))
+        time_mesh, cross_mesh = self.time_meshes(adaptive)
+        runs = [(time_mesh, h) for h in rungs] + [(m, rungs[-1]) for m in self.meshes]
+        runs.append((cross_mesh, rungs[-2]))
         return list(dict.fromkeys(runs))
 
 
@@ -181,9 +192,17 @@ def _cantilever(load_parameter: float, slenderness: float | None = None, newton_
                         load_steps=10, exact=elastica)
 
 
+#: The relative tolerances of the time ladders on an engine with an adaptive integrator: its error at
+#: 1e-7 is 1e-7 of the outputs' peaks or less (docs/accuracy.md), below every mesh ladder's differences.
+ADAPTIVE = (1e-6, 1e-7)
+#: Those of the quick ladders, which only exercise the machinery.
+QUICK_ADAPTIVE = (1e-4, 1e-5)
+
 #: The cases, in the order ``converge`` runs them by default.
 CONVERGE = (
-    _named("pendulum", Ladder((1, 2, 4, 8), (1e-5, 5e-6, 2.5e-6)), Ladder((1, 2), (1e-3, 5e-4)), 1e-3),
+    # the reference engine's time ladders in DOP853's tolerance (docs/accuracy.md "Time ladders in tolerances")
+    _named("pendulum", Ladder((1, 2, 4, 8), (1e-5, 5e-6, 2.5e-6), tolerances=ADAPTIVE),
+           Ladder((1, 2), (1e-3, 5e-4), tolerances=QUICK_ADAPTIVE), 1e-3),
     _named("slider-crank-eq45", Ladder((1, 2, 4), (2e-5, 1e-5, 5e-6)), Ladder((1, 2), (1e-3, 5e-4)), 1e-3),
     # the pendulum's code-neutral outputs (every other named case's outputs are positions and chords already)
     ConvergeCase("pendulum-positions", _positions(Pendulum(), **_PENDULUM_TIP), Ladder((1, 2, 4), (2e-5, 1e-5, 5e-6)),
@@ -192,7 +211,8 @@ CONVERGE = (
                  Ladder((1, 2, 4), (2e-5, 1e-5, 5e-6)), Ladder((1, 2), (1e-3, 5e-4)), t_end=1.2, sample=1e-3),
     ConvergeCase("slider-crank-eq46-positions", _positions(SliderCrank(moment="eq46"), **_ROD_MIDPOINT),
                  Ladder((1, 2, 4), (2e-5, 1e-5, 5e-6)), Ladder((1, 2), (1e-3, 5e-4)), t_end=2.0, sample=1e-3),
-    _named("slider-crank-eq46", Ladder((1, 2, 4, 8), (2e-5, 1e-5, 5e-6)), Ladder((1, 2), (1e-3, 5e-4)), 1e-3),
+    _named("slider-crank-eq46", Ladder((1, 2, 4, 8), (2e-5, 1e-5, 5e-6), tolerances=ADAPTIVE),
+           Ladder((1, 2), (1e-3, 5e-4), tolerances=QUICK_ADAPTIVE), 1e-3),
     _named("spin-up-beam", Ladder((1, 2, 4), (2e-3, 1e-3, 5e-4)), Ladder((1, 2), (1e-2, 5e-3)), 1e-2),
     ConvergeCase("spin-up-beam-constant-spin", SpinUpBeam(spin_up_time=0.0), Ladder((1, 2, 4), (2e-5, 1e-5, 5e-6)),
                  Ladder((1, 2), (1e-2, 5e-3)), t_end=2.0, sample=1e-2),

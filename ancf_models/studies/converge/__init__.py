@@ -36,9 +36,9 @@ def continuum_engines(names=None) -> tuple:
 def limits_of(runs: dict, ladder: Ladder, outputs) -> dict:
     """Each engine's :class:`Limit` of each of ``outputs``, from ``runs`` (:func:`.measure.measure`):
     ``{output: {engine: Limit}}``."""
-    rungs = {engine: (ladder.rungs(adaptive_rungs(ladder, engine)), "tolerance" if adaptive_rungs(ladder, engine)
-                      else "step") for engine in runs}
-    return {output: {engine: limit(engine, output, by_setting, ladder.meshes, *rungs[engine])
+    adaptive = {engine: adaptive_rungs(ladder, engine) for engine in runs}
+    return {output: {engine: limit(engine, output, by_setting, ladder.meshes, ladder.rungs(adaptive[engine]),
+                                   "tolerance" if adaptive[engine] else "step", ladder.time_meshes(adaptive[engine]))
                      for engine, by_setting in runs.items()}
             for output in outputs}
 

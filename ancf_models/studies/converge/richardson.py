@@ -9,9 +9,10 @@ by the cross term, which is added to the error bar (times the safety factor).  N
 smaller than :data:`PRECISION_FLOOR` of the output's peak.
 
 On an engine with an error-controlled integrator the time ladder is in its relative tolerance
-(:func:`.analyse.tolerance_bar`): not extrapolated, the finest run's difference to the next-coarser
-tolerance is the time part of its bar, and the cross term is how much that difference changes
-from the finest mesh to the second-finest.
+(:func:`.analyse.tolerance_bar`), on the second-finest mesh where there are three or more: not
+extrapolated, its difference to the next-coarser tolerance is the time part of the bar, and the
+cross term is how much that difference changes from the third-finest mesh to the second-finest
+(:meth:`~ancf_models.problems.ladders.Ladder.time_meshes`).
 """
 from __future__ import annotations
 
@@ -60,11 +61,13 @@ class Limit:
         return float(self.bar.max() / self.peak) if self.peak else float("inf")
 
 
-def limit(engine: str, output: str, runs: dict, meshes, steps, kind: str = "step") -> Limit:
+def limit(engine: str, output: str, runs: dict, meshes, steps, kind: str = "step", time_meshes=None) -> Limit:
     """The :class:`Limit` of ``output`` from ``runs``: ``(mesh factor, time rung) -> Result`` of one
     engine holding every run of the ladder; ``steps``: its time rungs, the steps (s; empty for a
     static case) or, with ``kind`` ``"tolerance"``, the relative tolerances of an adaptive
-    integrator (no extrapolation in time: :func:`.analyse.tolerance_bar`)."""
+    integrator (no extrapolation in time: :func:`.analyse.tolerance_bar`); ``time_meshes``: the mesh
+    factors of the time ladder and of the cross run (default the finest and the second-finest,
+    :meth:`~ancf_models.problems.ladders.Ladder.time_meshes`)."""
     finest_mesh = meshes[-1]
     finest_step = steps[-1] if steps else None
     finest = runs[(finest_mesh, finest_step)]
@@ -77,8 +80,9 @@ def limit(engine: str, output: str, runs: dict, meshes, steps, kind: str = "step
     bar = np.maximum(bar_mesh, floor)
     if not steps:
         return Limit(engine, output, times, values, bar, mesh)
-    step_levels = [runs[(finest_mesh, h)][output] for h in steps]
-    coarser = (np.asarray(runs[(meshes[-2], steps[-1])][output]) - np.asarray(runs[(meshes[-2], steps[-2])][output]))
+    time_mesh, cross_mesh = (finest_mesh, meshes[-2]) if time_meshes is None else time_meshes
+    step_levels = [runs[(time_mesh, h)][output] for h in steps]
+    coarser = (np.asarray(runs[(cross_mesh, steps[-1])][output]) - np.asarray(runs[(cross_mesh, steps[-2])][output]))
     if kind == "tolerance":   # the bar is the difference itself; the cross term how much it changes with the mesh
         bar_step, step = tolerance_bar(step_levels, half_width)
         c_step = np.zeros_like(u)
