@@ -10,7 +10,7 @@ from ancf_models.model.refine import refined
 from ancf_models.model.refs import NodeRef
 from ancf_models.problems.ladders import CONVERGE_NAMES, ConvergeCase, Ladder, converge_case
 from ancf_models.studies.converge import converge
-from ancf_models.studies.converge.analyse import SAFETY, SAFETY_ASYMPTOTIC, extrapolate, moving_max
+from ancf_models.studies.converge.analyse import SAFETY, SAFETY_ASYMPTOTIC, extrapolate, moving_max, tolerance_bar
 from ancf_models.studies.converge.richardson import PRECISION_FLOOR, agreement
 from messages import assert_names, raises
 
@@ -45,6 +45,29 @@ def test_a_ladder_outside_its_asymptotic_range_gets_the_wider_safety_factor():
     _, bar, d = extrapolate(levels, 2.0, 4.0, 2, "mesh")
     assert not d.asymptotic and d.safety == SAFETY and d.order == 0.5
     assert np.abs(levels[-1] - EXACT).max() <= bar.max()
+
+
+def test_a_tolerance_ladder_is_not_extrapolated_and_its_bar_is_the_last_difference():
+    t = np.linspace(0.0, 1.0, 201)
+    exact = np.sin(2 * np.pi * t)
+    levels = [exact + e * t for e in (1e-4, 1e-5, 1e-6, 1e-7)]   # errors in proportion to the tolerance
+    bar, direction = tolerance_bar(levels, 1)
+    assert direction.kind == "tolerance" and direction.ratio == 10.0 and direction.safety == 1.0
+    assert direction.orders == pytest.approx((1.0, 1.0)) and direction.asymptotic
+    assert np.allclose(bar, moving_max(np.abs(levels[-1] - levels[-2]), 1))
+    assert np.all(bar >= np.abs(levels[-1] - exact))                   # 9 times the finest's error here
+
+
+def test_an_adaptive_engine_runs_its_time_ladder_in_tolerances_on_the_second_finest_mesh():
+    ladder = Ladder((1, 2, 4), (1e-4, 5e-5), tolerances=(1e-6, 1e-7))
+    assert ladder.settings(adaptive=False) == [(4, 1e-4), (4, 5e-5), (1, 5e-5), (2, 5e-5), (2, 1e-4)]
+    assert ladder.settings(adaptive=True) == [(2, 1e-6), (2, 1e-7), (1, 1e-7), (4, 1e-7), (1, 1e-6)]
+    assert ladder.time_meshes(True) == (2, 1) and ladder.time_meshes(False) == (4, 2)
+    two = Ladder((1, 2), (1e-4, 5e-5), tolerances=(1e-6, 1e-7))   # two meshes: the time ladder on the finest
+    assert two.settings(adaptive=True) == [(2, 1e-6), (2, 1e-7), (1, 1e-7), (1, 1e-6)]
+    from ancf_models.studies.converge.measure import adaptive_rungs
+    assert adaptive_rungs(ladder, "reference") and not adaptive_rungs(ladder, "exudyn")
+    assert not adaptive_rungs(Ladder((1, 2), (1e-4, 5e-5)), "reference")
 
 
 def test_moving_max_is_the_envelope():
@@ -105,6 +128,10 @@ def test_ladders_refuse_what_is_not_a_ladder():
         Ladder((1, 3))
     with raises(BadInput, "steps", "(0.001, 0.0004)"):
         Ladder((1, 2), (1e-3, 4e-4))
+    with raises(BadInput, "tolerances", "(1e-06, 2e-07)"):
+        Ladder((1, 2), (1e-3, 5e-4), tolerances=(1e-6, 2e-7))
+    with raises(BadInput, "tolerances", "steps"):       # the engines without an adaptive integrator need steps
+        Ladder((1, 2), tolerances=(1e-6, 1e-7))
     # a sample that is no whole multiple of a step is refused before any run starts
     with raises(BadInput, "x", "sample", 1e-3, "step", 1.6e-4):
         ConvergeCase("x", Pendulum(), Ladder((1, 2), (1.6e-4, 8e-5)), Ladder((1, 2), (1e-3, 5e-4)), t_end=1.0,
