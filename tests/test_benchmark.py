@@ -381,7 +381,8 @@ def test_shipped_table_covers_every_benchmark():
 
 @pytest.mark.slow
 def test_write_table_replaces_only_the_engines_run(quick, tmp_path):
-    """``bench --write-table`` puts the engines it ran into the table and keeps the other engines' rows."""
+    """``bench --write-table`` puts the engines (and benchmarks) it ran into the table and keeps the other
+    engines' (and benchmarks') rows."""
     _, report = quick
     path = tmp_path / "table.csv"
     path.write_text(TABLE.read_text())
@@ -400,6 +401,14 @@ def test_write_table_replaces_only_the_engines_run(quick, tmp_path):
     assert sum(r["engine"] == "ffr" for r in table) == len(ffr)
     assert [line for line in path.read_text().splitlines() if ",exudyn," in line] == \
         [line for line in shipped if ",exudyn," in line]
+    # one benchmark's rows replaced, the other benchmarks' kept (bench --model ... --write-table)
+    path.write_text(TABLE.read_text())
+    update_table(path, report["runs"], ("exudyn",), ("pendulum",))
+    lines = path.read_text().splitlines()
+    assert [line for line in lines if not line.startswith("pendulum,exudyn,")] == \
+        [line for line in shipped if not line.startswith("pendulum,exudyn,")]
+    assert sum(line.startswith("pendulum,exudyn,") for line in lines) == \
+        sum(r["benchmark"] == "pendulum" and r["engine"] == "exudyn" for r in report["runs"]) > 0
     path.write_text("benchmark,engine,step\npendulum,exudyn,0.001\n")   # another format
     with raises(BadInput, path, "columns"):
         update_table(path, report["runs"], ("ffr",))

@@ -63,14 +63,15 @@ def _bench(args) -> int:
     engines = tuple(args.engine) if args.engine else available_engines()
     for name in engines:
         engine_name(name)
-    if args.write_table and (args.quick or set(models) != set(BENCHMARK_NAMES)):
-        raise BadInput("--write-table needs the full benchmark of every model (no --quick, no --model)")
+    if args.write_table and args.quick:
+        raise BadInput("--write-table needs the full benchmark (no --quick)")
     path_checks.output_folder("--out", args.out)
     journal = None
     if args.from_report:
         report = bench.reanalyse(read_report(args.from_report))
-        if args.write_table and (report["plan"]["quick"] or set(report["benchmarks"]) != set(BENCHMARK_NAMES)):
-            raise BadInput(f"--write-table needs the full benchmark of every model; {args.from_report} is not one")
+        if args.write_table and report["plan"]["quick"]:
+            raise BadInput(f"--write-table needs the full benchmark; {args.from_report} is a quick one")
+        models = tuple(report["benchmarks"])
     else:
         plan = bench.QUICK if args.quick else bench.FULL
         print(f"bench: {len(models)} benchmark(s) on {', '.join(engines)} ({'quick' if args.quick else 'full'})",
@@ -85,7 +86,7 @@ def _bench(args) -> int:
     if journal is not None:
         journal.remove()
     if args.write_table:
-        update_table(TABLE, report["runs"], engines)
+        update_table(TABLE, report["runs"], engines, models)
         paths.append(str(TABLE))
     print(format_summary(report))
     print(f"{len(paths)} files in {args.out}/ (measured in {report['elapsed']:.0f} s)")
@@ -118,8 +119,8 @@ def add_commands(commands) -> None:
     bench.add_argument("--out", default="bench", metavar="DIR",
                        help="folder for bench.json, CSV tables, figures (default bench/)")
     bench.add_argument("--write-table", action="store_true",
-                       help="also put the runs into the shipped table work_precision.csv (a full run of every "
-                            "model; the rows of the engines run are replaced, the others kept)")
+                       help="also put the runs into the shipped table work_precision.csv (a full run, not --quick; "
+                            "the rows of the models and engines run are replaced, the others kept)")
     bench.add_argument("--from", dest="from_report", metavar="BENCH.JSON",
                        help="measure nothing: re-analyse a bench.json of an earlier run, write its tables and figures")
     add_resume(bench)

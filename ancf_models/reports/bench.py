@@ -54,10 +54,11 @@ def write_runs_csv(path, rows) -> None:
     write_csv(path, TABLE_COLUMNS, [_cells(r) for r in rows], name="--out")
 
 
-def update_table(path, rows, engines) -> None:
-    """Put the runs ``rows`` of ``engines`` into the table at ``path`` (the shipped table's
-    format): the rows of those engines are replaced, those of any other engine kept, so that
-    each engine's rows come from one run.  Rows are ordered by benchmark, then engine.
+def update_table(path, rows, engines, benchmarks=BENCHMARK_NAMES) -> None:
+    """Put the runs ``rows`` of ``engines`` on ``benchmarks`` into the table at ``path`` (the
+    shipped table's format): the rows of those engines on those benchmarks are replaced, those of
+    any other engine or benchmark kept, so that each (benchmark, engine)'s rows come from one run.
+    Rows are ordered by benchmark, then engine.
 
     Raises ValueError if rows of other engines would have to be kept from a table whose
     columns are not :data:`~ancf_models.accuracy.table.TABLE_COLUMNS`.
@@ -66,13 +67,13 @@ def update_table(path, rows, engines) -> None:
     if os.path.isfile(path):
         with open(path, newline="") as fh:
             reader = csv.DictReader(fh)
-            others = [r for r in reader if r["engine"] not in engines]
+            others = [r for r in reader if r["engine"] not in engines or r["benchmark"] not in benchmarks]
         if others and tuple(reader.fieldnames or ()) != tuple(TABLE_COLUMNS):
             raise BadInput(f"{os.fspath(path)}: its columns are not today's; measure every engine to rewrite "
                              f"it (bench --write-table without --engine)")
         kept = [[r[c] for c in TABLE_COLUMNS] for r in others]
     order = {name: i for i, name in enumerate((*BENCHMARK_NAMES, *registered_engines()))}
-    cells = sorted([_cells(r) for r in rows if r["engine"] in engines] + kept,
+    cells = sorted([_cells(r) for r in rows if r["engine"] in engines and r["benchmark"] in benchmarks] + kept,
                    key=lambda row: (order.get(row[0], len(order)), order.get(row[1], len(order))))
     write_csv(path, TABLE_COLUMNS, cells, name="--write-table")
 
