@@ -16,13 +16,13 @@ def runs(name: str, mechanism, ladder: Ladder, engines, t_end=None, sample=None,
     elements = sum(p.beam.elements for p in mechanism.beams)
     for engine in engines:
         profile = engine_profile(engine)
-        adaptive = adaptive_rungs(ladder, engine)
-        for factor, rung in ladder.settings(adaptive):
+        adaptive = profile.adaptive if adaptive_rungs(ladder, engine) else None
+        for factor, rung in ladder.settings(adaptive is not None):
             if ladder.static:
                 given = dict(load_steps=load_steps, newton_tolerance=ladder.newton_tolerance)
                 label, cost = "", float(factor)
-            elif adaptive:   # the engine's own step control; an explicit one's steps shrink like the elements squared
-                given = dict(t_end=t_end, sample=sample, options=profile.adaptive(rung))
+            elif adaptive is not None:   # its own step control; an explicit one's steps shrink like the elements squared
+                given = dict(t_end=t_end, sample=sample, options=adaptive(rung))
                 label, cost = f" rtol={rung:g}", factor ** 2 * 1e5 * t_end
             else:
                 given = dict(t_end=t_end, step=rung, sample=sample, newton_tolerance=ladder.newton_tolerance)
