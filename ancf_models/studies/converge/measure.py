@@ -21,7 +21,7 @@ def runs(name: str, mechanism, ladder: Ladder, engines, t_end=None, sample=None,
             if ladder.static:
                 given = dict(load_steps=load_steps, newton_tolerance=ladder.newton_tolerance)
                 label, cost = "", float(factor)
-            elif adaptive is not None:   # its own step control; an explicit one's steps shrink like the elements squared
+            elif adaptive is not None:   # its own step control: an explicit one's steps shrink as elements squared
                 given = dict(t_end=t_end, sample=sample, options=adaptive(rung))
                 label, cost = f" rtol={rung:g}", factor ** 2 * 1e5 * t_end
             else:
