@@ -15,6 +15,7 @@ from ..runtime import path_checks
 from ..runtime.journal import Journal
 from ..runtime.progress import sweep_lines
 from ..runtime.provenance import read_record, record_path
+from .arguments import add_scheduler, scheduler
 
 
 def _converge(args) -> int:
@@ -29,16 +30,18 @@ def _converge(args) -> int:
     if args.write and args.quick:
         raise BadInput("--write ships the converged solutions: not with --quick")
     path_checks.output_folder("--out", args.out)
-    journal = Journal(os.path.join(args.out, "journal.pickle"), resume=args.resume)
-    start = time.perf_counter()
-    for name in names:
-        with sweep_lines() as progress:
-            report = converge(name, engines, quick=args.quick, progress=progress, journal=journal)
-        print(format_table(report))
-        draw(os.path.join(args.out, f"{name}.png"), report)
-        if args.write:
-            paths = write_solution(DATA, name, report.solution, report.units, record(report), report.time_label)
-            print(f"wrote {', '.join(paths)}")
+    with scheduler(args) as executor:
+        journal = Journal(os.path.join(args.out, "journal.pickle"), resume=args.resume)
+        start = time.perf_counter()
+        for name in names:
+            with sweep_lines() as progress:
+                report = converge(name, engines, quick=args.quick, executor=executor, progress=progress,
+                                  journal=journal)
+            print(format_table(report))
+            draw(os.path.join(args.out, f"{name}.png"), report)
+            if args.write:
+                paths = write_solution(DATA, name, report.solution, report.units, record(report), report.time_label)
+                print(f"wrote {', '.join(paths)}")
     journal.remove()
     print(f"figures in {args.out}/ ({time.perf_counter() - start:.0f} s)")
     return 0
@@ -128,6 +131,7 @@ def add_commands(commands) -> None:
     converge.add_argument("--out", default="converge", help="folder for the figures (default converge/)")
     converge.add_argument("--resume", action="store_true",
                           help="continue an interrupted run in the same --out folder without repeating its runs")
+    add_scheduler(converge)
     converge.set_defaults(handler=_converge)
     values = commands.add_parser(
         "converged", help="the shipped converged solutions' numbers: peaks, their times and values at fixed "

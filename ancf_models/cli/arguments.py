@@ -1,5 +1,6 @@
 """What the commands share: the parser that raises ValueError, the model (a name or a mechanism file),
-engine, option and output arguments, the ``--resume`` flag and the journal of a sweep's finished cases."""
+engine, option and output arguments, the ``--resume`` flag and the journal of a sweep's finished cases,
+and the ``--scheduler`` option of a sweep on a dask cluster."""
 from __future__ import annotations
 
 import argparse
@@ -18,7 +19,7 @@ from ..model.mechanism import Beam
 from ..problems.catalog import MODELS, make_model
 from ..problems.fields import parse_assignment, with_fields
 from ..problems.paper import MOMENT_LAWS, SliderCrank
-from ..runtime import path_checks
+from ..runtime import cluster, path_checks
 from ..runtime.journal import Journal
 from ..runtime.provenance import record_path
 
@@ -151,6 +152,23 @@ def journal_of(args):
                   + (f" ({journal.dropped} bytes of a torn last record dropped)" if journal.dropped else ""),
                   file=sys.stderr)
     return journal
+
+
+def add_scheduler(sub) -> None:
+    """The ``--scheduler`` option of a sweeping command (:func:`scheduler`)."""
+    sub.add_argument("--scheduler", metavar="ADDRESS",
+                     help=f"run the cases on the dask.distributed scheduler at this address (e.g. "
+                          f"tcp://10.0.0.5:8786; its workers need ancf-models installed), or "
+                          f"'{cluster.LOCAL}' for a dask cluster of one worker process per core on this machine, "
+                          f"started for the command; default: a process pool on this machine. Needs the "
+                          f"dask extra ({cluster.INSTALL})")
+
+
+def scheduler(args):
+    """A context yielding the executor of a sweeping command's cases: None (the package's own local pool)
+    without ``--scheduler``, else a dask client's (:func:`ancf_models.runtime.cluster.executor`), closed,
+    and its local cluster with it, when the block is left."""
+    return cluster.executor("--scheduler", args.scheduler)
 
 
 def add_command(commands, name: str, summary: str, handler):

@@ -1,5 +1,5 @@
 """The sweeping commands ``validate``, ``stress`` and ``bench``: many runs, a table, figures and data
-in an ``--out`` folder, resumable (``--resume``)."""
+in an ``--out`` folder, resumable (``--resume``), on a local process pool or a dask cluster (``--scheduler``)."""
 from __future__ import annotations
 
 import sys
@@ -10,7 +10,7 @@ from ..errors import BadInput
 from ..model import checks
 from ..problems.cases import BENCHMARK_NAMES, CASE_NAMES, CASES
 from ..runtime import path_checks, progress
-from .arguments import add_command, add_resume, journal_of
+from .arguments import add_command, add_resume, add_scheduler, journal_of, scheduler
 
 
 def _validate(args) -> int:
@@ -19,11 +19,13 @@ def _validate(args) -> int:
     from ..studies import validate  # deferred: a study loads only for its command
 
     path_checks.output_folder("--out", args.out)
-    journal = journal_of(args)
     engines = validate.engines()
-    print(f"running {len(CASES)} benchmarks on {len(engines)} engines ({', '.join(engines)}) ...", file=sys.stderr)
-    with progress.sweep_lines() as report:
-        runs = validate.measure(progress=report, journal=journal, names=engines)
+    with scheduler(args) as executor:
+        journal = journal_of(args)
+        print(f"running {len(CASES)} benchmarks on {len(engines)} engines ({', '.join(engines)}) ...",
+              file=sys.stderr)
+        with progress.sweep_lines() as report:
+            runs = validate.measure(executor=executor, progress=report, journal=journal, names=engines)
     rows = validate.analyse(runs)
     write_outputs(args.out, runs, rows)
     journal.remove()
@@ -41,10 +43,11 @@ def _stress(args) -> int:
     path_checks.output_folder("--out", args.out)
     for name in args.engine or ():
         engine_name(name)
-    journal = journal_of(args)
-    with progress.sweep_lines() as shown:
-        report = stress.run_studies(stress.QUICK if args.quick else stress.FULL, args.engine, progress=shown,
-                                    journal=journal)
+    with scheduler(args) as executor:
+        journal = journal_of(args)
+        with progress.sweep_lines() as shown:
+            report = stress.run_studies(stress.QUICK if args.quick else stress.FULL, args.engine, executor,
+                                        progress=shown, journal=journal)
     write_report(report, args.out)
     journal.remove()
     print(format_envelope(report))
@@ -65,6 +68,8 @@ def _bench(args) -> int:
         engine_name(name)
     if args.write_table and (args.quick or set(models) != set(BENCHMARK_NAMES)):
         raise BadInput("--write-table needs the full benchmark of every model (no --quick, no --model)")
+    if args.from_report and args.scheduler:
+        raise BadInput("--scheduler: --from measures nothing (it re-analyses a bench.json); leave one out")
     path_checks.output_folder("--out", args.out)
     journal = None
     if args.from_report:
@@ -73,14 +78,15 @@ def _bench(args) -> int:
             raise BadInput(f"--write-table needs the full benchmark of every model; {args.from_report} is not one")
     else:
         plan = bench.QUICK if args.quick else bench.FULL
-        print(f"bench: {len(models)} benchmark(s) on {', '.join(engines)} ({'quick' if args.quick else 'full'})",
-              file=sys.stderr)
-        journal = journal_of(args)
-        line = progress.StatusLine()
-        try:
-            report = bench.run_bench(plan, models, engines, progress=line.show, journal=journal)
-        finally:
-            line.close()
+        with scheduler(args) as executor:   # the untimed references; the timed runs stay here, one at a time
+            print(f"bench: {len(models)} benchmark(s) on {', '.join(engines)} ({'quick' if args.quick else 'full'})",
+                  file=sys.stderr)
+            journal = journal_of(args)
+            line = progress.StatusLine()
+            try:
+                report = bench.run_bench(plan, models, engines, executor, progress=line.show, journal=journal)
+            finally:
+                line.close()
     paths = write_report(report, args.out)
     if journal is not None:
         journal.remove()
@@ -100,6 +106,7 @@ def add_commands(commands) -> None:
     check.add_argument("--out", default="validation", metavar="DIR",
                        help="folder for figures and CSV data (default validation/)")
     add_resume(check)
+    add_scheduler(check)
     stress = add_command(commands, "stress", "where each engine stops working: steps, meshes, stiffness, long runs, "
                                           "energy; JSON and figures", _stress)
     stress.add_argument("--out", default="stress", metavar="DIR",
@@ -108,6 +115,7 @@ def add_commands(commands) -> None:
     stress.add_argument("--engine", action="append", metavar="NAME",
                         help="only this engine (repeatable; default: every one that loads)")
     add_resume(stress)
+    add_scheduler(stress)
     bench = add_command(commands, "bench", "work-precision benchmark: run time against error of every engine and "
                                         "setting", _bench)
     bench.add_argument("--model", action="append", default=None, metavar="NAME",
@@ -123,3 +131,4 @@ def add_commands(commands) -> None:
     bench.add_argument("--from", dest="from_report", metavar="BENCH.JSON",
                        help="measure nothing: re-analyse a bench.json of an earlier run, write its tables and figures")
     add_resume(bench)
+    add_scheduler(bench)

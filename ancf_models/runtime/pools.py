@@ -35,8 +35,9 @@ _PR_SET_PDEATHSIG = 1
 _FLAGS: list = [None]
 
 
-def _die_with(parent: int) -> None:
-    """Make this process end when process ``parent`` (its parent) does."""
+def die_with(parent: int) -> None:
+    """Make this process end when process ``parent`` (its parent) does (a local pool's worker, and a worker
+    of the local dask cluster, :mod:`.cluster`)."""
     if sys.platform.startswith("linux"):
         try:
             libc = ctypes.CDLL(ctypes.util.find_library("c") or "libc.so.6", use_errno=True)
@@ -59,7 +60,7 @@ def _worker_start(parent: int, flags) -> None:
     """Initializer of local workers: Ctrl-C is the parent's to handle; die with the parent."""
     signal.signal(signal.SIGINT, signal.SIG_IGN)
     signal.signal(signal.SIGTERM, signal.SIG_DFL)   # not the parent's handler, inherited by fork
-    _die_with(parent)
+    die_with(parent)
     _FLAGS[0] = flags
 
 
