@@ -7,7 +7,9 @@ import io
 import os
 import re
 import signal
+import subprocess
 import sys
+import tempfile
 import time
 
 import pytest
@@ -48,16 +50,19 @@ def on_the_pool(tmp_path_factory):
 
 
 @pytest.mark.timeout(120)
-def test_converge_on_a_local_cluster_prints_what_the_pool_prints(on_the_pool, tmp_path, capsys):
+def test_converge_on_a_local_cluster_prints_what_the_pool_prints(on_the_pool, tmp_path, monkeypatch, capsys):
     """``--scheduler local``: a cluster of one worker process per core, started and closed by the
     command; the same table as on the pool, the figure written, the journal gone, nothing left in the
-    scratch space."""
+    temporary folder (the workers' scratch space)."""
     pytest.importorskip("distributed")
-    assert main([*CONVERGE, "--out", str(tmp_path), "--scheduler", "local"]) == 0
+    (tmp_path / "tmp").mkdir()
+    monkeypatch.setattr(tempfile, "tempdir", str(tmp_path / "tmp"))
+    assert main([*CONVERGE, "--out", str(tmp_path / "out"), "--scheduler", "local"]) == 0
     table, err = _printed(capsys)
     assert table == on_the_pool
     assert f"--scheduler: the cases run on a local dask cluster of {os.cpu_count()} worker processes" in err
-    assert sorted(os.listdir(tmp_path)) == ["cantilever-k1.png"]
+    assert os.listdir(tmp_path / "out") == ["cantilever-k1.png"]
+    assert os.listdir(tmp_path / "tmp") == []
 
 
 @pytest.mark.slow   # a second cluster (the everyday tier: the local one above)
@@ -70,18 +75,18 @@ def test_converge_on_a_running_scheduler_prints_what_the_pool_prints(on_the_pool
         assert running.status.name == "running"
     table, err = _printed(capsys)
     assert table == on_the_pool
-    assert f"the dask scheduler at {running.scheduler_address} (1 workers)" in err
+    assert f"the dask scheduler at {running.scheduler_address} (1 worker)" in err
 
 
 @contextlib.contextmanager
 def _running_cluster(scratch, n_workers: int):
-    """A running dask scheduler with ``n_workers`` worker threads in this process (cheap to start), its
-    files in the folder ``scratch``: what ``--scheduler ADDRESS`` connects to."""
+    """A running dask scheduler with ``n_workers`` worker threads in this process (cheap to start), on
+    TCP, its files in the folder ``scratch``: what ``--scheduler ADDRESS`` connects to."""
     distributed = pytest.importorskip("distributed")
     import dask
 
     with dask.config.set({"temporary-directory": str(scratch)}), \
-            distributed.LocalCluster(n_workers=n_workers, threads_per_worker=1, processes=False,
+            distributed.LocalCluster(n_workers=n_workers, threads_per_worker=1, processes=False, protocol="tcp",
                                      dashboard_address=None, scheduler_kwargs={"dashboard_address": ":0"}) as running:
         yield running
 
@@ -130,6 +135,26 @@ def test_a_scheduler_without_workers_is_refused_fast(tmp_path, monkeypatch, caps
     with _running_cluster(tmp_path / "scratch", n_workers=0) as empty:
         _refused([*CONVERGE, "--out", str(tmp_path), "--scheduler", empty.scheduler_address], capsys,
                  "has no workers", f"within {SHORT:g} s")
+
+
+@pytest.mark.slow   # a worker process of its own
+@pytest.mark.timeout(60)
+def test_workers_that_cannot_import_the_package_are_refused(tmp_path, monkeypatch, capsys):
+    """A worker of another environment (here one whose ``ancf_models`` fails to import): refused before
+    anything runs, naming what to install, not a traceback of the first case."""
+    elsewhere = tmp_path / "elsewhere" / "ancf_models"
+    elsewhere.mkdir(parents=True)
+    (elsewhere / "__init__.py").write_text('raise ImportError("not this package")\n')
+    with _running_cluster(tmp_path / "scratch", n_workers=0) as running:
+        worker = subprocess.Popen([sys.executable, "-m", "distributed.cli.dask_worker", running.scheduler_address,
+                                   "--nthreads", "1", "--no-dashboard"], stderr=subprocess.DEVNULL, cwd=tmp_path,
+                                  env={**os.environ, "PYTHONPATH": str(elsewhere.parent)})
+        try:
+            _refused([*CONVERGE, "--out", str(tmp_path), "--scheduler", running.scheduler_address], capsys,
+                     "1 of the 1 dask workers cannot run", "not this package", "install ancf-models there")
+        finally:
+            worker.terminate()
+            worker.wait(timeout=30)
 
 
 def test_bench_from_a_report_takes_no_scheduler(tmp_path, capsys):

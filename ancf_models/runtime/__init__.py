@@ -8,5 +8,6 @@ mechanism or an engine:
 - :mod:`.provenance`: a run's record (specification, settings, versions, the CSV's checksum);
 - :mod:`.pools`: local process pools whose workers ignore Ctrl-C and die with their parent;
 - :mod:`.journal`: the journal of a sweep's finished cases, for ``--resume``;
+- :mod:`.cluster`: a sweep's executor on a dask cluster (``--scheduler``), dask imported only there;
 - :mod:`.moved_modules`: the old names of modules that moved, with a deprecation warning.
 """

@@ -84,7 +84,7 @@ def executor(name: str, address: str | None, timeout: float | None = None) -> It
         stack.callback(client.close)
         workers = _check_workers(client, name, address, timeout)
         where = f"a local dask cluster of {workers} worker processes" if address == LOCAL else \
-            f"the dask scheduler at {address} ({workers} workers)"
+            f"the dask scheduler at {address} ({workers} worker{'s' if workers > 1 else ''})"
         print(f"{name}: the cases run on {where}", file=sys.stderr)
         yield client.get_executor(pure=False)
 
@@ -149,7 +149,7 @@ def _check_workers(client, name: str, address: str, timeout: float) -> int:
     try:
         client.wait_for_workers(1, timeout=timeout)
     except TimeoutError:
-        raise BadInput(f"{name}: the dask scheduler at {address} has no workers (none joined within "
+        raise BadInput(f"{name}: the dask scheduler at {shown(address)} has no workers (none joined within "
                        f"{timeout:g} s)") from None
     found = client.run(worker_ready, on_error="return")
     failed = {worker: error for worker, error in found.items() if isinstance(error, BaseException)}
