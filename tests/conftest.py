@@ -63,6 +63,16 @@ def plugin_on_path():
         importlib.invalidate_caches()
 
 
+@pytest.fixture
+def child_tmp(tmp_path, monkeypatch):
+    """The test runs in ``tmp_path``; children get ``tmp_path/tmp`` as their TMPDIR."""
+    monkeypatch.chdir(tmp_path)
+    folder = tmp_path / "tmp"
+    folder.mkdir()
+    monkeypatch.setenv("TMPDIR", str(folder))
+    return folder
+
+
 @pytest.fixture(autouse=True)
 def _sigint_as_from_a_terminal():
     """Every test runs as if the suite were started from a terminal: Ctrl-C raises KeyboardInterrupt,

@@ -15,16 +15,6 @@ from children import Child
 GONE_WITHIN = 2.0
 
 
-@pytest.fixture
-def child_tmp(tmp_path, monkeypatch):
-    """The test runs in ``tmp_path``; children get ``tmp_path/tmp`` as their TMPDIR."""
-    monkeypatch.chdir(tmp_path)
-    folder = tmp_path / "tmp"
-    folder.mkdir()
-    monkeypatch.setenv("TMPDIR", str(folder))
-    return folder
-
-
 def _stopped(signum: int, line: str, status: int, child_tmp) -> None:
     """``validate`` in a child, ``signum`` to its group once a case has ended: ``line`` as the last
     output after it (after at most the progress of cases that ended meanwhile), exit ``status``,

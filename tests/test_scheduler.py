@@ -169,16 +169,6 @@ def test_each_command_offers_the_option(command, capsys):
     assert "--scheduler ADDRESS" in capsys.readouterr().out
 
 
-@pytest.fixture
-def child_tmp(tmp_path, monkeypatch):
-    """The test runs in ``tmp_path``; children get ``tmp_path/tmp`` as their TMPDIR."""
-    monkeypatch.chdir(tmp_path)
-    folder = tmp_path / "tmp"
-    folder.mkdir()
-    monkeypatch.setenv("TMPDIR", str(folder))
-    return folder
-
-
 @pytest.mark.slow   # a child command on a cluster of its own (the everyday tier: Ctrl-C on the pool)
 @pytest.mark.timeout(180)
 @pytest.mark.parametrize("signum", [signal.SIGINT, signal.SIGKILL], ids=["Ctrl-C", "SIGKILL"])
