@@ -49,7 +49,7 @@ def _orders(direction, lim) -> str:
         return "-"
     if max(direction.differences) <= PRECISION_FLOOR * lim.peak:
         return "round-off"
-    shown = " ".join(f"{p:.2f}" if np.isfinite(p) else "-" for p in direction.orders)
+    shown = " ".join(f"{p:.2f}" if np.isfinite(p) else "-" for p in direction.orders) or "-"
     return f"tol {shown}" if direction.kind == "tolerance" else shown
 
 
