@@ -145,18 +145,21 @@ def test_accuracy_1e_2_on_the_pendulum_meets_every_output():
 
 
 #: The nearest request to 1e-3 of peak on every output of the pendulum that the converged solution
-#: can check (its tip deflection's bar, docs/accuracy.md, within half of it).
-TIP_NEAREST = 2.5e-3
+#: can check (its tip deflection's bar, 7.6e-4 of the peak: docs/accuracy.md, within half of it) and a
+#: measured Exudyn setting meets (40 elements at 7.8 us: 1.1e-3 off, 1.9e-3 with the bar).
+TIP_NEAREST = 2e-3
 
 
-def test_accuracy_1e_3_on_the_pendulum_is_refused_below_the_converged_bar():
-    """The tip deflection's converged solution is known to about 1e-3 of its peak (docs/accuracy.md),
-    so no setting can be shown within 1e-3 of it: refused before running, naming that bar."""
+def test_accuracy_1e_3_on_the_pendulum_is_refused_naming_the_best_setting_and_the_bar():
+    """The tip deflection's converged solution is known to 7.6e-4 of its peak (docs/accuracy.md), which
+    leaves 2.4e-4 of the request to the run: no measured setting comes within it (the best, 40 elements
+    at 7.8 us on the paper's element, is 7.1e-4 off), so refused before running, naming the most
+    accurate setting and the bar."""
     if "pendulum" not in converged.names():
         pytest.skip("no converged solution of the pendulum is shipped yet")
     solution = converged.load("pendulum")
-    assert solution.bars["tip_deflection"].max() / solution.peak("tip_deflection") > 1e-3
-    with raises(BadInput, "accuracy", 1e-3, "exudyn", "pendulum"):   # the request (1e-3, the bar too)
+    assert 5e-4 < solution.bars["tip_deflection"].max() / solution.peak("tip_deflection") < 1e-3
+    with raises(BadInput, "accuracy", 1e-3, "exudyn", "pendulum", "most accurate", "error bar"):
         simulate(Pendulum(), accuracy=1e-3)
 
 
