@@ -70,6 +70,29 @@ def test_an_adaptive_engine_runs_its_time_ladder_in_tolerances_on_the_second_fin
     assert not adaptive_rungs(Ladder((1, 2), (1e-4, 5e-5)), "reference")
 
 
+@pytest.mark.slow   # 4-9 s
+def test_a_tolerance_ladder_converges_the_paper_s_element_without_time_error():
+    """A small pendulum (2 elements, 0.1 s) on meshes x1, x2, x4: Exudyn's step ladder beside the
+    reference engine's tolerance ladder (DOP853 at 1e-5 and 1e-6).  The reference limit's time part
+    is negligible (measured: 2.8e-12 and 1.7e-10 of the angle's and the tip deflection's peaks), its bar
+    the smaller (the paper's element is then the converged solution), and the two limits agree within
+    their joint bars (measured 0.26 and 0.33)."""
+    from ancf_models.model.specification import mechanism_of
+    from ancf_models.studies.converge import limits_of, solution
+    from ancf_models.studies.converge.measure import measure
+
+    ladder = Ladder((1, 2, 4), (1e-3, 5e-4), tolerances=(1e-5, 1e-6))
+    runs = measure("small", mechanism_of(Pendulum(elements=2)), ladder, ("exudyn", "reference"), t_end=0.1,
+                   sample=1e-3)
+    assert set(runs["reference"]) == {(2, 1e-5), (2, 1e-6), (1, 1e-6), (4, 1e-6), (1, 1e-5)}
+    limits = limits_of(runs, ladder, ["angle", "tip_deflection"])
+    for output, (chosen, agree) in solution(limits).items():
+        reference = limits[output]["reference"]
+        assert reference.step.kind == "tolerance" and limits[output]["exudyn"].step.kind == "step"
+        assert max(reference.step.differences) < 1e-8 * reference.peak, output      # measured <= 1.7e-10
+        assert chosen is reference and agree <= 0.7, (output, agree)                # measured 0.26, 0.33
+
+
 def test_moving_max_is_the_envelope():
     assert moving_max([0, 3, 0, 0, 0, 1], 1).tolist() == [3, 3, 3, 0, 1, 1]
 
