@@ -9,7 +9,12 @@ Two integrators share the same :class:`~reference_solver.assembly.System`:
   analytic Jacobian ``M + beta' K + gamma' C``, kept factorised across
   steps as long as the iteration contracts fast enough (modified Newton).
 - any :func:`scipy.integrate.solve_ivp` method on the first-order form, to
-  check the former.
+  check the former (the converged solutions' DOP853, error-controlled and of
+  eighth order).  The explicit ones also run driven joints and joints of rigid
+  bodies, their rows kept at their second derivative (index 1: they drift by
+  the integrator's error alone; the largest violation at a segment's end is
+  ``info["constraint_drift"]``), and mechanisms set moving; the implicit ones
+  (their Jacobian has no rows with multipliers) do not.
 
 Load laws that jump (eq. 46) are integrated piece by piece: each segment
 between jumps is integrated with its own smooth law and starts with
