@@ -49,6 +49,7 @@ def on_the_pool(tmp_path_factory):
     return _table(printed.getvalue())
 
 
+@pytest.mark.slow   # a cluster of one worker per core (the everyday tier: a running scheduler's, below)
 @pytest.mark.timeout(120)
 def test_converge_on_a_local_cluster_prints_what_the_pool_prints(on_the_pool, tmp_path, monkeypatch, capsys):
     """``--scheduler local``: a cluster of one worker process per core, started and closed by the
@@ -65,7 +66,6 @@ def test_converge_on_a_local_cluster_prints_what_the_pool_prints(on_the_pool, tm
     assert os.listdir(tmp_path / "tmp") == []
 
 
-@pytest.mark.slow   # a second cluster (the everyday tier: the local one above)
 @pytest.mark.timeout(120)
 def test_converge_on_a_running_scheduler_prints_what_the_pool_prints(on_the_pool, tmp_path, capsys):
     """``--scheduler ADDRESS`` of a running scheduler: the command connects, runs its cases on the
