@@ -8,12 +8,18 @@ Two integrators share the same :class:`~reference_solver.assembly.System`:
   equations of motion at the end of every step.  Newton's method uses the
   analytic Jacobian ``M + beta' K + gamma' C``, kept factorised across
   steps as long as the iteration contracts fast enough (modified Newton).
+- ``"Radau5"``: Radau IIA of three stages (order 5, L-stable) with error
+  control (:mod:`.radau`, the design of Hairer & Wanner's RADAU5), on the
+  second-order form with banded matrices ``lambda^2 M + lambda C + K``: its
+  cost per step grows like the coordinates and its steps follow the motion's
+  accuracy, not the mesh's highest frequency (options ``rtol``, ``atol``,
+  ``max_step``, ``first_step``; no driven joints or joints of rigid bodies);
 - any :func:`scipy.integrate.solve_ivp` method on the first-order form, to
-  check the former.
+  check the former (SciPy's own ``"Radau"`` forms a dense Jacobian ``M^-1 K``).
 
 Load laws that jump (eq. 46) are integrated piece by piece: each segment
 between jumps is integrated with its own smooth law and starts with
-accelerations consistent with it.
+accelerations consistent with it (the adaptive methods restart there).
 """
 from __future__ import annotations
 
@@ -28,10 +34,13 @@ from .description import Integration
 from .driven import StackedRows, bordered_correction
 from .failure import InvalidInput, SolverFailure
 from .lapack import routines
+from .radau import Radau5
 from .residual import Residual
 
 #: The default method.
 GENERALIZED_ALPHA = "generalized-alpha"
+#: Radau IIA of order 5 on banded matrices (:mod:`.radau`).
+RADAU5 = "Radau5"
 #: solve_ivp methods that use the Jacobian.
 IMPLICIT_METHODS = ("Radau", "LSODA")
 #: solve_ivp methods accepted.
@@ -93,7 +102,15 @@ def integrate(system: System, settings: Integration) -> Trajectory:
     ``settings``: an :class:`~reference_solver.description.Integration`; its
     ``options["method"]`` selects ``"generalized-alpha"`` (default; options
     ``max_newton_iterations``, ``refresh_contraction``: the Newton contraction
-    ratio above which the iteration matrix is refactorised) or a
+    ratio above which the iteration matrix is refactorised), ``"Radau5"``
+    (:mod:`reference_solver.radau`: error-controlled Radau IIA of order 5 on
+    banded matrices; options ``rtol``, ``atol`` (defaults 1e-3, 1e-6, each
+    component's tolerance ``atol + rtol |y|`` as solve_ivp's, transformed
+    inside as RADAU5 does), ``max_step``, ``first_step`` (s); ``info`` counts
+    ``steps``, ``rejected_steps``, ``newton_failures``, ``force_evaluations``,
+    ``jacobian_evaluations``, ``jacobian_factorizations`` (each a real and a
+    complex band LU) and ``newton_iterations``; it refuses driven joints and
+    joints of rigid bodies) or a
     :func:`~scipy.integrate.solve_ivp` method (options ``rtol``, ``atol``,
     ``max_step``, ``first_step``).  Raises :class:`~reference_solver.failure.SolverFailure` on failure.
     """
@@ -106,6 +123,15 @@ def integrate(system: System, settings: Integration) -> Trajectory:
                              f"allowed {sorted(ALPHA_OPTIONS)}")
         with np.errstate(all="ignore"):   # non-finite states are caught and reported
             return _GeneralizedAlpha(system, settings, {**ALPHA_OPTIONS, **options}).run()
+    if method == RADAU5:
+        if system.driven.count:
+            raise InvalidInput(f"options: method {RADAU5!r} integrates mechanisms without driven joints or "
+                             f"joints of rigid bodies (rows with multipliers); use an explicit solve_ivp "
+                             f"method ({', '.join(m for m in IVP_METHODS if m not in IMPLICIT_METHODS)}) "
+                             f"or {GENERALIZED_ALPHA!r}")
+        solver = Radau5(system, options, settings.t_end)   # validates the options
+        with np.errstate(all="ignore"):
+            return _integrate_radau(system, settings, solver)
     if method in REJECTED_METHODS:
         raise InvalidInput(f"options: method {method!r} is not accepted: {REJECTED_METHODS[method]}")
     if method in IVP_METHODS:
@@ -120,7 +146,7 @@ def integrate(system: System, settings: Integration) -> Trajectory:
                              f"allowed {sorted(IVP_OPTIONS)}")
         with np.errstate(all="ignore"):
             return _integrate_ivp(system, settings, method, options)
-    raise InvalidInput(f"options: method must be {GENERALIZED_ALPHA!r} or one of {IVP_METHODS}, "
+    raise InvalidInput(f"options: method must be {GENERALIZED_ALPHA!r}, {RADAU5!r} or one of {IVP_METHODS}, "
                      f"got {method!r}")
 
 
@@ -424,3 +450,25 @@ def _integrate_ivp(system: System, settings, method, options) -> Trajectory:
     return Trajectory(sample_steps * h, out[:, :n], out[:, n:], steps, 0, solve_time,
                       dict(counters, method=method, jacobian_factorizations=counters["lu_decompositions"],
                            **({"constraint_drift": drift} if s.driven.count else {})))
+
+
+def _integrate_radau(system: System, settings, solver: Radau5) -> Trajectory:
+    """Integrate with :class:`~reference_solver.radau.Radau5`, segment by segment between the laws' jumps."""
+    s, n = system, system.n
+    h = settings.step
+    sample_steps = _sample_steps(settings)
+    out = np.zeros((len(sample_steps), 2 * n))
+    y = np.concatenate([np.zeros(n), s.initial_velocities()])
+    out[0] = y
+    start = time.perf_counter()
+    for first, last, t0, t1 in _segment_steps(s, settings):
+        wanted = np.flatnonzero((sample_steps > first) & (sample_steps <= last))
+        times = np.clip(sample_steps[wanted] * h, t0, t1)
+        rows = np.zeros((len(wanted), 2 * n))
+        y = solver.segment(t0, t1, s.pieces(t0, t1), y, times, rows)
+        out[wanted] = rows
+    solve_time = time.perf_counter() - start
+    counters = solver.counters
+    return Trajectory(sample_steps * h, out[:, :n], out[:, n:], counters["steps"], counters["newton_iterations"],
+                      solve_time, dict(counters, method=RADAU5, rtol=solver.rtol_requested,
+                                       atol=solver.atol_requested))

@@ -1,8 +1,9 @@
-"""LAPACK's band routines ``dgbtrf`` and ``dgbtrs`` (SciPy's f2py wrappers), loaded cheaply.
+"""LAPACK's band routines ``dgbtrf`` and ``dgbtrs`` (SciPy's f2py wrappers; their complex kin
+``zgbtrf`` and ``zgbtrs`` for :mod:`.radau`), loaded cheaply.
 
 ``import scipy.linalg`` costs a few tenths of a second (SciPy's array-API layer
 touches every NumPy submodule, f2py and numpy.testing included), while the
-reference engine needs only two LAPACK routines.  Unless ``scipy.linalg`` is
+reference engine needs only a few LAPACK routines.  Unless ``scipy.linalg`` is
 already imported, :func:`routines` loads SciPy's compiled LAPACK module
 ``scipy/linalg/_flapack`` by itself (the same functions, in about 10 ms) and
 falls back to ``scipy.linalg.lapack`` if that fails.
@@ -15,7 +16,7 @@ import importlib.util
 import os
 import sys
 
-_ROUTINES = None
+_MODULE = _ROUTINES = _COMPLEX_ROUTINES = None
 
 
 def _flapack():
@@ -31,10 +32,10 @@ def _flapack():
     return module
 
 
-def routines() -> tuple:
-    """``(dgbtrf, dgbtrs)``: SciPy's wrappers of LAPACK's band LU factorisation and solve."""
-    global _ROUTINES
-    if _ROUTINES is None:
+def _module():
+    """SciPy's LAPACK wrappers' module, loaded once."""
+    global _MODULE
+    if _MODULE is None:
         if "scipy.linalg" in sys.modules:
             from scipy.linalg import lapack as module  # only here: imported already, it costs nothing
         else:
@@ -42,5 +43,21 @@ def routines() -> tuple:
                 module = _flapack()
             except Exception:   # an unusual SciPy layout: the public module, at its cost
                 from scipy.linalg import lapack as module  # only here: slow to import, the last resort
-        _ROUTINES = (module.dgbtrf, module.dgbtrs)
+        _MODULE = module
+    return _MODULE
+
+
+def routines() -> tuple:
+    """``(dgbtrf, dgbtrs)``: SciPy's wrappers of LAPACK's band LU factorisation and solve."""
+    global _ROUTINES
+    if _ROUTINES is None:
+        _ROUTINES = (_module().dgbtrf, _module().dgbtrs)
     return _ROUTINES
+
+
+def complex_routines() -> tuple:
+    """``(zgbtrf, zgbtrs)``: the same for complex band matrices."""
+    global _COMPLEX_ROUTINES
+    if _COMPLEX_ROUTINES is None:
+        _COMPLEX_ROUTINES = (_module().zgbtrf, _module().zgbtrs)
+    return _COMPLEX_ROUTINES
