@@ -128,6 +128,7 @@ class Radau5:
         self.counters = {"steps": 0, "rejected_steps": 0, "newton_failures": 0, "force_evaluations": 0,
                          "jacobian_evaluations": 0, "jacobian_factorizations": 0, "newton_iterations": 0}
         self._pieces: tuple = ()
+        self.time = 0.0
         self._dW = np.zeros((3, 2 * n))
 
     # ------------------------------------------------------------ the pieces of a step
@@ -194,7 +195,7 @@ class Radau5:
             lu, piv = self.lu_real
             a, info = self.dgbtrs(lu, b, b, rhs, piv)
         if info != 0:
-            raise SolverFailure(0.0, f"band solve rejected argument {-info}")
+            raise SolverFailure(self.time, f"Radau5: band solve rejected argument {-info}")
         return a, lam * a - r1
 
     def _newton(self, t, y, h, Z, scale):
@@ -286,7 +287,7 @@ class Radau5:
         t, span = t0, t1 - t0
         forces0 = self._forces(t, y)
         if not np.all(np.isfinite(forces0)):
-            raise SolverFailure(t, "non-finite forces")
+            raise SolverFailure(t, "Radau5: non-finite forces")
         h = self.first_step or self._initial_step(t, y, forces0, span)
         h = min(h, self.max_step)
         last = False
@@ -304,18 +305,19 @@ class Radau5:
                 self._jacobian(t, y)
                 fresh_jacobian, need_jacobian, need_factor = True, False, True
             if not h > self.h_floor * max(abs(t), self.t_end, 1e-300):
-                raise SolverFailure(t, f"step size underflow (h = {h:.3g} s)" + (f" after {cause}" if cause else ""))
+                raise SolverFailure(t, f"Radau5: step size underflow (h = {h:.3g} s)" + (f" after {cause}" if cause else ""))
             if need_factor:
                 need_factor = False
                 if not self._factor(h):
                     singular += 1
                     if singular >= MAX_SINGULAR:
-                        raise SolverFailure(t, f"iteration matrix singular {singular} times in a row")
+                        raise SolverFailure(t, f"Radau5: iteration matrix singular {singular} times in a row")
                     h, reject, last, cause = 0.5 * h, True, False, "a singular iteration matrix"
                     need_factor, need_jacobian = True, not fresh_jacobian
                     continue
                 singular = 0
             t_new = t1 if last else t + h
+            self.time = t
             scale = self.atol + self.rtol * np.abs(y)
             if first or previous is None:
                 Z = np.zeros((3, 2 * n))
@@ -343,7 +345,7 @@ class Radau5:
                 h_accepted, error_accepted = h, max(1e-2, error)
                 y_new = y + Z[2]
                 if not np.all(np.isfinite(y_new)):
-                    raise SolverFailure(t_new, "non-finite state")
+                    raise SolverFailure(t_new, "Radau5: non-finite state")
                 coefficients = P.T @ Z
                 done = at + int(np.searchsorted(times[at:], t_new, side="right"))
                 if done > at:
@@ -361,7 +363,7 @@ class Radau5:
                     return y
                 forces0 = self._forces(t, y)
                 if not np.all(np.isfinite(forces0)):
-                    raise SolverFailure(t, "non-finite forces")
+                    raise SolverFailure(t, "Radau5: non-finite forces")
                 h_new = min(h_new, self.max_step)
                 if reject:
                     h_new = min(h_new, h)
