@@ -7,6 +7,7 @@ does: tests/test_engine_contract.py.)
 import pathlib
 import subprocess
 import sys
+from dataclasses import replace
 
 import numpy as np
 import pytest
@@ -27,6 +28,7 @@ from ancf_models import (
 from ancf_models.engines.reference_engine.describe import describe, integration, time_law
 from ancf_models.errors import BadInput
 from ancf_models.model.laws import evaluate
+from ancf_models.problems.paper import paper_crank, paper_rod
 from ancf_models.settings import RunSettings
 from messages import raises
 from reference_solver import InvalidInput, System, integrate
@@ -133,6 +135,49 @@ def test_an_explicit_adaptive_method_runs_a_driven_mechanism_set_moving():
         run(spec, t_end=0.01, options={"method": "Radau"})
 
 
+#: Radau5 at rtol 1e-7 against DOP853 at 1e-9, over the peak, about twice what was measured: the pendulum's
+#: angle 9.9e-10 and tip deflection 2.8e-8 (at 1e-5: 6.8e-8, 1.7e-6), the slider-crank's crank angle 1.3e-8
+#: and rod deflection 8.5e-9.
+ANGLE_7, TIP_7, SLIDER_CRANK_7 = 2e-9, 6e-8, 3e-8
+
+
+def test_radau5_agrees_with_dop853_and_its_error_falls_with_the_tolerance():
+    """Radau IIA of order 5 on banded matrices (reference_solver.radau) against DOP853 at 1e-9 on the
+    pendulum (2 elements, 50 ms)."""
+    spec = Pendulum(elements=2)
+    dop = run(spec, t_end=0.05, sample=1e-3, options={"method": "DOP853", "rtol": 1e-9, "atol": 1e-12})
+    errors = {}
+    for rtol in (1e-5, 1e-7):
+        radau = run(spec, t_end=0.05, sample=1e-3, options={"method": "Radau5", "rtol": rtol, "atol": rtol * 1e-3})
+        errors[rtol] = {k: np.abs(radau[k] - dop[k]).max() / np.abs(dop[k]).max() for k in ("angle", "tip_deflection")}
+        assert radau.info["method"] == "Radau5" and radau.steps == radau.info["steps"] > 0
+        for counter in ("rejected_steps", "force_evaluations", "jacobian_evaluations", "jacobian_factorizations"):
+            assert counter in radau.info
+    assert errors[1e-7]["angle"] < ANGLE_7 and errors[1e-7]["tip_deflection"] < TIP_7
+    for output in ("angle", "tip_deflection"):
+        assert errors[1e-7][output] < errors[1e-5][output] / 10.0, output
+
+
+def test_radau5_integrates_the_moment_law_that_jumps_piece_by_piece():
+    """eq. 46 cut off at 10 ms, over 20 ms, on a coarse slider-crank: each segment integrated with its
+    own piece, in agreement with DOP853."""
+    spec = SliderCrank(moment="eq46", moment_cutoff=0.01, crank=replace(paper_crank(), elements=1),
+                       rod=replace(paper_rod(), elements=2))
+    dop = run(spec, t_end=0.02, sample=1e-3, options={"method": "DOP853", "rtol": 1e-9, "atol": 1e-12})
+    radau = run(spec, t_end=0.02, sample=1e-3, options={"method": "Radau5", "rtol": 1e-7, "atol": 1e-10})
+    for output in ("crank_angle", "rod_midpoint_deflection"):
+        peak = np.abs(dop[output]).max()
+        assert np.abs(radau[output] - dop[output]).max() < SLIDER_CRANK_7 * peak, output
+
+
+def test_radau5_refuses_driven_joints_and_reports_failures():
+    with raises(ValueError, "Radau5", "driven"):
+        run(SpinUpBeam(elements=2, spin_up_time=0.0), t_end=0.01, options={"method": "Radau5"})
+    with pytest.raises(SimulationError, match="underflow") as failure:   # gravity that overflows the forces
+        run(Pendulum(elements=2, gravity=1e300), t_end=0.01, options={"method": "Radau5"})
+    assert failure.value.engine == ENGINE
+
+
 def test_numerical_damping_removes_energy():
     mechanism = Pendulum().mechanism()
     system = System(describe(mechanism)[0])
@@ -143,7 +188,8 @@ def test_numerical_damping_removes_energy():
 
 
 @pytest.mark.parametrize("options", [{"method": "Euler"}, {"rtol": 1e-3}, {"max_newton_iterations": 0},
-                                     {"method": "Radau", "newton": 1}, {"refresh_contraction": 2.0}])
+                                     {"method": "Radau", "newton": 1}, {"refresh_contraction": 2.0},
+                                     {"method": "Radau5", "newton": 1}, {"method": "Radau5", "rtol": -1.0}])
 def test_bad_options_raise_value_error(options):
     with pytest.raises(ValueError):
         run(Pendulum(), t_end=0.01, options=options)
