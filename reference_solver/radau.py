@@ -180,11 +180,19 @@ class Radau5:
                 out[:n + k] += row[-k:] * x[-k:]
         return out
 
+    def _mass_product(self, x):
+        """``M x``; a complex ``x`` as its real and imaginary parts (NumPy's products of a real matrix
+        with a complex vector do not use BLAS)."""
+        if x.dtype.kind != "c":
+            return self.mass @ x
+        parts = np.ascontiguousarray(self.mass @ x.view(float).reshape(self.n, 2))
+        return parts.view(complex).reshape(self.n)
+
     def _solve(self, lam, forces, r1, r_velocity, complex_):
         """``(a, b)`` of ``(lambda I - J)(a, b) = (r1, r2)`` where ``M r2 = forces - lambda M r_velocity``
         (the velocity part given as the forces and a part to multiply by M, so that M^-1 is never
         needed): ``(lambda^2 M + lambda C + K) a = forces + M lambda (r1 - r_velocity) + C r1``."""
-        rhs = forces + lam * (self.mass @ (r1 - r_velocity))
+        rhs = forces + lam * self._mass_product(r1 - r_velocity)
         if self.damped:
             rhs = rhs + self._band_product(self.damping, r1)
         b = self.bandwidth
