@@ -14,7 +14,8 @@ standard library:
 - :mod:`.assembly`: the reduced equations ``M z'' = F(z, z', t)`` with a
   constant, banded mass matrix (:mod:`.banded`; products through :mod:`.operators`);
 - :mod:`.residual`: that system's residual and tangent for Newton, evaluated in place;
-- :mod:`.integrators`: fixed-step generalized-alpha, or ``solve_ivp``;
+- :mod:`.integrators`: fixed-step generalized-alpha, Radau IIA of order 5 with error control on
+  banded matrices (:mod:`.radau`), or ``solve_ivp``;
 - :mod:`.static`: equilibrium by Newton's method with load stepping;
 - :mod:`.linear`: natural modes about the reference configuration;
 - :mod:`.failure`: :class:`SolverFailure`, raised when a solve fails, and :class:`InvalidInput`

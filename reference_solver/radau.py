@@ -121,8 +121,11 @@ class Radau5:
         self.mass, self.mass_band = system.mass, system.mass_band
         self.dgbtrf, self.dgbtrs = routines()
         self.zgbtrf, self.zgbtrs = complex_routines()
-        self.stiffness = self.damping = None
-        self.lu_real = self.lu_complex = None
+        self.stiffness: np.ndarray | None = None
+        self.damping: np.ndarray | None = None
+        self.lu_real: tuple | None = None
+        self.lu_complex: tuple | None = None
+        self.lam, self.lam_c = 0.0, 0j
         self.h_floor = UNDERFLOW * EPS
         self.faccon = 1.0
         self.counters = {"steps": 0, "rejected_steps": 0, "newton_failures": 0, "force_evaluations": 0,
@@ -313,7 +316,8 @@ class Radau5:
                 self._jacobian(t, y)
                 fresh_jacobian, need_jacobian, need_factor = True, False, True
             if not h > self.h_floor * max(abs(t), self.t_end, 1e-300):
-                raise SolverFailure(t, f"Radau5: step size underflow (h = {h:.3g} s)" + (f" after {cause}" if cause else ""))
+                after = f" after {cause}" if cause else ""
+                raise SolverFailure(t, f"Radau5: step size underflow (h = {h:.3g} s){after}")
             if need_factor:
                 need_factor = False
                 if not self._factor(h):

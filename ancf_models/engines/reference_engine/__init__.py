@@ -6,7 +6,8 @@ states back by NodeRef and BodyRef.
 The joints are eliminated once (``q = q_ref + T z``), so the reduced mass
 matrix is constant and factorised once; dynamics by fixed-step
 generalized-alpha with the analytic Jacobian (or, with
-``options["method"]``, a :func:`scipy.integrate.solve_ivp` method), statics by
+``options["method"]``, ``"Radau5"``, error-controlled Radau IIA on banded matrices,
+or a :func:`scipy.integrate.solve_ivp` method), statics by
 Newton with load stepping.  Engine options: see
 :func:`reference_solver.integrators.integrate` and
 :func:`reference_solver.static.solve_static`.  It does not import Exudyn.
