@@ -4,6 +4,7 @@ under a tip moment that is cut off (a law that jumps) against DOP853, the error 
 and what it refuses or reports as a failure.  NumPy, pytest and reference_solver alone: this folder runs
 without ancf_models.
 """
+import dataclasses
 import math
 
 import numpy as np
@@ -73,6 +74,20 @@ def test_a_moment_cut_off_agrees_with_dop853_and_the_error_falls_with_the_tolera
     assert errors[1] < 1.5e-7                # measured 1.7e-6 and 7.2e-8 of the peak
     assert errors[1] < errors[0] / 10.0
     assert tip[-1] < 0.8 * tip[np.searchsorted(dop.times, 0.01)]   # it swings back after the cut
+
+
+def test_a_damped_beam_agrees_with_solve_ivps_radau_in_few_steps():
+    """Strain-rate damping (C in the iteration matrices): the damped modes make the system stiff (DOP853 takes
+    55,000 steps over these 20 ms); Radau5 follows solve_ivp's dense Radau (itself within 2.3e-10 of DOP853)."""
+    problem = tip_moment()
+    problem = d.Problem(tuple(dataclasses.replace(b, stiffness_damping=1e-3) for b in problem.beams),
+                        problem.joints, problem.loads)
+    dense, system = run(problem, 0.02, 1e-4, {"method": "Radau", "rtol": 1e-9, "atol": 1e-12})
+    assert system.damped
+    tip = system.node_coordinates(dense.positions, 2)[:, 1]
+    radau, _ = run(problem, 0.02, 1e-4, {"method": "Radau5", "rtol": 1e-7, "atol": 1e-10})
+    error = np.abs(system.node_coordinates(radau.positions, 2)[:, 1] - tip).max() / np.abs(tip).max()
+    assert error < 7e-7 and radau.steps < 300          # measured 3.5e-7, 135 steps
 
 
 @pytest.mark.parametrize("options, words", [
