@@ -201,7 +201,7 @@ class Radau5:
         b = self.bandwidth
         if complex_:
             lu, piv = self.lu_complex
-            a, info = self.zgbtrs(lu, b, b, rhs.astype(complex), piv)
+            a, info = self.zgbtrs(lu, b, b, np.asarray(rhs, dtype=complex), piv)
         else:
             lu, piv = self.lu_real
             a, info = self.dgbtrs(lu, b, b, rhs, piv)
@@ -260,8 +260,8 @@ class Radau5:
         ``refine`` and it exceeds 1."""
         n = self.n
         ze = ERROR_WEIGHTS @ Z / h
+        # (lambda I - J) e = f(y0) + ze: r1 = v0 + ze_z and M r2 = F0 + M ze_v, i.e. r_velocity = -ze_v / lambda
         a, b = self._solve(self.lam, forces0, y[n:] + ze[:n], -ze[n:] / self.lam, False)
-        # (lam I - J) e = f0 + ze: r1 = v0 + ze_z, M r2 = F0 + M ze_v, i.e. r_velocity = -ze_v / lam
         error = np.concatenate([a, b])
         norm = max(_rms(error / scale), 1e-10)
         if norm >= 1.0 and refine:
