@@ -394,14 +394,20 @@ class _GeneralizedAlpha:
                                          f"(last correction {error:.3g}, accepted {threshold:.3g})")
 
 
+def _first_order_start(system: System, settings) -> tuple:
+    """``(step, sample steps, samples, y0)`` of a run on the first-order form ``y = [z, z']``: the
+    samples' storage (one row ``y`` per sample, the first the initial state ``y0``)."""
+    sample_steps = _sample_steps(settings)
+    out = np.zeros((len(sample_steps), 2 * system.n))
+    y = np.concatenate([np.zeros(system.n), system.initial_velocities()])
+    out[0] = y
+    return settings.step, sample_steps, out, y
+
+
 def _integrate_ivp(system: System, settings, method, options) -> Trajectory:
     """Integrate the first-order form ``y = [z, z']`` with a :func:`scipy.integrate.solve_ivp` method."""
     s, n = system, system.n
-    h = settings.step
-    sample_steps = _sample_steps(settings)
-    out = np.zeros((len(sample_steps), 2 * n))
-    y = np.concatenate([np.zeros(n), s.initial_velocities()])
-    out[0] = y
+    h, sample_steps, out, y = _first_order_start(system, settings)
     counters = {"force_evaluations": 0, "jacobian_evaluations": 0, "lu_decompositions": 0}
     steps, drift = 0, 0.0
     start = time.perf_counter()
@@ -463,11 +469,7 @@ def _integrate_ivp(system: System, settings, method, options) -> Trajectory:
 def _integrate_radau(system: System, settings, solver: Radau5) -> Trajectory:
     """Integrate with :class:`~reference_solver.radau.Radau5`, segment by segment between the laws' jumps."""
     s, n = system, system.n
-    h = settings.step
-    sample_steps = _sample_steps(settings)
-    out = np.zeros((len(sample_steps), 2 * n))
-    y = np.concatenate([np.zeros(n), s.initial_velocities()])
-    out[0] = y
+    h, sample_steps, out, y = _first_order_start(system, settings)
     start = time.perf_counter()
     for first, last, t0, t1 in _segment_steps(s, settings):
         wanted = np.flatnonzero((sample_steps > first) & (sample_steps <= last))
