@@ -158,6 +158,7 @@ def test_radau5_agrees_with_dop853_and_its_error_falls_with_the_tolerance():
         assert errors[1e-7][output] < errors[1e-5][output] / 10.0, output
 
 
+@pytest.mark.slow   # about 1 s; Radau5 across a jump is also tested alone (tests/reference_solver)
 def test_radau5_integrates_the_moment_law_that_jumps_piece_by_piece():
     """eq. 46 cut off at 10 ms, over 20 ms, on a coarse slider-crank: each segment integrated with its
     own piece, in agreement with DOP853."""

@@ -186,7 +186,8 @@ def test_a_command_on_a_local_cluster_stops_and_its_workers_with_it(child_tmp, s
         code, rest = child.finish(timeout=15)
         assert child.group_gone_within(10.0), "a process of the stopped command still runs"
     if signum == signal.SIGINT:
-        lines = rest.splitlines(keepends=True)
+        # a worker cut off from the stopping scheduler may log that (dask's own log lines), and nothing else
+        lines = [x for x in rest.splitlines(keepends=True) if " - distributed." not in x]
         assert code == 130 and lines[-1:] == ["interrupted\n"] and all(x.startswith("[") for x in lines[:-1]), \
             (code, rest)
         assert os.listdir("v") == ["journal.pickle"]

@@ -58,6 +58,7 @@ def test_a_thrown_free_beam_follows_the_exact_parabola():
     assert trajectory.info["method"] == "Radau5" and trajectory.info["rejected_steps"] == 0
 
 
+@pytest.mark.slow   # the everyday tier runs it in tests/test_reference_solver_alone.py
 def test_a_moment_cut_off_agrees_with_dop853_and_the_error_falls_with_the_tolerance():
     """The law jumps at 10 ms: each segment integrated with its own piece (the tip swings back after the cut)."""
     problem = tip_moment()
@@ -76,6 +77,7 @@ def test_a_moment_cut_off_agrees_with_dop853_and_the_error_falls_with_the_tolera
     assert tip[-1] < 0.8 * tip[np.searchsorted(dop.times, 0.01)]   # it swings back after the cut
 
 
+@pytest.mark.slow   # the everyday tier runs it in tests/test_reference_solver_alone.py
 def test_a_damped_beam_agrees_with_solve_ivps_radau_in_few_steps():
     """Strain-rate damping (C in the iteration matrices): the damped modes make the system stiff (DOP853 takes
     55,000 steps over these 20 ms); Radau5 follows solve_ivp's dense Radau (itself within 2.3e-10 of DOP853)."""
