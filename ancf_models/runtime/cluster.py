@@ -17,7 +17,6 @@ import asyncio
 import contextlib
 import logging
 import os
-import signal
 import sys
 import tempfile
 from collections.abc import Iterator
@@ -39,12 +38,10 @@ INSTALL = "pip install 'ancf-models[dask]'"
 
 
 def dask_setup(worker) -> None:
-    """Run by each worker process of the local cluster as it starts (dask's preload hook), as the local
-    pool's workers do (:mod:`.pools`): Ctrl-C, which reaches the whole process group, is its parent's to
-    handle; and it dies with its parent, the command, however that ends (dask's own watch of the parent
-    waits for the case running to let it in)."""
-    signal.signal(signal.SIGINT, signal.SIG_IGN)
-    pools.die_with(os.getppid())
+    """Run by each worker process of the local cluster as it starts (dask's preload hook): as the local
+    pool's workers (:func:`.pools.detach_worker`; dask's own watch of the parent waits for the case
+    running to let it in)."""
+    pools.detach_worker(os.getppid())
 
 
 def worker_ready() -> int:

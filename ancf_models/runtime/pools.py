@@ -35,9 +35,8 @@ _PR_SET_PDEATHSIG = 1
 _FLAGS: list = [None]
 
 
-def die_with(parent: int) -> None:
-    """Make this process end when process ``parent`` (its parent) does (a local pool's worker, and a worker
-    of the local dask cluster, :mod:`.cluster`)."""
+def _die_with(parent: int) -> None:
+    """Make this process end when process ``parent`` (its parent) does."""
     if sys.platform.startswith("linux"):
         try:
             libc = ctypes.CDLL(ctypes.util.find_library("c") or "libc.so.6", use_errno=True)
@@ -56,11 +55,18 @@ def die_with(parent: int) -> None:
     threading.Thread(target=watch, name="orphan-watchdog", daemon=True).start()
 
 
-def _worker_start(parent: int, flags) -> None:
-    """Initializer of local workers: Ctrl-C is the parent's to handle; die with the parent."""
+def detach_worker(parent: int) -> None:
+    """What every worker of a sweep does as it starts (a local pool's, and the local dask cluster's,
+    :mod:`.cluster`): Ctrl-C, which reaches the whole process group, is its parent's to handle; and it
+    dies with its parent, however that ends."""
     signal.signal(signal.SIGINT, signal.SIG_IGN)
+    _die_with(parent)
+
+
+def _worker_start(parent: int, flags) -> None:
+    """Initializer of local workers: :func:`detach_worker`, and not the parent's SIGTERM handler."""
     signal.signal(signal.SIGTERM, signal.SIG_DFL)   # not the parent's handler, inherited by fork
-    die_with(parent)
+    detach_worker(parent)
     _FLAGS[0] = flags
 
 
