@@ -214,8 +214,9 @@ CONVERGE = (
     _named("slider-crank-eq46", Ladder((1, 2, 4, 8), (2e-5, 1e-5, 5e-6), tolerances=ADAPTIVE),
            Ladder((1, 2), (1e-3, 5e-4), tolerances=QUICK_ADAPTIVE), 1e-3),
     _named("spin-up-beam", Ladder((1, 2, 4), (2e-3, 1e-3, 5e-4)), Ladder((1, 2), (1e-2, 5e-3)), 1e-2),
-    ConvergeCase("spin-up-beam-constant-spin", SpinUpBeam(spin_up_time=0.0), Ladder((1, 2, 4), (2e-5, 1e-5, 5e-6)),
-                 Ladder((1, 2), (1e-2, 5e-3)), t_end=2.0, sample=1e-2),
+    ConvergeCase("spin-up-beam-constant-spin", SpinUpBeam(spin_up_time=0.0),
+                 Ladder((1, 2, 4, 8), (2e-5, 1e-5, 5e-6), tolerances=ADAPTIVE),
+                 Ladder((1, 2), (1e-2, 5e-3), tolerances=QUICK_ADAPTIVE), t_end=2.0, sample=1e-2),
     _cantilever(1.0), _cantilever(5.0), _cantilever(10.0), _cantilever(10.0, slenderness=50.0, newton_tolerance=1e-9),
     # the very flexible pendulum of Berzeri & Shabana (problems/classic.py): its tip's global position
     ConvergeCase("flexible-pendulum", FlexiblePendulum(elements=16), Ladder((1, 2, 4, 8), (1e-4, 5e-5, 2.5e-5)),
@@ -229,7 +230,8 @@ CONVERGE = (
     # one core each (both engines, every rung; from the measured cost of one rung).  The slider-crank's
     # steps stop at 25 us: at 10 us the reference engine's Newton stalls at round-off on the coarsest mesh
     # (a correction of 9.4e-15 against a floor of 4.3e-15 at t = 0.09 s)
-    _named("pendulum-tip-mass", Ladder((1, 2, 4), (2e-5, 1e-5, 5e-6)), Ladder((1, 2), (1e-3, 5e-4)), 1e-3),
+    _named("pendulum-tip-mass", Ladder((1, 2, 4, 8), (2e-5, 1e-5, 5e-6), tolerances=ADAPTIVE),
+           Ladder((1, 2), (1e-3, 5e-4), tolerances=QUICK_ADAPTIVE), 1e-3),
     ConvergeCase("pendulum-tip-mass-positions", _positions(case("pendulum-tip-mass").spec, **_PENDULUM_TIP),
                  Ladder((1, 2, 4), (2e-5, 1e-5, 5e-6)), Ladder((1, 2), (1e-3, 5e-4)), t_end=1.0, sample=1e-3),
     _named("hub-beam", Ladder((1, 2, 4, 8), (2e-3, 1e-3, 5e-4)), Ladder((1, 2), (1e-2, 5e-3)), 1e-2),
