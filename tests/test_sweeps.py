@@ -143,6 +143,39 @@ def test_a_resumed_sweep_repeats_nothing_it_finished(tmp_path):
     _resume_repeats_nothing(tmp_path)
 
 
+def _double(x):
+    """Twice ``x`` (a picklable sweep function)."""
+    return 2 * x
+
+
+def test_a_resumed_sweep_finds_its_items_in_another_order(tmp_path):
+    """The journal names an item by what it is, not by its place: a sweep resumed with its items
+    reordered (e.g. by a changed estimate of their cost) repeats none it finished, and equal items
+    stay apart (each its own entry)."""
+    path, calls = tmp_path / "journal.pickle", []
+    journal = Journal(path)
+    first = sweep(_double, [1, 2, 2, 3], executor=_Inline(calls), journal=journal)
+    assert [v for v, _ in first] == [2, 4, 4, 6] and len(Journal(path, resume=True).done) == 4
+    calls.clear()
+    again = sweep(_double, [3, 2, 1, 2, 5], executor=_Inline(calls), journal=Journal(path, resume=True))
+    assert [v for v, _ in again] == [6, 4, 2, 4, 10] and calls == [5]     # only the new item ran
+
+
+class _Inline:
+    """An executor running each submitted call at once in this process, recording its argument."""
+
+    def __init__(self, calls):
+        self.calls = calls
+
+    def submit(self, function, item):
+        from concurrent.futures import Future
+
+        self.calls.append(item)
+        future: Future = Future()
+        future.set_result(function(item))
+        return future
+
+
 def test_the_command_line_resumes_a_sweep(tmp_path, capsys, monkeypatch):
     """``--resume`` continues from the journal in the --out folder (a torn one too, saying so), which
     is gone once the command completes; with no journal there it says that it runs every case.  The

@@ -76,9 +76,13 @@ class Journal:
                 os.fsync(fh.fileno())
 
     @staticmethod
-    def key(function, index: int, item) -> str:
-        """The digest naming ``function(item)``, item ``index`` of its sweep, in the journal."""
-        return hashlib.sha256(repr((function.__module__, function.__qualname__, index, item)).encode()).hexdigest()
+    def key(function, item, occurrence: int = 0) -> str:
+        """The digest naming ``function(item)`` in the journal, the ``occurrence``-th of equal items of
+        its sweep (0 for the first): not the item's place in the sweep, so that a sweep whose items
+        come in another order (e.g. ordered by an estimate of their cost that has changed) still
+        finds the ones it finished."""
+        return hashlib.sha256(repr((function.__module__, function.__qualname__, item, occurrence)).encode()
+                              ).hexdigest()
 
     def add(self, key: str, value) -> None:
         """Append the finished item ``key`` with its ``value``, on disk before returning (the

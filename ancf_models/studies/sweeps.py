@@ -93,6 +93,18 @@ def _is_death(error) -> bool:
     return isinstance(error, (BrokenExecutor, WorkerDied)) or type(error).__name__ == "KilledWorker"
 
 
+def _keys(function: Callable, items: list) -> list:
+    """The journal's key of each of ``items`` (:meth:`Journal.key`), equal items told apart by their
+    occurrence."""
+    seen: dict = {}
+    keys = []
+    for item in items:
+        text = repr(item)
+        keys.append(Journal.key(function, item, seen.get(text, 0)))
+        seen[text] = seen.get(text, 0) + 1
+    return keys
+
+
 def sweep(function: Callable, items: Sequence, executor: Executor | None = None, progress: Callable | None = None,
           journal: Journal | None = None, workers: int | None = None) -> list:
     """``function(item)`` for every item, in parallel; returns ``(value, error)`` per item, in order
@@ -108,7 +120,7 @@ def sweep(function: Callable, items: Sequence, executor: Executor | None = None,
     """
     items = list(items)
     out: list[tuple[Any, BaseException | None]] = [(None, None)] * len(items)
-    keys = [Journal.key(function, i, item) for i, item in enumerate(items)] if journal is not None else []
+    keys = _keys(function, items) if journal is not None else []
     todo = []
     for i in range(len(items)):
         if journal is not None and keys[i] in journal.done:
