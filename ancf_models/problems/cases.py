@@ -67,7 +67,7 @@ class NamedCase(Value):
 CASES = (
     NamedCase("pendulum", Pendulum(), 1.0),
     NamedCase("slider-crank-eq46", SliderCrank(moment="eq46"), 2.0),
-    NamedCase("slider-crank-eq45", SliderCrank(moment="eq45"), 2.0),
+    NamedCase("slider-crank-eq45", SliderCrank(moment="eq45"), 1.2),
     # Kane's spin-up beam (docs/spin-up.md) at its own default step
     NamedCase("spin-up-beam", SpinUpBeam(), 20.0, benchmarked=False),
     # with rigid parts (docs/rigid-bodies.md): the pendulum with a payload of half its beam's mass at
