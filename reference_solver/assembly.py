@@ -105,10 +105,13 @@ class System:
         # Elements: gather relative coordinates (G z + e0), scatter forces (T^T q), band positions.
         self._col, self._scale = self.map.column[dofs], self.map.scale[dofs]
         self._e0 = self.map.reference[dofs]
-        t_rows = self._t_rows(self._col, self._scale)
-        self._gather = operator(element.relative_coordinates(t_rows).reshape(-1, n))
         self._e0_relative = element.relative_coordinates(self._e0)
-        self._scatter_op = operator(t_rows.reshape(-1, n).T.copy())
+        # G's rows have two terms at most, the coordinate's and, for r_A - r_O, r_O's negated
+        # (weight 0 where there is none): G z = sum of z[columns] * weights over the first axis.
+        own, start = np.zeros_like(self._scale), np.zeros_like(self._scale)
+        own[:, 2:], start[:, 4:6] = self._scale[:, 2:], -self._scale[:, 0:2]
+        self._gather_columns = np.stack([self._col, np.roll(self._col, 4, axis=1)]).reshape(2, -1)
+        self._gather_weights = np.stack([own, start]).reshape(2, -1)
         self._k_index, self._k_weight = self._matrix_scatter(self._col, self._scale)
         # Band positions and weights of the four entries (0,0), (1,1), (0,1), (1,0) of each 2x2
         # block of the element matrices, for matrices in complex block form (element.matrix_blocks).
@@ -230,7 +233,24 @@ class System:
 
     def _scatter(self, element_vectors):
         """Reduced vector ``T^T q`` of per-element generalized forces (n_elements, 8)."""
-        return self._scatter_op @ element_vectors.ravel()
+        return np.bincount(self._col.ravel(), (element_vectors * self._scale).ravel(), self.n)
+
+    def scatter_matrix(self) -> np.ndarray:
+        """``T^T``, the dense (n, 8 n_elements) matrix of :meth:`_scatter`."""
+        return self._t_rows(self._col, self._scale).reshape(-1, self.n).T.copy()
+
+    def gather_matrix(self) -> np.ndarray:
+        """``G``, the dense (8 n_elements, n) matrix of :meth:`_gathered`."""
+        out = np.zeros((self._gather_columns.shape[1], self.n))
+        np.add.at(out, (np.arange(out.shape[0]), self._gather_columns), self._gather_weights)
+        return out
+
+    def _gathered(self, z):
+        """``G z``, the element coordinates relative to their nodes O for displacements (or velocities) ``z``,
+        shape (n_elements, 8)."""
+        terms = z.take(self._gather_columns)
+        terms *= self._gather_weights
+        return np.add(terms[0], terms[1]).reshape(-1, 8)
 
     def _point_vector(self, position: int, load):
         if isinstance(load.where, BodyPoint):
@@ -240,7 +260,9 @@ class System:
         return np.bincount(self._col[k], q * self._scale[k], self.n)
 
     def _relative(self, z):
-        return (self._gather @ z).reshape(-1, 8) + self._e0_relative
+        gathered = self._gathered(z)
+        gathered += self._e0_relative
+        return gathered
 
     def element_coordinates(self, z):
         """Element coordinates (eq. 3) for independent coordinates ``z``, shape (n_elements, 8)."""
@@ -319,17 +341,17 @@ class System:
 
     # ------------------------------------------------------------ forces
     def _velocities(self, v):
-        return (self._gather @ v).reshape(-1, 8) if self.elastic.damped else None
+        return self._gathered(v) if self.elastic.damped else None
 
     def forces(self, z, v, load: LoadState):
         """Generalized forces ``F(z, v)`` (reduced, N and N m) under ``load``."""
         return self.forces_and_frames(z, v, load)[0]
 
-    def forces_and_frames(self, z, v, load: LoadState):
-        """``(F, u)``: the forces of :meth:`forces` and the elements' chord directions
-        ``u = i_x + 1j i_y`` (shape (n_elements,))."""
+    def forces_and_frames(self, z, v, load: LoadState, out=None):
+        """``(F, u)``: the forces of :meth:`forces` (into ``out`` if given) and the elements' chord
+        directions ``u = i_x + 1j i_y`` (shape (n_elements,))."""
         q, u = self.elastic.forces_relative(self._relative(z), self._velocities(v))
-        f = load.constant - self._scatter_op @ q.ravel()
+        f = np.subtract(load.constant, self._scatter(q), out=out)
         if len(load.moments):
             slope = (self._moment_op @ z + self._moment_s0).view(np.complex128)
             f += self._moment_force_op @ (load.moments / slope.conj()).view(float)
@@ -414,9 +436,9 @@ class System:
         zero = np.zeros(self.n)
         return self.forces_and_tangent(zero, zero, self.unloaded())[1][2 * self.band.bandwidth].copy()
 
-    def accelerations(self, z, v, load: LoadState):
-        """``M^-1 F(z, v)`` (m/s^2 and 1/s^2)."""
-        return self.band.solve(self._mass_factors, self.forces(z, v, load))
+    def accelerations(self, z, v, load: LoadState, out=None):
+        """``M^-1 F(z, v)`` (m/s^2 and 1/s^2), into ``out`` (contiguous) if given."""
+        return self.band.solve(self._mass_factors, self.forces_and_frames(z, v, load, out)[0], overwrite=True)
 
     def solve_mass(self, rhs):
         """``M^-1 rhs`` with the mass matrix factorised once."""

@@ -56,10 +56,11 @@ class Band:
             return None
         return lu, piv
 
-    def solve(self, factors, rhs):
-        """``A^-1 rhs`` from :meth:`factor`'s factors; ``rhs`` of shape (n,) or (n, k)."""
+    def solve(self, factors, rhs, overwrite: bool = False):
+        """``A^-1 rhs`` from :meth:`factor`'s factors; ``rhs`` of shape (n,) or (n, k), overwritten with
+        the solution if ``overwrite`` (when it is a contiguous float array; the solution returned in any case)."""
         lu, piv = factors
-        x, info = routines()[1](lu, self.bandwidth, self.bandwidth, rhs, piv)
+        x, info = routines()[1](lu, self.bandwidth, self.bandwidth, rhs, piv, overwrite_b=overwrite)
         if info != 0:
             raise ValueError(f"dgbtrs rejected argument {-info}")
         return x

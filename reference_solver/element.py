@@ -237,7 +237,8 @@ class ElasticElements:
     velocities ``e_dot``), shape (n, 8); the ``*_relative`` methods take them
     relative to node O (:func:`relative_coordinates`), which a caller that
     forms differences itself gets with less round-off.  No loop over
-    elements: each method is a fixed number of array operations.
+    elements: each method is a fixed number of array operations (the local
+    stresses one matrix product per run of alike elements, :data:`MAX_RUNS` at most).
 
     With ``Q = J^T F`` (``J = d eps / de`` in the chord frame, ``F`` the local
     stresses) the tangent is ``K = J^T [A, B] J + G(F)`` (material and
@@ -262,6 +263,7 @@ class ElasticElements:
         a, b = axial_matrix(ea, l), bending_matrix(ei, l)
         # Local stiffness on the interleaved chord-frame vector (c0, b0, c1, b1, ...).
         self._local = np.kron(a, _C_SLOT) + np.kron(b, _B_SLOT)
+        self._runs = _runs(self._local)
         # Its complex block form (matrix_blocks): p = (A + B) / 2, q = (A - B) / 2.
         self._half_sum, self._half_difference = (a + b).astype(complex) / 2, (a - b).astype(complex) / 2
         self._rigid = np.zeros((len(l), 4), dtype=complex)
@@ -294,7 +296,13 @@ class ElasticElements:
         """Local stresses ``A eps_c + 1j B eps_b``, with the strain rates when damped."""
         if rates is not None:
             strain = strain + self._eta * rates[1]
-        return np.matmul(self._local, strain.view(float)[:, :, None]).reshape(-1, 8).view(np.complex128)
+        flat = strain.view(float)
+        if self._runs is None:
+            return np.matmul(self._local, flat[:, :, None]).reshape(-1, 8).view(np.complex128)
+        stress = np.empty_like(flat)
+        for begin, end, transposed in self._runs:
+            np.matmul(flat[begin:end], transposed, out=stress[begin:end])
+        return stress.view(np.complex128)
 
     def energy(self, e):
         """Strain energy U (J) of each element, eq. 12, shape ``(n,)``."""
@@ -399,6 +407,21 @@ class ElasticElements:
         kd[:, 1, :] -= row
         kd[:, 5, :] += row
         return kd
+
+
+#: Elements whose local stiffness matrices form more runs of alike ones than this get them
+#: applied one by one (a batched product) rather than one product per run.
+MAX_RUNS = 8
+
+
+def _runs(local):
+    """``(begin, end, matrix^T)`` of each run of consecutive elements with the same (8, 8) local
+    matrix, or None if there are more than :data:`MAX_RUNS` runs."""
+    starts = np.flatnonzero(np.any(local[1:] != local[:-1], axis=(1, 2))) + 1
+    if len(starts) >= MAX_RUNS:
+        return None
+    bounds = np.concatenate([[0], starts, [len(local)]]).tolist()
+    return [(begin, end, local[begin].T.copy()) for begin, end in zip(bounds[:-1], bounds[1:]) if end > begin]
 
 
 def matrix_blocks(k):

@@ -417,12 +417,14 @@ def _integrate_ivp(system: System, settings, method, options) -> Trajectory:
 
         def rhs(t, y):
             load = s.loads_at(t, pieces)
+            out = np.empty(2 * n)   # a new array: the integrator keeps some of them
+            out[:n] = y[n:]
             if driven is None:
-                accelerations = s.accelerations(y[:n], y[n:], load)
+                s.accelerations(y[:n], y[n:], load, out[n:])
             else:   # the rows with multipliers at their second derivative (index 1): they drift by the
                 # integrator's error alone, which its tolerance bounds (the violation is checked at the end)
-                accelerations = s.constrained_accelerations(y[:n], y[n:], load, s.driven.at(t, driven, n))[0]
-            return np.concatenate([y[n:], accelerations])
+                out[n:] = s.constrained_accelerations(y[:n], y[n:], load, s.driven.at(t, driven, n))[0]
+            return out
 
         def jacobian(t, y):
             load = s.loads_at(t, pieces)

@@ -57,7 +57,7 @@ class Residual:
         # Gathered: the relative element coordinates (count, 4), then conj(r') at the moments,
         # G z + offset = beta G x + (G z_base + offset).
         conj = np.tile([1.0, -1.0], moments)
-        gather = np.vstack([_dense(s._gather), conj[:, None] * s._moment_op])
+        gather = np.vstack([s.gather_matrix(), conj[:, None] * s._moment_op])
         self._gather = _operator(gather)
         self._offset = np.concatenate([s._e0_relative.ravel(), conj * s._moment_s0])
         self._gathered_base = gathered_base = np.zeros(len(self._offset))
@@ -65,7 +65,7 @@ class Residual:
         # - (constant - K_s z_base - C_s v_base), where the turning term of eq. 14 (element
         # module) adds the forces 1j s w_k u = 1j c w_k, c = s u, w = [-1, 0, 1, 0], on the
         # Hermite coordinates k.
-        scatter = _dense(s._scatter_op).reshape(n, count, 4, 2)
+        scatter = s.scatter_matrix().reshape(n, count, 4, 2)
         w = np.array([-1.0, 0.0, 1.0, 0.0])
         turning_forces = np.stack([scatter[..., 1] @ w, -(scatter[..., 0] @ w)], axis=-1).reshape(n, -1)
         on_x = s.band.to_dense(s.mass_band)
