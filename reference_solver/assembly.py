@@ -22,7 +22,7 @@ from typing import NamedTuple
 import numpy as np
 
 from . import element
-from .banded import Band
+from .banded import Band, PositiveBand
 from .bodies import Bodies, BodyJoints, add_point_masses
 from .constraints import NODE_COORDINATES, coordinate_map
 from .description import BodyPoint, ElementPoint, Moment, Node, PointForce, Problem, SpringDamper, pieces_on
@@ -142,8 +142,9 @@ class System:
         self.mass_band.ravel()[self.band.flat_index(ghosts, ghosts)] += 1.0
         columns, values = self.bodies.mass_diagonal()
         self.mass_band.ravel()[self.band.flat_index(columns, columns)] += values
-        self.mass = operator(self.band.to_dense(self.mass_band))
-        self._mass_factors = self.band.factor(self.mass_band.copy())
+        dense_mass = self.band.to_dense(self.mass_band)
+        self.mass = operator(dense_mass)
+        self._mass_factors = PositiveBand.of(dense_mass)
         if self._mass_factors is None:
             raise InvalidInput("mechanism: the reduced mass matrix is singular")
         self.gravity = self._scatter(gravity) + self.bodies.gravity()
@@ -438,11 +439,11 @@ class System:
 
     def accelerations(self, z, v, load: LoadState, out=None):
         """``M^-1 F(z, v)`` (m/s^2 and 1/s^2), into ``out`` (contiguous) if given."""
-        return self.band.solve(self._mass_factors, self.forces_and_frames(z, v, load, out)[0], overwrite=True)
+        return self._mass_factors.solve(self.forces_and_frames(z, v, load, out)[0], overwrite=True)
 
     def solve_mass(self, rhs):
-        """``M^-1 rhs`` with the mass matrix factorised once."""
-        return self.band.solve(self._mass_factors, rhs)
+        """``M^-1 rhs`` with the mass matrix factorised once (:class:`~reference_solver.banded.PositiveBand`)."""
+        return self._mass_factors.solve(rhs)
 
     def constrained_accelerations(self, z, v, load: LoadState, rows):
         """Accelerations and multipliers with the rows kept with multipliers ``rows``

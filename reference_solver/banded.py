@@ -8,7 +8,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from .lapack import routines
+from .lapack import positive_routines, routines
 
 
 class Band:
@@ -56,11 +56,57 @@ class Band:
             return None
         return lu, piv
 
-    def solve(self, factors, rhs, overwrite: bool = False):
-        """``A^-1 rhs`` from :meth:`factor`'s factors; ``rhs`` of shape (n,) or (n, k), overwritten with
-        the solution if ``overwrite`` (when it is a contiguous float array; the solution returned in any case)."""
+    def solve(self, factors, rhs):
+        """``A^-1 rhs`` from :meth:`factor`'s factors; ``rhs`` of shape (n,) or (n, k)."""
         lu, piv = factors
-        x, info = routines()[1](lu, self.bandwidth, self.bandwidth, rhs, piv, overwrite_b=overwrite)
+        x, info = routines()[1](lu, self.bandwidth, self.bandwidth, rhs, piv)
         if info != 0:
             raise ValueError(f"dgbtrs rejected argument {-info}")
+        return x
+
+
+class PositiveBand:
+    """``A^-1 rhs`` for a constant symmetric positive definite band matrix ``A`` (dense, ``n x n``),
+    factored once by band Cholesky (LAPACK ``dpbtrf``).
+
+    When ``A`` acts alike on the two coordinates of each pair (``A[2i, 2j] = A[2i+1, 2j+1]`` and no
+    entry between the two: a beam's mass on x and on y), only the pairs' matrix ``A[0::2, 0::2]`` is
+    factored and the pairs are solved as complex numbers (``zpbtrs``): half the length and half
+    the width of the band, the same solution.  Build it with :meth:`of`.
+    """
+
+    def __init__(self, factor, paired: bool):
+        self.paired = paired
+        self._factor = factor.astype(complex) if paired else factor
+        self._solve = positive_routines()[2 if paired else 1]
+
+    @classmethod
+    def of(cls, matrix) -> "PositiveBand | None":
+        """The factored ``matrix`` (dense, symmetric), or None if it is not positive definite."""
+        matrix = np.asarray(matrix, dtype=float)
+        paired = (len(matrix) % 2 == 0 and not np.any(matrix[0::2, 1::2]) and not np.any(matrix[1::2, 0::2])
+                  and np.array_equal(matrix[0::2, 0::2], matrix[1::2, 1::2]))
+        half = matrix[0::2, 0::2] if paired else matrix
+        i, j = np.nonzero(np.triu(half))
+        width = int(np.max(j - i, initial=0))
+        upper = np.zeros((width + 1, len(half)))   # LAPACK's upper band storage: upper[w + i - j, j] = A[i, j]
+        upper[width + i - j, j] = half[i, j]
+        factor, info = positive_routines()[0](upper)
+        return cls(factor, paired) if info == 0 else None
+
+    def solve(self, rhs, overwrite: bool = False):
+        """``A^-1 rhs`` for ``rhs`` of shape (n,) or (n, k); a contiguous float ``rhs`` of shape (n,)
+        is overwritten with the solution if ``overwrite`` (the solution returned in any case)."""
+        if not self.paired:
+            x, info = self._solve(self._factor, rhs, overwrite_b=overwrite)
+        elif np.ndim(rhs) == 1:
+            x, info = self._solve(self._factor, np.ascontiguousarray(rhs, dtype=float).view(np.complex128),
+                                  overwrite_b=overwrite)
+            x = x.view(float)
+        else:   # the columns' pairs as complex columns (a Fortran-ordered array)
+            x, info = self._solve(self._factor, np.ascontiguousarray(np.transpose(rhs), dtype=float)
+                                  .view(np.complex128).T)
+            x = x.T.view(float).T
+        if info != 0:
+            raise ValueError(f"band Cholesky solve rejected argument {-info}")
         return x

@@ -1,5 +1,6 @@
 """LAPACK's band routines ``dgbtrf`` and ``dgbtrs`` (SciPy's f2py wrappers; their complex kin
-``zgbtrf`` and ``zgbtrs`` for :mod:`.radau`), loaded cheaply.
+``zgbtrf`` and ``zgbtrs`` for :mod:`.radau`; the band Cholesky ``dpbtrf``, ``dpbtrs`` and
+``zpbtrs`` for the mass matrix), loaded cheaply.
 
 ``import scipy.linalg`` costs a few tenths of a second (SciPy's array-API layer
 touches every NumPy submodule, f2py and numpy.testing included), while the
@@ -16,7 +17,7 @@ import importlib.util
 import os
 import sys
 
-_MODULE = _ROUTINES = _COMPLEX_ROUTINES = None
+_MODULE = _ROUTINES = _COMPLEX_ROUTINES = _POSITIVE_ROUTINES = None
 
 
 def _flapack():
@@ -61,3 +62,11 @@ def complex_routines() -> tuple:
     if _COMPLEX_ROUTINES is None:
         _COMPLEX_ROUTINES = (_module().zgbtrf, _module().zgbtrs)
     return _COMPLEX_ROUTINES
+
+
+def positive_routines() -> tuple:
+    """``(dpbtrf, dpbtrs, zpbtrs)``: the band Cholesky factorisation and its solves, real and complex."""
+    global _POSITIVE_ROUTINES
+    if _POSITIVE_ROUTINES is None:
+        _POSITIVE_ROUTINES = (_module().dpbtrf, _module().dpbtrs, _module().zpbtrs)
+    return _POSITIVE_ROUTINES
