@@ -80,7 +80,7 @@ class Residual:
             fixed = fixed + beta * s._spring_bands[0] + gamma * s._spring_bands[1]
         evaluate, tangent = _elastic_residual(
             s, beta, x, out, u, _operator(beta * gather), gathered_base, _operator(_block_diagonal(s.elastic._local)),
-            forces, turning, moment_terms, moment_values,
+            _operator(_block_diagonal(_crossed(s.elastic._local))), forces, turning, moment_terms, moment_values,
             _operator(np.hstack([on_x, scatter.reshape(n, -1), turning_forces, -_dense(s._moment_force_op)])),
             work[lead:], constant, fixed)
         self.evaluate, self.tangent = (evaluate, tangent) if not s.bodies.torques else self._with_torques(evaluate,
@@ -148,7 +148,7 @@ class Residual:
         return self.out
 
 
-def _elastic_residual(system, beta, x, out, u, gather, gathered_base, local, forces, turning, moment_terms,
+def _elastic_residual(system, beta, x, out, u, gather, gathered_base, local, crossed, forces, turning, moment_terms,
                       moment_values, matrix, operand, constant, fixed):
     """:meth:`Residual.evaluate` and :meth:`Residual.tangent` without damping, their arrays
     bound (see there)."""
@@ -163,7 +163,7 @@ def _elastic_residual(system, beta, x, out, u, gather, gathered_base, local, for
     strain_flat, stress_flat = strain.view(float).reshape(-1), stress.view(float).reshape(-1)
     u_column, u_conj_column, dot_imag = u[:, None], u_conj[:, None], dot.imag
     with_moments = len(moment_terms) > 0
-    dense = all(isinstance(m, np.ndarray) for m in (gather, local, matrix))
+    dense = all(isinstance(m, np.ndarray) for m in (gather, local, crossed, matrix))
     product = np.dot if dense else _product
     absolute, divide, multiply, conjugate, add, subtract, vecdot = (
         np.absolute, np.divide, np.multiply, np.conjugate, np.add, np.subtract, np.vecdot)
@@ -190,38 +190,42 @@ def _elastic_residual(system, beta, x, out, u, gather, gathered_base, local, for
 
     # The tangent: element.ElasticElements.tangent_blocks_relative with stiffness beta and
     # no damping, from the strains and stresses evaluate() left.
-    half_sum, half_difference = beta * elastic._half_sum, beta * elastic._half_difference
-    normal = np.array([-1.0, 0.0, 1.0, 0.0])
+    half_difference = beta * elastic._half_difference
     shape = system.band.shape
-    fixed_flat = fixed.ravel()
+    # the band of beta K_lin's p blocks, (A + B) / 2, with the parts that do not depend on the state
+    fixed_flat = fixed.ravel() + np.bincount(
+        system._turning_index, ((beta * elastic._half_sum).view(float).reshape(-1, 1) * system._fixed_weight).ravel(),
+        shape[0] * shape[1])
+    strain_rows, stress_rows, rigid_rows = strain.view(float), stress.view(float), rigid.view(float)
+    cross, difference, h = (np.zeros((count, 4), complex) for _ in range(3))
+    cross_flat, difference_rows, h_flat = cross.view(float).reshape(-1), difference.view(float), h.view(float)
+    blocks, weighted = np.zeros((count, 64)), np.zeros((count, 32, 2))
+    fixed_weight, weighted_flat = system._fixed_weight.reshape(count, 32, 2), weighted.reshape(-1)
+    spread = _block_spread()
     moment_bands = system._moment_bands.reshape(-1, shape[0] * shape[1])
 
     def tangent():
+        # In the terms of element.ElasticElements.tangent_blocks_relative, h = 0.5j y is
+        # -beta / (2 L) (F - D) with D = B eps_c + 1j A eps_b (so that conj(cross) = -1j D), plus
+        # sigma on slot 0 and -sigma on slot 2, sigma = beta / L^2 (0.5j L s - 0.25 (E . eps + F . c_rigid))
+        # (real dot products of the plane vectors, E = F - D; eq. 14's s w drops out of kappa, as
+        # Im c_0 = Im c_2 = 0).  The blocks of Y W^T + W Y^T are linear in h: h_floats @ spread.
         inv = 1.0 / chord
-        full_stress = stress + (1j * dot_imag * inv)[:, None] * normal   # with eq. 14's s w
-        swapped = 1j * strain.conj()
-        cross = (local @ swapped.view(float).reshape(-1)).view(np.complex128).reshape(count, 4)
-        y = cross.conj()
-        y += 1j * full_stress
-        y *= (beta * inv)[:, None]
-        half_kappa = (0.5j * beta) * inv * inv * (vecdot(cross, swapped).real
-                                                   - vecdot(full_stress, strain + rigid).real)
-        y[:, 0] -= half_kappa
-        y[:, 2] += half_kappa
-        # The blocks of Y W^T + W Y^T: p_km = -(h_k w_m + w_k conj(h_m)), q_km = h_k w_m + w_k h_m
-        # with h = 0.5j y (element module).
-        outer = (0.5j * y)[:, :, None] * normal
-        outer_t = outer.transpose(0, 2, 1)
-        p = half_sum - outer
-        p -= outer_t.conj()
-        q = half_difference + outer
-        q += outer_t
-        band = np.bincount(system._turning_index, (p.view(float).reshape(-1, 1) * system._fixed_weight).ravel(),
-                           shape[0] * shape[1])
+        product(crossed, strain_flat, cross_flat)
+        subtract(stress, cross, out=difference)
+        sigma = 0.5j * dot_imag - 0.25 * (vecdot(difference_rows, strain_rows) + vecdot(stress_rows, rigid_rows))
+        sigma *= beta * inv * inv
+        multiply(difference, (-0.5 * beta) * inv[:, None], out=h)
+        h[:, 0] += sigma
+        h[:, 2] -= sigma
+        np.matmul(h_flat, spread, out=blocks)
+        np.multiply(blocks[:, :32, None], fixed_weight, out=weighted)
+        band = np.bincount(system._turning_index, weighted_flat, shape[0] * shape[1])
         band += fixed_flat
         if with_moments:
             band += np.dot((beta * moment_values / slopes_conj ** 2).view(float), moment_bands)
         band = band.reshape(shape)
+        q = blocks[:, 32:].view(np.complex128).reshape(count, 4, 4) + half_difference
         return band + system._assemble_turning(q * (u * u)[:, None, None]), (band, q)
 
     return evaluate, tangent
@@ -233,3 +237,22 @@ def _block_diagonal(blocks) -> np.ndarray:
     out = np.zeros((k, m, k, m))
     out[np.arange(k), :, np.arange(k), :] = blocks
     return out.reshape(k * m, k * m)
+
+
+def _crossed(local) -> np.ndarray:
+    """The (k, 8, 8) element matrices ``B`` on the axial slots and ``A`` on the normal ones, from the
+    local stiffness matrices (``A`` on the axial slots, ``B`` on the normal ones): ``D = B eps_c + 1j A eps_b``."""
+    return local.reshape(-1, 4, 2, 4, 2)[:, :, ::-1, :, ::-1].reshape(-1, 8, 8).copy()
+
+
+def _block_spread() -> np.ndarray:
+    """The (8, 64) real matrix taking an element's h (4 complex, as floats) to the p and q blocks
+    (4 x 4 complex each, as floats) of ``Y W^T + W Y^T``: ``p_km = -(h_k w_m + w_k conj(h_m))``,
+    ``q_km = h_k w_m + w_k h_m`` with ``w = [-1, 0, 1, 0]`` (element module)."""
+    w = np.array([-1.0, 0.0, 1.0, 0.0])
+    out = np.zeros((8, 64))
+    for j, h in enumerate(np.eye(8).view(np.complex128)):
+        p = -(np.outer(h, w) + np.outer(w, h.conj()))
+        q = np.outer(h, w) + np.outer(w, h)
+        out[j] = np.concatenate([p.view(float).ravel(), q.view(float).ravel()])
+    return out
