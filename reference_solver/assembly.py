@@ -144,9 +144,10 @@ class System:
         self.mass_band.ravel()[self.band.flat_index(columns, columns)] += values
         dense_mass = self.band.to_dense(self.mass_band)
         self.mass = operator(dense_mass)
-        self._mass_factors = PositiveBand.of(dense_mass)
-        if self._mass_factors is None:
+        mass_factors = PositiveBand.of(dense_mass)
+        if mass_factors is None:
             raise InvalidInput("mechanism: the reduced mass matrix is singular")
+        self._mass_factors: PositiveBand = mass_factors
         self.gravity = self._scatter(gravity) + self.bodies.gravity()
         self._gravity_only = LoadState(self.gravity, np.zeros(0))
 
