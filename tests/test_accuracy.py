@@ -118,30 +118,53 @@ def test_simulate_with_accuracy_uses_the_shipped_table():
         assert e["relative"] + e["bar"] / converged.load("slider-crank-eq45").peak(name) <= accuracy
 
 
-def _pendulum_meets(accuracy: float, outputs=None):
-    """``accuracy=`` on the pendulum over its span meets every output (or ``outputs``) against the
-    converged solution."""
-    if "pendulum" not in converged.names():
-        pytest.skip("no converged solution of the pendulum is shipped yet")
-    solution = converged.load("pendulum")
-    result = simulate(Pendulum(), accuracy=accuracy, outputs=outputs)
+def _meets(spec, name: str, accuracy: float, outputs=None):
+    """``accuracy=`` on the named case ``name``'s problem ``spec`` over its span meets every output
+    (or ``outputs``) against the converged solution, by the table."""
+    if name not in converged.names():
+        pytest.skip(f"no converged solution of {name} is shipped yet")
+    solution = converged.load(name)
+    result = simulate(spec, accuracy=accuracy, outputs=outputs)
     assert result.info["accuracy"]["method"] == "table"
     too_wide = []
-    for name, e in result.errors["outputs"].items():
-        bar = e["bar"] / solution.peak(name)
+    for output, e in result.errors["outputs"].items():
+        bar = e["bar"] / solution.peak(output)
         if bar > accuracy / 2:   # the check needs the converged solution's bar well inside the request
-            too_wide.append(f"{name} (bar {bar:.1e} of peak)")
+            too_wide.append(f"{output} (bar {bar:.1e} of peak)")
             continue
-        assert e["relative"] + bar <= accuracy, (name, e)
+        assert e["relative"] + bar <= accuracy, (output, e)
     if too_wide:
         pytest.skip(f"the converged solution's error bar does not allow checking {accuracy} on {', '.join(too_wide)}")
     return result
+
+
+def _pendulum_meets(accuracy: float, outputs=None):
+    """``accuracy=`` on the pendulum over its span meets every output (or ``outputs``)."""
+    return _meets(Pendulum(), "pendulum", accuracy, outputs)
 
 
 @pytest.mark.slow
 def test_accuracy_1e_2_on_the_pendulum_meets_every_output():
     result = _pendulum_meets(1e-2)
     assert result.step < DEFAULT_STEP     # the default step leaves the tip deflection about 10 % of peak off
+
+
+@pytest.mark.slow
+def test_accuracy_1e_2_on_eq46_meets_every_output():
+    """The paper's headline case served at 1 % of every output's peak: its converged solution's bars
+    are a tenth of that or less (the rod's mid-point's 7.8e-4 of its peak: docs/accuracy.md), so no
+    output is left unchecked."""
+    solution = converged.load("slider-crank-eq46")
+    assert all(solution.bars[o].max() / solution.peak(o) <= 1e-3 for o in solution.bars)
+    _meets(SliderCrank(moment="eq46"), "slider-crank-eq46", 1e-2)
+
+
+def test_accuracy_1e_2_on_eq46_is_served_by_the_table():
+    """Chosen from the shipped table before running (the everyday tier: no run): a measured setting
+    whose error against the converged solution plus its bar is within 1 % of every output's peak."""
+    model, kwargs, info = settings_for_accuracy(SliderCrank(moment="eq46"), 1e-2)
+    assert info["method"] == "table" and max(info["error_bounds"].values()) <= 1e-2
+    assert kwargs["step"] > 0 and info["measured_solve_time"] > 0
 
 
 #: The nearest request to 1e-3 of peak on every output of the pendulum that the converged solution
