@@ -84,45 +84,35 @@ def geometric(system) -> np.ndarray:
     """The geometric stiffness ``K_G`` (nf, nf) at the last residual's loads (:mod:`.stiffening`):
     ``omega_bar^2 D_c - Re(a_loc) D_w`` of every body and ``-Re(f) K_s`` of every shortening point,
     one product with the stacked unit matrices."""
-    last, nf = system.last, system.nf
-    coefficients = np.concatenate([last.coefficients[system.layout.loads], last.pulls])
+    last, nf, pts = system.last, system.nf, system.points
+    coefficients = last.coefficients[system.layout.loads]
+    if pts.shortens:   # the axial forces on the shortening points, in their frames (N)
+        coefficients = np.concatenate([coefficients, last.local_force[pts.short_entries].real])
     return (coefficients @ system.stiffening.flat).reshape(nf, nf)
 
 
 def stiffness_and_damping(system, state, values) -> tuple:
     """``(dr/dz, dr/dv)`` at the state of the last residual (``values`` the load laws' values),
     without :func:`geometric`."""
-    nb, n = system.nb, system.n
-    pts = system.points
-    last = system.last
-    y, e, force, turned, at, short = last.y, last.e, last.force, last.turned, last.at, last.short
-    turn, w, local = np.array(last.turns), np.array(last.ws), np.array(last.locals)
-    inertias, means = last.inertias, last.means
+    nb, m0 = system.nb, 3 * system.nb
+    pts, last, lay, owner = system.points, system.last, system.layout, system.owner
+    y, e, turned, at, short = last.y, last.e, last.turned, last.at, last.short
+    turn, w, local, wd, wdd = np.array([last.turns, last.ws, last.locals, last.rates, last.accelerations])
     centrifugal, axial = _shortening(system, y)
     rates_a, accelerations_a = _shortening(system, y, 1)[1], _shortening(system, y, 2)[1]
-    omega, alpha = state[1, 2 * nb:3 * nb], state[2, 2 * nb:3 * nb]
-    q, qd, qdd = state[0, 3 * nb:], state[1, 3 * nb:], state[2, 3 * nb:]
-    sb = system.first_moment_modes
-    sums = system.sums
-    wd = sb @ qd - sums @ (axial * qd)
-    wdd = sb @ qdd - sums @ (axial * qdd) - sums @ (rates_a * qd)
+    omega, alpha = state[1, 2 * nb:m0], state[2, 2 * nb:m0]
+    q, qd, qdd = state[0, m0:], state[1, m0:], state[2, m0:]
     m_tf = system.turn_modes + y[0, system.cols.coupling]
-    local_force = turned.conjugate() * force
     jac = pts.jacobian_at(turned, at, short)     # de/dz of the points, complex (2P, n)
-    d_force_z, d_force_v = _load_stiffness(system, jac, e, turned, at, short, state[1], values)
-
-    dz, dv = np.zeros((n, n)), np.zeros((n, n))
     # the points' forces turning with the bodies, and the loads' stiffness
-    dz += (jac.conj().T @ d_force_z).real
-    dv += (jac.conj().T @ d_force_v).real
-    twist = (pts.effective_modes(short).conj().T @ local_force).imag           # per mode
-    modal = np.arange(3 * nb, n)
-    theta_of = 2 * nb + system.owner
-    dz[2 * nb + np.arange(nb), 2 * nb + np.arange(nb)] -= (pts.sum_all @ (at.conjugate() * local_force)).real
-    dz[theta_of, modal] += twist
-    dz[modal, theta_of] += twist
+    dz, dv = _load_stiffness(system, jac, e, turned, at, short, state[1], values)
+    if pts.turning:
+        twist = (pts.effective_modes(short).conj().T @ last.local_force).imag           # per mode
+        theta_of = 2 * nb + owner
+        dz[lay.theta, lay.theta] -= last.moments.real
+        dz[theta_of, lay.modes] += twist
+        dz[lay.modes, theta_of] += twist
     # the bodies' own terms, every body at once (a mode's body is its owner)
-    lay, owner = system.layout, system.owner
     moment = lay.own_moment - axial                                          # d w / dq, per mode
     spin = 1j * alpha - omega ** 2
     rate = spin * w + wdd + 2j * omega * wd
@@ -144,42 +134,46 @@ def stiffness_and_damping(system, state, values) -> tuple:
     dv[lay.theta, lay.theta] += 2.0 * system.sums @ (spin_rows * qd)
     dv[lay.mode_theta, lay.modes] += 2.0 * omega[owner] * spin_rows
     dz[lay.modes, lay.mode_theta] += (lay.own_moment.conjugate() * local[owner]).imag - axial * local[owner].imag
-    block = np.ix_(lay.modes, lay.modes)
-    dz[block] += system.coupling * alpha[owner][:, None] + np.diag(system.stiffness - omega[owner] ** 2)
+    dz_block, dv_block = dz[m0:, m0:], dv[m0:, m0:]
+    dz_block += system.coupling * alpha[owner][:, None] + lay.stiffness_block
+    dz[lay.modes, lay.modes] -= omega[owner] ** 2
     dv[lay.modes, lay.mode_theta] += -2.0 * omega[owner] * spin_rows + 2.0 * system.coupling @ qd
-    dv[block] += 2.0 * omega[owner][:, None] * system.coupling + np.diag(system.damping)
+    dv_block += 2.0 * omega[owner][:, None] * system.coupling + lay.damping_block
     if system.stiffening.active:
         # the centrifugal magnitude omega_bar^2, omega_bar = omega + m_thetaf . q' / m_thetatheta
-        m_tt, mean = np.array(inertias), np.array(means)
+        m_tt, mean = np.array([last.inertias, last.means])
         numerator = (mean - omega) * m_tt
-        same = owner[:, None] == owner[None, :]
         weight = 2.0 * mean[owner] * centrifugal                                  # 2 omega_bar D_c q
         dv[lay.modes, lay.mode_theta] += weight
-        dv[block] += same * np.outer(weight, m_tf / m_tt[owner])
+        dv_block += lay.same * np.outer(weight, m_tf / m_tt[owner])
         d_q = (system.coupling.T @ qd / m_tt[owner]
                - (numerator / m_tt ** 2)[owner] * 2.0 * (system.inertia_modes + q))
-        dz[block] += same * np.outer(weight, d_q)
+        dz_block += lay.same * np.outer(weight, d_q)
     return dz, dv
 
 
 def _load_stiffness(system, jac, e, turned, at, short, v, values) -> tuple:
-    """``(d force / dz, d force / dv)`` (complex, (2P, n)) of the points' forces in the residual's
-    sign (minus the loads): moments (``i M / conj(t)``) and spring-dampers."""
-    pts = system.points
-    dz = np.zeros_like(jac)
-    dv = np.zeros_like(jac)
+    """``(dr/dz, dr/dv)`` (real, (n, n)) of the points' forces in the residual's sign (minus the
+    loads): ``Re(B_p^H d force)`` of the moments (``i M / conj(t)``) and spring-dampers; zeros
+    without them."""
+    pts, n = system.points, system.n
+    dz, dv = np.zeros((n, n)), np.zeros((n, n))
+    if not (len(pts.moment_entries) or len(pts.spring_a)):
+        return dz, dv
+    d_force = np.zeros_like(jac)
     if len(pts.moment_entries):
         s = pts.moment_entries
         moment = values[pts.force_count:]
-        dz[s] += (1j * moment / e[s].conj() ** 2)[:, None] * jac[s].conj()
+        d_force[s] += (1j * moment / e[s].conj() ** 2)[:, None] * jac[s].conj()
     if len(pts.spring_a):
         a, b = pts.spring_a, pts.spring_b
         on_b = pts.spring_stiffness[:, None] * (jac[a] - jac[b])
         if np.any(pts.spring_damping):
             on_b = on_b + pts.spring_damping[:, None] * (_rate_jacobian(system, turned, at, short, v, a)
                                                          - _rate_jacobian(system, turned, at, short, v, b))
-            dv -= pts.spring_scatter @ (pts.spring_damping[:, None] * (jac[a] - jac[b]))
-        dz -= pts.spring_scatter @ on_b
+            dv -= (jac.conj().T @ (pts.spring_scatter @ (pts.spring_damping[:, None] * (jac[a] - jac[b])))).real
+        d_force -= pts.spring_scatter @ on_b
+    dz += (jac.conj().T @ d_force).real
     return dz, dv
 
 

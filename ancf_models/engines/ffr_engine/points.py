@@ -265,8 +265,7 @@ class Points:
         for k, (_, entry, vector) in enumerate(forces):
             self.force_matrix[entry, k] = vector
         self.moment_entries = np.array([entry for _, entry in moments], dtype=int)
-        self.moment_scatter = np.zeros((size, len(moments)), dtype=complex)
-        self.moment_scatter[self.moment_entries, np.arange(len(moments))] = 1.0
+        self._moment_list = self.moment_entries.tolist()
         self.spring_a = np.array([a for _, a, _, _ in springs], dtype=int)
         self.spring_b = np.array([b for _, _, b, _ in springs], dtype=int)
         self.spring_stiffness = np.array([s.stiffness for s, *_ in springs])
@@ -341,8 +340,10 @@ class Points:
         between positions."""
         if self.force_count:
             force -= self.force_matrix @ values[:self.force_count]
-        if len(self.moment_entries):
-            force -= np.dot(self.moment_scatter, 1j * values[self.force_count:] / e[self.moment_entries].conj())
+        # a few moments, one by one: cheaper than NumPy calls on such short vectors (and a NumPy
+        # scalar's quotient is the array's to the bit)
+        for entry, moment in zip(self._moment_list, values[self.force_count:].tolist()):
+            force[entry] -= 1j * moment / e[entry].conjugate()
         if len(self.spring_a):
             rates = self.rates(turned, local, short, v)
             a, b = self.spring_a, self.spring_b

@@ -34,13 +34,15 @@ class Residual:
     ``state`` (3, n): the state the integrator writes and :meth:`evaluate` reads; ``out``
     (n + rows): where :meth:`evaluate` writes.  ``last``: the quantities the Jacobian needs
     (:mod:`.jacobian`), of the last evaluation: per body the frame's turn ``exp(i theta)``
-    (``turns``), the first moments ``ws`` (kg m), ``inertias`` ``m_thetatheta`` (kg m^2), the
+    (``turns``), the first moments ``ws`` (kg m) and their first and second time derivatives
+    ``rates`` (kg m/s) and ``accelerations`` (kg m/s^2), ``inertias`` ``m_thetatheta`` (kg m^2), the
     frame origins' accelerations less gravity in the frame ``locals`` (m/s^2) and the mean
     rotation rates ``means`` (rad/s); ``y`` (the modal products, :meth:`_layout`); the points'
     ``e``, ``force`` (N), the turn of each entry's frame ``turned`` and the body-frame ``at``,
     their shortening rows ``short`` (None without); ``coefficients`` of the modal rows'
-    features (``layout.loads``: those of ``D_c`` and ``D_w``) and ``pulls``, the axial forces
-    on the shortening points in their frames (N).
+    features (``layout.loads``: those of ``D_c`` and ``D_w``); where the points' forces turn the
+    bodies (``points.turning``), those forces in their frames ``local_force`` (N) and their moments
+    ``moments`` (complex per body, N m: the imaginary part the moment about the frame's origin).
     """
 
     def __init__(self, system):
@@ -69,7 +71,13 @@ class Residual:
         self._masks4, self._masks5 = self._sums_t.T[:, None], self._sums_t.T
         self._features_flat = features.reshape(9 * nb, nf)
         self._views(self.out)
-        self.last = SimpleNamespace(pulls=np.zeros(0))
+        # the points' modes as real rows (re, im of each entry in turn), the shortening entries' re rows
+        # less K_s q at every call (:meth:`evaluate`)
+        pts = system.points
+        self._modes_pairs = np.stack([pts.modes.real, pts.modes.imag], axis=1).reshape(-1, nf)
+        self._short_rows = 2 * pts.short_entries
+        self._short_base = self._modes_pairs[self._short_rows]
+        self.last = SimpleNamespace()
 
     def _layout(self) -> None:
         """The constant matrices.
@@ -80,8 +88,10 @@ class Residual:
         points' shortening ``K_s z`` and the modal stiffness ``K z`` (``cols`` names the parts);
         ``constant_modes`` maps each body's ``[Re a_loc, Im a_loc, theta'', -theta'^2]`` to the modal forces
         ``Re(conj(S_bar) a_loc) + a0 theta'' - theta'^2 I0f``; ``layout`` says where the mass
-        matrix's entries go, and ``layout.loads`` which of the modal rows' coefficients are those
-        of ``D_c`` and ``D_w``."""
+        matrix's entries go, ``layout.loads`` which of the modal rows' coefficients are those
+        of ``D_c`` and ``D_w``, ``layout.stiffness_block`` and ``damping_block`` the diagonal modal
+        matrices ``K`` and ``eta K`` (1/s^2 and 1/s: the modes are mass-normalised), ``layout.same``
+        whether two modes are of one body."""
         system = self.system
         nb, nf, pts = system.nb, system.nf, system.points
         blocks = system.stiffening.units.reshape(2, nb, nf, nf).sum(axis=1)   # D_c and D_w of all bodies
@@ -116,7 +126,9 @@ class Residual:
                                       modes=3 * nb + modes, mode_x=2 * system.owner, mode_y=2 * system.owner + 1,
                                       mode_theta=2 * nb + system.owner, own_moment=own, size=system.n + pts.rows,
                                       mass_turn=np.concatenate([bodies, system.owner]),
-                                      loads=np.concatenate([9 * bodies + 6, 9 * bodies + 7]))
+                                      loads=np.concatenate([9 * bodies + 6, 9 * bodies + 7]),
+                                      stiffness_block=np.diag(system.stiffness), damping_block=np.diag(system.damping),
+                                      same=system.owner[:, None] == system.owner[None, :])
         self._moving_mass(self.layout)
 
     def _products(self) -> None:
@@ -194,7 +206,7 @@ class Residual:
         forces = np.dot(pts.sum_positions, force).tolist()                  # per body, on the positions
         gravity = factor * system.gravity
         d0, d1, d2 = dots
-        r_rows, ws, locals_ = [], [], []
+        r_rows, ws, locals_, rates, accelerations = [], [], [], [], []
         t_rows: list[float] = []
         coefficients: list[float] = []
         inertias: list[float] = []
@@ -222,6 +234,8 @@ class Residual:
             coefficients += (local.real, local.imag, alpha, -omega * omega, alpha, -omega * omega, mean * mean,
                              -local.real, 2.0 * omega)
             ws.append(w)
+            rates.append(rate)
+            accelerations.append(acceleration)
             inertias.append(m_tt)
             locals_.append(local)
             means.append(mean)
@@ -238,19 +252,23 @@ class Residual:
         rows[:] = r_rows
         thetas[:] = t_rows
         if pts.turning:
-            local_force = turned.conjugate() * force
-            modal += np.dot(pts.modes_h, local_force).real
+            # Re(effective_modes^H f_local) as one real product: the modes' re, im rows less K_s q
+            local_force = last.local_force = turned.conjugate() * force
             if short is not None:
-                last.pulls = local_force[pts.short_entries].real
-                modal -= np.dot(last.pulls, short)
-            thetas += np.dot(pts.sum_all, at.conjugate() * local_force).imag
-        np.subtract(np.dot(pts.constraints_conj, e).real, pts.values, out=violation)
+                self._modes_pairs[self._short_rows] = self._short_base - short
+            modal += np.dot(local_force.view(np.float64), self._modes_pairs)
+            moments = last.moments = np.dot(pts.sum_all, at.conjugate() * local_force)
+            thetas += moments.imag
+        # Re(conj(C) e) as the real product of e's re, im with C's
+        np.dot(e.view(np.float64), pts.constraints_pairs, out=violation)
+        violation -= pts.values
         if pts.framed:   # rows on the frames' angles, and their multipliers' moments on the frames
             violation += pts.frame_matrix @ self.state[0]
             out[:system.n] += pts.frame_matrix.T @ lam
         if scale != 1.0:
             violation *= scale
         last.turns, last.ws, last.inertias, last.locals, last.means = turns, ws, inertias, locals_, means
+        last.rates, last.accelerations = rates, accelerations
         last.y, last.e, last.force, last.turned, last.at, last.short = self._y, e, force, turned, at, short
         last.coefficients = factors
         return out
