@@ -6,10 +6,11 @@ Newton's iteration matrix for the unknowns ``[x, lambda]`` of a step, with
     [[dr/dx + beta' dr/dz + gamma' dr/dv,  dr/dlambda],
      [G,                                    0        ]].
 
-:func:`mass_entries` and :func:`joints` give the part that turns with the
+:func:`mass_entries` and :func:`assemble` give the part that turns with the
 bodies and is cheap: ``dr/dx`` (the mass matrix of eq. 33 with the shortened
 first moment), ``dr/dlambda = G^T`` and the joints' Jacobian ``G`` (of the
-points' shortened positions); :func:`geometric` the geometric stiffness of
+points' shortened positions; its constant columns in :func:`kept_part`, which also
+holds what :func:`assemble` keeps between refreshes); :func:`geometric` the geometric stiffness of
 :mod:`.stiffening`; :func:`stiffness_and_damping` the rest of ``dr/dz`` (modal stiffness, the
 quadratic velocity and gravity terms' dependence on the frame angles and
 modes, the joints' and loads' forces turning with the bodies, the loads' own
@@ -32,26 +33,37 @@ def iteration_matrix(system, state, lam, values, factor: float, beta: float, gam
     """The (n + rows) iteration matrix of the module documentation at ``state = [z; v; x]``."""
     system.residual(state, lam, values, factor)
     dz, dv = stiffness_and_damping(system, state, values)
-    return assemble(system, beta * dz + gamma * dv, beta, inertia)
+    return assemble(system, kept_part(system, beta * dz + gamma * dv, inertia), beta, inertia)
 
 
-def assemble(system, stiffness: np.ndarray, beta: float, inertia: bool = True) -> np.ndarray:
-    """The iteration matrix from :func:`mass_entries`, :func:`joints` and :func:`geometric` at the
-    last residual's state and a given ``beta' dr/dz + gamma' dr/dv`` without the geometric
-    stiffness (``stiffness``, (n, n); ``beta`` = beta').  The mass matrix's constant entries
-    (``layout.mass``) are added as they stand, its moving ones in one scatter."""
-    n, m0, layout = system.n, 3 * system.nb, system.layout
-    g_jac = joints(system)
+def kept_part(system, stiffness: np.ndarray, inertia: bool = True) -> np.ndarray:
+    """The part of the iteration matrix that stays while ``stiffness`` (``beta' dr/dz + gamma'
+    dr/dv`` without the geometric stiffness, (n, n)) is kept: that, the mass matrix's constant
+    entries (``layout.mass``, with ``inertia``) and the joints' Jacobian's constant columns (the
+    frame origins', and the frames' rows ``D``) below it; the rest of the square is zero."""
+    n, layout = system.n, system.layout
     out = np.zeros((layout.size, layout.size))
+    out[:n, :n] = stiffness + layout.mass if inertia else stiffness
+    out[n:, :n] = system.points.fixed_gradient()
+    return out
+
+
+def assemble(system, kept: np.ndarray, beta: float, inertia: bool = True) -> np.ndarray:
+    """The iteration matrix at the last residual's state from its :func:`kept_part` ``kept``
+    (``beta`` = beta'): the mass matrix's moving entries (:func:`mass_entries`, in one scatter),
+    :func:`geometric` and the joints' Jacobian's moving columns, of the frames' angles and of the
+    modes, and its transpose."""
+    n, m0, layout, pts, last = system.n, 3 * system.nb, system.layout, system.points, system.last
+    out = kept.copy()
     if inertia:
-        np.add(stiffness, layout.mass, out=out[:n, :n])
         out.reshape(-1)[layout.mass_at] += mass_entries(system)
-    else:
-        out[:n, :n] = stiffness
     if system.stiffening.active:
         out[m0:n, m0:n] += beta * geometric(system)
-    out[:n, n:] = g_jac.T
-    out[n:, :n] = g_jac
+    # G = Re(conj(C) de/dz): de/dtheta = i A local per entry's frame, de/dq = A (effective modes)
+    weighted = pts.constraints_conj * last.turned
+    out[n:, 2 * system.nb:m0] += np.dot((weighted * (1j * last.at)).real, pts.entry_owners)
+    out[n:, m0:n] = np.dot(weighted, pts.effective_modes(last.short)).real
+    out[:n, n:] = out[n:, :n].T
     return out
 
 
@@ -68,16 +80,11 @@ def mass_entries(system) -> np.ndarray:
     with the frame (the modes against the origin), ``m_thetatheta`` (kg m^2) and
     ``m_thetaf = a0 + S~ q``."""
     last, layout, cols = system.last, system.layout, system.cols
-    moments = np.concatenate([1j * np.array(last.ws), layout.own_moment - _shortening(system, last.y)[1]])
-    turned = np.array(last.turns)[layout.mass_turn] * moments
+    turns = np.array(last.turns)
+    turned = np.concatenate([[turn * 1j * w for turn, w in zip(last.turns, last.ws)],
+                             turns[system.owner] * (layout.own_moment - last.y[0, cols.axial])])
     m_tf = system.turn_modes + last.y[0, cols.coupling]
-    return np.concatenate([turned.real, turned.imag, last.inertias, m_tf])[layout.mass_pick]
-
-
-def joints(system) -> np.ndarray:
-    """The joints' Jacobian ``G`` (rows, n) at the state of the last residual."""
-    pts, last = system.points, system.last
-    return pts.gradient(pts.jacobian_at(last.turned, last.at, last.short))
+    return np.concatenate([turned.view(np.float64), last.inertias, m_tf])[layout.mass_pick]
 
 
 def geometric(system) -> np.ndarray:

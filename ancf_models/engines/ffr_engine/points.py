@@ -34,9 +34,9 @@ class Points:
     """Points, joint rows and loads of an :class:`~.system.FFRSystem` (built from its mechanism).
 
     Attributes: ``size`` (P), ``rows`` (joint rows kept), ``arc`` and ``owner`` per point,
-    ``owner2`` per entry of ``[positions; slopes]``, ``local0``, ``modes`` (2P, nf) and
-    ``modes_h`` (its conjugate transpose), ``place`` (2P, bodies: 1 where a position
-    entry belongs to the body), ``sum_positions`` and ``sum_all`` (bodies, 2P),
+    ``owner2`` per entry of ``[positions; slopes]``, ``local0``, ``modes`` (2P, nf), ``place``
+    (2P, bodies: 1 where a position entry belongs to the body), ``sum_positions`` and ``sum_all``
+    (bodies, 2P), ``entry_owners`` (2P, bodies, real: 1 where an entry belongs to the body),
     ``matrix`` (C, rows x 2P), ``constraints_conj`` and ``constraints_t``, ``values`` (c),
     ``redundant`` (rows dropped as dependent at the reference configuration).
     """
@@ -61,13 +61,15 @@ class Points:
         for k, b in enumerate(owners):
             cols = slice(system.mode_offsets[b], system.mode_offsets[b] + system.bodies[b].modes)
             self.modes[k, cols], self.modes[size + k, cols] = position[k], slope[k]
-        self.modes_h = self.modes.conj().T.copy()
         self.place = np.zeros((2 * size, nb), dtype=complex)
         self.place[np.arange(size), self.owner] = 1.0
         self.sum_positions = self.place.real.T.copy().astype(complex)
         self.sum_all = np.zeros((nb, 2 * size), dtype=complex)
         self.sum_all[self.owner2, np.arange(2 * size)] = 1.0
         self.spread = self.sum_all.T.copy()
+        self.entry_owners = self.spread.real.copy()
+        self.e_pairs, self.force_pairs = np.zeros(4 * size), np.zeros(4 * size)     # :meth:`state`'s buffers
+        self._e, self._force = self.e_pairs.view(np.complex128), self.force_pairs.view(np.complex128)
         self._entries = np.arange(2 * size)
         self._jacobian = np.zeros((2 * size, system.n), dtype=complex)
         self._jacobian[:, 0:2 * nb:2] = self.place
@@ -308,11 +310,13 @@ class Points:
         :meth:`shortened` rows, and ``modes q`` and ``1/2 q . K_s q`` when given as ``modal`` and
         ``shortening``, :meth:`local_at`), velocities ``v`` (for the dampers), multipliers ``lam``
         and load-law ``values``: the points' global coordinates, the nodal forces in the
-        residual's sign (``C^T lambda`` minus the loads) and the body-frame coordinates."""
+        residual's sign (``C^T lambda`` minus the loads) and the body-frame coordinates.  ``e`` and
+        ``force`` are buffers that the next call overwrites, ``e_pairs`` and ``force_pairs`` their
+        re, im in turn as real arrays."""
         local = self.local_at(q, short, modal, shortening)
-        e = turned * local
+        e, force = np.multiply(turned, local, out=self._e), self._force
         e[:self.size] += position[self.owner]
-        force = np.dot(self.constraints_pairs, lam).view(np.complex128)
+        np.dot(self.constraints_pairs, lam, out=self.force_pairs)
         if self.loaded:
             self.subtract_loads(force, e, turned, local, short, v, values)
         return e, force, local
@@ -349,6 +353,11 @@ class Points:
             a, b = self.spring_a, self.spring_b
             force -= self.spring_scatter @ (self.spring_stiffness * (e[a] - e[b] - self.spring_offset)
                                             + self.spring_damping * (rates[a] - rates[b]))
+
+    def fixed_gradient(self) -> np.ndarray:
+        """The columns of ``G`` (rows, n) that do not move: the frame origins' (a driven clamp's
+        row, which turns, is on a slope) and the frames' rows ``D``; zeros in the others."""
+        return self.gradient(self._jacobian)
 
     def gradient(self, jacobian: np.ndarray) -> np.ndarray:
         """The joint rows' gradient ``G = Re(conj(C) de/dz) + D`` (rows, n) from the points' ``de/dz``."""

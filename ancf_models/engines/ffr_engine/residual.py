@@ -77,6 +77,8 @@ class Residual:
         self._modes_pairs = np.stack([pts.modes.real, pts.modes.imag], axis=1).reshape(-1, nf)
         self._short_rows = 2 * pts.short_entries
         self._short_base = self._modes_pairs[self._short_rows]
+        self._local_force_pairs = np.zeros(4 * pts.size)
+        self._local_force = self._local_force_pairs.view(np.complex128)
         self.last = SimpleNamespace()
 
     def _layout(self) -> None:
@@ -125,7 +127,6 @@ class Residual:
         self.layout = SimpleNamespace(mass=mass, r_x=2 * bodies, r_y=2 * bodies + 1, theta=2 * nb + bodies,
                                       modes=3 * nb + modes, mode_x=2 * system.owner, mode_y=2 * system.owner + 1,
                                       mode_theta=2 * nb + system.owner, own_moment=own, size=system.n + pts.rows,
-                                      mass_turn=np.concatenate([bodies, system.owner]),
                                       loads=np.concatenate([9 * bodies + 6, 9 * bodies + 7]),
                                       stiffness_block=np.diag(system.stiffness), damping_block=np.diag(system.damping),
                                       same=system.owner[:, None] == system.owner[None, :])
@@ -159,11 +160,11 @@ class Residual:
     def _moving_mass(layout) -> None:
         """Where the mass matrix's moving entries (:func:`~.jacobian.mass_entries`) go in the
         iteration matrix: ``mass_at`` (flat indices) and ``mass_pick`` (which of ``[Re, Im`` of the
-        turned ``i w`` and ``d w / dq``, ``m_thetatheta, m_thetaf]`` each is); both halves of the
-        symmetric pairs."""
+        turned ``i w`` and ``d w / dq`` in turn, ``m_thetatheta, m_thetaf]`` each is); both halves
+        of the symmetric pairs."""
         nb, nf = len(layout.theta), len(layout.modes)
-        re_w, re_q = np.arange(nb), nb + np.arange(nf)
-        im_w, im_q = re_w + nb + nf, re_q + nb + nf
+        re_w, re_q = 2 * np.arange(nb), 2 * (nb + np.arange(nf))
+        im_w, im_q = re_w + 1, re_q + 1
         inertias, m_tf = 2 * (nb + nf) + np.arange(nb), 3 * nb + 2 * nf + np.arange(nf)
         pairs = [(layout.r_x, layout.theta, re_w), (layout.r_y, layout.theta, im_w),
                  (layout.mode_x, layout.modes, re_q), (layout.mode_y, layout.modes, im_q),
@@ -253,14 +254,14 @@ class Residual:
         thetas[:] = t_rows
         if pts.turning:
             # Re(effective_modes^H f_local) as one real product: the modes' re, im rows less K_s q
-            local_force = last.local_force = turned.conjugate() * force
+            local_force = last.local_force = np.multiply(turned.conjugate(), force, out=self._local_force)
             if short is not None:
                 self._modes_pairs[self._short_rows] = self._short_base - short
-            modal += np.dot(local_force.view(np.float64), self._modes_pairs)
+            modal += np.dot(self._local_force_pairs, self._modes_pairs)
             moments = last.moments = np.dot(pts.sum_all, at.conjugate() * local_force)
             thetas += moments.imag
         # Re(conj(C) e) as the real product of e's re, im with C's
-        np.dot(e.view(np.float64), pts.constraints_pairs, out=violation)
+        np.dot(pts.e_pairs, pts.constraints_pairs, out=violation)
         violation -= pts.values
         if pts.framed:   # rows on the frames' angles, and their multipliers' moments on the frames
             violation += pts.frame_matrix @ self.state[0]

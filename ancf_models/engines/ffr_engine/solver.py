@@ -35,7 +35,7 @@ from scipy.linalg import lapack
 
 from ...errors import SimulationError
 from ...model.laws import segments
-from .jacobian import assemble, iteration_matrix, stiffness_and_damping
+from .jacobian import assemble, iteration_matrix, kept_part, stiffness_and_damping
 from .options import NAME, SMALL_ROTATION
 
 #: A Newton correction that shrinks by less than this refreshes the iteration matrix.
@@ -90,7 +90,7 @@ class _Matrix:
         self.counters, self.lu, self.pivots = counters, None, None
 
     def factor(self, matrix: np.ndarray, t: float) -> None:
-        if not np.all(np.isfinite(matrix)):
+        if not math.isfinite(matrix.sum()):   # a NaN or an infinity in it makes its sum one
             raise SimulationError(NAME, t, "non-finite iteration matrix")
         self.lu, self.pivots, info = lapack.dgetrf(matrix)
         self.counters["jacobian_evaluations"] += 1
@@ -135,7 +135,7 @@ class _Integrator:
         # stale: the whole iteration matrix is refreshed at the next iteration; turned: its mass and
         # joint part (which turns with the bodies) at the next step's first iteration
         self.stale, self.turned = True, True
-        self.stiffness: np.ndarray | None = None
+        self.kept: np.ndarray | None = None    # the iteration matrix's part kept (jacobian.kept_part)
         self.error_unit = beta_x * system.unit
 
     def run(self) -> Trajectory:
@@ -195,11 +195,11 @@ class _Integrator:
     def _factor(self, values, t) -> None:
         """Factorise the iteration matrix at the residual's state (after the residual there): the
         mass and the joints afresh, the stiffness and damping part afresh when stale, else kept."""
-        if self.stale or self.stiffness is None:
+        if self.stale or self.kept is None:
             dz, dv = stiffness_and_damping(self.system, self.system.equations.state, values)
-            self.stiffness = self.beta_x * dz + self.gamma_x * dv
+            self.kept = kept_part(self.system, self.beta_x * dz + self.gamma_x * dv)
             self.stale = False
-        self.matrix.factor(assemble(self.system, self.stiffness, self.beta_x), t)
+        self.matrix.factor(assemble(self.system, self.kept, self.beta_x), t)
 
     def _newton(self, base, y, values, threshold, t) -> np.ndarray:
         """Newton on ``y = [x, lambda]`` for one step from the bases ``[z_base, v_base, ...]``.
