@@ -140,17 +140,20 @@ class Residual:
         row ``r`` of the product is ``q . block`` of ``z`` the state's row ``r``); ``4 nb:8 nb``,
         the body sums ``y[:, cols.scalars]`` as they stand (constant ones); ``8 nb:9 nb``, ``q'``
         on the ``D_w z`` block (row 1: ``q' . D_w q'``); then ``q / 2`` on each shortening
-        point's ``K_s z`` (row 0: its shortening ``1/2 q . K_s q``, m).  :meth:`evaluate` writes
-        ``q`` and ``q'`` into it through the views made here (``copy=False``: views or an error)."""
+        point's ``K_s z`` (row 0: its shortening ``1/2 q . K_s q``, m).  :meth:`evaluate` copies
+        ``q`` and ``q'`` from the state into their places (``_to`` in W, flat, from ``_from`` in the
+        state), and ``q / 2`` through the view made here (``copy=False``: a view or an error)."""
         system, cols = self.system, self.cols
         nb, nf, short = system.nb, system.nf, len(system.points.short_units)
         weights = self._weights = np.zeros((self._lt.shape[1], 9 * nb + short))
         weights[cols.scalars, 4 * nb:8 * nb] = np.eye(4 * nb)
         self._dots = np.zeros((3, weights.shape[1]))
-        self._mask4 = np.kron(np.eye(4), self._sums_t).reshape(4, nf, 4, nb)
-        self._gather4 = np.reshape(weights[:4 * nf, :4 * nb], (4, nf, 4, nb), copy=False)
-        self._q4 = self._q[None, :, None, None]
-        self._gather_rate, self._qd_column = weights[cols.axial, 8 * nb:9 * nb], self._qd[:, None]
+        modes, owner, m0 = np.arange(nf), system.owner, 3 * nb
+        rows = np.concatenate([block * nf + modes for block in range(4)] + [cols.axial.start + modes])
+        columns = np.concatenate([block * nb + owner for block in range(4)] + [8 * nb + owner])
+        self._to, self._weights_flat = rows * weights.shape[1] + columns, weights.reshape(-1)
+        self._from = np.concatenate([m0 + modes] * 4 + [system.n + m0 + modes])
+        self._state_flat = self.state.reshape(-1)
         self._mask_short = 0.5 * np.eye(short)[:, None, :] * np.ones((1, nf, 1))
         self._gather_short = np.reshape(weights[cols.shortening, 9 * nb:], (short, nf, short), copy=False)
         self._q_short = self._q[None, :, None]
@@ -192,8 +195,7 @@ class Residual:
         _, rows, thetas, modal, violation = self._out_views
         q = self._q
         np.dot(self._modes, self._lt, out=self._y)
-        np.multiply(self._mask4, self._q4, out=self._gather4)
-        np.multiply(self._sums_t, self._qd_column, out=self._gather_rate)
+        self._weights_flat[self._to] = self._state_flat[self._from]
         if pts.shortens:
             np.multiply(self._mask_short, self._q_short, out=self._gather_short)
         # per body (rows: z = q, q', q''): q . [S~ z, z, D_c z, D_w z], the body sums, q' . D_w z
