@@ -100,73 +100,64 @@ def geometric(system) -> np.ndarray:
 
 def stiffness_and_damping(system, state, values) -> tuple:
     """``(dr/dz, dr/dv)`` at the state of the last residual (``values`` the load laws' values),
-    without :func:`geometric`."""
-    nb, m0 = system.nb, 3 * system.nb
+    without :func:`geometric`.  The entries outside the modal block are summed into place by one
+    ``bincount`` (``layout.scatter``, :meth:`~.residual.Residual._stiffness_scatter`)."""
+    nb, n, m0 = system.nb, system.n, 3 * system.nb
     pts, last, lay, owner = system.points, system.last, system.layout, system.owner
-    y, e, turned, at, short = last.y, last.e, last.turned, last.at, last.short
+    y = last.y
     turn, w, local, wd, wdd = np.array([last.turns, last.ws, last.locals, last.rates, last.accelerations])
     centrifugal, axial = _shortening(system, y)
     rates_a, accelerations_a = _shortening(system, y, 1)[1], _shortening(system, y, 2)[1]
     omega, alpha = state[1, 2 * nb:m0], state[2, 2 * nb:m0]
     q, qd, qdd = state[0, m0:], state[1, m0:], state[2, m0:]
-    m_tf = system.turn_modes + y[0, system.cols.coupling]
-    jac = pts.jacobian_at(turned, at, short)     # de/dz of the points, complex (2P, n)
-    # the points' forces turning with the bodies, and the loads' stiffness
-    dz, dv = _load_stiffness(system, jac, e, turned, at, short, state[1], values)
-    if pts.turning:
-        twist = (pts.effective_modes(short).conj().T @ last.local_force).imag           # per mode
-        theta_of = 2 * nb + owner
-        dz[lay.theta, lay.theta] -= last.moments.real
-        dz[theta_of, lay.modes] += twist
-        dz[lay.modes, theta_of] += twist
+    omega_m, alpha_m, local_m, turn_m = omega[owner], alpha[owner], local[owner], turn[owner]   # per mode
     # the bodies' own terms, every body at once (a mode's body is its owner)
     moment = lay.own_moment - axial                                          # d w / dq, per mode
     spin = 1j * alpha - omega ** 2
-    rate = spin * w + wdd + 2j * omega * wd
-    by_mode = turn[owner] * (spin[owner] * moment - accelerations_a - 2j * omega[owner] * rates_a)
-    dz[lay.r_x, lay.theta] += (1j * turn * rate).real
-    dz[lay.r_y, lay.theta] += (1j * turn * rate).imag
-    dz[lay.mode_x, lay.modes] += by_mode.real
-    dz[lay.mode_y, lay.modes] += by_mode.imag
-    turned_rate = turn * (-2.0 * omega * w + 2j * wd)
-    dv[lay.r_x, lay.theta] += turned_rate.real
-    dv[lay.r_y, lay.theta] += turned_rate.imag
-    by_mode = turn[owner] * (-2.0 * rates_a + 2j * omega[owner] * moment)
-    dv[lay.mode_x, lay.modes] += by_mode.real
-    dv[lay.mode_y, lay.modes] += by_mode.imag
     spin_rows = system.inertia_modes + q                                       # (1/2) d m_thetatheta / dq
-    dz[lay.theta, lay.theta] -= (w.conjugate() * local).real
-    dz[lay.mode_theta, lay.modes] += ((moment.conjugate() * local[owner]).imag + 2.0 * spin_rows * alpha[owner]
-                                      + system.coupling.T @ qdd + 2.0 * omega[owner] * qd)
-    dv[lay.theta, lay.theta] += 2.0 * system.sums @ (spin_rows * qd)
-    dv[lay.mode_theta, lay.modes] += 2.0 * omega[owner] * spin_rows
-    dz[lay.modes, lay.mode_theta] += (lay.own_moment.conjugate() * local[owner]).imag - axial * local[owner].imag
-    dz_block, dv_block = dz[m0:, m0:], dv[m0:, m0:]
-    dz_block += system.coupling * alpha[owner][:, None] + lay.stiffness_block
-    dz[lay.modes, lay.modes] -= omega[owner] ** 2
-    dv[lay.modes, lay.mode_theta] += -2.0 * omega[owner] * spin_rows + 2.0 * system.coupling @ qd
-    dv_block += 2.0 * omega[owner][:, None] * system.coupling + lay.damping_block
+    theta_theta = -(w.conjugate() * local).real
+    theta_modes = ((moment.conjugate() * local_m).imag + 2.0 * spin_rows * alpha_m + system.coupling.T @ qdd
+                   + 2.0 * omega_m * qd)
+    modes_theta = (lay.own_moment.conjugate() * local_m).imag - axial * local_m.imag
+    rate_modes_theta = -2.0 * omega_m * spin_rows + 2.0 * system.coupling @ qd
+    if pts.turning:   # the points' forces turning with the bodies
+        twist = (pts.effective_modes(last.short).conj().T @ last.local_force).imag           # per mode
+        theta_theta -= last.moments.real
+        theta_modes += twist
+        modes_theta += twist
     if system.stiffening.active:
         # the centrifugal magnitude omega_bar^2, omega_bar = omega + m_thetaf . q' / m_thetatheta
         m_tt, mean = np.array([last.inertias, last.means])
-        numerator = (mean - omega) * m_tt
         weight = 2.0 * mean[owner] * centrifugal                                  # 2 omega_bar D_c q
-        dv[lay.modes, lay.mode_theta] += weight
-        dv_block += lay.same * np.outer(weight, m_tf / m_tt[owner])
+        rate_modes_theta += weight
+    entries = [(1j * turn * (spin * w + wdd + 2j * omega * wd)).view(np.float64),
+               (turn_m * (spin[owner] * moment - accelerations_a - 2j * omega_m * rates_a)).view(np.float64),
+               theta_theta, theta_modes, modes_theta, -omega_m ** 2,
+               (turn * (-2.0 * omega * w + 2j * wd)).view(np.float64),
+               (turn_m * (-2.0 * rates_a + 2j * omega_m * moment)).view(np.float64),
+               2.0 * system.sums @ (spin_rows * qd), 2.0 * omega_m * spin_rows, rate_modes_theta]
+    dz, dv = np.bincount(lay.scatter, np.concatenate(entries), 2 * n * n).reshape(2, n, n)
+    _load_stiffness(system, dz, dv, state[1], values)
+    dz[m0:, m0:] += system.coupling * alpha_m[:, None] + lay.stiffness_block
+    dv[m0:, m0:] += 2.0 * omega_m[:, None] * system.coupling + lay.damping_block
+    if system.stiffening.active:
+        m_tf = system.turn_modes + y[0, system.cols.coupling]
+        dv[m0:, m0:] += lay.same * np.outer(weight, m_tf / m_tt[owner])
         d_q = (system.coupling.T @ qd / m_tt[owner]
-               - (numerator / m_tt ** 2)[owner] * 2.0 * (system.inertia_modes + q))
-        dz_block += lay.same * np.outer(weight, d_q)
+               - (((mean - omega) * m_tt) / m_tt ** 2)[owner] * 2.0 * (system.inertia_modes + q))
+        dz[m0:, m0:] += lay.same * np.outer(weight, d_q)
     return dz, dv
 
 
-def _load_stiffness(system, jac, e, turned, at, short, v, values) -> tuple:
-    """``(dr/dz, dr/dv)`` (real, (n, n)) of the points' forces in the residual's sign (minus the
-    loads): ``Re(B_p^H d force)`` of the moments (``i M / conj(t)``) and spring-dampers; zeros
-    without them."""
-    pts, n = system.points, system.n
-    dz, dv = np.zeros((n, n)), np.zeros((n, n))
+def _load_stiffness(system, dz, dv, v, values) -> None:
+    """Add to ``dz`` and ``dv`` ((n, n)) ``Re(B_p^H d force)`` of the points' forces in the
+    residual's sign (minus the loads) at the last residual: of the moments (``i M / conj(t)``) and
+    spring-dampers (``v`` the velocities)."""
+    pts, last = system.points, system.last
     if not (len(pts.moment_entries) or len(pts.spring_a)):
-        return dz, dv
+        return
+    e, turned, at, short = last.e, last.turned, last.at, last.short
+    jac = pts.jacobian_at(turned, at, short)     # de/dz of the points, complex (2P, n)
     d_force = np.zeros_like(jac)
     if len(pts.moment_entries):
         s = pts.moment_entries
@@ -181,7 +172,6 @@ def _load_stiffness(system, jac, e, turned, at, short, v, values) -> tuple:
             dv -= (jac.conj().T @ (pts.spring_scatter @ (pts.spring_damping[:, None] * (jac[a] - jac[b])))).real
         d_force -= pts.spring_scatter @ on_b
     dz += (jac.conj().T @ d_force).real
-    return dz, dv
 
 
 def _rate_jacobian(system, turned, at, short, v, entries) -> np.ndarray:

@@ -131,6 +131,7 @@ class Residual:
                                       stiffness_block=np.diag(system.stiffness), damping_block=np.diag(system.damping),
                                       same=system.owner[:, None] == system.owner[None, :])
         self._moving_mass(self.layout)
+        self._stiffness_scatter(self.layout, system.n)
 
     def _products(self) -> None:
         """The per-body dot products of the modal products ``y`` as one product ``y @ W``.
@@ -176,6 +177,22 @@ class Residual:
         cols = np.concatenate([c for _, c, _ in pairs] + [r for r, _, _ in pairs] + [layout.theta])
         layout.mass_at = rows * layout.size + cols
         layout.mass_pick = np.concatenate([k for _, _, k in pairs] * 2 + [inertias])
+
+    @staticmethod
+    def _stiffness_scatter(layout, n: int) -> None:
+        """``layout.scatter``: where :func:`~.jacobian.stiffness_and_damping`'s entries outside the
+        modal block go in ``[dr/dz, dr/dv]`` (flat indices), in its order: of ``dr/dz`` the origins'
+        rows (x, y in turn) against the frames' angles and the modes, the angles' diagonal, the
+        angles' rows against the modes and the modes' against the angles, the modes' diagonal; of
+        ``dr/dv`` the same but the last two."""
+        origins_theta = np.stack([layout.r_x * n + layout.theta, layout.r_y * n + layout.theta], axis=1).ravel()
+        origins_modes = np.stack([layout.mode_x * n + layout.modes, layout.mode_y * n + layout.modes], axis=1).ravel()
+        theta_theta = layout.theta * n + layout.theta
+        theta_modes, modes_theta = layout.mode_theta * n + layout.modes, layout.modes * n + layout.mode_theta
+        layout.scatter = np.concatenate([origins_theta, origins_modes, theta_theta, theta_modes, modes_theta,
+                                         layout.modes * n + layout.modes, n * n + origins_theta,
+                                         n * n + origins_modes, n * n + theta_theta, n * n + theta_modes,
+                                         n * n + modes_theta])
 
     def _views(self, out) -> None:
         nb, n = self.system.nb, self.system.n
