@@ -122,7 +122,7 @@ def stiffness_and_damping(system, state, values) -> tuple:
     rate_modes_theta = -2.0 * omega_m * spin_rows + 2.0 * system.coupling @ qd
     if pts.turning:   # the points' forces turning with the bodies
         twist = (pts.effective_modes(last.short).conj().T @ last.local_force).imag           # per mode
-        theta_theta -= last.moments.real
+        theta_theta -= np.real(last.moments)
         theta_modes += twist
         modes_theta += twist
     if system.stiffening.active:

@@ -68,8 +68,14 @@ class Points:
         self.sum_all[self.owner2, np.arange(2 * size)] = 1.0
         self.spread = self.sum_all.T.copy()
         self.entry_owners = self.spread.real.copy()
-        self.e_pairs, self.force_pairs = np.zeros(4 * size), np.zeros(4 * size)     # :meth:`state`'s buffers
-        self._e, self._force = self.e_pairs.view(np.complex128), self.force_pairs.view(np.complex128)
+        # :meth:`state`'s buffers; the forces are the first row of ``pair``, whose second row the
+        # residual fills with the points' moments (conj(local) times the forces in the frame), so
+        # that one product with ``pair_sums`` (2 bodies, 4P) sums the forces on each body's positions
+        # and the moments on each body
+        self.e_pairs, self.pair = np.zeros(4 * size), np.zeros((2, 2 * size), dtype=complex)
+        self._e, self._force = self.e_pairs.view(np.complex128), self.pair[0]
+        self.force_pairs, self.pair_flat = self.pair[0].view(np.float64), self.pair.reshape(-1)
+        self.pair_sums = scipy.linalg.block_diag(self.sum_positions, self.sum_all)
         self._entries = np.arange(2 * size)
         self._jacobian = np.zeros((2 * size, system.n), dtype=complex)
         self._jacobian[:, 0:2 * nb:2] = self.place

@@ -196,7 +196,7 @@ class Residual:
 
     def _views(self, out) -> None:
         nb, n = self.system.nb, self.system.n
-        self._out_views = (out, out[:2 * nb].view(np.complex128), out[2 * nb:3 * nb], out[3 * nb:n], out[n:])
+        self._out_views = (out, out[:3 * nb], out[3 * nb:n], out[n:])
 
     def evaluate(self, lam, values, factor: float = 1.0, scale: float = 1.0, out=None) -> np.ndarray:
         """``[r, g * scale]`` (n + joint rows) at :attr:`state`: ``r`` the equations of motion with
@@ -209,7 +209,7 @@ class Residual:
             out = self.out
         if out is not self._out_views[0]:
             self._views(out)
-        _, rows, thetas, modal, violation = self._out_views
+        _, head_rows, modal, violation = self._out_views
         q = self._q
         np.dot(self._modes, self._lt, out=self._y)
         self._weights_flat[self._to] = self._state_flat[self._from]
@@ -223,16 +223,23 @@ class Residual:
         short = self._short if pts.shortens else None
         e, force, at = pts.state(self._origin, turned, q, short, self.state[1], lam, values, self._points_modal,
                                  self._shortening)
-        forces = np.dot(pts.sum_positions, force).tolist()                  # per body, on the positions
+        if pts.turning:   # the forces in their frames, and per body their sum on its positions and their moment
+            local_force = last.local_force = np.multiply(turned.conjugate(), force, out=self._local_force)
+            np.multiply(at.conjugate(), local_force, out=pts.pair[1])
+            sums = np.dot(pts.pair_sums, pts.pair_flat).tolist()
+            forces, moments = sums[:nb], sums[nb:]
+        else:   # the forces act on the frames' origins alone
+            forces, moments = np.dot(pts.sum_positions, force).tolist(), [0j] * nb
         gravity = factor * system.gravity
         d0, d1, d2 = dots
-        r_rows, ws, locals_, rates, accelerations = [], [], [], [], []
+        r_rows: list[float] = []      # re, im of each body's translation row in turn
+        ws, locals_, rates, accelerations = [], [], [], []
         t_rows: list[float] = []
         coefficients: list[float] = []
         inertias: list[float] = []
         means: list[float] = []
-        for (first, mass, inertia, theta, x, re, im, i0f, a0, skew, square, axial, spin), turn, pull in zip(
-                self._scalars, turns, forces):
+        for (first, mass, inertia, theta, x, re, im, i0f, a0, skew, square, axial, spin), turn, pull, twist in zip(
+                self._scalars, turns, forces, moments):
             omega, alpha = head[1][theta], head[2][theta]
             # the first moment and its rates, with the shortening -1/2 q^T D_w q
             w = first + complex(d0[re], d0[im]) - 0.5 * d0[axial]
@@ -243,10 +250,10 @@ class Residual:
             tf_rate, tf_acceleration = d1[a0] - d1[skew], d2[a0] - d2[skew]
             load = complex(head[2][x], head[2][x + 1]) - gravity
             local = turn.conjugate() * load
-            r_rows.append(mass * load + turn * ((1j * alpha - omega * omega) * w + acceleration + 2j * omega * rate)
-                          + pull)
+            row = mass * load + turn * ((1j * alpha - omega * omega) * w + acceleration + 2j * omega * rate) + pull
+            r_rows += (row.real, row.imag)
             t_rows.append((w.conjugate() * local).imag + m_tt * alpha + tf_acceleration
-                          + 2.0 * omega * (d1[i0f] + d1[square]))
+                          + 2.0 * omega * (d1[i0f] + d1[square]) + twist.imag)
             # the mean rotation rate: the angular momentum about the frame's origin, in the frame's
             # translation, over the inertia about it (the frame's own rate carries the root's vibration)
             mean = omega + tf_rate / m_tt
@@ -269,16 +276,12 @@ class Residual:
         modal += self._stiffness_q
         if system.damped:
             modal += system.damping * self._qd
-        rows[:] = r_rows
-        thetas[:] = t_rows
+        head_rows[:] = r_rows + t_rows
         if pts.turning:
             # Re(effective_modes^H f_local) as one real product: the modes' re, im rows less K_s q
-            local_force = last.local_force = np.multiply(turned.conjugate(), force, out=self._local_force)
             if short is not None:
                 self._modes_pairs[self._short_rows] = self._short_base - short
             modal += np.dot(self._local_force_pairs, self._modes_pairs)
-            moments = last.moments = np.dot(pts.sum_all, at.conjugate() * local_force)
-            thetas += moments.imag
         # Re(conj(C) e) as the real product of e's re, im with C's
         np.dot(pts.e_pairs, pts.constraints_pairs, out=violation)
         violation -= pts.values
@@ -288,7 +291,7 @@ class Residual:
         if scale != 1.0:
             violation *= scale
         last.turns, last.ws, last.inertias, last.locals, last.means = turns, ws, inertias, locals_, means
-        last.rates, last.accelerations = rates, accelerations
+        last.rates, last.accelerations, last.moments = rates, accelerations, moments
         last.y, last.e, last.force, last.turned, last.at, last.short = self._y, e, force, turned, at, short
         last.coefficients = factors
         return out
