@@ -184,10 +184,10 @@ class _Integrator:
                     system.points.set_time(t, driven)
                 base = np.dot(before, old)
                 change = base[2] * unit
+                base[2] = 0.0      # the state's accelerations are x alone
                 y = self._newton(base, y, values, tolerance * math.sqrt(float(np.dot(change, change))) + ROUNDOFF, t)
                 np.dot(after, old, out=new)
-                new += last * y[:n]
-                old[:] = new
+                np.add(new, last * y[:n], out=old)
                 if step == sample_steps[sample]:
                     zs[sample], vs[sample] = old[0], old[1]
                     sample += 1
@@ -202,7 +202,7 @@ class _Integrator:
         self.matrix.factor(assemble(self.system, self.kept, self.beta_x), t)
 
     def _newton(self, base, y, values, threshold, t) -> np.ndarray:
-        """Newton on ``y = [x, lambda]`` for one step from the bases ``[z_base, v_base, ...]``.
+        """Newton on ``y = [x, lambda]`` for one step from the bases ``[z_base, v_base, 0]``.
 
         An iterate is accepted when its correction is below ``threshold``, or, from the second
         iteration on, when the error left that the contraction ``Theta`` of the corrections
@@ -217,7 +217,7 @@ class _Integrator:
         previous = 0.0
         for iteration in range(1, self.max_iterations + 1):
             np.multiply(coefficients, x, out=state)
-            state[:2] += base[:2]
+            state += base
             equations.evaluate(lam, values, 1.0, scale)
             if (iteration == 1 and self.turned) or self.stale:
                 self._factor(values, t)
