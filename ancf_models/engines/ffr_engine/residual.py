@@ -71,12 +71,12 @@ class Residual:
         self._masks4, self._masks5 = self._sums_t.T[:, None], self._sums_t.T
         self._features_flat = features.reshape(9 * nb, nf)
         self._views(self.out)
-        # the points' modes as real rows (re, im of each entry in turn), the shortening entries' re rows
-        # less K_s q at every call (:meth:`evaluate`)
+        # modes_pairs: the points' effective modes d local / dq as real rows (re, im of each entry in
+        # turn), the shortening entries' re rows less K_s q at every call (:meth:`evaluate`)
         pts = system.points
-        self._modes_pairs = np.stack([pts.modes.real, pts.modes.imag], axis=1).reshape(-1, nf)
+        self.modes_pairs = np.stack([pts.modes.real, pts.modes.imag], axis=1).reshape(-1, nf)
         self._short_rows = 2 * pts.short_entries
-        self._short_base = self._modes_pairs[self._short_rows]
+        self._short_base = self.modes_pairs[self._short_rows]
         self._local_force_pairs = np.zeros(4 * pts.size)
         self._local_force = self._local_force_pairs.view(np.complex128)
         self.last = SimpleNamespace()
@@ -280,8 +280,8 @@ class Residual:
         if pts.turning:
             # Re(effective_modes^H f_local) as one real product: the modes' re, im rows less K_s q
             if short is not None:
-                self._modes_pairs[self._short_rows] = self._short_base - short
-            modal += np.dot(self._local_force_pairs, self._modes_pairs)
+                self.modes_pairs[self._short_rows] = self._short_base - short
+            modal += np.dot(self._local_force_pairs, self.modes_pairs)
         # Re(conj(C) e) as the real product of e's re, im with C's
         np.dot(pts.e_pairs, pts.constraints_pairs, out=violation)
         violation -= pts.values
