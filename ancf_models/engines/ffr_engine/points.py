@@ -295,11 +295,11 @@ class Points:
 
     def local_at(self, q, short, modal=None, shortening=None) -> np.ndarray:
         """The body-frame positions and slopes ``local0 + modes q`` (less the shortening);
-        ``modal``: ``modes q``, ``shortening``: ``1/2 q . K_s q`` of every shortening entry (m),
-        when the caller has them."""
+        ``modal``: ``modes q``, ``shortening``: ``q . K_s q`` (twice the shortening, m) of every
+        shortening entry, when the caller has them."""
         local = self.local0 + (self.modes @ q if modal is None else modal)
         if short is not None:
-            local[self.short_entries] -= 0.5 * (short @ q) if shortening is None else shortening
+            local[self.short_entries] -= 0.5 * (short @ q if shortening is None else shortening)
         return local
 
     def effective_modes(self, short) -> np.ndarray:
@@ -313,7 +313,7 @@ class Points:
     def state(self, position, turned, q, short, v, lam, values, modal=None, shortening=None) -> tuple:
         """``(e, force, local)`` at frame origins ``position`` (complex, per body), the turn
         ``exp(i theta)`` of each entry's frame ``turned``, modal coordinates ``q`` (and their
-        :meth:`shortened` rows, and ``modes q`` and ``1/2 q . K_s q`` when given as ``modal`` and
+        :meth:`shortened` rows, and ``modes q`` and ``q . K_s q`` when given as ``modal`` and
         ``shortening``, :meth:`local_at`), velocities ``v`` (for the dampers), multipliers ``lam``
         and load-law ``values``: the points' global coordinates, the nodal forces in the
         residual's sign (``C^T lambda`` minus the loads) and the body-frame coordinates.  ``e`` and

@@ -75,8 +75,11 @@ class Residual:
         # turn), the shortening entries' re rows less K_s q at every call (:meth:`evaluate`)
         pts = system.points
         self.modes_pairs = np.stack([pts.modes.real, pts.modes.imag], axis=1).reshape(-1, nf)
-        self._short_rows = 2 * pts.short_entries
-        self._short_base = self.modes_pairs[self._short_rows]
+        # the shortening entries' re rows: a slice when they are evenly spaced (cheaper to write), else indices
+        rows = 2 * pts.short_entries
+        spacing = set(np.diff(rows).tolist()) or {1}
+        self._short_rows = slice(rows[0], rows[-1] + 1, spacing.pop()) if len(rows) and len(spacing) == 1 else rows
+        self._short_base = self.modes_pairs[self._short_rows].copy()
         self._local_force_pairs = np.zeros(4 * pts.size)
         self._local_force = self._local_force_pairs.view(np.complex128)
         self.last = SimpleNamespace()
@@ -140,24 +143,23 @@ class Residual:
         ``0:4 nb``, ``q`` in each body's modes of the blocks ``[S~ z, z, D_c z, D_w z]`` (so that
         row ``r`` of the product is ``q . block`` of ``z`` the state's row ``r``); ``4 nb:8 nb``,
         the body sums ``y[:, cols.scalars]`` as they stand (constant ones); ``8 nb:9 nb``, ``q'``
-        on the ``D_w z`` block (row 1: ``q' . D_w q'``); then ``q / 2`` on each shortening
-        point's ``K_s z`` (row 0: its shortening ``1/2 q . K_s q``, m).  :meth:`evaluate` copies
-        ``q`` and ``q'`` from the state into their places (``_to`` in W, flat, from ``_from`` in the
-        state), and ``q / 2`` through the view made here (``copy=False``: a view or an error)."""
+        on the ``D_w z`` block (row 1: ``q' . D_w q'``); then ``q`` on each shortening point's
+        ``K_s z`` (row 0: twice its shortening, ``q . K_s q``, m).  :meth:`evaluate` copies ``q``
+        and ``q'`` from the state into their places (``_to`` in W, flat, from ``_from`` in the
+        state)."""
         system, cols = self.system, self.cols
         nb, nf, short = system.nb, system.nf, len(system.points.short_units)
         weights = self._weights = np.zeros((self._lt.shape[1], 9 * nb + short))
         weights[cols.scalars, 4 * nb:8 * nb] = np.eye(4 * nb)
         self._dots = np.zeros((3, weights.shape[1]))
         modes, owner, m0 = np.arange(nf), system.owner, 3 * nb
-        rows = np.concatenate([block * nf + modes for block in range(4)] + [cols.axial.start + modes])
-        columns = np.concatenate([block * nb + owner for block in range(4)] + [8 * nb + owner])
+        rows = np.concatenate([block * nf + modes for block in range(4)] + [cols.axial.start + modes]
+                              + [cols.shortening.start + point * nf + modes for point in range(short)])
+        columns = np.concatenate([block * nb + owner for block in range(4)] + [8 * nb + owner]
+                                 + [np.full(nf, 9 * nb + point) for point in range(short)])
         self._to, self._weights_flat = rows * weights.shape[1] + columns, weights.reshape(-1)
-        self._from = np.concatenate([m0 + modes] * 4 + [system.n + m0 + modes])
+        self._from = np.concatenate([m0 + modes] * 4 + [system.n + m0 + modes] + [m0 + modes] * short)
         self._state_flat = self.state.reshape(-1)
-        self._mask_short = 0.5 * np.eye(short)[:, None, :] * np.ones((1, nf, 1))
-        self._gather_short = np.reshape(weights[cols.shortening, 9 * nb:], (short, nf, short), copy=False)
-        self._q_short = self._q[None, :, None]
         self._shortening = self._dots[0, 9 * nb:]
 
     @staticmethod
@@ -213,8 +215,6 @@ class Residual:
         q = self._q
         np.dot(self._modes, self._lt, out=self._y)
         self._weights_flat[self._to] = self._state_flat[self._from]
-        if pts.shortens:
-            np.multiply(self._mask_short, self._q_short, out=self._gather_short)
         # per body (rows: z = q, q', q''): q . [S~ z, z, D_c z, D_w z], the body sums, q' . D_w z
         dots = np.dot(self._y, self._weights, out=self._dots).tolist()
         head = self._head.tolist()
