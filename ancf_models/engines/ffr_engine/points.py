@@ -30,6 +30,15 @@ from ...model.mechanism import Clamp, ClampToBody, Moment, Pin, PinToGround, Poi
 from ...model.refs import BodyPoint, NodeRef
 
 
+def evenly(indices: np.ndarray):
+    """``indices`` (ascending, distinct) as a slice when they are evenly spaced (so that writing
+    through them is a view's, cheaper than fancy indexing), else as they are."""
+    spacing = set(np.diff(indices).tolist()) or {1}
+    if len(indices) and len(spacing) == 1:
+        return slice(int(indices[0]), int(indices[-1]) + 1, spacing.pop())
+    return indices
+
+
 class Points:
     """Points, joint rows and loads of an :class:`~.system.FFRSystem` (built from its mechanism).
 
@@ -109,6 +118,7 @@ class Points:
         self.short_entries = np.array(entries, dtype=int)
         self.short_units = np.array(units).reshape(-1, system.nf, system.nf)
         self.shortens = bool(entries)
+        self._short_at = evenly(self.short_entries)
 
     def _key(self, where):
         """``(beam, element, local x)`` of a NodeRef or BeamPoint, ``(body, local x, local y)`` of a
@@ -299,7 +309,7 @@ class Points:
         shortening entry, when the caller has them."""
         local = self.local0 + (self.modes @ q if modal is None else modal)
         if short is not None:
-            local[self.short_entries] -= 0.5 * (short @ q if shortening is None else shortening)
+            local[self._short_at] -= 0.5 * (short @ q if shortening is None else shortening)
         return local
 
     def effective_modes(self, short) -> np.ndarray:

@@ -19,6 +19,8 @@ from types import SimpleNamespace
 
 import numpy as np
 
+from .points import evenly
+
 
 def block_rows(system, per_body, dtype=float) -> np.ndarray:
     """(bodies, all modes): body b's row ``per_body(body)`` in its own modes' columns."""
@@ -75,10 +77,7 @@ class Residual:
         # turn), the shortening entries' re rows less K_s q at every call (:meth:`evaluate`)
         pts = system.points
         self.modes_pairs = np.stack([pts.modes.real, pts.modes.imag], axis=1).reshape(-1, nf)
-        # the shortening entries' re rows: a slice when they are evenly spaced (cheaper to write), else indices
-        rows = 2 * pts.short_entries
-        spacing = set(np.diff(rows).tolist()) or {1}
-        self._short_rows = slice(rows[0], rows[-1] + 1, spacing.pop()) if len(rows) and len(spacing) == 1 else rows
+        self._short_rows = evenly(2 * pts.short_entries)     # the shortening entries' re rows
         self._short_base = self.modes_pairs[self._short_rows].copy()
         self._local_force_pairs = np.zeros(4 * pts.size)
         self._local_force = self._local_force_pairs.view(np.complex128)
