@@ -59,10 +59,10 @@ def assemble(system, kept: np.ndarray, beta: float, inertia: bool = True) -> np.
         out.reshape(-1)[layout.mass_at] += mass_entries(system)
     if system.stiffening.active:
         out[m0:n, m0:n] += beta * geometric(system)
-    # G = Re(conj(C) de/dz): de/dtheta = i A local per entry's frame, de/dq = A (effective modes),
-    # Re(conj(C) A) of those as the real product of C conj(A)'s re, -im with their re, im
+    # G = Re(conj(C) de/dz): de/dtheta = i A local per entry's frame (Re(i u) = -Im u), de/dq = A
+    # (effective modes), Re(conj(C) A) of those as the real product of C conj(A)'s re, -im with their re, im
     weighted = pts.constraints_conj * last.turned
-    out[n:, 2 * system.nb:m0] += np.dot((weighted * (1j * last.at)).real, pts.entry_owners)
+    out[n:, 2 * system.nb:m0] -= np.dot((weighted * last.at).imag, pts.entry_owners)
     out[n:, m0:n] = np.dot(weighted.conjugate().view(np.float64), system.equations.modes_pairs)
     out[:n, n:] = out[n:, :n].T
     return out
