@@ -46,6 +46,8 @@ class Points:
     ``owner2`` per entry of ``[positions; slopes]``, ``local0``, ``modes`` (2P, nf), ``place``
     (2P, bodies: 1 where a position entry belongs to the body), ``sum_positions`` and ``sum_all``
     (bodies, 2P), ``entry_owners`` (2P, bodies, real: 1 where an entry belongs to the body),
+    :meth:`state`'s buffers ``e_pairs``, ``force_pairs``, ``pair`` (with ``pair_flat`` and
+    ``pair_sums``),
     ``matrix`` (C, rows x 2P), ``constraints_conj`` and ``constraints_t``, ``values`` (c),
     ``redundant`` (rows dropped as dependent at the reference configuration).
     """

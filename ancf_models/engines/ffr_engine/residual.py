@@ -45,6 +45,8 @@ class Residual:
     features (``layout.loads``: those of ``D_c`` and ``D_w``); where the points' forces turn the
     bodies (``points.turning``), those forces in their frames ``local_force`` (N) and their moments
     ``moments`` (complex per body, N m: the imaginary part the moment about the frame's origin).
+    ``modes_pairs`` (4P, nf): the points' effective modes ``d local / dq`` at the last evaluation as
+    real rows, the re then the im of each entry in turn.
     """
 
     def __init__(self, system):
@@ -73,8 +75,7 @@ class Residual:
         self._masks4, self._masks5 = self._sums_t.T[:, None], self._sums_t.T
         self._features_flat = features.reshape(9 * nb, nf)
         self._views(self.out)
-        # modes_pairs: the points' effective modes d local / dq as real rows (re, im of each entry in
-        # turn), the shortening entries' re rows less K_s q at every call (:meth:`evaluate`)
+        # the shortening entries' re rows of modes_pairs are less K_s q, written at every call
         pts = system.points
         self.modes_pairs = np.stack([pts.modes.real, pts.modes.imag], axis=1).reshape(-1, nf)
         self._short_rows = evenly(2 * pts.short_entries)     # the shortening entries' re rows
