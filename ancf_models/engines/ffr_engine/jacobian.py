@@ -6,10 +6,11 @@ Newton's iteration matrix for the unknowns ``[x, lambda]`` of a step, with
     [[dr/dx + beta' dr/dz + gamma' dr/dv,  dr/dlambda],
      [G,                                    0        ]].
 
-:func:`mass_entries` and :func:`joints` give the part that turns with the
+:func:`mass_entries` and :func:`assemble` give the part that turns with the
 bodies and is cheap: ``dr/dx`` (the mass matrix of eq. 33 with the shortened
 first moment), ``dr/dlambda = G^T`` and the joints' Jacobian ``G`` (of the
-points' shortened positions); :func:`geometric` the geometric stiffness of
+points' shortened positions; its constant columns in :func:`kept_part`, which also
+holds what :func:`assemble` keeps between refreshes); :func:`geometric` the geometric stiffness of
 :mod:`.stiffening`; :func:`stiffness_and_damping` the rest of ``dr/dz`` (modal stiffness, the
 quadratic velocity and gravity terms' dependence on the frame angles and
 modes, the joints' and loads' forces turning with the bodies, the loads' own
@@ -32,26 +33,38 @@ def iteration_matrix(system, state, lam, values, factor: float, beta: float, gam
     """The (n + rows) iteration matrix of the module documentation at ``state = [z; v; x]``."""
     system.residual(state, lam, values, factor)
     dz, dv = stiffness_and_damping(system, state, values)
-    return assemble(system, beta * dz + gamma * dv, beta, inertia)
+    return assemble(system, kept_part(system, beta * dz + gamma * dv, inertia), beta, inertia)
 
 
-def assemble(system, stiffness: np.ndarray, beta: float, inertia: bool = True) -> np.ndarray:
-    """The iteration matrix from :func:`mass_entries`, :func:`joints` and :func:`geometric` at the
-    last residual's state and a given ``beta' dr/dz + gamma' dr/dv`` without the geometric
-    stiffness (``stiffness``, (n, n); ``beta`` = beta').  The mass matrix's constant entries
-    (``layout.mass``) are added as they stand, its moving ones in one scatter."""
-    n, m0, layout = system.n, 3 * system.nb, system.layout
-    g_jac = joints(system)
+def kept_part(system, stiffness: np.ndarray, inertia: bool = True) -> np.ndarray:
+    """The part of the iteration matrix that stays while ``stiffness`` (``beta' dr/dz + gamma'
+    dr/dv`` without the geometric stiffness, (n, n)) is kept: that, the mass matrix's constant
+    entries (``layout.mass``, with ``inertia``) and the joints' Jacobian's constant columns (the
+    frame origins', and the frames' rows ``D``) below it; the rest of the square is zero."""
+    n, layout = system.n, system.layout
     out = np.zeros((layout.size, layout.size))
+    out[:n, :n] = stiffness + layout.mass if inertia else stiffness
+    out[n:, :n] = system.points.fixed_gradient()
+    return out
+
+
+def assemble(system, kept: np.ndarray, beta: float, inertia: bool = True) -> np.ndarray:
+    """The iteration matrix at the last residual's state from its :func:`kept_part` ``kept``
+    (``beta`` = beta'): the mass matrix's moving entries (:func:`mass_entries`, in one scatter),
+    :func:`geometric` and the joints' Jacobian's moving columns, of the frames' angles and of the
+    modes, and its transpose."""
+    n, m0, layout, pts, last = system.n, 3 * system.nb, system.layout, system.points, system.last
+    out = kept.copy()
     if inertia:
-        np.add(stiffness, layout.mass, out=out[:n, :n])
         out.reshape(-1)[layout.mass_at] += mass_entries(system)
-    else:
-        out[:n, :n] = stiffness
     if system.stiffening.active:
         out[m0:n, m0:n] += beta * geometric(system)
-    out[:n, n:] = g_jac.T
-    out[n:, :n] = g_jac
+    # G = Re(conj(C) de/dz): de/dtheta = i A local per entry's frame (Re(i u) = -Im u), de/dq = A
+    # (effective modes), Re(conj(C) A) of those as the real product of C conj(A)'s re, -im with their re, im
+    weighted = pts.constraints_conj * last.turned
+    out[n:, 2 * system.nb:m0] -= np.dot((weighted * last.at).imag, pts.entry_owners)
+    out[n:, m0:n] = np.dot(weighted.conjugate().view(np.float64), system.equations.modes_pairs)
+    out[:n, n:] = out[n:, :n].T
     return out
 
 
@@ -68,119 +81,98 @@ def mass_entries(system) -> np.ndarray:
     with the frame (the modes against the origin), ``m_thetatheta`` (kg m^2) and
     ``m_thetaf = a0 + S~ q``."""
     last, layout, cols = system.last, system.layout, system.cols
-    moments = np.concatenate([1j * np.array(last.ws), layout.own_moment - _shortening(system, last.y)[1]])
-    turned = np.array(last.turns)[layout.mass_turn] * moments
+    turns = np.array(last.turns)
+    turned = np.concatenate([[turn * 1j * w for turn, w in zip(last.turns, last.ws)],
+                             turns[system.owner] * (layout.own_moment - last.y[0, cols.axial])])
     m_tf = system.turn_modes + last.y[0, cols.coupling]
-    return np.concatenate([turned.real, turned.imag, last.inertias, m_tf])[layout.mass_pick]
-
-
-def joints(system) -> np.ndarray:
-    """The joints' Jacobian ``G`` (rows, n) at the state of the last residual."""
-    pts, last = system.points, system.last
-    return pts.gradient(pts.jacobian_at(last.turned, last.at, last.short))
+    return np.concatenate([turned.view(np.float64), last.inertias, m_tf])[layout.mass_pick]
 
 
 def geometric(system) -> np.ndarray:
     """The geometric stiffness ``K_G`` (nf, nf) at the last residual's loads (:mod:`.stiffening`):
     ``omega_bar^2 D_c - Re(a_loc) D_w`` of every body and ``-Re(f) K_s`` of every shortening point,
     one product with the stacked unit matrices."""
-    last, nf = system.last, system.nf
-    coefficients = np.concatenate([last.coefficients[system.layout.loads], last.pulls])
+    last, nf, pts = system.last, system.nf, system.points
+    coefficients = last.coefficients[system.layout.loads]
+    if pts.shortens:   # the axial forces on the shortening points, in their frames (N)
+        coefficients = np.concatenate([coefficients, last.local_force[pts.short_entries].real])
     return (coefficients @ system.stiffening.flat).reshape(nf, nf)
 
 
 def stiffness_and_damping(system, state, values) -> tuple:
     """``(dr/dz, dr/dv)`` at the state of the last residual (``values`` the load laws' values),
-    without :func:`geometric`."""
-    nb, n = system.nb, system.n
-    pts = system.points
-    last = system.last
-    y, e, force, turned, at, short = last.y, last.e, last.force, last.turned, last.at, last.short
-    turn, w, local = np.array(last.turns), np.array(last.ws), np.array(last.locals)
-    inertias, means = last.inertias, last.means
+    without :func:`geometric`.  The entries outside the modal block are summed into place by one
+    ``bincount`` (``layout.scatter``, :meth:`~.residual.Residual._stiffness_scatter`)."""
+    nb, n, m0 = system.nb, system.n, 3 * system.nb
+    pts, last, lay, owner = system.points, system.last, system.layout, system.owner
+    y = last.y
+    turn, w, local, wd, wdd = np.array([last.turns, last.ws, last.locals, last.rates, last.accelerations])
     centrifugal, axial = _shortening(system, y)
     rates_a, accelerations_a = _shortening(system, y, 1)[1], _shortening(system, y, 2)[1]
-    omega, alpha = state[1, 2 * nb:3 * nb], state[2, 2 * nb:3 * nb]
-    q, qd, qdd = state[0, 3 * nb:], state[1, 3 * nb:], state[2, 3 * nb:]
-    sb = system.first_moment_modes
-    sums = system.sums
-    wd = sb @ qd - sums @ (axial * qd)
-    wdd = sb @ qdd - sums @ (axial * qdd) - sums @ (rates_a * qd)
-    m_tf = system.turn_modes + y[0, system.cols.coupling]
-    local_force = turned.conjugate() * force
-    jac = pts.jacobian_at(turned, at, short)     # de/dz of the points, complex (2P, n)
-    d_force_z, d_force_v = _load_stiffness(system, jac, e, turned, at, short, state[1], values)
-
-    dz, dv = np.zeros((n, n)), np.zeros((n, n))
-    # the points' forces turning with the bodies, and the loads' stiffness
-    dz += (jac.conj().T @ d_force_z).real
-    dv += (jac.conj().T @ d_force_v).real
-    twist = (pts.effective_modes(short).conj().T @ local_force).imag           # per mode
-    modal = np.arange(3 * nb, n)
-    theta_of = 2 * nb + system.owner
-    dz[2 * nb + np.arange(nb), 2 * nb + np.arange(nb)] -= (pts.sum_all @ (at.conjugate() * local_force)).real
-    dz[theta_of, modal] += twist
-    dz[modal, theta_of] += twist
+    omega, alpha = state[1, 2 * nb:m0], state[2, 2 * nb:m0]
+    q, qd, qdd = state[0, m0:], state[1, m0:], state[2, m0:]
+    omega_m, alpha_m, local_m, turn_m = omega[owner], alpha[owner], local[owner], turn[owner]   # per mode
     # the bodies' own terms, every body at once (a mode's body is its owner)
-    lay, owner = system.layout, system.owner
     moment = lay.own_moment - axial                                          # d w / dq, per mode
     spin = 1j * alpha - omega ** 2
-    rate = spin * w + wdd + 2j * omega * wd
-    by_mode = turn[owner] * (spin[owner] * moment - accelerations_a - 2j * omega[owner] * rates_a)
-    dz[lay.r_x, lay.theta] += (1j * turn * rate).real
-    dz[lay.r_y, lay.theta] += (1j * turn * rate).imag
-    dz[lay.mode_x, lay.modes] += by_mode.real
-    dz[lay.mode_y, lay.modes] += by_mode.imag
-    turned_rate = turn * (-2.0 * omega * w + 2j * wd)
-    dv[lay.r_x, lay.theta] += turned_rate.real
-    dv[lay.r_y, lay.theta] += turned_rate.imag
-    by_mode = turn[owner] * (-2.0 * rates_a + 2j * omega[owner] * moment)
-    dv[lay.mode_x, lay.modes] += by_mode.real
-    dv[lay.mode_y, lay.modes] += by_mode.imag
     spin_rows = system.inertia_modes + q                                       # (1/2) d m_thetatheta / dq
-    dz[lay.theta, lay.theta] -= (w.conjugate() * local).real
-    dz[lay.mode_theta, lay.modes] += ((moment.conjugate() * local[owner]).imag + 2.0 * spin_rows * alpha[owner]
-                                      + system.coupling.T @ qdd + 2.0 * omega[owner] * qd)
-    dv[lay.theta, lay.theta] += 2.0 * system.sums @ (spin_rows * qd)
-    dv[lay.mode_theta, lay.modes] += 2.0 * omega[owner] * spin_rows
-    dz[lay.modes, lay.mode_theta] += (lay.own_moment.conjugate() * local[owner]).imag - axial * local[owner].imag
-    block = np.ix_(lay.modes, lay.modes)
-    dz[block] += system.coupling * alpha[owner][:, None] + np.diag(system.stiffness - omega[owner] ** 2)
-    dv[lay.modes, lay.mode_theta] += -2.0 * omega[owner] * spin_rows + 2.0 * system.coupling @ qd
-    dv[block] += 2.0 * omega[owner][:, None] * system.coupling + np.diag(system.damping)
+    theta_theta = -(w.conjugate() * local).real
+    theta_modes = ((moment.conjugate() * local_m).imag + 2.0 * spin_rows * alpha_m + system.coupling.T @ qdd
+                   + 2.0 * omega_m * qd)
+    modes_theta = (lay.own_moment.conjugate() * local_m).imag - axial * local_m.imag
+    rate_modes_theta = -2.0 * omega_m * spin_rows + 2.0 * system.coupling @ qd
+    if pts.turning:   # the points' forces turning with the bodies
+        twist = (pts.effective_modes(last.short).conj().T @ last.local_force).imag           # per mode
+        theta_theta -= np.real(last.moments)
+        theta_modes += twist
+        modes_theta += twist
     if system.stiffening.active:
         # the centrifugal magnitude omega_bar^2, omega_bar = omega + m_thetaf . q' / m_thetatheta
-        m_tt, mean = np.array(inertias), np.array(means)
-        numerator = (mean - omega) * m_tt
-        same = owner[:, None] == owner[None, :]
+        m_tt, mean = np.array([last.inertias, last.means])
         weight = 2.0 * mean[owner] * centrifugal                                  # 2 omega_bar D_c q
-        dv[lay.modes, lay.mode_theta] += weight
-        dv[block] += same * np.outer(weight, m_tf / m_tt[owner])
+        rate_modes_theta += weight
+    entries = [(1j * turn * (spin * w + wdd + 2j * omega * wd)).view(np.float64),
+               (turn_m * (spin[owner] * moment - accelerations_a - 2j * omega_m * rates_a)).view(np.float64),
+               theta_theta, theta_modes, modes_theta, -omega_m ** 2,
+               (turn * (-2.0 * omega * w + 2j * wd)).view(np.float64),
+               (turn_m * (-2.0 * rates_a + 2j * omega_m * moment)).view(np.float64),
+               2.0 * system.sums @ (spin_rows * qd), 2.0 * omega_m * spin_rows, rate_modes_theta]
+    dz, dv = np.bincount(lay.scatter, np.concatenate(entries), 2 * n * n).reshape(2, n, n)
+    _load_stiffness(system, dz, dv, state[1], values)
+    dz[m0:, m0:] += system.coupling * alpha_m[:, None] + lay.stiffness_block
+    dv[m0:, m0:] += 2.0 * omega_m[:, None] * system.coupling + lay.damping_block
+    if system.stiffening.active:
+        m_tf = system.turn_modes + y[0, system.cols.coupling]
+        dv[m0:, m0:] += lay.same * np.outer(weight, m_tf / m_tt[owner])
         d_q = (system.coupling.T @ qd / m_tt[owner]
-               - (numerator / m_tt ** 2)[owner] * 2.0 * (system.inertia_modes + q))
-        dz[block] += same * np.outer(weight, d_q)
+               - (((mean - omega) * m_tt) / m_tt ** 2)[owner] * 2.0 * (system.inertia_modes + q))
+        dz[m0:, m0:] += lay.same * np.outer(weight, d_q)
     return dz, dv
 
 
-def _load_stiffness(system, jac, e, turned, at, short, v, values) -> tuple:
-    """``(d force / dz, d force / dv)`` (complex, (2P, n)) of the points' forces in the residual's
-    sign (minus the loads): moments (``i M / conj(t)``) and spring-dampers."""
-    pts = system.points
-    dz = np.zeros_like(jac)
-    dv = np.zeros_like(jac)
+def _load_stiffness(system, dz, dv, v, values) -> None:
+    """Add to ``dz`` and ``dv`` ((n, n)) ``Re(B_p^H d force)`` of the points' forces in the
+    residual's sign (minus the loads) at the last residual: of the moments (``i M / conj(t)``) and
+    spring-dampers (``v`` the velocities)."""
+    pts, last = system.points, system.last
+    if not (len(pts.moment_entries) or len(pts.spring_a)):
+        return
+    e, turned, at, short = last.e, last.turned, last.at, last.short
+    jac = pts.jacobian_at(turned, at, short)     # de/dz of the points, complex (2P, n)
+    d_force = np.zeros_like(jac)
     if len(pts.moment_entries):
         s = pts.moment_entries
         moment = values[pts.force_count:]
-        dz[s] += (1j * moment / e[s].conj() ** 2)[:, None] * jac[s].conj()
+        d_force[s] += (1j * moment / e[s].conj() ** 2)[:, None] * jac[s].conj()
     if len(pts.spring_a):
         a, b = pts.spring_a, pts.spring_b
         on_b = pts.spring_stiffness[:, None] * (jac[a] - jac[b])
         if np.any(pts.spring_damping):
             on_b = on_b + pts.spring_damping[:, None] * (_rate_jacobian(system, turned, at, short, v, a)
                                                          - _rate_jacobian(system, turned, at, short, v, b))
-            dv -= pts.spring_scatter @ (pts.spring_damping[:, None] * (jac[a] - jac[b]))
-        dz -= pts.spring_scatter @ on_b
-    return dz, dv
+            dv -= (jac.conj().T @ (pts.spring_scatter @ (pts.spring_damping[:, None] * (jac[a] - jac[b])))).real
+        d_force -= pts.spring_scatter @ on_b
+    dz += (jac.conj().T @ d_force).real
 
 
 def _rate_jacobian(system, turned, at, short, v, entries) -> np.ndarray:

@@ -30,13 +30,24 @@ from ...model.mechanism import Clamp, ClampToBody, Moment, Pin, PinToGround, Poi
 from ...model.refs import BodyPoint, NodeRef
 
 
+def evenly(indices: np.ndarray):
+    """``indices`` (ascending, distinct) as a slice when they are evenly spaced (so that writing
+    through them is a view's, cheaper than fancy indexing), else as they are."""
+    spacing = set(np.diff(indices).tolist()) or {1}
+    if len(indices) and len(spacing) == 1:
+        return slice(int(indices[0]), int(indices[-1]) + 1, spacing.pop())
+    return indices
+
+
 class Points:
     """Points, joint rows and loads of an :class:`~.system.FFRSystem` (built from its mechanism).
 
     Attributes: ``size`` (P), ``rows`` (joint rows kept), ``arc`` and ``owner`` per point,
-    ``owner2`` per entry of ``[positions; slopes]``, ``local0``, ``modes`` (2P, nf) and
-    ``modes_h`` (its conjugate transpose), ``place`` (2P, bodies: 1 where a position
-    entry belongs to the body), ``sum_positions`` and ``sum_all`` (bodies, 2P),
+    ``owner2`` per entry of ``[positions; slopes]``, ``local0``, ``modes`` (2P, nf), ``place``
+    (2P, bodies: 1 where a position entry belongs to the body), ``sum_positions`` and ``sum_all``
+    (bodies, 2P), ``entry_owners`` (2P, bodies, real: 1 where an entry belongs to the body),
+    :meth:`state`'s buffers ``e_pairs``, ``force_pairs``, ``pair`` (with ``pair_flat`` and
+    ``pair_sums``),
     ``matrix`` (C, rows x 2P), ``constraints_conj`` and ``constraints_t``, ``values`` (c),
     ``redundant`` (rows dropped as dependent at the reference configuration).
     """
@@ -61,13 +72,21 @@ class Points:
         for k, b in enumerate(owners):
             cols = slice(system.mode_offsets[b], system.mode_offsets[b] + system.bodies[b].modes)
             self.modes[k, cols], self.modes[size + k, cols] = position[k], slope[k]
-        self.modes_h = self.modes.conj().T.copy()
         self.place = np.zeros((2 * size, nb), dtype=complex)
         self.place[np.arange(size), self.owner] = 1.0
         self.sum_positions = self.place.real.T.copy().astype(complex)
         self.sum_all = np.zeros((nb, 2 * size), dtype=complex)
         self.sum_all[self.owner2, np.arange(2 * size)] = 1.0
         self.spread = self.sum_all.T.copy()
+        self.entry_owners = self.spread.real.copy()
+        # :meth:`state`'s buffers; the forces are the first row of ``pair``, whose second row the
+        # residual fills with the points' moments (conj(local) times the forces in the frame), so
+        # that one product with ``pair_sums`` (2 bodies, 4P) sums the forces on each body's positions
+        # and the moments on each body
+        self.e_pairs, self.pair = np.zeros(4 * size), np.zeros((2, 2 * size), dtype=complex)
+        self._e, self._force = self.e_pairs.view(np.complex128), self.pair[0]
+        self.force_pairs, self.pair_flat = self.pair[0].view(np.float64), self.pair.reshape(-1)
+        self.pair_sums = scipy.linalg.block_diag(self.sum_positions, self.sum_all)
         self._entries = np.arange(2 * size)
         self._jacobian = np.zeros((2 * size, system.n), dtype=complex)
         self._jacobian[:, 0:2 * nb:2] = self.place
@@ -101,6 +120,7 @@ class Points:
         self.short_entries = np.array(entries, dtype=int)
         self.short_units = np.array(units).reshape(-1, system.nf, system.nf)
         self.shortens = bool(entries)
+        self._short_at = evenly(self.short_entries)
 
     def _key(self, where):
         """``(beam, element, local x)`` of a NodeRef or BeamPoint, ``(body, local x, local y)`` of a
@@ -265,8 +285,7 @@ class Points:
         for k, (_, entry, vector) in enumerate(forces):
             self.force_matrix[entry, k] = vector
         self.moment_entries = np.array([entry for _, entry in moments], dtype=int)
-        self.moment_scatter = np.zeros((size, len(moments)), dtype=complex)
-        self.moment_scatter[self.moment_entries, np.arange(len(moments))] = 1.0
+        self._moment_list = self.moment_entries.tolist()
         self.spring_a = np.array([a for _, a, _, _ in springs], dtype=int)
         self.spring_b = np.array([b for _, _, b, _ in springs], dtype=int)
         self.spring_stiffness = np.array([s.stiffness for s, *_ in springs])
@@ -288,11 +307,11 @@ class Points:
 
     def local_at(self, q, short, modal=None, shortening=None) -> np.ndarray:
         """The body-frame positions and slopes ``local0 + modes q`` (less the shortening);
-        ``modal``: ``modes q``, ``shortening``: ``1/2 q . K_s q`` of every shortening entry (m),
-        when the caller has them."""
+        ``modal``: ``modes q``, ``shortening``: ``q . K_s q`` (twice the shortening, m) of every
+        shortening entry, when the caller has them."""
         local = self.local0 + (self.modes @ q if modal is None else modal)
         if short is not None:
-            local[self.short_entries] -= 0.5 * (short @ q) if shortening is None else shortening
+            local[self._short_at] -= 0.5 * (short @ q if shortening is None else shortening)
         return local
 
     def effective_modes(self, short) -> np.ndarray:
@@ -306,14 +325,16 @@ class Points:
     def state(self, position, turned, q, short, v, lam, values, modal=None, shortening=None) -> tuple:
         """``(e, force, local)`` at frame origins ``position`` (complex, per body), the turn
         ``exp(i theta)`` of each entry's frame ``turned``, modal coordinates ``q`` (and their
-        :meth:`shortened` rows, and ``modes q`` and ``1/2 q . K_s q`` when given as ``modal`` and
+        :meth:`shortened` rows, and ``modes q`` and ``q . K_s q`` when given as ``modal`` and
         ``shortening``, :meth:`local_at`), velocities ``v`` (for the dampers), multipliers ``lam``
         and load-law ``values``: the points' global coordinates, the nodal forces in the
-        residual's sign (``C^T lambda`` minus the loads) and the body-frame coordinates."""
+        residual's sign (``C^T lambda`` minus the loads) and the body-frame coordinates.  ``e`` and
+        ``force`` are buffers that the next call overwrites, ``e_pairs`` and ``force_pairs`` their
+        re, im in turn as real arrays."""
         local = self.local_at(q, short, modal, shortening)
-        e = turned * local
+        e, force = np.multiply(turned, local, out=self._e), self._force
         e[:self.size] += position[self.owner]
-        force = np.dot(self.constraints_pairs, lam).view(np.complex128)
+        np.dot(self.constraints_pairs, lam, out=self.force_pairs)
         if self.loaded:
             self.subtract_loads(force, e, turned, local, short, v, values)
         return e, force, local
@@ -341,13 +362,20 @@ class Points:
         between positions."""
         if self.force_count:
             force -= self.force_matrix @ values[:self.force_count]
-        if len(self.moment_entries):
-            force -= np.dot(self.moment_scatter, 1j * values[self.force_count:] / e[self.moment_entries].conj())
+        # a few moments, one by one: cheaper than NumPy calls on such short vectors (and a NumPy
+        # scalar's quotient is the array's to the bit)
+        for entry, moment in zip(self._moment_list, values[self.force_count:].tolist()):
+            force[entry] -= 1j * moment / e[entry].conjugate()
         if len(self.spring_a):
             rates = self.rates(turned, local, short, v)
             a, b = self.spring_a, self.spring_b
             force -= self.spring_scatter @ (self.spring_stiffness * (e[a] - e[b] - self.spring_offset)
                                             + self.spring_damping * (rates[a] - rates[b]))
+
+    def fixed_gradient(self) -> np.ndarray:
+        """The columns of ``G`` (rows, n) that do not move: the frame origins' (a driven clamp's
+        row, which turns, is on a slope) and the frames' rows ``D``; zeros in the others."""
+        return self.gradient(self._jacobian)
 
     def gradient(self, jacobian: np.ndarray) -> np.ndarray:
         """The joint rows' gradient ``G = Re(conj(C) de/dz) + D`` (rows, n) from the points' ``de/dz``."""

@@ -35,7 +35,7 @@ from scipy.linalg import lapack
 
 from ...errors import SimulationError
 from ...model.laws import segments
-from .jacobian import assemble, iteration_matrix, stiffness_and_damping
+from .jacobian import assemble, iteration_matrix, kept_part, stiffness_and_damping
 from .options import NAME, SMALL_ROTATION
 
 #: A Newton correction that shrinks by less than this refreshes the iteration matrix.
@@ -90,7 +90,7 @@ class _Matrix:
         self.counters, self.lu, self.pivots = counters, None, None
 
     def factor(self, matrix: np.ndarray, t: float) -> None:
-        if not np.all(np.isfinite(matrix)):
+        if not math.isfinite(matrix.sum()):   # a NaN or an infinity in it makes its sum one
             raise SimulationError(NAME, t, "non-finite iteration matrix")
         self.lu, self.pivots, info = lapack.dgetrf(matrix)
         self.counters["jacobian_evaluations"] += 1
@@ -135,7 +135,7 @@ class _Integrator:
         # stale: the whole iteration matrix is refreshed at the next iteration; turned: its mass and
         # joint part (which turns with the bodies) at the next step's first iteration
         self.stale, self.turned = True, True
-        self.stiffness: np.ndarray | None = None
+        self.kept: np.ndarray | None = None    # the iteration matrix's part kept (jacobian.kept_part)
         self.error_unit = beta_x * system.unit
 
     def run(self) -> Trajectory:
@@ -184,10 +184,10 @@ class _Integrator:
                     system.points.set_time(t, driven)
                 base = np.dot(before, old)
                 change = base[2] * unit
+                base[2] = 0.0      # the state's accelerations are x alone
                 y = self._newton(base, y, values, tolerance * math.sqrt(float(np.dot(change, change))) + ROUNDOFF, t)
                 np.dot(after, old, out=new)
-                new += last * y[:n]
-                old[:] = new
+                np.add(new, last * y[:n], out=old)
                 if step == sample_steps[sample]:
                     zs[sample], vs[sample] = old[0], old[1]
                     sample += 1
@@ -195,14 +195,14 @@ class _Integrator:
     def _factor(self, values, t) -> None:
         """Factorise the iteration matrix at the residual's state (after the residual there): the
         mass and the joints afresh, the stiffness and damping part afresh when stale, else kept."""
-        if self.stale or self.stiffness is None:
+        if self.stale or self.kept is None:
             dz, dv = stiffness_and_damping(self.system, self.system.equations.state, values)
-            self.stiffness = self.beta_x * dz + self.gamma_x * dv
+            self.kept = kept_part(self.system, self.beta_x * dz + self.gamma_x * dv)
             self.stale = False
-        self.matrix.factor(assemble(self.system, self.stiffness, self.beta_x), t)
+        self.matrix.factor(assemble(self.system, self.kept, self.beta_x), t)
 
     def _newton(self, base, y, values, threshold, t) -> np.ndarray:
-        """Newton on ``y = [x, lambda]`` for one step from the bases ``[z_base, v_base, ...]``.
+        """Newton on ``y = [x, lambda]`` for one step from the bases ``[z_base, v_base, 0]``.
 
         An iterate is accepted when its correction is below ``threshold``, or, from the second
         iteration on, when the error left that the contraction ``Theta`` of the corrections
@@ -217,7 +217,7 @@ class _Integrator:
         previous = 0.0
         for iteration in range(1, self.max_iterations + 1):
             np.multiply(coefficients, x, out=state)
-            state[:2] += base[:2]
+            state += base
             equations.evaluate(lam, values, 1.0, scale)
             if (iteration == 1 and self.turned) or self.stale:
                 self._factor(values, t)
