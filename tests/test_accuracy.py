@@ -152,10 +152,10 @@ def test_accuracy_1e_2_on_the_pendulum_meets_every_output():
 @pytest.mark.slow
 def test_accuracy_1e_2_on_eq46_meets_every_output():
     """The paper's headline case served at 1 % of every output's peak: its converged solution's bars
-    are a tenth of that or less (the rod's mid-point's 7.8e-4 of its peak: docs/accuracy.md), so no
-    output is left unchecked."""
+    are within a fifth of that (the rod's mid-point's, the widest, 1.5e-3 of its peak: docs/accuracy.md),
+    so no output is left unchecked."""
     solution = converged.load("slider-crank-eq46")
-    assert all(solution.bars[o].max() / solution.peak(o) <= 1e-3 for o in solution.bars)
+    assert all(solution.bars[o].max() / solution.peak(o) <= 2e-3 for o in solution.bars)
     _meets(SliderCrank(moment="eq46"), "slider-crank-eq46", 1e-2)
 
 

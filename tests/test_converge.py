@@ -282,5 +282,5 @@ def test_the_benchmarks_page_gives_the_bars_of_every_shipped_solution():
         "docs/benchmarks.md lacks (or has a stale) table of bars: reports.converged.bars_table"
     rows = {tuple(cells[:2]): cells for cells in ([c.strip() for c in line.strip("|").split("|")]
                                                   for line in table.splitlines()[2:])}
-    assert rows[("slider-crank-eq46", "rod_midpoint_deflection")][-2:] == ["no", "no"]    # 0.9 % of its peak
+    assert rows[("slider-crank-eq46", "rod_midpoint_deflection")][-2:] == ["no", "no"]    # 1.5e-3 of its peak
     assert rows[("pendulum", "angle")][-2:] == ["yes", "yes"]
