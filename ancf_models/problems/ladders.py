@@ -201,7 +201,7 @@ QUICK_ADAPTIVE = (1e-4, 1e-5)
 #: The cases, in the order ``converge`` runs them by default.
 CONVERGE = (
     # the reference engine's time ladders in DOP853's tolerance (docs/accuracy.md "Time ladders in tolerances")
-    _named("pendulum", Ladder((1, 2, 4, 8), (1e-5, 5e-6, 2.5e-6), tolerances=ADAPTIVE),
+    _named("pendulum", Ladder((1, 2, 4, 8, 16), (1e-5, 5e-6, 2.5e-6), tolerances=ADAPTIVE),
            Ladder((1, 2), (1e-3, 5e-4), tolerances=QUICK_ADAPTIVE), 1e-3),
     _named("slider-crank-eq45", Ladder((1, 2, 4), (2e-5, 1e-5, 5e-6)), Ladder((1, 2), (1e-3, 5e-4)), 1e-3),
     # the pendulum's code-neutral outputs (every other named case's outputs are positions and chords already)
