@@ -118,13 +118,13 @@ def test_simulate_with_accuracy_uses_the_shipped_table():
         assert e["relative"] + e["bar"] / converged.load("slider-crank-eq45").peak(name) <= accuracy
 
 
-def _meets(spec, name: str, accuracy: float, outputs=None):
-    """``accuracy=`` on the named case ``name``'s problem ``spec`` over its span meets every output
-    (or ``outputs``) against the converged solution, by the table."""
+def _meets(spec, name: str, accuracy: float, outputs=None, engine: str = "exudyn"):
+    """``accuracy=`` on the named case ``name``'s problem ``spec`` over its span on ``engine`` meets
+    every output (or ``outputs``) against the converged solution, by the table."""
     if name not in converged.names():
         pytest.skip(f"no converged solution of {name} is shipped yet")
     solution = converged.load(name)
-    result = simulate(spec, accuracy=accuracy, outputs=outputs)
+    result = simulate(spec, engine, accuracy=accuracy, outputs=outputs)
     assert result.info["accuracy"]["method"] == "table"
     too_wide = []
     for output, e in result.errors["outputs"].items():
@@ -138,9 +138,9 @@ def _meets(spec, name: str, accuracy: float, outputs=None):
     return result
 
 
-def _pendulum_meets(accuracy: float, outputs=None):
-    """``accuracy=`` on the pendulum over its span meets every output (or ``outputs``)."""
-    return _meets(Pendulum(), "pendulum", accuracy, outputs)
+def _pendulum_meets(accuracy: float, outputs=None, engine: str = "exudyn"):
+    """``accuracy=`` on the pendulum over its span on ``engine`` meets every output (or ``outputs``)."""
+    return _meets(Pendulum(), "pendulum", accuracy, outputs, engine)
 
 
 @pytest.mark.slow
@@ -167,23 +167,32 @@ def test_accuracy_1e_2_on_eq46_is_served_by_the_table():
     assert kwargs["step"] > 0 and info["measured_solve_time"] > 0
 
 
-#: The nearest request to 1e-3 of peak on every output of the pendulum that the converged solution
-#: can check (its tip deflection's bar, 7.6e-4 of the peak: docs/accuracy.md, within half of it) and a
-#: measured Exudyn setting meets (40 elements at 7.8 us: 1.1e-3 off, 1.9e-3 with the bar).
+#: The nearest request to 1e-3 of peak on every output of the pendulum that a measured Exudyn
+#: setting meets (20 elements at 31 us).
 TIP_NEAREST = 2e-3
 
 
-def test_accuracy_1e_3_on_the_pendulum_is_refused_naming_the_best_setting_and_the_bar():
-    """The tip deflection's converged solution is known to 7.6e-4 of its peak (docs/accuracy.md), which
-    leaves 2.4e-4 of the request to the run: no measured setting comes within it (the best, 40 elements
-    at 7.8 us on the paper's element, is 7.1e-4 off), so refused before running, naming the most
-    accurate setting and the bar."""
+def test_accuracy_1e_3_on_the_pendulum_is_refused_on_exudyn_naming_the_best_setting_and_the_bar():
+    """The tip deflection's converged solution is known to 5.8e-5 of its peak (docs/accuracy.md); no
+    measured Exudyn setting comes within the rest of 1e-3 (its most accurate, 40 elements at 7.8 us,
+    is about 1.1e-3 off: the bench measured Exudyn's cable up to 40 elements), so refused before
+    running, naming the most accurate setting and the bar; the paper's element meets it (below)."""
     if "pendulum" not in converged.names():
         pytest.skip("no converged solution of the pendulum is shipped yet")
     solution = converged.load("pendulum")
-    assert 5e-4 < solution.bars["tip_deflection"].max() / solution.peak("tip_deflection") < 1e-3
+    assert solution.bars["tip_deflection"].max() / solution.peak("tip_deflection") < 1e-4
     with raises(BadInput, "accuracy", 1e-3, "exudyn", "pendulum", "most accurate", "error bar"):
         simulate(Pendulum(), accuracy=1e-3)
+    model, kwargs, info = settings_for_accuracy(Pendulum(), 1e-3, engine="reference")
+    assert info["method"] == "table" and max(info["error_bounds"].values()) <= 1e-3 and info["mesh"] == 4
+
+
+@pytest.mark.slow
+def test_accuracy_1e_3_on_the_pendulum_is_met_on_the_papers_element():
+    """The paper's element's 40 elements at 7.8 us meet 1e-3 of every output's peak against the converged
+    solution, its bars within a twentieth of the request."""
+    result = _pendulum_meets(1e-3, engine="reference")
+    assert result.info["accuracy"]["mesh"] == 4
 
 
 @pytest.mark.slow
