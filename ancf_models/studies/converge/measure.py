@@ -6,8 +6,8 @@ from ...problems.ladders import Ladder
 from ..sweeps import Case, run_cases
 
 #: For ordering the runs only: the steps per simulated second of an adaptive engine's run on a case's own
-#: mesh (an explicit integrator's, limited by the mesh's highest frequency: the pendulum's DOP853 took
-#: some 4e4 steps a second on 10 elements), which grow like the elements squared on finer ones.
+#: mesh (an explicit integrator's, limited by the mesh's highest frequency), taken to grow with the mesh
+#: factor squared, each step's cost with the factor (the order of the measured costs: docs/accuracy.md).
 ADAPTIVE_STEPS_PER_SECOND = 1e5
 
 
