@@ -47,7 +47,8 @@ class NamedCase(Value):
 
     ``benchmarked``: whether the work-precision benchmark (``bench``, and so
     ``simulate(accuracy=...)``) measures the case (never a static one); ``validate`` runs every
-    case (each engine's tolerances are in its profile, :mod:`ancf_models.engines.profile`).
+    case (each engine's tolerances are in its profile, :mod:`ancf_models.engines.profile`), over
+    0..``validated_to`` (s) where that is set (a span shorter than ``t_end``), else over 0..``t_end``.
     """
 
     name: str
@@ -56,18 +57,29 @@ class NamedCase(Value):
     benchmarked: bool = True
     static: bool = False
     load_steps: int = 10
+    validated_to: float | None = None
 
     def __post_init__(self):
         if self.static != (self.t_end is None) or (self.static and self.benchmarked):
             raise BadInput(f"case {self.name!r}: a static case has no t_end and no benchmark, a dynamic one a t_end")
+        if self.validated_to is not None and (self.t_end is None or not 0.0 < self.validated_to < self.t_end):
+            raise BadInput(f"case {self.name!r}: validated_to must lie in (0, t_end = {self.t_end}) s, "
+                           f"got {self.validated_to!r}")
+
+    @property
+    def validation_t_end(self) -> float | None:
+        """The end (s) of ``validate``'s runs of the case: ``validated_to``, else ``t_end`` (None: static)."""
+        return self.t_end if self.validated_to is None else self.validated_to
 
 
-#: The paper's benchmarks.  eq. 45 stops at 1.2 s: later the rod deforms strongly
-#: and the formulations part (docs/validation.md).
+#: The paper's benchmarks, over their models' default spans.  eq. 45 is validated (the engines
+#: against each other at their default settings) over 0-1.2 s only: later the rod deforms strongly
+#: and the two formulations part at the paper's mesh, by about 1 % of peak (docs/validation.md);
+#: its converged solution and the benchmark cover 0-2 s.
 CASES = (
     NamedCase("pendulum", Pendulum(), 1.0),
     NamedCase("slider-crank-eq46", SliderCrank(moment="eq46"), 2.0),
-    NamedCase("slider-crank-eq45", SliderCrank(moment="eq45"), 1.2),
+    NamedCase("slider-crank-eq45", SliderCrank(moment="eq45"), 2.0, validated_to=1.2),
     # Kane's spin-up beam (docs/spin-up.md) at its own default step
     NamedCase("spin-up-beam", SpinUpBeam(), 20.0, benchmarked=False),
     # with rigid parts (docs/rigid-bodies.md): the pendulum with a payload of half its beam's mass at

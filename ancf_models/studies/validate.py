@@ -150,10 +150,11 @@ def plan(cases=CASES, step: float = VALIDATION_STEP, sample: float = VALIDATION_
 
 def _settings(c, step: float, sample: float) -> dict:
     """The keyword arguments of a validation run of the named case ``c``: its load steps (static), or its
-    span at its own default step and sample interval, else ``step`` and ``sample`` (s); every node."""
+    validated span (:attr:`~ancf_models.problems.cases.NamedCase.validation_t_end`) at its own default
+    step and sample interval, else ``step`` and ``sample`` (s); every node."""
     if c.static:
         return dict(load_steps=c.load_steps, all_nodes=True)
-    return dict(t_end=c.t_end, step=c.spec.default_step or step, sample=c.spec.default_sample or sample,
+    return dict(t_end=c.validation_t_end, step=c.spec.default_step or step, sample=c.spec.default_sample or sample,
                 all_nodes=True)
 
 
