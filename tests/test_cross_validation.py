@@ -33,6 +33,22 @@ RIGID_CASES = tuple(c for c in CASES if _with_rigid_parts(c))
 EVERYDAY_CASES = ("pendulum", "slider-crank-eq45")
 
 
+def test_eq45_is_validated_over_a_shorter_span_than_it_is_converged_and_benchmarked():
+    """eq. 45's engines are compared at their default settings over 0-1.2 s (later they part at the
+    paper's mesh by about 1 % of peak); its converged solution and benchmark cover 0-2 s; a
+    validated span outside (0, t_end) is refused, naming it."""
+    from ancf_models.problems.cases import NamedCase, case
+
+    eq45 = case("slider-crank-eq45")
+    assert (eq45.t_end, eq45.validation_t_end) == (2.0, 1.2) == (eq45.spec.default_t_end, 1.2)
+    assert validate.plan([eq45])[0].settings["t_end"] == 1.2
+    assert case("pendulum").validation_t_end == case("pendulum").t_end
+    for bad in (0.0, 2.0, 3.0):
+        with pytest.raises(ValueError) as caught:
+            NamedCase("x", eq45.spec, 2.0, validated_to=bad)
+        assert_names(str(caught.value), "validated_to", bad, "t_end")
+
+
 def _flexible_cases(config) -> tuple:
     """The cases without rigid parts that the tier validates."""
     full = config.getoption("--full")
