@@ -208,7 +208,7 @@ CONVERGE = (
     ConvergeCase("pendulum-positions", _positions(Pendulum(), **_PENDULUM_TIP), Ladder((1, 2, 4), (2e-5, 1e-5, 5e-6)),
                  Ladder((1, 2), (1e-3, 5e-4)), t_end=1.0, sample=1e-3),
     ConvergeCase("slider-crank-eq45-positions", _positions(SliderCrank(), **_ROD_MIDPOINT),
-                 Ladder((1, 2, 4), (2e-5, 1e-5, 5e-6)), Ladder((1, 2), (1e-3, 5e-4)), t_end=1.2, sample=1e-3),
+                 Ladder((1, 2, 4), (2e-5, 1e-5, 5e-6)), Ladder((1, 2), (1e-3, 5e-4)), t_end=2.0, sample=1e-3),
     ConvergeCase("slider-crank-eq46-positions", _positions(SliderCrank(moment="eq46"), **_ROD_MIDPOINT),
                  Ladder((1, 2, 4), (2e-5, 1e-5, 5e-6)), Ladder((1, 2), (1e-3, 5e-4)), t_end=2.0, sample=1e-3),
     _named("slider-crank-eq46", Ladder((1, 2, 4, 8), (2e-5, 1e-5, 5e-6), tolerances=ADAPTIVE),
