@@ -175,13 +175,15 @@ TIP_NEAREST = 2e-3
 def test_accuracy_1e_3_on_the_pendulum_is_refused_on_exudyn_naming_the_best_setting_and_the_bar():
     """The tip deflection's converged solution is known to 5.8e-5 of its peak (docs/accuracy.md); no
     measured Exudyn setting comes within the rest of 1e-3 (its most accurate, 40 elements at 7.8 us,
-    is about 1.1e-3 off: the bench measured Exudyn's cable up to 40 elements), so refused before
-    running, naming the most accurate setting and the bar; the paper's element meets it (below)."""
+    is about 1.1e-3 off, as its 80 elements are: its cable's continuum, not its mesh), so refused before
+    running, naming the most accurate setting, the bar and the engine whose measured setting meets it,
+    the paper's element (below)."""
     if "pendulum" not in converged.names():
         pytest.skip("no converged solution of the pendulum is shipped yet")
     solution = converged.load("pendulum")
     assert solution.bars["tip_deflection"].max() / solution.peak("tip_deflection") < 1e-4
-    with raises(BadInput, "accuracy", 1e-3, "exudyn", "pendulum", "most accurate", "error bar"):
+    with raises(BadInput, "accuracy", 1e-3, "exudyn", "pendulum", "most accurate", "error bar",
+                "engine 'reference' meet it"):
         simulate(Pendulum(), accuracy=1e-3)
     model, kwargs, info = settings_for_accuracy(Pendulum(), 1e-3, engine="reference")
     assert info["method"] == "table" and max(info["error_bounds"].values()) <= 1e-3 and info["mesh"] == 4

@@ -205,7 +205,13 @@ def settings_for_accuracy(spec: Specification, accuracy, engine: str = DEFAULT_E
         hint = "" if best is None else (
             f"; the most accurate measured setting, {best['label']}, is within "
             f"{max(bounds(best, limits, True).values()):.2g} of peak, of which the converged solution's "
-            f"error bar is {max(best[f'physical_bar:{n}'] / best[f'converged_peak:{n}'] for n in limits):.1g}")
+            f"error bar is {max(best[f'physical_bar:{n}'] / best[f'converged_peak:{n}'] for n in limits):.2g}")
+        others = [(e, other[0]) for e in sorted({r["engine"] for r in rows if r["benchmark"] == named.name} - {engine})
+                  if (other := choose(rows, named.name, e, limits, relative, t_end, sample,
+                                      mechanism_of(spec).jump_times())) is not None]
+        if others:
+            hint += "; measured settings of " + ", ".join(
+                f"engine {e!r} meet it (its cheapest: {r['label']}, {r['solve_time']:.2g} s)" for e, r in others)
         raise BadInput(f"accuracy {accuracy!r}: no measured {engine} setting of {named.name} meets it "
                          f"(with t_end = {t_end:g} s, sample = {sample:g} s){hint}")
     row, step, found = picked
