@@ -15,14 +15,16 @@ import time
 
 import numpy as np
 
-from ancf_models import Pendulum, SliderCrank, simulate
+from ancf_models import simulate
 from ancf_models.model.mechanism_files import read_model
+from ancf_models.problems.cases import case
 from ancf_models.studies.bench.floor import attainable_rate, floor_time, step_floor
 
 ENGINES = ("exudyn", "reference", "ffr")
 FOUR_BAR = pathlib.Path(__file__).resolve().parents[1] / "examples" / "four_bar.toml"
-CASES = {"pendulum": (Pendulum(), 1.0), "slider-crank eq45": (SliderCrank(moment="eq45"), 1.2),
-         "slider-crank eq46": (SliderCrank(moment="eq46"), 2.0), "four-bar": (read_model(FOUR_BAR).model, 1.0)}
+CASES = {**{shown: (case(name).spec, case(name).t_end) for shown, name in (
+    ("pendulum", "pendulum"), ("slider-crank eq45", "slider-crank-eq45"), ("slider-crank eq46", "slider-crank-eq46"))},
+    "four-bar": (read_model(FOUR_BAR).model, 1.0)}
 
 
 def call_cost(repeats: int = 20000) -> dict:

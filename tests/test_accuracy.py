@@ -23,6 +23,7 @@ from ancf_models.accuracy import adaptive, converged
 from ancf_models.accuracy.estimate import not_estimated
 from ancf_models.accuracy.table import TABLE_COLUMNS, bounds, choose, read_table, settings_for_accuracy, table_case
 from ancf_models.errors import BadInput
+from ancf_models.problems.cases import CASES
 from ancf_models.settings import DEFAULT_STEP
 from messages import raises
 
@@ -118,6 +119,18 @@ def test_simulate_with_accuracy_uses_the_shipped_table():
         assert e["relative"] + e["bar"] / converged.load("slider-crank-eq45").peak(name) <= accuracy
 
 
+def test_the_shipped_tables_fixed_step_rows_cover_their_benchmarks_spans():
+    """A row answers ``accuracy=`` over its benchmark's whole span (``table_case``), so it must have
+    been measured over that span: a case's span changed without ``bench --write-table`` would serve
+    settings whose errors were never measured at the end of the span."""
+    spans = {c.name: c.t_end for c in CASES if c.benchmarked}
+    rows = [r for r in read_table() if r["status"] == "ok" and "rtol" not in r["options"]]
+    assert {r["benchmark"] for r in rows} == set(spans)
+    short = {(r["benchmark"], r["label"], r["steps"] * r["step"]) for r in rows
+             if not math.isclose(r["steps"] * r["step"], spans[r["benchmark"]], rel_tol=1e-9)}
+    assert not short
+
+
 def _meets(spec, name: str, accuracy: float, outputs=None, engine: str = "exudyn"):
     """``accuracy=`` on the named case ``name``'s problem ``spec`` over its span on ``engine`` meets
     every output (or ``outputs``) against the converged solution, by the table."""
@@ -136,6 +149,15 @@ def _meets(spec, name: str, accuracy: float, outputs=None, engine: str = "exudyn
     if too_wide:
         pytest.skip(f"the converged solution's error bar does not allow checking {accuracy} on {', '.join(too_wide)}")
     return result
+
+
+def test_accuracy_1e_3_on_eq45_over_its_default_span_meets_every_output_by_the_table():
+    """eq. 45 over its model's default span, 0-2 s (the rod deformed most at the end): the table, not
+    the estimates, answers 0.1 % of every output's peak, and the run meets it against the converged
+    solution (whose bars are below 1e-5 of the peaks)."""
+    assert SliderCrank().default_t_end == 2.0 == converged.load("slider-crank-eq45").times[-1]
+    result = _meets(SliderCrank(), "slider-crank-eq45", 1e-3)
+    assert result.times[-1] == 2.0
 
 
 def _pendulum_meets(accuracy: float, outputs=None, engine: str = "exudyn"):
