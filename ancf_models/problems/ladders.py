@@ -203,8 +203,7 @@ CONVERGE = (
     # the reference engine's time ladders in DOP853's tolerance (docs/accuracy.md "Time ladders in tolerances")
     _named("pendulum", Ladder((1, 2, 4, 8, 16), (1e-5, 5e-6, 2.5e-6), tolerances=ADAPTIVE),
            Ladder((1, 2), (1e-3, 5e-4), tolerances=QUICK_ADAPTIVE), 1e-3),
-    # eq. 45 over 0-2 s on four meshes: Exudyn's mesh order (about 4 over the strong deformation
-    # near 2 s) is checked by a second observed order, and the paper's element's wider bar halved
+    # eq. 45 over its default span on four meshes, so that a second observed mesh order checks the first
     _named("slider-crank-eq45", Ladder((1, 2, 4, 8), (2e-5, 1e-5, 5e-6)), Ladder((1, 2), (1e-3, 5e-4)), 1e-3),
     # the pendulum's code-neutral outputs (every other named case's outputs are positions and chords already)
     ConvergeCase("pendulum-positions", _positions(Pendulum(), **_PENDULUM_TIP), Ladder((1, 2, 4), (2e-5, 1e-5, 5e-6)),
