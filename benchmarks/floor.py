@@ -17,12 +17,12 @@ import numpy as np
 
 from ancf_models import simulate
 from ancf_models.model.mechanism_files import read_model
-from ancf_models.problems.cases import case
+from ancf_models.problems.cases import case as named_case
 from ancf_models.studies.bench.floor import attainable_rate, floor_time, step_floor
 
 ENGINES = ("exudyn", "reference", "ffr")
 FOUR_BAR = pathlib.Path(__file__).resolve().parents[1] / "examples" / "four_bar.toml"
-CASES = {**{shown: (case(name).spec, case(name).t_end) for shown, name in (
+CASES = {**{shown: (named_case(name).spec, named_case(name).t_end) for shown, name in (
     ("pendulum", "pendulum"), ("slider-crank eq45", "slider-crank-eq45"), ("slider-crank eq46", "slider-crank-eq46"))},
     "four-bar": (read_model(FOUR_BAR).model, 1.0)}
 
