@@ -143,6 +143,24 @@ def summary(rows) -> list:
     return lines
 
 
+def by_case(rows) -> list:
+    """Markdown rows of docs/honesty.md's table by case and engine, over the pairs :func:`summary`
+    counts: the pairs, the indicator over the true error (median and range), how many of those
+    within FACTOR, and the estimate over the true error (median)."""
+    groups: dict = {}
+    for r in rows:
+        if r["true"] > ROUND_OFF and math.isfinite(r["estimate"]) and r["estimate"] > 0:
+            groups.setdefault((r["case"], r["engine"]), []).append(r)
+    lines = []
+    for (name, engine), mine in groups.items():
+        ratios = np.array([r["indicator"] / r["true"] for r in mine])
+        estimates = np.array([r["estimate"] / r["true"] for r in mine])
+        near = int(np.sum((ratios >= 1 / FACTOR) & (ratios <= FACTOR)))
+        lines.append(f"| {name} | {engine} | {len(mine)} | {np.median(ratios):.2g} ({ratios.min():.2g}-"
+                     f"{ratios.max():.2g}) | {near} | {np.median(estimates):.2g} |")
+    return lines
+
+
 def main(path="indicator_calibration.csv"):
     rows = measure()
     print(f"{'case':40s} {'engine':9s} {'step':>8s} {'output':26s} {'indicator':>9s} {'estimate':>9s} "
@@ -152,6 +170,7 @@ def main(path="indicator_calibration.csv"):
         print(f"{r['case']:40s} {r['engine']:9s} {r['step']:8.2g} {r['output']:26s} {r['indicator']:9.2e} "
               f"{r['estimate']:9.2e} {r['true']:9.2e} {ratios}")
     print("\n".join(summary(rows)))
+    print("\n".join(by_case(rows)))
     names = list(rows[0])
     write_csv(path, names, [[r[n] for n in names] for r in rows])
 
