@@ -59,15 +59,16 @@ def simulate(spec: Specification, engine: str | type[Engine] = DEFAULT_ENGINE, *
         support it (as it must for an output that reads rates, e.g. an AngularVelocity).
     accuracy : float or mapping of str to float, optional
         Instead of a step and a mesh, the largest acceptable error of the outputs (or of
-        ``outputs``): a fraction of each output's peak magnitude (e.g. 1e-3), or a dict
-        ``{output: absolute error}``.  On a benchmark's problem (any mesh) the cheapest measured
-        setting of ``engine`` (mesh, step, solver settings) whose error against the converged
-        solution plus that solution's error bar meets it is run (the table
-        ``ancf_models/data/work_precision.csv``, :mod:`ancf_models.accuracy.table`).  Any other
-        model is run from its defaults with ``estimate_error`` and refined in step and mesh until
-        the estimate meets it, within a cost limit (:mod:`ancf_models.accuracy.adaptive`).
-        ``result.info["accuracy"]`` says what was chosen and why.  Not together with ``step``,
-        ``newton_tolerance``, ``spectral_radius`` or ``options``.
+        ``outputs``): a fraction of each output's peak magnitude (e.g. 1e-3; at least the
+        doubles' relative resolution, 2.2e-16), or a dict ``{output: absolute error}``.  On a
+        benchmark's problem (any mesh) the cheapest measured setting of ``engine`` (mesh, step,
+        solver settings) whose error against the converged solution plus that solution's error
+        bar meets it is run (the table ``ancf_models/data/work_precision.csv``,
+        :mod:`ancf_models.accuracy.table`).  Any other model is run from its defaults with
+        ``estimate_error`` and refined in step and mesh until the estimate meets it, within a
+        cost limit (:mod:`ancf_models.accuracy.adaptive`).  ``result.info["accuracy"]`` says what
+        was chosen and why.  Not together with ``step``, ``newton_tolerance``,
+        ``spectral_radius`` or ``options``.
     all_nodes : bool, default False
         Report the coordinates of every node and the frame of every body in
         ``result.coordinates`` (what pictures of the motion need), not only those the outputs read.

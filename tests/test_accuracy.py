@@ -252,6 +252,21 @@ def test_accuracy_on_the_readme_double_pendulum_meets_a_much_finer_run(accuracy)
     assert (len(info["tries"]) > 1) == (accuracy < 1e-4)
 
 
+def test_accuracy_below_the_doubles_resolution_is_refused_before_running():
+    """A fraction of the peaks below the doubles' relative resolution cannot be met or checked (found by
+    the fuzz test: 2.2e-311 ended in an OverflowError): refused by name and range, no run made."""
+    with raises(BadInput, "accuracy", "at least", "2.22e-16", "2.225e-311"):
+        simulate(Pendulum(youngs_modulus=2e9, elements=2), t_end=0.01, accuracy=2.225e-311)
+
+
+def test_an_absolute_accuracy_too_small_to_divide_by_ends_at_the_cost_limit():
+    """An absolute limit so small that an error over it overflows (the smallest subnormal) needs
+    refinement beyond any cost: AccuracyNotReached with the run attached, never an OverflowError."""
+    with raises(adaptive.AccuracyNotReached, "accuracy", "cost limit") as caught:
+        simulate(Pendulum(youngs_modulus=2e9, elements=2), t_end=0.01, sample=5e-3, accuracy={"angle": 5e-324})
+    assert caught.value.result is not None and caught.value.tries
+
+
 def test_accuracy_says_when_it_cannot_within_the_cost_limit(monkeypatch):
     """A request out of reach raises AccuracyNotReached (a ValueError) naming the best estimate, with
     that run attached."""

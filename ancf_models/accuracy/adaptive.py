@@ -39,6 +39,8 @@ COST_LIMIT = 100.0
 MAX_TRIES = 8
 #: Observed orders are kept within these bounds (a lucky cancellation is not trusted).
 ORDER_RANGE = (0.5, 4.0)
+#: The halvings (or doublings) that stand for "beyond any cost limit": 2^64 times the first run's cost.
+BEYOND = 64
 
 
 class AccuracyNotReached(ValueError):
@@ -85,8 +87,11 @@ def _observed(before: float, after: float, ratio: float, assumed: float) -> floa
 
 
 def _halvings(part: float, order: float) -> int:
-    """How many halvings bring a part (over its limit) under 1/2 at ``order``."""
-    return 0 if part <= 0.5 else math.ceil(math.log2(2.0 * part) / order - 1e-9)
+    """How many halvings bring a part (over its limit) under 1/2 at ``order``; :data:`BEYOND` for a
+    part no refinement brings there (infinite: a limit so small that the part over it overflows)."""
+    if not math.isfinite(part):
+        return BEYOND
+    return 0 if part <= 0.5 else min(BEYOND, math.ceil(math.log2(2.0 * part) / order - 1e-9))
 
 
 def _next(tries: list, limits: dict, relative: bool) -> tuple:

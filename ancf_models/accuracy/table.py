@@ -23,6 +23,7 @@ import csv
 import json
 import math
 import os
+import sys
 
 from ..data import WORK_PRECISION_TABLE
 from ..engines import DEFAULT_ENGINE, engine_profile
@@ -92,6 +93,10 @@ def table_row(run: dict) -> dict:
     return out
 
 
+#: The smallest fraction of an output's peak that ``accuracy=`` accepts: the doubles' relative resolution.
+RESOLUTION = sys.float_info.epsilon
+
+
 def requested_bounds(spec: Specification, accuracy, outputs=None) -> tuple:
     """``(limits, relative)``: ``{output: largest error}`` of the request ``accuracy`` on ``spec``'s
     outputs (or ``outputs``): a float is a fraction of each output's peak (``relative`` True), a dict
@@ -112,6 +117,9 @@ def requested_bounds(spec: Specification, accuracy, outputs=None) -> tuple:
                 or accuracy <= 0:
             raise BadInput(f"accuracy must be a positive number (fraction of each output's peak) or a dict "
                              f"{{output: absolute error}}, got {accuracy!r}")
+        if accuracy < RESOLUTION:
+            raise BadInput(f"accuracy must be at least {RESOLUTION:.3g} (a fraction of each output's peak: below "
+                           f"the doubles' relative resolution no run can meet or check it), got {accuracy!r}")
         names = outputs if outputs is not None else [o.name for o in mechanism_of(spec).outputs]
         if not names:
             raise BadInput(f"accuracy {accuracy!r}: no output to meet it (outputs: {shown(names)}); name at least "
