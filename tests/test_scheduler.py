@@ -186,11 +186,34 @@ def test_a_command_on_a_local_cluster_stops_and_its_workers_with_it(child_tmp, s
         code, rest = child.finish(timeout=15)
         assert child.group_gone_within(10.0), "a process of the stopped command still runs"
     if signum == signal.SIGINT:
-        # a worker cut off from the stopping scheduler may log that (dask's own log lines), and nothing else
-        lines = [x for x in rest.splitlines(keepends=True) if " - distributed." not in x]
+        # a worker cut off from the stopping scheduler may log that (dask's own log records, each a line
+        # and its traceback's lines up to the next progress line), and nothing else
+        lines, in_record = [], False
+        for x in rest.splitlines(keepends=True):
+            in_record = " - distributed." in x or (in_record and not x.startswith("[") and x != "interrupted\n")
+            if not in_record:
+                lines.append(x)
         assert code == 130 and lines[-1:] == ["interrupted\n"] and all(x.startswith("[") for x in lines[:-1]), \
             (code, rest)
         assert os.listdir("v") == ["journal.pickle"]
         assert os.listdir(child_tmp) == []
     else:
         assert code == -signal.SIGKILL
+
+
+def test_dask_logs_are_silenced_only_while_an_interrupted_block_is_left():
+    """On leaving by an interrupt dask's loggers say nothing (a cancelled gather's traceback once
+    followed Ctrl-C's one line); their levels come back afterwards, and a normal exit changes none."""
+    import logging
+
+    from ancf_models.runtime import cluster
+
+    logger = logging.getLogger("distributed.scheduler")
+    logger.setLevel(logging.ERROR)
+    silenced: dict = {}
+    cluster._quiet_when_stopped(silenced, None, None, None)
+    assert silenced == {} and logger.level == logging.ERROR
+    cluster._quiet_when_stopped(silenced, KeyboardInterrupt, KeyboardInterrupt(), None)
+    assert not logger.isEnabledFor(logging.CRITICAL) and silenced["distributed.scheduler"] == logging.ERROR
+    cluster._restore_levels(silenced)
+    assert logger.level == logging.ERROR

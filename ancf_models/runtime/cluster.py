@@ -15,6 +15,7 @@ from __future__ import annotations
 
 import asyncio
 import contextlib
+import functools
 import logging
 import os
 import sys
@@ -67,6 +68,8 @@ def executor(name: str, address: str | None, timeout: float | None = None) -> It
     distributed = _distributed(name)
     timeout = CONNECT_TIMEOUT if timeout is None else timeout
     with contextlib.ExitStack() as stack:
+        silenced: dict = {}
+        stack.callback(_restore_levels, silenced)    # the last to run on leaving
         if address == LOCAL:
             # the workers' scratch space (dask's own, in the temporary folder, would outlive the command)
             scratch = stack.enter_context(tempfile.TemporaryDirectory(prefix="ancf-models-dask-",
@@ -79,11 +82,30 @@ def executor(name: str, address: str | None, timeout: float | None = None) -> It
         else:
             client = _client(distributed, name, address, timeout)
         stack.callback(client.close)
+        stack.push(functools.partial(_quiet_when_stopped, silenced))   # the first to run: before the client closes
         workers = _check_workers(client, name, address, timeout)
         where = f"a local dask cluster of {workers} worker processes" if address == LOCAL else \
             f"the dask scheduler at {address} ({workers} worker{'s' if workers > 1 else ''})"
         print(f"{name}: the cases run on {where}", file=sys.stderr)
         yield client.get_executor(pure=False)
+
+
+def _quiet_when_stopped(silenced: dict, kind, error, trace) -> None:
+    """On leaving the block by an error or an interrupt: dask's own log records of what that cuts off
+    (a gather of a cancelled case, its traceback) are not the user's news, the command's one line is;
+    every ``distributed`` logger is silenced until the block is left, its former level kept in
+    ``silenced`` (:func:`_restore_levels`)."""
+    if kind is not None:
+        for name in [n for n in logging.root.manager.loggerDict if n == "distributed" or n.startswith("distributed.")]:
+            logger = logging.getLogger(name)
+            silenced.setdefault(name, logger.level)
+            logger.setLevel(logging.CRITICAL + 1)
+
+
+def _restore_levels(silenced: dict) -> None:
+    """The levels of the loggers :func:`_quiet_when_stopped` silenced, as they were."""
+    for name, level in silenced.items():
+        logging.getLogger(name).setLevel(level)
 
 
 def _distributed(name: str):
