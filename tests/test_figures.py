@@ -175,6 +175,7 @@ def test_the_animation_keeps_its_texts_apart(monkeypatch, crank):
     assert seen == [("slider crank (reference)", [])]
 
 
+@pytest.mark.slow   # three figures of a saved report; the everyday tier checks validation's, the time plots'
 def test_bench_figures_keep_their_texts_apart(faults):
     """``bench``'s work-precision figures and scaling.png, from a quick run's report."""
     report = json.loads((DATA / "bench_quick.json").read_text())
@@ -183,7 +184,7 @@ def test_bench_figures_keep_their_texts_apart(faults):
                       "scaling.png": []}
 
 
-@pytest.mark.slow   # seven figures of a saved report (the everyday tier: bench's, validation's, the shapes')
+@pytest.mark.slow   # seven figures of a saved report (the everyday tier: validation's, the time plots', the shapes')
 def test_stress_figures_keep_their_texts_apart(faults):
     """``stress``'s figures, from a quick run's report (its series thinned)."""
     report = json.loads((DATA / "stress_quick.json").read_text())

@@ -98,6 +98,7 @@ def _bench_quick(engine: str, folder) -> dict:
     return report
 
 
+@pytest.mark.slow   # a whole quick bench in a process of its own; the everyday tier runs the plugin by the CLI
 def test_bench_quick_takes_the_plugin_engine(plugin, tmp_path):
     report = _bench_quick("twin", tmp_path)
     twin = [r for r in report["runs"] if r["engine"] == "twin"]

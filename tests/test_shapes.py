@@ -118,6 +118,7 @@ def test_bad_picture_arguments(capsys):
     assert capsys.readouterr().err.count("error:") == 2
 
 
+@pytest.mark.slow   # the hub's outline traced on a run of the hub and beam; the everyday tier draws the beams
 def test_bodies_are_drawn_as_circles_and_point_masses_as_dots(tmp_path):
     from ancf_models.problems.hub import HubBeam
 

@@ -71,7 +71,8 @@ def test_exudyn_at_1e14_follows_the_rigid_limit(model):
     assert _rigid_difference(spec, result, output) < {"pendulum": 4e-5, "four-bar": 1e-5}[model]
 
 
-@pytest.mark.parametrize("model, e", [("four-bar", 5.8e9), ("slider-crank", 2e9)])
+@pytest.mark.parametrize("model, e", [pytest.param("four-bar", 5.8e9, marks=pytest.mark.slow),   # as the slider-crank
+                                      ("slider-crank", 2e9)])
 def test_exudyn_auto_criterion_is_right_where_it_is_exudyns_own(model, e):
     # At h = 5e-4 s, near the largest axial element frequency at which "auto" is Exudyn's own
     # criterion (the four-bar 2.9e4 rad/s, the slider-crank's rod 2.2e4, of 3e4): its Newton error

@@ -80,7 +80,8 @@ def test_run_cases_reports_the_dead_worker_as_its_case_failing():
     assert WORKER_DIED in info.value.cause
 
 
-@pytest.mark.parametrize("signum", [signal.SIGINT, signal.SIGTERM], ids=["SIGINT", "SIGTERM"])
+@pytest.mark.parametrize("signum", [signal.SIGINT, pytest.param(signal.SIGTERM, marks=pytest.mark.slow)],
+                         ids=["SIGINT", "SIGTERM"])      # the same path for either signal (SIGTERM: the full tier)
 def test_a_stop_signal_is_recorded_not_raised_inside_the_sweep(signum):
     """A stop signal while the main thread runs code of its own during a sweep (here the progress
     callback) raises nothing there: it is recorded, and the sweep stops as soon as that code returns
