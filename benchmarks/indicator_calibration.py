@@ -118,6 +118,16 @@ def measure():
     return rows
 
 
+def counted(rows) -> list:
+    """The pairs the calibration counts: a true error above ROUND_OFF and an estimate made."""
+    return [r for r in rows if r["true"] > ROUND_OFF and math.isfinite(r["estimate"]) and r["estimate"] > 0]
+
+
+def near(a: float, b: float) -> bool:
+    """Whether ``a`` is within FACTOR of ``b``."""
+    return 1 / FACTOR <= a / b <= FACTOR
+
+
 def summary(rows) -> list:
     """Lines: per engine, of the pairs whose true error exceeds ROUND_OFF, how many have an indicator
     within FACTOR of the estimate and of the true error, and how many of those off by more than
@@ -126,10 +136,10 @@ def summary(rows) -> list:
     lines = []
     for engine in ENGINES + ("all",):
         mine = [r for r in rows if engine in ("all", r["engine"])]
-        finite = [r for r in mine if r["true"] > ROUND_OFF and math.isfinite(r["estimate"]) and r["estimate"] > 0]
-        near_est = sum(1 / FACTOR <= r["indicator"] / r["estimate"] <= FACTOR for r in finite)
-        near_true = sum(1 / FACTOR <= r["indicator"] / r["true"] <= FACTOR for r in finite)
-        est_true = sum(1 / FACTOR <= r["estimate"] / r["true"] <= FACTOR for r in finite)
+        finite = counted(mine)
+        near_est = sum(near(r["indicator"], r["estimate"]) for r in finite)
+        near_true = sum(near(r["indicator"], r["true"]) for r in finite)
+        est_true = sum(near(r["estimate"], r["true"]) for r in finite)
         large = [r for r in mine if r["true"] > FLAG_RELATIVE]
         silent = [r for r in large if r["indicator"] <= FLAG_RELATIVE and not r["outside"]]
         flagged_by_range = sum(r["indicator"] <= FLAG_RELATIVE and r["outside"] for r in large)
@@ -144,20 +154,19 @@ def summary(rows) -> list:
 
 
 def by_case(rows) -> list:
-    """Markdown rows of docs/honesty.md's table by case and engine, over the pairs :func:`summary`
-    counts: the pairs, the indicator over the true error (median and range), how many of those
-    within FACTOR, and the estimate over the true error (median)."""
+    """Markdown rows of docs/honesty.md's table by case and engine, over the :func:`counted` pairs:
+    the pairs, the indicator over the true error (median and range), how many of those within
+    FACTOR, and the estimate over the true error (median)."""
     groups: dict = {}
-    for r in rows:
-        if r["true"] > ROUND_OFF and math.isfinite(r["estimate"]) and r["estimate"] > 0:
-            groups.setdefault((r["case"], r["engine"]), []).append(r)
+    for r in counted(rows):
+        groups.setdefault((r["case"], r["engine"]), []).append(r)
     lines = []
     for (name, engine), mine in groups.items():
         ratios = np.array([r["indicator"] / r["true"] for r in mine])
         estimates = np.array([r["estimate"] / r["true"] for r in mine])
-        near = int(np.sum((ratios >= 1 / FACTOR) & (ratios <= FACTOR)))
+        within = sum(near(r["indicator"], r["true"]) for r in mine)
         lines.append(f"| {name} | {engine} | {len(mine)} | {np.median(ratios):.2g} ({ratios.min():.2g}-"
-                     f"{ratios.max():.2g}) | {near} | {np.median(estimates):.2g} |")
+                     f"{ratios.max():.2g}) | {within} | {np.median(estimates):.2g} |")
     return lines
 
 

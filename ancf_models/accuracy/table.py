@@ -205,7 +205,8 @@ def settings_for_accuracy(spec: Specification, accuracy, engine: str = DEFAULT_E
                          f"benchmark with the problem of this {type(spec).__name__} over its span")
     t_end = named.t_end if t_end is None else t_end
     sample = DEFAULT_SAMPLE if sample is None else sample
-    picked = choose(rows, named.name, engine, limits, relative, t_end, sample, mechanism_of(spec).jump_times())
+    jumps = mechanism_of(spec).jump_times()
+    picked = choose(rows, named.name, engine, limits, relative, t_end, sample, jumps)
     if picked is None:
         measured = [r for r in rows if r["benchmark"] == named.name and r["engine"] == engine and r["status"] == "ok"
                     and math.isfinite(max(bounds(r, limits, True).values()))]
@@ -215,8 +216,7 @@ def settings_for_accuracy(spec: Specification, accuracy, engine: str = DEFAULT_E
             f"{max(bounds(best, limits, True).values()):.2g} of peak, of which the converged solution's "
             f"error bar is {max(best[f'physical_bar:{n}'] / best[f'converged_peak:{n}'] for n in limits):.2g}")
         others = [(e, other[0]) for e in sorted({r["engine"] for r in rows if r["benchmark"] == named.name} - {engine})
-                  if (other := choose(rows, named.name, e, limits, relative, t_end, sample,
-                                      mechanism_of(spec).jump_times())) is not None]
+                  if (other := choose(rows, named.name, e, limits, relative, t_end, sample, jumps)) is not None]
         if others:
             hint += "; measured settings of " + ", ".join(
                 f"engine {e!r} meet it (its cheapest: {r['label']}, {r['solve_time']:.2g} s)" for e, r in others)
