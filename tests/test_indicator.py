@@ -8,8 +8,9 @@ import numpy as np
 import pytest
 
 from ancf_models import BodyPoint, ClampToBody, NodeRef, Pendulum, RigidBody, SliderCrank, mechanism_of, simulate
-from ancf_models.accuracy.indicator import STEP_CONSTANT, step_part
+from ancf_models.accuracy.indicator import STEP_CONSTANT, saturation_frequency, step_part, summed
 from ancf_models.engines import engine_profile
+from ancf_models.engines.reference_engine.stretch import chord_stretch
 from ancf_models.model.mechanism_files import load_model
 from ancf_models.result import FLAG_RELATIVE, HOW_TO_ESTIMATE
 
@@ -45,6 +46,28 @@ def test_a_kink_at_a_jump_of_a_law_is_left_out():
     assert step_part(t, y, h, jump_times=(0.5,)) < 1e-12   # round-off of the parabolas alone
 
 
+def test_a_mode_past_a_radian_of_phase_error_counts_twice_its_amplitude():
+    """A slow swing plus a small fast mode whose phase error over the run, (w h)^2 w T / 12, is 41 rad:
+    the fast mode contributes twice its (sampled) amplitude, not its sum (12 times more); the slow
+    swing (4e-5 rad lost) its sum.  Within 1 %."""
+    h, span = 1e-3, 2.0
+    t = np.arange(0.0, span + h / 2, h)
+    slow, fast = 2 * math.pi, 2 * math.pi * 100
+    assert slow < saturation_frequency(h, span) < fast
+    swing, ringing = np.sin(slow * t), 1e-3 * np.sin(fast * t)
+    assert summed(t, ringing, h) > 10 * 2 * np.abs(ringing).max()
+    expected = summed(t, swing, h) + 2 * np.abs(ringing).max()
+    assert step_part(t, swing + ringing, h) == pytest.approx(expected, rel=1e-2)
+
+
+def test_modes_within_a_radian_keep_their_whole_sum():
+    """Every mode below the saturation frequency: the band split changes nothing."""
+    h, span = 1e-3, 2.0
+    t = np.arange(0.0, span + h / 2, h)
+    y = np.sin(2 * math.pi * t) + 0.1 * np.sin(2 * math.pi * 5 * t + 0.3)
+    assert step_part(t, y, h) == summed(t, y, h)
+
+
 def test_the_indicator_is_capped_at_the_outputs_range():
     """Noise at every sample (a motion the step cannot follow): no more than the output's range."""
     t = np.arange(0.0, 1.0005, 1e-3)
@@ -71,9 +94,12 @@ def test_every_engine_indicates_on_a_mechanism_file(engine):
     result = simulate(load_model(EXAMPLES / "rigid_crank.toml"), engine=engine, t_end=0.1)
     assert result.errors["indicated"] and set(result.errors["outputs"]) == set(result.outputs)
     assert all(math.isfinite(e["step_part"]) and e["step_part"] >= 0 for e in result.errors["outputs"].values())
+    stretched = {name for name, e in result.errors["outputs"].items() if e["mesh_part"] is not None}
+    assert stretched == ({name for name in result.outputs if result.units[name] in ("m", "rad")}
+                         if engine == "reference" else set())
     lines = result.summary().splitlines()
     start = next(k for k, line in enumerate(lines) if HOW_TO_ESTIMATE in line)
-    assert "time-step part only" in lines[start + 1] and len(lines) == start + 2 + len(result.outputs)
+    assert "time-step part" in lines[start + 1] and len(lines) == start + 2 + len(result.outputs)
 
 
 def test_a_step_far_too_long_is_flagged_with_the_coupled_outputs():
@@ -101,14 +127,15 @@ def test_estimates_and_comparisons_carry_the_indicator_for_the_record(tmp_path):
 
 def test_a_law_that_jumps_is_not_indicated_at_its_kink():
     """The slider-crank with eq. 46 (its moment cut at 0.7 s) keeps the windows across the cut out:
-    the indicator equals that of the run's outputs with the jump given."""
+    the indicator equals that of the run's outputs with the jump given, whose sum leaves the cut's
+    windows out."""
     spec = SliderCrank(moment="eq46")
     result = simulate(spec, t_end=0.8)
     jumps = mechanism_of(spec).jump_times()
     assert 0.7 in jumps
     for name, values in result.outputs.items():
         assert result.errors["indicator"][name]["step_part"] == step_part(result.times, values, result.step, jumps)
-        assert step_part(result.times, values, result.step, jumps) < step_part(result.times, values, result.step)
+        assert summed(result.times, values, result.step, jumps) < summed(result.times, values, result.step)
 
 
 def test_a_run_far_off_is_never_silent_with_rigid_parts():
@@ -146,3 +173,38 @@ def test_an_estimate_that_cannot_be_made_shows_the_indicator():
     lines = result.summary().splitlines()
     head = next(k for k, line in enumerate(lines) if "not estimated: the finer discretisation" in line)
     assert lines[head + 1].startswith("indicated from the run itself") and "step part" in lines[head + 2]
+
+
+def test_the_chord_stretch_of_a_circular_arc():
+    """The pendulum's beam (10 elements of l = 0.04 m) laid on an arc of radius R: every element's
+    slopes make +-a = l / 2R with its chord, its chord-frame strain leaves out 1/2 (sin a (1 - 2 xi))^2,
+    and the stretch is 10 l sin^2 a / 6; twice the elements, a quarter."""
+    pendulum = mechanism_of(Pendulum())
+    radius = 0.5
+    for elements in (10, 20):
+        mech = mechanism_of(Pendulum(elements=elements))
+        beam = mech.beams[0].beam
+        arc = np.linspace(0.0, beam.length, elements + 1) / radius
+        table = {NodeRef("beam", i): np.array([[radius * math.sin(p), radius * (1 - math.cos(p)), math.cos(p),
+                                                math.sin(p)]]) for i, p in enumerate(arc)}
+        half = beam.element_length / (2 * radius)
+        found = chord_stretch(mech, table, np.array([0.0]))
+        assert found["stretch"] == pytest.approx(elements * beam.element_length * math.sin(half) ** 2 / 6, rel=1e-12)
+        assert found["lever"] == beam.length == pendulum.beams[0].beam.length
+
+
+def test_the_reference_engine_indicates_its_mesh_part():
+    """Eq. 45 on the paper's element at its defaults, whose error is mostly its mesh's: the indicator
+    (step part plus chord stretch) within a factor 3 of the error against the converged solution on
+    every output (0.41-0.86 measured); the step part alone 7-11x low.  Exudyn's cable indicates no
+    chord stretch."""
+    result = simulate(SliderCrank(), engine="reference")
+    assert result.errors["case"] == "slider-crank-eq45"
+    for name, true in result.errors["outputs"].items():
+        indicated = result.errors["indicator"][name]
+        assert indicated["mesh_part"] > 0
+        assert 1 / 3 <= indicated["relative"] / true["relative"] <= 3, (name, indicated, true)
+        peak = indicated["error"] / indicated["relative"]
+        assert indicated["step_part"] / peak < true["relative"] / 6, name
+    cable = simulate(SliderCrank(), t_end=0.2)
+    assert all(e["mesh_part"] is None for e in cable.errors["indicator"].values())

@@ -1,4 +1,5 @@
-"""How far a run is off, indicated from the run itself at no extra run's cost: its time-step part.
+"""How far a run is off, indicated from the run itself at no extra run's cost: its time-step part,
+and on the paper's element its mesh part.
 
 Every dynamic run of :func:`ancf_models.simulate` carries it: as ``Result.errors`` where neither
 an estimate nor a converged solution is there (:func:`indicated`), else beside them under
@@ -9,15 +10,28 @@ it becomes at spectral radius 1) err in an output ``y`` by about ``h^3 |y'''| / 
 ``h`` s (a mode of angular frequency ``w`` loses ``(w h)^2 / 12`` rad of phase per radian it
 turns).  Summed over the run's steps, with ``y'''`` read from the sampled output's third
 differences (``D3 y = dt^3 y'''`` over the sample interval ``dt = k h``), the ``k`` steps of one
-sample interval contribute ``|D3 y| / (12 k^2)``.  The indicator is the largest such sum up to any
-sample (output units), capped at the output's range (largest minus smallest value: an error past
-it means the motion is lost, and the cap says as much).  Windows of four samples that hold a jump
-of a law (a restart; the kink there is the motion's, not the integrator's) or an uneven interval
-(the last, shortened sample) are left out.
+sample interval contribute ``|D3 y| / (12 k^2)``.  Windows of four samples that hold a jump of a
+law (a restart; the kink there is the motion's, not the integrator's) or an uneven interval (the
+last, shortened sample) are left out.
 
-What it does not see: the mesh part (the discretisation's error, which only a refined run
-measures) and an engine's model error (the FFR's linear modes); and modes the integrator damped
-out or never resolved leave no third differences.  ``simulate(..., estimate_error=True)``
+A phase error saturates: a mode that loses more than a radian of phase over the run's span ``T``
+(angular frequency above ``w_c = (12 / (h^2 T))^(1/3)``, where ``(w h)^2 w T / 12 = 1``) is off by
+at most twice its amplitude (two sinusoids of one amplitude differ by at most twice it), however
+large its sum grows.  So the output is split at ``w_c`` (between jumps, piece by piece: the line
+through a piece's ends kept whole, the rest's sine series cut at ``w_c``), and the step part is
+the smaller of the whole sum and the sum of the band below ``w_c`` plus twice the largest value
+of the band above; capped at the output's range (largest minus smallest value: an error past it
+means the motion is lost, and the cap says as much).
+
+The mesh part, where the engine indicates one: the paper's element (the reference engine) leaves
+out a part of its arc's axial strain, and the stretch that leaves in its beams
+(:mod:`ancf_models.engines.reference_engine.stretch`) is added, in a position whole and in an
+angle over the shortest beam's length (:func:`mesh_part`).
+
+What it does not see: the mesh part of the other engines (the discretisation's error of Exudyn's
+cable and of the FFR's modes, which only a refined run measures) and an engine's model error (the
+FFR's linear modes); and modes the integrator damped out or never resolved leave no third
+differences.  ``simulate(..., estimate_error=True)``
 (:mod:`ancf_models.accuracy.estimate`) is the thorough estimate; docs/honesty.md compares the two
 with the true errors.
 """
@@ -29,16 +43,57 @@ from ..result import INDICATED
 
 #: The trapezoidal rule's error per step in ``h^3 y'''`` (and generalized-alpha's, nearly).
 STEP_CONSTANT = 1.0 / 12.0
+#: Phase (rad) a mode loses over the run past which its error grows no more with the sum ...
+SATURATION_PHASE = 1.0
+#: ... but stays within this many times the mode's amplitude.
+SATURATED_ERROR = 2.0
 
 
-def step_part(times, values, step: float, jump_times=()) -> float | None:
-    """The indicated time-step error of one output (its units) sampled at ``times`` (s) by a
-    run with steps of ``step`` s, the laws jumping at ``jump_times`` (s): see the module.  None
-    where no window of four evenly spaced samples between jumps is there to indicate it."""
-    t = np.asarray(times, dtype=float)
-    y = np.asarray(values, dtype=float)
-    if len(y) < 4 or not step > 0:
-        return None
+def saturation_frequency(step: float, span: float) -> float:
+    """The angular frequency (rad/s) of the mode that loses SATURATION_PHASE rad of phase over
+    ``span`` s at steps of ``step`` s (``(w h)^2 w span / 12``); the modes above it have saturated."""
+    return (SATURATION_PHASE / (STEP_CONSTANT * step ** 2 * span)) ** (1.0 / 3.0)
+
+
+def _pieces(t: np.ndarray, step: float, jump_times) -> list:
+    """``(first, last)`` sample indices (inclusive) of the runs of evenly spaced samples between the
+    jumps of a law: a jump on a sample ends one piece there and starts the next; a jump between two
+    samples parts them; a change of spacing (the last, shortened sample) starts a new piece."""
+    cuts = set()
+    for jump in jump_times:
+        if t[0] < jump < t[-1]:
+            i = int(np.searchsorted(t, jump))   # t[i - 1] < jump <= t[i]
+            cuts.add((i, i) if abs(t[i] - jump) <= 1e-9 * step else (i - 1, i))
+    spacing = np.diff(t)
+    for i in np.nonzero(~np.isclose(spacing[1:], spacing[:-1], rtol=1e-9))[0]:
+        cuts.add((int(i) + 1, int(i) + 1))
+    pieces, first = [], 0
+    for last, following in sorted(cuts):
+        pieces.append((first, last))
+        first = following
+    pieces.append((first, len(t) - 1))
+    return pieces
+
+
+def _low_band(t: np.ndarray, y: np.ndarray, step: float, jump_times, omega: float) -> np.ndarray:
+    """``y`` with its content above ``omega`` (rad/s) removed, piece by piece (:func:`_pieces`): the
+    line through a piece's ends kept, the rest's sine series (zero at both ends) cut at ``omega``."""
+    low = y.copy()
+    for first, last in _pieces(t, step, jump_times):
+        n = last - first
+        if n < 3:
+            continue
+        line = np.linspace(y[first], y[last], n + 1)
+        rest = y[first:last + 1] - line
+        spectrum = np.fft.rfft(np.concatenate([rest, -rest[-2:0:-1]]))   # odd about both ends: a sine series
+        spectrum[np.pi * np.arange(n + 1) / (t[last] - t[first]) > omega] = 0.0   # sin(j pi (t - t_first) / span)
+        low[first:last + 1] = line + np.fft.irfft(spectrum, 2 * n)[:n + 1]
+    return low
+
+
+def summed(t: np.ndarray, y: np.ndarray, step: float, jump_times=()) -> float | None:
+    """The step part of ``y`` (units of ``y``) sampled at ``t`` (s) before it saturates: the sum of
+    ``|D3 y| / (12 k^2)`` over the windows kept (see the module); None where none is kept."""
     spacing = np.diff(t)
     k = np.maximum(np.rint(spacing / step), 1.0)
     even = np.isclose(spacing[:-2], spacing[1:-1], rtol=1e-9) & np.isclose(spacing[1:-1], spacing[2:], rtol=1e-9)
@@ -50,8 +105,23 @@ def step_part(times, values, step: float, jump_times=()) -> float | None:
     kept = even & ~inside
     if not kept.any():
         return None
-    per_window = np.where(kept, np.abs(np.diff(y, 3)) * STEP_CONSTANT / k[1:-1] ** 2, 0.0)
-    return float(min(per_window.sum(), y.max() - y.min()))
+    return float(np.where(kept, np.abs(np.diff(y, 3)) * STEP_CONSTANT / k[1:-1] ** 2, 0.0).sum())
+
+
+def step_part(times, values, step: float, jump_times=()) -> float | None:
+    """The indicated time-step error of one output (its units) sampled at ``times`` (s) by a
+    run with steps of ``step`` s, the laws jumping at ``jump_times`` (s): see the module.  None
+    where no window of four evenly spaced samples between jumps is there to indicate it."""
+    t = np.asarray(times, dtype=float)
+    y = np.asarray(values, dtype=float)
+    if len(y) < 4 or not step > 0:
+        return None
+    whole = summed(t, y, step, jump_times)
+    if whole is None:
+        return None
+    low = _low_band(t, y, step, jump_times, saturation_frequency(step, float(t[-1] - t[0])))
+    saturated = (summed(t, low, step, jump_times) or 0.0) + SATURATED_ERROR * float(np.abs(y - low).max())
+    return float(min(whole, saturated, y.max() - y.min()))
 
 
 def _relative(error: float, values) -> float:
@@ -61,15 +131,32 @@ def _relative(error: float, values) -> float:
     return error / peak if peak else 0.0
 
 
+def mesh_part(result, name: str) -> float | None:
+    """The mesh part the run's engine indicates of itself in the output ``name`` (its unit), from
+    ``result.info["chord_stretch"]`` (the paper's element, the reference engine:
+    :mod:`ancf_models.engines.reference_engine.stretch`): the stretch (m) in a position, the stretch
+    over the shortest beam's length (rad) in an angle; None for another engine and another unit
+    (a rate)."""
+    stretch = result.info.get("chord_stretch")
+    unit = result.units.get(name)
+    if not stretch or unit not in ("m", "rad"):
+        return None
+    return stretch["stretch"] if unit == "m" else stretch["stretch"] / stretch["lever"]
+
+
 def indicator_outputs(result, jump_times=()) -> dict:
-    """Output name -> ``{"error", "relative", "step_part"}`` of ``result`` (a dynamic Result):
-    the step part (output units) and its fraction of the output's peak magnitude (None, both,
-    where :func:`step_part` has nothing to go by)."""
+    """Output name -> ``{"error", "relative", "step_part", "mesh_part"}`` of ``result`` (a dynamic
+    Result): the step part and the mesh part (output units; the latter None where the engine
+    indicates none, :func:`mesh_part`), their sum capped at the output's range (``error``) and its
+    fraction of the output's peak magnitude (``error`` and ``relative`` None where
+    :func:`step_part` has nothing to go by)."""
     out = {}
     for name, values in result.outputs.items():
-        error = step_part(result.times, values, result.step, jump_times)
+        step = step_part(result.times, values, result.step, jump_times)
+        mesh = mesh_part(result, name)
+        error = None if step is None else float(min(step + (mesh or 0.0), np.ptp(np.asarray(values, dtype=float))))
         relative = None if error is None else _relative(error, values)
-        out[name] = {"error": error, "relative": relative, "step_part": error}
+        out[name] = {"error": error, "relative": relative, "step_part": step, "mesh_part": mesh}
     return out
 
 

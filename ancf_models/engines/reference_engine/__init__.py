@@ -37,11 +37,13 @@ from reference_solver.static import solve_static
 from ...errors import BadInput, SimulationError
 from ...model.kinematics import element_histories
 from ...model.modes import bending_frequencies
+from ...model.refs import NodeRef
 from ...settings import StaticSettings
 from ..base import Engine, EngineModes, EngineRun
 from . import arithmetic
 from .describe import describe, integration, load_stepping
 from .profile import PROFILE
+from .stretch import chord_stretch
 
 #: The engine's name.
 NAME = "reference"
@@ -61,12 +63,17 @@ class ReferenceEngine(Engine):
 
     def dynamic(self, mechanism, settings, nodes, velocities: bool = False) -> EngineRun:
         """Integrate from rest, 0 to ``settings.t_end``; report ``nodes`` at the sample times
-        (and their velocities when ``velocities``)."""
+        (and their velocities when ``velocities``), and in ``info["chord_stretch"]`` the stretch the
+        element's chord-frame strains leave (:mod:`.stretch`)."""
         problem, numbers = describe(mechanism)
         with _failures(self.name):
             system = System(problem)
             run = integrate(system, integration(settings, mechanism))
         out = self._run(numbers.coordinates(system, run.positions, nodes), run.times, run)
+        every = [NodeRef(placed.name, i) for placed in mechanism.beams for i in range(placed.beam.elements + 1)]
+        stretch = chord_stretch(mechanism, numbers.coordinates(system, run.positions, every), out.times)
+        if stretch is not None:
+            out.info["chord_stretch"] = stretch
         if velocities:
             out.velocities = numbers.velocities(system, run.positions, run.velocities, nodes)
         return out
