@@ -65,8 +65,8 @@ def _pieces(t: np.ndarray, step: float, jump_times) -> list:
             i = int(np.searchsorted(t, jump))   # t[i - 1] < jump <= t[i]
             cuts.add((i, i) if abs(t[i] - jump) <= 1e-9 * step else (i - 1, i))
     spacing = np.diff(t)
-    for i in np.nonzero(~np.isclose(spacing[1:], spacing[:-1], rtol=1e-9))[0]:
-        cuts.add((int(i) + 1, int(i) + 1))
+    for change in np.nonzero(~np.isclose(spacing[1:], spacing[:-1], rtol=1e-9))[0]:
+        cuts.add((int(change) + 1, int(change) + 1))
     pieces, first = [], 0
     for last, following in sorted(cuts):
         pieces.append((first, last))
