@@ -18,8 +18,8 @@ FLAG_RELATIVE = 0.1
 #: How to ask for an estimate, named where a run has none.
 HOW_TO_ESTIMATE = "not estimated: simulate(..., estimate_error=True) or run --estimate-error"
 #: What an accuracy indicated by the run itself (:mod:`ancf_models.accuracy.indicator`) states of itself.
-INDICATED = ("indicated from the run itself: its time-step part (and on the paper's element the stretch its "
-             "chord-frame strains leave), no other mesh part, no model error")
+INDICATED = ("indicated from the run itself: its time-step part (on the paper's element with the stretch its "
+             "chord-frame strains leave, on the FFR with its shortening), no other mesh part")
 #: How to ask for an estimate, named where a static solve (a load path) has none.
 HOW_TO_ESTIMATE_STATIC = "not estimated: solve_static(..., estimate_error=True) or static --estimate-error"
 
@@ -104,6 +104,9 @@ class Result:
     - ``info["small_deformation"]``: from an engine of small deformation, how far the run went from
       its range (the FFR: largest elastic rotation, limit, ``within``); :meth:`summary` and the
       record say so.
+    - ``info["shortening"]``: from the FFR, the shortening ``theta^2 L / 6`` (m) of its most
+      rotated beam, when, and the shortest beam's length: the model part its indicator adds
+      (:meth:`ancf_models.engines.ffr_engine.system.FFRSystem.shortening`).
     - ``info["chord_stretch"]``: from the reference engine, the stretch of the beams (m, largest
       total over the samples, when, and the shortest beam's length) that the paper's element's
       chord-frame strains leave (:mod:`ancf_models.engines.reference_engine.stretch`), the mesh part
@@ -216,13 +219,13 @@ def statement(errors, units: Mapping[str, str] | None = None, static: bool = Fal
 
 def indication(indicated: Mapping[str, Any], units: Mapping[str, str]) -> list:
     """Lines stating an indicated accuracy (``indicated``: output name -> its indicator,
-    :mod:`ancf_models.accuracy.indicator`: the time-step part, and the paper's element's chord
-    stretch, from the run itself): what it is (:data:`INDICATED`), then each output's parts in its
+    :mod:`ancf_models.accuracy.indicator`: the time-step part, the paper's element's chord
+    stretch and the FFR's shortening, from the run itself): what it is (:data:`INDICATED`), then each output's parts in its
     unit and their sum as :func:`of_peak`, flagged as an estimate is where it exceeds
     :data:`FLAG_RELATIVE` of the peak, and then a line saying that the other outputs, coupled to it,
     may be as far off, and what to refine."""
     lines = [f"{INDICATED}:"]
-    flagged, stretched = False, False
+    flagged, stretched, shortened = False, False, False
     for name, e in indicated.items():
         if e["step_part"] is None:
             lines.append(f"  {name:<26} step part not indicated (fewer than four evenly spaced samples "
@@ -232,11 +235,15 @@ def indication(indicated: Mapping[str, Any], units: Mapping[str, str]) -> list:
         flag = e["relative"] > FLAG_RELATIVE
         flagged |= flag
         stretched |= flag and (e.get("mesh_part") or 0.0) > e["step_part"]
-        stretch = "" if e.get("mesh_part") is None else f" + chord stretch {e['mesh_part']:.1e}{unit}"
-        lines.append(f"  {name:<26} step part {e['step_part']:.1e}{unit}{stretch} ({of_peak(e['relative'])})"
+        shortened |= flag and (e.get("model_part") or 0.0) > e["step_part"]
+        parts = "".join(f" + {label} {e[key]:.1e}{unit}" for key, label in (("mesh_part", "chord stretch"),
+                                                                            ("model_part", "shortening"))
+                        if e.get(key) is not None)
+        lines.append(f"  {name:<26} step part {e['step_part']:.1e}{unit}{parts} ({of_peak(e['relative'])})"
                      + (f"  OFF BY MORE THAN {100 * FLAG_RELATIVE:g} % OF PEAK" if flag else ""))
     if flagged:
-        remedy = "on more elements" if stretched else "with a smaller step"
+        remedy = ("on an ANCF engine (the FFR's shortening is the larger part)" if shortened else
+                  "on more elements" if stretched else "with a smaller step")
         lines.append(f"  an output is off by more than {100 * FLAG_RELATIVE:g} % of its peak by what the run indicates "
                      f"of itself: the others move with it and may be as far off; run again {remedy}")
     return lines

@@ -7,7 +7,8 @@ it and half it: each run with ``estimate_error=True``, so that it carries both t
 (``errors["indicator"]``, :mod:`ancf_models.accuracy.indicator`) and the thorough estimate, and is
 compared with the converged solution (the true error).  Then mechanisms with rigid parts that
 have no converged solution (point masses inside an element and at the tip, a disc clamped at the
-tip, the rigid crank of ``examples/rigid_crank.toml``), their truth the same mechanism on twice
+tip, the rigid crank of ``examples/rigid_crank.toml``, and random draws of point masses and discs
+on the pendulum), their truth the same mechanism on twice
 the elements at a 16th of the step, on Exudyn (the continuum every engine approximates).  Prints
 one row per output and the summary docs/honesty.md quotes; writes the rows as CSV (default
 indicator_calibration.csv).  A few minutes on 2 cores.
@@ -45,6 +46,9 @@ CASES = ("pendulum", "slider-crank-eq45", "slider-crank-eq46", "flexible-pendulu
 STEP_FACTORS = (2.0, 1.0, 0.5)
 #: Within this factor counts as agreeing.
 FACTOR = 3.0
+#: Random pendulums with rigid parts (:func:`random_rigid_parts`) and the seed of their draws.
+RANDOM_DRAWS = 4
+SEED = 29
 #: A true error below this fraction of peak is round-off (the spin-up beam's prescribed hub angle):
 #: no ratio is formed with it.
 ROUND_OFF = 1e-12
@@ -62,6 +66,27 @@ def rigid_parts():
         pendulum, bodies=(RigidBody("disc", 1.0, 2e-3, position=(length, 0.0)),),
         joints=pendulum.joints + (ClampToBody(tip, BodyPoint("disc")),)), 1.0, 1e-3
     yield "rigid crank (examples/rigid_crank.toml)", load_model("examples/rigid_crank.toml"), 1.0, 1e-3
+    yield from random_rigid_parts(pendulum, tip)
+
+
+def random_rigid_parts(pendulum, tip, draws=RANDOM_DRAWS, seed=SEED):
+    """``(label, mechanism, t_end, step)`` of ``draws`` random pendulums with rigid parts: a point mass
+    (0.2-3 kg) at a random place of the beam (5-95 % of its length), a disc (0.2-2 kg, 1e-4 to 1e-2
+    kg m^2) clamped at its tip, or both, in turn."""
+    rng = np.random.default_rng(seed)
+    length = pendulum.beams[0].beam.length
+    for k in range(draws):
+        mass, place = rng.uniform(0.2, 3.0), rng.uniform(0.05, 0.95)
+        disc_mass, disc_inertia = rng.uniform(0.2, 2.0), 10 ** rng.uniform(-4.0, -2.0)
+        point = (PointMass(BeamPoint("beam", place * length), mass),) if k % 3 != 1 else ()
+        disc = k % 3 != 0
+        mechanism = dataclasses.replace(
+            pendulum, point_masses=point,
+            bodies=(RigidBody("disc", disc_mass, disc_inertia, position=(length, 0.0)),) if disc else (),
+            joints=pendulum.joints + ((ClampToBody(tip, BodyPoint("disc")),) if disc else ()))
+        parts = ([f"point mass {mass:.2g} kg at {place:.2f} of the beam"] if point else []) + \
+            ([f"disc {disc_mass:.2g} kg, {disc_inertia:.1e} kg m^2 at the tip"] if disc else [])
+        yield f"random draw {k + 1}: " + " and ".join(parts), mechanism, 1.0, 1e-3
 
 
 def rows_of(label, engine, factor, result, true_errors, peaks):

@@ -94,9 +94,10 @@ def test_every_engine_indicates_on_a_mechanism_file(engine):
     result = simulate(load_model(EXAMPLES / "rigid_crank.toml"), engine=engine, t_end=0.1)
     assert result.errors["indicated"] and set(result.errors["outputs"]) == set(result.outputs)
     assert all(math.isfinite(e["step_part"]) and e["step_part"] >= 0 for e in result.errors["outputs"].values())
-    stretched = {name for name, e in result.errors["outputs"].items() if e["mesh_part"] is not None}
-    assert stretched == ({name for name in result.outputs if result.units[name] in ("m", "rad")}
-                         if engine == "reference" else set())
+    lengths_and_angles = {name for name in result.outputs if result.units[name] in ("m", "rad")}
+    for part, by in (("mesh_part", "reference"), ("model_part", "ffr")):
+        found = {name for name, e in result.errors["outputs"].items() if e[part] is not None}
+        assert found == (lengths_and_angles if engine == by else set()), part
     lines = result.summary().splitlines()
     start = next(k for k, line in enumerate(lines) if HOW_TO_ESTIMATE in line)
     assert "time-step part" in lines[start + 1] and len(lines) == start + 2 + len(result.outputs)
@@ -208,3 +209,16 @@ def test_the_reference_engine_indicates_its_mesh_part():
         assert indicated["step_part"] / peak < true["relative"] / 6, name
     cable = simulate(SliderCrank(), t_end=0.2)
     assert all(e["mesh_part"] is None for e in cable.errors["indicator"].values())
+
+
+def test_the_ffr_indicates_its_shortening():
+    """The FFR's model part: the shortening theta^2 L / 6 of its beam at its largest elastic rotation,
+    whole in the tip deflection (m), over the beam's length in the angle (rad)."""
+    result = simulate(Pendulum(), engine="ffr", t_end=0.3)
+    small, shortening = result.info["small_deformation"], result.info["shortening"]
+    length = mechanism_of(Pendulum()).beams[0].beam.length
+    assert shortening["shortening"] == pytest.approx(small["elastic_rotation"] ** 2 * length / 6, rel=1e-12)
+    assert shortening["lever"] == length and shortening["beam"] == small["beam"] == "beam"
+    indicated = result.errors["indicator"]
+    assert indicated["tip_deflection"]["model_part"] == shortening["shortening"]
+    assert indicated["angle"]["model_part"] == pytest.approx(shortening["shortening"] / length, rel=1e-15)

@@ -1,5 +1,5 @@
 """How far a run is off, indicated from the run itself at no extra run's cost: its time-step part,
-and on the paper's element its mesh part.
+the paper's element's mesh part and the FFR's model part.
 
 Every dynamic run of :func:`ancf_models.simulate` carries it: as ``Result.errors`` where neither
 an estimate nor a converged solution is there (:func:`indicated`), else beside them under
@@ -28,10 +28,14 @@ out a part of its arc's axial strain, and the stretch that leaves in its beams
 (:mod:`ancf_models.engines.reference_engine.stretch`) is added, in a position whole and in an
 angle over the shortest beam's length (:func:`mesh_part`).
 
+The model part, where the engine indicates one: the FFR's linear modes represent the kinematics of
+second order in the elastic rotation only as far as their geometric stiffening goes, and the
+shortening of its most rotated beam, ``theta^2 L / 6`` (a slope growing linearly to the largest
+elastic rotation ``theta`` along its length ``L``), is added the same way (:func:`model_part`).
+
 What it does not see: the mesh part of the other engines (the discretisation's error of Exudyn's
-cable and of the FFR's modes, which only a refined run measures) and an engine's model error (the
-FFR's linear modes); and modes the integrator damped out or never resolved leave no third
-differences.  ``simulate(..., estimate_error=True)``
+cable and of the FFR's modes, which only a refined run measures); and modes the integrator damped
+out or never resolved leave no third differences.  ``simulate(..., estimate_error=True)``
 (:mod:`ancf_models.accuracy.estimate`) is the thorough estimate; docs/honesty.md compares the two
 with the true errors.
 """
@@ -131,32 +135,48 @@ def _relative(error: float, values) -> float:
     return error / peak if peak else 0.0
 
 
-def mesh_part(result, name: str) -> float | None:
-    """The mesh part the run's engine indicates of itself in the output ``name`` (its unit), from
-    ``result.info["chord_stretch"]`` (the paper's element, the reference engine:
-    :mod:`ancf_models.engines.reference_engine.stretch`): the stretch (m) in a position, the stretch
-    over the shortest beam's length (rad) in an angle; None for another engine and another unit
-    (a rate)."""
-    stretch = result.info.get("chord_stretch")
+def _in_unit(result, name: str, key: str, field: str) -> float | None:
+    """The displacement ``result.info[key][field]`` (m) that an engine reports of its run, in the output
+    ``name``'s unit: whole in a position (m), over ``result.info[key]["lever"]`` (the shortest beam's
+    length) in an angle (rad); None where the engine reports none and for another unit (a rate)."""
+    found = result.info.get(key)
     unit = result.units.get(name)
-    if not stretch or unit not in ("m", "rad"):
+    if not found or unit not in ("m", "rad"):
         return None
-    return stretch["stretch"] if unit == "m" else stretch["stretch"] / stretch["lever"]
+    return found[field] if unit == "m" else found[field] / found["lever"]
+
+
+def mesh_part(result, name: str) -> float | None:
+    """The mesh part the run's engine indicates of itself in the output ``name`` (its unit): the
+    stretch the paper's element's chord-frame strains leave (the reference engine,
+    ``info["chord_stretch"]``: :mod:`ancf_models.engines.reference_engine.stretch`); see
+    :func:`_in_unit`."""
+    return _in_unit(result, name, "chord_stretch", "stretch")
+
+
+def model_part(result, name: str) -> float | None:
+    """The model part the run's engine indicates of itself in the output ``name`` (its unit): the
+    FFR's shortening, ``theta^2 L / 6`` of its beam of largest elastic rotation ``theta``, the
+    second-order kinematics its linear modes represent only as far as their geometric stiffening
+    goes (``info["shortening"]``: :meth:`ancf_models.engines.ffr_engine.system.FFRSystem.shortening`);
+    see :func:`_in_unit`."""
+    return _in_unit(result, name, "shortening", "shortening")
 
 
 def indicator_outputs(result, jump_times=()) -> dict:
-    """Output name -> ``{"error", "relative", "step_part", "mesh_part"}`` of ``result`` (a dynamic
-    Result): the step part and the mesh part (output units; the latter None where the engine
-    indicates none, :func:`mesh_part`), their sum capped at the output's range (``error``) and its
-    fraction of the output's peak magnitude (``error`` and ``relative`` None where
-    :func:`step_part` has nothing to go by)."""
+    """Output name -> ``{"error", "relative", "step_part", "mesh_part", "model_part"}`` of
+    ``result`` (a dynamic Result): the step, mesh and model parts (output units; the latter two None
+    where the engine indicates none, :func:`mesh_part`, :func:`model_part`), their sum capped at the
+    output's range (``error``) and its fraction of the output's peak magnitude (``error`` and
+    ``relative`` None where :func:`step_part` has nothing to go by)."""
     out = {}
     for name, values in result.outputs.items():
         step = step_part(result.times, values, result.step, jump_times)
-        mesh = mesh_part(result, name)
-        error = None if step is None else float(min(step + (mesh or 0.0), np.ptp(np.asarray(values, dtype=float))))
+        mesh, model = mesh_part(result, name), model_part(result, name)
+        error = None if step is None else float(min(step + (mesh or 0.0) + (model or 0.0),
+                                                    np.ptp(np.asarray(values, dtype=float))))
         relative = None if error is None else _relative(error, values)
-        out[name] = {"error": error, "relative": relative, "step_part": step, "mesh_part": mesh}
+        out[name] = {"error": error, "relative": relative, "step_part": step, "mesh_part": mesh, "model_part": model}
     return out
 
 

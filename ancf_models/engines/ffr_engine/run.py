@@ -108,5 +108,8 @@ class FFREngine(Engine):
         info = dict(run.info)
         info["modes"] = {body.name: body.modes for body in system.bodies[:len(system.mechanism.beams)]}
         info["small_deformation"] = system.small_deformation(run.positions, run.times, SMALL_ROTATION)
+        shortening = system.shortening(run.positions, run.times)
+        if shortening is not None:
+            info["shortening"] = shortening
         return EngineRun(np.asarray(run.times, dtype=float), table, run.steps, run.newton_iterations,
                          run.solve_time, info, velocities=speeds if velocities else None)

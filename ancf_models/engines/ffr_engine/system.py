@@ -222,18 +222,38 @@ class FFRSystem:
                 raise SimulationError(NAME, float(times[k]), f"the modal deformation of beam {body.name!r} "
                                       f"({moved[k]:.3g} m) exceeds its length: the linear modes diverged")
 
-    def small_deformation(self, zs: np.ndarray, times: np.ndarray, limit: float) -> dict:
-        """How far the samples ``zs`` are from the small-deformation range of the linear modes:
-        the largest elastic rotation of any cross-section (rad), where and when, against ``limit``."""
-        worst = (0.0, self.bodies[0].name, float(times[0]))
+    def _largest_rotations(self, zs: np.ndarray) -> list:
+        """``(rotation (rad), sample index, body)`` of each beam: its largest elastic rotation of a
+        cross-section over the samples ``zs`` and when."""
+        found = []
         for b, body in enumerate(self.bodies[:len(self.mechanism.beams)]):
             rotation = body.elastic_rotation(self.body_coordinates(zs, b)[:, 3:])
             k = int(np.argmax(rotation))
-            if rotation[k] > worst[0]:
-                worst = (float(rotation[k]), body.name, float(times[k]))
+            found.append((float(rotation[k]), k, body))
+        return found
+
+    def small_deformation(self, zs: np.ndarray, times: np.ndarray, limit: float) -> dict:
+        """How far the samples ``zs`` are from the small-deformation range of the linear modes:
+        the largest elastic rotation of any cross-section (rad), where and when, against ``limit``."""
+        rotation, k, body = max(self._largest_rotations(zs) or [(0.0, 0, self.bodies[0])], key=lambda found: found[0])
         return {"measure": "largest elastic rotation of a cross-section in its body's frame (rad)",
-                "elastic_rotation": worst[0], "beam": worst[1], "time": worst[2], "limit": limit,
-                "within": worst[0] <= limit}
+                "elastic_rotation": rotation, "beam": body.name, "time": float(times[k]), "limit": limit,
+                "within": rotation <= limit}
+
+    def shortening(self, zs: np.ndarray, times: np.ndarray) -> dict | None:
+        """The largest shortening ``theta^2 L / 6`` (m) of a beam over the samples ``zs``: that of a
+        beam of length ``L`` whose slope in its body's frame grows linearly to its largest elastic
+        rotation ``theta``, the displacement of second order in the rotation that linear modes
+        represent only as far as their geometric stiffening goes (the FFR's model part in the
+        indicator, :mod:`ancf_models.accuracy.indicator`).  ``{"shortening": m, "beam", "time": s,
+        "lever": the shortest beam's length (m)}``; None without beams."""
+        if not self.mechanism.beams:
+            return None
+        lengths = {placed.name: placed.beam.length for placed in self.mechanism.beams}
+        value, k, body = max(((rotation ** 2 * lengths[body.name] / 6.0, k, body)
+                              for rotation, k, body in self._largest_rotations(zs)), key=lambda found: found[0])
+        return {"shortening": float(value), "beam": body.name, "time": float(times[k]),
+                "lever": float(min(lengths.values()))}
 
     def strain_energy(self, e: list) -> np.ndarray:
         """``1/2 q^T K_ff q`` (J) of every body, from each body's global nodal coordinates
