@@ -220,10 +220,10 @@ def statement(errors, units: Mapping[str, str] | None = None, static: bool = Fal
 def indication(indicated: Mapping[str, Any], units: Mapping[str, str]) -> list:
     """Lines stating an indicated accuracy (``indicated``: output name -> its indicator,
     :mod:`ancf_models.accuracy.indicator`: the time-step part, the paper's element's chord
-    stretch and the FFR's shortening, from the run itself): what it is (:data:`INDICATED`), then each output's parts in its
-    unit and their sum as :func:`of_peak`, flagged as an estimate is where it exceeds
-    :data:`FLAG_RELATIVE` of the peak, and then a line saying that the other outputs, coupled to it,
-    may be as far off, and what to refine."""
+    stretch and the FFR's shortening, from the run itself): what it is (:data:`INDICATED`), then
+    each output's parts in its unit and their sum as :func:`of_peak`, flagged as an estimate is
+    where it exceeds :data:`FLAG_RELATIVE` of the peak, and then a line saying that the other
+    outputs, coupled to it, may be as far off, and what to refine."""
     lines = [f"{INDICATED}:"]
     flagged, stretched, shortened = False, False, False
     for name, e in indicated.items():

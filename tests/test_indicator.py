@@ -12,6 +12,7 @@ from ancf_models.accuracy.indicator import STEP_CONSTANT, saturation_frequency, 
 from ancf_models.engines import engine_profile
 from ancf_models.engines.reference_engine.stretch import chord_stretch
 from ancf_models.model.mechanism_files import load_model
+from ancf_models.problems.ladders import converge_case
 from ancf_models.result import FLAG_RELATIVE, HOW_TO_ESTIMATE
 
 #: The example mechanism files.
@@ -222,3 +223,17 @@ def test_the_ffr_indicates_its_shortening():
     indicated = result.errors["indicator"]
     assert indicated["tip_deflection"]["model_part"] == shortening["shortening"]
     assert indicated["angle"]["model_part"] == pytest.approx(shortening["shortening"] / length, rel=1e-15)
+
+
+def test_inside_its_range_the_ffr_indicates_its_model_error():
+    """Eq. 45 with a slider block on the FFR (largest elastic rotation 0.043 rad, inside its range),
+    whose error against the converged solution is mostly its model error: with its shortening the
+    indicator is 1.2-3.0x the true error on every output (measured), without it 16-80x low."""
+    case = converge_case("slider-crank-eq45-slider-mass")
+    result = simulate(case.specification(), engine="ffr", t_end=case.t_end, sample=case.sample)
+    assert result.info["small_deformation"]["within"] and result.errors["case"] == case.name
+    for name, true in result.errors["outputs"].items():
+        indicated = result.errors["indicator"][name]
+        assert 1 / 3 <= indicated["relative"] / true["relative"] <= 6, (name, indicated, true)
+        step_alone = indicated["step_part"] / (indicated["error"] / indicated["relative"])
+        assert step_alone < true["relative"] / 8, name
