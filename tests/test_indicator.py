@@ -237,3 +237,18 @@ def test_inside_its_range_the_ffr_indicates_its_model_error():
         assert 1 / 3 <= indicated["relative"] / true["relative"] <= 6, (name, indicated, true)
         step_alone = indicated["step_part"] / (indicated["error"] / indicated["relative"])
         assert step_alone < true["relative"] / 8, name
+
+
+@pytest.mark.slow
+def test_the_calibration_holds_on_a_subset():
+    """docs/honesty.md's calibration (:mod:`ancf_models.studies.indicator_calibration`) on the pendulum,
+    eq. 45 with a slider block and the third random pendulum with rigid parts, at their default steps
+    on the three engines: 21 pairs, the indicator within a factor 3 of the estimate in 20 of them
+    (measured); here in all but 3, and no run off by more than 10 % of peak left silent."""
+    from ancf_models.studies import indicator_calibration as calibration
+
+    draws = [found for found in calibration.rigid_parts() if found[0].startswith("random draw 3")]
+    rows = calibration.measure(cases=("pendulum", "slider-crank-eq45-slider-mass"), factors=(1.0,),
+                               mechanisms=draws, log=lambda line: None)
+    found = calibration.tally(rows)
+    assert found["pairs"] == 21 and found["near_estimate"] >= 18 and found["silent"] == 0, found
