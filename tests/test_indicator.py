@@ -187,10 +187,9 @@ def test_the_chord_stretch_of_a_circular_arc():
         mech = mechanism_of(Pendulum(elements=elements))
         beam = mech.beams[0].beam
         arc = np.linspace(0.0, beam.length, elements + 1) / radius
-        table = {NodeRef("beam", i): np.array([[radius * math.sin(p), radius * (1 - math.cos(p)), math.cos(p),
-                                                math.sin(p)]]) for i, p in enumerate(arc)}
+        nodes = np.array([[[radius * math.sin(p), radius * (1 - math.cos(p)), math.cos(p), math.sin(p)] for p in arc]])
         half = beam.element_length / (2 * radius)
-        found = chord_stretch(mech, table, np.array([0.0]))
+        found = chord_stretch(mech, {"beam": nodes}, np.array([0.0]))
         assert found["stretch"] == pytest.approx(elements * beam.element_length * math.sin(half) ** 2 / 6, rel=1e-12)
         assert found["lever"] == beam.length == pendulum.beams[0].beam.length
 

@@ -37,7 +37,6 @@ from reference_solver.static import solve_static
 from ...errors import BadInput, SimulationError
 from ...model.kinematics import element_histories
 from ...model.modes import bending_frequencies
-from ...model.refs import NodeRef
 from ...settings import StaticSettings
 from ..base import Engine, EngineModes, EngineRun
 from . import arithmetic
@@ -70,8 +69,7 @@ class ReferenceEngine(Engine):
             system = System(problem)
             run = integrate(system, integration(settings, mechanism))
         out = self._run(numbers.coordinates(system, run.positions, nodes), run.times, run)
-        every = [NodeRef(placed.name, i) for placed in mechanism.beams for i in range(placed.beam.elements + 1)]
-        stretch = chord_stretch(mechanism, numbers.coordinates(system, run.positions, every), out.times)
+        stretch = chord_stretch(mechanism, numbers.beam_nodes(system, run.positions), out.times)
         if stretch is not None:
             out.info["chord_stretch"] = stretch
         if velocities:

@@ -75,6 +75,13 @@ class Numbering:
         return {ref: system.bodies.frame(self.body_numbers[ref.body], z) if isinstance(ref, BodyRef)
                 else system.node_coordinates(z, self.node(ref)) for ref in refs}
 
+    def beam_nodes(self, system: System, z) -> dict:
+        """Beam name -> absolute ``[x, y, x', y']`` of its nodes for solver states ``z`` (samples, n),
+        shape (samples, nodes, 4)."""
+        every = system.coordinates(np.asarray(z))
+        return {placed.name: every[:, self.first_nodes[placed.name]:self.first_nodes[placed.name]
+                                   + placed.beam.elements + 1] for placed in self.mechanism.beams}
+
     def velocities(self, system: System, z, v, refs) -> dict:
         """``[vx, vy, vx', vy']`` (m/s, 1/s) of each NodeRef of ``refs`` for solver states ``z`` and
         velocities ``v`` (samples, n), the rate ``[vx, vy, -w sin, w cos]`` of each BodyRef's frame."""

@@ -17,24 +17,26 @@ from __future__ import annotations
 
 import numpy as np
 
-from ...model.kinematics import along, integrate_beams
+from ...model.kinematics import along, quadrature
 
 
-def _stretch_density(beam, e: np.ndarray, xi: float, length: float) -> np.ndarray:
-    """``1/2 (j . r')^2`` at ``xi`` of elements ``e`` (..., 8): the strain the chord frame leaves out."""
-    chord = e[..., 4:6] - e[..., 0:2]
-    normal = np.stack([-chord[..., 1], chord[..., 0]], axis=-1) / np.linalg.norm(chord, axis=-1, keepdims=True)
-    return 0.5 * np.einsum("...i,...i->...", normal, along(e, xi, length, 1)) ** 2
-
-
-def chord_stretch(mechanism, coordinates: dict, times: np.ndarray) -> dict | None:
+def chord_stretch(mechanism, nodes: dict, times: np.ndarray) -> dict | None:
     """The stretch of the mechanism's beams the paper's element leaves (see the module) from the
-    absolute coordinates of every node (NodeRef -> (samples, 4)) at ``times`` (s):
-    ``{"stretch": m, "time": s, "lever": m}``, the largest total and when, and the shortest beam's
-    length; None for a mechanism without beams."""
+    absolute coordinates ``[x, y, x', y']`` of each beam's nodes (beam name -> (samples, nodes, 4))
+    at ``times`` (s): ``{"stretch": m, "time": s, "lever": m}``, the largest total and when, and the
+    shortest beam's length; None for a mechanism without beams."""
     if not mechanism.beams:
         return None
-    total = integrate_beams(mechanism, coordinates, _stretch_density, ("gauss", 3))
+    points, weights = quadrature("gauss", 3)   # exact: (j . r')^2 is of degree 4 along the element
+    total = np.zeros(len(times))
+    for placed in mechanism.beams:
+        node = nodes[placed.name]
+        e, length = np.concatenate([node[:, :-1], node[:, 1:]], axis=2), placed.beam.element_length
+        chord = e[..., 4:6] - e[..., 0:2]
+        normal = np.stack([-chord[..., 1], chord[..., 0]], axis=-1) / np.linalg.norm(chord, axis=-1, keepdims=True)
+        strain = sum(w * 0.5 * np.einsum("...i,...i->...", normal, along(e, x, length, 1)) ** 2
+                     for x, w in zip(points, weights))
+        total += length * strain.sum(axis=1)
     worst = int(np.argmax(total))
     return {"stretch": float(total[worst]), "time": float(times[worst]),
             "lever": float(min(placed.beam.length for placed in mechanism.beams))}
