@@ -3,6 +3,7 @@ import dataclasses
 import json
 import math
 import pathlib
+import warnings
 
 import numpy as np
 import pytest
@@ -67,6 +68,16 @@ def test_modes_within_a_radian_keep_their_whole_sum():
     t = np.arange(0.0, span + h / 2, h)
     y = np.sin(2 * math.pi * t) + 0.1 * np.sin(2 * math.pi * 5 * t + 0.3)
     assert step_part(t, y, h) == summed(t, y, h)
+
+
+def test_values_near_the_doubles_largest_raise_no_warning():
+    """An output swinging between -1.7e308 and 1.7e308 (its range overflows): an infinite step part
+    and no overflow warning; one of range 2e307: finite, the band split made."""
+    t = np.arange(0.0, 1.0005, 1e-3)
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        assert step_part(t, np.where(t < 0.5, -1.7e308, 1.7e308), 1e-3) == math.inf
+        assert math.isfinite(step_part(t, 1e307 * np.sin(40 * t), 1e-3))
 
 
 def test_the_indicator_is_capped_at_the_outputs_range():

@@ -120,12 +120,14 @@ def step_part(times, values, step: float, jump_times=()) -> float | None:
     y = np.asarray(values, dtype=float)
     if len(y) < 4 or not step > 0:
         return None
-    whole = summed(t, y, step, jump_times)
-    if whole is None:
-        return None
+    with np.errstate(over="ignore", invalid="ignore"):   # values near the doubles' largest: inf, capped
+        whole = summed(t, y, step, jump_times)
+        spread = float(y.max() - y.min())
+    if whole is None or not np.isfinite(spread):   # (no band split there: it would overflow)
+        return None if whole is None else float(min(whole, spread))
     low = _low_band(t, y, step, jump_times, saturation_frequency(step, float(t[-1] - t[0])))
     saturated = (summed(t, low, step, jump_times) or 0.0) + SATURATED_ERROR * float(np.abs(y - low).max())
-    return float(min(whole, saturated, y.max() - y.min()))
+    return float(min(whole, saturated, spread))
 
 
 def _relative(error: float, values) -> float:
