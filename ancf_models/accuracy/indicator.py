@@ -89,9 +89,12 @@ def _low_band(t: np.ndarray, y: np.ndarray, step: float, jump_times, omega: floa
             continue
         line = np.linspace(y[first], y[last], n + 1)
         rest = y[first:last + 1] - line
-        spectrum = np.fft.rfft(np.concatenate([rest, -rest[-2:0:-1]]))   # odd about both ends: a sine series
+        scale = float(np.abs(rest).max())   # the transform of the scaled rest: no overflow near the largest doubles
+        if not scale:
+            continue
+        spectrum = np.fft.rfft(np.concatenate([rest, -rest[-2:0:-1]]) / scale)   # odd about both ends: a sine series
         spectrum[np.pi * np.arange(n + 1) / (t[last] - t[first]) > omega] = 0.0   # sin(j pi (t - t_first) / span)
-        low[first:last + 1] = line + np.fft.irfft(spectrum, 2 * n)[:n + 1]
+        low[first:last + 1] = line + scale * np.fft.irfft(spectrum, 2 * n)[:n + 1]
     return low
 
 
