@@ -14,7 +14,7 @@ from ancf_models.problems.ladders import converge_case
 TWINS = {"pendulum-positions": ("pendulum", ("tip_x", "tip_y"), 5e-6),
          "pendulum-tip-mass-positions": ("pendulum-tip-mass", ("tip_x", "tip_y"), 1e-6),
          "slider-crank-eq45-positions": ("slider-crank-eq45", ("rod_midpoint_x", "rod_midpoint_y"), 1e-6),
-         "slider-crank-eq46-positions": ("slider-crank-eq46", ("rod_midpoint_x", "rod_midpoint_y"), 1e-3)}
+         "slider-crank-eq46-positions": ("slider-crank-eq46", ("rod_midpoint_x", "rod_midpoint_y"), 2.5e-4)}
 
 
 @pytest.mark.parametrize("name", TWINS)
