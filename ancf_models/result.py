@@ -99,8 +99,9 @@ class Result:
     - ``errors``: how far the outputs are from the beam's actual motion, against a converged
       solution or estimated (:mod:`ancf_models.accuracy.estimate`); where neither is there, a
       dynamic run's own indication of its time-step part, and of the mesh or model part its engine
-      indicates (:mod:`ancf_models.accuracy.indicator`, ``errors["indicated"]``), which the others keep under ``errors["indicator"]``; None where
-      nothing is known (a Result built by hand, a static solve without an estimate).
+      indicates (:mod:`ancf_models.accuracy.indicator`, ``errors["indicated"]``), which the others
+      keep under ``errors["indicator"]``; None where nothing is known (a Result built by hand, a
+      static solve without an estimate).
     - ``info["small_deformation"]``: from an engine of small deformation, how far the run went from
       its range (the FFR: largest elastic rotation, limit, ``within``); :meth:`summary` and the
       record say so.
