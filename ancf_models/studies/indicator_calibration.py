@@ -29,7 +29,7 @@ from ..model.mechanism_files import load_model
 from ..model.refs import BeamPoint, BodyPoint, NodeRef
 from ..model.specification import mechanism_of
 from ..problems.ladders import converge_case
-from ..problems.paper import Pendulum
+from ..problems.paper import Pendulum, SliderCrank
 from ..result import FLAG_RELATIVE
 
 #: Every registered engine.
@@ -43,6 +43,8 @@ FACTOR = 3.0
 #: Random pendulums with rigid parts (:func:`random_rigid_parts`) and the seed of their draws.
 RANDOM_DRAWS = 4
 SEED = 29
+#: Random slider blocks on eq. 45's slider-crank (:func:`random_slider_blocks`).
+SLIDER_DRAWS = 2
 #: A true error below this fraction of peak is round-off (the spin-up beam's prescribed hub angle):
 #: no ratio is formed with it.
 ROUND_OFF = 1e-12
@@ -52,7 +54,7 @@ def rigid_parts(crank_file=None):
     """``(label, mechanism, t_end, step)`` of mechanisms with rigid parts and no converged solution:
     the pendulum with a point mass inside an element, at its tip, with a disc clamped at its tip,
     the rigid crank of the mechanism file ``crank_file`` (examples/rigid_crank.toml) where given,
-    and :func:`random_rigid_parts`."""
+    :func:`random_rigid_parts` and :func:`random_slider_blocks`."""
     pendulum = mechanism_of(Pendulum())
     length = pendulum.beams[0].beam.length
     tip = NodeRef("beam", pendulum.beams[0].beam.elements)
@@ -65,6 +67,7 @@ def rigid_parts(crank_file=None):
     if crank_file is not None:
         yield "rigid crank (examples/rigid_crank.toml)", load_model(crank_file), 1.0, 1e-3
     yield from random_rigid_parts(pendulum, tip)
+    yield from random_slider_blocks()
 
 
 def random_rigid_parts(pendulum, tip, draws=RANDOM_DRAWS, seed=SEED):
@@ -85,6 +88,16 @@ def random_rigid_parts(pendulum, tip, draws=RANDOM_DRAWS, seed=SEED):
         parts = ([f"point mass {mass:.2g} kg at {place:.2f} of the beam"] if point else []) + \
             ([f"disc {disc_mass:.2g} kg, {disc_inertia:.1e} kg m^2 at the tip"] if disc else [])
         yield f"random draw {k + 1}: " + " and ".join(parts), mechanism, 1.0, 1e-3
+
+
+def random_slider_blocks(draws=SLIDER_DRAWS, seed=SEED):
+    """``(label, mechanism, t_end, step)`` of ``draws`` slider-cranks of eq. 45 with a slider block of a
+    random mass (0.01-0.5 kg, a rigid body on the slider's pin) over the named slider-block case's span."""
+    rng = np.random.default_rng(seed + 1)
+    span = converge_case("slider-crank-eq45-slider-mass").t_end
+    for k in range(draws):
+        mass = rng.uniform(0.01, 0.5)
+        yield f"random slider block {k + 1}: {mass:.2g} kg", mechanism_of(SliderCrank(slider_mass=mass)), span, 1e-3
 
 
 def rows_of(label, engine, factor, result, true_errors, peaks):
