@@ -142,8 +142,9 @@ def test_time_plots_keep_their_texts_apart(faults, crank, swing):
     assert faults == {"validation.png": [], "fig5.png": [], "p.png": []}
 
 
-@pytest.mark.parametrize("name, t_end", [("slider-crank-eq46", 0.1), ("slider-crank-eq45-slider-mass", 0.1),
-                                         ("pendulum-tip-mass", 0.4), ("hub-beam", 0.3), ("spin-up-beam", 2.0)])
+@pytest.mark.parametrize("name, t_end", [("slider-crank-eq46", 0.1), ("hub-beam", 0.3)] + [   # the rest: full tier
+    pytest.param(n, t, marks=pytest.mark.slow)
+    for n, t in (("slider-crank-eq45-slider-mass", 0.1), ("pendulum-tip-mass", 0.4), ("spin-up-beam", 2.0))])
 def test_pictures_of_the_motion_keep_their_texts_apart(faults, name, t_end):
     """``run --shapes`` and the validation's shapes: every instant's time, the legend and the colour bar."""
     case = CASES[name]
