@@ -84,8 +84,8 @@ def simulate(spec: Specification, engine: str | type[Engine] = DEFAULT_ENGINE, *
         ``result.errors`` states how far the outputs are from the beam's actual motion: the
         estimate, or, for a case with a shipped converged solution
         (:mod:`ancf_models.accuracy.converged`; the same problem on any mesh), the errors against
-        it; else the run's own indication of its time-step part (and on the reference engine the
-        paper's element's chord stretch; no other mesh part, no model error:
+        it; else the run's own indication of its time-step part (with the reference engine's
+        chord stretch, a mesh part, and the FFR's shortening, a model part; no other mesh part:
         :mod:`ancf_models.accuracy.indicator`), which the other two keep beside them under
         ``errors["indicator"]``.
 

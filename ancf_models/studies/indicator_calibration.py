@@ -126,8 +126,8 @@ def measure(cases=CASES, engines=ENGINES, factors=STEP_FACTORS, mechanisms=(), t
             default = None
             for factor in factors:
                 try:
-                    first = simulate(spec, engine=engine, t_end=case.t_end, sample=case.sample)
-                    default = default or first.step
+                    if default is None:   # the engine's default step on the case, found once
+                        default = simulate(spec, engine=engine, t_end=case.t_end, sample=case.sample).step
                     step = default * factor
                     result = simulate(spec, engine=engine, t_end=case.t_end, step=step,
                                       sample=max(case.sample, step), estimate_error=True)

@@ -107,8 +107,9 @@ class FFREngine(Engine):
                 speeds[ref] = rates[b][:, dofs]
         info = dict(run.info)
         info["modes"] = {body.name: body.modes for body in system.bodies[:len(system.mechanism.beams)]}
-        info["small_deformation"] = system.small_deformation(run.positions, run.times, SMALL_ROTATION)
-        shortening = system.shortening(run.positions, run.times)
+        rotations = system.largest_rotations(run.positions)
+        info["small_deformation"] = system.small_deformation(rotations, run.times, SMALL_ROTATION)
+        shortening = system.shortening(rotations, run.times)
         if shortening is not None:
             info["shortening"] = shortening
         return EngineRun(np.asarray(run.times, dtype=float), table, run.steps, run.newton_iterations,

@@ -159,7 +159,8 @@ class _Integrator:
 
     def _beyond(self, error: SimulationError, z: np.ndarray) -> SimulationError:
         """``error``, saying so when the last state was outside the small-deformation range."""
-        small = self.system.small_deformation(z[None], np.array([error.time]), SMALL_ROTATION)
+        system = self.system
+        small = system.small_deformation(system.largest_rotations(z[None]), np.array([error.time]), SMALL_ROTATION)
         if small["within"]:
             return error
         return SimulationError(NAME, error.time, f"{error.cause}; the elastic rotation had reached "

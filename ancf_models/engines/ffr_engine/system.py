@@ -222,9 +222,10 @@ class FFRSystem:
                 raise SimulationError(NAME, float(times[k]), f"the modal deformation of beam {body.name!r} "
                                       f"({moved[k]:.3g} m) exceeds its length: the linear modes diverged")
 
-    def _largest_rotations(self, zs: np.ndarray) -> list:
+    def largest_rotations(self, zs: np.ndarray) -> list:
         """``(rotation (rad), sample index, body)`` of each beam: its largest elastic rotation of a
-        cross-section over the samples ``zs`` and when."""
+        cross-section over the samples ``zs`` and when (what :meth:`small_deformation` and
+        :meth:`shortening` read)."""
         found = []
         for b, body in enumerate(self.bodies[:len(self.mechanism.beams)]):
             rotation = body.elastic_rotation(self.body_coordinates(zs, b)[:, 3:])
@@ -232,26 +233,28 @@ class FFRSystem:
             found.append((float(rotation[k]), k, body))
         return found
 
-    def small_deformation(self, zs: np.ndarray, times: np.ndarray, limit: float) -> dict:
-        """How far the samples ``zs`` are from the small-deformation range of the linear modes:
-        the largest elastic rotation of any cross-section (rad), where and when, against ``limit``."""
-        rotation, k, body = max(self._largest_rotations(zs) or [(0.0, 0, self.bodies[0])], key=lambda found: found[0])
+    def small_deformation(self, rotations: list, times: np.ndarray, limit: float) -> dict:
+        """How far the samples are from the small-deformation range of the linear modes, from their
+        :meth:`largest_rotations` at ``times``: the largest elastic rotation of any cross-section
+        (rad), where and when, against ``limit``."""
+        rotation, k, body = max(rotations or [(0.0, 0, self.bodies[0])], key=lambda found: found[0])
         return {"measure": "largest elastic rotation of a cross-section in its body's frame (rad)",
                 "elastic_rotation": rotation, "beam": body.name, "time": float(times[k]), "limit": limit,
                 "within": rotation <= limit}
 
-    def shortening(self, zs: np.ndarray, times: np.ndarray) -> dict | None:
-        """The largest shortening ``theta^2 L / 6`` (m) of a beam over the samples ``zs``: that of a
-        beam of length ``L`` whose slope in its body's frame grows linearly to its largest elastic
-        rotation ``theta``, the displacement of second order in the rotation that linear modes
-        represent only as far as their geometric stiffening goes (the FFR's model part in the
-        indicator, :mod:`ancf_models.accuracy.indicator`).  ``{"shortening": m, "beam", "time": s,
-        "lever": the shortest beam's length (m)}``; None without beams."""
-        if not self.mechanism.beams:
+    def shortening(self, rotations: list, times: np.ndarray) -> dict | None:
+        """The largest shortening ``theta^2 L / 6`` (m) of a beam, from the samples'
+        :meth:`largest_rotations` at ``times``: that of a beam of length ``L`` whose slope in its
+        body's frame grows linearly to its largest elastic rotation ``theta``, the displacement of
+        second order in the rotation that linear modes represent only as far as their geometric
+        stiffening goes (the FFR's model part in the indicator, :mod:`ancf_models.accuracy.indicator`).
+        ``{"shortening": m, "beam", "time": s, "lever": the shortest beam's length (m)}``; None
+        without beams."""
+        if not rotations:
             return None
         lengths = {placed.name: placed.beam.length for placed in self.mechanism.beams}
-        value, k, body = max(((rotation ** 2 * lengths[body.name] / 6.0, k, body)
-                              for rotation, k, body in self._largest_rotations(zs)), key=lambda found: found[0])
+        value, k, body = max(((rotation ** 2 * lengths[body.name] / 6.0, k, body) for rotation, k, body in rotations),
+                             key=lambda found: found[0])
         return {"shortening": float(value), "beam": body.name, "time": float(times[k]),
                 "lever": float(min(lengths.values()))}
 
