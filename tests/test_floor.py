@@ -3,6 +3,7 @@ the counts against hand-computed values on one element, their growth with the pr
 run, the bench's columns, bad input."""
 import dataclasses
 import json
+import pathlib
 
 import pytest
 
@@ -11,6 +12,8 @@ from ancf_models.engines import arithmetic
 from ancf_models.engines.base import Engine
 from ancf_models.engines.exudyn_engine.arithmetic import cable_flops
 from ancf_models.engines.ffr_engine.arithmetic import body_flops
+from ancf_models.model.mechanism_files import read_model
+from ancf_models.problems.cases import case as named_case
 from ancf_models.reports.bench import FLOOR_COLUMNS, floor_lines
 from ancf_models.studies.bench import floor
 from ancf_models.studies.bench.analyse import same_step_row
@@ -87,6 +90,41 @@ def test_a_step_is_the_evaluations_times_the_runs_counters(one_element):
         per = floor.step_floor(result)["per_step"]
         assert [per[c] * result.steps for c in ("matrices", "turns", "factorisations")] == pytest.approx(
             [result.info[k] if k else 0 for k in keys])
+
+
+#: Each engine's counters per step at the package's defaults (h = 1 ms, the case's span), as measured
+#: (docs/performance.md, "The floor of a step"): Newton iterations (a residual and a substitution each),
+#: iteration matrices (the reference engine's fresh ones and its turned ones together) and factorisations.
+#: They set each engine's price per step; being counts, they do not scatter as times do.
+COUNTERS_PER_STEP = {
+    "pendulum": {"exudyn": (5.762, 0.254, 0.254), "reference": (3.006, 0.667, 0.667), "ffr": (2.606, 1.0, 1.0)},
+    "slider-crank-eq45": {"exudyn": (5.432, 0.388, 0.388), "reference": (2.886, 0.645, 0.645),
+                          "ffr": (2.147, 1.0, 1.0)},
+    "slider-crank-eq46": {"exudyn": (5.528, 0.184, 0.184), "reference": (3.235, 0.656, 0.656),
+                          "ffr": (2.483, 1.0, 1.0)},
+    "four-bar": {"exudyn": (5.845, 0.435, 0.435), "reference": (3.787, 0.675, 0.675), "ffr": (2.915, 1.0, 1.0)},
+}
+#: A rise above the measured counts by more than this fraction fails: 15 % more Newton iterations
+#: or factorisations cost about 10 % more a step (the residual is 40-60 % of a step, the LU 15-20 %).
+COUNTER_RISE = 0.15
+FOUR_BAR = pathlib.Path(__file__).resolve().parent.parent / "examples" / "four_bar.toml"
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("case", list(COUNTERS_PER_STEP))
+def test_the_counters_that_set_each_engines_price_per_step_do_not_rise(case):
+    """Issue 26's per-step targets are ratios of times, which a test cannot assert; what sets them and
+    does not scatter is each step's count of Newton iterations, iteration matrices and factorisations,
+    checked here against their measured values on every engine (a criterion or refresh rule that
+    iterated more would pass every accuracy test and cost more)."""
+    spec, t_end = (read_model(FOUR_BAR).model, 1.0) if case == "four-bar" else (named_case(case).spec,
+                                                                              named_case(case).t_end)
+    for engine, measured in COUNTERS_PER_STEP[case].items():
+        per = floor.step_floor(simulate(spec, engine, t_end=t_end))["per_step"]
+        found = (per["residuals"], per["matrices"] + per["turns"], per["factorisations"])
+        for name, value, limit in zip(("Newton iterations", "iteration matrices", "factorisations"), found,
+                                      measured):
+            assert value <= limit * (1 + COUNTER_RISE), (case, engine, name, value, limit)
 
 
 @pytest.mark.parametrize("engine", ["exudyn", "reference"])
