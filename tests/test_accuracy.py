@@ -17,6 +17,7 @@ from ancf_models import (
     PinToGround,
     PlacedBeam,
     SliderCrank,
+    SpinUpBeam,
     simulate,
 )
 from ancf_models.accuracy import adaptive, converged
@@ -187,6 +188,19 @@ def test_accuracy_1e_2_on_eq46_is_served_by_the_table():
     model, kwargs, info = settings_for_accuracy(SliderCrank(moment="eq46"), 1e-2)
     assert info["method"] == "table" and max(info["error_bounds"].values()) <= 1e-2
     assert kwargs["step"] > 0 and info["measured_solve_time"] > 0
+
+
+@pytest.mark.slow
+def test_accuracy_1e_3_on_the_spin_up_beam_meets_every_output_by_estimates():
+    """The spin-up beam has no rows in the table (bench does not measure it): refined by estimates from
+    its defaults (10 ms, which leave its tip 2.3e-3 of peak off), the run meets 0.1 % of every output's
+    peak against the converged solution (bars 1e-5 and 2e-5 of the peaks: docs/accuracy.md)."""
+    solution = converged.load("spin-up-beam")
+    result = simulate(SpinUpBeam(), accuracy=1e-3)
+    info = result.info["accuracy"]
+    assert info["method"] == "estimated" and info["met"] and info["step"] < SpinUpBeam().default_step
+    for output, e in solution.error_of(result).items():   # result.errors holds the estimates here
+        assert e["relative"] + e["bar"] / solution.peak(output) <= 1e-3, (output, e)
 
 
 #: The nearest request to 1e-3 of peak on every output of the pendulum that a measured Exudyn

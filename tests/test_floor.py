@@ -116,15 +116,22 @@ def test_the_counters_that_set_each_engines_price_per_step_do_not_rise(case):
     """Issue 26's per-step targets are ratios of times, which a test cannot assert; what sets them and
     does not scatter is each step's count of Newton iterations, iteration matrices and factorisations,
     checked here against their measured values on every engine (a criterion or refresh rule that
-    iterated more would pass every accuracy test and cost more)."""
+    iterated more would pass every accuracy test and cost more).  With them, the paper's claim as its
+    arithmetic states it (docs/performance.md, "The paper's claim"): per step the FFR needs less than the
+    same ANCF element on the reference engine on the paper's cases, and more on the four-bar, whose 37
+    unknowns make a dense LU dearer than the band LU of 52."""
     spec, t_end = (read_model(FOUR_BAR).model, 1.0) if case == "four-bar" else (named_case(case).spec,
                                                                               named_case(case).t_end)
+    totals = {}
     for engine, measured in COUNTERS_PER_STEP[case].items():
-        per = floor.step_floor(simulate(spec, engine, t_end=t_end))["per_step"]
-        found = (per["residuals"], per["matrices"] + per["turns"], per["factorisations"])
-        for name, value, limit in zip(("Newton iterations", "iteration matrices", "factorisations"), found,
+        found = floor.step_floor(simulate(spec, engine, t_end=t_end))
+        per, totals[engine] = found["per_step"], found["total"]
+        counts = (per["residuals"], per["matrices"] + per["turns"], per["factorisations"])
+        for name, value, limit in zip(("Newton iterations", "iteration matrices", "factorisations"), counts,
                                       measured):
             assert value <= limit * (1 + COUNTER_RISE), (case, engine, name, value, limit)
+    assert (totals["ffr"] < totals["reference"]) == (case != "four-bar"), totals
+    assert totals["reference"] < totals["exudyn"], totals
 
 
 @pytest.mark.parametrize("engine", ["exudyn", "reference"])
