@@ -13,7 +13,7 @@ from collections.abc import Mapping, Sequence
 from typing import Any
 
 from .accuracy.adaptive import simulate_to_accuracy
-from .accuracy.estimate import against_converged, case_of, with_estimate
+from .accuracy.estimate import against_converged, case_of, with_converged, with_estimate
 from .accuracy.indicator import beside, indicated
 from .accuracy.table import requested_bounds, settings_for_accuracy, table_case
 from .engines import DEFAULT_ENGINE, Engine, engine_name, simulation
@@ -84,8 +84,9 @@ def simulate(spec: Specification, engine: str | type[Engine] = DEFAULT_ENGINE, *
         ``result.errors`` states how far the outputs are from the beam's actual motion: the
         estimate, or, for a case with a shipped converged solution
         (:mod:`ancf_models.accuracy.converged`; the same problem on any mesh), the errors against
-        it; else the run's own indication of its time-step part (with the reference engine's
-        chord stretch, a mesh part, and the FFR's shortening, a model part; no other mesh part:
+        it (an estimate keeps them beside it under ``errors["converged"]``); else the run's own
+        indication of its time-step part (with the reference engine's chord stretch, a mesh part,
+        and the FFR's shortening, a model part; no other mesh part:
         :mod:`ancf_models.accuracy.indicator`), which the other two keep beside them under
         ``errors["indicator"]``.
 
@@ -118,7 +119,7 @@ def simulate(spec: Specification, engine: str | type[Engine] = DEFAULT_ENGINE, *
         if table_case(spec, engine_name(engine), t_end) is None:
             met = simulate_to_accuracy(spec, accuracy, engine, run_settings(spec, t_end, sample=sample),
                                        outputs=outputs, velocities=velocities, all_nodes=all_nodes, record=record)
-            return dataclasses.replace(met, errors=beside(met.errors, met, jumps))
+            return dataclasses.replace(met, errors=beside(with_converged(met.errors, given_mechanism, met), met, jumps))
         spec, picked, accuracy_info = settings_for_accuracy(spec, accuracy, engine_name(engine), t_end=t_end,
                                                             sample=sample, outputs=outputs)
         step, newton_tolerance, options = picked["step"], picked.get("newton_tolerance"), picked.get("options")
@@ -131,7 +132,8 @@ def simulate(spec: Specification, engine: str | type[Engine] = DEFAULT_ENGINE, *
     mech = mechanism_of(spec)   # of the spec accuracy= may have chosen
     if estimate_error:   # the settings the run recorded: the engine's defaults for spec in its options
         estimated = with_estimate(mech, result, result.run["settings"], list(result.outputs))
-        return dataclasses.replace(estimated, errors=beside(estimated.errors, result, jumps))
+        return dataclasses.replace(estimated, errors=beside(with_converged(estimated.errors, mech, result), result,
+                                                            jumps))
     found = against_converged(mech, result)
     errors = indicated(result, jumps) if found is None else beside(found, result, jumps)
     return dataclasses.replace(result, errors=errors)
@@ -178,8 +180,9 @@ def solve_static(spec: Specification, engine: str | type[Engine] = DEFAULT_ENGIN
         The load path: ``times`` are the load factors 1/N .. 1 (or, when the specification
         labels its load path, :meth:`~ancf_models.model.specification.Specification.load_path`,
         the load factors times that value, ``time_label`` its label), the outputs their values at
-        each; ``result.errors`` the estimate with ``estimate_error``, else the errors against a
-        shipped converged solution where there is one (None: not known).
+        each; ``result.errors`` the estimate with ``estimate_error`` (with the errors against a
+        shipped converged solution under ``"converged"`` where there is one), else those errors
+        (None: not known).
 
     Raises
     ------
@@ -194,7 +197,8 @@ def solve_static(spec: Specification, engine: str | type[Engine] = DEFAULT_ENGIN
     record = {"estimate_error": estimate_error, "case": case_of(mech)}
     result = simulation.run_static(spec, engine, settings, outputs, all_nodes=all_nodes, record=record)
     if estimate_error:   # the settings the run recorded: the engine's defaults for spec in its options
-        return with_estimate(mech, result, result.run["settings"], list(result.outputs), run=simulation.run_static)
+        estimated = with_estimate(mech, result, result.run["settings"], list(result.outputs), run=simulation.run_static)
+        return dataclasses.replace(estimated, errors=with_converged(estimated.errors, mech, result))
     return dataclasses.replace(result, errors=against_converged(mech, result))
 
 

@@ -204,8 +204,12 @@ def statement(errors, units: Mapping[str, str] | None = None, static: bool = Fal
     if errors.get("indicated"):
         return [f"accuracy {HOW_TO_ESTIMATE}"] + indication(errors["outputs"], units)
     stepped, step = ("load-step part", "load step") if static else ("time part", "step")
+    lines = []
+    if "converged" in errors:   # an estimate of a case with a converged solution: that first, the measure
+        lines = statement(errors["converged"], units, static)
+        errors = {k: v for k, v in errors.items() if k != "converged"}
     head = f"accuracy, against {errors['source']}" if "case" in errors else f"accuracy, {errors['source']}"
-    lines = [head + (f", cost {errors['cost']:.2f} s" if "cost" in errors else "") + (":" if errors["outputs"] else "")]
+    lines.append(head + (f", cost {errors['cost']:.2f} s" if "cost" in errors else "") + (":" if errors["outputs"] else ""))
     for name, e in errors["outputs"].items():
         unit = f" {units[name]}" if units.get(name) else ""
         detail = (f"converged error bar {e['bar']:.1e}{unit}" if "bar" in e else

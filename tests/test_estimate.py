@@ -40,6 +40,24 @@ def test_the_estimate_lies_near_the_error_against_a_much_finer_run():
     assert "time part" in result.summary() and "mesh part" in result.summary()
 
 
+def test_an_estimate_of_a_case_with_a_converged_solution_states_the_errors_against_it_first():
+    """Where the truth is known the estimate is read against it: the errors against the converged
+    solution (those of the same run without an estimate) beside the estimate, under
+    ``errors["converged"]``, and stated first in the summary."""
+    kwargs = {"t_end": 0.1, "step": 2e-3, "sample": 2e-3}
+    result = simulate(Pendulum(elements=2), estimate_error=True, **kwargs)
+    plain = simulate(Pendulum(elements=2), **kwargs)
+    assert "estimated" in result.errors["source"] and "time_part" in result.errors["outputs"]["angle"]
+    assert result.errors["converged"]["outputs"] == plain.errors["outputs"]
+    assert result.errors["converged"]["case"] == "pendulum"
+    lines = result.summary().splitlines()
+    against = lines.index("accuracy, against the converged solution of pendulum:")
+    estimated = next(i for i, line in enumerate(lines) if line.startswith("accuracy, estimated"))
+    assert against < estimated and "converged error bar" in lines[against + 1]
+    no_case = simulate(Pendulum(youngs_modulus=2e9, elements=2), estimate_error=True, t_end=0.02)
+    assert "converged" not in no_case.errors
+
+
 def test_the_ffr_estimate_doubles_its_modes():
     from ancf_models.engines import engine_profile
 

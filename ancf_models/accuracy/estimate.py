@@ -123,6 +123,14 @@ def against_converged(mechanism: Mechanism, result) -> dict | None:
                         for n, e in found.items()}}
 
 
+def with_converged(errors: dict, mechanism: Mechanism, result) -> dict:
+    """``errors`` (an estimate of ``result``'s) with, under ``"converged"``, ``result``'s errors
+    against the converged solution of its problem where one is shipped (:func:`against_converged`):
+    the measure the estimate is read against."""
+    found = against_converged(mechanism, result)
+    return errors if found is None else {**errors, "converged": found}
+
+
 def _orders(name: str | None, engine: str, output: str) -> tuple:
     """``(step order, mesh order, observed)``: the orders ``converge`` used for ``output`` of the case
     ``name`` on ``engine`` (observed), else the assumed ones."""
