@@ -163,6 +163,8 @@ class Result:
         for name, values in self.outputs.items():
             lines.append(f"  {name:<26} final {values[-1]: .6e}  min {values.min(): .6e}  "
                          f"max {values.max(): .6e}  {self.units[name]}")
+        if "accuracy" in self.info:
+            lines.append(asked(self.info["accuracy"], self.units))
         small = self.info.get("small_deformation")
         if small:
             verdict = "within" if small["within"] else "OUTSIDE"
@@ -190,6 +192,30 @@ class Result:
             run["small_deformation"] = self.info["small_deformation"]
         entry = record(run, os.path.basename(os.fspath(path)), text.encode("utf-8"))
         write_texts({path: text, record_path(path): json_text(entry)})
+
+
+def asked(chosen: Mapping[str, Any], units: Mapping[str, str]) -> str:
+    """The line saying how ``accuracy=`` chose a run's setting (``chosen``: the run's
+    ``info["accuracy"]``): what was asked (a fraction of every output's peak, or each output's
+    error in its unit), then the table's measured setting with its error bounds (against the
+    converged solution, its bar included), or the estimates' setting, tries and cost."""
+    requested, relative = chosen["requested"], chosen["relative"]
+
+    def amount(name: str, value: float) -> str:
+        return f"{value:.2g}{' ' + units[name] if units.get(name) else ''}"
+
+    what = (f"{requested:g} of each output's peak" if relative else
+            ", ".join(f"{name} {amount(name, limit)}" for name, limit in requested.items()))
+    if chosen["method"] == "table":
+        bounds = chosen["error_bounds"]
+        within = (f"{max(bounds.values()):.2g} of peak" if relative else
+                  ", ".join(f"{name} {amount(name, b)}" for name, b in bounds.items()))
+        modes = f", {chosen['modes']} modes" if chosen["modes"] else ""
+        return (f"accuracy asked: {what}; chosen from the table: {chosen['chosen']} on {chosen['elements']} "
+                f"elements{modes} (measured within {within} of the converged solution, its bar included)")
+    tries = len(chosen["tries"])
+    return (f"accuracy asked: {what}; refined by estimates to a step of {chosen['step']:g} s on the mesh "
+            f"x{chosen['mesh']} ({tries} tr{'y' if tries == 1 else 'ies'}, {chosen['cost']:.2f} s)")
 
 
 def statement(errors, units: Mapping[str, str] | None = None, static: bool = False) -> list:

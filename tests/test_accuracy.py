@@ -203,6 +203,15 @@ def test_accuracy_1e_3_on_the_spin_up_beam_meets_every_output_by_estimates():
         assert e["relative"] + e["bar"] / solution.peak(output) <= 1e-3, (output, e)
 
 
+def test_the_summary_says_what_was_asked_in_each_outputs_unit():
+    """An absolute request is stated in its output's unit, with the chosen setting's measured bound."""
+    result = simulate(Pendulum(), accuracy={"angle": 1e-3})
+    bound = result.info["accuracy"]["error_bounds"]["angle"]
+    assert bound <= 1e-3
+    assert (f"accuracy asked: angle 0.001 rad; chosen from the table: {result.info['accuracy']['chosen']} on 10 "
+            f"elements (measured within angle {bound:.2g} rad of the converged solution") in result.summary()
+
+
 #: The nearest request to 1e-3 of peak on every output of the pendulum that a measured Exudyn
 #: setting meets (20 elements at 31 us).
 TIP_NEAREST = 2e-3

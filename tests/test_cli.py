@@ -154,3 +154,17 @@ def test_negative_step_is_a_value_refused_as_bad_input(capsys):
 def test_run_says_what_it_wrote(in_tmp, capsys):
     assert main(["run", "pendulum", "--t-end", "0.01", "--output", "p.csv", "--plot", "p.png", "--quiet"]) == 0
     assert capsys.readouterr().out.splitlines() == ["wrote p.csv and its record p.csv.json", "wrote p.png"]
+
+
+def test_accuracy_chooses_the_setting_and_says_how(capsys):
+    """``--accuracy 1e-2`` on eq. 46 runs the table's cheapest measured setting and says which, before
+    the errors against the converged solution; beside ``--step`` or ``--option`` it is refused by name
+    before anything runs."""
+    assert main(["run", "slider-crank", "--moment", "eq46", "--accuracy", "1e-2"]) == 0
+    lines = capsys.readouterr().out.splitlines()
+    asked = next(i for i, line in enumerate(lines) if line.startswith("accuracy asked: 0.01 of each output's peak; "
+                                                                       "chosen from the table: exudyn"))
+    assert lines[asked + 1] == "accuracy, against the converged solution of slider-crank-eq46:"
+    for given in (["--step", "1e-4"], ["--option", "reduced_integration=1"]):
+        assert main(["run", "pendulum", "--accuracy", "1e-2", *given]) == 2
+        assert_names(capsys.readouterr().err, "--accuracy", given[0])

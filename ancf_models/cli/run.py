@@ -47,9 +47,14 @@ def _run(args) -> int:
     checks.positive("--magnify", args.magnify)
     checks.positive("--speed", args.speed)
     pictures = bool(args.shapes or args.animate)
+    given = [name for name, value in (("--step", args.step), ("--option", args.option)) if value]
+    if args.accuracy is not None and given:
+        raise BadInput(f"--accuracy chooses the step, the mesh and the solver settings; do not also give "
+                       f"{' or '.join(given)}")
     with progress.ticking(f"running {args.model} on {engine_name(args.engine)}"):
         result = simulate(spec, engine=args.engine, t_end=args.t_end, step=args.step, sample=args.sample,
-                          options=engine_options(args.option), all_nodes=pictures, estimate_error=args.estimate_error)
+                          options=None if args.accuracy is not None else engine_options(args.option),
+                          accuracy=args.accuracy, all_nodes=pictures, estimate_error=args.estimate_error)
     _write_or_summarise(result, args)
     if args.plot:
         from ..reports.figures import plot_outputs  # only here: matplotlib costs ~0.4 s of start-up
@@ -126,6 +131,11 @@ def add_commands(commands) -> None:
                      help=f"sample interval (s); default: the model's "
                           f"({defaults_text('default_sample', DEFAULT_SAMPLE)}), or a mechanism file's [run] "
                           f"sample, else {DEFAULT_SAMPLE:g}")
+    run.add_argument("--accuracy", type=float, metavar="FRACTION",
+                     help="the largest error of every output as a fraction of its peak, e.g. 1e-2: chooses the "
+                          "step and the mesh (on the paper's cases the cheapest setting measured within it "
+                          "against their converged solutions, else refined by estimates); not with --step or "
+                          "--option")
     run.add_argument("--plot", metavar="FILE.png", help="draw the outputs against time to this PNG file")
     run.add_argument("--estimate-error", action="store_true",
                      help="also run at half the step and on twice the elements (the FFR: twice the modes) and "
