@@ -235,7 +235,8 @@ def statement(errors, units: Mapping[str, str] | None = None, static: bool = Fal
         lines = statement(errors["converged"], units, static)
         errors = {k: v for k, v in errors.items() if k != "converged"}
     head = f"accuracy, against {errors['source']}" if "case" in errors else f"accuracy, {errors['source']}"
-    lines.append(head + (f", cost {errors['cost']:.2f} s" if "cost" in errors else "") + (":" if errors["outputs"] else ""))
+    cost = f", cost {errors['cost']:.2f} s" if "cost" in errors else ""
+    lines.append(head + cost + (":" if errors["outputs"] else ""))
     for name, e in errors["outputs"].items():
         unit = f" {units[name]}" if units.get(name) else ""
         detail = (f"converged error bar {e['bar']:.1e}{unit}" if "bar" in e else
