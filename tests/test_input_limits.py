@@ -4,6 +4,7 @@ quote at most a short part of a bad value; redundant joints are refused by every
 chord whose ends are one node is bad input.  Each of these was a traceback, a hang or a
 misreported error before (issue 22)."""
 import time
+import warnings
 
 import numpy as np
 import pytest
@@ -178,6 +179,17 @@ def test_a_rod_far_from_the_origin_is_refused_for_its_round_off_not_as_one_place
     with raises(BadInput, "bodies.far.position", 1e12):
         _rod_at(0.0, bodies=(RigidBody("far", 1.0, 1.0, position=(1e12, 0.0)),))
     _rod_at(1e5)    # doubles 1.5e-11 m apart: accepted
+
+
+def test_a_beam_whose_end_overflows_the_doubles_is_refused_by_name():
+    """Found by the fuzz test's long tier (a RuntimeWarning of an overflow in the nodes' positions):
+    a beam whose end lies past the largest double is refused before its nodes are placed."""
+    beam = Beam(1.7e308, elements=2, **STEEL)
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        with raises(BadInput, "beam 'far'", "end", "1.8e308", "length"):
+            PlacedBeam("far", beam, start=(1e308, 0.0), angle=0.3)
+    PlacedBeam("near", beam, angle=0.3)   # its end is finite
 
 
 def test_places_are_one_place_relative_to_the_mechanism_s_length_not_its_coordinates():
