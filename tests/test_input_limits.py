@@ -189,6 +189,8 @@ def test_a_beam_whose_end_overflows_the_doubles_is_refused_by_name():
         warnings.simplefilter("error")
         with raises(BadInput, "beam 'far'", "end", "1.8e308", "length"):
             PlacedBeam("far", beam, start=(1e308, 0.0), angle=0.3)
+    with raises(BadInput, "beam 'largest'", "end"):   # its nodes' spacing, rounded up, times 3 passes it
+        PlacedBeam("largest", Beam(1.7976931348623157e308, elements=3, **STEEL))
     PlacedBeam("near", beam, angle=0.3)   # its end is finite
 
 

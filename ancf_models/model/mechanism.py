@@ -145,7 +145,9 @@ class PlacedBeam(Value):
         object.__setattr__(self, "start", checks.vector2(f"{self.name}.start", self.start))
         object.__setattr__(self, "angle", checks.real(f"{self.name}.angle", self.angle))
         along = (math.cos(self.angle), math.sin(self.angle))
-        if not all(math.isfinite(x + self.beam.length * d) for x, d in zip(self.start, along)):
+        length, n = self.beam.length, self.beam.elements
+        if not math.isfinite(n * (length / n)) or not all(math.isfinite(x + length * d)
+                                                          for x, d in zip(self.start, along)):
             raise BadInput(f"beam {self.name!r}: its end, start + length (cos angle, sin angle), exceeds the "
                            f"largest double, about 1.8e308 m (start {self.start}, length {self.beam.length:g} m)")
 
