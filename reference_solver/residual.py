@@ -197,11 +197,19 @@ def _elastic_residual(system, beta, x, out, u, gather, gathered_base, local, cro
         system._turning_index, ((beta * elastic._half_sum).view(float).reshape(-1, 1) * system._fixed_weight).ravel(),
         shape[0] * shape[1])
     strain_rows, stress_rows, rigid_rows = strain.view(float), stress.view(float), rigid.view(float)
-    cross, difference, h = (np.zeros((count, 4), complex) for _ in range(3))
-    cross_flat, difference_rows, h_flat = cross.view(float).reshape(-1), difference.view(float), h.view(float)
+    cross, difference = np.zeros((count, 4), complex), np.zeros((count, 4), complex)
+    cross_flat, difference_rows = cross.view(float).reshape(-1), difference.view(float)
+    inv, inv_squared, projected, projected_rigid = (np.zeros(count) for _ in range(4))
+    inv_column = inv[:, None]
+    # per element [(F - D) / L as 8 floats, (E . eps + F . c_rigid) / L^2, L s / L^2] (tangent(), below)
+    terms = np.zeros((count, 10))
+    scaled_difference, sigma_real, sigma_imag = terms[:, :8], terms[:, 8], terms[:, 9]
     blocks, weighted = np.zeros((count, 64)), np.zeros((count, 32, 2))
     fixed_weight, weighted_flat = system._fixed_weight.reshape(count, 32, 2), weighted.reshape(-1)
     spread = _block_spread()
+    # terms @ spread_terms = h_floats @ spread, with h = -beta / 2 terms[:8] + sigma (slot 0) - sigma (slot 2)
+    spread_terms = np.vstack([-0.5 * beta * spread, -0.25 * beta * (spread[0] - spread[4]),
+                              0.5 * beta * (spread[1] - spread[5])])
     moment_bands = system._moment_bands.reshape(-1, shape[0] * shape[1])
 
     def tangent():
@@ -209,16 +217,19 @@ def _elastic_residual(system, beta, x, out, u, gather, gathered_base, local, cro
         # -beta / (2 L) (F - D) with D = B eps_c + 1j A eps_b (so that conj(cross) = -1j D), plus
         # sigma on slot 0 and -sigma on slot 2, sigma = beta / L^2 (0.5j L s - 0.25 (E . eps + F . c_rigid))
         # (real dot products of the plane vectors, E = F - D; eq. 14's s w drops out of kappa, as
-        # Im c_0 = Im c_2 = 0).  The blocks of Y W^T + W Y^T are linear in h: h_floats @ spread.
-        inv = 1.0 / chord
+        # Im c_0 = Im c_2 = 0).  The blocks of Y W^T + W Y^T are linear in h, so in the terms:
+        # blocks = terms @ spread_terms.
+        divide(1.0, chord, out=inv)
+        multiply(inv, inv, out=inv_squared)
         product(crossed, strain_flat, cross_flat)
         subtract(stress, cross, out=difference)
-        sigma = 0.5j * dot_imag - 0.25 * (vecdot(difference_rows, strain_rows) + vecdot(stress_rows, rigid_rows))
-        sigma *= beta * inv * inv
-        multiply(difference, (-0.5 * beta) * inv[:, None], out=h)
-        h[:, 0] += sigma
-        h[:, 2] -= sigma
-        np.matmul(h_flat, spread, out=blocks)
+        multiply(difference_rows, inv_column, out=scaled_difference)
+        vecdot(difference_rows, strain_rows, out=projected)
+        vecdot(stress_rows, rigid_rows, out=projected_rigid)
+        add(projected, projected_rigid, out=projected)
+        multiply(projected, inv_squared, out=sigma_real)
+        multiply(dot_imag, inv_squared, out=sigma_imag)
+        np.matmul(terms, spread_terms, out=blocks)
         np.multiply(blocks[:, :32, None], fixed_weight, out=weighted)
         band = np.bincount(system._turning_index, weighted_flat, shape[0] * shape[1])
         band += fixed_flat
