@@ -181,17 +181,23 @@ def test_a_rod_far_from_the_origin_is_refused_for_its_round_off_not_as_one_place
     _rod_at(1e5)    # doubles 1.5e-11 m apart: accepted
 
 
-def test_a_beam_whose_end_overflows_the_doubles_is_refused_by_name():
-    """Found by the fuzz test's long tier (a RuntimeWarning of an overflow in the nodes' positions):
-    a beam whose end lies past the largest double is refused before its nodes are placed."""
-    beam = Beam(1.7e308, elements=2, **STEEL)
+def test_a_beam_whose_element_matrices_overflow_is_refused_by_name():
+    """Found by the fuzz test's long tier (overflow warnings in the nodes' positions and in the engines'
+    element matrices): the entries of eq. 8 and A2 that grow with a power of the element's length l
+    must be finite and nonzero, and a beam breaking that is refused naming the product and l, before
+    any node is placed."""
+    unit = {"area": 1.0, "second_moment_of_area": 1.0, "density": 1.0, "youngs_modulus": 1.0}
     with warnings.catch_warnings():
         warnings.simplefilter("error")
-        with raises(BadInput, "beam 'far'", "end", "1.8e308", "length"):
-            PlacedBeam("far", beam, start=(1e308, 0.0), angle=0.3)
-    with raises(BadInput, "beam 'largest'", "end"):   # its nodes' spacing, rounded up, times 3 passes it
-        PlacedBeam("largest", Beam(1.7976931348623157e308, elements=3, **STEEL))
-    PlacedBeam("near", beam, angle=0.3)   # its end is finite
+        with raises(BadInput, "density * area * l^3", "l = length / elements", "inf"):
+            Beam(1.7976931348623157e308, elements=3, **unit)
+        with raises(BadInput, "density * area * l^3", "0.0"):   # below the smallest double
+            Beam(1e-200, elements=1, **unit)
+        with raises(BadInput, "youngs_modulus * second_moment_of_area / l^3"):
+            Beam(1e-105, elements=1, **{**unit, "density": 1e300})
+        with raises(BadInput, "youngs_modulus * area / l"):
+            Beam(1e-3, elements=1, **{**unit, "youngs_modulus": 1e306})
+    Beam(1e100, elements=1, **unit)   # l^3 = 1e300: accepted
 
 
 def test_places_are_one_place_relative_to_the_mechanism_s_length_not_its_coordinates():

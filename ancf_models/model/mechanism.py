@@ -83,13 +83,20 @@ class Beam(Value):
                 object.__setattr__(self, f.name, checks.non_negative(f.name, value))
             else:
                 object.__setattr__(self, f.name, checks.positive(f.name, value))
+        # and what the element matrices of eq. 8 and A2 hold (l the element's length): finite, so that no
+        # engine's matrices overflow (found by the fuzz test's long tier)
+        l = self.element_length
         derived = {"density * area": self.mass_per_length, "youngs_modulus * area": self.axial_stiffness,
                    "youngs_modulus * second_moment_of_area": self.bending_stiffness,
-                   "stiffness_damping * youngs_modulus * area": self.stiffness_damping * self.axial_stiffness}
+                   "stiffness_damping * youngs_modulus * area": self.stiffness_damping * self.axial_stiffness,
+                   "density * area * l^3": self.mass_per_length * l * l * l,
+                   "youngs_modulus * area * l": self.axial_stiffness * l,
+                   "youngs_modulus * area / l": self.axial_stiffness / l,
+                   "youngs_modulus * second_moment_of_area / l^3": self.bending_stiffness / l / l / l}
         for name, value in derived.items():
             if not (math.isfinite(value) and (value > 0.0 or name.startswith("stiffness_damping"))):
                 raise BadInput(f"{name} must be a finite number > 0 (the fields are too large or too small "
-                                 f"together), got {value!r}")
+                                 f"together; l = length / elements, the element's length), got {value!r}")
 
     @property
     def mass_per_length(self) -> float:
@@ -144,12 +151,6 @@ class PlacedBeam(Value):
             raise BadInput(f"beam {self.name!r}: beam must be a Beam, got {type(self.beam).__name__}")
         object.__setattr__(self, "start", checks.vector2(f"{self.name}.start", self.start))
         object.__setattr__(self, "angle", checks.real(f"{self.name}.angle", self.angle))
-        along = (math.cos(self.angle), math.sin(self.angle))
-        length, n = self.beam.length, self.beam.elements
-        if not math.isfinite(n * (length / n)) or not all(math.isfinite(x + length * d)
-                                                          for x, d in zip(self.start, along)):
-            raise BadInput(f"beam {self.name!r}: its end, start + length (cos angle, sin angle), exceeds the "
-                           f"largest double, about 1.8e308 m (start {self.start}, length {self.beam.length:g} m)")
 
     def reference_nodes(self) -> np.ndarray:
         """Reference coordinates ``[x, y, x', y']`` of nodes 0..n, shape (n+1, 4)."""
