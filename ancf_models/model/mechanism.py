@@ -83,9 +83,7 @@ class Beam(Value):
                 object.__setattr__(self, f.name, checks.non_negative(f.name, value))
             else:
                 object.__setattr__(self, f.name, checks.positive(f.name, value))
-        # and what the element matrices of eq. 8 and A2 hold (l the element's length): finite, so that no
-        # engine's matrices overflow (found by the fuzz test's long tier)
-        l = self.element_length
+        l = self.element_length   # and the entries of the element matrices (eq. 8, A2): no engine's overflow
         derived = {"density * area": self.mass_per_length, "youngs_modulus * area": self.axial_stiffness,
                    "youngs_modulus * second_moment_of_area": self.bending_stiffness,
                    "stiffness_damping * youngs_modulus * area": self.stiffness_damping * self.axial_stiffness,
