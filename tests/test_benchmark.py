@@ -175,8 +175,17 @@ def test_quick_bench_baseline_overhead_scaling_and_targets(quick):
     if "reference" in report["engines"]:
         assert "reference GA / Exudyn GA at the same step" in names
         assert [r["benchmark"] for r in report["engines_same_step"]] == list(report["benchmarks"])
-    # the FFR: timed against Exudyn at the same step and scaled, with no target
-    assert math.isfinite(report["scaling_fit"]["ffr"]["all"]) and not [n for n in names if "ffr" in n]
+    # the FFR: timed against Exudyn at the same step and scaled; its targets against Exudyn and, beside
+    # it, against the reference engine (issue 26)
+    assert math.isfinite(report["scaling_fit"]["ffr"]["all"])
+    assert "ffr GA / Exudyn GA at the same step" in names
+    assert ("ffr GA / reference GA at the same step" in names) == ("reference" in report["engines"])
+    found = {t["target"]: t for t in report["targets"]}
+    if "reference" in report["engines"]:
+        against = found["ffr GA / reference GA at the same step"]
+        assert against["value"] == pytest.approx(max(r["ffr_solve_time"] / r["reference_solve_time"]
+                                                     for r in report["engines_same_step"]))
+        assert against["limit"] == 1.0 and found["reference GA / Exudyn GA at the same step"]["limit"] == 1.2
     for row in report["engines_same_step"]:
         assert row["against"] == "exudyn"
         assert row["ffr_ratio"] == pytest.approx(row["ffr_solve_time"] / row["exudyn_solve_time"])

@@ -81,6 +81,8 @@ def test_a_profile_is_checked_when_made():
     with raises(BadInput, "kind", "speed", "overhead", "baseline", "same_step", "scaling"):
         Target("speed", "x", 1.0)
     assert Target("baseline", "b", 1.5).passes(1.6) and not Target("scaling", "s", 1.0).passes(1.1)
+    with raises(BadInput, "against", "same_step", "overhead"):
+        Target("overhead", "x", 1.1, against="reference")
 
 
 def test_engines_by_name_or_by_class():

@@ -85,18 +85,21 @@ class Target(Value):
     kind: one of :data:`TARGET_KINDS`: ``overhead`` (the whole ``simulate`` call over the bare
     solve of the same run without outputs, at most ``limit``), ``baseline`` (the hand-written
     baseline's solve time over the engine's at equal error, at least ``limit``), ``same_step``
-    (its solve time over that of the engine it is timed against at the same step, at most
-    ``limit``), ``scaling`` (the fitted exponent of time per simulated second against the element
-    count, at most ``limit``); name: how reports name it.
+    (its solve time over that of the engine it is timed against at the same step, or of the engine
+    ``against`` timed beside it, at most ``limit``), ``scaling`` (the fitted exponent of time per
+    simulated second against the element count, at most ``limit``); name: how reports name it.
     """
 
     kind: str
     name: str
     limit: float
+    against: str | None = None
 
     def __post_init__(self):
         if self.kind not in TARGET_KINDS:
             raise BadInput(f"Target.kind must be one of {', '.join(TARGET_KINDS)}, got {self.kind!r}")
+        if self.against is not None and self.kind != "same_step":
+            raise BadInput(f"Target.against names the engine of a same_step target, not of a {self.kind!r} one")
 
     @property
     def at_least(self) -> bool:

@@ -11,6 +11,7 @@ from ...problems.cases import Outside, Tolerance
 from ..profile import (
     EngineProfile,
     StressIntegrator,
+    Target,
     Timing,
     mesh_family,
     step_family,
@@ -56,7 +57,9 @@ PROFILE = EngineProfile(
            mesh_family("ffr GA modes", {2: (1e-2, 2e-3, 5e-4)}, {2: (2e-3,)})),   # twice the modes
     reference_family="ffr GA",
     display_name="FFR",
-    timing=Timing(same_step_as="exudyn"),
+    timing=Timing(same_step_as="exudyn",
+                  targets=(Target("same_step", "ffr GA / Exudyn GA at the same step", 2.0),
+                           Target("same_step", "ffr GA / reference GA at the same step", 1.0, against="reference"))),
     stress=(StressIntegrator("ffr generalized-alpha rho 0.9"),
             StressIntegrator("ffr linear rho 0.9", {"options": dict(_LINEAR)})),
     tolerances={

@@ -46,7 +46,7 @@ PROFILE = EngineProfile(
            mesh_family("reference GA mesh", ANCF_MESHES, ANCF_QUICK_MESHES)),
     reference_family="reference GA",
     timing=Timing(same_step_as="exudyn",
-                  targets=(Target("same_step", "reference GA / Exudyn GA at the same step", 2.0),
+                  targets=(Target("same_step", "reference GA / Exudyn GA at the same step", 1.2),
                            Target("scaling", "scaling exponent, reference", 1.0))),
     stress=(StressIntegrator("reference generalized-alpha rho 0.9"),
             StressIntegrator("reference generalized-alpha rho 1", {"spectral_radius": 1.0})),

@@ -361,7 +361,8 @@ def targets(report: dict) -> list:
     for kind in TARGET_KINDS:
         for engine, target in declared:
             if target.kind == kind:
-                measured = _MEASURES[kind](report, engine)
+                measured = (_same_step(report, engine, target.against) if kind == "same_step"
+                            else _MEASURES[kind](report, engine))
                 if measured is not None:
                     value, detail = measured
                     out.append({"target": target.name, "value": value, "limit": target.limit,
@@ -391,13 +392,20 @@ def _baseline(report: dict, engine: str):
                       f"{r['ratio_equal_step']:.2f})" for r in rows))
 
 
-def _same_step(report: dict, engine: str):
-    """The largest solve-time ratio of ``engine`` over the engine it is timed against, at the same step."""
-    rows = [r for r in report.get("engines_same_step", []) if f"{engine}_ratio" in r]
+def _same_step(report: dict, engine: str, against: str | None = None):
+    """The largest solve-time ratio of ``engine`` over the engine it is timed against (or over
+    ``against``, timed beside it), at the same step, with each benchmark's; None if unmeasured."""
+    if against is None:
+        rows = [r for r in report.get("engines_same_step", []) if f"{engine}_ratio" in r]
+        ratios = [r[f"{engine}_ratio"] for r in rows]
+    else:
+        rows = [r for r in report.get("engines_same_step", [])
+                if f"{engine}_solve_time" in r and f"{against}_solve_time" in r]
+        ratios = [r[f"{engine}_solve_time"] / r[f"{against}_solve_time"] for r in rows]
     if not rows:
         return None
-    return (max(r[f"{engine}_ratio"] for r in rows),
-            ", ".join(f"{r['benchmark']} {r[f'{engine}_ratio']:.2f}" for r in rows) + f" (h = {DEFAULT_STEP:g} s)")
+    return (max(ratios), ", ".join(f"{r['benchmark']} {ratio:.2f}" for r, ratio in zip(rows, ratios))
+            + f" (h = {DEFAULT_STEP:g} s)")
 
 
 def _scaling(report: dict, engine: str):
@@ -419,5 +427,5 @@ def exponent_text(value) -> str:
     return f"{value:.2f}" if value is not None and math.isfinite(value) else "not fitted (fewer than two counts)"
 
 
-#: Target kind -> ``measure(report, engine) -> (value, detail) | None``.
-_MEASURES = {"overhead": _overhead, "baseline": _baseline, "same_step": _same_step, "scaling": _scaling}
+#: Target kind -> ``measure(report, engine) -> (value, detail) | None`` (same_step: :func:`_same_step`).
+_MEASURES = {"overhead": _overhead, "baseline": _baseline, "scaling": _scaling}
