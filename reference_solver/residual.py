@@ -11,7 +11,6 @@ from collections.abc import Callable
 import numpy as np
 
 from .assembly import LoadState, System
-from .operators import DENSE_LIMIT
 from .operators import dense as _dense
 from .operators import operator as _operator
 from .operators import product as _product
@@ -79,9 +78,10 @@ class Residual:
         fixed = beta * s._ghost_band
         if s._spring_k is not None:
             fixed = fixed + beta * s._spring_bands[0] + gamma * s._spring_bands[1]
-        sparse = gather.shape[0] > DENSE_LIMIT   # the gather, the tallest, is CSR: so may the others be
+        gather_operator = _operator(beta * gather)
+        sparse = not isinstance(gather_operator, np.ndarray)   # the gather, the tallest, is CSR: so may the others be
         evaluate, tangent = _elastic_residual(
-            s, beta, x, out, u, _operator(beta * gather, sparse), gathered_base,
+            s, beta, x, out, u, gather_operator, gathered_base,
             _operator(_block_diagonal(s.elastic._local), sparse),
             _operator(_block_diagonal(_crossed(s.elastic._local)), sparse), forces, turning, moment_terms,
             moment_values, _operator(np.hstack([on_x, scatter.reshape(n, -1), turning_forces,

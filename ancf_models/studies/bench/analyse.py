@@ -395,13 +395,12 @@ def _baseline(report: dict, engine: str):
 def _same_step(report: dict, engine: str, against: str | None = None):
     """The largest solve-time ratio of ``engine`` over the engine it is timed against (or over
     ``against``, timed beside it), at the same step, with each benchmark's; None if unmeasured."""
-    if against is None:
-        rows = [r for r in report.get("engines_same_step", []) if f"{engine}_ratio" in r]
-        ratios = [r[f"{engine}_ratio"] for r in rows]
-    else:
-        rows = [r for r in report.get("engines_same_step", [])
-                if f"{engine}_solve_time" in r and f"{against}_solve_time" in r]
-        ratios = [r[f"{engine}_solve_time"] / r[f"{against}_solve_time"] for r in rows]
+    rows, ratios = [], []
+    for row in report.get("engines_same_step", []):
+        other = against or row["against"]
+        if other != engine and f"{engine}_solve_time" in row and f"{other}_solve_time" in row:
+            rows.append(row)
+            ratios.append(row[f"{engine}_solve_time"] / row[f"{other}_solve_time"])
     if not rows:
         return None
     return (max(ratios), ", ".join(f"{r['benchmark']} {ratio:.2f}" for r, ratio in zip(rows, ratios))
